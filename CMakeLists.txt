@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(cairn VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the user asks otherwise: the verifier and validator are only useful fast.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The CLI lands at build/cairn, where README and scripts expect it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
+# Eigen before OMPL: OMPL's config only defines Eigen3::Eigen if it is already found.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ompl REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(geometry)
+add_subdirectory(verifier)
+add_subdirectory(reports)
+add_subdirectory(tools)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

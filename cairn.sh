@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# cairn's two set-up commands (README, "Quick start"):
+#   ./cairn.sh demo   install what is missing, build, and run the main job on shapes/default.shape
+#   ./cairn.sh test   install what is missing, build, and run the whole test suite through ctest
+# Both are idempotent: a second run installs nothing and rebuilds only what changed.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+# Everything cairn needs from Debian 12, compiler and CMake included (a minimal Debian has neither).
+# OMPL's CMake config needs the three Boost components listed after it.
+PACKAGES=(
+  build-essential cmake
+  libcgal-dev libgmp-dev libmpfr-dev
+  libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
+  libboost-graph-dev libeigen3-dev
+  catch2 libcli11-dev nlohmann-json3-dev
+  spin time
+)
+BUILD_DIR=${CAIRN_BUILD_DIR:-build}
+JOBS=${CAIRN_JOBS:-$(nproc 2>/dev/null || echo 2)}
+
+log() { printf '[cairn.sh] %s\n' "$*" >&2; }
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "all ${#PACKAGES[@]} Debian packages are installed"
+    return
+  fi
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { log "not root and no sudo: install ${missing[*]} by hand"; exit 2; }
+    sudo=(sudo)
+  fi
+  log "installing ${missing[*]}"
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    log "configuring $BUILD_DIR (Release)"
+    cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+  fi
+  log "building with $JOBS jobs"
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+demo() {
+  local shape=shapes/default.shape
+  log "cairn validate $shape"
+  "$BUILD_DIR/cairn" validate "$shape" || true
+  if "$BUILD_DIR/cairn" rules >/dev/null 2>&1; then
+    log "cairn verify $shape --rules row   (a proof over every attachment order)"
+    "$BUILD_DIR/cairn" verify "$shape" --rules row || true
+    log "cairn verify $shape --rules physical   (the naive rule: a shortest counterexample)"
+    "$BUILD_DIR/cairn" verify "$shape" --rules physical || true
+  fi
+}
+
+case "${1:-}" in
+  demo)
+    install_packages
+    build
+    demo
+    ;;
+  test)
+    install_packages
+    build
+    log "running the test suite"
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    ;;
+  *)
+    echo "usage: ./cairn.sh demo | test" >&2
+    exit 2
+    ;;
+esac

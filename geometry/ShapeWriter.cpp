@@ -1,0 +1,55 @@
+#include "geometry/ShapeWriter.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "geometry/InputError.h"
+
+namespace cairn::geometry {
+
+std::string writeShape(const ShapeMap& shape) {
+  std::ostringstream out;
+  if (!shape.name().empty()) out << "name = " << shape.name() << "\n";
+  if (shape.markerEdge()) out << "marker-edge = " << toString(*shape.markerEdge()) << "\n";
+  if (shape.robotWidth() != 1.0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", shape.robotWidth());
+    out << "robot-width = " << buf << "\n";
+  }
+  const Box& b = shape.bounds();
+  for (int y = b.maxY; y >= b.minY; --y) {
+    std::string row;
+    for (int x = b.minX; x <= b.maxX; ++x) {
+      const Cell c{x, y};
+      row += c == Cell{0, 0} && shape.contains(c) ? 'M' : shape.contains(c) ? '#' : '.';
+    }
+    // Trailing empties are implicit, but a row must keep one '.': a blank line would end the grid.
+    row.erase(std::max<std::size_t>(1, row.find_last_not_of('.') + 1));
+    out << row << "\n";
+  }
+  return out.str();
+}
+
+void writeShapeFile(const ShapeMap& shape, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(path, 0, 0, "cannot write: the directory is missing or read-only");
+    f << writeShape(shape);
+    if (!f.flush()) {
+      std::remove(tmp.c_str());
+      throw InputError(path, 0, 0, "cannot write: disk full or I/O error");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, 0, "cannot write: " + ec.message());
+  }
+}
+
+}  // namespace cairn::geometry

@@ -1,0 +1,17 @@
+#pragma once
+// Small pieces every subcommand uses: loading a shape file, printing the one JSON document.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "geometry/ShapeMap.h"
+
+namespace cairn::tools {
+
+// readShapeFile, with the ShapeMap size limit reported as an InputError of that file.
+geometry::ShapeMap loadShape(const std::string& path);
+
+// Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
+void printJson(const nlohmann::json& doc);
+
+}  // namespace cairn::tools

@@ -1,0 +1,68 @@
+#pragma once
+// The contract between an attachment rule set (SPEC §3) and the explorer. One rule set per file
+// (verifier/rules/<Name>.{h,cpp}, each exposing `RuleSetInfo <name>RuleSet()`), listed by name in
+// verifier/rules/RuleSets.cpp; adding one touches that list, never the explorer.
+//
+// A rule set answers, for a reachable state, which design sites may take the next block. Most rule
+// sets are functions of the partial structure P alone. Some (alg2: the blocks' face states) carry
+// protocol state that depends on the order of attachment; they declare its size in bytes and
+// update it on every attachment. The explorer stores (P, protocol state) per state and treats two
+// states as equal when both parts are equal.
+//
+// Thread safety: a RuleSet is immutable after construction; attachable() and attach() are called
+// concurrently from several explorer threads and must not mutate shared data.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "geometry/ShapeMap.h"
+#include "verifier/PartialStructure.h"
+
+namespace cairn::verifier {
+
+class RuleSet {
+ public:
+  virtual ~RuleSet() = default;
+
+  // Bytes of protocol state beyond P; 0 for rule sets that depend on P only.
+  virtual std::size_t protocolBytes() const { return 0; }
+
+  // The protocol state of the marker-only structure. \pre out.size() == protocolBytes()
+  virtual void initialProtocol(std::span<std::uint8_t> out) const { (void)out; }
+
+  // Writes into `out` the set of sites of S \ P where a block may be attached next.
+  // \pre every returned site is adjacent to P (SPEC §3: every rule set requires it).
+  // \pre out has as many words as p.
+  virtual void attachable(CellSetView p, std::span<const std::uint8_t> protocol,
+                          CellSetRef out) const = 0;
+
+  // Updates the protocol state for attaching at `site` (P is given before the attachment).
+  // Rule sets without protocol state need not override it.
+  virtual void attach(CellSetView p, std::span<const std::uint8_t> protocol, std::size_t site,
+                      std::span<std::uint8_t> next) const {
+    (void)p, (void)protocol, (void)site, (void)next;
+  }
+};
+
+// What `cairn rules` lists and how a rule set is built for a design.
+struct RuleSetInfo {
+  std::string name;         // e.g. "row"
+  std::string description;  // one line
+  std::string source;       // where in the paper, e.g. "Section IV, Fig. 2A"
+  // Builds the rule set for a design. `variant` is the Alg 1 variant ("1A", "1B", "1C") for
+  // alg1 and ignored otherwise. Throws std::invalid_argument when the design
+  // cannot be used with this rule set (e.g. 1A without marker-edge); the CLI reports it.
+  std::unique_ptr<RuleSet> (*make)(const geometry::ShapeMap& design, std::string_view variant);
+};
+
+// All built-in rule sets, in the order `cairn rules` prints them.
+const std::vector<RuleSetInfo>& ruleSets();
+// nullptr when unknown.
+const RuleSetInfo* findRuleSet(std::string_view name);
+
+}  // namespace cairn::verifier
