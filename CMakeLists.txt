@@ -23,7 +23,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 
-add_compile_options(-Wall -Wextra)
+# -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
+add_compile_options(-Wall -Wextra -Wno-restrict)
 
 add_subdirectory(geometry)
 add_subdirectory(verifier)

@@ -24,10 +24,17 @@ struct Problem {
 };
 
 enum class ClearanceMethod {
-  Auto,   // the grid fast path when 2 x robot-width is an integer, CGAL otherwise
+  Auto,   // the grid fast path when 2 x robot-width is an integer, CGAL otherwise (but the grid
+          // path, exact for every width, for boxes beyond kExactAutoMaxSites; see Clearance.h)
   Exact,  // always CGAL (exact Minkowski-sum opening of the free-space polygon)
-  Grid,   // always the integer grid test; \pre 2 x robot-width is an integer
+  Grid,   // always the integer grid test, with window side ceil(2 x robot-width): exact for
+          // integer clearances by definition and for the others by the lemma in Clearance.h
 };
+
+// Auto uses the CGAL path for a non-integer clearance only up to this many bounding-box sites
+// (100 x 100, at most about 2 s on random designs full of notches on this machine); CGAL's cost
+// grows much faster than the grid path's, which gives the same cells (Clearance.h).
+inline constexpr long long kExactAutoMaxSites = 100LL * 100LL;
 
 struct ValidationOptions {
   // Which marker checks apply (marker-edge for 1A, marker-interior for 1B); none when unset.
@@ -41,12 +48,25 @@ struct ValidationReport {
   bool valid = true;           // no problems (warnings do not count)
   std::size_t cells = 0;       // |S|
   double robotWidth = 1;       // the width the clearance test used
+  double clearance = 2;        // 2 x robotWidth
+  // The path the clearance test took: Grid or Exact (never Auto).
+  ClearanceMethod clearanceMethod = ClearanceMethod::Grid;
   std::vector<Problem> problems;
   std::vector<Problem> warnings;
 };
 
-// Runs every check of SPEC §2 and reports every problem found, not only the first.
+// Runs every check of SPEC §2 and reports every problem found, not only the first, in the order
+// empty, disconnected, hole (row-major by first cell), narrow-concavity (likewise), marker-edge.
+// Marker rules (options.algorithm):
+// - 1A: `marker-edge` fails when the design names no distinct edge (Alg 1A starts every robot
+//   there, so a design for 1A without one cannot be built as the paper describes), and when the
+//   cell beyond the named face is a design cell (SPEC §2). A face toward a hole is left to the
+//   `hole` problem.
+// - 1B: the `marker-interior` warning when no face of the marker borders the outer free space
+//   (a face toward a hole does not count: robots never reach it).
+// - 1C, 2: no marker rules.
 // Thread-safe: no shared state.
+// Throws std::invalid_argument when the robot width used is not a positive finite number.
 ValidationReport validate(const ShapeMap& shape, const ValidationOptions& options = {});
 
 }  // namespace cairn::geometry

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <iostream>
 #include <new>
+#include <stdexcept>
 
 #include "geometry/InputError.h"
 #include "tools/Command.h"
@@ -61,6 +62,10 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "cairn: out of memory; set a lower --max-memory or --max-states\n";
     return kLimit;
+  } catch (const std::invalid_argument& e) {
+    // Library preconditions a user can violate from the command line (e.g. --robot-width inf).
+    std::cerr << "cairn: " << e.what() << "\n";
+    return kUsage;
   } catch (const std::length_error& e) {
     std::cerr << "cairn: input too large: " << e.what() << "\n";
     return kUsage;
