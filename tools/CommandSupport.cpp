@@ -1,5 +1,6 @@
 #include "tools/CommandSupport.h"
 
+#include <algorithm>
 #include <iostream>
 #include <stdexcept>
 
@@ -16,6 +17,49 @@ geometry::ShapeMap loadShape(const std::string& path) {
   }
 }
 
-void printJson(const nlohmann::json& doc) { std::cout << doc.dump(2) << "\n" << std::flush; }
+namespace {
+
+// Arrays of numbers and of [x, y] pairs stay on one line; everything else is indented, so a
+// design's cells read as a list of coordinates instead of a column of digits.
+bool isFlat(const nlohmann::json& j) {
+  if (!j.is_array()) return !j.is_object();
+  for (const auto& e : j)
+    if (e.is_object() || (e.is_array() && !std::all_of(e.begin(), e.end(), [](const auto& x) {
+                            return x.is_primitive();
+                          })))
+      return false;
+  return true;
+}
+
+void write(std::ostream& out, const nlohmann::json& j, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+  if (isFlat(j)) {
+    out << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    return;
+  }
+  const bool object = j.is_object();
+  out << (object ? "{" : "[");
+  if (j.empty()) {
+    out << (object ? "}" : "]");
+    return;
+  }
+  out << "\n";
+  bool first = true;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!first) out << ",\n";
+    first = false;
+    out << pad;
+    if (object) out << nlohmann::json(it.key()).dump() << ": ";
+    write(out, *it, indent + 2);
+  }
+  out << "\n" << std::string(static_cast<std::size_t>(indent), ' ') << (object ? "}" : "]");
+}
+
+}  // namespace
+
+void printJson(const nlohmann::json& doc) {
+  write(std::cout, doc, 0);
+  std::cout << "\n" << std::flush;
+}
 
 }  // namespace cairn::tools
