@@ -2,11 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
-
-#include "geometry/InputError.h"
 
 namespace cairn::geometry {
 
@@ -31,25 +27,6 @@ std::string writeShape(const ShapeMap& shape) {
     out << row << "\n";
   }
   return out.str();
-}
-
-void writeShapeFile(const ShapeMap& shape, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(path, 0, 0, "cannot write: the directory is missing or read-only");
-    f << writeShape(shape);
-    if (!f.flush()) {
-      std::remove(tmp.c_str());
-      throw InputError(path, 0, 0, "cannot write: disk full or I/O error");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, 0, "cannot write: " + ec.message());
-  }
 }
 
 }  // namespace cairn::geometry
