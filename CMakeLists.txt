@@ -28,6 +28,7 @@ add_compile_options(-Wall -Wextra -Wno-restrict)
 
 add_subdirectory(geometry)
 add_subdirectory(verifier)
+add_subdirectory(planner)
 add_subdirectory(reports)
 add_subdirectory(tools)
 add_subdirectory(bench)

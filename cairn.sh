@@ -49,16 +49,27 @@ build() {
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 
+# Runs one cairn command of the demo; exit 1 (a problem, a counterexample) is a result worth
+# showing, anything above it is a failure of the demo.
+run_cairn() {
+  log "cairn $*"
+  local code=0
+  "$BUILD_DIR/cairn" "$@" || code=$?
+  if [ "$code" -gt 1 ]; then
+    log "cairn $* failed with exit code $code"
+    exit "$code"
+  fi
+  echo
+}
+
 demo() {
   local shape=shapes/default.shape
-  log "cairn validate $shape"
-  "$BUILD_DIR/cairn" validate "$shape" || true
-  if "$BUILD_DIR/cairn" rules >/dev/null 2>&1; then
-    log "cairn verify $shape --rules row   (a proof over every attachment order)"
-    "$BUILD_DIR/cairn" verify "$shape" --rules row || true
-    log "cairn verify $shape --rules physical   (the naive rule: a shortest counterexample)"
-    "$BUILD_DIR/cairn" verify "$shape" --rules physical || true
-  fi
+  run_cairn validate "$shape" --algorithm 1A
+  # A proof over every order of attachment, then the naive rule's shortest counterexample.
+  run_cairn verify "$shape" --rules row
+  run_cairn verify "$shape" --rules physical
+  run_cairn report "$shape" --out "$BUILD_DIR/default-report.html" --rules row,physical
+  log "the report with pictures is $BUILD_DIR/default-report.html"
 }
 
 case "${1:-}" in

@@ -1,6 +1,8 @@
 #include "tools/CommandSupport.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -14,6 +16,23 @@ geometry::ShapeMap loadShape(const std::string& path) {
     return geometry::readShapeFile(path);
   } catch (const std::length_error& e) {
     throw InputError(path, 0, 0, e.what());
+  }
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(path, 0, 0, "cannot write: the directory is missing or read-only");
+    f << text;
+    if (!f.flush()) {
+      std::remove(tmp.c_str());
+      throw InputError(path, 0, 0, "cannot write: disk full or I/O error");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, 0, "cannot write: rename failed");
   }
 }
 

@@ -11,6 +11,10 @@ namespace cairn::tools {
 // readShapeFile, with the ShapeMap size limit reported as an InputError of that file.
 geometry::ShapeMap loadShape(const std::string& path);
 
+// Writes `text` to a temporary file beside `path` and renames it into place, so no reader ever
+// sees a half-written file. Throws InputError when it cannot.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
 // Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
 void printJson(const nlohmann::json& doc);
 

@@ -4,3 +4,13 @@ add_library(cairn_verifier STATIC ${CAIRN_VERIFIER_SOURCES} ${PROJECT_SOURCE_DIR
 set_target_properties(cairn_verifier PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(cairn_verifier PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cairn_verifier PUBLIC cairn_geometry Threads::Threads)
+
+# The explorer counts attachable sites and set bits on every state: without the POPCNT
+# instruction (x86-64 baseline) each count is a library call. Every x86-64 CPU since 2008 has it;
+# turn this off for older ones.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mpopcnt CAIRN_COMPILER_HAS_MPOPCNT)
+option(CAIRN_VERIFIER_POPCNT "Build the verifier with -mpopcnt where the compiler supports it" ON)
+if(CAIRN_VERIFIER_POPCNT AND CAIRN_COMPILER_HAS_MPOPCNT)
+  target_compile_options(cairn_verifier PRIVATE -mpopcnt)
+endif()

@@ -37,9 +37,21 @@ class RuleSet {
 
   // Writes into `out` the set of sites of S \ P where a block may be attached next.
   // \pre every returned site is adjacent to P (SPEC §3: every rule set requires it).
-  // \pre out has as many words as p.
+  // \pre out has as many words as p. The explorer passes paddedWordsFor(cells) words
+  // (verifier/DesignMasks.h: 1, 2, 4 or 8); bits at and beyond the cell count are zero in p and
+  // must be left zero in out.
   virtual void attachable(CellSetView p, std::span<const std::uint8_t> protocol,
                           CellSetRef out) const = 0;
+
+  // Why no block may be attached at `site` (for `cairn replay`): one sentence naming the cells
+  // involved, marker-relative, e.g. "blocked: (1, 0) and (-1, 0) hold blocks on opposite sides".
+  // Called only for sites of S \ P that attachable() does not list. The default says nothing
+  // (""); replay then reports the refusal without a reason beyond adjacency.
+  virtual std::string refusal(CellSetView p, std::span<const std::uint8_t> protocol,
+                              std::size_t site) const {
+    (void)p, (void)protocol, (void)site;
+    return {};
+  }
 
   // Updates the protocol state for attaching at `site` (P is given before the attachment).
   // Rule sets without protocol state need not override it.
@@ -64,5 +76,8 @@ struct RuleSetInfo {
 const std::vector<RuleSetInfo>& ruleSets();
 // nullptr when unknown.
 const RuleSetInfo* findRuleSet(std::string_view name);
+// The rule set called `name`. Throws std::invalid_argument("unknown rule set 'x'; the rule sets
+// are: adjacent, physical, ...") otherwise.
+const RuleSetInfo& ruleSetNamed(std::string_view name);
 
 }  // namespace cairn::verifier

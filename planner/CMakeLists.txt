@@ -1,0 +1,10 @@
+# Planner: the robot model and OMPL-planned gripper drops. OMPL is included only by
+# DropPlanner.cpp, behind DropPlanner.h, so nothing else pays its compile time.
+file(GLOB CAIRN_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(cairn_planner STATIC ${CAIRN_PLANNER_SOURCES})
+target_include_directories(cairn_planner PUBLIC ${PROJECT_SOURCE_DIR})
+# Debian's omplConfig.cmake defines variables, not an imported target.
+target_include_directories(cairn_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(cairn_planner
+  PUBLIC cairn_geometry Eigen3::Eigen
+  PRIVATE ${OMPL_LIBRARIES} nlohmann_json::nlohmann_json Boost::boost)

@@ -1,0 +1,116 @@
+#include "planner/RobotModel.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "geometry/InputError.h"
+
+namespace cairn::planner {
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw InputError(source, 0, 0, what);
+}
+
+double number(const json& v, const std::string& key, const std::string& source) {
+  if (!v.is_number()) fail(source, "robot model key '" + key + "' must be a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) fail(source, "robot model key '" + key + "' must be finite");
+  return d;
+}
+
+double positive(const json& v, const std::string& key, const std::string& source) {
+  const double d = number(v, key, source);
+  if (d <= 0) fail(source, "robot model key '" + key + "' must be positive, got " + v.dump());
+  return d;
+}
+
+}  // namespace
+
+RobotModel defaultRobotModel() { return RobotModel{}; }
+
+std::string toString(TurningModel t) {
+  return t == TurningModel::ReedsShepp ? "reeds-shepp" : "dubins";
+}
+std::string toString(GripperMode g) { return g == GripperMode::Overhead ? "overhead" : "planar"; }
+
+RobotModel parseRobotModel(const std::string& text, const std::string& source) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    fail(source, std::string("robot model is not valid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) fail(source, "robot model must be a JSON object");
+  RobotModel m = defaultRobotModel();
+  for (const auto& [key, v] : doc.items()) {
+    if (key == "base_length") {
+      m.baseLength = positive(v, key, source);
+    } else if (key == "base_width") {
+      m.baseWidth = positive(v, key, source);
+    } else if (key == "gripper_offset") {
+      if (!v.is_array() || v.size() != 2)
+        fail(source, "robot model key 'gripper_offset' must be [forward, left]");
+      m.gripperForward = number(v[0], key, source);
+      m.gripperLeft = number(v[1], key, source);
+    } else if (key == "capture_position") {
+      m.capturePosition = number(v, key, source);
+      if (m.capturePosition < 0) fail(source, "robot model key 'capture_position' must be >= 0");
+    } else if (key == "capture_rotation_deg") {
+      m.captureRotationDeg = number(v, key, source);
+      if (m.captureRotationDeg < 0 || m.captureRotationDeg >= 45)
+        fail(source, "robot model key 'capture_rotation_deg' must be in [0, 45)");
+    } else if (key == "turning_model") {
+      const std::string s = v.is_string() ? v.get<std::string>() : "";
+      if (s == "reeds-shepp")
+        m.turning = TurningModel::ReedsShepp;
+      else if (s == "dubins")
+        m.turning = TurningModel::Dubins;
+      else
+        fail(source, "robot model key 'turning_model' must be \"reeds-shepp\" or \"dubins\", got " +
+                         v.dump());
+    } else if (key == "turning_radius") {
+      m.turningRadius = positive(v, key, source);
+    } else if (key == "gripper_mode") {
+      const std::string s = v.is_string() ? v.get<std::string>() : "";
+      if (s == "overhead")
+        m.gripper = GripperMode::Overhead;
+      else if (s == "planar")
+        m.gripper = GripperMode::Planar;
+      else
+        fail(source,
+             "robot model key 'gripper_mode' must be \"overhead\" or \"planar\", got " + v.dump());
+    } else {
+      fail(source, "unknown robot model key '" + key + "'");
+    }
+  }
+  return m;
+}
+
+RobotModel readRobotModel(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(path, "cannot open robot model file");
+  std::ostringstream s;
+  s << f.rdbuf();
+  return parseRobotModel(s.str(), path);
+}
+
+std::string toJson(const RobotModel& m) {
+  // Full precision so that the round trip is exact.
+  json j = {{"base_length", m.baseLength},
+            {"base_width", m.baseWidth},
+            {"gripper_offset", {m.gripperForward, m.gripperLeft}},
+            {"capture_position", m.capturePosition},
+            {"capture_rotation_deg", m.captureRotationDeg},
+            {"turning_model", toString(m.turning)},
+            {"turning_radius", m.turningRadius},
+            {"gripper_mode", toString(m.gripper)}};
+  return j.dump(2);
+}
+
+}  // namespace cairn::planner

@@ -1,0 +1,63 @@
+#pragma once
+// Rendering verification results (verifier/Explorer.h) and replays (verifier/Replay.h) for people
+// and for tools. Text draws the design and the violating partial structure with drawGrid, blocks
+// numbered by the step that attached them; JSON carries SPEC §4's verify fields and more.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/Cell.h"
+#include "geometry/ShapeMap.h"
+#include "verifier/Explorer.h"
+#include "verifier/Replay.h"
+
+namespace cairn::reports {
+
+// Designs larger than this are summarised without pictures.
+inline constexpr int kMaxVerifyDrawnWidth = 100;
+inline constexpr int kMaxVerifyDrawnHeight = 60;
+
+// SPEC §4's verify document: rules, states, transitions, verdict, violations, counterexample
+// (kind, trace; plus cells, structure and every violation of the final state); plus
+// protocol_states, layers, layer_states, seconds, memory_bytes, explore_all and limit (null, or
+// {"name", "layer", "states"}: which limit stopped the search, at which layer, after how many
+// states).
+nlohmann::json verificationJson(const verifier::Verification& v, bool exploreAll);
+
+// The summary, and for a counterexample the design, the numbered trace, the violating partial
+// structure and the violation in words.
+std::string verificationText(const std::string& file, const geometry::ShapeMap& design,
+                             const verifier::Verification& v, bool exploreAll);
+
+// One marker position of --all-markers.
+struct MarkerRun {
+  geometry::Cell marker;      // in the file's marker frame
+  geometry::ShapeMap design;  // the design re-expressed with this marker at (0, 0)
+  std::optional<verifier::Verification> result;  // empty when the rule set cannot be built
+  std::string skipped;                           // why, when result is empty
+};
+
+// The overall verdict of several markers: counterexample if any has one, else incomplete if any
+// is, else correct.
+verifier::Verdict combinedVerdict(const std::vector<MarkerRun>& runs);
+
+// verify's document with totals over the markers (the counterexample is the first failing
+// marker's, with its "marker"), plus "markers": [{"marker", "verdict", "states", "transitions",
+// "protocol_states", "counterexample", "limit"} or {"marker", "verdict": "skipped", "reason"}].
+nlohmann::json allMarkersJson(const std::string& rules, const std::vector<MarkerRun>& runs,
+                              bool exploreAll);
+std::string allMarkersText(const std::string& file, const std::string& rules,
+                           const std::vector<MarkerRun>& runs, bool exploreAll);
+
+// {"rules", "trace_length", "steps": [{"step", "cell", "allowed", "reason", "violations"}],
+//  "refused": null |
+//  {"step", "cell", "reason"}, "structure", "complete", "violations": [{"kind", "cells"}]}
+nlohmann::json replayJson(const std::string& rules, const verifier::ReplayResult& r);
+// Every step with the partial structure after it, the refused step and why, and the final
+// structure's violations.
+std::string replayText(const std::string& file, const std::string& rules,
+                       const geometry::ShapeMap& design, const verifier::ReplayResult& r);
+
+}  // namespace cairn::reports

@@ -1,0 +1,304 @@
+// Alg 1 (lines 5–13) as a step function (verifier/Alg1Step.h) and the `alg1` rule set built on it:
+// single decisions worked out by hand, hand-counted state spaces, the 1A/1B relations the brief
+// states, and the union shortcut of 1B/1C checked against running a robot from every start.
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "geometry/Perimeter.h"
+#include "geometry/ShapeParser.h"
+#include "verifier/Alg1Step.h"
+#include "verifier/Explorer.h"
+#include "verifier/rules/Alg1.h"
+
+using namespace cairn;
+using namespace cairn::verifier;
+using geometry::Cell;
+using geometry::Direction;
+using geometry::Pose;
+
+namespace {
+
+constexpr Direction E = Direction::East, N = Direction::North, W = Direction::West,
+                    S = Direction::South;
+
+geometry::ShapeMap shape(const std::string& text) { return geometry::parseShape(text, "test"); }
+
+std::vector<Word> structureOf(const geometry::ShapeMap& design, const std::vector<Cell>& cells) {
+  std::vector<Word> p(wordsFor(design.size()));
+  for (Cell c : cells) {
+    const int i = design.indexOf(c);
+    REQUIRE(i >= 0);
+    CellSetRef{p}.set(static_cast<std::size_t>(i));
+  }
+  return p;
+}
+
+std::set<Cell> attachableCells(const geometry::ShapeMap& design, const RuleSet& rules,
+                               const std::vector<Word>& p) {
+  std::vector<Word> out(p.size());
+  rules.attachable(CellSetView{p}, {}, CellSetRef{out});
+  std::set<Cell> cells;
+  for (std::size_t i = 0; i < design.size(); ++i)
+    if (CellSetView{out}.test(i)) cells.insert(design.cells()[i]);
+  return cells;
+}
+
+Verification verify(const geometry::ShapeMap& design, std::string_view variant) {
+  const auto rules = alg1RuleSet().make(design, variant);
+  return explore(design, *rules, "alg1", SearchOptions{});
+}
+
+// Every 4-connected P ⊆ S containing the marker. \pre design.size() <= 16
+std::vector<std::vector<Word>> connectedStructures(const geometry::ShapeMap& design) {
+  const std::size_t n = design.size(), marker = static_cast<std::size_t>(design.indexOf({0, 0}));
+  std::vector<std::vector<Word>> out;
+  for (std::uint32_t mask = 0; mask < (1u << n); ++mask) {
+    if (!(mask >> marker & 1u)) continue;
+    std::uint32_t seen = 1u << marker, frontier = seen;
+    while (frontier) {
+      std::uint32_t next = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (frontier >> i & 1u)
+          for (Direction d : geometry::kDirections) {
+            const int j = design.indexOf(geometry::neighbour(design.cells()[i], d));
+            if (j >= 0 && (mask >> j & 1u) && !(seen >> j & 1u)) next |= 1u << j;
+          }
+      seen |= next;
+      frontier = next;
+    }
+    if (seen == mask) out.push_back({Word{mask}});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("alg1Step: the decisions of lines 7–13 at single poses") {
+  // The 2 x 2 square, blocks at m = (0,0) and (1,0).
+  const auto design = shape("##\nM#\n");
+  const auto p = structureOf(design, {{0, 0}, {1, 0}});
+  const DesignWorld world{design, CellSetView{p}};
+  // Along the wall above (1,0) towards (0,1): a design site, but not at an inner corner and not
+  // at the end of the row ((0,1) ahead is in the design, (0,0) ahead-left holds a block).
+  auto s = alg1Step(Alg1Robot{{{1, 1}, W}, false}, world);
+  CHECK_FALSE(s.attach);
+  CHECK(s.next == Alg1Robot{{{0, 1}, W}, false});
+  // At (0,1) the robot is about to round the marker's corner: end of row. Without having seen a
+  // row start it notes one and moves on; having seen one it attaches.
+  s = alg1Step(Alg1Robot{{{0, 1}, W}, false}, world);
+  CHECK_FALSE(s.attach);
+  CHECK(s.next == Alg1Robot{{{-1, 0}, S}, true});
+  CHECK(alg1Step(Alg1Robot{{{0, 1}, W}, true}, world).attach);
+  // Not a design site: never attaches, even at an end of row with the flag set.
+  s = alg1Step(Alg1Robot{{{0, -1}, E}, true}, world);
+  CHECK_FALSE(s.attach);
+  CHECK(s.next == Alg1Robot{{{1, -1}, E}, true});
+  // An inner corner (a block just ahead) on a design site: attach, whatever the flag.
+  const auto q = structureOf(design, {{0, 0}, {1, 0}, {0, 1}});
+  const DesignWorld corner{design, CellSetView{q}};
+  CHECK(alg1Step(Alg1Robot{{{1, 1}, W}, false}, corner).attach);
+  CHECK(toString(Alg1Robot{{{0, 1}, W}, true}) == "(0, 1) facing west, seen-row-start");
+}
+
+TEST_CASE("runAlg1: a robot that finds no site stops when its state repeats") {
+  // The 3 x 3 square with only its centre empty: the outer contour has 12 poses and no design
+  // site. From below the marker facing east, the first pose is already an end of row ((1,-1)
+  // ahead is not in the design), so the flag is set on the first move; 12 moves later the robot
+  // is back at ((1,-1), east) with the flag set: 13 moves, no site.
+  const auto design = shape("marker-edge = south\n###\n###\nM##\n");
+  std::vector<Cell> ring;
+  for (Cell c : design.cells())
+    if (c != Cell{1, 1}) ring.push_back(c);
+  const auto p = structureOf(design, ring);
+  const DesignWorld world{design, CellSetView{p}};
+  const Alg1Run run = runAlg1(Alg1Robot{{{0, -1}, E}, false}, world);
+  CHECK_FALSE(run.attachedAt);
+  CHECK(run.steps == 13);
+  for (const char* variant : {"1A", "1B"}) {
+    INFO("variant " << variant);
+    CHECK(attachableCells(design, *alg1RuleSet().make(design, variant), p).empty());
+  }
+}
+
+TEST_CASE("alg1: exact state counts on the 2 x 2 square") {
+  const auto design = shape("marker-edge = south\n##\nM#\n");
+  SECTION("1A: a single chain") {
+    // The robot starts below the marker facing east. {m}: the start is an end of row (it is
+    // about to round the marker's corner), so it notes a row start and attaches at the next end
+    // of row that is a design site, (1,0). {m,(1,0)}: along the wall under (1,0) to (1,-1), whose
+    // ahead site is not in the design (row start seen), round up to (2,0) and (1,1) -- not ends
+    // of row -- and attach at (0,1), where it would round the marker. {m,(1,0),(0,1)}: at (1,1)
+    // facing west, (0,1) is just ahead: attach. 4 states, 3 transitions.
+    const auto rules = alg1RuleSet().make(design, "1A");
+    std::vector<Cell> built{{0, 0}};
+    for (Cell expected : {Cell{1, 0}, Cell{0, 1}, Cell{1, 1}}) {
+      const auto sites = attachableCells(design, *rules, structureOf(design, built));
+      CHECK(sites == std::set<Cell>{expected});
+      built.push_back(expected);
+    }
+    const auto v = verify(design, "1A");
+    CHECK(v.verdict == Verdict::Correct);
+    CHECK(v.stats.states == 4);
+    CHECK(v.stats.transitions == 3);
+  }
+  SECTION("1B: starts anywhere on the perimeter") {
+    // {m}: all four poses round a corner (ends of row); a robot attaches at the first design
+    // site after its start, (1,0) or (0,1). {m,(1,0)}: the only design site that is an end of
+    // row or inner corner is (0,1) facing west: -> (0,1). {m,(0,1)}: (1,0) facing north has
+    // (1,1) ahead in the design and a wall on its left, not an end of row; (1,1) facing north
+    // is about to round (0,1): -> (1,1) only. {m,(1,0),(0,1)} and {m,(0,1),(1,1)}: the last
+    // site is an inner corner. States {m}, {m,a}, {m,b}, {m,a,b}, {m,b,c}, S = 6; transitions
+    // 2 + 1 + 1 + 1 + 1 = 6.
+    const auto rules = alg1RuleSet().make(design, "1B");
+    CHECK(attachableCells(design, *rules, structureOf(design, {{0, 0}, {0, 1}})) ==
+          std::set<Cell>{{1, 1}});
+    const auto v = verify(design, "1B");
+    CHECK(v.verdict == Verdict::Correct);
+    CHECK(v.stats.states == 6);
+    CHECK(v.stats.transitions == 6);
+  }
+}
+
+TEST_CASE("alg1 1A on a 2 x 3 rectangle has exactly one successor per state") {
+  // Every marker, with every marker-edge that faces out of the design.
+  const std::string grid[2] = {"###", "###"};
+  for (int my = 0; my < 2; ++my)
+    for (int mx = 0; mx < 3; ++mx)
+      for (Direction edge : geometry::kDirections) {
+        const Cell beyond = geometry::neighbour({mx, my}, edge);
+        if (beyond.x >= 0 && beyond.x < 3 && beyond.y >= 0 && beyond.y < 2) continue;
+        std::string text = "marker-edge = " + std::string(geometry::toString(edge)) + "\n";
+        for (int y = 1; y >= 0; --y) {
+          std::string line = grid[y];
+          if (y == my) line[static_cast<std::size_t>(mx)] = 'M';
+          text += line + "\n";
+        }
+        INFO(text);
+        const auto design = shape(text);
+        const auto rules = alg1RuleSet().make(design, "1A");
+        std::vector<Cell> built{{0, 0}};
+        while (built.size() < design.size()) {
+          const auto sites = attachableCells(design, *rules, structureOf(design, built));
+          REQUIRE(sites.size() == 1);
+          built.push_back(*sites.begin());
+        }
+        const auto v = verify(design, "1A");
+        CHECK(v.verdict == Verdict::Correct);
+        CHECK(v.stats.states == 6);
+        CHECK(v.stats.transitions == 5);
+      }
+}
+
+TEST_CASE("alg1: 1B and 1C agree and contain 1A's site, on every connected structure") {
+  for (const char* text : {"marker-edge = south\n###\nM##\n", "marker-edge = west\n###\nM##\n###\n",
+                           "marker-edge = north\nM####\n#####\n.###.\n"}) {
+    INFO(text);
+    const auto design = shape(text);
+    const auto a = alg1RuleSet().make(design, "1A");
+    const auto b = alg1RuleSet().make(design, "1B");
+    const auto c = alg1RuleSet().make(design, "1C");
+    std::size_t checked = 0;
+    for (const auto& p : connectedStructures(design)) {
+      const auto sa = attachableCells(design, *a, p), sb = attachableCells(design, *b, p);
+      CHECK(sb == attachableCells(design, *c, p));
+      CHECK(std::includes(sb.begin(), sb.end(), sa.begin(), sa.end()));
+      CHECK(sa.size() <= 1);
+      ++checked;
+    }
+    CHECK(checked > 10);
+  }
+}
+
+TEST_CASE("alg1 1B: the one-pass union equals running a robot from every perimeter pose") {
+  // The rule set finds the union in two rounds of the contour; here each start is run on its
+  // own with runAlg1, on every connected structure of a square and of Fig. 5's gap design.
+  for (const char* text : {"###\n#M#\n###\n", "M####\n#####\n.###.\n"}) {
+    INFO(text);
+    const auto design = shape(text);
+    const auto rules = alg1RuleSet().make(design, "1B");
+    for (const auto& p : connectedStructures(design)) {
+      const DesignWorld world{design, CellSetView{p}};
+      std::vector<Cell> blocks;
+      for (std::size_t i = 0; i < design.size(); ++i)
+        if (CellSetView{p}.test(i)) blocks.push_back(design.cells()[i]);
+      std::set<Cell> expected;
+      for (const Pose& start : geometry::outerContour(blocks))
+        if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt) expected.insert(at->site);
+      CHECK(attachableCells(design, *rules, p) == expected);
+    }
+  }
+}
+
+TEST_CASE("alg1: designs and variants it cannot use are refused with a reason") {
+  const auto noEdge = shape("M#\n");
+  CHECK_THROWS_WITH(alg1RuleSet().make(noEdge, "1A"),
+                    "alg1 variant 1A needs the design's `marker-edge` header: robots establish "
+                    "their position at the marker's distinct face");
+  const auto inward = shape("marker-edge = east\nM#\n");
+  CHECK_THROWS_WITH(alg1RuleSet().make(inward, "1A"),
+                    "alg1 variant 1A: the site beyond the marker's east face, (1, 0), is a design "
+                    "cell, so the distinct edge is not on the boundary of the final shape (SPEC §2 "
+                    "marker-edge); give a marker-edge that faces out of the design");
+  CHECK_THROWS_AS(alg1RuleSet().make(noEdge, "2"), std::invalid_argument);
+  CHECK_THROWS_WITH(alg1RuleSet().make(noEdge, "1D"),
+                    "alg1: unknown variant '1D'; expected 1A, 1B or 1C");
+  CHECK_NOTHROW(alg1RuleSet().make(noEdge, "1B"));
+  CHECK_NOTHROW(alg1RuleSet().make(noEdge, ""));  // the CLI's default: 1B
+}
+
+TEST_CASE("alg1: the refusal names the site the robots would choose") {
+  const auto design = shape("marker-edge = south\n##\nM#\n");
+  const auto p = structureOf(design, {{0, 0}});
+  const auto a = alg1RuleSet().make(design, "1A");
+  CHECK(a->refusal(CellSetView{p}, {}, static_cast<std::size_t>(design.indexOf({0, 1}))) ==
+        "no robot running Alg 1 attaches at (0, 1): a robot entering at the marker's distinct "
+        "edge attaches at (1, 0)");
+  const auto q = structureOf(design, {{0, 0}, {0, 1}});
+  const auto b = alg1RuleSet().make(design, "1B");
+  CHECK(b->refusal(CellSetView{q}, {}, static_cast<std::size_t>(design.indexOf({1, 0}))) ==
+        "no robot running Alg 1 attaches at (1, 0): robots starting anywhere on the perimeter "
+        "attach only at (1, 1)");
+}
+
+TEST_CASE("alg1 is correct on the library's valid designs") {
+  // 1B with every marker (at most 30 cells); 1A where the design's marker-edge faces out.
+  namespace fs = std::filesystem;
+  std::size_t designs = 0, withEdge = 0;
+  for (const auto& entry :
+       fs::recursive_directory_iterator(fs::path(CAIRN_SOURCE_DIR) / "shapes")) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".shape") continue;
+    if (entry.path().string().find("invalid-input") != std::string::npos) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    bool valid = false;
+    for (const std::string& c : geometry::readShapeComments(text.str()))
+      valid = valid || c == "expect: valid";
+    if (!valid) continue;
+    const auto design = geometry::readShapeFile(entry.path().string());
+    if (design.size() > 30) continue;
+    ++designs;
+    for (Cell m : design.cells()) {
+      INFO(entry.path().string() << " with the marker at " << geometry::toString(m));
+      CHECK(verify(design.withMarkerAt(m), "1B").verdict == Verdict::Correct);
+    }
+    const auto edge = design.markerEdge();
+    if (edge && !design.contains(geometry::neighbour({0, 0}, *edge))) {
+      ++withEdge;
+      INFO(entry.path().string() << " under 1A");
+      const auto v = verify(design, "1A");
+      CHECK(v.verdict == Verdict::Correct);
+      CHECK(v.stats.states == design.size());  // one chain
+    }
+  }
+  CHECK(designs >= 30);
+  CHECK(withEdge >= 5);
+}

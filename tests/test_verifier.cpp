@@ -1,0 +1,558 @@
+// The explorer against a naive reference search written here from SPEC §3 (std::set of P, every
+// rule and property evaluated cell by cell), on seeded random designs; the verdicts the issue asks
+// for; limits, JSON and determinism through the API and the CLI.
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "geometry/ShapeMap.h"
+#include "geometry/ShapeParser.h"
+#include "tests/CliRunner.h"
+#include "verifier/BlockPool.h"
+#include "verifier/DesignMasks.h"
+#include "verifier/Explorer.h"
+#include "verifier/Replay.h"
+#include "verifier/RuleSet.h"
+
+using cairn::geometry::Cell;
+using cairn::geometry::Direction;
+using cairn::geometry::ShapeMap;
+using cairn::test::runCairn;
+using cairn::test::sourcePath;
+using namespace cairn::verifier;
+
+namespace {
+
+// ---- the reference: SPEC §3 cell by cell ------------------------------------------------------
+
+struct ReferenceResult {
+  std::uint64_t states = 0, transitions = 0;
+  std::array<std::uint64_t, 3> violations{};  // dead end, blocked, trapped
+  std::vector<std::uint64_t> layerStates;
+  int firstViolatingLayer = -1;
+};
+
+class Reference {
+ public:
+  Reference(const ShapeMap& d, std::string rule) : d_(d), rule_(std::move(rule)) {}
+
+  ReferenceResult run() const {
+    ReferenceResult r;
+    std::set<std::vector<bool>> layer;
+    std::vector<bool> start(d_.size(), false);
+    start[static_cast<std::size_t>(d_.indexOf({0, 0}))] = true;
+    layer.insert(start);
+    for (int k = 0; !layer.empty(); ++k) {
+      r.states += layer.size();
+      r.layerStates.push_back(layer.size());
+      std::set<std::vector<bool>> next;
+      for (const auto& p : layer) {
+        std::vector<Cell> sites;
+        for (Cell c : d_.cells())
+          if (attachable(p, c)) sites.push_back(c);
+        r.transitions += sites.size();
+        const bool full = std::find(p.begin(), p.end(), false) == p.end();
+        const bool v[3] = {sites.empty() && !full, blocked(p), trapped(p)};
+        for (int i = 0; i < 3; ++i) r.violations[i] += v[i];
+        if ((v[0] || v[1] || v[2]) && r.firstViolatingLayer < 0) r.firstViolatingLayer = k;
+        for (Cell c : sites) {
+          auto q = p;
+          q[static_cast<std::size_t>(d_.indexOf(c))] = true;
+          next.insert(std::move(q));
+        }
+      }
+      layer = std::move(next);
+    }
+    return r;
+  }
+
+ private:
+  bool in(const std::vector<bool>& p, Cell c) const {
+    const int i = d_.indexOf(c);
+    return i >= 0 && p[static_cast<std::size_t>(i)];
+  }
+  bool lineEmpty(const std::vector<bool>& p, Cell c, Direction forward) const {
+    for (Direction dir : {forward, cairn::geometry::opposite(forward)})
+      for (Cell x = c; d_.contains(x); x = neighbour(x, dir))
+        if (in(p, x)) return false;
+    return true;
+  }
+  bool attachable(const std::vector<bool>& p, Cell c) const {
+    if (!d_.contains(c) || in(p, c)) return false;
+    const bool n = in(p, neighbour(c, Direction::North)), s = in(p, neighbour(c, Direction::South));
+    const bool e = in(p, neighbour(c, Direction::East)), w = in(p, neighbour(c, Direction::West));
+    if (!(n || s || e || w)) return false;
+    if (rule_ == "adjacent") return true;
+    if ((n && s) || (e && w)) return false;
+    if (rule_ == "physical") return true;
+    // row: every neighbour block agrees.
+    if ((n || s) && !(lineEmpty(p, c, Direction::East) || e || w)) return false;
+    if ((e || w) && !(lineEmpty(p, c, Direction::North) || n || s)) return false;
+    return true;
+  }
+  bool blocked(const std::vector<bool>& p) const {
+    for (Cell c : d_.cells())
+      if (!in(p, c) && ((in(p, neighbour(c, Direction::North)) && in(p, neighbour(c, Direction::South))) ||
+                        (in(p, neighbour(c, Direction::East)) && in(p, neighbour(c, Direction::West)))))
+        return true;
+    return false;
+  }
+  // Flood fill from outside the bounding box (grown by one) through every cell not in P.
+  bool trapped(const std::vector<bool>& p) const {
+    const auto& b = d_.bounds();
+    const int w = b.width() + 2, h = b.height() + 2;
+    std::vector<bool> seen(static_cast<std::size_t>(w) * h, false);
+    auto idx = [&](Cell c) { return static_cast<std::size_t>(c.y - b.minY + 1) * w + (c.x - b.minX + 1); };
+    std::vector<Cell> stack{{b.minX - 1, b.minY - 1}};
+    seen[idx(stack[0])] = true;
+    while (!stack.empty()) {
+      const Cell c = stack.back();
+      stack.pop_back();
+      for (Direction dir : cairn::geometry::kDirections) {
+        const Cell n = neighbour(c, dir);
+        if (n.x < b.minX - 1 || n.x > b.maxX + 1 || n.y < b.minY - 1 || n.y > b.maxY + 1) continue;
+        if (seen[idx(n)] || in(p, n)) continue;
+        seen[idx(n)] = true;
+        stack.push_back(n);
+      }
+    }
+    for (Cell c : d_.cells())
+      if (!in(p, c) && !seen[idx(c)]) return true;
+    return false;
+  }
+
+  const ShapeMap& d_;
+  std::string rule_;
+};
+
+// ---- helpers ------------------------------------------------------------------------------------
+
+// A random polyomino of `n` cells grown from (0, 0), with the marker moved to a random cell.
+// Growth picks among all empty neighbours, so holes and ragged rows occur.
+ShapeMap randomDesign(std::mt19937& rng, int n) {
+  std::vector<Cell> cells{{0, 0}};
+  std::set<Cell> have{{0, 0}};
+  while (static_cast<int>(cells.size()) < n) {
+    std::vector<Cell> frontier;
+    for (Cell c : cells)
+      for (Direction d : cairn::geometry::kDirections)
+        if (!have.count(neighbour(c, d))) frontier.push_back(neighbour(c, d));
+    std::sort(frontier.begin(), frontier.end());
+    frontier.erase(std::unique(frontier.begin(), frontier.end()), frontier.end());
+    const Cell pick = frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng)];
+    cells.push_back(pick);
+    have.insert(pick);
+  }
+  const ShapeMap s(cells);
+  const Cell marker = s.cells()[std::uniform_int_distribution<std::size_t>(0, s.size() - 1)(rng)];
+  return s.withMarkerAt(marker);
+}
+
+Verification verify(const ShapeMap& d, const std::string& rule, bool all, unsigned threads = 2) {
+  const auto rules = ruleSetNamed(rule).make(d, "");
+  SearchOptions o;
+  o.exploreAll = all;
+  o.threads = threads;
+  return explore(d, *rules, rule, o);
+}
+
+std::string describe(const ShapeMap& d) {
+  std::ostringstream out;
+  for (Cell c : d.cells()) out << toString(c) << " ";
+  return out.str();
+}
+
+std::vector<std::string> validShapesUpTo(std::size_t maxCells) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(sourcePath("shapes"))) {
+    if (!e.is_regular_file() || e.path().extension() != ".shape") continue;
+    if (e.path().string().find("invalid-input") != std::string::npos) continue;
+    std::ifstream f(e.path(), std::ios::binary);
+    std::stringstream text;
+    text << f.rdbuf();
+    bool valid = false;
+    for (const auto& c : cairn::geometry::readShapeComments(text.str()))
+      if (c == "expect: valid") valid = true;
+    if (!valid) continue;
+    if (cairn::geometry::readShapeFile(e.path().string()).size() <= maxCells)
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+// ---- exact agreement with the reference -----------------------------------------------------------
+
+TEST_CASE("explorer counts equal the reference search on 20 seeded random designs") {
+  std::mt19937 rng(20240601);
+  int designs = 0, withViolations = 0;
+  for (int i = 0; i < 20; ++i) {
+    const ShapeMap d = randomDesign(rng, 4 + i % 11);
+    ++designs;
+    for (const char* rule : {"adjacent", "physical", "row"}) {
+      INFO("design " << i << ": " << describe(d) << " rule " << rule);
+      const ReferenceResult ref = Reference(d, rule).run();
+      const Verification all = verify(d, rule, true);
+      CHECK(all.stats.states == ref.states);
+      CHECK(all.stats.protocolStates == ref.states);
+      CHECK(all.stats.transitions == ref.transitions);
+      CHECK(all.stats.violations == ref.violations);
+      CHECK(all.stats.layerStates == ref.layerStates);
+      CHECK((all.verdict == Verdict::Correct) == (ref.firstViolatingLayer < 0));
+      // Stopping at the first violating layer: the counterexample has that many attachments and
+      // replays, step by step, to a state with the named violation.
+      const Verification first = verify(d, rule, false);
+      if (ref.firstViolatingLayer < 0) {
+        CHECK(first.verdict == Verdict::Correct);
+        CHECK_FALSE(first.counterexample);
+        continue;
+      }
+      ++withViolations;
+      REQUIRE(first.counterexample);
+      CHECK(first.verdict == Verdict::Counterexample);
+      CHECK(static_cast<int>(first.counterexample->trace.size()) == ref.firstViolatingLayer);
+      CHECK(first.stats.layers == static_cast<std::size_t>(ref.firstViolatingLayer) + 1);
+      const auto rules = ruleSetNamed(rule).make(d, "");
+      const ReplayResult r = replay(d, *rules, first.counterexample->trace);
+      CHECK_FALSE(r.refused);
+      bool named = false;
+      for (const auto& v : r.violations) named = named || v.kind == first.counterexample->kind;
+      CHECK(named);
+    }
+  }
+  CHECK(designs == 20);
+  CHECK(withViolations > 5);  // the sample exercises counterexamples, not only proofs
+}
+
+TEST_CASE("the wide path (2 to 8 words) counts like the one-word path") {
+  // A bar of n cells is a single row: every interval containing the marker is reachable, so
+  // states = (m + 1)(n - m) for the marker at cell m, under every rule.
+  for (auto [n, m] : {std::pair{70, 10}, {200, 150}, {300, 7}}) {
+    std::vector<Cell> cells;
+    for (int x = 0; x < n; ++x) cells.push_back({x - m, 0});
+    const ShapeMap bar(cells);
+    INFO("bar of " << n << ", marker at " << m << ", " << paddedWordsFor(bar.size()) << " words");
+    for (const char* rule : {"adjacent", "row"}) {
+      const Verification v = verify(bar, rule, true);
+      CHECK(v.verdict == Verdict::Correct);
+      CHECK(v.stats.states == static_cast<std::uint64_t>((m + 1) * (n - m)));
+      CHECK(v.stats.transitions == static_cast<std::uint64_t>(2 * (m + 1) * (n - m) - (m + 1) - (n - m)));
+    }
+  }
+  // Two-dimensional designs past 64 cells against the reference: a 2 x 33 strip under row, and
+  // the 70-cell outline of a 20 x 17 rectangle (a one-wide ring round a hole) under every rule.
+  std::vector<Cell> strip;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 33; ++x) strip.push_back({x - 16, y});
+  std::vector<Cell> ring;
+  for (int y = 0; y < 17; ++y)
+    for (int x = 0; x < 20; ++x)
+      if (x == 0 || y == 0 || x == 19 || y == 16) ring.push_back({x - 7, y});
+  REQUIRE(ring.size() == 70);
+  const std::vector<std::pair<ShapeMap, const char*>> cases = {
+      {ShapeMap(strip), "row"},
+      {ShapeMap(ring), "adjacent"},
+      {ShapeMap(ring), "physical"},
+      {ShapeMap(ring), "row"}};
+  for (const auto& [d, rule] : cases) {
+    INFO(d.size() << " cells, " << rule);
+    REQUIRE(paddedWordsFor(d.size()) == 2);
+    const ReferenceResult ref = Reference(d, rule).run();
+    const Verification v = verify(d, rule, true);
+    CHECK(v.stats.states == ref.states);
+    CHECK(v.stats.transitions == ref.transitions);
+    CHECK(v.stats.violations == ref.violations);
+    CHECK(v.stats.layerStates == ref.layerStates);
+  }
+}
+
+TEST_CASE("results do not depend on the number of threads") {
+  const ShapeMap d = cairn::geometry::readShapeFile(sourcePath("shapes/paper/square-05.shape"));
+  for (const char* rule : {"physical", "row"})
+    for (bool all : {false, true}) {
+      INFO(rule << (all ? " explore-all" : ""));
+      const Verification one = verify(d, rule, all, 1), two = verify(d, rule, all, 2),
+                         three = verify(d, rule, all, 3);
+      for (const Verification* v : {&two, &three}) {
+        CHECK(v->stats.states == one.stats.states);
+        CHECK(v->stats.transitions == one.stats.transitions);
+        CHECK(v->stats.violations == one.stats.violations);
+        CHECK(v->verdict == one.verdict);
+        CHECK(v->counterexample.has_value() == one.counterexample.has_value());
+        if (v->counterexample && one.counterexample)
+          CHECK(v->counterexample->trace == one.counterexample->trace);
+      }
+    }
+}
+
+// ---- verdicts the issue asks for ----------------------------------------------------------------------
+
+TEST_CASE("adjacent and physical have a blocked site after 4 attachments on the 3 x 3 square") {
+  const ShapeMap centre =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-03.shape"));
+  for (const char* rule : {"adjacent", "physical"}) {
+    INFO(rule);
+    const Verification v = verify(centre, rule, false);
+    REQUIRE(v.verdict == Verdict::Counterexample);
+    REQUIRE(v.counterexample);
+    CHECK(v.counterexample->kind == Property::Blocked);
+    CHECK(v.counterexample->trace.size() == 4);
+    CHECK(v.counterexample->cells().size() == 3);  // the site and its two opposite blocks
+    CHECK(v.stats.layers == 5);
+  }
+}
+
+TEST_CASE("row has no counterexample on any square up to 5 x 5 with any marker") {
+  for (int n = 1; n <= 5; ++n) {
+    std::vector<Cell> cells;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) cells.push_back({x, y});
+    const ShapeMap square(cells);
+    for (Cell m : square.cells()) {
+      INFO(n << " x " << n << ", marker " << toString(m));
+      const Verification v = verify(square.withMarkerAt(m), "row", false);
+      CHECK(v.verdict == Verdict::Correct);
+    }
+  }
+}
+
+TEST_CASE("row is correct on every valid design of at most 40 cells in shapes/, every marker") {
+  const auto files = validShapesUpTo(40);
+  CHECK(files.size() >= 20);
+  BlockPool pool;  // shared, as `verify --all-markers` does
+  std::size_t runs = 0;
+  for (const auto& file : files) {
+    const ShapeMap d = cairn::geometry::readShapeFile(file);
+    for (Cell m : d.cells()) {
+      const ShapeMap at = d.withMarkerAt(m);
+      const auto rules = ruleSetNamed("row").make(at, "");
+      SearchOptions o;
+      o.pool = &pool;
+      const Verification v = explore(at, *rules, "row", o);
+      INFO(file << " marker " << toString(m));
+      CHECK(v.verdict == Verdict::Correct);
+      ++runs;
+    }
+  }
+  CHECK(runs > 300);
+}
+
+// ---- rule sets with protocol state ------------------------------------------------------------------
+
+namespace {
+
+// A toy protocol: physical, except that two "horizontal-only" attachments (at sites whose only
+// blocks in P lie east or west of them) may not follow each other. The protocol byte remembers
+// whether the last attachment was one, so attachability depends on the order of attachment.
+class AlternatingAxes final : public RuleSet {
+ public:
+  explicit AlternatingAxes(const ShapeMap& d) : d_(d), masks_(d) {}
+  std::size_t protocolBytes() const override { return 1; }
+  void initialProtocol(std::span<std::uint8_t> out) const override { out[0] = 0; }
+  void attachable(CellSetView p, std::span<const std::uint8_t> protocol,
+                  CellSetRef out) const override {
+    for (auto& w : out.words) w = 0;
+    for (std::size_t i = 0; i < d_.size(); ++i) {
+      if (p.test(i) || !allowed(p, protocol[0], i)) continue;
+      out.set(i);
+    }
+  }
+  void attach(CellSetView p, std::span<const std::uint8_t>, std::size_t site,
+              std::span<std::uint8_t> next) const override {
+    next[0] = horizontalOnly(p, site) ? 1 : 2;
+  }
+
+  // Shared with the reference below.
+  bool horizontalOnly(CellSetView p, std::size_t i) const {
+    const Cell c = d_.cells()[i];
+    return !(in(p, neighbour(c, Direction::North)) || in(p, neighbour(c, Direction::South)));
+  }
+  bool allowed(CellSetView p, std::uint8_t last, std::size_t i) const {
+    const Cell c = d_.cells()[i];
+    const bool n = in(p, neighbour(c, Direction::North)), s = in(p, neighbour(c, Direction::South));
+    const bool e = in(p, neighbour(c, Direction::East)), w = in(p, neighbour(c, Direction::West));
+    if (!(n || s || e || w) || (n && s) || (e && w)) return false;
+    return !(last == 1 && horizontalOnly(p, i));
+  }
+
+ private:
+  bool in(CellSetView p, Cell c) const {
+    const int i = d_.indexOf(c);
+    return i >= 0 && p.test(static_cast<std::size_t>(i));
+  }
+  ShapeMap d_;
+  DesignMasks masks_;
+};
+
+}  // namespace
+
+TEST_CASE("protocol state: counts and counterexamples of a toy order-dependent rule set") {
+  std::mt19937 rng(7);
+  for (int i = 0; i < 8; ++i) {
+    const ShapeMap d = randomDesign(rng, 5 + i);
+    const AlternatingAxes rules(d);
+    INFO("design " << describe(d));
+    // Reference: BFS over (P, last) pairs.
+    std::set<std::pair<std::vector<Word>, std::uint8_t>> layer;
+    std::vector<Word> start(paddedWordsFor(d.size()), 0);
+    CellSetRef{start}.set(static_cast<std::size_t>(d.indexOf({0, 0})));
+    layer.insert({start, 0});
+    std::uint64_t states = 0, protocolStates = 0, transitions = 0, deadEnds = 0;
+    while (!layer.empty()) {
+      std::set<std::vector<Word>> distinct;
+      std::set<std::pair<std::vector<Word>, std::uint8_t>> next;
+      for (const auto& [p, last] : layer) {
+        distinct.insert(p);
+        std::size_t sites = 0;
+        for (std::size_t c = 0; c < d.size(); ++c) {
+          if (CellSetView{p}.test(c) || !rules.allowed(CellSetView{p}, last, c)) continue;
+          ++sites;
+          auto q = p;
+          CellSetRef{q}.set(c);
+          next.insert({q, static_cast<std::uint8_t>(rules.horizontalOnly(CellSetView{p}, c) ? 1 : 2)});
+        }
+        transitions += sites;
+        if (sites == 0 && CellSetView{p}.count() != d.size()) ++deadEnds;
+      }
+      states += distinct.size();
+      protocolStates += layer.size();
+      layer = std::move(next);
+    }
+    SearchOptions o;
+    o.exploreAll = true;
+    const Verification v = explore(d, rules, "toy", o);
+    CHECK(v.protocol);
+    CHECK(v.stats.states == states);
+    CHECK(v.stats.protocolStates == protocolStates);
+    CHECK(v.stats.transitions == transitions);
+    CHECK(v.stats.violations[static_cast<int>(Property::DeadEnd)] == deadEnds);
+    // A counterexample found with protocol state replays (replay tracks the protocol too).
+    const Verification first = explore(d, rules, "toy", SearchOptions{});
+    if (first.counterexample) {
+      const ReplayResult r = replay(d, rules, first.counterexample->trace);
+      CHECK_FALSE(r.refused);
+      CHECK_FALSE(r.violations.empty());
+    }
+  }
+}
+
+// ---- limits and the command line ----------------------------------------------------------------------
+
+TEST_CASE("limits end the search with incomplete and exit code 3") {
+  auto r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-05.shape") +
+                    "' --rules row --max-states 10 --json");
+  CHECK(r.exitCode == 3);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["verdict"] == "incomplete");
+  CHECK(j["limit"]["name"] == "max-states");
+  // Layers 0 and 1 (the marker, then its 4 neighbours) fit; layer 2 would pass 10.
+  CHECK(j["limit"]["layer"] == 2);
+  CHECK(j["states"] == 5);
+  CHECK(j["counterexample"].is_null());
+
+  r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-05.shape") +
+               "' --rules row --max-states 10");
+  CHECK(r.exitCode == 3);
+  CHECK(r.out.find("incomplete") != std::string::npos);
+  CHECK(r.out.find("stopped by --max-states at layer 2 after 5 states") != std::string::npos);
+
+  // row has no counterexample on squares, so only the limits can end these early.
+  r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-09.shape") +
+               "' --rules row --max-memory 2M --json");
+  CHECK(r.exitCode == 3);
+  CHECK(nlohmann::json::parse(r.out)["limit"]["name"] == "max-memory");
+
+  r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-12.shape") +
+               "' --rules row --time-limit 0.3 --json");
+  CHECK(r.exitCode == 3);
+  CHECK(nlohmann::json::parse(r.out)["limit"]["name"] == "time-limit");
+
+  r = runCairn("verify '" + sourcePath("shapes/paper/square-03.shape") +
+               "' --rules row --max-memory 12X");
+  CHECK(r.exitCode == 2);
+  CHECK(r.err.find("--max-memory: expected a positive size in bytes") != std::string::npos);
+}
+
+TEST_CASE("verify --json carries SPEC's fields; usage errors exit 2 with the known rule sets") {
+  auto r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-03.shape") +
+                    "' --rules physical --json");
+  CHECK(r.exitCode == 1);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* f : {"rules", "states", "transitions", "verdict", "violations", "counterexample",
+                        "seconds", "protocol_states", "layers"})
+    CHECK(j.contains(f));
+  CHECK(j["rules"] == "physical");
+  CHECK(j["verdict"] == "counterexample");
+  CHECK(j["counterexample"]["kind"] == "blocked");
+  CHECK(j["counterexample"]["trace"].size() == 4);
+  for (const char* k : {"dead_end", "blocked", "trapped"}) CHECK(j["violations"].contains(k));
+  CHECK(j["violations"]["blocked"].get<int>() > 0);
+
+  r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-03.shape") +
+               "' --rules row --json");
+  CHECK(r.exitCode == 0);
+  const auto k = nlohmann::json::parse(r.out);
+  CHECK(k["verdict"] == "correct");
+  CHECK(k["states"] == 131);  // 1 + 4 + 14 + 28 + 37 + 28 + 14 + 4 + 1, one layer per block
+  CHECK(k["transitions"] == 400);
+  CHECK(k["counterexample"].is_null());
+
+  r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-03.shape") + "' --rules rows");
+  CHECK(r.exitCode == 2);
+  CHECK(r.err.find("unknown rule set 'rows'; the rule sets are: adjacent, physical, row") !=
+        std::string::npos);
+  r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-03.shape") +
+               "' --rules row --variant 1A");
+  CHECK(r.exitCode == 2);
+  CHECK(r.err.find("--variant: applies to --rules alg1 only") != std::string::npos);
+}
+
+TEST_CASE("verify --all-markers reports every marker and which fail") {
+  auto r = runCairn("verify '" + sourcePath("shapes/paper/square-03.shape") +
+                    "' --rules physical --all-markers --json");
+  CHECK(r.exitCode == 1);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["markers"].size() == 9);
+  int failing = 0;
+  for (const auto& m : j["markers"]) failing += m["verdict"] == "counterexample";
+  // Every marker of a 3 x 3 square leads to a blocked site under physical: the four blocks
+  // around a side's middle site can always be placed first.
+  CHECK(failing == 9);
+  CHECK(j["verdict"] == "counterexample");
+  // The first failing marker in row-major order: the south-west corner.
+  CHECK(j["counterexample"]["marker"] == nlohmann::json::array({0, -2}));
+
+  r = runCairn("verify '" + sourcePath("shapes/paper/square-03.shape") +
+               "' --rules row --all-markers");
+  CHECK(r.exitCode == 0);
+  CHECK(r.out.find("correct for all 9") != std::string::npos);
+}
+
+TEST_CASE("verify warns about an invalid design on stderr but still verifies it") {
+  auto r = runCairn("verify '" + sourcePath("shapes/adversarial/hole-one-cell.shape") +
+                    "' --rules row --json");
+  CHECK((r.exitCode == 0 || r.exitCode == 1));
+  CHECK(r.err.find("is not a valid design (hole") != std::string::npos);
+  CHECK_NOTHROW(nlohmann::json::parse(r.out));
+}
+
+TEST_CASE("cairn rules lists every rule set with its source") {
+  auto r = runCairn("rules --json");
+  CHECK(r.exitCode == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["rules"].size() == ruleSets().size());
+  CHECK(j["rules"][2]["name"] == "row");
+  CHECK(j["rules"][2]["source"] == ruleSets()[2].source);
+  r = runCairn("rules");
+  CHECK(r.out.find("physical  adjacent and not between two blocks on opposite sides") !=
+        std::string::npos);
+}

@@ -1,0 +1,179 @@
+#pragma once
+// Per-design tables that turn the lattice questions of SPEC §3 into a few word operations on
+// CellBits: "which sites have a block to their north", "which rows already hold a block", "which
+// empty sites can reach the outside". Built once per design and marker, then immutable, so rule
+// sets and the explorer share them across threads without locking.
+//
+// Index geometry: cells are numbered row-major (ShapeMap::cells()), so the east neighbour of cell i
+// is always i + 1, and the north neighbour is i + d where d depends on the cells between them.
+// North and south are stored as short lists of (shift, mask) groups, one per distinct d: a
+// rectangle needs one group each, an irregular outline a few more.
+//
+// Every mask is stored with kMaxWords words (zero beyond words()), so any width K from words() up
+// to kMaxWords can read it; the templates take K from the caller.
+
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+#include "geometry/Cell.h"
+#include "geometry/ShapeMap.h"
+#include "verifier/CellBits.h"
+
+namespace cairn::verifier {
+
+// Largest design the exhaustive verifier accepts, in cells (8 words of P).
+inline constexpr std::size_t kMaxVerifierCells = 512;
+inline constexpr std::size_t kMaxWords = kMaxVerifierCells / 64;
+
+// The width the explorer and the built-in rule sets use for a design of `cells` cells: 1, 2, 4 or
+// 8 words. Throws std::length_error beyond kMaxVerifierCells.
+std::size_t paddedWordsFor(std::size_t cells);
+
+// For each site, whether the block beyond each face is in P.
+template <std::size_t K>
+struct Neighbours {
+  CellBits<K> north, south, east, west;
+  CellBits<K> vertical() const { return north | south; }
+  CellBits<K> horizontal() const { return east | west; }
+  CellBits<K> any() const { return vertical() | horizontal(); }
+  // Sites with blocks on two opposite sides (before removing P itself).
+  CellBits<K> opposite() const { return (north & south) | (east & west); }
+};
+
+class DesignMasks {
+ public:
+  using Mask = std::array<Word, kMaxWords>;
+
+  // \pre the design is non-empty. Throws std::length_error beyond kMaxVerifierCells.
+  explicit DesignMasks(const geometry::ShapeMap& design);
+
+  std::size_t cells() const { return cells_; }
+  // Words per cell set: paddedWordsFor(cells()).
+  std::size_t words() const { return words_; }
+  std::size_t markerIndex() const { return marker_; }
+
+  // Every design cell.
+  template <std::size_t K>
+  CellBits<K> all() const {
+    return load<K>(all_);
+  }
+  // Design cells from which a robot steps straight to the outside: on the bounding box's edge, or
+  // next to an empty cell that is 4-connected through empty cells to the outside of the box.
+  template <std::size_t K>
+  CellBits<K> exteriorSeeds() const {
+    return load<K>(seeds_);
+  }
+
+  // The design cells c whose neighbour c + step(d) is a design cell in `p`.
+  template <std::size_t K>
+  CellBits<K> towards(geometry::Direction d, const CellBits<K>& p) const {
+    switch (d) {
+      case geometry::Direction::East: return p.shiftedDown(1) & load<K>(east_);
+      case geometry::Direction::West: return p.shiftedUp(1) & load<K>(west_);
+      case geometry::Direction::North: return vertical<K, true>(north_, p);
+      case geometry::Direction::South: return vertical<K, false>(south_, p);
+    }
+    return {};
+  }
+  template <std::size_t K>
+  Neighbours<K> neighbours(const CellBits<K>& p) const {
+    return {vertical<K, true>(north_, p), vertical<K, false>(south_, p),
+            p.shiftedDown(1) & load<K>(east_), p.shiftedUp(1) & load<K>(west_)};
+  }
+  // Design cells with at least one neighbour in `p`.
+  template <std::size_t K>
+  CellBits<K> adjacentTo(const CellBits<K>& p) const {
+    return neighbours(p).any();
+  }
+
+  // Sites of S \ p with blocks of `p` on two opposite sides (SPEC §3 `blocked`, Fig. 2A).
+  template <std::size_t K>
+  CellBits<K> blockedSites(const CellBits<K>& p) const {
+    return andNot(neighbours(p).opposite(), p);
+  }
+
+  // The union of the rows (maximal runs of design cells along x, SPEC §3 `row`) that contain a
+  // cell of `p`; likewise for columns (runs along y).
+  template <std::size_t K>
+  CellBits<K> rowsHit(const CellBits<K>& p) const {
+    return runsHit<K>(rowRuns_, p);
+  }
+  template <std::size_t K>
+  CellBits<K> columnsHit(const CellBits<K>& p) const {
+    return runsHit<K>(columnRuns_, p);
+  }
+
+  // The sites of the design outside `p` that are not 4-connected, through cells outside `p`, to
+  // the outside of the bounding box (SPEC §3 `trapped`). Empty cells of the design's holes count
+  // as passable, so this is exact for invalid designs too.
+  template <std::size_t K>
+  CellBits<K> unreachable(const CellBits<K>& p) const {
+    const CellBits<K> free = andNot(all<K>(), p);
+    CellBits<K> reached = exteriorSeeds<K>() & free;
+    while (reached != free) {
+      CellBits<K> next = reached | (adjacentTo(reached) & free);
+      for (const Mask& h : holeBorders_) {
+        const CellBits<K> border = load<K>(h);
+        if (next.intersects(border)) next |= border & free;
+      }
+      if (next == reached) return andNot(free, reached);
+      reached = next;
+    }
+    return {};
+  }
+
+  // The row (column) of design cell i as a cell set of words() words, for explanations.
+  CellSetView rowOf(std::size_t i) const {
+    return {{rowRuns_[rowOf_[i]].data(), words_}};
+  }
+  CellSetView columnOf(std::size_t i) const {
+    return {{columnRuns_[columnOf_[i]].data(), words_}};
+  }
+  std::size_t rowCount() const { return rowRuns_.size(); }
+  std::size_t columnCount() const { return columnRuns_.size(); }
+
+ private:
+  struct Group {
+    Mask mask{};
+    std::uint32_t shift = 0;
+  };
+
+  template <std::size_t K>
+  static CellBits<K> load(const Mask& m) {
+    static_assert(K <= kMaxWords);
+    CellBits<K> b;
+    for (std::size_t i = 0; i < K; ++i) b.w[i] = m[i];
+    return b;
+  }
+  // North: the neighbour of cell i is i + shift; south: i - shift.
+  template <std::size_t K, bool North>
+  static CellBits<K> vertical(const std::vector<Group>& groups, const CellBits<K>& p) {
+    CellBits<K> r;
+    for (const Group& g : groups)
+      r |= (North ? p.shiftedDown(g.shift) : p.shiftedUp(g.shift)) & load<K>(g.mask);
+    return r;
+  }
+  template <std::size_t K>
+  static CellBits<K> runsHit(const std::vector<Mask>& runs, const CellBits<K>& p) {
+    CellBits<K> r;
+    for (const Mask& run : runs) {
+      const CellBits<K> m = load<K>(run);
+      const Word hit = Word{0} - static_cast<Word>(p.intersects(m));
+      for (std::size_t i = 0; i < K; ++i) r.w[i] |= m.w[i] & hit;
+    }
+    return r;
+  }
+
+  std::size_t cells_ = 0;
+  std::size_t words_ = 0;
+  std::size_t marker_ = 0;
+  Mask all_{}, seeds_{}, east_{}, west_{};
+  std::vector<Group> north_, south_;
+  std::vector<Mask> rowRuns_, columnRuns_;
+  std::vector<std::size_t> rowOf_, columnOf_;  // run index of each cell
+  std::vector<Mask> holeBorders_;  // design cells next to each enclosed empty region
+};
+
+}  // namespace cairn::verifier

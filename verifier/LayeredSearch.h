@@ -1,0 +1,830 @@
+#pragma once
+// The exhaustive layered search: breadth-first over a model whose every transition leads from
+// layer k to layer k + 1 (verifier/Model.h), checking every state, deduplicating each layer, and
+// keeping earlier layers compressed so that a shortest counterexample can be walked back.
+//
+// Per layer k, with T threads:
+//   A. expand: threads take pieces of layer k, check each state and write its successors into
+//      per-thread bucket lists. Buckets are ranges of the key order (a monotone summary of the
+//      key's projection, balanced with layer k's distribution), sized so that one bucket's
+//      successors fit in the L2 cache. A small per-thread filter drops successors it has just
+//      seen, and successors are staged a cache line at a time and streamed out.
+//   B. deduplicate: threads take whole buckets, insert their successors into an in-cache hash
+//      table, sort the distinct keys and append them to layer k + 1; buckets are ordered, so the
+//      concatenation is sorted. Each bucket is also delta-encoded (varints, about 2 bytes a state
+//      on square designs) into the thread's byte stream, for counterexamples.
+// Memory is drawn in 4 KB blocks from one BlockPool and returned as soon as a bucket or a layer is
+// done, so the peak follows the widest layer plus its successors, not the whole state space.
+//
+// Results do not depend on the number of threads or their timing: counts are sums, the layer
+// order is the key order, and the counterexample is the smallest violating key of the first
+// violating layer, walked back through the smallest candidate predecessors.
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "verifier/BlockPool.h"
+#include "verifier/ByteStream.h"
+#include "verifier/Model.h"
+#include "verifier/SearchTypes.h"
+#include "verifier/ThreadTeam.h"
+
+namespace cairn::verifier {
+
+namespace search_detail {
+
+// Buckets are ranges of a monotone summary of the key's projection (its first W words, word 0
+// most significant): its bit width and the M bits below the leading one, like a small
+// floating-point number, so that the skewed distributions of partial structures (most of them
+// empty in the top rows, or in the first word) still spread over many summary cells. Keys with
+// one projection share a summary, hence a bucket. M shrinks as W grows, so that the table of
+// summary cells stays near 16 K entries.
+inline unsigned mantissaBitsFor(std::size_t words) {
+  return words <= 1 ? 8 : words <= 2 ? 7 : words <= 4 ? 6 : 5;
+}
+inline std::size_t prefixCellsFor(std::size_t words) {
+  return (64 * words + 1) << mantissaBitsFor(words);
+}
+// \pre words <= key.size(); mantissa == mantissaBitsFor(words)
+inline std::uint32_t prefixCell(const Word* key, std::size_t words, unsigned mantissa) {
+  for (std::size_t j = 0; j < words; ++j) {
+    if (key[j] == 0) continue;
+    const int lz = std::countl_zero(key[j]);
+    Word rest = (key[j] << lz) << 1;  // the bits below the leading one, left-aligned
+    if (j + 1 < words) rest |= key[j + 1] >> (63 - lz);
+    const auto width = static_cast<std::uint32_t>((words - j - 1) * 64 + (64 - lz));
+    return (width << mantissa) | static_cast<std::uint32_t>(rest >> (64 - mantissa));
+  }
+  return 0;
+}
+
+inline std::uint8_t* putVarint(std::uint8_t* out, Word v) {
+  while (v >= 0x80) {
+    *out++ = static_cast<std::uint8_t>(v | 0x80);
+    v >>= 7;
+  }
+  *out++ = static_cast<std::uint8_t>(v);
+  return out;
+}
+
+inline Word getVarint(const std::uint8_t*& p) {
+  Word v = 0;
+  for (int shift = 0;; shift += 7) {
+    const std::uint8_t b = *p++;
+    v |= static_cast<Word>(b & 0x7f) << shift;
+    if ((b & 0x80) == 0) return v;
+  }
+}
+
+// Copies one staged cache line (or key) to its bucket without reading the destination first:
+// successors are scattered over hundreds of buckets, and an ordinary store would fetch every
+// destination line from memory before overwriting it.
+inline void streamCopy(void* dst, const void* src, std::size_t bytes) {
+#if defined(__SSE2__)
+  for (std::size_t i = 0; i < bytes; i += 16)
+    _mm_stream_si128(reinterpret_cast<__m128i*>(static_cast<char*>(dst) + i),
+                     _mm_load_si128(reinterpret_cast<const __m128i*>(static_cast<const char*>(src) + i)));
+#else
+  std::memcpy(dst, src, bytes);
+#endif
+}
+
+inline void streamFence() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
+}
+
+}  // namespace search_detail
+
+template <class Model>
+class LayeredSearch {
+ public:
+  using Key = typename Model::Key;
+  static constexpr std::size_t K = Model::kKeyWords;
+
+  LayeredSearch(const Model& model, const SearchOptions& options)
+      : model_(model),
+        options_(options),
+        w_(model.structureWords()),
+        mantissa_(search_detail::mantissaBitsFor(w_)),
+        cells_(search_detail::prefixCellsFor(w_)) {
+    if (options_.pool == nullptr) ownPool_ = std::make_unique<BlockPool>();
+    pool_ = options_.pool ? options_.pool : ownPool_.get();
+    team_ = std::make_unique<ThreadTeam>(options_.threads == 0 ? 1 : options_.threads);
+    for (unsigned t = 0; t < team_->size(); ++t) workers_.emplace_back(*pool_);
+  }
+
+  ~LayeredSearch() {
+    release(current_);
+    for (auto& w : workers_) {
+      releaseFresh(w);
+      w.stream.clear();
+    }
+    pool_->setLimit(savedLimit_);
+  }
+
+  // Runs to the end of the state space, to the first violating layer (unless exploreAll), or to
+  // a limit. Call once.
+  SearchStats run();
+
+  // The counterexample: keys from the initial state to the violating state, one per layer;
+  // empty when no state violated a property.
+  const std::vector<Key>& path() const { return path_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::size_t kKeysPerBlock = BlockPool::kBlockBytes / sizeof(Key);
+  static_assert(kKeysPerBlock >= 1, "a key must fit in a block");
+  // Successor bytes per bucket: its hash table (half as many slots as successors) then stays
+  // well inside a 1 MB L2 cache.
+  static constexpr std::size_t kBucketBytes = std::size_t{192} << 10;
+  static constexpr std::size_t kMaxBuckets = 4096;
+
+  struct Piece {
+    const Key* keys;
+    std::uint32_t count;
+  };
+  struct Layer {
+    std::vector<Piece> pieces;
+    std::vector<void*> blocks;
+    std::uint64_t keys = 0;
+    std::uint64_t states = 0;
+    std::vector<std::uint32_t> histogram;  // keys per prefix cell
+  };
+  struct Segment {  // one bucket of a stored layer
+    Key first;
+    std::uint32_t count = 0;
+    std::uint32_t stream = 0;
+    std::uint64_t offset = 0;
+    std::uint32_t bytes = 0;
+  };
+  // Successors are staged per bucket in one cache line (kStage keys) and written out a line at a
+  // time; keys of a line or more are staged one at a time.
+  static constexpr std::size_t kStage = sizeof(Key) >= 64 ? 1 : 64 / sizeof(Key);
+  struct alignas(64) StageLine {
+    Key keys[kStage];
+  };
+  static_assert(kKeysPerBlock % kStage == 0);
+  // A small direct-mapped table of the successors a thread emitted last: siblings in the sorted
+  // layer share many successors, and catching them here halves what reaches the buckets. A
+  // heuristic only: whatever it misses, deduplication removes.
+  static constexpr int kFilterBits = 14;
+
+  struct Fresh {  // one thread's successors for one bucket
+    std::vector<void*> blocks;
+    Key* cur = nullptr;
+    Key* end = nullptr;
+    std::size_t count() const {
+      if (blocks.empty()) return 0;
+      return (blocks.size() - 1) * kKeysPerBlock +
+             static_cast<std::size_t>(cur - static_cast<Key*>(blocks.back()));
+    }
+  };
+  struct Worker {
+    explicit Worker(BlockPool& pool) : stream(pool) {}
+    // phase A
+    std::vector<Fresh> fresh;
+    std::vector<StageLine> stage;
+    std::vector<std::uint8_t> staged;
+    std::vector<Key> filter;
+    std::uint64_t transitions = 0;
+    std::array<std::uint64_t, 3> violations{};
+    bool violated = false;
+    Key firstViolation{};
+    std::uint8_t firstMask = 0;
+    // phase B
+    std::vector<Key> table;
+    std::vector<Key> uniques;
+    std::vector<Key> sortBuffer;
+    std::vector<std::uint8_t> encoded;
+    std::vector<std::pair<std::uint32_t, Piece>> pieces;
+    std::vector<void*> outBlocks;
+    Key* outCur = nullptr;
+    Key* outEnd = nullptr;
+    std::vector<std::uint32_t> histogram;
+    std::uint64_t keys = 0, states = 0;
+    ByteStream stream;
+  };
+
+  std::uint32_t cellOf(const Key& k) const {
+    if constexpr (K == 1) return search_detail::prefixCell(k.data(), 1, 8);
+    return search_detail::prefixCell(k.data(), w_, mantissa_);
+  }
+
+  // Key order and equality, word by word (std::array's operators go through memcmp).
+  static bool keyLess(const Key& a, const Key& b) {
+    for (std::size_t i = 0; i + 1 < K; ++i)
+      if (a[i] != b[i]) return a[i] < b[i];
+    return a[K - 1] < b[K - 1];
+  }
+  static bool keyEqual(const Key& a, const Key& b) {
+    Word d = 0;
+    for (std::size_t i = 0; i < K; ++i) d |= a[i] ^ b[i];
+    return d == 0;
+  }
+  static bool isZero(const Key& k) {
+    Word a = 0;
+    for (std::size_t i = 0; i < K; ++i) a |= k[i];
+    return a == 0;
+  }
+  static Word hashOf(const Key& k) {
+    Word h = 0;
+    for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
+    return h ^ (h >> 31);
+  }
+  // Sorts distinct keys. One-word keys: least-significant-digit radix sort on the bytes in which
+  // the keys differ at all (a bucket's keys share their leading bits).
+  static void sortKeys(std::vector<Key>& v, std::vector<Key>& buffer) {
+    if constexpr (K == 1) {
+      const std::size_t n = v.size();
+      if (n < 64) {
+        std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
+        return;
+      }
+      Word differ = 0;
+      for (const Key& k : v) differ |= k[0] ^ v[0][0];
+      std::array<std::array<std::uint32_t, 256>, 8> count{};
+      for (const Key& k : v)
+        for (int d = 0; d < 8; ++d) ++count[d][(k[0] >> (8 * d)) & 0xff];
+      buffer.resize(n);
+      Key* from = v.data();
+      Key* to = buffer.data();
+      for (int d = 0; d < 8; ++d) {
+        if (((differ >> (8 * d)) & 0xff) == 0) continue;
+        std::uint32_t sum = 0;
+        for (auto& c : count[d]) {
+          const std::uint32_t x = c;
+          c = sum;
+          sum += x;
+        }
+        for (std::size_t i = 0; i < n; ++i) to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
+        std::swap(from, to);
+      }
+      if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
+    } else {
+      std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
+    }
+  }
+
+  // Lexicographic order of the projections (first w_ words).
+  bool structureLess(const Key& a, const Key& b) const {
+    for (std::size_t i = 0; i < w_; ++i)
+      if (a[i] != b[i]) return a[i] < b[i];
+    return false;
+  }
+  bool sameStructure(const Key& a, const Key& b) const {
+    for (std::size_t i = 0; i < w_; ++i)
+      if (a[i] != b[i]) return false;
+    return true;
+  }
+
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  bool timeUp() const {
+    return options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds;
+  }
+  std::uint64_t memoryBytes() const {
+    return pool_->bytes() + scratchBytes_.load(std::memory_order_relaxed);
+  }
+  // Scratch memory outside the pool: counted against the limit by lowering the pool's.
+  bool growScratch(std::size_t bytes) {
+    const std::uint64_t now = scratchBytes_.fetch_add(bytes) + bytes;
+    if (options_.maxMemoryBytes == 0) return true;
+    if (pool_->bytes() + now > options_.maxMemoryBytes) {
+      memoryStop_.store(true);
+      return false;
+    }
+    pool_->setLimit(options_.maxMemoryBytes - now);
+    return true;
+  }
+  void* acquire() {
+    void* b = pool_->acquire();
+    if (b == nullptr) memoryStop_.store(true);
+    return b;
+  }
+
+  void maybeProgress(std::size_t layer) {
+    if (!options_.progress) return;
+    const double now = elapsed();
+    if (now < options_.progressDelay || now - lastProgress_ < options_.progressInterval) return;
+    lastProgress_ = now;
+    options_.progress({layer, statesDone_, now, memoryBytes()});
+  }
+
+  void release(Layer& l) {
+    if (!l.blocks.empty()) pool_->release(std::span<void* const>(l.blocks.data(), l.blocks.size()));
+    l.blocks.clear();
+    l.pieces.clear();
+  }
+  void releaseFresh(Worker& w) {
+    for (Fresh& f : w.fresh) {
+      if (!f.blocks.empty())
+        pool_->release(std::span<void* const>(f.blocks.data(), f.blocks.size()));
+      f = Fresh{};
+    }
+  }
+
+  void buildBuckets(const Layer& cur);
+  void expandPhase(unsigned t, std::size_t layer);
+  void dedupPhase(unsigned t, std::size_t layer);
+  void dedupBucket(Worker& w, unsigned t, std::uint32_t b);
+  void storeSegment(Worker& w, unsigned t, std::uint32_t b);
+  bool reconstruct(const Key& violating, std::size_t layer);
+  const std::vector<Key>& decodeSegment(std::size_t layer, std::size_t index);
+
+  const Model& model_;
+  SearchOptions options_;
+  std::size_t w_;
+  unsigned mantissa_;
+  std::size_t cells_;  // summary cells (buckets are ranges of them)
+  std::unique_ptr<BlockPool> ownPool_;
+  BlockPool* pool_ = nullptr;
+  std::uint64_t savedLimit_ = 0;
+  std::unique_ptr<ThreadTeam> team_;
+  std::vector<Worker> workers_;
+  Clock::time_point start_;
+  double lastProgress_ = -1e9;
+  std::uint64_t statesDone_ = 0;
+
+  Layer current_;
+  std::vector<std::uint16_t> bucketOf_;
+  std::uint32_t buckets_ = 1;
+  double fanout_ = 4;  // successors per state of the previous layer, to size the buckets
+
+  std::atomic<std::size_t> nextWork_{0};
+  std::atomic<bool> layerViolated_{false};
+  std::atomic<bool> memoryStop_{false};
+  std::atomic<bool> timeStop_{false};
+  std::atomic<std::uint64_t> scratchBytes_{0};
+
+  bool storing_ = true;
+  std::vector<std::vector<Segment>> stored_;  // per layer, segments in key order
+  std::vector<Segment> storingNow_;           // per bucket of the layer being built
+  std::vector<Key> decoded_;
+  std::size_t decodedLayer_ = ~std::size_t{0}, decodedIndex_ = 0;
+  std::vector<std::uint8_t> readBuffer_;
+
+  std::vector<Key> path_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+template <class Model>
+SearchStats LayeredSearch<Model>::run() {
+  using namespace search_detail;
+  start_ = Clock::now();
+  savedLimit_ = pool_->limit();
+  if (options_.maxMemoryBytes != 0) pool_->setLimit(options_.maxMemoryBytes);
+  SearchStats stats;
+
+  // Layer 0: the initial state alone.
+  {
+    void* b = acquire();
+    if (b == nullptr) {
+      stats.limit = Limit::Memory;
+      stats.seconds = elapsed();
+      return stats;
+    }
+    Key* k = static_cast<Key*>(b);
+    *k = model_.initial();
+    current_.blocks.push_back(b);
+    current_.pieces.push_back({k, 1});
+    current_.keys = current_.states = 1;
+    current_.histogram.assign(cells_, 0);
+    current_.histogram[cellOf(*k)] = 1;
+    Worker& w0 = workers_[0];
+    w0.encoded.clear();
+    w0.uniques.assign(1, *k);
+    storingNow_.assign(1, Segment{});
+    storeSegment(w0, 0, 0);
+    stored_.push_back(storingNow_);
+  }
+
+  for (std::size_t layer = 0;; ++layer) {
+    if (options_.maxStates != 0 && stats.states + current_.states > options_.maxStates) {
+      stats.limit = Limit::States;
+      stats.limitLayer = layer;
+      break;
+    }
+    if (timeUp()) {
+      stats.limit = Limit::Time;
+      stats.limitLayer = layer;
+      break;
+    }
+    maybeProgress(layer);
+
+    // A. expand and check layer `layer`.
+    buildBuckets(current_);
+    for (Worker& w : workers_) {
+      w.fresh.assign(buckets_, Fresh{});
+      w.transitions = 0;
+      w.violations = {};
+      w.violated = false;
+      w.firstMask = 0;
+    }
+    nextWork_.store(0);
+    layerViolated_.store(false);
+    team_->run([&](unsigned t) { expandPhase(t, layer); });
+    if (timeStop_.load()) {
+      stats.limit = Limit::Time;
+      stats.limitLayer = layer;
+      break;
+    }
+
+    std::uint64_t successors = 0;
+    for (Worker& w : workers_) {
+      stats.transitions += w.transitions;
+      for (std::size_t i = 0; i < 3; ++i) stats.violations[i] += w.violations[i];
+      for (const Fresh& f : w.fresh) successors += f.count();
+    }
+    stats.states += current_.states;
+    stats.protocolStates += current_.keys;
+    stats.layerStates.push_back(current_.states);
+    stats.layers = layer + 1;
+    statesDone_ = stats.states;
+    fanout_ = current_.keys ? static_cast<double>(successors) / current_.keys : 1;
+
+    if (layerViolated_.load() && path_.empty()) {
+      const Worker* best = nullptr;
+      for (const Worker& w : workers_)
+        if (w.violated && (best == nullptr || keyLess(w.firstViolation, best->firstViolation)))
+          best = &w;
+      stats.counterexampleViolations = best->firstMask;
+      stats.counterexampleLayer = layer;
+      if (!reconstruct(best->firstViolation, layer))
+        throw std::logic_error("cairn internal error: a counterexample could not be walked back");
+      if (!options_.exploreAll) break;
+      // Nothing else needs the earlier layers now.
+      storing_ = false;
+      stored_.clear();
+      for (Worker& w : workers_) w.stream.clear();
+    }
+    if (memoryStop_.load()) {
+      stats.limit = Limit::Memory;
+      stats.limitLayer = layer + 1;
+      break;
+    }
+
+    // B. deduplicate the successors into layer + 1.
+    release(current_);
+    storingNow_.assign(storing_ ? buckets_ : 0, Segment{});
+    for (Worker& w : workers_) {
+      w.pieces.clear();
+      w.outBlocks.clear();
+      w.outCur = w.outEnd = nullptr;
+      w.histogram.assign(cells_, 0);
+      w.keys = w.states = 0;
+    }
+    nextWork_.store(0);
+    team_->run([&](unsigned t) { dedupPhase(t, layer); });
+
+    Layer next;
+    next.histogram.assign(cells_, 0);
+    std::vector<std::pair<std::uint32_t, Piece>> pieces;
+    for (Worker& w : workers_) {
+      pieces.insert(pieces.end(), w.pieces.begin(), w.pieces.end());
+      next.blocks.insert(next.blocks.end(), w.outBlocks.begin(), w.outBlocks.end());
+      next.keys += w.keys;
+      next.states += w.states;
+      for (std::size_t i = 0; i < cells_; ++i) next.histogram[i] += w.histogram[i];
+    }
+    std::stable_sort(pieces.begin(), pieces.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [bucket, piece] : pieces) next.pieces.push_back(piece);
+    current_ = std::move(next);
+    for (Worker& w : workers_) releaseFresh(w);
+    if (storing_) {
+      std::vector<Segment> segs;
+      for (const Segment& s : storingNow_)
+        if (s.count != 0) segs.push_back(s);
+      stored_.push_back(std::move(segs));
+    }
+    if (memoryStop_.load() || timeStop_.load()) {
+      stats.limit = memoryStop_.load() ? Limit::Memory : Limit::Time;
+      stats.limitLayer = layer + 1;
+      break;
+    }
+    if (current_.keys == 0) break;  // the last layer had no successors
+  }
+
+  stats.peakMemoryBytes = memoryBytes();
+  stats.seconds = elapsed();
+  return stats;
+}
+
+template <class Model>
+void LayeredSearch<Model>::buildBuckets(const Layer& cur) {
+  using namespace search_detail;
+  const double expected = static_cast<double>(cur.keys) * std::max(1.0, fanout_);
+  const double perBucket = static_cast<double>(kBucketBytes / sizeof(Key));
+  std::size_t wanted = static_cast<std::size_t>(expected / perBucket) + 1;
+  wanted = std::min(wanted, kMaxBuckets);
+  bucketOf_.assign(cells_, 0);
+  const double share = static_cast<double>(cur.keys) / static_cast<double>(wanted);
+  std::uint32_t bucket = 0;
+  double acc = 0;
+  for (std::size_t c = 0; c < cells_; ++c) {
+    bucketOf_[c] = static_cast<std::uint16_t>(bucket);
+    acc += cur.histogram[c];
+    if (acc >= share * (bucket + 1) && bucket + 1 < wanted) ++bucket;
+  }
+  buckets_ = bucket + 1;
+}
+
+template <class Model>
+void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
+  using namespace search_detail;
+  Worker& w = workers_[t];
+  const bool stopAtViolation = !options_.exploreAll;
+  if (w.filter.size() != (std::size_t{1} << kFilterBits)) w.filter.assign(std::size_t{1} << kFilterBits, Key{});
+  w.stage.resize(buckets_);
+  w.staged.assign(buckets_, 0);
+  // Moves `n` keys staged for bucket b into its blocks.
+  auto flush = [&](std::uint32_t b, std::size_t n) {
+    Fresh& f = w.fresh[b];
+    if (f.cur == f.end) {
+      void* blk = acquire();
+      if (blk == nullptr) return;
+      f.blocks.push_back(blk);
+      f.cur = static_cast<Key*>(blk);
+      f.end = f.cur + kKeysPerBlock;
+    }
+    if (n == kStage)
+      streamCopy(f.cur, w.stage[b].keys, sizeof(StageLine));
+    else
+      std::memcpy(static_cast<void*>(f.cur), w.stage[b].keys, n * sizeof(Key));
+    f.cur += n;
+  };
+  auto emit = [&](const Key& key) {
+    Key& seen = w.filter[static_cast<std::size_t>(hashOf(key) >> (64 - kFilterBits))];
+    if (keyEqual(seen, key)) return;
+    seen = key;
+    const std::uint32_t b = bucketOf_[cellOf(key)];
+    std::uint8_t& n = w.staged[b];
+    w.stage[b].keys[n] = key;
+    if (++n == kStage) {
+      flush(b, kStage);
+      n = 0;
+    }
+  };
+  constexpr std::size_t kPiecesPerClaim = 4;
+  for (;;) {
+    const std::size_t first = nextWork_.fetch_add(kPiecesPerClaim, std::memory_order_relaxed);
+    if (first >= current_.pieces.size() || timeStop_.load(std::memory_order_relaxed)) break;
+    if (timeUp()) {
+      timeStop_.store(true);
+      break;
+    }
+    if (t == 0) maybeProgress(layer);
+    const bool successors = !memoryStop_.load(std::memory_order_relaxed) &&
+                            !(stopAtViolation && layerViolated_.load(std::memory_order_relaxed));
+    const std::size_t last = std::min(current_.pieces.size(), first + kPiecesPerClaim);
+    for (std::size_t i = first; i < last; ++i) {
+    const Piece& piece = current_.pieces[i];
+    for (std::uint32_t j = 0; j < piece.count; ++j) {
+      const Key& s = piece.keys[j];
+      const StateCheck c = model_.expand(s, successors, emit);
+      w.transitions += c.transitions;
+      if (c.violations != 0) {
+        for (std::size_t p = 0; p < 3; ++p) w.violations[p] += (c.violations >> p) & 1u;
+        if (!w.violated || keyLess(s, w.firstViolation)) {
+          w.violated = true;
+          w.firstViolation = s;
+          w.firstMask = c.violations;
+        }
+        layerViolated_.store(true, std::memory_order_relaxed);
+      }
+    }
+    }
+  }
+  for (std::uint32_t b = 0; b < buckets_; ++b)
+    if (w.staged[b] != 0) flush(b, w.staged[b]);
+  streamFence();
+}
+
+template <class Model>
+void LayeredSearch<Model>::dedupPhase(unsigned t, std::size_t layer) {
+  Worker& w = workers_[t];
+  for (;;) {
+    const std::size_t b = nextWork_.fetch_add(1, std::memory_order_relaxed);
+    if (b >= buckets_ || memoryStop_.load(std::memory_order_relaxed) ||
+        timeStop_.load(std::memory_order_relaxed))
+      break;
+    if (timeUp()) {
+      timeStop_.store(true);
+      break;
+    }
+    if (t == 0) maybeProgress(layer + 1);
+    dedupBucket(w, t, static_cast<std::uint32_t>(b));
+  }
+}
+
+template <class Model>
+void LayeredSearch<Model>::dedupBucket(Worker& w, unsigned t, std::uint32_t b) {
+  using namespace search_detail;
+  std::size_t n = 0;
+  for (const Worker& u : workers_) n += u.fresh[b].count();
+  if (n == 0) return;
+
+  // Hash set sized for a quarter of the successors being distinct; it grows when more are.
+  std::size_t cap = std::bit_ceil(std::max<std::size_t>(64, n / 2));
+  auto prepare = [&](std::size_t c) {
+    if (w.table.size() < c) {
+      if (!growScratch((c - w.table.size()) * sizeof(Key))) return false;
+      w.table.resize(c);
+    }
+    std::fill(w.table.begin(), w.table.begin() + static_cast<std::ptrdiff_t>(c), Key{});
+    return true;
+  };
+  if (!prepare(cap)) return;
+  int shift = 64 - std::countr_zero(cap);
+  std::size_t size = 0;
+  auto place = [&](const Key& key) {
+    std::size_t h = static_cast<std::size_t>(hashOf(key) >> shift);
+    for (;; h = (h + 1) & (cap - 1)) {
+      Key& slot = w.table[h];
+      if (isZero(slot)) {
+        slot = key;
+        ++size;
+        return;
+      }
+      if (keyEqual(slot, key)) return;
+    }
+  };
+  bool ok = true;
+  auto insert = [&](const Key& key) {
+    if (!ok) return;
+    place(key);
+    if (size * 2 > cap) {  // grow: collect, double, reinsert
+      w.uniques.clear();
+      for (std::size_t i = 0; i < cap; ++i)
+        if (!isZero(w.table[i])) w.uniques.push_back(w.table[i]);
+      cap *= 2;
+      shift -= 1;
+      if (!prepare(cap)) {
+        ok = false;
+        return;
+      }
+      size = 0;
+      for (const Key& k : w.uniques) place(k);
+    }
+  };
+  for (const Worker& u : workers_) {
+    const Fresh& f = u.fresh[b];
+    for (std::size_t i = 0; i < f.blocks.size(); ++i) {
+      const Key* keys = static_cast<const Key*>(f.blocks[i]);
+      const std::size_t m =
+          i + 1 < f.blocks.size() ? kKeysPerBlock : static_cast<std::size_t>(f.cur - keys);
+      constexpr std::size_t kAhead = 8;  // slots are prefetched this many keys ahead
+      for (std::size_t j = 0; j < m; ++j) {
+        if (j + kAhead < m)
+          __builtin_prefetch(&w.table[static_cast<std::size_t>(hashOf(keys[j + kAhead]) >> shift)]);
+        insert(keys[j]);
+      }
+    }
+  }
+  if (!ok) return;
+  w.uniques.resize(size);
+  {
+    Key* out = w.uniques.data();
+    for (std::size_t i = 0; i < cap; ++i)
+      if (!isZero(w.table[i])) *out++ = w.table[i];
+  }
+  sortKeys(w.uniques, w.sortBuffer);
+
+  // The successors of this bucket are no longer needed: their blocks take the output.
+  for (Worker& u : workers_) {
+    Fresh& f = u.fresh[b];
+    if (!f.blocks.empty()) pool_->release(std::span<void* const>(f.blocks.data(), f.blocks.size()));
+    f = Fresh{};
+  }
+
+  const std::size_t u = w.uniques.size();
+  std::uint64_t states = 0;
+  for (std::size_t i = 0; i < u; ++i) {
+    if (i == 0 || !sameStructure(w.uniques[i - 1], w.uniques[i])) ++states;
+    ++w.histogram[cellOf(w.uniques[i])];
+  }
+  std::size_t done = 0;
+  while (done < u) {
+    if (w.outCur == w.outEnd) {
+      void* blk = acquire();
+      if (blk == nullptr) return;
+      w.outBlocks.push_back(blk);
+      w.outCur = static_cast<Key*>(blk);
+      w.outEnd = w.outCur + kKeysPerBlock;
+    }
+    const std::size_t m = std::min(u - done, static_cast<std::size_t>(w.outEnd - w.outCur));
+    std::memcpy(static_cast<void*>(w.outCur), w.uniques.data() + done, m * sizeof(Key));
+    w.pieces.push_back({b, Piece{w.outCur, static_cast<std::uint32_t>(m)}});
+    w.outCur += m;
+    done += m;
+  }
+  w.keys += u;
+  w.states += states;
+  if (storing_) storeSegment(w, t, b);
+}
+
+template <class Model>
+void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b) {
+  using namespace search_detail;
+  // Delta encoding of sorted keys: the index of the first word that differs from the previous
+  // key (omitted for one-word keys), the difference in that word, then the later words as is.
+  // At most one index byte and ten varint bytes per word.
+  w.encoded.resize(w.uniques.size() * (1 + 10 * K));
+  std::uint8_t* out = w.encoded.data();
+  Key prev{};
+  for (const Key& k : w.uniques) {
+    std::size_t d = 0;
+    while (d + 1 < K && k[d] == prev[d]) ++d;
+    if constexpr (K > 1) *out++ = static_cast<std::uint8_t>(d);
+    out = putVarint(out, k[d] - prev[d]);
+    for (std::size_t j = d + 1; j < K; ++j) out = putVarint(out, k[j]);
+    prev = k;
+  }
+  w.encoded.resize(static_cast<std::size_t>(out - w.encoded.data()));
+  Segment s;
+  s.first = w.uniques.front();
+  s.count = static_cast<std::uint32_t>(w.uniques.size());
+  s.stream = t;
+  s.bytes = static_cast<std::uint32_t>(w.encoded.size());
+  if (!w.stream.append(w.encoded, s.offset)) {
+    memoryStop_.store(true);
+    return;
+  }
+  storingNow_[b] = s;
+}
+
+template <class Model>
+const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std::size_t layer,
+                                                                          std::size_t index) {
+  using namespace search_detail;
+  if (decodedLayer_ == layer && decodedIndex_ == index) return decoded_;
+  const Segment& s = stored_[layer][index];
+  readBuffer_.resize(s.bytes);
+  workers_[s.stream].stream.read(s.offset, s.bytes, readBuffer_.data());
+  decoded_.resize(s.count);
+  const std::uint8_t* p = readBuffer_.data();
+  Key prev{};
+  for (std::uint32_t i = 0; i < s.count; ++i) {
+    Key k = prev;
+    std::size_t d = 0;
+    if constexpr (K > 1) d = *p++;
+    k[d] = prev[d] + getVarint(p);
+    for (std::size_t j = d + 1; j < K; ++j) k[j] = getVarint(p);
+    decoded_[i] = k;
+    prev = k;
+  }
+  decodedLayer_ = layer;
+  decodedIndex_ = index;
+  return decoded_;
+}
+
+template <class Model>
+bool LayeredSearch<Model>::reconstruct(const Key& violating, std::size_t layer) {
+  path_.assign(1, violating);
+  Key cur = violating;
+  for (std::size_t j = layer; j-- > 0;) {
+    const auto& segs = stored_[j];
+    std::optional<Key> found;
+    model_.predecessors(cur, [&](const Key& candidate) -> bool {
+      // All keys with one projection share a summary cell, hence one bucket and one segment:
+      // the last segment starting at or below the candidate.
+      auto it = std::upper_bound(
+          segs.begin(), segs.end(), candidate,
+          [&](const Key& c, const Segment& s) { return structureLess(c, s.first); });
+      if (it == segs.begin()) return false;
+      const auto& keys = decodeSegment(j, static_cast<std::size_t>(it - segs.begin()) - 1);
+      auto lo = std::lower_bound(keys.begin(), keys.end(), candidate,
+                                 [&](const Key& a, const Key& c) { return structureLess(a, c); });
+      for (; lo != keys.end() && sameStructure(*lo, candidate); ++lo) {
+        bool hit = false;
+        model_.expand(*lo, true, [&](const Key& n) { hit = hit || keyEqual(n, cur); });
+        if (hit) {
+          found = *lo;
+          return true;
+        }
+      }
+      return false;
+    });
+    if (!found) return false;
+    cur = *found;
+    path_.push_back(cur);
+  }
+  std::reverse(path_.begin(), path_.end());
+  return true;
+}
+
+}  // namespace cairn::verifier

@@ -1,0 +1,71 @@
+#pragma once
+// Options and outcome of the layered search (verifier/LayeredSearch.h), free of any model type so
+// that the facade, the reports and the CLI can use them without instantiating the engine.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+namespace cairn::verifier {
+
+class BlockPool;
+
+enum class Limit { None, States, Memory, Time };
+
+// "max-states", "max-memory", "time-limit" (the option that was hit); "" for None.
+constexpr std::string_view toString(Limit l) {
+  switch (l) {
+    case Limit::None: return "";
+    case Limit::States: return "max-states";
+    case Limit::Memory: return "max-memory";
+    case Limit::Time: return "time-limit";
+  }
+  return "?";
+}
+
+struct SearchProgress {
+  std::size_t layer = 0;        // the layer being expanded
+  std::uint64_t states = 0;     // distinct projections in the layers completed so far
+  double seconds = 0;           // since the search started
+  std::uint64_t memoryBytes = 0;
+};
+
+struct SearchOptions {
+  // Keep expanding after the first layer with a violation, to the end of the state space
+  // (every reachable state is expanded, violating or not), so that the counts are totals.
+  bool exploreAll = false;
+  std::uint64_t maxStates = 0;       // 0: no limit; counts distinct projections
+  std::uint64_t maxMemoryBytes = 0;  // 0: no limit; the engine's arenas and scratch
+  double timeLimitSeconds = 0;       // 0: no limit
+  unsigned threads = 2;
+  // Called from a search thread at most every progressInterval seconds once the search has run
+  // for progressDelay seconds.
+  std::function<void(const SearchProgress&)> progress;
+  double progressDelay = 1.0;
+  double progressInterval = 0.5;
+  // Memory to draw from; the search makes its own when null. Passing one pool to successive
+  // searches (--all-markers) reuses pages already touched.
+  BlockPool* pool = nullptr;
+};
+
+// Counts and verdict material of one search; keys of the counterexample path come separately,
+// typed by the model.
+struct SearchStats {
+  std::uint64_t states = 0;          // distinct projections (P) in the layers checked
+  std::uint64_t protocolStates = 0;  // distinct keys in the layers checked
+  std::uint64_t transitions = 0;     // outgoing transitions of the states checked
+  std::array<std::uint64_t, 3> violations{};  // states violating each Property, by index
+  std::vector<std::uint64_t> layerStates;     // distinct projections per layer checked
+  std::size_t layers = 0;                     // layers checked completely
+  Limit limit = Limit::None;
+  std::size_t limitLayer = 0;  // the layer the limit stopped (not counted in the figures)
+  std::uint8_t counterexampleViolations = 0;  // violation mask of the counterexample state
+  std::size_t counterexampleLayer = 0;
+  std::uint64_t peakMemoryBytes = 0;
+  double seconds = 0;
+};
+
+}  // namespace cairn::verifier

@@ -1,0 +1,96 @@
+#pragma once
+// The shared frame of the rule sets that are functions of P alone and computed with DesignMasks
+// (adjacent, physical, row): width dispatch, the design's tables, and the refusal reasons they
+// have in common. A rule set derives from MaskRuleSet<Self> and provides
+//
+//   template <std::size_t K> CellBits<K> sites(const CellBits<K>& p) const;   // the hot path
+//   std::string ruleRefusal(const CellBits<kMaxWords>& p, std::size_t site) const;  // own reasons
+//
+// sites() must return a subset of S \ P adjacent to P. ruleRefusal() is asked only for sites that
+// are adjacent to P and refused by sites(); the frame words "not adjacent" itself.
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
+#include "geometry/Cell.h"
+#include "geometry/ShapeMap.h"
+#include "verifier/CellBits.h"
+#include "verifier/DesignMasks.h"
+#include "verifier/RuleSet.h"
+
+namespace cairn::verifier {
+
+template <class Self>
+class MaskRuleSet : public RuleSet {
+ public:
+  explicit MaskRuleSet(const geometry::ShapeMap& design) : design_(design), masks_(design) {}
+
+  void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const final {
+    if (p.words.size() == masks_.words()) {
+      switch (masks_.words()) {
+        case 1: return run<1>(p, out);
+        case 2: return run<2>(p, out);
+        case 4: return run<4>(p, out);
+        case 8: return run<8>(p, out);
+      }
+    }
+    // Any other width (a caller using wordsFor(n) words): widen, compute, narrow.
+    const CellBits<kMaxWords> wide = widen(p);
+    const CellBits<kMaxWords> r = self().template sites<kMaxWords>(wide);
+    for (std::size_t i = 0; i < out.words.size(); ++i) out.words[i] = i < kMaxWords ? r.w[i] : 0;
+  }
+
+  std::string refusal(CellSetView p, std::span<const std::uint8_t>,
+                      std::size_t site) const final {
+    const CellBits<kMaxWords> wide = widen(p);
+    CellBits<kMaxWords> one;
+    one.set(site);
+    if (!masks_.adjacentTo(wide).intersects(one))
+      return cellName(site) + " is not adjacent to the structure";
+    return self().ruleRefusal(wide, site);
+  }
+
+  const DesignMasks& masks() const { return masks_; }
+  const geometry::ShapeMap& design() const { return design_; }
+
+ protected:
+  std::string cellName(std::size_t i) const { return geometry::toString(design_.cells()[i]); }
+
+  // "blocked: (1, 0) and (-1, 0) hold blocks on opposite sides of (0, 0)", or "" when `site`
+  // is not blocked in p.
+  std::string blockedReason(const CellBits<kMaxWords>& p, std::size_t site) const {
+    using geometry::Direction;
+    const geometry::Cell c = design_.cells()[site];
+    for (auto [a, b] : {std::pair{Direction::West, Direction::East},
+                        std::pair{Direction::South, Direction::North}}) {
+      const int ia = design_.indexOf(geometry::neighbour(c, a));
+      const int ib = design_.indexOf(geometry::neighbour(c, b));
+      if (ia >= 0 && ib >= 0 && p.test(static_cast<std::size_t>(ia)) &&
+          p.test(static_cast<std::size_t>(ib)))
+        return cellName(site) + " is blocked: " + cellName(static_cast<std::size_t>(ia)) +
+               " and " + cellName(static_cast<std::size_t>(ib)) +
+               " hold blocks on opposite sides of it (Fig. 2A)";
+    }
+    return {};
+  }
+
+ private:
+  const Self& self() const { return static_cast<const Self&>(*this); }
+
+  template <std::size_t K>
+  void run(CellSetView p, CellSetRef out) const {
+    self().template sites<K>(CellBits<K>::fromView(p)).store(out);
+  }
+
+  CellBits<kMaxWords> widen(CellSetView p) const {
+    CellBits<kMaxWords> b;
+    for (std::size_t i = 0; i < std::min(p.words.size(), kMaxWords); ++i) b.w[i] = p.words[i];
+    return b;
+  }
+
+  geometry::ShapeMap design_;
+  DesignMasks masks_;
+};
+
+}  // namespace cairn::verifier

@@ -1,0 +1,33 @@
+#include "verifier/rules/Physical.h"
+
+#include "verifier/rules/MaskRuleSet.h"
+
+namespace cairn::verifier {
+namespace {
+
+class Physical final : public MaskRuleSet<Physical> {
+ public:
+  using MaskRuleSet::MaskRuleSet;
+
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p) const {
+    const Neighbours<K> n = masks().neighbours(p);
+    return andNot(n.any(), p | n.opposite());
+  }
+  std::string ruleRefusal(const CellBits<kMaxWords>& p, std::size_t site) const {
+    return blockedReason(p, site);
+  }
+};
+
+}  // namespace
+
+RuleSetInfo physicalRuleSet() {
+  return {"physical",
+          "adjacent and not between two blocks on opposite sides",
+          "Section III, the physical constraint of Fig. 2A",
+          [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
+            return std::make_unique<Physical>(design);
+          }};
+}
+
+}  // namespace cairn::verifier
