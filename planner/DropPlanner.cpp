@@ -38,7 +38,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // Termination-condition checks (about one per RRTConnect iteration) per restart.
-constexpr long kIterationsPerAttempt = 2000;
+constexpr long kIterationsPerAttempt = 400;
 
 // The rotation of a held square away from the grid: squares repeat every 90 degrees.
 double gridRotationError(double yaw) {
@@ -196,12 +196,18 @@ class DropGoal : public ob::GoalSampleableRegion {
     if (distance) *distance = d;
     return d <= 1e-12;
   }
+  // Uniform over the region; tries up to 64 samples for a valid one (most drop poses near a
+  // structure collide, and OMPL's goal sampling would otherwise spend the planner's iteration
+  // budget on them). May return an invalid state, which the planner skips.
   void sampleGoal(ob::State* s) const override {
-    const double yaw = rng_.uniformInt(0, 3) * (kPi / 2) +
-                       rng_.uniformReal(-rotationTolerance_, rotationTolerance_);
-    const double r = positionTolerance_ * std::sqrt(rng_.uniform01());
-    const double a = rng_.uniformReal(-kPi, kPi);
-    setPose(s, checker_.poseForHeld(site_ + r * Vector2d(std::cos(a), std::sin(a)), yaw));
+    for (int tries = 0; tries < 64; ++tries) {
+      const double yaw = rng_.uniformInt(0, 3) * (kPi / 2) +
+                         rng_.uniformReal(-rotationTolerance_, rotationTolerance_);
+      const double r = positionTolerance_ * std::sqrt(rng_.uniform01());
+      const double a = rng_.uniformReal(-kPi, kPi);
+      setPose(s, checker_.poseForHeld(site_ + r * Vector2d(std::cos(a), std::sin(a)), yaw));
+      if (si_->isValid(s)) return;
+    }
   }
   unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
 
@@ -391,7 +397,7 @@ DropResult DropPlanner::plan(const DropRequest& req) const {
   if (!solved) {
     std::ostringstream why;
     why << "no collision-free approach to site " << geometry::toString(req.site) << " found within "
-        << req.timeBudgetSeconds << " s (" << attempts << " restarts; " << result.validDropPoses
+        << req.timeBudgetSeconds << " s (" << attempts << " attempts; " << result.validDropPoses
         << " of 740 sampled drop poses are free)";
     return fail(DropFailure::NoApproach, why.str());
   }

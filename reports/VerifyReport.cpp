@@ -111,10 +111,10 @@ std::string violationSentence(const verifier::Violation& v) {
       break;
     case Property::Trapped:
       out << (v.cells.size() == 1 ? "the site " : "the sites ");
-      for (std::size_t i = 0; i < v.cells.size(); ++i) out << (i ? ", " : "") << toString(v.cells[i]);
-      out << (v.cells.size() == 1 ? " is" : " are")
-          << " enclosed by blocks: no robot can reach " << (v.cells.size() == 1 ? "it" : "them")
-          << " from outside";
+      for (std::size_t i = 0; i < v.cells.size(); ++i)
+        out << (i ? ", " : "") << toString(v.cells[i]);
+      out << (v.cells.size() == 1 ? " is" : " are") << " enclosed by blocks: no robot can reach "
+          << (v.cells.size() == 1 ? "it" : "them") << " from outside";
       break;
     case Property::DeadEnd:
       out << "dead end: no site may take a block, but " << plural(v.cells.size(), "site", "sites")
@@ -150,8 +150,11 @@ std::string summaryLine(const Verification& v, bool exploreAll) {
 
 std::string verdictWords(const Verification& v) {
   switch (v.verdict) {
-    case Verdict::Correct: return "correct: no reachable partial structure has a dead end, a blocked site or a trapped site";
-    case Verdict::Incomplete: return "incomplete";
+    case Verdict::Correct:
+      return "correct: no reachable partial structure has a dead end, a blocked site or a trapped "
+             "site";
+    case Verdict::Incomplete:
+      return "incomplete";
     case Verdict::Counterexample: {
       const auto& cx = *v.counterexample;
       return "counterexample, a " + std::string(describe(cx.kind)) + " after " +
@@ -198,6 +201,7 @@ nlohmann::json verificationJson(const Verification& v, bool exploreAll) {
           {"layer_states", layers},
           {"seconds", v.stats.seconds},
           {"memory_bytes", v.stats.peakMemoryBytes},
+          {"stored_layer_bytes", v.stats.storedLayerBytes},
           {"explore_all", exploreAll},
           {"limit", limitJson(v)}};
 }
@@ -353,8 +357,8 @@ std::string replayText(const std::string& file, const std::string& rules,
                        const geometry::ShapeMap& design, const verifier::ReplayResult& r) {
   std::ostringstream out;
   const std::size_t applied = r.refused ? *r.refused : r.steps.size();
-  out << "replay of " << plural(r.traceLength, "step", "steps")
-      << " on " << file << " under " << rules << ": ";
+  out << "replay of " << plural(r.traceLength, "step", "steps") << " on " << file << " under "
+      << rules << ": ";
   if (r.refused)
     out << "step " << (*r.refused + 1) << " is not allowed (later steps not replayed)";
   else

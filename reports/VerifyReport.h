@@ -21,7 +21,8 @@ inline constexpr int kMaxVerifyDrawnHeight = 60;
 
 // SPEC §4's verify document: rules, states, transitions, verdict, violations, counterexample
 // (kind, trace; plus cells, structure and every violation of the final state); plus
-// protocol_states, layers, layer_states, seconds, memory_bytes, explore_all and limit (null, or
+// protocol_states, layers, layer_states, seconds, memory_bytes (the search's peak),
+// stored_layer_bytes (its compressed earlier layers), explore_all and limit (null, or
 // {"name", "layer", "states"}: which limit stopped the search, at which layer, after how many
 // states).
 nlohmann::json verificationJson(const verifier::Verification& v, bool exploreAll);

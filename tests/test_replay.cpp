@@ -93,6 +93,12 @@ TEST_CASE("cairn replay: exit 1 on a refused step or a violation, 0 on a clean t
                    "disagrees") != std::string::npos);
   CHECK(r.out.find("step 4 is not allowed") != std::string::npos);
 
+  // The trace may also come as separate arguments.
+  r = runCairn("replay " + square3() + " --rules row --trace 1,0 2,0 2,-1 0,-1");
+  CHECK(r.exitCode == 1);
+  CHECK(r.out.find("replay of 4 steps") != std::string::npos);
+  CHECK(r.out.find("step 4 is not allowed") != std::string::npos);
+
   r = runCairn("replay " + square3() + " --rules physical --trace '1,0 2,0 2,-1 0,-1' --json");
   CHECK(r.exitCode == 1);
   auto j = nlohmann::json::parse(r.out);
@@ -133,7 +139,8 @@ TEST_CASE("cairn replay: malformed traces and impossible cells are input errors"
 TEST_CASE("cairn replay --marker moves the marker as verify --all-markers reports it") {
   // With the marker at the centre (1, -1) of the file's frame, (1, 0) of the trace is the
   // file's (2, -1).
-  auto r = runCairn("replay " + square3() + " --rules physical --marker 1,-1 --trace "
+  auto r = runCairn("replay " + square3() +
+                    " --rules physical --marker 1,-1 --trace "
                     "'1,0 1,1 -1,0 -1,1' --json");
   CHECK(r.exitCode == 1);
   const auto j = nlohmann::json::parse(r.out);

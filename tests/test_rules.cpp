@@ -64,10 +64,10 @@ const char* kSquare3 =
 
 }  // namespace
 
-TEST_CASE("the registry lists the five rule sets in order and names them in errors") {
+TEST_CASE("the registry lists the six rule sets in order and names them in errors") {
   std::vector<std::string> names;
   for (const auto& r : ruleSets()) names.push_back(r.name);
-  CHECK(names == std::vector<std::string>{"adjacent", "physical", "row", "alg2", "alg1"});
+  CHECK(names == std::vector<std::string>{"adjacent", "physical", "row", "alg2", "alg2-fixed", "alg1"});
   for (const auto& r : ruleSets()) {
     CHECK_FALSE(r.description.empty());
     CHECK_FALSE(r.source.empty());
@@ -76,7 +76,7 @@ TEST_CASE("the registry lists the five rule sets in order and names them in erro
   CHECK(findRuleSet("rows") == nullptr);
   CHECK_THROWS_WITH(ruleSetNamed("rows"),
                     "unknown rule set 'rows'; the rule sets are: adjacent, physical, row, alg2, "
-                    "alg1");
+                    "alg2-fixed, alg1");
 }
 
 TEST_CASE("adjacent permits every empty site next to the structure") {

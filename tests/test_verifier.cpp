@@ -99,8 +99,9 @@ class Reference {
   }
   bool blocked(const std::vector<bool>& p) const {
     for (Cell c : d_.cells())
-      if (!in(p, c) && ((in(p, neighbour(c, Direction::North)) && in(p, neighbour(c, Direction::South))) ||
-                        (in(p, neighbour(c, Direction::East)) && in(p, neighbour(c, Direction::West)))))
+      if (!in(p, c) &&
+          ((in(p, neighbour(c, Direction::North)) && in(p, neighbour(c, Direction::South))) ||
+           (in(p, neighbour(c, Direction::East)) && in(p, neighbour(c, Direction::West)))))
         return true;
     return false;
   }
@@ -109,7 +110,9 @@ class Reference {
     const auto& b = d_.bounds();
     const int w = b.width() + 2, h = b.height() + 2;
     std::vector<bool> seen(static_cast<std::size_t>(w) * h, false);
-    auto idx = [&](Cell c) { return static_cast<std::size_t>(c.y - b.minY + 1) * w + (c.x - b.minX + 1); };
+    auto idx = [&](Cell c) {
+      return static_cast<std::size_t>(c.y - b.minY + 1) * w + (c.x - b.minX + 1);
+    };
     std::vector<Cell> stack{{b.minX - 1, b.minY - 1}};
     seen[idx(stack[0])] = true;
     while (!stack.empty()) {
@@ -146,7 +149,8 @@ ShapeMap randomDesign(std::mt19937& rng, int n) {
         if (!have.count(neighbour(c, d))) frontier.push_back(neighbour(c, d));
     std::sort(frontier.begin(), frontier.end());
     frontier.erase(std::unique(frontier.begin(), frontier.end()), frontier.end());
-    const Cell pick = frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng)];
+    const Cell pick =
+        frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng)];
     cells.push_back(pick);
     have.insert(pick);
   }
@@ -190,7 +194,8 @@ std::vector<std::string> validShapesUpTo(std::size_t maxCells) {
 
 }  // namespace
 
-// ---- exact agreement with the reference -----------------------------------------------------------
+// ---- exact agreement with the reference
+// -----------------------------------------------------------
 
 TEST_CASE("explorer counts equal the reference search on 20 seeded random designs") {
   std::mt19937 rng(20240601);
@@ -233,6 +238,44 @@ TEST_CASE("explorer counts equal the reference search on 20 seeded random design
   CHECK(withViolations > 5);  // the sample exercises counterexamples, not only proofs
 }
 
+TEST_CASE("merging successors mid-layer (a tiny successor budget) changes no result") {
+  // A budget of one block makes expansion pause and merge after almost every block of
+  // successors, so each layer is built from many merges into the buckets' sorted sets.
+  std::mt19937 rng(99);
+  for (int i = 0; i < 6; ++i) {
+    const ShapeMap d = randomDesign(rng, 10 + i);
+    for (const char* rule : {"adjacent", "row"}) {
+      INFO("design " << describe(d) << " rule " << rule);
+      const auto rules = ruleSetNamed(rule).make(d, "");
+      SearchOptions tiny;
+      tiny.exploreAll = true;
+      tiny.successorBudgetBytes = 1;
+      const Verification a = explore(d, *rules, rule, tiny);
+      const ReferenceResult ref = Reference(d, rule).run();
+      CHECK(a.stats.states == ref.states);
+      CHECK(a.stats.transitions == ref.transitions);
+      CHECK(a.stats.violations == ref.violations);
+      tiny.exploreAll = false;
+      const Verification b = explore(d, *rules, rule, tiny);
+      const Verification c = verify(d, rule, false);
+      CHECK(b.stats.states == c.stats.states);
+      CHECK(b.counterexample.has_value() == c.counterexample.has_value());
+      if (b.counterexample && c.counterexample)
+        CHECK(b.counterexample->trace == c.counterexample->trace);
+    }
+  }
+  // And on a state space large enough for many merges per layer: the 6 x 6 square under row.
+  const ShapeMap sq =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-06.shape"));
+  const auto row = ruleSetNamed("row").make(sq, "");
+  SearchOptions small;
+  small.successorBudgetBytes = 64 << 10;
+  const Verification v = explore(sq, *row, "row", small);
+  CHECK(v.verdict == Verdict::Correct);
+  CHECK(v.stats.states == 709207);
+  CHECK(v.stats.transitions == 4625175);
+}
+
 TEST_CASE("the wide path (2 to 8 words) counts like the one-word path") {
   // A bar of n cells is a single row: every interval containing the marker is reachable, so
   // states = (m + 1)(n - m) for the marker at cell m, under every rule.
@@ -245,7 +288,8 @@ TEST_CASE("the wide path (2 to 8 words) counts like the one-word path") {
       const Verification v = verify(bar, rule, true);
       CHECK(v.verdict == Verdict::Correct);
       CHECK(v.stats.states == static_cast<std::uint64_t>((m + 1) * (n - m)));
-      CHECK(v.stats.transitions == static_cast<std::uint64_t>(2 * (m + 1) * (n - m) - (m + 1) - (n - m)));
+      CHECK(v.stats.transitions ==
+            static_cast<std::uint64_t>(2 * (m + 1) * (n - m) - (m + 1) - (n - m)));
     }
   }
   // Two-dimensional designs past 64 cells against the reference: a 2 x 33 strip under row, and
@@ -258,11 +302,10 @@ TEST_CASE("the wide path (2 to 8 words) counts like the one-word path") {
     for (int x = 0; x < 20; ++x)
       if (x == 0 || y == 0 || x == 19 || y == 16) ring.push_back({x - 7, y});
   REQUIRE(ring.size() == 70);
-  const std::vector<std::pair<ShapeMap, const char*>> cases = {
-      {ShapeMap(strip), "row"},
-      {ShapeMap(ring), "adjacent"},
-      {ShapeMap(ring), "physical"},
-      {ShapeMap(ring), "row"}};
+  const std::vector<std::pair<ShapeMap, const char*>> cases = {{ShapeMap(strip), "row"},
+                                                               {ShapeMap(ring), "adjacent"},
+                                                               {ShapeMap(ring), "physical"},
+                                                               {ShapeMap(ring), "row"}};
   for (const auto& [d, rule] : cases) {
     INFO(d.size() << " cells, " << rule);
     REQUIRE(paddedWordsFor(d.size()) == 2);
@@ -294,7 +337,8 @@ TEST_CASE("results do not depend on the number of threads") {
     }
 }
 
-// ---- verdicts the issue asks for ----------------------------------------------------------------------
+// ---- verdicts the issue asks for
+// ----------------------------------------------------------------------
 
 TEST_CASE("adjacent and physical have a blocked site after 4 attachments on the 3 x 3 square") {
   const ShapeMap centre =
@@ -346,7 +390,8 @@ TEST_CASE("row is correct on every valid design of at most 40 cells in shapes/, 
   CHECK(runs > 300);
 }
 
-// ---- rule sets with protocol state ------------------------------------------------------------------
+// ---- rule sets with protocol state
+// ------------------------------------------------------------------
 
 namespace {
 
@@ -418,7 +463,8 @@ TEST_CASE("protocol state: counts and counterexamples of a toy order-dependent r
           ++sites;
           auto q = p;
           CellSetRef{q}.set(c);
-          next.insert({q, static_cast<std::uint8_t>(rules.horizontalOnly(CellSetView{p}, c) ? 1 : 2)});
+          next.insert(
+              {q, static_cast<std::uint8_t>(rules.horizontalOnly(CellSetView{p}, c) ? 1 : 2)});
         }
         transitions += sites;
         if (sites == 0 && CellSetView{p}.count() != d.size()) ++deadEnds;
@@ -445,7 +491,8 @@ TEST_CASE("protocol state: counts and counterexamples of a toy order-dependent r
   }
 }
 
-// ---- limits and the command line ----------------------------------------------------------------------
+// ---- limits and the command line
+// ----------------------------------------------------------------------
 
 TEST_CASE("limits end the search with incomplete and exit code 3") {
   auto r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-05.shape") +
@@ -553,6 +600,7 @@ TEST_CASE("cairn rules lists every rule set with its source") {
   CHECK(j["rules"][2]["name"] == "row");
   CHECK(j["rules"][2]["source"] == ruleSets()[2].source);
   r = runCairn("rules");
-  CHECK(r.out.find("physical  adjacent and not between two blocks on opposite sides") !=
+  // Names are padded to the longest ("alg2-fixed") so descriptions line up.
+  CHECK(r.out.find("physical    adjacent and not between two blocks on opposite sides") !=
         std::string::npos);
 }

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "geometry/InputError.h"
 #include "reports/VerifyReport.h"
@@ -25,7 +27,8 @@ struct ReplayOptions {
   std::string rules;
   std::string variant;
   std::string marker;
-  std::string trace;
+  // The trace may come as one argument ("0,1 1,2") or as several (0,1 1,2): joined by spaces.
+  std::vector<std::string> trace;
   bool json = false;
 };
 
@@ -50,7 +53,9 @@ int runReplay(const ReplayOptions& o) {
     throw InputError("--variant", 0, 0, "applies to --rules alg1 only, not to " + info->name);
   std::vector<geometry::Cell> trace;
   try {
-    trace = verifier::parseTrace(o.trace);
+    std::string joined;
+    for (const auto& part : o.trace) joined += (joined.empty() ? "" : " ") + part;
+    trace = verifier::parseTrace(joined);
   } catch (const std::invalid_argument& e) {
     throw InputError("--trace", 0, 0, e.what());
   }
@@ -59,6 +64,8 @@ int runReplay(const ReplayOptions& o) {
     rules = info->make(design, o.variant);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, "rule set " + info->name + ": " + e.what());
+  } catch (const std::length_error& e) {
+    throw InputError(o.file, 0, 0, e.what());
   }
   verifier::ReplayResult r;
   try {
@@ -88,9 +95,11 @@ const CommandRegistration registration(22, [](CLI::App& app) -> std::function<in
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set (see `cairn rules`)")->required();
   sub->add_option("--trace", o->trace,
-                  "the attachments in order, marker-relative: \"x,y x,y ...\" (the forms "
-                  "\"(x, y) ...\" and \"[[x, y], ...]\" that verify prints are accepted too)")
-      ->required();
+                  "the attachments in order, marker-relative: \"x,y x,y ...\" as one argument "
+                  "or several (the forms \"(x, y) ...\" and \"[[x, y], ...]\" that verify "
+                  "prints are accepted too)")
+      ->required()
+      ->expected(1, 1 << 20);
   sub->add_option("--variant", o->variant, "Alg 1 variant for --rules alg1: 1A, 1B (default), 1C");
   sub->add_option("--marker", o->marker,
                   "use the design cell X,Y (in the file's marker frame) as the marker, as "

@@ -8,14 +8,14 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
 #include <thread>
-#include <cctype>
-#include <algorithm>
 
 #include "geometry/InputError.h"
 #include "geometry/Validation.h"
@@ -52,8 +52,7 @@ const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::s
     throw InputError("--rules", 0, 0, e.what());
   }
   if (!variant.empty() && info->name != "alg1")
-    throw InputError("--variant", 0, 0,
-                     "applies to --rules alg1 only, not to " + info->name);
+    throw InputError("--variant", 0, 0, "applies to --rules alg1 only, not to " + info->name);
   if (!variant.empty() && variant != "1A" && variant != "1B" && variant != "1C")
     throw InputError("--variant", 0, 0, "expected 1A, 1B or 1C, not '" + variant + "'");
   return *info;
@@ -67,6 +66,8 @@ std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info
     return info.make(design, variant);
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, "rule set " + info.name + ": " + e.what());
+  } catch (const std::length_error& e) {
+    throw InputError(file, 0, 0, e.what());
   }
 }
 
@@ -94,7 +95,9 @@ std::uint64_t parseByteSize(const std::string& option, const std::string& text) 
   for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   double scale = 0;
   if (unit.empty() || unit == "B") scale = 1;
-  for (auto [name, s] : {std::pair{"K", 1024.0}, {"M", 1024.0 * 1024}, {"G", 1024.0 * 1024 * 1024},
+  for (auto [name, s] : {std::pair{"K", 1024.0},
+                         {"M", 1024.0 * 1024},
+                         {"G", 1024.0 * 1024 * 1024},
                          {"T", 1024.0 * 1024 * 1024 * 1024}}) {
     const std::string n = name;
     if (unit == n || unit == n + "B" || unit == n + "IB") scale = s;
@@ -102,7 +105,8 @@ std::uint64_t parseByteSize(const std::string& option, const std::string& text) 
   if (used == 0 || scale == 0 || !(value > 0) || value * scale > 1.8e19)
     throw InputError(option, 0, 0,
                      "expected a positive size in bytes with an optional K, M, G or T suffix, "
-                     "not '" + text + "'");
+                     "not '" +
+                         text + "'");
   return static_cast<std::uint64_t>(value * scale);
 }
 
@@ -133,9 +137,12 @@ std::uint64_t peakRssBytes() {
 
 int exitCodeFor(verifier::Verdict v) {
   switch (v) {
-    case verifier::Verdict::Correct: return kHolds;
-    case verifier::Verdict::Counterexample: return kFails;
-    case verifier::Verdict::Incomplete: return kLimit;
+    case verifier::Verdict::Correct:
+      return kHolds;
+    case verifier::Verdict::Counterexample:
+      return kFails;
+    case verifier::Verdict::Incomplete:
+      return kLimit;
   }
   return kUsage;
 }
@@ -224,7 +231,8 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
       "verify",
       "Explore every order of attachment under a rule set and prove that no reachable partial "
       "structure has a dead end, a blocked site or a trapped site, or print the shortest "
-      "counterexample (SPEC §3). Exit 0 correct, 1 counterexample, 2 input error, 3 limit reached.");
+      "counterexample (SPEC §3). Exit 0 correct, 1 counterexample, 2 input error, 3 limit "
+      "reached.");
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set (see `cairn rules`)")->required();
   sub->add_option("--variant", o->variant, "Alg 1 variant for --rules alg1: 1A, 1B (default), 1C");

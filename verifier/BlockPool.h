@@ -46,7 +46,7 @@ class BlockPool {
   std::mutex mutex_;
   std::vector<void*> free_;
   std::vector<std::pair<void*, std::size_t>> slabs_;  // (address, bytes)
-  char* next_ = nullptr;  // next uncarved block of the newest slab
+  char* next_ = nullptr;                              // next uncarved block of the newest slab
   char* end_ = nullptr;
   std::atomic<std::uint64_t> carved_{0};
   std::atomic<std::uint64_t> limitBytes_{0};

@@ -70,10 +70,14 @@ class DesignMasks {
   template <std::size_t K>
   CellBits<K> towards(geometry::Direction d, const CellBits<K>& p) const {
     switch (d) {
-      case geometry::Direction::East: return p.shiftedDown(1) & load<K>(east_);
-      case geometry::Direction::West: return p.shiftedUp(1) & load<K>(west_);
-      case geometry::Direction::North: return vertical<K, true>(north_, p);
-      case geometry::Direction::South: return vertical<K, false>(south_, p);
+      case geometry::Direction::East:
+        return p.shiftedDown(1) & load<K>(east_);
+      case geometry::Direction::West:
+        return p.shiftedUp(1) & load<K>(west_);
+      case geometry::Direction::North:
+        return vertical<K, true>(north_, p);
+      case geometry::Direction::South:
+        return vertical<K, false>(south_, p);
     }
     return {};
   }
@@ -125,12 +129,8 @@ class DesignMasks {
   }
 
   // The row (column) of design cell i as a cell set of words() words, for explanations.
-  CellSetView rowOf(std::size_t i) const {
-    return {{rowRuns_[rowOf_[i]].data(), words_}};
-  }
-  CellSetView columnOf(std::size_t i) const {
-    return {{columnRuns_[columnOf_[i]].data(), words_}};
-  }
+  CellSetView rowOf(std::size_t i) const { return {{rowRuns_[rowOf_[i]].data(), words_}}; }
+  CellSetView columnOf(std::size_t i) const { return {{columnRuns_[columnOf_[i]].data(), words_}}; }
   std::size_t rowCount() const { return rowRuns_.size(); }
   std::size_t columnCount() const { return columnRuns_.size(); }
 
@@ -173,7 +173,7 @@ class DesignMasks {
   std::vector<Group> north_, south_;
   std::vector<Mask> rowRuns_, columnRuns_;
   std::vector<std::size_t> rowOf_, columnOf_;  // run index of each cell
-  std::vector<Mask> holeBorders_;  // design cells next to each enclosed empty region
+  std::vector<Mask> holeBorders_;              // design cells next to each enclosed empty region
 };
 
 }  // namespace cairn::verifier

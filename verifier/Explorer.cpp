@@ -11,9 +11,12 @@ namespace cairn::verifier {
 
 std::string_view toString(Verdict v) {
   switch (v) {
-    case Verdict::Correct: return "correct";
-    case Verdict::Counterexample: return "counterexample";
-    case Verdict::Incomplete: return "incomplete";
+    case Verdict::Correct:
+      return "correct";
+    case Verdict::Counterexample:
+      return "counterexample";
+    case Verdict::Incomplete:
+      return "incomplete";
   }
   return "?";
 }
@@ -61,17 +64,30 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
 Verification explore(const geometry::ShapeMap& design, const RuleSet& rules,
                      std::string_view rulesName, const SearchOptions& options) {
   const DesignMasks masks(design);
-  const std::size_t k =
-      StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
+  const std::size_t k = StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
   Verification v;
   switch (k) {
-    case 1: v = run<1>(design, masks, rules, options); break;
-    case 2: v = run<2>(design, masks, rules, options); break;
-    case 4: v = run<4>(design, masks, rules, options); break;
-    case 8: v = run<8>(design, masks, rules, options); break;
-    case 16: v = run<16>(design, masks, rules, options); break;
-    case 32: v = run<32>(design, masks, rules, options); break;
-    case 64: v = run<64>(design, masks, rules, options); break;
+    case 1:
+      v = run<1>(design, masks, rules, options);
+      break;
+    case 2:
+      v = run<2>(design, masks, rules, options);
+      break;
+    case 4:
+      v = run<4>(design, masks, rules, options);
+      break;
+    case 8:
+      v = run<8>(design, masks, rules, options);
+      break;
+    case 16:
+      v = run<16>(design, masks, rules, options);
+      break;
+    case 32:
+      v = run<32>(design, masks, rules, options);
+      break;
+    case 64:
+      v = run<64>(design, masks, rules, options);
+      break;
     default:
       throw std::length_error("the rule set's protocol state (" +
                               std::to_string(rules.protocolBytes()) + " bytes) on a design of " +

@@ -35,10 +35,10 @@ enum class Verdict { Correct, Counterexample, Incomplete };
 std::string_view toString(Verdict v);
 
 struct Counterexample {
-  Property kind;                         // the violation named (primaryViolation)
-  std::vector<Violation> violations;     // every violation of the final state, kind first
-  std::vector<geometry::Cell> trace;     // the attachments, in order, marker-relative
-  std::vector<geometry::Cell> structure; // the final partial structure, row-major
+  Property kind;                          // the violation named (primaryViolation)
+  std::vector<Violation> violations;      // every violation of the final state, kind first
+  std::vector<geometry::Cell> trace;      // the attachments, in order, marker-relative
+  std::vector<geometry::Cell> structure;  // the final partial structure, row-major
   // The cells of the named violation (Violation::cells of `kind`).
   const std::vector<geometry::Cell>& cells() const { return violations.front().cells; }
 };

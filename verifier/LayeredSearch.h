@@ -94,8 +94,9 @@ inline Word getVarint(const std::uint8_t*& p) {
 inline void streamCopy(void* dst, const void* src, std::size_t bytes) {
 #if defined(__SSE2__)
   for (std::size_t i = 0; i < bytes; i += 16)
-    _mm_stream_si128(reinterpret_cast<__m128i*>(static_cast<char*>(dst) + i),
-                     _mm_load_si128(reinterpret_cast<const __m128i*>(static_cast<const char*>(src) + i)));
+    _mm_stream_si128(
+        reinterpret_cast<__m128i*>(static_cast<char*>(dst) + i),
+        _mm_load_si128(reinterpret_cast<const __m128i*>(static_cast<const char*>(src) + i)));
 #else
   std::memcpy(dst, src, bytes);
 #endif
@@ -129,6 +130,7 @@ class LayeredSearch {
 
   ~LayeredSearch() {
     release(current_);
+    releaseAcc();
     for (auto& w : workers_) {
       releaseFresh(w);
       w.stream.clear();
@@ -180,8 +182,12 @@ class LayeredSearch {
   static_assert(kKeysPerBlock % kStage == 0);
   // A small direct-mapped table of the successors a thread emitted last: siblings in the sorted
   // layer share many successors, and catching them here halves what reaches the buckets. A
-  // heuristic only: whatever it misses, deduplication removes.
-  static constexpr int kFilterBits = 14;
+  // heuristic only: whatever it misses, deduplication removes. 128 KB (in L2) for one-word
+  // keys, never more than 16 K entries nor fewer than 256.
+  static constexpr int kFilterBits =
+      std::bit_width(std::clamp<std::size_t>((std::size_t{128} << 10) / sizeof(Key), 256,
+                                             std::size_t{1} << 14)) -
+      1;
 
   struct Fresh {  // one thread's successors for one bucket
     std::vector<void*> blocks;
@@ -192,6 +198,10 @@ class LayeredSearch {
       return (blocks.size() - 1) * kKeysPerBlock +
              static_cast<std::size_t>(cur - static_cast<Key*>(blocks.back()));
     }
+  };
+  struct Acc {  // one bucket's distinct successors so far, sorted, in blocks of its own
+    std::vector<void*> blocks;
+    std::size_t count = 0;
   };
   struct Worker {
     explicit Worker(BlockPool& pool) : stream(pool) {}
@@ -205,15 +215,13 @@ class LayeredSearch {
     bool violated = false;
     Key firstViolation{};
     std::uint8_t firstMask = 0;
-    // phase B
+    // merging
     std::vector<Key> table;
     std::vector<Key> uniques;
+    std::vector<Key> merged;
     std::vector<Key> sortBuffer;
     std::vector<std::uint8_t> encoded;
-    std::vector<std::pair<std::uint32_t, Piece>> pieces;
-    std::vector<void*> outBlocks;
-    Key* outCur = nullptr;
-    Key* outEnd = nullptr;
+    std::vector<void*> released;
     std::vector<std::uint32_t> histogram;
     std::uint64_t keys = 0, states = 0;
     ByteStream stream;
@@ -270,7 +278,8 @@ class LayeredSearch {
           c = sum;
           sum += x;
         }
-        for (std::size_t i = 0; i < n; ++i) to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
+        for (std::size_t i = 0; i < n; ++i)
+          to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
         std::swap(from, to);
       }
       if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
@@ -338,9 +347,18 @@ class LayeredSearch {
 
   void buildBuckets(const Layer& cur);
   void expandPhase(unsigned t, std::size_t layer);
-  void dedupPhase(unsigned t, std::size_t layer);
-  void dedupBucket(Worker& w, unsigned t, std::uint32_t b);
-  void storeSegment(Worker& w, unsigned t, std::uint32_t b);
+  void mergePhase(unsigned t, std::size_t layer, bool final);
+  void mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final);
+  // Fills w.uniques with the distinct successors of bucket b, sorted; false when out of memory.
+  bool distinctFresh(Worker& w, std::uint32_t b, std::size_t n);
+  void storeSegment(Worker& w, unsigned t, std::uint32_t b, const std::vector<Key>& keys);
+  void releaseAcc() {
+    for (Acc& a : acc_) {
+      if (!a.blocks.empty())
+        pool_->release(std::span<void* const>(a.blocks.data(), a.blocks.size()));
+      a = Acc{};
+    }
+  }
   bool reconstruct(const Key& violating, std::size_t layer);
   const std::vector<Key>& decodeSegment(std::size_t layer, std::size_t index);
 
@@ -362,6 +380,12 @@ class LayeredSearch {
   std::vector<std::uint16_t> bucketOf_;
   std::uint32_t buckets_ = 1;
   double fanout_ = 4;  // successors per state of the previous layer, to size the buckets
+
+  std::vector<Acc> acc_;  // per bucket of the layer being built
+  // Successor blocks written since the last merge, and how many trigger one.
+  std::atomic<std::size_t> freshBlocks_{0};
+  std::size_t freshBudget_ = 0;
+  std::atomic<bool> mergeWanted_{false};
 
   std::atomic<std::size_t> nextWork_{0};
   std::atomic<bool> layerViolated_{false};
@@ -406,9 +430,9 @@ SearchStats LayeredSearch<Model>::run() {
     current_.histogram[cellOf(*k)] = 1;
     Worker& w0 = workers_[0];
     w0.encoded.clear();
-    w0.uniques.assign(1, *k);
+    w0.merged.assign(1, *k);
     storingNow_.assign(1, Segment{});
-    storeSegment(w0, 0, 0);
+    storeSegment(w0, 0, 0, w0.merged);
     stored_.push_back(storingNow_);
   }
 
@@ -425,7 +449,9 @@ SearchStats LayeredSearch<Model>::run() {
     }
     maybeProgress(layer);
 
-    // A. expand and check layer `layer`.
+    // A. expand and check layer `layer`. Whenever the successors written exceed the budget,
+    // expansion pauses and they are merged into each bucket's sorted set (phase B without the
+    // final bookkeeping), so that the successor buffer stays near the budget.
     buildBuckets(current_);
     for (Worker& w : workers_) {
       w.fresh.assign(buckets_, Fresh{});
@@ -433,21 +459,47 @@ SearchStats LayeredSearch<Model>::run() {
       w.violations = {};
       w.violated = false;
       w.firstMask = 0;
+      w.histogram.assign(cells_, 0);
+      w.keys = w.states = 0;
     }
+    acc_.assign(buckets_, Acc{});
+    storingNow_.assign(storing_ ? buckets_ : 0, Segment{});
+    const std::uint64_t layerBytes = current_.keys * sizeof(Key);
+    const std::uint64_t budget =
+        options_.successorBudgetBytes != 0
+            ? options_.successorBudgetBytes
+            : std::max<std::uint64_t>(std::uint64_t{32} << 20, 2 * layerBytes);
+    freshBudget_ = std::max<std::uint64_t>(1, budget / BlockPool::kBlockBytes);
     nextWork_.store(0);
     layerViolated_.store(false);
-    team_->run([&](unsigned t) { expandPhase(t, layer); });
-    if (timeStop_.load()) {
-      stats.limit = Limit::Time;
+    std::uint64_t successors = 0;  // written, before merging; sizes the next layer's buckets
+    auto countFresh = [&] {
+      for (Worker& w : workers_)
+        for (const Fresh& f : w.fresh) successors += f.count();
+    };
+    for (;;) {
+      mergeWanted_.store(false);
+      freshBlocks_.store(0);
+      team_->run([&](unsigned t) { expandPhase(t, layer); });
+      if (timeStop_.load() || nextWork_.load() >= current_.pieces.size()) break;
+      if (memoryStop_.load()) continue;  // finish checking the layer, without successors
+      countFresh();
+      // The merge hands out buckets with the same counter.
+      const std::size_t next = nextWork_.exchange(0);
+      team_->run([&](unsigned t) { mergePhase(t, layer, false); });
+      nextWork_.store(next);
+      if (memoryStop_.load() || timeStop_.load()) break;
+    }
+    if (timeStop_.load() || (memoryStop_.load() && nextWork_.load() < current_.pieces.size())) {
+      stats.limit = timeStop_.load() ? Limit::Time : Limit::Memory;
       stats.limitLayer = layer;
       break;
     }
 
-    std::uint64_t successors = 0;
+    countFresh();
     for (Worker& w : workers_) {
       stats.transitions += w.transitions;
       for (std::size_t i = 0; i < 3; ++i) stats.violations[i] += w.violations[i];
-      for (const Fresh& f : w.fresh) successors += f.count();
     }
     stats.states += current_.states;
     stats.protocolStates += current_.keys;
@@ -477,32 +529,27 @@ SearchStats LayeredSearch<Model>::run() {
       break;
     }
 
-    // B. deduplicate the successors into layer + 1.
+    // B. merge the last successors: each bucket's sorted set is layer + 1's share of it.
     release(current_);
-    storingNow_.assign(storing_ ? buckets_ : 0, Segment{});
-    for (Worker& w : workers_) {
-      w.pieces.clear();
-      w.outBlocks.clear();
-      w.outCur = w.outEnd = nullptr;
-      w.histogram.assign(cells_, 0);
-      w.keys = w.states = 0;
-    }
     nextWork_.store(0);
-    team_->run([&](unsigned t) { dedupPhase(t, layer); });
+    team_->run([&](unsigned t) { mergePhase(t, layer, true); });
 
     Layer next;
     next.histogram.assign(cells_, 0);
-    std::vector<std::pair<std::uint32_t, Piece>> pieces;
     for (Worker& w : workers_) {
-      pieces.insert(pieces.end(), w.pieces.begin(), w.pieces.end());
-      next.blocks.insert(next.blocks.end(), w.outBlocks.begin(), w.outBlocks.end());
       next.keys += w.keys;
       next.states += w.states;
       for (std::size_t i = 0; i < cells_; ++i) next.histogram[i] += w.histogram[i];
     }
-    std::stable_sort(pieces.begin(), pieces.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [bucket, piece] : pieces) next.pieces.push_back(piece);
+    for (Acc& a : acc_) {
+      for (std::size_t i = 0; i < a.blocks.size(); ++i) {
+        const std::size_t m = i + 1 < a.blocks.size() ? kKeysPerBlock : a.count - i * kKeysPerBlock;
+        next.pieces.push_back(
+            {static_cast<const Key*>(a.blocks[i]), static_cast<std::uint32_t>(m)});
+      }
+      next.blocks.insert(next.blocks.end(), a.blocks.begin(), a.blocks.end());
+      a = Acc{};
+    }
     current_ = std::move(next);
     for (Worker& w : workers_) releaseFresh(w);
     if (storing_) {
@@ -520,6 +567,7 @@ SearchStats LayeredSearch<Model>::run() {
   }
 
   stats.peakMemoryBytes = memoryBytes();
+  for (const Worker& w : workers_) stats.storedLayerBytes += w.stream.size();
   stats.seconds = elapsed();
   return stats;
 }
@@ -548,7 +596,8 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   using namespace search_detail;
   Worker& w = workers_[t];
   const bool stopAtViolation = !options_.exploreAll;
-  if (w.filter.size() != (std::size_t{1} << kFilterBits)) w.filter.assign(std::size_t{1} << kFilterBits, Key{});
+  if (w.filter.size() != (std::size_t{1} << kFilterBits))
+    w.filter.assign(std::size_t{1} << kFilterBits, Key{});
   w.stage.resize(buckets_);
   w.staged.assign(buckets_, 0);
   // Moves `n` keys staged for bucket b into its blocks.
@@ -560,6 +609,8 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       f.blocks.push_back(blk);
       f.cur = static_cast<Key*>(blk);
       f.end = f.cur + kKeysPerBlock;
+      if (freshBlocks_.fetch_add(1, std::memory_order_relaxed) + 1 >= freshBudget_)
+        mergeWanted_.store(true, std::memory_order_relaxed);
     }
     if (n == kStage)
       streamCopy(f.cur, w.stage[b].keys, sizeof(StageLine));
@@ -581,6 +632,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   };
   constexpr std::size_t kPiecesPerClaim = 4;
   for (;;) {
+    if (mergeWanted_.load(std::memory_order_relaxed)) break;
     const std::size_t first = nextWork_.fetch_add(kPiecesPerClaim, std::memory_order_relaxed);
     if (first >= current_.pieces.size() || timeStop_.load(std::memory_order_relaxed)) break;
     if (timeUp()) {
@@ -592,21 +644,21 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
                             !(stopAtViolation && layerViolated_.load(std::memory_order_relaxed));
     const std::size_t last = std::min(current_.pieces.size(), first + kPiecesPerClaim);
     for (std::size_t i = first; i < last; ++i) {
-    const Piece& piece = current_.pieces[i];
-    for (std::uint32_t j = 0; j < piece.count; ++j) {
-      const Key& s = piece.keys[j];
-      const StateCheck c = model_.expand(s, successors, emit);
-      w.transitions += c.transitions;
-      if (c.violations != 0) {
-        for (std::size_t p = 0; p < 3; ++p) w.violations[p] += (c.violations >> p) & 1u;
-        if (!w.violated || keyLess(s, w.firstViolation)) {
-          w.violated = true;
-          w.firstViolation = s;
-          w.firstMask = c.violations;
+      const Piece& piece = current_.pieces[i];
+      for (std::uint32_t j = 0; j < piece.count; ++j) {
+        const Key& s = piece.keys[j];
+        const StateCheck c = model_.expand(s, successors, emit);
+        w.transitions += c.transitions;
+        if (c.violations != 0) {
+          for (std::size_t p = 0; p < 3; ++p) w.violations[p] += (c.violations >> p) & 1u;
+          if (!w.violated || keyLess(s, w.firstViolation)) {
+            w.violated = true;
+            w.firstViolation = s;
+            w.firstMask = c.violations;
+          }
+          layerViolated_.store(true, std::memory_order_relaxed);
         }
-        layerViolated_.store(true, std::memory_order_relaxed);
       }
-    }
     }
   }
   for (std::uint32_t b = 0; b < buckets_; ++b)
@@ -615,7 +667,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
 }
 
 template <class Model>
-void LayeredSearch<Model>::dedupPhase(unsigned t, std::size_t layer) {
+void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final) {
   Worker& w = workers_[t];
   for (;;) {
     const std::size_t b = nextWork_.fetch_add(1, std::memory_order_relaxed);
@@ -626,18 +678,13 @@ void LayeredSearch<Model>::dedupPhase(unsigned t, std::size_t layer) {
       timeStop_.store(true);
       break;
     }
-    if (t == 0) maybeProgress(layer + 1);
-    dedupBucket(w, t, static_cast<std::uint32_t>(b));
+    if (t == 0) maybeProgress(final ? layer + 1 : layer);
+    mergeBucket(w, t, static_cast<std::uint32_t>(b), final);
   }
 }
 
 template <class Model>
-void LayeredSearch<Model>::dedupBucket(Worker& w, unsigned t, std::uint32_t b) {
-  using namespace search_detail;
-  std::size_t n = 0;
-  for (const Worker& u : workers_) n += u.fresh[b].count();
-  if (n == 0) return;
-
+bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
   // Hash set sized for a quarter of the successors being distinct; it grows when more are.
   std::size_t cap = std::bit_ceil(std::max<std::size_t>(64, n / 2));
   auto prepare = [&](std::size_t c) {
@@ -648,7 +695,7 @@ void LayeredSearch<Model>::dedupBucket(Worker& w, unsigned t, std::uint32_t b) {
     std::fill(w.table.begin(), w.table.begin() + static_cast<std::ptrdiff_t>(c), Key{});
     return true;
   };
-  if (!prepare(cap)) return;
+  if (!prepare(cap)) return false;
   int shift = 64 - std::countr_zero(cap);
   std::size_t size = 0;
   auto place = [&](const Key& key) {
@@ -695,7 +742,7 @@ void LayeredSearch<Model>::dedupBucket(Worker& w, unsigned t, std::uint32_t b) {
       }
     }
   }
-  if (!ok) return;
+  if (!ok) return false;
   w.uniques.resize(size);
   {
     Key* out = w.uniques.data();
@@ -703,50 +750,88 @@ void LayeredSearch<Model>::dedupBucket(Worker& w, unsigned t, std::uint32_t b) {
       if (!isZero(w.table[i])) *out++ = w.table[i];
   }
   sortKeys(w.uniques, w.sortBuffer);
-
-  // The successors of this bucket are no longer needed: their blocks take the output.
-  for (Worker& u : workers_) {
-    Fresh& f = u.fresh[b];
-    if (!f.blocks.empty()) pool_->release(std::span<void* const>(f.blocks.data(), f.blocks.size()));
-    f = Fresh{};
-  }
-
-  const std::size_t u = w.uniques.size();
-  std::uint64_t states = 0;
-  for (std::size_t i = 0; i < u; ++i) {
-    if (i == 0 || !sameStructure(w.uniques[i - 1], w.uniques[i])) ++states;
-    ++w.histogram[cellOf(w.uniques[i])];
-  }
-  std::size_t done = 0;
-  while (done < u) {
-    if (w.outCur == w.outEnd) {
-      void* blk = acquire();
-      if (blk == nullptr) return;
-      w.outBlocks.push_back(blk);
-      w.outCur = static_cast<Key*>(blk);
-      w.outEnd = w.outCur + kKeysPerBlock;
-    }
-    const std::size_t m = std::min(u - done, static_cast<std::size_t>(w.outEnd - w.outCur));
-    std::memcpy(static_cast<void*>(w.outCur), w.uniques.data() + done, m * sizeof(Key));
-    w.pieces.push_back({b, Piece{w.outCur, static_cast<std::uint32_t>(m)}});
-    w.outCur += m;
-    done += m;
-  }
-  w.keys += u;
-  w.states += states;
-  if (storing_) storeSegment(w, t, b);
+  return true;
 }
 
 template <class Model>
-void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b) {
+void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final) {
+  using namespace search_detail;
+  std::size_t n = 0;
+  for (const Worker& u : workers_) n += u.fresh[b].count();
+  Acc& acc = acc_[b];
+  if (n == 0 && (!final || acc.count == 0)) return;
+
+  // The distinct successors written since the last merge, sorted.
+  w.uniques.clear();
+  if (n != 0 && !distinctFresh(w, b, n)) return;
+
+  // Merge with what earlier merges of this layer kept, dropping keys seen then.
+  w.merged.clear();
+  if (acc.count == 0) {
+    w.merged.swap(w.uniques);
+  } else {
+    w.merged.reserve(acc.count + w.uniques.size());
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < acc.blocks.size(); ++i) {
+      const Key* keys = static_cast<const Key*>(acc.blocks[i]);
+      const std::size_t m =
+          i + 1 < acc.blocks.size() ? kKeysPerBlock : acc.count - i * kKeysPerBlock;
+      for (std::size_t k = 0; k < m; ++k) {
+        while (j < w.uniques.size() && keyLess(w.uniques[j], keys[k]))
+          w.merged.push_back(w.uniques[j++]);
+        if (j < w.uniques.size() && keyEqual(w.uniques[j], keys[k])) ++j;
+        w.merged.push_back(keys[k]);
+      }
+    }
+    w.merged.insert(w.merged.end(), w.uniques.begin() + static_cast<std::ptrdiff_t>(j),
+                    w.uniques.end());
+  }
+
+  // The successors and the old set of this bucket are no longer needed: their blocks take the
+  // new set.
+  w.released.clear();
+  for (Worker& u : workers_) {
+    Fresh& f = u.fresh[b];
+    w.released.insert(w.released.end(), f.blocks.begin(), f.blocks.end());
+    f = Fresh{};
+  }
+  w.released.insert(w.released.end(), acc.blocks.begin(), acc.blocks.end());
+  if (!w.released.empty())
+    pool_->release(std::span<void* const>(w.released.data(), w.released.size()));
+  acc = Acc{};
+  const std::size_t u = w.merged.size();
+  for (std::size_t done = 0; done < u;) {
+    void* blk = acquire();
+    if (blk == nullptr) return;
+    acc.blocks.push_back(blk);
+    const std::size_t m = std::min(u - done, kKeysPerBlock);
+    std::memcpy(blk, w.merged.data() + done, m * sizeof(Key));
+    done += m;
+  }
+  acc.count = u;
+  if (!final) return;
+
+  std::uint64_t states = 0;
+  for (std::size_t i = 0; i < u; ++i) {
+    if (i == 0 || !sameStructure(w.merged[i - 1], w.merged[i])) ++states;
+    ++w.histogram[cellOf(w.merged[i])];
+  }
+  w.keys += u;
+  w.states += states;
+  if (storing_ && u != 0) storeSegment(w, t, b, w.merged);
+}
+
+template <class Model>
+void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b,
+                                        const std::vector<Key>& keys) {
   using namespace search_detail;
   // Delta encoding of sorted keys: the index of the first word that differs from the previous
   // key (omitted for one-word keys), the difference in that word, then the later words as is.
   // At most one index byte and ten varint bytes per word.
-  w.encoded.resize(w.uniques.size() * (1 + 10 * K));
+  w.encoded.resize(keys.size() * (1 + 10 * K));
   std::uint8_t* out = w.encoded.data();
   Key prev{};
-  for (const Key& k : w.uniques) {
+  for (const Key& k : keys) {
     std::size_t d = 0;
     while (d + 1 < K && k[d] == prev[d]) ++d;
     if constexpr (K > 1) *out++ = static_cast<std::uint8_t>(d);
@@ -756,8 +841,8 @@ void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b) 
   }
   w.encoded.resize(static_cast<std::size_t>(out - w.encoded.data()));
   Segment s;
-  s.first = w.uniques.front();
-  s.count = static_cast<std::uint32_t>(w.uniques.size());
+  s.first = keys.front();
+  s.count = static_cast<std::uint32_t>(keys.size());
   s.stream = t;
   s.bytes = static_cast<std::uint32_t>(w.encoded.size());
   if (!w.stream.append(w.encoded, s.offset)) {
@@ -769,7 +854,7 @@ void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b) 
 
 template <class Model>
 const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std::size_t layer,
-                                                                          std::size_t index) {
+                                                                            std::size_t index) {
   using namespace search_detail;
   if (decodedLayer_ == layer && decodedIndex_ == index) return decoded_;
   const Segment& s = stored_[layer][index];

@@ -18,23 +18,31 @@ inline constexpr std::array<Property, 3> kProperties = {Property::DeadEnd, Prope
                                                         Property::Trapped};
 
 // Bit of a property in a violation mask.
-constexpr std::uint8_t bitOf(Property p) { return static_cast<std::uint8_t>(1u << static_cast<int>(p)); }
+constexpr std::uint8_t bitOf(Property p) {
+  return static_cast<std::uint8_t>(1u << static_cast<int>(p));
+}
 
 // "dead_end", "blocked", "trapped" (JSON `kind`, SPEC §4).
 constexpr std::string_view toString(Property p) {
   switch (p) {
-    case Property::DeadEnd: return "dead_end";
-    case Property::Blocked: return "blocked";
-    case Property::Trapped: return "trapped";
+    case Property::DeadEnd:
+      return "dead_end";
+    case Property::Blocked:
+      return "blocked";
+    case Property::Trapped:
+      return "trapped";
   }
   return "?";
 }
 // "dead end", "blocked site", "trapped site" (text reports).
 constexpr std::string_view describe(Property p) {
   switch (p) {
-    case Property::DeadEnd: return "dead end";
-    case Property::Blocked: return "blocked site";
-    case Property::Trapped: return "trapped site";
+    case Property::DeadEnd:
+      return "dead end";
+    case Property::Blocked:
+      return "blocked site";
+    case Property::Trapped:
+      return "trapped site";
   }
   return "?";
 }

@@ -18,18 +18,22 @@ enum class Limit { None, States, Memory, Time };
 // "max-states", "max-memory", "time-limit" (the option that was hit); "" for None.
 constexpr std::string_view toString(Limit l) {
   switch (l) {
-    case Limit::None: return "";
-    case Limit::States: return "max-states";
-    case Limit::Memory: return "max-memory";
-    case Limit::Time: return "time-limit";
+    case Limit::None:
+      return "";
+    case Limit::States:
+      return "max-states";
+    case Limit::Memory:
+      return "max-memory";
+    case Limit::Time:
+      return "time-limit";
   }
   return "?";
 }
 
 struct SearchProgress {
-  std::size_t layer = 0;        // the layer being expanded
-  std::uint64_t states = 0;     // distinct projections in the layers completed so far
-  double seconds = 0;           // since the search started
+  std::size_t layer = 0;     // the layer being expanded
+  std::uint64_t states = 0;  // distinct projections in the layers completed so far
+  double seconds = 0;        // since the search started
   std::uint64_t memoryBytes = 0;
 };
 
@@ -46,6 +50,9 @@ struct SearchOptions {
   std::function<void(const SearchProgress&)> progress;
   double progressDelay = 1.0;
   double progressInterval = 0.5;
+  // Successor bytes written before they are merged into the next layer mid-expansion; 0 means
+  // twice the layer being expanded, at least 32 MB. (Tests set it tiny to exercise merging.)
+  std::uint64_t successorBudgetBytes = 0;
   // Memory to draw from; the search makes its own when null. Passing one pool to successive
   // searches (--all-markers) reuses pages already touched.
   BlockPool* pool = nullptr;
@@ -54,9 +61,9 @@ struct SearchOptions {
 // Counts and verdict material of one search; keys of the counterexample path come separately,
 // typed by the model.
 struct SearchStats {
-  std::uint64_t states = 0;          // distinct projections (P) in the layers checked
-  std::uint64_t protocolStates = 0;  // distinct keys in the layers checked
-  std::uint64_t transitions = 0;     // outgoing transitions of the states checked
+  std::uint64_t states = 0;                   // distinct projections (P) in the layers checked
+  std::uint64_t protocolStates = 0;           // distinct keys in the layers checked
+  std::uint64_t transitions = 0;              // outgoing transitions of the states checked
   std::array<std::uint64_t, 3> violations{};  // states violating each Property, by index
   std::vector<std::uint64_t> layerStates;     // distinct projections per layer checked
   std::size_t layers = 0;                     // layers checked completely
@@ -65,6 +72,8 @@ struct SearchStats {
   std::uint8_t counterexampleViolations = 0;  // violation mask of the counterexample state
   std::size_t counterexampleLayer = 0;
   std::uint64_t peakMemoryBytes = 0;
+  // Bytes of the compressed earlier layers kept for counterexamples (their share of the memory).
+  std::uint64_t storedLayerBytes = 0;
   double seconds = 0;
 };
 

@@ -29,10 +29,14 @@ class MaskRuleSet : public RuleSet {
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const final {
     if (p.words.size() == masks_.words()) {
       switch (masks_.words()) {
-        case 1: return run<1>(p, out);
-        case 2: return run<2>(p, out);
-        case 4: return run<4>(p, out);
-        case 8: return run<8>(p, out);
+        case 1:
+          return run<1>(p, out);
+        case 2:
+          return run<2>(p, out);
+        case 4:
+          return run<4>(p, out);
+        case 8:
+          return run<8>(p, out);
       }
     }
     // Any other width (a caller using wordsFor(n) words): widen, compute, narrow.
@@ -41,8 +45,7 @@ class MaskRuleSet : public RuleSet {
     for (std::size_t i = 0; i < out.words.size(); ++i) out.words[i] = i < kMaxWords ? r.w[i] : 0;
   }
 
-  std::string refusal(CellSetView p, std::span<const std::uint8_t>,
-                      std::size_t site) const final {
+  std::string refusal(CellSetView p, std::span<const std::uint8_t>, std::size_t site) const final {
     const CellBits<kMaxWords> wide = widen(p);
     CellBits<kMaxWords> one;
     one.set(site);
@@ -68,8 +71,8 @@ class MaskRuleSet : public RuleSet {
       const int ib = design_.indexOf(geometry::neighbour(c, b));
       if (ia >= 0 && ib >= 0 && p.test(static_cast<std::size_t>(ia)) &&
           p.test(static_cast<std::size_t>(ib)))
-        return cellName(site) + " is blocked: " + cellName(static_cast<std::size_t>(ia)) +
-               " and " + cellName(static_cast<std::size_t>(ib)) +
+        return cellName(site) + " is blocked: " + cellName(static_cast<std::size_t>(ia)) + " and " +
+               cellName(static_cast<std::size_t>(ib)) +
                " hold blocks on opposite sides of it (Fig. 2A)";
     }
     return {};

@@ -22,8 +22,7 @@ class Physical final : public MaskRuleSet<Physical> {
 }  // namespace
 
 RuleSetInfo physicalRuleSet() {
-  return {"physical",
-          "adjacent and not between two blocks on opposite sides",
+  return {"physical", "adjacent and not between two blocks on opposite sides",
           "Section III, the physical constraint of Fig. 2A",
           [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
             return std::make_unique<Physical>(design);

@@ -32,14 +32,15 @@ class Row final : public MaskRuleSet<Row> {
       const int i = design().indexOf(n);
       return i >= 0 && p.test(static_cast<std::size_t>(i));
     };
-    const bool horizontal = has(neighbour(c, Direction::East)) || has(neighbour(c, Direction::West));
-    const bool vertical = has(neighbour(c, Direction::North)) || has(neighbour(c, Direction::South));
+    const bool horizontal =
+        has(neighbour(c, Direction::East)) || has(neighbour(c, Direction::West));
+    const bool vertical =
+        has(neighbour(c, Direction::North)) || has(neighbour(c, Direction::South));
     // The refusing neighbour and the line (row or column) it protects.
     const bool rowCase = vertical && !horizontal;
-    const Direction face = rowCase ? (has(neighbour(c, Direction::North)) ? Direction::North
-                                                                           : Direction::South)
-                                   : (has(neighbour(c, Direction::East)) ? Direction::East
-                                                                          : Direction::West);
+    const Direction face =
+        rowCase ? (has(neighbour(c, Direction::North)) ? Direction::North : Direction::South)
+                : (has(neighbour(c, Direction::East)) ? Direction::East : Direction::West);
     const CellSetView line = rowCase ? masks().rowOf(site) : masks().columnOf(site);
     // The block of that line nearest to the site names the separation.
     std::size_t nearest = site;
@@ -52,16 +53,15 @@ class Row final : public MaskRuleSet<Row> {
     }
     if (best < 0) return {};  // not refused by this rule (cannot happen for a refused site)
     const Cell n = neighbour(c, face);
-    const std::string sides = rowCase ? geometry::toString(neighbour(c, Direction::West)) +
-                                            " nor " +
-                                            geometry::toString(neighbour(c, Direction::East))
-                                      : geometry::toString(neighbour(c, Direction::South)) +
-                                            " nor " +
-                                            geometry::toString(neighbour(c, Direction::North));
-    return "the block at " + geometry::toString(n) + " (" +
-           std::string(geometry::toString(face)) + " of " + geometry::toString(c) +
-           ") disagrees: the " + (rowCase ? "row" : "column") + " of " + geometry::toString(c) +
-           " already holds a block at " + cellName(nearest) + " and neither " + sides +
+    const std::string sides = rowCase
+                                  ? geometry::toString(neighbour(c, Direction::West)) + " nor " +
+                                        geometry::toString(neighbour(c, Direction::East))
+                                  : geometry::toString(neighbour(c, Direction::South)) + " nor " +
+                                        geometry::toString(neighbour(c, Direction::North));
+    return "the block at " + geometry::toString(n) + " (" + std::string(geometry::toString(face)) +
+           " of " + geometry::toString(c) + ") disagrees: the " + (rowCase ? "row" : "column") +
+           " of " + geometry::toString(c) + " already holds a block at " + cellName(nearest) +
+           " and neither " + sides +
            " holds one, so the new block would be separated from it (Fig. 2B)";
   }
 };
@@ -69,8 +69,7 @@ class Row final : public MaskRuleSet<Row> {
 }  // namespace
 
 RuleSetInfo rowRuleSet() {
-  return {"row",
-          "physical, and no second separated block in a row or column (whole-row knowledge)",
+  return {"row", "physical, and no second separated block in a row or column (whole-row knowledge)",
           "Section IV, the gap rule of Fig. 2B as Alg 2 states it (criteria 1 and 2)",
           [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
             return std::make_unique<Row>(design);

@@ -8,6 +8,7 @@
 #include "verifier/rules/Adjacent.h"
 #include "verifier/rules/Alg1.h"
 #include "verifier/rules/Alg2.h"
+#include "verifier/rules/Alg2Fixed.h"
 #include "verifier/rules/Physical.h"
 #include "verifier/rules/Row.h"
 
@@ -15,7 +16,8 @@ namespace cairn::verifier {
 
 const std::vector<RuleSetInfo>& ruleSets() {
   static const std::vector<RuleSetInfo> all = {
-      adjacentRuleSet(), physicalRuleSet(), rowRuleSet(), alg2RuleSet(), alg1RuleSet(),
+      adjacentRuleSet(), physicalRuleSet(), rowRuleSet(), alg2RuleSet(), alg2FixedRuleSet(),
+      alg1RuleSet(),
   };
   return all;
 }
@@ -31,8 +33,8 @@ const RuleSetInfo& ruleSetNamed(std::string_view name) {
   if (const RuleSetInfo* r = findRuleSet(name)) return *r;
   std::string known;
   for (const RuleSetInfo& r : ruleSets()) known += (known.empty() ? "" : ", ") + r.name;
-  throw std::invalid_argument("unknown rule set '" + std::string(name) + "'; the rule sets are: " +
-                              known);
+  throw std::invalid_argument("unknown rule set '" + std::string(name) +
+                              "'; the rule sets are: " + known);
 }
 
 }  // namespace cairn::verifier
