@@ -1,5 +1,6 @@
 #include "reports/VerifyReport.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -164,6 +165,15 @@ std::string verdictWords(const Verification& v) {
   return "?";
 }
 
+// The command that replays a counterexample; `marker` is the --marker option ("" for none).
+std::string replayHint(const std::string& file, const Verification& v, const std::string& marker) {
+  std::string trace;
+  for (Cell c : v.counterexample->trace)
+    trace += (trace.empty() ? "" : " ") + std::to_string(c.x) + "," + std::to_string(c.y);
+  return "replay it: cairn replay " + file + " --rules " + v.rules + marker + " --trace \"" +
+         trace + "\"\n";
+}
+
 std::string counterexampleText(const geometry::ShapeMap& design, const Verification& v) {
   const auto& cx = *v.counterexample;
   std::ostringstream out;
@@ -212,7 +222,7 @@ std::string verificationText(const std::string& file, const geometry::ShapeMap& 
   out << v.rules << " on " << file << " (" << plural(design.size(), "cell", "cells")
       << ", marker (0, 0)): " << verdictWords(v) << "\n"
       << summaryLine(v, exploreAll);
-  if (v.counterexample) out << counterexampleText(design, v);
+  if (v.counterexample) out << counterexampleText(design, v) << replayHint(file, v, "");
   return out.str();
 }
 
@@ -321,7 +331,9 @@ std::string allMarkersText(const std::string& file, const std::string& rules,
     if (!r.result || !r.result->counterexample) continue;
     out << "first failing marker " << toString(r.marker)
         << " (coordinates below are relative to it):\n"
-        << summaryLine(*r.result, exploreAll) << counterexampleText(r.design, *r.result);
+        << summaryLine(*r.result, exploreAll) << counterexampleText(r.design, *r.result)
+        << replayHint(file, *r.result,
+                      " --marker " + std::to_string(r.marker.x) + "," + std::to_string(r.marker.y));
     break;
   }
   return out.str();
@@ -387,7 +399,10 @@ std::string replayText(const std::string& file, const std::string& rules,
     out << "\n";
     if (draw) out << drawStructure(design, trace, {}, '+');
   }
-  if (draw && applied > 0) out << kStructureLegend << "\n";
+  // A refused step already printed the legend (with '?') under its picture.
+  const bool refused =
+      std::any_of(r.steps.begin(), r.steps.end(), [](const auto& s) { return !s.allowed; });
+  if (draw && applied > 0 && !refused) out << kStructureLegend << "\n";
   out << "final partial structure: " << plural(r.structure.size(), "block", "blocks") << " of "
       << design.size() << (r.complete ? " (complete)" : "") << "\n";
   for (const auto& v : r.violations) out << violationSentence(v) << ".\n";
