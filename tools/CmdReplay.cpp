@@ -43,14 +43,7 @@ int runReplay(const ReplayOptions& o) {
                        "--marker " + geometry::toString(*cell) + " is not a cell of the design");
     design = design.withMarkerAt(*cell);
   }
-  const verifier::RuleSetInfo* info = nullptr;
-  try {
-    info = &verifier::ruleSetNamed(o.rules);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--rules", 0, 0, e.what());
-  }
-  if (!o.variant.empty() && info->name != "alg1")
-    throw InputError("--variant", 0, 0, "applies to --rules alg1 only, not to " + info->name);
+  const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
   std::vector<geometry::Cell> trace;
   try {
     std::string joined;
@@ -59,14 +52,7 @@ int runReplay(const ReplayOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError("--trace", 0, 0, e.what());
   }
-  std::unique_ptr<verifier::RuleSet> rules;
-  try {
-    rules = info->make(design, o.variant);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(o.file, 0, 0, "rule set " + info->name + ": " + e.what());
-  } catch (const std::length_error& e) {
-    throw InputError(o.file, 0, 0, e.what());
-  }
+  const std::unique_ptr<verifier::RuleSet> rules = makeRuleSet(info, design, o.file, o.variant);
   verifier::ReplayResult r;
   try {
     r = verifier::replay(design, *rules, trace);
@@ -76,11 +62,11 @@ int runReplay(const ReplayOptions& o) {
     throw InputError(o.file, 0, 0, e.what());
   }
   if (o.json) {
-    nlohmann::json doc = reports::replayJson(info->name, r);
+    nlohmann::json doc = reports::replayJson(info.name, r);
     doc["file"] = o.file;
     printJson(doc);
   } else {
-    std::cout << reports::replayText(o.file, info->name, design, r) << std::flush;
+    std::cout << reports::replayText(o.file, info.name, design, r) << std::flush;
   }
   return r.refused || !r.violations.empty() ? kFails : kHolds;
 }

@@ -36,13 +36,7 @@ int runReport(const ReportOptions& o) {
   const geometry::ShapeMap design = loadShape(o.file);
   std::vector<std::unique_ptr<verifier::RuleSet>> ruleSets;
   for (const auto& name : o.rules) {
-    const verifier::RuleSetInfo* info = verifier::findRuleSet(name);
-    if (!info) throw InputError("--rules", 0, 0, "unknown rule set '" + name + "'; see `cairn rules`");
-    try {
-      ruleSets.push_back(info->make(design, ""));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(o.file, 0, 0, "rule set " + name + ": " + e.what());
-    }
+    ruleSets.push_back(makeRuleSet(ruleSetByName(name, ""), design, o.file, ""));
   }
 
   reports::DesignReport report;

@@ -19,6 +19,33 @@ geometry::ShapeMap loadShape(const std::string& path) {
   }
 }
 
+const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant) {
+  const verifier::RuleSetInfo* info = nullptr;
+  try {
+    info = &verifier::ruleSetNamed(name);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--rules", 0, 0, e.what());
+  }
+  if (!variant.empty() && info->name != "alg1")
+    throw InputError("--variant", 0, 0, "applies to --rules alg1 only, not to " + info->name);
+  if (!variant.empty() && variant != "1A" && variant != "1B" && variant != "1C")
+    throw InputError("--variant", 0, 0, "expected 1A, 1B or 1C, not '" + variant + "'");
+  return *info;
+}
+
+std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,
+                                               const geometry::ShapeMap& design,
+                                               const std::string& file,
+                                               const std::string& variant) {
+  try {
+    return info.make(design, variant);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, 0, 0, "rule set " + info.name + ": " + e.what());
+  } catch (const std::length_error& e) {
+    throw InputError(file, 0, 0, e.what());
+  }
+}
+
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {

@@ -4,12 +4,25 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <memory>
+
 #include "geometry/ShapeMap.h"
+#include "verifier/RuleSet.h"
 
 namespace cairn::tools {
 
 // readShapeFile, with the ShapeMap size limit reported as an InputError of that file.
 geometry::ShapeMap loadShape(const std::string& path);
+
+// The rule set named by --rules, with --variant checked against it (alg1 only: 1A, 1B, 1C);
+// unknown names and misplaced variants are InputErrors listing what is known.
+const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant);
+
+// Builds `info` for `design`; a design the rule set cannot take (e.g. 1A without marker-edge, or
+// too large) is an InputError of `file`.
+std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,
+                                               const geometry::ShapeMap& design,
+                                               const std::string& file, const std::string& variant);
 
 // Writes `text` to a temporary file beside `path` and renames it into place, so no reader ever
 // sees a half-written file. Throws InputError when it cannot.
