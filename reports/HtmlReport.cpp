@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "reports/SvgGrid.h"
+#include "reports/ValidationReport.h"
 
 namespace cairn::reports {
 namespace {
@@ -31,10 +32,10 @@ std::string designSvg(const geometry::ShapeMap& design, const geometry::Validati
   const geometry::Box box = grown(design.bounds());
   SvgGrid g(box, cellSizeFor(box));
   for (auto c : design.cells()) g.paint(c, c == geometry::Cell{0, 0} ? CellPaint::Marker : CellPaint::Block);
-  int letter = 0;
+  std::size_t letter = 0;
   for (const auto* list : {&v.problems, &v.warnings})
     for (const auto& p : *list) {
-      const std::string l(1, letter < 26 ? static_cast<char>('a' + letter) : '*');
+      const std::string l(1, problemLetter(letter));
       for (auto c : p.cells) {
         g.paint(c, list == &v.problems ? CellPaint::Problem : CellPaint::Highlight);
         g.label(c, l);
@@ -110,11 +111,11 @@ std::string renderHtml(const DesignReport& r) {
   h << designSvg(d, v);
   if (!v.problems.empty() || !v.warnings.empty()) {
     h << "<table><tr><th></th><th>kind</th><th>cells</th><th>what to do</th></tr>\n";
-    int letter = 0;
+    std::size_t letter = 0;
     for (const auto* list : {&v.problems, &v.warnings})
       for (const auto& p : *list)
         h << "<tr class=\"" << (list == &v.problems ? "bad" : "warn") << "\"><td>"
-          << static_cast<char>(letter < 26 ? 'a' + letter++ : '*') << "</td><td>" << p.kind
+          << problemLetter(letter++) << "</td><td>" << p.kind
           << "</td><td>" << p.cells.size() << "</td><td>" << xmlEscape(p.message) << "</td></tr>\n";
     h << "</table>\n";
   }

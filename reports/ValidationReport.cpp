@@ -31,9 +31,9 @@ std::string formatWidth(double w) {
   return buf;
 }
 
-char letterFor(std::size_t i) { return i < 26 ? static_cast<char>('a' + i) : '*'; }
-
 }  // namespace
+
+char problemLetter(std::size_t i) { return i < 26 ? static_cast<char>('a' + i) : '*'; }
 
 nlohmann::json validationJson(const std::string& file, const geometry::ShapeMap& shape,
                               const geometry::ValidationReport& report) {
@@ -64,7 +64,7 @@ std::string validationText(const std::string& file, const geometry::ShapeMap& sh
   std::size_t letter = 0;
   for (const auto* list : {&report.problems, &report.warnings})
     for (const auto& p : *list) {
-      for (auto c : p.cells) marks.emplace(c, letterFor(letter));
+      for (auto c : p.cells) marks.emplace(c, problemLetter(letter));
       ++letter;
     }
 
@@ -86,7 +86,7 @@ std::string validationText(const std::string& file, const geometry::ShapeMap& sh
     if (list->empty()) continue;
     out << (list == &report.problems ? "problems:\n" : "warnings:\n");
     for (const auto& p : *list)
-      out << "  " << letterFor(letter++) << ") " << p.kind << ": " << p.message << "\n";
+      out << "  " << problemLetter(letter++) << ") " << p.kind << ": " << p.message << "\n";
   }
   return out.str();
 }

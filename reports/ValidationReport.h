@@ -14,6 +14,10 @@ namespace cairn::reports {
 nlohmann::json validationJson(const std::string& file, const geometry::ShapeMap& shape,
                               const geometry::ValidationReport& report);
 
+// The letter that marks the i-th problem (warnings continue after the problems) in pictures and
+// lists: a, b, ..., z, then '*'. Text and HTML reports share it so their letters agree.
+char problemLetter(std::size_t i);
+
 // A summary line, the design drawn as a grid with each problem's cells marked by its letter, then
 // the problems and warnings. Designs too large to draw (over kMaxDrawnWidth x kMaxDrawnHeight)
 // are summarised without the picture.
