@@ -6,5 +6,5 @@ target_include_directories(cairn_planner PUBLIC ${PROJECT_SOURCE_DIR})
 # Debian's omplConfig.cmake defines variables, not an imported target.
 target_include_directories(cairn_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn_planner
-  PUBLIC cairn_geometry Eigen3::Eigen
+  PUBLIC cairn_geometry cairn_verifier Eigen3::Eigen
   PRIVATE ${OMPL_LIBRARIES} nlohmann_json::nlohmann_json Boost::boost)

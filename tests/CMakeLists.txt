@@ -8,7 +8,7 @@ foreach(src ${CAIRN_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:cairn_catch_main>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_reports
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_planner cairn_reports
                         nlohmann_json::nlohmann_json Threads::Threads)
   # Tests find the binary and the shape library through these, never through the working dir.
   target_compile_definitions(${name} PRIVATE
@@ -18,6 +18,3 @@ foreach(src ${CAIRN_TESTS})
   add_dependencies(${name} cairn)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()
-if(TARGET test_drop_planning)
-  target_link_libraries(test_drop_planning PRIVATE cairn_planner)
-endif()

@@ -1,0 +1,66 @@
+#pragma once
+// The multi-robot simulator (issue 4): the robot step machines of planner/ driven by a seeded
+// random scheduler. Contract shared by `cairn simulate`, `cairn fig7` and bench/bench_simulate.
+// (The definitions of the step machines and of every counter are in planner/README.md.)
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "geometry/Algorithm.h"
+#include "geometry/ShapeMap.h"
+#include "planner/SwarmView.h"
+
+namespace cairn::planner {
+
+// SPEC §5: collision handling is explicit and selectable; reports name it (toString below).
+struct CollisionSemantics {
+  bool shareSites = true;    // robots may stand on one site (pass each other); else one waits
+  bool dropOnRobot = false;  // a block may be dropped on a site another robot stands on
+};
+// e.g. "share-sites, no-drop-on-robot"
+std::string toString(const CollisionSemantics& c);
+
+struct FaultOptions {
+  double miscountRate = 0;  // per perimeter step: the robot miscounts a block or a turn
+  double dropRate = 0;      // per attachment: the attachment fails (the block is kept)
+  int robotLoss = 0;        // robots removed during the run
+  // The tick at which they are removed; 0: when half of the design's blocks are attached.
+  std::uint64_t robotLossTick = 0;
+};
+
+struct SimulationOptions {
+  geometry::Algorithm algorithm = geometry::Algorithm::A1A;
+  int robots = 10;
+  std::uint64_t seed = 1;
+  CollisionSemantics collisions;
+  FaultOptions faults;
+  std::uint64_t maxTicks = 0;  // 0: a bound derived from the design (planner/README.md)
+  // Called with the state every snapshotEvery ticks (and at the end) when set and nonzero.
+  std::function<void(const SwarmView&)> snapshot;
+  std::uint64_t snapshotEvery = 0;
+};
+
+struct RunResult {
+  std::uint64_t seed = 0;
+  std::uint64_t steps = 0;     // perimeter steps of all robots (moves, not attachments)
+  std::uint64_t maxSites = 0;  // max over ticks of the sites where attachment is permitted
+  std::uint64_t blocksAttached = 0;
+  std::uint64_t messages = 0;  // inter-block messages (Alg 2)
+  std::uint64_t lostRobots = 0;  // 1B
+  std::uint64_t ticks = 0;
+  bool complete = false;  // the final structure equals the design
+  std::uint64_t misplaced = 0;  // blocks attached outside the design (faults)
+  std::uint64_t missing = 0;    // design sites left empty at the end
+  std::uint64_t failedAttachments = 0;  // --drop-rate
+  std::uint64_t corrections = 0;        // position estimates corrected from labels/blocks
+  std::uint64_t removedRobots = 0;      // --robot-loss
+  std::string endReason;  // "complete", or why the run stopped (tick limit, no robot left, ...)
+};
+
+// One run. Deterministic for (design, options): the same seed gives the same result.
+// \pre the design is valid for options.algorithm (the caller validates it)
+RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions& options);
+
+}  // namespace cairn::planner
