@@ -36,6 +36,8 @@ struct SimulationOptions {
   std::uint64_t seed = 1;
   CollisionSemantics collisions;
   FaultOptions faults;
+  bool alg2Literal = false;    // Alg 2: the literal protocol `alg2` instead of `alg2-fixed`
+  int travelTicks = 1;         // ticks from leaving the structure (or the start) to arriving
   std::uint64_t maxTicks = 0;  // 0: a bound derived from the design (planner/README.md)
   // Called with the state every snapshotEvery ticks (and at the end) when set and nonzero.
   std::function<void(const SwarmView&)> snapshot;
@@ -47,20 +49,32 @@ struct RunResult {
   std::uint64_t steps = 0;     // perimeter steps of all robots (moves, not attachments)
   std::uint64_t maxSites = 0;  // max over ticks of the sites where attachment is permitted
   std::uint64_t blocksAttached = 0;
-  std::uint64_t messages = 0;  // inter-block messages (Alg 2)
+  std::uint64_t messages = 0;    // inter-block messages (Alg 2)
   std::uint64_t lostRobots = 0;  // 1B
   std::uint64_t ticks = 0;
-  bool complete = false;  // the final structure equals the design
-  std::uint64_t misplaced = 0;  // blocks attached outside the design (faults)
-  std::uint64_t missing = 0;    // design sites left empty at the end
+  bool complete = false;                // the final structure equals the design
+  std::uint64_t misplaced = 0;          // blocks attached outside the design (faults)
+  std::uint64_t missing = 0;            // design sites left empty at the end
   std::uint64_t failedAttachments = 0;  // --drop-rate
   std::uint64_t corrections = 0;        // position estimates corrected from labels/blocks
   std::uint64_t removedRobots = 0;      // --robot-loss
+  std::uint64_t lockConflicts = 0;      // Alg 2: row-lock requests refused by the id rule
+  // Robots that backed off to the cache: a block was dropped on them (drop-on-robot), or they
+  // shared a site they all wanted and a lower id took it.
+  std::uint64_t displacedRobots = 0;
   std::string endReason;  // "complete", or why the run stopped (tick limit, no robot left, ...)
 };
 
+// Whether any fault is switched on (a run without faults must end with the design).
+bool anyFaults(const FaultOptions& f);
+
+// The tick limit used when SimulationOptions::maxTicks is 0 (planner/README.md derives it).
+std::uint64_t defaultMaxTicks(const geometry::ShapeMap& design, int travelTicks);
+
 // One run. Deterministic for (design, options): the same seed gives the same result.
 // \pre the design is valid for options.algorithm (the caller validates it)
+// Throws std::logic_error("seed S: ...") when a run without faults ends with a structure other
+// than the design for a reason the semantics do not explain (planner/README.md): a bug.
 RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions& options);
 
 }  // namespace cairn::planner

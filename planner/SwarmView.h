@@ -29,7 +29,8 @@ struct SwarmView {
   // Alg 2 only: faces[i] holds the face states of blocks[i] in the order east, north, west,
   // south, as verifier::FaceState values (0 closed, 1 open, 2 corner, 3 done). Empty otherwise.
   std::vector<std::array<std::uint8_t, 4>> faces;
-  std::string caption;  // e.g. "1A, tick 120, 37 of 100 blocks"
+  std::string caption;     // e.g. "1A, tick 120, 37 of 100 blocks"
+  std::uint64_t tick = 0;  // the simulator's tick (0: before the first)
 };
 
 }  // namespace cairn::planner

@@ -184,6 +184,20 @@ std::unique_ptr<RuleSet> makeAlg2(const geometry::ShapeMap& design, Alg2Variant 
   return std::make_unique<Alg2Protocol>(design, variant);
 }
 
+std::vector<std::size_t> rowLockPath(const geometry::ShapeMap& design, CellSetView p,
+                                     std::size_t asker, Direction face) {
+  const auto indexAt = [&](std::size_t cell, Direction d) {
+    return design.indexOf(geometry::neighbour(design.cells()[cell], d));
+  };
+  std::vector<std::size_t> path{asker};
+  for (Direction along : {geometry::leftOf(face), geometry::rightOf(face)})
+    for (int q = indexAt(asker, along); q >= 0 && p.test(static_cast<std::size_t>(q)) &&
+                                        indexAt(static_cast<std::size_t>(q), face) >= 0;
+         q = indexAt(static_cast<std::size_t>(q), along))
+      path.push_back(static_cast<std::size_t>(q));
+  return path;
+}
+
 RuleSetInfo alg2RuleSet() {
   return {"alg2",
           "the communicating-block protocol read literally: face states open/closed/corner/done, "

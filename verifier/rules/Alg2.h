@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "geometry/Cell.h"
 #include "verifier/RuleSet.h"
@@ -53,5 +54,15 @@ RuleSetInfo alg2RuleSet();
 
 // Builds either variant for a design (what alg2RuleSet().make and alg2FixedRuleSet().make call).
 std::unique_ptr<RuleSet> makeAlg2(const geometry::ShapeMap& design, Alg2Variant variant);
+
+// The blocks a row-lock message from `asker` travels through when a robot asks to attach at its
+// `face` (the walk of attach()'s step 1): from `asker` along its line in both directions
+// (perpendicular to `face`), while the next cell is a block of P and the site beyond its `face` is
+// a design cell. `asker` first, then the blocks on its left side (leftOf(face)) nearest first,
+// then those on its right side. Each hop between consecutive blocks is one inter-block message.
+// (Added for the multi-robot simulator, which counts the messages and detects two requests
+// locking the same run.) \pre asker is a block of P
+std::vector<std::size_t> rowLockPath(const geometry::ShapeMap& design, CellSetView p,
+                                     std::size_t asker, geometry::Direction face);
 
 }  // namespace cairn::verifier

@@ -1,0 +1,169 @@
+#pragma once
+// The robots and blocks of the paper's four algorithms as step machines (issue 4, item 1): the one
+// definition that the simulator (planner/Simulator.h, a seeded random scheduler with faults) and
+// the robot-level exhaustive verifier (every interleaving) both drive. The semantics, every
+// choice the paper leaves open and every counter are written down in planner/README.md,
+// "Robots and the simulator".
+//
+// A robot cycles Away (at the cache / travelling) -> Locating (establishing position, Alg 1's
+// Establish-Position) -> Seeking (Alg 1 lines 5-13 through verifier::alg1Step, or Alg 2's asking)
+// -> attaches -> Away. One step of a robot at the structure is exactly one perimeter move
+// (geometry::PerimeterMove), one attachment, or one protocol action that moves nothing (Alg 2's
+// row-lock request; a failed attachment; giving up as lost). The arrival of an Away robot at a
+// perimeter pose of the current outer contour is one step too, with one choice per pose.
+//
+// Thread safety: a Swarm is immutable after construction; every const member function may be
+// called concurrently (the exhaustive verifier calls successors() from several threads).
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/Algorithm.h"
+#include "geometry/Cell.h"
+#include "geometry/Perimeter.h"
+#include "geometry/ShapeMap.h"
+#include "planner/Simulator.h"
+#include "planner/SwarmView.h"
+#include "verifier/PartialStructure.h"
+#include "verifier/RuleSet.h"
+
+namespace cairn::planner {
+
+enum class RobotPhase : std::uint8_t {
+  Away,      // at the cache or travelling; holds a block
+  Locating,  // at the structure, establishing its position (1A, 1B)
+  Seeking,   // at the structure, knows (or, for 2, needs not know) its position; looks for a site
+  Lost,      // 1B: a full tour passed no known label; stops contributing for good
+  Removed,   // taken out by the robot-loss fault
+};
+
+std::string_view toString(RobotPhase p);
+
+// One robot, in a few bytes (the exhaustive verifier stores millions of states).
+struct RobotState {
+  RobotPhase phase = RobotPhase::Away;
+  geometry::Direction heading = geometry::Direction::East;  // true heading
+  bool seenRowStart = false;                                // Alg 1 line 5/13
+  bool requesting = false;    // Alg 2: a row-lock request is out for this robot's site
+  std::int16_t x = 0, y = 0;  // true site, marker-relative (meaningful at the structure)
+  // Believed position minus true position (the believed heading is the true one: see README).
+  // Always 0 without miscount faults.
+  std::int16_t dx = 0, dy = 0;
+  // Away: ticks left before arriving (simulator only; the exhaustive successors ignore it).
+  // Locating: moves taken since arriving (1B's lost detection).
+  std::uint32_t counter = 0;
+
+  geometry::Pose pose() const { return {{x, y}, heading}; }
+  bool atStructure() const { return phase == RobotPhase::Locating || phase == RobotPhase::Seeking; }
+  friend bool operator==(const RobotState&, const RobotState&) = default;
+};
+
+struct SwarmOptions {
+  CollisionSemantics collisions;
+  bool alg2Literal = false;  // Alg 2: the literal protocol (`alg2`) instead of `alg2-fixed`
+  int travelTicks = 1;       // simulator: ticks from leaving the structure to arriving again
+};
+
+// What the simulator counts; the exhaustive verifier passes nullptr (counters are not state).
+struct SwarmCounters {
+  std::uint64_t steps = 0;  // perimeter moves
+  std::uint64_t blocksAttached = 0;
+  std::uint64_t messages = 0;  // inter-block messages, one per block-to-block hop (Alg 2)
+  std::uint64_t lostRobots = 0;
+  std::uint64_t misplaced = 0;  // blocks attached where the design wants none (faults)
+  std::uint64_t failedAttachments = 0;
+  std::uint64_t corrections = 0;      // a believed position corrected from a label or block
+  std::uint64_t lockConflicts = 0;    // Alg 2: requests refused because another won the row
+  // Robots that backed off to the cache: a block was dropped on them (drop-on-robot), or they
+  // shared a site they all wanted and a lower id took it.
+  std::uint64_t displacedRobots = 0;
+};
+
+class Swarm {
+ public:
+  // \pre design is valid for `algorithm` (geometry::validate); for 1A it has a marker-edge
+  // facing out of the design. Throws std::invalid_argument otherwise (as the alg1 rule set does).
+  Swarm(const geometry::ShapeMap& design, geometry::Algorithm algorithm, int robots,
+        SwarmOptions options = {});
+  ~Swarm();
+  Swarm(Swarm&&) noexcept;
+
+  // The whole world: attached blocks, Alg 2's face states, every robot, 1B's label maps.
+  struct State {
+    std::vector<verifier::Word> structure;  // attached design cells, bit i = design.cells()[i]
+    std::vector<geometry::Cell> misplaced;  // attached blocks outside the design, sorted
+    std::vector<std::uint8_t> faces;        // Alg 2: verifier::faceState layout; else empty
+    std::vector<RobotState> robots;
+    // 1B: per robot, two bit sets of wordsFor(cells) words each: the label map (blocks whose
+    // position it knows) then the temporary map of the current Locating walk. Else empty.
+    std::vector<verifier::Word> labels;
+    friend bool operator==(const State&, const State&) = default;
+  };
+
+  // Every robot Away at the cache holding a block (counter = travelTicks), only the marker
+  // attached; 1B label maps hold the marker.
+  State initial() const;
+
+  // Canonical bytes: equal states <=> equal bytes. Appends to `out`.
+  void encode(const State& s, std::vector<std::uint8_t>& out) const;
+
+  std::size_t robots() const { return robots_; }
+  geometry::Algorithm algorithm() const { return algorithm_; }
+  const geometry::ShapeMap& design() const { return design_; }
+  const SwarmOptions& options() const { return options_; }
+
+  // Every possible result of ONE step of robot r, one entry per nondeterministic choice (only
+  // an arrival has several: one per eligible pose of the outer contour, in contour order from
+  // the pose below the south-westmost block). Empty when r cannot act: waiting (behind a robot,
+  // or to drop on a site another robot stands on), lost, removed, no eligible arrival pose, or
+  // the structure is complete. No faults. Labels name the robot and the action, e.g.
+  // "robot 1 arrives at (2, 0) facing north", "robot 0 attaches at (1, 0)".
+  struct Successor {
+    State state;
+    std::string label;
+  };
+  void successors(const State& s, std::size_t r, std::vector<Successor>& out,
+                  bool withLabels = true) const;
+
+  // --- the single step, shared by successors() and the simulator ---
+  struct Choice {
+    std::size_t arrival = 0;  // index into arrivalPoses() (Away robots)
+    int slip = 0;             // miscount on this move: -1 or +1 block along the heading, or 0
+    bool dropFails = false;   // this attachment fails (the robot keeps its block)
+  };
+  // The poses an Away robot may arrive at now (eligible under the collision semantics).
+  std::vector<geometry::Pose> arrivalPoses(const State& s) const;
+  // Applies one step of robot r with `choice`. Returns false (and leaves `s` unchanged) when r
+  // cannot act. `label` and `counters` may be null.
+  bool step(State& s, std::size_t r, const Choice& choice, SwarmCounters* counters,
+            std::string* label) const;
+
+  bool complete(const State& s) const;       // structure == design (and nothing misplaced)
+  std::size_t blocks(const State& s) const;  // attached blocks, the marker and misplaced included
+  std::vector<geometry::Cell> structure(const State& s) const;  // attached blocks, sorted
+  bool occupied(const State& s, geometry::Cell c) const;
+  // The sites where attachment is permitted now, as the Fig. 7 right panel counts them
+  // (planner/README.md): 1B/1C the alg1 rule set's sites (robots starting anywhere), 1A the
+  // site of a robot entering at the marker edge plus those the Seeking robots are heading for,
+  // 2 the protocol's attachable sites.
+  std::size_t permittedSites(const State& s) const;
+  // Whether any design site can still be attached by the rule (Alg 2: some attachable site or a
+  // pending request). False means a dead end (the literal Alg 2 protocol can reach one).
+  bool anySitePermitted(const State& s) const;
+  SwarmView view(const State& s) const;
+  // "alg2-fixed" or "alg2" for Alg 2; "" otherwise.
+  std::string protocolName() const;
+
+ private:
+  struct Impl;
+  geometry::ShapeMap design_;
+  geometry::Algorithm algorithm_;
+  std::size_t robots_;
+  SwarmOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cairn::planner

@@ -1,0 +1,245 @@
+// `cairn simulate FILE --algorithm 1A|1B|1C|2 [--robots N] [--runs R] [--seed S] [--json]
+//  [--snapshots DIR] [--snapshot-every T] [--collisions share|wait] [--drop-on-robot]
+//  [--alg2-literal] [--miscount-rate p] [--drop-rate p] [--robot-loss N[@TICK]]
+//  [--max-ticks T] [--travel-ticks T]`
+//
+// Runs the multi-robot simulator (planner/Simulator.h) R times, run r with seed S + r. Exit 0
+// when every run ends with exactly the design, 1 when some run does not (the design fails
+// validation for the algorithm, or a run is incomplete: each run says why) or a run without
+// faults ends wrongly for no reason the semantics explain (an error naming the seed), 2 bad input.
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "geometry/InputError.h"
+#include "geometry/Validation.h"
+#include "planner/Simulator.h"
+#include "reports/SwarmSvg.h"
+#include "reports/ValidationReport.h"
+#include "tools/Command.h"
+#include "tools/CommandSupport.h"
+
+namespace cairn::tools {
+namespace {
+
+struct SimulateCliOptions {
+  std::string file;
+  std::string algorithm;
+  int robots = 10;
+  int runs = 1;
+  std::uint64_t seed = 1;
+  bool json = false;
+  std::string snapshots;
+  std::uint64_t snapshotEvery = 0;
+  std::string collisions = "share";
+  bool dropOnRobot = false;
+  bool alg2Literal = false;
+  double miscountRate = 0;
+  double dropRate = 0;
+  std::string robotLoss;
+  std::uint64_t maxTicks = 0;
+  int travelTicks = 1;
+};
+
+// "N" or "N@TICK".
+void parseRobotLoss(const std::string& text, planner::FaultOptions& f) {
+  if (text.empty()) return;
+  const auto at = text.find('@');
+  try {
+    std::size_t used = 0;
+    const std::string n = text.substr(0, at);
+    f.robotLoss = std::stoi(n, &used);
+    if (used != n.size() || f.robotLoss < 0) throw std::invalid_argument("n");
+    if (at != std::string::npos) {
+      const std::string t = text.substr(at + 1);
+      f.robotLossTick = std::stoull(t, &used);
+      if (used != t.size() || t.empty() || t[0] == '-') throw std::invalid_argument("t");
+    }
+  } catch (const std::logic_error&) {
+    throw InputError("--robot-loss", 0, 0,
+                     "expected N or N@TICK (non-negative integers), not '" + text + "'");
+  }
+}
+
+nlohmann::json runJson(const planner::RunResult& r) {
+  return {{"seed", r.seed},
+          {"steps", r.steps},
+          {"max_sites", r.maxSites},
+          {"complete", r.complete},
+          {"ticks", r.ticks},
+          {"blocks", r.blocksAttached},
+          {"messages", r.messages},
+          {"lost_robots", r.lostRobots},
+          {"misplaced", r.misplaced},
+          {"missing", r.missing},
+          {"failed_attachments", r.failedAttachments},
+          {"corrections", r.corrections},
+          {"lock_conflicts", r.lockConflicts},
+          {"displaced_robots", r.displacedRobots},
+          {"removed_robots", r.removedRobots},
+          {"end_reason", r.endReason}};
+}
+
+int runSimulate(const SimulateCliOptions& o) {
+  const geometry::ShapeMap design = loadShape(o.file);
+  const geometry::Algorithm algorithm = *geometry::parseAlgorithm(o.algorithm);
+  if (o.miscountRate < 0 || o.miscountRate > 1 || o.dropRate < 0 || o.dropRate > 1)
+    throw InputError("--miscount-rate/--drop-rate", 0, 0, "a probability must lie in [0, 1]");
+
+  geometry::ValidationOptions vo;
+  vo.algorithm = algorithm;
+  const geometry::ValidationReport validation = geometry::validate(design, vo);
+  if (!validation.valid) {
+    if (o.json)
+      printJson(reports::validationJson(o.file, design, validation));
+    else
+      std::cout << reports::validationText(o.file, design, validation);
+    std::cerr << "cairn simulate: " << o.file << " is not a valid design for Alg " << o.algorithm
+              << "; nothing simulated\n";
+    return kFails;
+  }
+
+  planner::SimulationOptions so;
+  so.algorithm = algorithm;
+  so.robots = o.robots;
+  so.collisions.shareSites = o.collisions == "share";
+  so.collisions.dropOnRobot = o.dropOnRobot;
+  so.alg2Literal = o.alg2Literal;
+  so.travelTicks = o.travelTicks;
+  so.faults.miscountRate = o.miscountRate;
+  so.faults.dropRate = o.dropRate;
+  parseRobotLoss(o.robotLoss, so.faults);
+  so.maxTicks = o.maxTicks;
+  if (!o.snapshots.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.snapshots, ec);
+    if (ec) throw InputError(o.snapshots, 0, 0, "cannot create the directory: " + ec.message());
+    so.snapshotEvery = o.snapshotEvery ? o.snapshotEvery : 10;
+  }
+
+  std::vector<planner::RunResult> results;
+  const auto started = std::chrono::steady_clock::now();
+  for (int i = 0; i < o.runs; ++i) {
+    so.seed = o.seed + static_cast<std::uint64_t>(i);
+    if (!o.snapshots.empty())
+      so.snapshot = [&o, i](const planner::SwarmView& v) {
+        writeFileAtomically(
+            (std::filesystem::path(o.snapshots) /
+             ("run" + std::to_string(i) + "-tick" + std::to_string(v.tick) + ".svg"))
+                .string(),
+            reports::swarmSvg(v));
+      };
+    if (std::chrono::steady_clock::now() - started > std::chrono::seconds(1))
+      std::cerr << "cairn simulate: run " << (i + 1) << " of " << o.runs << "\n";
+    try {
+      results.push_back(planner::simulateRun(design, so));
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::logic_error& e) {
+      std::cerr << "cairn simulate: error: " << e.what() << "\n";
+      if (o.json) printJson({{"error", e.what()}});
+      return kFails;
+    }
+  }
+
+  bool allComplete = true;
+  double steps = 0, sites = 0, ticks = 0, messages = 0;
+  for (const auto& r : results) {
+    allComplete = allComplete && r.complete;
+    steps += static_cast<double>(r.steps);
+    sites += static_cast<double>(r.maxSites);
+    ticks += static_cast<double>(r.ticks);
+    messages += static_cast<double>(r.messages);
+  }
+  const double n = results.empty() ? 1 : static_cast<double>(results.size());
+  const std::string collisions = planner::toString(so.collisions);
+  if (o.json) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& r : results) runs.push_back(runJson(r));
+    nlohmann::json doc{{"algorithm", o.algorithm},
+                       {"robots", o.robots},
+                       {"collisions", collisions},
+                       {"runs", runs},
+                       {"summary",
+                        {{"runs", results.size()},
+                         {"complete", allComplete},
+                         {"steps", steps / n},
+                         {"max_sites", sites / n},
+                         {"ticks", ticks / n},
+                         {"messages", messages / n}}}};
+    if (algorithm == geometry::Algorithm::A2)
+      doc["protocol"] = o.alg2Literal ? "alg2" : "alg2-fixed";
+    printJson(doc);
+  } else {
+    std::cout << o.file << ": Alg " << o.algorithm << ", " << o.robots << " robots, " << collisions;
+    if (algorithm == geometry::Algorithm::A2)
+      std::cout << ", protocol " << (o.alg2Literal ? "alg2" : "alg2-fixed");
+    std::cout << "\n\n";
+    std::cout << std::setw(8) << "seed" << std::setw(10) << "steps" << std::setw(7) << "sites"
+              << std::setw(8) << "ticks" << std::setw(7) << "blocks" << std::setw(9) << "messages"
+              << std::setw(5) << "lost" << std::setw(10) << "misplaced" << std::setw(8) << "failed"
+              << std::setw(12) << "corrections"
+              << "  end\n";
+    for (const auto& r : results)
+      std::cout << std::setw(8) << r.seed << std::setw(10) << r.steps << std::setw(7) << r.maxSites
+                << std::setw(8) << r.ticks << std::setw(7) << r.blocksAttached << std::setw(9)
+                << r.messages << std::setw(5) << r.lostRobots << std::setw(10) << r.misplaced
+                << std::setw(8) << r.failedAttachments << std::setw(12) << r.corrections << "  "
+                << r.endReason
+                << (r.complete ? "" : ", " + std::to_string(r.missing) + " sites missing") << "\n";
+    std::cout << std::fixed << std::setprecision(1) << "\nmeans over " << results.size()
+              << " runs: steps " << steps / n << ", max sites " << sites / n << ", ticks "
+              << ticks / n << ", messages " << messages / n << "\n";
+    std::cout << (allComplete ? "every run built the design\n"
+                              : "some runs did not build the design (see end)\n");
+  }
+  return allComplete ? kHolds : kFails;
+}
+
+const CommandRegistration registration(35, [](CLI::App& app) -> std::function<int()> {
+  auto o = std::make_shared<SimulateCliOptions>();
+  auto* sub = app.add_subcommand(
+      "simulate",
+      "Simulate N robots building the design with Alg 1A, 1B, 1C or 2 (planner/README.md). "
+      "Exit 0 every run complete, 1 some run incomplete or the design invalid, 2 input error.");
+  sub->add_option("FILE", o->file, "shape file (.shape)")->required();
+  sub->add_option("--algorithm", o->algorithm, "1A, 1B, 1C or 2")
+      ->required()
+      ->check(CLI::IsMember({"1A", "1B", "1C", "2"}));
+  sub->add_option("--robots", o->robots, "number of robots (default 10)")
+      ->check(CLI::Range(1, 10000));
+  sub->add_option("--runs", o->runs, "number of runs; run r uses seed S + r (default 1)")
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--seed", o->seed, "seed of the first run (default 1)");
+  sub->add_flag("--json", o->json, "print one JSON document (SPEC §4)");
+  sub->add_option("--snapshots", o->snapshots,
+                  "write SVG snapshots run<r>-tick<t>.svg into this directory (created)");
+  sub->add_option("--snapshot-every", o->snapshotEvery, "ticks between snapshots (default 10)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--collisions", o->collisions,
+                  "share: robots may share a site (default); wait: a robot waits while its next "
+                  "site holds a robot")
+      ->check(CLI::IsMember({"share", "wait"}));
+  sub->add_flag("--drop-on-robot", o->dropOnRobot,
+                "a block may be attached on a site where another robot stands (it backs off)");
+  sub->add_flag("--alg2-literal", o->alg2Literal,
+                "Alg 2: the literal protocol (alg2) instead of alg2-fixed");
+  sub->add_option("--miscount-rate", o->miscountRate,
+                  "probability per move that a robot miscounts a block");
+  sub->add_option("--drop-rate", o->dropRate, "probability that an attachment fails");
+  sub->add_option("--robot-loss", o->robotLoss,
+                  "N[@TICK]: remove N robots at TICK (default: when half the blocks are placed)");
+  sub->add_option("--max-ticks", o->maxTicks, "tick limit (default derived from the design)");
+  sub->add_option("--travel-ticks", o->travelTicks,
+                  "ticks from the structure to the cache and back (default 1)")
+      ->check(CLI::Range(1, 60000));
+  return [o] { return runSimulate(*o); };
+});
+
+}  // namespace
+}  // namespace cairn::tools
