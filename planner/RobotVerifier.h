@@ -1,0 +1,108 @@
+#pragma once
+// Robot-level verification (issue 4, item 5; SPEC §5): the robot step machines of planner/Swarm.h
+// driven by the exhaustive interleaving scheduler (planner/InterleavingSearch.h) instead of a
+// random one. Every interleaving of K robots' single steps (arrivals, perimeter moves, lock
+// requests, attachments; not atomic trips) from every robot at the cache is explored, and on
+// every reachable state:
+//
+// - misplaced: no block lies outside the design;
+// - blocked / trapped (SPEC §3, verifier/DesignMasks.h on the state's structure): no design site
+//   still empty has blocks on two opposite sides or is cut off from the outside;
+// - dead_end: a complete state (structure == design) is reachable from it ("EF complete"),
+//   decided by backward reachability over the whole explored graph. A state where no robot can
+//   act and the design is unfinished (a deadlock) is the simplest dead end; robots walking round
+//   forever with no way to finish is the other kind.
+//
+// Fairness: "EF complete from every reachable state" (AG EF complete) is what a fair scheduler
+// needs. On a finite state space it holds exactly when a scheduler that picks every enabled
+// step with positive probability (the simulator's) completes the design with probability 1, and
+// it rules out every deadlock. It does not promise completion under every weakly fair schedule
+// (one robot may be starved of useful steps forever while others circle); no robot-level
+// property can without a fairness model of the hardware, and the counterexamples are the cases
+// where even the best schedule from some reachable state cannot finish.
+//
+// Complete states are goals and are not expanded. Counts are totals over the reachable states
+// unless a limit stopped the search.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geometry/Cell.h"
+#include "geometry/ShapeMap.h"
+#include "planner/InterleavingSearch.h"
+#include "planner/Swarm.h"
+#include "planner/SwarmView.h"
+#include "verifier/Explorer.h"
+#include "verifier/SearchTypes.h"
+
+namespace cairn::planner {
+
+// The properties of a robot-level state, as JSON names them: the verifier's three (SPEC §3,
+// dead_end read as "cannot reach completion") plus misplaced.
+enum class RobotProperty : std::uint8_t { DeadEnd, Blocked, Trapped, Misplaced };
+inline constexpr std::size_t kRobotProperties = 4;
+// "dead_end", "blocked", "trapped", "misplaced"
+std::string_view toString(RobotProperty p);
+
+struct RobotCounterexample {
+  RobotProperty kind = RobotProperty::DeadEnd;
+  bool deadlock = false;  // dead_end: no robot can act in the final state
+  // dead_end: no block can be attached any more from the final state (a deadlock, or robots
+  // walking round forever); the trace then shows the whole failed build.
+  bool stuck = false;
+  // The number of steps after which the design could no longer be finished along this trace
+  // (0: not even from the initial state); empty when the search did not finish.
+  std::optional<std::size_t> noReturnStep;
+  std::vector<std::pair<std::size_t, std::size_t>> path;  // (robot, choice) per step
+  std::vector<std::string> steps;                         // Swarm's label of each step
+  std::vector<geometry::Cell> trace;  // the attachments, in order, marker-relative
+  // The blocked site and its two opposite blocks; the trapped sites; the misplaced blocks; for a
+  // dead end, the design sites still empty.
+  std::vector<geometry::Cell> cells;
+  Swarm::State state;  // the violating state
+  SwarmView view;      // ... drawn (its design pointer is the verified Swarm's)
+};
+
+struct RobotVerification {
+  std::string rules;  // "robots:1A", "robots:2" (alg2-fixed), "robots:2-literal"
+  verifier::Verdict verdict = verifier::Verdict::Incomplete;
+  std::size_t robots = 0;
+  std::string algorithm;   // "1A", ...
+  std::string collisions;  // toString(CollisionSemantics)
+  std::string protocol;    // Swarm::protocolName()
+  bool reduced = false;  // states merged by CanonicalSwarm (see verifyRobots)
+  std::uint64_t states = 0;
+  std::uint64_t transitions = 0;
+  std::uint64_t completeStates = 0;
+  std::uint64_t deadlocks = 0;  // incomplete states where no robot can act
+  std::uint64_t stuck = 0;      // incomplete states from which no block is ever attached again
+  // States violating each RobotProperty. dead_end is exact only when livenessChecked (the search
+  // finished); otherwise it counts the deadlocks found, which are dead ends for sure.
+  std::array<std::uint64_t, kRobotProperties> violations{};
+  bool livenessChecked = false;
+  std::size_t depth = 0;  // the longest shortest path (BFS depth) explored
+  verifier::Limit limit = verifier::Limit::None;
+  std::uint64_t peakMemoryBytes = 0;
+  double seconds = 0;
+  std::optional<RobotCounterexample> counterexample;
+};
+
+// "robots:" + the algorithm ("1A", "1B", "1C", "2"; "2-literal" for the literal protocol).
+std::string robotRulesName(const Swarm& swarm);
+
+// Explores every interleaving of `swarm`'s robots. Throws std::length_error when the design is
+// too large for the property masks (verifier/DesignMasks.h). The counterexample is the shortest
+// trace to a state violating misplaced, blocked or trapped if there is one; else the shortest to
+// a stuck dead end (no block is ever attached again: the failed build to its end); else the
+// shortest to a dead end. A limit that stops the search first gives `incomplete`, unless a violation
+// that needs no more states (a safety violation or a deadlock) was found by then.
+// `reduce`: merge states that differ only in fields no robot reads again (RobotVerifier.cpp,
+// CanonicalSwarm); the verdict is the same, the state count smaller. false explores Swarm's own
+// encoding (the tests compare the two).
+RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& options,
+                               bool reduce = true);
+
+}  // namespace cairn::planner
