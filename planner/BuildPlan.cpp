@@ -1,0 +1,164 @@
+// Besides DropPlanner.cpp, the one file that includes OMPL: only its curve interpolation, to
+// draw drop paths as the robot drives them.
+#include "planner/BuildPlan.h"
+
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+namespace cairn::planner {
+
+bool BuildPlan::ok() const {
+  return schedule.complete &&
+         std::all_of(drops.begin(), drops.end(), [](const PlannedDrop& d) { return d.result.ok; });
+}
+
+std::vector<const PlannedDrop*> BuildPlan::failedDrops() const {
+  std::vector<const PlannedDrop*> out;
+  for (const PlannedDrop& d : drops)
+    if (!d.result.ok) out.push_back(&d);
+  return out;
+}
+
+std::vector<Pose> samplePath(const RobotModel& robot, const std::vector<Pose>& waypoints,
+                             double spacing) {
+  namespace ob = ompl::base;
+  std::unique_ptr<ob::SE2StateSpace> space;
+  if (robot.turning == TurningModel::Dubins)
+    space = std::make_unique<ob::DubinsStateSpace>(robot.turningRadius);
+  else
+    space = std::make_unique<ob::ReedsSheppStateSpace>(robot.turningRadius);
+  std::vector<Pose> out;
+  if (waypoints.empty()) return out;
+  out.push_back(waypoints.front());
+  ob::State* from = space->allocState();
+  ob::State* to = space->allocState();
+  ob::State* at = space->allocState();
+  auto set = [](ob::State* s, const Pose& p) {
+    auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    se2->setXY(p.x, p.y);
+    se2->setYaw(p.yaw);
+  };
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    set(from, waypoints[i - 1]);
+    set(to, waypoints[i]);
+    const double length = space->distance(from, to);
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / spacing)));
+    for (int k = 1; k <= steps; ++k) {
+      space->interpolate(from, to, static_cast<double>(k) / steps, at);
+      const auto* se2 = at->as<ob::SE2StateSpace::StateType>();
+      out.push_back({se2->getX(), se2->getY(), se2->getYaw()});
+    }
+  }
+  space->freeState(from);
+  space->freeState(to);
+  space->freeState(at);
+  return out;
+}
+
+namespace {
+
+// Drops planned so far, by (structure, site): the drop-aware search and the final plan ask for
+// the same drops.
+class DropCache {
+ public:
+  DropCache(const geometry::ShapeMap& design, const RobotModel& robot, const DropOptions& o)
+      : design_(design), planner_(robot), options_(o) {}
+
+  const DropResult& plan(const std::vector<geometry::Cell>& structure, geometry::Cell site) {
+    auto key = std::make_pair(structure, site);
+    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    DropRequest request;
+    request.placed = structure;
+    request.site = site;
+    request.seed = options_.seed + 7919u * static_cast<unsigned>(design_.indexOf(site)) +
+                   104729u * static_cast<unsigned>(structure.size());
+    request.timeBudgetSeconds = options_.timeBudgetSeconds;
+    return cache_.emplace(std::move(key), planner_.plan(request)).first->second;
+  }
+
+  // The obstacles of `site` in a round: `placed` plus the round's other sites, row-major.
+  static std::vector<geometry::Cell> structureFor(const std::vector<geometry::Cell>& placed,
+                                                  const std::vector<geometry::Cell>& round,
+                                                  geometry::Cell site) {
+    std::vector<geometry::Cell> s = placed;
+    for (const geometry::Cell other : round)
+      if (other != site) s.push_back(other);
+    std::sort(s.begin(), s.end(), geometry::rowMajorLess);
+    return s;
+  }
+
+ private:
+  const geometry::ShapeMap& design_;
+  DropPlanner planner_;
+  DropOptions options_;
+  std::map<std::pair<std::vector<geometry::Cell>, geometry::Cell>, DropResult> cache_;
+};
+
+std::vector<PlannedDrop> planWith(DropCache& cache, const geometry::ShapeMap& design,
+                                  const std::vector<std::vector<geometry::Cell>>& rounds,
+                                  const RobotModel& robot, const DropOptions& options) {
+  std::size_t total = 0;
+  for (const auto& r : rounds) total += r.size();
+  for (const auto& r : rounds)
+    for (const geometry::Cell site : r)
+      if (!design.contains(site) || site == geometry::Cell{0, 0})
+        throw std::invalid_argument("planDrops: " + geometry::toString(site) +
+                                    " is not a design site other than the marker");
+  std::vector<PlannedDrop> drops;
+  drops.reserve(total);
+  std::vector<geometry::Cell> placed{{0, 0}};
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    for (const geometry::Cell site : rounds[r]) {
+      PlannedDrop d;
+      d.site = site;
+      d.round = r + 1;
+      d.structure = DropCache::structureFor(placed, rounds[r], site);
+      d.result = cache.plan(d.structure, site);
+      d.curve = samplePath(robot, d.result.waypoints);
+      drops.push_back(std::move(d));
+      if (options.progress) options.progress(drops.size(), total);
+    }
+    placed.insert(placed.end(), rounds[r].begin(), rounds[r].end());
+  }
+  return drops;
+}
+
+}  // namespace
+
+std::vector<PlannedDrop> planDrops(const geometry::ShapeMap& design,
+                                   const std::vector<std::vector<geometry::Cell>>& rounds,
+                                   const RobotModel& robot, const DropOptions& options) {
+  DropCache cache(design, robot, options);
+  return planWith(cache, design, rounds, robot, options);
+}
+
+BuildPlan planBuild(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
+                    std::string_view rulesName, const RobotModel& robot,
+                    const BuildPlanOptions& options) {
+  BuildPlan plan;
+  plan.robot = robot;
+  DropCache cache(design, robot, options.drops);
+  const auto start = std::chrono::steady_clock::now();
+  ScheduleOptions schedule = options.schedule;
+  if (options.dropAware)
+    schedule.roundFeasible = [&](const std::vector<geometry::Cell>& placed,
+                                 const std::vector<geometry::Cell>& round) {
+      for (const geometry::Cell site : round)
+        if (!cache.plan(DropCache::structureFor(placed, round, site), site).ok) return false;
+      return true;
+    };
+  plan.schedule = scheduleRounds(design, rules, rulesName, schedule);
+  plan.drops = planWith(cache, design, plan.schedule.rounds, robot, options.drops);
+  plan.planningSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return plan;
+}
+
+}  // namespace cairn::planner

@@ -1,0 +1,664 @@
+#include "planner/ConstructionOrder.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <limits>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "verifier/CellBits.h"
+#include "verifier/DesignMasks.h"
+
+namespace cairn::planner {
+
+using geometry::Cell;
+using verifier::CellBits;
+using verifier::kMaxWords;
+using verifier::Word;
+
+std::string toString(ScheduleMethod m) { return m == ScheduleMethod::Exact ? "exact" : "greedy"; }
+
+namespace {
+
+using Bits = std::array<Word, kMaxWords>;
+
+bool testBit(const Bits& b, std::size_t i) { return (b[i >> 6] >> (i & 63)) & 1u; }
+void setBit(Bits& b, std::size_t i) { b[i >> 6] |= Word{1} << (i & 63); }
+std::size_t popcount(const Bits& b) {
+  std::size_t n = 0;
+  for (Word w : b) n += static_cast<std::size_t>(std::popcount(w));
+  return n;
+}
+template <class F>
+void forEachBit(const Bits& b, F&& f) {
+  for (std::size_t i = 0; i < kMaxWords; ++i)
+    for (Word v = b[i]; v != 0; v &= v - 1)
+      f(i * 64 + static_cast<std::size_t>(std::countr_zero(v)));
+}
+
+// A search state: P and the protocol states that the orders leading to it may have left (one
+// for rule sets without protocol state: the empty string). Sorted and unique.
+struct Node {
+  Bits p{};
+  std::vector<std::string> protocols;
+};
+
+// The questions the schedule asks of a rule set and of the design's masks, on fixed-size sets.
+class Engine {
+ public:
+  Engine(const geometry::ShapeMap& design, const verifier::RuleSet& rules)
+      : design_(design), masks_(design), rules_(rules), w_(masks_.words()),
+        protocolBytes_(rules.protocolBytes()) {
+    for (std::size_t i = 0; i < design.size(); ++i) setBit(all_, i);
+    // Breadth-first distance from the marker through design cells.
+    distance_.assign(design.size(), design.size());
+    std::vector<std::size_t> queue{masks_.markerIndex()};
+    distance_[masks_.markerIndex()] = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const Cell c = design.cells()[queue[q]];
+      for (geometry::Direction d : geometry::kDirections) {
+        const int j = design.indexOf(geometry::neighbour(c, d));
+        if (j >= 0 && distance_[static_cast<std::size_t>(j)] == design.size()) {
+          distance_[static_cast<std::size_t>(j)] = distance_[queue[q]] + 1;
+          queue.push_back(static_cast<std::size_t>(j));
+        }
+      }
+    }
+  }
+
+  // The greedy's preference between two valid rounds: more sites first, then nearer the marker
+  // (sum of the sites' distances through the design: the structure grows outward, which keeps
+  // a robot's approach to each site open), then row-major.
+  bool preferred(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b) const {
+    if (a.size() != b.size()) return a.size() > b.size();
+    std::size_t da = 0, db = 0;
+    for (std::size_t i : a) da += distance_[i];
+    for (std::size_t i : b) db += distance_[i];
+    if (da != db) return da < db;
+    return a < b;
+  }
+
+  const geometry::ShapeMap& design() const { return design_; }
+  const Bits& all() const { return all_; }
+  std::size_t cells() const { return design_.size(); }
+
+  Node initial() const {
+    Node n;
+    setBit(n.p, masks_.markerIndex());
+    std::string proto(protocolBytes_, '\0');
+    if (protocolBytes_ != 0) rules_.initialProtocol(bytes(proto));
+    n.protocols.push_back(std::move(proto));
+    return n;
+  }
+
+  Bits attachable(const Bits& p, const std::string& protocol) const {
+    Bits out{};
+    rules_.attachable(view(p), cbytes(protocol),
+                      verifier::CellSetRef{std::span<Word>(out.data(), w_)});
+    return out;
+  }
+  // The protocol state after attaching `site` to `p` (p before the attachment).
+  std::string attach(const Bits& p, const std::string& protocol, std::size_t site) const {
+    if (protocolBytes_ == 0) return protocol;
+    std::string next = protocol;
+    rules_.attach(view(p), cbytes(protocol), site, bytes(next));
+    return next;
+  }
+  // SPEC §3 `blocked` or `trapped` holds for p.
+  bool violates(const Bits& p) const {
+    switch (w_) {
+      case 1: return violatesK<1>(p);
+      case 2: return violatesK<2>(p);
+      case 4: return violatesK<4>(p);
+      default: return violatesK<8>(p);
+    }
+  }
+
+  std::vector<Cell> cellsOf(const Bits& b) const {
+    std::vector<Cell> out;
+    forEachBit(b, [&](std::size_t i) { out.push_back(design_.cells()[i]); });
+    return out;
+  }
+
+ private:
+  template <std::size_t K>
+  bool violatesK(const Bits& p) const {
+    CellBits<K> b;
+    for (std::size_t i = 0; i < K; ++i) b.w[i] = p[i];
+    return masks_.blockedSites(b).any() || masks_.unreachable(b).any();
+  }
+  verifier::CellSetView view(const Bits& p) const {
+    return {std::span<const Word>(p.data(), w_)};
+  }
+  static std::span<const std::uint8_t> cbytes(const std::string& s) {
+    return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
+  }
+  static std::span<std::uint8_t> bytes(std::string& s) {
+    return {reinterpret_cast<std::uint8_t*>(s.data()), s.size()};
+  }
+
+  const geometry::ShapeMap& design_;
+  verifier::DesignMasks masks_;
+  const verifier::RuleSet& rules_;
+  std::size_t w_;
+  std::size_t protocolBytes_;
+  Bits all_{};
+  std::vector<std::size_t> distance_;
+};
+
+// P ∪ Q for one subset Q of a candidate round, the protocol states of every order of Q, and the
+// sites attachable under all of them.
+struct SubsetEntry {
+  Bits p{};
+  Bits attachable{};  // intersection over `protocols`
+  std::vector<std::string> protocols;
+};
+
+SubsetEntry entryFor(const Engine& e, Bits p, std::vector<std::string> protocols) {
+  SubsetEntry s;
+  s.p = p;
+  std::sort(protocols.begin(), protocols.end());
+  protocols.erase(std::unique(protocols.begin(), protocols.end()), protocols.end());
+  bool first = true;
+  for (const std::string& proto : protocols) {
+    const Bits a = e.attachable(p, proto);
+    for (std::size_t i = 0; i < kMaxWords; ++i) s.attachable[i] = first ? a[i] : s.attachable[i] & a[i];
+    first = false;
+  }
+  s.protocols = std::move(protocols);
+  return s;
+}
+
+// Enumerates the valid rounds from `node` in depth-first, row-major order (so rounds come in
+// lexicographic order of their sorted sites, and the first one is the first-fit round).
+// visit(round sites, entry of the whole round) returns false to stop the enumeration.
+class RoundEnumerator {
+ public:
+  RoundEnumerator(const Engine& e, unsigned robots) : e_(e), robots_(robots) {}
+
+  template <class Visit>
+  void run(const Node& node, Visit&& visit) {
+    std::vector<SubsetEntry> entries{entryFor(e_, node.p, node.protocols)};
+    std::vector<std::size_t> round;
+    stop_ = false;
+    dfs(entries, round, 0, visit);
+  }
+
+ private:
+  template <class Visit>
+  void dfs(const std::vector<SubsetEntry>& entries, std::vector<std::size_t>& round,
+           std::size_t from, Visit& visit) {
+    // A new site must be attachable after every subset of the round so far, in every order.
+    Bits candidates = entries[0].attachable;
+    for (const SubsetEntry& s : entries)
+      for (std::size_t i = 0; i < kMaxWords; ++i) candidates[i] &= s.attachable[i];
+    std::vector<std::size_t> sites;
+    forEachBit(candidates, [&](std::size_t i) {
+      if (i >= from) sites.push_back(i);
+    });
+    const std::size_t r = round.size();
+    for (std::size_t site : sites) {
+      if (stop_) return;
+      std::vector<SubsetEntry> next = entries;
+      next.resize(entries.size() * 2);
+      bool valid = true;
+      for (std::size_t m = entries.size(); m < next.size() && valid; ++m) {
+        const std::size_t q = m - entries.size();  // Q: the subset of the old round
+        Bits p = entries[q].p;
+        setBit(p, site);
+        if (e_.violates(p)) {
+          valid = false;
+          break;
+        }
+        // Every order of Q ∪ {site}: the last attachment is `site` (after Q) or a member of Q
+        // (after the rest, which holds site).
+        std::vector<std::string> protocols;
+        for (const std::string& proto : entries[q].protocols)
+          protocols.push_back(e_.attach(entries[q].p, proto, site));
+        for (std::size_t j = 0; j < r; ++j) {
+          if (!((q >> j) & 1u)) continue;
+          const SubsetEntry& before = next[m & ~(std::size_t{1} << j)];
+          for (const std::string& proto : before.protocols)
+            protocols.push_back(e_.attach(before.p, proto, round[j]));
+        }
+        next[m] = entryFor(e_, p, std::move(protocols));
+        // The sites of the old round not in Q must stay attachable after Q ∪ {site}.
+        if (m + 1 < next.size())
+          for (std::size_t j = 0; j < r; ++j)
+            if (!((q >> j) & 1u) && !testBit(next[m].attachable, round[j])) valid = false;
+      }
+      if (!valid) continue;
+      round.push_back(site);
+      if (!visit(static_cast<const std::vector<std::size_t>&>(round), next.back())) stop_ = true;
+      if (!stop_ && round.size() < robots_) dfs(next, round, site + 1, visit);
+      round.pop_back();
+    }
+  }
+
+  const Engine& e_;
+  unsigned robots_;
+  bool stop_ = false;
+};
+
+std::string keyOf(const Node& n, std::size_t words) {
+  std::string key(reinterpret_cast<const char*>(n.p.data()), words * sizeof(Word));
+  for (const std::string& proto : n.protocols) key += proto;
+  return key;
+}
+
+std::string cellList(const std::vector<Cell>& cells) {
+  std::string s;
+  for (std::size_t i = 0; i < cells.size(); ++i) s += (i ? ", " : "") + geometry::toString(cells[i]);
+  return s;
+}
+
+// Why no valid round exists from `node`.
+std::string stuckReasonFor(const Engine& e, const Node& node, std::string_view rulesName) {
+  Bits any{}, every{};
+  bool first = true;
+  for (const std::string& proto : node.protocols) {
+    const Bits a = e.attachable(node.p, proto);
+    for (std::size_t i = 0; i < kMaxWords; ++i) {
+      any[i] |= a[i];
+      every[i] = first ? a[i] : every[i] & a[i];
+    }
+    first = false;
+  }
+  if (popcount(any) == 0)
+    return "dead end: no site of S \\ P is attachable under " + std::string(rulesName);
+  if (popcount(every) == 0)
+    return "the sites " + cellList(e.cellsOf(any)) +
+           " are attachable only after some of the orders the previous round may have taken";
+  return "every attachable site (" + cellList(e.cellsOf(every)) +
+         ") would leave a blocked or trapped site (SPEC §3)";
+}
+
+std::vector<Cell> roundCells(const Engine& e, const std::vector<std::size_t>& round) {
+  std::vector<Cell> out;
+  for (std::size_t i : round) out.push_back(e.design().cells()[i]);
+  return out;
+}
+
+// The preferred valid round (Engine::preferred) at each step; stops when stuck.
+void greedy(const Engine& e, const ScheduleOptions& o, std::string_view rulesName, Schedule& s) {
+  RoundEnumerator rounds(e, o.robots);
+  Node node = e.initial();
+  while (node.p != e.all()) {
+    std::vector<std::size_t> best;
+    SubsetEntry bestEntry;
+    std::uint64_t seen = 0;
+    rounds.run(node, [&](const std::vector<std::size_t>& round, const SubsetEntry& full) {
+      if (best.empty() || e.preferred(round, best)) {
+        best = round;
+        bestEntry = full;
+      }
+      return ++seen < o.greedyCandidates;
+    });
+    if (best.empty()) {
+      s.complete = false;
+      s.stuckStructure = e.cellsOf(node.p);
+      s.stuckReason = stuckReasonFor(e, node, rulesName);
+      return;
+    }
+    s.rounds.push_back(roundCells(e, best));
+    node.p = bestEntry.p;
+    node.protocols = std::move(bestEntry.protocols);
+  }
+  s.complete = true;
+}
+
+struct Record {
+  Node node;
+  std::size_t parent = 0;
+  std::vector<std::size_t> round;
+};
+
+// Breadth-first by round. Returns true when it found a schedule strictly shorter than `best`
+// (then s.rounds holds it) and sets s.budgetHit when it ran out of states.
+bool exactSearch(const Engine& e, const ScheduleOptions& o, std::size_t best, Schedule& s) {
+  const auto start = std::chrono::steady_clock::now();
+  auto lastReport = start;
+  const std::size_t n = e.cells();
+  const std::size_t words = verifier::paddedWordsFor(n);
+  std::vector<std::vector<Record>> layers(1);
+  layers[0].push_back({e.initial(), 0, {}});
+  RoundEnumerator rounds(e, o.robots);
+  // A structure first reached in fewer rounds need not be expanded again later.
+  std::unordered_set<std::string> seen{keyOf(layers[0][0].node, words)};
+  for (std::size_t layer = 0; !layers[layer].empty(); ++layer) {
+    std::vector<Record> next;
+    bool found = false;
+    for (std::size_t i = 0; i < layers[layer].size() && !found && !s.budgetHit; ++i) {
+      rounds.run(layers[layer][i].node, [&](const std::vector<std::size_t>& round,
+                                            const SubsetEntry& full) {
+        if (++s.statesExplored > o.stateBudget) {
+          s.budgetHit = true;
+          return false;
+        }
+        if ((s.statesExplored & 4095) == 0 && o.progress) {
+          const auto now = std::chrono::steady_clock::now();
+          if (now - lastReport > std::chrono::seconds(1)) {
+            lastReport = now;
+            o.progress({layer, s.statesExplored,
+                        std::chrono::duration<double>(now - start).count()});
+          }
+        }
+        const std::size_t remaining = n - popcount(full.p);
+        if (layer + 1 + (remaining + o.robots - 1) / o.robots >= best) return true;
+        Record r{{full.p, full.protocols}, i, round};
+        if (remaining == 0) {
+          next.assign(1, std::move(r));
+          found = true;
+          return false;
+        }
+        if (seen.insert(keyOf(r.node, words)).second) next.push_back(std::move(r));
+        return true;
+      });
+    }
+    if (s.budgetHit) return false;
+    layers.push_back(std::move(next));
+    if (found) {
+      s.rounds.clear();
+      std::size_t idx = 0;
+      for (std::size_t l = layer + 1; l > 0; --l) {
+        s.rounds.push_back(roundCells(e, layers[l][idx].round));
+        idx = layers[l][idx].parent;
+      }
+      std::reverse(s.rounds.begin(), s.rounds.end());
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+namespace {
+
+// Depth-first over rounds in the greedy's preference order (largest first, then row-major),
+// taking only rounds that pass options.roundFeasible, backtracking when stuck.
+bool feasibleSearch(const Engine& e, const ScheduleOptions& o, Schedule& s) {
+  struct Frame {
+    Node node;
+    std::vector<std::pair<std::vector<std::size_t>, Node>> candidates;
+    std::size_t next = 0;
+  };
+  RoundEnumerator rounds(e, o.robots);
+  auto frameFor = [&](Node node) {
+    Frame f;
+    rounds.run(node, [&](const std::vector<std::size_t>& round, const SubsetEntry& full) {
+      f.candidates.push_back({round, Node{full.p, full.protocols}});
+      return f.candidates.size() < o.greedyCandidates;
+    });
+    std::sort(f.candidates.begin(), f.candidates.end(),
+              [&](const auto& a, const auto& b) { return e.preferred(a.first, b.first); });
+    f.node = std::move(node);
+    return f;
+  };
+  // Structures from which every candidate failed (reached again by another order of rounds).
+  std::unordered_set<std::string> dead;
+  const std::size_t words = verifier::paddedWordsFor(e.cells());
+  std::vector<Frame> stack;
+  stack.push_back(frameFor(e.initial()));
+  while (!stack.empty()) {
+    Frame& top = stack.back();
+    if (top.node.p == e.all()) {
+      s.rounds.clear();
+      for (std::size_t i = 0; i + 1 < stack.size(); ++i)
+        s.rounds.push_back(roundCells(e, stack[i].candidates[stack[i].next - 1].first));
+      return true;
+    }
+    bool advanced = false;
+    while (top.next < top.candidates.size()) {
+      if (s.feasibilityChecks >= o.feasibilityBudget) return false;
+      const auto& [round, child] = top.candidates[top.next++];
+      if (dead.count(keyOf(child, words))) continue;
+      ++s.feasibilityChecks;
+      if (!o.roundFeasible(e.cellsOf(top.node.p), roundCells(e, round))) continue;
+      Node next = child;
+      stack.push_back(frameFor(std::move(next)));
+      advanced = true;
+      break;
+    }
+    if (!advanced) {
+      dead.insert(keyOf(top.node, words));
+      stack.pop_back();
+    }
+  }
+  return false;
+}
+
+Schedule ruleLevelSchedule(const Engine& e, const geometry::ShapeMap& design,
+                           std::string_view rulesName, const ScheduleOptions& options) {
+  Schedule s;
+  s.rules = std::string(rulesName);
+  s.robots = options.robots;
+  const std::size_t n = design.size();
+  s.lowerBound = (n - 1 + options.robots - 1) / options.robots;
+
+  greedy(e, options, rulesName, s);
+  s.method = ScheduleMethod::Greedy;
+  if (s.complete && s.rounds.size() == s.lowerBound) {
+    s.optimal = true;
+    s.note = "the greedy schedule meets the lower bound ceil((n - 1) / K) = " +
+             std::to_string(s.lowerBound);
+    return s;
+  }
+  if (n > options.exactMaxCells) {
+    s.note = "greedy: the design has " + std::to_string(n) + " cells, more than the " +
+             std::to_string(options.exactMaxCells) + " the exact search takes";
+    return s;
+  }
+  const std::size_t best =
+      s.complete ? s.rounds.size() : std::numeric_limits<std::size_t>::max();
+  const Schedule greedySchedule = s;
+  if (exactSearch(e, options, best, s)) {
+    s.method = ScheduleMethod::Exact;
+    s.complete = true;
+    s.optimal = true;
+    s.stuckStructure.clear();
+    s.stuckReason.clear();
+    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
+             " partial structures" +
+             (greedySchedule.complete
+                  ? " (greedy needed " + std::to_string(greedySchedule.rounds.size()) + " rounds)"
+                  : " (greedy got stuck)");
+    return s;
+  }
+  s.rounds = greedySchedule.rounds;
+  if (s.budgetHit) {
+    s.note = "greedy: the exact search stopped at its budget of " +
+             std::to_string(options.stateBudget) + " states";
+    return s;
+  }
+  s.method = ScheduleMethod::Exact;
+  if (s.complete) {
+    s.optimal = true;
+    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
+             " partial structures found no schedule shorter than the greedy one";
+  } else {
+    s.provenImpossible = true;
+    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
+             " partial structures found no complete schedule";
+  }
+  return s;
+}
+
+}  // namespace
+
+namespace {
+
+std::string applyRound(const Engine& e, Node& node, std::vector<std::size_t> sites,
+                       const std::string& where);
+
+// K robots from a feasible one-robot order: consecutive sites of the order are grouped into a
+// round while the group is a valid round and every drop of it passes the physical check (each
+// drop planned with the group's other sites already placed). After a group the structure is the
+// one the sequential order reaches at the same point, so the rest of the order stays feasible and
+// the result never fails where the one-robot schedule succeeded.
+// Empty when the one-robot order itself has a drop that fails the check.
+std::optional<Schedule> compactSequential(const Engine& e, const ScheduleOptions& o,
+                                          const Schedule& sequential) {
+  Schedule s = sequential;
+  s.robots = o.robots;
+  s.rounds.clear();
+  std::vector<std::size_t> order;
+  for (const auto& round : sequential.rounds)
+    for (Cell c : round) order.push_back(static_cast<std::size_t>(e.design().indexOf(c)));
+  Node node = e.initial();
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t len = 1;
+    while (len < o.robots && i + len < order.size()) {
+      std::vector<std::size_t> group(order.begin() + static_cast<std::ptrdiff_t>(i),
+                                     order.begin() + static_cast<std::ptrdiff_t>(i + len + 1));
+      Node trial = node;
+      if (!applyRound(e, trial, group, "").empty()) break;
+      ++s.feasibilityChecks;
+      if (!o.roundFeasible(e.cellsOf(node.p), roundCells(e, group))) break;
+      ++len;
+    }
+    std::vector<std::size_t> group(order.begin() + static_cast<std::ptrdiff_t>(i),
+                                   order.begin() + static_cast<std::ptrdiff_t>(i + len));
+    if (len == 1) {
+      ++s.feasibilityChecks;
+      if (!o.roundFeasible(e.cellsOf(node.p), roundCells(e, group))) return std::nullopt;
+    }
+    if (!applyRound(e, node, group, "").empty()) return std::nullopt;
+    s.rounds.push_back(roundCells(e, group));
+    i += len;
+  }
+  return s;
+}
+
+}  // namespace
+
+Schedule scheduleRounds(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
+                        std::string_view rulesName, const ScheduleOptions& options) {
+  if (options.robots == 0) throw std::invalid_argument("the number of robots must be at least 1");
+  const Engine e(design, rules);
+  Schedule s = ruleLevelSchedule(e, design, rulesName, options);
+  if (!options.roundFeasible || !s.complete) return s;
+  Bits p = e.initial().p;
+  std::size_t failing = 0;
+  for (std::size_t r = 0; r < s.rounds.size() && failing == 0; ++r) {
+    ++s.feasibilityChecks;
+    if (!options.roundFeasible(e.cellsOf(p), s.rounds[r])) failing = r + 1;
+    for (Cell c : s.rounds[r]) setBit(p, static_cast<std::size_t>(design.indexOf(c)));
+  }
+  if (failing == 0) return s;
+  Schedule t = s;
+  t.dropAware = true;
+  // With several robots the depth-first repair can wander among exponentially many pairings;
+  // give it a small budget, then build from the one-robot schedule instead (compactSequential).
+  ScheduleOptions dfsOptions = options;
+  if (options.robots > 1)
+    dfsOptions.feasibilityBudget = std::min<std::uint64_t>(options.feasibilityBudget, 2000);
+  const bool repaired = feasibleSearch(e, dfsOptions, t);
+  if (options.robots > 1) {
+    ScheduleOptions one = options;
+    one.robots = 1;
+    one.progress = nullptr;
+    const Schedule sequential = scheduleRounds(design, rules, rulesName, one);
+    std::optional<Schedule> compacted;
+    if (sequential.complete) compacted = compactSequential(e, options, sequential);
+    if (compacted) {
+      Schedule& c = *compacted;
+      c.feasibilityChecks += t.feasibilityChecks + sequential.feasibilityChecks;
+      if (!repaired || c.rounds.size() < t.rounds.size()) {
+        c.dropAware = true;
+        c.method = ScheduleMethod::Greedy;
+        c.lowerBound = s.lowerBound;
+        c.optimal = c.rounds.size() == s.lowerBound;
+        c.note = "drop-aware: round " + std::to_string(failing) + " of the " +
+                 toString(s.method) + " schedule has a drop that cannot be planned; the " +
+                 "one-robot drop-feasible order grouped into rounds of up to " +
+                 std::to_string(options.robots) + " (" + std::to_string(c.rounds.size()) +
+                 " rounds; " + std::to_string(s.rounds.size()) + " ignoring drops)";
+        return c;
+      }
+    }
+  }
+  if (!repaired) {
+    s.dropAware = true;
+    s.feasibilityChecks = t.feasibilityChecks;
+    s.note += "; round " + std::to_string(failing) +
+              " fails the physical check and the drop-aware search found no schedule (" +
+              std::to_string(t.feasibilityChecks) + " rounds checked)";
+    return s;
+  }
+  t.method = ScheduleMethod::Greedy;
+  t.optimal = t.rounds.size() == s.lowerBound || (s.optimal && t.rounds.size() == s.rounds.size());
+  t.note = "drop-aware search (round " + std::to_string(failing) + " of the " +
+           toString(s.method) + " schedule has a drop that cannot be planned; " +
+           std::to_string(t.feasibilityChecks) + " rounds checked): " +
+           (t.optimal ? "optimal, " + std::string(t.rounds.size() == s.lowerBound
+                                                       ? "it meets the lower bound"
+                                                       : "as many rounds as the exact schedule")
+                      : "not proven optimal (" + std::to_string(s.rounds.size()) +
+                            " rounds ignoring drops)");
+  return t;
+}
+
+namespace {
+
+// Applies the round `sites` (design indices) to `node` when it is a valid round there: every
+// permutation, from every protocol state the earlier rounds may have left, attaches site after
+// site without a blocked or trapped structure. Returns "" and advances `node`, or says why not
+// (prefixed by `where`) and leaves `node` alone.
+std::string applyRound(const Engine& e, Node& node, std::vector<std::size_t> sites,
+                       const std::string& where) {
+  std::sort(sites.begin(), sites.end());
+  std::vector<std::string> after;
+  do {
+    for (const std::string& start : node.protocols) {
+      Bits p = node.p;
+      std::string proto = start;
+      for (std::size_t site : sites) {
+        if (!testBit(e.attachable(p, proto), site))
+          return where + ": " + geometry::toString(e.design().cells()[site]) +
+                 " is not attachable after " + cellList(e.cellsOf(p));
+        proto = e.attach(p, proto, site);
+        setBit(p, site);
+        if (e.violates(p))
+          return where + ": attaching " + geometry::toString(e.design().cells()[site]) +
+                 " leaves a blocked or trapped site";
+      }
+      after.push_back(proto);
+    }
+  } while (std::next_permutation(sites.begin(), sites.end()));
+  for (std::size_t site : sites) setBit(node.p, site);
+  std::sort(after.begin(), after.end());
+  after.erase(std::unique(after.begin(), after.end()), after.end());
+  node.protocols = std::move(after);
+  return "";
+}
+
+}  // namespace
+
+std::string checkSchedule(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
+                          unsigned robots, const std::vector<std::vector<Cell>>& rounds) {
+  const Engine e(design, rules);
+  Node node = e.initial();
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    const std::string where = "round " + std::to_string(r + 1);
+    if (rounds[r].empty() || rounds[r].size() > robots)
+      return where + " has " + std::to_string(rounds[r].size()) + " sites, not 1 to " +
+             std::to_string(robots);
+    std::vector<std::size_t> sites;
+    for (Cell c : rounds[r]) {
+      const int i = design.indexOf(c);
+      if (i < 0 || testBit(node.p, static_cast<std::size_t>(i)) ||
+          std::find(sites.begin(), sites.end(), static_cast<std::size_t>(i)) != sites.end())
+        return where + ": " + geometry::toString(c) + " is not an empty design site";
+      sites.push_back(static_cast<std::size_t>(i));
+    }
+    if (std::string why = applyRound(e, node, std::move(sites), where); !why.empty()) return why;
+  }
+  if (node.p != e.all()) return "the schedule does not complete the design";
+  return "";
+}
+
+}  // namespace cairn::planner

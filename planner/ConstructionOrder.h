@@ -1,0 +1,92 @@
+#pragma once
+// Construction orders for K robots (issue 5, item 1): a schedule of rounds. A round is a set R of
+// at most K sites that K robots may attach in any order, or at once: every site of R is
+// attachable in P, and for every Q ⊂ R and r ∈ R \ Q, r is still attachable in P ∪ Q (with the
+// protocol state of every order of Q, for rule sets that carry one). The schedule also never
+// passes through a partial structure the verifier would flag as `blocked` or `trapped` (SPEC §3):
+// such a site can never be filled, or no robot can reach it, so no plan may rely on an order that
+// goes there. Every P ∪ Q of every round is checked.
+//
+// Minimising the number of rounds: for designs of at most `exactMaxCells` cells a breadth-first
+// search over partial structures by round (deduplicated per layer, states whose remaining blocks
+// cannot beat the greedy schedule pruned with the bound ceil(remaining / K)); beyond that, or
+// when the state budget runs out, the greedy schedule: at each step the largest valid round, ties
+// broken by the sites' distance from the marker through the design (growing outward keeps the
+// approach to each site open for a robot wider than a block), then by row-major order.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "geometry/Cell.h"
+#include "geometry/ShapeMap.h"
+#include "verifier/RuleSet.h"
+
+namespace cairn::planner {
+
+enum class ScheduleMethod { Exact, Greedy };
+std::string toString(ScheduleMethod m);  // "exact" | "greedy"
+
+struct ScheduleProgress {
+  std::size_t round = 0;       // the BFS layer being expanded
+  std::uint64_t states = 0;    // partial structures generated so far
+  double seconds = 0;
+};
+
+struct ScheduleOptions {
+  unsigned robots = 1;                  // K >= 1
+  std::size_t exactMaxCells = 40;       // exact search only up to this many design cells
+  std::uint64_t stateBudget = 2000000;  // exact search: states generated before giving up
+  // Greedy: candidate rounds examined per step before taking the best found (they come in
+  // row-major order, so the first candidate is the row-major first-fit round).
+  std::uint64_t greedyCandidates = 4096;
+  std::function<void(const ScheduleProgress&)> progress;  // called about once a second
+  // Optional physical check of a candidate round (BuildPlan passes "every drop of the round
+  // can be planned"): `placed` is P, row-major, `round` the round's sites. When set and the
+  // rule-level schedule has a round that fails it, the schedule is searched again depth-first
+  // with backtracking, candidates in the greedy's preference order, taking only rounds that
+  // pass; the exact search itself ignores it (it would cost a drop plan per transition).
+  std::function<bool(const std::vector<geometry::Cell>& placed,
+                     const std::vector<geometry::Cell>& round)>
+      roundFeasible;
+  std::uint64_t feasibilityBudget = 20000;  // roundFeasible calls of that search
+};
+
+struct Schedule {
+  std::string rules;
+  unsigned robots = 1;
+  bool complete = false;  // the rounds build the whole design
+  // Every round's sites, marker-relative, row-major. The marker is placed before round 1.
+  std::vector<std::vector<geometry::Cell>> rounds;
+  ScheduleMethod method = ScheduleMethod::Greedy;  // the search that produced `rounds`
+  bool optimal = false;  // proven minimal: exact search finished, or greedy met the lower bound
+  std::size_t lowerBound = 0;      // ceil((n - 1) / K)
+  std::uint64_t statesExplored = 0;  // by the exact search (0 when it did not run)
+  bool budgetHit = false;            // the exact search ran out of states
+  std::string note;                  // how optimality was decided, in one sentence
+  // When !complete: the partial structure where the schedule got stuck (row-major) and why.
+  std::vector<geometry::Cell> stuckStructure;
+  std::string stuckReason;
+  // When !complete: whether the exact search proved that no complete schedule exists at all.
+  bool provenImpossible = false;
+  // roundFeasible was set and the rule-level schedule failed it, so the drop-aware search ran;
+  // `feasibilityChecks` counts its calls.
+  bool dropAware = false;
+  std::uint64_t feasibilityChecks = 0;
+};
+
+// \pre rules was built for `design`. Throws std::invalid_argument when robots == 0 and
+// std::length_error beyond the verifier's design size.
+Schedule scheduleRounds(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
+                        std::string_view rulesName, const ScheduleOptions& options);
+
+// Checks a whole schedule from the marker: every round has between 1 and K sites, satisfies the
+// every-order property above and keeps every intermediate structure free of blocked and trapped
+// sites. Returns "" when it does, else a sentence naming the first round and site at fault. Used
+// by the tests to check scheduleRounds independently of how it searched.
+std::string checkSchedule(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
+                          unsigned robots, const std::vector<std::vector<geometry::Cell>>& rounds);
+
+}  // namespace cairn::planner

@@ -1,0 +1,40 @@
+#pragma once
+// Rendering a build plan (`cairn plan`): text, the JSON of SPEC §4, and an SVG of the structure,
+// the schedule (blocks numbered and coloured by round) and the drop paths with the robot's
+// footprint at each drop pose. Also the partial order of a rule set as Graphviz DOT and as an SVG
+// drawing layered by longest chain.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "geometry/ShapeMap.h"
+#include "planner/BuildPlan.h"
+#include "planner/PartialOrder.h"
+
+namespace cairn::reports {
+
+// SPEC §4 plan: {"rules", "rounds", "drops": [{"site", "round", "ok", "path_length"}, ...]} and
+// extras: robots, complete, optimal, method, lower_bound, note, schedule, planning_seconds,
+// failure (null or {"kind", "message", "structure"}), robot (the model's JSON form); per drop
+// also failure, reason, planning_seconds, path ([[x, y, yaw], ...]) and structure_blocks.
+nlohmann::json planJson(const planner::BuildPlan& plan);
+
+// The schedule as a grid of round numbers (1-9, then a-z, A-Z; '*' beyond round 61), a table of
+// drops and the verdict. `file` names the design in the first line.
+std::string planText(const std::string& file, const geometry::ShapeMap& design,
+                     const planner::BuildPlan& plan);
+
+// One self-contained <svg> document.
+std::string planSvg(const geometry::ShapeMap& design, const planner::BuildPlan& plan);
+
+// The transitive reduction as a Graphviz digraph; nodes are labelled "(x, y)" and named n<i> by
+// row-major index; an incomplete enumeration is said in a comment and the graph label.
+std::string partialOrderDot(const planner::PartialOrder& order, const std::string& title);
+
+// The transitive reduction drawn top-down, one row per longest-chain layer.
+std::string partialOrderSvg(const planner::PartialOrder& order, const std::string& title);
+
+// The glyph of a round number in planText's grid.
+char roundGlyph(std::size_t round);
+
+}  // namespace cairn::reports

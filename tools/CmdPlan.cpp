@@ -1,0 +1,184 @@
+// `cairn plan FILE [--rules NAME] [--variant V] [--robots K] [--robot FILE] [--marker X,Y]
+//  [--seed S] [--json] [--svg OUT] [--order-dot F] [--order-svg F] [--max-states N]
+//  [--order-max-states N] [--drop-time-budget SECONDS]`
+//
+// A build plan (issue 5): the schedule of rounds for K robots under a rule set, and for every
+// attachment a gripper drop planned with OMPL against the blocks of earlier rounds plus the other
+// sites of its round (planner/BuildPlan.h). Exit 0 when the order is complete and every drop
+// succeeds, 1 when no complete order exists or a drop fails, 2 for input errors, 3 when the
+// partial order asked for (--order-dot / --order-svg) hit its state cap and the plan itself
+// holds. Files are written atomically, and only once everything was computed.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "geometry/InputError.h"
+#include "geometry/Validation.h"
+#include "planner/BuildPlan.h"
+#include "planner/PartialOrder.h"
+#include "planner/RobotModel.h"
+#include "reports/PlanReport.h"
+#include "tools/Command.h"
+#include "tools/CommandSupport.h"
+#include "verifier/Replay.h"
+#include "verifier/RuleSet.h"
+
+namespace cairn::tools {
+namespace {
+
+struct PlanOptions {
+  std::string file;
+  std::string rules = "row";
+  std::string variant;
+  std::string robotFile;
+  std::string marker;
+  std::string svg;
+  std::string orderDot;
+  std::string orderSvg;
+  unsigned robots = 1;
+  unsigned seed = 1;
+  bool json = false;
+  std::uint64_t maxStates = 2000000;
+  std::uint64_t orderMaxStates = 2000000;
+  double dropTimeBudget = 1.0;
+};
+
+void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design) {
+  const geometry::ValidationReport report = geometry::validate(design);
+  if (report.valid) return;
+  std::cerr << "cairn: warning: " << file << " is not a valid design (";
+  for (std::size_t i = 0; i < report.problems.size(); ++i)
+    std::cerr << (i ? ", " : "") << report.problems[i].kind;
+  std::cerr << "; see `cairn validate`); planning it anyway\n";
+}
+
+// Prints at most twice a second, and only once the run has taken a second.
+class Progress {
+ public:
+  bool due() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500))
+      return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+int runPlan(const PlanOptions& o) {
+  geometry::ShapeMap design = loadShape(o.file);
+  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
+  if (o.robots == 0) throw InputError("--robots", 0, 0, "expected at least 1 robot");
+  const planner::RobotModel robot =
+      o.robotFile.empty() ? planner::defaultRobotModel() : planner::readRobotModel(o.robotFile);
+  const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
+  const auto rules = makeRuleSet(info, design, o.file, o.variant);
+  warnIfInvalid(o.file, design);
+
+  auto progress = std::make_shared<Progress>();
+  planner::BuildPlanOptions options;
+  options.schedule.robots = o.robots;
+  options.schedule.stateBudget = o.maxStates;
+  options.schedule.progress = [progress](const planner::ScheduleProgress& p) {
+    std::fprintf(stderr, "cairn plan: exact schedule search, round %zu, %.2f M states, %.1f s\n",
+                 p.round + 1, p.states / 1e6, p.seconds);
+  };
+  options.drops.seed = o.seed;
+  options.drops.timeBudgetSeconds = o.dropTimeBudget;
+  options.drops.progress = [progress](std::size_t done, std::size_t total) {
+    if (progress->due())
+      std::fprintf(stderr, "cairn plan: drop %zu of %zu planned\n", done, total);
+  };
+  planner::BuildPlan plan;
+  std::optional<planner::PartialOrder> order;
+  try {
+    plan = planner::planBuild(design, *rules, info.name, robot, options);
+    if (!o.orderDot.empty() || !o.orderSvg.empty()) {
+      planner::PartialOrderOptions po;
+      po.maxStates = o.orderMaxStates;
+      po.progress = [progress](std::size_t layer, std::uint64_t states) {
+        if (progress->due())
+          std::fprintf(stderr, "cairn plan: partial order, layer %zu, %.2f M states\n", layer,
+                       states / 1e6);
+      };
+      order = planner::computePartialOrder(design, *rules, po);
+    }
+  } catch (const std::length_error& e) {
+    throw InputError(o.file, 0, 0, e.what());
+  }
+
+  // Everything is computed: now the files, then stdout.
+  if (!o.svg.empty()) writeFileAtomically(o.svg, reports::planSvg(design, plan));
+  const std::string title = o.file + " under " + info.name;
+  if (order && !o.orderDot.empty())
+    writeFileAtomically(o.orderDot, reports::partialOrderDot(*order, title));
+  if (order && !o.orderSvg.empty())
+    writeFileAtomically(o.orderSvg, reports::partialOrderSvg(*order, title));
+
+  if (o.json) {
+    nlohmann::json doc = reports::planJson(plan);
+    doc["file"] = o.file;
+    doc["cells"] = design.size();
+    if (order)
+      doc["partial_order"] = {{"complete", order->complete},
+                              {"states", order->states},
+                              {"protocol_states", order->protocolStates},
+                              {"pairs", order->precedes.size()},
+                              {"reduction_edges", order->reduction.size()}};
+    printJson(doc);
+  } else {
+    std::cout << reports::planText(o.file, design, plan);
+    if (order)
+      std::cout << "partial order: " << order->precedes.size() << " pairs, "
+                << order->reduction.size() << " edges after transitive reduction, from "
+                << order->states << " reachable partial structures"
+                << (order->complete ? "" : " (INCOMPLETE: the state cap was reached)") << "\n";
+    std::cout << std::flush;
+  }
+  if (!plan.ok()) return kFails;
+  if (order && !order->complete) return kLimit;
+  return kHolds;
+}
+
+const CommandRegistration registration(30, [](CLI::App& app) -> std::function<int()> {
+  auto o = std::make_shared<PlanOptions>();
+  auto* sub = app.add_subcommand(
+      "plan",
+      "Schedule the construction in rounds for K robots under a rule set (every order within a "
+      "round allowed; fewest rounds, exactly up to 40 cells) and plan every gripper drop with "
+      "OMPL. Exit 0 ok, 1 no complete order or a drop fails, 2 input error, 3 the partial order "
+      "hit its state cap.");
+  sub->add_option("FILE", o->file, "shape file (.shape)")->required();
+  sub->add_option("--rules", o->rules, "rule set (see `cairn rules`; default row)");
+  sub->add_option("--variant", o->variant, "Alg 1 variant for --rules alg1: 1A, 1B, 1C");
+  sub->add_option("--robots", o->robots, "robots K: at most K sites per round (default 1)");
+  sub->add_option("--robot", o->robotFile, "robot model JSON (default: the paper's ER1)");
+  sub->add_option("--marker", o->marker,
+                  "use the design cell X,Y (in the file's marker frame) as the marker");
+  sub->add_option("--seed", o->seed, "seed of the drop planner (default 1)");
+  sub->add_flag("--json", o->json, "print one JSON document (SPEC §4)");
+  sub->add_option("--svg", o->svg, "write an SVG of the schedule and the drop paths");
+  sub->add_option("--order-dot", o->orderDot,
+                  "write the partial order (transitive reduction) as Graphviz DOT");
+  sub->add_option("--order-svg", o->orderSvg, "write the partial order as an SVG drawing");
+  sub->add_option("--max-states", o->maxStates,
+                  "states the exact schedule search may generate before falling back to greedy "
+                  "(default 2000000)");
+  sub->add_option("--order-max-states", o->orderMaxStates,
+                  "states the partial order may enumerate before it is incomplete (default "
+                  "2000000)");
+  sub->add_option("--drop-time-budget", o->dropTimeBudget,
+                  "seconds each drop may take before it fails as no-approach (default 1)")
+      ->check(CLI::PositiveNumber);
+  return [o] { return runPlan(*o); };
+});
+
+}  // namespace
+}  // namespace cairn::tools
