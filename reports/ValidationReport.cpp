@@ -5,15 +5,10 @@
 #include <unordered_map>
 
 #include "reports/GridText.h"
+#include "reports/JsonCells.h"
 
 namespace cairn::reports {
 namespace {
-
-nlohmann::json cellsJson(const std::vector<geometry::Cell>& cells) {
-  nlohmann::json a = nlohmann::json::array();
-  for (auto c : cells) a.push_back({c.x, c.y});
-  return a;
-}
 
 nlohmann::json problemsJson(const std::vector<geometry::Problem>& problems) {
   nlohmann::json a = nlohmann::json::array();

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "reports/GridText.h"
+#include "reports/JsonCells.h"
 
 namespace cairn::reports {
 
@@ -16,13 +17,6 @@ using verifier::Verification;
 
 namespace {
 
-nlohmann::json cellJson(Cell c) { return nlohmann::json::array({c.x, c.y}); }
-
-nlohmann::json cellsJson(const std::vector<Cell>& cells) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Cell c : cells) a.push_back(cellJson(c));
-  return a;
-}
 
 nlohmann::json violationsJson(const std::vector<verifier::Violation>& vs) {
   nlohmann::json a = nlohmann::json::array();

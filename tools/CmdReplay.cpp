@@ -34,15 +34,7 @@ struct ReplayOptions {
 
 int runReplay(const ReplayOptions& o) {
   geometry::ShapeMap design = loadShape(o.file);
-  if (!o.marker.empty()) {
-    const auto cell = verifier::parseCell(o.marker);
-    if (!cell)
-      throw InputError("--marker", 0, 0, "expected X,Y (two integers), not '" + o.marker + "'");
-    if (!design.contains(*cell))
-      throw InputError(o.file, 0, 0,
-                       "--marker " + geometry::toString(*cell) + " is not a cell of the design");
-    design = design.withMarkerAt(*cell);
-  }
+  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
   std::vector<geometry::Cell> trace;
   try {

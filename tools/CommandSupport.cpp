@@ -8,6 +8,7 @@
 
 #include "geometry/InputError.h"
 #include "geometry/ShapeParser.h"
+#include "verifier/Replay.h"
 
 namespace cairn::tools {
 
@@ -17,6 +18,16 @@ geometry::ShapeMap loadShape(const std::string& path) {
   } catch (const std::length_error& e) {
     throw InputError(path, 0, 0, e.what());
   }
+}
+
+geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,
+                                  const std::string& text) {
+  const auto cell = verifier::parseCell(text);
+  if (!cell) throw InputError("--marker", 0, 0, "expected X,Y (two integers), not '" + text + "'");
+  if (!design.contains(*cell))
+    throw InputError(file, 0, 0,
+                     "--marker " + geometry::toString(*cell) + " is not a cell of the design");
+  return design.withMarkerAt(*cell);
 }
 
 const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant) {

@@ -14,6 +14,11 @@ namespace cairn::tools {
 // readShapeFile, with the ShapeMap size limit reported as an InputError of that file.
 geometry::ShapeMap loadShape(const std::string& path);
 
+// `design` with its marker moved to the cell named by --marker "X,Y"; a malformed value or a
+// cell outside the design is an InputError (of --marker, or of `file`).
+geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,
+                                  const std::string& text);
+
 // The rule set named by --rules, with --variant checked against it (alg1 only: 1A, 1B, 1C);
 // unknown names and misplaced variants are InputErrors listing what is known.
 const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant);
