@@ -69,7 +69,11 @@ demo() {
   run_cairn verify "$shape" --rules row
   run_cairn verify "$shape" --rules physical
   run_cairn report "$shape" --out "$BUILD_DIR/default-report.html" --rules row,physical
+  # Ten robots build it with the paper's Alg 1A, then a plan for two robots with OMPL drops.
+  run_cairn simulate "$shape" --algorithm 1A --robots 10 --runs 3 --snapshots "$BUILD_DIR/default-snapshots"
+  run_cairn plan "$shape" --rules row --robots 2 --svg "$BUILD_DIR/default-plan.svg"
   log "the report with pictures is $BUILD_DIR/default-report.html"
+  log "the plan is drawn in $BUILD_DIR/default-plan.svg, the build in $BUILD_DIR/default-snapshots/"
 }
 
 case "${1:-}" in
