@@ -220,3 +220,24 @@ TEST_CASE("blocks on opposite sides: planar has no clearance, overhead drops ove
   CHECK_FALSE(checker.heldFree(drop));  // the held block overlaps the blocks beside the site
   CHECK(checker.baseFree(drop));
 }
+
+TEST_CASE("two robots never fail where one succeeds: the corner-marker 8 x 8 square") {
+  // The rule-level schedule pairs sites that block each other's approach for the 1.5-wide base;
+  // the plan must then group the one-robot drop-feasible order into rounds instead of failing.
+  const ShapeMap design = cairn::geometry::readShapeFile(sourcePath("shapes/paper/square-08.shape"));
+  const auto rules = cairn::verifier::ruleSetNamed("row").make(design, "");
+  BuildPlanOptions options;
+  options.schedule.robots = 2;
+  const BuildPlan plan = planBuild(design, *rules, "row", defaultRobotModel(), options);
+  REQUIRE(plan.schedule.complete);
+  CHECK(plan.schedule.dropAware);
+  CHECK(checkSchedule(design, *rules, 2, plan.schedule.rounds) == "");
+  // Fewer rounds than one robot's 63, at least the lower bound ceil(63 / 2).
+  CHECK(plan.schedule.rounds.size() < design.size() - 1);
+  CHECK(plan.schedule.rounds.size() >= 32);
+  for (const PlannedDrop& d : plan.drops) {
+    INFO("site " << cairn::geometry::toString(d.site) << ": " << d.result.reason);
+    CHECK(d.result.ok);
+  }
+  CHECK(plan.drops.size() == design.size() - 1);
+}
