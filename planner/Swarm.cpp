@@ -1,6 +1,8 @@
 #include "planner/Swarm.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <bit>
 #include <cassert>
 #include <optional>
@@ -60,7 +62,14 @@ struct Swarm::Impl {
   std::unique_ptr<verifier::RuleSet> alg2;        // alg2 or alg2-fixed (2 only)
   std::optional<Pose> markerEdgePose;             // 1A: where position is established
   std::size_t markerIndex = 0;
+  // Tells this swarm's entries in the per-thread contour cache from those of other swarms (an
+  // address could be reused by a later swarm; a serial number is not).
+  std::uint64_t serial = 0;
 };
+
+namespace {
+std::atomic<std::uint64_t> nextSwarmSerial{1};
+}  // namespace
 
 Swarm::Swarm(const geometry::ShapeMap& design, geometry::Algorithm algorithm, int robots,
              SwarmOptions options)
@@ -75,6 +84,7 @@ Swarm::Swarm(const geometry::ShapeMap& design, geometry::Algorithm algorithm, in
   impl_->cells = design_.size();
   impl_->words = verifier::wordsFor(design_.size());
   impl_->markerIndex = static_cast<std::size_t>(design_.indexOf({0, 0}));
+  impl_->serial = nextSwarmSerial.fetch_add(1, std::memory_order_relaxed);
   if (algorithm_ == geometry::Algorithm::A2) {
     impl_->alg2 = verifier::makeAlg2(design_, options_.alg2Literal ? verifier::Alg2Variant::Literal
                                                                    : verifier::Alg2Variant::Fixed);
@@ -118,8 +128,14 @@ Swarm::State Swarm::initial() const {
 }
 
 void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
-  const auto put = [&out](std::uint64_t v, int bytes) {
-    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  // Little-endian fields, written through a pointer into space sized once (the verifier encodes
+  // every successor; byte-wise push_back was a visible part of its time).
+  const std::size_t start = out.size();
+  out.resize(start + 8 * s.structure.size() + 4 + 8 * s.misplaced.size() + s.faces.size() +
+             14 * s.robots.size() + 8 * s.labels.size());
+  std::uint8_t* at = out.data() + start;
+  const auto put = [&at](std::uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) *at++ = static_cast<std::uint8_t>(v >> (8 * i));
   };
   for (Word w : s.structure) put(w, 8);
   put(s.misplaced.size(), 4);
@@ -127,7 +143,7 @@ void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
     put(static_cast<std::uint32_t>(c.x), 4);
     put(static_cast<std::uint32_t>(c.y), 4);
   }
-  out.insert(out.end(), s.faces.begin(), s.faces.end());
+  at = std::copy(s.faces.begin(), s.faces.end(), at);
   for (const RobotState& r : s.robots) {
     put(static_cast<std::uint8_t>(r.phase), 1);
     put(static_cast<std::uint8_t>(r.heading) | (r.seenRowStart ? 4u : 0u) |
@@ -140,6 +156,7 @@ void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
     put(r.counter, 4);
   }
   for (Word w : s.labels) put(w, 8);
+  assert(at == out.data() + out.size());
 }
 
 bool Swarm::occupied(const State& s, Cell c) const {
@@ -169,8 +186,8 @@ std::vector<Cell> Swarm::structure(const State& s) const {
 
 namespace {
 
-// The outer contour of the current structure (design blocks and misplaced ones).
-std::vector<Pose> outerContourOf(const Swarm& swarm, const Swarm::State& s) {
+// The outer contour of the current structure (design blocks and misplaced ones), traced afresh.
+std::vector<Pose> traceOuterContour(const Swarm& swarm, const Swarm::State& s) {
   const auto occ = [&](Cell c) { return swarm.occupied(s, c); };
   // The south-westmost block: the first design block (cells are row-major from the south) or a
   // misplaced one further south-west.
@@ -182,6 +199,37 @@ std::vector<Pose> outerContourOf(const Swarm& swarm, const Swarm::State& s) {
   for (Cell c : s.misplaced)
     if (!lowest || geometry::rowMajorLess(c, *lowest)) lowest = c;
   return geometry::contour(geometry::outerPoseBelow(*lowest), occ);
+}
+
+// The outer contour is a function of the attached blocks alone (structure and misplaced), yet it
+// is asked for per arrival and per 1B Locating step, by the exhaustive verifier for every robot
+// of every state and by the simulator twice per arrival: tracing it was most of their time.
+// Each thread keeps the last few contours it traced (the verifier calls from several threads;
+// a Swarm stays immutable). The result is exactly traceOuterContour's.
+// The reference is valid until this thread's next call.
+struct ContourCacheEntry {
+  std::uint64_t swarm = 0;  // Impl::serial; 0 = empty
+  std::vector<Word> structure;
+  std::vector<Cell> misplaced;
+  std::vector<Pose> contour;
+};
+constexpr std::size_t kContourCacheSize = 4;
+
+const std::vector<Pose>& outerContourOf(const Swarm& swarm, std::uint64_t serial,
+                                        const Swarm::State& s) {
+  thread_local std::array<ContourCacheEntry, kContourCacheSize> cache;
+  thread_local std::size_t nextSlot = 0;
+  for (const ContourCacheEntry& e : cache)
+    if (e.swarm == serial && e.structure == s.structure && e.misplaced == s.misplaced)
+      return e.contour;
+  ContourCacheEntry& e = cache[nextSlot];
+  nextSlot = (nextSlot + 1) % kContourCacheSize;
+  e.swarm = 0;  // stays empty should tracing throw
+  e.contour = traceOuterContour(swarm, s);
+  e.structure.assign(s.structure.begin(), s.structure.end());
+  e.misplaced.assign(s.misplaced.begin(), s.misplaced.end());
+  e.swarm = serial;
+  return e.contour;
 }
 
 bool robotAt(const Swarm::State& s, Cell site, std::size_t except) {
@@ -196,7 +244,7 @@ bool robotAt(const Swarm::State& s, Cell site, std::size_t except) {
 
 std::vector<Pose> Swarm::arrivalPoses(const State& s) const {
   if (complete(s)) return {};
-  std::vector<Pose> poses = outerContourOf(*this, s);
+  const std::vector<Pose>& poses = outerContourOf(*this, impl_->serial, s);
   if (options_.collisions.shareSites) return poses;
   // Wait semantics: arrive only on a free site, and leave at least one contour site free so that
   // the robots on the contour cannot all wait for each other.
@@ -224,6 +272,27 @@ struct Alg2Request {
   std::vector<std::vector<std::size_t>> paths;           // the blocks each lock travels through
 };
 
+// The arrival of Away robot r at pose p (one of arrivalPoses(s)): the Away case of step(), shared
+// with successors(), which computes the arrival poses once for all its choices. Counts nothing.
+void arrive(const Swarm& swarm, std::size_t words, Swarm::State& s, std::size_t r, Pose p,
+            std::string* label) {
+  RobotState& rb = s.robots[r];
+  rb.x = static_cast<std::int16_t>(p.site.x);
+  rb.y = static_cast<std::int16_t>(p.site.y);
+  rb.heading = p.heading;
+  rb.seenRowStart = false;
+  rb.requesting = false;
+  rb.dx = rb.dy = 0;
+  rb.counter = 0;
+  const geometry::Algorithm a = swarm.algorithm();
+  const bool locates = a == geometry::Algorithm::A1A || a == geometry::Algorithm::A1B;
+  rb.phase = locates ? RobotPhase::Locating : RobotPhase::Seeking;
+  if (a == geometry::Algorithm::A1B)
+    std::fill_n(s.labels.begin() + static_cast<std::ptrdiff_t>((r * 2 + 1) * words), words,
+                Word{0});
+  if (label) *label = robotName(r) + " arrives at " + geometry::toString(p);
+}
+
 }  // namespace
 
 bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* counters,
@@ -232,8 +301,9 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
   RobotState rb = s.robots[r];
   const std::size_t W = impl_->words;
   SwarmCounters delta;
-  const auto say = [&](const std::string& text) {
-    if (label) *label = robotName(r) + " " + text;
+  // `text` makes the label's text; it is called only when a label is wanted.
+  const auto say = [&](const auto& text) {
+    if (label) *label = robotName(r) + " " + text();
   };
   const auto commit = [&]() {
     s.robots[r] = rb;
@@ -262,21 +332,8 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
     case RobotPhase::Away: {
       const std::vector<Pose> poses = arrivalPoses(s);
       if (poses.empty()) return false;
-      const Pose p = poses[choice.arrival % poses.size()];
-      rb.x = static_cast<std::int16_t>(p.site.x);
-      rb.y = static_cast<std::int16_t>(p.site.y);
-      rb.heading = p.heading;
-      rb.seenRowStart = false;
-      rb.requesting = false;
-      rb.dx = rb.dy = 0;
-      rb.counter = 0;
-      const bool locates =
-          algorithm_ == geometry::Algorithm::A1A || algorithm_ == geometry::Algorithm::A1B;
-      rb.phase = locates ? RobotPhase::Locating : RobotPhase::Seeking;
-      if (algorithm_ == geometry::Algorithm::A1B)
-        std::fill_n(s.labels.begin() + static_cast<std::ptrdiff_t>((r * 2 + 1) * W), W, Word{0});
-      say("arrives at " + geometry::toString(p));
-      return commit();
+      arrive(*this, W, s, r, poses[choice.arrival % poses.size()], label);
+      return true;  // an arrival counts nothing
     }
     case RobotPhase::Locating:
     case RobotPhase::Seeking:
@@ -326,10 +383,10 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
         rb.phase = RobotPhase::Seeking;
         rb.dx = rb.dy = 0;
         anchoredNow = true;
-      } else if (rb.counter >= outerContourOf(*this, s).size()) {
+      } else if (rb.counter >= outerContourOf(*this, impl_->serial, s).size()) {
         rb.phase = RobotPhase::Lost;
         ++delta.lostRobots;
-        say("is lost: a full tour from its arrival passed no block it knows");
+        say([] { return "is lost: a full tour from its arrival passed no block it knows"; });
         return commit();
       }
     }
@@ -340,7 +397,7 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
       }
       doMove(false);
       ++rb.counter;
-      say("locating, " + moveText);
+      say([&] { return "locating, " + moveText; });
       return commit();
     }
   }
@@ -421,7 +478,7 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
     }
     rb = awayRobot();
   };
-  const std::string siteText = geometry::toString(site);
+  const std::string siteText = label ? geometry::toString(site) : std::string();
 
   // ---- Alg 2: ask the adjacent blocks ----
   if (algorithm_ == geometry::Algorithm::A2) {
@@ -466,18 +523,19 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
       }
       attachHere();
     };
-    const auto walkOn = [&](const std::string& why) {
+    const auto walkOn = [&](const auto& why) {
       rb.requesting = false;
       if (!moveBlocked) doMove(false);
-      say(why + (moveBlocked ? std::string() : ", " + moveText));
+      say([&] { return why() + (moveBlocked ? std::string() : ", " + moveText); });
       return commit();
     };
 
     if (!attachable) {
-      if (rb.requesting) return walkOn("is refused at " + siteText + " (the row is closed now)");
+      if (rb.requesting)
+        return walkOn([&] { return "is refused at " + siteText + " (the row is closed now)"; });
       if (moveBlocked) return false;
       doMove(false);
-      say(moveText);
+      say([&] { return moveText; });
       return commit();
     }
     const std::vector<Lock> locks = locksAt(site);
@@ -493,8 +551,10 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
                 std::find_first_of(mine.path.begin(), mine.path.end(), theirs.path.begin(),
                                    theirs.path.end()) != mine.path.end()) {
               ++delta.lockConflicts;
-              return walkOn("is refused the row lock at " + siteText + " (" + robotName(q) +
-                            " asked for the same row and has the lower id)");
+              return walkOn([&] {
+                return "is refused the row lock at " + siteText + " (" + robotName(q) +
+                       " asked for the same row and has the lower id)";
+              });
             }
       }
     }
@@ -503,18 +563,18 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
       if (choice.dropFails) {
         ++delta.failedAttachments;
         rb.requesting = false;
-        say("fails to attach at " + siteText + " (keeps its block)");
+        say([&] { return "fails to attach at " + siteText + " (keeps its block)"; });
         return commit();
       }
       attachWithMessages(locks);
-      say("attaches at " + siteText);
+      say([&] { return "attaches at " + siteText; });
       return commit();
     }
     // An open face: request the row lock. The request travels along the run and the
     // confirmations come back while the robot waits this one step.
     rb.requesting = true;
     delta.messages += 2 * hops(locks);
-    say("requests the row lock at " + siteText);
+    say([&] { return "requests the row lock at " + siteText; });
     return commit();
   }
 
@@ -551,19 +611,21 @@ bool Swarm::step(State& s, std::size_t r, const Choice& choice, SwarmCounters* c
       ++delta.failedAttachments;
       decision.attach = false;  // learn() must not record the site
       learn();
-      say("fails to attach at " + siteText + " (keeps its block)");
+      say([&] { return "fails to attach at " + siteText + " (keeps its block)"; });
       return commit();
     }
     learn();
     attachHere();
-    say("attaches at " + siteText + (siteIndex < 0 ? " (outside the design: misplaced)" : ""));
+    say([&] {
+      return "attaches at " + siteText + (siteIndex < 0 ? " (outside the design: misplaced)" : "");
+    });
     return commit();
   }
   if (moveBlocked) return false;
   learn();
   rb.seenRowStart = decision.next.seenRowStart;
   doMove(true);
-  say((anchoredNow ? "recognises a known label, " : "") + moveText);
+  say([&] { return (anchoredNow ? "recognises a known label, " : "") + moveText; });
   return commit();
 }
 
@@ -574,15 +636,20 @@ namespace cairn::planner {
 void Swarm::successors(const State& s, std::size_t r, std::vector<Successor>& out,
                        bool withLabels) const {
   if (r >= s.robots.size()) return;
-  std::size_t choices = 1;
-  if (s.robots[r].phase == RobotPhase::Away) choices = arrivalPoses(s).size();
-  for (std::size_t i = 0; i < choices; ++i) {
-    Successor next{s, {}};
-    Choice c;
-    c.arrival = i;
-    if (step(next.state, r, c, nullptr, withLabels ? &next.label : nullptr))
+  if (s.robots[r].phase == RobotPhase::Away) {
+    // One choice per arrival pose, the poses computed once (step() would compute them per
+    // choice). Empty when the structure is complete, as step() would refuse then.
+    const std::vector<Pose> poses = arrivalPoses(s);
+    for (const Pose& p : poses) {
+      Successor next{s, {}};
+      arrive(*this, impl_->words, next.state, r, p, withLabels ? &next.label : nullptr);
       out.push_back(std::move(next));
+    }
+    return;
   }
+  Successor next{s, {}};
+  if (step(next.state, r, Choice{}, nullptr, withLabels ? &next.label : nullptr))
+    out.push_back(std::move(next));
 }
 
 std::size_t Swarm::permittedSites(const State& s) const {
