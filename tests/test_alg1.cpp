@@ -4,10 +4,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +14,7 @@
 #include "verifier/Alg1Step.h"
 #include "verifier/Explorer.h"
 #include "verifier/rules/Alg1.h"
+#include "tests/ShapeLibrary.h"
 
 using namespace cairn;
 using namespace cairn::verifier;
@@ -270,30 +268,17 @@ TEST_CASE("alg1: the refusal names the site the robots would choose") {
 
 TEST_CASE("alg1 is correct on the library's valid designs") {
   // 1B with every marker (at most 30 cells); 1A where the design's marker-edge faces out.
-  namespace fs = std::filesystem;
   std::size_t designs = 0, withEdge = 0;
-  for (const auto& entry :
-       fs::recursive_directory_iterator(fs::path(CAIRN_SOURCE_DIR) / "shapes")) {
-    if (!entry.is_regular_file() || entry.path().extension() != ".shape") continue;
-    if (entry.path().string().find("invalid-input") != std::string::npos) continue;
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    bool valid = false;
-    for (const std::string& c : geometry::readShapeComments(text.str()))
-      valid = valid || c == "expect: valid";
-    if (!valid) continue;
-    const auto design = geometry::readShapeFile(entry.path().string());
-    if (design.size() > 30) continue;
+  for (const auto& [path, design] : test::validLibraryShapes("shapes", 30)) {
     ++designs;
     for (Cell m : design.cells()) {
-      INFO(entry.path().string() << " with the marker at " << geometry::toString(m));
+      INFO(path << " with the marker at " << geometry::toString(m));
       CHECK(verify(design.withMarkerAt(m), "1B").verdict == Verdict::Correct);
     }
     const auto edge = design.markerEdge();
     if (edge && !design.contains(geometry::neighbour({0, 0}, *edge))) {
       ++withEdge;
-      INFO(entry.path().string() << " under 1A");
+      INFO(path << " under 1A");
       const auto v = verify(design, "1A");
       CHECK(v.verdict == Verdict::Correct);
       CHECK(v.stats.states == design.size());  // one chain

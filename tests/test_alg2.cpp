@@ -6,9 +6,6 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +14,7 @@
 #include "verifier/rules/Alg2.h"
 #include "verifier/rules/Alg2Fixed.h"
 #include "verifier/rules/Row.h"
+#include "tests/ShapeLibrary.h"
 
 using namespace cairn;
 using namespace cairn::verifier;
@@ -102,28 +100,6 @@ std::string square(int n, Cell marker) {
   return s;
 }
 
-// The valid designs of shapes/ (header `; expect: valid`) with at most `maxCells` cells.
-std::vector<std::pair<std::string, geometry::ShapeMap>> validLibraryShapes(std::size_t maxCells) {
-  namespace fs = std::filesystem;
-  std::vector<std::pair<std::string, geometry::ShapeMap>> out;
-  const fs::path root = fs::path(CAIRN_SOURCE_DIR) / "shapes";
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file() || entry.path().extension() != ".shape") continue;
-    if (entry.path().string().find("invalid-input") != std::string::npos) continue;
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    bool valid = false;
-    for (const std::string& c : geometry::readShapeComments(text.str()))
-      valid = valid || c == "expect: valid";
-    if (!valid) continue;
-    auto design = geometry::readShapeFile(entry.path().string());
-    if (design.size() <= maxCells)
-      out.emplace_back(fs::relative(entry.path(), root).string(), std::move(design));
-  }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  return out;
-}
 
 }  // namespace
 
@@ -324,7 +300,7 @@ TEST_CASE("alg2, alg2-fixed and row agree exactly on squares up to 5 x 5, every 
 TEST_CASE("alg2-fixed is correct and equals row on the library's valid designs, every marker") {
   // At most 30 cells for every marker (the 6 x 6 squares, 36 cells, are recorded in
   // docs/rules-alg1-alg2.md instead: 25 s each). Where alg2 read literally fails it is a dead end.
-  const auto shapes = validLibraryShapes(30);
+  const auto shapes = test::validLibraryShapes("shapes", 30);
   REQUIRE(shapes.size() >= 30);
   std::size_t literalFailures = 0, runs = 0;
   for (const auto& [name, design] : shapes)

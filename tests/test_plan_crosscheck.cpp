@@ -8,9 +8,6 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
@@ -19,41 +16,18 @@
 #include "tests/CliRunner.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
+#include "tests/ShapeLibrary.h"
 
 using cairn::geometry::Cell;
 using cairn::geometry::ShapeMap;
 using namespace cairn::planner;
+using cairn::test::headerValue;
+using cairn::test::slurp;
 using cairn::test::sourcePath;
 
 namespace {
 
 constexpr std::size_t kMaxCells = 100;
-
-std::string readText(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// The `expect:` header of a shape file ("" when none).
-std::string expectOf(const std::string& text) {
-  for (const std::string& c : cairn::geometry::readShapeComments(text))
-    if (c.rfind("expect:", 0) == 0) {
-      std::string v = c.substr(7);
-      v.erase(0, v.find_first_not_of(' '));
-      return v;
-    }
-  return "";
-}
-
-std::vector<std::string> shapesIn(const std::string& folder) {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(sourcePath(folder)))
-    if (e.path().extension() == ".shape") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 BuildPlan planRow(const ShapeMap& design, const RobotModel& robot) {
   const auto rules = cairn::verifier::ruleSetNamed("row").make(design, "");
@@ -78,16 +52,17 @@ RobotModel validationRobot(double robotWidth) {
 TEST_CASE("every valid design of shapes/ (up to 100 cells): row, default robot, every drop ok") {
   std::vector<std::string> files = {sourcePath("shapes/default.shape")};
   for (const char* folder : {"shapes/paper", "shapes/squares-centre"})
-    for (const std::string& f : shapesIn(folder)) files.push_back(f);
-  for (const std::string& f : shapesIn("shapes/adversarial"))
-    if (expectOf(readText(f)) == "valid") files.push_back(f);
+    for (const std::string& f : cairn::test::shapeFiles(folder)) files.push_back(f);
+  for (const std::string& f : cairn::test::shapeFiles("shapes/adversarial"))
+    if (headerValue(slurp(f), "expect") == "valid") files.push_back(f);
   std::size_t planned = 0, drops = 0;
   for (const std::string& f : files) {
     const ShapeMap design = cairn::geometry::readShapeFile(f);
     if (design.size() > kMaxCells) continue;
     INFO(f);
     if (!cairn::geometry::validate(design).valid) {
-      CHECK(expectOf(readText(f)) != "valid");  // e.g. paper/fig5-gap-1-wide: a 1-wide gap
+      // e.g. paper/fig5-gap-1-wide: a 1-wide gap
+      CHECK(headerValue(slurp(f), "expect") != "valid");
       continue;
     }
     const BuildPlan plan = planRow(design, defaultRobotModel());
@@ -130,9 +105,9 @@ TEST_CASE("narrow concavities: a robot as wide as validation assumed cannot get 
   // covered by no collision-free pose of that base (the approach into the concavity fails); on
   // the valid designs, every empty cell of the bounding box is covered by one.
   std::size_t invalid = 0, valid = 0;
-  for (const std::string& f : shapesIn("shapes/adversarial")) {
-    const std::string text = readText(f);
-    const std::string expect = expectOf(text);
+  for (const std::string& f : cairn::test::shapeFiles("shapes/adversarial")) {
+    const std::string text = slurp(f);
+    const std::string expect = headerValue(text, "expect");
     if (expect != "narrow-concavity" && expect != "valid") continue;
     const ShapeMap design = cairn::geometry::parseShape(text, f);
     // width-huge-*: a robot-width of thousands of blocks, beyond what sampling poses can cover.

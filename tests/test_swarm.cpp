@@ -4,14 +4,13 @@
 
 #include <catch2/catch.hpp>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
 #include "planner/Simulator.h"
 #include "planner/Swarm.h"
 #include "verifier/rules/Alg2.h"
+#include "tests/ShapeLibrary.h"
 
 namespace fs = std::filesystem;
 using namespace cairn;
@@ -85,23 +84,14 @@ TEST_CASE("every algorithm builds the demo T and paper squares for 1, 3 and 10 r
 
 TEST_CASE("every algorithm builds a sample of the valid adversarial designs", "[swarm]") {
   int designs = 0, runs = 0;
-  for (const auto& entry : fs::directory_iterator(source("shapes/adversarial"))) {
-    if (entry.path().extension() != ".shape") continue;
-    std::ifstream in(entry.path());
-    std::stringstream text;
-    text << in.rdbuf();
-    bool valid = false;
-    for (const std::string& c : geometry::readShapeComments(text.str()))
-      valid |= c == "expect: valid";
-    if (!valid) continue;
-    const auto design = geometry::readShapeFile(entry.path().string());
-    if (design.size() > 100) continue;  // the sample: the 1 x 400 bar is for the benchmarks
+  // The sample: at most 100 cells (the 1 x 400 bar is for the benchmarks).
+  for (const auto& [path, design] : test::validLibraryShapes("shapes/adversarial", 100)) {
     ++designs;
     for (Algorithm a : kAll) {
       if (!validFor(design, a)) continue;
       for (int robots : {1, 3, 10})
         for (std::uint64_t seed : {1, 2}) {
-          INFO(entry.path().filename().string()
+          INFO(fs::path(path).filename().string()
                << " Alg " << geometry::toString(a) << " robots " << robots << " seed " << seed);
           const auto r = run(design, a, robots, seed);
           CHECK(r.complete);

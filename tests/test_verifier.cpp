@@ -3,8 +3,6 @@
 // for; limits, JSON and determinism through the API and the CLI.
 
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -20,6 +18,7 @@
 #include "verifier/Explorer.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
+#include "tests/ShapeLibrary.h"
 
 using cairn::geometry::Cell;
 using cairn::geometry::Direction;
@@ -173,24 +172,6 @@ std::string describe(const ShapeMap& d) {
   return out.str();
 }
 
-std::vector<std::string> validShapesUpTo(std::size_t maxCells) {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(sourcePath("shapes"))) {
-    if (!e.is_regular_file() || e.path().extension() != ".shape") continue;
-    if (e.path().string().find("invalid-input") != std::string::npos) continue;
-    std::ifstream f(e.path(), std::ios::binary);
-    std::stringstream text;
-    text << f.rdbuf();
-    bool valid = false;
-    for (const auto& c : cairn::geometry::readShapeComments(text.str()))
-      if (c == "expect: valid") valid = true;
-    if (!valid) continue;
-    if (cairn::geometry::readShapeFile(e.path().string()).size() <= maxCells)
-      out.push_back(e.path().string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 }  // namespace
 
@@ -370,12 +351,11 @@ TEST_CASE("row has no counterexample on any square up to 5 x 5 with any marker")
 }
 
 TEST_CASE("row is correct on every valid design of at most 40 cells in shapes/, every marker") {
-  const auto files = validShapesUpTo(40);
-  CHECK(files.size() >= 20);
+  const auto shapes = cairn::test::validLibraryShapes("shapes", 40);
+  CHECK(shapes.size() >= 20);
   BlockPool pool;  // shared, as `verify --all-markers` does
   std::size_t runs = 0;
-  for (const auto& file : files) {
-    const ShapeMap d = cairn::geometry::readShapeFile(file);
+  for (const auto& [file, d] : shapes) {
     for (Cell m : d.cells()) {
       const ShapeMap at = d.withMarkerAt(m);
       const auto rules = ruleSetNamed("row").make(at, "");
