@@ -17,7 +17,6 @@
 #include <stdexcept>
 
 #include "geometry/InputError.h"
-#include "geometry/Validation.h"
 #include "planner/BuildPlan.h"
 #include "planner/PartialOrder.h"
 #include "planner/RobotModel.h"
@@ -47,15 +46,6 @@ struct PlanOptions {
   double dropTimeBudget = 1.0;
 };
 
-void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design) {
-  const geometry::ValidationReport report = geometry::validate(design);
-  if (report.valid) return;
-  std::cerr << "cairn: warning: " << file << " is not a valid design (";
-  for (std::size_t i = 0; i < report.problems.size(); ++i)
-    std::cerr << (i ? ", " : "") << report.problems[i].kind;
-  std::cerr << "; see `cairn validate`); planning it anyway\n";
-}
-
 // Prints at most twice a second, and only once the run has taken a second.
 class Progress {
  public:
@@ -80,7 +70,7 @@ int runPlan(const PlanOptions& o) {
       o.robotFile.empty() ? planner::defaultRobotModel() : planner::readRobotModel(o.robotFile);
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
   const auto rules = makeRuleSet(info, design, o.file, o.variant);
-  warnIfInvalid(o.file, design);
+  warnIfInvalid(o.file, design, "planning");
 
   auto progress = std::make_shared<Progress>();
   planner::BuildPlanOptions options;

@@ -25,7 +25,6 @@
 #include <thread>
 
 #include "geometry/InputError.h"
-#include "geometry/Validation.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
 #include "reports/GridText.h"
@@ -125,18 +124,6 @@ int exitCodeFor(verifier::Verdict v) {
       return kLimit;
   }
   return kUsage;
-}
-
-void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design,
-                   std::optional<geometry::Algorithm> algorithm = std::nullopt) {
-  geometry::ValidationOptions options;
-  options.algorithm = algorithm;
-  const geometry::ValidationReport report = geometry::validate(design, options);
-  if (report.valid) return;
-  std::cerr << "cairn: warning: " << file << " is not a valid design (";
-  for (std::size_t i = 0; i < report.problems.size(); ++i)
-    std::cerr << (i ? ", " : "") << report.problems[i].kind;
-  std::cerr << "; see `cairn validate`); verifying it anyway\n";
 }
 
 
@@ -342,7 +329,7 @@ int runRobotVerify(const VerifyOptions& o) {
 
   geometry::ShapeMap design = loadShape(o.file);
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
-  warnIfInvalid(o.file, design, *algorithm);
+  warnIfInvalid(o.file, design, "verifying", *algorithm);
   std::optional<planner::Swarm> swarm;
   try {
     swarm.emplace(design, *algorithm, o.robots, swarmOptions);
@@ -399,7 +386,7 @@ int runVerify(const VerifyOptions& o) {
   search.timeLimitSeconds = o.timeLimit;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
-  warnIfInvalid(o.file, design);
+  warnIfInvalid(o.file, design, "verifying");
 
   if (!o.allMarkers) {
     search.progress = progressPrinter("");

@@ -8,6 +8,7 @@
 
 #include "geometry/InputError.h"
 #include "geometry/ShapeParser.h"
+#include "geometry/Validation.h"
 #include "verifier/Replay.h"
 
 namespace cairn::tools {
@@ -18,6 +19,18 @@ geometry::ShapeMap loadShape(const std::string& path) {
   } catch (const std::length_error& e) {
     throw InputError(path, 0, 0, e.what());
   }
+}
+
+void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
+                   std::optional<geometry::Algorithm> algorithm) {
+  geometry::ValidationOptions options;
+  options.algorithm = algorithm;
+  const geometry::ValidationReport report = geometry::validate(design, options);
+  if (report.valid) return;
+  std::cerr << "cairn: warning: " << file << " is not a valid design (";
+  for (std::size_t i = 0; i < report.problems.size(); ++i)
+    std::cerr << (i ? ", " : "") << report.problems[i].kind;
+  std::cerr << "; see `cairn validate`); " << doing << " it anyway\n";
 }
 
 geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,

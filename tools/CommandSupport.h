@@ -5,7 +5,9 @@
 #include <string>
 
 #include <memory>
+#include <optional>
 
+#include "geometry/Algorithm.h"
 #include "geometry/ShapeMap.h"
 #include "verifier/RuleSet.h"
 
@@ -18,6 +20,12 @@ geometry::ShapeMap loadShape(const std::string& path);
 // cell outside the design is an InputError (of --marker, or of `file`).
 geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,
                                   const std::string& text);
+
+// Commands that work on any design that parses (SPEC §3) warn on stderr when it fails validation
+// (for `algorithm`, when given): "cairn: warning: F is not a valid design (hole; see `cairn
+// validate`); <doing> it anyway".
+void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
+                   std::optional<geometry::Algorithm> algorithm = std::nullopt);
 
 // The rule set named by --rules, with --variant checked against it (alg1 only: 1A, 1B, 1C);
 // unknown names and misplaced variants are InputErrors listing what is known.
