@@ -13,6 +13,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # The CLI lands at build/cairn, where README and scripts expect it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Rebuilds (the sanitizer and fuzzing builds share most objects' sources) are much cheaper through
+# ccache; it is optional and used only when installed and no launcher was chosen.
+find_program(CAIRN_CCACHE ccache)
+if(CAIRN_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CAIRN_CCACHE})
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 # Eigen before OMPL: OMPL's config only defines Eigen3::Eigen if it is already found.

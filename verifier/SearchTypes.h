@@ -13,7 +13,8 @@ namespace cairn::verifier {
 
 class BlockPool;
 
-enum class Limit { None, States, Memory, Time };
+// Interrupted: verifier/Interrupt.h was requested (a signal), not a budget.
+enum class Limit { None, States, Memory, Time, Interrupted };
 
 // "max-states", "max-memory", "time-limit" (the option that was hit); "" for None.
 constexpr std::string_view toString(Limit l) {
@@ -26,6 +27,8 @@ constexpr std::string_view toString(Limit l) {
       return "max-memory";
     case Limit::Time:
       return "time-limit";
+    case Limit::Interrupted:
+      return "interrupted";
   }
   return "?";
 }
