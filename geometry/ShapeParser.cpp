@@ -160,6 +160,25 @@ class Parser {
 
     if (key == "name") {
       seen(seenName_);
+      // The name reaches SVG, HTML, DOT and JSON output; control characters (ESC, BEL, DEL…)
+      // are invalid in XML and can drive a terminal, so they are refused here, once, rather
+      // than escaped differently by each writer.
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(value[i]);
+        // C1 controls (U+0080..U+009F) are 0xC2 0x80..0x9F in UTF-8.
+        const bool c1 = c == 0xC2 && i + 1 < value.size() &&
+                        (static_cast<unsigned char>(value[i + 1]) & 0xE0) == 0x80;
+        if ((c < 0x20 && c != '\t') || c == 0x7F || c1) {
+          char buf[16];
+          if (c1)
+            std::snprintf(buf, sizeof buf, "U+%04X", static_cast<unsigned char>(value[i + 1]));
+          else
+            std::snprintf(buf, sizeof buf, "0x%02X", c);
+          fail(line.number, columnOf(t, valueByte + i),
+               std::string("control character ") + buf +
+                   " in the name; a name is printable text on one line");
+        }
+      }
       header_.name = std::string(value);
     } else if (key == "marker-edge") {
       seen(seenEdge_);

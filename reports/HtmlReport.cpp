@@ -95,12 +95,12 @@ std::string renderHtml(const DesignReport& r) {
   const auto& d = *r.design;
   std::ostringstream h;
   const std::string title = "cairn report: " + (d.name().empty() ? r.file : d.name());
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << xmlEscape(title)
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escapeHtml(title)
     << "</title>\n<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;color:#222}"
        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2em .6em;text-align:left}"
        ".ok{color:#1a7f37}.bad{color:#c62828}.warn{color:#a66a00}code{background:#f4f4f4}"
        "svg{display:block;margin:.5em 0}</style></head><body>\n";
-  h << "<h1>" << xmlEscape(title) << "</h1>\n<p>File <code>" << xmlEscape(r.file) << "</code>: "
+  h << "<h1>" << escapeHtml(title) << "</h1>\n<p>File <code>" << escapeHtml(r.file) << "</code>: "
     << d.size() << " cells, " << d.bounds().width() << " x " << d.bounds().height()
     << " sites; coordinates are relative to the marker (0, 0).</p>\n";
 
@@ -116,13 +116,13 @@ std::string renderHtml(const DesignReport& r) {
       for (const auto& p : *list)
         h << "<tr class=\"" << (list == &v.problems ? "bad" : "warn") << "\"><td>"
           << problemLetter(letter++) << "</td><td>" << p.kind
-          << "</td><td>" << p.cells.size() << "</td><td>" << xmlEscape(p.message) << "</td></tr>\n";
+          << "</td><td>" << p.cells.size() << "</td><td>" << escapeHtml(p.message) << "</td></tr>\n";
     h << "</table>\n";
   }
 
   for (const auto& ver : r.verifications) {
     const bool correct = ver.verdict == verifier::Verdict::Correct;
-    h << "<h2>Rule set <code>" << xmlEscape(ver.rules) << "</code></h2>\n<p class=\""
+    h << "<h2>Rule set <code>" << escapeHtml(ver.rules) << "</code></h2>\n<p class=\""
       << (correct ? "ok" : ver.verdict == verifier::Verdict::Counterexample ? "bad" : "warn") << "\">";
     if (correct)
       h << "Correct: no order of attachment reaches a dead end, a blocked site or a trapped site.";
@@ -130,8 +130,8 @@ std::string renderHtml(const DesignReport& r) {
       h << "Counterexample: " << ver.counterexample->trace.size()
         << " attachments reach a " << verifier::describe(ver.counterexample->kind) << ".";
     else
-      h << "Incomplete: the search reached its " << verifier::toString(ver.stats.limit)
-        << " limit after " << ver.stats.states << " states.";
+      h << "Incomplete: the search was stopped by " << verifier::limitPhrase(ver.stats.limit)
+        << " after " << ver.stats.states << " states.";
     h << "</p>\n<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></tr><tr><td>"
       << ver.stats.states << "</td><td>" << ver.stats.transitions << "</td><td>" << ver.stats.layers
       << "</td><td>" << number(ver.stats.seconds, "%.3f") << "</td></tr></table>\n";

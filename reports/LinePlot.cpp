@@ -114,7 +114,7 @@ std::string renderLinePlot(const LinePlot& plot) {
       << "\" fill=\"#ffffff\"/>\n";
   if (!plot.title.empty())
     svg << "<text class=\"title\" x=\"" << (kLeft + kWidth - kRight) / 2 << "\" y=\"20\" "
-        << "text-anchor=\"middle\" font-size=\"14\">" << xmlEscape(plot.title) << "</text>\n";
+        << "text-anchor=\"middle\" font-size=\"14\">" << escapeXml(plot.title) << "</text>\n";
 
   // Grid lines and ticks.
   for (double t : yMinor)
@@ -135,14 +135,14 @@ std::string renderLinePlot(const LinePlot& plot) {
   svg << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << kWidth - kRight - kLeft
       << "\" height=\"" << kHeight - kBottom - kTop << "\" fill=\"none\" stroke=\"#333\"/>\n";
   svg << "<text class=\"x-label\" x=\"" << (kLeft + kWidth - kRight) / 2 << "\" y=\""
-      << kHeight - kBottom + 36 << "\" text-anchor=\"middle\">" << xmlEscape(plot.xLabel)
+      << kHeight - kBottom + 36 << "\" text-anchor=\"middle\">" << escapeXml(plot.xLabel)
       << "</text>\n";
   const double yMid = (kTop + kHeight - kBottom) / 2;
   svg << "<text class=\"y-label\" x=\"18\" y=\"" << yMid << "\" text-anchor=\"middle\" "
-      << "transform=\"rotate(-90 18 " << yMid << ")\">" << xmlEscape(plot.yLabel) << "</text>\n";
+      << "transform=\"rotate(-90 18 " << yMid << ")\">" << escapeXml(plot.yLabel) << "</text>\n";
   if (!plot.note.empty())
     svg << "<text class=\"note\" x=\"" << kLeft << "\" y=\"" << kHeight - 8
-        << "\" font-size=\"11\" fill=\"#555\">" << xmlEscape(plot.note) << "</text>\n";
+        << "\" font-size=\"11\" fill=\"#555\">" << escapeXml(plot.note) << "</text>\n";
 
   // Series: error bars first, then the line and its points over them.
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
@@ -156,11 +156,11 @@ std::string renderLinePlot(const LinePlot& plot) {
         const double x = sx(plot.x[i]) + dx, y0 = sy(s.lo[i]), y1 = sy(s.hi[i]);
         svg << "<path class=\"error-bar\" d=\"M" << x << " " << y0 << "V" << y1 << "M" << x - 3
             << " " << y0 << "h6M" << x - 3 << " " << y1 << "h6\" stroke=\"" << colour
-            << "\" fill=\"none\"><title>" << xmlEscape(s.name) << " at " << number(plot.x[i])
+            << "\" fill=\"none\"><title>" << escapeXml(s.name) << " at " << number(plot.x[i])
             << ": " << number(s.lo[i]) << " to " << number(s.hi[i]) << "</title></path>\n";
       }
     // A value that is not finite (no data) leaves a gap: the path restarts after it.
-    svg << "<path class=\"series\" data-name=\"" << xmlEscape(s.name) << "\" d=\"";
+    svg << "<path class=\"series\" data-name=\"" << escapeXml(s.name) << "\" d=\"";
     bool pen = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(s.y[i])) {
@@ -174,13 +174,13 @@ std::string renderLinePlot(const LinePlot& plot) {
     for (std::size_t i = 0; i < n; ++i)
       if (std::isfinite(s.y[i]))
         svg << "<circle class=\"point\" cx=\"" << sx(plot.x[i]) + dx << "\" cy=\"" << sy(s.y[i])
-            << "\" r=\"3\" fill=\"" << colour << "\"><title>" << xmlEscape(s.name) << " at "
+            << "\" r=\"3\" fill=\"" << colour << "\"><title>" << escapeXml(s.name) << " at "
             << number(plot.x[i]) << ": " << number(s.y[i]) << "</title></circle>\n";
     const double ly = kTop + 10 + 20.0 * k;
     svg << "<g class=\"legend-entry\"><line x1=\"" << kWidth - kRight + 12 << "\" x2=\""
         << kWidth - kRight + 36 << "\" y1=\"" << ly << "\" y2=\"" << ly << "\" stroke=\"" << colour
         << "\" stroke-width=\"2\"/><text x=\"" << kWidth - kRight + 42 << "\" y=\"" << ly + 4
-        << "\">" << xmlEscape(s.name) << "</text></g>\n";
+        << "\">" << escapeXml(s.name) << "</text></g>\n";
   }
   svg << "</svg>\n";
   return svg.str();

@@ -278,9 +278,9 @@ std::string planSvg(const geometry::ShapeMap& design, const BuildPlan& plan) {
                             "at each drop pose (" + toString(plan.robot.gripper) +
                             " gripper), planned before later blocks existed";
   svg << "<text x=\"6\" y=\"" << fixed(height + 20, 1) << "\" font-size=\"14\">"
-      << xmlEscape(line1) << "</text>\n";
+      << escapeXml(line1) << "</text>\n";
   svg << "<text x=\"6\" y=\"" << fixed(height + 42, 1) << "\" font-size=\"10\" fill=\"#444\">"
-      << xmlEscape(line2) << "</text>\n";
+      << escapeXml(line2) << "</text>\n";
   svg << "</svg>\n";
   return svg.str();
 }
@@ -292,7 +292,7 @@ std::string partialOrderDot(const planner::PartialOrder& order, const std::strin
   if (!order.complete)
     dot << "// INCOMPLETE: the state cap was reached after " << order.states
         << " partial structures; the edges are candidates only\n";
-  dot << "digraph partial_order {\n  label=\"" << title << (order.complete ? "" : " (incomplete)")
+  dot << "digraph partial_order {\n  label=\"" << escapeDot(title) << (order.complete ? "" : " (incomplete)")
       << "\";\n  node [shape=box, fontname=\"sans-serif\"];\n";
   for (std::size_t i = 0; i < order.cells.size(); ++i)
     dot << "  n" << i << " [label=\"" << geometry::toString(order.cells[i]) << "\"];\n";
@@ -333,7 +333,7 @@ std::string partialOrderSvg(const planner::PartialOrder& order, const std::strin
          "10 5 L 0 10 z\" fill=\"#444\"/></marker></defs>\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n"
       << "<text x=\"8\" y=\"20\" font-size=\"13\">"
-      << xmlEscape(heading)
+      << escapeXml(heading)
       << "</text>\n";
   for (const auto& [a, b] : order.reduction)
     svg << "<line x1=\"" << fixed(x[a], 1) << "\" y1=\"" << fixed(y[a] + boxH / 2, 1)

@@ -22,22 +22,6 @@ const char* fillOf(CellPaint p) {
 
 SvgGrid::SvgGrid(geometry::Box box, int cellSize) : box_(box), cellSize_(cellSize) {}
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string SvgGrid::render() const {
   const int w = box_.width() * cellSize_, h = box_.height() * cellSize_;
   const int captionHeight = caption_.empty() ? 0 : 20;
@@ -61,11 +45,11 @@ std::string SvgGrid::render() const {
       if (auto l = labels_.find(c); l != labels_.end())
         svg << "<text x=\"" << px + cellSize_ / 2.0 << "\" y=\"" << py + cellSize_ * 0.68
             << "\" font-size=\"" << cellSize_ * 0.45 << "\" text-anchor=\"middle\" fill=\""
-            << (p == CellPaint::Empty ? "#fff" : "#000") << "\">" << xmlEscape(l->second)
+            << (p == CellPaint::Empty ? "#fff" : "#000") << "\">" << escapeXml(l->second)
             << "</text>\n";
     }
   if (!caption_.empty())
-    svg << "<text x=\"0\" y=\"" << h + 15 << "\" font-size=\"12\">" << xmlEscape(caption_)
+    svg << "<text x=\"0\" y=\"" << h + 15 << "\" font-size=\"12\">" << escapeXml(caption_)
         << "</text>\n";
   svg << "</svg>\n";
   return svg.str();

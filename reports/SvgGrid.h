@@ -5,6 +5,8 @@
 
 #include <map>
 #include <string>
+
+#include "reports/Escape.h"
 #include <vector>
 
 #include "geometry/Cell.h"
@@ -41,7 +43,5 @@ class SvgGrid {
   std::string caption_;
 };
 
-// Escapes &, <, >, " and ' for use in XML text and attributes.
-std::string xmlEscape(const std::string& s);
 
 }  // namespace cairn::reports

@@ -83,7 +83,7 @@ void robot(std::ostringstream& svg, const Frame& f, const planner::RobotMark& m,
   const char* fill = m.carrying ? kRobot : "none";
   const char* stroke = m.lost ? kLost : kRobot;
   svg << "<g class=\"robot" << (m.lost ? " lost" : "") << (m.carrying ? " carrying" : "")
-      << "\"><title>robot " << m.id << " at " << xmlEscape(geometry::toString(m.site))
+      << "\"><title>robot " << m.id << " at " << escapeXml(geometry::toString(m.site))
       << " heading " << geometry::toString(m.heading) << (m.carrying ? ", carrying" : "")
       << (m.lost ? ", lost" : "") << "</title>";
   svg << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << r << "\" fill=\"" << fill
@@ -154,7 +154,7 @@ std::string swarmSvg(const planner::SwarmView& view) {
 
   int y = h + 14;
   if (!view.caption.empty()) {
-    svg << "<text x=\"2\" y=\"" << y << "\" font-size=\"12\">" << xmlEscape(view.caption)
+    svg << "<text x=\"2\" y=\"" << y << "\" font-size=\"12\">" << escapeXml(view.caption)
         << "</text>\n";
     y += captionHeight;
   }
