@@ -61,7 +61,23 @@ class BoxGrid {
   std::vector<std::uint8_t> design_;
 };
 
-void checkConnected(const BoxGrid& grid, const ShapeMap& shape, ValidationReport& report) {
+// Counts a problem of `kind`; true when it is still to be listed in full (under the cap).
+bool listed(ValidationReport& report, const ValidationOptions& options, const std::string& kind) {
+  ++report.problemCounts[kind];
+  return options.maxProblems == 0 || report.problems.size() < options.maxProblems;
+}
+
+// The cells of `sites` (row-major), at most options.maxCellsPerProblem of them; the total in p.
+void setCells(Problem& p, const BoxGrid& grid, std::span<const std::int32_t> sites,
+              const ValidationOptions& options) {
+  p.cellsTotal = sites.size();
+  if (options.maxCellsPerProblem != 0 && sites.size() > options.maxCellsPerProblem)
+    sites = sites.first(options.maxCellsPerProblem);
+  p.cells = grid.cells(sites);
+}
+
+void checkConnected(const BoxGrid& grid, const ShapeMap& shape, const ValidationOptions& options,
+                    ValidationReport& report) {
   const GridComponents pieces(grid.design(), grid.width(), grid.height());
   if (pieces.count() <= 1) return;
   const int home = pieces.label(grid.site({0, 0}));
@@ -93,15 +109,19 @@ void checkConnected(const BoxGrid& grid, const ShapeMap& shape, ValidationReport
   msg +=
       "; join every piece to the marker's through cells that share an edge (touching at a "
       "corner does not connect)";
+  if (!listed(report, options, "disconnected")) return;
   Problem p{"disconnected", {}, std::move(msg)};
-  p.cells.reserve(shape.size() - pieces.size(home));
-  for (std::size_t s = 0; s < grid.design().size(); ++s)
+  p.cellsTotal = shape.size() - pieces.size(home);
+  const std::size_t cap = options.maxCellsPerProblem ? options.maxCellsPerProblem : p.cellsTotal;
+  p.cells.reserve(std::min(cap, p.cellsTotal));
+  for (std::size_t s = 0; s < grid.design().size() && p.cells.size() < cap; ++s)
     if (grid.design()[s] && pieces.label(s) != home) p.cells.push_back(grid.cell(s));
   report.problems.push_back(std::move(p));
 }
 
 // Reports every hole and returns the outer free space F inside the box.
-FreeSpace checkHoles(const BoxGrid& grid, ValidationReport& report) {
+FreeSpace checkHoles(const BoxGrid& grid, const ValidationOptions& options,
+                     ValidationReport& report) {
   FreeSpace space{grid.width(), grid.height(), {}};
   space.free.resize(grid.design().size());
   for (std::size_t s = 0; s < space.free.size(); ++s) space.free[s] = !grid.design()[s];
@@ -109,12 +129,14 @@ FreeSpace checkHoles(const BoxGrid& grid, ValidationReport& report) {
   for (int k = 0; k < empties.count(); ++k) {
     if (empties.touchesBorder(k)) continue;  // reaches the outside of the box
     for (const std::int32_t s : empties.sites(k)) space.free[s] = 0;
-    report.problems.push_back(
-        {"hole", grid.cells(empties.sites(k)),
-         "a hole of " + plural(empties.size(k), "cell", "cells") + " at " +
-             grid.where(empties.bounds(k)) +
-             " would be enclosed; robots cannot reach it and the structure must be solid: fill "
-             "it or open it to the outside"});
+    if (!listed(report, options, "hole")) continue;
+    Problem p{"hole", {},
+              "a hole of " + plural(empties.size(k), "cell", "cells") + " at " +
+                  grid.where(empties.bounds(k)) +
+                  " would be enclosed; robots cannot reach it and the structure must be solid: "
+                  "fill it or open it to the outside"};
+    setCells(p, grid, empties.sites(k), options);
+    report.problems.push_back(std::move(p));
   }
   return space;
 }
@@ -135,20 +157,23 @@ void checkClearance(const BoxGrid& grid, const FreeSpace& space, const Validatio
   const GridComponents regions(narrow, grid.width(), grid.height());
   const long long needBlocks = static_cast<long long>(std::ceil(c));
   for (int k = 0; k < regions.count(); ++k) {
+    if (!listed(report, options, "narrow-concavity")) continue;
     const int width = narrowestWidth(space, regions.sites(k), c);
-    Problem p{"narrow-concavity", grid.cells(regions.sites(k)),
+    Problem p{"narrow-concavity", {},
               "the notch at " + grid.where(regions.bounds(k)) + " is " +
                   plural(static_cast<std::size_t>(width), "block", "blocks") +
                   " wide; two robots of width " + formatNumber(report.robotWidth) + " need " +
                   formatNumber(c) + ": widen it to at least " +
                   plural(static_cast<std::size_t>(needBlocks), "block", "blocks") + " or fill it"};
     p.narrowestWidth = width;
+    setCells(p, grid, regions.sites(k), options);
     report.problems.push_back(std::move(p));
   }
 }
 
 void checkMarker(const ShapeMap& shape, const FreeSpace& space, const BoxGrid& grid,
-                 Algorithm algorithm, ValidationReport& report) {
+                 Algorithm algorithm, const ValidationOptions& options,
+                 ValidationReport& report) {
   const Cell marker{0, 0};
   // A face is on the boundary when the site beyond it belongs to the outer free space.
   const auto onBoundary = [&](Direction d) {
@@ -167,7 +192,10 @@ void checkMarker(const ShapeMap& shape, const FreeSpace& space, const BoxGrid& g
 
   if (algorithm == Algorithm::A1A) {
     const std::optional<Direction> edge = shape.markerEdge();
-    if (!edge) {
+    const bool failing = !edge || shape.contains(neighbour(marker, *edge));
+    if (failing && !listed(report, options, "marker-edge")) {
+      // counted, but over the cap
+    } else if (!edge) {
       report.problems.push_back(
           {"marker-edge",
            {marker},
@@ -210,18 +238,27 @@ ValidationReport validate(const ShapeMap& shape, const ValidationOptions& option
                                 formatNumber(report.robotWidth));
   report.clearance = 2 * report.robotWidth;
   if (shape.empty()) {
+    ++report.problemCounts["empty"];
     report.problems.push_back(
         {"empty", {}, "the design has no cells: draw at least the marker 'M'"});
     report.valid = false;
     return report;
   }
   const BoxGrid grid(shape);
-  checkConnected(grid, shape, report);
-  const FreeSpace space = checkHoles(grid, report);
+  checkConnected(grid, shape, options, report);
+  const FreeSpace space = checkHoles(grid, options, report);
   checkClearance(grid, space, options, report);
-  if (options.algorithm) checkMarker(shape, space, grid, *options.algorithm, report);
-  report.valid = report.problems.empty();
+  if (options.algorithm) checkMarker(shape, space, grid, *options.algorithm, options, report);
+  for (Problem& p : report.problems)
+    if (p.cellsTotal == 0) p.cellsTotal = p.cells.size();
+  report.valid = report.problemTotal() == 0;
   return report;
+}
+
+std::size_t ValidationReport::problemTotal() const {
+  std::size_t n = 0;
+  for (const auto& [kind, count] : problemCounts) n += count;
+  return n;
 }
 
 }  // namespace cairn::geometry

@@ -2,6 +2,7 @@
 // Design validity (SPEC §2): whether a robot team could build this design at all.
 
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,7 +22,16 @@ struct Problem {
   std::string message;
   // For narrow-concavity: the narrowest width of the region, in block widths; 0 otherwise.
   double narrowestWidth = 0;
+  // How many cells the problem concerns; more than cells.size() when the list was capped
+  // (ValidationOptions::maxCellsPerProblem).
+  std::size_t cellsTotal = 0;
 };
+
+// Default caps of a report, so that a pathological design inside the input limits (a 5000 x 5000
+// checkerboard has 12.5 million holes) yields a report of bounded size: the first problems in
+// full, and the count of every kind.
+inline constexpr std::size_t kDefaultMaxProblems = 1000;
+inline constexpr std::size_t kDefaultMaxProblemCells = 10000;
 
 enum class ClearanceMethod {
   Auto,   // the grid fast path when 2 x robot-width is an integer, CGAL otherwise (but the grid
@@ -42,6 +52,10 @@ struct ValidationOptions {
   // Overrides the design's own robot-width header when set.
   std::optional<double> robotWidth;
   ClearanceMethod clearance = ClearanceMethod::Auto;
+  // At most this many problems are listed (0: all); every one is still counted.
+  std::size_t maxProblems = kDefaultMaxProblems;
+  // At most this many cells are listed per problem (0: all); cellsTotal keeps the count.
+  std::size_t maxCellsPerProblem = kDefaultMaxProblemCells;
 };
 
 struct ValidationReport {
@@ -51,8 +65,11 @@ struct ValidationReport {
   double clearance = 2;        // 2 x robotWidth
   // The path the clearance test took: Grid or Exact (never Auto).
   ClearanceMethod clearanceMethod = ClearanceMethod::Grid;
-  std::vector<Problem> problems;
+  std::vector<Problem> problems;  // the first maxProblems, in the order below
   std::vector<Problem> warnings;
+  // Problems found per kind, listed or not; the sum exceeds problems.size() when capped.
+  std::map<std::string, std::size_t> problemCounts;
+  std::size_t problemTotal() const;
 };
 
 // Runs every check of SPEC §2 and reports every problem found, not only the first, in the order

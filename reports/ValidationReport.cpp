@@ -15,6 +15,7 @@ nlohmann::json problemsJson(const std::vector<geometry::Problem>& problems) {
   for (const auto& p : problems) {
     nlohmann::json j = {{"kind", p.kind}, {"cells", cellsJson(p.cells)}, {"message", p.message}};
     if (p.kind == "narrow-concavity") j["narrowest_width"] = p.narrowestWidth;
+    if (p.cellsTotal > p.cells.size()) j["cells_total"] = p.cellsTotal;
     a.push_back(std::move(j));
   }
   return a;
@@ -38,7 +39,9 @@ nlohmann::json validationJson(const std::string& file, const geometry::ShapeMap&
           {"cells", report.cells},
           {"robot_width", report.robotWidth},
           {"problems", problemsJson(report.problems)},
-          {"warnings", problemsJson(report.warnings)}};
+          {"warnings", problemsJson(report.warnings)},
+          {"problem_counts", report.problemCounts},
+          {"problems_total", report.problemTotal()}};
 }
 
 std::string validationText(const std::string& file, const geometry::ShapeMap& shape,
@@ -48,8 +51,8 @@ std::string validationText(const std::string& file, const geometry::ShapeMap& sh
   out << file << ": " << (report.valid ? "valid" : "INVALID") << ", " << report.cells << " cells ("
       << box.width() << " x " << box.height() << "), robot width " << formatWidth(report.robotWidth)
       << " (clearance " << formatWidth(2 * report.robotWidth) << ")";
-  if (!report.problems.empty())
-    out << ", " << report.problems.size() << (report.problems.size() == 1 ? " problem" : " problems");
+  const std::size_t total = report.problemTotal();
+  if (total != 0) out << ", " << total << (total == 1 ? " problem" : " problems");
   if (!report.warnings.empty())
     out << ", " << report.warnings.size() << (report.warnings.size() == 1 ? " warning" : " warnings");
   out << "\n";
@@ -82,6 +85,15 @@ std::string validationText(const std::string& file, const geometry::ShapeMap& sh
     out << (list == &report.problems ? "problems:\n" : "warnings:\n");
     for (const auto& p : *list)
       out << "  " << problemLetter(letter++) << ") " << p.kind << ": " << p.message << "\n";
+  }
+  if (total > report.problems.size()) {
+    out << "  ... " << total - report.problems.size() << " more not listed (";
+    bool first = true;
+    for (const auto& [kind, count] : report.problemCounts) {
+      out << (first ? "" : ", ") << kind << " " << count;
+      first = false;
+    }
+    out << " in all; --all-problems lists every one)\n";
   }
   return out.str();
 }

@@ -8,10 +8,12 @@
 #include <memory>
 
 #include "geometry/InputError.h"
+#include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
 #include "reports/ValidationReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
 
 namespace cairn::tools {
 namespace {
@@ -22,10 +24,12 @@ struct ValidateOptions {
   std::string algorithm;
   double robotWidth = 0;
   std::string clearance = "auto";
+  bool allProblems = false;
 };
 
 int runValidate(const ValidateOptions& o) {
   geometry::ValidationOptions vo;
+  if (o.allProblems) vo.maxProblems = vo.maxCellsPerProblem = 0;
   if (!o.algorithm.empty()) vo.algorithm = geometry::parseAlgorithm(o.algorithm);
   if (o.robotWidth > 0) vo.robotWidth = o.robotWidth;
   vo.clearance = o.clearance == "exact"  ? geometry::ClearanceMethod::Exact
@@ -71,7 +75,12 @@ const CommandRegistration registration(10, [](CLI::App& app) -> std::function<in
   sub->add_option("--robot-width", o->robotWidth,
                   "robot width in block widths (overrides the file's robot-width); clearance is "
                   "twice this")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteNumber(0, geometry::kMaxRobotWidth, true));
+  sub->add_flag("--all-problems", o->allProblems,
+                "list every problem and every cell of each (by default the first " +
+                    std::to_string(geometry::kDefaultMaxProblems) + " problems and " +
+                    std::to_string(geometry::kDefaultMaxProblemCells) +
+                    " cells of each are listed, and every problem is counted)");
   sub->add_option("--clearance", o->clearance,
                   "clearance test: auto (grid when 2 x width is an integer, else exact), exact "
                   "(CGAL), grid")
