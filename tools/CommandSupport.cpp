@@ -21,6 +21,14 @@ geometry::ShapeMap loadShape(const std::string& path) {
   }
 }
 
+void checkCellLimit(const std::string& file, const geometry::ShapeMap& design, std::size_t limit,
+                    const std::string& what) {
+  if (design.size() <= limit) return;
+  throw InputError(file, 0, 0,
+                   "the design has " + std::to_string(design.size()) + " cells; " + what +
+                       " takes at most " + std::to_string(limit));
+}
+
 void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
                    std::optional<geometry::Algorithm> algorithm) {
   geometry::ValidationOptions options;
@@ -28,8 +36,12 @@ void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, co
   const geometry::ValidationReport report = geometry::validate(design, options);
   if (report.valid) return;
   std::cerr << "cairn: warning: " << file << " is not a valid design (";
-  for (std::size_t i = 0; i < report.problems.size(); ++i)
-    std::cerr << (i ? ", " : "") << report.problems[i].kind;
+  bool first = true;
+  for (const auto& [kind, count] : report.problemCounts) {
+    std::cerr << (first ? "" : ", ") << kind;
+    if (count > 1) std::cerr << " x" << count;
+    first = false;
+  }
   std::cerr << "; see `cairn validate`); " << doing << " it anyway\n";
 }
 
@@ -67,23 +79,6 @@ std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info
     throw InputError(file, 0, 0, "rule set " + info.name + ": " + e.what());
   } catch (const std::length_error& e) {
     throw InputError(file, 0, 0, e.what());
-  }
-}
-
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(path, 0, 0, "cannot write: the directory is missing or read-only");
-    f << text;
-    if (!f.flush()) {
-      std::remove(tmp.c_str());
-      throw InputError(path, 0, 0, "cannot write: disk full or I/O error");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, 0, "cannot write: rename failed");
   }
 }
 

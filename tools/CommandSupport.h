@@ -10,6 +10,7 @@
 #include "geometry/Algorithm.h"
 #include "geometry/ShapeMap.h"
 #include "verifier/RuleSet.h"
+#include "tools/OutputFile.h"
 
 namespace cairn::tools {
 
@@ -20,6 +21,11 @@ geometry::ShapeMap loadShape(const std::string& path);
 // cell outside the design is an InputError (of --marker, or of `file`).
 geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,
                                   const std::string& text);
+
+// Commands with a cell limit check it right after parsing, before validating or searching, so that
+// a design far too large is refused at once: an InputError of `file` naming `what` and the limit.
+void checkCellLimit(const std::string& file, const geometry::ShapeMap& design, std::size_t limit,
+                    const std::string& what);
 
 // Commands that work on any design that parses (SPEC §3) warn on stderr when it fails validation
 // (for `algorithm`, when given): "cairn: warning: F is not a valid design (hole; see `cairn
@@ -37,9 +43,12 @@ std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info
                                                const geometry::ShapeMap& design,
                                                const std::string& file, const std::string& variant);
 
-// Writes `text` to a temporary file beside `path` and renames it into place, so no reader ever
-// sees a half-written file. Throws InputError when it cannot.
-void writeFileAtomically(const std::string& path, const std::string& text);
+
+
+// TEMPORARY until the branches are merged: the old name of writeOutputFile.
+inline void writeFileAtomically(const std::string& path, const std::string& text) {
+  writeOutputFile(path, text);
+}
 
 // Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
 void printJson(const nlohmann::json& doc);

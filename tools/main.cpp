@@ -6,8 +6,14 @@
 #include <new>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "geometry/InputError.h"
 #include "tools/Command.h"
+#include "tools/CommandSupport.h"
+#include "tools/Signals.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::tools {
 
@@ -22,8 +28,49 @@ CommandRegistration::CommandRegistration(int order, CommandFactory factory) {
 
 }  // namespace cairn::tools
 
+namespace {
+
+using cairn::tools::kLimit;
+using cairn::tools::kUsage;
+
+// SPEC §4.1: under --json an input or usage error is still one document on stdout.
+int inputError(bool json, const std::string& kind, const std::string& text,
+               const cairn::InputError* e) {
+  std::cerr << "cairn: " << text << "\n";
+  if (json) {
+    nlohmann::json error = {{"kind", kind},
+                            {"message", e ? e->message() : text},
+                            {"file", nullptr},
+                            {"line", nullptr},
+                            {"column", nullptr}};
+    if (e && !e->file().empty()) error["file"] = e->file();
+    if (e && e->line() > 0) error["line"] = e->line();
+    if (e && e->column() > 0) error["column"] = e->column();
+    cairn::tools::printJson({{"error", error}});
+  }
+  return kUsage;
+}
+
+// Memory ran out outside the engines' own accounting (they stop cleanly before their limit):
+// still an answer, "incomplete" for the memory limit (SPEC §4.1).
+int outOfMemory(bool json, const CLI::App* sub) {
+  const bool hasLimit = sub && sub->get_option_no_throw("--max-memory") != nullptr;
+  std::cerr << "cairn: out of memory before an answer"
+            << (hasLimit ? "; set a lower --max-memory" : "") << "\n";
+  if (json)
+    cairn::tools::printJson({{"command", sub ? sub->get_name() : ""},
+                             {"verdict", "incomplete"},
+                             {"limit", "memory"}});
+  return kLimit;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace cairn::tools;
+  installSignalHandlers();
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::string(argv[i]) == "--json";
   CLI::App app{
       "cairn: plan and verify the order in which robots assemble 2-D structures from square "
       "blocks (Werfel et al., ICRA 2006)",
@@ -49,26 +96,29 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "cairn: " << e.what() << "\n";
+    const int code = inputError(json, "usage", e.what(), nullptr);
     std::cerr << "Run with --help for more information.\n";
-    return kUsage;
+    return code;
   }
+  CLI::App* chosen = nullptr;
   try {
     for (auto& [sub, run] : commands)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) {
+        chosen = sub;
+        return run();
+      }
   } catch (const cairn::InputError& e) {
-    std::cerr << "cairn: " << e.what() << "\n";
-    return kUsage;
+    return inputError(json, "input", e.what(), &e);
   } catch (const std::bad_alloc&) {
-    std::cerr << "cairn: out of memory; set a lower --max-memory or --max-states\n";
-    return kLimit;
+    return outOfMemory(json, chosen);
   } catch (const std::invalid_argument& e) {
-    // Library preconditions a user can violate from the command line (e.g. --robot-width inf).
-    std::cerr << "cairn: " << e.what() << "\n";
-    return kUsage;
+    // Library preconditions a user can violate from the command line.
+    return inputError(json, "input", e.what(), nullptr);
   } catch (const std::length_error& e) {
-    std::cerr << "cairn: input too large: " << e.what() << "\n";
-    return kUsage;
+    return inputError(json, "input", std::string("input too large: ") + e.what(), nullptr);
+  } catch (const std::exception& e) {
+    // Nothing may end in an abort; an error we did not foresee is still reported, as ours.
+    return inputError(json, "internal", std::string("internal error: ") + e.what(), nullptr);
   }
   return kUsage;
 }
