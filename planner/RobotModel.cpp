@@ -1,6 +1,7 @@
 #include "planner/RobotModel.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,15 +25,37 @@ double number(const json& v, const std::string& key, const std::string& source) 
   return d;
 }
 
-double positive(const json& v, const std::string& key, const std::string& source) {
+std::string readable(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// A finite number in (lo, hi] (openLow) or [lo, hi].
+double within(const json& v, const std::string& key, const std::string& source, double lo,
+              double hi, bool openLow) {
   const double d = number(v, key, source);
-  if (d <= 0) fail(source, "robot model key '" + key + "' must be positive, got " + v.dump());
+  if (d < lo || d > hi || (openLow && d == lo))
+    fail(source, "robot model key '" + key + "' must be in " + (openLow ? "(" : "[") +
+                     readable(lo) + ", " + readable(hi) + "], got " + readable(d));
   return d;
 }
 
 }  // namespace
 
 RobotModel defaultRobotModel() { return RobotModel{}; }
+
+std::string cannotDrop(const RobotModel& m) {
+  // The block goes down on the unit square around the gripper point; the base must stand clear
+  // of it in front or beside, or every drop would put the robot where its block lands.
+  const bool clearAhead = std::abs(m.gripperForward) - 0.5 >= m.baseLength / 2;
+  const bool clearBeside = std::abs(m.gripperLeft) - 0.5 >= m.baseWidth / 2;
+  if (clearAhead || clearBeside) return "";
+  return "the robot cannot drop a block: the site it drops into (the unit square around "
+         "gripper_offset [" + readable(m.gripperForward) + ", " + readable(m.gripperLeft) +
+         "]) overlaps its own base (" + readable(m.baseLength) + " x " + readable(m.baseWidth) +
+         " around the base centre)";
+}
 
 std::string toString(TurningModel t) {
   return t == TurningModel::ReedsShepp ? "reeds-shepp" : "dubins";
@@ -43,24 +66,24 @@ RobotModel parseRobotModel(const std::string& text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number no double holds (1e999).
     fail(source, std::string("robot model is not valid JSON: ") + e.what());
   }
   if (!doc.is_object()) fail(source, "robot model must be a JSON object");
   RobotModel m = defaultRobotModel();
   for (const auto& [key, v] : doc.items()) {
     if (key == "base_length") {
-      m.baseLength = positive(v, key, source);
+      m.baseLength = within(v, key, source, 0, kMaxRobotLength, true);
     } else if (key == "base_width") {
-      m.baseWidth = positive(v, key, source);
+      m.baseWidth = within(v, key, source, 0, kMaxRobotLength, true);
     } else if (key == "gripper_offset") {
       if (!v.is_array() || v.size() != 2)
         fail(source, "robot model key 'gripper_offset' must be [forward, left]");
-      m.gripperForward = number(v[0], key, source);
-      m.gripperLeft = number(v[1], key, source);
+      m.gripperForward = within(v[0], key, source, -kMaxRobotLength, kMaxRobotLength, false);
+      m.gripperLeft = within(v[1], key, source, -kMaxRobotLength, kMaxRobotLength, false);
     } else if (key == "capture_position") {
-      m.capturePosition = number(v, key, source);
-      if (m.capturePosition < 0) fail(source, "robot model key 'capture_position' must be >= 0");
+      m.capturePosition = within(v, key, source, 0, 0.5, false);
     } else if (key == "capture_rotation_deg") {
       m.captureRotationDeg = number(v, key, source);
       if (m.captureRotationDeg < 0 || m.captureRotationDeg >= 45)
@@ -75,7 +98,7 @@ RobotModel parseRobotModel(const std::string& text, const std::string& source) {
         fail(source, "robot model key 'turning_model' must be \"reeds-shepp\" or \"dubins\", got " +
                          v.dump());
     } else if (key == "turning_radius") {
-      m.turningRadius = positive(v, key, source);
+      m.turningRadius = within(v, key, source, kMinTurningRadius, kMaxRobotLength, false);
     } else if (key == "gripper_mode") {
       const std::string s = v.is_string() ? v.get<std::string>() : "";
       if (s == "overhead")
@@ -89,6 +112,7 @@ RobotModel parseRobotModel(const std::string& text, const std::string& source) {
       fail(source, "unknown robot model key '" + key + "'");
     }
   }
+  if (const std::string why = cannotDrop(m); !why.empty()) fail(source, why);
   return m;
 }
 

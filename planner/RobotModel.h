@@ -36,13 +36,22 @@ struct RobotModel {
 
 RobotModel defaultRobotModel();
 
+// The documented ranges of a robot model's lengths (block widths).
+inline constexpr double kMaxRobotLength = 20;
+inline constexpr double kMinTurningRadius = 0.01;
+
+// Why this robot can never drop a block ("" when it can): its base covers the drop site.
+std::string cannotDrop(const RobotModel& model);
+
 // The JSON form: one object, every key optional (missing keys keep the default above):
 //   {"base_length": 1.6, "base_width": 1.5, "gripper_offset": [1.35, 0.0],
 //    "capture_position": 0.15, "capture_rotation_deg": 10, "turning_model": "reeds-shepp",
 //    "turning_radius": 0.5, "gripper_mode": "overhead"}
 // Unknown keys, wrong types and out-of-range values throw cairn::InputError naming `source` and
-// the key. Lengths must be positive (the offset may be any finite pair; capture_position >= 0,
-// capture_rotation_deg in [0, 45)).
+// the key. Ranges (block widths, degrees): base_length and base_width in (0, 20], each
+// gripper_offset coordinate in [-20, 20], capture_position in [0, 0.5], capture_rotation_deg in
+// [0, 45), turning_radius in [0.01, 20]. A model whose base covers the site it drops into
+// (cannotDrop) is refused too: every drop of such a robot would be impossible, never "ok".
 RobotModel parseRobotModel(const std::string& json, const std::string& source);
 // Reads a file; an unreadable file is an InputError too.
 RobotModel readRobotModel(const std::string& path);

@@ -96,6 +96,7 @@ TEST_CASE("robot model JSON round trip") {
   CHECK(parseRobotModel(toJson(def), "x.json") == def);
   RobotModel m = def;
   m.baseLength = 2.25;
+  m.gripperForward = 1.7;  // the longer base still clears the site it drops into
   m.gripperLeft = -0.125;
   m.turning = TurningModel::Dubins;
   m.gripper = GripperMode::Planar;
@@ -116,7 +117,7 @@ TEST_CASE("robot model JSON round trip") {
 TEST_CASE("robot model errors name the file and the key") {
   CHECK(errorOf(R"({"wheel": 1})") == "robot.json: unknown robot model key 'wheel'");
   CHECK(errorOf(R"({"base_width": -1})") ==
-        "robot.json: robot model key 'base_width' must be positive, got -1");
+        "robot.json: robot model key 'base_width' must be in (0, 20], got -1");
   CHECK(errorOf(R"({"base_length": "long"})") ==
         "robot.json: robot model key 'base_length' must be a number");
   CHECK(errorOf(R"({"gripper_mode": "sideways"})") ==
