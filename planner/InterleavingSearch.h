@@ -43,6 +43,8 @@
 #include <utility>
 #include <vector>
 
+#include "verifier/Interrupt.h"
+#include "verifier/MemoryBudget.h"
 #include "verifier/SearchTypes.h"
 
 namespace cairn::planner {
@@ -249,7 +251,14 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
         result.limit = verifier::Limit::Time;
         break;
       }
-      if (options.maxMemoryBytes > 0 && mem > options.maxMemoryBytes) {
+      if (verifier::interruptRequested()) {
+        result.limit = verifier::Limit::Interrupted;
+        break;
+      }
+      // Its own count misses allocator slack and vector growth: the resident set is the bound.
+      if (options.maxMemoryBytes > 0 &&
+          (mem > options.maxMemoryBytes ||
+           verifier::residentAtLeast(options.maxMemoryBytes - options.maxMemoryBytes / 16))) {
         result.limit = verifier::Limit::Memory;
         break;
       }

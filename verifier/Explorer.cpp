@@ -59,12 +59,9 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
   return v;
 }
 
-}  // namespace
-
-Verification explore(const geometry::ShapeMap& design, const RuleSet& rules,
-                     std::string_view rulesName, const SearchOptions& options) {
-  const DesignMasks masks(design);
-  const std::size_t k = StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
+Verification runWithKeyWidth(std::size_t k, const geometry::ShapeMap& design,
+                             const DesignMasks& masks, const RuleSet& rules,
+                             const SearchOptions& options) {
   Verification v;
   switch (k) {
     case 1:
@@ -93,6 +90,25 @@ Verification explore(const geometry::ShapeMap& design, const RuleSet& rules,
                               std::to_string(rules.protocolBytes()) + " bytes) on a design of " +
                               std::to_string(design.size()) +
                               " cells needs keys wider than the verifier's 512 bytes");
+  }
+  return v;
+}
+
+}  // namespace
+
+Verification explore(const geometry::ShapeMap& design, const RuleSet& rules,
+                     std::string_view rulesName, const SearchOptions& options) {
+  const DesignMasks masks(design);
+  const std::size_t k = StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
+  Verification v;
+  try {
+    v = runWithKeyWidth(k, design, masks, rules, options);
+  } catch (const std::bad_alloc&) {
+    // Memory the engine does not account for ran out (the system refused it before the limit):
+    // an answer still, incomplete for memory, with nothing counted that could mislead.
+    v = Verification{};
+    v.protocol = rules.protocolBytes() != 0;
+    v.stats.limit = Limit::Memory;
   }
   v.rules = std::string(rulesName);
   return v;

@@ -36,6 +36,8 @@
 #endif
 
 #include "verifier/BlockPool.h"
+#include "verifier/Interrupt.h"
+#include "verifier/MemoryBudget.h"
 #include "verifier/ByteStream.h"
 #include "verifier/Model.h"
 #include "verifier/SearchTypes.h"
@@ -301,9 +303,13 @@ class LayeredSearch {
   }
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  // An interruption (verifier/Interrupt.h) stops the search the way the clock does, at the same
+  // safe points; stopReason() tells the two apart.
   bool timeUp() const {
-    return options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds;
+    return interruptRequested() ||
+           (options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds);
   }
+  static Limit stopReason() { return interruptRequested() ? Limit::Interrupted : Limit::Time; }
   std::uint64_t memoryBytes() const {
     return pool_->bytes() + scratchBytes_.load(std::memory_order_relaxed);
   }
@@ -319,7 +325,21 @@ class LayeredSearch {
     return true;
   }
   void* acquire() {
-    void* b = pool_->acquire();
+    // The pool counts only its own blocks; --max-memory bounds the whole process, so every
+    // 64 blocks (256 KB) the resident set is compared with the limit as well.
+    if (options_.maxMemoryBytes != 0 &&
+        acquisitions_.fetch_add(1, std::memory_order_relaxed) % 64 == 0 &&
+        residentAtLeast(options_.maxMemoryBytes - std::min(options_.maxMemoryBytes / 32,
+                                                           std::uint64_t{4} << 20))) {
+      memoryStop_.store(true);
+      return nullptr;
+    }
+    void* b = nullptr;
+    try {
+      b = pool_->acquire();
+    } catch (const std::bad_alloc&) {
+      b = nullptr;  // the system refused a slab (ulimit -v): the same as the limit
+    }
     if (b == nullptr) memoryStop_.store(true);
     return b;
   }
@@ -392,6 +412,7 @@ class LayeredSearch {
   std::atomic<bool> memoryStop_{false};
   std::atomic<bool> timeStop_{false};
   std::atomic<std::uint64_t> scratchBytes_{0};
+  std::atomic<std::uint64_t> acquisitions_{0};
 
   bool storing_ = true;
   std::vector<std::vector<Segment>> stored_;  // per layer, segments in key order
@@ -443,7 +464,7 @@ SearchStats LayeredSearch<Model>::run() {
       break;
     }
     if (timeUp()) {
-      stats.limit = Limit::Time;
+      stats.limit = stopReason();
       stats.limitLayer = layer;
       break;
     }
@@ -491,7 +512,7 @@ SearchStats LayeredSearch<Model>::run() {
       if (memoryStop_.load() || timeStop_.load()) break;
     }
     if (timeStop_.load() || (memoryStop_.load() && nextWork_.load() < current_.pieces.size())) {
-      stats.limit = timeStop_.load() ? Limit::Time : Limit::Memory;
+      stats.limit = timeStop_.load() ? stopReason() : Limit::Memory;
       stats.limitLayer = layer;
       break;
     }
@@ -559,7 +580,7 @@ SearchStats LayeredSearch<Model>::run() {
       stored_.push_back(std::move(segs));
     }
     if (memoryStop_.load() || timeStop_.load()) {
-      stats.limit = memoryStop_.load() ? Limit::Memory : Limit::Time;
+      stats.limit = memoryStop_.load() ? Limit::Memory : stopReason();
       stats.limitLayer = layer + 1;
       break;
     }
