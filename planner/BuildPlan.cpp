@@ -12,6 +12,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "verifier/Interrupt.h"
+
 namespace cairn::planner {
 
 bool BuildPlan::ok() const {
@@ -116,6 +118,7 @@ std::vector<PlannedDrop> planWith(DropCache& cache, const geometry::ShapeMap& de
   std::vector<geometry::Cell> placed{{0, 0}};
   for (std::size_t r = 0; r < rounds.size(); ++r) {
     for (const geometry::Cell site : rounds[r]) {
+      if (verifier::interruptRequested()) return drops;  // the caller discards a cut plan
       PlannedDrop d;
       d.site = site;
       d.round = r + 1;

@@ -11,6 +11,7 @@
 
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::planner {
 
@@ -334,7 +335,8 @@ bool exactSearch(const Engine& e, const ScheduleOptions& o, std::size_t best, Sc
     for (std::size_t i = 0; i < layers[layer].size() && !found && !s.budgetHit; ++i) {
       rounds.run(layers[layer][i].node, [&](const std::vector<std::size_t>& round,
                                             const SubsetEntry& full) {
-        if (++s.statesExplored > o.stateBudget) {
+        // An interruption ends the exact search as its budget does; the caller discards the plan.
+        if (++s.statesExplored > o.stateBudget || verifier::interruptRequested()) {
           s.budgetHit = true;
           return false;
         }

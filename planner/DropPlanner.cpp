@@ -26,6 +26,7 @@
 #include <stdexcept>
 
 #include "planner/FootprintChecker.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::planner {
 
@@ -389,7 +390,10 @@ DropResult DropPlanner::plan(const DropRequest& req) const {
     planner->setup();
     long checks = 0;
     const ob::PlannerTerminationCondition ptc(
-        [&] { return ++checks > kIterationsPerAttempt || elapsed() >= req.timeBudgetSeconds; });
+        [&] {
+          return ++checks > kIterationsPerAttempt || elapsed() >= req.timeBudgetSeconds ||
+                 verifier::interruptRequested();
+        });
     ++attempts;
     if (planner->solve(ptc) == ob::PlannerStatus::EXACT_SOLUTION) solved = pdef;
   }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "verifier/DesignMasks.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::planner {
 
@@ -97,6 +98,7 @@ bool enumerateLayers(const Codec& codec, std::size_t marker, const PartialOrderO
     if (o.progress) o.progress(result.layers, result.protocolStates);
     std::vector<Key> next;
     for (const Key& k : layer) {
+      if (verifier::interruptRequested()) return false;
       codec.expand(k, next);
       if (next.size() > 2 * o.maxStates + 1024) {
         // Bound memory before the layer is complete too.

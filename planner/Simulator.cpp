@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "planner/Swarm.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::planner {
 namespace {
@@ -89,6 +90,11 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::uint64_t tick = 0;
   while (result.endReason.empty()) {
+    if (verifier::interruptRequested()) {
+      result.interrupted = true;
+      result.endReason = "interrupted";
+      break;
+    }
     if (tick >= maxTicks) {
       result.endReason = "tick limit (" + std::to_string(maxTicks) + ")";
       break;
@@ -180,7 +186,8 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   // Without faults only these endings other than the design are explained: the literal Alg 2
   // protocol's dead end (docs/rules-alg1-alg2.md), a deadlock of waiting robots (wait
   // semantics), and a tick limit the caller chose.
-  const bool explained = result.endReason.rfind("dead end: no site is attachable (alg2)", 0) == 0 ||
+  const bool explained = result.interrupted ||
+                         result.endReason.rfind("dead end: no site is attachable (alg2)", 0) == 0 ||
                          result.endReason.rfind("deadlock", 0) == 0 ||
                          (options.maxTicks != 0 && result.endReason.rfind("tick limit", 0) == 0);
   if (!result.complete && !anyFaults(faults) && !explained)

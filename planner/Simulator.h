@@ -63,6 +63,7 @@ struct RunResult {
   // shared a site they all wanted and a lower id took it.
   std::uint64_t displacedRobots = 0;
   std::string endReason;  // "complete", or why the run stopped (tick limit, no robot left, ...)
+  bool interrupted = false;  // stopped by verifier/Interrupt.h, not by the simulation
 };
 
 // Whether any fault is switched on (a run without faults must end with the design).

@@ -35,11 +35,17 @@ nlohmann::json counterexampleJson(const Verification& v) {
           {"violations", violationsJson(cx.violations)}};
 }
 
+// SPEC §4.1 names the limit as a string; where the search stood goes beside it.
 nlohmann::json limitJson(const Verification& v) {
   if (v.stats.limit == verifier::Limit::None) return nullptr;
-  return {{"name", std::string(toString(v.stats.limit))},
-          {"layer", v.stats.limitLayer},
-          {"states", v.stats.states}};
+  return std::string(limitName(v.stats.limit));
+}
+
+nlohmann::json limitDetailJson(const Verification& v) {
+  if (v.stats.limit == verifier::Limit::None) return nullptr;
+  nlohmann::json d = {{"layer", v.stats.limitLayer}, {"states", v.stats.states}};
+  if (v.stats.limit != verifier::Limit::Interrupted) d["option"] = "--" + std::string(toString(v.stats.limit));
+  return d;
 }
 
 nlohmann::json countsJson(const std::array<std::uint64_t, 3>& c) {
@@ -137,7 +143,7 @@ std::string summaryLine(const Verification& v, bool exploreAll) {
     out << "  violating states: dead end " << s.violations[0] << ", blocked " << s.violations[1]
         << ", trapped " << s.violations[2] << "\n";
   if (s.limit != verifier::Limit::None)
-    out << "  stopped by --" << toString(s.limit) << " at layer " << s.limitLayer << " after "
+    out << "  stopped by " << limitPhrase(s.limit) << " at layer " << s.limitLayer << " after "
         << plural(s.states, "state", "states") << " in " << plural(s.layers, "layer", "layers")
         << " checked completely\n";
   return out.str();
@@ -203,11 +209,15 @@ nlohmann::json verificationJson(const Verification& v, bool exploreAll) {
           {"protocol_states", v.stats.protocolStates},
           {"layers", v.stats.layers},
           {"layer_states", layers},
-          {"seconds", v.stats.seconds},
-          {"memory_bytes", v.stats.peakMemoryBytes},
-          {"stored_layer_bytes", v.stats.storedLayerBytes},
+          {"elapsed_seconds", v.stats.seconds},
           {"explore_all", exploreAll},
-          {"limit", limitJson(v)}};
+          {"limit", limitJson(v)},
+          {"limit_detail", limitDetailJson(v)}};
+}
+
+nlohmann::json resourcesJson(const Verification& v) {
+  return {{"engine_peak_bytes", v.stats.peakMemoryBytes},
+          {"stored_layer_bytes", v.stats.storedLayerBytes}};
 }
 
 std::string verificationText(const std::string& file, const geometry::ShapeMap& design,
@@ -235,10 +245,9 @@ nlohmann::json allMarkersJson(const std::string& rules, const std::vector<Marker
   std::uint64_t states = 0, transitions = 0, protocolStates = 0;
   std::array<std::uint64_t, 3> violations{};
   double secs = 0;
-  std::uint64_t memory = 0;
   nlohmann::json markers = nlohmann::json::array();
   nlohmann::json firstCounterexample = nullptr;
-  nlohmann::json firstLimit = nullptr;
+  nlohmann::json firstLimit = nullptr, firstLimitDetail = nullptr;
   for (const auto& r : runs) {
     if (!r.result) {
       markers.push_back(
@@ -251,7 +260,6 @@ nlohmann::json allMarkersJson(const std::string& rules, const std::vector<Marker
     protocolStates += v.stats.protocolStates;
     for (int i = 0; i < 3; ++i) violations[i] += v.stats.violations[i];
     secs += v.stats.seconds;
-    memory = std::max(memory, v.stats.peakMemoryBytes);
     nlohmann::json cx = counterexampleJson(v);
     if (!cx.is_null() && firstCounterexample.is_null()) {
       firstCounterexample = cx;
@@ -259,7 +267,8 @@ nlohmann::json allMarkersJson(const std::string& rules, const std::vector<Marker
     }
     if (firstLimit.is_null() && v.stats.limit != verifier::Limit::None) {
       firstLimit = limitJson(v);
-      firstLimit["marker"] = cellJson(r.marker);
+      firstLimitDetail = limitDetailJson(v);
+      firstLimitDetail["marker"] = cellJson(r.marker);
     }
     markers.push_back({{"marker", cellJson(r.marker)},
                        {"verdict", std::string(toString(v.verdict))},
@@ -277,10 +286,10 @@ nlohmann::json allMarkersJson(const std::string& rules, const std::vector<Marker
           {"violations", countsJson(violations)},
           {"counterexample", firstCounterexample},
           {"protocol_states", protocolStates},
-          {"seconds", secs},
-          {"memory_bytes", memory},
+          {"elapsed_seconds", secs},
           {"explore_all", exploreAll},
           {"limit", firstLimit},
+          {"limit_detail", firstLimitDetail},
           {"markers", markers}};
 }
 
@@ -318,7 +327,7 @@ std::string allMarkersText(const std::string& file, const std::string& rules,
     if (v.counterexample)
       out << " (" << describe(v.counterexample->kind) << " after "
           << plural(v.counterexample->trace.size(), "attachment", "attachments") << ")";
-    if (v.stats.limit != verifier::Limit::None) out << " (--" << toString(v.stats.limit) << ")";
+    if (v.stats.limit != verifier::Limit::None) out << " (" << limitPhrase(v.stats.limit) << ")";
     out << ", " << plural(v.stats.states, "state", "states") << "\n";
   }
   for (const auto& r : runs) {

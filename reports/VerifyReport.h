@@ -21,11 +21,16 @@ inline constexpr int kMaxVerifyDrawnHeight = 60;
 
 // SPEC §4's verify document: rules, states, transitions, verdict, violations, counterexample
 // (kind, trace; plus cells, structure and every violation of the final state); plus
-// protocol_states, layers, layer_states, seconds, memory_bytes (the search's peak),
-// stored_layer_bytes (its compressed earlier layers), explore_all and limit (null, or
-// {"name", "layer", "states"}: which limit stopped the search, at which layer, after how many
-// states).
+// protocol_states, layers, layer_states, elapsed_seconds, explore_all, limit (SPEC §4.1: null,
+// or "states", "memory", "time", "interrupted") and limit_detail (null, or {"option", "layer",
+// "states"}: the option that stopped the search, at which layer, after how many states). The
+// same command gives the same bytes whatever the thread count, but for elapsed_seconds: memory
+// figures, which depend on threads and the allocator, are in resourcesJson.
 nlohmann::json verificationJson(const verifier::Verification& v, bool exploreAll);
+
+// {"engine_peak_bytes": the search's own peak, "stored_layer_bytes": its compressed earlier
+// layers}, for `verify --resources`.
+nlohmann::json resourcesJson(const verifier::Verification& v);
 
 // The summary, and for a counterexample the design, the numbered trace, the violating partial
 // structure and the violation in words.

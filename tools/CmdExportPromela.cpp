@@ -29,27 +29,8 @@ struct ExportPromelaOptions {
   bool json = false;
 };
 
-void writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(path, 0, 0, "cannot write: the directory is missing or read-only");
-    f << text;
-    if (!f.flush()) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw InputError(path, 0, 0, "cannot write: disk full or I/O error");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, 0, "cannot write: " + ec.message());
-  }
-}
-
 int runExportPromela(const ExportPromelaOptions& o) {
+  if (!o.output.empty()) checkOutputPath(o.output, "--output");
   const geometry::ShapeMap design = loadShape(o.file);
   std::string model;
   try {
@@ -57,7 +38,7 @@ int runExportPromela(const ExportPromelaOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, e.what());
   }
-  if (!o.output.empty()) writeAtomically(o.output, model);
+  if (!o.output.empty()) writeOutputFile(o.output, model);
   if (o.json) {
     printJson({{"rules", o.rules},
                {"cells", design.size()},

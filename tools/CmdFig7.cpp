@@ -24,6 +24,7 @@
 #include "reports/Fig7Report.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::tools {
 namespace {
@@ -124,13 +125,8 @@ int runFig7(const Fig7Options& o) {
   settings.runs = o.runs;
   settings.robots = o.robots;
   settings.seed = o.seed;
-  if (!o.out.empty()) {
-    // Fail before hours of simulation, not after: the directory must exist or be creatable.
-    std::error_code ec;
-    std::filesystem::create_directories(o.out, ec);
-    if (!std::filesystem::is_directory(o.out))
-      throw InputError(o.out, 0, 0, "cannot create the output directory");
-  }
+  // Fail before hours of simulation, not after: the directory must exist or be creatable.
+  if (!o.out.empty()) checkOutputDirectory(o.out, "--out");
 
   planner::SimulationOptions base;
   base.robots = o.robots;
@@ -152,9 +148,10 @@ int runFig7(const Fig7Options& o) {
                              " square with a " + std::string(reports::toString(m)) +
                              " marker is not valid for " + std::string(geometry::toString(a)) +
                              ": " + v.problems.front().message);
+      if (verifier::interruptRequested()) break;
       const auto t = std::chrono::steady_clock::now();
       reports::Fig7Series series{n, a, {}};
-      for (int r = 0; r < o.runs; ++r) {
+      for (int r = 0; r < o.runs && !verifier::interruptRequested(); ++r) {
         planner::SimulationOptions so = base;
         so.algorithm = a;
         so.seed = o.seed + static_cast<std::uint64_t>(r);
@@ -165,13 +162,31 @@ int runFig7(const Fig7Options& o) {
                 << " s\n";
       data.series.push_back(std::move(series));
     }
+  if (verifier::interruptRequested()) {
+    // Means over cut series would be wrong figures: report how far it got, write no file.
+    std::size_t done = 0;
+    for (const auto& series : data.series)
+      if (series.runs.size() == static_cast<std::size_t>(o.runs) &&
+          (series.runs.empty() || !series.runs.back().interrupted))
+        ++done;
+    const std::size_t total = settings.sizes.size() * settings.algorithms.size();
+    std::cerr << "cairn fig7: interrupted after " << done << " of " << total
+              << " (size, algorithm) series; nothing written\n";
+    if (o.json)
+      printJson({{"verdict", "incomplete"},
+                 {"limit", "interrupted"},
+                 {"series_done", done},
+                 {"series", total}});
+    return kLimit;
+  }
   std::cerr << "fig7: all runs in " << secondsSince(start) << " s\n";
 
   if (!o.out.empty()) {
+    makeOutputDirectory(o.out);
     const std::filesystem::path dir(o.out);
-    writeFileAtomically((dir / "fig7.csv").string(), reports::fig7Csv(data));
-    writeFileAtomically((dir / "fig7-steps.svg").string(), reports::fig7StepsSvg(data));
-    writeFileAtomically((dir / "fig7-sites.svg").string(), reports::fig7SitesSvg(data));
+    writeOutputFile((dir / "fig7.csv").string(), reports::fig7Csv(data));
+    writeOutputFile((dir / "fig7-steps.svg").string(), reports::fig7StepsSvg(data));
+    writeOutputFile((dir / "fig7-sites.svg").string(), reports::fig7SitesSvg(data));
     std::cerr << "fig7: wrote fig7.csv, fig7-steps.svg, fig7-sites.svg in " << o.out << "\n";
   }
   if (o.json) {

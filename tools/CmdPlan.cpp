@@ -23,6 +23,9 @@
 #include "reports/PlanReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
+#include "verifier/DesignMasks.h"
+#include "verifier/Interrupt.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
 
@@ -63,9 +66,14 @@ class Progress {
 };
 
 int runPlan(const PlanOptions& o) {
-  geometry::ShapeMap design = loadShape(o.file);
-  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
+  for (const auto& [path, option] : {std::pair{o.svg, "--svg"}, {o.orderDot, "--order-dot"},
+                                      {o.orderSvg, "--order-svg"}})
+    if (!path.empty()) checkOutputPath(path, option);
   if (o.robots == 0) throw InputError("--robots", 0, 0, "expected at least 1 robot");
+  if (o.robots > 10000) throw InputError("--robots", 0, 0, "expected at most 10000 robots");
+  geometry::ShapeMap design = loadShape(o.file);
+  checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "plan");
+  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   const planner::RobotModel robot =
       o.robotFile.empty() ? planner::defaultRobotModel() : planner::readRobotModel(o.robotFile);
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
@@ -104,13 +112,26 @@ int runPlan(const PlanOptions& o) {
     throw InputError(o.file, 0, 0, e.what());
   }
 
+  if (verifier::interruptRequested()) {
+    // A cut plan would read as failed drops or a worse schedule: say how far it got instead,
+    // and write no file.
+    std::cerr << "cairn plan: interrupted after " << plan.drops.size() << " of "
+              << design.size() - 1 << " drops; no plan written\n";
+    if (o.json)
+      printJson({{"file", o.file},
+                 {"rules", info.name},
+                 {"verdict", "incomplete"},
+                 {"limit", "interrupted"},
+                 {"drops_planned", plan.drops.size()}});
+    return kLimit;
+  }
   // Everything is computed: now the files, then stdout.
-  if (!o.svg.empty()) writeFileAtomically(o.svg, reports::planSvg(design, plan));
+  if (!o.svg.empty()) writeOutputFile(o.svg, reports::planSvg(design, plan));
   const std::string title = o.file + " under " + info.name;
   if (order && !o.orderDot.empty())
-    writeFileAtomically(o.orderDot, reports::partialOrderDot(*order, title));
+    writeOutputFile(o.orderDot, reports::partialOrderDot(*order, title));
   if (order && !o.orderSvg.empty())
-    writeFileAtomically(o.orderSvg, reports::partialOrderSvg(*order, title));
+    writeOutputFile(o.orderSvg, reports::partialOrderSvg(*order, title));
 
   if (o.json) {
     nlohmann::json doc = reports::planJson(plan);
@@ -166,7 +187,7 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
                   "2000000)");
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
                   "seconds each drop may take before it fails as no-approach (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteNumber(0, 3600, true));
   return [o] { return runPlan(*o); };
 });
 

@@ -17,7 +17,11 @@
 #include "reports/VerifyReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
+#include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
+#include "verifier/Interrupt.h"
+#include "verifier/MemoryBudget.h"
 #include "verifier/RuleSet.h"
 
 namespace cairn::tools {
@@ -33,7 +37,9 @@ struct ReportOptions {
 };
 
 int runReport(const ReportOptions& o) {
+  if (!o.out.empty()) checkOutputPath(o.out, "--out");
   const geometry::ShapeMap design = loadShape(o.file);
+  checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "report (it verifies)");
   std::vector<std::unique_ptr<verifier::RuleSet>> ruleSets;
   for (const auto& name : o.rules) {
     ruleSets.push_back(makeRuleSet(ruleSetByName(name, ""), design, o.file, ""));
@@ -46,8 +52,25 @@ int runReport(const ReportOptions& o) {
   verifier::SearchOptions so;
   so.maxStates = o.maxStates;
   so.timeLimitSeconds = o.timeLimit;
-  for (std::size_t i = 0; i < ruleSets.size(); ++i)
+  so.maxMemoryBytes = verifier::defaultMemoryLimit();
+  for (std::size_t i = 0; i < ruleSets.size() && !verifier::interruptRequested(); ++i) {
+    if (ruleSets.size() > 1)
+      std::cerr << "cairn report: verifying " << o.rules[i] << " (" << (i + 1) << " of "
+                << ruleSets.size() << ")\n";
     report.verifications.push_back(verifier::explore(design, *ruleSets[i], o.rules[i], so));
+  }
+  if (verifier::interruptRequested()) {
+    // A report that silently lacks rule sets would mislead: no page, and how far it got.
+    std::cerr << "cairn report: interrupted after " << report.verifications.size() << " of "
+              << ruleSets.size() << " verifications; no report written\n";
+    if (o.json)
+      printJson({{"file", o.file},
+                 {"verdict", "incomplete"},
+                 {"limit", "interrupted"},
+                 {"verifications_done", report.verifications.size()},
+                 {"verifications", ruleSets.size()}});
+    return kLimit;
+  }
 
   int code = report.validation.valid ? kHolds : kFails;
   for (const auto& v : report.verifications) {
@@ -65,7 +88,7 @@ int runReport(const ReportOptions& o) {
   } else if (o.out.empty()) {
     std::cout << reports::renderHtml(report);
   } else {
-    writeFileAtomically(o.out, reports::renderHtml(report));
+    writeOutputFile(o.out, reports::renderHtml(report));
     std::cerr << "cairn: wrote " << o.out << "\n";
   }
   return code;
@@ -82,7 +105,8 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
   sub->add_option("-o,--out", o->out, "write the HTML here (atomically) instead of stdout");
   sub->add_flag("--json", o->json, "print one JSON document instead of HTML");
   sub->add_option("--max-states", o->maxStates, "per verification (default 50000000)");
-  sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)");
+  sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)")
+      ->check(seconds());
   return [o] { return runReport(*o); };
 });
 

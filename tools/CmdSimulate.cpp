@@ -23,6 +23,8 @@
 #include "reports/ValidationReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "verifier/Interrupt.h"
+#include "tools/OptionChecks.h"
 
 namespace cairn::tools {
 namespace {
@@ -86,10 +88,9 @@ nlohmann::json runJson(const planner::RunResult& r) {
 }
 
 int runSimulate(const SimulateCliOptions& o) {
+  if (!o.snapshots.empty()) checkOutputDirectory(o.snapshots, "--snapshots");
   const geometry::ShapeMap design = loadShape(o.file);
   const geometry::Algorithm algorithm = *geometry::parseAlgorithm(o.algorithm);
-  if (o.miscountRate < 0 || o.miscountRate > 1 || o.dropRate < 0 || o.dropRate > 1)
-    throw InputError("--miscount-rate/--drop-rate", 0, 0, "a probability must lie in [0, 1]");
 
   geometry::ValidationOptions vo;
   vo.algorithm = algorithm;
@@ -116,9 +117,7 @@ int runSimulate(const SimulateCliOptions& o) {
   parseRobotLoss(o.robotLoss, so.faults);
   so.maxTicks = o.maxTicks;
   if (!o.snapshots.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.snapshots, ec);
-    if (ec) throw InputError(o.snapshots, 0, 0, "cannot create the directory: " + ec.message());
+    makeOutputDirectory(o.snapshots);
     so.snapshotEvery = o.snapshotEvery ? o.snapshotEvery : 10;
   }
 
@@ -128,7 +127,7 @@ int runSimulate(const SimulateCliOptions& o) {
     so.seed = o.seed + static_cast<std::uint64_t>(i);
     if (!o.snapshots.empty())
       so.snapshot = [&o, i](const planner::SwarmView& v) {
-        writeFileAtomically(
+        writeOutputFile(
             (std::filesystem::path(o.snapshots) /
              ("run" + std::to_string(i) + "-tick" + std::to_string(v.tick) + ".svg"))
                 .string(),
@@ -136,6 +135,7 @@ int runSimulate(const SimulateCliOptions& o) {
       };
     if (std::chrono::steady_clock::now() - started > std::chrono::seconds(1))
       std::cerr << "cairn simulate: run " << (i + 1) << " of " << o.runs << "\n";
+    if (verifier::interruptRequested()) break;
     try {
       results.push_back(planner::simulateRun(design, so));
     } catch (const std::invalid_argument&) {
@@ -147,6 +147,11 @@ int runSimulate(const SimulateCliOptions& o) {
     }
   }
 
+  const bool interrupted = verifier::interruptRequested();
+  if (interrupted)
+    std::cerr << "cairn simulate: interrupted after " << results.size() << " of " << o.runs
+              << " runs" << (results.empty() || !results.back().interrupted ? "" : " (the last one cut short)")
+              << "\n";
   bool allComplete = true;
   double steps = 0, sites = 0, ticks = 0, messages = 0;
   for (const auto& r : results) {
@@ -174,6 +179,10 @@ int runSimulate(const SimulateCliOptions& o) {
                          {"messages", messages / n}}}};
     if (algorithm == geometry::Algorithm::A2)
       doc["protocol"] = o.alg2Literal ? "alg2" : "alg2-fixed";
+    if (interrupted) {
+      doc["verdict"] = "incomplete";
+      doc["limit"] = "interrupted";
+    }
     printJson(doc);
   } else {
     std::cout << o.file << ": Alg " << o.algorithm << ", " << o.robots << " robots, " << collisions;
@@ -198,6 +207,7 @@ int runSimulate(const SimulateCliOptions& o) {
     std::cout << (allComplete ? "every run built the design\n"
                               : "some runs did not build the design (see end)\n");
   }
+  if (interrupted) return kLimit;
   return allComplete ? kHolds : kFails;
 }
 
@@ -230,8 +240,10 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
   sub->add_flag("--alg2-literal", o->alg2Literal,
                 "Alg 2: the literal protocol (alg2) instead of alg2-fixed");
   sub->add_option("--miscount-rate", o->miscountRate,
-                  "probability per move that a robot miscounts a block");
-  sub->add_option("--drop-rate", o->dropRate, "probability that an attachment fails");
+                  "probability per move that a robot miscounts a block")
+      ->check(probability());
+  sub->add_option("--drop-rate", o->dropRate, "probability that an attachment fails")
+      ->check(probability());
   sub->add_option("--robot-loss", o->robotLoss,
                   "N[@TICK]: remove N robots at TICK (default: when half the blocks are placed)");
   sub->add_option("--max-ticks", o->maxTicks, "tick limit (default derived from the design)");

@@ -32,8 +32,11 @@
 #include "reports/VerifyReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
 #include "verifier/BlockPool.h"
+#include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
+#include "verifier/MemoryBudget.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
 
@@ -49,6 +52,7 @@ struct VerifyOptions {
   bool allMarkers = false;
   bool json = false;
   bool exploreAll = false;
+  bool resources = false;
   std::uint64_t maxStates = 0;
   double timeLimit = 0;
   unsigned threads = 0;
@@ -87,6 +91,13 @@ std::uint64_t parseByteSize(const std::string& option, const std::string& text) 
                      "not '" +
                          text + "'");
   return static_cast<std::uint64_t>(value * scale);
+}
+
+// --max-memory, or by default a share of what the machine (or its cgroup, or ulimit) allows, so
+// that a search ends with an answer instead of the OOM killer.
+std::uint64_t memoryLimit(const std::string& option) {
+  if (!option.empty()) return parseByteSize("--max-memory", option);
+  return verifier::defaultMemoryLimit();
 }
 
 std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string prefix) {
@@ -166,9 +177,13 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
           {"robots", robots}};
     steps = c.steps;
   }
-  nlohmann::json limit = nullptr;
-  if (v.limit != verifier::Limit::None)
-    limit = {{"name", std::string(toString(v.limit))}, {"depth", v.depth}, {"states", v.states}};
+  nlohmann::json limit = nullptr, limitDetail = nullptr;
+  if (v.limit != verifier::Limit::None) {
+    limit = std::string(limitName(v.limit));
+    limitDetail = {{"depth", v.depth}, {"states", v.states}};
+    if (v.limit != verifier::Limit::Interrupted)
+      limitDetail["option"] = "--" + std::string(toString(v.limit));
+  }
   return {{"rules", v.rules},
           {"states", v.states},
           {"transitions", v.transitions},
@@ -186,9 +201,9 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
           {"stuck", v.stuck},
           {"liveness_checked", v.livenessChecked},
           {"depth", v.depth},
-          {"seconds", v.seconds},
-          {"memory_bytes", v.peakMemoryBytes},
-          {"limit", limit}};
+          {"elapsed_seconds", v.seconds},
+          {"limit", limit},
+          {"limit_detail", limitDetail}};
 }
 
 // The state drawn: M marker, # block, X misplaced block, + empty design site, . outside; robots
@@ -258,7 +273,7 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
         << ", stuck " << v.stuck << "), blocked " << v.violations[1] << ", trapped " << v.violations[2] << ", misplaced "
         << v.violations[3] << "\n";
   if (v.limit != verifier::Limit::None)
-    out << "  stopped by --" << toString(v.limit) << " at depth " << v.depth << " after "
+    out << "  stopped by " << limitPhrase(v.limit) << " at depth " << v.depth << " after "
         << plural(v.states, "state", "states")
         << (v.livenessChecked ? "" : "; liveness (dead ends other than deadlocks) not checked")
         << "\n";
@@ -328,6 +343,7 @@ int runRobotVerify(const VerifyOptions& o) {
   swarmOptions.alg2Literal = o.alg2Literal;
 
   geometry::ShapeMap design = loadShape(o.file);
+  checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "robot-level verification");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   warnIfInvalid(o.file, design, "verifying", *algorithm);
   std::optional<planner::Swarm> swarm;
@@ -338,7 +354,7 @@ int runRobotVerify(const VerifyOptions& o) {
   }
   planner::InterleavingOptions search;
   search.maxStates = o.maxStates;
-  search.maxMemoryBytes = parseByteSize("--max-memory", o.maxMemory);
+  search.maxMemoryBytes = memoryLimit(o.maxMemory);
   search.timeLimitSeconds = o.timeLimit;
   search.progress = [](const verifier::SearchProgress& p) {
     std::fprintf(stderr, "cairn verify: depth %zu, %.2f M states, %.2f M states/s, %.0f MB\n",
@@ -350,12 +366,21 @@ int runRobotVerify(const VerifyOptions& o) {
     v = planner::verifyRobots(*swarm, search);
   } catch (const std::length_error& e) {
     throw InputError(o.file, 0, 0, e.what());
+  } catch (const std::bad_alloc&) {
+    // The system refused memory before the limit was reached: still an answer.
+    v = planner::RobotVerification{};
+    v.rules = "robots";
+    v.robots = o.robots;
+    v.algorithm = o.algorithm;
+    v.verdict = verifier::Verdict::Incomplete;
+    v.limit = verifier::Limit::Memory;
   }
   if (o.json) {
     nlohmann::json doc = robotVerificationJson(v, *swarm);
     doc["file"] = o.file;
     doc["cells"] = design.size();
-    doc["peak_rss_bytes"] = peakRssBytes();
+    if (o.resources)
+      doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}, {"peak_rss_bytes", peakRssBytes()}};
     printJson(doc);
   } else {
     std::cout << robotVerificationText(o.file, design, v) << std::flush;
@@ -375,6 +400,7 @@ int runVerify(const VerifyOptions& o) {
     throw InputError("--rules", 0, 0,
                      "is required (or --robots K --algorithm A for robot-level verification)");
   geometry::ShapeMap design = loadShape(o.file);
+  checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (o.allMarkers && !o.marker.empty())
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
@@ -382,7 +408,7 @@ int runVerify(const VerifyOptions& o) {
   verifier::SearchOptions search;
   search.exploreAll = o.exploreAll;
   search.maxStates = o.maxStates;
-  search.maxMemoryBytes = parseByteSize("--max-memory", o.maxMemory);
+  search.maxMemoryBytes = memoryLimit(o.maxMemory);
   search.timeLimitSeconds = o.timeLimit;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
@@ -396,7 +422,10 @@ int runVerify(const VerifyOptions& o) {
       nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
       doc["file"] = o.file;
       doc["cells"] = design.size();
-      doc["peak_rss_bytes"] = peakRssBytes();
+      if (o.resources) {
+        doc["resources"] = reports::resourcesJson(v);
+        doc["resources"]["peak_rss_bytes"] = peakRssBytes();
+      }
       printJson(doc);
     } else {
       std::cout << reports::verificationText(o.file, design, v, o.exploreAll) << std::flush;
@@ -434,7 +463,7 @@ int runVerify(const VerifyOptions& o) {
     nlohmann::json doc = reports::allMarkersJson(info.name, runs, o.exploreAll);
     doc["file"] = o.file;
     doc["cells"] = design.size();
-    doc["peak_rss_bytes"] = peakRssBytes();
+    if (o.resources) doc["resources"] = {{"peak_rss_bytes", peakRssBytes()}};
     printJson(doc);
   } else {
     std::cout << reports::allMarkersText(o.file, info.name, runs, o.exploreAll) << std::flush;
@@ -459,23 +488,28 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--marker", o->marker,
                   "use the design cell X,Y (in the file's marker frame) as the marker");
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4)");
+  sub->add_flag("--resources", o->resources,
+                "with --json: add the memory used (peak RSS, the engine's own peak), which varies "
+                "from run to run and with --threads; without it the document is deterministic");
   sub->add_flag("--explore-all", o->exploreAll,
                 "do not stop at the first violating layer: expand every reachable state, so that "
                 "states, transitions and violations are totals");
   sub->add_option("--max-states", o->maxStates,
                   "stop (incomplete, exit 3) before checking more than N states");
   sub->add_option("--max-memory", o->maxMemory,
-                  "stop (incomplete, exit 3) before the search uses more than BYTES (suffixes K, "
-                  "M, G, T: powers of 1024)");
+                  "stop (incomplete, exit 3) before the process uses more than BYTES of memory "
+                  "(suffixes K, M, G, T: powers of 1024; default 80% of the memory available: "
+                  "physical memory, or a cgroup or ulimit bound when lower)");
   sub->add_option("--time-limit", o->timeLimit,
                   "stop (incomplete, exit 3) after SECONDS (over all markers with --all-markers)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(seconds());
   sub->add_option("--threads", o->threads,
-                  "search threads (default: 2, or fewer cores; the robot-level search uses one)");
+                  "search threads (default: 2, or fewer cores; the robot-level search uses one)")
+      ->check(CLI::Range(0u, kMaxThreads));
   sub->add_option("--robots", o->robots,
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 64));
   sub->add_option("--algorithm", o->algorithm, "with --robots: 1A, 1B, 1C or 2");
   sub->add_option("--collisions", o->collisions,
                   "with --robots: share (robots may stand on one site; the default) or wait (a "

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -31,6 +32,30 @@ constexpr std::string_view toString(Limit l) {
       return "interrupted";
   }
   return "?";
+}
+
+// SPEC §4.1's JSON `limit`: "states", "memory", "time", "interrupted"; "" for None.
+constexpr std::string_view limitName(Limit l) {
+  switch (l) {
+    case Limit::None:
+      return "";
+    case Limit::States:
+      return "states";
+    case Limit::Memory:
+      return "memory";
+    case Limit::Time:
+      return "time";
+    case Limit::Interrupted:
+      return "interrupted";
+  }
+  return "?";
+}
+
+// What stopped a search, for a sentence "stopped by ...": "--max-states", or "an interruption
+// (SIGINT/SIGTERM)".
+inline std::string limitPhrase(Limit l) {
+  if (l == Limit::Interrupted) return "an interruption (SIGINT/SIGTERM)";
+  return "--" + std::string(toString(l));
 }
 
 struct SearchProgress {
