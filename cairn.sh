@@ -15,6 +15,8 @@ PACKAGES=(
   libboost-graph-dev libeigen3-dev
   catch2 libcli11-dev nlohmann-json3-dev
   spin time
+  # xmllint: the tests check that every SVG cairn writes is well-formed XML.
+  libxml2-utils
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
 JOBS=${CAIRN_JOBS:-$(nproc 2>/dev/null || echo 2)}

@@ -29,13 +29,21 @@ struct TempShape {
   }
 };
 
-// Exit 2, nothing on stdout, exactly one line on stderr naming the file and containing `fragment`.
+// Exit 2, exactly one line on stderr naming the file and containing `fragment`, and on stdout
+// nothing, or under --json only SPEC §4.1's error document.
 void requireInputError(const std::string& args, const std::string& location,
                        const std::string& fragment) {
   const auto r = runCairn(args);
   INFO("cairn " << args << "\nstderr: " << r.err);
   CHECK(r.exitCode == 2);
-  CHECK(r.out.empty());
+  if (args.find("--json") == std::string::npos) {
+    CHECK(r.out.empty());
+  } else {
+    const auto doc = nlohmann::json::parse(r.out);
+    CHECK(doc.size() == 1);
+    CHECK(doc["error"]["kind"] == "input");
+    CHECK_THAT(doc["error"]["message"].get<std::string>(), Catch::Contains(fragment));
+  }
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   CHECK_THAT(r.err, Catch::StartsWith("cairn: " + location));
   CHECK_THAT(r.err, Catch::Contains(fragment));

@@ -265,6 +265,6 @@ TEST_CASE("cairn export-promela writes stdout or a file, and reports bad input",
   const auto unwritable = runCairn("export-promela '" + shape + "' --rules row -o '" +
                                    dir.file("no/such/dir.pml") + "'");
   CHECK(unwritable.exitCode == 2);
-  CHECK(unwritable.err == "cairn: " + dir.file("no/such/dir.pml") +
-                              ": cannot write: the directory is missing or read-only\n");
+  CHECK(unwritable.err == "cairn: --output: cannot write " + dir.file("no/such/dir.pml") +
+                              ": the directory " + dir.file("no/such") + " does not exist\n");
 }

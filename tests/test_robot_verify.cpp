@@ -451,7 +451,8 @@ TEST_CASE("cli: verify --robots counterexample (exit 1), limit (exit 3), bad inp
     REQUIRE(r.exitCode == 3);
     const auto doc = nlohmann::json::parse(r.out);
     CHECK(doc["verdict"] == "incomplete");
-    CHECK(doc["limit"]["name"] == "max-states");
+    CHECK(doc["limit"] == "states");
+    CHECK(doc["limit_detail"]["option"] == "--max-states");
     CHECK(doc["states"] == 100);
     CHECK(doc["collisions"] == "wait, no-drop-on-robot");
     CHECK(doc["liveness_checked"] == false);

@@ -122,7 +122,7 @@ TEST_CASE("simulate: bad input exits 2 with a message", "[simulate]") {
         std::string::npos);
   r = runCairn("simulate " + file + " --algorithm 1A --drop-rate 1.5");
   CHECK(r.exitCode == 2);
-  CHECK(r.err.find("a probability must lie in [0, 1]") != std::string::npos);
+  CHECK(r.err.find("--drop-rate: expected a number in [0, 1], not 1.5") != std::string::npos);
   r = runCairn("simulate /nonexistent.shape --algorithm 1A");
   CHECK(r.exitCode == 2);
   r = runCairn("simulate " + file + " --algorithm 1A --collisions maybe");

@@ -480,9 +480,10 @@ TEST_CASE("limits end the search with incomplete and exit code 3") {
   CHECK(r.exitCode == 3);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["verdict"] == "incomplete");
-  CHECK(j["limit"]["name"] == "max-states");
+  CHECK(j["limit"] == "states");
+  CHECK(j["limit_detail"]["option"] == "--max-states");
   // Layers 0 and 1 (the marker, then its 4 neighbours) fit; layer 2 would pass 10.
-  CHECK(j["limit"]["layer"] == 2);
+  CHECK(j["limit_detail"]["layer"] == 2);
   CHECK(j["states"] == 5);
   CHECK(j["counterexample"].is_null());
 
@@ -496,12 +497,12 @@ TEST_CASE("limits end the search with incomplete and exit code 3") {
   r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-09.shape") +
                "' --rules row --max-memory 2M --json");
   CHECK(r.exitCode == 3);
-  CHECK(nlohmann::json::parse(r.out)["limit"]["name"] == "max-memory");
+  CHECK(nlohmann::json::parse(r.out)["limit"] == "memory");
 
   r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-12.shape") +
                "' --rules row --time-limit 0.3 --json");
   CHECK(r.exitCode == 3);
-  CHECK(nlohmann::json::parse(r.out)["limit"]["name"] == "time-limit");
+  CHECK(nlohmann::json::parse(r.out)["limit"] == "time");
 
   r = runCairn("verify '" + sourcePath("shapes/paper/square-03.shape") +
                "' --rules row --max-memory 12X");
@@ -515,7 +516,7 @@ TEST_CASE("verify --json carries SPEC's fields; usage errors exit 2 with the kno
   CHECK(r.exitCode == 1);
   const auto j = nlohmann::json::parse(r.out);
   for (const char* f : {"rules", "states", "transitions", "verdict", "violations", "counterexample",
-                        "seconds", "protocol_states", "layers"})
+                        "elapsed_seconds", "protocol_states", "layers"})
     CHECK(j.contains(f));
   CHECK(j["rules"] == "physical");
   CHECK(j["verdict"] == "counterexample");
