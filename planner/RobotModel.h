@@ -38,7 +38,10 @@ RobotModel defaultRobotModel();
 
 // The documented ranges of a robot model's lengths (block widths).
 inline constexpr double kMaxRobotLength = 20;
-inline constexpr double kMinTurningRadius = 0.01;
+// Below about 0.05 the drop planner's cost outside its per-drop budget grows steeply (24 drops of
+// the 5 x 5 square: 0.2 s at radius 0.5, 2.4 s at 0.02, 17 s at 0.01) while adding nothing
+// physical (0.05 blocks is 0.4 inch: turning in place).
+inline constexpr double kMinTurningRadius = 0.05;
 
 // Why this robot can never drop a block ("" when it can): its base covers the drop site.
 std::string cannotDrop(const RobotModel& model);
@@ -50,7 +53,7 @@ std::string cannotDrop(const RobotModel& model);
 // Unknown keys, wrong types and out-of-range values throw cairn::InputError naming `source` and
 // the key. Ranges (block widths, degrees): base_length and base_width in (0, 20], each
 // gripper_offset coordinate in [-20, 20], capture_position in [0, 0.5], capture_rotation_deg in
-// [0, 45), turning_radius in [0.01, 20]. A model whose base covers the site it drops into
+// [0, 45), turning_radius in [0.05, 20]. A model whose base covers the site it drops into
 // (cannotDrop) is refused too: every drop of such a robot would be impossible, never "ok".
 RobotModel parseRobotModel(const std::string& json, const std::string& source);
 // Reads a file; an unreadable file is an InputError too.
