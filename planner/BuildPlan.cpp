@@ -153,6 +153,7 @@ BuildPlan planBuild(const geometry::ShapeMap& design, const verifier::RuleSet& r
   if (options.dropAware)
     schedule.roundFeasible = [&](const std::vector<geometry::Cell>& placed,
                                  const std::vector<geometry::Cell>& round) {
+      if (verifier::interruptRequested()) return false;  // the caller discards the plan
       for (const geometry::Cell site : round)
         if (!cache.plan(DropCache::structureFor(placed, round, site), site).ok) return false;
       return true;

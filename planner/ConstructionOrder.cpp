@@ -415,7 +415,7 @@ bool feasibleSearch(const Engine& e, const ScheduleOptions& o, Schedule& s) {
     }
     bool advanced = false;
     while (top.next < top.candidates.size()) {
-      if (s.feasibilityChecks >= o.feasibilityBudget) return false;
+      if (s.feasibilityChecks >= o.feasibilityBudget || verifier::interruptRequested()) return false;
       const auto& [round, child] = top.candidates[top.next++];
       if (dead.count(keyOf(child, words))) continue;
       ++s.feasibilityChecks;

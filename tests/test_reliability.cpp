@@ -172,12 +172,13 @@ TEST_CASE("SIGINT during verify ends with exit 3 and an incomplete JSON document
   CHECK(r.err.find("interrupted") != std::string::npos);
 }
 
-TEST_CASE("SIGTERM during simulate, report and fig7 ends with exit 3 and a document") {
+TEST_CASE("SIGTERM during simulate, fig7, plan and report ends with exit 3 and a document") {
   TempDir d;
   const std::string square = q(sourcePath("shapes/paper/square-20.shape"));
   for (const std::string& args :
        {"simulate " + square + " --algorithm 1A --robots 2 --runs 100000 --json",
         std::string("fig7 --sizes 20 --runs 1000 --json"),
+        "plan " + square + " --robots 2 --json --svg " + q(d / "plan.svg"),
         "report " + square + " --rules row --time-limit 600 --json -o " + q(d / "r.html")}) {
     const auto r = runAndSignal(args, "TERM", 1.0);
     INFO(args << "\n" << r.err);
@@ -185,7 +186,7 @@ TEST_CASE("SIGTERM during simulate, report and fig7 ends with exit 3 and a docum
     const auto doc = document(r);
     CHECK(doc["limit"] == "interrupted");
   }
-  // The report was not written, and nothing half-written was left.
+  // Neither the plan nor the report was written, and nothing half-written was left.
   CHECK(d.entries().empty());
 }
 
