@@ -315,6 +315,7 @@ class LayeredSearch {
   }
   // Scratch memory outside the pool: counted against the limit by lowering the pool's.
   bool growScratch(std::size_t bytes) {
+    if (!roomFor(bytes)) return false;
     const std::uint64_t now = scratchBytes_.fetch_add(bytes) + bytes;
     if (options_.maxMemoryBytes == 0) return true;
     if (pool_->bytes() + now > options_.maxMemoryBytes) {
@@ -324,13 +325,33 @@ class LayeredSearch {
     pool_->setLimit(options_.maxMemoryBytes - now);
     return true;
   }
+  // Whether `bytes` more (a scratch vector about to grow) keep the process under --max-memory,
+  // measured by its resident set; stops the search when they do not.
+  bool roomFor(std::size_t bytes) {
+    if (options_.maxMemoryBytes == 0) return true;
+    if (!residentAtLeast(rssThreshold() > bytes ? rssThreshold() - bytes : 0)) return true;
+    memoryStop_.store(true);
+    return false;
+  }
+  // A little under the limit: what the search does after stopping (finishing the layer's checks,
+  // walking a counterexample back) must still fit.
+  std::uint64_t rssThreshold() const {
+    return options_.maxMemoryBytes -
+           std::min(options_.maxMemoryBytes / 32, std::uint64_t{4} << 20);
+  }
+  // Grows `v` to hold `n` keys when the memory allows (false, and the search stops, otherwise).
+  bool reserveKeys(std::vector<Key>& v, std::size_t n) {
+    if (n <= v.capacity()) return true;
+    if (!roomFor(n * sizeof(Key))) return false;
+    v.reserve(n);
+    return true;
+  }
   void* acquire() {
     // The pool counts only its own blocks; --max-memory bounds the whole process, so every
     // 64 blocks (256 KB) the resident set is compared with the limit as well.
     if (options_.maxMemoryBytes != 0 &&
         acquisitions_.fetch_add(1, std::memory_order_relaxed) % 64 == 0 &&
-        residentAtLeast(options_.maxMemoryBytes - std::min(options_.maxMemoryBytes / 32,
-                                                           std::uint64_t{4} << 20))) {
+        residentAtLeast(rssThreshold())) {
       memoryStop_.store(true);
       return nullptr;
     }
@@ -737,6 +758,10 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
     place(key);
     if (size * 2 > cap) {  // grow: collect, double, reinsert
       w.uniques.clear();
+      if (!reserveKeys(w.uniques, size)) {
+        ok = false;
+        return;
+      }
       for (std::size_t i = 0; i < cap; ++i)
         if (!isZero(w.table[i])) w.uniques.push_back(w.table[i]);
       cap *= 2;
@@ -764,6 +789,8 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
     }
   }
   if (!ok) return false;
+  // The sort below needs a buffer as large again.
+  if (!reserveKeys(w.uniques, size) || !reserveKeys(w.sortBuffer, size)) return false;
   w.uniques.resize(size);
   {
     Key* out = w.uniques.data();
@@ -791,7 +818,7 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   if (acc.count == 0) {
     w.merged.swap(w.uniques);
   } else {
-    w.merged.reserve(acc.count + w.uniques.size());
+    if (!reserveKeys(w.merged, acc.count + w.uniques.size())) return;
     std::size_t j = 0;
     for (std::size_t i = 0; i < acc.blocks.size(); ++i) {
       const Key* keys = static_cast<const Key*>(acc.blocks[i]);
