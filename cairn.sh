@@ -15,6 +15,9 @@ PACKAGES=(
   libboost-graph-dev libeigen3-dev
   catch2 libcli11-dev nlohmann-json3-dev
   spin time
+  # The symbolic engines: CaDiCaL (SAT, linked) and ABC (PDR, run as a child process).
+  libcadical-dev
+  berkeley-abc
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
 JOBS=${CAIRN_JOBS:-$(nproc 2>/dev/null || echo 2)}

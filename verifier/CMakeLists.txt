@@ -5,6 +5,13 @@ set_target_properties(cairn_verifier PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(cairn_verifier PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cairn_verifier PUBLIC cairn_geometry Threads::Threads)
 
+# The symbolic engines (verifier/symbolic/) solve with CaDiCaL (Debian libcadical-dev: a static
+# library and cadical.hpp, no CMake config).
+find_library(CAIRN_CADICAL_LIBRARY NAMES cadical REQUIRED)
+find_path(CAIRN_CADICAL_INCLUDE cadical.hpp REQUIRED)
+target_include_directories(cairn_verifier PUBLIC ${CAIRN_CADICAL_INCLUDE})
+target_link_libraries(cairn_verifier PUBLIC ${CAIRN_CADICAL_LIBRARY})
+
 # The explorer counts attachable sites and set bits on every state: without the POPCNT
 # instruction (x86-64 baseline) each count is a library call. Every x86-64 CPU since 2008 has it;
 # turn this off for older ones.

@@ -1,0 +1,378 @@
+#include "verifier/symbolic/Circuit.h"
+
+#include <algorithm>
+#include <functional>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace cairn::verifier::symbolic {
+
+using geometry::Cell;
+using geometry::Direction;
+using geometry::kDirections;
+
+namespace {
+
+constexpr int di(Direction d) { return static_cast<int>(d); }
+
+struct Face2 {
+  Lit b0, b1;
+};
+
+// FaceState numbering of verifier/rules/Alg2.h: closed 0, open 1, corner 2, done 3.
+constexpr Face2 kClosed{kFalse, kFalse}, kOpen{kTrue, kFalse}, kCorner{kFalse, kTrue},
+    kDone{kTrue, kTrue};
+
+class Builder {
+ public:
+  Builder(const geometry::ShapeMap& design, std::string_view rules)
+      : design_(design), n_(design.size()), nbr_(design.size()) {
+    c_.rules = std::string(rules);
+    c_.protocol = rules == "alg2" || rules == "alg2-fixed";
+    fixed_ = rules == "alg2-fixed";
+    for (std::size_t i = 0; i < n_; ++i)
+      for (Direction d : kDirections)
+        nbr_[i][di(d)] = design.indexOf(geometry::neighbour(design.cells()[i], d));
+    const int m = design.indexOf({0, 0});
+    if (m < 0) throw std::invalid_argument("the design does not contain its marker");
+    marker_ = static_cast<std::size_t>(m);
+    exterior_ = exteriorOf(design);
+  }
+
+  Circuit build() {
+    declare();
+    Aig& g = c_.aig;
+    // Site selection: a decoder shared by prefix.
+    std::vector<Lit> sel{kTrue};
+    for (std::size_t b = c_.siteInputs.size(); b-- > 0;) {
+      std::vector<Lit> wider;
+      wider.reserve(sel.size() * 2);
+      for (Lit s : sel) {
+        wider.push_back(g.andOf(s, negate(c_.siteInputs[b])));
+        wider.push_back(g.andOf(s, c_.siteInputs[b]));
+      }
+      sel.swap(wider);
+    }
+    // sel[v] is the code whose bits, most significant first, spell v.
+    c_.attachable.assign(n_, kFalse);
+    for (std::size_t i = 0; i < n_; ++i) c_.attachable[i] = attachable(i);
+    go_.assign(n_, kFalse);
+    for (std::size_t i = 0; i < n_; ++i) go_[i] = g.andOf(sel[i], c_.attachable[i]);
+    c_.next.assign(n_, kTrue);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (i == marker_) continue;
+      c_.next[i] = g.orOf(c_.block[i], go_[i]);
+      g.setNext(static_cast<std::size_t>(c_.cellLatch[i]), c_.next[i]);
+    }
+    if (c_.protocol) faceTransitions();
+    properties();
+    g.addOutput(c_.bad, "bad");
+    return std::move(c_);
+  }
+
+ private:
+  std::string cellName(std::size_t i) const {
+    return std::to_string(design_.cells()[i].x) + "," + std::to_string(design_.cells()[i].y);
+  }
+  bool inDesign(std::size_t i, Direction d) const { return nbr_[i][di(d)] >= 0; }
+  std::size_t at(std::size_t i, Direction d) const {
+    return static_cast<std::size_t>(nbr_[i][di(d)]);
+  }
+  Lit blockAt(std::size_t i, Direction d) const {
+    return inDesign(i, d) ? c_.block[at(i, d)] : kFalse;
+  }
+
+  void declare() {
+    Aig& g = c_.aig;
+    std::size_t bits = 1;
+    while ((std::size_t{1} << bits) < n_) ++bits;
+    for (std::size_t b = 0; b < bits; ++b) c_.siteInputs.push_back(g.addInput("site" + std::to_string(b)));
+    c_.region.assign(n_, kFalse);
+    for (std::size_t i = 0; i < n_; ++i)
+      if (i != marker_ && !exterior_.seed[i]) c_.region[i] = g.addInput("region " + cellName(i));
+    for (std::size_t h = 0; h < exterior_.holes.size(); ++h)
+      holeInputs_.push_back(g.addInput("hole" + std::to_string(h)));
+    c_.block.assign(n_, kTrue);
+    c_.cellLatch.assign(n_, -1);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (i == marker_) continue;
+      c_.cellLatch[i] = static_cast<int>(g.latchCount());
+      c_.block[i] = g.addLatch(false, cellName(i));
+    }
+    c_.face.assign(n_, {});
+    for (auto& f : c_.face)
+      for (auto& bitsOf : f) bitsOf = {kFalse, kFalse};
+    if (!c_.protocol) return;
+    for (std::size_t i = 0; i < n_; ++i)
+      for (Direction d : kDirections) {
+        if (!inDesign(i, d)) continue;
+        const std::string name = cellName(i) + " " + std::string(geometry::toString(d));
+        // The marker's faces toward design cells start open (bit 0 set).
+        c_.face[i][di(d)][0] = g.addLatch(i == marker_, name + " bit0");
+        c_.face[i][di(d)][1] = g.addLatch(false, name + " bit1");
+      }
+  }
+
+  Face2 faceOf(std::size_t i, Direction d) const {
+    return {c_.face[i][di(d)][0], c_.face[i][di(d)][1]};
+  }
+  Lit isOpen(Face2 f) { return c_.aig.andOf(f.b0, negate(f.b1)); }
+  Lit openOrCorner(Face2 f) { return c_.aig.xorOf(f.b0, f.b1); }
+  Face2 mux(Lit s, Face2 t, Face2 e) {
+    return {c_.aig.mux(s, t.b0, e.b0), c_.aig.mux(s, t.b1, e.b1)};
+  }
+  // f(done) = corner, f(open) = open, f(corner) = f(closed) = closed.
+  Face2 fOf(Face2 s) { return {c_.aig.andOf(s.b0, negate(s.b1)), c_.aig.andOf(s.b0, s.b1)}; }
+
+  Lit runHit(bool row, std::size_t i) {
+    // Memoised per run: the run is identified by its first cell.
+    const Direction back = row ? Direction::West : Direction::South;
+    const Direction fwd = geometry::opposite(back);
+    std::size_t start = i;
+    while (inDesign(start, back)) start = at(start, back);
+    auto& memo = row ? rowHit_ : columnHit_;
+    if (auto it = memo.find(start); it != memo.end()) return it->second;
+    std::vector<Lit> cells;
+    for (std::size_t j = start;; j = at(j, fwd)) {
+      cells.push_back(c_.block[j]);
+      if (!inDesign(j, fwd)) break;
+    }
+    return memo[start] = c_.aig.orAll(cells);
+  }
+
+  Lit attachable(std::size_t i) {
+    Aig& g = c_.aig;
+    if (i == marker_) return kFalse;
+    const Lit e = blockAt(i, Direction::East), w = blockAt(i, Direction::West),
+              nn = blockAt(i, Direction::North), s = blockAt(i, Direction::South);
+    const Lit horizontal = g.orOf(e, w), vertical = g.orOf(nn, s);
+    const Lit adjacent = g.andOf(negate(c_.block[i]), g.orOf(horizontal, vertical));
+    if (c_.rules == "adjacent") return adjacent;
+    const Lit opposite = g.orOf(g.andOf(e, w), g.andOf(nn, s));
+    const Lit physical = g.andOf(adjacent, negate(opposite));
+    if (c_.rules == "physical") return physical;
+    if (c_.rules == "row") {
+      const Lit needRow = g.andOf(vertical, negate(horizontal));
+      const Lit needColumn = g.andOf(horizontal, negate(vertical));
+      const Lit refused = g.orOf(g.andOf(needRow, runHit(true, i)),
+                                 g.andOf(needColumn, runHit(false, i)));
+      return g.andOf(physical, negate(refused));
+    }
+    // alg2: every adjacent block's face toward the site is open or corner.
+    Lit granted = kTrue;
+    for (Direction d : kDirections) {
+      if (!inDesign(i, d)) continue;
+      const Lit ok = openOrCorner(faceOf(at(i, d), geometry::opposite(d)));
+      granted = g.andOf(granted, g.orOf(negate(c_.block[at(i, d)]), ok));
+    }
+    return g.andOf(physical, granted);
+  }
+
+  // The face g of a block newly attached at `site` (Alg2Protocol::newFace).
+  Face2 newFace(std::size_t site, Direction d) {
+    Face2 v = kOpen;
+    // The first of left, right with a block wins: build from the last.
+    for (Direction x : {geometry::rightOf(d), geometry::leftOf(d)}) {
+      if (!inDesign(site, x)) continue;
+      const std::size_t behind = at(site, x);
+      const Face2 copied = fixed_ && !inDesign(behind, d) ? kOpen : fOf(faceOf(behind, d));
+      v = mux(c_.block[behind], copied, v);
+    }
+    return mux(blockAt(site, d), kDone, v);
+  }
+
+  // Whether the row lock started by a request at face `f` reaches q walking along `along`
+  // (Alg2Protocol::attach, step 1).
+  Lit lockReaches(std::size_t q, Direction f, Direction along) {
+    const std::size_t key = (q * 4 + di(f)) * 4 + di(along);
+    if (auto it = lock_.find(key); it != lock_.end()) return it->second;
+    Aig& g = c_.aig;
+    Lit r = kFalse;
+    const Direction back = geometry::opposite(along);
+    if (inDesign(q, f) && inDesign(q, back)) {
+      const std::size_t prev = at(q, back);
+      Lit start = kFalse;
+      if (inDesign(prev, f))
+        start = g.andOf(c_.block[prev], g.andOf(isOpen(faceOf(prev, f)), go_[at(prev, f)]));
+      r = g.andOf(c_.block[q], g.orOf(start, lockReaches(prev, f, along)));
+    }
+    return lock_[key] = r;
+  }
+
+  void faceTransitions() {
+    Aig& g = c_.aig;
+    for (std::size_t q = 0; q < n_; ++q)
+      for (Direction f : kDirections) {
+        if (!inDesign(q, f)) continue;
+        const Face2 old = faceOf(q, f);
+        const Lit locked = g.orOf(lockReaches(q, f, geometry::leftOf(f)),
+                                  lockReaches(q, f, geometry::rightOf(f)));
+        Face2 v = mux(g.andOf(locked, isOpen(old)), kClosed, old);
+        Lit corner = kFalse;
+        for (Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
+          if (!inDesign(q, side)) continue;
+          const std::size_t b = at(q, side);
+          if (!inDesign(b, f)) continue;
+          corner = g.orOf(corner, g.andOf(c_.block[b], go_[at(b, f)]));
+        }
+        corner = g.andOf(corner, g.andOf(c_.block[q], negate(c_.block[at(q, f)])));
+        v = mux(corner, kCorner, v);
+        v = mux(g.andOf(c_.block[q], go_[at(q, f)]), kDone, v);
+        v = mux(go_[q], newFace(q, f), v);
+        const auto latchOf = [&](Lit l) { return varOf(l) - 1 - g.inputCount(); };
+        g.setNext(latchOf(old.b0), v.b0);
+        g.setNext(latchOf(old.b1), v.b1);
+      }
+  }
+
+  void properties() {
+    Aig& g = c_.aig;
+    std::vector<Lit> all, anyAttachable, blockedSites;
+    for (std::size_t i = 0; i < n_; ++i) {
+      all.push_back(c_.block[i]);
+      anyAttachable.push_back(c_.attachable[i]);
+      const Lit opposite = g.orOf(
+          g.andOf(blockAt(i, Direction::East), blockAt(i, Direction::West)),
+          g.andOf(blockAt(i, Direction::North), blockAt(i, Direction::South)));
+      blockedSites.push_back(g.andOf(negate(c_.block[i]), opposite));
+    }
+    c_.deadEnd = g.andOf(negate(g.andAll(all)), negate(g.orAll(anyAttachable)));
+    c_.blocked = g.orAll(blockedSites);
+    // Trapped: the region inputs name a closed set of empty cells away from the outside.
+    std::vector<Lit> closed, some;
+    std::vector<std::vector<std::size_t>> holesOf(n_);
+    for (std::size_t h = 0; h < exterior_.holes.size(); ++h)
+      for (std::size_t d : exterior_.holes[h]) holesOf[d].push_back(h);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const Lit r = c_.region[i];
+      if (r == kFalse) continue;
+      some.push_back(r);
+      closed.push_back(g.orOf(negate(r), negate(c_.block[i])));
+      for (Direction d : kDirections) {
+        if (!inDesign(i, d)) continue;
+        const std::size_t j = at(i, d);
+        closed.push_back(g.orOf(negate(r), g.orOf(c_.block[j], c_.region[j])));
+      }
+      for (std::size_t h : holesOf[i]) closed.push_back(g.orOf(negate(r), holeInputs_[h]));
+    }
+    for (std::size_t h = 0; h < exterior_.holes.size(); ++h)
+      for (std::size_t d : exterior_.holes[h])
+        closed.push_back(g.orOf(negate(holeInputs_[h]), g.orOf(c_.block[d], c_.region[d])));
+    c_.trapped = g.andOf(g.orAll(some), g.andAll(closed));
+    c_.bad = g.orOf(c_.deadEnd, g.orOf(c_.blocked, c_.trapped));
+  }
+
+  const geometry::ShapeMap& design_;
+  std::size_t n_;
+  std::vector<std::array<int, 4>> nbr_;
+  std::size_t marker_ = 0;
+  bool fixed_ = false;
+  Exterior exterior_;
+  Circuit c_;
+  std::vector<Lit> holeInputs_, go_;
+  std::unordered_map<std::size_t, Lit> rowHit_, columnHit_, lock_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& circuitRuleSets() {
+  static const std::vector<std::string> names = {"adjacent", "physical", "row", "alg2",
+                                                 "alg2-fixed"};
+  return names;
+}
+
+bool circuitSupports(std::string_view rules) {
+  const auto& n = circuitRuleSets();
+  return std::find(n.begin(), n.end(), rules) != n.end();
+}
+
+Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules) {
+  if (rules == "alg1")
+    throw std::invalid_argument(
+        "alg1 has no circuit encoding: its rules follow a robot's perimeter walk and the "
+        "variant's concavity tests, a relation cairn has not encoded as a circuit yet; use "
+        "--engine explicit");
+  if (!circuitSupports(rules))
+    throw std::invalid_argument("no circuit encoding for the rule set '" + std::string(rules) +
+                                "'; encoded: adjacent, physical, row, alg2, alg2-fixed");
+  return Builder(design, rules).build();
+}
+
+std::vector<bool> Circuit::latchValues(const std::vector<bool>& p,
+                                       std::span<const std::uint8_t> protocolBytes) const {
+  std::vector<bool> v(aig.latchCount(), false);
+  for (std::size_t i = 0; i < cellLatch.size(); ++i)
+    if (cellLatch[i] >= 0) v[static_cast<std::size_t>(cellLatch[i])] = p[i];
+  if (protocol)
+    for (std::size_t i = 0; i < face.size(); ++i)
+      for (int d = 0; d < 4; ++d)
+        for (int b = 0; b < 2; ++b) {
+          const Lit l = face[i][d][b];
+          if (l == kFalse) continue;
+          v[varOf(l) - 1 - aig.inputCount()] = (protocolBytes[i] >> (2 * d + b)) & 1u;
+        }
+  return v;
+}
+
+std::vector<bool> Circuit::inputsChoosing(std::size_t site) const {
+  std::vector<bool> in(aig.inputCount(), false);
+  for (std::size_t b = 0; b < siteInputs.size(); ++b)
+    in[varOf(siteInputs[b]) - 1] = (site >> b) & 1u;
+  return in;
+}
+
+Exterior exteriorOf(const geometry::ShapeMap& design) {
+  Exterior ex;
+  const std::size_t n = design.size();
+  ex.seed.assign(n, false);
+  const geometry::Box box = design.bounds();
+  const int w = box.width(), h = box.height();
+  // Label the empty cells of the box by 4-connected component; those touching the box's edge
+  // are outside, the others are holes.
+  std::vector<int> label(static_cast<std::size_t>(w) * h, -1);
+  const auto slot = [&](Cell c) -> int& {
+    return label[static_cast<std::size_t>(c.y - box.minY) * w + (c.x - box.minX)];
+  };
+  std::vector<bool> outside;
+  for (int y = box.minY; y <= box.maxY; ++y)
+    for (int x = box.minX; x <= box.maxX; ++x) {
+      if (design.contains({x, y}) || slot({x, y}) >= 0) continue;
+      const int id = static_cast<int>(outside.size());
+      bool out = false;
+      std::vector<Cell> todo{{x, y}};
+      slot({x, y}) = id;
+      while (!todo.empty()) {
+        const Cell c = todo.back();
+        todo.pop_back();
+        for (Direction d : kDirections) {
+          const Cell m = geometry::neighbour(c, d);
+          if (!box.contains(m)) {
+            out = true;
+          } else if (!design.contains(m) && slot(m) < 0) {
+            slot(m) = id;
+            todo.push_back(m);
+          }
+        }
+      }
+      outside.push_back(out);
+    }
+  std::vector<std::vector<std::size_t>> holes(outside.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (Direction d : kDirections) {
+      const Cell m = geometry::neighbour(design.cells()[i], d);
+      if (!box.contains(m)) {
+        ex.seed[i] = true;
+      } else if (!design.contains(m)) {
+        const auto id = static_cast<std::size_t>(slot(m));
+        if (outside[id])
+          ex.seed[i] = true;
+        else if (holes[id].empty() || holes[id].back() != i)
+          holes[id].push_back(i);
+      }
+    }
+  for (auto& hole : holes)
+    if (!hole.empty()) ex.holes.push_back(std::move(hole));
+  return ex;
+}
+
+}  // namespace cairn::verifier::symbolic

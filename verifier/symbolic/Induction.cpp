@@ -1,0 +1,192 @@
+#include "verifier/symbolic/Induction.h"
+
+#include <map>
+
+#include "verifier/Interrupt.h"
+
+namespace cairn::verifier::symbolic {
+
+using geometry::Cell;
+
+namespace {
+
+// Clauses saying that the terms of `seq` that are true form an interval (see Induction.h).
+void addIntervalClauses(Invariant& inv, const std::vector<Term>& seq) {
+  const std::size_t L = seq.size();
+  if (L < 3) return;
+  std::vector<Term> before(L), after(L);
+  before[1] = seq[0];
+  for (std::size_t b = 2; b + 1 < L; ++b) before[b] = inv.define(false, {before[b - 1], seq[b - 1]});
+  after[L - 2] = seq[L - 1];
+  for (std::size_t b = L - 2; b-- > 1;) after[b] = inv.define(false, {seq[b + 1], after[b + 1]});
+  for (std::size_t b = 1; b + 1 < L; ++b) {
+    Term nb = before[b], na = after[b];
+    nb.negated = !nb.negated, na.negated = !na.negated;
+    inv.clauses.push_back({nb, seq[b], na});
+  }
+}
+
+Term orOf(Invariant& inv, const std::vector<Term>& ts) {
+  if (ts.size() == 1) return ts[0];
+  return inv.define(false, ts);
+}
+
+}  // namespace
+
+Invariant candidateInvariant(const geometry::ShapeMap& design) {
+  Invariant inv;
+  inv.cells = design.size();
+  const auto index = [&](Cell c) { return design.indexOf(c); };
+  const geometry::Box box = design.bounds();
+  // Run intervals, rows then columns.
+  for (bool rows : {true, false}) {
+    const Cell step = rows ? Cell{1, 0} : Cell{0, 1};
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      const Cell c = design.cells()[i];
+      if (design.contains({c.x - step.x, c.y - step.y})) continue;
+      std::vector<Term> run;
+      for (Cell d = c; index(d) >= 0; d = {d.x + step.x, d.y + step.y})
+        run.push_back(inv.cell(static_cast<std::size_t>(index(d))));
+      addIntervalClauses(inv, run);
+    }
+  }
+  // Line intervals and overlaps, for y lines then x lines.
+  for (bool rows : {true, false}) {
+    const int lo = rows ? box.minY : box.minX, hi = rows ? box.maxY : box.maxX;
+    const int olo = rows ? box.minX : box.minY, ohi = rows ? box.maxX : box.maxY;
+    const auto at = [&](int line, int o) { return rows ? Cell{o, line} : Cell{line, o}; };
+    std::vector<Term> lines;
+    std::vector<int> lineOf;
+    for (int l = lo; l <= hi; ++l) {
+      std::vector<Term> cells;
+      for (int o = olo; o <= ohi; ++o)
+        if (index(at(l, o)) >= 0) cells.push_back(inv.cell(static_cast<std::size_t>(index(at(l, o)))));
+      if (cells.empty()) continue;  // cannot happen for a connected design; harmless otherwise
+      lines.push_back(orOf(inv, cells));
+      lineOf.push_back(l);
+    }
+    addIntervalClauses(inv, lines);
+    for (std::size_t k = 0; k + 1 < lines.size(); ++k) {
+      if (lineOf[k + 1] != lineOf[k] + 1) continue;
+      Term a = lines[k], b = lines[k + 1];
+      a.negated = !a.negated, b.negated = !b.negated;
+      std::vector<Term> clause{a, b};
+      for (int o = olo; o <= ohi; ++o) {
+        const int i = index(at(lineOf[k], o)), j = index(at(lineOf[k + 1], o));
+        if (i >= 0 && j >= 0)
+          clause.push_back(inv.define(true, {inv.cell(static_cast<std::size_t>(i)),
+                                             inv.cell(static_cast<std::size_t>(j))}));
+      }
+      inv.clauses.push_back(std::move(clause));
+    }
+  }
+  return inv;
+}
+
+InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMap& design,
+                                 Deadline& deadline,
+                                 const std::function<void(const std::string&)>& progress) {
+  InductionResult result;
+  const Invariant all = candidateInvariant(design);
+  result.candidates = all.clauses.size();
+  const std::size_t n = design.size();
+  const auto stopped = [&]() {
+    result.status = InductionResult::Status::Limit;
+    result.limit = interruptRequested() ? Limit::Interrupted : Limit::Time;
+    return result;
+  };
+
+  // Candidates false in the initial state go first.
+  std::vector<bool> init(n, false);
+  init[static_cast<std::size_t>(design.indexOf({0, 0}))] = true;
+  const std::vector<bool> initDefs = evaluateDefinitions(all, init);
+  std::vector<bool> active(all.clauses.size(), false);
+  for (std::size_t j = 0; j < all.clauses.size(); ++j)
+    for (Term t : all.clauses[j]) active[j] = active[j] || termValue(all, init, initDefs, t);
+
+  CaDiCaL::Solver solver;
+  solver.connect_terminator(&deadline);
+  Cnf cnf(solver);
+  const std::vector<int> map = cnf.frame(circuit.aig, cnf.freshLatches(circuit.aig));
+  std::vector<int> cur(n), nxt(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cur[i] = Cnf::lit(map, circuit.block[i]);
+    nxt[i] = Cnf::lit(map, circuit.next[i]);
+  }
+  const std::vector<int> curDefs = encodeDefinitions(cnf, all, cur);
+  const std::vector<int> nxtDefs = encodeDefinitions(cnf, all, nxt);
+  const auto holdsNext = [&](std::size_t j) {
+    for (Term t : all.clauses[j])
+      if (Cnf::isTrue(solver, termLit(all, nxt, nxtDefs, t))) return true;
+    return false;
+  };
+
+  // Houdini. Each round switches the clauses of the candidates still standing on with one guard
+  // literal, checks every one of them against a step from their conjunction, and drops the
+  // failures (with every other candidate the same counterexample step falsifies). A round that
+  // drops nothing is the fixpoint: every remaining clause is preserved by a step from the
+  // conjunction of the remaining ones.
+  for (;;) {
+    ++result.rounds;
+    const int guard = cnf.fresh();
+    for (std::size_t j = 0; j < all.clauses.size(); ++j) {
+      if (!active[j]) continue;
+      solver.add(-guard);
+      for (Term t : all.clauses[j]) solver.add(termLit(all, cur, curDefs, t));
+      solver.add(0);
+    }
+    std::size_t dropped = 0, standing = 0;
+    for (std::size_t j = 0; j < all.clauses.size(); ++j) {
+      if (!active[j]) continue;
+      ++standing;
+      if (deadline.expired()) return stopped();
+      solver.assume(guard);
+      for (Term t : all.clauses[j]) solver.assume(-termLit(all, nxt, nxtDefs, t));
+      ++result.satCalls;
+      const int res = solver.solve();
+      if (res == 0) return stopped();
+      if (res == 20) continue;
+      for (std::size_t k = 0; k < all.clauses.size(); ++k)
+        if (active[k] && !holdsNext(k)) active[k] = false, ++dropped;
+    }
+    solver.add(-guard);
+    solver.add(0);
+    if (progress)
+      progress("induction round " + std::to_string(result.rounds) + ": " +
+               std::to_string(standing) + " candidates, " + std::to_string(dropped) + " dropped");
+    if (dropped == 0) break;
+  }
+
+  Invariant survivors;
+  survivors.cells = n;
+  survivors.defs = all.defs;
+  for (std::size_t j = 0; j < all.clauses.size(); ++j)
+    if (active[j]) survivors.clauses.push_back(all.clauses[j]);
+  result.invariant = survivors.pruned();
+
+  // Inv ⇒ ¬bad.
+  const int guard = cnf.fresh();
+  for (const auto& c : survivors.clauses) {
+    solver.add(-guard);
+    for (Term t : c) solver.add(termLit(all, cur, curDefs, t));
+    solver.add(0);
+  }
+  solver.assume(guard);
+  solver.assume(Cnf::lit(map, circuit.bad));
+  ++result.satCalls;
+  const int res = solver.solve();
+  if (res == 0) return stopped();
+  if (res == 20) {
+    result.status = InductionResult::Status::Proved;
+  } else {
+    const char* kind = Cnf::isTrue(solver, Cnf::lit(map, circuit.blocked))   ? "a blocked site"
+                       : Cnf::isTrue(solver, Cnf::lit(map, circuit.trapped)) ? "a trapped site"
+                                                                             : "a dead end";
+    result.reason = std::string("the ") + std::to_string(survivors.clauses.size()) +
+                    " inductive template clauses allow a state with " + kind +
+                    " (maybe unreachable)";
+  }
+  return result;
+}
+
+}  // namespace cairn::verifier::symbolic

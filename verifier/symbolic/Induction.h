@@ -1,0 +1,55 @@
+#pragma once
+// The induction engine: candidate invariant clauses from templates, the largest inductive subset
+// by the Houdini fixpoint, and a proof when that subset excludes every bad state. It never claims
+// a counterexample: a bad state allowed by the surviving clauses may be unreachable.
+//
+// Templates (each valid for some designs and rule sets, none assumed: Houdini keeps only what is
+// inductive):
+// - run intervals: every row run and column run of the design holds one interval of blocks. The
+//   naive form is ¬P[a] ∨ P[b] ∨ ¬P[c] for all a < b < c of a run, cubic in its length (10^6
+//   clauses on a 40 × 40). We group the triples by their middle b: their conjunction is
+//   ¬B[b] ∨ P[b] ∨ ¬A[b] with B[b] = P[0] ∨ … ∨ P[b-1] and A[b] = P[b+1] ∨ … (definitions,
+//   built as chains of two-input ors), so a run of length L costs L clauses and 2L definitions,
+//   and the conjunction over b is exactly the conjunction of the triples. The grouping is coarser
+//   for Houdini (it drops a whole middle at once), which only matters where some triples of a
+//   middle are inductive and others are not.
+// - line intervals: the y values that hold blocks form an interval, and so do the x values (true
+//   of every connected structure, which every rule set keeps), with Y[y] the or of line y;
+// - overlap: when lines y and y+1 both hold blocks, some column holds blocks in both (again true
+//   of every connected structure; with one run per line it says consecutive intervals overlap);
+//   likewise for consecutive columns.
+// On rectangles the conjunction is satisfied exactly by the convex polyominoes containing the
+// marker, which is what `row` reaches, and it is inductive for `row` there. Designs whose lines
+// meet S in several runs (U, comb, spiral) need connectivity through other lines, which these
+// templates cannot say; there the engine reports that it could not prove, and `auto` moves on.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "geometry/ShapeMap.h"
+#include "verifier/SearchTypes.h"
+#include "verifier/symbolic/Circuit.h"
+#include "verifier/symbolic/Cnf.h"
+#include "verifier/symbolic/Invariant.h"
+
+namespace cairn::verifier::symbolic {
+
+// Every template instance for the design, before Houdini.
+Invariant candidateInvariant(const geometry::ShapeMap& design);
+
+struct InductionResult {
+  enum class Status { Proved, NotProved, Limit } status = Status::NotProved;
+  Limit limit = Limit::None;
+  Invariant invariant;  // the surviving clauses (pruned), also when not proved
+  std::size_t candidates = 0;
+  std::size_t rounds = 0;
+  std::size_t satCalls = 0;
+  std::string reason;  // why not proved
+};
+
+InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMap& design,
+                                 Deadline& deadline,
+                                 const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace cairn::verifier::symbolic
