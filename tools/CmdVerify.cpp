@@ -1,5 +1,6 @@
 // `cairn verify FILE --rules NAME [--variant 1A|1B|1C] [--all-markers | --marker X,Y] [--json]
-//  [--explore-all] [--max-states N] [--max-memory BYTES] [--time-limit SECONDS] [--threads N]`
+//  [--explore-all] [--max-states N] [--max-memory BYTES] [--time-limit SECONDS] [--threads N]
+//  [--engine explicit|induction|pdr|auto] [--certificate FILE]`
 // `cairn verify FILE --robots K --algorithm 1A|1B|1C|2 [--collisions share|wait]
 //  [--drop-on-robot] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
 //  [--max-memory BYTES] [--time-limit SECONDS]`
@@ -32,6 +33,7 @@
 #include "reports/VerifyReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/CmdVerifySymbolic.h"
 #include "verifier/BlockPool.h"
 #include "verifier/Explorer.h"
 #include "verifier/Replay.h"
@@ -58,6 +60,8 @@ struct VerifyOptions {
   std::string collisions;
   bool dropOnRobot = false;
   bool alg2Literal = false;
+  std::string engine = "auto";
+  std::string certificate;
 };
 
 // "" -> 0 (no limit); "123", "64K", "1.5G", "512MB", "2GiB": powers of 1024.
@@ -387,6 +391,10 @@ int runVerify(const VerifyOptions& o) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
   warnIfInvalid(o.file, design, "verifying");
+  if (wantsSymbolic(o.engine, o.certificate, design, info.name, o.allMarkers,
+                    o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll))
+    return runSymbolicVerify(
+        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json});
 
   if (!o.allMarkers) {
     search.progress = progressPrinter("");
@@ -394,6 +402,7 @@ int runVerify(const VerifyOptions& o) {
     const verifier::Verification v = exploreOrThrow(design, *rules, info.name, search, o.file);
     if (o.json) {
       nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
+      doc["engine"] = "explicit";
       doc["file"] = o.file;
       doc["cells"] = design.size();
       doc["peak_rss_bytes"] = peakRssBytes();
@@ -472,6 +481,14 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads,
                   "search threads (default: 2, or fewer cores; the robot-level search uses one)");
+  sub->add_option("--engine", o->engine,
+                  "explicit (exhaustive search), induction (template invariants, Houdini, "
+                  "CaDiCaL), pdr (ABC's PDR with BMC), or auto (the default: explicit up to 40 "
+                  "cells or with --max-states/--max-memory/--explore-all, else induction then "
+                  "pdr)");
+  sub->add_option("--certificate", o->certificate,
+                  "with an induction proof, write the invariant to this file (check it with "
+                  "`cairn check-certificate`)");
   sub->add_option("--robots", o->robots,
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set")

@@ -136,9 +136,9 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
       solver.add(0);
     }
     std::size_t dropped = 0, standing = 0;
+    for (std::size_t j = 0; j < all.clauses.size(); ++j) standing += active[j];
     for (std::size_t j = 0; j < all.clauses.size(); ++j) {
       if (!active[j]) continue;
-      ++standing;
       if (deadline.expired()) return stopped();
       solver.assume(guard);
       for (Term t : all.clauses[j]) solver.assume(-termLit(all, nxt, nxtDefs, t));

@@ -1,0 +1,60 @@
+#include "reports/SymbolicReport.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "reports/VerifyReport.h"
+
+namespace cairn::reports {
+
+nlohmann::json symbolicVerificationJson(const verifier::Verification& v,
+                                        const verifier::symbolic::SymbolicOutcome& o,
+                                        const std::string& certificate) {
+  nlohmann::json doc = verificationJson(v, false);
+  for (const char* uncounted : {"states", "transitions", "protocol_states", "layers",
+                                "layer_states", "memory_bytes", "stored_layer_bytes"})
+    doc[uncounted] = nullptr;
+  doc["violations"] = nullptr;
+  doc["engine"] = o.engine;
+  doc["invariant_clauses"] =
+      o.invariantClauses ? nlohmann::json(*o.invariantClauses) : nlohmann::json(nullptr);
+  doc["frames"] = o.frames ? nlohmann::json(*o.frames) : nlohmann::json(nullptr);
+  doc["reason"] = o.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.reason);
+  doc["certificate"] = certificate.empty() ? nlohmann::json(nullptr) : nlohmann::json(certificate);
+  if (v.stats.limit != verifier::Limit::None)
+    doc["limit"] = {{"name", std::string(toString(v.stats.limit))}, {"engine", o.engine}};
+  return doc;
+}
+
+std::string symbolicVerificationText(const std::string& file, const geometry::ShapeMap& design,
+                                     const verifier::Verification& v,
+                                     const verifier::symbolic::SymbolicOutcome& o,
+                                     const std::string& certificate) {
+  // The explicit report's first line and counterexample, without its state counts.
+  std::istringstream explicitText(verificationText(file, design, v, false));
+  std::string first, line, rest;
+  std::getline(explicitText, first);
+  bool summary = true;
+  while (std::getline(explicitText, line)) {
+    if (summary && line.rfind("  ", 0) == 0) continue;
+    summary = false;
+    rest += line + "\n";
+  }
+  std::ostringstream out;
+  out << first << "\n  engine " << o.engine;
+  if (o.invariantClauses) out << ", " << *o.invariantClauses << " invariant clauses";
+  if (o.frames) out << ", " << *o.frames << (o.engine == "bmc" ? " steps" : " frames");
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.2f s", o.seconds);
+  out << ", " << secs << " (states not counted)\n";
+  if (v.stats.limit != verifier::Limit::None)
+    out << "  stopped by --" << toString(v.stats.limit) << "\n";
+  if (!o.reason.empty()) out << "  " << o.reason << "\n";
+  if (!certificate.empty())
+    out << "  certificate written to " << certificate << " (check it: cairn check-certificate "
+        << file << " --rules " << v.rules << " " << certificate << ")\n";
+  out << rest;
+  return out.str();
+}
+
+}  // namespace cairn::reports

@@ -1,0 +1,138 @@
+// `cairn check-certificate FILE --rules NAME CERT [--json] [--time-limit SECONDS]`
+//
+// Re-checks an invariant written by `cairn verify --certificate` (format:
+// verifier/symbolic/Invariant.h) with CaDiCaL alone, against the rule set's circuit: the marker
+// alone satisfies it, one step from any state satisfying it satisfies it again, and no state
+// satisfying it is bad. Exit 0 when all three hold, 1 with the failing clause and a state when
+// one does not, 2 for a malformed certificate or one made for another design, 3 at the time
+// limit.
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "geometry/InputError.h"
+#include "reports/JsonCells.h"
+#include "tools/Command.h"
+#include "tools/CommandSupport.h"
+#include "verifier/symbolic/Invariant.h"
+
+namespace cairn::tools {
+namespace {
+
+namespace sym = verifier::symbolic;
+
+struct CheckCertificateOptions {
+  std::string file;
+  std::string rules;
+  std::string certificate;
+  double timeLimit = 0;
+  bool json = false;
+};
+
+std::string readCertificate(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot read the certificate");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int runCheckCertificate(const CheckCertificateOptions& o) {
+  const geometry::ShapeMap design = loadShape(o.file);
+  sym::ParsedCertificate cert;
+  try {
+    cert = sym::parseCertificate(readCertificate(o.certificate), design);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.certificate, 0, 0, e.what());
+  }
+  if (cert.rules != o.rules)
+    throw InputError(o.certificate, 0, 0,
+                     "the certificate is for the rule set '" + cert.rules + "', not '" + o.rules +
+                         "'");
+  sym::Circuit circuit;
+  try {
+    circuit = sym::buildCircuit(design, o.rules);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.file, 0, 0, e.what());
+  }
+  sym::Deadline deadline(o.timeLimit);
+  sym::CertificateCheck check;
+  try {
+    check = sym::checkInvariant(circuit, design, cert.invariant, deadline);
+  } catch (const std::runtime_error&) {
+    if (o.json)
+      printJson({{"holds", nullptr}, {"verdict", "incomplete"}, {"limit", {{"name", "time-limit"}}}});
+    else
+      std::cout << "incomplete: stopped by --time-limit\n";
+    return kLimit;
+  }
+  std::string clauseText;
+  std::size_t line = 0;
+  if (check.clause) {
+    line = cert.clauseLines[*check.clause];
+    for (sym::Term t : cert.invariant.clauses[*check.clause])
+      clauseText += (clauseText.empty() ? "" : " ") + sym::termText(design, cert.invariant, t);
+  }
+  if (o.json) {
+    nlohmann::json doc = {{"holds", check.holds},
+                          {"rules", o.rules},
+                          {"clauses", cert.invariant.clauses.size()},
+                          {"definitions", cert.invariant.defs.size()},
+                          {"failed", check.holds ? nlohmann::json(nullptr) : nlohmann::json(check.failed)}};
+    if (!check.holds) {
+      doc["clause"] = check.clause ? nlohmann::json(clauseText) : nlohmann::json(nullptr);
+      doc["line"] = check.clause ? nlohmann::json(line) : nlohmann::json(nullptr);
+      doc["state"] = reports::cellsJson(check.state);
+      doc["site"] = check.site ? reports::cellJson(*check.site) : nlohmann::json(nullptr);
+      doc["bad_kind"] = check.badKind.empty() ? nlohmann::json(nullptr) : nlohmann::json(check.badKind);
+    }
+    printJson(doc);
+  } else {
+    std::ostringstream out;
+    if (check.holds) {
+      out << "the certificate holds: " << cert.invariant.clauses.size() << " clauses ("
+          << cert.invariant.defs.size() << " definitions) are satisfied by the marker alone, "
+          << "preserved by every " << o.rules << " step and exclude every dead end, blocked "
+          << "site and trapped site, so " << o.rules << " is correct on " << o.file << "\n";
+    } else {
+      out << "the certificate does not hold: ";
+      if (check.failed == "initial")
+        out << "the clause on line " << line << " (" << clauseText
+            << ") is false for the marker alone\n";
+      else if (check.failed == "step")
+        out << "the clause on line " << line << " (" << clauseText
+            << ") is not preserved: attaching at "
+            << (check.site ? geometry::toString(*check.site) : std::string("?"))
+            << " to the structure below, which satisfies every clause, falsifies it\n";
+      else
+        out << "a state satisfying every clause has a " << check.badKind << " violation:\n";
+      out << "  structure:";
+      for (const geometry::Cell c : check.state) out << " " << geometry::toString(c);
+      out << "\n";
+    }
+    std::cout << out.str() << std::flush;
+  }
+  return check.holds ? kHolds : kFails;
+}
+
+const CommandRegistration registration(64, [](CLI::App& app) -> std::function<int()> {
+  auto o = std::make_shared<CheckCertificateOptions>();
+  auto* sub = app.add_subcommand(
+      "check-certificate",
+      "Re-check an invariant written by `cairn verify --certificate` with a SAT solver alone: "
+      "it holds initially, every step preserves it, and it excludes every bad state. Exit 0 it "
+      "holds, 1 it does not (with the clause and a state), 2 input error, 3 time limit.");
+  sub->add_option("FILE", o->file, "shape file (.shape)")->required();
+  sub->add_option("--rules", o->rules, "rule set the certificate was made for")->required();
+  sub->add_option("CERT", o->certificate, "certificate file")->required();
+  sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--json", o->json, "print one JSON document");
+  return [o] { return runCheckCertificate(*o); };
+});
+
+}  // namespace
+}  // namespace cairn::tools

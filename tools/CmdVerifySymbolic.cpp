@@ -1,0 +1,136 @@
+// The symbolic half of `cairn verify` (tools/CmdVerifySymbolic.h); registers no subcommand.
+
+#include "tools/CmdVerifySymbolic.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "geometry/InputError.h"
+#include "reports/SymbolicReport.h"
+#include "tools/Command.h"
+#include "tools/CommandSupport.h"
+#include "verifier/DesignMasks.h"
+#include "verifier/Replay.h"
+#include "verifier/symbolic/Engine.h"
+
+namespace cairn::tools {
+
+namespace sym = verifier::symbolic;
+
+bool wantsSymbolic(const std::string& engine, const std::string& certificate,
+                   const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
+                   bool explicitOptions) {
+  if (engine != "auto" && engine != "explicit" && engine != "induction" && engine != "pdr")
+    throw InputError("--engine", 0, 0,
+                     "expected explicit, induction, pdr or auto, not '" + engine + "'");
+  if (!certificate.empty() && (engine == "explicit" || engine == "pdr"))
+    throw InputError("--certificate", 0, 0,
+                     "needs --engine induction or auto (only induction proofs have a certificate)");
+  if (engine == "explicit") return false;
+  // --max-states, --max-memory and --explore-all are about explicit search: auto honours them.
+  if (engine == "auto" && explicitOptions && certificate.empty()) return false;
+  if (allMarkers) {
+    if (engine == "auto" && certificate.empty()) return false;
+    throw InputError("--all-markers", 0, 0, "works with --engine explicit only");
+  }
+  if (!sym::circuitSupports(rules)) {
+    if (engine == "auto" && certificate.empty()) return false;
+    throw InputError("--engine", 0, 0,
+                     "the rule set '" + rules + "' has no circuit encoding; use --engine explicit");
+  }
+  if (engine == "auto") return !certificate.empty() || !sym::autoChoosesExplicit(design, rules);
+  return true;
+}
+
+namespace {
+
+// The outcome as the explicit engine's Verification: a counterexample replayed under the
+// explicit rule set (where the design is small enough for it), its violations and structure.
+verifier::Verification asVerification(const SymbolicRequest& r, const sym::SymbolicOutcome& o) {
+  using verifier::Property;
+  verifier::Verification v;
+  v.rules = r.info->name;
+  v.verdict = o.verdict;
+  v.stats.seconds = o.seconds;
+  v.stats.limit = o.limit;
+  if (o.verdict != verifier::Verdict::Counterexample) return v;
+  verifier::Counterexample cx;
+  cx.trace = o.trace;
+  if (r.design->size() <= verifier::kMaxVerifierCells) {
+    const auto rules = makeRuleSet(*r.info, *r.design, r.file, r.variant);
+    v.protocol = rules->protocolBytes() > 0;
+    const verifier::ReplayResult replayed = verifier::replay(*r.design, *rules, o.trace);
+    if (replayed.refused || replayed.violations.empty())
+      throw std::logic_error("the symbolic counterexample does not replay under " + v.rules);
+    std::uint8_t mask = 0;
+    for (const auto& viol : replayed.violations) mask |= verifier::bitOf(viol.kind);
+    cx.kind = verifier::primaryViolation(mask);
+    for (const auto& viol : replayed.violations)
+      if (viol.kind == cx.kind) cx.violations.push_back(viol);
+    for (const auto& viol : replayed.violations)
+      if (viol.kind != cx.kind) cx.violations.push_back(viol);
+    cx.structure = replayed.structure;
+  } else {
+    // Too large for the explicit rule sets: the circuit's word for the violation, no cells.
+    std::uint8_t mask = 0;
+    for (Property p : o.violated) mask |= verifier::bitOf(p);
+    cx.kind = verifier::primaryViolation(mask);
+    cx.violations.push_back({cx.kind, {}});
+    cx.structure.push_back({0, 0});
+    for (const geometry::Cell c : o.trace) cx.structure.push_back(c);
+    std::sort(cx.structure.begin(), cx.structure.end(), geometry::rowMajorLess);
+  }
+  v.counterexample = std::move(cx);
+  return v;
+}
+
+}  // namespace
+
+int runSymbolicVerify(const SymbolicRequest& r) {
+  sym::SymbolicOptions options;
+  options.timeLimitSeconds = r.timeLimit;
+  options.progress = [](const std::string& line) {
+    std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
+  };
+  const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
+  sym::SymbolicOutcome o;
+  try {
+    o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(r.file, 0, 0, e.what());
+  }
+  std::string written;
+  if (!r.certificate.empty()) {
+    if (o.verdict == verifier::Verdict::Correct && o.engine == "induction") {
+      writeFileAtomically(r.certificate,
+                          sym::writeCertificate(*r.design, r.info->name, o.invariant));
+      written = r.certificate;
+    } else {
+      std::fprintf(stderr, "cairn verify: no certificate written: %s\n",
+                   o.verdict == verifier::Verdict::Correct
+                       ? "the proof came from PDR, whose invariant cairn does not keep"
+                       : "nothing was proved");
+    }
+  }
+  const verifier::Verification v = asVerification(r, o);
+  if (r.json) {
+    nlohmann::json doc = reports::symbolicVerificationJson(v, o, written);
+    doc["file"] = r.file;
+    doc["cells"] = r.design->size();
+    printJson(doc);
+  } else {
+    std::cout << reports::symbolicVerificationText(r.file, *r.design, v, o, written) << std::flush;
+  }
+  switch (v.verdict) {
+    case verifier::Verdict::Correct:
+      return kHolds;
+    case verifier::Verdict::Counterexample:
+      return kFails;
+    case verifier::Verdict::Incomplete:
+      return kLimit;
+  }
+  return kUsage;
+}
+
+}  // namespace cairn::tools

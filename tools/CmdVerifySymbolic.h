@@ -1,0 +1,36 @@
+#pragma once
+// `cairn verify --engine induction|pdr|auto` for one design and marker: the symbolic engines of
+// verifier/symbolic/Engine.h, their counterexamples replayed under the explicit rule set, and the
+// certificate file. Kept out of CmdVerify.cpp so that the explicit path stays as it was.
+
+#include <string>
+
+#include "geometry/ShapeMap.h"
+#include "verifier/RuleSet.h"
+
+namespace cairn::tools {
+
+struct SymbolicRequest {
+  std::string file;
+  const geometry::ShapeMap* design = nullptr;
+  const verifier::RuleSetInfo* info = nullptr;
+  std::string variant;
+  std::string engine;  // induction, pdr, auto
+  std::string certificate;
+  double timeLimit = 0;
+  bool json = false;
+};
+
+// Whether `--engine E` (with --certificate C) takes the symbolic path for this design; throws
+// InputError for an unknown engine or a combination that cannot work. `auto` is explicit for
+// small designs (verifier/symbolic/Engine.h), for rule sets without a circuit, with
+// --all-markers, and when an option of explicit search (`explicitOptions`: --max-states,
+// --max-memory, --explore-all) was given; --certificate makes it symbolic.
+bool wantsSymbolic(const std::string& engine, const std::string& certificate,
+                   const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
+                   bool explicitOptions);
+
+// Prints the report; returns the exit code.
+int runSymbolicVerify(const SymbolicRequest& request);
+
+}  // namespace cairn::tools
