@@ -1,0 +1,207 @@
+// The symbolic engines against the explicit one, and certificates.
+//
+// Agreement: on every library and adversarial design of at most 30 cells (explicit search takes
+// milliseconds there; 30 also keeps ABC's PDR quick; 9 for alg2 and alg2-fixed, whose face
+// latches make PDR slower: all designs up to 16 cells took 73 and 108 s), for every rule set with a circuit, the
+// symbolic verdict (induction, then the PDR/BMC portfolio) equals the explicit one, and every
+// symbolic counterexample replays under the explicit rule set to a violation, with as many
+// attachments as the explicit shortest counterexample.
+
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "tests/CliRunner.h"
+#include "tests/ShapeLibrary.h"
+#include "verifier/Explorer.h"
+#include "verifier/Replay.h"
+#include "verifier/RuleSet.h"
+#include "verifier/symbolic/Engine.h"
+#include "verifier/symbolic/Induction.h"
+#include "verifier/symbolic/Invariant.h"
+
+using namespace cairn;
+using namespace cairn::verifier;
+using namespace cairn::verifier::symbolic;
+
+namespace {
+
+void agreeOnLibrary(const std::string& rules, std::size_t maxCells = 30) {
+  std::size_t designs = 0, proofs = 0, counterexamples = 0;
+  for (const std::string& file : test::shapeFiles("shapes")) {
+    const geometry::ShapeMap design = geometry::readShapeFile(file);
+    if (design.size() > maxCells || design.size() < 2) continue;
+    INFO(file << " under " << rules);
+    const auto ruleSet = ruleSetNamed(rules).make(design, "");
+    SearchOptions search;
+    search.threads = 1;
+    const Verification explicitResult = explore(design, *ruleSet, rules, search);
+    REQUIRE(explicitResult.verdict != Verdict::Incomplete);
+    SymbolicOptions options;
+    options.timeLimitSeconds = 60;
+    const SymbolicOutcome o = verifySymbolically(design, rules, "symbolic", options);
+    INFO("engine " << o.engine << ": " << o.reason);
+    REQUIRE(o.verdict == explicitResult.verdict);
+    ++designs;
+    if (o.verdict == Verdict::Correct) {
+      ++proofs;
+      continue;
+    }
+    ++counterexamples;
+    const ReplayResult r = replay(design, *ruleSet, o.trace);
+    CHECK_FALSE(r.refused);
+    CHECK_FALSE(r.violations.empty());
+    CHECK(o.trace.size() == explicitResult.counterexample->trace.size());
+  }
+  CHECK(designs > (maxCells > 16 ? 40u : 10u));
+  CHECK(proofs + counterexamples == designs);
+}
+
+Invariant withoutClause(const Invariant& inv, std::size_t j) {
+  Invariant out = inv;
+  out.clauses.erase(out.clauses.begin() + static_cast<std::ptrdiff_t>(j));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("symbolic verdicts equal the explicit ones on the library: adjacent") {
+  agreeOnLibrary("adjacent");
+}
+TEST_CASE("symbolic verdicts equal the explicit ones on the library: physical") {
+  agreeOnLibrary("physical");
+}
+TEST_CASE("symbolic verdicts equal the explicit ones on the library: row") {
+  agreeOnLibrary("row");
+}
+TEST_CASE("symbolic verdicts equal the explicit ones on the library: alg2") {
+  agreeOnLibrary("alg2", 9);
+}
+TEST_CASE("symbolic verdicts equal the explicit ones on the library: alg2-fixed") {
+  agreeOnLibrary("alg2-fixed", 9);
+}
+
+TEST_CASE("induction proves row on squares and never proves a rule set with a counterexample") {
+  for (const char* f : {"shapes/paper/square-06.shape", "shapes/squares-centre/square-07.shape"}) {
+    const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(f));
+    Deadline d(60);
+    const InductionResult r = proveByInduction(buildCircuit(design, "row"), design, d);
+    CHECK(r.status == InductionResult::Status::Proved);
+    Deadline d2(60);
+    const InductionResult p = proveByInduction(buildCircuit(design, "physical"), design, d2);
+    CHECK(p.status == InductionResult::Status::NotProved);
+  }
+}
+
+TEST_CASE("certificates: the proof checks, tampered ones fail with the clause and a state") {
+  const geometry::ShapeMap design =
+      geometry::readShapeFile(test::sourcePath("shapes/paper/square-05.shape"));
+  const Circuit circuit = buildCircuit(design, "row");
+  Deadline d(60);
+  const InductionResult r = proveByInduction(circuit, design, d);
+  REQUIRE(r.status == InductionResult::Status::Proved);
+  const std::string text = writeCertificate(design, "row", r.invariant);
+  const ParsedCertificate parsed = parseCertificate(text, design);
+  CHECK(parsed.invariant.clauses.size() == r.invariant.clauses.size());
+  CHECK(checkInvariant(circuit, design, parsed.invariant, d).holds);
+
+  // A dropped clause: the rest no longer proves it (the clauses of this invariant are not
+  // redundant: without one, a state the dropped clause excluded is let in, and either a step
+  // from it falsifies another clause or it is bad itself).
+  std::optional<std::size_t> breaking;
+  for (std::size_t j = 0; j < parsed.invariant.clauses.size() && !breaking; ++j) {
+    const CertificateCheck c = checkInvariant(circuit, design, withoutClause(parsed.invariant, j), d);
+    if (!c.holds) {
+      breaking = j;
+      CHECK((c.failed == "step" || c.failed == "bad"));
+      CHECK_FALSE(c.state.empty());
+    }
+  }
+  REQUIRE(breaking);
+  // A clause true initially but not inductive: (1, 0) never holds a block.
+  Invariant stronger = parsed.invariant;
+  stronger.clauses.push_back({stronger.cell(static_cast<std::size_t>(design.indexOf({1, 0})), true)});
+  const CertificateCheck st = checkInvariant(circuit, design, stronger, d);
+  CHECK_FALSE(st.holds);
+  CHECK(st.failed == "step");
+  CHECK(st.clause == stronger.clauses.size() - 1);
+  CHECK(st.site == geometry::Cell{1, 0});
+  // A wrong clause that excludes the initial state.
+  Invariant wrong = parsed.invariant;
+  wrong.clauses.push_back({wrong.cell(static_cast<std::size_t>(design.indexOf({1, 0})))});
+  const CertificateCheck w = checkInvariant(circuit, design, wrong, d);
+  CHECK_FALSE(w.holds);
+  CHECK(w.failed == "initial");
+  CHECK(w.clause == wrong.clauses.size() - 1);
+  // No clauses at all: inductive and initial, but it allows bad states.
+  Invariant empty;
+  empty.cells = design.size();
+  const CertificateCheck e = checkInvariant(circuit, design, empty, d);
+  CHECK_FALSE(e.holds);
+  CHECK(e.failed == "bad");
+
+  // The same through the CLI: exit 0, then 1 naming the line, then 2 for another design.
+  const std::string shape = "'" + test::sourcePath("shapes/paper/square-05.shape") + "'";
+  const std::string good = "/tmp/cairn_cert_good_" + std::to_string(::getpid());
+  const std::string bad = "/tmp/cairn_cert_bad_" + std::to_string(::getpid());
+  auto vr = test::runCairn("verify " + shape + " --rules row --engine induction --json --certificate " + good);
+  REQUIRE(vr.exitCode == 0);
+  const auto doc = nlohmann::json::parse(vr.out);
+  CHECK(doc["engine"] == "induction");
+  CHECK(doc["states"].is_null());
+  CHECK(doc["invariant_clauses"] == r.invariant.clauses.size());
+  CHECK(test::runCairn("check-certificate " + shape + " --rules row " + good).exitCode == 0);
+  // Drop the breaking clause's line from the file.
+  std::string lines = test::slurp(good), kept;
+  std::size_t clauseNo = 0;
+  std::istringstream in(lines);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("clause", 0) == 0 && clauseNo++ == *breaking) continue;
+    kept += line + "\n";
+  }
+  std::ofstream(bad) << kept;
+  const auto br = test::runCairn("check-certificate " + shape + " --rules row " + bad);
+  CHECK(br.exitCode == 1);
+  CHECK(br.out.find("does not hold") != std::string::npos);
+  std::ofstream(bad) << lines << "clause -1,0\n";
+  const auto nr = test::runCairn("check-certificate " + shape + " --rules row " + bad);
+  CHECK(nr.exitCode == 1);
+  CHECK(nr.out.find("is not preserved: attaching at (1, 0)") != std::string::npos);
+  std::ofstream(bad) << lines << "clause 2,0\n";
+  const auto ir = test::runCairn("check-certificate " + shape + " --rules row " + bad);
+  CHECK(ir.exitCode == 1);
+  CHECK(ir.out.find("false for the marker alone") != std::string::npos);
+  const std::string other = "'" + test::sourcePath("shapes/paper/square-06.shape") + "'";
+  CHECK(test::runCairn("check-certificate " + other + " --rules row " + good).exitCode == 2);
+  CHECK(test::runCairn("check-certificate " + shape + " --rules physical " + good).exitCode == 2);
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
+}
+
+TEST_CASE("verify --engine pdr gives a replayable counterexample; export-aiger writes AIGER") {
+  const std::string shape = "'" + test::sourcePath("shapes/paper/square-08.shape") + "'";
+  const auto r = test::runCairn("verify " + shape + " --rules physical --engine pdr --json");
+  REQUIRE(r.exitCode == 1);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc["verdict"] == "counterexample");
+  CHECK(doc["states"].is_null());
+  std::string trace;
+  for (const auto& c : doc["counterexample"]["trace"])
+    trace += std::to_string(c[0].get<int>()) + "," + std::to_string(c[1].get<int>()) + " ";
+  const auto rp =
+      test::runCairn("replay " + shape + " --rules physical --json --trace '" + trace + "'");
+  CHECK(rp.exitCode == 1);
+  const auto replayed = nlohmann::json::parse(rp.out);
+  CHECK(replayed["refused"].is_null());
+  CHECK_FALSE(replayed["violations"].empty());
+  const auto ex = test::runCairn("export-aiger " + shape + " --rules row");
+  CHECK(ex.exitCode == 0);
+  CHECK(ex.out.rfind("aag ", 0) == 0);
+  CHECK(test::runCairn("export-aiger " + shape + " --rules alg1").exitCode == 2);
+  // Explicit output keeps its shape, with the engine named.
+  const auto e = test::runCairn("verify " + shape + " --rules row --engine explicit --json --max-states 1000");
+  CHECK(nlohmann::json::parse(e.out)["engine"] == "explicit");
+}
