@@ -393,8 +393,8 @@ int runVerify(const VerifyOptions& o) {
   warnIfInvalid(o.file, design, "verifying");
   if (wantsSymbolic(o.engine, o.certificate, design, info.name, o.allMarkers,
                     o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll))
-    return runSymbolicVerify(
-        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json});
+    return exitCodeFor(runSymbolicVerify(
+        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json}));
 
   if (!o.allMarkers) {
     search.progress = progressPrinter("");

@@ -87,7 +87,7 @@ verifier::Verification asVerification(const SymbolicRequest& r, const sym::Symbo
 
 }  // namespace
 
-int runSymbolicVerify(const SymbolicRequest& r) {
+verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
   sym::SymbolicOptions options;
   options.timeLimitSeconds = r.timeLimit;
   options.progress = [](const std::string& line) {
@@ -122,15 +122,7 @@ int runSymbolicVerify(const SymbolicRequest& r) {
   } else {
     std::cout << reports::symbolicVerificationText(r.file, *r.design, v, o, written) << std::flush;
   }
-  switch (v.verdict) {
-    case verifier::Verdict::Correct:
-      return kHolds;
-    case verifier::Verdict::Counterexample:
-      return kFails;
-    case verifier::Verdict::Incomplete:
-      return kLimit;
-  }
-  return kUsage;
+  return v.verdict;
 }
 
 }  // namespace cairn::tools

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "geometry/ShapeMap.h"
+#include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
 
 namespace cairn::tools {
@@ -30,7 +31,7 @@ bool wantsSymbolic(const std::string& engine, const std::string& certificate,
                    const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
                    bool explicitOptions);
 
-// Prints the report; returns the exit code.
-int runSymbolicVerify(const SymbolicRequest& request);
+// Prints the report; returns the verdict (the exit code follows from it).
+verifier::Verdict runSymbolicVerify(const SymbolicRequest& request);
 
 }  // namespace cairn::tools

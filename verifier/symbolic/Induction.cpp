@@ -107,14 +107,8 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   CaDiCaL::Solver solver;
   solver.connect_terminator(&deadline);
   Cnf cnf(solver);
-  const std::vector<int> map = cnf.frame(circuit.aig, cnf.freshLatches(circuit.aig));
-  std::vector<int> cur(n), nxt(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cur[i] = Cnf::lit(map, circuit.block[i]);
-    nxt[i] = Cnf::lit(map, circuit.next[i]);
-  }
-  const std::vector<int> curDefs = encodeDefinitions(cnf, all, cur);
-  const std::vector<int> nxtDefs = encodeDefinitions(cnf, all, nxt);
+  const StepEncoding step = encodeStep(cnf, circuit, all);
+  const auto& [map, cur, nxt, curDefs, nxtDefs] = step;
   const auto holdsNext = [&](std::size_t j) {
     for (Term t : all.clauses[j])
       if (Cnf::isTrue(solver, termLit(all, nxt, nxtDefs, t))) return true;

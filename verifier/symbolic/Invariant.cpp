@@ -215,6 +215,18 @@ ParsedCertificate parseCertificate(const std::string& text, const geometry::Shap
   return cert;
 }
 
+StepEncoding encodeStep(Cnf& cnf, const Circuit& circuit, const Invariant& inv) {
+  StepEncoding e;
+  e.map = cnf.frame(circuit.aig, cnf.freshLatches(circuit.aig));
+  for (std::size_t i = 0; i < circuit.block.size(); ++i) {
+    e.cur.push_back(Cnf::lit(e.map, circuit.block[i]));
+    e.nxt.push_back(Cnf::lit(e.map, circuit.next[i]));
+  }
+  e.curDefs = encodeDefinitions(cnf, inv, e.cur);
+  e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt);
+  return e;
+}
+
 namespace {
 
 std::vector<geometry::Cell> structureOf(const geometry::ShapeMap& design,
@@ -248,14 +260,8 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
   CaDiCaL::Solver solver;
   solver.connect_terminator(&deadline);
   Cnf cnf(solver);
-  const std::vector<int> map = cnf.frame(circuit.aig, cnf.freshLatches(circuit.aig));
-  std::vector<int> cur(n), nxt(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cur[i] = Cnf::lit(map, circuit.block[i]);
-    nxt[i] = Cnf::lit(map, circuit.next[i]);
-  }
-  const std::vector<int> curDefs = encodeDefinitions(cnf, inv, cur);
-  const std::vector<int> nxtDefs = encodeDefinitions(cnf, inv, nxt);
+  const StepEncoding step = encodeStep(cnf, circuit, inv);
+  const auto& [map, cur, nxt, curDefs, nxtDefs] = step;
   for (const auto& c : inv.clauses) {
     for (Term t : c) solver.add(termLit(inv, cur, curDefs, t));
     solver.add(0);

@@ -63,6 +63,13 @@ std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::ve
 int termLit(const Invariant& inv, const std::vector<int>& cellLits, const std::vector<int>& defLits,
             Term t);
 
+// One step of the circuit in CNF (fresh latches, so any state) with the invariant's definitions
+// over the cells before (cur) and after (nxt) it; map is the frame's literal of each AIG variable.
+struct StepEncoding {
+  std::vector<int> map, cur, nxt, curDefs, nxtDefs;
+};
+StepEncoding encodeStep(Cnf& cnf, const Circuit& circuit, const Invariant& inv);
+
 // The value of every definition on an explicit structure.
 std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bool>& p);
 bool termValue(const Invariant& inv, const std::vector<bool>& p, const std::vector<bool>& defs,
