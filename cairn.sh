@@ -17,6 +17,9 @@ PACKAGES=(
   spin time
   # xmllint: the tests check that every SVG cairn writes is well-formed XML.
   libxml2-utils
+  # The symbolic engines: CaDiCaL (SAT, linked) and ABC (PDR, run as a child process).
+  libcadical-dev
+  berkeley-abc
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
 JOBS=${CAIRN_JOBS:-$(nproc 2>/dev/null || echo 2)}

@@ -162,7 +162,8 @@ TEST_CASE("an impossible output path fails at once with exit 2, before any work"
 TEST_CASE("SIGINT during verify ends with exit 3 and an incomplete JSON document") {
   // The 10 x 10 square under row has far too many states to finish in a second.
   const auto r = runAndSignal(
-      "verify " + q(sourcePath("shapes/paper/square-10.shape")) + " --rules row --json", "INT", 1.0);
+      "verify " + q(sourcePath("shapes/paper/square-10.shape")) + " --rules row --engine explicit --json",
+      "INT", 1.0);
   INFO(r.err);
   REQUIRE(r.exitCode == 3);
   const auto doc = document(r);
@@ -216,7 +217,8 @@ TEST_CASE("a memory limit (--max-memory) bounds the whole process and ends incom
 }
 
 TEST_CASE("an address-space limit (ulimit -v) still ends with exit 3 and a document") {
-  for (const std::string& args : {std::string("--rules row"), std::string("--robots 2 --algorithm 1C")}) {
+  for (const std::string& args :
+       {std::string("--rules row --engine explicit"), std::string("--robots 2 --algorithm 1C")}) {
     const auto r = runCairn("--version >/dev/null; ulimit -v 600000; exec '" +
                             std::string(CAIRN_BINARY) + "' verify " +
                             q(sourcePath("shapes/paper/square-10.shape")) + " " + args + " --json");
