@@ -351,7 +351,7 @@ TEST_CASE("a design over the verifier's cell limit is refused right after parsin
   std::string grid;
   for (int y = 0; y < 30; ++y) grid += (y == 0 ? "M" + std::string(29, '#') : std::string(30, '#')) + "\n";
   const std::string shape = d.write("big.shape", grid);
-  for (const std::string& args : {"verify " + q(shape) + " --rules row",
+  for (const std::string& args : {"verify " + q(shape) + " --rules row --engine explicit",
                                   "verify " + q(shape) + " --robots 2 --algorithm 2",
                                   "plan " + q(shape)}) {
     const auto r = runCairn(args);

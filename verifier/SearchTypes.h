@@ -17,39 +17,20 @@ class BlockPool;
 // Interrupted: verifier/Interrupt.h was requested (a signal), not a budget.
 enum class Limit { None, States, Memory, Time, Interrupted };
 
-// "max-states", "max-memory", "time-limit" (the option that was hit); "" for None.
-constexpr std::string_view toString(Limit l) {
-  switch (l) {
-    case Limit::None:
-      return "";
-    case Limit::States:
-      return "max-states";
-    case Limit::Memory:
-      return "max-memory";
-    case Limit::Time:
-      return "time-limit";
-    case Limit::Interrupted:
-      return "interrupted";
-  }
-  return "?";
-}
+// Each limit's option (without "--") and its SPEC §4.1 JSON name, indexed by the enum.
+inline constexpr std::array<std::array<std::string_view, 2>, 5> kLimitNames{{
+    {"", ""},
+    {"max-states", "states"},
+    {"max-memory", "memory"},
+    {"time-limit", "time"},
+    {"interrupted", "interrupted"},
+}};
+
+// "max-states", "max-memory", "time-limit" (the option that was hit), "interrupted"; "" for None.
+constexpr std::string_view toString(Limit l) { return kLimitNames[static_cast<std::size_t>(l)][0]; }
 
 // SPEC §4.1's JSON `limit`: "states", "memory", "time", "interrupted"; "" for None.
-constexpr std::string_view limitName(Limit l) {
-  switch (l) {
-    case Limit::None:
-      return "";
-    case Limit::States:
-      return "states";
-    case Limit::Memory:
-      return "memory";
-    case Limit::Time:
-      return "time";
-    case Limit::Interrupted:
-      return "interrupted";
-  }
-  return "?";
-}
+constexpr std::string_view limitName(Limit l) { return kLimitNames[static_cast<std::size_t>(l)][1]; }
 
 // What stopped a search, for a sentence "stopped by ...": "--max-states", or "an interruption
 // (SIGINT/SIGTERM)".
