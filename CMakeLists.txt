@@ -33,6 +33,28 @@ find_package(Catch2 2 REQUIRED)
 # -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-restrict)
 
+# ---- Sanitizers and fuzzing (README, "Fuzzing and sanitizers") ------------------------------------
+# CAIRN_SANITIZE builds everything with AddressSanitizer and UndefinedBehaviorSanitizer; any report
+# ends the program (no recovery), so a test that trips one fails. CAIRN_FUZZ (clang only) adds the
+# libFuzzer instrumentation and the fuzz_<target> binaries of tests/fuzz, sanitizers included.
+option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CAIRN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies the sanitizers)" OFF)
+if(CAIRN_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "CAIRN_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+if(CAIRN_SANITIZE OR CAIRN_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CAIRN_FUZZ)
+  # -Wno-restrict above is GCC's; clang would warn about it on every file.
+  add_compile_options(-fsanitize=fuzzer-no-link -Wno-unknown-warning-option)
+endif()
+enable_testing()
+add_subdirectory(tests/fuzz)
+# ---- end of sanitizers and fuzzing ----------------------------------------------------------------
+
 add_subdirectory(geometry)
 add_subdirectory(verifier)
 add_subdirectory(planner)

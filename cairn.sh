@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # cairn's two set-up commands (README, "Quick start"):
 #   ./cairn.sh demo   install what is missing, build, and run the main job on shapes/default.shape
-#   ./cairn.sh test   install what is missing, build, and run the whole test suite through ctest
+#   ./cairn.sh test   install what is missing, build, and run the whole test suite through ctest;
+#                     then the unit tests under ASan+UBSan and each fuzzer for 60 s
 # Both are idempotent: a second run installs nothing and rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -15,8 +16,15 @@ PACKAGES=(
   libboost-graph-dev libeigen3-dev
   catch2 libcli11-dev nlohmann-json3-dev
   spin time
+  # The libFuzzer targets of tests/fuzz are built with clang (libFuzzer ships with its runtime).
+  clang
+  libclang-rt-14-dev
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
+# The two extra configurations of `./cairn.sh test` (README, "Fuzzing and sanitizers").
+SANITIZE_DIR=${CAIRN_SANITIZE_DIR:-build-asan}
+FUZZ_DIR=${CAIRN_FUZZ_DIR:-build-fuzz}
+FUZZ_SECONDS=${CAIRN_FUZZ_SECONDS:-60}
 JOBS=${CAIRN_JOBS:-$(nproc 2>/dev/null || echo 2)}
 
 log() { printf '[cairn.sh] %s\n' "$*" >&2; }
@@ -76,6 +84,52 @@ demo() {
   log "the plan is drawn in $BUILD_DIR/default-plan.svg, the build in $BUILD_DIR/default-snapshots/"
 }
 
+# The unit tests again, built with AddressSanitizer and UndefinedBehaviorSanitizer (g++, like the
+# normal build): any sanitizer report aborts the test that tripped it.
+sanitizer_tests() {
+  if [ ! -f "$SANITIZE_DIR/CMakeCache.txt" ]; then
+    log "configuring $SANITIZE_DIR (Release, CAIRN_SANITIZE=ON)"
+    cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=Release -DCAIRN_SANITIZE=ON
+  fi
+  log "building $SANITIZE_DIR with $JOBS jobs"
+  cmake --build "$SANITIZE_DIR" -j "$JOBS" || return 1
+  log "running the test suite under ASan and UBSan"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j "$JOBS"
+}
+
+# The libFuzzer targets, built with clang, each run for FUZZ_SECONDS from its seed corpus.
+fuzzing() {
+  if [ ! -f "$FUZZ_DIR/CMakeCache.txt" ]; then
+    log "configuring $FUZZ_DIR (clang, Release, CAIRN_FUZZ=ON)"
+    cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCAIRN_FUZZ=ON
+  fi
+  log "building the fuzzers in $FUZZ_DIR with $JOBS jobs"
+  cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_shape fuzz_replay fuzz_robot || return 1
+  log "fuzzing each target for $FUZZ_SECONDS s"
+  tests/fuzz/run-fuzzers.sh "$FUZZ_DIR" "$FUZZ_SECONDS"
+}
+
+# Runs the three parts of the test run, each to its end even when an earlier one failed, and
+# prints one summary line per part; fails when any part failed.
+test_all() {
+  local unit=ok sanitize=ok fuzz=ok start=$SECONDS t0
+  t0=$SECONDS
+  build && { log "running the test suite"; ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"; } || unit=FAILED
+  local unit_s=$((SECONDS - t0))
+  t0=$SECONDS
+  sanitizer_tests || sanitize=FAILED
+  local sanitize_s=$((SECONDS - t0))
+  t0=$SECONDS
+  fuzzing || fuzz=FAILED
+  local fuzz_s=$((SECONDS - t0))
+  log "summary: build and unit tests: $unit ($unit_s s)"
+  log "summary: unit tests under ASan+UBSan ($SANITIZE_DIR): $sanitize ($sanitize_s s)"
+  log "summary: fuzzers, $FUZZ_SECONDS s each ($FUZZ_DIR): $fuzz ($fuzz_s s)"
+  log "summary: whole test run $((SECONDS - start)) s"
+  [ "$unit" = ok ] && [ "$sanitize" = ok ] && [ "$fuzz" = ok ]
+}
+
 case "${1:-}" in
   demo)
     install_packages
@@ -84,9 +138,7 @@ case "${1:-}" in
     ;;
   test)
     install_packages
-    build
-    log "running the test suite"
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    test_all
     ;;
   *)
     echo "usage: ./cairn.sh demo | test" >&2

@@ -43,7 +43,8 @@ RobotModel parseRobotModel(const std::string& text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number no double holds (1e999).
     fail(source, std::string("robot model is not valid JSON: ") + e.what());
   }
   if (!doc.is_object()) fail(source, "robot model must be a JSON object");

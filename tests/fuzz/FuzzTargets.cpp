@@ -1,0 +1,160 @@
+#include "tests/fuzz/FuzzTargets.h"
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "geometry/InputError.h"
+#include "geometry/ShapeParser.h"
+#include "geometry/ShapeWriter.h"
+#include "geometry/Validation.h"
+#include "planner/RobotModel.h"
+#include "verifier/Replay.h"
+#include "verifier/RuleSet.h"
+
+namespace cairn::fuzz {
+namespace {
+
+using geometry::ShapeMap;
+
+void require(bool holds, const std::string& what) {
+  if (!holds) throw Finding(what);
+}
+
+// Above this many bounding-box sites the exact (CGAL) clearance test is skipped: its cost grows
+// much faster than the grid test's, and the fuzzer must stay at many inputs per second.
+constexpr long long kCrossCheckMaxSites = 16 * 16;
+
+bool sameProblems(const std::vector<geometry::Problem>& a,
+                  const std::vector<geometry::Problem>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const geometry::Problem& p, const geometry::Problem& q) {
+                      return p.kind == q.kind && p.cells == q.cells;
+                    });
+}
+
+geometry::ValidationReport validateChecked(const ShapeMap& shape,
+                                           const geometry::ValidationOptions& options) {
+  // The parser accepts only positive finite robot widths, so validate's std::invalid_argument
+  // cannot be a correct answer here: it escapes as a finding.
+  geometry::ValidationReport r = geometry::validate(shape, options);
+  require(r.valid == r.problems.empty(), "validate: 'valid' disagrees with the problem list");
+  require(r.cells == shape.size(), "validate: cell count differs from the design's");
+  require(r.clearanceMethod != geometry::ClearanceMethod::Auto,
+          "validate: the report names no clearance method");
+  for (const auto& p : r.problems) require(!p.message.empty(), "validate: a problem without text");
+  return r;
+}
+
+// Small designs the traces are replayed on: the demo's T (with a marker edge, so alg1 1A
+// applies), and a ring around a one-cell hole with the marker in a corner.
+const std::vector<ShapeMap>& replayDesigns() {
+  static const std::vector<ShapeMap> designs = [] {
+    std::vector<ShapeMap> d;
+    d.push_back(geometry::parseShape("name = tee\nmarker-edge = south\n"
+                                     "######\n######\n..##..\n..M#..\n",
+                                     "tee"));
+    d.push_back(geometry::parseShape("###\n#.#\nM##\n", "ring"));
+    return d;
+  }();
+  return designs;
+}
+
+void replayOn(const ShapeMap& design, const verifier::RuleSet& rules,
+              const std::vector<geometry::Cell>& trace) {
+  verifier::ReplayResult r;
+  try {
+    r = verifier::replay(design, rules, trace);
+  } catch (const std::invalid_argument&) {
+    return;  // a cell outside the design, the marker or a repeated cell: documented
+  }
+  require(r.traceLength == trace.size(), "replay: trace length differs from the input's");
+  require(r.steps.size() <= trace.size(), "replay: more steps than the trace has");
+  if (r.refused) {
+    require(*r.refused + 1 == r.steps.size(), "replay: steps go on after the refused one");
+    require(!r.steps.back().allowed, "replay: the refused step is marked allowed");
+  } else {
+    require(r.steps.size() == trace.size(), "replay: a step is missing without a refusal");
+  }
+  for (std::size_t i = 0; i < r.steps.size(); ++i)
+    require(r.steps[i].cell == trace[i], "replay: a step names another cell than the trace");
+  require(r.complete == (r.structure.size() == design.size()),
+          "replay: 'complete' disagrees with the final structure");
+}
+
+}  // namespace
+
+void shapeTarget(std::string_view bytes) {
+  ShapeMap shape;
+  try {
+    shape = geometry::parseShape(bytes, "fuzz.shape");
+  } catch (const InputError&) {
+    return;
+  }
+  validateChecked(shape, {});
+  for (const auto algorithm : {geometry::Algorithm::A1A, geometry::Algorithm::A1B})
+    validateChecked(shape, {.algorithm = algorithm});
+  if (!shape.empty() && shape.bounds().width() * static_cast<long long>(shape.bounds().height()) <=
+                            kCrossCheckMaxSites) {
+    // Clearance.h: the grid test gives exactly the cells of the exact one, for every width.
+    const auto grid = validateChecked(shape, {.clearance = geometry::ClearanceMethod::Grid});
+    const auto exact = validateChecked(shape, {.clearance = geometry::ClearanceMethod::Exact});
+    require(sameProblems(grid.problems, exact.problems),
+            "validate: the grid and the exact clearance tests disagree");
+  }
+  if (!shape.empty()) {
+    const std::string written = geometry::writeShape(shape);
+    require(geometry::parseShape(written, "written.shape") == shape,
+            "writeShape: the written design parses to another design");
+  }
+}
+
+void replayTarget(std::string_view bytes) {
+  std::vector<geometry::Cell> trace;
+  try {
+    trace = verifier::parseTrace(bytes);
+  } catch (const std::invalid_argument&) {
+    return;
+  }
+  for (const ShapeMap& design : replayDesigns()) {
+    for (const verifier::RuleSetInfo& info : verifier::ruleSets()) {
+      const bool alg1 = info.name == "alg1";
+      for (const std::string_view variant : {"1A", "1B", "1C"}) {
+        std::unique_ptr<verifier::RuleSet> rules;
+        try {
+          rules = info.make(design, variant);
+        } catch (const std::invalid_argument&) {
+          continue;  // the rule set does not apply to this design (e.g. 1A on the ring)
+        }
+        replayOn(design, *rules, trace);
+        if (!alg1) break;
+      }
+    }
+  }
+}
+
+void robotTarget(std::string_view bytes) {
+  planner::RobotModel model;
+  try {
+    model = planner::parseRobotModel(std::string(bytes), "fuzz.json");
+  } catch (const InputError&) {
+    return;
+  }
+  require(planner::parseRobotModel(planner::toJson(model), "written.json") == model,
+          "toJson: the written robot model parses to another model");
+}
+
+const std::vector<Target>& targets() {
+  static const std::vector<Target> all = {
+      {"shape", shapeTarget}, {"replay", replayTarget}, {"robot", robotTarget}};
+  return all;
+}
+
+const Target* findTarget(std::string_view name) {
+  for (const Target& t : targets())
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+}  // namespace cairn::fuzz

@@ -1,0 +1,49 @@
+#pragma once
+// The entry functions shared by the libFuzzer binaries (LibFuzzerEntry.cpp) and the regression
+// driver (RegressionMain.cpp), so that a file the fuzzer found runs through exactly the same code
+// in an ordinary build.
+//
+// Contract of every target: the documented failures of the code under test (cairn::InputError
+// for malformed files, std::invalid_argument and std::length_error where the header says so) are
+// caught and count as a correct answer; every other exception escapes, and a broken invariant of
+// the result throws cairn::fuzz::Finding. Either is a finding: libFuzzer reports the uncaught
+// exception (std::terminate -> abort), the regression driver reports it and fails.
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cairn::fuzz {
+
+// A result that contradicts what the code under test promises (not an input error).
+class Finding : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+// Parses the bytes as a .shape file; what parses is validated (without and with each marker
+// rule, and with the grid and the exact clearance test when the design is small) and written
+// back, which must parse to the same design.
+void shapeTarget(std::string_view bytes);
+
+// Parses the bytes as a trace and replays it on small built-in designs under every rule set.
+void replayTarget(std::string_view bytes);
+
+// Parses the bytes as a robot model JSON file (`cairn plan --robot FILE.json`); what parses must
+// survive the JSON round trip unchanged.
+void robotTarget(std::string_view bytes);
+
+struct Target {
+  const char* name;  // also the folder of its corpus and regressions
+  void (*run)(std::string_view bytes);
+};
+
+// shape, replay, robot.
+const std::vector<Target>& targets();
+// nullptr when unknown.
+const Target* findTarget(std::string_view name);
+
+}  // namespace cairn::fuzz
