@@ -47,6 +47,11 @@ if(CAIRN_SANITIZE OR CAIRN_FUZZ)
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(CAIRN_SANITIZE)
+  # -O1 after the build type's -O3: g++ took over 10 CPU minutes and 3.6 GB for the CGAL file
+  # (geometry/ClearanceExact.cpp) instrumented at -O3; -O1 is also what ASan recommends.
+  add_compile_options(-O1)
+endif()
 if(CAIRN_FUZZ)
   # -Wno-restrict above is GCC's; clang would warn about it on every file.
   add_compile_options(-fsanitize=fuzzer-no-link -Wno-unknown-warning-option)

@@ -94,7 +94,8 @@ sanitizer_tests() {
   log "building $SANITIZE_DIR with $JOBS jobs"
   cmake --build "$SANITIZE_DIR" -j "$JOBS" || return 1
   log "running the test suite under ASan and UBSan"
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j "$JOBS"
 }
 

@@ -12,10 +12,13 @@ set_target_properties(cairn_fuzz_regress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 
 set(CAIRN_FUZZ_SEEDS_shape ${PROJECT_SOURCE_DIR}/shapes)
 foreach(target shape replay robot)
-  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target} ${CAIRN_FUZZ_SEEDS_${target}})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
-    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
-  endif()
+  # A folder appears once it holds a file (git keeps no empty folders): re-run cmake then.
+  set(inputs ${CAIRN_FUZZ_SEEDS_${target}})
+  foreach(folder regressions corpus)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${target})
+      list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${target})
+    endif()
+  endforeach()
   add_test(NAME "fuzz regressions: ${target}" COMMAND cairn_fuzz_regress ${target} ${inputs})
   set_tests_properties("fuzz regressions: ${target}" PROPERTIES TIMEOUT 120 LABELS fuzz)
 

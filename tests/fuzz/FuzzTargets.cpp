@@ -1,6 +1,5 @@
 #include "tests/fuzz/FuzzTargets.h"
 
-#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,18 +19,6 @@ using geometry::ShapeMap;
 
 void require(bool holds, const std::string& what) {
   if (!holds) throw Finding(what);
-}
-
-// Above this many bounding-box sites the exact (CGAL) clearance test is skipped: its cost grows
-// much faster than the grid test's, and the fuzzer must stay at many inputs per second.
-constexpr long long kCrossCheckMaxSites = 16 * 16;
-
-bool sameProblems(const std::vector<geometry::Problem>& a,
-                  const std::vector<geometry::Problem>& b) {
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
-                    [](const geometry::Problem& p, const geometry::Problem& q) {
-                      return p.kind == q.kind && p.cells == q.cells;
-                    });
 }
 
 geometry::ValidationReport validateChecked(const ShapeMap& shape,
@@ -92,17 +79,14 @@ void shapeTarget(std::string_view bytes) {
   } catch (const InputError&) {
     return;
   }
-  validateChecked(shape, {});
-  for (const auto algorithm : {geometry::Algorithm::A1A, geometry::Algorithm::A1B})
-    validateChecked(shape, {.algorithm = algorithm});
-  if (!shape.empty() && shape.bounds().width() * static_cast<long long>(shape.bounds().height()) <=
-                            kCrossCheckMaxSites) {
-    // Clearance.h: the grid test gives exactly the cells of the exact one, for every width.
-    const auto grid = validateChecked(shape, {.clearance = geometry::ClearanceMethod::Grid});
-    const auto exact = validateChecked(shape, {.clearance = geometry::ClearanceMethod::Exact});
-    require(sameProblems(grid.problems, exact.problems),
-            "validate: the grid and the exact clearance tests disagree");
-  }
+  // 1A and 1B between them take every path of validate (marker-edge, marker-interior); the
+  // clearance method is Auto, the CLI's default. Comparing the grid and the exact (CGAL) tests
+  // would be a stronger check, but CGAL under the sanitizers costs about 0.5 s even for a 6 x 4
+  // design, which would leave the fuzzer at a few inputs per second.
+  const auto a = validateChecked(shape, {.algorithm = geometry::Algorithm::A1A});
+  const auto b = validateChecked(shape, {.algorithm = geometry::Algorithm::A1B});
+  require(a.cells == b.cells && a.clearanceMethod == b.clearanceMethod,
+          "validate: the marker rules changed the design's figures");
   if (!shape.empty()) {
     const std::string written = geometry::writeShape(shape);
     require(geometry::parseShape(written, "written.shape") == shape,

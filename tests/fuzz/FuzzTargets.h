@@ -24,9 +24,8 @@ class Finding : public std::logic_error {
   using std::logic_error::logic_error;
 };
 
-// Parses the bytes as a .shape file; what parses is validated (without and with each marker
-// rule, and with the grid and the exact clearance test when the design is small) and written
-// back, which must parse to the same design.
+// Parses the bytes as a .shape file; what parses is validated (under the marker rules of 1A and
+// of 1B) and written back, which must parse to the same design.
 void shapeTarget(std::string_view bytes);
 
 // Parses the bytes as a trace and replays it on small built-in designs under every rule set.

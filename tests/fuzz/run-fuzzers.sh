@@ -43,7 +43,7 @@ for t in "${targets[@]}"; do
   code=0
   # -rss_limit_mb: a finding too, not a machine brought to its knees.
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} \
-  UBSAN_OPTIONS=suppressions="$here/ubsan.supp":print_stacktrace=1 \
+  UBSAN_OPTIONS=print_stacktrace=1 \
     "$bin" "$corpus" -dict="$here/$t.dict" -max_total_time="$seconds" -max_len="${max_len[$t]}" \
     -timeout="$timeout_s" -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$artifacts/" >"$log" 2>&1 || code=$?
