@@ -83,8 +83,11 @@ void shapeTarget(std::string_view bytes) {
   // clearance method is Auto, the CLI's default. Comparing the grid and the exact (CGAL) tests
   // would be a stronger check, but CGAL under the sanitizers costs about 0.5 s even for a 6 x 4
   // design, which would leave the fuzzer at a few inputs per second.
-  const auto a = validateChecked(shape, {.algorithm = geometry::Algorithm::A1A});
-  const auto b = validateChecked(shape, {.algorithm = geometry::Algorithm::A1B});
+  geometry::ValidationOptions options;
+  options.algorithm = geometry::Algorithm::A1A;
+  const auto a = validateChecked(shape, options);
+  options.algorithm = geometry::Algorithm::A1B;
+  const auto b = validateChecked(shape, options);
   require(a.cells == b.cells && a.clearanceMethod == b.clearanceMethod,
           "validate: the marker rules changed the design's figures");
   if (!shape.empty()) {
