@@ -219,7 +219,7 @@ TEST_CASE("a memory limit (--max-memory) bounds the whole process and ends incom
 TEST_CASE("an address-space limit (ulimit -v) still ends with exit 3 and a document") {
   for (const std::string& args :
        {std::string("--rules row --engine explicit"), std::string("--robots 2 --algorithm 1C")}) {
-    const auto r = runCairn("--version >/dev/null; ulimit -v 600000; exec '" +
+    const auto r = runCairn("--version >/dev/null; ulimit -v 400000; exec '" +
                             std::string(CAIRN_BINARY) + "' verify " +
                             q(sourcePath("shapes/paper/square-10.shape")) + " " + args + " --json");
     INFO(args << "\n" << r.err);
