@@ -12,7 +12,7 @@ nlohmann::json symbolicVerificationJson(const verifier::Verification& v,
                                         const std::string& certificate) {
   nlohmann::json doc = verificationJson(v, false);
   for (const char* uncounted : {"states", "transitions", "protocol_states", "layers",
-                                "layer_states", "memory_bytes", "stored_layer_bytes"})
+                                "layer_states"})
     doc[uncounted] = nullptr;
   doc["violations"] = nullptr;
   doc["engine"] = o.engine;
@@ -21,8 +21,12 @@ nlohmann::json symbolicVerificationJson(const verifier::Verification& v,
   doc["frames"] = o.frames ? nlohmann::json(*o.frames) : nlohmann::json(nullptr);
   doc["reason"] = o.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.reason);
   doc["certificate"] = certificate.empty() ? nlohmann::json(nullptr) : nlohmann::json(certificate);
-  if (v.stats.limit != verifier::Limit::None)
-    doc["limit"] = {{"name", std::string(toString(v.stats.limit))}, {"engine", o.engine}};
+  if (v.stats.limit != verifier::Limit::None) {
+    doc["limit"] = std::string(limitName(v.stats.limit));
+    doc["limit_detail"] = {{"engine", o.engine}};
+    if (v.stats.limit != verifier::Limit::Interrupted)
+      doc["limit_detail"]["option"] = "--" + std::string(toString(v.stats.limit));
+  }
   return doc;
 }
 
