@@ -1,0 +1,316 @@
+// `cairn sweep --max-cells N [--min-cells M] --rules R[,R...] [--variant 1A|1B|1C] [--holes]
+//  [--out DIR] [--json] [--threads T] [--time-limit SECONDS]`
+//
+// Verifies rule sets on every free polyomino of M..N cells with the marker at every cell
+// (verifier/Sweep.h): one line per rule set and size, or SPEC §4's sweep document with --json
+// ({"sweeps": [...]} for several rule sets). Exit 0 when every design is correct for every marker,
+// 1 when any has a counterexample, 2 on input errors, 3 when --time-limit or an interruption
+// (SIGINT, SIGTERM) stopped it first; it then says how far it got. Progress goes to stderr.
+//
+// --out DIR keeps, besides the table as CSV (sweep.csv), every failing design as a .shape file
+// (DIR/<rules>/<cells>/<index>.shape, its shortest counterexample and `cairn replay` line in
+// comments), an SVG of the first failing design of each size (DIR/<rules>/first-failure-<cells>.svg)
+// and the state of the sweep (DIR/sweep-state.json, rewritten every few seconds): the same
+// command run again continues where an interrupted run stopped, and prints the same table.
+
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "geometry/InputError.h"
+#include "reports/SweepReport.h"
+#include "tools/Command.h"
+#include "tools/CommandSupport.h"
+#include "verifier/Interrupt.h"
+#include "verifier/Sweep.h"
+
+namespace cairn::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kStateFormat = "cairn-sweep-state 1";
+
+struct SweepCliOptions {
+  int maxCells = 0;
+  int minCells = 1;
+  std::vector<std::string> rules;
+  std::string variant;
+  bool holes = false;
+  std::string out;
+  bool json = false;
+  unsigned threads = 0;
+  double timeLimit = 0;
+};
+
+extern "C" void onSweepSignal(int sig) {
+  verifier::requestInterrupt();
+  std::signal(sig, SIG_DFL);  // a second one ends the process
+}
+
+std::string directoryName(const std::string& label) {
+  std::string d = label;
+  std::replace(d.begin(), d.end(), ':', '-');
+  return d;
+}
+
+std::string duration(double s) {
+  char buf[64];
+  if (s < 0) return "unknown";
+  if (s < 90)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 5400)
+    std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
+
+// The sweep state file: the rows per rule set, and what they were computed for.
+nlohmann::json stateJson(const std::vector<std::string>& labels, bool holes,
+                         const verifier::SweepState& state,
+                         const std::vector<std::vector<verifier::SweepRow>>& keep) {
+  nlohmann::json sweeps = nlohmann::json::array();
+  for (std::size_t r = 0; r < labels.size(); ++r) {
+    std::vector<verifier::SweepRow> rows = r < keep.size() ? keep[r] : std::vector<verifier::SweepRow>{};
+    for (const auto& row : state.rows[r]) {
+      rows.erase(std::remove_if(rows.begin(), rows.end(),
+                                [&](const verifier::SweepRow& x) { return x.cells == row.cells; }),
+                 rows.end());
+      rows.push_back(row);
+    }
+    std::sort(rows.begin(), rows.end(),
+              [](const verifier::SweepRow& a, const verifier::SweepRow& b) { return a.cells < b.cells; });
+    sweeps.push_back(reports::sweepJson(labels[r], holes, rows));
+  }
+  return {{"format", kStateFormat}, {"rules", labels}, {"holes", holes}, {"sweeps", sweeps}};
+}
+
+// Rows of an earlier run from DIR/sweep-state.json, per rule set; empty when there is none.
+// A state of other rules or another hole class is an input error.
+std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
+                                                       const std::vector<std::string>& labels,
+                                                       bool holes) {
+  std::ifstream f(path);
+  if (!f) return {};
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(f);
+    if (j.at("format").get<std::string>() != kStateFormat)
+      throw InputError(path, 0, 0, "not a cairn sweep state (format '" +
+                                       j.at("format").get<std::string>() + "')");
+    if (j.at("rules").get<std::vector<std::string>>() != labels || j.at("holes").get<bool>() != holes)
+      throw InputError(path, 0, 0,
+                       "holds a sweep of other rule sets or another hole class (" +
+                           j.at("rules").dump() + (j.at("holes").get<bool>() ? ", --holes" : "") +
+                           "); use another --out directory or remove it");
+    std::vector<std::vector<verifier::SweepRow>> rows;
+    for (const auto& s : j.at("sweeps")) {
+      rows.emplace_back();
+      for (const auto& r : s.at("sizes")) rows.back().push_back(reports::sweepRowFromJson(r));
+    }
+    if (rows.size() != labels.size()) throw InputError(path, 0, 0, "has the wrong number of sweeps");
+    return rows;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, 0, std::string("malformed sweep state: ") + e.what());
+  }
+}
+
+int runSweep(const SweepCliOptions& o) {
+  if (o.maxCells < 1 || o.maxCells > geometry::kMaxPolyominoCells)
+    throw InputError("--max-cells", 0, 0,
+                     "expected 1 to " + std::to_string(geometry::kMaxPolyominoCells) + ", not " +
+                         std::to_string(o.maxCells));
+  if (o.minCells < 1 || o.minCells > o.maxCells)
+    throw InputError("--min-cells", 0, 0,
+                     "expected 1 to --max-cells (" + std::to_string(o.maxCells) + "), not " +
+                         std::to_string(o.minCells));
+  verifier::SweepOptions options;
+  options.minCells = o.minCells;
+  options.maxCells = o.maxCells;
+  options.holes = o.holes ? geometry::HoleClass::WithHoles : geometry::HoleClass::HoleFree;
+  std::vector<std::string> labels;
+  bool anyAlg1 = false;
+  for (const std::string& group : o.rules) {
+    std::stringstream parts(group);
+    for (std::string token; std::getline(parts, token, ',');) {
+      if (token.empty()) continue;
+      try {
+        options.rules.push_back(verifier::parseSweepRules(token, o.variant));
+      } catch (const std::invalid_argument& e) {
+        throw InputError("--rules", 0, 0, e.what());
+      }
+      anyAlg1 = anyAlg1 || options.rules.back().info->name == "alg1";
+      const std::string label = options.rules.back().label();
+      if (std::find(labels.begin(), labels.end(), label) != labels.end())
+        throw InputError("--rules", 0, 0, "names " + label + " twice");
+      labels.push_back(label);
+    }
+  }
+  if (options.rules.empty()) throw InputError("--rules", 0, 0, "names no rule set");
+  if (!o.variant.empty() && !anyAlg1)
+    throw InputError("--variant", 0, 0, "applies to --rules alg1 only");
+  if (!o.variant.empty() && o.variant != "1A" && o.variant != "1B" && o.variant != "1C")
+    throw InputError("--variant", 0, 0, "expected 1A, 1B or 1C, not '" + o.variant + "'");
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  options.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
+  options.timeLimitSeconds = o.timeLimit;
+
+  // --out: the directory, the earlier state, the failing designs as they are found.
+  std::vector<std::vector<verifier::SweepRow>> earlier;
+  verifier::SweepState resume;
+  const std::string statePath = o.out.empty() ? "" : (fs::path(o.out) / "sweep-state.json").string();
+  if (!o.out.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.out, ec);
+    if (ec || !fs::is_directory(o.out))
+      throw InputError(o.out, 0, 0, "cannot create the --out directory: " + ec.message());
+    earlier = readState(statePath, labels, o.holes);
+    if (!earlier.empty()) resume.rows = earlier;
+    options.onFailure = [&](const verifier::SweepFailingDesign& f) {
+      const fs::path dir = fs::path(o.out) / directoryName(labels[f.rules]) / std::to_string(f.cells);
+      fs::create_directories(dir);
+      char name[32];
+      std::snprintf(name, sizeof name, "%07llu.shape", static_cast<unsigned long long>(f.index));
+      const std::string file = (dir / name).string();
+      writeFileAtomically(file, reports::failingShapeText(options.rules[f.rules], f.cells, f.index,
+                                                          f.design, f.buildable, *f.outcome, file));
+    };
+    options.onCheckpoint = [&](const verifier::SweepState& s) {
+      writeFileAtomically(statePath, stateJson(labels, o.holes, s, earlier).dump(1) + "\n");
+    };
+  }
+  options.progress = [](const verifier::SweepProgress& p) {
+    std::fprintf(stderr,
+                 "cairn sweep: %d cells: %llu of %llu designs (%.1f%%), %llu markers, %s; about %s "
+                 "left for this size, %s for the sweep\n",
+                 p.cells, static_cast<unsigned long long>(p.done),
+                 static_cast<unsigned long long>(p.total),
+                 p.total ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0,
+                 static_cast<unsigned long long>(p.markers), duration(p.seconds).c_str(),
+                 duration(p.secondsLeftSize).c_str(), duration(p.secondsLeftAll).c_str());
+  };
+
+  options.progressInterval = 2;
+
+  std::signal(SIGINT, onSweepSignal);
+  std::signal(SIGTERM, onSweepSignal);
+  verifier::SweepResult result;
+  try {
+    result = verifier::runSweep(options, earlier.empty() ? nullptr : &resume);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.out.empty() ? "--rules" : statePath, 0, 0, e.what());
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  const bool stopped = result.limit != verifier::Limit::None;
+  std::fprintf(stderr, "cairn sweep: %.1f s with %u threads\n", result.seconds, options.threads);
+  bool failed = false;
+  for (const auto& rows : result.state.rows)
+    for (const auto& row : rows) failed = failed || row.counterexampleTotal() + row.incomplete != 0;
+
+  if (!o.out.empty()) {
+    writeFileAtomically((fs::path(o.out) / "sweep.csv").string(),
+                        reports::sweepCsv(labels, result.state.rows));
+    for (std::size_t r = 0; r < labels.size(); ++r)
+      for (const auto& row : result.state.rows[r]) {
+        if (!row.firstFailure) continue;
+        const fs::path dir = fs::path(o.out) / directoryName(labels[r]);
+        fs::create_directories(dir);
+        const std::string caption = labels[r] + ", " + std::to_string(row.cells) + " cells: " +
+                                    std::string(verifier::toString(row.firstFailure->kind)) +
+                                    " after " + std::to_string(row.firstFailure->trace.size()) +
+                                    " attachments";
+        writeFileAtomically(
+            (dir / ("first-failure-" + std::to_string(row.cells) + ".svg")).string(),
+            reports::failureSvg(row.firstFailingCells, *row.firstFailure, caption));
+      }
+  }
+
+  std::string how;
+  if (stopped) {
+    how = std::string(result.limit == verifier::Limit::Time ? "stopped by --time-limit"
+                                                            : "interrupted") +
+          " at " + std::to_string(result.stoppedAtCells) + " cells after " +
+          std::to_string(result.stoppedAfterDesigns) + " designs of that size";
+    for (const auto& row : result.state.rows.front())
+      if (row.cells == result.stoppedAtCells)
+        how += " (of " + std::to_string(row.designsTotal) + ")";
+    if (result.stoppedAtCells > o.minCells)
+      how += "; sizes " + std::to_string(o.minCells) + " to " +
+             std::to_string(result.stoppedAtCells - 1) + " are complete";
+    std::cerr << "cairn sweep: " << how
+              << (o.out.empty() ? "; with --out DIR a second run continues from there\n"
+                                : "; run the same command again to continue\n");
+  }
+
+  if (o.json) {
+    nlohmann::json doc;
+    if (labels.size() == 1) {
+      doc = reports::sweepJson(labels[0], o.holes, result.state.rows[0]);
+    } else {
+      nlohmann::json sweeps = nlohmann::json::array();
+      for (std::size_t r = 0; r < labels.size(); ++r)
+        sweeps.push_back(reports::sweepJson(labels[r], o.holes, result.state.rows[r]));
+      doc = {{"sweeps", sweeps}};
+    }
+    doc["min_cells"] = o.minCells;
+    doc["max_cells"] = o.maxCells;
+    doc["complete"] = !stopped;
+    doc["limit"] = stopped ? nlohmann::json{{"name", std::string(verifier::toString(result.limit))},
+                                            {"cells", result.stoppedAtCells},
+                                            {"designs_done", result.stoppedAfterDesigns},
+                                            {"message", how}}
+                           : nlohmann::json(nullptr);
+    doc["run_seconds"] = result.seconds;
+    printJson(doc);
+  } else {
+    std::cout << reports::sweepTable(labels, result.state.rows);
+    if (stopped) std::cout << "incomplete: " << how << "\n";
+    std::cout << std::flush;
+  }
+  return stopped ? kLimit : failed ? kFails : kHolds;
+}
+
+const CommandRegistration registration(25, [](CLI::App& app) -> std::function<int()> {
+  auto o = std::make_shared<SweepCliOptions>();
+  auto* sub = app.add_subcommand(
+      "sweep",
+      "Verify rule sets on every free polyomino of up to N cells (each class under rotation and "
+      "reflection once, hole-free unless --holes), with the marker at every cell, counting "
+      "markers that are images of each other under the design's symmetries once. Exit 0 all "
+      "correct, 1 some counterexample, 2 input error, 3 stopped by --time-limit or an "
+      "interruption (re-run with the same --out to continue).");
+  sub->add_option("--max-cells", o->maxCells, "largest design size, in cells")->required();
+  sub->add_option("--min-cells", o->minCells, "smallest design size (default 1)");
+  sub->add_option("--rules", o->rules,
+                  "rule sets, comma-separated (see `cairn rules`); alg1 takes a variant as "
+                  "alg1:1A, alg1:1B or alg1:1C")
+      ->required()
+      ->expected(1, 64);
+  sub->add_option("--variant,--algorithm", o->variant,
+                  "Alg 1 variant for a plain `alg1` in --rules: 1A (every free face of the marker "
+                  "tried as its marker-edge), 1B (default) or 1C");
+  sub->add_flag("--holes", o->holes,
+                "sweep the polyominoes with holes instead (A000105 - A000104 of them)");
+  sub->add_option("--out", o->out,
+                  "directory for the failing designs (.shape), sweep.csv, SVGs and the state a "
+                  "second run resumes from");
+  sub->add_flag("--json", o->json, "print one JSON document (SPEC §4's sweep document)");
+  sub->add_option("--threads", o->threads, "threads (default: 2, or fewer cores)");
+  sub->add_option("--time-limit", o->timeLimit,
+                  "stop after SECONDS of this run (exit 3); with --out, run again to continue")
+      ->check(CLI::NonNegativeNumber);
+  return [o] { return runSweep(*o); };
+});
+
+}  // namespace
+}  // namespace cairn::tools

@@ -1,0 +1,524 @@
+#include "verifier/Sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <stdexcept>
+
+#include "geometry/ShapeMap.h"
+#include "geometry/Validation.h"
+#include "verifier/CompactSearch.h"
+#include "verifier/Interrupt.h"
+#include "verifier/ThreadTeam.h"
+
+namespace cairn::verifier {
+
+using geometry::Cell;
+using geometry::Direction;
+using geometry::Symmetry;
+
+std::string SweepRules::label() const {
+  return variant.empty() ? info->name : info->name + ":" + variant;
+}
+
+SweepRules parseSweepRules(std::string_view token, std::string_view defaultVariant) {
+  const std::size_t colon = token.find(':');
+  const std::string_view name = token.substr(0, colon);
+  std::string variant(colon == std::string_view::npos ? defaultVariant : token.substr(colon + 1));
+  SweepRules r;
+  r.info = &ruleSetNamed(name);  // throws, listing the rule sets
+  if (r.info->name != "alg1") {
+    if (colon != std::string_view::npos)
+      throw std::invalid_argument("rule set " + r.info->name +
+                                  " has no variants; only alg1 takes :1A, :1B or :1C");
+    return r;
+  }
+  if (variant.empty()) variant = "1B";
+  if (variant != "1A" && variant != "1B" && variant != "1C")
+    throw std::invalid_argument("alg1 variant '" + variant + "': expected 1A, 1B or 1C");
+  r.variant = variant;
+  return r;
+}
+
+std::vector<Symmetry> invariantSymmetries(const SweepRules& rules) {
+  std::vector<Symmetry> group;
+  // Alg 1's robots follow the perimeter counterclockwise: a reflection maps that to clockwise,
+  // so only the rotations leave it unchanged. Every other built-in rule set is written in terms
+  // of opposite sides, rows and columns alike, and the same face rules in every direction.
+  const bool rotationsOnly = rules.info->name == "alg1";
+  for (Symmetry s : geometry::kSymmetries)
+    if (!rotationsOnly || s.isRotation()) group.push_back(s);
+  return group;
+}
+
+// ---- classes of configurations -----------------------------------------------------------------
+
+namespace {
+
+// The image of `cells` under s, translated so that the least x and y are 0, cell by cell in the
+// order of `cells` (not re-sorted).
+std::vector<Cell> imageInOrder(const std::vector<Cell>& cells, Symmetry s) {
+  std::vector<Cell> out;
+  out.reserve(cells.size());
+  int minX = 0, minY = 0;
+  bool first = true;
+  for (Cell c : cells) {
+    const Cell i = s.apply(c);
+    out.push_back(i);
+    if (first || i.x < minX) minX = i.x;
+    if (first || i.y < minY) minY = i.y;
+    first = false;
+  }
+  for (Cell& c : out) c = {c.x - minX, c.y - minY};
+  return out;
+}
+
+int indexIn(const std::vector<Cell>& sorted, Cell c) {
+  const auto it = std::lower_bound(sorted.begin(), sorted.end(), c, geometry::rowMajorLess);
+  return it != sorted.end() && *it == c ? static_cast<int>(it - sorted.begin()) : -1;
+}
+
+bool inGroup(const std::vector<Symmetry>& group, Symmetry s) {
+  return std::find(group.begin(), group.end(), s) != group.end();
+}
+
+struct UnionFind {
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::uint32_t> parent;
+};
+
+}  // namespace
+
+SweepCases sweepCases(const std::vector<Cell>& design, const std::vector<Symmetry>& invariant,
+                      bool perEdge) {
+  const std::size_t n = design.size();
+  // The design's own symmetries, each as a permutation of its cells.
+  struct Own {
+    Symmetry s;
+    std::vector<std::uint32_t> perm;
+  };
+  std::vector<Own> own;
+  for (Symmetry s : geometry::kSymmetries) {
+    const std::vector<Cell> image = imageInOrder(design, s);
+    Own o{s, std::vector<std::uint32_t>(n)};
+    bool same = true;
+    for (std::size_t i = 0; i < n && same; ++i) {
+      const int j = indexIn(design, image[i]);
+      if (j < 0) same = false;
+      o.perm[i] = static_cast<std::uint32_t>(j);
+    }
+    if (same) own.push_back(std::move(o));
+  }
+  // Right cosets of the invariance group: orientations that no invariant symmetry relates.
+  std::vector<Symmetry> cosets;
+  for (Symmetry g : geometry::kSymmetries)
+    if (std::none_of(cosets.begin(), cosets.end(),
+                     [&](Symmetry c) { return inGroup(invariant, g * c.inverse()); }))
+      cosets.push_back(g);
+  const auto cosetOf = [&](Symmetry g) -> std::uint32_t {
+    for (std::size_t i = 0; i < cosets.size(); ++i)
+      if (inGroup(invariant, g * cosets[i].inverse())) return static_cast<std::uint32_t>(i);
+    throw std::logic_error("sweepCases: the invariance group is not a group");
+  };
+  // Marker positions (with their free faces for 1A).
+  struct Position {
+    std::uint32_t cell;
+    std::optional<Direction> edge;
+  };
+  std::vector<Position> positions;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!perEdge) {
+      positions.push_back({i, std::nullopt});
+      continue;
+    }
+    for (Direction d : geometry::kDirections)
+      if (indexIn(design, geometry::neighbour(design[i], d)) < 0) positions.push_back({i, d});
+  }
+  const auto positionIndex = [&](std::uint32_t cell, std::optional<Direction> edge) {
+    for (std::size_t i = 0; i < positions.size(); ++i)
+      if (positions[i].cell == cell && positions[i].edge.has_value() == edge.has_value() &&
+          (!edge || *positions[i].edge == *edge))
+        return i;
+    throw std::logic_error("sweepCases: a symmetry maps a free face onto a covered one");
+  };
+  // Node (c, x): orientation cosets[c] with position x. (c, x) is the configuration
+  // (c s, s^-1 x) for every own symmetry s, and (c s) lies in the coset of some c'.
+  const std::size_t m = positions.size();
+  UnionFind classes(cosets.size() * m);
+  UnionFind orientations(cosets.size());
+  for (const Own& o : own) {
+    const Symmetry inv = o.s.inverse();
+    const auto invOwn = std::find_if(own.begin(), own.end(), [&](const Own& e) { return e.s == inv; });
+    for (std::size_t c = 0; c < cosets.size(); ++c) {
+      const std::uint32_t c2 = cosetOf(cosets[c] * o.s);
+      orientations.unite(static_cast<std::uint32_t>(c), c2);
+      for (std::size_t x = 0; x < m; ++x) {
+        const Position& p = positions[x];
+        const std::uint32_t cell = invOwn->perm[p.cell];
+        const std::size_t y = p.edge ? positionIndex(cell, inv.apply(*p.edge))
+                                     : positionIndex(cell, std::nullopt);
+        classes.unite(static_cast<std::uint32_t>(c * m + x), static_cast<std::uint32_t>(c2 * m + y));
+      }
+    }
+  }
+  SweepCases out;
+  out.orientations = 0;
+  for (std::uint32_t c = 0; c < cosets.size(); ++c)
+    if (orientations.find(c) == c) ++out.orientations;
+  // An orientation class of k cosets holds each configuration k times (once per coset, the own
+  // symmetries mapping one layer onto the next), so a class of nodes stands for size / k of them.
+  const std::uint32_t perOrientation = static_cast<std::uint32_t>(cosets.size()) / out.orientations;
+  out.raw = static_cast<std::uint32_t>(out.orientations * m);
+  std::vector<std::uint32_t> slot(cosets.size() * m, ~0u), size;
+  for (std::uint32_t node = 0; node < cosets.size() * m; ++node) {
+    const std::uint32_t root = classes.find(node);  // the least node of its class
+    if (root == node) {
+      slot[node] = static_cast<std::uint32_t>(out.cases.size());
+      const Position& p = positions[node % m];
+      out.cases.push_back({cosets[node / m], p.cell, p.edge, 0});
+      size.push_back(0);
+    }
+    ++size[slot[root]];
+  }
+  for (std::size_t i = 0; i < out.cases.size(); ++i) {
+    if (size[i] % perOrientation != 0)
+      throw std::logic_error("sweepCases: a class does not cover its orientations evenly");
+    out.cases[i].weight = size[i] / perOrientation;
+  }
+  return out;
+}
+
+std::vector<Cell> orientedCells(const std::vector<Cell>& design, const SweepCase& c) {
+  return geometry::transformed(design, c.orientation);
+}
+
+Cell orientedMarker(const std::vector<Cell>& design, const SweepCase& c) {
+  return imageInOrder(design, c.orientation)[c.markerIndex];
+}
+
+geometry::ShapeMap caseShape(const std::vector<Cell>& design, const SweepCase& c,
+                             const std::string& name) {
+  std::vector<Cell> cells = imageInOrder(design, c.orientation);
+  const Cell marker = cells[c.markerIndex];
+  for (Cell& x : cells) x = x - marker;
+  geometry::ShapeHeader header;
+  header.name = name;
+  if (c.edge) header.markerEdge = c.orientation.apply(*c.edge);
+  return geometry::ShapeMap(std::move(cells), header);
+}
+
+// ---- one design ------------------------------------------------------------------------------
+
+const SweepFailure* DesignOutcome::shortest() const {
+  const SweepFailure* best = nullptr;
+  for (const SweepFailure& f : failures)
+    if (best == nullptr || f.trace.size() < best->trace.size()) best = &f;
+  return best;
+}
+
+DesignOutcome sweepDesign(const std::vector<Cell>& design, const SweepRules& rules) {
+  const SweepCases cases = sweepCases(design, invariantSymmetries(rules), rules.perEdge());
+  DesignOutcome o;
+  o.orientations = cases.orientations;
+  o.raw = cases.raw;
+  SearchOptions search;
+  search.threads = 1;
+  const std::string label = rules.label();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const SweepCase& c : cases.cases) {
+    const geometry::ShapeMap shape = caseShape(design, c);
+    const std::unique_ptr<RuleSet> rs = rules.info->make(shape, rules.variant);
+    const Verification v = exploreCompact(shape, *rs, label, search);
+    ++o.classes;
+    o.states += v.stats.states;
+    o.maxStates = std::max(o.maxStates, v.stats.states);
+    o.transitions += v.stats.transitions;
+    switch (v.verdict) {
+      case Verdict::Correct:
+        ++o.correct;
+        break;
+      case Verdict::Incomplete:
+        ++o.incomplete;
+        break;
+      case Verdict::Counterexample: {
+        const Counterexample& cx = *v.counterexample;
+        ++o.counterexamples[static_cast<std::size_t>(cx.kind)];
+        o.counterexamplesRaw += c.weight;
+        o.failures.push_back({c, cx.kind, cx.trace, cx.cells()});
+        break;
+      }
+    }
+  }
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+bool robotBuildable(const std::vector<Cell>& design) {
+  std::vector<Cell> cells = design;
+  const Cell origin = cells.front();
+  for (Cell& c : cells) c = c - origin;
+  geometry::ValidationOptions options;
+  options.robotWidth = 1.0;
+  return geometry::validate(geometry::ShapeMap(std::move(cells)), options).valid;
+}
+
+void SweepRow::add(const DesignOutcome& o, bool isBuildable) {
+  ++designs;
+  buildable += isBuildable;
+  orientations += o.orientations;
+  markers += o.classes;
+  markersRaw += o.raw;
+  states += o.states;
+  maxStates = std::max(maxStates, o.maxStates);
+  transitions += o.transitions;
+  correct += o.correct;
+  incomplete += o.incomplete;
+  for (std::size_t k = 0; k < 3; ++k) counterexamples[k] += o.counterexamples[k];
+  counterexamplesRaw += o.counterexamplesRaw;
+  if (!o.failures.empty()) {
+    ++failingDesigns;
+    if (isBuildable) {
+      ++buildableFailingDesigns;
+      buildableCounterexamples += o.failures.size();
+    }
+  }
+}
+
+bool sweepComplete(const SweepState& state, int minCells, int maxCells) {
+  for (const auto& rows : state.rows)
+    for (int n = minCells; n <= maxCells; ++n) {
+      const auto it =
+          std::find_if(rows.begin(), rows.end(), [n](const SweepRow& r) { return r.cells == n; });
+      if (it == rows.end() || !it->complete()) return false;
+    }
+  return !state.rows.empty();
+}
+
+// ---- the sweep -------------------------------------------------------------------------------
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct DesignResult {
+  bool buildable = false;
+  std::vector<DesignOutcome> outcomes;  // per rule set
+};
+
+struct Chunk {
+  std::uint64_t first = 0;
+  std::vector<DesignResult> results;
+  double cpuSeconds = 0;
+  bool done = false;
+};
+
+constexpr std::uint64_t kChunkDesigns = 16;
+
+}  // namespace
+
+SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
+  if (options.rules.empty()) throw std::invalid_argument("a sweep needs at least one rule set");
+  if (options.minCells < 1 || options.maxCells < options.minCells)
+    throw std::invalid_argument("a sweep needs 1 <= min-cells <= max-cells");
+  const auto start = Clock::now();
+  const std::size_t R = options.rules.size();
+  SweepResult result;
+  result.state.rows.assign(R, {});
+  const auto resumedRow = [&](std::size_t r, int n) -> const SweepRow* {
+    if (resume == nullptr || r >= resume->rows.size()) return nullptr;
+    for (const SweepRow& row : resume->rows[r])
+      if (row.cells == n) return &row;
+    return nullptr;
+  };
+  std::atomic<bool> stop{false};
+  Limit stopLimit = Limit::None;
+  std::mutex stopMutex;
+  const auto requestStop = [&](Limit l) {
+    std::lock_guard<std::mutex> lock(stopMutex);
+    if (stopLimit == Limit::None) stopLimit = l;
+    stop.store(true);
+  };
+  ThreadTeam team(options.threads == 0 ? 1 : options.threads);
+  double lastCheckpoint = 0, lastProgress = -1e9;
+  std::uint64_t markersThisRun = 0;
+  // Seconds per size measured in this run (for the estimate of what is left).
+  std::vector<std::pair<int, double>> sizeCost;  // (cells, cpu seconds per design)
+  std::vector<std::pair<int, double>> sizeCount;  // (cells, designs)
+
+  for (int n = options.minCells; n <= options.maxCells && !stop.load(); ++n) {
+    const auto sizeStart = Clock::now();
+    std::vector<SweepRow> rows(R);
+    bool allDone = true;
+    std::uint64_t from = 0;
+    for (std::size_t r = 0; r < R; ++r) {
+      if (const SweepRow* prior = resumedRow(r, n)) {
+        rows[r] = *prior;
+        from = r == 0 ? prior->designs : std::min(from, prior->designs);
+        allDone = allDone && prior->complete();
+      } else {
+        rows[r] = SweepRow{};
+        rows[r].cells = n;
+        from = 0;
+        allDone = false;
+      }
+    }
+    if (allDone) {
+      for (std::size_t r = 0; r < R; ++r) result.state.rows[r].push_back(rows[r]);
+      continue;
+    }
+    // Rows resumed at different points (not written by runSweep) restart the size.
+    for (std::size_t r = 0; r < R; ++r)
+      if (rows[r].designs != from) throw std::invalid_argument("resumed rows of one size disagree");
+    const geometry::FreePolyominoes designs(n, options.holes);
+    for (SweepRow& row : rows) row.designsTotal = designs.size();
+    if (from > designs.size())
+      throw std::invalid_argument("the resumed state has more designs than the enumeration");
+    const std::uint64_t chunks = (designs.size() - from + kChunkDesigns - 1) / kChunkDesigns;
+    std::vector<std::unique_ptr<Chunk>> slots(chunks);
+    std::atomic<std::uint64_t> nextChunk{0};
+    std::uint64_t folded = 0;  // chunks folded
+    std::mutex foldMutex;
+    const double wallBefore = rows.front().wallSeconds;
+    double cpuThisSize = 0;
+    std::uint64_t doneThisRun = 0;
+
+    const auto snapshot = [&] {
+      SweepState s = result.state;
+      for (std::size_t r = 0; r < R; ++r) {
+        SweepRow row = rows[r];
+        row.wallSeconds = wallBefore + since(sizeStart);
+        s.rows[r].push_back(row);
+      }
+      return s;
+    };
+    const auto estimateLeft = [&](double& size, double& all) {
+      const std::uint64_t left = designs.size() - from - doneThisRun;
+      all = size = -1;
+      if (doneThisRun == 0) return;
+      const double perDesign = since(sizeStart) / static_cast<double>(doneThisRun);
+      size = perDesign * static_cast<double>(left);
+      if (n == options.maxCells) {
+        all = size;
+      } else if (!sizeCost.empty() && sizeCost.back().first == n - 1) {
+        // Later sizes: the growth from the last size to this one, per design and in count.
+        const double costRatio = (cpuThisSize / doneThisRun) / std::max(1e-9, sizeCost.back().second);
+        const double countRatio =
+            static_cast<double>(designs.size()) / std::max(1.0, sizeCount.back().second);
+        double t = size, sizeTime = perDesign * static_cast<double>(designs.size());
+        for (int k = n + 1; k <= options.maxCells; ++k) t += (sizeTime *= costRatio * countRatio);
+        all = t;
+      }
+    };
+
+    // Folds the chunks finished so far, in order. \pre foldMutex is held
+    const auto fold = [&] {
+      while (folded < chunks && slots[folded] && slots[folded]->done) {
+        Chunk& chunk = *slots[folded];
+        for (std::size_t i = 0; i < chunk.results.size(); ++i) {
+          const DesignResult& d = chunk.results[i];
+          const std::uint64_t index = chunk.first + i;
+          std::vector<Cell> cells;
+          for (std::size_t r = 0; r < R; ++r) {
+            const DesignOutcome& o = d.outcomes[r];
+            rows[r].add(o, d.buildable);
+            rows[r].cpuSeconds += o.seconds;
+            markersThisRun += o.classes;
+            if (o.failures.empty()) continue;
+            if (cells.empty()) cells = designs[index];
+            if (!rows[r].firstFailingDesign) {
+              rows[r].firstFailingDesign = index;
+              rows[r].firstFailure = *o.shortest();
+              rows[r].firstFailingCells = cells;
+            }
+            if (options.onFailure)
+              options.onFailure({r, n, index, cells, d.buildable, &o});
+          }
+        }
+        cpuThisSize += chunk.cpuSeconds;
+        doneThisRun += chunk.results.size();
+        slots[folded].reset();
+        ++folded;
+      }
+      const double now = since(start);
+      if (options.onCheckpoint && now - lastCheckpoint >= options.checkpointInterval) {
+        lastCheckpoint = now;
+        options.onCheckpoint(snapshot());
+      }
+      if (options.progress && now >= options.progressDelay &&
+          now - lastProgress >= options.progressInterval) {
+        lastProgress = now;
+        SweepProgress p;
+        p.cells = n;
+        p.done = from + doneThisRun;
+        p.total = designs.size();
+        p.markers = markersThisRun;
+        p.seconds = now;
+        estimateLeft(p.secondsLeftSize, p.secondsLeftAll);
+        options.progress(p);
+      }
+    };
+
+    team.run([&](unsigned) {
+      for (;;) {
+        if (stop.load(std::memory_order_relaxed)) return;
+        const std::uint64_t c = nextChunk.fetch_add(1);
+        if (c >= chunks) return;
+        auto chunk = std::make_unique<Chunk>();
+        chunk->first = from + c * kChunkDesigns;
+        const std::uint64_t last = std::min<std::uint64_t>(designs.size(), chunk->first + kChunkDesigns);
+        const auto t0 = Clock::now();
+        for (std::uint64_t i = chunk->first; i < last; ++i) {
+          if (interruptRequested()) return requestStop(Limit::Interrupted);
+          if (options.timeLimitSeconds > 0 && since(start) >= options.timeLimitSeconds)
+            return requestStop(Limit::Time);
+          const std::vector<Cell> cells = designs[i];
+          DesignResult d;
+          d.buildable = robotBuildable(cells);
+          d.outcomes.reserve(R);
+          for (const SweepRules& rules : options.rules) d.outcomes.push_back(sweepDesign(cells, rules));
+          chunk->results.push_back(std::move(d));
+        }
+        chunk->cpuSeconds = since(t0);
+        chunk->done = true;
+        std::lock_guard<std::mutex> lock(foldMutex);
+        slots[c] = std::move(chunk);
+        fold();
+      }
+    });
+
+    const std::uint64_t reached = from + doneThisRun;
+    for (std::size_t r = 0; r < R; ++r) {
+      rows[r].wallSeconds = wallBefore + since(sizeStart);
+      result.state.rows[r].push_back(rows[r]);
+    }
+    if (reached == designs.size()) {
+      sizeCost.emplace_back(n, doneThisRun ? cpuThisSize / doneThisRun : 0);
+      sizeCount.emplace_back(n, static_cast<double>(designs.size()));
+    }
+    if (stop.load()) {
+      result.stoppedAtCells = n;
+      result.stoppedAfterDesigns = reached;
+    }
+    if (options.onCheckpoint) {
+      lastCheckpoint = since(start);
+      options.onCheckpoint(result.state);
+    }
+  }
+  result.limit = stopLimit;
+  result.seconds = since(start);
+  return result;
+}
+
+}  // namespace cairn::verifier
