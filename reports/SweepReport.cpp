@@ -217,8 +217,9 @@ std::string failingShapeText(const verifier::SweepRules& rules, int cells, std::
       design, best.where, label + "-" + std::to_string(cells) + "-" + std::to_string(index));
   const Cell marker = verifier::orientedMarker(design, best.where);
   std::ostringstream out;
-  out << "; cairn sweep: " << label << " fails on this design of " << cells << " cells (design "
-      << index << " of the enumeration; robot-buildable: " << (buildable ? "yes" : "no") << ")\n";
+  out << "; cairn sweep: " << label << " fails on this design of " << cells
+      << " cells (index " << index << " in the enumeration of its size, from 0; robot-buildable: "
+      << (buildable ? "yes" : "no") << ")\n";
   out << "; failing marker classes: " << outcome.failures.size() << " of " << outcome.classes
       << " (" << outcome.counterexamples[0] << " dead_end, " << outcome.counterexamples[1]
       << " blocked, " << outcome.counterexamples[2] << " trapped)\n";
@@ -241,7 +242,8 @@ std::string failingShapeText(const verifier::SweepRules& rules, int cells, std::
   for (const std::string& s : here) out << " " << s << ";";
   out << "\n";
   if (elsewhere != 0)
-    out << "; and " << elsewhere << " failing classes in the mirror image of this file\n";
+    out << "; and " << elsewhere << (elsewhere == 1 ? " failing class" : " failing classes")
+        << " in the mirror image of this file\n";
   out << "; shortest counterexample: " << verifier::toString(best.kind) << " after "
       << best.trace.size() << (best.trace.size() == 1 ? " attachment" : " attachments")
       << ", marker M" << (best.where.edge ? " with marker-edge " +

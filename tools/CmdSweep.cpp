@@ -225,10 +225,14 @@ int runSweep(const SweepCliOptions& o) {
         if (!row.firstFailure) continue;
         const fs::path dir = fs::path(o.out) / directoryName(labels[r]);
         fs::create_directories(dir);
-        const std::string caption = labels[r] + ", " + std::to_string(row.cells) + " cells: " +
-                                    std::string(verifier::toString(row.firstFailure->kind)) +
-                                    " after " + std::to_string(row.firstFailure->trace.size()) +
-                                    " attachments";
+        const verifier::SweepFailure& f = *row.firstFailure;
+        std::string caption = labels[r] + ", " + std::to_string(row.cells) + " cells: " +
+                              std::string(verifier::toString(f.kind)) + " after " +
+                              std::to_string(f.trace.size()) +
+                              (f.trace.size() == 1 ? " attachment" : " attachments");
+        if (f.where.edge)
+          caption += " (marker-edge " +
+                     std::string(geometry::toString(f.where.orientation.apply(*f.where.edge))) + ")";
         writeFileAtomically(
             (dir / ("first-failure-" + std::to_string(row.cells) + ".svg")).string(),
             reports::failureSvg(row.firstFailingCells, *row.firstFailure, caption));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -26,6 +27,11 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
       if (a[i] != b[i]) return a[i] < b[i];
     return a[K - 1] < b[K - 1];
   };
+  const auto keyEqual = [](const Key& a, const Key& b) {
+    Word d = 0;
+    for (std::size_t i = 0; i < K; ++i) d |= a[i] ^ b[i];
+    return d == 0;
+  };
   const auto structureLess = [w](const Key& a, const Key& b) {
     for (std::size_t i = 0; i < w; ++i)
       if (a[i] != b[i]) return a[i] < b[i];
@@ -42,12 +48,20 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
   Verification v;
   v.protocol = rules.protocolBytes() != 0;
   SearchStats& stats = v.stats;
-  std::vector<std::vector<Key>> layers;
-  layers.push_back({model.initial()});
-  std::uint64_t storedKeys = 1, peakKeys = 1;
+  // Every layer, one after the other, in one buffer per thread (kept from call to call, so that
+  // a sweep of many small designs allocates nothing here after the first); layer j is
+  // keys[begin[j], begin[j + 1]).
+  thread_local std::vector<Key> keys, next;
+  keys.clear();
+  keys.push_back(model.initial());
+  std::vector<std::size_t> begin = {0, 1};
+  const auto layerOf = [&](std::size_t j) {
+    return std::span<const Key>(keys.data() + begin[j], begin[j + 1] - begin[j]);
+  };
+  std::uint64_t peakKeys = 1;
   std::vector<Key> path;
   for (std::size_t layer = 0;; ++layer) {
-    const std::vector<Key>& cur = layers[layer];
+    const std::span<const Key> cur = layerOf(layer);
     std::uint64_t states = 0;
     for (std::size_t i = 0; i < cur.size(); ++i)
       if (i == 0 || !sameStructure(cur[i - 1], cur[i])) ++states;
@@ -65,7 +79,7 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
       break;
     }
 
-    std::vector<Key> next;
+    next.clear();
     bool violated = false;
     Key first{};
     std::uint8_t firstMask = 0;
@@ -91,13 +105,13 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
       path.assign(1, first);
       Key at = first;
       for (std::size_t j = layer; j-- > 0;) {
-        const std::vector<Key>& keys = layers[j];
+        const std::span<const Key> prior = layerOf(j);
         std::optional<Key> found;
         model.predecessors(at, [&](const Key& candidate) -> bool {
-          auto lo = std::lower_bound(keys.begin(), keys.end(), candidate, structureLess);
-          for (; lo != keys.end() && sameStructure(*lo, candidate); ++lo) {
+          auto lo = std::lower_bound(prior.begin(), prior.end(), candidate, structureLess);
+          for (; lo != prior.end() && sameStructure(*lo, candidate); ++lo) {
             bool hit = false;
-            model.expand(*lo, true, [&](const Key& n) { hit = hit || n == at; });
+            model.expand(*lo, true, [&](const Key& n) { hit = hit || keyEqual(n, at); });
             if (hit) {
               found = *lo;
               return true;
@@ -115,11 +129,11 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
     }
 
     std::sort(next.begin(), next.end(), keyLess);
-    next.erase(std::unique(next.begin(), next.end()), next.end());
+    next.erase(std::unique(next.begin(), next.end(), keyEqual), next.end());
     if (next.empty()) break;
-    storedKeys += next.size();
-    peakKeys = std::max(peakKeys, storedKeys);
-    layers.push_back(std::move(next));
+    keys.insert(keys.end(), next.begin(), next.end());
+    begin.push_back(keys.size());
+    peakKeys = keys.size();
   }
   stats.peakMemoryBytes = peakKeys * sizeof(Key);
   stats.seconds = elapsed();

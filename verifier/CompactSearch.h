@@ -1,7 +1,7 @@
 #pragma once
 // A light driver of the same model (verifier/StructureModel.h) for small state spaces, where
 // `cairn sweep` verifies hundreds of thousands of designs of a dozen cells each: one thread, each
-// layer a sorted std::vector of keys, no memory pool, no buckets, no compression. Set-up is a few
+// layer a sorted run of keys in one buffer per thread, no memory pool, no buckets, no compression. Set-up is a few
 // allocations instead of the layered search's thread team, 4 KB blocks, filters and per-layer
 // histograms, which cost more than the whole search of a 12-cell design (bench/RESULTS.md,
 // "Sweep").

@@ -1,5 +1,7 @@
 #include "verifier/Sweep.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -217,6 +219,17 @@ geometry::ShapeMap caseShape(const std::vector<Cell>& design, const SweepCase& c
   return geometry::ShapeMap(std::move(cells), header);
 }
 
+namespace {
+
+// CPU time of the calling thread: what a verification costs, whatever else runs on the cores.
+double threadCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
 // ---- one design ------------------------------------------------------------------------------
 
 const SweepFailure* DesignOutcome::shortest() const {
@@ -234,7 +247,7 @@ DesignOutcome sweepDesign(const std::vector<Cell>& design, const SweepRules& rul
   SearchOptions search;
   search.threads = 1;
   const std::string label = rules.label();
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = threadCpuSeconds();
   for (const SweepCase& c : cases.cases) {
     const geometry::ShapeMap shape = caseShape(design, c);
     const std::unique_ptr<RuleSet> rs = rules.info->make(shape, rules.variant);
@@ -259,7 +272,7 @@ DesignOutcome sweepDesign(const std::vector<Cell>& design, const SweepRules& rul
       }
     }
   }
-  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  o.seconds = threadCpuSeconds() - t0;
   return o;
 }
 
@@ -478,7 +491,7 @@ SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
         auto chunk = std::make_unique<Chunk>();
         chunk->first = from + c * kChunkDesigns;
         const std::uint64_t last = std::min<std::uint64_t>(designs.size(), chunk->first + kChunkDesigns);
-        const auto t0 = Clock::now();
+        const double t0 = threadCpuSeconds();
         for (std::uint64_t i = chunk->first; i < last; ++i) {
           if (interruptRequested()) return requestStop(Limit::Interrupted);
           if (options.timeLimitSeconds > 0 && since(start) >= options.timeLimitSeconds)
@@ -490,7 +503,7 @@ SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
           for (const SweepRules& rules : options.rules) d.outcomes.push_back(sweepDesign(cells, rules));
           chunk->results.push_back(std::move(d));
         }
-        chunk->cpuSeconds = since(t0);
+        chunk->cpuSeconds = threadCpuSeconds() - t0;
         chunk->done = true;
         std::lock_guard<std::mutex> lock(foldMutex);
         slots[c] = std::move(chunk);

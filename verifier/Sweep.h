@@ -94,7 +94,7 @@ struct DesignOutcome {
   std::uint64_t correct = 0, incomplete = 0;
   std::array<std::uint64_t, 3> counterexamples{};  // classes failing, by primary Property
   std::uint64_t counterexamplesRaw = 0;            // configurations they stand for
-  double seconds = 0;                              // verifying them
+  double seconds = 0;                              // CPU time verifying them
   // Every failing class, in case order; empty when the design is correct everywhere.
   std::vector<SweepFailure> failures;
   // The failure with the shortest counterexample (ties: the first), when any.
@@ -141,7 +141,7 @@ struct SweepRow {
   std::uint64_t failingDesigns = 0;
   std::uint64_t buildableFailingDesigns = 0;
   std::uint64_t buildableCounterexamples = 0;  // failing classes of buildable designs
-  double cpuSeconds = 0;   // verifying, summed over threads
+  double cpuSeconds = 0;   // CPU time verifying (thread CPU clocks), summed over threads
   double wallSeconds = 0;  // this size, start to end (over every run when resumed)
   // The first failing design in enumeration order and its shortest counterexample.
   std::optional<std::uint64_t> firstFailingDesign;
