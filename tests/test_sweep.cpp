@@ -616,7 +616,7 @@ TEST_CASE("cairn sweep: an interrupted sweep resumes to the uninterrupted table"
     CHECK(last.err.find("stopped by --time-limit at ") != std::string::npos);
     const auto doc = nlohmann::json::parse(last.out);
     CHECK(doc["complete"] == false);
-    CHECK(doc["limit"]["name"] == "time-limit");
+    CHECK(doc["limit"] == "time");
   }
   CHECK(stops >= 2);
   REQUIRE(last.exitCode == 1);
@@ -663,7 +663,7 @@ TEST_CASE("cairn sweep: SIGINT stops it with exit 3, saying how far it got") {
   const std::string e = cairn::test::slurp(err);
   CHECK(e.find("interrupted at ") != std::string::npos);
   const auto doc = nlohmann::json::parse(cairn::test::slurp(out));
-  CHECK(doc["limit"]["name"] == "interrupted");
+  CHECK(doc["limit"] == "interrupted");
   CHECK(fs::exists(dir + "/out/sweep-state.json"));
   fs::remove_all(dir);
 }

@@ -44,7 +44,7 @@ int runExportAiger(const ExportAigerOptions& o) {
   if (o.output.empty())
     std::cout << text << std::flush;
   else
-    writeFileAtomically(o.output, text);
+    writeOutputFile(o.output, text);
   return kHolds;
 }
 

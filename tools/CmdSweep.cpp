@@ -180,11 +180,11 @@ int runSweep(const SweepCliOptions& o) {
       char name[32];
       std::snprintf(name, sizeof name, "%07llu.shape", static_cast<unsigned long long>(f.index));
       const std::string file = (dir / name).string();
-      writeFileAtomically(file, reports::failingShapeText(options.rules[f.rules], f.cells, f.index,
+      writeOutputFile(file, reports::failingShapeText(options.rules[f.rules], f.cells, f.index,
                                                           f.design, f.buildable, *f.outcome, file));
     };
     options.onCheckpoint = [&](const verifier::SweepState& s) {
-      writeFileAtomically(statePath, stateJson(labels, o.holes, s, earlier).dump(1) + "\n");
+      writeOutputFile(statePath, stateJson(labels, o.holes, s, earlier).dump(1) + "\n");
     };
   }
   options.progress = [](const verifier::SweepProgress& p) {
@@ -218,7 +218,7 @@ int runSweep(const SweepCliOptions& o) {
     for (const auto& row : rows) failed = failed || row.counterexampleTotal() + row.incomplete != 0;
 
   if (!o.out.empty()) {
-    writeFileAtomically((fs::path(o.out) / "sweep.csv").string(),
+    writeOutputFile((fs::path(o.out) / "sweep.csv").string(),
                         reports::sweepCsv(labels, result.state.rows));
     for (std::size_t r = 0; r < labels.size(); ++r)
       for (const auto& row : result.state.rows[r]) {
@@ -233,7 +233,7 @@ int runSweep(const SweepCliOptions& o) {
         if (f.where.edge)
           caption += " (marker-edge " +
                      std::string(geometry::toString(f.where.orientation.apply(*f.where.edge))) + ")";
-        writeFileAtomically(
+        writeOutputFile(
             (dir / ("first-failure-" + std::to_string(row.cells) + ".svg")).string(),
             reports::failureSvg(row.firstFailingCells, *row.firstFailure, caption));
       }
@@ -269,11 +269,13 @@ int runSweep(const SweepCliOptions& o) {
     doc["min_cells"] = o.minCells;
     doc["max_cells"] = o.maxCells;
     doc["complete"] = !stopped;
-    doc["limit"] = stopped ? nlohmann::json{{"name", std::string(verifier::toString(result.limit))},
-                                            {"cells", result.stoppedAtCells},
-                                            {"designs_done", result.stoppedAfterDesigns},
-                                            {"message", how}}
+    doc["limit"] = stopped ? nlohmann::json(std::string(verifier::limitName(result.limit)))
                            : nlohmann::json(nullptr);
+    doc["limit_detail"] = stopped ? nlohmann::json{{"cells", result.stoppedAtCells},
+                                                   {"designs_done", result.stoppedAfterDesigns},
+                                                   {"message", how}}
+                                  : nlohmann::json(nullptr);
+    if (stopped) doc["verdict"] = "incomplete";
     doc["run_seconds"] = result.seconds;
     printJson(doc);
   } else {

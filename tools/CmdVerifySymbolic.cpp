@@ -103,7 +103,7 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
   std::string written;
   if (!r.certificate.empty()) {
     if (o.verdict == verifier::Verdict::Correct && o.engine == "induction") {
-      writeFileAtomically(r.certificate,
+      writeOutputFile(r.certificate,
                           sym::writeCertificate(*r.design, r.info->name, o.invariant));
       written = r.certificate;
     } else {

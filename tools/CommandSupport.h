@@ -45,11 +45,6 @@ std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info
 
 
 
-// TEMPORARY until the branches are merged: the old name of writeOutputFile.
-inline void writeFileAtomically(const std::string& path, const std::string& text) {
-  writeOutputFile(path, text);
-}
-
 // Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
 void printJson(const nlohmann::json& doc);
 
