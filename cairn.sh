@@ -99,18 +99,19 @@ sanitizer_tests() {
   # A documented subset, to keep CI within its budget: every test of the parser, validation,
   # rule sets, explorer, replay, robots, simulator, CLI, robot model and circuit, and the fuzz
   # regressions. Left out: tests that measure the process as the OS sees it (test_reliability:
-  # ASan's shadow memory defeats RSS and ulimit -v), that drive external tools (SPIN, ABC), and
-  # the longest exhaustive sweeps, which run in the normal build above.
+  # ASan's shadow memory defeats RSS and ulimit -v), that drive external tools (SPIN, ABC), the
+  # OMPL drop planner's (its library is not instrumented), and the longest exhaustive sweeps;
+  # all of them run in the normal build above.
   local targets=(cairn cairn_fuzz_regress test_parser test_validation test_perimeter test_rules
                  test_replay test_verifier test_alg1 test_alg2 test_swarm test_simulate test_cli
-                 test_drop_planning test_symbolic_circuit)
+                 test_symbolic_circuit)
   log "building $SANITIZE_DIR with $JOBS jobs: ${targets[*]}"
   cmake --build "$SANITIZE_DIR" -j "$JOBS" --target "${targets[@]}" || return 1
   log "running the unit tests under ASan and UBSan"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j "$JOBS" \
-      -R '^(test_(parser|validation|perimeter|rules|replay|verifier|alg1|alg2|swarm|simulate|cli|drop_planning|symbolic_circuit):|fuzz regressions)' \
+      -R '^(test_(parser|validation|perimeter|rules|replay|verifier|alg1|alg2|swarm|simulate|cli|symbolic_circuit):|fuzz regressions)' \
       -E 'every valid design of at most 40 cells|wide path'
 }
 
