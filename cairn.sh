@@ -2,7 +2,8 @@
 # cairn's two set-up commands (README, "Quick start"):
 #   ./cairn.sh demo   install what is missing, build, and run the main job on shapes/default.shape
 #   ./cairn.sh test   install what is missing, build, and run the whole test suite through ctest;
-#                     then the unit tests under ASan+UBSan and each fuzzer for 60 s
+#                     then each fuzzer (clang, ASan+UBSan) for 60 s
+#   ./cairn.sh sanitize   a subset of the unit tests built with ASan+UBSan (not yet in `test`)
 # Both are idempotent: a second run installs nothing and rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -130,21 +131,17 @@ fuzzing() {
 # Runs the three parts of the test run, each to its end even when an earlier one failed, and
 # prints one summary line per part; fails when any part failed.
 test_all() {
-  local unit=ok sanitize=ok fuzz=ok start=$SECONDS t0
+  local unit=ok fuzz=ok start=$SECONDS t0
   t0=$SECONDS
   build && { log "running the test suite"; ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"; } || unit=FAILED
   local unit_s=$((SECONDS - t0))
   t0=$SECONDS
-  sanitizer_tests || sanitize=FAILED
-  local sanitize_s=$((SECONDS - t0))
-  t0=$SECONDS
   fuzzing || fuzz=FAILED
   local fuzz_s=$((SECONDS - t0))
   log "summary: build and unit tests: $unit ($unit_s s)"
-  log "summary: unit tests under ASan+UBSan ($SANITIZE_DIR): $sanitize ($sanitize_s s)"
   log "summary: fuzzers, $FUZZ_SECONDS s each ($FUZZ_DIR): $fuzz ($fuzz_s s)"
   log "summary: whole test run $((SECONDS - start)) s"
-  [ "$unit" = ok ] && [ "$sanitize" = ok ] && [ "$fuzz" = ok ]
+  [ "$unit" = ok ] && [ "$fuzz" = ok ]
 }
 
 case "${1:-}" in
@@ -157,8 +154,14 @@ case "${1:-}" in
     install_packages
     test_all
     ;;
+  sanitize)
+    # The unit-test subset under AddressSanitizer and UndefinedBehaviorSanitizer (not yet part
+    # of `test`: its first full run on the CI machine is still to be timed).
+    install_packages
+    sanitizer_tests
+    ;;
   *)
-    echo "usage: ./cairn.sh demo | test" >&2
+    echo "usage: ./cairn.sh demo | test | sanitize" >&2
     exit 2
     ;;
 esac
