@@ -252,8 +252,8 @@ TEST_CASE("rule sets are invariant under the symmetries the sweep relies on, up 
 }
 
 TEST_CASE("alg1 is not invariant under reflections, so the sweep checks both mirror images") {
-  // Somewhere among the small designs a mirror image verifies differently under alg1 1B (the
-  // L-tetromino with the marker at its foot: 9 states one way, 10 the other). Under 1A, whose
+  // Somewhere among the small designs a mirror image verifies differently under alg1 1B (a
+  // P-pentomino: 9 states one way, 10 the other). Under 1A, whose
   // state space is a single chain, no verdict differs on the designs checked so far, but the
   // robots' walk is no more symmetric, so the sweep checks both images there too.
   for (const char* token : {"alg1:1B"}) {
