@@ -11,7 +11,8 @@
 // counterexample (the least violating key of the first violating layer, walked back through the
 // first candidate predecessor in the model's order that leads to it), because it drives the same
 // model and follows the same conventions; tests/test_sweep.cpp compares the two. It keeps every
-// layer in memory uncompressed, so it is for state spaces of up to a few million keys; limits are
+// layer in memory uncompressed (and each thread keeps its buffers' capacity for the next call),
+// so it is for state spaces of up to a few million keys; limits are
 // checked between layers. SearchOptions::threads, progress, pool and successorBudgetBytes are
 // ignored; Limit::Interrupted ends it between layers when verifier/Interrupt.h was requested.
 
