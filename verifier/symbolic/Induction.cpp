@@ -108,7 +108,12 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   solver.connect_terminator(&deadline);
   Cnf cnf(solver);
   const StepEncoding step = encodeStep(cnf, circuit, all);
-  const auto& [map, cur, nxt, curDefs, nxtDefs] = step;
+  // Named references, not a structured binding: clang 14 cannot capture those in a lambda.
+  const auto& map = step.map;
+  const auto& cur = step.cur;
+  const auto& nxt = step.nxt;
+  const auto& curDefs = step.curDefs;
+  const auto& nxtDefs = step.nxtDefs;
   const auto holdsNext = [&](std::size_t j) {
     for (Term t : all.clauses[j])
       if (Cnf::isTrue(solver, termLit(all, nxt, nxtDefs, t))) return true;

@@ -261,7 +261,12 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
   solver.connect_terminator(&deadline);
   Cnf cnf(solver);
   const StepEncoding step = encodeStep(cnf, circuit, inv);
-  const auto& [map, cur, nxt, curDefs, nxtDefs] = step;
+  // Named references, not a structured binding: clang 14 cannot capture those in a lambda.
+  const auto& map = step.map;
+  const auto& cur = step.cur;
+  const auto& nxt = step.nxt;
+  const auto& curDefs = step.curDefs;
+  const auto& nxtDefs = step.nxtDefs;
   for (const auto& c : inv.clauses) {
     for (Term t : c) solver.add(termLit(inv, cur, curDefs, t));
     solver.add(0);
