@@ -47,9 +47,11 @@ if(CAIRN_SANITIZE OR CAIRN_FUZZ)
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(CAIRN_SANITIZE)
+if(CAIRN_SANITIZE OR CAIRN_FUZZ)
   # -O1 after the build type's -O3: g++ took over 10 CPU minutes and 3.6 GB for the CGAL file
-  # (geometry/ClearanceExact.cpp) instrumented at -O3; -O1 is also what ASan recommends.
+  # (geometry/ClearanceExact.cpp) instrumented at -O3, and clang's instrumented -O3 build of the
+  # fuzzers and the unit tests took 35 CPU minutes, most of CI's budget; -O1 is also what ASan
+  # and libFuzzer recommend.
   add_compile_options(-O1)
 endif()
 if(CAIRN_FUZZ)

@@ -2,8 +2,9 @@
 # cairn's two set-up commands (README, "Quick start"):
 #   ./cairn.sh demo   install what is missing, build, and run the main job on shapes/default.shape
 #   ./cairn.sh test   install what is missing, build, and run the whole test suite through ctest;
-#                     then each fuzzer (clang, ASan+UBSan) for 60 s
-#   ./cairn.sh sanitize   a subset of the unit tests built with ASan+UBSan (not yet in `test`)
+#                     then a subset of the unit tests and each fuzzer (60 s), built with clang,
+#                     ASan and UBSan
+#   ./cairn.sh sanitize   only that sanitized subset of the unit tests
 # Both are idempotent: a second run installs nothing and rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -27,8 +28,7 @@ PACKAGES=(
   libclang-rt-14-dev
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
-# The two extra configurations of `./cairn.sh test` (README, "Fuzzing and sanitizers").
-SANITIZE_DIR=${CAIRN_SANITIZE_DIR:-build-asan}
+# The sanitized configuration of `./cairn.sh test` (README, "Fuzzing and sanitizers").
 FUZZ_DIR=${CAIRN_FUZZ_DIR:-build-fuzz}
 FUZZ_SECONDS=${CAIRN_FUZZ_SECONDS:-60}
 JOBS=${CAIRN_JOBS:-$(nproc 2>/dev/null || echo 2)}
@@ -90,38 +90,40 @@ demo() {
   log "the plan is drawn in $BUILD_DIR/default-plan.svg, the build in $BUILD_DIR/default-snapshots/"
 }
 
-# The unit tests again, built with AddressSanitizer and UndefinedBehaviorSanitizer (g++, like the
-# normal build): any sanitizer report aborts the test that tripped it.
-sanitizer_tests() {
-  if [ ! -f "$SANITIZE_DIR/CMakeCache.txt" ]; then
-    log "configuring $SANITIZE_DIR (Release, CAIRN_SANITIZE=ON)"
-    cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=Release -DCAIRN_SANITIZE=ON
+# The sanitizer build: clang with AddressSanitizer and UndefinedBehaviorSanitizer
+# (CAIRN_FUZZ=ON implies both), one tree for the fuzzers and the sanitized unit tests so that the
+# libraries are compiled once. Any sanitizer report aborts the test that tripped it.
+configure_sanitized() {
+  if [ ! -f "$FUZZ_DIR/CMakeCache.txt" ]; then
+    log "configuring $FUZZ_DIR (clang, Release, CAIRN_FUZZ=ON: ASan, UBSan and libFuzzer)"
+    cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCAIRN_FUZZ=ON
   fi
-  # A documented subset, to keep CI within its budget: every test of the parser, validation,
-  # rule sets, explorer, replay, robots, simulator, CLI, robot model and circuit, and the fuzz
-  # regressions. Left out: tests that measure the process as the OS sees it (test_reliability:
-  # ASan's shadow memory defeats RSS and ulimit -v), that drive external tools (SPIN, ABC), the
-  # OMPL drop planner's (its library is not instrumented), and the longest exhaustive sweeps;
-  # all of them run in the normal build above.
+}
+
+# The unit tests under the sanitizers: a documented subset, to keep CI within its budget. Every
+# test of the parser, validation, rule sets, explorer, replay, robots, simulator, CLI and circuit,
+# and the fuzz regressions. Left out: tests that measure the process as the OS sees it
+# (test_reliability: ASan's shadow memory defeats RSS and ulimit -v), that drive external tools
+# (SPIN, ABC), the OMPL drop planner's (its library is not instrumented), and the three longest
+# exhaustive sweeps; all of them run in the normal build.
+sanitizer_tests() {
+  configure_sanitized
   local targets=(cairn cairn_fuzz_regress test_parser test_validation test_perimeter test_rules
                  test_replay test_verifier test_alg1 test_alg2 test_swarm test_simulate test_cli
                  test_symbolic_circuit)
-  log "building $SANITIZE_DIR with $JOBS jobs: ${targets[*]}"
-  cmake --build "$SANITIZE_DIR" -j "$JOBS" --target "${targets[@]}" || return 1
+  log "building the sanitized unit tests in $FUZZ_DIR with $JOBS jobs"
+  cmake --build "$FUZZ_DIR" -j "$JOBS" --target "${targets[@]}" || return 1
   log "running the unit tests under ASan and UBSan"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j "$JOBS" \
+    ctest --test-dir "$FUZZ_DIR" --output-on-failure -j "$JOBS" \
       -R '^(test_(parser|validation|perimeter|rules|replay|verifier|alg1|alg2|swarm|simulate|cli|symbolic_circuit):|fuzz regressions)' \
-      -E 'every valid design of at most 40 cells|wide path'
+      -E 'every valid design of at most 40 cells|wide path|alg2-fixed is correct and equals row on the library'
 }
 
-# The libFuzzer targets, built with clang, each run for FUZZ_SECONDS from its seed corpus.
+# The libFuzzer targets, each run for FUZZ_SECONDS from its seed corpus.
 fuzzing() {
-  if [ ! -f "$FUZZ_DIR/CMakeCache.txt" ]; then
-    log "configuring $FUZZ_DIR (clang, Release, CAIRN_FUZZ=ON)"
-    cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCAIRN_FUZZ=ON
-  fi
+  configure_sanitized
   log "building the fuzzers in $FUZZ_DIR with $JOBS jobs"
   cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_shape fuzz_replay fuzz_robot || return 1
   log "fuzzing each target for $FUZZ_SECONDS s"
@@ -131,17 +133,21 @@ fuzzing() {
 # Runs the three parts of the test run, each to its end even when an earlier one failed, and
 # prints one summary line per part; fails when any part failed.
 test_all() {
-  local unit=ok fuzz=ok start=$SECONDS t0
+  local unit=ok san=ok fuzz=ok start=$SECONDS t0
   t0=$SECONDS
   build && { log "running the test suite"; ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"; } || unit=FAILED
   local unit_s=$((SECONDS - t0))
   t0=$SECONDS
+  sanitizer_tests || san=FAILED
+  local san_s=$((SECONDS - t0))
+  t0=$SECONDS
   fuzzing || fuzz=FAILED
   local fuzz_s=$((SECONDS - t0))
   log "summary: build and unit tests: $unit ($unit_s s)"
+  log "summary: unit tests under ASan and UBSan ($FUZZ_DIR): $san ($san_s s)"
   log "summary: fuzzers, $FUZZ_SECONDS s each ($FUZZ_DIR): $fuzz ($fuzz_s s)"
   log "summary: whole test run $((SECONDS - start)) s"
-  [ "$unit" = ok ] && [ "$fuzz" = ok ]
+  [ "$unit" = ok ] && [ "$san" = ok ] && [ "$fuzz" = ok ]
 }
 
 case "${1:-}" in
@@ -155,8 +161,8 @@ case "${1:-}" in
     test_all
     ;;
   sanitize)
-    # The unit-test subset under AddressSanitizer and UndefinedBehaviorSanitizer (not yet part
-    # of `test`: its first full run on the CI machine is still to be timed).
+    # Only the unit-test subset under AddressSanitizer and UndefinedBehaviorSanitizer (a part
+    # of `test`).
     install_packages
     sanitizer_tests
     ;;
