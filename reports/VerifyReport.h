@@ -23,7 +23,11 @@ inline constexpr int kMaxVerifyDrawnHeight = 60;
 // (kind, trace; plus cells, structure and every violation of the final state); plus
 // protocol_states, layers, layer_states, elapsed_seconds, explore_all, limit (SPEC §4.1: null,
 // or "states", "memory", "time", "interrupted") and limit_detail (null, or {"option", "layer",
-// "states"}: the option that stopped the search, at which layer, after how many states). The
+// "states"}: the option that stopped the search, at which layer, after how many states) and
+// symmetry (null, or for a symmetry-reduced run {"order", "generators", "elements",
+// "states_explored", "protocol_states_explored", "transitions_explored", "violations_explored",
+// "layer_states_explored"}: the canonical states searched, while the fields above keep the
+// unreduced counts they stand for). The
 // same command gives the same bytes whatever the thread count, but for elapsed_seconds: memory
 // figures, which depend on threads and the allocator, are in resourcesJson.
 nlohmann::json verificationJson(const verifier::Verification& v, bool exploreAll);

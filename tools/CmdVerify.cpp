@@ -1,6 +1,6 @@
 // `cairn verify FILE --rules NAME [--variant 1A|1B|1C] [--all-markers | --marker X,Y] [--json]
 //  [--explore-all] [--max-states N] [--max-memory BYTES] [--time-limit SECONDS] [--threads N]
-//  [--engine explicit|induction|pdr|auto] [--certificate FILE]`
+//  [--engine explicit|induction|pdr|auto] [--certificate FILE] [--symmetry]`
 // `cairn verify FILE --robots K --algorithm 1A|1B|1C|2 [--collisions share|wait]
 //  [--drop-on-robot] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
 //  [--max-memory BYTES] [--time-limit SECONDS]`
@@ -37,6 +37,7 @@
 #include "tools/OptionChecks.h"
 #include "verifier/BlockPool.h"
 #include "verifier/DesignMasks.h"
+#include "verifier/DesignSymmetry.h"
 #include "verifier/Explorer.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/Replay.h"
@@ -66,6 +67,7 @@ struct VerifyOptions {
   bool alg2Literal = false;
   std::string engine = "auto";
   std::string certificate;
+  bool symmetry = false;
 };
 
 // "" -> 0 (no limit); "123", "64K", "1.5G", "512MB", "2GiB": powers of 1024.
@@ -112,12 +114,30 @@ std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string
   };
 }
 
+// With `symmetry`, the reduced search (verifier/DesignSymmetry.h); a note on stderr when the
+// design has no symmetry the rule set respects, so that the run is in fact unreduced.
 verifier::Verification exploreOrThrow(const geometry::ShapeMap& design,
-                                      const verifier::RuleSet& rules, const std::string& name,
+                                      const verifier::RuleSet& rules,
+                                      const verifier::RuleSetInfo& info, const std::string& variant,
                                       const verifier::SearchOptions& options,
-                                      const std::string& file) {
+                                      const std::string& file, bool symmetry,
+                                      const std::string& where = {}) {
   try {
-    return verifier::explore(design, rules, name, options);
+    if (symmetry) {
+      verifier::DesignSymmetry group;
+      try {
+        group = verifier::symmetryFor(design, info, variant, rules);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("--symmetry", 0, 0, e.what());
+      }
+      if (group.order() == 1)
+        std::fprintf(stderr,
+                     "cairn verify: %s%s: the design has no symmetry about the marker that %s is "
+                     "invariant under; --symmetry explores every state\n",
+                     file.c_str(), where.c_str(), info.name.c_str());
+      return verifier::exploreSymmetric(design, rules, info.name, options, group);
+    }
+    return verifier::explore(design, rules, info.name, options);
   } catch (const std::length_error& e) {
     throw InputError(file, 0, 0, e.what());
   }
@@ -395,7 +415,11 @@ int runRobotVerify(const VerifyOptions& o) {
 int runVerify(const VerifyOptions& o) {
   const bool robotOptions = !o.algorithm.empty() || !o.collisions.empty() || o.dropOnRobot ||
                             o.alg2Literal;
-  if (o.robots > 0) return runRobotVerify(o);
+  if (o.robots > 0) {
+    if (o.symmetry)
+      throw InputError("--symmetry", 0, 0, "applies to rule sets (--rules), not to --robots");
+    return runRobotVerify(o);
+  }
   if (robotOptions)
     throw InputError("--robots", 0, 0,
                      "--algorithm, --collisions, --drop-on-robot and --alg2-literal need --robots "
@@ -403,10 +427,15 @@ int runVerify(const VerifyOptions& o) {
   if (o.rules.empty())
     throw InputError("--rules", 0, 0,
                      "is required (or --robots K --algorithm A for robot-level verification)");
+  if (o.symmetry && (o.engine == "induction" || o.engine == "pdr" || !o.certificate.empty()))
+    throw InputError("--symmetry", 0, 0,
+                     "reduces the explicit search; it cannot be combined with --engine induction "
+                     "or pdr, nor with --certificate");
   geometry::ShapeMap design = loadShape(o.file);
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
-  const bool symbolic = wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers,
-                                      o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll);
+  const bool symbolic =
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers,
+                    o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll || o.symmetry);
   if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (o.allMarkers && !o.marker.empty())
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
@@ -427,7 +456,8 @@ int runVerify(const VerifyOptions& o) {
   if (!o.allMarkers) {
     search.progress = progressPrinter("");
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
-    const verifier::Verification v = exploreOrThrow(design, *rules, info.name, search, o.file);
+    const verifier::Verification v =
+        exploreOrThrow(design, *rules, info, o.variant, search, o.file, o.symmetry);
     if (o.json) {
       nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
       doc["engine"] = "explicit";
@@ -467,7 +497,8 @@ int runVerify(const VerifyOptions& o) {
       each.timeLimitSeconds = std::max(o.timeLimit - used, 1e-9);
     }
     each.progress = progressPrinter("marker " + geometry::toString(m) + ": ");
-    run.result = exploreOrThrow(run.design, *rules, info.name, each, o.file);
+    run.result = exploreOrThrow(run.design, *rules, info, o.variant, each, o.file, o.symmetry,
+                                " (marker " + geometry::toString(m) + ")");
     runs.push_back(std::move(run));
   }
   if (o.json) {
@@ -525,6 +556,11 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--certificate", o->certificate,
                   "with an induction proof, write the invariant to this file (check it with "
                   "`cairn check-certificate`)");
+  sub->add_flag("--symmetry", o->symmetry,
+                "explore one partial structure per orbit under the symmetries of the square that "
+                "map the design onto itself about the marker and that the rule set respects: the "
+                "same verdict and counts; the JSON's `symmetry` holds the group and the states "
+                "explored (--max-states counts those); not for alg1 1A");
   sub->add_option("--robots", o->robots,
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set")

@@ -14,6 +14,7 @@
 //   whole layer; with exploreAll it expands every reachable state, violating or not, to the end,
 //   so that every count is a total (what SPIN explores).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,12 +23,15 @@
 
 #include "geometry/Cell.h"
 #include "geometry/ShapeMap.h"
+#include "geometry/SquareSymmetry.h"
 #include "verifier/Property.h"
 #include "verifier/RuleSet.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/Violation.h"
 
 namespace cairn::verifier {
+
+struct DesignSymmetry;
 
 enum class Verdict { Correct, Counterexample, Incomplete };
 
@@ -43,12 +47,24 @@ struct Counterexample {
   const std::vector<geometry::Cell>& cells() const { return violations.front().cells; }
 };
 
+// What a symmetry-reduced search (exploreSymmetric) explored. Verification::stats then holds the
+// counts of the unreduced search (each canonical state counted with the size of its orbit: what
+// explore() gives), and these the canonical states themselves.
+struct SymmetryReduction {
+  std::vector<geometry::Symmetry> group;       // identity first
+  std::vector<geometry::Symmetry> generators;  // of the group
+  std::uint64_t states = 0, protocolStates = 0, transitions = 0;
+  std::array<std::uint64_t, 3> violations{};
+  std::vector<std::uint64_t> layerStates;
+};
+
 struct Verification {
   std::string rules;
   Verdict verdict = Verdict::Incomplete;
   bool protocol = false;  // the rule set carries protocol state
   SearchStats stats;
   std::optional<Counterexample> counterexample;
+  std::optional<SymmetryReduction> symmetry;  // with exploreSymmetric only
 };
 
 // Verifies `rules` (built for `design`) on `design`. Throws std::length_error when the design is
@@ -56,5 +72,16 @@ struct Verification {
 // \pre rules was made by a RuleSetInfo for this very design (same marker).
 Verification explore(const geometry::ShapeMap& design, const RuleSet& rules,
                      std::string_view rulesName, const SearchOptions& options);
+
+// explore(), visiting one canonical state per orbit of `symmetry` (verifier/SymmetricModel.h):
+// the same verdict and, in `stats`, the same counts as explore(); the explored counts in
+// `symmetry`. The counterexample is expanded back to a real trace of the plain rule set on this
+// design (it is as short as explore()'s, but may be another one, and may name another violation
+// when the violating layer holds several kinds). The limits apply to the search as it runs:
+// --max-states counts canonical states. Throws as explore() does.
+// \pre symmetry = symmetryFor(design, ..., rules) (verifier/DesignSymmetry.h)
+Verification exploreSymmetric(const geometry::ShapeMap& design, const RuleSet& rules,
+                              std::string_view rulesName, const SearchOptions& options,
+                              const DesignSymmetry& symmetry);
 
 }  // namespace cairn::verifier

@@ -166,6 +166,7 @@ class LayeredSearch {
     std::vector<void*> blocks;
     std::uint64_t keys = 0;
     std::uint64_t states = 0;
+    std::uint64_t orbitStates = 0;  // the states weighted by their projection's orbit
     std::vector<std::uint32_t> histogram;  // keys per prefix cell
   };
   struct Segment {  // one bucket of a stored layer
@@ -214,6 +215,8 @@ class LayeredSearch {
     std::vector<Key> filter;
     std::uint64_t transitions = 0;
     std::array<std::uint64_t, 3> violations{};
+    std::uint64_t orbitKeys = 0, orbitTransitions = 0;  // weighted by StateCheck::orbit
+    std::array<std::uint64_t, 3> orbitViolations{};
     bool violated = false;
     Key firstViolation{};
     std::uint8_t firstMask = 0;
@@ -225,9 +228,17 @@ class LayeredSearch {
     std::vector<std::uint8_t> encoded;
     std::vector<void*> released;
     std::vector<std::uint32_t> histogram;
-    std::uint64_t keys = 0, states = 0;
+    std::uint64_t keys = 0, states = 0, orbitStates = 0;
     ByteStream stream;
   };
+
+  // The orbit of a projection under the model's symmetry reduction; 1 without one.
+  std::uint64_t structureOrbit(const Key& k) const {
+    if constexpr (requires { model_.structureOrbit(k); })
+      return model_.structureOrbit(k);
+    else
+      return 1;
+  }
 
   std::uint32_t cellOf(const Key& k) const {
     if constexpr (K == 1) return search_detail::prefixCell(k.data(), 1, 8);
@@ -468,6 +479,7 @@ SearchStats LayeredSearch<Model>::run() {
     current_.blocks.push_back(b);
     current_.pieces.push_back({k, 1});
     current_.keys = current_.states = 1;
+    current_.orbitStates = structureOrbit(*k);
     current_.histogram.assign(cells_, 0);
     current_.histogram[cellOf(*k)] = 1;
     Worker& w0 = workers_[0];
@@ -499,10 +511,12 @@ SearchStats LayeredSearch<Model>::run() {
       w.fresh.assign(buckets_, Fresh{});
       w.transitions = 0;
       w.violations = {};
+      w.orbitKeys = w.orbitTransitions = 0;
+      w.orbitViolations = {};
       w.violated = false;
       w.firstMask = 0;
       w.histogram.assign(cells_, 0);
-      w.keys = w.states = 0;
+      w.keys = w.states = w.orbitStates = 0;
     }
     acc_.assign(buckets_, Acc{});
     storingNow_.assign(storing_ ? buckets_ : 0, Segment{});
@@ -542,10 +556,15 @@ SearchStats LayeredSearch<Model>::run() {
     for (Worker& w : workers_) {
       stats.transitions += w.transitions;
       for (std::size_t i = 0; i < 3; ++i) stats.violations[i] += w.violations[i];
+      stats.orbits.protocolStates += w.orbitKeys;
+      stats.orbits.transitions += w.orbitTransitions;
+      for (std::size_t i = 0; i < 3; ++i) stats.orbits.violations[i] += w.orbitViolations[i];
     }
     stats.states += current_.states;
     stats.protocolStates += current_.keys;
     stats.layerStates.push_back(current_.states);
+    stats.orbits.states += current_.orbitStates;
+    stats.orbits.layerStates.push_back(current_.orbitStates);
     stats.layers = layer + 1;
     statesDone_ = stats.states;
     fanout_ = current_.keys ? static_cast<double>(successors) / current_.keys : 1;
@@ -581,6 +600,7 @@ SearchStats LayeredSearch<Model>::run() {
     for (Worker& w : workers_) {
       next.keys += w.keys;
       next.states += w.states;
+      next.orbitStates += w.orbitStates;
       for (std::size_t i = 0; i < cells_; ++i) next.histogram[i] += w.histogram[i];
     }
     for (Acc& a : acc_) {
@@ -691,8 +711,13 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
         const Key& s = piece.keys[j];
         const StateCheck c = model_.expand(s, successors, emit);
         w.transitions += c.transitions;
+        w.orbitKeys += c.orbit;
+        w.orbitTransitions += std::uint64_t{c.transitions} * c.orbit;
         if (c.violations != 0) {
-          for (std::size_t p = 0; p < 3; ++p) w.violations[p] += (c.violations >> p) & 1u;
+          for (std::size_t p = 0; p < 3; ++p) {
+            w.violations[p] += (c.violations >> p) & 1u;
+            w.orbitViolations[p] += ((c.violations >> p) & 1u) * c.orbit;
+          }
           if (!w.violated || keyLess(s, w.firstViolation)) {
             w.violated = true;
             w.firstViolation = s;
@@ -859,13 +884,17 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   acc.count = u;
   if (!final) return;
 
-  std::uint64_t states = 0;
+  std::uint64_t states = 0, orbitStates = 0;
   for (std::size_t i = 0; i < u; ++i) {
-    if (i == 0 || !sameStructure(w.merged[i - 1], w.merged[i])) ++states;
+    if (i == 0 || !sameStructure(w.merged[i - 1], w.merged[i])) {
+      ++states;
+      orbitStates += structureOrbit(w.merged[i]);
+    }
     ++w.histogram[cellOf(w.merged[i])];
   }
   w.keys += u;
   w.states += states;
+  w.orbitStates += orbitStates;
   if (storing_ && u != 0) storeSegment(w, t, b, w.merged);
 }
 

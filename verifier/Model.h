@@ -16,6 +16,8 @@
 //   // Calls f(const Key& c) -> bool for the projections of possible predecessors of s, in a
 //   // fixed order, until f returns true; only the first structureWords() words of c are read.
 //   template <class F> void predecessors(const Key& s, F&& f) const;
+//   // Optional, under symmetry reduction: the size of the orbit of s's projection.
+//   std::uint64_t structureOrbit(const Key& s) const;
 //
 // Contract the engine relies on:
 // - every transition leads from layer k to layer k + 1 (for the structure models: it attaches
@@ -38,6 +40,9 @@ namespace cairn::verifier {
 struct StateCheck {
   std::uint32_t transitions = 0;  // outgoing transitions (attachable sites)
   std::uint8_t violations = 0;    // bitOf(Property) for each property the state violates
+  // The states this one stands for: 1, or under symmetry reduction the size of its orbit
+  // (verifier/SymmetricModel.h). The engine weights its orbit counts (SearchStats::orbits) by it.
+  std::uint32_t orbit = 1;
 };
 
 }  // namespace cairn::verifier

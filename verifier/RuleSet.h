@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "geometry/ShapeMap.h"
+#include "geometry/SquareSymmetry.h"
 #include "verifier/PartialStructure.h"
 
 namespace cairn::verifier {
@@ -58,6 +59,17 @@ class RuleSet {
   virtual void attach(CellSetView p, std::span<const std::uint8_t> protocol, std::size_t site,
                       std::span<std::uint8_t> next) const {
     (void)p, (void)protocol, (void)site, (void)next;
+  }
+
+  // Symmetry reduction (verifier/DesignSymmetry.h) maps a state (P, protocol) to (g(P),
+  // g(protocol)) for a symmetry g of the design about the marker. Rule sets without protocol
+  // state need nothing; one with protocol state says whether it can map it, and maps it:
+  // `cellImage[i]` is the design index of g(cell i), `out` receives the protocol state of g(P)
+  // (every byte written). \pre mapsProtocol(); out.size() == in.size() == protocolBytes()
+  virtual bool mapsProtocol() const { return protocolBytes() == 0; }
+  virtual void mapProtocol(geometry::Symmetry g, std::span<const std::uint32_t> cellImage,
+                           std::span<const std::uint8_t> in, std::span<std::uint8_t> out) const {
+    (void)g, (void)cellImage, (void)in, (void)out;
   }
 };
 

@@ -80,6 +80,16 @@ struct SearchStats {
   std::size_t limitLayer = 0;  // the layer the limit stopped (not counted in the figures)
   std::uint8_t counterexampleViolations = 0;  // violation mask of the counterexample state
   std::size_t counterexampleLayer = 0;
+  // What the states checked stand for: each counted with the size of its orbit under the
+  // model's symmetry reduction (verifier/SymmetricModel.h), so that these are the counts the
+  // unreduced search gives; equal to the counts above for a model without reduction. Filled by
+  // the layered search (verifier/LayeredSearch.h).
+  struct Orbits {
+    std::uint64_t states = 0, protocolStates = 0, transitions = 0;
+    std::array<std::uint64_t, 3> violations{};
+    std::vector<std::uint64_t> layerStates;
+  };
+  Orbits orbits;
   std::uint64_t peakMemoryBytes = 0;
   // Bytes of the compressed earlier layers kept for counterexamples (their share of the memory).
   std::uint64_t storedLayerBytes = 0;

@@ -12,6 +12,7 @@
 #include "geometry/ShapeMap.h"
 #include "geometry/Validation.h"
 #include "verifier/CompactSearch.h"
+#include "verifier/DesignSymmetry.h"
 #include "verifier/Interrupt.h"
 #include "verifier/ThreadTeam.h"
 
@@ -45,14 +46,7 @@ SweepRules parseSweepRules(std::string_view token, std::string_view defaultVaria
 }
 
 std::vector<Symmetry> invariantSymmetries(const SweepRules& rules) {
-  std::vector<Symmetry> group;
-  // Alg 1's robots follow the perimeter counterclockwise: a reflection maps that to clockwise,
-  // so only the rotations leave it unchanged. Every other built-in rule set is written in terms
-  // of opposite sides, rows and columns alike, and the same face rules in every direction.
-  const bool rotationsOnly = rules.info->name == "alg1";
-  for (Symmetry s : geometry::kSymmetries)
-    if (!rotationsOnly || s.isRotation()) group.push_back(s);
-  return group;
+  return invariantSymmetries(*rules.info, rules.variant);
 }
 
 // ---- classes of configurations -----------------------------------------------------------------

@@ -90,6 +90,19 @@ class Alg2Protocol final : public RuleSet {
     return {};
   }
 
+  // A block's byte moves with the block, and each face's two bits to the image of that face.
+  bool mapsProtocol() const override { return true; }
+  void mapProtocol(geometry::Symmetry g, std::span<const std::uint32_t> cellImage,
+                   std::span<const std::uint8_t> in, std::span<std::uint8_t> out) const override {
+    for (std::size_t i = 0; i < size_; ++i) {
+      std::uint8_t b = 0;
+      for (Direction d : kDirections)
+        b = static_cast<std::uint8_t>(
+            b | (((in[i] >> (2 * dirIndex(d))) & 3u) << (2 * dirIndex(g.apply(d)))));
+      out[cellImage[i]] = b;
+    }
+  }
+
   void attach(CellSetView p, std::span<const std::uint8_t> protocol, std::size_t site,
               std::span<std::uint8_t> next) const override {
     std::copy(protocol.begin(), protocol.end(), next.begin());
