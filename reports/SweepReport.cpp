@@ -186,12 +186,13 @@ std::string sweepTable(const std::vector<std::string>& labels,
 }
 
 std::string sweepCsv(const std::vector<std::string>& labels,
-                     const std::vector<std::vector<SweepRow>>& rows) {
+                     const std::vector<std::vector<SweepRow>>& rows, std::uint64_t maxFiles) {
   std::ostringstream out;
   out << "rules,cells,designs,designs_total,complete,buildable,orientations,markers,markers_raw,"
          "states,max_states,transitions,correct,incomplete,dead_end,blocked,trapped,"
          "counterexamples,counterexamples_raw,failing_designs,buildable_failing_designs,"
-         "buildable_counterexamples,first_failing_design,cpu_seconds,wall_seconds\n";
+         "buildable_counterexamples,first_failing_design,cpu_seconds,wall_seconds,files_written,"
+         "files_not_written\n";
   for (std::size_t r = 0; r < labels.size() && r < rows.size(); ++r)
     for (const SweepRow& row : rows[r]) {
       out << labels[r] << "," << row.cells << "," << row.designs << "," << row.designsTotal << ","
@@ -203,7 +204,9 @@ std::string sweepCsv(const std::vector<std::string>& labels,
           << row.counterexamplesRaw << "," << row.failingDesigns << ","
           << row.buildableFailingDesigns << "," << row.buildableCounterexamples << ","
           << (row.firstFailingDesign ? std::to_string(*row.firstFailingDesign) : std::string())
-          << "," << fixed(row.cpuSeconds, 3) << "," << fixed(row.wallSeconds, 3) << "\n";
+          << "," << fixed(row.cpuSeconds, 3) << "," << fixed(row.wallSeconds, 3) << ","
+          << failingFilesWritten(row, maxFiles) << ","
+          << row.failingDesigns - failingFilesWritten(row, maxFiles) << "\n";
     }
   return out.str();
 }

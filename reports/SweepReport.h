@@ -3,6 +3,8 @@
 // the .shape file of a failing design with its counterexample in comments, its SVG picture, and
 // the rows read back from JSON (the checkpoint `cairn sweep --out` resumes from).
 
+#include <algorithm>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -31,9 +33,18 @@ nlohmann::json sweepJson(const std::string& label, bool holes,
 std::string sweepTable(const std::vector<std::string>& labels,
                        const std::vector<std::vector<verifier::SweepRow>>& rows);
 
-// The same figures as CSV, one line per rule set and size, with a header line.
+// The same figures as CSV, one line per rule set and size, with a header line; the last two
+// columns, files_written and files_not_written, count the failing designs `cairn sweep --out`
+// wrote as .shape files under a cap of `maxFiles` per rule set and size (0: no cap).
 std::string sweepCsv(const std::vector<std::string>& labels,
-                     const std::vector<std::vector<verifier::SweepRow>>& rows);
+                     const std::vector<std::vector<verifier::SweepRow>>& rows,
+                     std::uint64_t maxFiles);
+
+// `cairn sweep --out` writes the first `maxFiles` failing designs of each rule set and size (in
+// enumeration order) as .shape files, every one when maxFiles is 0: how many that is for `row`.
+inline std::uint64_t failingFilesWritten(const verifier::SweepRow& row, std::uint64_t maxFiles) {
+  return maxFiles == 0 ? row.failingDesigns : std::min(row.failingDesigns, maxFiles);
+}
 
 // A failing design as a .shape file: comment lines naming the rule set, the violation, how many
 // of its classes fail (and which markers, in this file's frame, as `--marker X,Y`), and the

@@ -667,3 +667,72 @@ TEST_CASE("cairn sweep: SIGINT stops it with exit 3, saying how far it got") {
   CHECK(fs::exists(dir + "/out/sweep-state.json"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("cairn sweep --out --max-files: the first N failing designs per size, the rest counted") {
+  const std::string all = tempDir("files-all"), capped = tempDir("files-capped"),
+                    parts = tempDir("files-parts");
+  const std::string command = "sweep --max-cells 7 --min-cells 5 --rules alg2,physical --json";
+  const auto full = runCairn(command + " --out '" + all + "' --max-files 0");
+  REQUIRE(full.exitCode == 1);
+  const auto r = runCairn(command + " --out '" + capped + "' --max-files 3");
+  REQUIRE(r.exitCode == 1);
+  const auto doc = nlohmann::json::parse(r.out), fullDoc = nlohmann::json::parse(full.out);
+  CHECK(doc["max_files"] == 3);
+  CHECK(fullDoc["max_files"] == 0);
+  std::size_t cut = 0;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::string rules = doc["sweeps"][s]["rules"];
+    for (const auto& size : doc["sweeps"][s]["sizes"]) {
+      const auto failing = size["failing_designs"].get<std::uint64_t>();
+      const std::uint64_t written = std::min<std::uint64_t>(failing, 3);
+      CHECK(size["files_written"] == written);
+      CHECK(size["files_not_written"] == failing - written);
+      if (failing > written) {
+        ++cut;
+        const std::string line = "--out: " + rules + ", " + size["cells"].dump() + " cells: 3 of " +
+                                 std::to_string(failing) + " failing designs written";
+        CHECK(r.err.find(line) != std::string::npos);
+      }
+      // The files kept are the first of the uncapped run's, in enumeration order, unchanged.
+      const std::string sub = "/" + rules + "/" + size["cells"].dump();
+      std::vector<std::string> names, first;
+      if (fs::exists(capped + sub))
+        for (const auto& e : fs::directory_iterator(capped + sub))
+          names.push_back(e.path().filename().string());
+      if (fs::exists(all + sub))
+        for (const auto& e : fs::directory_iterator(all + sub))
+          first.push_back(e.path().filename().string());
+      std::sort(names.begin(), names.end());
+      std::sort(first.begin(), first.end());
+      CHECK(first.size() == failing);
+      first.resize(std::min<std::size_t>(first.size(), 3));
+      CHECK(names == first);
+    }
+  }
+  CHECK(cut >= 2);  // alg2 and physical fail on more than 3 designs of 7 cells
+  // The CSV and the text table carry the counts too.
+  const std::string csv = cairn::test::slurp(capped + "/sweep.csv");
+  CHECK(csv.find(",files_written,files_not_written\n") != std::string::npos);
+  const auto text = runCairn(command.substr(0, command.size() - 7) + " --out '" + capped +
+                             "' --max-files 3");
+  CHECK(text.out.find(" not written; --max-files 0 writes every one") != std::string::npos);
+  // Interrupted and resumed under the cap: the same files; another cap on that directory is
+  // refused.
+  cairn::test::CliResult last;
+  for (int i = 0; i < 400; ++i) {
+    last = runCairn(command + " --out '" + parts + "' --max-files 3 --time-limit 0.02");
+    if (last.exitCode != 3) break;
+  }
+  CHECK(last.exitCode == 1);
+  std::set<std::string> a, b;
+  for (const auto& [root, files] : {std::pair{capped, &a}, std::pair{parts, &b}})
+    for (const auto& e : fs::recursive_directory_iterator(root))
+      if (e.path().extension() == ".shape") files->insert(fs::relative(e.path(), root).string());
+  CHECK(a == b);
+  const auto refused = runCairn(command + " --out '" + parts + "' --max-files 5");
+  CHECK(refused.exitCode == 2);
+  CHECK(refused.err.find("--max-files 3") != std::string::npos);
+  fs::remove_all(all);
+  fs::remove_all(capped);
+  fs::remove_all(parts);
+}

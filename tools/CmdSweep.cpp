@@ -1,5 +1,5 @@
 // `cairn sweep --max-cells N [--min-cells M] --rules R[,R...] [--variant 1A|1B|1C] [--holes]
-//  [--out DIR] [--json] [--threads T] [--time-limit SECONDS]`
+//  [--out DIR [--max-files N]] [--json] [--threads T] [--time-limit SECONDS]`
 //
 // Verifies rule sets on every free polyomino of M..N cells with the marker at every cell
 // (verifier/Sweep.h): one line per rule set and size, or SPEC §4's sweep document with --json
@@ -7,9 +7,10 @@
 // 1 when any has a counterexample, 2 on input errors, 3 when --time-limit or an interruption
 // (SIGINT, SIGTERM) stopped it first; it then says how far it got. Progress goes to stderr.
 //
-// --out DIR keeps, besides the table as CSV (sweep.csv), every failing design as a .shape file
+// --out DIR keeps, besides the table as CSV (sweep.csv), the failing designs as .shape files
 // (DIR/<rules>/<cells>/<index>.shape, its shortest counterexample and `cairn replay` line in
-// comments), an SVG of the first failing design of each size (DIR/<rules>/first-failure-<cells>.svg)
+// comments; the first --max-files of each rule set and size, 1000 by default, so that a rule set
+// failing on most designs of 14 cells does not leave a million files; 0 writes them all), an SVG of the first failing design of each size (DIR/<rules>/first-failure-<cells>.svg)
 // and the state of the sweep (DIR/sweep-state.json, rewritten every few seconds): the same
 // command run again continues where an interrupted run stopped, and prints the same table.
 
@@ -19,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -48,6 +50,8 @@ struct SweepCliOptions {
   bool json = false;
   unsigned threads = 0;
   double timeLimit = 0;
+  std::uint64_t maxFiles = kDefaultMaxFiles;
+  static constexpr std::uint64_t kDefaultMaxFiles = 1000;
 };
 
 extern "C" void onSweepSignal(int sig) {
@@ -74,7 +78,7 @@ std::string duration(double s) {
 }
 
 // The sweep state file: the rows per rule set, and what they were computed for.
-nlohmann::json stateJson(const std::vector<std::string>& labels, bool holes,
+nlohmann::json stateJson(const std::vector<std::string>& labels, bool holes, std::uint64_t maxFiles,
                          const verifier::SweepState& state,
                          const std::vector<std::vector<verifier::SweepRow>>& keep) {
   nlohmann::json sweeps = nlohmann::json::array();
@@ -90,14 +94,19 @@ nlohmann::json stateJson(const std::vector<std::string>& labels, bool holes,
               [](const verifier::SweepRow& a, const verifier::SweepRow& b) { return a.cells < b.cells; });
     sweeps.push_back(reports::sweepJson(labels[r], holes, rows));
   }
-  return {{"format", kStateFormat}, {"rules", labels}, {"holes", holes}, {"sweeps", sweeps}};
+  return {{"format", kStateFormat},
+          {"rules", labels},
+          {"holes", holes},
+          {"max_files", maxFiles},
+          {"sweeps", sweeps}};
 }
 
 // Rows of an earlier run from DIR/sweep-state.json, per rule set; empty when there is none.
 // A state of other rules or another hole class is an input error.
+// So is one written under another --max-files, whose files the counts would misdescribe.
 std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
                                                        const std::vector<std::string>& labels,
-                                                       bool holes) {
+                                                       bool holes, std::uint64_t maxFiles) {
   std::ifstream f(path);
   if (!f) return {};
   nlohmann::json j;
@@ -111,6 +120,13 @@ std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
                        "holds a sweep of other rule sets or another hole class (" +
                            j.at("rules").dump() + (j.at("holes").get<bool>() ? ", --holes" : "") +
                            "); use another --out directory or remove it");
+    // States written before the cap existed have no max_files: they wrote every failing design.
+    const std::uint64_t earlierCap = j.value("max_files", std::uint64_t{0});
+    if (earlierCap != maxFiles)
+      throw InputError(path, 0, 0,
+                       "holds a sweep run with --max-files " + std::to_string(earlierCap) +
+                           "; continue it with the same --max-files, or use another --out "
+                           "directory");
     std::vector<std::vector<verifier::SweepRow>> rows;
     for (const auto& s : j.at("sweeps")) {
       rows.emplace_back();
@@ -166,15 +182,22 @@ int runSweep(const SweepCliOptions& o) {
   // --out: the directory, the earlier state, the failing designs as they are found.
   std::vector<std::vector<verifier::SweepRow>> earlier;
   verifier::SweepState resume;
+  std::map<std::pair<std::size_t, int>, std::uint64_t> failingSeen;
   const std::string statePath = o.out.empty() ? "" : (fs::path(o.out) / "sweep-state.json").string();
   if (!o.out.empty()) {
     std::error_code ec;
     fs::create_directories(o.out, ec);
     if (ec || !fs::is_directory(o.out))
       throw InputError(o.out, 0, 0, "cannot create the --out directory: " + ec.message());
-    earlier = readState(statePath, labels, o.holes);
+    earlier = readState(statePath, labels, o.holes, o.maxFiles);
     if (!earlier.empty()) resume.rows = earlier;
+    // Failing designs seen per rule set and size, those of the run resumed included, so that the
+    // files kept are the first --max-files in enumeration order whether or not it was interrupted.
+    for (std::size_t r = 0; r < labels.size(); ++r)
+      if (r < earlier.size())
+        for (const auto& row : earlier[r]) failingSeen[{r, row.cells}] = row.failingDesigns;
     options.onFailure = [&](const verifier::SweepFailingDesign& f) {
+      if (o.maxFiles != 0 && failingSeen[{f.rules, f.cells}]++ >= o.maxFiles) return;
       const fs::path dir = fs::path(o.out) / directoryName(labels[f.rules]) / std::to_string(f.cells);
       fs::create_directories(dir);
       char name[32];
@@ -184,7 +207,7 @@ int runSweep(const SweepCliOptions& o) {
                                                           f.design, f.buildable, *f.outcome, file));
     };
     options.onCheckpoint = [&](const verifier::SweepState& s) {
-      writeOutputFile(statePath, stateJson(labels, o.holes, s, earlier).dump(1) + "\n");
+      writeOutputFile(statePath, stateJson(labels, o.holes, o.maxFiles, s, earlier).dump(1) + "\n");
     };
   }
   options.progress = [](const verifier::SweepProgress& p) {
@@ -219,7 +242,7 @@ int runSweep(const SweepCliOptions& o) {
 
   if (!o.out.empty()) {
     writeOutputFile((fs::path(o.out) / "sweep.csv").string(),
-                        reports::sweepCsv(labels, result.state.rows));
+                        reports::sweepCsv(labels, result.state.rows, o.maxFiles));
     for (std::size_t r = 0; r < labels.size(); ++r)
       for (const auto& row : result.state.rows[r]) {
         if (!row.firstFailure) continue;
@@ -256,14 +279,42 @@ int runSweep(const SweepCliOptions& o) {
                                 : "; run the same command again to continue\n");
   }
 
+  // The designs --max-files left unwritten, per rule set and size.
+  std::string unwritten;
+  if (!o.out.empty())
+    for (std::size_t r = 0; r < labels.size(); ++r)
+      for (const auto& row : result.state.rows[r]) {
+        const std::uint64_t written = reports::failingFilesWritten(row, o.maxFiles);
+        if (written == row.failingDesigns) continue;
+        unwritten += "--out: " + labels[r] + ", " + std::to_string(row.cells) + " cells: " +
+                     std::to_string(written) + " of " + std::to_string(row.failingDesigns) +
+                     " failing designs written (--max-files " + std::to_string(o.maxFiles) +
+                     "), " + std::to_string(row.failingDesigns - written) +
+                     " not written; --max-files 0 writes every one\n";
+      }
+  std::cerr << unwritten;
+  // Under --out, each size of the JSON says how many failing designs have files.
+  const auto addFileCounts = [&](nlohmann::json& sweep, std::size_t r) {
+    if (o.out.empty()) return;
+    for (auto& size : sweep["sizes"])
+      for (const auto& row : result.state.rows[r])
+        if (row.cells == size["cells"].get<int>()) {
+          const std::uint64_t written = reports::failingFilesWritten(row, o.maxFiles);
+          size["files_written"] = written;
+          size["files_not_written"] = row.failingDesigns - written;
+        }
+  };
+
   if (o.json) {
     nlohmann::json doc;
     if (labels.size() == 1) {
       doc = reports::sweepJson(labels[0], o.holes, result.state.rows[0]);
+      addFileCounts(doc, 0);
     } else {
       nlohmann::json sweeps = nlohmann::json::array();
       for (std::size_t r = 0; r < labels.size(); ++r)
         sweeps.push_back(reports::sweepJson(labels[r], o.holes, result.state.rows[r]));
+      for (std::size_t r = 0; r < labels.size(); ++r) addFileCounts(sweeps[r], r);
       doc = {{"sweeps", sweeps}};
     }
     doc["min_cells"] = o.minCells;
@@ -277,9 +328,10 @@ int runSweep(const SweepCliOptions& o) {
                                   : nlohmann::json(nullptr);
     if (stopped) doc["verdict"] = "incomplete";
     doc["run_seconds"] = result.seconds;
+    if (!o.out.empty()) doc["max_files"] = o.maxFiles;
     printJson(doc);
   } else {
-    std::cout << reports::sweepTable(labels, result.state.rows);
+    std::cout << reports::sweepTable(labels, result.state.rows) << unwritten;
     if (stopped) std::cout << "incomplete: " << how << "\n";
     std::cout << std::flush;
   }
@@ -310,6 +362,10 @@ const CommandRegistration registration(25, [](CLI::App& app) -> std::function<in
   sub->add_option("--out", o->out,
                   "directory for the failing designs (.shape), sweep.csv, SVGs and the state a "
                   "second run resumes from");
+  sub->add_option("--max-files", o->maxFiles,
+                  "with --out: write at most N failing designs as .shape files per rule set and "
+                  "size, the first in enumeration order (default 1000; 0: every one); the table, "
+                  "the JSON and stderr say how many were not written");
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4's sweep document)");
   sub->add_option("--threads", o->threads, "threads (default: 2, or fewer cores)");
   sub->add_option("--time-limit", o->timeLimit,
