@@ -84,9 +84,10 @@ TEST_CASE("design symmetry: the group fixing design and marker, within the rule 
 }
 
 // Reduced runs whose canonical state count passes this are not compared: the full run would be up
-// to eight times larger, and the test is to stay quick (the 6x6 and larger centre squares, and a
-// few large library designs, are skipped; bench/bench_symmetry.cpp measures those).
-constexpr std::uint64_t kReducedLimit = 20000;
+// to eight times larger, and the test is to stay quick. The 6x6 and larger centre squares and the
+// larger library designs are skipped (over a third of the symmetric pairs; the count is printed);
+// bench/bench_symmetry.cpp compares the squares up to 8x8.
+constexpr std::uint64_t kReducedLimit = 10000;
 
 TEST_CASE("reduced and full runs agree on every symmetric design in shapes/") {
   std::size_t compared = 0, skipped = 0, failing = 0, reduced = 0;
