@@ -13,7 +13,8 @@
 // the symmetries that reach the least projection have their protocol state mapped and compared;
 // so a canonical key's projection is the canonical projection, and predecessors() can name
 // projections alone. Cell sets of one word are permuted with byte tables (eight lookups per
-// symmetry), wider ones bit by bit.
+// symmetry), wider ones bit by bit. Without protocol state, expand() permutes each state once per
+// symmetry and derives its successors' images from those (one bit more each).
 
 #include <array>
 #include <bit>
