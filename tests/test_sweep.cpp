@@ -606,11 +606,13 @@ TEST_CASE("cairn sweep: an interrupted sweep resumes to the uninterrupted table"
   REQUIRE(full.exitCode == 1);
   const auto fullTable = runCairn(command.substr(0, command.size() - 7) + " --out '" + whole + "'");
   // A run with a time limit stops (exit 3) and says how far it got; the same command again
-  // continues from there, until it finishes.
+  // continues from there, until it finishes. The limit grows a little with every restart: on a
+  // loaded machine a fixed 0.05 s can be used up by start-up alone, and the loop would never end.
   int stops = 0;
   cairn::test::CliResult last;
   for (int i = 0; i < 400; ++i) {
-    last = runCairn(command + " --out '" + parts + "' --time-limit 0.05");
+    const double limit = 0.05 * (1.0 + i / 20.0);
+    last = runCairn(command + " --out '" + parts + "' --time-limit " + std::to_string(limit));
     if (last.exitCode != 3) break;
     ++stops;
     CHECK(last.err.find("stopped by --time-limit at ") != std::string::npos);
