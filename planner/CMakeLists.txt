@@ -1,6 +1,7 @@
 # Planner: the robot model and OMPL-planned gripper drops. OMPL is included only by
 # DropPlanner.cpp, behind DropPlanner.h, so nothing else pays its compile time.
-file(GLOB CAIRN_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB CAIRN_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/protocols/*.cpp)
 add_library(cairn_planner STATIC ${CAIRN_PLANNER_SOURCES})
 target_include_directories(cairn_planner PUBLIC ${PROJECT_SOURCE_DIR})
 # Debian's omplConfig.cmake defines variables, not an imported target.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <iterator>
 
+#include "planner/RobotAlgorithms.h"
+#include "planner/protocols/RobotProtocol.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 
@@ -61,20 +63,15 @@ std::vector<Cell> explanationOf(const Swarm& swarm, const DesignMasks& masks,
   return {};
 }
 
-// Swarm with a coarser encoding: fields a robot's future never reads are zeroed before encoding,
-// so states that differ only there are one state (the quotient is a bisimulation: same
-// successors, in the same order, and the same properties). What Swarm.cpp never reads:
-// - an Away robot's pose, flags, position error and counter (an arrival overwrites them all)
-//   and its 1B temporary label map (cleared on arrival);
-// - a Seeking robot's counter (read only while Locating);
-// - everything of a Lost robot (it never acts again and is not at the structure).
-// Traces are still replayed on Swarm itself, so counterexamples show the concrete states.
-// Tests compare the verdicts with and without this reduction.
+// Swarm with a coarser encoding: Swarm::canonicalize zeroes the fields a robot's future never
+// reads (the core's and each protocol's own), so states that differ only there are one state (the
+// quotient is a bisimulation: same successors, in the same order, and the same properties).
+// Traces are still replayed on Swarm itself, so counterexamples show the concrete states. Tests
+// compare the verdicts with and without this reduction.
 struct CanonicalSwarm {
   using State = Swarm::State;
   using Successor = Swarm::Successor;
   const Swarm& swarm;
-  std::size_t words;
 
   State initial() const { return swarm.initial(); }
   std::size_t robots() const { return swarm.robots(); }
@@ -85,18 +82,7 @@ struct CanonicalSwarm {
   }
   void encode(const State& s, std::vector<std::uint8_t>& out) const {
     State c = s;
-    for (std::size_t r = 0; r < c.robots.size(); ++r) {
-      RobotState& o = c.robots[r];
-      const bool away = o.phase == RobotPhase::Away;
-      const bool lost = o.phase == RobotPhase::Lost;
-      if (away || lost) o = RobotState{o.phase};
-      if (o.phase == RobotPhase::Seeking) o.counter = 0;
-      if (!c.labels.empty() && (away || lost)) {
-        const auto first = static_cast<std::ptrdiff_t>((r * 2 + (lost ? 0 : 1)) * words);
-        const auto last = static_cast<std::ptrdiff_t>((r * 2 + 2) * words);
-        std::fill(c.labels.begin() + first, c.labels.begin() + last, verifier::Word{0});
-      }
-    }
+    swarm.canonicalize(c);
     swarm.encode(c, out);
   }
 };
@@ -104,24 +90,12 @@ struct CanonicalSwarm {
 }  // namespace
 
 std::string_view toString(RobotProperty p) {
-  switch (p) {
-    case RobotProperty::DeadEnd:
-      return "dead_end";
-    case RobotProperty::Blocked:
-      return "blocked";
-    case RobotProperty::Trapped:
-      return "trapped";
-    case RobotProperty::Misplaced:
-      return "misplaced";
-  }
-  return "?";
+  static constexpr std::string_view kNames[kRobotProperties] = {"dead_end", "blocked", "trapped",
+                                                                "misplaced"};
+  return kNames[static_cast<std::size_t>(p)];
 }
 
-std::string robotRulesName(const Swarm& swarm) {
-  std::string name = "robots:" + std::string(geometry::toString(swarm.algorithm()));
-  if (swarm.protocolName() == "alg2") name += "-literal";
-  return name;
-}
+std::string robotRulesName(const Swarm& swarm) { return "robots:" + swarm.protocol().rulesName(); }
 
 RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& options,
                                bool reduce) {
@@ -130,7 +104,7 @@ RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& op
     return static_cast<std::uint16_t>(swarm.blocks(s));
   };
   const InterleavingResult r =
-      reduce ? exploreInterleavings(CanonicalSwarm{swarm, verifier::wordsFor(swarm.design().size())},
+      reduce ? exploreInterleavings(CanonicalSwarm{swarm},
                                     SafetyCheck{masks}, level, options)
              : exploreInterleavings(swarm, SafetyCheck{masks}, level, options);
   const InterleavingGraph& g = r.graph;
@@ -138,7 +112,7 @@ RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& op
   RobotVerification v;
   v.rules = robotRulesName(swarm);
   v.robots = swarm.robots();
-  v.algorithm = std::string(geometry::toString(swarm.algorithm()));
+  v.algorithm = swarm.algorithmInfo().name;
   v.collisions = toString(swarm.options().collisions);
   v.protocol = swarm.protocolName();
   v.reduced = reduce;

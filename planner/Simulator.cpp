@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "planner/Swarm.h"
+#include "planner/protocols/RobotProtocol.h"
 #include "verifier/Interrupt.h"
 
 namespace cairn::planner {
@@ -163,7 +164,7 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
     } else if (state.misplaced.empty() && !swarm.anySitePermitted(state)) {
       result.endReason =
           "dead end: no site is attachable (" +
-          (swarm.protocolName().empty() ? std::string("alg1") : swarm.protocolName()) + ")";
+          swarm.protocol().ruleSetName() + ")";
     }
   }
   if (options.snapshotEvery && tick % options.snapshotEvery != 0) snapshot(tick);

@@ -1,9 +1,9 @@
 #pragma once
-// The robots and blocks of the paper's four algorithms as step machines (issue 4, item 1): the one
-// definition that the simulator (planner/Simulator.h, a seeded random scheduler with faults) and
-// the robot-level exhaustive verifier (every interleaving) both drive. The semantics, every
-// choice the paper leaves open and every counter are written down in planner/README.md,
-// "Robots and the simulator".
+// The robots and blocks of the paper's four algorithms as step machines: the one definition that
+// the simulator (planner/Simulator.h, a seeded random scheduler with faults) and the robot-level
+// exhaustive verifier (every interleaving) both drive. The semantics, every choice the paper
+// leaves open and every counter are written down in planner/README.md, "Robots and the
+// simulator".
 //
 // A robot cycles Away (at the cache / travelling) -> Locating (establishing position, Alg 1's
 // Establish-Position) -> Seeking (Alg 1 lines 5-13 through verifier::alg1Step, or Alg 2's asking)
@@ -11,6 +11,10 @@
 // (geometry::PerimeterMove), one attachment, or one protocol action that moves nothing (Alg 2's
 // row-lock request; a failed attachment; giving up as lost). The arrival of an Away robot at a
 // perimeter pose of the current outer contour is one step too, with one choice per pose.
+//
+// Swarm is the shared core (locomotion, collisions, arrivals, attachment, faults, counters); what
+// differs between the algorithms is a RobotProtocol (planner/protocols/RobotProtocol.h), chosen
+// from the registry in planner/RobotAlgorithms.h.
 //
 // Thread safety: a Swarm is immutable after construction; every const member function may be
 // called concurrently (the exhaustive verifier calls successors() from several threads).
@@ -80,13 +84,22 @@ struct SwarmCounters {
   // Robots that backed off to the cache: a block was dropped on them (drop-on-robot), or they
   // shared a site they all wanted and a lower id took it.
   std::uint64_t displacedRobots = 0;
+
+  SwarmCounters& operator+=(const SwarmCounters& o);
 };
+
+class RobotProtocol;
+struct RobotAlgorithmInfo;
 
 class Swarm {
  public:
   // \pre design is valid for `algorithm` (geometry::validate); for 1A it has a marker-edge
   // facing out of the design. Throws std::invalid_argument otherwise (as the alg1 rule set does).
   Swarm(const geometry::ShapeMap& design, geometry::Algorithm algorithm, int robots,
+        SwarmOptions options = {});
+  // Any registered algorithm (planner/RobotAlgorithms.h); the same preconditions for its own
+  // marker rules.
+  Swarm(const geometry::ShapeMap& design, const RobotAlgorithmInfo& algorithm, int robots,
         SwarmOptions options = {});
   ~Swarm();
   Swarm(Swarm&&) noexcept;
@@ -95,10 +108,13 @@ class Swarm {
   struct State {
     std::vector<verifier::Word> structure;  // attached design cells, bit i = design.cells()[i]
     std::vector<geometry::Cell> misplaced;  // attached blocks outside the design, sorted
-    std::vector<std::uint8_t> faces;        // Alg 2: verifier::faceState layout; else empty
+    // Per-block protocol state, owned by the protocol (Alg 2: verifier::faceState layout); else
+    // empty.
+    std::vector<std::uint8_t> faces;
     std::vector<RobotState> robots;
-    // 1B: per robot, two bit sets of wordsFor(cells) words each: the label map (blocks whose
-    // position it knows) then the temporary map of the current Locating walk. Else empty.
+    // Per-robot protocol memory, owned by the protocol. 1B: per robot, two bit sets of
+    // wordsFor(cells) words each: the label map (blocks whose position it knows) then the
+    // temporary map of the current Locating walk. Else empty.
     std::vector<verifier::Word> labels;
     friend bool operator==(const State&, const State&) = default;
   };
@@ -110,8 +126,17 @@ class Swarm {
   // Canonical bytes: equal states <=> equal bytes. Appends to `out`.
   void encode(const State& s, std::vector<std::uint8_t>& out) const;
 
+  // States that differ only in what no robot reads again (an Away or Lost robot's last trip, a
+  // Seeking robot's Locating counter, the protocol's memory of them) become equal: the
+  // robot-level search's reduction (planner/RobotVerifier.cpp).
+  void canonicalize(State& s) const;
+
   std::size_t robots() const { return robots_; }
-  geometry::Algorithm algorithm() const { return algorithm_; }
+  // The marker rules of the algorithm (the algorithm itself for the paper's four).
+  geometry::Algorithm algorithm() const;
+  const RobotAlgorithmInfo& algorithmInfo() const { return *info_; }
+  const RobotProtocol& protocol() const { return *protocol_; }
+  std::size_t words() const { return words_; }
   const geometry::ShapeMap& design() const { return design_; }
   const SwarmOptions& options() const { return options_; }
 
@@ -156,14 +181,23 @@ class Swarm {
   SwarmView view(const State& s) const;
   // "alg2-fixed" or "alg2" for Alg 2; "" otherwise.
   std::string protocolName() const;
+  // The outer contour of the attached blocks (design and misplaced), from the pose below the
+  // south-westmost block. Valid until this thread's next call.
+  const std::vector<geometry::Pose>& outerContour(const State& s) const;
+  // An Away robot as it comes back from the cache: nothing of its last trip kept.
+  RobotState awayRobot() const;
 
  private:
-  struct Impl;
   geometry::ShapeMap design_;
-  geometry::Algorithm algorithm_;
+  const RobotAlgorithmInfo* info_;
   std::size_t robots_;
   SwarmOptions options_;
-  std::unique_ptr<Impl> impl_;
+  std::size_t words_ = 0;
+  std::size_t markerIndex_ = 0;
+  // Tells this swarm's entries in the per-thread contour cache from those of other swarms (an
+  // address could be reused by a later swarm; a serial number is not).
+  std::uint64_t serial_ = 0;
+  std::unique_ptr<RobotProtocol> protocol_;
 };
 
 }  // namespace cairn::planner

@@ -1,0 +1,120 @@
+// Alg 1B: robots start anywhere on the perimeter and establish their position from a block whose
+// label they know (at first only the marker's); on the way they learn the labels of the blocks
+// they pass. A robot that walks a full tour of the outer contour without passing a known label is
+// lost and stops for good.
+//
+// Robot memory (Swarm::State::labels): per robot two bit sets of Swarm::words() words, the label
+// map (blocks whose position it knows) then the temporary map of the current Locating walk, which
+// joins the label map once the robot has anchored itself.
+
+#include <algorithm>
+
+#include "planner/protocols/Alg1Protocol.h"
+
+namespace cairn::planner {
+namespace {
+
+using verifier::Word;
+
+class Alg1Labels final : public Alg1Protocol {
+ public:
+  explicit Alg1Labels(const Swarm& swarm) : Alg1Protocol(swarm, "1B"), words_(swarm.words()) {}
+
+  void initialize(Swarm::State& s) const override {
+    const auto marker = static_cast<std::size_t>(swarm_.design().indexOf({0, 0}));
+    s.labels.assign(s.robots.size() * 2 * words_, 0);
+    for (std::size_t r = 0; r < s.robots.size(); ++r)
+      s.labels[r * 2 * words_ + (marker >> 6)] |= Word{1} << (marker & 63);
+  }
+
+  bool locatesOnArrival() const override { return true; }
+
+  void startWalk(Swarm::State& s, std::size_t r) const override {
+    std::fill_n(walkMap(s, r), words_, Word{0});
+  }
+
+  std::optional<bool> locate(RobotStep& step) const override {
+    RobotState& rb = step.robot;
+    if (step.leftIndex >= 0 && knows(step.state, step.r, step.leftIndex)) {
+      rb.phase = RobotPhase::Seeking;
+      rb.dx = rb.dy = 0;
+      step.locatedNow = true;
+      return std::nullopt;
+    }
+    if (rb.counter >= swarm_.outerContour(step.state).size()) {
+      rb.phase = RobotPhase::Lost;
+      ++step.counted.lostRobots;
+      step.say([] { return "is lost: a full tour from its arrival passed no block it knows"; });
+      return step.commit();
+    }
+    if (step.moveBlocked) return false;
+    if (step.leftIndex >= 0) set(walkMap(step.state, step.r), step.leftIndex);
+    step.walk(false);
+    ++rb.counter;
+    step.say([&] { return "locating, " + step.walkText(); });
+    return step.commit();
+  }
+
+  bool locatesNext(const Swarm::State& s, std::size_t q) const override {
+    const int left = swarm_.design().indexOf(geometry::leftCell(s.robots[q].pose()));
+    return left >= 0 && knows(s, q, left);
+  }
+
+  // A Lost robot's maps and an Away robot's walk map are never read again (an arrival clears the
+  // walk map).
+  void canonicalize(Swarm::State& s, std::size_t r) const override {
+    const bool lost = s.robots[r].phase == RobotPhase::Lost;
+    std::fill(lost ? labelMap(s, r) : walkMap(s, r), walkMap(s, r) + words_, Word{0});
+  }
+
+ protected:
+  // A known label on its left gives the robot its position.
+  bool readsPosition(const RobotStep& step) const override {
+    return step.leftIndex >= 0 &&
+           (step.locatedNow || knows(step.state, step.r, step.leftIndex));
+  }
+
+  // Having anchored itself, the robot knows the labels of its walk; it learns the one on its left
+  // and that of the block it attaches.
+  void remember(RobotStep& step, bool attached) const override {
+    Word* known = labelMap(step.state, step.r);
+    Word* walk = walkMap(step.state, step.r);
+    if (step.locatedNow)
+      for (std::size_t w = 0; w < words_; ++w) {
+        known[w] |= walk[w];
+        walk[w] = 0;
+      }
+    for (int c : {step.leftIndex, attached ? step.siteIndex : -1})
+      if (c >= 0) set(known, c);
+  }
+
+ private:
+  Word* labelMap(Swarm::State& s, std::size_t r) const { return &s.labels[r * 2 * words_]; }
+  Word* walkMap(Swarm::State& s, std::size_t r) const { return labelMap(s, r) + words_; }
+  bool knows(const Swarm::State& s, std::size_t r, int cell) const {
+    const auto c = static_cast<std::size_t>(cell);
+    return (s.labels[r * 2 * words_ + (c >> 6)] >> (c & 63)) & 1u;
+  }
+  static void set(Word* map, int cell) {
+    map[static_cast<std::size_t>(cell) >> 6] |= Word{1} << (cell & 63);
+  }
+
+  std::size_t words_;
+};
+
+}  // namespace
+
+RobotAlgorithmInfo alg1LabelsAlgorithm() {
+  RobotAlgorithmInfo info;
+  info.name = "1B";
+  info.description = "Alg 1, robots start anywhere and locate themselves from labels they know";
+  info.source = "Section IV-B, Alg. 1 (1B)";
+  info.markerRules = geometry::Algorithm::A1B;
+  info.paper = true;
+  info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
+    return std::make_unique<Alg1Labels>(swarm);
+  };
+  return info;
+}
+
+}  // namespace cairn::planner

@@ -1,0 +1,199 @@
+#include "planner/protocols/Alg2Protocol.h"
+
+#include <algorithm>
+#include <array>
+
+#include "planner/protocols/RobotProtocol.h"
+#include "verifier/rules/Alg2.h"
+
+namespace cairn::planner {
+namespace {
+
+using geometry::Cell;
+using geometry::Direction;
+using verifier::CellSetRef;
+using verifier::CellSetView;
+using verifier::Word;
+
+// The lock an attachment needs from one adjacent block whose face toward the site is open (the
+// attachment would start a new row or column there): it travels along `path`.
+struct RowLock {
+  Direction face;
+  std::vector<std::size_t> path;
+};
+
+std::uint64_t hops(const std::vector<RowLock>& locks) {
+  std::uint64_t n = 0;
+  for (const RowLock& l : locks) n += l.path.size() - 1;
+  return n;
+}
+
+class Alg2Protocol final : public RobotProtocol {
+ public:
+  Alg2Protocol(const Swarm& swarm, bool literal)
+      : swarm_(swarm),
+        literal_(literal),
+        rules_(verifier::makeAlg2(swarm.design(), literal ? verifier::Alg2Variant::Literal
+                                                          : verifier::Alg2Variant::Fixed)) {}
+
+  std::string protocolName() const override { return literal_ ? "alg2" : "alg2-fixed"; }
+  std::string ruleSetName() const override { return protocolName(); }
+  std::string rulesName() const override { return literal_ ? "2-literal" : "2"; }
+
+  void initialize(Swarm::State& s) const override {
+    s.faces.assign(rules_->protocolBytes(), 0);
+    rules_->initialProtocol(s.faces);
+  }
+
+  bool seek(RobotStep& step) const override {
+    Swarm::State& s = step.state;
+    RobotState& rb = step.robot;
+    const CellSetView placed{s.structure};
+    std::vector<Word> mask(swarm_.words(), 0);
+    rules_->attachable(placed, s.faces, CellSetRef{mask});
+    const bool attachable =
+        step.siteIndex >= 0 && CellSetView{mask}.test(static_cast<std::size_t>(step.siteIndex));
+    const auto walkOn = [&](const auto& why) {
+      rb.requesting = false;
+      if (!step.moveBlocked) step.walk(false);
+      step.say([&] { return why() + (step.moveBlocked ? std::string() : ", " + step.walkText()); });
+      return step.commit();
+    };
+
+    if (!attachable) {
+      if (rb.requesting)
+        return walkOn([&] { return "is refused at " + step.siteText() + " (the row is closed now)"; });
+      if (step.moveBlocked) return false;
+      step.walk(false);
+      step.say([&] { return step.walkText(); });
+      return step.commit();
+    }
+    const std::vector<RowLock> locks = locksAt(s, step.site);
+    if (rb.requesting) {
+      // Lowest id wins: a pending request by a lower-id robot locking the same run (same face
+      // direction, a common block) refuses this one.
+      for (std::size_t q = 0; q < step.r; ++q) {
+        const RobotState& o = s.robots[q];
+        if (o.phase != RobotPhase::Seeking || !o.requesting) continue;
+        for (const RowLock& theirs : locksAt(s, {o.x, o.y}))
+          for (const RowLock& mine : locks)
+            if (theirs.face == mine.face &&
+                std::find_first_of(mine.path.begin(), mine.path.end(), theirs.path.begin(),
+                                   theirs.path.end()) != mine.path.end()) {
+              ++step.counted.lockConflicts;
+              return walkOn([&] {
+                return "is refused the row lock at " + step.siteText() + " (robot " +
+                       std::to_string(q) + " asked for the same row and has the lower id)";
+              });
+            }
+      }
+    }
+    if (rb.requesting || locks.empty()) {
+      if (!step.mayAttach()) return false;  // waits for the robots standing here
+      if (step.choice.dropFails) {
+        ++step.counted.failedAttachments;
+        rb.requesting = false;
+        step.say([&] { return "fails to attach at " + step.siteText() + " (keeps its block)"; });
+        return step.commit();
+      }
+      countAttachMessages(step, locks);
+      step.attach();
+      step.say([&] { return "attaches at " + step.siteText(); });
+      return step.commit();
+    }
+    // An open face: request the row lock. The request travels along the run and the
+    // confirmations come back while the robot waits this one step.
+    rb.requesting = true;
+    step.counted.messages += 2 * hops(locks);
+    step.say([&] { return "requests the row lock at " + step.siteText(); });
+    return step.commit();
+  }
+
+  // The blocks answer for the site: every robot that stands on an attachable site wants it.
+  bool wantsSite(const Swarm::State&, std::size_t, Cell, Cell) const override { return true; }
+
+  void attached(Swarm::State& s, CellSetView before, std::size_t site) const override {
+    std::vector<std::uint8_t> next(s.faces.size());
+    rules_->attach(before, s.faces, site, next);
+    s.faces.swap(next);
+  }
+
+  std::size_t permittedSites(const Swarm::State& s) const override {
+    std::vector<Word> mask(swarm_.words(), 0);
+    rules_->attachable(CellSetView{s.structure}, s.faces, CellSetRef{mask});
+    return CellSetView{mask}.count();
+  }
+
+  bool anySitePermitted(const Swarm::State& s) const override {
+    for (const RobotState& o : s.robots)
+      if (o.phase == RobotPhase::Seeking && o.requesting) return true;
+    return permittedSites(s) > 0;
+  }
+
+  void drawFaces(const Swarm::State& s, SwarmView& v) const override {
+    for (Cell c : v.blocks) {
+      std::array<std::uint8_t, 4> f{};
+      const int i = swarm_.design().indexOf(c);
+      if (i >= 0)
+        for (Direction d : geometry::kDirections)
+          f[static_cast<int>(d)] = static_cast<std::uint8_t>(
+              verifier::faceState(s.faces, static_cast<std::size_t>(i), d));
+      v.faces.push_back(f);
+    }
+  }
+
+ private:
+  // The row locks an attachment at `at` needs.
+  std::vector<RowLock> locksAt(const Swarm::State& s, Cell at) const {
+    const CellSetView placed{s.structure};
+    std::vector<RowLock> locks;
+    for (Direction d : geometry::kDirections) {
+      const int b = swarm_.design().indexOf(geometry::neighbour(at, d));
+      if (b < 0 || !placed.test(static_cast<std::size_t>(b))) continue;
+      const Direction face = geometry::opposite(d);
+      if (verifier::faceState(s.faces, static_cast<std::size_t>(b), face) !=
+          verifier::FaceState::Open)
+        continue;
+      locks.push_back({face, verifier::rowLockPath(swarm_.design(), placed,
+                                                   static_cast<std::size_t>(b), face)});
+    }
+    return locks;
+  }
+
+  // The messages of an attachment: the locks, sent down their rows (open faces become closed);
+  // the shape map and coordinates the new block gets from each neighbour; a neighbour's side
+  // block told that a face is done (it becomes a corner).
+  void countAttachMessages(RobotStep& step, const std::vector<RowLock>& locks) const {
+    step.counted.messages += hops(locks);
+    for (Direction d : geometry::kDirections) {
+      const Cell b = geometry::neighbour(step.site, d);
+      if (!swarm_.occupied(step.state, b)) continue;
+      ++step.counted.messages;
+      const Direction face = geometry::opposite(d);
+      for (Direction side : {geometry::leftOf(face), geometry::rightOf(face)})
+        if (swarm_.occupied(step.state, geometry::neighbour(b, side))) ++step.counted.messages;
+    }
+  }
+
+  const Swarm& swarm_;
+  bool literal_;
+  std::unique_ptr<verifier::RuleSet> rules_;
+};
+
+}  // namespace
+
+RobotAlgorithmInfo alg2Algorithm() {
+  RobotAlgorithmInfo info;
+  info.name = "2";
+  info.description = "Alg 2, communicating blocks answer for the sites and lock rows";
+  info.source = "Section IV-D, Alg. 2";
+  info.markerRules = geometry::Algorithm::A2;
+  info.paper = true;
+  info.protocols = {"alg2-fixed", "alg2"};
+  info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
+    return std::make_unique<Alg2Protocol>(swarm, swarm.options().alg2Literal);
+  };
+  return info;
+}
+
+}  // namespace cairn::planner

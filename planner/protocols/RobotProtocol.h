@@ -1,0 +1,121 @@
+#pragma once
+// What one robot algorithm adds to the shared swarm core (planner/Swarm.h). The core owns
+// locomotion (perimeter moves, the wait semantics of collisions, miscount slips), arrivals,
+// attachment (who may drop on a shared site, misplaced blocks, robots backing off), fault
+// injection and the counters; a protocol owns how a robot at the structure establishes its
+// position, when it attaches, the protocol state it keeps in Swarm::State (per-block bytes in
+// `faces`, per-robot memory in `labels`) and how that state is canonicalised for the exhaustive
+// robot-level search. Each protocol lives in its own file in planner/protocols/ and is listed
+// once in planner/RobotAlgorithms.cpp.
+//
+// Thread safety: a protocol is immutable after construction; every const member function may be
+// called concurrently (the robot-level verifier expands states from several threads).
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "geometry/Cell.h"
+#include "geometry/Perimeter.h"
+#include "planner/Swarm.h"
+#include "verifier/PartialStructure.h"
+
+namespace cairn::planner {
+
+// One step of one robot at the structure, as the core prepares it for a protocol: the robot's
+// pose and its next perimeter move, and the actions a protocol may take. Everything is done on a
+// copy of the robot (`robot`); the state is written only by commit(), so a step that returns
+// false ("cannot act") leaves the state untouched.
+class RobotStep {
+ public:
+  RobotStep(const Swarm& swarm, Swarm::State& state, std::size_t r, const Swarm::Choice& choice,
+            std::string* label);
+
+  const Swarm& swarm;
+  Swarm::State& state;
+  const std::size_t r;
+  const Swarm::Choice& choice;
+  RobotState robot;        // the acting robot; written back by commit()
+  SwarmCounters counted;   // what this step counts; added to the caller's by commit()
+  const geometry::Pose pose;  // the robot's true pose
+  const geometry::Cell site;  // pose.site
+  const int siteIndex;        // design index of `site`, -1 outside the design
+  const int leftIndex;        // design index of the cell on the robot's left, -1 outside
+  const geometry::PerimeterMove move;  // the next perimeter move from `pose`
+  const geometry::Pose movedTo;        // the pose after it
+  const bool moveBlocked;  // wait semantics: the move would step onto another robot's site
+  // The robot established its position on this very step (set by the protocol's locate()).
+  bool locatedNow = false;
+
+  // One perimeter step; the believed position slips by the choice's miscount when `slips`.
+  void walk(bool slips);
+  // The label of the step: robotName + " " + text(); text is called only when a label is wanted.
+  template <class Text>
+  void say(const Text& text) const {
+    if (label_) *label_ = robotPrefix() + text();
+  }
+  bool labelled() const { return label_ != nullptr; }
+  std::string walkText() const;  // "moves to (1, 0) facing north" / "turns right at ..."
+  std::string siteText() const;  // toString(site)
+
+  // Whether the robot may drop its block here now (collisions with robots standing on `site`).
+  bool mayAttach() const;
+  // Attaches at `site` (misplaced outside the design); robots standing here back off; the robot
+  // goes Away. \pre mayAttach()
+  void attach();
+  // Writes the robot back and adds the counters. Returns true (the robot acted).
+  bool commit();
+
+ private:
+  std::string robotPrefix() const;
+  std::string* label_;
+};
+
+class RobotProtocol {
+ public:
+  virtual ~RobotProtocol() = default;
+
+  // The protocol of Alg 2 (`alg2-fixed` or `alg2`); "" when there is no choice of protocol.
+  virtual std::string protocolName() const { return {}; }
+  // The rule set that answers which sites are attachable, as a dead end's reason names it.
+  virtual std::string ruleSetName() const = 0;
+  // The suffix of the robot-level rules name, "robots:" + this: "1A", "2", "2-literal".
+  virtual std::string rulesName() const = 0;
+
+  // Fills the protocol's part of the initial state (`faces`, `labels`); the core has set the
+  // marker and the robots.
+  virtual void initialize(Swarm::State&) const {}
+  // Whether a robot arriving at the structure must first establish its position (Locating).
+  virtual bool locatesOnArrival() const { return false; }
+  // Robot r starts a new walk (it arrived, or backed off to the cache): forget what the last walk
+  // learnt.
+  virtual void startWalk(Swarm::State&, std::size_t /*r*/) const {}
+
+  // A Locating robot's step: returns true or false when the step is decided (acted, cannot act),
+  // or nullopt when the robot now knows its position (the protocol set it Seeking and
+  // step.locatedNow) and goes on to seek() in the same step.
+  virtual std::optional<bool> locate(RobotStep&) const { return std::nullopt; }
+  // Whether Locating robot q establishes its position on its next step.
+  virtual bool locatesNext(const Swarm::State&, std::size_t /*q*/) const { return false; }
+  // A Seeking robot's step: decide whether to attach at step.site (then step.attach()), or walk.
+  virtual bool seek(RobotStep&) const = 0;
+  // Whether robot q, standing on `site` and believing itself at site + error, would attach there
+  // on its next step (robots sharing a site they all want: the lowest id attaches).
+  virtual bool wantsSite(const Swarm::State&, std::size_t q, geometry::Cell site,
+                         geometry::Cell error) const = 0;
+  // Called by RobotStep::attach for a design site, before its bit is set (Alg 2: face states).
+  virtual void attached(Swarm::State&, verifier::CellSetView /*before*/,
+                        std::size_t /*site*/) const {}
+
+  // The sites where attachment is permitted now, as the Fig. 7 right panel counts them.
+  virtual std::size_t permittedSites(const Swarm::State&) const = 0;
+  // Whether any design site can still be attached (false: a dead end). \pre not complete
+  virtual bool anySitePermitted(const Swarm::State&) const = 0;
+  // Zeroes what of robot r's protocol state no future step reads once r is Away or Lost, so the
+  // robot-level search merges states that differ only there (planner/RobotVerifier.cpp).
+  virtual void canonicalize(Swarm::State&, std::size_t /*r*/) const {}
+  // Alg 2: the face states of the blocks drawn (SwarmView::faces).
+  virtual void drawFaces(const Swarm::State&, SwarmView&) const {}
+};
+
+}  // namespace cairn::planner
