@@ -5,6 +5,7 @@
 
 #include "planner/protocols/Alg1Protocol.h"
 #include "planner/protocols/Alg2Protocol.h"
+#include "verifier/RuleSet.h"
 
 namespace cairn::planner {
 namespace {
@@ -49,11 +50,7 @@ std::vector<std::string> robotAlgorithmList(bool paperOnly) {
 }
 
 std::string robotAlgorithmNames(bool paperOnly) {
-  const std::vector<std::string> names = robotAlgorithmList(paperOnly);
-  std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-  return out;
+  return verifier::alternatives(robotAlgorithmList(paperOnly));
 }
 
 void registerRobotAlgorithm(RobotAlgorithmInfo info) {

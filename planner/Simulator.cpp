@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "planner/RobotAlgorithms.h"
 #include "planner/Swarm.h"
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/Interrupt.h"
@@ -57,7 +58,9 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   so.collisions = options.collisions;
   so.alg2Literal = options.alg2Literal;
   so.travelTicks = options.travelTicks;
-  const Swarm swarm(design, options.algorithm, options.robots, so);
+  const RobotAlgorithmInfo& algorithm =
+      options.algorithmInfo ? *options.algorithmInfo : robotAlgorithm(options.algorithm);
+  const Swarm swarm(design, algorithm, options.robots, so);
   Random random(options.seed);
   Swarm::State state = swarm.initial();
   SwarmCounters counters;
@@ -73,7 +76,7 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
     if (!options.snapshot) return;
     SwarmView v = swarm.view(state);
     v.tick = tick;
-    v.caption = std::string(geometry::toString(options.algorithm)) + ", tick " +
+    v.caption = algorithm.name + ", tick " +
                 std::to_string(tick) + ", " + std::to_string(swarm.blocks(state)) + " of " +
                 std::to_string(design.size()) + " blocks";
     options.snapshot(v);
@@ -193,7 +196,7 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
                          (options.maxTicks != 0 && result.endReason.rfind("tick limit", 0) == 0);
   if (!result.complete && !anyFaults(faults) && !explained)
     throw std::logic_error("seed " + std::to_string(options.seed) + ": algorithm " +
-                           std::string(geometry::toString(options.algorithm)) +
+                           algorithm.name +
                            " ended without faults with " + std::to_string(result.missing) +
                            " design sites empty and " + std::to_string(result.misplaced) +
                            " blocks misplaced: " + result.endReason);

@@ -1,5 +1,5 @@
 #pragma once
-// The multi-robot simulator (issue 4): the robot step machines of planner/ driven by a seeded
+// The multi-robot simulator: the robot step machines of planner/ driven by a seeded
 // random scheduler. Contract shared by `cairn simulate`, `cairn fig7` and bench/bench_simulate.
 // (The definitions of the step machines and of every counter are in planner/README.md.)
 
@@ -30,8 +30,12 @@ struct FaultOptions {
   std::uint64_t robotLossTick = 0;
 };
 
+struct RobotAlgorithmInfo;
+
 struct SimulationOptions {
   geometry::Algorithm algorithm = geometry::Algorithm::A1A;
+  // Any registered algorithm (planner/RobotAlgorithms.h) instead of the paper's `algorithm`.
+  const RobotAlgorithmInfo* algorithmInfo = nullptr;
   int robots = 10;
   std::uint64_t seed = 1;
   CollisionSemantics collisions;

@@ -20,10 +20,12 @@
 
 #include "geometry/InputError.h"
 #include "geometry/Validation.h"
+#include "planner/RobotAlgorithms.h"
 #include "planner/Simulator.h"
 #include "reports/Fig7Report.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
 #include "verifier/Interrupt.h"
 
 namespace cairn::tools {
@@ -43,18 +45,9 @@ struct Fig7Options {
 
 constexpr int kMinSide = 2, kMaxSide = 100;
 
-std::vector<std::string> splitCommas(const std::string& s) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(s);
-  while (std::getline(in, part, ',')) parts.push_back(part);
-  if (!s.empty() && s.back() == ',') parts.push_back("");
-  return parts;
-}
-
 std::vector<int> parseSizes(const std::string& s) {
   std::vector<int> sizes;
-  for (const auto& p : splitCommas(s)) {
+  for (const auto& p : splitList(s)) {
     std::size_t used = 0;
     int n = 0;
     try {
@@ -76,9 +69,12 @@ std::vector<int> parseSizes(const std::string& s) {
 
 std::vector<geometry::Algorithm> parseAlgorithms(const std::string& s) {
   std::vector<geometry::Algorithm> out;
-  for (const auto& p : splitCommas(s)) {
-    const auto a = geometry::parseAlgorithm(p);
-    if (!a) throw InputError("--algorithms", 0, 0, "expected 1A, 1B, 1C or 2, not '" + p + "'");
+  for (const auto& p : splitList(s)) {
+    const planner::RobotAlgorithmInfo* info = planner::findRobotAlgorithm(p);
+    const auto a = info && info->paper ? std::optional(info->markerRules) : std::nullopt;
+    if (!a)
+      throw InputError("--algorithms", 0, 0,
+                       "expected " + planner::robotAlgorithmNames(true) + ", not '" + p + "'");
     if (std::find(out.begin(), out.end(), *a) != out.end())
       throw InputError("--algorithms", 0, 0, p + " is given twice");
     out.push_back(*a);
@@ -112,10 +108,8 @@ int runFig7(const Fig7Options& o) {
   auto& settings = data.settings;
   settings.sizes = parseSizes(o.sizes);
   settings.algorithms = parseAlgorithms(o.algorithms);
-  if (o.runs < 1 || o.runs > 1000)
-    throw InputError("--runs", 0, 0, "expected 1 to 1000, not " + std::to_string(o.runs));
-  if (o.robots < 1 || o.robots > 1000)
-    throw InputError("--robots", 0, 0, "expected 1 to 1000, not " + std::to_string(o.robots));
+  checkRange("--runs", o.runs, 1, 1000);
+  checkRange("--robots", o.robots, 1, 1000);
   if (o.marker == "corner")
     settings.marker = reports::Fig7Marker::Corner;
   else if (o.marker == "centre" || o.marker == "center")

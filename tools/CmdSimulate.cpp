@@ -38,7 +38,7 @@ struct SimulateCliOptions {
   bool json = false;
   std::string snapshots;
   std::uint64_t snapshotEvery = 0;
-  std::string collisions = "share";
+  std::string collisions;  // empty: the algorithm's default
   bool dropOnRobot = false;
   bool alg2Literal = false;
   double miscountRate = 0;
@@ -90,10 +90,10 @@ nlohmann::json runJson(const planner::RunResult& r) {
 int runSimulate(const SimulateCliOptions& o) {
   if (!o.snapshots.empty()) checkOutputDirectory(o.snapshots, "--snapshots");
   const geometry::ShapeMap design = loadShape(o.file);
-  const geometry::Algorithm algorithm = *geometry::parseAlgorithm(o.algorithm);
+  const planner::RobotAlgorithmInfo& algorithm = robotAlgorithmByName(o.algorithm);
 
   geometry::ValidationOptions vo;
-  vo.algorithm = algorithm;
+  vo.algorithm = algorithm.markerRules;
   const geometry::ValidationReport validation = geometry::validate(design, vo);
   if (!validation.valid) {
     if (o.json)
@@ -106,10 +106,10 @@ int runSimulate(const SimulateCliOptions& o) {
   }
 
   planner::SimulationOptions so;
-  so.algorithm = algorithm;
+  so.algorithm = algorithm.markerRules;
+  so.algorithmInfo = &algorithm;
   so.robots = o.robots;
-  so.collisions.shareSites = o.collisions == "share";
-  so.collisions.dropOnRobot = o.dropOnRobot;
+  so.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot);
   so.alg2Literal = o.alg2Literal;
   so.travelTicks = o.travelTicks;
   so.faults.miscountRate = o.miscountRate;
@@ -177,8 +177,7 @@ int runSimulate(const SimulateCliOptions& o) {
                          {"max_sites", sites / n},
                          {"ticks", ticks / n},
                          {"messages", messages / n}}}};
-    if (algorithm == geometry::Algorithm::A2)
-      doc["protocol"] = o.alg2Literal ? "alg2" : "alg2-fixed";
+    if (!algorithm.protocols.empty()) doc["protocol"] = algorithm.protocolFor(o.alg2Literal);
     if (interrupted) {
       doc["verdict"] = "incomplete";
       doc["limit"] = "interrupted";
@@ -186,8 +185,8 @@ int runSimulate(const SimulateCliOptions& o) {
     printJson(doc);
   } else {
     std::cout << o.file << ": Alg " << o.algorithm << ", " << o.robots << " robots, " << collisions;
-    if (algorithm == geometry::Algorithm::A2)
-      std::cout << ", protocol " << (o.alg2Literal ? "alg2" : "alg2-fixed");
+    if (!algorithm.protocols.empty())
+      std::cout << ", protocol " << algorithm.protocolFor(o.alg2Literal);
     std::cout << "\n\n";
     std::cout << std::setw(8) << "seed" << std::setw(10) << "steps" << std::setw(7) << "sites"
               << std::setw(8) << "ticks" << std::setw(7) << "blocks" << std::setw(9) << "messages"
@@ -215,12 +214,13 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
   auto o = std::make_shared<SimulateCliOptions>();
   auto* sub = app.add_subcommand(
       "simulate",
-      "Simulate N robots building the design with Alg 1A, 1B, 1C or 2 (planner/README.md). "
-      "Exit 0 every run complete, 1 some run incomplete or the design invalid, 2 input error.");
+      "Simulate N robots building the design with Alg " + planner::robotAlgorithmNames() +
+          " (planner/README.md). Exit 0 every run complete, 1 some run incomplete or the design "
+          "invalid, 2 input error.");
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
-  sub->add_option("--algorithm", o->algorithm, "1A, 1B, 1C or 2")
+  sub->add_option("--algorithm", o->algorithm, planner::robotAlgorithmNames())
       ->required()
-      ->check(CLI::IsMember({"1A", "1B", "1C", "2"}));
+      ->check(CLI::IsMember(planner::robotAlgorithmList()));
   sub->add_option("--robots", o->robots, "number of robots (default 10)")
       ->check(CLI::Range(1, 10000));
   sub->add_option("--runs", o->runs, "number of runs; run r uses seed S + r (default 1)")
@@ -234,7 +234,7 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
   sub->add_option("--collisions", o->collisions,
                   "share: robots may share a site (default); wait: a robot waits while its next "
                   "site holds a robot")
-      ->check(CLI::IsMember({"share", "wait"}));
+      ->check(CLI::IsMember(kCollisionNames));
   sub->add_flag("--drop-on-robot", o->dropOnRobot,
                 "a block may be attached on a site where another robot stands (it backs off)");
   sub->add_flag("--alg2-literal", o->alg2Literal,

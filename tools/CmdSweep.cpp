@@ -28,6 +28,7 @@
 #include "reports/SweepReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/Sweep.h"
 
@@ -139,8 +140,7 @@ int runSweep(const SweepCliOptions& o) {
   std::vector<std::string> labels;
   bool anyAlg1 = false;
   for (const std::string& group : o.rules) {
-    std::stringstream parts(group);
-    for (std::string token; std::getline(parts, token, ',');) {
+    for (const std::string& token : splitList(group)) {
       if (token.empty()) continue;
       try {
         options.rules.push_back(verifier::parseSweepRules(token, o.variant));

@@ -68,35 +68,6 @@ struct VerifyOptions {
   std::string certificate;
 };
 
-// "" -> 0 (no limit); "123", "64K", "1.5G", "512MB", "2GiB": powers of 1024.
-std::uint64_t parseByteSize(const std::string& option, const std::string& text) {
-  if (text.empty()) return 0;
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  std::string unit = text.substr(used);
-  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  double scale = 0;
-  if (unit.empty() || unit == "B") scale = 1;
-  for (auto [name, s] : {std::pair{"K", 1024.0},
-                         {"M", 1024.0 * 1024},
-                         {"G", 1024.0 * 1024 * 1024},
-                         {"T", 1024.0 * 1024 * 1024 * 1024}}) {
-    const std::string n = name;
-    if (unit == n || unit == n + "B" || unit == n + "IB") scale = s;
-  }
-  if (used == 0 || scale == 0 || !(value > 0) || value * scale > 1.8e19)
-    throw InputError(option, 0, 0,
-                     "expected a positive size in bytes with an optional K, M, G or T suffix, "
-                     "not '" +
-                         text + "'");
-  return static_cast<std::uint64_t>(value * scale);
-}
-
 // --max-memory, or by default a share of what the machine (or its cgroup, or ulimit) allows, so
 // that a search ends with an answer instead of the OOM killer.
 std::uint64_t memoryLimit(const std::string& option) {
@@ -332,27 +303,21 @@ int runRobotVerify(const VerifyOptions& o) {
                      "robot-level verification takes --algorithm, not --rules or --variant");
   if (o.allMarkers) throw InputError("--robots", 0, 0, "cannot be combined with --all-markers");
   if (o.algorithm.empty())
-    throw InputError("--robots", 0, 0, "needs --algorithm 1A, 1B, 1C or 2");
-  const auto algorithm = geometry::parseAlgorithm(o.algorithm);
-  if (!algorithm)
-    throw InputError("--algorithm", 0, 0, "expected 1A, 1B, 1C or 2, not '" + o.algorithm + "'");
-  if (o.alg2Literal && *algorithm != geometry::Algorithm::A2)
+    throw InputError("--robots", 0, 0, "needs --algorithm " + planner::robotAlgorithmNames());
+  const planner::RobotAlgorithmInfo& algorithm = robotAlgorithmByName(o.algorithm);
+  if (o.alg2Literal && !algorithm.hasLiteralProtocol())
     throw InputError("--alg2-literal", 0, 0, "applies to --algorithm 2 only");
   planner::SwarmOptions swarmOptions;
-  if (o.collisions == "wait")
-    swarmOptions.collisions.shareSites = false;
-  else if (!o.collisions.empty() && o.collisions != "share")
-    throw InputError("--collisions", 0, 0, "expected share or wait, not '" + o.collisions + "'");
-  swarmOptions.collisions.dropOnRobot = o.dropOnRobot;
+  swarmOptions.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot);
   swarmOptions.alg2Literal = o.alg2Literal;
 
   geometry::ShapeMap design = loadShape(o.file);
   checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "robot-level verification");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
-  warnIfInvalid(o.file, design, "verifying", *algorithm);
+  warnIfInvalid(o.file, design, "verifying", algorithm.markerRules);
   std::optional<planner::Swarm> swarm;
   try {
-    swarm.emplace(design, *algorithm, o.robots, swarmOptions);
+    swarm.emplace(design, algorithm, o.robots, swarmOptions);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, std::string("algorithm ") + o.algorithm + ": " + e.what());
   }
@@ -529,7 +494,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set")
       ->check(CLI::Range(1, 64));
-  sub->add_option("--algorithm", o->algorithm, "with --robots: 1A, 1B, 1C or 2");
+  sub->add_option("--algorithm", o->algorithm, "with --robots: " + planner::robotAlgorithmNames());
   sub->add_option("--collisions", o->collisions,
                   "with --robots: share (robots may stand on one site; the default) or wait (a "
                   "robot waits behind another)");

@@ -62,11 +62,37 @@ const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::s
   } catch (const std::invalid_argument& e) {
     throw InputError("--rules", 0, 0, e.what());
   }
-  if (!variant.empty() && info->name != "alg1")
-    throw InputError("--variant", 0, 0, "applies to --rules alg1 only, not to " + info->name);
-  if (!variant.empty() && variant != "1A" && variant != "1B" && variant != "1C")
-    throw InputError("--variant", 0, 0, "expected 1A, 1B or 1C, not '" + variant + "'");
+  if (!variant.empty() && info->variants.empty())
+    throw InputError("--variant", 0, 0,
+                     "applies to --rules " + verifier::ruleSetsWithVariants() + " only, not to " +
+                         info->name);
+  if (!variant.empty() &&
+      std::find(info->variants.begin(), info->variants.end(), variant) == info->variants.end())
+    throw InputError("--variant", 0, 0,
+                     "expected " + verifier::alternatives(info->variants) + ", not '" + variant +
+                         "'");
   return *info;
+}
+
+const planner::RobotAlgorithmInfo& robotAlgorithmByName(const std::string& name) {
+  if (const planner::RobotAlgorithmInfo* info = planner::findRobotAlgorithm(name)) return *info;
+  throw InputError("--algorithm", 0, 0,
+                   "expected " + planner::robotAlgorithmNames() + ", not '" + name + "'");
+}
+
+planner::CollisionSemantics collisionsFor(const planner::RobotAlgorithmInfo& algorithm,
+                                          const std::string& collisions, bool dropOnRobot) {
+  planner::CollisionSemantics c = algorithm.collisions;
+  if (collisions == "wait")
+    c.shareSites = false;
+  else if (collisions == "share")
+    c.shareSites = true;
+  else if (!collisions.empty())
+    throw InputError("--collisions", 0, 0,
+                     "expected " + verifier::alternatives(kCollisionNames) + ", not '" +
+                         collisions + "'");
+  c.dropOnRobot = c.dropOnRobot || dropOnRobot;
+  return c;
 }
 
 std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,

@@ -9,6 +9,8 @@
 
 #include "geometry/Algorithm.h"
 #include "geometry/ShapeMap.h"
+#include "planner/RobotAlgorithms.h"
+#include "planner/Simulator.h"
 #include "verifier/RuleSet.h"
 #include "tools/OutputFile.h"
 
@@ -36,6 +38,16 @@ void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, co
 // The rule set named by --rules, with --variant checked against it (alg1 only: 1A, 1B, 1C);
 // unknown names and misplaced variants are InputErrors listing what is known.
 const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant);
+
+// The robot algorithm named by --algorithm (planner/RobotAlgorithms.h); an InputError of
+// --algorithm listing the known names otherwise.
+const planner::RobotAlgorithmInfo& robotAlgorithmByName(const std::string& name);
+
+// The collision semantics of --collisions share|wait (empty: the algorithm's default) and
+// --drop-on-robot; any other --collisions is an InputError.
+planner::CollisionSemantics collisionsFor(const planner::RobotAlgorithmInfo& algorithm,
+                                          const std::string& collisions, bool dropOnRobot);
+inline const std::vector<std::string> kCollisionNames = {"share", "wait"};
 
 // Builds `info` for `design`; a design the rule set cannot take (e.g. 1A without marker-edge, or
 // too large) is an InputError of `file`.

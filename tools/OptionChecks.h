@@ -5,7 +5,9 @@
 // and prints a double's limits with hundreds of digits, hence these.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cairn::tools {
 
@@ -23,5 +25,16 @@ CLI::Validator seconds(bool positive = false);
 
 // "1e+06" rather than "1000000.000000": numbers in messages as a person writes them.
 std::string readableNumber(double v);
+
+// The comma-separated parts of a list option, empty parts included ("4,,6," has four).
+std::vector<std::string> splitList(const std::string& text);
+
+// An integer option checked after parsing: an InputError of `option` ("expected 1 to 1000, not
+// 0") unless lo <= value <= hi.
+void checkRange(const std::string& option, long long value, long long lo, long long hi);
+
+// A size in bytes: "" -> 0 (no limit); "123", "64K", "1.5G", "512MB", "2GiB" (powers of 1024).
+// Anything else is an InputError of `option`.
+std::uint64_t parseByteSize(const std::string& option, const std::string& text);
 
 }  // namespace cairn::tools

@@ -70,7 +70,14 @@ struct RuleSetInfo {
   // alg1 and ignored otherwise. Throws std::invalid_argument when the design
   // cannot be used with this rule set (e.g. 1A without marker-edge); the CLI reports it.
   std::unique_ptr<RuleSet> (*make)(const geometry::ShapeMap& design, std::string_view variant);
+  // The variants `make` takes (alg1: "1A", "1B", "1C"); empty when it takes none.
+  std::vector<std::string> variants = {};
 };
+
+// "a", "a or b", "a, b or c": a list of alternatives in a message.
+std::string alternatives(const std::vector<std::string>& names);
+// The rule sets that take variants, as alternatives: "alg1".
+std::string ruleSetsWithVariants();
 
 // All built-in rule sets, in the order `cairn rules` prints them.
 const std::vector<RuleSetInfo>& ruleSets();

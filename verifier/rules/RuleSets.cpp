@@ -29,6 +29,20 @@ const RuleSetInfo* findRuleSet(std::string_view name) {
   return it == all.end() ? nullptr : &*it;
 }
 
+std::string alternatives(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return out;
+}
+
+std::string ruleSetsWithVariants() {
+  std::vector<std::string> names;
+  for (const RuleSetInfo& r : ruleSets())
+    if (!r.variants.empty()) names.push_back(r.name);
+  return alternatives(names);
+}
+
 const RuleSetInfo& ruleSetNamed(std::string_view name) {
   if (const RuleSetInfo* r = findRuleSet(name)) return *r;
   std::string known;
