@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "geometry/EnumNames.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
@@ -21,6 +22,12 @@ using verifier::kMaxWords;
 using verifier::Word;
 
 std::string toString(ScheduleMethod m) { return m == ScheduleMethod::Exact ? "exact" : "greedy"; }
+
+std::string_view toString(ScheduleStrategy s) {
+  static constexpr geometry::EnumNames<ScheduleStrategy, 4> kNames(
+      {"greedy", "exact", "drop-aware-search", "one-robot-compaction"});
+  return kNames[s];
+}
 
 namespace {
 
@@ -48,10 +55,10 @@ struct Node {
 };
 
 // The questions the schedule asks of a rule set and of the design's masks, on fixed-size sets.
-class Engine {
+class ScheduleProblem {
  public:
-  Engine(const geometry::ShapeMap& design, const verifier::RuleSet& rules)
-      : design_(design), masks_(design), rules_(rules), w_(masks_.words()),
+  ScheduleProblem(const geometry::ShapeMap& design, const verifier::RuleSet& rules)
+      : design_(design), masks_(design), rules_(rules), words_(masks_.words()),
         protocolBytes_(rules.protocolBytes()) {
     for (std::size_t i = 0; i < design.size(); ++i) setBit(all_, i);
     // Breadth-first distance from the marker through design cells.
@@ -98,7 +105,7 @@ class Engine {
   Bits attachable(const Bits& p, const std::string& protocol) const {
     Bits out{};
     rules_.attachable(view(p), cbytes(protocol),
-                      verifier::CellSetRef{std::span<Word>(out.data(), w_)});
+                      verifier::CellSetRef{std::span<Word>(out.data(), words_)});
     return out;
   }
   // The protocol state after attaching `site` to `p` (p before the attachment).
@@ -110,7 +117,7 @@ class Engine {
   }
   // SPEC §3 `blocked` or `trapped` holds for p.
   bool violates(const Bits& p) const {
-    switch (w_) {
+    switch (words_) {
       case 1: return violatesK<1>(p);
       case 2: return violatesK<2>(p);
       case 4: return violatesK<4>(p);
@@ -132,7 +139,7 @@ class Engine {
     return masks_.blockedSites(b).any() || masks_.unreachable(b).any();
   }
   verifier::CellSetView view(const Bits& p) const {
-    return {std::span<const Word>(p.data(), w_)};
+    return {std::span<const Word>(p.data(), words_)};
   }
   static std::span<const std::uint8_t> cbytes(const std::string& s) {
     return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
@@ -144,7 +151,7 @@ class Engine {
   const geometry::ShapeMap& design_;
   verifier::DesignMasks masks_;
   const verifier::RuleSet& rules_;
-  std::size_t w_;
+  std::size_t words_;
   std::size_t protocolBytes_;
   Bits all_{};
   std::vector<std::size_t> distance_;
@@ -158,7 +165,7 @@ struct SubsetEntry {
   std::vector<std::string> protocols;
 };
 
-SubsetEntry entryFor(const Engine& e, Bits p, std::vector<std::string> protocols) {
+SubsetEntry entryFor(const ScheduleProblem& e, Bits p, std::vector<std::string> protocols) {
   SubsetEntry s;
   s.p = p;
   std::sort(protocols.begin(), protocols.end());
@@ -178,7 +185,7 @@ SubsetEntry entryFor(const Engine& e, Bits p, std::vector<std::string> protocols
 // visit(round sites, entry of the whole round) returns false to stop the enumeration.
 class RoundEnumerator {
  public:
-  RoundEnumerator(const Engine& e, unsigned robots) : e_(e), robots_(robots) {}
+  RoundEnumerator(const ScheduleProblem& e, unsigned robots) : e_(e), robots_(robots) {}
 
   template <class Visit>
   void run(const Node& node, Visit&& visit) {
@@ -239,7 +246,7 @@ class RoundEnumerator {
     }
   }
 
-  const Engine& e_;
+  const ScheduleProblem& e_;
   unsigned robots_;
   bool stop_ = false;
 };
@@ -257,7 +264,7 @@ std::string cellList(const std::vector<Cell>& cells) {
 }
 
 // Why no valid round exists from `node`.
-std::string stuckReasonFor(const Engine& e, const Node& node, std::string_view rulesName) {
+std::string stuckReasonFor(const ScheduleProblem& e, const Node& node, std::string_view rulesName) {
   Bits any{}, every{};
   bool first = true;
   for (const std::string& proto : node.protocols) {
@@ -277,14 +284,14 @@ std::string stuckReasonFor(const Engine& e, const Node& node, std::string_view r
          ") would leave a blocked or trapped site (SPEC §3)";
 }
 
-std::vector<Cell> roundCells(const Engine& e, const std::vector<std::size_t>& round) {
+std::vector<Cell> roundCells(const ScheduleProblem& e, const std::vector<std::size_t>& round) {
   std::vector<Cell> out;
   for (std::size_t i : round) out.push_back(e.design().cells()[i]);
   return out;
 }
 
-// The preferred valid round (Engine::preferred) at each step; stops when stuck.
-void greedy(const Engine& e, const ScheduleOptions& o, std::string_view rulesName, Schedule& s) {
+// The preferred valid round (ScheduleProblem::preferred) at each step; stops when stuck.
+void greedy(const ScheduleProblem& e, const ScheduleOptions& o, std::string_view rulesName, Schedule& s) {
   RoundEnumerator rounds(e, o.robots);
   Node node = e.initial();
   while (node.p != e.all()) {
@@ -319,7 +326,7 @@ struct Record {
 
 // Breadth-first by round. Returns true when it found a schedule strictly shorter than `best`
 // (then s.rounds holds it) and sets s.budgetHit when it ran out of states.
-bool exactSearch(const Engine& e, const ScheduleOptions& o, std::size_t best, Schedule& s) {
+bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best, Schedule& s) {
   const auto start = std::chrono::steady_clock::now();
   auto lastReport = start;
   const std::size_t n = e.cells();
@@ -382,7 +389,7 @@ namespace {
 
 // Depth-first over rounds in the greedy's preference order (largest first, then row-major),
 // taking only rounds that pass options.roundFeasible, backtracking when stuck.
-bool feasibleSearch(const Engine& e, const ScheduleOptions& o, Schedule& s) {
+bool feasibleSearch(const ScheduleProblem& e, const ScheduleOptions& o, Schedule& s) {
   struct Frame {
     Node node;
     std::vector<std::pair<std::vector<std::size_t>, Node>> candidates;
@@ -433,67 +440,11 @@ bool feasibleSearch(const Engine& e, const ScheduleOptions& o, Schedule& s) {
   return false;
 }
 
-Schedule ruleLevelSchedule(const Engine& e, const geometry::ShapeMap& design,
-                           std::string_view rulesName, const ScheduleOptions& options) {
-  Schedule s;
-  s.rules = std::string(rulesName);
-  s.robots = options.robots;
-  const std::size_t n = design.size();
-  s.lowerBound = (n - 1 + options.robots - 1) / options.robots;
-
-  greedy(e, options, rulesName, s);
-  s.method = ScheduleMethod::Greedy;
-  if (s.complete && s.rounds.size() == s.lowerBound) {
-    s.optimal = true;
-    s.note = "the greedy schedule meets the lower bound ceil((n - 1) / K) = " +
-             std::to_string(s.lowerBound);
-    return s;
-  }
-  if (n > options.exactMaxCells) {
-    s.note = "greedy: the design has " + std::to_string(n) + " cells, more than the " +
-             std::to_string(options.exactMaxCells) + " the exact search takes";
-    return s;
-  }
-  const std::size_t best =
-      s.complete ? s.rounds.size() : std::numeric_limits<std::size_t>::max();
-  const Schedule greedySchedule = s;
-  if (exactSearch(e, options, best, s)) {
-    s.method = ScheduleMethod::Exact;
-    s.complete = true;
-    s.optimal = true;
-    s.stuckStructure.clear();
-    s.stuckReason.clear();
-    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
-             " partial structures" +
-             (greedySchedule.complete
-                  ? " (greedy needed " + std::to_string(greedySchedule.rounds.size()) + " rounds)"
-                  : " (greedy got stuck)");
-    return s;
-  }
-  s.rounds = greedySchedule.rounds;
-  if (s.budgetHit) {
-    s.note = "greedy: the exact search stopped at its budget of " +
-             std::to_string(options.stateBudget) + " states";
-    return s;
-  }
-  s.method = ScheduleMethod::Exact;
-  if (s.complete) {
-    s.optimal = true;
-    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
-             " partial structures found no schedule shorter than the greedy one";
-  } else {
-    s.provenImpossible = true;
-    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
-             " partial structures found no complete schedule";
-  }
-  return s;
-}
-
 }  // namespace
 
 namespace {
 
-std::string applyRound(const Engine& e, Node& node, std::vector<std::size_t> sites,
+std::string applyRound(const ScheduleProblem& e, Node& node, std::vector<std::size_t> sites,
                        const std::string& where);
 
 // K robots from a feasible one-robot order: consecutive sites of the order are grouped into a
@@ -502,7 +453,7 @@ std::string applyRound(const Engine& e, Node& node, std::vector<std::size_t> sit
 // one the sequential order reaches at the same point, so the rest of the order stays feasible and
 // the result never fails where the one-robot schedule succeeded.
 // Empty when the one-robot order itself has a drop that fails the check.
-std::optional<Schedule> compactSequential(const Engine& e, const ScheduleOptions& o,
+std::optional<Schedule> compactSequential(const ScheduleProblem& e, const ScheduleOptions& o,
                                           const Schedule& sequential) {
   Schedule s = sequential;
   s.robots = o.robots;
@@ -537,59 +488,127 @@ std::optional<Schedule> compactSequential(const Engine& e, const ScheduleOptions
 
 }  // namespace
 
-Schedule scheduleRounds(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
-                        std::string_view rulesName, const ScheduleOptions& options) {
-  if (options.robots == 0) throw std::invalid_argument("the number of robots must be at least 1");
-  const Engine e(design, rules);
-  Schedule s = ruleLevelSchedule(e, design, rulesName, options);
-  if (!options.roundFeasible || !s.complete) return s;
-  Bits p = e.initial().p;
+namespace {
+
+// What the strategies of one scheduleRounds call share: the problem, and what the strategies
+// before learnt (the rule-level schedule and its first round that fails the physical check).
+struct ScheduleRun {
+  const ScheduleProblem& e;
+  const geometry::ShapeMap& design;
+  const verifier::RuleSet& rules;
+  std::string_view rulesName;
+  const ScheduleOptions& options;
+  std::optional<Schedule> best;  // the schedule so far
+  bool ruleLevelSettled = false;  // greedy met the bound, or the exact search cannot run
+  std::optional<Schedule> ruleLevel;  // the rule-level schedule, once the physical check failed
+  std::size_t failingRound = 0;       // its first round that fails options.roundFeasible
+  bool repaired = false;              // the drop-aware search found a schedule
+};
+
+// The preferred valid round at each step (greedy()).
+std::optional<Schedule> tryGreedy(ScheduleRun& run, std::uint64_t budget) {
+  Schedule s;
+  s.rules = std::string(run.rulesName);
+  s.robots = run.options.robots;
+  const std::size_t n = run.design.size();
+  s.lowerBound = (n - 1 + run.options.robots - 1) / run.options.robots;
+  ScheduleOptions o = run.options;
+  o.greedyCandidates = budget;
+  greedy(run.e, o, run.rulesName, s);
+  s.method = ScheduleMethod::Greedy;
+  s.provenance.strategy = ScheduleStrategy::Greedy;
+  s.provenance.budget = budget;
+  if (s.complete && s.rounds.size() == s.lowerBound) {
+    s.optimal = true;
+    s.note = "the greedy schedule meets the lower bound ceil((n - 1) / K) = " +
+             std::to_string(s.lowerBound);
+    run.ruleLevelSettled = true;
+  } else if (n > run.options.exactMaxCells) {
+    s.note = "greedy: the design has " + std::to_string(n) + " cells, more than the " +
+             std::to_string(run.options.exactMaxCells) + " the exact search takes";
+    run.ruleLevelSettled = true;
+  }
+  return s;
+}
+
+// Breadth-first search for fewer rounds than the greedy's (exactSearch): a shorter schedule, or a
+// proof that the greedy's is optimal or that none is complete; when its state budget runs out, the
+// greedy's schedule says so.
+std::optional<Schedule> tryExact(ScheduleRun& run, std::uint64_t budget) {
+  if (run.ruleLevelSettled) return std::nullopt;
+  run.ruleLevelSettled = true;
+  const Schedule greedySchedule = *run.best;
+  Schedule s = greedySchedule;
+  ScheduleOptions o = run.options;
+  o.stateBudget = budget;
+  const std::size_t best =
+      s.complete ? s.rounds.size() : std::numeric_limits<std::size_t>::max();
+  const bool shorter = exactSearch(run.e, o, best, s);
+  if (!s.budgetHit) s.provenance = {ScheduleStrategy::Exact, budget, s.statesExplored, {}};
+  if (shorter) {
+    s.method = ScheduleMethod::Exact;
+    s.complete = true;
+    s.optimal = true;
+    s.stuckStructure.clear();
+    s.stuckReason.clear();
+    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
+             " partial structures" +
+             (greedySchedule.complete
+                  ? " (greedy needed " + std::to_string(greedySchedule.rounds.size()) + " rounds)"
+                  : " (greedy got stuck)");
+    return s;
+  }
+  s.rounds = greedySchedule.rounds;
+  if (s.budgetHit) {
+    s.note = "greedy: the exact search stopped at its budget of " + std::to_string(budget) +
+             " states";
+    return s;  // the greedy's rounds, and its provenance, are kept
+  }
+  s.method = ScheduleMethod::Exact;
+  if (s.complete) {
+    s.optimal = true;
+    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
+             " partial structures found no schedule shorter than the greedy one";
+  } else {
+    s.provenImpossible = true;
+    s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
+             " partial structures found no complete schedule";
+  }
+  return s;
+}
+
+// The physical check of every round of the rule-level schedule; when one fails, the depth-first
+// drop-aware search (feasibleSearch) for a schedule whose every round passes. Keeps the
+// rule-level schedule, with a note, when that search finds none.
+std::optional<Schedule> tryDropAwareSearch(ScheduleRun& run, std::uint64_t budget) {
+  const ScheduleOptions& options = run.options;
+  if (!options.roundFeasible || !run.best->complete) return std::nullopt;
+  Schedule s = *run.best;
+  Bits p = run.e.initial().p;
   std::size_t failing = 0;
   for (std::size_t r = 0; r < s.rounds.size() && failing == 0; ++r) {
     ++s.feasibilityChecks;
-    if (!options.roundFeasible(e.cellsOf(p), s.rounds[r])) failing = r + 1;
-    for (Cell c : s.rounds[r]) setBit(p, static_cast<std::size_t>(design.indexOf(c)));
+    if (!options.roundFeasible(run.e.cellsOf(p), s.rounds[r])) failing = r + 1;
+    for (Cell c : s.rounds[r]) setBit(p, static_cast<std::size_t>(run.design.indexOf(c)));
   }
   if (failing == 0) return s;
+  run.ruleLevel = s;
+  run.failingRound = failing;
   Schedule t = s;
   t.dropAware = true;
   // With several robots the depth-first repair can wander among exponentially many pairings;
-  // give it a small budget, then build from the one-robot schedule instead (compactSequential).
+  // give it a small budget, then build from the one-robot schedule instead (tryCompaction).
   ScheduleOptions dfsOptions = options;
-  if (options.robots > 1)
-    dfsOptions.feasibilityBudget = std::min<std::uint64_t>(options.feasibilityBudget, 2000);
-  const bool repaired = feasibleSearch(e, dfsOptions, t);
-  if (options.robots > 1) {
-    ScheduleOptions one = options;
-    one.robots = 1;
-    one.progress = nullptr;
-    const Schedule sequential = scheduleRounds(design, rules, rulesName, one);
-    std::optional<Schedule> compacted;
-    if (sequential.complete) compacted = compactSequential(e, options, sequential);
-    if (compacted) {
-      Schedule& c = *compacted;
-      c.feasibilityChecks += t.feasibilityChecks + sequential.feasibilityChecks;
-      if (!repaired || c.rounds.size() < t.rounds.size()) {
-        c.dropAware = true;
-        c.method = ScheduleMethod::Greedy;
-        c.lowerBound = s.lowerBound;
-        c.optimal = c.rounds.size() == s.lowerBound;
-        c.note = "drop-aware: round " + std::to_string(failing) + " of the " +
-                 toString(s.method) + " schedule has a drop that cannot be planned; the " +
-                 "one-robot drop-feasible order grouped into rounds of up to " +
-                 std::to_string(options.robots) + " (" + std::to_string(c.rounds.size()) +
-                 " rounds; " + std::to_string(s.rounds.size()) + " ignoring drops)";
-        return c;
-      }
-    }
-  }
-  if (!repaired) {
+  dfsOptions.feasibilityBudget =
+      options.robots > 1 ? std::min<std::uint64_t>(budget, 2000) : budget;
+  run.repaired = feasibleSearch(run.e, dfsOptions, t);
+  if (!run.repaired) {
     s.dropAware = true;
     s.feasibilityChecks = t.feasibilityChecks;
     s.note += "; round " + std::to_string(failing) +
               " fails the physical check and the drop-aware search found no schedule (" +
               std::to_string(t.feasibilityChecks) + " rounds checked)";
-    return s;
+    return s;  // the rule-level rounds, and their provenance, are kept
   }
   t.method = ScheduleMethod::Greedy;
   t.optimal = t.rounds.size() == s.lowerBound || (s.optimal && t.rounds.size() == s.rounds.size());
@@ -601,7 +620,72 @@ Schedule scheduleRounds(const geometry::ShapeMap& design, const verifier::RuleSe
                                                        : "as many rounds as the exact schedule")
                       : "not proven optimal (" + std::to_string(s.rounds.size()) +
                             " rounds ignoring drops)");
+  t.provenance = {ScheduleStrategy::DropAwareSearch, dfsOptions.feasibilityBudget,
+                  t.feasibilityChecks, {}};
   return t;
+}
+
+// K robots: the one-robot drop-feasible schedule grouped into rounds (compactSequential), kept
+// when the drop-aware search found nothing or more rounds.
+std::optional<Schedule> tryCompaction(ScheduleRun& run, std::uint64_t) {
+  const ScheduleOptions& options = run.options;
+  if (!run.ruleLevel || options.robots <= 1) return std::nullopt;
+  const Schedule& s = *run.ruleLevel;
+  ScheduleOptions one = options;
+  one.robots = 1;
+  one.progress = nullptr;
+  const Schedule sequential = scheduleRounds(run.design, run.rules, run.rulesName, one);
+  if (!sequential.complete) return std::nullopt;
+  std::optional<Schedule> compacted = compactSequential(run.e, options, sequential);
+  if (!compacted) return std::nullopt;
+  Schedule& c = *compacted;
+  c.feasibilityChecks += run.best->feasibilityChecks + sequential.feasibilityChecks;
+  if (run.repaired && c.rounds.size() >= run.best->rounds.size()) return std::nullopt;
+  c.dropAware = true;
+  c.method = ScheduleMethod::Greedy;
+  c.lowerBound = s.lowerBound;
+  c.optimal = c.rounds.size() == s.lowerBound;
+  c.note = "drop-aware: round " + std::to_string(run.failingRound) + " of the " +
+           toString(s.method) + " schedule has a drop that cannot be planned; the " +
+           "one-robot drop-feasible order grouped into rounds of up to " +
+           std::to_string(options.robots) + " (" + std::to_string(c.rounds.size()) +
+           " rounds; " + std::to_string(s.rounds.size()) + " ignoring drops)";
+  c.provenance = {ScheduleStrategy::OneRobotCompaction, 0, c.feasibilityChecks, {}};
+  return c;
+}
+
+// The strategies, in the order they run. Each may replace the schedule so far; the budget it is
+// given is the ScheduleOptions field named here.
+struct StrategyEntry {
+  ScheduleStrategy strategy;
+  std::uint64_t ScheduleOptions::*budget;  // nullptr: none
+  std::optional<Schedule> (*tryBuild)(ScheduleRun&, std::uint64_t budget);
+};
+constexpr StrategyEntry kStrategies[] = {
+    {ScheduleStrategy::Greedy, &ScheduleOptions::greedyCandidates, &tryGreedy},
+    {ScheduleStrategy::Exact, &ScheduleOptions::stateBudget, &tryExact},
+    {ScheduleStrategy::DropAwareSearch, &ScheduleOptions::feasibilityBudget, &tryDropAwareSearch},
+    {ScheduleStrategy::OneRobotCompaction, nullptr, &tryCompaction},
+};
+
+}  // namespace
+
+Schedule scheduleRounds(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
+                        std::string_view rulesName, const ScheduleOptions& options) {
+  if (options.robots == 0) throw std::invalid_argument("the number of robots must be at least 1");
+  const ScheduleProblem e(design, rules);
+  ScheduleRun run{e, design, rules, rulesName, options, std::nullopt, false, std::nullopt, 0, false};
+  std::vector<ScheduleStrategy> tried;
+  for (const StrategyEntry& entry : kStrategies) {
+    const std::uint64_t budget = entry.budget ? options.*entry.budget : 0;
+    std::optional<Schedule> s = entry.tryBuild(run, budget);
+    if (!s) continue;
+    tried.push_back(entry.strategy);
+    run.best = std::move(s);
+  }
+  Schedule result = std::move(*run.best);
+  result.provenance.tried = std::move(tried);
+  return result;
 }
 
 namespace {
@@ -610,7 +694,7 @@ namespace {
 // permutation, from every protocol state the earlier rounds may have left, attaches site after
 // site without a blocked or trapped structure. Returns "" and advances `node`, or says why not
 // (prefixed by `where`) and leaves `node` alone.
-std::string applyRound(const Engine& e, Node& node, std::vector<std::size_t> sites,
+std::string applyRound(const ScheduleProblem& e, Node& node, std::vector<std::size_t> sites,
                        const std::string& where) {
   std::sort(sites.begin(), sites.end());
   std::vector<std::string> after;
@@ -642,7 +726,7 @@ std::string applyRound(const Engine& e, Node& node, std::vector<std::size_t> sit
 
 std::string checkSchedule(const geometry::ShapeMap& design, const verifier::RuleSet& rules,
                           unsigned robots, const std::vector<std::vector<Cell>>& rounds) {
-  const Engine e(design, rules);
+  const ScheduleProblem e(design, rules);
   Node node = e.initial();
   for (std::size_t r = 0; r < rounds.size(); ++r) {
     const std::string where = "round " + std::to_string(r + 1);

@@ -1,5 +1,5 @@
 #pragma once
-// Construction orders for K robots (issue 5, item 1): a schedule of rounds. A round is a set R of
+// Construction orders for K robots: a schedule of rounds. A round is a set R of
 // at most K sites that K robots may attach in any order, or at once: every site of R is
 // attachable in P, and for every Q ⊂ R and r ∈ R \ Q, r is still attachable in P ∪ Q (with the
 // protocol state of every order of Q, for rule sets that carry one). The schedule also never
@@ -28,6 +28,27 @@ namespace cairn::planner {
 
 enum class ScheduleMethod { Exact, Greedy };
 std::string toString(ScheduleMethod m);  // "exact" | "greedy"
+
+// The strategies scheduleRounds runs, in this order (ConstructionOrder.cpp, kStrategies): each is
+// tried on the problem with its budget and may replace the schedule so far.
+// - Greedy: the preferred valid round at each step (budget: greedyCandidates per step).
+// - Exact: breadth-first by round for fewer rounds, when the greedy misses the lower bound and
+//   the design has at most exactMaxCells cells (budget: stateBudget).
+// - DropAwareSearch: when roundFeasible is set and a round fails it, depth-first over rounds that
+//   pass (budget: feasibilityBudget, at most 2000 for several robots).
+// - OneRobotCompaction: several robots and a failed round: the one-robot drop-feasible schedule
+//   grouped into rounds, kept when it beats the drop-aware search.
+enum class ScheduleStrategy : std::uint8_t { Greedy, Exact, DropAwareSearch, OneRobotCompaction };
+std::string_view toString(ScheduleStrategy s);  // "greedy", "exact", ...
+
+// Where a schedule's rounds come from: the strategy that produced them, the budget it had (0:
+// none) and how much of it it used (states or rounds checked), and every strategy that ran.
+struct ScheduleProvenance {
+  ScheduleStrategy strategy = ScheduleStrategy::Greedy;
+  std::uint64_t budget = 0;
+  std::uint64_t used = 0;
+  std::vector<ScheduleStrategy> tried;
+};
 
 struct ScheduleProgress {
   std::size_t round = 0;       // the BFS layer being expanded
@@ -75,6 +96,7 @@ struct Schedule {
   // `feasibilityChecks` counts its calls.
   bool dropAware = false;
   std::uint64_t feasibilityChecks = 0;
+  ScheduleProvenance provenance;
 };
 
 // \pre rules was built for `design`. Throws std::invalid_argument when robots == 0 and
