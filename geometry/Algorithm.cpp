@@ -1,21 +1,15 @@
 #include "geometry/Algorithm.h"
 
+#include "geometry/EnumNames.h"
+
 namespace cairn::geometry {
 
-std::string_view toString(Algorithm a) {
-  switch (a) {
-    case Algorithm::A1A: return "1A";
-    case Algorithm::A1B: return "1B";
-    case Algorithm::A1C: return "1C";
-    case Algorithm::A2: return "2";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<Algorithm, 4> kNames({"1A", "1B", "1C", "2"});
+}  // namespace
 
-std::optional<Algorithm> parseAlgorithm(std::string_view s) {
-  for (Algorithm a : {Algorithm::A1A, Algorithm::A1B, Algorithm::A1C, Algorithm::A2})
-    if (toString(a) == s) return a;
-  return std::nullopt;
-}
+std::string_view toString(Algorithm a) { return kNames[a]; }
+
+std::optional<Algorithm> parseAlgorithm(std::string_view s) { return kNames.parse(s); }
 
 }  // namespace cairn::geometry

@@ -2,23 +2,17 @@
 
 #include <algorithm>
 
+#include "geometry/EnumNames.h"
+
 namespace cairn::geometry {
 
-std::string_view toString(Direction d) {
-  switch (d) {
-    case Direction::East: return "east";
-    case Direction::North: return "north";
-    case Direction::West: return "west";
-    case Direction::South: return "south";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<Direction, 4> kDirectionNames({"east", "north", "west", "south"});
+}  // namespace
 
-std::optional<Direction> parseDirection(std::string_view s) {
-  for (Direction d : kDirections)
-    if (toString(d) == s) return d;
-  return std::nullopt;
-}
+std::string_view toString(Direction d) { return kDirectionNames[d]; }
+
+std::optional<Direction> parseDirection(std::string_view s) { return kDirectionNames.parse(s); }
 
 std::string toString(Cell c) {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "geometry/EnumNames.h"
 #include "geometry/ShapeMap.h"
 
 namespace cairn::geometry {
@@ -13,15 +14,8 @@ std::vector<Pose> outerContour(const std::vector<Cell>& cells) {
 }
 
 std::string_view toString(PerimeterMove m) {
-  switch (m) {
-    case PerimeterMove::TurnRight:
-      return "turn right";
-    case PerimeterMove::Straight:
-      return "straight";
-    case PerimeterMove::RoundCorner:
-      return "round corner";
-  }
-  return "?";
+  static constexpr EnumNames<PerimeterMove, 3> kNames({"turn right", "straight", "round corner"});
+  return kNames[m];
 }
 
 std::string toString(Pose p) {

@@ -25,6 +25,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/EnumNames.h"
 #include "planner/FootprintChecker.h"
 #include "verifier/Interrupt.h"
 
@@ -250,19 +251,9 @@ void quietOmpl() {
 }  // namespace
 
 std::string toString(DropFailure f) {
-  switch (f) {
-    case DropFailure::None:
-      return "none";
-    case DropFailure::NoClearance:
-      return "no-clearance";
-    case DropFailure::NoStart:
-      return "no-start";
-    case DropFailure::NoApproach:
-      return "no-approach";
-    case DropFailure::RecheckFailed:
-      return "recheck-failed";
-  }
-  return "unknown";
+  static constexpr geometry::EnumNames<DropFailure, 5> kNames(
+      {"none", "no-clearance", "no-start", "no-approach", "recheck-failed"});
+  return std::string(kNames[f]);
 }
 
 DropResult DropPlanner::plan(const DropRequest& req) const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <iterator>
 
+#include "geometry/EnumNames.h"
 #include "planner/RobotAlgorithms.h"
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/CellBits.h"
@@ -90,9 +91,9 @@ struct CanonicalSwarm {
 }  // namespace
 
 std::string_view toString(RobotProperty p) {
-  static constexpr std::string_view kNames[kRobotProperties] = {"dead_end", "blocked", "trapped",
-                                                                "misplaced"};
-  return kNames[static_cast<std::size_t>(p)];
+  static constexpr geometry::EnumNames<RobotProperty, kRobotProperties> kNames(
+      {"dead_end", "blocked", "trapped", "misplaced"});
+  return kNames[p];
 }
 
 std::string robotRulesName(const Swarm& swarm) { return "robots:" + swarm.protocol().rulesName(); }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "geometry/EnumNames.h"
 #include "planner/RobotAlgorithms.h"
 #include "planner/protocols/RobotProtocol.h"
 
@@ -20,8 +21,9 @@ using verifier::CellSetView;
 using verifier::Word;
 
 std::string_view toString(RobotPhase p) {
-  static constexpr std::string_view kNames[] = {"away", "locating", "seeking", "lost", "removed"};
-  return kNames[static_cast<std::size_t>(p)];
+  static constexpr geometry::EnumNames<RobotPhase, 5> kNames(
+      {"away", "locating", "seeking", "lost", "removed"});
+  return kNames[p];
 }
 
 namespace {

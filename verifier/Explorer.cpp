@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "geometry/EnumNames.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/LayeredSearch.h"
 #include "verifier/StructureModel.h"
@@ -10,15 +11,9 @@
 namespace cairn::verifier {
 
 std::string_view toString(Verdict v) {
-  switch (v) {
-    case Verdict::Correct:
-      return "correct";
-    case Verdict::Counterexample:
-      return "counterexample";
-    case Verdict::Incomplete:
-      return "incomplete";
-  }
-  return "?";
+  static constexpr geometry::EnumNames<Verdict, 3> kNames(
+      {"correct", "counterexample", "incomplete"});
+  return kNames[v];
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/EnumNames.h"
 #include "geometry/ShapeMap.h"
 
 namespace cairn::verifier {
@@ -167,17 +168,8 @@ std::unique_ptr<RuleSet> makeLiteral(const geometry::ShapeMap& design, std::stri
 }  // namespace
 
 std::string_view toString(FaceState s) {
-  switch (s) {
-    case FaceState::Closed:
-      return "closed";
-    case FaceState::Open:
-      return "open";
-    case FaceState::Corner:
-      return "corner";
-    case FaceState::Done:
-      return "done";
-  }
-  return "?";
+  static constexpr geometry::EnumNames<FaceState, 4> kNames({"closed", "open", "corner", "done"});
+  return kNames[s];
 }
 
 std::unique_ptr<RuleSet> makeAlg2(const geometry::ShapeMap& design, Alg2Variant variant) {
