@@ -1,4 +1,4 @@
-// Benchmark for cairn issue 4, item 6: the 20 x 20 square, 10 robots, 10 runs (seeds 1..10) with
+// Benchmark: the 20 x 20 square, 10 robots, 10 runs (seeds 1..10) with
 // each of the four algorithms, on Fig. 7's designs (reports/Fig7Report.h: corner marker for 1A,
 // centre for the others). Target: at most 30 s in total. The peer, in the same process and at the
 // same settings, is the 10 x 10 square: a quarter of the blocks, so the ratio shows how the cost

@@ -1,4 +1,4 @@
-// Benchmark for cairn issue 2, item 7: validating a design of 10^6 cells (1000 x 1000 with notches
+// Benchmark: validating a design of 10^6 cells (1000 x 1000 with notches
 // and holes) on the grid path, against a naive peer in the same process (std::set flood fills
 // and a per-cell scan of every c x c window), plus peak RSS at three sizes to show memory grows
 // linearly with the design. Not a test: run by hand, figures go to bench/RESULTS.md.

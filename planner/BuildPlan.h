@@ -1,5 +1,5 @@
 #pragma once
-// A build plan (issue 5, item 4): the schedule of rounds and, for every attachment, a gripper
+// A build plan: the schedule of rounds and, for every attachment, a gripper
 // drop planned with DropPlanner.
 //
 // Which structure a drop is planned against: the blocks placed before its round plus every

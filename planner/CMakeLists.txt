@@ -1,5 +1,9 @@
-# Planner: the robot model and OMPL-planned gripper drops. OMPL is included only by
-# DropPlanner.cpp, behind DropPlanner.h, so nothing else pays its compile time.
+# Planner, three packages in one library (docs/ARCHITECTURE.md):
+# - the swarm: the robots' step machines (Swarm, one protocol per algorithm in protocols/, listed
+#   in RobotAlgorithms), the simulator and the robot-level exhaustive verifier;
+# - scheduling: construction rounds for K robots (ConstructionOrder), the partial order, build plans;
+# - drops: the robot model and OMPL-planned gripper drops. OMPL is included only by
+#   DropPlanner.cpp, behind DropPlanner.h, so nothing else pays its compile time.
 file(GLOB CAIRN_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/protocols/*.cpp)
 add_library(cairn_planner STATIC ${CAIRN_PLANNER_SOURCES})

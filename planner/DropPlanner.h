@@ -1,5 +1,5 @@
 #pragma once
-// Plans one gripper drop (issue 5, item 3): from a pose on the robot's perimeter route to a pose
+// Plans one gripper drop: from a pose on the robot's perimeter route to a pose
 // whose held block lies over the site within the magnets' capture tolerance, collision-free for
 // the given partial structure. The implementation uses OMPL (SE(2) with Reeds-Shepp or Dubins
 // curves, RRTConnect, simplification, dense re-check); this header does not include it.

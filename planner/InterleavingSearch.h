@@ -1,5 +1,5 @@
 #pragma once
-// The exhaustive scheduler of robot-level verification (issue 4, item 5): breadth-first search
+// The exhaustive scheduler of robot-level verification: breadth-first search
 // over every interleaving of K robots' single steps, from a step machine's initial state, with
 // states deduplicated by their canonical bytes, parent links for shortest traces, and the whole
 // transition graph kept so that liveness ("from every reachable state a complete state is

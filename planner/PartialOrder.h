@@ -1,5 +1,5 @@
 #pragma once
-// The partial order of a rule set on a design (issue 5, item 1; the paper's conclusion): the
+// The partial order of a rule set on a design (the paper's conclusion): the
 // pairs (a, b) such that a is attached before b in every order the rule set allows. It is read
 // off the reachable states: a precedes b iff no reachable partial structure holds b but not a
 // (and b is placed in some reachable one). "Every order" means every sequence of attachments the

@@ -1,5 +1,5 @@
 #pragma once
-// The physical robot a drop is planned for (issue 5, item 2): its base footprint, where the
+// The physical robot a drop is planned for: its base footprint, where the
 // gripper holds the block, how forgiving the self-aligning magnets are, how it turns, and whether
 // the held block clears the placed ones. All lengths are in block widths (1 = one 8.5-inch block).
 

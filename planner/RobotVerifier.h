@@ -1,5 +1,5 @@
 #pragma once
-// Robot-level verification (issue 4, item 5; SPEC §5): the robot step machines of planner/Swarm.h
+// Robot-level verification (SPEC §5): the robot step machines of planner/Swarm.h
 // driven by the exhaustive interleaving scheduler (planner/InterleavingSearch.h) instead of a
 // random one. Every interleaving of K robots' single steps (arrivals, perimeter moves, lock
 // requests, attachments; not atomic trips) from every robot at the cache is explored, and on
