@@ -5,6 +5,7 @@
 #include <utility>
 #include <stdexcept>
 
+#include "geometry/EnumNames.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/LayeredSearch.h"
 #include "verifier/StructureModel.h"
@@ -13,15 +14,9 @@
 namespace cairn::verifier {
 
 std::string_view toString(Verdict v) {
-  switch (v) {
-    case Verdict::Correct:
-      return "correct";
-    case Verdict::Counterexample:
-      return "counterexample";
-    case Verdict::Incomplete:
-      return "incomplete";
-  }
-  return "?";
+  static constexpr geometry::EnumNames<Verdict, 3> kNames(
+      {"correct", "counterexample", "incomplete"});
+  return kNames[v];
 }
 
 namespace {
