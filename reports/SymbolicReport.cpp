@@ -24,7 +24,8 @@ nlohmann::json symbolicVerificationJson(const verifier::Verification& v,
   if (v.stats.limit != verifier::Limit::None) {
     doc["limit"] = std::string(limitName(v.stats.limit));
     doc["limit_detail"] = {{"engine", o.engine}};
-    if (v.stats.limit != verifier::Limit::Interrupted)
+    // The option whose budget ran out; none for a signal or an engine that ran to its end.
+    if (v.stats.limit != verifier::Limit::Interrupted && v.stats.limit != verifier::Limit::Engine)
       doc["limit_detail"]["option"] = "--" + std::string(toString(v.stats.limit));
   }
   return doc;
@@ -52,7 +53,7 @@ std::string symbolicVerificationText(const std::string& file, const geometry::Sh
   std::snprintf(secs, sizeof secs, "%.2f s", o.seconds);
   out << ", " << secs << " (states not counted)\n";
   if (v.stats.limit != verifier::Limit::None)
-    out << "  stopped by --" << toString(v.stats.limit) << "\n";
+    out << "  stopped by " << limitPhrase(v.stats.limit) << "\n";
   if (!o.reason.empty()) out << "  " << o.reason << "\n";
   if (!certificate.empty())
     out << "  certificate written to " << certificate << " (check it: cairn check-certificate "

@@ -3,15 +3,19 @@
 // one document), every number is checked, and strings from input cannot break the languages
 // cairn writes.
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "tests/CliRunner.h"
 
@@ -171,6 +175,103 @@ TEST_CASE("SIGINT during verify ends with exit 3 and an incomplete JSON document
   CHECK(doc["limit"] == "interrupted");
   CHECK(doc["states"].get<std::uint64_t>() > 0);
   CHECK(r.err.find("interrupted") != std::string::npos);
+}
+
+namespace {
+
+// The pid of a running child of `parent` whose command name is `name`, 0 if none (yet).
+pid_t childNamed(pid_t parent, const std::string& name) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string stat = slurp("/proc/" + pid + "/stat");
+    // pid (comm) state ppid ...
+    const auto open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z' && stat.substr(open + 1, close - open - 1) == name)
+      return static_cast<pid_t>(std::stol(pid));
+  }
+  return 0;
+}
+
+// Whether `pid` is gone or a zombie (a container's init may be slow to reap orphans).
+bool ended(pid_t pid) {
+  const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return true;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'Z';
+}
+
+// Starts `cairn verify --engine pdr` on a design ABC takes long over, with TMPDIR = `tmp`, waits
+// for its ABC child, sends `signals` SIGTERMs 5 ms apart (the second before cairn polls its
+// interruption flag again, every 100 ms); the exit status, stdout and ABC's pid.
+struct AbcRun {
+  int exitCode = -1;
+  std::string out;
+  pid_t abc = 0;
+};
+AbcRun interruptAbc(const TempDir& tmp, int signals) {
+  AbcRun run;
+  const std::string out = tmp / "stdout";
+  const std::string square = sourcePath("shapes/paper/square-20.shape");
+  const std::string tmpdir = "TMPDIR=" + tmp.path.string();
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::freopen(out.c_str(), "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    ::putenv(const_cast<char*>(tmpdir.c_str()));
+    ::execl(CAIRN_BINARY, CAIRN_BINARY, "verify", square.c_str(), "--rules", "alg2", "--engine",
+            "pdr", "--time-limit", "120", "--json", static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  for (int i = 0; i < 300 && run.abc == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    run.abc = childNamed(pid, "berkeley-abc");
+  }
+  for (int i = 0; i < signals; ++i) {
+    if (i > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ::kill(pid, SIGTERM);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = slurp(out);
+  fs::remove(out);
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("SIGTERM during verify --engine pdr ends ABC and removes its scratch file") {
+  {
+    TempDir tmp;
+    const AbcRun once = interruptAbc(tmp, 1);
+    REQUIRE(once.abc != 0);
+    CHECK(once.exitCode == 3);
+    const auto doc = document({once.exitCode, once.out, ""});
+    CHECK(doc["limit"] == "interrupted");
+    CHECK(ended(once.abc));
+    CHECK(tmp.entries().empty());
+  }
+  {
+    // The second signal ends cairn at once; its handler ends ABC and removes the file.
+    TempDir tmp;
+    const AbcRun twice = interruptAbc(tmp, 2);
+    REQUIRE(twice.abc != 0);
+    CHECK(twice.exitCode == 3);
+    bool gone = false;
+    for (int i = 0; i < 40 && !gone; ++i) {
+      gone = ended(twice.abc);
+      if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    CHECK(gone);
+    CHECK(tmp.entries().empty());
+  }
 }
 
 TEST_CASE("SIGTERM during simulate, fig7, plan and report ends with exit 3 and a document") {

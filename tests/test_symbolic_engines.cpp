@@ -201,6 +201,19 @@ TEST_CASE("verify --engine pdr gives a replayable counterexample, export-aiger w
   CHECK(ex.exitCode == 0);
   CHECK(ex.out.rfind("aag ", 0) == 0);
   CHECK(test::runCairn("export-aiger " + shape + " --rules alg1").exitCode == 2);
+  // Induction alone cannot prove physical (it has counterexamples): incomplete, and the limit
+  // is the engine's method, not a budget (SPEC §4.1).
+  const auto in = test::runCairn("verify " + shape + " --rules physical --engine induction --json");
+  CHECK(in.exitCode == 3);
+  const auto indoc = nlohmann::json::parse(in.out);
+  CHECK(indoc["verdict"] == "incomplete");
+  CHECK(indoc["limit"] == "engine");
+  CHECK(indoc["limit_detail"]["engine"] == "induction");
+  CHECK_FALSE(indoc["limit_detail"].contains("option"));
+  CHECK(indoc["reason"].get<std::string>().find("induction could not prove it") == 0);
+  const auto it = test::runCairn("verify " + shape + " --rules physical --engine induction");
+  CHECK(it.exitCode == 3);
+  CHECK(it.out.find("stopped by the engine's method") != std::string::npos);
   // Explicit output keeps its shape, with the engine named.
   const auto e = test::runCairn("verify " + shape + " --rules row --engine explicit --json --max-states 1000");
   CHECK(nlohmann::json::parse(e.out)["engine"] == "explicit");

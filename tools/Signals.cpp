@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "tools/OutputFile.h"
+#include "verifier/ChildProcesses.h"
 #include "verifier/Interrupt.h"
 
 namespace cairn::tools {
@@ -27,6 +28,7 @@ void onSignal(int) {
     return;
   }
   removePendingTemporaryFile();
+  verifier::endChildProcesses();
   say("cairn: interrupted again; stopped at once, no result\n");
   ::_exit(3);
 }

@@ -14,28 +14,35 @@ namespace cairn::verifier {
 
 class BlockPool;
 
-// Interrupted: verifier/Interrupt.h was requested (a signal), not a budget.
-enum class Limit { None, States, Memory, Time, Interrupted };
+// Interrupted: verifier/Interrupt.h was requested (a signal), not a budget. Engine: a symbolic
+// engine ran to its own end without an answer (induction's surviving template clauses allow a
+// bad state, ABC's PDR gave up), with every budget left: the limit is the method, and another
+// --engine or a longer --time-limit may answer.
+enum class Limit { None, States, Memory, Time, Interrupted, Engine };
 
-// Each limit's option (without "--") and its SPEC §4.1 JSON name, indexed by the enum.
-inline constexpr std::array<std::array<std::string_view, 2>, 5> kLimitNames{{
+// Each limit's option (without "--"; the one to change for another answer) and its SPEC §4.1
+// JSON name, indexed by the enum.
+inline constexpr std::array<std::array<std::string_view, 2>, 6> kLimitNames{{
     {"", ""},
     {"max-states", "states"},
     {"max-memory", "memory"},
     {"time-limit", "time"},
     {"interrupted", "interrupted"},
+    {"engine", "engine"},
 }};
 
-// "max-states", "max-memory", "time-limit" (the option that was hit), "interrupted"; "" for None.
+// "max-states", "max-memory", "time-limit", "engine" (the option that was hit or that chose
+// the engine), "interrupted"; "" for None.
 constexpr std::string_view toString(Limit l) { return kLimitNames[static_cast<std::size_t>(l)][0]; }
 
-// SPEC §4.1's JSON `limit`: "states", "memory", "time", "interrupted"; "" for None.
+// SPEC §4.1's JSON `limit`: "states", "memory", "time", "interrupted", "engine"; "" for None.
 constexpr std::string_view limitName(Limit l) { return kLimitNames[static_cast<std::size_t>(l)][1]; }
 
-// What stopped a search, for a sentence "stopped by ...": "--max-states", or "an interruption
-// (SIGINT/SIGTERM)".
+// What stopped a search, for a sentence "stopped by ...": "--max-states", "an interruption
+// (SIGINT/SIGTERM)" or "the engine's method (it ended without an answer)".
 inline std::string limitPhrase(Limit l) {
   if (l == Limit::Interrupted) return "an interruption (SIGINT/SIGTERM)";
+  if (l == Limit::Engine) return "the engine's method (it ended without an answer)";
   return "--" + std::string(toString(l));
 }
 

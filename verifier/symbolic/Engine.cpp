@@ -1,12 +1,14 @@
 #include "verifier/symbolic/Engine.h"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "verifier/ChildProcesses.h"
 #include "verifier/Interrupt.h"
 #include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Induction.h"
@@ -104,45 +107,102 @@ struct AbcAnswer {
   std::string log;
 };
 
-// Runs `abc -c "read_aiger F; pdr -T S"` and reads its verdict; kills it when `cancel` is set or
-// the deadline passes.
-AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Deadline& deadline,
-                    std::atomic<bool>& cancel, std::atomic<pid_t>& child) {
-  char path[] = "/tmp/cairn-pdr-XXXXXX.aig";
-  const int fd = ::mkstemps(path, 4);
-  if (fd < 0) throw std::runtime_error("cannot create a temporary file for ABC");
-  const std::string aig = circuit.aig.toAiger(true, "cairn " + circuit.rules);
-  if (::write(fd, aig.data(), aig.size()) != static_cast<ssize_t>(aig.size())) {
-    ::close(fd);
-    ::unlink(path);
-    throw std::runtime_error("cannot write the circuit for ABC");
+// The executable `name` stands for: itself when it holds a slash, else the first match on PATH;
+// "" when there is none. Resolved before fork(), since the child may only call async-signal-safe
+// functions (the BMC thread runs beside it).
+std::string executableOnPath(const std::string& name) {
+  if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0 ? name : "";
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+  for (std::size_t from = 0; from <= dirs.size();) {
+    std::size_t to = dirs.find(':', from);
+    if (to == std::string::npos) to = dirs.size();
+    const std::string dir = to > from ? dirs.substr(from, to - from) : ".";
+    const std::string candidate = dir + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    from = to + 1;
   }
-  ::close(fd);
+  return "";
+}
+
+// The circuit in a scratch file under $TMPDIR (or /tmp), removed when this goes out of scope and,
+// through the registration, by a signal handler that ends cairn at once.
+class ScratchCircuit {
+ public:
+  explicit ScratchCircuit(const Circuit& circuit) {
+    const char* tmp = std::getenv("TMPDIR");
+    path_ = std::string(tmp && *tmp ? tmp : "/tmp") + "/cairn-pdr-" +
+            std::to_string(::getpid()) + "-XXXXXX.aig";
+    const int fd = ::mkstemps(path_.data(), 4);
+    if (fd < 0) throw std::runtime_error("cannot create a temporary file for ABC in " + path_);
+    try {
+      registration_.emplace(path_.c_str());
+    } catch (...) {
+      ::close(fd);
+      ::unlink(path_.c_str());
+      throw;
+    }
+    const std::string aig = circuit.aig.toAiger(true, "cairn " + circuit.rules);
+    const bool written = ::write(fd, aig.data(), aig.size()) == static_cast<ssize_t>(aig.size());
+    ::close(fd);
+    if (!written) {
+      ::unlink(path_.c_str());
+      throw std::runtime_error("cannot write the circuit for ABC to " + path_);
+    }
+  }
+  ~ScratchCircuit() {
+    ::unlink(path_.c_str());
+    registration_.reset();
+  }
+  ScratchCircuit(const ScratchCircuit&) = delete;
+  ScratchCircuit& operator=(const ScratchCircuit&) = delete;
+  const std::string& path() const { return path_; }
+  ChildRegistration& registration() { return *registration_; }
+
+ private:
+  std::string path_;
+  std::optional<ChildRegistration> registration_;
+};
+
+// Runs `abc -c "read_aiger F; pdr -T S"` and reads its verdict; kills it when `cancel` is set,
+// the deadline passes or an interruption is requested (Deadline::expired). The child asks the
+// kernel for SIGKILL when the thread that started it ends (PR_SET_PDEATHSIG), so not even a
+// crash or SIGKILL of cairn leaves ABC running.
+AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Deadline& deadline,
+                    std::atomic<bool>& cancel) {
+  const std::string exe = executableOnPath(options.abc);
+  if (exe.empty())
+    throw std::runtime_error("cannot run ABC ('" + options.abc +
+                             "' is not an executable on PATH): install the Debian package "
+                             "berkeley-abc");
+  ScratchCircuit scratch(circuit);
   const double remaining = deadline.remaining();
-  std::string script = std::string("read_aiger ") + path + "; pdr";
+  std::string script = "read_aiger " + scratch.path() + "; pdr";
   if (std::isfinite(remaining)) script += " -T " + std::to_string(std::max(1, int(remaining)));
-  int pipefd[2];
-  if (::pipe(pipefd) != 0) throw std::runtime_error("cannot create a pipe for ABC");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipefd[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, pipefd[1], 2);
-  posix_spawn_file_actions_addclose(&actions, pipefd[0]);
   std::vector<std::string> args{options.abc, "-c", script};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, options.abc.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(pipefd[1]);
-  if (rc != 0) {
+  int pipefd[2];
+  if (::pipe2(pipefd, O_CLOEXEC) != 0) throw std::runtime_error("cannot create a pipe for ABC");
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
     ::close(pipefd[0]);
-    ::unlink(path);
-    throw std::runtime_error("cannot run ABC ('" + options.abc +
-                             "'): install the Debian package berkeley-abc");
+    ::close(pipefd[1]);
+    throw std::runtime_error("cannot start ABC: fork failed");
   }
-  child = pid;
+  if (pid == 0) {
+    // Async-signal-safe calls only until exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(126);  // cairn ended before the request took effect
+    ::dup2(pipefd[1], 1);
+    ::dup2(pipefd[1], 2);
+    ::execve(exe.c_str(), argv.data(), environ);
+    ::_exit(127);
+  }
+  scratch.registration().setPid(pid);
+  ::close(pipefd[1]);
   AbcAnswer answer;
   char buf[4096];
   bool killed = false;
@@ -161,10 +221,12 @@ AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Dead
   }
   ::close(pipefd[0]);
   int status = 0;
-  ::waitpid(pid, &status, 0);
-  child = 0;
-  ::unlink(path);
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  scratch.registration().setPid(0);
   if (killed) return answer;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    throw std::runtime_error("cannot run ABC ('" + exe + "')");
   std::smatch m;
   if (answer.log.find("Property proved") != std::string::npos) {
     answer.kind = AbcAnswer::Kind::Proved;
@@ -182,7 +244,6 @@ AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Dead
 SymbolicOutcome pdrPortfolio(const Circuit& circuit, const geometry::ShapeMap& design,
                              const SymbolicOptions& options, Deadline& deadline) {
   std::atomic<bool> cancelBmc{false}, cancelAbc{false};
-  std::atomic<pid_t> child{0};
   SymbolicOutcome fromBmc;
   std::thread bmcThread([&] {
     fromBmc = bmc(circuit, design, deadline, 0, options.progress, &cancelBmc);
@@ -190,7 +251,7 @@ SymbolicOutcome pdrPortfolio(const Circuit& circuit, const geometry::ShapeMap& d
   });
   AbcAnswer abc;
   try {
-    abc = runAbcPdr(circuit, options, deadline, cancelAbc, child);
+    abc = runAbcPdr(circuit, options, deadline, cancelAbc);
   } catch (...) {
     cancelBmc = true;
     bmcThread.join();
@@ -219,6 +280,14 @@ SymbolicOutcome pdrPortfolio(const Circuit& circuit, const geometry::ShapeMap& d
   return out;
 }
 
+// Every incomplete verdict names its limit (SPEC §4.1): one without a budget or signal behind it
+// ended by the engine's own method.
+SymbolicOutcome finished(SymbolicOutcome out, Deadline& deadline) {
+  if (out.verdict == Verdict::Incomplete && out.limit == Limit::None) out.limit = Limit::Engine;
+  out.seconds = deadline.elapsed();
+  return out;
+}
+
 }  // namespace
 
 SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::string& rules,
@@ -241,18 +310,15 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
     }
     if (options.progress && out.verdict != Verdict::Correct && !out.reason.empty())
       options.progress(out.reason);
-    if (engine == "induction" || out.verdict == Verdict::Correct || out.limit != Limit::None) {
-      out.seconds = deadline.elapsed();
-      return out;
-    }
+    if (engine == "induction" || out.verdict == Verdict::Correct || out.limit != Limit::None)
+      return finished(out, deadline);
   }
   if (engine == "pdr" || engine == "symbolic") {
     const std::string inductionReason = out.reason;
     out = pdrPortfolio(circuit, design, options, deadline);
     if (!inductionReason.empty() && out.verdict == Verdict::Incomplete)
       out.reason = inductionReason + "; " + out.reason;
-    out.seconds = deadline.elapsed();
-    return out;
+    return finished(out, deadline);
   }
   throw std::invalid_argument("unknown symbolic engine '" + engine + "'");
 }

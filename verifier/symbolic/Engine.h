@@ -25,8 +25,9 @@ struct SymbolicOptions {
 struct SymbolicOutcome {
   Verdict verdict = Verdict::Incomplete;
   std::string engine;  // "induction", "pdr", "bmc": the engine that answered (or ran last)
+  // Limit::Engine when the engine ended without an answer and without a budget or signal.
   Limit limit = Limit::None;
-  std::string reason;  // why incomplete without a limit (induction could not prove, ...)
+  std::string reason;  // why incomplete (induction could not prove, PDR gave up, ...)
   std::optional<std::size_t> invariantClauses;  // proofs by induction
   std::optional<std::size_t> frames;  // PDR's frames, BMC's depth, 1 for induction
   Invariant invariant;               // induction proofs: what the certificate holds
