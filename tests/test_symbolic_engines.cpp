@@ -96,6 +96,36 @@ TEST_CASE("induction proves row on squares and never proves a rule set with a co
   }
 }
 
+TEST_CASE("induction proves the block protocols on small squares with face-state clauses") {
+  // Face candidates tie each face state to its site's side neighbours and run (the row
+  // criterion's inputs); on squares the literal protocol and the fixed one are both correct.
+  const geometry::ShapeMap design =
+      geometry::readShapeFile(test::sourcePath("shapes/paper/square-03.shape"));
+  for (const char* rules : {"alg2", "alg2-fixed"}) {
+    INFO(rules);
+    const Circuit circuit = buildCircuit(design, rules);
+    Deadline d(60);
+    const InductionResult r = proveByInduction(circuit, design, d);
+    REQUIRE(r.status == InductionResult::Status::Proved);
+    const std::string text = writeCertificate(design, rules, r.invariant);
+    CHECK(text.find(":east:") != std::string::npos);
+    const ParsedCertificate parsed = parseCertificate(text, design);
+    CHECK(checkInvariant(circuit, design, parsed.invariant, d).holds);
+    // A face clause turned round (a block's east face toward an empty site is done) fails.
+    Invariant wrong = parsed.invariant;
+    wrong.clauses.push_back({wrong.cell(static_cast<std::size_t>(design.indexOf({0, 0})), true),
+                             wrong.faceBit(static_cast<std::size_t>(design.indexOf({0, 0})),
+                                           geometry::Direction::East, 1)});
+    const CertificateCheck w = checkInvariant(circuit, design, wrong, d);
+    CHECK_FALSE(w.holds);
+    CHECK(w.failed == "initial");
+  }
+  // alg2 has counterexamples on the L-tromino: never proved.
+  const geometry::ShapeMap l({{0, 0}, {0, 1}, {1, 1}});
+  Deadline d(60);
+  CHECK(proveByInduction(buildCircuit(l, "alg2"), l, d).status != InductionResult::Status::Proved);
+}
+
 TEST_CASE("certificates: the proof checks, tampered ones fail with the clause and a state") {
   const geometry::ShapeMap design =
       geometry::readShapeFile(test::sourcePath("shapes/paper/square-05.shape"));

@@ -1,6 +1,7 @@
 #include "verifier/symbolic/Induction.h"
 
 #include <map>
+#include <stdexcept>
 
 #include "verifier/Interrupt.h"
 
@@ -83,11 +84,65 @@ Invariant candidateInvariant(const geometry::ShapeMap& design) {
   return inv;
 }
 
+void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design) {
+  if (!circuit.protocol) return;
+  using geometry::Direction;
+  const auto index = [&](Cell c) { return design.indexOf(c); };
+  for (std::size_t q = 0; q < design.size(); ++q)
+    for (Direction f : geometry::kDirections) {
+      const int si = index(geometry::neighbour(design.cells()[q], f));
+      if (si < 0) continue;
+      const auto s = static_cast<std::size_t>(si);
+      const Term b0 = inv.faceBit(q, f, 0), b1 = inv.faceBit(q, f, 1);
+      const Term nb0{b0.ref, true}, nb1{b1.ref, true};
+      const Term pq = inv.cell(q), npq = inv.cell(q, true);
+      const Term ps = inv.cell(s), nps = inv.cell(s, true);
+      // No block: the byte is 0. Block beside block: done.
+      inv.clauses.push_back({pq, nb0});
+      inv.clauses.push_back({pq, nb1});
+      inv.clauses.push_back({npq, nps, b0});
+      inv.clauses.push_back({npq, nps, b1});
+      // Beside an empty site s: the value as a function of s's side neighbours and its run
+      // across f (the row criterion's inputs), one clause per value excluded per cube.
+      std::vector<Term> sides, run;
+      for (Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
+        const int t = index(geometry::neighbour(design.cells()[s], side));
+        if (t >= 0) sides.push_back(inv.cell(static_cast<std::size_t>(t)));
+      }
+      const Cell back = geometry::neighbour({0, 0}, geometry::leftOf(f));
+      Cell start = design.cells()[s];
+      while (index({start.x + back.x, start.y + back.y}) >= 0) start = {start.x + back.x, start.y + back.y};
+      for (Cell c = start; index(c) >= 0; c = {c.x - back.x, c.y - back.y})
+        run.push_back(inv.cell(static_cast<std::size_t>(index(c))));
+      const Term runAny = run.size() == 1 ? run[0] : inv.define(false, run);
+      const std::size_t cubes = std::size_t{1} << (sides.size() + 1);
+      for (std::size_t cube = 0; cube < cubes; ++cube) {
+        std::vector<Term> negCube{npq, ps};
+        bool consistent = true;
+        for (std::size_t k = 0; k < sides.size(); ++k) {
+          const bool on = (cube >> k) & 1u;
+          if (on && !((cube >> sides.size()) & 1u)) consistent = false;  // a side block is in the run
+          negCube.push_back({sides[k].ref, on});
+        }
+        const bool runOn = (cube >> sides.size()) & 1u;
+        negCube.push_back({runAny.ref, runOn});
+        if (!consistent) continue;
+        for (int v = 0; v < 4; ++v) {
+          std::vector<Term> c = negCube;
+          c.push_back({b0.ref, (v & 1) != 0});
+          c.push_back({b1.ref, (v & 2) != 0});
+          inv.clauses.push_back(std::move(c));
+        }
+      }
+    }
+}
+
 InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMap& design,
                                  Deadline& deadline,
                                  const std::function<void(const std::string&)>& progress) {
   InductionResult result;
-  const Invariant all = candidateInvariant(design);
+  Invariant all = candidateInvariant(design);
+  addFaceCandidates(all, circuit, design);
   result.candidates = all.clauses.size();
   const std::size_t n = design.size();
   const auto stopped = [&]() {
@@ -97,8 +152,7 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   };
 
   // Candidates false in the initial state go first.
-  std::vector<bool> init(n, false);
-  init[static_cast<std::size_t>(design.indexOf({0, 0}))] = true;
+  const std::vector<bool> init = initialState(circuit, all);
   const std::vector<bool> initDefs = evaluateDefinitions(all, init);
   std::vector<bool> active(all.clauses.size(), false);
   for (std::size_t j = 0; j < all.clauses.size(); ++j)
@@ -120,6 +174,18 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
     return false;
   };
 
+  // Two drivers of the same fixpoint. Without face candidates few candidates drop and one small
+  // SAT call per candidate is cheapest (bench/RESULTS.md: 3x less CPU for row on square-10 than
+  // the batched driver); the protocol rule sets' thousands of face candidates drop in bulk, where
+  // one call per counterexample step is (2x on alg2, square-06).
+  const bool batched = circuit.protocol;
+  std::vector<int> a, y, fails;
+  int anyFails = 0;
+  const auto assumeActive = [&]() {
+    for (std::size_t j = 0; j < a.size(); ++j) solver.assume(active[j] ? a[j] : -a[j]);
+    if (batched) solver.assume(-anyFails);
+  };
+  if (!batched) {
   // Houdini. Each round switches the clauses of the candidates still standing on with one guard
   // literal, checks every one of them against a step from their conjunction, and drops the
   // failures (with every other candidate the same counterexample step falsifies). A round that
@@ -156,6 +222,52 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
     if (dropped == 0) break;
   }
 
+  } else {
+  // Houdini, one SAT call per counterexample step. Every candidate j has an activation literal
+  // a[j] (its clause over the state before the step holds when a[j] does) and a literal y[j]
+  // that is false only when the clause fails after the step; one permanent clause asks, under
+  // the assumption `anyFails`, for some active candidate with y false. Each model is a step from
+  // the conjunction of the active candidates that falsifies some of them: all it falsifies are
+  // dropped (deactivated by assuming -a[j]). UNSAT is the fixpoint: every remaining clause is
+  // preserved by a step from the conjunction of the remaining ones.
+  const std::size_t m = all.clauses.size();
+  a.resize(m), y.resize(m);
+  fails.resize(m);
+  anyFails = cnf.fresh();
+  for (std::size_t j = 0; j < m; ++j) a[j] = cnf.fresh(), y[j] = cnf.fresh(), fails[j] = cnf.fresh();
+  solver.add(-anyFails);
+  for (std::size_t j = 0; j < m; ++j) solver.add(fails[j]);
+  solver.add(0);
+  for (std::size_t j = 0; j < m; ++j) {
+    solver.add(-a[j]);
+    for (Term t : all.clauses[j]) solver.add(termLit(all, cur, curDefs, t));
+    solver.add(0);
+    for (Term t : all.clauses[j]) cnf.clause({y[j], -termLit(all, nxt, nxtDefs, t)});
+    cnf.clause({-fails[j], -y[j]});
+    cnf.clause({-fails[j], a[j]});
+  }
+  for (;;) {
+    if (deadline.expired()) return stopped();
+    ++result.rounds;
+    for (std::size_t j = 0; j < m; ++j) solver.assume(active[j] ? a[j] : -a[j]);
+    solver.assume(anyFails);
+    ++result.satCalls;
+    const int res = solver.solve();
+    if (res == 0) return stopped();
+    if (res == 20) break;
+    std::size_t dropped = 0, standing = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      standing += active[k];
+      if (active[k] && !holdsNext(k)) active[k] = false, ++dropped;
+    }
+    if (progress)
+      progress("induction step " + std::to_string(result.rounds) + ": " +
+               std::to_string(standing) + " candidates, " + std::to_string(dropped) + " dropped");
+    if (dropped == 0) throw std::logic_error("Houdini: a failing step dropped no candidate");
+  }
+
+  }
+
   Invariant survivors;
   survivors.cells = n;
   survivors.defs = all.defs;
@@ -164,13 +276,17 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   result.invariant = survivors.pruned();
 
   // Inv ⇒ ¬bad.
-  const int guard = cnf.fresh();
-  for (const auto& c : survivors.clauses) {
-    solver.add(-guard);
-    for (Term t : c) solver.add(termLit(all, cur, curDefs, t));
-    solver.add(0);
+  if (batched) {
+    assumeActive();
+  } else {
+    const int guard = cnf.fresh();
+    for (const auto& c : survivors.clauses) {
+      solver.add(-guard);
+      for (Term t : c) solver.add(termLit(all, cur, curDefs, t));
+      solver.add(0);
+    }
+    solver.assume(guard);
   }
-  solver.assume(guard);
   solver.assume(Cnf::lit(map, circuit.bad));
   ++result.satCalls;
   const int res = solver.solve();

@@ -11,23 +11,23 @@ namespace cairn::verifier::symbolic {
 
 Term Invariant::define(bool conjunction, std::vector<Term> args) {
   defs.push_back({conjunction, std::move(args)});
-  return {static_cast<std::uint32_t>(cells + defs.size() - 1), false};
+  return {static_cast<std::uint32_t>(vars() + defs.size() - 1), false};
 }
 
 Invariant Invariant::pruned() const {
   std::vector<bool> used(defs.size(), false);
   for (const auto& c : clauses)
     for (Term t : c)
-      if (t.ref >= cells) used[t.ref - cells] = true;
+      if (t.ref >= vars()) used[t.ref - vars()] = true;
   for (std::size_t d = defs.size(); d-- > 0;)
     if (used[d])
       for (Term t : defs[d].args)
-        if (t.ref >= cells) used[t.ref - cells] = true;
+        if (t.ref >= vars()) used[t.ref - vars()] = true;
   Invariant out;
   out.cells = cells;
   std::vector<std::uint32_t> renumber(defs.size(), 0);
   const auto map = [&](Term t) {
-    if (t.ref >= cells) t.ref = renumber[t.ref - cells];
+    if (t.ref >= vars()) t.ref = renumber[t.ref - vars()];
     return t;
   };
   for (std::size_t d = 0; d < defs.size(); ++d) {
@@ -44,14 +44,14 @@ Invariant Invariant::pruned() const {
   return out;
 }
 
-int termLit(const Invariant& inv, const std::vector<int>& cellLits, const std::vector<int>& defLits,
+int termLit(const Invariant& inv, const std::vector<int>& varLits, const std::vector<int>& defLits,
             Term t) {
-  const int l = t.ref < inv.cells ? cellLits[t.ref] : defLits[t.ref - inv.cells];
+  const int l = t.ref < inv.vars() ? varLits[t.ref] : defLits[t.ref - inv.vars()];
   return t.negated ? -l : l;
 }
 
 std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv,
-                                   const std::vector<int>& cellLits) {
+                                   const std::vector<int>& varLits) {
   std::vector<int> defLits;
   defLits.reserve(inv.defs.size());
   CaDiCaL::Solver& s = cnf.solver();
@@ -61,11 +61,11 @@ std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv,
     const int sign = d.conjunction ? -1 : 1;
     const int o = cnf.fresh();
     for (Term t : d.args) {
-      const int a = sign * termLit(inv, cellLits, defLits, t);
+      const int a = sign * termLit(inv, varLits, defLits, t);
       s.add(-a), s.add(sign * o), s.add(0);
     }
     s.add(-sign * o);
-    for (Term t : d.args) s.add(sign * termLit(inv, cellLits, defLits, t));
+    for (Term t : d.args) s.add(sign * termLit(inv, varLits, defLits, t));
     s.add(0);
     defLits.push_back(o);
   }
@@ -73,6 +73,7 @@ std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv,
 }
 
 std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bool>& p) {
+  // p: every state variable
   std::vector<bool> defs;
   defs.reserve(inv.defs.size());
   for (const Definition& d : inv.defs) {
@@ -88,7 +89,7 @@ std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bo
 
 bool termValue(const Invariant& inv, const std::vector<bool>& p, const std::vector<bool>& defs,
                Term t) {
-  const bool v = t.ref < inv.cells ? p[t.ref] : defs[t.ref - inv.cells];
+  const bool v = t.ref < inv.vars() ? p[t.ref] : defs[t.ref - inv.vars()];
   return v != t.negated;
 }
 
@@ -106,11 +107,18 @@ std::string designHash(const geometry::ShapeMap& design) {
 
 std::string termText(const geometry::ShapeMap& design, const Invariant& inv, Term t) {
   std::string s = t.negated ? "-" : "";
-  if (t.ref < inv.cells) {
-    const geometry::Cell c = design.cells()[t.ref];
-    return s + std::to_string(c.x) + "," + std::to_string(c.y);
+  const auto cellText = [&](std::size_t i) {
+    const geometry::Cell c = design.cells()[i];
+    return std::to_string(c.x) + "," + std::to_string(c.y);
+  };
+  if (t.ref < inv.cells) return s + cellText(t.ref);
+  if (t.ref < inv.vars()) {
+    const std::size_t f = t.ref - inv.cells;
+    return s + cellText(f / 8) + ":" +
+           std::string(geometry::toString(static_cast<geometry::Direction>((f % 8) / 2))) + ":" +
+           std::to_string(f % 2);
   }
-  return s + "d" + std::to_string(t.ref - inv.cells);
+  return s + "d" + std::to_string(t.ref - inv.vars());
 }
 
 std::string writeCertificate(const geometry::ShapeMap& design, const std::string& rules,
@@ -150,11 +158,25 @@ ParsedCertificate parseCertificate(const std::string& text, const geometry::Shap
     Term t;
     if (!w.empty() && w[0] == '-') t.negated = true, w.erase(0, 1);
     if (w.find(',') != std::string::npos) {
-      const auto cell = parseCell(w);
-      if (!cell) fail("malformed cell '" + w + "'");
+      const std::size_t colon = w.find(':');
+      const std::string cellPart = w.substr(0, colon);
+      const auto cell = parseCell(cellPart);
+      if (!cell) fail("malformed cell '" + cellPart + "'");
       const int i = design.indexOf(*cell);
-      if (i < 0) fail("the cell " + w + " is not a design cell");
+      if (i < 0) fail("the cell " + cellPart + " is not a design cell");
       t.ref = static_cast<std::uint32_t>(i);
+      if (colon != std::string::npos) {
+        const std::string rest = w.substr(colon + 1);
+        const std::size_t second = rest.find(':');
+        const std::string dir = rest.substr(0, second);
+        const std::string bit = second == std::string::npos ? "" : rest.substr(second + 1);
+        std::optional<geometry::Direction> d;
+        for (geometry::Direction x : geometry::kDirections)
+          if (geometry::toString(x) == dir) d = x;
+        if (!d || (bit != "0" && bit != "1"))
+          fail("malformed face bit '" + w + "' (expected x,y:east|north|west|south:0|1)");
+        t = cert.invariant.faceBit(static_cast<std::size_t>(i), *d, bit == "1" ? 1 : 0, t.negated);
+      }
     } else {
       const auto it = names.find(w);
       if (it == names.end()) fail("'" + w + "' is used before it is defined");
@@ -222,9 +244,34 @@ StepEncoding encodeStep(Cnf& cnf, const Circuit& circuit, const Invariant& inv) 
     e.cur.push_back(Cnf::lit(e.map, circuit.block[i]));
     e.nxt.push_back(Cnf::lit(e.map, circuit.next[i]));
   }
+  // Face bits: the latch now and its next-state function; constant false where there is none.
+  for (std::size_t i = 0; i < circuit.block.size(); ++i)
+    for (int d = 0; d < 4; ++d)
+      for (int b = 0; b < 2; ++b) {
+        const Lit l = circuit.face.empty() ? kFalse : circuit.face[i][d][b];
+        e.cur.push_back(Cnf::lit(e.map, l));
+        e.nxt.push_back(Cnf::lit(
+            e.map, l == kFalse ? kFalse : circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).next));
+      }
   e.curDefs = encodeDefinitions(cnf, inv, e.cur);
   e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt);
   return e;
+}
+
+std::vector<bool> initialState(const Circuit& circuit, const Invariant& inv) {
+  std::vector<bool> state(inv.vars(), false);
+  for (std::size_t i = 0; i < circuit.block.size(); ++i) {
+    state[i] = circuit.block[i] == kTrue;
+    if (circuit.face.empty()) continue;
+    for (int d = 0; d < 4; ++d)
+      for (int b = 0; b < 2; ++b) {
+        const Lit l = circuit.face[i][d][b];
+        if (l != kFalse)
+          state[inv.cells + 8 * i + 2 * d + b] =
+              circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).init;
+      }
+  }
+  return state;
 }
 
 namespace {
@@ -232,7 +279,7 @@ namespace {
 std::vector<geometry::Cell> structureOf(const geometry::ShapeMap& design,
                                         const std::vector<bool>& p) {
   std::vector<geometry::Cell> out;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = 0; i < design.size(); ++i)
     if (p[i]) out.push_back(design.cells()[i]);
   return out;
 }
@@ -244,8 +291,7 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
   CertificateCheck r;
   const std::size_t n = design.size();
   // Initial state: the marker alone.
-  std::vector<bool> init(n, false);
-  init[static_cast<std::size_t>(design.indexOf({0, 0}))] = true;
+  const std::vector<bool> init = initialState(circuit, inv);
   const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
   for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
     bool sat = false;

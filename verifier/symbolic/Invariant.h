@@ -16,8 +16,10 @@
 //   def <name> or|and <term> <term> ...
 //   clause <term> <term> ...
 //
-// A term is a marker-relative cell "x,y" or a name defined above, each optionally prefixed by
-// "-" (negation). Names are [A-Za-z_][A-Za-z0-9_]*; every definition precedes its first use.
+// A term is a marker-relative cell "x,y", a face bit "x,y:DIR:B" (DIR east, north, west or
+// south, B 0 or 1: bit B of that face's state, closed 00, open 01, corner 10, done 11 as bit 1
+// bit 0; only alg2 and alg2-fixed have face states) or a name defined above, each optionally
+// prefixed by "-" (negation). Names are [A-Za-z_][A-Za-z0-9_]*; every definition precedes its first use.
 // `cairn check-certificate` checks, with CaDiCaL alone, that the marker-only state satisfies
 // every clause, that one step of the rule set's circuit from any state satisfying all clauses
 // satisfies each clause again, and that no state satisfying all clauses is bad (dead end,
@@ -35,8 +37,12 @@
 
 namespace cairn::verifier::symbolic {
 
+// State variables: the design cells (index i: cell i holds a block), then two bits of each face
+// of each cell (index cells + 8 i + 2 d + b: bit b of face d of cell i, FaceState's numbering,
+// Direction's order), which only the protocol rule sets have; elsewhere, and for faces toward a
+// non-design cell, a face bit is the constant false.
 struct Term {
-  std::uint32_t ref = 0;  // < cells: a design cell index; otherwise definition ref - cells
+  std::uint32_t ref = 0;  // < vars(): a state variable; otherwise definition ref - vars()
   bool negated = false;
 };
 
@@ -50,30 +56,40 @@ struct Invariant {
   std::vector<Definition> defs;
   std::vector<std::vector<Term>> clauses;
 
+  std::size_t vars() const { return cells * 9; }
   Term cell(std::size_t i, bool negated = false) const {
     return {static_cast<std::uint32_t>(i), negated};
+  }
+  Term faceBit(std::size_t i, geometry::Direction d, int bit, bool negated = false) const {
+    return {static_cast<std::uint32_t>(cells + 8 * i + 2 * static_cast<std::size_t>(d) +
+                                       static_cast<std::size_t>(bit)),
+            negated};
   }
   Term define(bool conjunction, std::vector<Term> args);
   // The same clauses with only the definitions they use (renumbered).
   Invariant pruned() const;
 };
 
-// The solver literals of every definition for one frame whose cells are `cellLits`.
-std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& cellLits);
-int termLit(const Invariant& inv, const std::vector<int>& cellLits, const std::vector<int>& defLits,
+// The solver literals of every definition for one frame whose state variables are `varLits`.
+std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& varLits);
+int termLit(const Invariant& inv, const std::vector<int>& varLits, const std::vector<int>& defLits,
             Term t);
 
 // One step of the circuit in CNF (fresh latches, so any state) with the invariant's definitions
-// over the cells before (cur) and after (nxt) it; map is the frame's literal of each AIG variable.
+// over the state variables before (cur) and after (nxt) it; map is the frame's literal of each
+// AIG variable.
 struct StepEncoding {
   std::vector<int> map, cur, nxt, curDefs, nxtDefs;
 };
 StepEncoding encodeStep(Cnf& cnf, const Circuit& circuit, const Invariant& inv);
 
-// The value of every definition on an explicit structure.
-std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bool>& p);
-bool termValue(const Invariant& inv, const std::vector<bool>& p, const std::vector<bool>& defs,
+// The value of every definition on an explicit state (every state variable, as vars() orders
+// them).
+std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bool>& state);
+bool termValue(const Invariant& inv, const std::vector<bool>& state, const std::vector<bool>& defs,
                Term t);
+// The circuit's initial state as the invariant's state variables.
+std::vector<bool> initialState(const Circuit& circuit, const Invariant& inv);
 
 // FNV-1a 64 of the design's cells (the certificate's `design` line).
 std::string designHash(const geometry::ShapeMap& design);
