@@ -289,8 +289,13 @@ bool circuitSupports(std::string_view rules) {
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules) {
   if (rules == "alg1")
     throw std::invalid_argument(
-        "alg1 has no circuit encoding: its rules follow a robot's perimeter walk and the "
-        "variant's concavity tests, a relation cairn has not encoded as a circuit yet; use "
+        "alg1 has no circuit encoding: its attachable sites are where a robot walking the "
+        "structure's perimeter from the marker's distinct edge (1A) or from any perimeter site "
+        "(1B, 1C) first passes the variant's concavity tests, so whether a site is attachable "
+        "depends on a walk along the whole perimeter, not on a local test of the site's "
+        "neighbours and runs as for the other rule sets; unrolled into one step of a circuit the "
+        "walk costs gates for every (site, perimeter position) pair, O(n^2), and the variants' "
+        "start rules add the walk's start and heading, which cairn does not build. Use "
         "--engine explicit");
   if (!circuitSupports(rules))
     throw std::invalid_argument("no circuit encoding for the rule set '" + std::string(rules) +
