@@ -18,10 +18,20 @@
 // - overlap: when lines y and y+1 both hold blocks, some column holds blocks in both (again true
 //   of every connected structure; with one run per line it says consecutive intervals overlap);
 //   likewise for consecutive columns.
-// On rectangles the conjunction is satisfied exactly by the convex polyominoes containing the
-// marker, which is what `row` reaches, and it is inductive for `row` there. Designs whose lines
-// meet S in several runs (U, comb, spiral) need connectivity through other lines, which these
-// templates cannot say; there the engine reports that it could not prove, and `auto` moves on.
+// - faces (alg2, alg2-fixed only): for a block q and a design site s across its face f, the face
+//   is 00 when q is empty and done when s holds a block; when s is empty, for each cube over
+//   s's two side neighbours and "s's run across f holds a block" (the inputs of the row
+//   criterion), one clause per face value excluded. Houdini keeps the values that cube allows.
+// On rectangles the cell clauses are satisfied exactly by the convex polyominoes containing the
+// marker, which is what `row` reaches, and they are inductive for `row` there. They need no
+// connectivity template on designs whose lines meet S in several runs (U, comb, spiral): the run
+// interval clauses alone are inductive for `row` on any design (a site with a neighbour in its
+// run extends that run's interval; one without must find its run empty), they exclude a blocked
+// site (two blocks of one run around an empty cell) and, on hole-free designs, a trapped one (an
+// enclosed empty region is bounded within its row run by blocks on both sides); the line and
+// overlap clauses then exclude the dead end, which SAT checks per design. bench_induction_coverage
+// finds no design of up to 9 cells (with or without holes) and no library design where explicit
+// search proves row, physical or adjacent and induction does not (bench/RESULTS.md).
 
 #include <cstddef>
 #include <functional>
