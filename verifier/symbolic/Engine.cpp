@@ -296,13 +296,21 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
   const Circuit circuit = buildCircuit(design, rules);
   SymbolicOutcome out;
   if (engine == "induction" || engine == "symbolic") {
-    const InductionResult r = proveByInduction(circuit, design, deadline, options.progress);
+    // The protocols' face candidates can take induction past any time limit while BMC would
+    // find a counterexample in seconds: under `auto` with a time limit, induction gets half of
+    // it and the PDR/BMC portfolio the rest.
+    const bool share = engine == "symbolic" && circuit.protocol && options.timeLimitSeconds > 0;
+    Deadline inductionDeadline(share ? options.timeLimitSeconds / 2 : options.timeLimitSeconds);
+    const InductionResult r =
+        proveByInduction(circuit, design, inductionDeadline, options.progress);
     out.engine = "induction";
     out.frames = 1;
     if (r.status == InductionResult::Status::Proved) {
       out.verdict = Verdict::Correct;
       out.invariantClauses = r.invariant.clauses.size();
       out.invariant = r.invariant;
+    } else if (r.status == InductionResult::Status::Limit && share && !deadline.expired()) {
+      out.reason = "induction stopped at half the time limit";
     } else if (r.status == InductionResult::Status::Limit) {
       out.limit = r.limit;
     } else {
