@@ -325,7 +325,7 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
     const std::string inductionReason = out.reason;
     out = pdrPortfolio(circuit, design, options, deadline);
     if (!inductionReason.empty() && out.verdict == Verdict::Incomplete)
-      out.reason = inductionReason + "; " + out.reason;
+      out.reason = out.reason.empty() ? inductionReason : inductionReason + "; " + out.reason;
     return finished(out, deadline);
   }
   throw std::invalid_argument("unknown symbolic engine '" + engine + "'");
