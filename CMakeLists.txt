@@ -69,3 +69,11 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+
+# `cmake --install build --prefix P` (README, "Install"): the binary, the shape library and the
+# documentation.
+include(GNUInstallDirs)
+install(TARGETS cairn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY shapes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/shapes)
+install(FILES README.md docs/SPEC.md docs/rules-alg1-alg2.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/img DESTINATION ${CMAKE_INSTALL_DOCDIR})

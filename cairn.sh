@@ -25,6 +25,9 @@ PACKAGES=(
   # The libFuzzer targets of tests/fuzz are built with clang (libFuzzer ships with its runtime).
   clang
   libclang-rt-14-dev
+  # The browser test renders `cairn report` pages headless and checks the screenshot (python3
+  # reads the PNG and the pages' XML).
+  chromium python3
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
 # The two extra configurations of `./cairn.sh test` (README, "Fuzzing and sanitizers").
@@ -82,12 +85,15 @@ demo() {
   # A proof over every order of attachment, then the naive rule's shortest counterexample.
   run_cairn verify "$shape" --rules row
   run_cairn verify "$shape" --rules physical
-  run_cairn report "$shape" --out "$BUILD_DIR/default-report.html" --rules row,physical
   # Ten robots build it with the paper's Alg 1A, then a plan for two robots with OMPL drops.
   run_cairn simulate "$shape" --algorithm 1A --robots 10 --runs 3 --snapshots "$BUILD_DIR/default-snapshots"
   run_cairn plan "$shape" --rules row --robots 2 --svg "$BUILD_DIR/default-plan.svg"
-  log "the report with pictures is $BUILD_DIR/default-report.html"
   log "the plan is drawn in $BUILD_DIR/default-plan.svg, the build in $BUILD_DIR/default-snapshots/"
+  # Last, the full report: validation, both rule sets, every algorithm simulated, the plan, and
+  # the commands behind each figure; a folder gives the page and its index.
+  run_cairn report "$shape" --rules row,physical -o "$BUILD_DIR/default-report"
+  log "the full report is $BUILD_DIR/default-report/default.html"
+  log "its index is $BUILD_DIR/default-report/index.html"
 }
 
 # The unit tests again, built with AddressSanitizer and UndefinedBehaviorSanitizer (g++, like the

@@ -63,8 +63,8 @@ std::size_t utf8Length(std::string_view s, std::size_t i) {
 
 std::string describeChar(std::string_view line, std::size_t byte) {
   const unsigned char c = static_cast<unsigned char>(line[byte]);
-  if (c == '\t') return "a tab";
-  if (c == ' ') return "a space";
+  if (c == '\t') return "tab";
+  if (c == ' ') return "space";
   if (c < 0x20 || c == 0x7F) {
     char buf[16];
     std::snprintf(buf, sizeof buf, "U+%04X", c);
@@ -81,6 +81,11 @@ class Parser {
   ShapeMap run() {
     splitLines();
     if (text_.empty()) fail(1, 1, "empty file: expected optional header lines and a grid with one 'M'");
+    // Editors add it unseen, and it would otherwise surface as an unknown key or character.
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF")
+      fail(1, 1,
+           "the file starts with a UTF-8 byte order mark (bytes EF BB BF, invisible in most "
+           "editors); save it as UTF-8 without BOM");
     for (const Line& line : lines_) consume(line);
     return finish();
   }

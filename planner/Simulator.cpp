@@ -42,6 +42,22 @@ bool anyFaults(const FaultOptions& f) {
   return f.miscountRate > 0 || f.dropRate > 0 || f.robotLoss > 0;
 }
 
+std::string_view toString(RunEnd e) {
+  switch (e) {
+    case RunEnd::Running: return "running";
+    case RunEnd::Complete: return "complete";
+    case RunEnd::Filled: return "filled-with-misplaced";
+    case RunEnd::Stalled: return "stalled";
+    case RunEnd::NoRobots: return "no-robots";
+    case RunEnd::Deadlock: return "deadlock";
+    case RunEnd::DeadEnd: return "dead-end";
+    case RunEnd::TickLimit: return "tick-limit";
+    case RunEnd::Interrupted: return "interrupted";
+    case RunEnd::Error: return "error";
+  }
+  return "?";
+}
+
 std::uint64_t defaultMaxTicks(const geometry::ShapeMap& design, int travelTicks) {
   // One robot alone attaches every block: per block it travels, walks at most one tour of the
   // outer contour to establish its position and at most two more until it attaches (Alg 1:
@@ -89,13 +105,15 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   std::vector<std::size_t> order(swarm.robots());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::uint64_t tick = 0;
-  while (result.endReason.empty()) {
+  while (result.end == RunEnd::Running) {
     if (verifier::interruptRequested()) {
       result.interrupted = true;
+      result.end = RunEnd::Interrupted;
       result.endReason = "interrupted";
       break;
     }
     if (tick >= maxTicks) {
+      result.end = RunEnd::TickLimit;
       result.endReason = "tick limit (" + std::to_string(maxTicks) + ")";
       break;
     }
@@ -148,19 +166,25 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
       lastProgress = tick;
     }
     if (swarm.complete(state)) {
+      result.end = RunEnd::Complete;
       result.endReason = "complete";
     } else if (placed == design.size()) {
+      result.end = RunEnd::Filled;
       result.endReason = "every design site holds a block, " +
                          std::to_string(state.misplaced.size()) + " misplaced outside";
     } else if (anyFaults(faults) && tick - lastProgress > stallTicks) {
+      result.end = RunEnd::Stalled;
       result.endReason = "stalled: no block attached in " + std::to_string(stallTicks) + " ticks";
     } else if (std::none_of(state.robots.begin(), state.robots.end(), [](const RobotState& o) {
                  return o.phase == RobotPhase::Away || o.atStructure();
                })) {
+      result.end = RunEnd::NoRobots;
       result.endReason = "no robot left (lost or removed)";
     } else if (!acted && !travelling) {
+      result.end = RunEnd::Deadlock;
       result.endReason = "deadlock: every robot at the structure waits for another";
     } else if (state.misplaced.empty() && !swarm.anySitePermitted(state)) {
+      result.end = RunEnd::DeadEnd;
       result.endReason =
           "dead end: no site is attachable (" +
           (swarm.protocolName().empty() ? std::string("alg1") : swarm.protocolName()) + ")";
@@ -187,9 +211,9 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   // protocol's dead end (docs/rules-alg1-alg2.md), a deadlock of waiting robots (wait
   // semantics), and a tick limit the caller chose.
   const bool explained = result.interrupted ||
-                         result.endReason.rfind("dead end: no site is attachable (alg2)", 0) == 0 ||
-                         result.endReason.rfind("deadlock", 0) == 0 ||
-                         (options.maxTicks != 0 && result.endReason.rfind("tick limit", 0) == 0);
+                         (result.end == RunEnd::DeadEnd && swarm.protocolName() == "alg2") ||
+                         result.end == RunEnd::Deadlock ||
+                         (options.maxTicks != 0 && result.end == RunEnd::TickLimit);
   if (!result.complete && !anyFaults(faults) && !explained)
     throw std::logic_error("seed " + std::to_string(options.seed) + ": algorithm " +
                            std::string(geometry::toString(options.algorithm)) +

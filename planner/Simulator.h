@@ -44,6 +44,14 @@ struct SimulationOptions {
   std::uint64_t snapshotEvery = 0;
 };
 
+// Why a run stopped. Filled: every design site holds a block but some lie outside (faults);
+// Stalled: faults and no attachment for long; DeadEnd: no site is attachable; Error: the caller
+// caught the simulator's logic_error.
+enum class RunEnd { Running, Complete, Filled, Stalled, NoRobots, Deadlock, DeadEnd, TickLimit,
+                    Interrupted, Error };
+// "complete", "tick-limit", ...: the JSON name.
+std::string_view toString(RunEnd e);
+
 struct RunResult {
   std::uint64_t seed = 0;
   std::uint64_t steps = 0;     // perimeter steps of all robots (moves, not attachments)
@@ -62,7 +70,8 @@ struct RunResult {
   // Robots that backed off to the cache: a block was dropped on them (drop-on-robot), or they
   // shared a site they all wanted and a lower id took it.
   std::uint64_t displacedRobots = 0;
-  std::string endReason;  // "complete", or why the run stopped (tick limit, no robot left, ...)
+  RunEnd end = RunEnd::Running;  // why the run stopped, for callers to branch on
+  std::string endReason;  // the same in words: "complete", "tick limit (500)", ...
   bool interrupted = false;  // stopped by verifier/Interrupt.h, not by the simulation
 };
 

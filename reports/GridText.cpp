@@ -33,4 +33,13 @@ std::string drawGrid(const geometry::Box& box, const std::function<char(geometry
   return out.str();
 }
 
+char stepGlyph(std::size_t n) {
+  static const std::string glyphs =
+      "123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLNOPQRSTUVWYZ";
+  static_assert(kLastStepGlyph == 59);
+  return n >= 1 && n <= glyphs.size() ? glyphs[n - 1] : '*';
+}
+
+const char* const kStepGlyphLegend = "1-9, a-z, A-Z (not M, X; * beyond 59)";
+
 }  // namespace cairn::reports

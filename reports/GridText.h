@@ -2,6 +2,7 @@
 // Drawing a region of the lattice as monospace text, north at the top, with marker-relative
 // coordinates along the edges so a person can find the cells a message names.
 
+#include <cstddef>
 #include <functional>
 #include <string>
 
@@ -14,5 +15,13 @@ namespace cairn::reports {
 // prefixed with its y.
 std::string drawGrid(const geometry::Box& box, const std::function<char(geometry::Cell)>& glyph,
                      int margin = 1);
+
+// The glyph of step (or round) n >= 1 in a grid, shared by verify and plan so that one legend
+// reads both: 1-9, a-z, then A-Z without M and X (the marker and the misplaced block), '*'
+// beyond kLastStepGlyph.
+char stepGlyph(std::size_t n);
+inline constexpr std::size_t kLastStepGlyph = 59;
+// "1-9, a-z, A-Z (not M, X; * beyond 59)", for the legends under those grids.
+extern const char* const kStepGlyphLegend;
 
 }  // namespace cairn::reports

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "reports/PlanReport.h"
 #include "reports/SvgGrid.h"
 #include "reports/ValidationReport.h"
 
@@ -61,76 +62,286 @@ std::string counterexampleSvg(const geometry::ShapeMap& design, const verifier::
   return g.render();
 }
 
+double layerBarHeight(std::uint64_t n, std::uint64_t top, int height) {
+  if (n == 0) return 0;
+  const int decades = std::max(1, static_cast<int>(std::ceil(std::log10(std::max<double>(top, 1)))));
+  // At least a pixel, so that a layer of one state is seen.
+  return std::max(1.0, height * std::log10(static_cast<double>(n)) / decades);
+}
+
 std::string layerPlotSvg(const std::vector<std::uint64_t>& layerStates) {
   if (layerStates.empty()) return "";
-  const int barWidth = std::clamp(480 / static_cast<int>(layerStates.size()), 3, 24);
-  const int height = 160, left = 56, bottom = 30, topPad = 10;
-  const double top = static_cast<double>(*std::max_element(layerStates.begin(), layerStates.end()));
-  // A log scale: state counts grow exponentially with the layer.
-  const double scale = std::log10(std::max(top, 1.0)) + 1;
-  const int width = std::max(560, left + barWidth * static_cast<int>(layerStates.size()) + 10);
+  const int n = static_cast<int>(layerStates.size());
+  const int barWidth = std::clamp(480 / n, 3, 24);
+  const int height = 160, left = 64, bottom = 44, topPad = 10;
+  const std::uint64_t top = *std::max_element(layerStates.begin(), layerStates.end());
+  const int decades = std::max(1, static_cast<int>(std::ceil(std::log10(std::max<double>(top, 1)))));
+  const int width = std::max(560, left + barWidth * n + 10);
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
-    << height + bottom + topPad << "\" viewBox=\"0 " << -topPad << " " << width << " "
-    << height + bottom + topPad << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
-  for (int decade = 0; decade <= static_cast<int>(scale); ++decade) {
-    const double y = height - height * decade / scale;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"layer-plot\" width=\"" << width
+    << "\" height=\"" << height + bottom + topPad << "\" viewBox=\"0 " << -topPad << " " << width
+    << " " << height + bottom + topPad << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  for (int decade = 0; decade <= decades; ++decade) {
+    const double y = height - static_cast<double>(height) * decade / decades;
     s << "<line x1=\"" << left << "\" x2=\"" << width << "\" y1=\"" << y << "\" y2=\"" << y
       << "\" stroke=\"#ddd\"/><text x=\"" << left - 4 << "\" y=\"" << y + 4
-      << "\" text-anchor=\"end\">1e" << decade << "</text>\n";
+      << "\" text-anchor=\"end\">" << (decade == 0 ? "1" : "1e" + std::to_string(decade))
+      << "</text>\n";
   }
-  for (std::size_t i = 0; i < layerStates.size(); ++i) {
-    const double h = height * (std::log10(static_cast<double>(std::max<std::uint64_t>(layerStates[i], 1))) + 1) / scale;
-    s << "<rect x=\"" << left + static_cast<int>(i) * barWidth << "\" y=\"" << height - h
-      << "\" width=\"" << barWidth - 1 << "\" height=\"" << h << "\" fill=\"#4a7ab5\"><title>layer "
-      << i << ": " << layerStates[i] << " states</title></rect>\n";
+  const int labelEvery = std::max(1, (n + 11) / 12);
+  for (int i = 0; i < n; ++i) {
+    const double h = layerBarHeight(layerStates[static_cast<std::size_t>(i)], top, height);
+    const int x = left + i * barWidth;
+    s << "<rect class=\"bar\" x=\"" << x << "\" y=\"" << height - h << "\" width=\""
+      << barWidth - 1 << "\" height=\"" << h << "\" fill=\"#4a7ab5\"><title>layer " << i << ": "
+      << layerStates[static_cast<std::size_t>(i)] << " states</title></rect>\n";
+    if (i % labelEvery == 0 || i == n - 1)
+      s << "<text x=\"" << x + (barWidth - 1) / 2.0 << "\" y=\"" << height + 14
+        << "\" text-anchor=\"middle\">" << i << "</text>\n";
   }
-  s << "<text x=\"" << left << "\" y=\"" << height + 20
-    << "\">blocks attached (layer 0 = the marker alone) → distinct partial structures, log scale</text>\n";
+  s << "<text x=\"" << left + barWidth * n / 2.0 << "\" y=\"" << height + 34
+    << "\" text-anchor=\"middle\">layer: blocks attached besides the marker</text>\n";
+  s << "<text transform=\"translate(12 " << height / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+       "states (log scale)</text>\n";
   s << "</svg>\n";
   return s.str();
 }
+
+std::string algorithmChartSvg(const std::vector<SimulationSection>& sims) {
+  struct Bar {
+    std::string label;
+    double steps, sites;
+  };
+  std::vector<Bar> bars;
+  for (const auto& sim : sims) {
+    if (!sim.skipped.empty() || sim.summary.runs.empty()) continue;
+    double steps = 0, sites = 0;
+    for (const auto& r : sim.summary.runs) {
+      steps += static_cast<double>(r.steps);
+      sites += static_cast<double>(r.maxSites);
+    }
+    const double k = static_cast<double>(sim.summary.runs.size());
+    bars.push_back({sim.algorithm, steps / k, sites / k});
+  }
+  if (bars.empty()) return "";
+  // Two panels side by side, each with its own axis: steps and sites differ by orders of size.
+  const int panel = 260, height = 150, left = 56, bottom = 40, top = 24, gap = 40;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"algorithm-chart\" width=\""
+    << 2 * (left + panel) + gap << "\" height=\"" << height + bottom + top << "\" viewBox=\"0 "
+    << -top << " " << 2 * (left + panel) + gap << " " << height + bottom + top
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  for (int q = 0; q < 2; ++q) {
+    const int x0 = q * (left + panel + gap) + left;
+    double maxValue = 0;
+    for (const auto& b : bars) maxValue = std::max(maxValue, q == 0 ? b.steps : b.sites);
+    // A round axis top: 1, 2 or 5 times a power of ten.
+    double axisTop = 1;
+    while (axisTop < maxValue) {
+      if (axisTop * 2 >= maxValue) { axisTop *= 2; break; }
+      if (axisTop * 5 >= maxValue) { axisTop *= 5; break; }
+      axisTop *= 10;
+    }
+    s << "<text x=\"" << x0 + panel / 2 << "\" y=\"" << -8 << "\" text-anchor=\"middle\" "
+         "font-weight=\"bold\">"
+      << (q == 0 ? "perimeter steps (mean)" : "maximum attachment sites (mean)") << "</text>\n";
+    for (int t = 0; t <= 4; ++t) {
+      const double y = height - height * t / 4.0;
+      s << "<line x1=\"" << x0 << "\" x2=\"" << x0 + panel << "\" y1=\"" << y << "\" y2=\"" << y
+        << "\" stroke=\"#ddd\"/><text x=\"" << x0 - 4 << "\" y=\"" << y + 4
+        << "\" text-anchor=\"end\">" << number(axisTop * t / 4) << "</text>\n";
+    }
+    const int w = panel / static_cast<int>(bars.size());
+    for (std::size_t i = 0; i < bars.size(); ++i) {
+      const double v = q == 0 ? bars[i].steps : bars[i].sites;
+      const double h = height * v / axisTop;
+      const int x = x0 + static_cast<int>(i) * w;
+      s << "<rect x=\"" << x + w / 6 << "\" y=\"" << height - h << "\" width=\"" << w * 2 / 3
+        << "\" height=\"" << h << "\" fill=\"" << (q == 0 ? "#4a7ab5" : "#c0703a")
+        << "\"><title>Alg " << escapeXml(bars[i].label) << ": " << number(v, "%.1f")
+        << "</title></rect>\n<text x=\"" << x + w / 2 << "\" y=\"" << height + 14
+        << "\" text-anchor=\"middle\">" << escapeXml(bars[i].label) << "</text>\n";
+    }
+    s << "<text x=\"" << x0 + panel / 2 << "\" y=\"" << height + 32
+      << "\" text-anchor=\"middle\">algorithm</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+namespace {
+
+// The design drawn with its coordinates along the edges, the marker ringed and the marker's
+// edge (the header's marker-edge, the side of the structure the marker lies on) as a blue bar.
+std::string designFigure(const geometry::ShapeMap& d, const geometry::ValidationReport& v,
+                         int cellSize) {
+  const geometry::Box box = grown(d.bounds());
+  const int pad = 28;
+  std::string grid = [&] {
+    SvgGrid g(box, cellSize);
+    for (auto c : d.cells()) g.paint(c, c == geometry::Cell{0, 0} ? CellPaint::Marker : CellPaint::Block);
+    std::size_t letter = 0;
+    for (const auto* list : {&v.problems, &v.warnings})
+      for (const auto& p : *list) {
+        const std::string l(1, problemLetter(letter));
+        for (auto c : p.cells) {
+          g.paint(c, list == &v.problems ? CellPaint::Problem : CellPaint::Highlight);
+          g.label(c, l);
+        }
+        ++letter;
+      }
+    return g.render();
+  }();
+  const int w = box.width() * cellSize, h = box.height() * cellSize;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"design\" width=\"" << w + pad + 4
+    << "\" height=\"" << h + pad + 4 << "\" font-family=\"sans-serif\" font-size=\"10\">\n";
+  const int every = std::max(1, 16 / cellSize);
+  for (int x = box.minX; x <= box.maxX; ++x)
+    if ((x - box.minX) % every == 0 || x == 0)
+      s << "<text x=\"" << pad + (x - box.minX) * cellSize + cellSize / 2.0 << "\" y=\"" << pad - 6
+        << "\" text-anchor=\"middle\">" << x << "</text>\n";
+  for (int y = box.maxY; y >= box.minY; --y)
+    if ((box.maxY - y) % every == 0 || y == 0)
+      s << "<text x=\"" << pad - 4 << "\" y=\"" << pad + (box.maxY - y) * cellSize + cellSize * 0.65
+        << "\" text-anchor=\"end\">" << y << "</text>\n";
+  s << "<g transform=\"translate(" << pad << " " << pad << ")\">\n" << grid << "</g>\n";
+  if (auto edge = d.markerEdge()) {
+    // The marker cell's side facing `edge`.
+    const double mx = pad + (0 - box.minX) * cellSize, my = pad + (box.maxY - 0) * cellSize;
+    double x1 = mx, y1 = my, x2 = mx, y2 = my;
+    switch (*edge) {
+      case geometry::Direction::South: y1 = y2 = my + cellSize; x2 = mx + cellSize; break;
+      case geometry::Direction::North: x2 = mx + cellSize; break;
+      case geometry::Direction::West: y2 = my + cellSize; break;
+      case geometry::Direction::East: x1 = x2 = mx + cellSize; y2 = my + cellSize; break;
+    }
+    s << "<line class=\"marker-edge\" x1=\"" << x1 << "\" y1=\"" << y1 << "\" x2=\"" << x2
+      << "\" y2=\"" << y2 << "\" stroke=\"#1f6fd1\" stroke-width=\"4\"/>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+// The partial structure after `steps` attachments of the trace, small.
+std::string traceFrame(const geometry::ShapeMap& d, const verifier::Counterexample& c,
+                       std::size_t steps, int cellSize) {
+  const geometry::Box box = grown(d.bounds());
+  SvgGrid g(box, cellSize);
+  for (auto cell : d.cells()) g.paint(cell, CellPaint::ToFill);
+  g.paint({0, 0}, CellPaint::Marker);
+  for (std::size_t i = 0; i < steps && i < c.trace.size(); ++i) {
+    g.paint(c.trace[i], i + 1 == steps ? CellPaint::Highlight : CellPaint::Block);
+    g.label(c.trace[i], std::to_string(i + 1));
+  }
+  if (steps == c.trace.size())
+    for (auto cell : c.cells())
+      if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
+        g.paint(cell, CellPaint::Problem);
+  return g.render();
+}
+
+// A row of frames, one shown large at a time by the page's stepper script; without script
+// every frame is shown.
+void player(std::ostringstream& h, const std::string& id, const std::vector<std::string>& frames,
+            const std::vector<std::string>& captions) {
+  h << "<div class=\"player\" id=\"" << id << "\">\n<div class=\"controls\">"
+       "<button type=\"button\" data-step=\"-1\">&#9664; previous</button> "
+       "<button type=\"button\" data-step=\"1\">next &#9654;</button> "
+       "<span class=\"caption\"></span></div>\n";
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    h << "<figure class=\"frame\" data-caption=\"" << escapeXml(captions[i]) << "\">" << frames[i]
+      << "<figcaption>" << escapeHtml(captions[i]) << "</figcaption></figure>\n";
+  h << "</div>\n";
+}
+
+const char* kStyle =
+    "body{font-family:sans-serif;max-width:64em;margin:2em auto;color:#222}"
+    "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2em .6em;text-align:left}"
+    ".ok{color:#1a7f37}.bad{color:#c62828}.warn{color:#a66a00}code,pre{background:#f4f4f4}"
+    "svg{display:block;margin:.5em 0}.strip{display:flex;flex-wrap:wrap;gap:6px}"
+    ".strip figure{margin:0;font-size:80%}.player .frame{display:inline-block;margin:0 4px}"
+    ".player.js .frame{display:none}.player.js .frame.on{display:block}"
+    "th{cursor:pointer}section{margin-top:1.5em}";
+
+// Every .player steps through its frames; tables with class "sortable" sort by a clicked column.
+const char* kScript =
+    "document.querySelectorAll('.player').forEach(function(p){"
+    "var f=p.querySelectorAll('.frame'),c=p.querySelector('.caption'),i=0;if(!f.length)return;"
+    "p.classList.add('js');function show(){f.forEach(function(e,k){e.classList.toggle('on',k==i)});"
+    "c.textContent=(i+1)+' of '+f.length+': '+f[i].getAttribute('data-caption')}"
+    "p.querySelectorAll('button').forEach(function(b){b.addEventListener('click',function(){"
+    "i=(i+f.length+Number(b.getAttribute('data-step')))%f.length;show()})});show()});"
+    "document.querySelectorAll('table.sortable').forEach(function(t){"
+    "t.querySelectorAll('th').forEach(function(th,col){th.addEventListener('click',function(){"
+    "var rows=Array.prototype.slice.call(t.querySelectorAll('tr')).slice(1),"
+    "up=th.getAttribute('data-up')!='1';th.setAttribute('data-up',up?'1':'0');"
+    "rows.sort(function(a,b){var x=a.children[col].getAttribute('data-key')||a.children[col].textContent,"
+    "y=b.children[col].getAttribute('data-key')||b.children[col].textContent,"
+    "nx=parseFloat(x),ny=parseFloat(y),r=(isNaN(nx)||isNaN(ny))?x.localeCompare(y):nx-ny;"
+    "return up?r:-r});rows.forEach(function(r){t.appendChild(r)})})})});";
+
+void pageHead(std::ostringstream& h, const std::string& title) {
+  h << "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head>"
+       "<meta charset=\"utf-8\"/><title>"
+    << escapeHtml(title) << "</title>\n<style>" << kStyle << "</style></head><body>\n";
+}
+
+void pageFoot(std::ostringstream& h) {
+  h << "<script>//<![CDATA[\n" << kScript << "\n//]]></script>\n</body></html>\n";
+}
+
+std::string verdictClass(verifier::Verdict v) {
+  return v == verifier::Verdict::Correct ? "ok" : v == verifier::Verdict::Counterexample ? "bad" : "warn";
+}
+
+}  // namespace
 
 std::string renderHtml(const DesignReport& r) {
   const auto& d = *r.design;
   std::ostringstream h;
   const std::string title = "cairn report: " + (d.name().empty() ? r.file : d.name());
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escapeHtml(title)
-    << "</title>\n<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;color:#222}"
-       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2em .6em;text-align:left}"
-       ".ok{color:#1a7f37}.bad{color:#c62828}.warn{color:#a66a00}code{background:#f4f4f4}"
-       "svg{display:block;margin:.5em 0}</style></head><body>\n";
+  pageHead(h, title);
   h << "<h1>" << escapeHtml(title) << "</h1>\n<p>File <code>" << escapeHtml(r.file) << "</code>: "
     << d.size() << " cells, " << d.bounds().width() << " x " << d.bounds().height()
     << " sites; coordinates are relative to the marker (0, 0).</p>\n";
 
   const auto& v = r.validation;
-  h << "<h2>Design validation</h2>\n<p class=\"" << (v.valid ? "ok" : "bad") << "\"><b>"
-    << (v.valid ? "Valid" : "Invalid") << "</b> for robots of width " << number(v.robotWidth)
-    << " (clearance " << number(v.clearance) << ").</p>\n";
-  h << designSvg(d, v);
+  h << "<section id=\"validation\"><h2>Validation</h2>\n<p class=\"" << (v.valid ? "ok" : "bad")
+    << "\"><b>" << (v.valid ? "Valid" : "Invalid") << "</b> for robots of width "
+    << number(v.robotWidth) << " (clearance " << number(v.clearance) << ").</p>\n";
+  const geometry::Box box = grown(d.bounds());
+  h << designFigure(d, v, cellSizeFor(box));
+  h << "<p><small>white: design cells; ringed: the marker (0, 0); "
+    << (d.markerEdge() ? "blue bar: the marker's edge (marker-edge); " : "")
+    << "black: stays empty; red: problems; amber: warnings.</small></p>\n";
   if (!v.problems.empty() || !v.warnings.empty()) {
     h << "<table><tr><th></th><th>kind</th><th>cells</th><th>what to do</th></tr>\n";
     std::size_t letter = 0;
     for (const auto* list : {&v.problems, &v.warnings})
       for (const auto& p : *list)
         h << "<tr class=\"" << (list == &v.problems ? "bad" : "warn") << "\"><td>"
-          << problemLetter(letter++) << "</td><td>" << p.kind
-          << "</td><td>" << p.cells.size() << "</td><td>" << escapeHtml(p.message) << "</td></tr>\n";
+          << problemLetter(letter++) << "</td><td>" << escapeHtml(p.kind) << "</td><td>"
+          << p.cells.size() << "</td><td>" << escapeHtml(p.message) << "</td></tr>\n";
     h << "</table>\n";
   }
+  h << "</section>\n";
 
-  for (const auto& ver : r.verifications) {
-    const bool correct = ver.verdict == verifier::Verdict::Correct;
-    h << "<h2>Rule set <code>" << escapeHtml(ver.rules) << "</code></h2>\n<p class=\""
-      << (correct ? "ok" : ver.verdict == verifier::Verdict::Counterexample ? "bad" : "warn") << "\">";
-    if (correct)
-      h << "Correct: no order of attachment reaches a dead end, a blocked site or a trapped site.";
+  h << "<section id=\"verification\"><h2>Verification</h2>\n";
+  if (r.verifications.empty()) h << "<p>No rule set was verified.</p>\n";
+  for (std::size_t k = 0; k < r.verifications.size(); ++k) {
+    const auto& ver = r.verifications[k];
+    const std::string variant = k < r.variants.size() ? r.variants[k] : "";
+    h << "<h3>Rule set <code>" << escapeHtml(ver.rules) << "</code>"
+      << (variant.empty() ? "" : " (" + variant + ")") << "</h3>\n<p class=\""
+      << verdictClass(ver.verdict) << "\">";
+    if (ver.verdict == verifier::Verdict::Correct)
+      h << "<b>Correct</b>: no order of attachment reaches a dead end, a blocked site or a trapped site.";
     else if (ver.verdict == verifier::Verdict::Counterexample)
-      h << "Counterexample: " << ver.counterexample->trace.size()
+      h << "<b>Counterexample</b>: " << ver.counterexample->trace.size()
         << " attachments reach a " << verifier::describe(ver.counterexample->kind) << ".";
     else
-      h << "Incomplete: the search was stopped by " << verifier::limitPhrase(ver.stats.limit)
+      h << "<b>Incomplete</b>: the search was stopped by " << verifier::limitPhrase(ver.stats.limit)
         << " after " << ver.stats.states << " states.";
     h << "</p>\n<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></tr><tr><td>"
       << ver.stats.states << "</td><td>" << ver.stats.transitions << "</td><td>" << ver.stats.layers
@@ -140,11 +351,116 @@ std::string renderHtml(const DesignReport& r) {
       const auto& c = *ver.counterexample;
       h << "<p>Trace (marker-relative):";
       for (auto cell : c.trace) h << " <code>" << cell.x << "," << cell.y << "</code>";
-      h << "</p>\n" << counterexampleSvg(d, c);
+      h << "</p>\n<div class=\"strip\">\n";
+      const int small = std::clamp(cellSizeFor(box) / 3, 4, 10);
+      std::vector<std::string> frames, captions;
+      for (std::size_t i = 0; i <= c.trace.size(); ++i) {
+        const std::string caption =
+            i == 0 ? std::string("the marker alone")
+                   : "step " + std::to_string(i) + ": " + geometry::toString(c.trace[i - 1]);
+        h << "<figure>" << traceFrame(d, c, i, small) << "<figcaption>" << escapeHtml(caption)
+          << "</figcaption></figure>\n";
+        frames.push_back(traceFrame(d, c, i, cellSizeFor(box)));
+        captions.push_back(i == c.trace.size()
+                               ? caption + " (red: the " + std::string(verifier::describe(c.kind)) + ")"
+                               : caption);
+      }
+      h << "</div>\n";
+      player(h, "trace-" + std::to_string(k), frames, captions);
     }
   }
-  h << "<p><small>Generated by cairn. Semantics: SPEC §2 (validation) and §3 (rule sets and "
-       "properties).</small></p>\n</body></html>\n";
+  h << "</section>\n";
+
+  h << "<section id=\"simulation\"><h2>Simulation</h2>\n";
+  if (r.simulations.empty()) h << "<p>Not simulated.</p>\n";
+  bool any = false;
+  for (const auto& sim : r.simulations) any = any || sim.skipped.empty();
+  if (any) {
+    h << "<table><tr><th>algorithm</th><th>runs</th><th>robots</th><th>steps (mean)</th>"
+         "<th>max sites (mean)</th><th>ticks (mean)</th><th>every run complete</th></tr>\n";
+    for (const auto& sim : r.simulations) {
+      if (!sim.skipped.empty()) {
+        h << "<tr><td>" << escapeHtml(sim.algorithm) << "</td><td colspan=\"6\">not simulated: "
+          << escapeHtml(sim.skipped) << "</td></tr>\n";
+        continue;
+      }
+      const auto doc = simulationJson(sim.summary);
+      const auto& m = doc["summary"];
+      h << "<tr><td>" << escapeHtml(sim.algorithm) << "</td><td>" << sim.summary.runs.size()
+        << "</td><td>" << sim.summary.robots << "</td><td>" << number(m["steps"].get<double>(), "%.1f")
+        << "</td><td>" << number(m["max_sites"].get<double>(), "%.1f") << "</td><td>"
+        << number(m["ticks"].get<double>(), "%.1f") << "</td><td class=\""
+        << (allComplete(sim.summary) ? "ok\">yes" : "bad\">no") << "</td></tr>\n";
+    }
+    h << "</table>\n" << algorithmChartSvg(r.simulations);
+    for (const auto& sim : r.simulations) {
+      if (sim.frames.empty()) continue;
+      h << "<h3>Alg " << escapeHtml(sim.algorithm) << ", " << sim.summary.robots
+        << " robots, seed " << (sim.summary.runs.empty() ? 0 : sim.summary.runs.front().seed)
+        << ": the build tick by tick</h3>\n";
+      std::vector<std::string> captions;
+      for (auto t : sim.frameTicks)
+        captions.push_back("Alg " + sim.algorithm + ", tick " + std::to_string(t));
+      player(h, "build-" + sim.algorithm, sim.frames, captions);
+    }
+  } else if (!r.simulations.empty()) {
+    for (const auto& sim : r.simulations)
+      h << "<p>Alg " << escapeHtml(sim.algorithm) << ": not simulated: " << escapeHtml(sim.skipped)
+        << "</p>\n";
+  }
+  h << "</section>\n";
+
+  h << "<section id=\"plan\"><h2>Plan</h2>\n";
+  if (!r.plan) {
+    h << "<p>" << escapeHtml(r.planSkipped.empty() ? "Not planned." : r.planSkipped) << "</p>\n";
+  } else {
+    const auto& p = *r.plan;
+    const auto& s = p.schedule;
+    h << "<p class=\"" << (p.ok() ? "ok" : "bad") << "\"><b>" << (p.ok() ? "ok" : "FAILED")
+      << "</b>: " << s.rules << " with " << s.robots << (s.robots == 1 ? " robot" : " robots")
+      << ", " << s.rounds.size() << " rounds, order "
+      << (s.optimal ? "optimal" : "not proven optimal") << " (" << escapeHtml(s.note) << "); "
+      << p.drops.size() - p.failedDrops().size() << " of " << p.drops.size()
+      << " drops planned.</p>\n";
+    h << planSvg(d, p);
+    h << "<table><tr><th>round</th><th>sites</th></tr>\n";
+    for (std::size_t i = 0; i < s.rounds.size(); ++i) {
+      h << "<tr><td>" << i + 1 << "</td><td>";
+      for (auto c : s.rounds[i]) h << "<code>" << c.x << "," << c.y << "</code> ";
+      h << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  h << "</section>\n";
+
+  h << "<section id=\"reproduce\"><h2>Reproduce</h2>\n<p>Each figure above comes from one of "
+       "these commands (run from the same folder):</p>\n<pre>";
+  for (const auto& c : r.commands) h << escapeHtml(c) << "\n";
+  h << "</pre>\n<p><small>Generated by cairn. Semantics: SPEC §2 (validation), §3 (rule sets and "
+       "properties), §5 (robots).</small></p></section>\n";
+  pageFoot(h);
+  return h.str();
+}
+
+std::string renderIndex(const std::vector<IndexEntry>& entries) {
+  std::ostringstream h;
+  pageHead(h, "cairn reports");
+  h << "<h1>cairn reports</h1>\n<p>" << entries.size()
+    << " designs; click a column header to sort.</p>\n<table class=\"sortable\"><tr><th>design</th>"
+       "<th>picture</th><th>cells</th><th>valid</th><th>verification</th><th>plan</th></tr>\n";
+  for (const auto& e : entries) {
+    h << "<tr><td><a href=\"" << escapeXml(e.page) << "\">"
+      << escapeHtml(e.name.empty() ? e.file : e.name) << "</a><br/><small>" << escapeHtml(e.file)
+      << "</small></td><td data-key=\"" << e.cells << "\">" << e.thumbnail << "</td><td>" << e.cells
+      << "</td><td class=\"" << (e.valid ? "ok\">yes" : "bad\">no") << "</td><td>";
+    for (const auto& [rules, verdict] : e.verdicts)
+      h << "<code>" << escapeHtml(rules) << "</code> "
+        << "<span class=\"" << (verdict == "correct" ? "ok" : verdict == "counterexample" ? "bad" : "warn")
+        << "\">" << escapeHtml(verdict) << "</span><br/>";
+    h << "</td><td>" << escapeHtml(e.plan) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  pageFoot(h);
   return h.str();
 }
 

@@ -6,29 +6,72 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "geometry/ShapeMap.h"
 #include "geometry/Validation.h"
+#include "planner/BuildPlan.h"
+#include "reports/SimulateReport.h"
 #include "verifier/Explorer.h"
 
 namespace cairn::reports {
 
-// The report model: everything the page shows, computed elsewhere.
+// One algorithm's runs on the design, for the simulation section.
+struct SimulationSection {
+  std::string algorithm;  // "1A", "1B", "1C", "2"
+  std::string skipped;    // why it was not simulated (the design is invalid for it), or empty
+  SimulationSummary summary;
+  // The first run drawn every few ticks (reports/SwarmSvg.h), for the player.
+  std::vector<std::string> frames;
+  std::vector<std::uint64_t> frameTicks;
+};
+
+// The report model: everything the page shows, computed elsewhere (tools/CmdReport.cpp).
 struct DesignReport {
   std::string file;
   const geometry::ShapeMap* design = nullptr;
   geometry::ValidationReport validation;
   std::vector<verifier::Verification> verifications;
+  std::vector<std::string> variants;  // per verification: the Alg 1 variant in force, or ""
+  std::vector<SimulationSection> simulations;  // empty: the section says it was not asked
+  std::optional<planner::BuildPlan> plan;
+  std::string planSkipped;  // why there is no plan, when there is none
+  std::vector<std::string> commands;  // the exact commands that reproduce every figure
 };
 
-// A complete HTML document (inline CSS and SVG, no external references).
+// A complete HTML document (inline CSS, SVG and one small script; no external references), with
+// sections id="validation", "verification", "simulation", "plan" and "reproduce". Well-formed
+// XML as well as HTML, so that any XML parser can check it.
 std::string renderHtml(const DesignReport& report);
+
+// One row of the index of several reports.
+struct IndexEntry {
+  std::string file;   // the design's file
+  std::string page;   // the page, relative to the index
+  std::string name;
+  std::size_t cells = 0;
+  bool valid = false;
+  std::vector<std::pair<std::string, std::string>> verdicts;  // rule set -> verdict
+  std::string plan;   // "8 rounds", "failed", "-"
+  std::string thumbnail;  // a small <svg> of the design
+};
+
+// index.html: a table sortable by clicking its headers, one row per page, with thumbnails.
+std::string renderIndex(const std::vector<IndexEntry>& entries);
 
 // The design: blocks white, the marker ringed, cells of validation problems red.
 std::string designSvg(const geometry::ShapeMap& design, const geometry::ValidationReport& v);
 // A counterexample's final partial structure: blocks numbered by attachment step, the cells of
 // the violation red, the design sites still to fill grey.
 std::string counterexampleSvg(const geometry::ShapeMap& design, const verifier::Counterexample& c);
-// Bars of distinct partial structures per layer (number of blocks).
+// Bars of distinct partial structures per layer (number of blocks), on a log scale whose
+// gridlines are the powers of ten the bars are measured against; both axes labelled.
 std::string layerPlotSvg(const std::vector<std::uint64_t>& layerStates);
+// The height in pixels of a bar of `n` states when the plot's tallest bar has `top` states and
+// the plot is `height` pixels: log10(n) against the decades 1e0 .. 1e(ceil log10 top).
+double layerBarHeight(std::uint64_t n, std::uint64_t top, int height);
+// Grouped bars per algorithm: mean perimeter steps and mean maximum attachment sites (Fig. 7's
+// two quantities for this one design), each on its own labelled axis.
+std::string algorithmChartSvg(const std::vector<SimulationSection>& sims);
 
 }  // namespace cairn::reports

@@ -49,10 +49,29 @@ std::string failureKind(const planner::Schedule& s) {
 
 }  // namespace
 
-char roundGlyph(std::size_t round) {
-  static const std::string glyphs =
-      "123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
-  return round >= 1 && round <= glyphs.size() ? glyphs[round - 1] : '*';
+char roundGlyph(std::size_t round) { return stepGlyph(round); }
+
+nlohmann::json planJson(const BuildPlan& plan, const planner::PartialOrder* order) {
+  nlohmann::json doc = planJson(plan);
+  if (order)
+    doc["partial_order"] = {{"complete", order->complete},
+                            {"states", order->states},
+                            {"protocol_states", order->protocolStates},
+                            {"pairs", order->precedes.size()},
+                            {"reduction_edges", order->reduction.size()}};
+  return doc;
+}
+
+std::string planText(const std::string& file, const geometry::ShapeMap& design,
+                     const BuildPlan& plan, const planner::PartialOrder* order) {
+  std::string text = planText(file, design, plan);
+  if (order)
+    text += "partial order: " + std::to_string(order->precedes.size()) + " pairs, " +
+            std::to_string(order->reduction.size()) +
+            " edges after transitive reduction, from " + std::to_string(order->states) +
+            " reachable partial structures" +
+            (order->complete ? "" : " (INCOMPLETE: the state cap was reached)") + "\n";
+  return text;
 }
 
 nlohmann::json planJson(const BuildPlan& plan) {
@@ -112,21 +131,30 @@ std::string planText(const std::string& file, const geometry::ShapeMap& design,
   std::ostringstream out;
   out << "plan of " << file << " (" << design.size() << " cells) under " << s.rules << " with "
       << s.robots << (s.robots == 1 ? " robot" : " robots") << ": ";
+  const std::size_t failed = plan.failedDrops().size();
+  // The headline carries the verdict of the whole plan, so that an order found optimal is not
+  // read as a plan that works when drops fail below it.
   if (!s.complete)
-    out << "NO COMPLETE ORDER\n";
+    out << "FAILED: no complete order\n";
   else
-    out << s.rounds.size() << (s.rounds.size() == 1 ? " round" : " rounds") << ", "
-        << (s.optimal ? "optimal" : "not proven optimal") << " (" << s.note << ")\n";
+    out << (plan.ok() ? "ok: " : "FAILED: ") << s.rounds.size()
+        << (s.rounds.size() == 1 ? " round" : " rounds") << ", order "
+        << (s.optimal ? "optimal" : "not proven optimal") << " (" << s.note << ")"
+        << (failed ? ", but " + std::to_string(failed) + (failed == 1 ? " drop fails" : " drops fail")
+                   : std::string())
+        << "\n";
 
   std::map<Cell, std::size_t> roundOf;
   for (std::size_t r = 0; r < s.rounds.size(); ++r)
     for (Cell c : s.rounds[r]) roundOf[c] = r + 1;
-  out << "\nschedule (round of each block; M the marker, + not placed):\n";
+  out << "\nschedule (the round that places each block):\n";
   out << drawGrid(design.bounds(), [&](Cell c) {
     if (c == Cell{0, 0}) return 'M';
     if (auto it = roundOf.find(c); it != roundOf.end()) return roundGlyph(it->second);
     return design.contains(c) ? '+' : '.';
   });
+  out << "  M marker  " << kStepGlyphLegend
+      << " the round that places the block  + not placed  . outside the design\n";
 
   const planner::RobotModel& m = plan.robot;
   out << "\nrobot: base " << fixed(m.baseLength, 2) << " x " << fixed(m.baseWidth, 2)

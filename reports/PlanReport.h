@@ -18,11 +18,17 @@ namespace cairn::reports {
 // failure (null or {"kind", "message", "structure"}), robot (the model's JSON form); per drop
 // also failure, reason, planning_seconds, path ([[x, y, yaw], ...]) and structure_blocks.
 nlohmann::json planJson(const planner::BuildPlan& plan);
+// The same with "partial_order": {"complete", "states", "protocol_states", "pairs",
+// "reduction_edges"} when `order` is given.
+nlohmann::json planJson(const planner::BuildPlan& plan, const planner::PartialOrder* order);
 
-// The schedule as a grid of round numbers (1-9, then a-z, A-Z; '*' beyond round 61), a table of
-// drops and the verdict. `file` names the design in the first line.
+// The verdict first, the schedule as a grid of round glyphs (reports/GridText.h's stepGlyph,
+// with its legend), a table of drops and the verdict again. `file` names the design.
 std::string planText(const std::string& file, const geometry::ShapeMap& design,
                      const planner::BuildPlan& plan);
+// The same followed by a line on the partial order when `order` is given.
+std::string planText(const std::string& file, const geometry::ShapeMap& design,
+                     const planner::BuildPlan& plan, const planner::PartialOrder* order);
 
 // One self-contained <svg> document.
 std::string planSvg(const geometry::ShapeMap& design, const planner::BuildPlan& plan);

@@ -69,13 +69,6 @@ std::string plural(std::uint64_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-// The glyph of the block attached at step `step` (1-based): 1-9, then a-z, then '*'.
-char stepGlyph(std::size_t step) {
-  if (step < 10) return static_cast<char>('0' + step);
-  if (step < 36) return static_cast<char>('a' + (step - 10));
-  return '*';
-}
-
 std::string drawDesign(const geometry::ShapeMap& design) {
   return drawGrid(design.bounds(), [&](Cell c) {
     if (c == Cell{0, 0}) return 'M';
@@ -97,9 +90,10 @@ std::string drawStructure(const geometry::ShapeMap& design, const std::vector<Ce
   });
 }
 
-const char* kStructureLegend =
-    "  M marker  1-9, a-z block attached at that step (* beyond 35)  + empty design site"
-    "  . outside the design";
+std::string structureLegend() {
+  return std::string("  M marker  ") + kStepGlyphLegend +
+         " the block attached at that step  + empty design site  . outside the design";
+}
 
 std::string violationSentence(const verifier::Violation& v) {
   std::ostringstream out;
@@ -165,13 +159,18 @@ std::string verdictWords(const Verification& v) {
   return "?";
 }
 
-// The command that replays a counterexample; `marker` is the --marker option ("" for none).
-std::string replayHint(const std::string& file, const Verification& v, const std::string& marker) {
-  std::string trace;
-  for (Cell c : v.counterexample->trace)
-    trace += (trace.empty() ? "" : " ") + std::to_string(c.x) + "," + std::to_string(c.y);
-  return "replay it: cairn replay " + file + " --rules " + v.rules + marker + " --trace \"" +
-         trace + "\"\n";
+// Shell-quoted when it holds anything but the characters of paths people type.
+std::string shellWord(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./,+=:") == std::string::npos)
+    return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string replayHint(const std::string& file, const Verification& v, const VerifyAsked& asked) {
+  return "replay it: " + replayCommand(file, v, asked) + "\n";
 }
 
 std::string counterexampleText(const geometry::ShapeMap& design, const Verification& v) {
@@ -187,7 +186,7 @@ std::string counterexampleText(const geometry::ShapeMap& design, const Verificat
     out << "partial structure after the trace:\n"
         << drawStructure(design, cx.trace,
                          cx.kind == Property::DeadEnd ? std::vector<Cell>{} : cx.cells(), mark)
-        << kStructureLegend;
+        << structureLegend();
     if (cx.kind != Property::DeadEnd) out << "  X the " << describe(cx.kind);
     out << "\n";
   }
@@ -196,6 +195,22 @@ std::string counterexampleText(const geometry::ShapeMap& design, const Verificat
 }
 
 }  // namespace
+
+std::string rulesLabel(const std::string& rules, const std::string& variant) {
+  return variant.empty() ? rules : rules + " (" + variant + ")";
+}
+
+std::string replayCommand(const std::string& file, const Verification& v, const VerifyAsked& asked) {
+  if (!v.counterexample) return "";
+  std::string trace;
+  for (Cell c : v.counterexample->trace)
+    trace += (trace.empty() ? "" : " ") + std::to_string(c.x) + "," + std::to_string(c.y);
+  std::string cmd = "cairn replay " + shellWord(file) + " --rules " + v.rules;
+  if (!asked.variant.empty()) cmd += " --variant " + asked.variant;
+  if (!asked.marker.empty()) cmd += " --marker " + shellWord(asked.marker);
+  // An empty trace (the marker alone is the counterexample) still needs the argument.
+  return cmd + " --trace \"" + trace + "\"";
+}
 
 nlohmann::json verificationJson(const Verification& v, bool exploreAll) {
   nlohmann::json layers = nlohmann::json::array();
@@ -221,12 +236,15 @@ nlohmann::json resourcesJson(const Verification& v) {
 }
 
 std::string verificationText(const std::string& file, const geometry::ShapeMap& design,
-                             const Verification& v, bool exploreAll) {
+                             const Verification& v, bool exploreAll, const VerifyAsked& asked) {
   std::ostringstream out;
-  out << v.rules << " on " << file << " (" << plural(design.size(), "cell", "cells")
-      << ", marker (0, 0)): " << verdictWords(v) << "\n"
+  out << rulesLabel(v.rules, asked.variant) << " on " << file << " ("
+      << plural(design.size(), "cell", "cells") << ", marker "
+      << (asked.marker.empty() ? std::string("(0, 0)")
+                               : "at the file's (" + asked.marker + "), shown as (0, 0)")
+      << "): " << verdictWords(v) << "\n"
       << summaryLine(v, exploreAll);
-  if (v.counterexample) out << counterexampleText(design, v) << replayHint(file, v, "");
+  if (v.counterexample) out << counterexampleText(design, v) << replayHint(file, v, asked);
   return out.str();
 }
 
@@ -294,7 +312,8 @@ nlohmann::json allMarkersJson(const std::string& rules, const std::vector<Marker
 }
 
 std::string allMarkersText(const std::string& file, const std::string& rules,
-                           const std::vector<MarkerRun>& runs, bool exploreAll) {
+                           const std::vector<MarkerRun>& runs, bool exploreAll,
+                           const std::string& variant) {
   std::ostringstream out;
   std::size_t failing = 0, incomplete = 0, skipped = 0;
   for (const auto& r : runs) {
@@ -306,7 +325,7 @@ std::string allMarkersText(const std::string& file, const std::string& rules,
       ++incomplete;
   }
   const std::size_t checked = runs.size() - skipped;
-  out << rules << " on " << file << " with every marker position ("
+  out << rulesLabel(rules, variant) << " on " << file << " with every marker position ("
       << plural(runs.size(), "marker", "markers") << ", in the file's marker frame): ";
   if (failing)
     out << "counterexample for " << failing << " of " << checked;
@@ -336,7 +355,7 @@ std::string allMarkersText(const std::string& file, const std::string& rules,
         << " (coordinates below are relative to it):\n"
         << summaryLine(*r.result, exploreAll) << counterexampleText(r.design, *r.result)
         << replayHint(file, *r.result,
-                      " --marker " + std::to_string(r.marker.x) + "," + std::to_string(r.marker.y));
+                      {std::to_string(r.marker.x) + "," + std::to_string(r.marker.y), variant});
     break;
   }
   return out.str();
@@ -389,7 +408,7 @@ std::string replayText(const std::string& file, const std::string& rules,
       out << " NOT ALLOWED under " << rules << ": "
           << (s.reason.empty() ? "the rule set does not permit it here" : s.reason) << "\n";
       if (draw)
-        out << drawStructure(design, trace, {s.cell}, '?') << kStructureLegend
+        out << drawStructure(design, trace, {s.cell}, '?') << structureLegend()
             << "  ? the refused site\n";
       break;
     }
@@ -405,7 +424,7 @@ std::string replayText(const std::string& file, const std::string& rules,
   // A refused step already printed the legend (with '?') under its picture.
   const bool refused =
       std::any_of(r.steps.begin(), r.steps.end(), [](const auto& s) { return !s.allowed; });
-  if (draw && applied > 0 && !refused) out << kStructureLegend << "\n";
+  if (draw && applied > 0 && !refused) out << structureLegend() << "\n";
   out << "final partial structure: " << plural(r.structure.size(), "block", "blocks") << " of "
       << design.size() << (r.complete ? " (complete)" : "") << "\n";
   for (const auto& v : r.violations) out << violationSentence(v) << ".\n";

@@ -32,10 +32,24 @@ nlohmann::json verificationJson(const verifier::Verification& v, bool exploreAll
 // layers}, for `verify --resources`.
 nlohmann::json resourcesJson(const verifier::Verification& v);
 
+// How verify was asked, beyond the rule set: what the header names and the replay command repeats.
+struct VerifyAsked {
+  std::string marker;   // the --marker value as typed ("3,3"), empty for the file's own marker
+  std::string variant;  // the Alg 1 variant in force ("1B" when --variant was not given), or empty
+};
+
 // The summary, and for a counterexample the design, the numbered trace, the violating partial
-// structure and the violation in words.
+// structure, the violation in words and the exact `cairn replay` command that shows it again.
 std::string verificationText(const std::string& file, const geometry::ShapeMap& design,
-                             const verifier::Verification& v, bool exploreAll);
+                             const verifier::Verification& v, bool exploreAll,
+                             const VerifyAsked& asked = {});
+
+// The rule set's name with its variant, "alg1 (1B)", or the name alone.
+std::string rulesLabel(const std::string& rules, const std::string& variant);
+
+// The exact command that replays `v`'s counterexample (empty without one).
+std::string replayCommand(const std::string& file, const verifier::Verification& v,
+                          const VerifyAsked& asked = {});
 
 // One marker position of --all-markers.
 struct MarkerRun {
@@ -55,7 +69,8 @@ verifier::Verdict combinedVerdict(const std::vector<MarkerRun>& runs);
 nlohmann::json allMarkersJson(const std::string& rules, const std::vector<MarkerRun>& runs,
                               bool exploreAll);
 std::string allMarkersText(const std::string& file, const std::string& rules,
-                           const std::vector<MarkerRun>& runs, bool exploreAll);
+                           const std::vector<MarkerRun>& runs, bool exploreAll,
+                           const std::string& variant = "");
 
 // {"rules", "trace_length", "steps": [{"step", "cell", "allowed", "reason", "violations"}],
 //  "refused": null |

@@ -18,3 +18,12 @@ foreach(src ${CAIRN_TESTS})
   add_dependencies(${name} cairn)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()
+
+# Installing into a scratch prefix and running the installed binary.
+add_test(NAME "install: cmake --install into a temporary prefix"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+# A report rendered by a real browser (Debian's chromium), headless; skipped (exit 77) only when
+# chromium is not installed.
+add_test(NAME "browser: report pages rendered by headless chromium"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:cairn> ${PROJECT_SOURCE_DIR})
+set_tests_properties("browser: report pages rendered by headless chromium" PROPERTIES SKIP_RETURN_CODE 77)

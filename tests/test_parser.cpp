@@ -90,7 +90,7 @@ TEST_CASE("malformed input names line, column and what was expected") {
   SECTION("unknown character before the grid") {
     requireError("hello\n#M\n", 1, 1, "expected a header line `key = value` or a grid line");
   }
-  SECTION("a tab") { requireError("#M\t#\n", 1, 3, "unexpected a tab"); }
+  SECTION("a tab") { requireError("#M\t#\n", 1, 3, "unexpected tab"); }
   SECTION("trailing whitespace") { requireError("#M  \n", 1, 3, "trailing whitespace"); }
   SECTION("unknown header key") {
     requireError("colour = red\nM\n", 1, 1,

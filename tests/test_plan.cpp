@@ -260,7 +260,7 @@ TEST_CASE("cairn plan exit codes and messages") {
   std::remove(dot.c_str());
   const auto ok = runCairn("plan " + tee + " --robots 2 --svg " + svg + " --order-dot " + dot);
   CHECK(ok.exitCode == 0);
-  CHECK(ok.out.find("8 rounds, optimal") != std::string::npos);
+  CHECK(ok.out.find("ok: 8 rounds, order optimal") != std::string::npos);
   CHECK(ok.out.find("15 of 15 drops planned") != std::string::npos);
   CHECK(ok.out.find("partial order: 30 pairs, 15 edges after transitive reduction, from 675 "
                     "reachable partial structures") != std::string::npos);

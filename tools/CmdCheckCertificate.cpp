@@ -17,6 +17,7 @@
 #include "reports/JsonCells.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
 #include "verifier/symbolic/Invariant.h"
 
 namespace cairn::tools {
@@ -129,7 +130,7 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
   sub->add_option("--rules", o->rules, "rule set the certificate was made for")->required();
   sub->add_option("CERT", o->certificate, "certificate file")->required();
   sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")
-      ->check(CLI::NonNegativeNumber);
+      ->check(seconds());
   sub->add_flag("--json", o->json, "print one JSON document");
   return [o] { return runCheckCertificate(*o); };
 });

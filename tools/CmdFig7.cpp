@@ -102,6 +102,7 @@ planner::RunResult simulateOne(const geometry::ShapeMap& design,
     planner::RunResult r;
     r.seed = so.seed;
     r.complete = false;
+    r.end = planner::RunEnd::Error;
     r.endReason = std::string("simulator error: ") + e.what();
     return r;
   }
@@ -197,7 +198,14 @@ int runFig7(const Fig7Options& o) {
   const auto bad = reports::incompleteRuns(data);
   for (const auto& b : bad)
     std::cerr << "cairn: fig7: the final structure is not the design: " << b << "\n";
-  return bad.empty() ? kHolds : kFails;
+  // A finding that fails is a result the user asked about, like a counterexample: exit 1.
+  std::size_t failedFindings = 0;
+  for (const auto& f : reports::checkFindings(data))
+    if (f.holds && !*f.holds) ++failedFindings;
+  if (failedFindings)
+    std::cerr << "cairn fig7: " << failedFindings << " of the paper's findings "
+              << (failedFindings == 1 ? "fails" : "fail") << " on these runs (exit 1)\n";
+  return bad.empty() && failedFindings == 0 ? kHolds : kFails;
 }
 
 const CommandRegistration registration(45, [](CLI::App& app) -> std::function<int()> {
@@ -205,7 +213,9 @@ const CommandRegistration registration(45, [](CLI::App& app) -> std::function<in
   auto* sub = app.add_subcommand(
       "fig7",
       "Reproduce the paper's Fig. 7: perimeter steps and maximum simultaneous attachment sites "
-      "of each algorithm on n x n squares, with the paper's findings checked.");
+      "of each algorithm on n x n squares, with the paper's findings checked. Exit 0 every run "
+      "complete and every finding holds, 1 a run incomplete or a finding fails, 2 input error, 3 "
+      "interrupted.");
   sub->add_option("--sizes", o->sizes, "side lengths, comma-separated (default 4,6,...,20)");
   sub->add_option("--runs", o->runs, "runs per size and algorithm (default 10)");
   sub->add_option("--robots", o->robots, "robots per run (default 10)");

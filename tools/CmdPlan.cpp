@@ -133,26 +133,9 @@ int runPlan(const PlanOptions& o) {
   if (order && !o.orderSvg.empty())
     writeOutputFile(o.orderSvg, reports::partialOrderSvg(*order, title));
 
-  if (o.json) {
-    nlohmann::json doc = reports::planJson(plan);
-    doc["file"] = o.file;
-    doc["cells"] = design.size();
-    if (order)
-      doc["partial_order"] = {{"complete", order->complete},
-                              {"states", order->states},
-                              {"protocol_states", order->protocolStates},
-                              {"pairs", order->precedes.size()},
-                              {"reduction_edges", order->reduction.size()}};
-    printJson(doc);
-  } else {
-    std::cout << reports::planText(o.file, design, plan);
-    if (order)
-      std::cout << "partial order: " << order->precedes.size() << " pairs, "
-                << order->reduction.size() << " edges after transitive reduction, from "
-                << order->states << " reachable partial structures"
-                << (order->complete ? "" : " (INCOMPLETE: the state cap was reached)") << "\n";
-    std::cout << std::flush;
-  }
+  emit({o.json, o.file, design.size(), false},
+       [&] { return reports::planJson(plan, order ? &*order : nullptr); },
+       [&] { return reports::planText(o.file, design, plan, order ? &*order : nullptr); });
   if (!plan.ok()) return kFails;
   if (order && !order->complete) return kLimit;
   return kHolds;

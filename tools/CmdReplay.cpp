@@ -53,13 +53,9 @@ int runReplay(const ReplayOptions& o) {
   } catch (const std::length_error& e) {
     throw InputError(o.file, 0, 0, e.what());
   }
-  if (o.json) {
-    nlohmann::json doc = reports::replayJson(info.name, r);
-    doc["file"] = o.file;
-    printJson(doc);
-  } else {
-    std::cout << reports::replayText(o.file, info.name, design, r) << std::flush;
-  }
+  emit({o.json, o.file, design.size(), false},
+       [&] { return reports::replayJson(info.name, r); },
+       [&] { return reports::replayText(o.file, info.name, design, r); });
   return r.refused || !r.violations.empty() ? kFails : kHolds;
 }
 

@@ -1,18 +1,27 @@
-// `cairn report FILE [--rules LIST] [-o OUT.html] [--json] [--max-states N] [--time-limit S]`
+// `cairn report FILE... [-o PATH] [--rules LIST] [--robots K] [--runs R] [--no-simulate]
+//  [--no-plan] [--json] [--max-states N] [--time-limit S] [--drop-time-budget S]`
 //
-// One self-contained HTML page (or one JSON document) for a design: its validation and, for each
-// rule set in LIST (default row,physical), the verification verdict, the states per layer and the
-// counterexample drawn. Exit 0 when the design is valid and every rule set is correct, 1 when
-// anything fails, 3 when a limit stopped a verification first, 2 for bad input.
+// One self-contained HTML page per design: validation, verification per rule set, simulation per
+// algorithm, a plan and the commands that reproduce each figure. One FILE and -o NAME.html (or no
+// -o: stdout) gives that page; several files, a folder, or -o DIR give DIR/<name>.html per design
+// and DIR/index.html. Exit 0 every design valid and every rule set correct, 1 anything fails (an
+// invalid design, a counterexample, an incomplete simulation run, a failed plan), 2 bad input, 3 a
+// limit stopped a verification first or the run was interrupted.
 
-#include <fstream>
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "geometry/InputError.h"
 #include "geometry/Validation.h"
+#include "planner/BuildPlan.h"
+#include "planner/RobotModel.h"
+#include "planner/Simulator.h"
 #include "reports/HtmlReport.h"
+#include "reports/PlanReport.h"
+#include "reports/SwarmSvg.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
 #include "tools/Command.h"
@@ -27,70 +36,348 @@
 namespace cairn::tools {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct ReportOptions {
-  std::string file;
+  std::vector<std::string> files;
   std::vector<std::string> rules{"row", "physical"};
   std::string out;
   bool json = false;
+  bool noSimulate = false;
+  bool noPlan = false;
+  int robots = 10;
+  int runs = 3;
   std::uint64_t maxStates = 50'000'000;
   double timeLimit = 60;
+  double dropTimeBudget = 0.2;
 };
 
-int runReport(const ReportOptions& o) {
-  if (!o.out.empty()) checkOutputPath(o.out, "--out");
-  const geometry::ShapeMap design = loadShape(o.file);
-  checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "report (it verifies)");
-  std::vector<std::unique_ptr<verifier::RuleSet>> ruleSets;
-  for (const auto& name : o.rules) {
-    ruleSets.push_back(makeRuleSet(ruleSetByName(name, ""), design, o.file, ""));
-  }
+// The most frames a build player holds: enough to follow it, few enough for a light page.
+constexpr std::size_t kMaxFrames = 24;
 
+std::string quoted(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./,+=:") == std::string::npos)
+    return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+// A stage of the report on stderr, so that a long report is never silent.
+void stage(std::size_t index, std::size_t total, const std::string& file, const std::string& what) {
+  std::cerr << "cairn report: ";
+  if (total > 1) std::cerr << "[" << index + 1 << "/" << total << "] ";
+  std::cerr << file << ": " << what << "\n";
+}
+
+reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::Algorithm a,
+                                    const ReportOptions& o) {
+  reports::SimulationSection section;
+  section.algorithm = std::string(geometry::toString(a));
+  geometry::ValidationOptions vo;
+  vo.algorithm = a;
+  const auto v = geometry::validate(design, vo);
+  if (!v.valid) {
+    section.skipped = "the design is not valid for Alg " + section.algorithm + " (" +
+                      v.problems.front().kind + ")";
+    return section;
+  }
+  planner::SimulationOptions so;
+  so.algorithm = a;
+  so.robots = o.robots;
+  section.summary.algorithm = section.algorithm;
+  section.summary.robots = o.robots;
+  section.summary.collisions = planner::toString(so.collisions);
+  if (a == geometry::Algorithm::A2) section.summary.protocol = "alg2-fixed";
+  std::vector<std::string> frames;
+  std::vector<std::uint64_t> ticks;
+  for (int r = 0; r < o.runs && !verifier::interruptRequested(); ++r) {
+    so.seed = 1 + static_cast<std::uint64_t>(r);
+    if (r == 0) {
+      so.snapshotEvery = 1;
+      so.snapshot = [&](const planner::SwarmView& view) {
+        frames.push_back(reports::swarmSvg(view));
+        ticks.push_back(view.tick);
+      };
+    } else {
+      so.snapshotEvery = 0;
+      so.snapshot = nullptr;
+    }
+    try {
+      section.summary.runs.push_back(planner::simulateRun(design, so));
+    } catch (const std::logic_error& e) {
+      planner::RunResult failed;
+      failed.seed = so.seed;
+      failed.end = planner::RunEnd::Error;
+      failed.endReason = std::string("simulator error: ") + e.what();
+      section.summary.runs.push_back(failed);
+    }
+  }
+  section.summary.interrupted = verifier::interruptRequested();
+  // Evenly spaced frames, the last (the finished structure) always among them.
+  const std::size_t n = frames.size();
+  for (std::size_t k = 0; k < std::min(n, kMaxFrames); ++k) {
+    const std::size_t i = n <= kMaxFrames ? k : (k * (n - 1)) / (kMaxFrames - 1);
+    section.frames.push_back(frames[i]);
+    section.frameTicks.push_back(ticks[i]);
+  }
+  return section;
+}
+
+struct PageResult {
   reports::DesignReport report;
-  report.file = o.file;
+  int code = kHolds;
+};
+
+PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
+                     const ReportOptions& o, std::size_t index, std::size_t total) {
+  PageResult page;
+  auto& report = page.report;
+  report.file = file;
   report.design = &design;
   report.validation = geometry::validate(design);
+  const std::string f = quoted(file);
+  report.commands.push_back("cairn validate " + f);
+  stage(index, total, file, report.validation.valid ? "valid" : "not valid");
+
   verifier::SearchOptions so;
   so.maxStates = o.maxStates;
   so.timeLimitSeconds = o.timeLimit;
   so.maxMemoryBytes = verifier::defaultMemoryLimit();
-  for (std::size_t i = 0; i < ruleSets.size() && !verifier::interruptRequested(); ++i) {
-    if (ruleSets.size() > 1)
-      std::cerr << "cairn report: verifying " << o.rules[i] << " (" << (i + 1) << " of "
-                << ruleSets.size() << ")\n";
-    report.verifications.push_back(verifier::explore(design, *ruleSets[i], o.rules[i], so));
+  for (std::size_t i = 0; i < o.rules.size() && !verifier::interruptRequested(); ++i) {
+    const auto& info = ruleSetByName(o.rules[i], "");
+    stage(index, total, file,
+          "verifying " + o.rules[i] + " (" + std::to_string(i + 1) + " of " +
+              std::to_string(o.rules.size()) + ")");
+    const auto rules = makeRuleSet(info, design, file, "");
+    so.progress = [&](const verifier::SearchProgress& p) {
+      std::fprintf(stderr, "cairn report: %s: %s layer %zu of at most %zu, %.2f M states\n",
+                   file.c_str(), o.rules[i].c_str(), p.layer, design.size() - 1, p.states / 1e6);
+    };
+    report.verifications.push_back(verifier::explore(design, *rules, info.name, so));
+    report.variants.push_back(variantInForce(info, ""));
+    const auto& v = report.verifications.back();
+    report.commands.push_back("cairn verify " + f + " --rules " + info.name);
+    const std::string replay = reports::replayCommand(file, v);
+    if (!replay.empty()) report.commands.push_back(replay);
   }
-  if (verifier::interruptRequested()) {
-    // A report that silently lacks rule sets would mislead: no page, and how far it got.
-    std::cerr << "cairn report: interrupted after " << report.verifications.size() << " of "
-              << ruleSets.size() << " verifications; no report written\n";
-    if (o.json)
-      printJson({{"file", o.file},
-                 {"verdict", "incomplete"},
-                 {"limit", "interrupted"},
-                 {"verifications_done", report.verifications.size()},
-                 {"verifications", ruleSets.size()}});
-    return kLimit;
+  if (!o.noSimulate) {
+    for (geometry::Algorithm a : {geometry::Algorithm::A1A, geometry::Algorithm::A1B,
+                                  geometry::Algorithm::A1C, geometry::Algorithm::A2}) {
+      if (verifier::interruptRequested()) break;
+      stage(index, total, file, "simulating Alg " + std::string(geometry::toString(a)));
+      report.simulations.push_back(simulate(design, a, o));
+      if (report.simulations.back().skipped.empty())
+        report.commands.push_back("cairn simulate " + f + " --algorithm " +
+                                  std::string(geometry::toString(a)) + " --robots " +
+                                  std::to_string(o.robots) + " --runs " + std::to_string(o.runs) +
+                                  " --seed 1");
+    }
   }
+  if (!o.noPlan && !verifier::interruptRequested()) {
+    // The plan follows the first rule set that is correct on this design: a plan under a rule
+    // set with a counterexample would only restate it.
+    const verifier::Verification* chosen = nullptr;
+    for (const auto& v : report.verifications)
+      if (v.verdict == verifier::Verdict::Correct) {
+        chosen = &v;
+        break;
+      }
+    if (!chosen) {
+      report.planSkipped = "Not planned: no rule set verified here is correct on this design.";
+    } else {
+      stage(index, total, file, "planning under " + chosen->rules);
+      const auto& info = ruleSetByName(chosen->rules, "");
+      const auto rules = makeRuleSet(info, design, file, "");
+      planner::BuildPlanOptions po;
+      po.schedule.robots = 2;
+      po.drops.timeBudgetSeconds = o.dropTimeBudget;
+      try {
+        report.plan = planner::planBuild(design, *rules, info.name, planner::defaultRobotModel(), po);
+        report.commands.push_back("cairn plan " + f + " --rules " + info.name +
+                                  " --robots 2 --drop-time-budget " +
+                                  readableNumber(o.dropTimeBudget) + " --svg plan.svg");
+      } catch (const std::length_error& e) {
+        report.planSkipped = std::string("Not planned: ") + e.what();
+      }
+    }
+  }
+  report.commands.push_back("cairn report " + f + " --rules " + joined(o.rules) + " --robots " +
+                            std::to_string(o.robots) + " --runs " + std::to_string(o.runs) +
+                            " -o report.html");
 
-  int code = report.validation.valid ? kHolds : kFails;
+  int& code = page.code;
+  if (!report.validation.valid) code = kFails;
   for (const auto& v : report.verifications) {
     if (v.verdict == verifier::Verdict::Counterexample) code = kFails;
     if (v.verdict == verifier::Verdict::Incomplete && code == kHolds) code = kLimit;
   }
+  for (const auto& s : report.simulations)
+    if (s.skipped.empty() && !reports::allComplete(s.summary)) code = kFails;
+  if (report.plan && !report.plan->ok()) code = kFails;
+  return page;
+}
+
+nlohmann::json pageJson(const PageResult& p) {
+  const auto& r = p.report;
+  nlohmann::json doc = {{"file", r.file},
+                        {"validation", reports::validationJson(r.file, *r.design, r.validation)},
+                        {"verifications", nlohmann::json::array()},
+                        {"simulations", nlohmann::json::array()},
+                        {"plan", nullptr},
+                        {"commands", r.commands}};
+  for (const auto& v : r.verifications)
+    doc["verifications"].push_back(reports::verificationJson(v, false));
+  for (const auto& s : r.simulations) {
+    if (!s.skipped.empty())
+      doc["simulations"].push_back({{"algorithm", s.algorithm}, {"skipped", s.skipped}});
+    else
+      doc["simulations"].push_back(reports::simulationJson(s.summary));
+  }
+  if (r.plan) doc["plan"] = reports::planJson(*r.plan);
+  return doc;
+}
+
+// FILE arguments: shape files, or folders whose *.shape files are taken in name order.
+std::vector<std::string> expandInputs(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  for (const auto& a : args) {
+    std::error_code ec;
+    if (a != "-" && fs::is_directory(a, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::directory_iterator(a, ec))
+        if (e.path().extension() == ".shape") found.push_back(e.path().string());
+      std::sort(found.begin(), found.end());
+      if (found.empty()) throw InputError(a, 0, 0, "the folder holds no .shape files");
+      files.insert(files.end(), found.begin(), found.end());
+    } else {
+      files.push_back(a);
+    }
+  }
+  return files;
+}
+
+// Page names from the file names, made distinct when two folders hold the same name.
+std::vector<std::string> pageNames(const std::vector<std::string>& files) {
+  std::vector<std::string> names;
+  for (const auto& f : files) {
+    std::string stem = f == "-" ? "stdin" : fs::path(f).stem().string();
+    std::string name = stem + ".html";
+    for (int k = 2; std::find(names.begin(), names.end(), name) != names.end() || name == "index.html"; ++k)
+      name = stem + "-" + std::to_string(k) + ".html";
+    names.push_back(name);
+  }
+  return names;
+}
+
+std::string thumbnail(const geometry::ShapeMap& d) {
+  const geometry::Box b = d.bounds();
+  const int side = std::max(b.width(), b.height()) + 2;
+  const int cell = std::clamp(64 / std::max(side, 1), 1, 8);
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\"" << (b.width() + 2) * cell
+    << "\" height=\"" << (b.height() + 2) * cell << "\"><rect width=\"100%\" height=\"100%\" "
+       "fill=\"#111111\"/>";
+  for (auto c : d.cells())
+    s << "<rect x=\"" << (c.x - b.minX + 1) * cell << "\" y=\"" << (b.maxY - c.y + 1) * cell
+      << "\" width=\"" << cell << "\" height=\"" << cell << "\" fill=\"#ffffff\"/>";
+  s << "</svg>";
+  return s.str();
+}
+
+int runReport(const ReportOptions& o) {
+  const std::vector<std::string> files = expandInputs(o.files);
+  const bool single = files.size() == 1 && o.files.size() == 1 &&
+                      (o.out.empty() || fs::path(o.out).extension() == ".html");
+  if (!single && o.out.empty() && !o.json)
+    throw InputError("-o", 0, 0,
+                     "several designs give one page each and an index: name a folder with -o DIR");
+  if (!o.out.empty()) {
+    if (single)
+      checkOutputPath(o.out, "-o");
+    else
+      checkOutputDirectory(o.out, "-o");
+  }
+  // Everything is read and checked before the first (long) verification.
+  std::vector<geometry::ShapeMap> designs;
+  for (const auto& f : files) {
+    designs.push_back(loadShape(f));
+    checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells, "report (it verifies)");
+    for (const auto& name : o.rules) makeRuleSet(ruleSetByName(name, ""), designs.back(), f, "");
+  }
+
+  std::vector<PageResult> pages;
+  for (std::size_t i = 0; i < files.size() && !verifier::interruptRequested(); ++i)
+    pages.push_back(buildPage(files[i], designs[i], o, i, files.size()));
+  if (verifier::interruptRequested()) {
+    // A report that silently lacks parts would mislead: no page, and how far it got.
+    std::cerr << "cairn report: interrupted after " << pages.size() << " of " << files.size()
+              << " designs; no report written\n";
+    if (o.json)
+      printJson({{"verdict", "incomplete"},
+                 {"limit", "interrupted"},
+                 {"designs_done", pages.size()},
+                 {"designs", files.size()}});
+    return kLimit;
+  }
+  int code = kHolds;
+  for (const auto& p : pages) {
+    if (p.code == kFails) code = kFails;
+    if (p.code == kLimit && code == kHolds) code = kLimit;
+  }
 
   if (o.json) {
-    nlohmann::json doc = {{"file", o.file},
-                          {"validation", reports::validationJson(o.file, design, report.validation)},
-                          {"verifications", nlohmann::json::array()}};
-    for (const auto& v : report.verifications)
-      doc["verifications"].push_back(reports::verificationJson(v, false));
-    printJson(doc);
-  } else if (o.out.empty()) {
-    std::cout << reports::renderHtml(report);
-  } else {
-    writeOutputFile(o.out, reports::renderHtml(report));
-    std::cerr << "cairn: wrote " << o.out << "\n";
+    if (single) {
+      printJson(pageJson(pages.front()));
+    } else {
+      nlohmann::json doc = {{"reports", nlohmann::json::array()}};
+      for (const auto& p : pages) doc["reports"].push_back(pageJson(p));
+      printJson(doc);
+    }
   }
+  if (single) {
+    const std::string html = reports::renderHtml(pages.front().report);
+    if (!o.out.empty()) {
+      writeOutputFile(o.out, html);
+      std::cerr << "cairn report: wrote " << o.out << "\n";
+    } else if (!o.json) {
+      std::cout << html;
+    }
+    return code;
+  }
+  if (o.out.empty()) return code;  // --json alone
+  makeOutputDirectory(o.out);
+  const auto names = pageNames(files);
+  std::vector<reports::IndexEntry> entries;
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    const auto& r = pages[i].report;
+    const std::string path = (fs::path(o.out) / names[i]).string();
+    writeOutputFile(path, reports::renderHtml(r));
+    std::cerr << "cairn report: wrote " << path << "\n";
+    reports::IndexEntry e;
+    e.file = r.file;
+    e.page = names[i];
+    e.name = r.design->name();
+    e.cells = r.design->size();
+    e.valid = r.validation.valid;
+    for (const auto& v : r.verifications)
+      e.verdicts.emplace_back(v.rules, std::string(verifier::toString(v.verdict)));
+    e.plan = !r.plan ? std::string("-")
+             : r.plan->ok() ? std::to_string(r.plan->schedule.rounds.size()) + " rounds"
+                            : std::string("failed");
+    e.thumbnail = thumbnail(*r.design);
+    entries.push_back(std::move(e));
+  }
+  const std::string index = (fs::path(o.out) / "index.html").string();
+  writeOutputFile(index, reports::renderIndex(entries));
+  std::cerr << "cairn report: wrote " << index << "\n";
   return code;
 }
 
@@ -98,15 +385,30 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
   auto o = std::make_shared<ReportOptions>();
   auto* sub = app.add_subcommand(
       "report",
-      "Write a self-contained HTML report of a design: validation, and for each rule set the "
-      "verdict, states per layer and the counterexample drawn.");
-  sub->add_option("FILE", o->file, "shape file (.shape)")->required();
+      "Write one self-contained HTML page per design (validation, verification per rule set, "
+      "simulation per algorithm, a plan, and the commands that reproduce each figure); several "
+      "files or a folder also give index.html. Exit 0 all valid and correct, 1 something fails "
+      "(invalid design, counterexample, incomplete run, failed plan), 2 input error, 3 a limit "
+      "stopped a verification or the run was interrupted.");
+  sub->add_option("FILE", o->files, "shape files (.shape) or folders of them; - for stdin")
+      ->required();
   sub->add_option("--rules", o->rules, "rule sets to verify (default: row physical)")->delimiter(',');
-  sub->add_option("-o,--out", o->out, "write the HTML here (atomically) instead of stdout");
-  sub->add_flag("--json", o->json, "print one JSON document instead of HTML");
+  sub->add_option("-o,--out", o->out,
+                  "NAME.html for one design (default: stdout), or a folder for the pages and "
+                  "index.html (created)");
+  sub->add_flag("--json", o->json, "print one JSON document instead of HTML on stdout");
+  sub->add_flag("--no-simulate", o->noSimulate, "leave out the simulation section");
+  sub->add_flag("--no-plan", o->noPlan, "leave out the plan section");
+  sub->add_option("--robots", o->robots, "robots per simulation run (default 10)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--runs", o->runs, "simulation runs per algorithm, seeds 1.. (default 3)")
+      ->check(CLI::Range(1, 100));
   sub->add_option("--max-states", o->maxStates, "per verification (default 50000000)");
   sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)")
       ->check(seconds());
+  sub->add_option("--drop-time-budget", o->dropTimeBudget,
+                  "seconds of OMPL planning per drop in the plan section (default 0.2)")
+      ->check(finiteNumber(0, 3600, true));
   return [o] { return runReport(*o); };
 });
 

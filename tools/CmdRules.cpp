@@ -33,7 +33,9 @@ int runRules(bool json) {
 const CommandRegistration registration(24, [](CLI::App& app) -> std::function<int()> {
   auto json = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand(
-      "rules", "List the attachment rule sets `verify` and `replay` know, with their sources.");
+      "rules",
+      "List the attachment rule sets `verify` and `replay` know, with their sources. Exit 0, 2 "
+      "usage error.");
   sub->add_flag("--json", *json, "print one JSON document");
   return [json] { return runRules(*json); };
 });

@@ -19,6 +19,7 @@
 #include "geometry/InputError.h"
 #include "geometry/Validation.h"
 #include "planner/Simulator.h"
+#include "reports/SimulateReport.h"
 #include "reports/SwarmSvg.h"
 #include "reports/ValidationReport.h"
 #include "tools/Command.h"
@@ -46,6 +47,7 @@ struct SimulateCliOptions {
   std::string robotLoss;
   std::uint64_t maxTicks = 0;
   int travelTicks = 1;
+  bool force = false;
 };
 
 // "N" or "N@TICK".
@@ -68,23 +70,20 @@ void parseRobotLoss(const std::string& text, planner::FaultOptions& f) {
   }
 }
 
-nlohmann::json runJson(const planner::RunResult& r) {
-  return {{"seed", r.seed},
-          {"steps", r.steps},
-          {"max_sites", r.maxSites},
-          {"complete", r.complete},
-          {"ticks", r.ticks},
-          {"blocks", r.blocksAttached},
-          {"messages", r.messages},
-          {"lost_robots", r.lostRobots},
-          {"misplaced", r.misplaced},
-          {"missing", r.missing},
-          {"failed_attachments", r.failedAttachments},
-          {"corrections", r.corrections},
-          {"lock_conflicts", r.lockConflicts},
-          {"displaced_robots", r.displacedRobots},
-          {"removed_robots", r.removedRobots},
-          {"end_reason", r.endReason}};
+// Snapshot files are named after the run's seed so that a run can be found again (`--seed S`);
+// earlier snapshots in the folder, from any seed, are removed first so that a rerun never mixes
+// two builds. Only files of this form are touched.
+bool isSnapshotFile(const std::filesystem::path& p) {
+  const std::string name = p.filename().string();
+  return p.extension() == ".svg" && name.find("-tick") != std::string::npos &&
+         (name.rfind("seed", 0) == 0 || name.rfind("run", 0) == 0);
+}
+
+void clearSnapshots(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (entry.is_regular_file() && isSnapshotFile(entry.path()))
+      std::filesystem::remove(entry.path(), ec);
 }
 
 int runSimulate(const SimulateCliOptions& o) {
@@ -95,15 +94,15 @@ int runSimulate(const SimulateCliOptions& o) {
   geometry::ValidationOptions vo;
   vo.algorithm = algorithm;
   const geometry::ValidationReport validation = geometry::validate(design, vo);
-  if (!validation.valid) {
-    if (o.json)
-      printJson(reports::validationJson(o.file, design, validation));
-    else
-      std::cout << reports::validationText(o.file, design, validation);
+  if (!validation.valid && !o.force) {
+    emit({o.json, "", 0, false},
+         [&] { return reports::validationJson(o.file, design, validation); },
+         [&] { return reports::validationText(o.file, design, validation); });
     std::cerr << "cairn simulate: " << o.file << " is not a valid design for Alg " << o.algorithm
-              << "; nothing simulated\n";
+              << "; nothing simulated (--force simulates it anyway)\n";
     return kFails;
   }
+  if (!validation.valid) warnIfInvalid(o.file, design, "simulating", algorithm);
 
   planner::SimulationOptions so;
   so.algorithm = algorithm;
@@ -118,6 +117,7 @@ int runSimulate(const SimulateCliOptions& o) {
   so.maxTicks = o.maxTicks;
   if (!o.snapshots.empty()) {
     makeOutputDirectory(o.snapshots);
+    clearSnapshots(o.snapshots);
     so.snapshotEvery = o.snapshotEvery ? o.snapshotEvery : 10;
   }
 
@@ -126,10 +126,10 @@ int runSimulate(const SimulateCliOptions& o) {
   for (int i = 0; i < o.runs; ++i) {
     so.seed = o.seed + static_cast<std::uint64_t>(i);
     if (!o.snapshots.empty())
-      so.snapshot = [&o, i](const planner::SwarmView& v) {
+      so.snapshot = [&o, seed = so.seed](const planner::SwarmView& v) {
         writeOutputFile(
             (std::filesystem::path(o.snapshots) /
-             ("run" + std::to_string(i) + "-tick" + std::to_string(v.tick) + ".svg"))
+             ("seed" + std::to_string(seed) + "-tick" + std::to_string(v.tick) + ".svg"))
                 .string(),
             reports::swarmSvg(v));
       };
@@ -152,61 +152,17 @@ int runSimulate(const SimulateCliOptions& o) {
     std::cerr << "cairn simulate: interrupted after " << results.size() << " of " << o.runs
               << " runs" << (results.empty() || !results.back().interrupted ? "" : " (the last one cut short)")
               << "\n";
-  bool allComplete = true;
-  double steps = 0, sites = 0, ticks = 0, messages = 0;
-  for (const auto& r : results) {
-    allComplete = allComplete && r.complete;
-    steps += static_cast<double>(r.steps);
-    sites += static_cast<double>(r.maxSites);
-    ticks += static_cast<double>(r.ticks);
-    messages += static_cast<double>(r.messages);
-  }
-  const double n = results.empty() ? 1 : static_cast<double>(results.size());
-  const std::string collisions = planner::toString(so.collisions);
-  if (o.json) {
-    nlohmann::json runs = nlohmann::json::array();
-    for (const auto& r : results) runs.push_back(runJson(r));
-    nlohmann::json doc{{"algorithm", o.algorithm},
-                       {"robots", o.robots},
-                       {"collisions", collisions},
-                       {"runs", runs},
-                       {"summary",
-                        {{"runs", results.size()},
-                         {"complete", allComplete},
-                         {"steps", steps / n},
-                         {"max_sites", sites / n},
-                         {"ticks", ticks / n},
-                         {"messages", messages / n}}}};
-    if (algorithm == geometry::Algorithm::A2)
-      doc["protocol"] = o.alg2Literal ? "alg2" : "alg2-fixed";
-    if (interrupted) {
-      doc["verdict"] = "incomplete";
-      doc["limit"] = "interrupted";
-    }
-    printJson(doc);
-  } else {
-    std::cout << o.file << ": Alg " << o.algorithm << ", " << o.robots << " robots, " << collisions;
-    if (algorithm == geometry::Algorithm::A2)
-      std::cout << ", protocol " << (o.alg2Literal ? "alg2" : "alg2-fixed");
-    std::cout << "\n\n";
-    std::cout << std::setw(8) << "seed" << std::setw(10) << "steps" << std::setw(7) << "sites"
-              << std::setw(8) << "ticks" << std::setw(7) << "blocks" << std::setw(9) << "messages"
-              << std::setw(5) << "lost" << std::setw(10) << "misplaced" << std::setw(8) << "failed"
-              << std::setw(12) << "corrections"
-              << "  end\n";
-    for (const auto& r : results)
-      std::cout << std::setw(8) << r.seed << std::setw(10) << r.steps << std::setw(7) << r.maxSites
-                << std::setw(8) << r.ticks << std::setw(7) << r.blocksAttached << std::setw(9)
-                << r.messages << std::setw(5) << r.lostRobots << std::setw(10) << r.misplaced
-                << std::setw(8) << r.failedAttachments << std::setw(12) << r.corrections << "  "
-                << r.endReason
-                << (r.complete ? "" : ", " + std::to_string(r.missing) + " sites missing") << "\n";
-    std::cout << std::fixed << std::setprecision(1) << "\nmeans over " << results.size()
-              << " runs: steps " << steps / n << ", max sites " << sites / n << ", ticks "
-              << ticks / n << ", messages " << messages / n << "\n";
-    std::cout << (allComplete ? "every run built the design\n"
-                              : "some runs did not build the design (see end)\n");
-  }
+  reports::SimulationSummary summary;
+  summary.file = o.file;
+  summary.algorithm = o.algorithm;
+  summary.robots = o.robots;
+  summary.collisions = planner::toString(so.collisions);
+  if (algorithm == geometry::Algorithm::A2) summary.protocol = o.alg2Literal ? "alg2" : "alg2-fixed";
+  summary.runs = std::move(results);
+  summary.interrupted = interrupted;
+  emit({o.json, "", 0, false}, [&] { return reports::simulationJson(summary); },
+       [&] { return reports::simulationText(summary); });
+  const bool allComplete = reports::allComplete(summary);
   if (interrupted) return kLimit;
   return allComplete ? kHolds : kFails;
 }
@@ -216,7 +172,8 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
   auto* sub = app.add_subcommand(
       "simulate",
       "Simulate N robots building the design with Alg 1A, 1B, 1C or 2 (planner/README.md). "
-      "Exit 0 every run complete, 1 some run incomplete or the design invalid, 2 input error.");
+      "Exit 0 every run complete, 1 some run incomplete or the design invalid (see --force), 2 "
+      "input error, 3 interrupted.");
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--algorithm", o->algorithm, "1A, 1B, 1C or 2")
       ->required()
@@ -228,9 +185,12 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
   sub->add_option("--seed", o->seed, "seed of the first run (default 1)");
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4)");
   sub->add_option("--snapshots", o->snapshots,
-                  "write SVG snapshots run<r>-tick<t>.svg into this directory (created)");
+                  "write SVG snapshots seed<S>-tick<T>.svg into this directory (created; "
+                  "snapshots of earlier runs in it are removed first)");
+  sub->add_flag("--force", o->force,
+                "simulate a design that fails validation for the algorithm (with a warning)");
   sub->add_option("--snapshot-every", o->snapshotEvery, "ticks between snapshots (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(finiteNumber(0, 1e12, true));
   sub->add_option("--collisions", o->collisions,
                   "share: robots may share a site (default); wait: a robot waits while its next "
                   "site holds a robot")

@@ -28,6 +28,7 @@
 #include "reports/SweepReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/OptionChecks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/Sweep.h"
 
@@ -314,7 +315,7 @@ const CommandRegistration registration(25, [](CLI::App& app) -> std::function<in
   sub->add_option("--threads", o->threads, "threads (default: 2, or fewer cores)");
   sub->add_option("--time-limit", o->timeLimit,
                   "stop after SECONDS of this run (exit 3); with --out, run again to continue")
-      ->check(CLI::NonNegativeNumber);
+      ->check(seconds());
   return [o] { return runSweep(*o); };
 });
 

@@ -11,8 +11,6 @@
 // fails validation is verified anyway, with a warning on stderr. A progress line goes to stderr
 // at most twice a second once a run has taken a second.
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -28,8 +26,7 @@
 #include "geometry/InputError.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
-#include "reports/GridText.h"
-#include "reports/JsonCells.h"
+#include "reports/RobotVerifyReport.h"
 #include "reports/VerifyReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
@@ -123,12 +120,6 @@ verifier::Verification exploreOrThrow(const geometry::ShapeMap& design,
   }
 }
 
-std::uint64_t peakRssBytes() {
-  struct rusage ru {};
-  ::getrusage(RUSAGE_SELF, &ru);
-  return static_cast<std::uint64_t>(ru.ru_maxrss) * 1024;
-}
-
 int exitCodeFor(verifier::Verdict v) {
   switch (v) {
     case verifier::Verdict::Correct:
@@ -143,188 +134,6 @@ int exitCodeFor(verifier::Verdict v) {
 
 
 // ---- robot level (--robots) ------------------------------------------------------------------
-
-using reports::cellJson;
-using reports::cellsJson;
-
-std::string plural(std::uint64_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
-nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
-                                     const planner::Swarm& swarm) {
-  nlohmann::json violations;
-  for (std::size_t p = 0; p < planner::kRobotProperties; ++p)
-    violations[std::string(toString(static_cast<planner::RobotProperty>(p)))] = v.violations[p];
-  nlohmann::json cx = nullptr, steps = nullptr;
-  if (v.counterexample) {
-    const auto& c = *v.counterexample;
-    nlohmann::json robots = nlohmann::json::array();
-    for (std::size_t r = 0; r < c.state.robots.size(); ++r) {
-      const planner::RobotState& o = c.state.robots[r];
-      nlohmann::json robot = {{"robot", r}, {"phase", std::string(planner::toString(o.phase))}};
-      if (o.atStructure() || o.phase == planner::RobotPhase::Lost) {
-        robot["site"] = cellJson({o.x, o.y});
-        robot["heading"] = std::string(geometry::toString(o.heading));
-      }
-      robots.push_back(robot);
-    }
-    cx = {{"kind", std::string(toString(c.kind))},
-          {"trace", cellsJson(c.trace)},
-          {"cells", cellsJson(c.cells)},
-          {"structure", cellsJson(swarm.structure(c.state))},
-          {"deadlock", c.deadlock},
-          {"stuck", c.stuck},
-          {"no_return_step",
-           c.noReturnStep ? nlohmann::json(*c.noReturnStep) : nlohmann::json(nullptr)},
-          {"step_count", c.steps.size()},
-          {"robots", robots}};
-    steps = c.steps;
-  }
-  nlohmann::json limit = nullptr, limitDetail = nullptr;
-  if (v.limit != verifier::Limit::None) {
-    limit = std::string(limitName(v.limit));
-    limitDetail = {{"depth", v.depth}, {"states", v.states}};
-    if (v.limit != verifier::Limit::Interrupted)
-      limitDetail["option"] = "--" + std::string(toString(v.limit));
-  }
-  return {{"rules", v.rules},
-          {"states", v.states},
-          {"transitions", v.transitions},
-          {"verdict", std::string(toString(v.verdict))},
-          {"violations", violations},
-          {"counterexample", cx},
-          {"steps", steps},
-          {"robots", v.robots},
-          {"algorithm", v.algorithm},
-          {"collisions", v.collisions},
-          {"protocol", v.protocol.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.protocol)},
-          {"reduced", v.reduced},
-          {"complete_states", v.completeStates},
-          {"deadlocks", v.deadlocks},
-          {"stuck", v.stuck},
-          {"liveness_checked", v.livenessChecked},
-          {"depth", v.depth},
-          {"elapsed_seconds", v.seconds},
-          {"limit", limit},
-          {"limit_detail", limitDetail}};
-}
-
-// The state drawn: M marker, # block, X misplaced block, + empty design site, . outside; robots
-// at the structure as their id (0-9, then a-z; * for several robots on one site), lower case x
-// for the cells the violation names that are not blocks or robots.
-std::string drawRobotState(const geometry::ShapeMap& design, const planner::SwarmView& view,
-                           const std::vector<geometry::Cell>& marked) {
-  std::map<geometry::Cell, char> glyphs;
-  geometry::Box box = design.bounds();
-  for (geometry::Cell c : marked) glyphs[c] = 'x';
-  for (geometry::Cell c : view.blocks) {
-    glyphs[c] = design.contains(c) ? '#' : 'X';
-    box.include(c);
-  }
-  for (const planner::RobotMark& m : view.robots) {
-    const char id = m.id < 10 ? static_cast<char>('0' + m.id)
-                    : m.id < 36 ? static_cast<char>('a' + m.id - 10)
-                                : '?';
-    auto it = glyphs.find(m.site);
-    const bool robotThere = it != glyphs.end() && it->second != 'x' && it->second != '#' &&
-                            it->second != 'X';
-    glyphs[m.site] = robotThere ? '*' : id;
-    box.include(m.site);
-  }
-  return reports::drawGrid(box, [&](geometry::Cell c) {
-    if (c == geometry::Cell{0, 0}) return 'M';
-    if (auto it = glyphs.find(c); it != glyphs.end()) return it->second;
-    return design.contains(c) ? '+' : '.';
-  });
-}
-
-std::string robotVerificationText(const std::string& file, const geometry::ShapeMap& design,
-                                  const planner::RobotVerification& v) {
-  std::ostringstream out;
-  out << v.rules << ", " << plural(v.robots, "robot", "robots") << " (" << v.collisions;
-  if (!v.protocol.empty()) out << ", protocol " << v.protocol;
-  out << ") on " << file << " (" << plural(design.size(), "cell", "cells") << "): ";
-  switch (v.verdict) {
-    case verifier::Verdict::Correct:
-      out << "correct: every interleaving can still finish the design from every reachable "
-             "state, and no state has a misplaced block, a blocked site or a trapped site\n";
-      break;
-    case verifier::Verdict::Incomplete:
-      out << "incomplete\n";
-      break;
-    case verifier::Verdict::Counterexample: {
-      const auto& c = *v.counterexample;
-      out << "counterexample, "
-          << (c.kind != planner::RobotProperty::DeadEnd
-                  ? "a " + std::string(toString(c.kind)) + " state"
-                  : c.deadlock ? std::string("a deadlock")
-                  : c.stuck    ? std::string("a dead end where no block is attached any more")
-                               : std::string("a dead end"))
-          << " after " << plural(c.steps.size(), "step", "steps") << " ("
-          << plural(c.trace.size(), "attachment", "attachments") << ")\n";
-      break;
-    }
-  }
-  out << "  " << plural(v.states, "state", "states") << ", "
-      << plural(v.transitions, "transition", "transitions") << ", depth " << v.depth << ", "
-      << plural(v.completeStates, "complete state", "complete states") << ", ";
-  char secs[32];
-  std::snprintf(secs, sizeof secs, "%.2f s", v.seconds);
-  out << secs << "\n";
-  if (v.violations[0] + v.violations[1] + v.violations[2] + v.violations[3] != 0)
-    out << "  violating states: dead end " << v.violations[0] << " (deadlocks " << v.deadlocks
-        << ", stuck " << v.stuck << "), blocked " << v.violations[1] << ", trapped " << v.violations[2] << ", misplaced "
-        << v.violations[3] << "\n";
-  if (v.limit != verifier::Limit::None)
-    out << "  stopped by " << limitPhrase(v.limit) << " at depth " << v.depth << " after "
-        << plural(v.states, "state", "states")
-        << (v.livenessChecked ? "" : "; liveness (dead ends other than deadlocks) not checked")
-        << "\n";
-  if (!v.counterexample) return out.str();
-  const auto& c = *v.counterexample;
-  out << "shortest interleaving:\n";
-  if (c.steps.empty()) out << "  (none: the initial state)\n";
-  for (std::size_t i = 0; i < c.steps.size(); ++i) out << "  " << (i + 1) << ". " << c.steps[i] << "\n";
-  out << "attachments in order:";
-  for (geometry::Cell a : c.trace) out << " " << geometry::toString(a);
-  out << (c.trace.empty() ? " none\n" : "\n");
-  out << "state after the interleaving:\n"
-      << drawRobotState(design, c.view, c.cells)
-      << "  M marker  # block  X misplaced block  + empty design site  . outside the design\n"
-         "  0-9 robot at the structure (* several)  x the cells the violation names\n";
-  for (const planner::RobotMark& m : c.view.robots)
-    out << "  robot " << m.id << " at " << geometry::toString(m.site) << " facing "
-        << geometry::toString(m.heading) << (m.lost ? " (lost)" : "") << "\n";
-  switch (c.kind) {
-    case planner::RobotProperty::Misplaced:
-      out << "a block lies outside the design:";
-      break;
-    case planner::RobotProperty::Blocked:
-      out << "blocked site: the first cell has blocks on the two opposite sides that follow, so "
-             "it can never be filled:";
-      break;
-    case planner::RobotProperty::Trapped:
-      out << "trapped: no robot can reach these empty design sites from outside:";
-      break;
-    case planner::RobotProperty::DeadEnd:
-      out << (c.deadlock ? "deadlock: no robot can act, and these design sites are still empty:"
-              : c.stuck  ? "dead end: robots can still act, but none will ever attach another "
-                           "block; still empty:"
-                         : "dead end: robots can still act, but no interleaving from here "
-                           "finishes the design; still empty:");
-      break;
-  }
-  for (geometry::Cell a : c.cells) out << " " << geometry::toString(a);
-  out << "\n";
-  if (c.noReturnStep)
-    out << (*c.noReturnStep == 0
-                ? std::string("no interleaving finishes the design, even from the start")
-                : "the design could still be finished before step " +
-                      std::to_string(*c.noReturnStep) + ", not after it")
-        << "\n";
-  return out.str();
-}
 
 int runRobotVerify(const VerifyOptions& o) {
   if (!o.rules.empty() || !o.variant.empty())
@@ -379,16 +188,13 @@ int runRobotVerify(const VerifyOptions& o) {
     v.verdict = verifier::Verdict::Incomplete;
     v.limit = verifier::Limit::Memory;
   }
-  if (o.json) {
-    nlohmann::json doc = robotVerificationJson(v, *swarm);
-    doc["file"] = o.file;
-    doc["cells"] = design.size();
-    if (o.resources)
-      doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}, {"peak_rss_bytes", peakRssBytes()}};
-    printJson(doc);
-  } else {
-    std::cout << robotVerificationText(o.file, design, v) << std::flush;
-  }
+  emit({o.json, o.file, design.size(), o.resources},
+       [&] {
+         nlohmann::json doc = reports::robotVerificationJson(v, *swarm);
+         if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
+         return doc;
+       },
+       [&] { return reports::robotVerificationText(o.file, design, v); });
   return exitCodeFor(v.verdict);
 }
 
@@ -412,6 +218,7 @@ int runVerify(const VerifyOptions& o) {
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
+  const std::string variant = variantInForce(info, o.variant);
   verifier::SearchOptions search;
   search.exploreAll = o.exploreAll;
   search.maxStates = o.maxStates;
@@ -428,19 +235,17 @@ int runVerify(const VerifyOptions& o) {
     search.progress = progressPrinter("");
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
     const verifier::Verification v = exploreOrThrow(design, *rules, info.name, search, o.file);
-    if (o.json) {
-      nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
-      doc["engine"] = "explicit";
-      doc["file"] = o.file;
-      doc["cells"] = design.size();
-      if (o.resources) {
-        doc["resources"] = reports::resourcesJson(v);
-        doc["resources"]["peak_rss_bytes"] = peakRssBytes();
-      }
-      printJson(doc);
-    } else {
-      std::cout << reports::verificationText(o.file, design, v, o.exploreAll) << std::flush;
-    }
+    emit({o.json, o.file, design.size(), o.resources},
+         [&] {
+           nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
+           doc["engine"] = "explicit";
+           doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
+           if (o.resources) doc["resources"] = reports::resourcesJson(v);
+           return doc;
+         },
+         [&] {
+           return reports::verificationText(o.file, design, v, o.exploreAll, {o.marker, variant});
+         });
     return exitCodeFor(v.verdict);
   }
 
@@ -470,15 +275,13 @@ int runVerify(const VerifyOptions& o) {
     run.result = exploreOrThrow(run.design, *rules, info.name, each, o.file);
     runs.push_back(std::move(run));
   }
-  if (o.json) {
-    nlohmann::json doc = reports::allMarkersJson(info.name, runs, o.exploreAll);
-    doc["file"] = o.file;
-    doc["cells"] = design.size();
-    if (o.resources) doc["resources"] = {{"peak_rss_bytes", peakRssBytes()}};
-    printJson(doc);
-  } else {
-    std::cout << reports::allMarkersText(o.file, info.name, runs, o.exploreAll) << std::flush;
-  }
+  emit({o.json, o.file, design.size(), o.resources},
+       [&] {
+         nlohmann::json doc = reports::allMarkersJson(info.name, runs, o.exploreAll);
+         doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
+         return doc;
+       },
+       [&] { return reports::allMarkersText(o.file, info.name, runs, o.exploreAll, variant); });
   return exitCodeFor(reports::combinedVerdict(runs));
 }
 

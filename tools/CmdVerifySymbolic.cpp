@@ -114,14 +114,9 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
     }
   }
   const verifier::Verification v = asVerification(r, o);
-  if (r.json) {
-    nlohmann::json doc = reports::symbolicVerificationJson(v, o, written);
-    doc["file"] = r.file;
-    doc["cells"] = r.design->size();
-    printJson(doc);
-  } else {
-    std::cout << reports::symbolicVerificationText(r.file, *r.design, v, o, written) << std::flush;
-  }
+  emit({r.json, r.file, r.design->size(), false},
+       [&] { return reports::symbolicVerificationJson(v, o, written); },
+       [&] { return reports::symbolicVerificationText(r.file, *r.design, v, o, written); });
   return v.verdict;
 }
 

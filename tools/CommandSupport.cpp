@@ -1,5 +1,7 @@
 #include "tools/CommandSupport.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +17,19 @@ namespace cairn::tools {
 
 geometry::ShapeMap loadShape(const std::string& path) {
   try {
+    if (path == "-") {
+      // Standard input, read once and bounded like a file.
+      std::string text;
+      char buf[65536];
+      while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+        text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
+        if (text.size() > geometry::kMaxShapeFileBytes)
+          throw InputError("<stdin>", 0, 0,
+                           "more than the limit of " +
+                               std::to_string(geometry::kMaxShapeFileBytes >> 20) + " MiB");
+      }
+      return geometry::parseShape(text, "<stdin>");
+    }
     return geometry::readShapeFile(path);
   } catch (const std::length_error& e) {
     throw InputError(path, 0, 0, e.what());
@@ -67,6 +82,11 @@ const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::s
   if (!variant.empty() && variant != "1A" && variant != "1B" && variant != "1C")
     throw InputError("--variant", 0, 0, "expected 1A, 1B or 1C, not '" + variant + "'");
   return *info;
+}
+
+std::string variantInForce(const verifier::RuleSetInfo& info, const std::string& variant) {
+  if (info.name != "alg1") return "";
+  return variant.empty() ? "1B" : variant;
 }
 
 std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,
@@ -125,6 +145,30 @@ void write(std::ostream& out, const nlohmann::json& j, int indent) {
 void printJson(const nlohmann::json& doc) {
   write(std::cout, doc, 0);
   std::cout << "\n" << std::flush;
+}
+
+std::uint64_t peakRssBytes() {
+  struct rusage ru {};
+  ::getrusage(RUSAGE_SELF, &ru);
+  return static_cast<std::uint64_t>(ru.ru_maxrss) * 1024;
+}
+
+void emit(const Answer& answer, const std::function<nlohmann::json()>& document,
+          const std::function<std::string()>& text) {
+  if (!answer.json) {
+    std::cout << text() << std::flush;
+    return;
+  }
+  nlohmann::json doc = document();
+  if (!answer.file.empty()) {
+    doc["file"] = answer.file;
+    doc["cells"] = answer.cells;
+  }
+  if (answer.resources) {
+    if (!doc.contains("resources")) doc["resources"] = nlohmann::json::object();
+    doc["resources"]["peak_rss_bytes"] = peakRssBytes();
+  }
+  printJson(doc);
 }
 
 }  // namespace cairn::tools

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -14,7 +16,8 @@
 
 namespace cairn::tools {
 
-// readShapeFile, with the ShapeMap size limit reported as an InputError of that file.
+// readShapeFile, with the ShapeMap size limit reported as an InputError of that file; "-" reads
+// standard input (named <stdin> in messages).
 geometry::ShapeMap loadShape(const std::string& path);
 
 // `design` with its marker moved to the cell named by --marker "X,Y"; a malformed value or a
@@ -37,15 +40,32 @@ void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, co
 // unknown names and misplaced variants are InputErrors listing what is known.
 const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant);
 
+// The Alg 1 variant in force for `info` ("1B" when none was given), or "" for other rule sets.
+std::string variantInForce(const verifier::RuleSetInfo& info, const std::string& variant);
+
 // Builds `info` for `design`; a design the rule set cannot take (e.g. 1A without marker-edge, or
 // too large) is an InputError of `file`.
 std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,
                                                const geometry::ShapeMap& design,
                                                const std::string& file, const std::string& variant);
 
-
-
 // Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
 void printJson(const nlohmann::json& doc);
+
+// The process's peak resident set so far, in bytes.
+std::uint64_t peakRssBytes();
+
+// How a command's one answer goes out (SPEC §4), the same for every command: under --json the
+// document, with "file" and "cells" when `file` is set and, with --resources, "peak_rss_bytes"
+// added to its "resources"; otherwise the text. Either way on stdout, and only one of the two is
+// rendered.
+struct Answer {
+  bool json = false;
+  std::string file;        // empty: no "file"/"cells" fields
+  std::size_t cells = 0;
+  bool resources = false;  // --resources
+};
+void emit(const Answer& answer, const std::function<nlohmann::json()>& document,
+          const std::function<std::string()>& text);
 
 }  // namespace cairn::tools

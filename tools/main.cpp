@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "geometry/InputError.h"
 #include "tools/Command.h"
@@ -64,6 +65,39 @@ int outOfMemory(bool json, const CLI::App* sub) {
   return kLimit;
 }
 
+// Levenshtein distance, for "did you mean" on a misspelled subcommand.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "unknown subcommand 'valdate'; did you mean validate?": the nearest name within a third of
+// its length (or sharing the typed prefix), else the list of subcommands.
+std::string unknownSubcommand(const std::string& typed, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t bestDistance = typed.size();
+  for (const auto& n : names) {
+    const std::size_t d = n.rfind(typed, 0) == 0 ? 1 : editDistance(typed, n);
+    if (d < bestDistance) bestDistance = d, best = n;
+  }
+  std::string text = "unknown subcommand '" + typed + "'";
+  if (!best.empty() && bestDistance <= std::max<std::size_t>(2, best.size() / 3))
+    return text + "; did you mean " + best + "?";
+  text += "; the subcommands are";
+  for (const auto& n : names) text += " " + n;
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,8 +121,26 @@ int main(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) commands.emplace_back(subs.back(), std::move(run));
   }
+  std::vector<std::string> names;
+  for (const auto& [sub, run] : commands) names.push_back(sub->get_name());
+  // `cairn help [CMD]` and `-V` as people type them; a first word that names no subcommand is
+  // refused with the nearest one instead of CLI11's "A subcommand is required".
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "help") {
+    args.erase(args.begin());
+    args.push_back("--help");
+  }
+  for (auto& a : args)
+    if (a == "-V") a = "--version";
+  if (!args.empty() && !args[0].empty() && args[0][0] != '-' &&
+      std::find(names.begin(), names.end(), args[0]) == names.end()) {
+    const int code = inputError(json, "usage", unknownSubcommand(args[0], names), nullptr);
+    std::cerr << "Run `cairn --help` for the list.\n";
+    return code;
+  }
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
-    app.parse(argc, argv);
+    app.parse(reversed);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

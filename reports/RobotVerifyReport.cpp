@@ -1,0 +1,196 @@
+#include "reports/RobotVerifyReport.h"
+
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "reports/GridText.h"
+#include "reports/JsonCells.h"
+
+namespace cairn::reports {
+
+
+namespace {
+
+std::string plural(std::uint64_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace
+
+nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
+                                     const planner::Swarm& swarm) {
+  nlohmann::json violations;
+  for (std::size_t p = 0; p < planner::kRobotProperties; ++p)
+    violations[std::string(planner::toString(static_cast<planner::RobotProperty>(p)))] = v.violations[p];
+  nlohmann::json cx = nullptr, steps = nullptr;
+  if (v.counterexample) {
+    const auto& c = *v.counterexample;
+    nlohmann::json robots = nlohmann::json::array();
+    for (std::size_t r = 0; r < c.state.robots.size(); ++r) {
+      const planner::RobotState& o = c.state.robots[r];
+      nlohmann::json robot = {{"robot", r}, {"phase", std::string(planner::toString(o.phase))}};
+      if (o.atStructure() || o.phase == planner::RobotPhase::Lost) {
+        robot["site"] = cellJson({o.x, o.y});
+        robot["heading"] = std::string(geometry::toString(o.heading));
+      }
+      robots.push_back(robot);
+    }
+    cx = {{"kind", std::string(planner::toString(c.kind))},
+          {"trace", cellsJson(c.trace)},
+          {"cells", cellsJson(c.cells)},
+          {"structure", cellsJson(swarm.structure(c.state))},
+          {"deadlock", c.deadlock},
+          {"stuck", c.stuck},
+          {"no_return_step",
+           c.noReturnStep ? nlohmann::json(*c.noReturnStep) : nlohmann::json(nullptr)},
+          {"step_count", c.steps.size()},
+          {"robots", robots}};
+    steps = c.steps;
+  }
+  nlohmann::json limit = nullptr, limitDetail = nullptr;
+  if (v.limit != verifier::Limit::None) {
+    limit = std::string(verifier::limitName(v.limit));
+    limitDetail = {{"depth", v.depth}, {"states", v.states}};
+    if (v.limit != verifier::Limit::Interrupted)
+      limitDetail["option"] = "--" + std::string(verifier::toString(v.limit));
+  }
+  return {{"rules", v.rules},
+          {"states", v.states},
+          {"transitions", v.transitions},
+          {"verdict", std::string(verifier::toString(v.verdict))},
+          {"violations", violations},
+          {"counterexample", cx},
+          {"steps", steps},
+          {"robots", v.robots},
+          {"algorithm", v.algorithm},
+          {"collisions", v.collisions},
+          {"protocol", v.protocol.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.protocol)},
+          {"reduced", v.reduced},
+          {"complete_states", v.completeStates},
+          {"deadlocks", v.deadlocks},
+          {"stuck", v.stuck},
+          {"liveness_checked", v.livenessChecked},
+          {"depth", v.depth},
+          {"elapsed_seconds", v.seconds},
+          {"limit", limit},
+          {"limit_detail", limitDetail}};
+}
+
+// The state drawn: M marker, # block, X misplaced block, + empty design site, . outside; robots
+// at the structure as their id (0-9, then a-z; * for several robots on one site), lower case x
+// for the cells the violation names that are not blocks or robots.
+std::string drawRobotState(const geometry::ShapeMap& design, const planner::SwarmView& view,
+                           const std::vector<geometry::Cell>& marked) {
+  std::map<geometry::Cell, char> glyphs;
+  geometry::Box box = design.bounds();
+  for (geometry::Cell c : marked) glyphs[c] = 'x';
+  for (geometry::Cell c : view.blocks) {
+    glyphs[c] = design.contains(c) ? '#' : 'X';
+    box.include(c);
+  }
+  for (const planner::RobotMark& m : view.robots) {
+    const char id = m.id < 10 ? static_cast<char>('0' + m.id)
+                    : m.id < 36 ? static_cast<char>('a' + m.id - 10)
+                                : '?';
+    auto it = glyphs.find(m.site);
+    const bool robotThere = it != glyphs.end() && it->second != 'x' && it->second != '#' &&
+                            it->second != 'X';
+    glyphs[m.site] = robotThere ? '*' : id;
+    box.include(m.site);
+  }
+  return drawGrid(box, [&](geometry::Cell c) {
+    if (c == geometry::Cell{0, 0}) return 'M';
+    if (auto it = glyphs.find(c); it != glyphs.end()) return it->second;
+    return design.contains(c) ? '+' : '.';
+  });
+}
+
+std::string robotVerificationText(const std::string& file, const geometry::ShapeMap& design,
+                                  const planner::RobotVerification& v) {
+  std::ostringstream out;
+  out << v.rules << ", " << plural(v.robots, "robot", "robots") << " (" << v.collisions;
+  if (!v.protocol.empty()) out << ", protocol " << v.protocol;
+  out << ") on " << file << " (" << plural(design.size(), "cell", "cells") << "): ";
+  switch (v.verdict) {
+    case verifier::Verdict::Correct:
+      out << "correct: every interleaving can still finish the design from every reachable "
+             "state, and no state has a misplaced block, a blocked site or a trapped site\n";
+      break;
+    case verifier::Verdict::Incomplete:
+      out << "incomplete\n";
+      break;
+    case verifier::Verdict::Counterexample: {
+      const auto& c = *v.counterexample;
+      out << "counterexample, "
+          << (c.kind != planner::RobotProperty::DeadEnd
+                  ? "a " + std::string(planner::toString(c.kind)) + " state"
+                  : c.deadlock ? std::string("a deadlock")
+                  : c.stuck    ? std::string("a dead end where no block is attached any more")
+                               : std::string("a dead end"))
+          << " after " << plural(c.steps.size(), "step", "steps") << " ("
+          << plural(c.trace.size(), "attachment", "attachments") << ")\n";
+      break;
+    }
+  }
+  out << "  " << plural(v.states, "state", "states") << ", "
+      << plural(v.transitions, "transition", "transitions") << ", depth " << v.depth << ", "
+      << plural(v.completeStates, "complete state", "complete states") << ", ";
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.2f s", v.seconds);
+  out << secs << "\n";
+  if (v.violations[0] + v.violations[1] + v.violations[2] + v.violations[3] != 0)
+    out << "  violating states: dead end " << v.violations[0] << " (deadlocks " << v.deadlocks
+        << ", stuck " << v.stuck << "), blocked " << v.violations[1] << ", trapped " << v.violations[2] << ", misplaced "
+        << v.violations[3] << "\n";
+  if (v.limit != verifier::Limit::None)
+    out << "  stopped by " << verifier::limitPhrase(v.limit) << " at depth " << v.depth << " after "
+        << plural(v.states, "state", "states")
+        << (v.livenessChecked ? "" : "; liveness (dead ends other than deadlocks) not checked")
+        << "\n";
+  if (!v.counterexample) return out.str();
+  const auto& c = *v.counterexample;
+  out << "shortest interleaving:\n";
+  if (c.steps.empty()) out << "  (none: the initial state)\n";
+  for (std::size_t i = 0; i < c.steps.size(); ++i) out << "  " << (i + 1) << ". " << c.steps[i] << "\n";
+  out << "attachments in order:";
+  for (geometry::Cell a : c.trace) out << " " << geometry::toString(a);
+  out << (c.trace.empty() ? " none\n" : "\n");
+  out << "state after the interleaving:\n"
+      << drawRobotState(design, c.view, c.cells)
+      << "  M marker  # block  X misplaced block  + empty design site  . outside the design\n"
+         "  0-9 robot at the structure (* several)  x the cells the violation names\n";
+  for (const planner::RobotMark& m : c.view.robots)
+    out << "  robot " << m.id << " at " << geometry::toString(m.site) << " facing "
+        << geometry::toString(m.heading) << (m.lost ? " (lost)" : "") << "\n";
+  switch (c.kind) {
+    case planner::RobotProperty::Misplaced:
+      out << "a block lies outside the design:";
+      break;
+    case planner::RobotProperty::Blocked:
+      out << "blocked site: the first cell has blocks on the two opposite sides that follow, so "
+             "it can never be filled:";
+      break;
+    case planner::RobotProperty::Trapped:
+      out << "trapped: no robot can reach these empty design sites from outside:";
+      break;
+    case planner::RobotProperty::DeadEnd:
+      out << (c.deadlock ? "deadlock: no robot can act, and these design sites are still empty:"
+              : c.stuck  ? "dead end: robots can still act, but none will ever attach another "
+                           "block; still empty:"
+                         : "dead end: robots can still act, but no interleaving from here "
+                           "finishes the design; still empty:");
+      break;
+  }
+  for (geometry::Cell a : c.cells) out << " " << geometry::toString(a);
+  out << "\n";
+  if (c.noReturnStep)
+    out << (*c.noReturnStep == 0
+                ? std::string("no interleaving finishes the design, even from the start")
+                : "the design could still be finished before step " +
+                      std::to_string(*c.noReturnStep) + ", not after it")
+        << "\n";
+  return out.str();
+}
+
+}  // namespace cairn::reports

@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Checks a screenshot of a cairn report page and the pages' HTML (tests/browser_test.sh).
+
+check_report_page.py SHOT.png DESIGN.shape PAGE.html...
+  - the screenshot is not blank (many colours, not one flat page);
+  - the design figure, the first black region of the page, shows each design cell in the block
+    colour (white) and each other site of its box in the empty colour (black);
+  - every page is well-formed XML and references nothing outside itself (no http:, no file
+    outside the folder, no <link>, no CSS url() or @import).
+"""
+import re
+import struct
+import sys
+import xml.etree.ElementTree as ET
+import zlib
+
+
+def read_png(path):
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, width = 8, b"", 0
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and colour in (2, 6) and interlace == 0, "unsupported PNG"
+            channels = 3 if colour == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = width * channels
+    rows, prev, i = [], bytearray(stride), 0
+    for _ in range(height):
+        f, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
+        i += 1 + stride
+        for x in range(stride):
+            a = line[x - channels] if x >= channels else 0
+            b, c = prev[x], prev[x - channels] if x >= channels else 0
+            if f == 1:
+                line[x] = (line[x] + a) & 255
+            elif f == 2:
+                line[x] = (line[x] + b) & 255
+            elif f == 3:
+                line[x] = (line[x] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[x:x + 3]) for x in range(0, stride, channels)])
+        prev = line
+    return width, height, rows
+
+
+def design_grid(path):
+    lines = [l.rstrip("\r\n") for l in open(path, encoding="utf-8")]
+    grid = [l for l in lines if l and not l.startswith(";") and "=" not in l]
+    return grid
+
+
+def near(p, q, tol):
+    return all(abs(a - b) <= tol for a, b in zip(p, q))
+
+
+def check_screenshot(png, shape):
+    width, height, px = read_png(png)
+    colours = {c for row in px[::7] for c in row[::7]}
+    assert len(colours) > 20, f"the screenshot looks blank ({len(colours)} colours)"
+    black = (0x11, 0x11, 0x11)
+    grid = design_grid(shape)
+    rows, cols = len(grid) + 2, max(len(r) for r in grid) + 2
+    cell = max(4, min(28, 480 // max(rows, cols)))
+    # The top-left empty site of the design figure: the first run of black as wide as a site
+    # (text, even black text, has no such runs).
+    def run_at(x, y):
+        return x + cell - 2 <= width and all(near(px[y][x + k], black, 8) for k in range(cell - 2))
+    first = next(((x, y) for y in range(height) for x in range(width)
+                  if near(px[y][x], black, 8) and run_at(x, y)), None)
+    assert first, "no site-wide black run (empty sites): the design figure is missing"
+    x0, y0 = first[0] - 1, first[1] - 1
+    bad = []
+    for j in range(rows):
+        for i in range(cols):
+            inside = 0 < j < rows - 1 and 0 < i < cols - 1 and i - 1 < len(grid[j - 1]) \
+                and grid[j - 1][i - 1] in "#M"
+            # A fifth of the way in: clear of the marker's ring and of the grid lines.
+            x, y = x0 + i * cell + cell // 5 + 1, y0 + j * cell + cell // 5 + 1
+            p = px[y][x]
+            ok = near(p, (255, 255, 255), 12) if inside else near(p, black, 12)
+            if not ok:
+                bad.append(f"site col {i} row {j} at ({x}, {y}) is {p}, expected "
+                           f"{'white (block)' if inside else 'black (empty)'}")
+    assert not bad, "design figure wrong:\n  " + "\n  ".join(bad[:10])
+    print(f"screenshot {width}x{height}: {len(colours)} colours; design figure at {first}, "
+          f"{cols}x{rows} sites of {cell} px, every site the right colour")
+
+
+def check_page(path):
+    text = open(path, encoding="utf-8").read()
+    root = ET.fromstring(text)  # raises on anything not well-formed
+    # Namespace names are identifiers, not references: the browser fetches nothing for them.
+    bare = re.sub(r'xmlns(:\w+)?="[^"]*"', "", text)
+    for needle in ("http:", "https:", "file:", "url(", "@import", "<link", "<iframe"):
+        assert needle not in bare, f"{path}: references something external ({needle})"
+    for el in root.iter():
+        for key, value in el.attrib.items():
+            if key.split("}")[-1] in ("href", "src"):
+                assert value.startswith("#") or ("/" not in value and ":" not in value), \
+                    f"{path}: {key}={value} points outside the page's folder"
+    ids = {el.attrib.get("id") for el in root.iter()}
+    return ids
+
+
+def main():
+    png, shape, pages = sys.argv[1], sys.argv[2], sys.argv[3:]
+    check_screenshot(png, shape)
+    for page in pages:
+        ids = check_page(page)
+        if not page.endswith("index.html"):
+            missing = {"validation", "verification", "simulation", "plan", "reproduce"} - ids
+            assert not missing, f"{page}: sections missing: {sorted(missing)}"
+        print(f"{page}: well-formed, nothing external")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except AssertionError as e:
+        print("FAILED:", e)
+        sys.exit(1)

@@ -1,0 +1,204 @@
+// What a new user meets first: misspelled subcommands, hints that must work when pasted back,
+// legends that explain every glyph, exit codes that say what happened, and messages that show
+// what is in the file. Each case is one rough edge seen in use.
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "reports/GridText.h"
+#include "tests/CliRunner.h"
+
+using cairn::test::runCairn;
+using cairn::test::sourcePath;
+
+namespace {
+
+std::filesystem::path scratchDir(const std::string& tag) {
+  static int n = 0;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("cairn_usability_" + std::to_string(::getpid()) + "_" + tag + "_" +
+                    std::to_string(n++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string writeFile(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p.string();
+}
+
+const std::string kDefault = sourcePath("shapes/default.shape");
+
+}  // namespace
+
+TEST_CASE("a misspelled subcommand is named, with the nearest one suggested") {
+  const auto r = runCairn("valdate x.shape");
+  CHECK(r.exitCode == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains("unknown subcommand 'valdate'; did you mean validate?"));
+  const auto far = runCairn("frobnicate");
+  CHECK(far.exitCode == 2);
+  CHECK_THAT(far.err, Catch::Contains("unknown subcommand 'frobnicate'; the subcommands are"));
+  CHECK_THAT(far.err, Catch::Contains(" verify"));
+  const auto json = runCairn("verfy --json");
+  CHECK(json.exitCode == 2);
+  const auto doc = nlohmann::json::parse(json.out);
+  CHECK(doc["error"]["kind"] == "usage");
+  CHECK_THAT(doc["error"]["message"].get<std::string>(), Catch::Contains("did you mean verify?"));
+}
+
+TEST_CASE("cairn help and -V work as people type them") {
+  const auto help = runCairn("help");
+  CHECK(help.exitCode == 0);
+  CHECK_THAT(help.out, Catch::Contains("validate"));
+  const auto helpVerify = runCairn("help verify");
+  CHECK(helpVerify.exitCode == 0);
+  CHECK_THAT(helpVerify.out, Catch::Contains("--rules"));
+  const auto version = runCairn("-V");
+  CHECK(version.exitCode == 0);
+  CHECK_THAT(version.out, Catch::StartsWith("cairn "));
+}
+
+TEST_CASE("every subcommand's --help states its exit codes") {
+  for (const char* sub : {"validate", "verify", "replay", "simulate", "plan", "report", "fig7",
+                          "sweep", "rules", "export-promela", "export-aiger",
+                          "check-certificate"}) {
+    const auto r = runCairn(std::string(sub) + " --help");
+    INFO(sub << ":\n" << r.out);
+    CHECK(r.exitCode == 0);
+    CHECK_THAT(r.out, Catch::Contains("Exit 0"));
+  }
+}
+
+TEST_CASE("verify --marker: the header names the marker and the replay hint works as printed") {
+  const auto r = runCairn("verify '" + kDefault + "' --rules physical --marker 1,1");
+  REQUIRE(r.exitCode == 1);
+  CHECK_THAT(r.out, Catch::Contains("marker at the file's (1,1)"));
+  CHECK_THAT(r.out, !Catch::Contains("marker (0, 0))"));
+  const auto at = r.out.find("replay it: cairn ");
+  REQUIRE(at != std::string::npos);
+  std::string hint = r.out.substr(at + std::string("replay it: cairn ").size());
+  hint = hint.substr(0, hint.find('\n'));
+  CHECK_THAT(hint, Catch::Contains("--marker 1,1"));
+  // The hint, pasted back: the same violation, not an error.
+  const auto replay = runCairn(hint);
+  INFO(hint << "\n" << replay.err);
+  CHECK(replay.exitCode == 1);
+  CHECK_THAT(replay.out, Catch::Contains("is blocked"));
+}
+
+TEST_CASE("verify --rules alg1 names the variant in text and JSON, and its replay hint keeps it") {
+  const auto byDefault = runCairn("verify '" + kDefault + "' --rules alg1");
+  CHECK_THAT(byDefault.out, Catch::StartsWith("alg1 (1B) on "));
+  const auto a = runCairn("verify '" + kDefault + "' --rules alg1 --variant 1A --json");
+  CHECK(nlohmann::json::parse(a.out)["variant"] == "1A");
+  const auto row = runCairn("verify '" + kDefault + "' --rules row --json");
+  CHECK(nlohmann::json::parse(row.out)["variant"].is_null());
+}
+
+TEST_CASE("one glyph alphabet for steps and rounds: no M, no X, '*' only beyond the legend") {
+  std::string seen;
+  for (std::size_t n = 1; n <= cairn::reports::kLastStepGlyph; ++n) {
+    const char g = cairn::reports::stepGlyph(n);
+    CHECK(g != 'M');
+    CHECK(g != 'X');
+    CHECK(g != '*');
+    CHECK(seen.find(g) == std::string::npos);
+    seen += g;
+  }
+  CHECK(cairn::reports::stepGlyph(cairn::reports::kLastStepGlyph + 1) == '*');
+  CHECK(cairn::reports::stepGlyph(48) != 'M');
+  // verify's and plan's legends are the same words.
+  const auto v = runCairn("verify '" + kDefault + "' --rules physical");
+  CHECK_THAT(v.out, Catch::Contains(cairn::reports::kStepGlyphLegend));
+  const auto p = runCairn("plan '" + kDefault + "' --rules row --robots 2 --drop-time-budget 0.05");
+  CHECK_THAT(p.out, Catch::Contains(cairn::reports::kStepGlyphLegend));
+}
+
+TEST_CASE("plan's first line carries the verdict of the whole plan") {
+  const auto p = runCairn("plan '" + kDefault + "' --rules row --robots 2 --drop-time-budget 0.05");
+  const std::string first = p.out.substr(0, p.out.find('\n'));
+  if (p.exitCode == 0) {
+    CHECK_THAT(first, Catch::Contains(": ok: "));
+  } else {
+    CHECK_THAT(first, Catch::Contains(": FAILED"));
+  }
+}
+
+TEST_CASE("a UTF-8 byte order mark is named, not shown as part of a key") {
+  const auto dir = scratchDir("bom");
+  const auto path = writeFile(dir / "bom.shape", "\xEF\xBB\xBFname = x\n#M#\n");
+  const auto r = runCairn("validate '" + path + "'");
+  CHECK(r.exitCode == 2);
+  CHECK_THAT(r.err, Catch::Contains(":1:1: the file starts with a UTF-8 byte order mark"));
+  CHECK_THAT(r.err, !Catch::Contains("unknown header key"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("messages are grammatical and print ranges readably") {
+  const auto dir = scratchDir("grammar");
+  const auto path = writeFile(dir / "space.shape", "#M #\n");
+  const auto r = runCairn("validate '" + path + "'");
+  CHECK(r.exitCode == 2);
+  CHECK_THAT(r.err, Catch::Contains("unexpected space"));
+  CHECK_THAT(r.err, !Catch::Contains("unexpected a "));
+  std::filesystem::remove_all(dir);
+  for (const std::string& args : std::vector<std::string>{
+           "sweep --time-limit -5", "check-certificate a b --rules row --time-limit -1",
+                                 "simulate '" + kDefault + "' --algorithm 1A --snapshot-every 0"}) {
+    const auto bad = runCairn(args);
+    INFO(args << "\n" << bad.err);
+    CHECK(bad.exitCode == 2);
+    CHECK(bad.err.size() < 200);
+  }
+}
+
+TEST_CASE("'-' reads the design from standard input") {
+  const auto r = runCairn("validate - < '" + kDefault + "'");
+  CHECK(r.exitCode == 0);
+  CHECK_THAT(r.out, Catch::Contains("<stdin>: valid"));
+}
+
+TEST_CASE("simulate: --force goes ahead on an invalid design; snapshots are named by seed and a "
+          "rerun replaces them") {
+  const auto dir = scratchDir("sim");
+  // A one-cell hole: invalid for every algorithm.
+  const auto holed = writeFile(dir / "hole.shape", "###\n#.#\n#M#\n");
+  const auto refused = runCairn("simulate '" + holed + "' --algorithm 1B");
+  CHECK(refused.exitCode == 1);
+  CHECK_THAT(refused.err, Catch::Contains("--force"));
+  const auto forced = runCairn("simulate '" + holed + "' --algorithm 1B --force --max-ticks 200");
+  CHECK_THAT(forced.err, Catch::Contains("warning"));
+  CHECK_THAT(forced.out, Catch::Contains("seed"));
+
+  const auto snaps = dir / "snaps";
+  std::filesystem::create_directories(snaps);
+  writeFile(snaps / "keep.txt", "not a snapshot");
+  REQUIRE(runCairn("simulate '" + kDefault + "' --algorithm 1A --seed 7 --snapshots '" +
+                   snaps.string() + "'")
+              .exitCode == 0);
+  REQUIRE(runCairn("simulate '" + kDefault + "' --algorithm 1A --seed 9 --snapshots '" +
+                   snaps.string() + "'")
+              .exitCode == 0);
+  bool any9 = false, any7 = false, keep = false;
+  for (const auto& e : std::filesystem::directory_iterator(snaps)) {
+    const std::string name = e.path().filename().string();
+    any9 = any9 || name.rfind("seed9-tick", 0) == 0;
+    any7 = any7 || name.rfind("seed7-", 0) == 0;
+    keep = keep || name == "keep.txt";
+  }
+  CHECK(any9);
+  CHECK_FALSE(any7);
+  CHECK(keep);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("simulate's JSON carries the end of each run as a name, not only a sentence") {
+  const auto r = runCairn("simulate '" + kDefault + "' --algorithm 1A --runs 2 --json");
+  REQUIRE(r.exitCode == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  for (const auto& run : doc["runs"]) CHECK(run["end"] == "complete");
+}
