@@ -91,7 +91,7 @@ demo() {
   log "the plan is drawn in $BUILD_DIR/default-plan.svg, the build in $BUILD_DIR/default-snapshots/"
   # Last, the full report: validation, both rule sets, every algorithm simulated, the plan, and
   # the commands behind each figure; a folder gives the page and its index.
-  run_cairn report "$shape" --rules row,physical -o "$BUILD_DIR/default-report"
+  run_cairn report "$shape" --rules row,physical -o "$BUILD_DIR/default-report/"
   log "the full report is $BUILD_DIR/default-report/default.html"
   log "its index is $BUILD_DIR/default-report/index.html"
 }

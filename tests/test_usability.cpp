@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reports/GridText.h"
+#include "reports/HtmlReport.h"
 #include "tests/CliRunner.h"
 
 using cairn::test::runCairn;
@@ -157,9 +158,17 @@ TEST_CASE("messages are grammatical and print ranges readably") {
 }
 
 TEST_CASE("'-' reads the design from standard input") {
-  const auto r = runCairn("validate - < '" + kDefault + "'");
-  CHECK(r.exitCode == 0);
-  CHECK_THAT(r.out, Catch::Contains("<stdin>: valid"));
+  // runCairn closes stdin, so the pipe is built here.
+  const std::string cmd = "'" + std::string(CAIRN_BINARY) + "' validate - < '" + kDefault + "'";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int status = ::pclose(p);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK_THAT(out, Catch::StartsWith("<stdin>: valid"));
 }
 
 TEST_CASE("simulate: --force goes ahead on an invalid design; snapshots are named by seed and a "
@@ -201,4 +210,55 @@ TEST_CASE("simulate's JSON carries the end of each run as a name, not only a sen
   REQUIRE(r.exitCode == 0);
   const auto doc = nlohmann::json::parse(r.out);
   for (const auto& run : doc["runs"]) CHECK(run["end"] == "complete");
+}
+
+TEST_CASE("the states-per-layer chart measures bars against its own gridlines, axes labelled") {
+  using cairn::reports::layerBarHeight;
+  // Gridlines at 1, 1e1, 1e2, 1e3 over 160 px: a bar of 10^k states reaches the k-th line.
+  CHECK(layerBarHeight(1000, 1000, 160) == Approx(160));
+  CHECK(layerBarHeight(100, 1000, 160) == Approx(160.0 * 2 / 3));
+  CHECK(layerBarHeight(10, 1000, 160) == Approx(160.0 / 3));
+  CHECK(layerBarHeight(0, 1000, 160) == 0);
+  const std::string svg = cairn::reports::layerPlotSvg({1, 3, 10, 40, 100, 7});
+  CHECK_THAT(svg, Catch::Contains(">1e2</text>"));
+  CHECK_THAT(svg, !Catch::Contains(">1e3</text>"));
+  CHECK_THAT(svg, Catch::Contains("layer: blocks attached"));
+  CHECK_THAT(svg, Catch::Contains("states (log scale)"));
+  CHECK_THAT(svg, Catch::Contains(">5</text>"));  // the last layer is labelled
+}
+
+TEST_CASE("report: several designs give one page each with the five sections and an index") {
+  const auto dir = scratchDir("report");
+  const auto holed = writeFile(dir / "holed.shape", "name = holed\n###\n#.#\n#M#\n");
+  const auto out = dir / "out";
+  const auto r = runCairn("report '" + kDefault + "' '" + holed + "' -o '" + out.string() +
+                          "' --runs 1 --no-plan");
+  INFO(r.err);
+  CHECK(r.exitCode == 1);  // the holed design is invalid, and physical has a counterexample
+  for (const char* page : {"default.html", "holed.html"}) {
+    const std::string html = cairn::test::slurp((out / page).string());
+    for (const char* id : {"validation", "verification", "simulation", "plan", "reproduce"})
+      CHECK_THAT(html, Catch::Contains(std::string("id=\"") + id + "\""));
+    CHECK_THAT(html, !Catch::Contains("<link"));
+  }
+  const std::string index = cairn::test::slurp((out / "index.html").string());
+  CHECK_THAT(index, Catch::Contains("href=\"default.html\""));
+  CHECK_THAT(index, Catch::Contains("href=\"holed.html\""));
+  CHECK_THAT(index, Catch::Contains("class=\"sortable\""));
+  CHECK_THAT(r.err, Catch::Contains("index.html"));
+  // The replay command on the page is the one verify prints.
+  const std::string page = cairn::test::slurp((out / "default.html").string());
+  CHECK_THAT(page, Catch::Contains("cairn replay "));
+  // Several designs without -o DIR is a usage error, before any work.
+  CHECK(runCairn("report '" + kDefault + "' '" + holed + "'").exitCode == 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("fig7's exit code follows its findings") {
+  const auto r = runCairn("fig7 --sizes 4 --runs 1 --algorithms 1A,2");
+  INFO(r.out << r.err);
+  REQUIRE((r.exitCode == 0 || r.exitCode == 1));
+  const bool anyFail = r.out.find("FAIL") != std::string::npos;
+  CHECK((r.exitCode == 1) == anyFail);
+  if (anyFail) CHECK_THAT(r.err, Catch::Contains("findings"));
 }

@@ -3,8 +3,8 @@
 //
 // One self-contained HTML page per design: validation, verification per rule set, simulation per
 // algorithm, a plan and the commands that reproduce each figure. One FILE and -o NAME.html (or no
-// -o: stdout) gives that page; several files, a folder, or -o DIR give DIR/<name>.html per design
-// and DIR/index.html. Exit 0 every design valid and every rule set correct, 1 anything fails (an
+// -o: stdout) gives that page; several files, a folder, or -o DIR/ give DIR/<name>.html per
+// design and DIR/index.html. Exit 0 every design valid and every rule set correct, 1 anything fails (an
 // invalid design, a counterexample, an incomplete simulation run, a failed plan), 2 bad input, 3 a
 // limit stopped a verification first or the run was interrupted.
 
@@ -294,11 +294,14 @@ std::string thumbnail(const geometry::ShapeMap& d) {
 
 int runReport(const ReportOptions& o) {
   const std::vector<std::string> files = expandInputs(o.files);
-  const bool single = files.size() == 1 && o.files.size() == 1 &&
-                      (o.out.empty() || fs::path(o.out).extension() == ".html");
+  // A folder of pages and an index for several designs, or when -o ends with '/'; else one page.
+  std::error_code ec;
+  const bool single = files.size() == 1 && !fs::is_directory(o.files.front(), ec) &&
+                      (o.out.empty() || o.out.back() != '/');
   if (!single && o.out.empty() && !o.json)
     throw InputError("-o", 0, 0,
-                     "several designs give one page each and an index: name a folder with -o DIR");
+                     "several designs give one page each and an index: name a folder with -o "
+                     "DIR/");
   if (!o.out.empty()) {
     if (single)
       checkOutputPath(o.out, "-o");
@@ -394,8 +397,8 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
       ->required();
   sub->add_option("--rules", o->rules, "rule sets to verify (default: row physical)")->delimiter(',');
   sub->add_option("-o,--out", o->out,
-                  "NAME.html for one design (default: stdout), or a folder for the pages and "
-                  "index.html (created)");
+                  "the page for one design (default: stdout), or DIR/ (ending in '/'; implied "
+                  "by several designs) for the pages and index.html (created)");
   sub->add_flag("--json", o->json, "print one JSON document instead of HTML on stdout");
   sub->add_flag("--no-simulate", o->noSimulate, "leave out the simulation section");
   sub->add_flag("--no-plan", o->noPlan, "leave out the plan section");

@@ -52,9 +52,9 @@ int runValidate(const ValidateOptions& o) {
     const auto report = geometry::validate(shapes[i], vo);
     allValid = allValid && report.valid;
     if (o.json)
-      docs.push_back(reports::validationJson(o.files[i], shapes[i], report));
+      docs.push_back(reports::validationJson(shownName(o.files[i]), shapes[i], report));
     else
-      std::cout << (i ? "\n" : "") << reports::validationText(o.files[i], shapes[i], report);
+      std::cout << (i ? "\n" : "") << reports::validationText(shownName(o.files[i]), shapes[i], report);
   }
   if (o.json) printJson(docs.size() == 1 ? docs[0] : nlohmann::json{{"valid", allValid}, {"files", docs}});
   return allValid ? kHolds : kFails;

@@ -101,10 +101,14 @@ std::uint64_t memoryLimit(const std::string& option) {
   return verifier::defaultMemoryLimit();
 }
 
-std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string prefix) {
-  return [prefix = std::move(prefix)](const verifier::SearchProgress& p) {
-    std::fprintf(stderr, "cairn verify: %slayer %zu, %.2f M states, %.2f M states/s, %.0f MB\n",
-                 prefix.c_str(), p.layer, p.states / 1e6,
+// `layers`: the most layers the search can have (one per block besides the marker).
+std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string prefix,
+                                                                     std::size_t layers) {
+  return [prefix = std::move(prefix), layers](const verifier::SearchProgress& p) {
+    std::fprintf(stderr,
+                 "cairn verify: %slayer %zu of at most %zu, %.2f M states, %.2f M states/s, "
+                 "%.0f MB\n",
+                 prefix.c_str(), p.layer, layers, p.states / 1e6,
                  p.seconds > 0 ? p.states / p.seconds / 1e6 : 0.0, p.memoryBytes / 1048576.0);
   };
 }
@@ -232,7 +236,7 @@ int runVerify(const VerifyOptions& o) {
         {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json}));
 
   if (!o.allMarkers) {
-    search.progress = progressPrinter("");
+    search.progress = progressPrinter("", design.size() - 1);
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
     const verifier::Verification v = exploreOrThrow(design, *rules, info.name, search, o.file);
     emit({o.json, o.file, design.size(), o.resources},
@@ -271,7 +275,7 @@ int runVerify(const VerifyOptions& o) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       each.timeLimitSeconds = std::max(o.timeLimit - used, 1e-9);
     }
-    each.progress = progressPrinter("marker " + geometry::toString(m) + ": ");
+    each.progress = progressPrinter("marker " + geometry::toString(m) + ": ", design.size() - 1);
     run.result = exploreOrThrow(run.design, *rules, info.name, each, o.file);
     runs.push_back(std::move(run));
   }

@@ -19,6 +19,8 @@ namespace cairn::tools {
 // readShapeFile, with the ShapeMap size limit reported as an InputError of that file; "-" reads
 // standard input (named <stdin> in messages).
 geometry::ShapeMap loadShape(const std::string& path);
+// The name a design is shown under: the path, or "<stdin>" for "-".
+inline std::string shownName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // `design` with its marker moved to the cell named by --marker "X,Y"; a malformed value or a
 // cell outside the design is an InputError (of --marker, or of `file`).
