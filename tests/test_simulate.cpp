@@ -139,7 +139,8 @@ TEST_CASE("simulate --snapshots writes one SVG per snapshot", "[simulate]") {
   const auto doc = nlohmann::json::parse(r.out);
   for (int run = 0; run < 2; ++run) {
     const int ticks = doc["runs"][run]["ticks"];
-    const std::string prefix = "run" + std::to_string(run) + "-tick";
+    // Named by the run's seed (1 and 2 here), so that `--seed S` finds the run again.
+    const std::string prefix = "seed" + std::to_string(run + 1) + "-tick";
     for (int t = 0; t < ticks; t += 10)
       CHECK(fs::exists(dir / "sub" / (prefix + std::to_string(t) + ".svg")));
     CHECK(fs::exists(dir / "sub" / (prefix + std::to_string(ticks) + ".svg")));
