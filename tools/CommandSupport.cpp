@@ -1,5 +1,7 @@
 #include "tools/CommandSupport.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +17,19 @@ namespace cairn::tools {
 
 geometry::ShapeMap loadShape(const std::string& path) {
   try {
+    if (path == "-") {
+      // Standard input, read once and bounded like a file.
+      std::string text;
+      char buf[65536];
+      while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
+        text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
+        if (text.size() > geometry::kMaxShapeFileBytes)
+          throw InputError("<stdin>", 0, 0,
+                           "more than the limit of " +
+                               std::to_string(geometry::kMaxShapeFileBytes >> 20) + " MiB");
+      }
+      return geometry::parseShape(text, "<stdin>");
+    }
     return geometry::readShapeFile(path);
   } catch (const std::length_error& e) {
     throw InputError(path, 0, 0, e.what());
@@ -95,6 +110,11 @@ planner::CollisionSemantics collisionsFor(const planner::RobotAlgorithmInfo& alg
   return c;
 }
 
+std::string variantInForce(const verifier::RuleSetInfo& info, const std::string& variant) {
+  if (info.variants.empty()) return "";
+  return variant.empty() ? info.defaultVariant : variant;
+}
+
 std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,
                                                const geometry::ShapeMap& design,
                                                const std::string& file,
@@ -151,6 +171,30 @@ void write(std::ostream& out, const nlohmann::json& j, int indent) {
 void printJson(const nlohmann::json& doc) {
   write(std::cout, doc, 0);
   std::cout << "\n" << std::flush;
+}
+
+std::uint64_t peakRssBytes() {
+  struct rusage ru {};
+  ::getrusage(RUSAGE_SELF, &ru);
+  return static_cast<std::uint64_t>(ru.ru_maxrss) * 1024;
+}
+
+void emit(const Answer& answer, const std::function<nlohmann::json()>& document,
+          const std::function<std::string()>& text) {
+  if (!answer.json) {
+    std::cout << text() << std::flush;
+    return;
+  }
+  nlohmann::json doc = document();
+  if (!answer.file.empty()) {
+    doc["file"] = answer.file;
+    doc["cells"] = answer.cells;
+  }
+  if (answer.resources) {
+    if (!doc.contains("resources")) doc["resources"] = nlohmann::json::object();
+    doc["resources"]["peak_rss_bytes"] = peakRssBytes();
+  }
+  printJson(doc);
 }
 
 }  // namespace cairn::tools

@@ -84,6 +84,8 @@ struct RuleSetInfo {
   std::unique_ptr<RuleSet> (*make)(const geometry::ShapeMap& design, std::string_view variant);
   // The variants `make` takes (alg1: "1A", "1B", "1C"); empty when it takes none.
   std::vector<std::string> variants = {};
+  // The variant `make` builds when given none (alg1: "1B"); what reports name as in force.
+  std::string defaultVariant = {};
 };
 
 // "a", "a or b", "a, b or c": a list of alternatives in a message.
