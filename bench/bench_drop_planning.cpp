@@ -1,4 +1,4 @@
-// Issue 5, item 6: planning all drops of the 10 x 10 square (shapes/paper/square-10.shape, the
+// Planning all drops of the 10 x 10 square (shapes/paper/square-10.shape, the
 // marker at a corner) with the default robot, under the `row` schedule for one robot. Target:
 // at most 10 s on this machine.
 //

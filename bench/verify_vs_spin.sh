@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/verify_vs_spin.sh [BUILD_DIR] [SHAPE] [RULES]
 #
-# Issue 3, item 7: one run of three exhaustive explorers on the same state space, by default the
+# One run of three exhaustive explorers on the same state space, by default the
 # 7 x 7 square with the marker at the centre under `row`:
 #   cairn   `cairn verify SHAPE --rules RULES --json --explore-all` (the project's explorer);
 #   spin    the model of `cairn export-promela`, pan.c compiled -O2 -DNOREDUCE -DSAFETY

@@ -1,4 +1,4 @@
-// Drop planning (issue 5, items 2, 3, 5): the robot model file, the exact footprint test, and
+// Drop planning: the robot model file, the exact footprint test, and
 // OMPL-planned drops under fixed seeds. No assertion looks at wall-clock time.
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// The Fig. 7 reproduction (issue 4, items 2 snapshots and 3): the line plot, the swarm snapshot,
+// The Fig. 7 reproduction: the line plot, the swarm snapshot,
 // the report built from given run results, and `cairn fig7` end to end on small sizes.
 
 #include <catch2/catch.hpp>

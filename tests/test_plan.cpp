@@ -1,4 +1,4 @@
-// Construction orders, the partial order and `cairn plan` (issue 5, items 1 and 4): exact round
+// Construction orders, the partial order and `cairn plan`: exact round
 // counts on hand-checked designs, the every-order property of rounds (checked by an independent
 // permutation replay), the partial order of small designs against hand-computed relations, the
 // Boost transitive reduction, the DOT text, the JSON fields and the exit codes.

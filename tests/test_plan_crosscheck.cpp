@@ -1,4 +1,4 @@
-// Cross-checks that make the layers agree (issue 5, item 5): the rule layer's orders, the
+// Cross-checks that make the layers agree: the rule layer's orders, the
 // geometry layer's validity and the OMPL drop layer. Fixed seeds; no assertion looks at time.
 //
 // Scope: designs of at most 100 cells. Beyond that the shapes are long bars, large squares and

@@ -1,4 +1,4 @@
-// The SPIN cross-check (issue 3, item 5): the Promela export of verifier/PromelaExport.h is an
+// The SPIN cross-check: the Promela export of verifier/PromelaExport.h is an
 // encoding of SPEC §3 independent of the explorer, so SPIN and `cairn verify` agreeing on state
 // counts and verdicts tests both.
 //
@@ -106,7 +106,7 @@ struct Case {
   // the derivations are next to the table below.
   long long handStates[3];
   long long handTransitions[3];
-  // Whether cairn and SPIN must find a counterexample, per rule set (issue 3 and SPEC §3).
+  // Whether cairn and SPIN must find a counterexample, per rule set (SPEC §3).
   bool counterexample[3];
 };
 
@@ -131,7 +131,7 @@ const Case kCases[] = {
     {"1x4 bar, marker second", "#M##\n", {6, 6, 6}, {7, 7, 7}, {false, false, false}},
     {"1x4 bar, marker at the end", "M###\n", {4, 4, 4}, {3, 3, 3}, {false, false, false}},
     {"T", "#####\n..M..\n..#..\n", {20, 20, 20}, {36, 36, 36}, {false, false, false}},
-    // adjacent and physical fail on the 3x3 square (issue 3), row does not.
+    // adjacent and physical fail on the 3x3 square, row does not.
     {"3x3, marker at a corner", "###\n###\nM##\n", {-1, -1, -1}, {-1, -1, -1}, {true, true, false}},
     // A deliberate gap in the top row splits it into two rows of two cells each.
     {"gap in the top row",

@@ -1,4 +1,4 @@
-// Robot-level verification (issue 4, item 5): the exhaustive interleaving scheduler on toy step
+// Robot-level verification: the exhaustive interleaving scheduler on toy step
 // machines with hand-counted state spaces, then on the real robot step machines (planner/Swarm.h)
 // and through the CLI.
 

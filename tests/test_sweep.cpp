@@ -1,4 +1,4 @@
-// `cairn sweep` (issue 11): the polyomino enumeration against OEIS, the symmetry each rule set is
+// `cairn sweep`: the polyomino enumeration against OEIS, the symmetry each rule set is
 // claimed to have, the light search against the layered one, marker classes against every raw
 // marker, sweep verdicts against single `cairn verify` runs, and an interrupted sweep resumed to
 // the table of an uninterrupted one.

@@ -2,7 +2,7 @@
 //  [--seed S] [--json] [--svg OUT] [--order-dot F] [--order-svg F] [--max-states N]
 //  [--order-max-states N] [--drop-time-budget SECONDS]`
 //
-// A build plan (issue 5): the schedule of rounds for K robots under a rule set, and for every
+// A build plan: the schedule of rounds for K robots under a rule set, and for every
 // attachment a gripper drop planned with OMPL against the blocks of earlier rounds plus the other
 // sites of its round (planner/BuildPlan.h). Exit 0 when the order is complete and every drop
 // succeeds, 1 when no complete order exists or a drop fails, 2 for input errors, 3 when the

@@ -192,7 +192,7 @@ class LayeredSearch {
                                              std::size_t{1} << 14)) -
       1;
 
-  struct Fresh {  // one thread's successors for one bucket
+  struct UnmergedSuccessors {  // one thread's successors for one bucket
     std::vector<void*> blocks;
     Key* cur = nullptr;
     Key* end = nullptr;
@@ -202,14 +202,14 @@ class LayeredSearch {
              static_cast<std::size_t>(cur - static_cast<Key*>(blocks.back()));
     }
   };
-  struct Acc {  // one bucket's distinct successors so far, sorted, in blocks of its own
+  struct MergedSuccessors {  // one bucket's distinct successors so far, sorted, in blocks of its own
     std::vector<void*> blocks;
     std::size_t count = 0;
   };
   struct Worker {
     explicit Worker(BlockPool& pool) : stream(pool) {}
     // phase A
-    std::vector<Fresh> fresh;
+    std::vector<UnmergedSuccessors> fresh;
     std::vector<StageLine> stage;
     std::vector<std::uint8_t> staged;
     std::vector<Key> filter;
@@ -390,10 +390,10 @@ class LayeredSearch {
     l.pieces.clear();
   }
   void releaseFresh(Worker& w) {
-    for (Fresh& f : w.fresh) {
+    for (UnmergedSuccessors& f : w.fresh) {
       if (!f.blocks.empty())
         pool_->release(std::span<void* const>(f.blocks.data(), f.blocks.size()));
-      f = Fresh{};
+      f = UnmergedSuccessors{};
     }
   }
 
@@ -405,10 +405,10 @@ class LayeredSearch {
   bool distinctFresh(Worker& w, std::uint32_t b, std::size_t n);
   void storeSegment(Worker& w, unsigned t, std::uint32_t b, const std::vector<Key>& keys);
   void releaseAcc() {
-    for (Acc& a : acc_) {
+    for (MergedSuccessors& a : acc_) {
       if (!a.blocks.empty())
         pool_->release(std::span<void* const>(a.blocks.data(), a.blocks.size()));
-      a = Acc{};
+      a = MergedSuccessors{};
     }
   }
   bool reconstruct(const Key& violating, std::size_t layer);
@@ -433,7 +433,7 @@ class LayeredSearch {
   std::uint32_t buckets_ = 1;
   double fanout_ = 4;  // successors per state of the previous layer, to size the buckets
 
-  std::vector<Acc> acc_;  // per bucket of the layer being built
+  std::vector<MergedSuccessors> acc_;  // per bucket of the layer being built
   // Successor blocks written since the last merge, and how many trigger one.
   std::atomic<std::size_t> freshBlocks_{0};
   std::size_t freshBudget_ = 0;
@@ -508,7 +508,7 @@ SearchStats LayeredSearch<Model>::run() {
     // final bookkeeping), so that the successor buffer stays near the budget.
     buildBuckets(current_);
     for (Worker& w : workers_) {
-      w.fresh.assign(buckets_, Fresh{});
+      w.fresh.assign(buckets_, UnmergedSuccessors{});
       w.transitions = 0;
       w.violations = {};
       w.orbitKeys = w.orbitTransitions = 0;
@@ -518,7 +518,7 @@ SearchStats LayeredSearch<Model>::run() {
       w.histogram.assign(cells_, 0);
       w.keys = w.states = w.orbitStates = 0;
     }
-    acc_.assign(buckets_, Acc{});
+    acc_.assign(buckets_, MergedSuccessors{});
     storingNow_.assign(storing_ ? buckets_ : 0, Segment{});
     const std::uint64_t layerBytes = current_.keys * sizeof(Key);
     const std::uint64_t budget =
@@ -531,7 +531,7 @@ SearchStats LayeredSearch<Model>::run() {
     std::uint64_t successors = 0;  // written, before merging; sizes the next layer's buckets
     auto countFresh = [&] {
       for (Worker& w : workers_)
-        for (const Fresh& f : w.fresh) successors += f.count();
+        for (const UnmergedSuccessors& f : w.fresh) successors += f.count();
     };
     for (;;) {
       mergeWanted_.store(false);
@@ -603,14 +603,14 @@ SearchStats LayeredSearch<Model>::run() {
       next.orbitStates += w.orbitStates;
       for (std::size_t i = 0; i < cells_; ++i) next.histogram[i] += w.histogram[i];
     }
-    for (Acc& a : acc_) {
+    for (MergedSuccessors& a : acc_) {
       for (std::size_t i = 0; i < a.blocks.size(); ++i) {
         const std::size_t m = i + 1 < a.blocks.size() ? kKeysPerBlock : a.count - i * kKeysPerBlock;
         next.pieces.push_back(
             {static_cast<const Key*>(a.blocks[i]), static_cast<std::uint32_t>(m)});
       }
       next.blocks.insert(next.blocks.end(), a.blocks.begin(), a.blocks.end());
-      a = Acc{};
+      a = MergedSuccessors{};
     }
     current_ = std::move(next);
     for (Worker& w : workers_) releaseFresh(w);
@@ -664,7 +664,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   w.staged.assign(buckets_, 0);
   // Moves `n` keys staged for bucket b into its blocks.
   auto flush = [&](std::uint32_t b, std::size_t n) {
-    Fresh& f = w.fresh[b];
+    UnmergedSuccessors& f = w.fresh[b];
     if (f.cur == f.end) {
       void* blk = acquire();
       if (blk == nullptr) return;
@@ -800,7 +800,7 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
     }
   };
   for (const Worker& u : workers_) {
-    const Fresh& f = u.fresh[b];
+    const UnmergedSuccessors& f = u.fresh[b];
     for (std::size_t i = 0; i < f.blocks.size(); ++i) {
       const Key* keys = static_cast<const Key*>(f.blocks[i]);
       const std::size_t m =
@@ -831,7 +831,7 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   using namespace search_detail;
   std::size_t n = 0;
   for (const Worker& u : workers_) n += u.fresh[b].count();
-  Acc& acc = acc_[b];
+  MergedSuccessors& acc = acc_[b];
   if (n == 0 && (!final || acc.count == 0)) return;
 
   // The distinct successors written since the last merge, sorted.
@@ -864,14 +864,14 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   // new set.
   w.released.clear();
   for (Worker& u : workers_) {
-    Fresh& f = u.fresh[b];
+    UnmergedSuccessors& f = u.fresh[b];
     w.released.insert(w.released.end(), f.blocks.begin(), f.blocks.end());
-    f = Fresh{};
+    f = UnmergedSuccessors{};
   }
   w.released.insert(w.released.end(), acc.blocks.begin(), acc.blocks.end());
   if (!w.released.empty())
     pool_->release(std::span<void* const>(w.released.data(), w.released.size()));
-  acc = Acc{};
+  acc = MergedSuccessors{};
   const std::size_t u = w.merged.size();
   for (std::size_t done = 0; done < u;) {
     void* blk = acquire();

@@ -22,7 +22,7 @@
 // Contract the engine relies on:
 // - every transition leads from layer k to layer k + 1 (for the structure models: it attaches
 //   one block, so the layer of a state is |P| - 1 and the state graph is a DAG). A model whose
-//   steps do not all advance (robots walking, issue 4) must fold them into advancing macro-steps,
+//   steps do not all advance (robots walking) must fold them into advancing macro-steps,
 //   so that the layer is still a function of the state;
 // - a key never is all zeros (the engine uses that as its empty slot): the marker's bit is set
 //   in every projection;

@@ -1,5 +1,5 @@
 #pragma once
-// Whole-class verification (`cairn sweep`, issue 11): a rule set checked on every free polyomino
+// Whole-class verification (`cairn sweep`): a rule set checked on every free polyomino
 // of M..N cells (geometry/Polyominoes.h) with the marker at every cell, each marker position
 // counted once per orbit of the design's own symmetry group.
 //
