@@ -102,7 +102,7 @@ int runSimulate(const SimulateCliOptions& o) {
               << "; nothing simulated (--force simulates it anyway)\n";
     return kFails;
   }
-  if (!validation.valid) warnIfInvalid(o.file, design, "simulating", algorithm);
+  if (!validation.valid) warnIfInvalid(o.file, design, "simulating", algorithm.markerRules);
 
   planner::SimulationOptions so;
   so.algorithm = algorithm.markerRules;
