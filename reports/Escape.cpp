@@ -114,4 +114,13 @@ std::string validUtf8(std::string_view s) {
   return out;
 }
 
+std::string shellWord(std::string_view w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./,+=:") == std::string_view::npos)
+    return std::string(w);
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace cairn::reports

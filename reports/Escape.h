@@ -25,4 +25,8 @@ std::string escapeDot(std::string_view s);
 // Valid UTF-8 with every invalid byte as U+FFFD; JSON writers escape the rest themselves.
 std::string validUtf8(std::string_view s);
 
+// One word of a POSIX shell command line (the `cairn replay` hints, a report's reproduce lines):
+// unchanged when it holds only characters of paths people type, single-quoted otherwise.
+std::string shellWord(std::string_view w);
+
 }  // namespace cairn::reports

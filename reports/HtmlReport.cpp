@@ -27,11 +27,9 @@ std::string number(double v, const char* fmt = "%g") {
   return buf;
 }
 
-}  // namespace
-
-std::string designSvg(const geometry::ShapeMap& design, const geometry::ValidationReport& v) {
-  const geometry::Box box = grown(design.bounds());
-  SvgGrid g(box, cellSizeFor(box));
+// The design's cells, the marker, and every problem (red) and warning (highlighted) with its
+// letter, as both the validation figure and the report page draw them.
+void paintDesign(SvgGrid& g, const geometry::ShapeMap& design, const geometry::ValidationReport& v) {
   for (auto c : design.cells()) g.paint(c, c == geometry::Cell{0, 0} ? CellPaint::Marker : CellPaint::Block);
   std::size_t letter = 0;
   for (const auto* list : {&v.problems, &v.warnings})
@@ -43,6 +41,14 @@ std::string designSvg(const geometry::ShapeMap& design, const geometry::Validati
       }
       ++letter;
     }
+}
+
+}  // namespace
+
+std::string designSvg(const geometry::ShapeMap& design, const geometry::ValidationReport& v) {
+  const geometry::Box box = grown(design.bounds());
+  SvgGrid g(box, cellSizeFor(box));
+  paintDesign(g, design, v);
   g.caption("white: design cells; ringed: the marker (0, 0); black: stays empty; red: problems");
   return g.render();
 }
@@ -179,17 +185,7 @@ std::string designFigure(const geometry::ShapeMap& d, const geometry::Validation
   const int pad = 28;
   std::string grid = [&] {
     SvgGrid g(box, cellSize);
-    for (auto c : d.cells()) g.paint(c, c == geometry::Cell{0, 0} ? CellPaint::Marker : CellPaint::Block);
-    std::size_t letter = 0;
-    for (const auto* list : {&v.problems, &v.warnings})
-      for (const auto& p : *list) {
-        const std::string l(1, problemLetter(letter));
-        for (auto c : p.cells) {
-          g.paint(c, list == &v.problems ? CellPaint::Problem : CellPaint::Highlight);
-          g.label(c, l);
-        }
-        ++letter;
-      }
+    paintDesign(g, d, v);
     return g.render();
   }();
   const int w = box.width() * cellSize, h = box.height() * cellSize;

@@ -1,5 +1,7 @@
 #include "reports/VerifyReport.h"
 
+#include "reports/Escape.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -189,15 +191,6 @@ std::string verdictWords(const Verification& v) {
   return "?";
 }
 
-// Shell-quoted when it holds anything but the characters of paths people type.
-std::string shellWord(const std::string& w) {
-  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-./,+=:") == std::string::npos)
-    return w;
-  std::string q = "'";
-  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string replayHint(const std::string& file, const Verification& v, const VerifyAsked& asked) {
   return "replay it: " + replayCommand(file, v, asked) + "\n";

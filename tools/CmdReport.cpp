@@ -19,6 +19,7 @@
 #include "planner/BuildPlan.h"
 #include "planner/RobotModel.h"
 #include "planner/Simulator.h"
+#include "reports/Escape.h"
 #include "reports/HtmlReport.h"
 #include "reports/PlanReport.h"
 #include "reports/SwarmSvg.h"
@@ -55,14 +56,6 @@ struct ReportOptions {
 // The most frames a build player holds: enough to follow it, few enough for a light page.
 constexpr std::size_t kMaxFrames = 24;
 
-std::string quoted(const std::string& w) {
-  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-./,+=:") == std::string::npos)
-    return w;
-  std::string q = "'";
-  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -143,7 +136,7 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   report.file = file;
   report.design = &design;
   report.validation = geometry::validate(design);
-  const std::string f = quoted(file);
+  const std::string f = reports::shellWord(file);
   report.commands.push_back("cairn validate " + f);
   stage(index, total, file, report.validation.valid ? "valid" : "not valid");
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "verifier/CounterexampleOf.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/StructureModel.h"
@@ -138,27 +139,11 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
   stats.peakMemoryBytes = peakKeys * sizeof(Key);
   stats.seconds = elapsed();
 
-  // The counterexample, as Explorer.cpp words it.
+  // The counterexample, worded as the explorer words it.
   if (!path.empty()) {
     v.verdict = Verdict::Counterexample;
-    Counterexample cx;
-    cx.kind = primaryViolation(stats.counterexampleViolations);
-    for (std::size_t i = 1; i < path.size(); ++i) {
-      const auto before = model.structure(path[i - 1]), after = model.structure(path[i]);
-      cx.trace.push_back(design.cells()[andNot(after, before).first()]);
-    }
-    const Key& last = path.back();
-    cx.structure = cellsOf(design, model.view(last));
-    std::vector<Word> attachable(masks.words());
-    rules.attachable(model.view(last), model.protocol(last), CellSetRef{attachable});
-    const bool any = std::any_of(attachable.begin(), attachable.end(), [](Word x) { return x; });
-    cx.violations = violationsOf(design, masks, model.view(last), any);
-    std::stable_partition(cx.violations.begin(), cx.violations.end(),
-                          [&](const Violation& x) { return x.kind == cx.kind; });
-    if (cx.violations.empty() || cx.violations.front().kind != cx.kind)
-      throw std::logic_error("cairn internal error: counterexample state does not violate " +
-                             std::string(toString(cx.kind)));
-    v.counterexample = std::move(cx);
+    v.counterexample =
+        counterexampleOf(design, masks, rules, model, path, stats.counterexampleViolations);
   } else {
     v.verdict = stats.limit == Limit::None ? Verdict::Correct : Verdict::Incomplete;
   }

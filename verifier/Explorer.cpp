@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "geometry/EnumNames.h"
+#include "verifier/CounterexampleOf.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/LayeredSearch.h"
 #include "verifier/StructureModel.h"
@@ -22,31 +23,6 @@ std::string_view toString(Verdict v) {
 namespace {
 
 // The counterexample of a path of real states (StructureModel keys, marker first).
-template <class Model>
-Counterexample counterexampleOf(const geometry::ShapeMap& design, const DesignMasks& masks,
-                                const RuleSet& rules, const Model& model,
-                                const std::vector<typename Model::Key>& path,
-                                std::uint8_t violations) {
-  Counterexample cx;
-  cx.kind = primaryViolation(violations);
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const auto before = model.structure(path[i - 1]), after = model.structure(path[i]);
-    cx.trace.push_back(design.cells()[andNot(after, before).first()]);
-  }
-  const auto& last = path.back();
-  cx.structure = cellsOf(design, model.view(last));
-  std::vector<Word> attachable(masks.words());
-  rules.attachable(model.view(last), model.protocol(last), CellSetRef{attachable});
-  const bool any = std::any_of(attachable.begin(), attachable.end(), [](Word w) { return w; });
-  cx.violations = violationsOf(design, masks, model.view(last), any);
-  std::stable_partition(cx.violations.begin(), cx.violations.end(),
-                        [&](const Violation& x) { return x.kind == cx.kind; });
-  if (cx.violations.empty() || cx.violations.front().kind != cx.kind)
-    throw std::logic_error("cairn internal error: counterexample state does not violate " +
-                           std::string(toString(cx.kind)));
-  return cx;
-}
-
 template <std::size_t K>
 Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, const RuleSet& rules,
                  const SearchOptions& options) {
