@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "tests/CliRunner.h"
+#include "tests/JsonMasks.h"
 
 using cairn::test::runCairn;
 using cairn::test::slurp;
@@ -466,25 +467,7 @@ TEST_CASE("a design over the verifier's cell limit is refused right after parsin
 
 // ---- determinism ------------------------------------------------------------------------------
 
-namespace {
-
-// The document with every field named *_seconds removed, at any depth.
-nlohmann::json withoutSeconds(nlohmann::json j) {
-  if (j.is_object()) {
-    nlohmann::json out = nlohmann::json::object();
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string& k = it.key();
-      if (k.size() >= 8 && k.compare(k.size() - 8, 8, "_seconds") == 0) continue;
-      out[k] = withoutSeconds(*it);
-    }
-    return out;
-  }
-  if (j.is_array())
-    for (auto& e : j) e = withoutSeconds(e);
-  return j;
-}
-
-}  // namespace
+using cairn::test::withoutSeconds;
 
 TEST_CASE("the same command gives the same JSON across runs and thread counts") {
   const std::string tee = q(sourcePath("shapes/default.shape"));

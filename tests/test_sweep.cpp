@@ -25,6 +25,7 @@
 #include "geometry/ShapeWriter.h"
 #include "geometry/SquareSymmetry.h"
 #include "tests/CliRunner.h"
+#include "tests/JsonMasks.h"
 #include "verifier/CompactSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/Sweep.h"
@@ -99,24 +100,7 @@ std::string tempDir(const std::string& name) {
   return p.string();
 }
 
-// The document without the fields that measure time.
-nlohmann::json withoutSeconds(nlohmann::json j) {
-  if (j.is_object()) {
-    nlohmann::json out = nlohmann::json::object();
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string& k = it.key();
-      if (k.size() >= 8 && k.compare(k.size() - 8, 8, "_seconds") == 0) continue;
-      out[k] = withoutSeconds(*it);
-    }
-    return out;
-  }
-  if (j.is_array()) {
-    nlohmann::json out = nlohmann::json::array();
-    for (auto& e : j) out.push_back(withoutSeconds(e));
-    return out;
-  }
-  return j;
-}
+using cairn::test::withoutSeconds;
 
 // The table without its last column (seconds).
 std::string withoutTimes(const std::string& table) {
