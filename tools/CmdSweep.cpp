@@ -32,6 +32,7 @@
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
 #include "verifier/Interrupt.h"
+#include "verifier/RuleSet.h"
 #include "verifier/Sweep.h"
 
 namespace cairn::tools {
@@ -173,8 +174,10 @@ int runSweep(const SweepCliOptions& o) {
   if (options.rules.empty()) throw InputError("--rules", 0, 0, "names no rule set");
   if (!o.variant.empty() && !anyAlg1)
     throw InputError("--variant", 0, 0, "applies to --rules alg1 only");
-  if (!o.variant.empty() && o.variant != "1A" && o.variant != "1B" && o.variant != "1C")
-    throw InputError("--variant", 0, 0, "expected 1A, 1B or 1C, not '" + o.variant + "'");
+  const std::vector<std::string>& variants = verifier::ruleSetNamed("alg1").variants;
+  if (!o.variant.empty() && std::find(variants.begin(), variants.end(), o.variant) == variants.end())
+    throw InputError("--variant", 0, 0,
+                     "expected " + verifier::alternatives(variants) + ", not '" + o.variant + "'");
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   options.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
   options.timeLimitSeconds = o.timeLimit;

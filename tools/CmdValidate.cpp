@@ -10,6 +10,7 @@
 #include "geometry/InputError.h"
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
+#include "planner/RobotAlgorithms.h"
 #include "reports/ValidationReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
@@ -71,7 +72,7 @@ const CommandRegistration registration(10, [](CLI::App& app) -> std::function<in
   sub->add_option("--algorithm", o->algorithm,
                   "apply the marker checks of this algorithm: 1A (marker-edge), 1B (marker-interior "
                   "warning), 1C, 2")
-      ->check(CLI::IsMember({"1A", "1B", "1C", "2"}));
+      ->check(CLI::IsMember(planner::robotAlgorithmList(/*paperOnly=*/true)));
   sub->add_option("--robot-width", o->robotWidth,
                   "robot width in block widths (overrides the file's robot-width); clearance is "
                   "twice this")
