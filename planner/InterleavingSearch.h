@@ -263,7 +263,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
         break;
       }
       if (options.progress && t >= nextProgress) {
-        options.progress({depth, g.size(), t, mem});
+        options.progress({depth, g.size(), t, mem, {}});
         nextProgress = t + options.progressInterval;
       }
     }

@@ -17,6 +17,7 @@
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
 #include "verifier/Replay.h"
+#include "verifier/SearchEstimate.h"
 #include "verifier/RuleSet.h"
 #include "tests/ShapeLibrary.h"
 
@@ -584,4 +585,37 @@ TEST_CASE("cairn rules lists every rule set with its source") {
   // Names are padded to the longest ("alg2-fixed") so descriptions line up.
   CHECK(r.out.find("physical    adjacent and not between two blocks on opposite sides") !=
         std::string::npos);
+}
+
+TEST_CASE("the estimate of a search's total states brackets the truth on a real profile") {
+  // The whole 6 x 6 square under row (709,207 states in 36 layers), cut after each layer as a
+  // running search sees it.
+  const ShapeMap d =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-06.shape"));
+  const Verification v = verify(d, "row", false);
+  REQUIRE(v.verdict == Verdict::Correct);
+  const std::vector<std::uint64_t>& layers = v.stats.layerStates;
+  const std::size_t last = layers.size() - 1;
+  const double truth = static_cast<double>(v.stats.states);
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < layers.size(); ++k)
+    if (layers[k] > layers[peak]) peak = k;
+  std::vector<cairn::verifier::LayerSample> seen;
+  double soFar = 0;
+  for (std::size_t k = 0; k < last; ++k) {
+    CAPTURE(k);
+    const auto e = cairn::verifier::estimateTotalStates(seen, k, last, soFar);
+    if (k < 7) {
+      CHECK_FALSE(e.has_value());
+    } else if (e) {
+      CHECK(e->low <= 1.05 * truth);  // low is what the warning relies on: never far above
+      CHECK(e->central >= 0.3 * truth);
+      CHECK(e->central <= 3.0 * truth);
+      if (k > peak) CHECK(std::abs(e->central / truth - 1) < 0.25);
+    } else {
+      CHECK(k < peak);  // only while the layers still grow faster and faster
+    }
+    seen.push_back({k, k, static_cast<double>(layers[k])});
+    soFar += static_cast<double>(layers[k]);
+  }
 }

@@ -381,7 +381,7 @@ class LayeredSearch {
     const double now = elapsed();
     if (now < options_.progressDelay || now - lastProgress_ < options_.progressInterval) return;
     lastProgress_ = now;
-    options_.progress({layer, statesDone_, now, memoryBytes()});
+    options_.progress({layer, statesDone_, now, memoryBytes(), layersDone_});
   }
 
   void release(Layer& l) {
@@ -427,6 +427,7 @@ class LayeredSearch {
   Clock::time_point start_;
   double lastProgress_ = -1e9;
   std::uint64_t statesDone_ = 0;
+  std::vector<std::uint64_t> layersDone_;  // stats.layerStates, for the progress callback
 
   Layer current_;
   std::vector<std::uint16_t> bucketOf_;
@@ -567,6 +568,7 @@ SearchStats LayeredSearch<Model>::run() {
     stats.orbits.layerStates.push_back(current_.orbitStates);
     stats.layers = layer + 1;
     statesDone_ = stats.states;
+    if (options_.progress) layersDone_ = stats.layerStates;
     fanout_ = current_.keys ? static_cast<double>(successors) / current_.keys : 1;
 
     if (layerViolated_.load() && path_.empty()) {

@@ -51,6 +51,9 @@ struct SearchProgress {
   std::uint64_t states = 0;  // distinct projections in the layers completed so far
   double seconds = 0;        // since the search started
   std::uint64_t memoryBytes = 0;
+  // The distinct projections of each layer completed so far, where the search keeps them (the
+  // layered search does; verifier/SearchEstimate.h extrapolates them).
+  std::vector<std::uint64_t> layerStates;
 };
 
 struct SearchOptions {
