@@ -163,6 +163,7 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
     }
     result.maxSites = std::max<std::uint64_t>(result.maxSites, swarm.permittedSites(state));
     if (options.snapshotEvery && tick % options.snapshotEvery == 0) snapshot(tick);
+    if (options.progress && tick % 64 == 0) options.progress(tick, swarm.blocks(state));
 
     const std::size_t placed = swarm.blocks(state) - state.misplaced.size();
     if (swarm.blocks(state) != lastBlocks) {

@@ -46,6 +46,9 @@ struct SimulationOptions {
   // Called with the state every snapshotEvery ticks (and at the end) when set and nonzero.
   std::function<void(const SwarmView&)> snapshot;
   std::uint64_t snapshotEvery = 0;
+  // Called every 64 ticks with the tick and the blocks in place (the marker's included), for a
+  // progress line; it must be cheap, the run waits for it.
+  std::function<void(std::uint64_t tick, std::size_t blocks)> progress;
 };
 
 // Why a run stopped. Filled: every design site holds a block but some lie outside (faults);

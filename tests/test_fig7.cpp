@@ -351,7 +351,7 @@ TEST_CASE("cairn fig7 --json: SPEC's fields, one mean per size, every run comple
   CHECK(j["robots"] == 10);
   CHECK(j["findings"].size() == 5);
   // Progress goes to stderr, one line per size and algorithm.
-  CHECK(count(r.err, "fig7: side ") == 8);
+  CHECK(count(r.err, "cairn fig7: side ") == 8);
 }
 
 TEST_CASE("cairn fig7 --out: the CSV has one row per run, the plots one line per algorithm") {

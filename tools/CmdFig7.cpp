@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -26,6 +27,7 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/Terminal.h"
 #include "verifier/Interrupt.h"
 
 namespace cairn::tools {
@@ -130,6 +132,11 @@ int runFig7(const Fig7Options& o) {
                    (base.alg2Literal ? "alg2 (literal)" : "alg2-fixed") + ", travel " +
                    std::to_string(base.travelTicks) + " tick(s)";
   const auto start = std::chrono::steady_clock::now();
+  // A run's cost grows about as side^3 (side^2 blocks, each a tour of about the side), which
+  // weights the fraction done for the estimate.
+  double work = 0, worked = 0;
+  for (int n : settings.sizes) work += std::pow(n, 3) * o.runs * settings.algorithms.size();
+  ProgressLine line("fig7");
   for (int n : settings.sizes)
     for (geometry::Algorithm a : settings.algorithms) {
       const reports::Fig7Marker m = settings.markerFor(a);
@@ -150,13 +157,26 @@ int runFig7(const Fig7Options& o) {
         planner::SimulationOptions so = base;
         so.algorithm = a;
         so.seed = o.seed + static_cast<std::uint64_t>(r);
+        so.progress = [&, n, r](std::uint64_t, std::size_t blocks) {
+          if (!line.due()) return;
+          const double done =
+              (worked + std::pow(n, 3) * static_cast<double>(blocks) / design.size()) / work;
+          const double seconds = secondsSince(start);
+          line.show(progressBar(done, 12) + " side " + std::to_string(n) + ", " +
+                    std::string(geometry::toString(a)) + ", run " + std::to_string(r + 1) +
+                    " of " + std::to_string(o.runs) +
+                    (done > 0 ? ", ~" + roughDuration(seconds * (1 - done) / done) + " left" : ""));
+        };
         series.runs.push_back(simulateOne(design, so));
+        worked += std::pow(n, 3);
       }
-      std::cerr << "fig7: side " << n << ", " << geometry::toString(a) << " ("
-                << reports::toString(m) << " marker): " << o.runs << " runs in " << secondsSince(t)
-                << " s\n";
+      std::ostringstream note;
+      note << "side " << n << ", " << geometry::toString(a) << " (" << reports::toString(m)
+           << " marker): " << o.runs << " runs in " << secondsSince(t) << " s";
+      line.note(note.str());
       data.series.push_back(std::move(series));
     }
+  line.done();
   if (verifier::interruptRequested()) {
     // Means over cut series would be wrong figures: report how far it got, write no file.
     std::size_t done = 0;
@@ -174,7 +194,9 @@ int runFig7(const Fig7Options& o) {
                  {"series", total}});
     return kLimit;
   }
-  std::cerr << "fig7: all runs in " << secondsSince(start) << " s\n";
+  std::ostringstream all;
+  all << "all runs in " << secondsSince(start) << " s";
+  line.note(all.str());
 
   if (!o.out.empty()) {
     makeOutputDirectory(o.out);
@@ -182,12 +204,12 @@ int runFig7(const Fig7Options& o) {
     writeOutputFile((dir / "fig7.csv").string(), reports::fig7Csv(data));
     writeOutputFile((dir / "fig7-steps.svg").string(), reports::fig7StepsSvg(data));
     writeOutputFile((dir / "fig7-sites.svg").string(), reports::fig7SitesSvg(data));
-    std::cerr << "fig7: wrote fig7.csv, fig7-steps.svg, fig7-sites.svg in " << o.out << "\n";
+    line.note("wrote fig7.csv, fig7-steps.svg, fig7-sites.svg in " + o.out);
   }
   if (o.json) {
     printJson(reports::fig7Json(data));
   } else {
-    std::cout << reports::fig7Text(data);
+    printText(reports::fig7Text(data));
   }
   const auto bad = reports::incompleteRuns(data);
   for (const auto& b : bad)

@@ -28,6 +28,8 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/SearchProgressLine.h"
+#include "tools/Terminal.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
 #include "verifier/Interrupt.h"
@@ -65,6 +67,7 @@ std::string joined(const std::vector<std::string>& v) {
 
 // A stage of the report on stderr, so that a long report is never silent.
 void stage(std::size_t index, std::size_t total, const std::string& file, const std::string& what) {
+  eraseProgress();
   std::cerr << "cairn report: ";
   if (total > 1) std::cerr << "[" << index + 1 << "/" << total << "] ";
   std::cerr << file << ": " << what << "\n";
@@ -144,16 +147,26 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   so.maxStates = o.maxStates;
   so.timeLimitSeconds = o.timeLimit;
   so.maxMemoryBytes = verifier::defaultMemoryLimit();
+  so.progressDelay = 0;  // ProgressLine decides what is shown and when
+  so.progressInterval = 0.2;
   for (std::size_t i = 0; i < o.rules.size() && !verifier::interruptRequested(); ++i) {
     const auto& info = ruleSetByName(o.rules[i], "");
     stage(index, total, file,
           "verifying " + o.rules[i] + " (" + std::to_string(i + 1) + " of " +
               std::to_string(o.rules.size()) + ")");
     const auto rules = makeRuleSet(info, design, file, "");
-    so.progress = [&](const verifier::SearchProgress& p) {
-      std::fprintf(stderr, "cairn report: %s: %s layer %zu of at most %zu, %.2f M states\n",
-                   file.c_str(), o.rules[i].c_str(), p.layer, design.size() - 1, p.states / 1e6);
-    };
+    SearchProgressSetup setup;
+    setup.command = "report";
+    setup.prefix = (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) +
+                                    "] "
+                              : std::string()) +
+                   file + ": " + o.rules[i] + ", ";
+    setup.lastLayer = design.size() - 1;
+    setup.maxStates = so.maxStates;
+    setup.maxMemoryBytes = so.maxMemoryBytes;
+    setup.timeLimitSeconds = so.timeLimitSeconds;
+    setup.instead = "the page will show it as incomplete";
+    so.progress = searchProgressLine(std::move(setup));
     report.verifications.push_back(verifier::explore(design, *rules, info.name, so));
     report.variants.push_back(variantInForce(info, ""));
     const auto& v = report.verifications.back();
@@ -214,7 +227,9 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   }
   for (const auto& s : report.simulations)
     if (s.skipped.empty() && !reports::allComplete(s.summary)) code = kFails;
-  if (report.plan && !report.plan->ok()) code = kFails;
+  if (report.plan && report.plan->outcome() == planner::PlanOutcome::Failed) code = kFails;
+  if (report.plan && report.plan->outcome() == planner::PlanOutcome::OutOfBudget && code == kHolds)
+    code = kLimit;
   return page;
 }
 

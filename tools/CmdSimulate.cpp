@@ -24,8 +24,9 @@
 #include "reports/ValidationReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
-#include "verifier/Interrupt.h"
 #include "tools/OptionChecks.h"
+#include "tools/Terminal.h"
+#include "verifier/Interrupt.h"
 
 namespace cairn::tools {
 namespace {
@@ -123,6 +124,7 @@ int runSimulate(const SimulateCliOptions& o) {
 
   std::vector<planner::RunResult> results;
   const auto started = std::chrono::steady_clock::now();
+  ProgressLine line("simulate");
   for (int i = 0; i < o.runs; ++i) {
     so.seed = o.seed + static_cast<std::uint64_t>(i);
     if (!o.snapshots.empty())
@@ -133,8 +135,18 @@ int runSimulate(const SimulateCliOptions& o) {
                 .string(),
             reports::swarmSvg(v));
       };
-    if (std::chrono::steady_clock::now() - started > std::chrono::seconds(1))
-      std::cerr << "cairn simulate: run " << (i + 1) << " of " << o.runs << "\n";
+    so.progress = [&, i](std::uint64_t tick, std::size_t blocks) {
+      if (!line.due()) return;
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      // Blocks go in at a roughly steady pace, so the runs' block counts give the estimate.
+      const double done = (static_cast<double>(i) + static_cast<double>(blocks) / design.size()) /
+                          o.runs;
+      line.show("run " + std::to_string(i + 1) + " of " + std::to_string(o.runs) + " " +
+                progressBar(done, 12) + " tick " + std::to_string(tick) + ", " +
+                std::to_string(blocks) + " of " + std::to_string(design.size()) + " blocks" +
+                (done > 0 ? ", ~" + roughDuration(seconds * (1 - done) / done) + " left" : ""));
+    };
     if (verifier::interruptRequested()) break;
     try {
       results.push_back(planner::simulateRun(design, so));
@@ -147,6 +159,7 @@ int runSimulate(const SimulateCliOptions& o) {
     }
   }
 
+  line.done();
   const bool interrupted = verifier::interruptRequested();
   if (interrupted)
     std::cerr << "cairn simulate: interrupted after " << results.size() << " of " << o.runs

@@ -31,6 +31,7 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/Terminal.h"
 #include "verifier/Interrupt.h"
 #include "verifier/RuleSet.h"
 #include "verifier/Sweep.h"
@@ -65,18 +66,6 @@ std::string directoryName(const std::string& label) {
   std::string d = label;
   std::replace(d.begin(), d.end(), ':', '-');
   return d;
-}
-
-std::string duration(double s) {
-  char buf[64];
-  if (s < 0) return "unknown";
-  if (s < 90)
-    std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else if (s < 5400)
-    std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  return buf;
 }
 
 // The sweep state file: the rows per rule set, and what they were computed for.
@@ -213,17 +202,17 @@ int runSweep(const SweepCliOptions& o) {
       writeOutputFile(statePath, stateJson(labels, o.holes, o.maxFiles, s, earlier).dump(1) + "\n");
     };
   }
-  options.progress = [](const verifier::SweepProgress& p) {
-    std::fprintf(stderr,
-                 "cairn sweep: %d cells: %llu of %llu designs (%.1f%%), %llu markers, %s; about %s "
-                 "left for this size, %s for the sweep\n",
-                 p.cells, static_cast<unsigned long long>(p.done),
-                 static_cast<unsigned long long>(p.total),
-                 p.total ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0,
-                 static_cast<unsigned long long>(p.markers), duration(p.seconds).c_str(),
-                 duration(p.secondsLeftSize).c_str(), duration(p.secondsLeftAll).c_str());
+  auto line = std::make_shared<ProgressLine>("sweep");
+  options.progress = [line](const verifier::SweepProgress& p) {
+    if (!line->due()) return;
+    const double fraction =
+        p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
+    line->show(std::to_string(p.cells) + " cells " + progressBar(fraction, 12) + " " +
+               std::to_string(p.done) + " of " + std::to_string(p.total) + " designs, " +
+               std::to_string(p.markers) + " markers, " + roughDuration(p.seconds) + "; ~" +
+               roughDuration(p.secondsLeftSize) + " left for this size, ~" +
+               roughDuration(p.secondsLeftAll) + " for the sweep");
   };
-
   options.progressInterval = 2;
 
   std::signal(SIGINT, onSweepSignal);
@@ -237,6 +226,7 @@ int runSweep(const SweepCliOptions& o) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 
+  line->done();
   const bool stopped = result.limit != verifier::Limit::None;
   std::fprintf(stderr, "cairn sweep: %.1f s with %u threads\n", result.seconds, options.threads);
   bool failed = false;
@@ -334,9 +324,8 @@ int runSweep(const SweepCliOptions& o) {
     if (!o.out.empty()) doc["max_files"] = o.maxFiles;
     printJson(doc);
   } else {
-    std::cout << reports::sweepTable(labels, result.state.rows) << unwritten;
-    if (stopped) std::cout << "incomplete: " << how << "\n";
-    std::cout << std::flush;
+    printText(reports::sweepTable(labels, result.state.rows) + unwritten +
+              (stopped ? "incomplete: " + how + "\n" : std::string()));
   }
   return stopped ? kLimit : failed ? kFails : kHolds;
 }

@@ -32,6 +32,8 @@
 #include "tools/CommandSupport.h"
 #include "tools/CmdVerifySymbolic.h"
 #include "tools/OptionChecks.h"
+#include "tools/SearchProgressLine.h"
+#include "tools/Terminal.h"
 #include "verifier/BlockPool.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/DesignSymmetry.h"
@@ -39,6 +41,7 @@
 #include "verifier/MemoryBudget.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
+#include "verifier/symbolic/Circuit.h"
 
 namespace cairn::tools {
 namespace {
@@ -74,16 +77,27 @@ std::uint64_t memoryLimit(const std::string& option) {
   return verifier::defaultMemoryLimit();
 }
 
-// `layers`: the most layers the search can have (one per block besides the marker).
-std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string prefix,
-                                                                     std::size_t layers) {
-  return [prefix = std::move(prefix), layers](const verifier::SearchProgress& p) {
-    std::fprintf(stderr,
-                 "cairn verify: %slayer %zu of at most %zu, %.2f M states, %.2f M states/s, "
-                 "%.0f MB\n",
-                 prefix.c_str(), p.layer, layers, p.states / 1e6,
-                 p.seconds > 0 ? p.states / p.seconds / 1e6 : 0.0, p.memoryBytes / 1048576.0);
-  };
+// The progress line and early warning of one explicit search; `prefix` names the marker under
+// --all-markers.
+std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOptions& o,
+                                                                  const verifier::SearchOptions& s,
+                                                                  std::size_t cells,
+                                                                  std::string prefix) {
+  SearchProgressSetup setup;
+  setup.prefix = std::move(prefix);
+  setup.lastLayer = cells - 1;
+  setup.maxStates = s.maxStates;
+  setup.maxMemoryBytes = s.maxMemoryBytes;
+  setup.defaultMemoryLimit = o.maxMemory.empty();
+  setup.timeLimitSeconds = s.timeLimitSeconds;
+  if (verifier::symbolic::circuitSupports(o.rules) && !o.allMarkers)
+    setup.instead = "the symbolic engines have no state limit: try --engine induction or "
+                    "--engine pdr";
+  if (!o.symmetry) {
+    setup.instead += setup.instead.empty() ? "try " : ", or ";
+    setup.instead += "--symmetry where the design is symmetric";
+  }
+  return searchProgressLine(std::move(setup));
 }
 
 // With `symmetry`, the reduced search (verifier/DesignSymmetry.h); a note on stderr when the
@@ -158,10 +172,12 @@ int runRobotVerify(const VerifyOptions& o) {
   search.maxStates = o.maxStates;
   search.maxMemoryBytes = memoryLimit(o.maxMemory);
   search.timeLimitSeconds = o.timeLimit;
-  search.progress = [](const verifier::SearchProgress& p) {
-    std::fprintf(stderr, "cairn verify: depth %zu, %.2f M states, %.2f M states/s, %.0f MB\n",
-                 p.layer, p.states / 1e6, p.seconds > 0 ? p.states / p.seconds / 1e6 : 0.0,
-                 p.memoryBytes / 1048576.0);
+  auto line = std::make_shared<ProgressLine>("verify");
+  search.progress = [line](const verifier::SearchProgress& p) {
+    if (line->due())
+      line->show("robot-level, depth " + std::to_string(p.layer) + ", " + roughCount(p.states) +
+                 " states, " + roughCount(p.seconds > 0 ? p.states / p.seconds : 0.0) + "/s, " +
+                 roughBytes(p.memoryBytes));
   };
   planner::RobotVerification v;
   try {
@@ -224,13 +240,16 @@ int runVerify(const VerifyOptions& o) {
   search.timeLimitSeconds = o.timeLimit;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
+  // From the start: ProgressLine decides what is shown and when.
+  search.progressDelay = 0;
+  search.progressInterval = 0.2;
   warnIfInvalid(o.file, design, "verifying");
   if (symbolic)
     return exitCodeFor(runSymbolicVerify(
         {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json}));
 
   if (!o.allMarkers) {
-    search.progress = progressPrinter("", design.size() - 1);
+    search.progress = progressLine(o, search, design.size(), "");
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
     const verifier::Verification v =
         exploreOrThrow(design, *rules, info, o.variant, search, o.file, o.symmetry);
@@ -270,7 +289,7 @@ int runVerify(const VerifyOptions& o) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       each.timeLimitSeconds = std::max(o.timeLimit - used, 1e-9);
     }
-    each.progress = progressPrinter("marker " + geometry::toString(m) + ": ", design.size() - 1);
+    each.progress = progressLine(o, each, design.size(), "marker " + geometry::toString(m) + ": ");
     run.result = exploreOrThrow(run.design, *rules, info, o.variant, each, o.file, o.symmetry,
                                 " (marker " + geometry::toString(m) + ")");
     runs.push_back(std::move(run));

@@ -11,6 +11,7 @@
 #include "geometry/InputError.h"
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
+#include "tools/Terminal.h"
 #include "verifier/Replay.h"
 
 namespace cairn::tools {
@@ -44,20 +45,30 @@ void checkCellLimit(const std::string& file, const geometry::ShapeMap& design, s
                        " takes at most " + std::to_string(limit));
 }
 
-void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
-                   std::optional<geometry::Algorithm> algorithm) {
+bool warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
+                   std::optional<geometry::Algorithm> algorithm, std::optional<double> robotWidth) {
   geometry::ValidationOptions options;
   options.algorithm = algorithm;
+  options.robotWidth = robotWidth;
   const geometry::ValidationReport report = geometry::validate(design, options);
-  if (report.valid) return;
-  std::cerr << "cairn: warning: " << file << " is not a valid design (";
+  if (report.valid) return true;
+  std::cerr << warningPrefix() << file << " is not a valid design";
+  if (robotWidth) std::cerr << " for a robot " << *robotWidth << " blocks wide";
+  std::cerr << " (";
   bool first = true;
   for (const auto& [kind, count] : report.problemCounts) {
     std::cerr << (first ? "" : ", ") << kind;
     if (count > 1) std::cerr << " x" << count;
     first = false;
   }
-  std::cerr << "; see `cairn validate`); " << doing << " it anyway\n";
+  std::cerr << "; see `cairn validate" << (robotWidth ? " --robot`" : "`") << "); " << doing
+            << " it anyway\n";
+  return false;
+}
+
+planner::RobotModel robotModel(const std::string& option) {
+  if (option.empty() || option == "default") return planner::defaultRobotModel();
+  return planner::readRobotModel(option);
 }
 
 geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,
@@ -182,9 +193,10 @@ std::uint64_t peakRssBytes() {
 void emit(const Answer& answer, const std::function<nlohmann::json()>& document,
           const std::function<std::string()>& text) {
   if (!answer.json) {
-    std::cout << text() << std::flush;
+    printText(text());
     return;
   }
+  eraseProgress();
   nlohmann::json doc = document();
   if (!answer.file.empty()) {
     doc["file"] = answer.file;

@@ -12,6 +12,7 @@
 #include "geometry/Algorithm.h"
 #include "geometry/ShapeMap.h"
 #include "planner/RobotAlgorithms.h"
+#include "planner/RobotModel.h"
 #include "planner/Simulator.h"
 #include "verifier/RuleSet.h"
 #include "tools/OutputFile.h"
@@ -35,14 +36,20 @@ void checkCellLimit(const std::string& file, const geometry::ShapeMap& design, s
                     const std::string& what);
 
 // Commands that work on any design that parses (SPEC §3) warn on stderr when it fails validation
-// (for `algorithm`, when given): "cairn: warning: F is not a valid design (hole; see `cairn
-// validate`); <doing> it anyway".
-void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
-                   std::optional<geometry::Algorithm> algorithm = std::nullopt);
+// (for `algorithm`, when given; with `robotWidth` instead of the file's): "cairn: warning: F is
+// not a valid design (hole; see `cairn validate`); <doing> it anyway". Returns whether it was
+// valid.
+bool warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
+                   std::optional<geometry::Algorithm> algorithm = std::nullopt,
+                   std::optional<double> robotWidth = std::nullopt);
 
 // The rule set named by --rules, with --variant checked against it (alg1 only: 1A, 1B, 1C);
 // unknown names and misplaced variants are InputErrors listing what is known.
 const verifier::RuleSetInfo& ruleSetByName(const std::string& name, const std::string& variant);
+
+// The robot model of --robot: a JSON file (planner/RobotModel.h), or the paper's ER1 for "" and
+// "default".
+planner::RobotModel robotModel(const std::string& option);
 
 // The robot algorithm named by --algorithm (planner/RobotAlgorithms.h); an InputError of
 // --algorithm listing the known names otherwise.

@@ -14,6 +14,7 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/Signals.h"
+#include "tools/Terminal.h"
 #include "verifier/Interrupt.h"
 
 namespace cairn::tools {
@@ -37,6 +38,7 @@ using cairn::tools::kUsage;
 // SPEC §4.1: under --json an input or usage error is still one document on stdout.
 int inputError(bool json, const std::string& kind, const std::string& text,
                const cairn::InputError* e) {
+  cairn::tools::eraseProgress();
   std::cerr << "cairn: " << text << "\n";
   if (json) {
     nlohmann::json error = {{"kind", kind},
