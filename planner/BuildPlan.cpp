@@ -21,6 +21,26 @@ bool BuildPlan::ok() const {
          std::all_of(drops.begin(), drops.end(), [](const PlannedDrop& d) { return d.result.ok; });
 }
 
+std::string_view toString(PlanOutcome o) {
+  switch (o) {
+    case PlanOutcome::Ok:
+      return "ok";
+    case PlanOutcome::Failed:
+      return "failed";
+    case PlanOutcome::OutOfBudget:
+      return "out-of-budget";
+  }
+  return "";
+}
+
+PlanOutcome BuildPlan::outcome() const {
+  if (ok()) return PlanOutcome::Ok;
+  if (!schedule.complete) return schedule.provenImpossible ? PlanOutcome::Failed : PlanOutcome::OutOfBudget;
+  for (const PlannedDrop& d : drops)
+    if (!d.result.ok && d.result.failure != DropFailure::NoApproach) return PlanOutcome::Failed;
+  return PlanOutcome::OutOfBudget;
+}
+
 std::vector<const PlannedDrop*> BuildPlan::failedDrops() const {
   std::vector<const PlannedDrop*> out;
   for (const PlannedDrop& d : drops)

@@ -55,6 +55,16 @@ struct BuildPlanOptions {
   bool dropAware = true;
 };
 
+// What a plan amounts to. Failed: no plan exists for this robot, as far as cairn can tell: the
+// exact search proved that no complete order exists, or a drop failed for a reason more time
+// would not change (no drop pose clears the blocks, no free start, the re-check refused the
+// path). OutOfBudget: no plan was found, but none was shown impossible either: the schedule
+// search ran out of states or got stuck without an exact search behind it, or every failed drop
+// found no path within its time budget (RRTConnect proves nothing when it gives up), so more
+// states or --drop-time-budget may find one.
+enum class PlanOutcome { Ok, Failed, OutOfBudget };
+std::string_view toString(PlanOutcome o);  // "ok", "failed", "out-of-budget"
+
 struct BuildPlan {
   Schedule schedule;
   RobotModel robot;
@@ -64,6 +74,7 @@ struct BuildPlan {
   bool ok() const;
   // Drops that failed, in order.
   std::vector<const PlannedDrop*> failedDrops() const;
+  PlanOutcome outcome() const;
 };
 
 // Plans the drops of given rounds (each a set of marker-relative sites; the marker is placed

@@ -1,5 +1,7 @@
 #include "planner/RobotModel.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -44,6 +46,13 @@ double within(const json& v, const std::string& key, const std::string& source, 
 }  // namespace
 
 RobotModel defaultRobotModel() { return RobotModel{}; }
+
+double passageWidth(const RobotModel& model) {
+  if (model.gripper == GripperMode::Overhead) return model.baseWidth;
+  const double left = std::max(model.baseWidth / 2, model.gripperLeft + 0.5);
+  const double right = std::max(model.baseWidth / 2, 0.5 - model.gripperLeft);
+  return left + right;
+}
 
 std::string cannotDrop(const RobotModel& m) {
   // The block goes down on the unit square around the gripper point; the base must stand clear

@@ -43,6 +43,13 @@ inline constexpr double kMaxRobotLength = 20;
 // physical (0.05 blocks is 0.4 inch: turning in place).
 inline constexpr double kMinTurningRadius = 0.05;
 
+// The width (block widths) of what must pass between placed blocks when this robot travels along
+// the structure: the width across the heading that SPEC §2's clearance (two robots side by
+// side) is checked with, so that `validate --robot` and `plan` judge a design by one robot. With
+// the overhead gripper the held block rides above the blocks and only the base counts; with the
+// planar gripper the held block's extent across the heading counts too.
+double passageWidth(const RobotModel& model);
+
 // Why this robot can never drop a block ("" when it can): its base covers the drop site.
 std::string cannotDrop(const RobotModel& model);
 

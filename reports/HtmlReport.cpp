@@ -412,12 +412,13 @@ std::string renderHtml(const DesignReport& r) {
   } else {
     const auto& p = *r.plan;
     const auto& s = p.schedule;
-    h << "<p class=\"" << (p.ok() ? "ok" : "bad") << "\"><b>" << (p.ok() ? "ok" : "FAILED")
-      << "</b>: " << s.rules << " with " << s.robots << (s.robots == 1 ? " robot" : " robots")
+    h << "<p class=\"" << (p.ok() ? "ok" : "bad") << "\"><b>" << planVerdictWord(p) << "</b>: " << s.rules << " with " << s.robots << (s.robots == 1 ? " robot" : " robots")
       << ", " << s.rounds.size() << " rounds, order "
       << (s.optimal ? "optimal" : "not proven optimal") << " (" << escapeHtml(s.note) << "); "
       << p.drops.size() - p.failedDrops().size() << " of " << p.drops.size()
       << " drops planned.</p>\n";
+    if (p.outcome() == planner::PlanOutcome::OutOfBudget)
+      h << "<p>" << escapeHtml(planBudgetAdvice(p)) << ".</p>\n";
     h << planSvg(d, p);
     h << "<table><tr><th>round</th><th>sites</th></tr>\n";
     for (std::size_t i = 0; i < s.rounds.size(); ++i) {

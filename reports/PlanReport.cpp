@@ -51,6 +51,31 @@ std::string failureKind(const planner::Schedule& s) {
 
 char roundGlyph(std::size_t round) { return stepGlyph(round); }
 
+std::string_view planVerdictWord(const BuildPlan& plan) {
+  switch (plan.outcome()) {
+    case planner::PlanOutcome::Ok:
+      return "ok";
+    case planner::PlanOutcome::Failed:
+      return "FAILED";
+    case planner::PlanOutcome::OutOfBudget:
+      return "incomplete";
+  }
+  return "";
+}
+
+std::string planBudgetAdvice(const BuildPlan& plan) {
+  const planner::Schedule& s = plan.schedule;
+  if (!s.complete)
+    return s.budgetHit ? "no complete order was found before the exact schedule search reached "
+                         "--max-states, and none was shown impossible: a larger --max-states may "
+                         "find one"
+                       : "the greedy schedule got stuck and the design is too large for the exact "
+                         "search, so no complete order was found and none was shown impossible "
+                         "(`cairn verify` decides whether the rule set can finish this design)";
+  return "every failed drop found no collision-free path within --drop-time-budget; a path may "
+         "still exist, and a larger budget may find it";
+}
+
 nlohmann::json planJson(const BuildPlan& plan, const planner::PartialOrder* order) {
   nlohmann::json doc = planJson(plan);
   if (order)
@@ -112,6 +137,7 @@ nlohmann::json planJson(const BuildPlan& plan) {
           {"rounds", s.rounds.size()},
           {"drops", drops},
           {"ok", plan.ok()},
+          {"outcome", toString(plan.outcome())},
           {"robots", s.robots},
           {"complete", s.complete},
           {"optimal", s.optimal},
@@ -135,9 +161,9 @@ std::string planText(const std::string& file, const geometry::ShapeMap& design,
   // The headline carries the verdict of the whole plan, so that an order found optimal is not
   // read as a plan that works when drops fail below it.
   if (!s.complete)
-    out << "FAILED: no complete order\n";
+    out << planVerdictWord(plan) << ": no complete order\n";
   else
-    out << (plan.ok() ? "ok: " : "FAILED: ") << s.rounds.size()
+    out << planVerdictWord(plan) << ": " << s.rounds.size()
         << (s.rounds.size() == 1 ? " round" : " rounds") << ", order "
         << (s.optimal ? "optimal" : "not proven optimal") << " (" << s.note << ")"
         << (failed ? ", but " + std::to_string(failed) + (failed == 1 ? " drop fails" : " drops fail")
@@ -189,7 +215,9 @@ std::string planText(const std::string& file, const geometry::ShapeMap& design,
     for (Cell c : d->structure) out << " " << geometry::toString(c);
     out << "\n";
   }
-  out << (plan.ok() ? "plan: ok\n" : "plan: FAILED\n");
+  if (plan.outcome() == planner::PlanOutcome::OutOfBudget)
+    out << planBudgetAdvice(plan) << "\n";
+  out << "plan: " << planVerdictWord(plan) << "\n";
   return out.str();
 }
 
@@ -301,7 +329,8 @@ std::string planSvg(const geometry::ShapeMap& design, const BuildPlan& plan) {
                             std::to_string(s.rounds.size()) + " rounds (" +
                             (s.optimal ? "optimal" : "not proven optimal") + "), " +
                             std::to_string(good) + "/" + std::to_string(plan.drops.size()) +
-                            " drops planned" + (plan.ok() ? "" : " - PLAN FAILED");
+                            " drops planned" +
+                            (plan.ok() ? "" : " - plan " + std::string(planVerdictWord(plan)));
   const std::string line2 = "numbers: rounds; lines: drop paths from their start dots; boxes: the base "
                             "at each drop pose (" + toString(plan.robot.gripper) +
                             " gripper), planned before later blocks existed";

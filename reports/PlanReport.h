@@ -40,6 +40,12 @@ std::string partialOrderDot(const planner::PartialOrder& order, const std::strin
 // The transitive reduction drawn top-down, one row per longest-chain layer.
 std::string partialOrderSvg(const planner::PartialOrder& order, const std::string& title);
 
+// A plan's verdict as its headline word: "ok", "FAILED" (shown impossible) or "incomplete" (out
+// of states or drop time; see planner::PlanOutcome).
+std::string_view planVerdictWord(const planner::BuildPlan& plan);
+// The sentence that ends an incomplete plan's text: what ran out and what to raise.
+std::string planBudgetAdvice(const planner::BuildPlan& plan);
+
 // The glyph of a round number in planText's grid.
 char roundGlyph(std::size_t round);
 

@@ -2,9 +2,14 @@
 // legends that explain every glyph, exit codes that say what happened, and messages that show
 // what is in the file. Each case is one rough edge seen in use.
 
+#include <pty.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "reports/GridText.h"
@@ -32,6 +37,29 @@ std::string writeFile(const std::filesystem::path& p, const std::string& bytes) 
 }
 
 const std::string kDefault = sourcePath("shapes/default.shape");
+
+// Runs cairn with stdout and stderr on a pseudo-terminal, as in a person's shell; `env` is
+// prepended to the command ("NO_COLOR=1"). The terminal turns "\n" into "\r\n".
+cairn::test::CliResult runOnTerminal(const std::string& args, const std::string& env = "") {
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid == 0) {
+    const std::string cmd = "unset NO_COLOR; TERM=xterm " + env + " exec '" + CAIRN_BINARY +
+                            "' " + args + " </dev/null";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  cairn::test::CliResult r;
+  char buf[4096];
+  for (ssize_t n; (n = read(master, buf, sizeof buf)) > 0;) r.out.append(buf, n);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  close(master);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool hasEscape(const std::string& s) { return s.find('\x1b') != std::string::npos; }
 
 }  // namespace
 
@@ -122,11 +150,10 @@ TEST_CASE("one glyph alphabet for steps and rounds: no M, no X, '*' only beyond 
 TEST_CASE("plan's first line carries the verdict of the whole plan") {
   const auto p = runCairn("plan '" + kDefault + "' --rules row --robots 2 --drop-time-budget 0.05");
   const std::string first = p.out.substr(0, p.out.find('\n'));
-  if (p.exitCode == 0) {
-    CHECK_THAT(first, Catch::Contains(": ok: "));
-  } else {
-    CHECK_THAT(first, Catch::Contains(": FAILED"));
-  }
+  const std::map<int, std::string> words{{0, "ok"}, {1, "FAILED"}, {3, "incomplete"}};
+  REQUIRE(words.count(p.exitCode));
+  CHECK_THAT(first, Catch::Contains("robots: " + words.at(p.exitCode) + ": "));
+  CHECK_THAT(p.out, Catch::EndsWith("plan: " + words.at(p.exitCode) + "\n"));
 }
 
 TEST_CASE("a UTF-8 byte order mark is named, not shown as part of a key") {
@@ -261,4 +288,120 @@ TEST_CASE("fig7's exit code follows its findings") {
   const bool anyFail = r.out.find("FAIL") != std::string::npos;
   CHECK((r.exitCode == 1) == anyFail);
   if (anyFail) CHECK_THAT(r.err, Catch::Contains("findings"));
+}
+
+TEST_CASE("colour on a terminal only: never piped, with NO_COLOR or with --json") {
+  const std::string hole = "'" + sourcePath("shapes/adversarial/hole-one-cell.shape") + "'";
+  const auto tty = runOnTerminal("verify '" + kDefault + "' --rules row");
+  CHECK(tty.exitCode == 0);
+  CHECK_THAT(tty.out, Catch::Contains("): \x1b[32mcorrect\x1b[0m:"));
+  const auto invalid = runOnTerminal("validate " + hole);
+  CHECK(invalid.exitCode == 1);
+  CHECK_THAT(invalid.out, Catch::Contains(": \x1b[1;31mINVALID\x1b[0m, "));
+  // The explanations keep their words plain: only the verdict is painted.
+  const auto cx = runOnTerminal("verify '" + kDefault + "' --rules adjacent");
+  CHECK_THAT(cx.out, Catch::Contains("): \x1b[1;31mcounterexample\x1b[0m, a blocked site"));
+  CHECK_THAT(cx.out, Catch::Contains("so no block can be manoeuvred in"));
+
+  CHECK_FALSE(hasEscape(runOnTerminal("verify '" + kDefault + "' --rules row", "NO_COLOR=1").out));
+  CHECK_FALSE(hasEscape(runOnTerminal("validate " + hole, "TERM=dumb").out));
+  const auto json = runOnTerminal("verify '" + kDefault + "' --rules row --json");
+  CHECK_FALSE(hasEscape(json.out));
+  std::string doc = json.out;
+  std::erase(doc, '\r');
+  CHECK(nlohmann::json::parse(doc)["verdict"] == "correct");
+  const auto piped = runCairn("verify '" + kDefault + "' --rules row");
+  CHECK_FALSE(hasEscape(piped.out));
+  CHECK_FALSE(hasEscape(piped.err));
+}
+
+TEST_CASE("progress: one line rewritten in place on a terminal, whole lines in a log") {
+  // --max-states ends the 7 x 7 square's search after about a second, at the same state
+  // whatever the machine.
+  const std::string args = "verify '" + sourcePath("shapes/squares-centre/square-07.shape") +
+                           "' --rules row --engine explicit --max-states 2000000";
+  const auto tty = runOnTerminal(args, "CAIRN_PROGRESS_DELAY=0");
+  CHECK(tty.exitCode == 3);
+  CHECK_THAT(tty.out, Catch::Contains("\r\x1b[Kcairn verify: layer "));
+  CHECK_THAT(tty.out, Catch::Contains(" of at most 48 ["));
+  // The live line is erased before the answer, so no stale progress stands beside it.
+  CHECK_THAT(tty.out, Catch::Contains("\r\x1b[Krow on "));
+  CHECK(tty.out.find("\r\ncairn verify: layer") == std::string::npos);
+
+  ::setenv("CAIRN_PROGRESS_DELAY", "0", 1);
+  const auto log = runCairn(args);
+  ::unsetenv("CAIRN_PROGRESS_DELAY");
+  CHECK_THAT(log.err, Catch::Contains("cairn verify: layer "));
+  CHECK(log.err.find('\r') == std::string::npos);
+  CHECK_FALSE(hasEscape(log.err));
+  // Without CAIRN_PROGRESS_DELAY a run this short shows no progress at all.
+  const auto quiet = runCairn("verify '" + kDefault + "' --rules row");
+  CHECK(quiet.err.empty());
+}
+
+TEST_CASE("verify says early when the search cannot finish, and what to try instead") {
+  const auto big = runCairn("verify '" + sourcePath("shapes/squares-centre/square-12.shape") +
+                            "' --rules row --engine explicit --max-states 1500000");
+  CHECK(big.exitCode == 3);
+  CHECK_THAT(big.err, Catch::Contains("cairn: warning: the search is estimated to need at least "));
+  CHECK_THAT(big.err, Catch::Contains("of at most 143 layers); it will probably stop at "
+                                      "--max-states 1500000 without an answer"));
+  CHECK_THAT(big.err, Catch::Contains("try --engine induction or --engine pdr"));
+  // One that does finish within its limit is not warned about.
+  const auto fits = runCairn("verify '" + sourcePath("shapes/squares-centre/square-06.shape") +
+                             "' --rules row --engine explicit --max-states 800000");
+  CHECK(fits.exitCode == 0);
+  CHECK(fits.err.find("estimated") == std::string::npos);
+}
+
+TEST_CASE("validate --robot judges the design by the robot plan uses; plan warns first") {
+  const std::string notch = "'" + sourcePath("shapes/adversarial/notch-2-wide.shape") + "'";
+  const auto narrow = runCairn("validate " + notch);
+  CHECK(narrow.exitCode == 0);
+  CHECK_THAT(narrow.out, Catch::Contains("robot width 1 (clearance 2)"));
+  const auto er1 = runCairn("validate " + notch + " --robot default");
+  CHECK(er1.exitCode == 1);
+  CHECK_THAT(er1.out, Catch::Contains("robot width 1.5 (clearance 3)"));
+  const auto dir = scratchDir("robot");
+  const std::string slim =
+      writeFile(dir / "slim.json", R"({"base_width": 0.8, "gripper_mode": "overhead"})");
+  const std::string planar =
+      writeFile(dir / "planar.json", R"({"base_width": 0.8, "gripper_mode": "planar"})");
+  CHECK_THAT(runCairn("validate " + notch + " --robot '" + slim + "'").out,
+             Catch::Contains("robot width 0.8 (clearance 1.6)"));
+  // The planar gripper holds the block at floor level: the block's width passes too.
+  CHECK_THAT(runCairn("validate " + notch + " --robot '" + planar + "'").out,
+             Catch::Contains("robot width 1 (clearance 2)"));
+  CHECK(runCairn("validate " + notch + " --robot default --robot-width 1").exitCode == 2);
+
+  const auto plan = runCairn("plan " + notch + " --drop-time-budget 0.2");
+  CHECK_THAT(plan.err, Catch::Contains("notch-2-wide.shape is not a valid design for a robot 1.5 "
+                                       "blocks wide (narrow-concavity"));
+  CHECK_THAT(plan.err, Catch::Contains("see `cairn validate --robot`); planning it anyway"));
+  CHECK(runCairn("plan " + notch + " --robot '" + slim + "' --drop-time-budget 0.2")
+            .err.find("not a valid design") == std::string::npos);
+}
+
+TEST_CASE("plan: out of time is incomplete (exit 3), shown impossible is FAILED (exit 1)") {
+  // A drop budget far too small for RRTConnect to find any path: nothing is shown impossible.
+  const auto slow = runCairn("plan '" + kDefault + "' --drop-time-budget 0.000001");
+  CHECK(slow.exitCode == 3);
+  CHECK_THAT(slow.out, Catch::Contains("under row with 1 robot: incomplete: "));
+  CHECK_THAT(slow.out, Catch::Contains("a larger budget may find it\nplan: incomplete\n"));
+  const auto slowJson =
+      nlohmann::json::parse(runCairn("plan '" + kDefault + "' --drop-time-budget 0.000001 --json").out);
+  CHECK(slowJson["outcome"] == "out-of-budget");
+  CHECK(slowJson["ok"] == false);
+
+  // alg2 read literally dead-ends on the L-tromino, and the exact search proves it.
+  const auto dir = scratchDir("plan");
+  const std::string tromino = writeFile(dir / "l.shape", "##\nM.\n");
+  const auto dead = runCairn("plan '" + tromino + "' --rules alg2");
+  CHECK(dead.exitCode == 1);
+  CHECK_THAT(dead.out, Catch::Contains(": FAILED: no complete order"));
+  CHECK_THAT(dead.out, Catch::EndsWith("plan: FAILED\n"));
+  CHECK(nlohmann::json::parse(runCairn("plan '" + tromino + "' --rules alg2 --json").out)["outcome"] ==
+        "failed");
+  const auto fine = nlohmann::json::parse(runCairn("plan '" + kDefault + "' --json").out);
+  CHECK(fine["outcome"] == (fine["ok"] == true ? "ok" : "out-of-budget"));
 }

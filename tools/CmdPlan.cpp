@@ -5,7 +5,8 @@
 // A build plan: the schedule of rounds for K robots under a rule set, and for every
 // attachment a gripper drop planned with OMPL against the blocks of earlier rounds plus the other
 // sites of its round (planner/BuildPlan.h). Exit 0 when the order is complete and every drop
-// succeeds, 1 when no complete order exists or a drop fails, 2 for input errors, 3 when the
+// succeeds, 1 when the plan is shown impossible (planner::PlanOutcome::Failed), 2 for input
+// errors, 3 when no plan was found within the budgets but none was shown impossible, or when the
 // partial order asked for (--order-dot / --order-svg) hit its state cap and the plan itself
 // holds. Files are written atomically, and only once everything was computed.
 
@@ -24,6 +25,8 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/SearchProgressLine.h"
+#include "tools/Terminal.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/Replay.h"
@@ -49,22 +52,6 @@ struct PlanOptions {
   double dropTimeBudget = 1.0;
 };
 
-// Prints at most twice a second, and only once the run has taken a second.
-class Progress {
- public:
-  bool due() {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500))
-      return false;
-    last_ = now;
-    return true;
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_{};
-};
-
 int runPlan(const PlanOptions& o) {
   for (const auto& [path, option] : {std::pair{o.svg, "--svg"}, {o.orderDot, "--order-dot"},
                                       {o.orderSvg, "--order-svg"}})
@@ -74,25 +61,30 @@ int runPlan(const PlanOptions& o) {
   geometry::ShapeMap design = loadShape(o.file);
   checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "plan");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
-  const planner::RobotModel robot =
-      o.robotFile.empty() ? planner::defaultRobotModel() : planner::readRobotModel(o.robotFile);
+  const planner::RobotModel robot = robotModel(o.robotFile);
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
   const auto rules = makeRuleSet(info, design, o.file, o.variant);
-  warnIfInvalid(o.file, design, "planning");
+  // Checked with this robot's width, not the file's: a concavity the robot cannot pass makes
+  // drops fail one by one further down, which is harder to read than this one warning.
+  warnIfInvalid(o.file, design, "planning", std::nullopt, planner::passageWidth(robot));
 
-  auto progress = std::make_shared<Progress>();
+  auto progress = std::make_shared<ProgressLine>("plan");
   planner::BuildPlanOptions options;
   options.schedule.robots = o.robots;
   options.schedule.stateBudget = o.maxStates;
   options.schedule.progress = [progress](const planner::ScheduleProgress& p) {
-    std::fprintf(stderr, "cairn plan: exact schedule search, round %zu, %.2f M states, %.1f s\n",
-                 p.round + 1, p.states / 1e6, p.seconds);
+    if (progress->due())
+      progress->show("exact schedule search, round " + std::to_string(p.round + 1) + ", " +
+                     roughCount(static_cast<double>(p.states)) + " states, " +
+                     roughDuration(p.seconds));
   };
   options.drops.seed = o.seed;
   options.drops.timeBudgetSeconds = o.dropTimeBudget;
   options.drops.progress = [progress](std::size_t done, std::size_t total) {
     if (progress->due())
-      std::fprintf(stderr, "cairn plan: drop %zu of %zu planned\n", done, total);
+      progress->show("planning drops " +
+                     progressBar(static_cast<double>(done) / std::max<std::size_t>(total, 1), 12) +
+                     " " + std::to_string(done) + " of " + std::to_string(total));
   };
   planner::BuildPlan plan;
   std::optional<planner::PartialOrder> order;
@@ -103,8 +95,8 @@ int runPlan(const PlanOptions& o) {
       po.maxStates = o.orderMaxStates;
       po.progress = [progress](std::size_t layer, std::uint64_t states) {
         if (progress->due())
-          std::fprintf(stderr, "cairn plan: partial order, layer %zu, %.2f M states\n", layer,
-                       states / 1e6);
+          progress->show("partial order, layer " + std::to_string(layer) + ", " +
+                         roughCount(static_cast<double>(states)) + " states");
       };
       order = planner::computePartialOrder(design, *rules, po);
     }
@@ -136,7 +128,8 @@ int runPlan(const PlanOptions& o) {
   emit({o.json, o.file, design.size(), false},
        [&] { return reports::planJson(plan, order ? &*order : nullptr); },
        [&] { return reports::planText(o.file, design, plan, order ? &*order : nullptr); });
-  if (!plan.ok()) return kFails;
+  if (plan.outcome() == planner::PlanOutcome::Failed) return kFails;
+  if (plan.outcome() == planner::PlanOutcome::OutOfBudget) return kLimit;
   if (order && !order->complete) return kLimit;
   return kHolds;
 }
@@ -147,13 +140,15 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
       "plan",
       "Schedule the construction in rounds for K robots under a rule set (every order within a "
       "round allowed; fewest rounds, exactly up to 40 cells) and plan every gripper drop with "
-      "OMPL. Exit 0 ok, 1 no complete order or a drop fails, 2 input error, 3 the partial order "
-      "hit its state cap.");
+      "OMPL. Exit 0 ok, 1 shown impossible (no complete order exists, or a drop can never be "
+      "made), 2 input error, 3 incomplete: no plan found within --max-states or "
+      "--drop-time-budget but none shown impossible, or the partial order hit its state cap.");
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set (see `cairn rules`; default row)");
   sub->add_option("--variant", o->variant, "Alg 1 variant for --rules alg1: 1A, 1B, 1C");
   sub->add_option("--robots", o->robots, "robots K: at most K sites per round (default 1)");
-  sub->add_option("--robot", o->robotFile, "robot model JSON (default: the paper's ER1)");
+  sub->add_option("--robot", o->robotFile,
+                  "robot model JSON, or `default`: the paper's ER1 (the default)");
   sub->add_option("--marker", o->marker,
                   "use the design cell X,Y (in the file's marker frame) as the marker");
   sub->add_option("--seed", o->seed, "seed of the drop planner (default 1)");

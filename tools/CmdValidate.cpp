@@ -11,10 +11,12 @@
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
 #include "planner/RobotAlgorithms.h"
+#include "planner/RobotModel.h"
 #include "reports/ValidationReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/Terminal.h"
 
 namespace cairn::tools {
 namespace {
@@ -24,6 +26,7 @@ struct ValidateOptions {
   bool json = false;
   std::string algorithm;
   double robotWidth = 0;
+  std::string robotFile;
   std::string clearance = "auto";
   bool allProblems = false;
 };
@@ -33,6 +36,8 @@ int runValidate(const ValidateOptions& o) {
   if (o.allProblems) vo.maxProblems = vo.maxCellsPerProblem = 0;
   if (!o.algorithm.empty()) vo.algorithm = geometry::parseAlgorithm(o.algorithm);
   if (o.robotWidth > 0) vo.robotWidth = o.robotWidth;
+  if (!o.robotFile.empty())
+    vo.robotWidth = planner::passageWidth(robotModel(o.robotFile));
   vo.clearance = o.clearance == "exact"  ? geometry::ClearanceMethod::Exact
                  : o.clearance == "grid" ? geometry::ClearanceMethod::Grid
                                          : geometry::ClearanceMethod::Auto;
@@ -55,7 +60,7 @@ int runValidate(const ValidateOptions& o) {
     if (o.json)
       docs.push_back(reports::validationJson(shownName(o.files[i]), shapes[i], report));
     else
-      std::cout << (i ? "\n" : "") << reports::validationText(shownName(o.files[i]), shapes[i], report);
+      printText((i ? "\n" : "") + reports::validationText(shownName(o.files[i]), shapes[i], report));
   }
   if (o.json) printJson(docs.size() == 1 ? docs[0] : nlohmann::json{{"valid", allValid}, {"files", docs}});
   return allValid ? kHolds : kFails;
@@ -77,6 +82,12 @@ const CommandRegistration registration(10, [](CLI::App& app) -> std::function<in
                   "robot width in block widths (overrides the file's robot-width); clearance is "
                   "twice this")
       ->check(finiteNumber(0, geometry::kMaxRobotWidth, true));
+  sub->add_option("--robot", o->robotFile,
+                  "robot model JSON, as `cairn plan --robot` takes it: the width is the one the "
+                  "robot needs to pass between blocks (its base across the heading, and the held "
+                  "block too with the planar gripper); `default` is the paper's ER1 that plan "
+                  "uses by default (1.5 blocks)")
+      ->excludes("--robot-width");
   sub->add_flag("--all-problems", o->allProblems,
                 "list every problem and every cell of each (by default the first " +
                     std::to_string(geometry::kDefaultMaxProblems) + " problems and " +
