@@ -1,6 +1,7 @@
 // `cairn verify FILE --rules NAME [--variant 1A|1B|1C] [--all-markers | --marker X,Y] [--json]
 //  [--explore-all] [--max-states N] [--max-memory BYTES] [--time-limit SECONDS] [--threads N]
-//  [--engine explicit|induction|pdr|auto] [--certificate FILE] [--symmetry]`
+//  [--engine explicit|induction|pdr|auto] [--certificate FILE] [--symmetry]
+//  [--mpi] [--checkpoint FILE [--checkpoint-every SECONDS]] [--resume FILE]`
 // `cairn verify FILE --robots K --algorithm 1A|1B|1C|2 [--collisions share|wait]
 //  [--drop-on-robot] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
 //  [--max-memory BYTES] [--time-limit SECONDS]`
@@ -13,8 +14,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -31,10 +35,12 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/CmdVerifySymbolic.h"
+#include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
 #include "verifier/BlockPool.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/DesignSymmetry.h"
+#include "verifier/DistributedSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/Replay.h"
@@ -65,6 +71,13 @@ struct VerifyOptions {
   std::string engine = "auto";
   std::string certificate;
   bool symmetry = false;
+  // The distributed driver (verifier/DistributedSearch.h): under mpirun, or for checkpoints.
+  bool mpi = false;
+  std::string checkpoint;
+  double checkpointEvery = 60;
+  bool checkpointEveryGiven = false;
+  std::string resume;
+  bool distributed() const { return mpi || !checkpoint.empty() || !resume.empty(); }
 };
 
 // --max-memory, or by default a share of what the machine (or its cgroup, or ulimit) allows, so
@@ -127,6 +140,82 @@ int exitCodeFor(verifier::Verdict v) {
   return kUsage;
 }
 
+// ---- the distributed driver (--mpi, --checkpoint, --resume) -----------------------------------
+
+// What a checkpoint must have been written for ("key=value" lines, compared on --resume): this
+// cairn, the design's cells about its marker, the rule set, its variant, and --explore-all.
+std::string fingerprintOf(const geometry::ShapeMap& design, const std::string& rules,
+                          const std::string& variant, bool exploreAll) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&](std::int64_t v) {
+    for (int i = 0; i < 8; ++i) h = (h ^ static_cast<std::uint8_t>(v >> (8 * i))) * 0x100000001b3ull;
+  };
+  for (const geometry::Cell& c : design.cells()) {
+    mix(c.x);
+    mix(c.y);
+  }
+  mix(design.markerEdge() ? static_cast<std::int64_t>(*design.markerEdge()) + 1 : 0);
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(h));
+  return std::string("cairn=") + CAIRN_VERSION + "\ndesign=" + std::to_string(design.size()) +
+         " cells, hash " + hash + "\nrules=" + rules + "\nvariant=" +
+         (variant.empty() ? "none" : variant) + "\nexplore-all=" + (exploreAll ? "yes" : "no");
+}
+
+std::string readCheckpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, std::string("cannot read the checkpoint: ") + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The options the distributed driver cannot honour, refused before any work.
+void checkDistributedOptions(const VerifyOptions& o) {
+  if (o.checkpointEveryGiven && o.checkpoint.empty())
+    throw InputError("--checkpoint-every", 0, 0, "needs --checkpoint FILE");
+  if (!o.distributed()) return;
+  const std::string what = o.mpi ? "--mpi" : !o.checkpoint.empty() ? "--checkpoint" : "--resume";
+  if (o.mpi && !mpi::available())
+    throw InputError("--mpi", 0, 0,
+                     "this cairn was built without MPI (configure with -DCAIRN_MPI=ON, Debian "
+                     "packages openmpi-bin and libopenmpi-dev)");
+  if (o.mpi && !mpi::started())
+    throw InputError("--mpi", 0, 0, "MPI did not start");
+  if (o.robots > 0)
+    throw InputError(what, 0, 0, "applies to rule sets (--rules), not yet to --robots");
+  if (o.allMarkers) throw InputError(what, 0, 0, "cannot be combined with --all-markers");
+  if (o.symmetry) throw InputError(what, 0, 0, "cannot be combined with --symmetry");
+  if (o.engine == "induction" || o.engine == "pdr" || !o.certificate.empty())
+    throw InputError(what, 0, 0,
+                     "runs the explicit search; it cannot be combined with --engine induction or "
+                     "pdr, nor with --certificate");
+  if (!o.checkpoint.empty()) checkOutputPath(o.checkpoint, "--checkpoint");
+}
+
+verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
+                                          const verifier::RuleSet& rules,
+                                          const verifier::RuleSetInfo& info,
+                                          const std::string& variant,
+                                          const verifier::SearchOptions& search,
+                                          const VerifyOptions& o, verifier::DistributedStats& cost) {
+  verifier::DistributedOptions d;
+  if (o.mpi) d.comm = &mpi::world();
+  d.fingerprint = fingerprintOf(design, info.name, variant, o.exploreAll);
+  if (!o.resume.empty()) d.resume = readCheckpoint(o.resume);
+  if (!o.checkpoint.empty())
+    d.writeCheckpoint = [path = o.checkpoint](const std::string& bytes) {
+      writeOutputFile(path, bytes);
+    };
+  d.checkpointEvery = o.checkpointEvery;
+  try {
+    return verifier::exploreDistributed(design, rules, info.name, search, d, &cost);
+  } catch (const verifier::CheckpointMismatch& e) {
+    throw InputError(o.resume, 0, 0, std::string("cannot resume from this checkpoint: ") + e.what());
+  } catch (const std::length_error& e) {
+    throw InputError(o.file, 0, 0, e.what());
+  }
+}
 
 // ---- robot level (--robots) ------------------------------------------------------------------
 
@@ -188,6 +277,7 @@ int runRobotVerify(const VerifyOptions& o) {
 }
 
 int runVerify(const VerifyOptions& o) {
+  checkDistributedOptions(o);
   const bool robotOptions = !o.algorithm.empty() || !o.collisions.empty() || o.dropOnRobot ||
                             o.alg2Literal;
   if (o.robots > 0) {
@@ -210,7 +300,8 @@ int runVerify(const VerifyOptions& o) {
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
   const bool symbolic =
       wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers,
-                    o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll || o.symmetry);
+                    o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll || o.symmetry ||
+                        o.distributed());
   if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (o.allMarkers && !o.marker.empty())
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
@@ -232,12 +323,30 @@ int runVerify(const VerifyOptions& o) {
   if (!o.allMarkers) {
     search.progress = progressPrinter("", design.size() - 1);
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
+    verifier::DistributedStats cost;
     const verifier::Verification v =
-        exploreOrThrow(design, *rules, info, o.variant, search, o.file, o.symmetry);
+        o.distributed()
+            ? exploreDistributed(design, *rules, info, variant, search, o, cost)
+            : exploreOrThrow(design, *rules, info, o.variant, search, o.file, o.symmetry);
     emit({o.json, o.file, design.size(), o.resources},
          [&] {
            nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
            doc["engine"] = "explicit";
+           if (o.mpi)
+             doc["mpi"] = {{"ranks", cost.ranks},
+                           {"bytes_sent", cost.bytesSent},
+                           {"bytes_sent_per_state",
+                            v.stats.protocolStates ? static_cast<double>(cost.bytesSent) /
+                                                         static_cast<double>(v.stats.protocolStates)
+                                                   : 0.0},
+                           {"exchange_rounds", cost.rounds},
+                           {"layer_seconds", cost.layerSeconds}};
+           if (!o.checkpoint.empty() || !o.resume.empty())
+             doc["checkpoint"] = {
+                 {"file", o.checkpoint.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.checkpoint)},
+                 {"written", cost.checkpoints},
+                 {"resumed_from", o.resume.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.resume)},
+                 {"resumed_layer", cost.resumedLayer}};
            doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
            if (o.resources) doc["resources"] = reports::resourcesJson(v);
            return doc;
@@ -345,6 +454,23 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                 "with --robots: a block may be dropped on a site another robot stands on");
   sub->add_flag("--alg2-literal", o->alg2Literal,
                 "with --robots --algorithm 2: the literal Alg 2 protocol (alg2), not alg2-fixed");
+  sub->add_flag("--mpi", o->mpi,
+                "under mpirun: spread the rule-level search over the ranks (states owned by a "
+                "hash, successors exchanged between layers); the same verdict, counts and "
+                "counterexample; rank 0 prints");
+  sub->add_option("--checkpoint", o->checkpoint,
+                  "write the search state to FILE at layer boundaries (and when a limit or a "
+                  "signal stops the search), to continue with --resume")
+      ->type_name("FILE");
+  sub->add_option("--checkpoint-every", o->checkpointEvery,
+                  "with --checkpoint: at most one checkpoint per SECONDS (default 60; 0: every "
+                  "layer)")
+      ->check(seconds())
+      ->each([o](const std::string&) { o->checkpointEveryGiven = true; });
+  sub->add_option("--resume", o->resume,
+                  "continue the search a --checkpoint FILE recorded (same design, rule set, "
+                  "variant and --explore-all), to the same answer as one uninterrupted run")
+      ->type_name("FILE");
   return [o] { return runVerify(*o); };
 });
 

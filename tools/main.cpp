@@ -13,6 +13,7 @@
 #include "geometry/InputError.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/Mpi.h"
 #include "tools/Signals.h"
 #include "verifier/Interrupt.h"
 
@@ -100,7 +101,9 @@ std::string unknownSubcommand(const std::string& typed, const std::vector<std::s
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int runCairn(int argc, char** argv) {
   using namespace cairn::tools;
   installSignalHandlers();
   bool json = false;
@@ -110,7 +113,7 @@ int main(int argc, char** argv) {
       "blocks (Werfel et al., ICRA 2006)",
       "cairn"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "cairn 0.1.0");
+  app.set_version_flag("--version", "cairn " CAIRN_VERSION);
   auto& registry = commandRegistry();
   std::sort(registry.begin(), registry.end(),
             [](const RegisteredCommand& a, const RegisteredCommand& b) { return a.order < b.order; });
@@ -173,4 +176,14 @@ int main(int argc, char** argv) {
     return inputError(json, "internal", std::string("internal error: ") + e.what(), nullptr);
   }
   return kUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // MPI first (it may rewrite argv), and only for --mpi (tools/Mpi.h).
+  cairn::tools::mpi::startIfAsked(&argc, &argv);
+  const int code = runCairn(argc, argv);
+  cairn::tools::mpi::finish();
+  return code;
 }

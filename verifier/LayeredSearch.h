@@ -39,6 +39,7 @@
 #include "verifier/Interrupt.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/ByteStream.h"
+#include "verifier/KeyCoding.h"
 #include "verifier/Model.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
@@ -70,24 +71,6 @@ inline std::uint32_t prefixCell(const Word* key, std::size_t words, unsigned man
     return (width << mantissa) | static_cast<std::uint32_t>(rest >> (64 - mantissa));
   }
   return 0;
-}
-
-inline std::uint8_t* putVarint(std::uint8_t* out, Word v) {
-  while (v >= 0x80) {
-    *out++ = static_cast<std::uint8_t>(v | 0x80);
-    v >>= 7;
-  }
-  *out++ = static_cast<std::uint8_t>(v);
-  return out;
-}
-
-inline Word getVarint(const std::uint8_t*& p) {
-  Word v = 0;
-  for (int shift = 0;; shift += 7) {
-    const std::uint8_t b = *p++;
-    v |= static_cast<Word>(b & 0x7f) << shift;
-    if ((b & 0x80) == 0) return v;
-  }
 }
 
 // Copies one staged cache line (or key) to its bucket without reading the destination first:
@@ -902,20 +885,8 @@ template <class Model>
 void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b,
                                         const std::vector<Key>& keys) {
   using namespace search_detail;
-  // Delta encoding of sorted keys: the index of the first word that differs from the previous
-  // key (omitted for one-word keys), the difference in that word, then the later words as is.
-  // At most one index byte and ten varint bytes per word.
-  w.encoded.resize(keys.size() * (1 + 10 * K));
-  std::uint8_t* out = w.encoded.data();
-  Key prev{};
-  for (const Key& k : keys) {
-    std::size_t d = 0;
-    while (d + 1 < K && k[d] == prev[d]) ++d;
-    if constexpr (K > 1) *out++ = static_cast<std::uint8_t>(d);
-    out = putVarint(out, k[d] - prev[d]);
-    for (std::size_t j = d + 1; j < K; ++j) out = putVarint(out, k[j]);
-    prev = k;
-  }
+  w.encoded.resize(key_coding::maxEncodedBytes<K>(keys.size()));
+  std::uint8_t* out = key_coding::encode<K>(keys, w.encoded.data());
   w.encoded.resize(static_cast<std::size_t>(out - w.encoded.data()));
   Segment s;
   s.first = keys.front();
@@ -939,16 +910,7 @@ const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std:
   workers_[s.stream].stream.read(s.offset, s.bytes, readBuffer_.data());
   decoded_.resize(s.count);
   const std::uint8_t* p = readBuffer_.data();
-  Key prev{};
-  for (std::uint32_t i = 0; i < s.count; ++i) {
-    Key k = prev;
-    std::size_t d = 0;
-    if constexpr (K > 1) d = *p++;
-    k[d] = prev[d] + getVarint(p);
-    for (std::size_t j = d + 1; j < K; ++j) k[j] = getVarint(p);
-    decoded_[i] = k;
-    prev = k;
-  }
+  key_coding::decode<K>(p, s.count, decoded_.data());
   decodedLayer_ = layer;
   decodedIndex_ = index;
   return decoded_;

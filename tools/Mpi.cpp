@@ -1,0 +1,169 @@
+#include "tools/Mpi.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+#if CAIRN_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace cairn::tools::mpi {
+namespace {
+
+[[maybe_unused]] bool asked(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--mpi") == 0) return true;
+  return false;
+}
+
+bool& startedFlag() {
+  static bool flag = false;
+  return flag;
+}
+
+#if CAIRN_HAVE_MPI
+
+int toCount(std::size_t n) {
+  if (n > static_cast<std::size_t>(INT_MAX))
+    throw std::length_error("an MPI message of more than 2 GB (" + std::to_string(n) +
+                            " bytes); run on more ranks");
+  return static_cast<int>(n);
+}
+
+class MpiCommunicator final : public verifier::Communicator {
+ public:
+  MpiCommunicator() {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  void sum(std::span<std::uint64_t> v) override {
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), toCount(v.size()), MPI_UINT64_T, MPI_SUM,
+                  MPI_COMM_WORLD);
+  }
+  void max(std::span<std::uint64_t> v) override {
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), toCount(v.size()), MPI_UINT64_T, MPI_MAX,
+                  MPI_COMM_WORLD);
+  }
+  void allToAll(const std::vector<std::vector<std::uint8_t>>& send,
+                std::vector<std::uint8_t>& recv, std::vector<std::size_t>& from) override {
+    const auto n = static_cast<std::size_t>(size_);
+    std::vector<int> sendCounts(n), sendAt(n), recvCounts(n), recvAt(n);
+    std::vector<std::uint8_t> flat;
+    for (std::size_t r = 0; r < n; ++r) {
+      sendAt[r] = toCount(flat.size());
+      sendCounts[r] = toCount(send[r].size());
+      flat.insert(flat.end(), send[r].begin(), send[r].end());
+      if (static_cast<int>(r) != rank_) bytesSent_ += send[r].size();
+    }
+    toCount(flat.size());
+    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    from.assign(n + 1, 0);
+    for (std::size_t r = 0; r < n; ++r) from[r + 1] = from[r] + static_cast<std::size_t>(recvCounts[r]);
+    for (std::size_t r = 0; r < n; ++r) recvAt[r] = toCount(from[r]);
+    recv.resize(from[n]);
+    MPI_Alltoallv(flat.data(), sendCounts.data(), sendAt.data(), MPI_BYTE, recv.data(),
+                  recvCounts.data(), recvAt.data(), MPI_BYTE, MPI_COMM_WORLD);
+  }
+  std::vector<std::vector<std::uint8_t>> allGather(std::span<const std::uint8_t> mine) override {
+    return collect(mine, true);
+  }
+  std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) override {
+    return collect(mine, false);
+  }
+
+ private:
+  std::vector<std::vector<std::uint8_t>> collect(std::span<const std::uint8_t> mine, bool all) {
+    const auto n = static_cast<std::size_t>(size_);
+    int count = toCount(mine.size());
+    std::vector<int> counts(n), at(n);
+    if (all)
+      MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    else
+      MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < n; ++r) {
+      at[r] = toCount(total);
+      total += static_cast<std::size_t>(counts[r]);
+    }
+    std::vector<std::uint8_t> flat(all || rank_ == 0 ? total : 0);
+    if (all || rank_ != 0) bytesSent_ += mine.size() * (all ? n - 1 : 1);
+    if (all)
+      MPI_Allgatherv(mine.data(), count, MPI_BYTE, flat.data(), counts.data(), at.data(),
+                     MPI_BYTE, MPI_COMM_WORLD);
+    else
+      MPI_Gatherv(mine.data(), count, MPI_BYTE, flat.data(), counts.data(), at.data(), MPI_BYTE,
+                  0, MPI_COMM_WORLD);
+    std::vector<std::vector<std::uint8_t>> out;
+    if (!all && rank_ != 0) return out;
+    for (std::size_t r = 0; r < n; ++r)
+      out.emplace_back(flat.begin() + at[r], flat.begin() + at[r] + counts[r]);
+    return out;
+  }
+  int rank_ = 0, size_ = 1;
+};
+
+std::unique_ptr<MpiCommunicator>& worldPtr() {
+  static std::unique_ptr<MpiCommunicator> w;
+  return w;
+}
+
+#endif
+
+}  // namespace
+
+bool available() { return CAIRN_HAVE_MPI != 0; }
+
+bool started() { return startedFlag(); }
+
+#if CAIRN_HAVE_MPI
+
+void startIfAsked(int* argc, char*** argv) {
+  if (!asked(*argc, *argv)) return;
+  MPI_Init(argc, argv);
+  startedFlag() = true;
+  worldPtr() = std::make_unique<MpiCommunicator>();
+  if (worldPtr()->rank() != 0) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      ::dup2(null, STDOUT_FILENO);
+      ::dup2(null, STDERR_FILENO);
+      ::close(null);
+    }
+  }
+}
+
+verifier::Communicator& world() { return *worldPtr(); }
+
+void finish() {
+  if (!startedFlag()) return;
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  worldPtr().reset();
+  MPI_Finalize();
+  startedFlag() = false;
+}
+
+#else
+
+void startIfAsked(int*, char***) {}
+
+verifier::Communicator& world() { throw std::logic_error("cairn was built without MPI"); }
+
+void finish() {}
+
+#endif
+
+}  // namespace cairn::tools::mpi

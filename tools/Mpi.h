@@ -1,0 +1,26 @@
+#pragma once
+// Open MPI for `verify --mpi` (README, "Beyond one machine"). MPI is started only when the
+// command line holds --mpi, so a run without it never touches MPI (no MPI_Init, nothing for a
+// user or a test to notice); under mpirun every rank runs the same command, rank 0 alone prints.
+
+#include "verifier/Communicator.h"
+
+namespace cairn::tools::mpi {
+
+// Whether this cairn was built with MPI (CMake option CAIRN_MPI and Open MPI found).
+bool available();
+
+// Calls MPI_Init when argv holds --mpi and this cairn has MPI; afterwards sends the standard
+// output and error of every rank but 0 to /dev/null. Call once, first thing in main.
+void startIfAsked(int* argc, char*** argv);
+
+// Whether startIfAsked() started MPI.
+bool started();
+
+// The ranks of mpirun (MPI_COMM_WORLD). \pre started()
+verifier::Communicator& world();
+
+// MPI_Finalize when started; every rank calls it at the end of main.
+void finish();
+
+}  // namespace cairn::tools::mpi

@@ -1,0 +1,58 @@
+#pragma once
+// The collective operations a search spread over several processes needs (Open MPI in the CLI,
+// tools/MpiCommunicator.cpp), behind an interface so that the verifier does not depend on MPI
+// and the same driver runs as one process (LocalCommunicator) when there is no mpirun.
+//
+// Every call is collective: every rank makes the same calls in the same order, or the run hangs.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace cairn::verifier {
+
+class Communicator {
+ public:
+  virtual ~Communicator() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  // Element-wise sum (max) of `v` over the ranks, in place; every rank gets the result.
+  virtual void sum(std::span<std::uint64_t> v) = 0;
+  virtual void max(std::span<std::uint64_t> v) = 0;
+  // send[r] goes to rank r; on return recv holds what every rank sent here, rank by rank, and
+  // from[r] is where rank r's bytes start (from[size()] == recv.size()).
+  virtual void allToAll(const std::vector<std::vector<std::uint8_t>>& send,
+                        std::vector<std::uint8_t>& recv, std::vector<std::size_t>& from) = 0;
+  // Every rank's `mine`, by rank, on every rank.
+  virtual std::vector<std::vector<std::uint8_t>> allGather(std::span<const std::uint8_t> mine) = 0;
+  // Every rank's `mine`, by rank, on rank 0 (empty elsewhere).
+  virtual std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) = 0;
+  // Bytes this rank sent to other ranks so far (what it sent itself is not counted).
+  std::uint64_t bytesSent() const { return bytesSent_; }
+
+ protected:
+  std::uint64_t bytesSent_ = 0;
+};
+
+// One process: every collective is the identity.
+class LocalCommunicator final : public Communicator {
+ public:
+  int rank() const override { return 0; }
+  int size() const override { return 1; }
+  void sum(std::span<std::uint64_t>) override {}
+  void max(std::span<std::uint64_t>) override {}
+  void allToAll(const std::vector<std::vector<std::uint8_t>>& send,
+                std::vector<std::uint8_t>& recv, std::vector<std::size_t>& from) override {
+    recv = send.at(0);
+    from = {0, recv.size()};
+  }
+  std::vector<std::vector<std::uint8_t>> allGather(std::span<const std::uint8_t> mine) override {
+    return {std::vector<std::uint8_t>(mine.begin(), mine.end())};
+  }
+  std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) override {
+    return allGather(mine);
+  }
+};
+
+}  // namespace cairn::verifier

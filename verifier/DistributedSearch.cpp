@@ -1,0 +1,679 @@
+#include "verifier/DistributedSearch.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <optional>
+#include <span>
+#include <utility>
+
+#include "verifier/CounterexampleOf.h"
+#include "verifier/DesignMasks.h"
+#include "verifier/Interrupt.h"
+#include "verifier/KeyCoding.h"
+#include "verifier/MemoryBudget.h"
+#include "verifier/StructureModel.h"
+
+namespace cairn::verifier {
+namespace {
+
+constexpr std::string_view kMagic = "cairn-checkpoint\n";
+constexpr std::uint64_t kFormat = 1;
+
+// Little-endian fields of a checkpoint and of the messages between ranks.
+void putU64(std::vector<std::uint8_t>& out, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+
+class Reader {
+ public:
+  Reader(const std::uint8_t* p, std::size_t n) : p_(p), end_(p + n) {}
+  std::uint64_t u64() {
+    need(8);
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= std::uint64_t{p_[i]} << (8 * i);
+    p_ += 8;
+    return v;
+  }
+  std::span<const std::uint8_t> bytes(std::uint64_t n) {
+    need(n);
+    std::span<const std::uint8_t> s(p_, static_cast<std::size_t>(n));
+    p_ += n;
+    return s;
+  }
+  bool atEnd() const { return p_ == end_; }
+
+ private:
+  void need(std::uint64_t n) const {
+    if (n > static_cast<std::uint64_t>(end_ - p_))
+      throw CheckpointMismatch("the checkpoint is truncated or damaged");
+  }
+  const std::uint8_t* p_;
+  const std::uint8_t* end_;
+};
+
+// The first "key=value" line in which two fingerprints differ, worded for the user.
+std::optional<std::string> fingerprintDifference(const std::string& stored,
+                                                 const std::string& wanted) {
+  if (stored == wanted) return std::nullopt;
+  auto lines = [](const std::string& s) {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::size_t at = 0;
+    while (at < s.size()) {
+      std::size_t end = s.find('\n', at);
+      if (end == std::string::npos) end = s.size();
+      const std::string line = s.substr(at, end - at);
+      const std::size_t eq = line.find('=');
+      out.emplace_back(line.substr(0, eq), eq == std::string::npos ? "" : line.substr(eq + 1));
+      at = end + 1;
+    }
+    return out;
+  };
+  const auto a = lines(stored), b = lines(wanted);
+  for (const auto& [key, value] : b) {
+    auto it = std::find_if(a.begin(), a.end(), [&](const auto& kv) { return kv.first == key; });
+    const std::string old = it == a.end() ? "(none)" : it->second;
+    if (old != value)
+      return "the checkpoint was written for " + key + " " + old + ", this run has " + key + " " +
+             value;
+  }
+  return std::string("the checkpoint was written for another run");
+}
+
+template <std::size_t K>
+class Driver {
+ public:
+  using Model = StructureModel<K>;
+  using Key = typename Model::Key;
+
+  Driver(const Model& model, const SearchOptions& options, const DistributedOptions& d,
+         Communicator& comm)
+      : model_(model),
+        options_(options),
+        d_(d),
+        comm_(comm),
+        rank_(comm.rank()),
+        size_(comm.size()),
+        w_(model.structureWords()) {}
+
+  SearchStats run(DistributedStats& cost);
+  const std::vector<Key>& path() const { return path_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  // A stored layer: its keys delta-encoded in blocks of about kBlockKeys, never splitting the
+  // keys of one projection, so that the candidates of one projection are in one block.
+  static constexpr std::size_t kBlockKeys = 1024;
+  struct Block {
+    Key first;
+    std::uint64_t count = 0, offset = 0, bytes = 0;
+  };
+  struct Stored {
+    std::vector<std::uint8_t> bytes;
+    std::vector<Block> blocks;
+  };
+
+  static bool keyLess(const Key& a, const Key& b) {
+    for (std::size_t i = 0; i + 1 < K; ++i)
+      if (a[i] != b[i]) return a[i] < b[i];
+    return a[K - 1] < b[K - 1];
+  }
+  bool structureLess(const Key& a, const Key& b) const {
+    for (std::size_t i = 0; i < w_; ++i)
+      if (a[i] != b[i]) return a[i] < b[i];
+    return false;
+  }
+  bool sameStructure(const Key& a, const Key& b) const {
+    for (std::size_t i = 0; i < w_; ++i)
+      if (a[i] != b[i]) return false;
+    return true;
+  }
+  // The rank that owns every key with this projection.
+  int owner(const Key& k) const {
+    if (size_ == 1) return 0;
+    std::uint64_t h = 0;
+    for (std::size_t i = 0; i < w_; ++i) {
+      h ^= k[i];
+      h ^= h >> 33;
+      h *= 0xff51afd7ed558ccdull;
+      h ^= h >> 33;
+    }
+    return static_cast<int>((static_cast<unsigned __int128>(h) * static_cast<unsigned>(size_)) >>
+                            64);
+  }
+  static void sortUnique(std::vector<Key>& v) {
+    std::sort(v.begin(), v.end(), keyLess);
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  bool timeUp() const {
+    return options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds;
+  }
+  bool memoryUp() const {
+    if (options_.maxMemoryBytes == 0) return false;
+    const std::uint64_t m = options_.maxMemoryBytes;
+    return residentAtLeast(m - std::min(m / 32, std::uint64_t{4} << 20));
+  }
+
+  // Appends the count, the byte length and the delta encoding of sorted keys.
+  static void encodeRun(std::span<const Key> keys, std::vector<std::uint8_t>& out) {
+    putU64(out, keys.size());
+    const std::size_t lengthAt = out.size();
+    putU64(out, 0);
+    const std::size_t at = out.size();
+    out.resize(at + key_coding::maxEncodedBytes<K>(keys.size()));
+    std::uint8_t* end = key_coding::encode<K>(keys, out.data() + at);
+    out.resize(static_cast<std::size_t>(end - out.data()));
+    const std::uint64_t length = out.size() - at;
+    for (int i = 0; i < 8; ++i) out[lengthAt + i] = static_cast<std::uint8_t>(length >> (8 * i));
+  }
+  // Reads what encodeRun() wrote, appending the keys. (Checkpoints carry a checksum, checked
+  // before anything is decoded, so only a bug of cairn could make a run inconsistent.)
+  static void decodeRun(Reader& in, std::vector<Key>& out) {
+    const std::uint64_t n = in.u64();
+    const std::span<const std::uint8_t> bytes = in.bytes(in.u64());
+    if (n > bytes.size()) throw CheckpointMismatch("the checkpoint is damaged (a layer's size)");
+    const std::size_t at = out.size();
+    out.resize(at + n);
+    const std::uint8_t* p = bytes.data();
+    key_coding::decode<K>(p, n, out.data() + at);
+    if (p != bytes.data() + bytes.size())
+      throw CheckpointMismatch("the checkpoint is damaged (a layer's encoding)");
+  }
+
+  Stored store(const std::vector<Key>& keys) const;
+  void loadStored(const Stored& s, std::vector<Key>& out) const;
+  const std::vector<Key>& decodeBlock(std::size_t layer, std::size_t block);
+  void reconstruct(const Key& violating, std::size_t layer);
+  void exchange(std::vector<std::vector<Key>>& out, std::vector<Key>& incoming,
+                DistributedStats& cost);
+  void checkpoint(DistributedStats& cost);
+  void resume(const std::string& bytes, DistributedStats& cost);
+
+  const Model& model_;
+  const SearchOptions& options_;
+  const DistributedOptions& d_;
+  Communicator& comm_;
+  int rank_, size_;
+  std::size_t w_;
+  Clock::time_point start_;
+
+  SearchStats stats_;
+  std::vector<Stored> stored_;  // layers 0 .. current - 1 (none once the path is known)
+  std::vector<Key> current_;    // this rank's share of the layer to expand, sorted
+  std::vector<Key> path_;
+  std::size_t decodedLayer_ = ~std::size_t{0}, decodedBlock_ = 0;
+  std::vector<Key> decoded_;
+};
+
+template <std::size_t K>
+typename Driver<K>::Stored Driver<K>::store(const std::vector<Key>& keys) const {
+  Stored s;
+  s.bytes.reserve(keys.size() * 3);
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = std::min(keys.size(), i + kBlockKeys);
+    while (j < keys.size() && sameStructure(keys[j - 1], keys[j])) ++j;
+    Block b;
+    b.first = keys[i];
+    b.count = j - i;
+    b.offset = s.bytes.size();
+    s.bytes.resize(b.offset + key_coding::maxEncodedBytes<K>(b.count));
+    std::uint8_t* end = key_coding::encode<K>(std::span<const Key>(keys.data() + i, b.count),
+                                              s.bytes.data() + b.offset);
+    b.bytes = static_cast<std::uint64_t>(end - s.bytes.data()) - b.offset;
+    s.bytes.resize(b.offset + b.bytes);
+    s.blocks.push_back(b);
+    i = j;
+  }
+  s.bytes.shrink_to_fit();
+  return s;
+}
+
+template <std::size_t K>
+void Driver<K>::loadStored(const Stored& s, std::vector<Key>& out) const {
+  for (const Block& b : s.blocks) {
+    const std::size_t at = out.size();
+    out.resize(at + b.count);
+    const std::uint8_t* p = s.bytes.data() + b.offset;
+    key_coding::decode<K>(p, b.count, out.data() + at);
+  }
+}
+
+template <std::size_t K>
+const std::vector<typename Driver<K>::Key>& Driver<K>::decodeBlock(std::size_t layer,
+                                                                 std::size_t block) {
+  if (decodedLayer_ == layer && decodedBlock_ == block) return decoded_;
+  const Stored& s = stored_[layer];
+  const Block& b = s.blocks[block];
+  decoded_.resize(b.count);
+  const std::uint8_t* p = s.bytes.data() + b.offset;
+  key_coding::decode<K>(p, b.count, decoded_.data());
+  decodedLayer_ = layer;
+  decodedBlock_ = block;
+  return decoded_;
+}
+
+// Walks back from `violating` (in layer `layer`) the way verifier::explore() does: through the
+// first candidate predecessor, in the model's order, whose stored keys lead to the state, the
+// least such key. Each rank looks at the candidates it owns; the least candidate index wins.
+template <std::size_t K>
+void Driver<K>::reconstruct(const Key& violating, std::size_t layer) {
+  path_.assign(1, violating);
+  Key cur = violating;
+  for (std::size_t j = layer; j-- > 0;) {
+    const auto& blocks = stored_[j].blocks;
+    std::uint64_t index = 0, foundIndex = std::numeric_limits<std::uint64_t>::max();
+    Key found{};
+    model_.predecessors(cur, [&](const Key& candidate) -> bool {
+      const std::uint64_t i = index++;
+      if (owner(candidate) != rank_) return false;
+      auto it = std::upper_bound(blocks.begin(), blocks.end(), candidate,
+                                 [&](const Key& c, const Block& b) { return structureLess(c, b.first); });
+      if (it == blocks.begin()) return false;
+      const auto& keys = decodeBlock(j, static_cast<std::size_t>(it - blocks.begin()) - 1);
+      auto lo = std::lower_bound(keys.begin(), keys.end(), candidate,
+                                 [&](const Key& a, const Key& c) { return structureLess(a, c); });
+      for (; lo != keys.end() && sameStructure(*lo, candidate); ++lo) {
+        bool hit = false;
+        model_.expand(*lo, true, [&](const Key& n) { hit = hit || n == cur; });
+        if (hit) {
+          foundIndex = i;
+          found = *lo;
+          return true;
+        }
+      }
+      return false;
+    });
+    std::vector<std::uint8_t> mine;
+    putU64(mine, foundIndex);
+    for (std::size_t i = 0; i < K; ++i) putU64(mine, found[i]);
+    std::uint64_t best = std::numeric_limits<std::uint64_t>::max();
+    for (const auto& part : comm_.allGather(mine)) {
+      Reader in(part.data(), part.size());
+      const std::uint64_t i = in.u64();
+      Key k;
+      for (std::size_t w = 0; w < K; ++w) k[w] = in.u64();
+      if (i < best) best = i, cur = k;
+    }
+    if (best == std::numeric_limits<std::uint64_t>::max())
+      throw std::logic_error("cairn internal error: a counterexample could not be walked back");
+    path_.push_back(cur);
+  }
+  std::reverse(path_.begin(), path_.end());
+}
+
+// One all-to-all round: `out` (per owner, emptied) goes out sorted and deduplicated; what comes
+// in is appended to `incoming`.
+template <std::size_t K>
+void Driver<K>::exchange(std::vector<std::vector<Key>>& out, std::vector<Key>& incoming,
+                         DistributedStats& cost) {
+  std::vector<std::vector<std::uint8_t>> send(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    auto& keys = out[static_cast<std::size_t>(r)];
+    sortUnique(keys);
+    if (r == rank_) {
+      incoming.insert(incoming.end(), keys.begin(), keys.end());
+    } else {
+      encodeRun(keys, send[static_cast<std::size_t>(r)]);
+    }
+    keys.clear();
+  }
+  std::vector<std::uint8_t> recv;
+  std::vector<std::size_t> from;
+  comm_.allToAll(send, recv, from);
+  ++cost.rounds;
+  for (int r = 0; r < size_; ++r) {
+    if (r == rank_) continue;
+    const std::size_t begin = from[static_cast<std::size_t>(r)],
+                      end = from[static_cast<std::size_t>(r) + 1];
+    if (begin == end) continue;
+    Reader in(recv.data() + begin, end - begin);
+    decodeRun(in, incoming);
+  }
+}
+
+std::uint64_t checksum(const std::uint8_t* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+// The checkpoint: the header, the fingerprint, the counts so far and the path when known (the
+// same on every rank), then every rank's stored layers and share of the current layer.
+template <std::size_t K>
+void Driver<K>::checkpoint(DistributedStats& cost) {
+  std::vector<std::uint8_t> part;
+  putU64(part, stored_.size());
+  std::vector<Key> keys;
+  for (const Stored& s : stored_) {
+    keys.clear();
+    loadStored(s, keys);
+    encodeRun(keys, part);
+  }
+  encodeRun(current_, part);
+  const auto parts = comm_.gather(part);
+  std::uint64_t failed = 0;
+  std::exception_ptr error;
+  if (rank_ == 0) {
+    std::vector<std::uint8_t> out(kMagic.begin(), kMagic.end());
+    putU64(out, kFormat);
+    putU64(out, d_.fingerprint.size());
+    out.insert(out.end(), d_.fingerprint.begin(), d_.fingerprint.end());
+    putU64(out, K);
+    putU64(out, stats_.layers);
+    putU64(out, stats_.states);
+    putU64(out, stats_.protocolStates);
+    putU64(out, stats_.transitions);
+    for (std::uint64_t v : stats_.violations) putU64(out, v);
+    for (std::uint64_t v : stats_.layerStates) putU64(out, v);
+    putU64(out, stats_.counterexampleViolations);
+    putU64(out, stats_.counterexampleLayer);
+    putU64(out, path_.size());
+    for (const Key& k : path_)
+      for (std::size_t i = 0; i < K; ++i) putU64(out, k[i]);
+    putU64(out, parts.size());
+    for (const auto& p : parts) {
+      putU64(out, p.size());
+      out.insert(out.end(), p.begin(), p.end());
+    }
+    putU64(out, checksum(out.data(), out.size()));
+    try {
+      d_.writeCheckpoint(std::string(out.begin(), out.end()));
+    } catch (...) {
+      error = std::current_exception();
+      failed = 1;
+    }
+  }
+  std::uint64_t flag[1] = {failed};
+  comm_.max(flag);
+  if (error) std::rethrow_exception(error);
+  if (flag[0] != 0) throw std::runtime_error("rank 0 could not write the checkpoint");
+  ++cost.checkpoints;
+}
+
+template <std::size_t K>
+void Driver<K>::resume(const std::string& text, DistributedStats& cost) {
+  const auto* data = reinterpret_cast<const std::uint8_t*>(text.data());
+  if (text.size() < kMagic.size() + 16 || text.compare(0, kMagic.size(), kMagic) != 0)
+    throw CheckpointMismatch("not a cairn checkpoint");
+  Reader sum(data + text.size() - 8, 8);
+  if (sum.u64() != checksum(data, text.size() - 8))
+    throw CheckpointMismatch("the checkpoint is truncated or damaged (its checksum differs)");
+  Reader in(data + kMagic.size(), text.size() - kMagic.size() - 8);
+  const std::uint64_t format = in.u64();
+  if (format != kFormat)
+    throw CheckpointMismatch("the checkpoint has format " + std::to_string(format) +
+                             ", this cairn reads format " + std::to_string(kFormat));
+  const auto fp = in.bytes(in.u64());
+  if (auto diff = fingerprintDifference(std::string(fp.begin(), fp.end()), d_.fingerprint))
+    throw CheckpointMismatch(*diff);
+  if (in.u64() != K) throw CheckpointMismatch("the checkpoint has another key width");
+  stats_.layers = in.u64();
+  stats_.states = in.u64();
+  stats_.protocolStates = in.u64();
+  stats_.transitions = in.u64();
+  for (std::uint64_t& v : stats_.violations) v = in.u64();
+  stats_.layerStates.resize(stats_.layers);
+  for (std::uint64_t& v : stats_.layerStates) v = in.u64();
+  stats_.counterexampleViolations = static_cast<std::uint8_t>(in.u64());
+  stats_.counterexampleLayer = in.u64();
+  path_.resize(in.u64());
+  for (Key& k : path_)
+    for (std::size_t i = 0; i < K; ++i) k[i] = in.u64();
+  const std::uint64_t parts = in.u64();
+  std::vector<std::vector<Key>> layers;
+  std::vector<Key> keys;
+  for (std::uint64_t r = 0; r < parts; ++r) {
+    const auto bytes = in.bytes(in.u64());
+    Reader part(bytes.data(), bytes.size());
+    const std::uint64_t stored = part.u64();
+    if (r == 0) {
+      if (stored > stats_.layers) throw CheckpointMismatch("the checkpoint is damaged");
+      layers.resize(stored + 1);
+    } else if (stored + 1 != layers.size()) {
+      throw CheckpointMismatch("the checkpoint is damaged (its parts disagree)");
+    }
+    for (auto& layer : layers) {
+      keys.clear();
+      decodeRun(part, keys);
+      for (const Key& k : keys)
+        if (owner(k) == rank_) layer.push_back(k);
+    }
+  }
+  if (parts == 0 || !in.atEnd()) throw CheckpointMismatch("the checkpoint is damaged");
+  for (std::size_t j = 0; j + 1 < layers.size(); ++j) {
+    std::sort(layers[j].begin(), layers[j].end(), keyLess);
+    stored_.push_back(store(layers[j]));
+    layers[j] = {};
+  }
+  current_ = std::move(layers.back());
+  std::sort(current_.begin(), current_.end(), keyLess);
+  cost.resumedLayer = stats_.layers;
+}
+
+template <std::size_t K>
+SearchStats Driver<K>::run(DistributedStats& cost) {
+  start_ = Clock::now();
+  cost.ranks = size_;
+  if (!d_.resume.empty()) {
+    resume(d_.resume, cost);
+  } else {
+    const Key initial = model_.initial();
+    if (owner(initial) == rank_) current_.push_back(initial);
+  }
+  const std::size_t first = stats_.layers;
+  double lastCheckpoint = 0, lastProgress = -1e9;
+  std::uint64_t peakBytes = 0;
+  auto engineBytes = [&](std::size_t more) {
+    std::uint64_t b = (current_.size() + more) * sizeof(Key);
+    for (const Stored& s : stored_) b += s.bytes.size() + s.blocks.size() * sizeof(Block);
+    peakBytes = std::max(peakBytes, b);
+    return b;
+  };
+  auto stopWith = [&](Limit limit, std::size_t layer) {
+    stats_.limit = limit;
+    stats_.limitLayer = layer;
+    if (d_.writeCheckpoint) checkpoint(cost);
+  };
+
+  for (std::size_t layer = first;; ++layer) {
+    const double layerStart = elapsed();
+    // This layer's counts; a projection's keys are all on one rank, hence sums.
+    std::uint64_t states = 0;
+    for (std::size_t i = 0; i < current_.size(); ++i)
+      if (i == 0 || !sameStructure(current_[i - 1], current_[i])) ++states;
+    std::array<std::uint64_t, 2> counts = {states, current_.size()};
+    comm_.sum(counts);
+    // Every rank stops at the same boundary for the same reason: the flags are agreed.
+    std::array<std::uint64_t, 4> stop = {
+        interruptRequested() ? 1u : 0u, timeUp() ? 1u : 0u, memoryUp() ? 1u : 0u,
+        rank_ == 0 && d_.writeCheckpoint && layer > first &&
+                elapsed() - lastCheckpoint >= d_.checkpointEvery
+            ? 1u
+            : 0u};
+    comm_.max(stop);
+    if (options_.maxStates != 0 && stats_.states + counts[0] > options_.maxStates) {
+      stopWith(Limit::States, layer);
+      break;
+    }
+    if (stop[0] || stop[1] || stop[2]) {
+      stopWith(stop[0] ? Limit::Interrupted : stop[1] ? Limit::Time : Limit::Memory, layer);
+      break;
+    }
+    if (stop[3]) {
+      checkpoint(cost);
+      lastCheckpoint = elapsed();
+    }
+    if (rank_ == 0 && options_.progress) {
+      const double now = elapsed();
+      if (now >= options_.progressDelay && now - lastProgress >= options_.progressInterval) {
+        lastProgress = now;
+        options_.progress({layer, stats_.states, now, residentBytes()});
+      }
+    }
+
+    // Expand this rank's share, exchanging successors in rounds.
+    std::vector<std::vector<Key>> out(static_cast<std::size_t>(size_));
+    std::vector<Key> incoming;
+    std::uint64_t transitions = 0;
+    std::array<std::uint64_t, 3> violations{};
+    bool violated = false;
+    Key least{};
+    std::uint8_t leastMask = 0;
+    const std::size_t perRound = std::max<std::size_t>(1, d_.roundBytes / sizeof(Key));
+    std::size_t next = 0;
+    Limit abandoned = Limit::None;
+    for (;;) {
+      std::size_t pending = 0;
+      for (; next < current_.size() && pending < perRound; ++next) {
+        const Key& s = current_[next];
+        const bool successors = options_.exploreAll || !violated;
+        const StateCheck c = model_.expand(s, successors, [&](const Key& n) {
+          out[static_cast<std::size_t>(owner(n))].push_back(n);
+          ++pending;
+        });
+        transitions += c.transitions;
+        if (c.violations != 0) {
+          for (std::size_t p = 0; p < 3; ++p) violations[p] += (c.violations >> p) & 1u;
+          if (!violated || keyLess(s, least)) least = s, leastMask = c.violations;
+          violated = true;
+        }
+        if ((next & 4095) == 4095 && (timeUp() || interruptRequested() || memoryUp())) {
+          ++next;
+          break;
+        }
+      }
+      exchange(out, incoming, cost);
+      if (incoming.size() > 2 * perRound) sortUnique(incoming);
+      engineBytes(incoming.size());
+      std::array<std::uint64_t, 4> round = {next < current_.size() ? 1u : 0u,
+                                            interruptRequested() ? 1u : 0u, timeUp() ? 1u : 0u,
+                                            memoryUp() ? 1u : 0u};
+      comm_.max(round);
+      if (round[1] || round[2] || round[3]) {
+        abandoned = round[1] ? Limit::Interrupted : round[2] ? Limit::Time : Limit::Memory;
+        break;
+      }
+      if (round[0] == 0) break;
+    }
+    if (abandoned != Limit::None) {
+      // The layer is given up; the search stands at its start, as the checkpoint records.
+      stopWith(abandoned, layer);
+      break;
+    }
+
+    std::array<std::uint64_t, 5> sums = {transitions, violations[0], violations[1], violations[2],
+                                         violated ? 1u : 0u};
+    comm_.sum(sums);
+    stats_.transitions += sums[0];
+    for (std::size_t p = 0; p < 3; ++p) stats_.violations[p] += sums[1 + p];
+    stats_.states += counts[0];
+    stats_.protocolStates += counts[1];
+    stats_.layerStates.push_back(counts[0]);
+    stats_.layers = layer + 1;
+
+    if (sums[4] != 0 && path_.empty()) {
+      std::vector<std::uint8_t> mine;
+      putU64(mine, violated ? leastMask : 0);
+      for (std::size_t i = 0; i < K; ++i) putU64(mine, least[i]);
+      bool any = false;
+      Key best{};
+      std::uint8_t bestMask = 0;
+      for (const auto& part : comm_.allGather(mine)) {
+        Reader in(part.data(), part.size());
+        const auto mask = static_cast<std::uint8_t>(in.u64());
+        Key k;
+        for (std::size_t i = 0; i < K; ++i) k[i] = in.u64();
+        if (mask != 0 && (!any || keyLess(k, best))) any = true, best = k, bestMask = mask;
+      }
+      stats_.counterexampleViolations = bestMask;
+      stats_.counterexampleLayer = layer;
+      reconstruct(best, layer);
+      if (!options_.exploreAll) {
+        cost.layerSeconds.push_back(elapsed() - layerStart);
+        break;
+      }
+      stored_.clear();  // nothing else needs the earlier layers now
+    }
+
+    sortUnique(incoming);
+    if (path_.empty()) stored_.push_back(store(current_));
+    current_ = std::move(incoming);
+    engineBytes(0);
+    cost.layerSeconds.push_back(elapsed() - layerStart);
+    std::array<std::uint64_t, 1> more = {current_.size()};
+    comm_.sum(more);
+    if (more[0] == 0) break;  // the last layer had no successors
+  }
+
+  std::array<std::uint64_t, 3> totals = {comm_.bytesSent(), engineBytes(0), 0};
+  for (const Stored& s : stored_) totals[2] += s.bytes.size();
+  comm_.sum(totals);
+  cost.bytesSent = totals[0];
+  stats_.peakMemoryBytes = std::max<std::uint64_t>(totals[1], peakBytes);
+  stats_.storedLayerBytes = totals[2];
+  // Without symmetry reduction every orbit has one state (what verifier::explore() reports).
+  stats_.orbits.states = stats_.states;
+  stats_.orbits.protocolStates = stats_.protocolStates;
+  stats_.orbits.transitions = stats_.transitions;
+  stats_.orbits.violations = stats_.violations;
+  stats_.orbits.layerStates = stats_.layerStates;
+  stats_.seconds = elapsed();
+  return stats_;
+}
+
+template <std::size_t K>
+Verification runDistributed(const geometry::ShapeMap& design, const DesignMasks& masks,
+                            const RuleSet& rules, const SearchOptions& options,
+                            const DistributedOptions& d, Communicator& comm,
+                            DistributedStats& cost) {
+  const StructureModel<K> model(masks, rules);
+  Driver<K> driver(model, options, d, comm);
+  Verification v;
+  v.protocol = rules.protocolBytes() != 0;
+  v.stats = driver.run(cost);
+  if (!driver.path().empty()) {
+    v.verdict = Verdict::Counterexample;
+    v.counterexample = counterexampleOf(design, masks, rules, model, driver.path(),
+                                        v.stats.counterexampleViolations);
+  } else {
+    v.verdict = v.stats.limit == Limit::None ? Verdict::Correct : Verdict::Incomplete;
+  }
+  return v;
+}
+
+
+}  // namespace
+
+Verification exploreDistributed(const geometry::ShapeMap& design, const RuleSet& rules,
+                                std::string_view rulesName, const SearchOptions& options,
+                                const DistributedOptions& distributed, DistributedStats* cost) {
+  LocalCommunicator local;
+  Communicator& comm = distributed.comm ? *distributed.comm : local;
+  DistributedStats ignored;
+  DistributedStats& c = cost ? *cost : ignored;
+  const DesignMasks masks(design);
+  const std::size_t k = StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
+  Verification v;
+  switch (k) {
+    case 1: v = runDistributed<1>(design, masks, rules, options, distributed, comm, c); break;
+    case 2: v = runDistributed<2>(design, masks, rules, options, distributed, comm, c); break;
+    case 4: v = runDistributed<4>(design, masks, rules, options, distributed, comm, c); break;
+    case 8: v = runDistributed<8>(design, masks, rules, options, distributed, comm, c); break;
+    case 16: v = runDistributed<16>(design, masks, rules, options, distributed, comm, c); break;
+    case 32: v = runDistributed<32>(design, masks, rules, options, distributed, comm, c); break;
+    case 64: v = runDistributed<64>(design, masks, rules, options, distributed, comm, c); break;
+    default:
+      throw std::length_error("the rule set's protocol state (" +
+                              std::to_string(rules.protocolBytes()) + " bytes) on a design of " +
+                              std::to_string(design.size()) +
+                              " cells needs keys wider than the verifier's 512 bytes");
+  }
+  v.rules = std::string(rulesName);
+  return v;
+}
+
+}  // namespace cairn::verifier
