@@ -30,6 +30,24 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 
+# `verify --mpi` (README, "Beyond one machine"): Open MPI (Debian openmpi-bin, libopenmpi-dev).
+# On by default; without MPI everything else builds and --mpi is refused with a message.
+option(CAIRN_MPI "Build `cairn verify --mpi` with MPI (Open MPI)" ON)
+set(CAIRN_HAVE_MPI 0)
+if(CAIRN_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(CAIRN_HAVE_MPI 1)
+    message(STATUS "cairn: verify --mpi is built (MPI ${MPI_CXX_VERSION}, ${MPIEXEC_EXECUTABLE})")
+  else()
+    message(WARNING "cairn: CAIRN_MPI is ON but no MPI was found (Debian: apt-get install "
+                    "openmpi-bin libopenmpi-dev); building without `verify --mpi`. Configure with "
+                    "-DCAIRN_MPI=OFF to build without it knowingly.")
+  endif()
+else()
+  message(STATUS "cairn: verify --mpi is not built (CAIRN_MPI=OFF)")
+endif()
+
 # -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-restrict)
 

@@ -23,6 +23,8 @@ PACKAGES=(
   # The symbolic engines: CaDiCaL (SAT, linked) and ABC (PDR, run as a child process).
   libcadical-dev
   berkeley-abc
+  # `verify --mpi`: Open MPI (mpirun and the library).
+  openmpi-bin libopenmpi-dev
   # The libFuzzer targets of tests/fuzz are built with clang (libFuzzer ships with its runtime).
   clang
   libclang-rt-14-dev

@@ -6,20 +6,8 @@ target_link_libraries(cairn PRIVATE cairn_geometry cairn_verifier cairn_planner 
                       nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(cairn PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
 
-# `verify --mpi` (tools/Mpi.h): Open MPI (Debian openmpi-bin, libopenmpi-dev). On by default; a
-# build without it runs everything else and refuses --mpi with a message.
-option(CAIRN_MPI "Build `verify --mpi` with MPI (Open MPI)" ON)
-set(CAIRN_HAVE_MPI 0)
-if(CAIRN_MPI)
-  find_package(MPI COMPONENTS CXX)
-  if(MPI_CXX_FOUND)
-    set(CAIRN_HAVE_MPI 1)
-    target_link_libraries(cairn PRIVATE MPI::MPI_CXX)
-  else()
-    message(WARNING "CAIRN_MPI is ON but no MPI was found (Debian: apt-get install openmpi-bin "
-                    "libopenmpi-dev): cairn is built without `verify --mpi`. Configure with "
-                    "-DCAIRN_MPI=OFF to silence this.")
-  endif()
+# `verify --mpi` (tools/Mpi.h); CAIRN_HAVE_MPI comes from the top-level CMakeLists.txt.
+if(CAIRN_HAVE_MPI)
+  target_link_libraries(cairn PRIVATE MPI::MPI_CXX)
 endif()
-message(STATUS "cairn: verify --mpi ${CAIRN_HAVE_MPI} (1: with MPI, 0: without)")
 target_compile_definitions(cairn PRIVATE CAIRN_HAVE_MPI=${CAIRN_HAVE_MPI})

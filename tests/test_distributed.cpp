@@ -1,0 +1,266 @@
+// `verify --mpi` on two ranks (mpirun) and as one process, and `--checkpoint`/`--resume`: every
+// run must give the document the ordinary single-process search gives (verdict, counts, layer
+// sizes, counterexample), apart from the seconds and the `mpi` and `checkpoint` objects.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/CliRunner.h"
+#include "tests/JsonMasks.h"
+
+using cairn::test::runCairn;
+using cairn::test::sourcePath;
+
+namespace {
+
+std::string mpirun() {
+  // Two ranks on this machine however many cores it has; the tests run as root in CI.
+  return std::string("'") + CAIRN_MPIEXEC +
+         "' -q -np 2 --oversubscribe --allow-run-as-root '" + CAIRN_BINARY + "' ";
+}
+
+bool haveMpi() { return std::string(CAIRN_MPIEXEC).size() != 0; }
+
+// Runs `mpirun -np 2 cairn ARGS` as runCairn() runs cairn.
+cairn::test::CliResult runOnTwoRanks(const std::string& args) {
+  const std::string base = "/tmp/cairn_mpi_test_" + std::to_string(::getpid());
+  const std::string cmd = mpirun() + args + " >" + base + ".out 2>" + base + ".err </dev/null";
+  const int status = std::system(cmd.c_str());
+  cairn::test::CliResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = cairn::test::slurp(base + ".out");
+  r.err = cairn::test::slurp(base + ".err");
+  std::remove((base + ".out").c_str());
+  std::remove((base + ".err").c_str());
+  return r;
+}
+
+nlohmann::json comparable(const std::string& out) {
+  nlohmann::json j = cairn::test::withoutSeconds(nlohmann::json::parse(out));
+  j.erase("mpi");
+  j.erase("checkpoint");
+  return j;
+}
+
+std::string design(const std::string& name) { return "'" + sourcePath("shapes/" + name) + "'"; }
+
+std::string scratch(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("cairn_ck_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+struct Case {
+  const char* shape;
+  const char* args;
+  int exitCode;
+};
+// A correct design, two counterexamples (one with protocol state), and --explore-all.
+const Case kCases[] = {
+    {"squares-centre/square-04.shape", "--rules row", 0},
+    {"paper/fig5.shape", "--rules physical", 1},
+    {"paper/fig5.shape", "--rules alg2", 1},
+    {"squares-centre/square-04.shape", "--rules alg2 --explore-all", 0},
+    {"paper/fig5.shape", "--rules alg2 --explore-all", 1},
+};
+
+}  // namespace
+
+TEST_CASE("verify --mpi on two ranks gives the single-process verdict, counts and counterexample") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  for (const Case& c : kCases) {
+    INFO(c.shape << " " << c.args);
+    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
+    const auto one = runCairn(args);
+    REQUIRE(one.exitCode == c.exitCode);
+    const auto two = runOnTwoRanks(args + " --mpi");
+    REQUIRE(two.exitCode == c.exitCode);
+    // Rank 0 alone prints: one document.
+    const auto doc = nlohmann::json::parse(two.out);
+    CHECK(doc["mpi"]["ranks"] == 2);
+    CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
+    CHECK(comparable(two.out) == comparable(one.out));
+  }
+}
+
+TEST_CASE("verify --mpi without mpirun runs as one process with the same answer") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  for (const Case& c : kCases) {
+    INFO(c.shape << " " << c.args);
+    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
+    const auto one = runCairn(args);
+    const auto alone = runCairn(args + " --mpi");
+    REQUIRE(alone.exitCode == c.exitCode);
+    CHECK(nlohmann::json::parse(alone.out)["mpi"]["ranks"] == 1);
+    CHECK(comparable(alone.out) == comparable(one.out));
+  }
+}
+
+TEST_CASE("verify --mpi stops every rank at a limit with exit 3") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  const std::string base = "verify " + design("squares-centre/square-05.shape") + " --rules row --json --mpi";
+  const auto states = runOnTwoRanks(base + " --max-states 5000");
+  REQUIRE(states.exitCode == 3);
+  const auto doc = nlohmann::json::parse(states.out);
+  CHECK(doc["verdict"] == "incomplete");
+  CHECK(doc["limit"] == "states");
+  CHECK(doc["states"].get<std::uint64_t>() <= 5000);
+  // The single-process search stops at the same layer.
+  const auto one = runCairn("verify " + design("squares-centre/square-05.shape") +
+                            " --rules row --json --max-states 5000");
+  REQUIRE(one.exitCode == 3);
+  CHECK(comparable(states.out) == comparable(one.out));
+}
+
+TEST_CASE("verify resumed after --max-states gives the uninterrupted run's document") {
+  for (const Case& c : kCases) {
+    // Across rank counts for a correct design and for a counterexample (mpirun takes a second).
+    const bool acrossRanks = haveMpi() && (&c == &kCases[0] || &c == &kCases[4]);
+    INFO(c.shape << " " << c.args);
+    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
+    const auto whole = runCairn(args);
+    const std::string ck = scratch("resume.ck");
+    std::filesystem::remove(ck);
+    // Stopped after a few layers, then resumed; once more from the later checkpoint.
+    for (const char* limit : {"40", "150"}) {
+      const auto stopped = runCairn(args + " --checkpoint '" + ck +
+                                    "' --checkpoint-every 0 --max-states " + limit);
+      if (stopped.exitCode != 3) {
+        // The search ended (a counterexample) before the limit: nothing to resume.
+        CHECK(comparable(stopped.out) == comparable(whole.out));
+        continue;
+      }
+      REQUIRE(std::filesystem::exists(ck));
+      CHECK(nlohmann::json::parse(stopped.out)["checkpoint"]["written"].get<int>() >= 1);
+      const auto resumed = runCairn(args + " --resume '" + ck + "'");
+      REQUIRE(resumed.exitCode == c.exitCode);
+      CHECK(nlohmann::json::parse(resumed.out)["checkpoint"]["resumed_layer"].get<int>() > 0);
+      CHECK(comparable(resumed.out) == comparable(whole.out));
+      if (acrossRanks && std::string(limit) == "150") {
+        // A checkpoint holds every rank's states: it resumes on another number of ranks.
+        const auto onTwo = runOnTwoRanks(args + " --mpi --resume '" + ck + "'");
+        REQUIRE(onTwo.exitCode == c.exitCode);
+        CHECK(comparable(onTwo.out) == comparable(whole.out));
+        const std::string ck2 = scratch("resume2.ck");
+        const auto stoppedOnTwo = runOnTwoRanks(args + " --mpi --checkpoint '" + ck2 +
+                                                "' --checkpoint-every 0 --max-states " + limit);
+        REQUIRE(stoppedOnTwo.exitCode == 3);
+        const auto fromTwo = runCairn(args + " --resume '" + ck2 + "'");
+        CHECK(comparable(fromTwo.out) == comparable(whole.out));
+        std::filesystem::remove(ck2);
+      }
+    }
+    std::filesystem::remove(ck);
+  }
+}
+
+TEST_CASE("verify resumed after SIGTERM gives the uninterrupted run's document") {
+  const std::string args =
+      "verify " + design("squares-centre/square-06.shape") + " --rules row --json";
+  const std::string ck = scratch("term.ck"), out = scratch("term.json");
+  std::filesystem::remove(ck);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const std::string cmd = std::string("exec '") + CAIRN_BINARY + "' " + args +
+                            " --checkpoint '" + ck + "' --checkpoint-every 0 >'" + out +
+                            "' 2>/dev/null";
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // SIGTERM once the first checkpoint is there.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!std::filesystem::exists(ck) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  const int code = WEXITSTATUS(status);
+  const auto whole = runCairn(args);
+  REQUIRE(whole.exitCode == 0);
+  if (code == 0) {
+    WARN("the search ended before the signal arrived; comparing the finished run only");
+    CHECK(comparable(cairn::test::slurp(out)) == comparable(whole.out));
+  } else {
+    REQUIRE(code == 3);
+    const auto stopped = nlohmann::json::parse(cairn::test::slurp(out));
+    CHECK(stopped["limit"] == "interrupted");
+    const auto resumed = runCairn(args + " --resume '" + ck + "'");
+    REQUIRE(resumed.exitCode == 0);
+    CHECK(comparable(resumed.out) == comparable(whole.out));
+  }
+  std::filesystem::remove(ck);
+  std::filesystem::remove(out);
+}
+
+TEST_CASE("verify --resume refuses a checkpoint of another run with exit 2 and says why") {
+  const std::string ck = scratch("refuse.ck");
+  const auto made = runCairn("verify " + design("squares-centre/square-05.shape") +
+                             " --rules alg2 --checkpoint '" + ck +
+                             "' --checkpoint-every 0 --max-states 100");
+  REQUIRE(made.exitCode == 3);
+  struct Refusal {
+    std::string args, says;
+  };
+  const Refusal refusals[] = {
+      {design("squares-centre/square-04.shape") + " --rules alg2", "design"},
+      {design("squares-centre/square-05.shape") + " --rules row", "rules alg2, this run has rules row"},
+      {design("squares-centre/square-05.shape") + " --rules alg2 --explore-all", "explore-all"},
+      {design("squares-centre/square-05.shape") + " --rules alg2 --marker 1,0", "design"},
+  };
+  for (const Refusal& r : refusals) {
+    INFO(r.args);
+    const auto res = runCairn("verify " + r.args + " --resume '" + ck + "'");
+    CHECK(res.exitCode == 2);
+    CHECK(res.err.find("cannot resume from this checkpoint") != std::string::npos);
+    CHECK(res.err.find(r.says) != std::string::npos);
+  }
+  // Damaged and foreign files.
+  const std::string cut = scratch("cut.ck");
+  {
+    const std::string bytes = cairn::test::slurp(ck);
+    std::FILE* f = std::fopen(cut.c_str(), "wb");
+    REQUIRE(f);
+    std::fwrite(bytes.data(), 1, bytes.size() / 2, f);
+    std::fclose(f);
+  }
+  const std::string same = design("squares-centre/square-05.shape") + " --rules alg2";
+  auto res = runCairn("verify " + same + " --resume '" + cut + "'");
+  CHECK(res.exitCode == 2);
+  CHECK(res.err.find("truncated or damaged") != std::string::npos);
+  res = runCairn("verify " + same + " --resume " + design("squares-centre/square-05.shape"));
+  CHECK(res.exitCode == 2);
+  CHECK(res.err.find("not a cairn checkpoint") != std::string::npos);
+  res = runCairn("verify " + same + " --resume /nonexistent/cairn.ck");
+  CHECK(res.exitCode == 2);
+  // Options the distributed driver does not take are refused before any work.
+  res = runCairn("verify " + same + " --checkpoint-every 5");
+  CHECK(res.exitCode == 2);
+  res = runCairn("verify " + same + " --all-markers --checkpoint '" + ck + "'");
+  CHECK(res.exitCode == 2);
+  res = runCairn("verify " + same + " --symmetry --resume '" + ck + "'");
+  CHECK(res.exitCode == 2);
+  std::filesystem::remove(ck);
+  std::filesystem::remove(cut);
+}
