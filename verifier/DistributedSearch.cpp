@@ -116,11 +116,7 @@ class Driver {
     std::vector<Block> blocks;
   };
 
-  static bool keyLess(const Key& a, const Key& b) {
-    for (std::size_t i = 0; i + 1 < K; ++i)
-      if (a[i] != b[i]) return a[i] < b[i];
-    return a[K - 1] < b[K - 1];
-  }
+  static bool keyLess(const Key& a, const Key& b) { return key_coding::keyLess<K>(a, b); }
   bool structureLess(const Key& a, const Key& b) const {
     for (std::size_t i = 0; i < w_; ++i)
       if (a[i] != b[i]) return a[i] < b[i];
@@ -144,9 +140,14 @@ class Driver {
     return static_cast<int>((static_cast<unsigned __int128>(h) * static_cast<unsigned>(size_)) >>
                             64);
   }
-  static void sortUnique(std::vector<Key>& v) {
-    std::sort(v.begin(), v.end(), keyLess);
+  void sortUnique(std::vector<Key>& v) {
+    key_coding::sortKeys<K>(v, sortBuffer_);
     v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+  static Word hashOf(const Key& k) {
+    Word h = 0;
+    for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
+    return h ^ (h >> 31);
   }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   bool timeUp() const {
@@ -207,6 +208,11 @@ class Driver {
   std::vector<Key> path_;
   std::size_t decodedLayer_ = ~std::size_t{0}, decodedBlock_ = 0;
   std::vector<Key> decoded_;
+  std::vector<Key> sortBuffer_;
+  // The successors emitted last, direct-mapped: siblings share many successors, and dropping
+  // repeats here halves what is sorted and sent (a heuristic; the sort removes what it misses).
+  static constexpr int kFilterBits = 14;
+  std::vector<Key> filter_ = std::vector<Key>(std::size_t{1} << kFilterBits);
 };
 
 template <std::size_t K>
@@ -526,12 +532,16 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
     const std::size_t perRound = std::max<std::size_t>(1, d_.roundBytes / sizeof(Key));
     std::size_t next = 0;
     Limit abandoned = Limit::None;
+    std::size_t compactAt = 2 * perRound;  // what is received is deduplicated past this size
     for (;;) {
       std::size_t pending = 0;
       for (; next < current_.size() && pending < perRound; ++next) {
         const Key& s = current_[next];
         const bool successors = options_.exploreAll || !violated;
         const StateCheck c = model_.expand(s, successors, [&](const Key& n) {
+          Key& seen = filter_[static_cast<std::size_t>(hashOf(n) >> (64 - kFilterBits))];
+          if (seen == n) return;
+          seen = n;
           out[static_cast<std::size_t>(owner(n))].push_back(n);
           ++pending;
         });
@@ -547,7 +557,10 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
         }
       }
       exchange(out, incoming, cost);
-      if (incoming.size() > 2 * perRound) sortUnique(incoming);
+      if (incoming.size() > compactAt) {
+        sortUnique(incoming);
+        compactAt = std::max(compactAt, 2 * incoming.size());
+      }
       engineBytes(incoming.size());
       std::array<std::uint64_t, 4> round = {next < current_.size() ? 1u : 0u,
                                             interruptRequested() ? 1u : 0u, timeUp() ? 1u : 0u,

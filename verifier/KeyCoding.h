@@ -1,14 +1,17 @@
 #pragma once
-// The delta encoding of a sorted run of search keys (std::array<Word, K>), shared by the layered
+// The key order, its sort, and the delta encoding of a sorted run of search keys (std::array<Word, K>), shared by the layered
 // search's compressed layers (verifier/LayeredSearch.h) and the distributed driver's stored
 // layers, messages and checkpoints (verifier/DistributedSearch.cpp): per key, the index of the
 // first word that differs from the previous key (omitted for one-word keys), the difference in
 // that word as a varint, then the later words as varints. About 2 bytes a state on square designs.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
+#include <vector>
 
 #include "verifier/PartialStructure.h"
 
@@ -66,6 +69,51 @@ void decode(const std::uint8_t*& p, std::size_t count, std::array<Word, K>* out)
     for (std::size_t j = d + 1; j < K; ++j) k[j] = getVarint(p);
     out[i] = k;
     prev = k;
+  }
+}
+
+// Key order: word by word, word 0 most significant (std::array's operators go through memcmp).
+template <std::size_t K>
+bool keyLess(const std::array<Word, K>& a, const std::array<Word, K>& b) {
+  for (std::size_t i = 0; i + 1 < K; ++i)
+    if (a[i] != b[i]) return a[i] < b[i];
+  return a[K - 1] < b[K - 1];
+}
+
+// Sorts keys (`buffer` is scratch). One-word keys: least-significant-digit radix sort on the
+// bytes in which the keys differ at all (a bucket's keys share their leading bits).
+template <std::size_t K>
+void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, K>>& buffer) {
+  using Key = std::array<Word, K>;
+  if constexpr (K == 1) {
+    const std::size_t n = v.size();
+    if (n < 64) {
+      std::sort(v.begin(), v.end(), keyLess<K>);
+      return;
+    }
+    Word differ = 0;
+    for (const Key& k : v) differ |= k[0] ^ v[0][0];
+    std::array<std::array<std::uint64_t, 256>, 8> count{};
+    for (const Key& k : v)
+      for (int d = 0; d < 8; ++d) ++count[d][(k[0] >> (8 * d)) & 0xff];
+    buffer.resize(n);
+    Key* from = v.data();
+    Key* to = buffer.data();
+    for (int d = 0; d < 8; ++d) {
+      if (((differ >> (8 * d)) & 0xff) == 0) continue;
+      std::uint64_t sum = 0;
+      for (auto& c : count[d]) {
+        const std::uint64_t x = c;
+        c = sum;
+        sum += x;
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
+      std::swap(from, to);
+    }
+    if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
+  } else {
+    std::sort(v.begin(), v.end(), keyLess<K>);
   }
 }
 

@@ -249,41 +249,6 @@ class LayeredSearch {
     for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
     return h ^ (h >> 31);
   }
-  // Sorts distinct keys. One-word keys: least-significant-digit radix sort on the bytes in which
-  // the keys differ at all (a bucket's keys share their leading bits).
-  static void sortKeys(std::vector<Key>& v, std::vector<Key>& buffer) {
-    if constexpr (K == 1) {
-      const std::size_t n = v.size();
-      if (n < 64) {
-        std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
-        return;
-      }
-      Word differ = 0;
-      for (const Key& k : v) differ |= k[0] ^ v[0][0];
-      std::array<std::array<std::uint32_t, 256>, 8> count{};
-      for (const Key& k : v)
-        for (int d = 0; d < 8; ++d) ++count[d][(k[0] >> (8 * d)) & 0xff];
-      buffer.resize(n);
-      Key* from = v.data();
-      Key* to = buffer.data();
-      for (int d = 0; d < 8; ++d) {
-        if (((differ >> (8 * d)) & 0xff) == 0) continue;
-        std::uint32_t sum = 0;
-        for (auto& c : count[d]) {
-          const std::uint32_t x = c;
-          c = sum;
-          sum += x;
-        }
-        for (std::size_t i = 0; i < n; ++i)
-          to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
-        std::swap(from, to);
-      }
-      if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
-    } else {
-      std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
-    }
-  }
-
   // Lexicographic order of the projections (first w_ words).
   bool structureLess(const Key& a, const Key& b) const {
     for (std::size_t i = 0; i < w_; ++i)
@@ -805,7 +770,7 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
     for (std::size_t i = 0; i < cap; ++i)
       if (!isZero(w.table[i])) *out++ = w.table[i];
   }
-  sortKeys(w.uniques, w.sortBuffer);
+  key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
   return true;
 }
 
