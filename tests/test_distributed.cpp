@@ -75,42 +75,35 @@ const Case kCases[] = {
     {"paper/fig5.shape", "--rules alg2 --explore-all", 1},
 };
 
-}  // namespace
-
-TEST_CASE("verify --mpi on two ranks gives the single-process verdict, counts and counterexample") {
+// Every case run by `run` with --mpi (on `ranks` ranks) against the ordinary single-process run.
+void agreesWithSingleProcess(cairn::test::CliResult (*run)(const std::string&), int ranks) {
   if (!haveMpi()) {
     WARN("cairn was built without MPI; nothing to run");
     return;
   }
   for (const Case& c : kCases) {
-    INFO(c.shape << " " << c.args);
+    INFO(c.shape << " " << c.args << " on " << ranks << " ranks");
     const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
     const auto one = runCairn(args);
     REQUIRE(one.exitCode == c.exitCode);
-    const auto two = runOnTwoRanks(args + " --mpi");
-    REQUIRE(two.exitCode == c.exitCode);
+    const auto spread = run(args + " --mpi");
+    REQUIRE(spread.exitCode == c.exitCode);
     // Rank 0 alone prints: one document.
-    const auto doc = nlohmann::json::parse(two.out);
-    CHECK(doc["mpi"]["ranks"] == 2);
-    CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
-    CHECK(comparable(two.out) == comparable(one.out));
+    const auto doc = nlohmann::json::parse(spread.out);
+    CHECK(doc["mpi"]["ranks"] == ranks);
+    if (ranks > 1) CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
+    CHECK(comparable(spread.out) == comparable(one.out));
   }
 }
 
+}  // namespace
+
+TEST_CASE("verify --mpi on two ranks gives the single-process verdict, counts and counterexample") {
+  agreesWithSingleProcess(runOnTwoRanks, 2);
+}
+
 TEST_CASE("verify --mpi without mpirun runs as one process with the same answer") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
-  for (const Case& c : kCases) {
-    INFO(c.shape << " " << c.args);
-    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
-    const auto one = runCairn(args);
-    const auto alone = runCairn(args + " --mpi");
-    REQUIRE(alone.exitCode == c.exitCode);
-    CHECK(nlohmann::json::parse(alone.out)["mpi"]["ranks"] == 1);
-    CHECK(comparable(alone.out) == comparable(one.out));
-  }
+  agreesWithSingleProcess(runCairn, 1);
 }
 
 TEST_CASE("verify --mpi stops every rank at a limit with exit 3") {

@@ -118,14 +118,10 @@ class Driver {
 
   static bool keyLess(const Key& a, const Key& b) { return key_coding::keyLess<K>(a, b); }
   bool structureLess(const Key& a, const Key& b) const {
-    for (std::size_t i = 0; i < w_; ++i)
-      if (a[i] != b[i]) return a[i] < b[i];
-    return false;
+    return key_coding::structureLess<K>(a, b, w_);
   }
   bool sameStructure(const Key& a, const Key& b) const {
-    for (std::size_t i = 0; i < w_; ++i)
-      if (a[i] != b[i]) return false;
-    return true;
+    return key_coding::sameStructure<K>(a, b, w_);
   }
   // The rank that owns every key with this projection.
   int owner(const Key& k) const {
@@ -144,11 +140,7 @@ class Driver {
     key_coding::sortKeys<K>(v, sortBuffer_);
     v.erase(std::unique(v.begin(), v.end()), v.end());
   }
-  static Word hashOf(const Key& k) {
-    Word h = 0;
-    for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
-    return h ^ (h >> 31);
-  }
+  static Word hashOf(const Key& k) { return key_coding::hashOf<K>(k); }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   bool timeUp() const {
     return options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds;

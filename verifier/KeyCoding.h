@@ -80,6 +80,28 @@ bool keyLess(const std::array<Word, K>& a, const std::array<Word, K>& b) {
   return a[K - 1] < b[K - 1];
 }
 
+// The order and equality of the projections: the first w words of two keys.
+template <std::size_t K>
+bool structureLess(const std::array<Word, K>& a, const std::array<Word, K>& b, std::size_t w) {
+  for (std::size_t i = 0; i < w; ++i)
+    if (a[i] != b[i]) return a[i] < b[i];
+  return false;
+}
+template <std::size_t K>
+bool sameStructure(const std::array<Word, K>& a, const std::array<Word, K>& b, std::size_t w) {
+  for (std::size_t i = 0; i < w; ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
+// A hash of the whole key, for the engines' tables and filters.
+template <std::size_t K>
+Word hashOf(const std::array<Word, K>& k) {
+  Word h = 0;
+  for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
+  return h ^ (h >> 31);
+}
+
 // Sorts keys (`buffer` is scratch). One-word keys: least-significant-digit radix sort on the
 // bytes in which the keys differ at all (a bucket's keys share their leading bits).
 template <std::size_t K>

@@ -244,21 +244,13 @@ class LayeredSearch {
     for (std::size_t i = 0; i < K; ++i) a |= k[i];
     return a == 0;
   }
-  static Word hashOf(const Key& k) {
-    Word h = 0;
-    for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
-    return h ^ (h >> 31);
-  }
+  static Word hashOf(const Key& k) { return key_coding::hashOf<K>(k); }
   // Lexicographic order of the projections (first w_ words).
   bool structureLess(const Key& a, const Key& b) const {
-    for (std::size_t i = 0; i < w_; ++i)
-      if (a[i] != b[i]) return a[i] < b[i];
-    return false;
+    return key_coding::structureLess<K>(a, b, w_);
   }
   bool sameStructure(const Key& a, const Key& b) const {
-    for (std::size_t i = 0; i < w_; ++i)
-      if (a[i] != b[i]) return false;
-    return true;
+    return key_coding::sameStructure<K>(a, b, w_);
   }
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
