@@ -13,6 +13,7 @@
 // at most twice a second once a run has taken a second.
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -202,18 +203,44 @@ verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
   verifier::DistributedOptions d;
   if (o.mpi) d.comm = &mpi::world();
   d.fingerprint = fingerprintOf(design, info.name, variant, o.exploreAll);
-  if (!o.resume.empty()) d.resume = readCheckpoint(o.resume);
+  if (!o.resume.empty()) {
+    // Every rank reads the file; one that cannot must not leave the others waiting.
+    std::optional<InputError> unreadable;
+    try {
+      d.resume = readCheckpoint(o.resume);
+    } catch (const InputError& e) {
+      unreadable = e;
+    }
+    std::array<std::uint64_t, 1> failed = {unreadable ? 1u : 0u};
+    if (d.comm) d.comm->max(failed);
+    if (unreadable) throw *unreadable;
+    if (failed[0] != 0)
+      throw InputError(o.resume, 0, 0, "another rank cannot read the checkpoint");
+  }
   if (!o.checkpoint.empty())
     d.writeCheckpoint = [path = o.checkpoint](const std::string& bytes) {
       writeOutputFile(path, bytes);
     };
   d.checkpointEvery = o.checkpointEvery;
+  const bool spread = d.comm != nullptr && d.comm->size() > 1;
   try {
     return verifier::exploreDistributed(design, rules, info.name, search, d, &cost);
   } catch (const verifier::CheckpointMismatch& e) {
+    // Every rank reads the same checkpoint and refuses it alike.
     throw InputError(o.resume, 0, 0, std::string("cannot resume from this checkpoint: ") + e.what());
   } catch (const std::length_error& e) {
     throw InputError(o.file, 0, 0, e.what());
+  } catch (const verifier::PeerFailure&) {
+    throw;  // rank 0 reports its own failure
+  } catch (const InputError& e) {
+    if (!spread || d.comm->rank() == 0) throw;  // the checkpoint's file, agreed by every rank
+    throw verifier::PeerFailure(e.what());
+  } catch (const std::bad_alloc&) {
+    if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
+    throw;
+  } catch (const std::exception& e) {
+    if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
+    throw;
   }
 }
 
@@ -312,6 +339,8 @@ int runVerify(const VerifyOptions& o) {
   search.exploreAll = o.exploreAll;
   search.maxStates = o.maxStates;
   search.maxMemoryBytes = memoryLimit(o.maxMemory);
+  // The default share of the machine is divided among the ranks on it; --max-memory is per rank.
+  if (o.mpi && o.maxMemory.empty()) search.maxMemoryBytes /= mpi::ranksOnThisMachine();
   search.timeLimitSeconds = o.timeLimit;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);

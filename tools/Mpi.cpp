@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -26,6 +27,12 @@ namespace {
 bool& startedFlag() {
   static bool flag = false;
   return flag;
+}
+
+// The standard error this rank was started with (before /dev/null replaced it on ranks > 0).
+int& originalStderr() {
+  static int fd = STDERR_FILENO;
+  return fd;
 }
 
 #if CAIRN_HAVE_MPI
@@ -134,6 +141,7 @@ void startIfAsked(int* argc, char*** argv) {
   if (worldPtr()->rank() != 0) {
     std::fflush(stdout);
     std::fflush(stderr);
+    originalStderr() = ::dup(STDERR_FILENO);
     const int null = ::open("/dev/null", O_WRONLY);
     if (null >= 0) {
       ::dup2(null, STDOUT_FILENO);
@@ -156,9 +164,32 @@ void finish() {
   startedFlag() = false;
 }
 
+int ranksOnThisMachine() {
+  MPI_Comm local;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &local);
+  int n = 1;
+  MPI_Comm_size(local, &n);
+  MPI_Comm_free(&local);
+  return n;
+}
+
+void abortAll(int code, const std::string& message) {
+  const std::string line =
+      "cairn: rank " + std::to_string(worldPtr()->rank()) + ": " + message + "\n";
+  if (::write(originalStderr(), line.data(), line.size()) < 0) {
+    // Nothing else to tell: the abort below ends the run either way.
+  }
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);
+}
+
 #else
 
 void startIfAsked(int*, char***) {}
+
+int ranksOnThisMachine() { return 1; }
+
+void abortAll(int code, const std::string&) { std::_Exit(code); }
 
 verifier::Communicator& world() { throw std::logic_error("cairn was built without MPI"); }
 

@@ -3,6 +3,8 @@
 // command line holds --mpi, so a run without it never touches MPI (no MPI_Init, nothing for a
 // user or a test to notice); under mpirun every rank runs the same command, rank 0 alone prints.
 
+#include <string>
+
 #include "verifier/Communicator.h"
 
 namespace cairn::tools::mpi {
@@ -22,5 +24,15 @@ verifier::Communicator& world();
 
 // MPI_Finalize when started; every rank calls it at the end of main.
 void finish();
+
+// The ranks of mpirun that share this machine (the memory default is divided among them).
+// \pre started()
+int ranksOnThisMachine();
+
+// Ends every rank at once (MPI_Abort with `code`) after writing "cairn: rank R: message" to this
+// rank's own standard error (even on a rank whose output goes to /dev/null): for a failure on
+// some ranks only, which would otherwise leave the others waiting in a collective for ever.
+// \pre started()
+[[noreturn]] void abortAll(int code, const std::string& message);
 
 }  // namespace cairn::tools::mpi

@@ -388,7 +388,7 @@ void Driver<K>::checkpoint(DistributedStats& cost) {
   std::uint64_t flag[1] = {failed};
   comm_.max(flag);
   if (error) std::rethrow_exception(error);
-  if (flag[0] != 0) throw std::runtime_error("rank 0 could not write the checkpoint");
+  if (flag[0] != 0) throw PeerFailure("rank 0 could not write the checkpoint");
   ++cost.checkpoints;
 }
 

@@ -41,6 +41,13 @@ class CheckpointMismatch : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown on every rank but 0 when rank 0 failed (its checkpoint could not be written): rank 0
+// throws the failure itself and reports it.
+class PeerFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct DistributedOptions {
   Communicator* comm = nullptr;  // null: one process
   // What the run is ("key=value" lines: version, design, rules, options); stored in every
