@@ -10,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -256,4 +257,22 @@ TEST_CASE("verify --resume refuses a checkpoint of another run with exit 2 and s
   CHECK(res.exitCode == 2);
   std::filesystem::remove(ck);
   std::filesystem::remove(cut);
+}
+
+TEST_CASE("verify without --mpi never starts MPI") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  // A transport that does not exist makes MPI_Init fail: a run that started MPI would end there.
+  const std::string args = "verify " + design("paper/fig5.shape") + " --rules row --json";
+  const auto normal = runCairn(args);
+  REQUIRE(normal.exitCode == 0);
+  ::setenv("OMPI_MCA_pml", "cairn-no-such-transport", 1);
+  const auto plain = runCairn(args);
+  const auto withMpi = runCairn(args + " --mpi");
+  ::unsetenv("OMPI_MCA_pml");
+  CHECK(plain.exitCode == 0);
+  CHECK(comparable(plain.out) == comparable(normal.out));
+  CHECK(withMpi.exitCode != 0);
 }

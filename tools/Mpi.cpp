@@ -12,6 +12,9 @@
 #include <stdexcept>
 
 #if CAIRN_HAVE_MPI
+// The C interface only: Open MPI's deprecated C++ bindings are not used.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 #endif
 
