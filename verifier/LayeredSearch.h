@@ -39,6 +39,7 @@
 #include "verifier/Interrupt.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/ByteStream.h"
+#include "verifier/KeyCoding.h"
 #include "verifier/Model.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
@@ -70,24 +71,6 @@ inline std::uint32_t prefixCell(const Word* key, std::size_t words, unsigned man
     return (width << mantissa) | static_cast<std::uint32_t>(rest >> (64 - mantissa));
   }
   return 0;
-}
-
-inline std::uint8_t* putVarint(std::uint8_t* out, Word v) {
-  while (v >= 0x80) {
-    *out++ = static_cast<std::uint8_t>(v | 0x80);
-    v >>= 7;
-  }
-  *out++ = static_cast<std::uint8_t>(v);
-  return out;
-}
-
-inline Word getVarint(const std::uint8_t*& p) {
-  Word v = 0;
-  for (int shift = 0;; shift += 7) {
-    const std::uint8_t b = *p++;
-    v |= static_cast<Word>(b & 0x7f) << shift;
-    if ((b & 0x80) == 0) return v;
-  }
 }
 
 // Copies one staged cache line (or key) to its bucket without reading the destination first:
@@ -261,56 +244,13 @@ class LayeredSearch {
     for (std::size_t i = 0; i < K; ++i) a |= k[i];
     return a == 0;
   }
-  static Word hashOf(const Key& k) {
-    Word h = 0;
-    for (std::size_t i = 0; i < K; ++i) h = (h ^ k[i]) * 0x9E3779B97F4A7C15ull;
-    return h ^ (h >> 31);
-  }
-  // Sorts distinct keys. One-word keys: least-significant-digit radix sort on the bytes in which
-  // the keys differ at all (a bucket's keys share their leading bits).
-  static void sortKeys(std::vector<Key>& v, std::vector<Key>& buffer) {
-    if constexpr (K == 1) {
-      const std::size_t n = v.size();
-      if (n < 64) {
-        std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
-        return;
-      }
-      Word differ = 0;
-      for (const Key& k : v) differ |= k[0] ^ v[0][0];
-      std::array<std::array<std::uint32_t, 256>, 8> count{};
-      for (const Key& k : v)
-        for (int d = 0; d < 8; ++d) ++count[d][(k[0] >> (8 * d)) & 0xff];
-      buffer.resize(n);
-      Key* from = v.data();
-      Key* to = buffer.data();
-      for (int d = 0; d < 8; ++d) {
-        if (((differ >> (8 * d)) & 0xff) == 0) continue;
-        std::uint32_t sum = 0;
-        for (auto& c : count[d]) {
-          const std::uint32_t x = c;
-          c = sum;
-          sum += x;
-        }
-        for (std::size_t i = 0; i < n; ++i)
-          to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
-        std::swap(from, to);
-      }
-      if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
-    } else {
-      std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
-    }
-  }
-
+  static Word hashOf(const Key& k) { return key_coding::hashOf<K>(k); }
   // Lexicographic order of the projections (first w_ words).
   bool structureLess(const Key& a, const Key& b) const {
-    for (std::size_t i = 0; i < w_; ++i)
-      if (a[i] != b[i]) return a[i] < b[i];
-    return false;
+    return key_coding::structureLess<K>(a, b, w_);
   }
   bool sameStructure(const Key& a, const Key& b) const {
-    for (std::size_t i = 0; i < w_; ++i)
-      if (a[i] != b[i]) return false;
-    return true;
+    return key_coding::sameStructure<K>(a, b, w_);
   }
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
@@ -824,7 +764,7 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
     for (std::size_t i = 0; i < cap; ++i)
       if (!isZero(w.table[i])) *out++ = w.table[i];
   }
-  sortKeys(w.uniques, w.sortBuffer);
+  key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
   return true;
 }
 
@@ -904,20 +844,8 @@ template <class Model>
 void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b,
                                         const std::vector<Key>& keys) {
   using namespace search_detail;
-  // Delta encoding of sorted keys: the index of the first word that differs from the previous
-  // key (omitted for one-word keys), the difference in that word, then the later words as is.
-  // At most one index byte and ten varint bytes per word.
-  w.encoded.resize(keys.size() * (1 + 10 * K));
-  std::uint8_t* out = w.encoded.data();
-  Key prev{};
-  for (const Key& k : keys) {
-    std::size_t d = 0;
-    while (d + 1 < K && k[d] == prev[d]) ++d;
-    if constexpr (K > 1) *out++ = static_cast<std::uint8_t>(d);
-    out = putVarint(out, k[d] - prev[d]);
-    for (std::size_t j = d + 1; j < K; ++j) out = putVarint(out, k[j]);
-    prev = k;
-  }
+  w.encoded.resize(key_coding::maxEncodedBytes<K>(keys.size()));
+  std::uint8_t* out = key_coding::encode<K>(keys, w.encoded.data());
   w.encoded.resize(static_cast<std::size_t>(out - w.encoded.data()));
   Segment s;
   s.first = keys.front();
@@ -941,16 +869,7 @@ const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std:
   workers_[s.stream].stream.read(s.offset, s.bytes, readBuffer_.data());
   decoded_.resize(s.count);
   const std::uint8_t* p = readBuffer_.data();
-  Key prev{};
-  for (std::uint32_t i = 0; i < s.count; ++i) {
-    Key k = prev;
-    std::size_t d = 0;
-    if constexpr (K > 1) d = *p++;
-    k[d] = prev[d] + getVarint(p);
-    for (std::size_t j = d + 1; j < K; ++j) k[j] = getVarint(p);
-    decoded_[i] = k;
-    prev = k;
-  }
+  key_coding::decode<K>(p, s.count, decoded_.data());
   decodedLayer_ = layer;
   decodedIndex_ = index;
   return decoded_;
