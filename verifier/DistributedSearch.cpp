@@ -509,7 +509,7 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
       const double now = elapsed();
       if (now >= options_.progressDelay && now - lastProgress >= options_.progressInterval) {
         lastProgress = now;
-        options_.progress({layer, stats_.states, now, residentBytes()});
+        options_.progress({layer, stats_.states, now, residentBytes(), stats_.layerStates});
       }
     }
 
