@@ -69,11 +69,18 @@ add_subdirectory(reports)
 add_subdirectory(tools)
 add_subdirectory(bench)
 
+# The Python module `cairn` (python/, README "From Python"): on by default; without pybind11 the
+# rest builds and configure says why the module is missing.
+option(CAIRN_PYTHON "Build the Python module cairn (pybind11)" ON)
+if(CAIRN_PYTHON)
+  add_subdirectory(python)
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 
 # `cmake --install build --prefix P` (README, "Install"): the binary, the shape library and the
-# documentation.
+# documentation (the Python module installs itself, python/CMakeLists.txt).
 include(GNUInstallDirs)
 install(TARGETS cairn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY shapes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/shapes)

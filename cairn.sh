@@ -5,6 +5,8 @@
 #                     then a subset of the unit tests and each fuzzer (60 s), built with clang,
 #                     ASan and UBSan
 #   ./cairn.sh sanitize   only that sanitized subset of the unit tests
+#   ./cairn.sh install [PREFIX]   build, then install the binary, the Python module, the shapes and
+#                     the docs under PREFIX (default /usr/local; README, "Install")
 # Both are idempotent: a second run installs nothing and rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -29,6 +31,8 @@ PACKAGES=(
   # The browser test renders `cairn report` pages headless and checks the screenshot (python3
   # reads the PNG and the pages' XML).
   chromium python3
+  # The Python module (python/, README "From Python") and its tests; NumPy for arrays of cells.
+  pybind11-dev python3-dev python3-pytest python3-numpy
 )
 BUILD_DIR=${CAIRN_BUILD_DIR:-build}
 # The sanitized configuration of `./cairn.sh test` (README, "Fuzzing and sanitizers").
@@ -94,6 +98,15 @@ demo() {
   run_cairn report "$shape" --rules row,physical -o "$BUILD_DIR/default-report/"
   log "the full report is $BUILD_DIR/default-report/default.html"
   log "its index is $BUILD_DIR/default-report/index.html"
+  # The same from Python (README, "From Python"), with the interpreter the module was built for.
+  local python
+  python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.txt")
+  if [ -n "$python" ] && ls "$BUILD_DIR"/python/cairn/_cairn*.so >/dev/null 2>&1; then
+    log "PYTHONPATH=$BUILD_DIR/python $python examples/verify_design.py $shape $BUILD_DIR/python-example"
+    PYTHONPATH="$BUILD_DIR/python" "$python" examples/verify_design.py "$shape" "$BUILD_DIR/python-example"
+  else
+    log "the Python module was not built (see the configure output for why)"
+  fi
 }
 
 # The sanitizer build: clang with AddressSanitizer and UndefinedBehaviorSanitizer
@@ -166,6 +179,13 @@ case "${1:-}" in
     install_packages
     test_all
     ;;
+  install)
+    install_packages
+    build
+    prefix=${2:-/usr/local}
+    log "installing into $prefix"
+    cmake --install "$BUILD_DIR" --prefix "$prefix"
+    ;;
   sanitize)
     # Only the unit-test subset under AddressSanitizer and UndefinedBehaviorSanitizer (a part
     # of `test`).
@@ -173,7 +193,7 @@ case "${1:-}" in
     sanitizer_tests
     ;;
   *)
-    echo "usage: ./cairn.sh demo | test | sanitize" >&2
+    echo "usage: ./cairn.sh demo | test | sanitize | install [PREFIX]" >&2
     exit 2
     ;;
 esac

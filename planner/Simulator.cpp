@@ -227,4 +227,18 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   return result;
 }
 
+std::vector<RunResult> simulateRuns(const geometry::ShapeMap& design, SimulationOptions options,
+                                    int count,
+                                    const std::function<void(int, SimulationOptions&)>& beforeRun) {
+  const std::uint64_t first = options.seed;
+  std::vector<RunResult> results;
+  for (int i = 0; i < count; ++i) {
+    options.seed = first + static_cast<std::uint64_t>(i);
+    if (beforeRun) beforeRun(i, options);
+    if (verifier::interruptRequested()) break;
+    results.push_back(simulateRun(design, options));
+  }
+  return results;
+}
+
 }  // namespace cairn::planner

@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "geometry/Algorithm.h"
 #include "geometry/ShapeMap.h"
@@ -90,5 +91,13 @@ std::uint64_t defaultMaxTicks(const geometry::ShapeMap& design, int travelTicks)
 // Throws std::logic_error("seed S: ...") when a run without faults ends with a structure other
 // than the design for a reason the semantics do not explain (planner/README.md): a bug.
 RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions& options);
+
+// `count` runs of simulateRun, run i with seed options.seed + i. An interrupt request
+// (verifier/Interrupt.h) stops before the next run, so fewer results come back; the last one may
+// itself be cut short (its `interrupted`). `beforeRun(i, options)`, when set, adjusts run i's
+// options first (its snapshot callback) and may report progress.
+std::vector<RunResult> simulateRuns(
+    const geometry::ShapeMap& design, SimulationOptions options, int count,
+    const std::function<void(int, SimulationOptions&)>& beforeRun = {});
 
 }  // namespace cairn::planner

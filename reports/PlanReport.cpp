@@ -381,4 +381,13 @@ std::string partialOrderSvg(const planner::PartialOrder& order, const std::strin
   return svg.str();
 }
 
+nlohmann::json interruptedPlanJson(const std::string& file, const std::string& rules,
+                                   std::size_t dropsPlanned) {
+  return {{"file", file},
+          {"rules", rules},
+          {"verdict", "incomplete"},
+          {"limit", "interrupted"},
+          {"drops_planned", dropsPlanned}};
+}
+
 }  // namespace cairn::reports

@@ -22,6 +22,11 @@ nlohmann::json planJson(const planner::BuildPlan& plan);
 // "reduction_edges"} when `order` is given.
 nlohmann::json planJson(const planner::BuildPlan& plan, const planner::PartialOrder* order);
 
+// A plan cut short by an interrupt (verifier/Interrupt.h): {"file", "rules", "verdict":
+// "incomplete", "limit": "interrupted", "drops_planned"}; a cut plan would read as failed drops.
+nlohmann::json interruptedPlanJson(const std::string& file, const std::string& rules,
+                                   std::size_t dropsPlanned);
+
 // The verdict first, the schedule as a grid of round glyphs (reports/GridText.h's stepGlyph,
 // with its legend), a table of drops and the verdict again. `file` names the design.
 std::string planText(const std::string& file, const geometry::ShapeMap& design,

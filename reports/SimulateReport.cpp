@@ -3,6 +3,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "planner/RobotAlgorithms.h"
+
 namespace cairn::reports {
 namespace {
 
@@ -27,6 +29,21 @@ Means means(const std::vector<planner::RunResult>& runs) {
 }
 
 }  // namespace
+
+SimulationSummary summarizeRuns(const std::string& file, const std::string& algorithm,
+                                const planner::SimulationOptions& options,
+                                std::vector<planner::RunResult> runs, bool interrupted) {
+  SimulationSummary s;
+  s.file = file;
+  s.algorithm = algorithm;
+  s.robots = options.robots;
+  s.collisions = planner::toString(options.collisions);
+  if (options.algorithmInfo && !options.algorithmInfo->protocols.empty())
+    s.protocol = options.algorithmInfo->protocolFor(options.alg2Literal);
+  s.runs = std::move(runs);
+  s.interrupted = interrupted;
+  return s;
+}
 
 bool allComplete(const SimulationSummary& s) {
   for (const auto& r : s.runs)

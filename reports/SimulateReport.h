@@ -20,6 +20,12 @@ struct SimulationSummary {
   bool interrupted = false;
 };
 
+// The summary of `runs`, done with `options` (algorithmInfo set) on `file` under the
+// algorithm's name `algorithm`.
+SimulationSummary summarizeRuns(const std::string& file, const std::string& algorithm,
+                                const planner::SimulationOptions& options,
+                                std::vector<planner::RunResult> runs, bool interrupted);
+
 // Every run complete (and at least one run).
 bool allComplete(const SimulationSummary& s);
 

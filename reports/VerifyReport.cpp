@@ -254,6 +254,22 @@ nlohmann::json verificationJson(const Verification& v, bool exploreAll) {
           {"symmetry", symmetryJson(v)}};
 }
 
+namespace {
+
+nlohmann::json variantJson(const std::string& variant) {
+  return variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
+}
+
+}  // namespace
+
+nlohmann::json explicitVerificationJson(const Verification& v, bool exploreAll,
+                                        const std::string& variant) {
+  nlohmann::json doc = verificationJson(v, exploreAll);
+  doc["engine"] = "explicit";
+  doc["variant"] = variantJson(variant);
+  return doc;
+}
+
 nlohmann::json resourcesJson(const Verification& v) {
   return {{"engine_peak_bytes", v.stats.peakMemoryBytes},
           {"stored_layer_bytes", v.stats.storedLayerBytes}};
@@ -283,7 +299,7 @@ Verdict combinedVerdict(const std::vector<MarkerRun>& runs) {
 }
 
 nlohmann::json allMarkersJson(const std::string& rules, const std::vector<MarkerRun>& runs,
-                              bool exploreAll) {
+                              bool exploreAll, const std::string& variant) {
   std::uint64_t states = 0, transitions = 0, protocolStates = 0;
   std::array<std::uint64_t, 3> violations{};
   double secs = 0;
@@ -333,7 +349,8 @@ nlohmann::json allMarkersJson(const std::string& rules, const std::vector<Marker
           {"explore_all", exploreAll},
           {"limit", firstLimit},
           {"limit_detail", firstLimitDetail},
-          {"markers", markers}};
+          {"markers", markers},
+          {"variant", variantJson(variant)}};
 }
 
 std::string allMarkersText(const std::string& file, const std::string& rules,

@@ -32,6 +32,11 @@ inline constexpr int kMaxVerifyDrawnHeight = 60;
 // figures, which depend on threads and the allocator, are in resourcesJson.
 nlohmann::json verificationJson(const verifier::Verification& v, bool exploreAll);
 
+// The document of an explicit-engine run of one design and marker: verificationJson with
+// "engine": "explicit" and "variant" (the Alg 1 variant in force, or null).
+nlohmann::json explicitVerificationJson(const verifier::Verification& v, bool exploreAll,
+                                        const std::string& variant);
+
 // {"engine_peak_bytes": the search's own peak, "stored_layer_bytes": its compressed earlier
 // layers}, for `verify --resources`.
 nlohmann::json resourcesJson(const verifier::Verification& v);
@@ -70,8 +75,9 @@ verifier::Verdict combinedVerdict(const std::vector<MarkerRun>& runs);
 // verify's document with totals over the markers (the counterexample is the first failing
 // marker's, with its "marker"), plus "markers": [{"marker", "verdict", "states", "transitions",
 // "protocol_states", "counterexample", "limit"} or {"marker", "verdict": "skipped", "reason"}].
+// And "variant": the Alg 1 variant in force, or null.
 nlohmann::json allMarkersJson(const std::string& rules, const std::vector<MarkerRun>& runs,
-                              bool exploreAll);
+                              bool exploreAll, const std::string& variant);
 std::string allMarkersText(const std::string& file, const std::string& rules,
                            const std::vector<MarkerRun>& runs, bool exploreAll,
                            const std::string& variant = "");

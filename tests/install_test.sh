@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# cmake --install of the build into a temporary prefix: the installed binary runs, and the shape
-# library and documentation are where the README says.
+# cmake --install of the build into a temporary prefix: the installed binary runs, the shape
+# library and documentation are where the README says, and the installed Python package imports
+# with nothing from the build tree on the path.
 set -euo pipefail
 cmake=$1 build=$2
 prefix=$(mktemp -d)
@@ -13,4 +14,21 @@ for f in share/cairn/shapes/default.shape share/doc/cairn/README.md share/doc/ca
 done
 # The installed binary works on the installed shapes, outside the build tree.
 (cd "$prefix" && bin/cairn validate share/cairn/shapes/default.shape >/dev/null)
+
+# The Python package, when the build has it (python/CMakeLists.txt): from the prefix alone, run
+# from the prefix so that no source or build folder is found by accident.
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
+site=$(cache CAIRN_PYTHON_INSTALL_DIR)
+python=$(cache Python3_EXECUTABLE)
+if ls "$build"/python/cairn/_cairn*.so >/dev/null 2>&1; then
+  [ -n "$site" ] && [ -d "$prefix/$site/cairn" ] || { echo "no Python package under $prefix/$site"; exit 1; }
+  out=$(cd "$prefix" && env -u PYTHONHOME PYTHONPATH="$prefix/$site" PYTHONNOUSERSITE=1 "$python" -c "
+import cairn, sys
+assert cairn.__file__.startswith('$prefix/'), cairn.__file__
+assert not any('$build' in p for p in sys.path if p)
+s = cairn.Shape.from_file('share/cairn/shapes/default.shape')
+print(cairn.__version__, cairn.verify(s, rules='row').verdict)")
+  [ "$out" = "${version#cairn } correct" ] || { echo "installed module printed '$out'"; exit 1; }
+  echo "installed Python package in $prefix/$site: cairn $out"
+fi
 echo "installed into $prefix: $version"

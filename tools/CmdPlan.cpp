@@ -117,12 +117,7 @@ int runPlan(const PlanOptions& o) {
     // and write no file.
     std::cerr << "cairn plan: interrupted after " << plan.drops.size() << " of "
               << design.size() - 1 << " drops; no plan written\n";
-    if (o.json)
-      printJson({{"file", o.file},
-                 {"rules", info.name},
-                 {"verdict", "incomplete"},
-                 {"limit", "interrupted"},
-                 {"drops_planned", plan.drops.size()}});
+    if (o.json) printJson(reports::interruptedPlanJson(o.file, info.name, plan.drops.size()));
     return kLimit;
   }
   // Everything is computed: now the files, then stdout.

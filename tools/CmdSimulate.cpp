@@ -121,30 +121,28 @@ int runSimulate(const SimulateCliOptions& o) {
     so.snapshotEvery = o.snapshotEvery ? o.snapshotEvery : 10;
   }
 
+  so.seed = o.seed;
   std::vector<planner::RunResult> results;
   const auto started = std::chrono::steady_clock::now();
-  for (int i = 0; i < o.runs; ++i) {
-    so.seed = o.seed + static_cast<std::uint64_t>(i);
-    if (!o.snapshots.empty())
-      so.snapshot = [&o, seed = so.seed](const planner::SwarmView& v) {
-        writeOutputFile(
-            (std::filesystem::path(o.snapshots) /
-             ("seed" + std::to_string(seed) + "-tick" + std::to_string(v.tick) + ".svg"))
-                .string(),
-            reports::swarmSvg(v));
-      };
-    if (std::chrono::steady_clock::now() - started > std::chrono::seconds(1))
-      std::cerr << "cairn simulate: run " << (i + 1) << " of " << o.runs << "\n";
-    if (verifier::interruptRequested()) break;
-    try {
-      results.push_back(planner::simulateRun(design, so));
-    } catch (const std::invalid_argument&) {
-      throw;
-    } catch (const std::logic_error& e) {
-      std::cerr << "cairn simulate: error: " << e.what() << "\n";
-      if (o.json) printJson({{"error", e.what()}});
-      return kFails;
-    }
+  try {
+    results = planner::simulateRuns(design, so, o.runs, [&](int i, planner::SimulationOptions& run) {
+      if (!o.snapshots.empty())
+        run.snapshot = [&o, seed = run.seed](const planner::SwarmView& v) {
+          writeOutputFile(
+              (std::filesystem::path(o.snapshots) /
+               ("seed" + std::to_string(seed) + "-tick" + std::to_string(v.tick) + ".svg"))
+                  .string(),
+              reports::swarmSvg(v));
+        };
+      if (std::chrono::steady_clock::now() - started > std::chrono::seconds(1))
+        std::cerr << "cairn simulate: run " << (i + 1) << " of " << o.runs << "\n";
+    });
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::logic_error& e) {
+    std::cerr << "cairn simulate: error: " << e.what() << "\n";
+    if (o.json) printJson({{"error", e.what()}});
+    return kFails;
   }
 
   const bool interrupted = verifier::interruptRequested();
@@ -152,14 +150,8 @@ int runSimulate(const SimulateCliOptions& o) {
     std::cerr << "cairn simulate: interrupted after " << results.size() << " of " << o.runs
               << " runs" << (results.empty() || !results.back().interrupted ? "" : " (the last one cut short)")
               << "\n";
-  reports::SimulationSummary summary;
-  summary.file = o.file;
-  summary.algorithm = o.algorithm;
-  summary.robots = o.robots;
-  summary.collisions = planner::toString(so.collisions);
-  if (!algorithm.protocols.empty()) summary.protocol = algorithm.protocolFor(o.alg2Literal);
-  summary.runs = std::move(results);
-  summary.interrupted = interrupted;
+  const reports::SimulationSummary summary =
+      reports::summarizeRuns(o.file, o.algorithm, so, std::move(results), interrupted);
   emit({o.json, "", 0, false}, [&] { return reports::simulationJson(summary); },
        [&] { return reports::simulationText(summary); });
   const bool allComplete = reports::allComplete(summary);

@@ -67,13 +67,6 @@ struct VerifyOptions {
   bool symmetry = false;
 };
 
-// --max-memory, or by default a share of what the machine (or its cgroup, or ulimit) allows, so
-// that a search ends with an answer instead of the OOM killer.
-std::uint64_t memoryLimit(const std::string& option) {
-  if (!option.empty()) return parseByteSize("--max-memory", option);
-  return verifier::defaultMemoryLimit();
-}
-
 // `layers`: the most layers the search can have (one per block besides the marker).
 std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string prefix,
                                                                      std::size_t layers) {
@@ -84,35 +77,6 @@ std::function<void(const verifier::SearchProgress&)> progressPrinter(std::string
                  prefix.c_str(), p.layer, layers, p.states / 1e6,
                  p.seconds > 0 ? p.states / p.seconds / 1e6 : 0.0, p.memoryBytes / 1048576.0);
   };
-}
-
-// With `symmetry`, the reduced search (verifier/DesignSymmetry.h); a note on stderr when the
-// design has no symmetry the rule set respects, so that the run is in fact unreduced.
-verifier::Verification exploreOrThrow(const geometry::ShapeMap& design,
-                                      const verifier::RuleSet& rules,
-                                      const verifier::RuleSetInfo& info, const std::string& variant,
-                                      const verifier::SearchOptions& options,
-                                      const std::string& file, bool symmetry,
-                                      const std::string& where = {}) {
-  try {
-    if (symmetry) {
-      verifier::DesignSymmetry group;
-      try {
-        group = verifier::symmetryFor(design, info, variant, rules);
-      } catch (const std::invalid_argument& e) {
-        throw InputError("--symmetry", 0, 0, e.what());
-      }
-      if (group.order() == 1)
-        std::fprintf(stderr,
-                     "cairn verify: %s%s: the design has no symmetry about the marker that %s is "
-                     "invariant under; --symmetry explores every state\n",
-                     file.c_str(), where.c_str(), info.name.c_str());
-      return verifier::exploreSymmetric(design, rules, info.name, options, group);
-    }
-    return verifier::explore(design, rules, info.name, options);
-  } catch (const std::length_error& e) {
-    throw InputError(file, 0, 0, e.what());
-  }
 }
 
 int exitCodeFor(verifier::Verdict v) {
@@ -222,8 +186,7 @@ int runVerify(const VerifyOptions& o) {
   search.maxStates = o.maxStates;
   search.maxMemoryBytes = memoryLimit(o.maxMemory);
   search.timeLimitSeconds = o.timeLimit;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
+  search.threads = searchThreads(o.threads);
   warnIfInvalid(o.file, design, "verifying");
   if (symbolic)
     return exitCodeFor(runSymbolicVerify(
@@ -233,12 +196,10 @@ int runVerify(const VerifyOptions& o) {
     search.progress = progressPrinter("", design.size() - 1);
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
     const verifier::Verification v =
-        exploreOrThrow(design, *rules, info, o.variant, search, o.file, o.symmetry);
+        exploreDesign(design, *rules, info, o.variant, search, o.file, o.symmetry);
     emit({o.json, o.file, design.size(), o.resources},
          [&] {
-           nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
-           doc["engine"] = "explicit";
-           doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
+           nlohmann::json doc = reports::explicitVerificationJson(v, o.exploreAll, variant);
            if (o.resources) doc["resources"] = reports::resourcesJson(v);
            return doc;
          },
@@ -271,15 +232,13 @@ int runVerify(const VerifyOptions& o) {
       each.timeLimitSeconds = std::max(o.timeLimit - used, 1e-9);
     }
     each.progress = progressPrinter("marker " + geometry::toString(m) + ": ", design.size() - 1);
-    run.result = exploreOrThrow(run.design, *rules, info, o.variant, each, o.file, o.symmetry,
+    run.result = exploreDesign(run.design, *rules, info, o.variant, each, o.file, o.symmetry,
                                 " (marker " + geometry::toString(m) + ")");
     runs.push_back(std::move(run));
   }
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
-         nlohmann::json doc = reports::allMarkersJson(info.name, runs, o.exploreAll);
-         doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
-         return doc;
+         return reports::allMarkersJson(info.name, runs, o.exploreAll, variant);
        },
        [&] { return reports::allMarkersText(o.file, info.name, runs, o.exploreAll, variant); });
   return exitCodeFor(reports::combinedVerdict(runs));

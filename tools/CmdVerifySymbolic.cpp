@@ -87,7 +87,7 @@ verifier::Verification asVerification(const SymbolicRequest& r, const sym::Symbo
 
 }  // namespace
 
-verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
+SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   sym::SymbolicOptions options;
   options.timeLimitSeconds = r.timeLimit;
   options.progress = [](const std::string& line) {
@@ -113,11 +113,21 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
                        : "nothing was proved");
     }
   }
-  const verifier::Verification v = asVerification(r, o);
+  verifier::Verification v = asVerification(r, o);
+  return {std::move(o), std::move(v), std::move(written)};
+}
+
+verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
+  const SymbolicRun run = symbolicVerify(r);
   emit({r.json, r.file, r.design->size(), false},
-       [&] { return reports::symbolicVerificationJson(v, o, written); },
-       [&] { return reports::symbolicVerificationText(r.file, *r.design, v, o, written); });
-  return v.verdict;
+       [&] {
+         return reports::symbolicVerificationJson(run.verification, run.outcome, run.certificate);
+       },
+       [&] {
+         return reports::symbolicVerificationText(r.file, *r.design, run.verification,
+                                                  run.outcome, run.certificate);
+       });
+  return run.verification.verdict;
 }
 
 }  // namespace cairn::tools

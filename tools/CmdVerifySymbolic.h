@@ -8,6 +8,7 @@
 #include "geometry/ShapeMap.h"
 #include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
+#include "verifier/symbolic/Engine.h"
 
 namespace cairn::tools {
 
@@ -30,6 +31,15 @@ struct SymbolicRequest {
 bool wantsSymbolic(const std::string& engine, const std::string& certificate,
                    const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
                    bool explicitOptions);
+
+// The run without its report: the engine's outcome, the same as the explicit engine's
+// Verification, and the certificate file written ("" when none).
+struct SymbolicRun {
+  verifier::symbolic::SymbolicOutcome outcome;
+  verifier::Verification verification;
+  std::string certificate;
+};
+SymbolicRun symbolicVerify(const SymbolicRequest& request);
 
 // Prints the report; returns the verdict (the exit code follows from it).
 verifier::Verdict runSymbolicVerify(const SymbolicRequest& request);

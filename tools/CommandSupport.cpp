@@ -7,10 +7,15 @@
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
 
 #include "geometry/InputError.h"
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
+#include "reports/Document.h"
+#include "tools/OptionChecks.h"
+#include "verifier/DesignSymmetry.h"
+#include "verifier/MemoryBudget.h"
 #include "verifier/Replay.h"
 
 namespace cairn::tools {
@@ -128,6 +133,43 @@ std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info
   }
 }
 
+std::uint64_t memoryLimit(const std::string& option) {
+  if (!option.empty()) return parseByteSize("--max-memory", option);
+  return verifier::defaultMemoryLimit();
+}
+
+unsigned searchThreads(unsigned requested) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return requested != 0 ? requested : std::min(2u, cores);
+}
+
+verifier::Verification exploreDesign(const geometry::ShapeMap& design,
+                                     const verifier::RuleSet& rules,
+                                     const verifier::RuleSetInfo& info, const std::string& variant,
+                                     const verifier::SearchOptions& options,
+                                     const std::string& file, bool symmetry,
+                                     const std::string& where) {
+  try {
+    if (symmetry) {
+      verifier::DesignSymmetry group;
+      try {
+        group = verifier::symmetryFor(design, info, variant, rules);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("--symmetry", 0, 0, e.what());
+      }
+      if (group.order() == 1)
+        std::fprintf(stderr,
+                     "cairn verify: %s%s: the design has no symmetry about the marker that %s is "
+                     "invariant under; --symmetry explores every state\n",
+                     file.c_str(), where.c_str(), info.name.c_str());
+      return verifier::exploreSymmetric(design, rules, info.name, options, group);
+    }
+    return verifier::explore(design, rules, info.name, options);
+  } catch (const std::length_error& e) {
+    throw InputError(file, 0, 0, e.what());
+  }
+}
+
 namespace {
 
 // Arrays of numbers and of [x, y] pairs stay on one line; everything else is indented, so a
@@ -186,10 +228,7 @@ void emit(const Answer& answer, const std::function<nlohmann::json()>& document,
     return;
   }
   nlohmann::json doc = document();
-  if (!answer.file.empty()) {
-    doc["file"] = answer.file;
-    doc["cells"] = answer.cells;
-  }
+  if (!answer.file.empty()) reports::addDesignFields(doc, answer.file, answer.cells);
   if (answer.resources) {
     if (!doc.contains("resources")) doc["resources"] = nlohmann::json::object();
     doc["resources"]["peak_rss_bytes"] = peakRssBytes();

@@ -13,6 +13,7 @@
 #include "geometry/ShapeMap.h"
 #include "planner/RobotAlgorithms.h"
 #include "planner/Simulator.h"
+#include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
 #include "tools/OutputFile.h"
 
@@ -63,6 +64,25 @@ std::string variantInForce(const verifier::RuleSetInfo& info, const std::string&
 std::unique_ptr<verifier::RuleSet> makeRuleSet(const verifier::RuleSetInfo& info,
                                                const geometry::ShapeMap& design,
                                                const std::string& file, const std::string& variant);
+
+// --max-memory, or by default a share of what the machine (or its cgroup, or ulimit) allows, so
+// that a search ends with an answer instead of the OOM killer.
+std::uint64_t memoryLimit(const std::string& option);
+
+// The search threads for --threads N: N, or by default 2 (fewer on a machine with one core).
+unsigned searchThreads(unsigned requested);
+
+// verifier::explore of `design` under `rules` (built from `info` and `variant`); with `symmetry`
+// the reduced search (verifier/DesignSymmetry.h), with a note on stderr when the design has no
+// symmetry the rule set respects, so that the run is in fact unreduced. A design too large for
+// the verifier is an InputError of `file`; `where` follows the file's name in messages
+// (" (marker (1, 2))").
+verifier::Verification exploreDesign(const geometry::ShapeMap& design,
+                                     const verifier::RuleSet& rules,
+                                     const verifier::RuleSetInfo& info, const std::string& variant,
+                                     const verifier::SearchOptions& options,
+                                     const std::string& file, bool symmetry,
+                                     const std::string& where = {});
 
 // Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
 void printJson(const nlohmann::json& doc);

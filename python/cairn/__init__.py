@@ -1,0 +1,42 @@
+"""cairn from Python: the verifier, simulator and planner behind the `cairn` command.
+
+Every function takes a Shape and returns a result whose to_dict() is the command's --json
+document and which a notebook shows as a picture (_repr_svg_, _repr_html_). Ctrl-C during a long
+call ends the run as incomplete and raises Interrupted (a KeyboardInterrupt) carrying it as
+.result. See README.md, "From Python".
+"""
+
+from ._cairn import __version__  # noqa: F401  (the CLI's --version)
+from ._cairn import (
+    DesignError,
+    InputError,
+    Interrupted,
+    PlanResult,
+    ReplayResult,
+    Shape,
+    SimulateResult,
+    ValidationResult,
+    VerifyResult,
+    plan,
+    replay,
+    simulate,
+    validate,
+    verify,
+)
+
+__all__ = [
+    "DesignError",
+    "InputError",
+    "Interrupted",
+    "PlanResult",
+    "ReplayResult",
+    "Shape",
+    "SimulateResult",
+    "ValidationResult",
+    "VerifyResult",
+    "plan",
+    "replay",
+    "simulate",
+    "validate",
+    "verify",
+]

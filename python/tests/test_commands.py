@@ -1,0 +1,244 @@
+"""Every function against the command it wraps: to_dict() is the CLI's --json document (timings
+masked) on the shape library, and the attributes say what the document says."""
+
+import xml.etree.ElementTree as ET
+
+import pytest
+
+import cairn
+from conftest import cli, library, without_seconds
+
+# Small designs, so that the whole suite stays within seconds.
+SMALL = library(12, valid_only=False)
+VALID_SMALL = library(16)
+
+
+def same(result, cli_doc):
+    assert without_seconds(result.to_dict()) == without_seconds(cli_doc)
+
+
+def well_formed_pictures(result):
+    assert ET.fromstring(result._repr_svg_()).tag.endswith("svg")
+    html = result._repr_html_()
+    assert html.startswith("<div") and "<svg" in html
+    ET.fromstring(html)  # the notebook's HTML is XML as well
+
+
+# ---- validate ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("path", library(40, valid_only=False))
+def test_validate_equals_the_cli(path):
+    code, doc = cli("validate", path)
+    r = cairn.validate(cairn.Shape.from_file(path))
+    same(r, doc)
+    assert r.valid == (code == 0) == doc["valid"]
+    assert [p["kind"] for p in r.problems] == [p["kind"] for p in doc["problems"]]
+
+
+@pytest.mark.parametrize("path", VALID_SMALL[::3])
+@pytest.mark.parametrize("algorithm", ["1A", "1B", "2"])
+def test_validate_for_an_algorithm_and_width_equals_the_cli(path, algorithm):
+    _, doc = cli("validate", path, "--algorithm", algorithm, "--robot-width", "1.5")
+    same(cairn.validate(cairn.Shape.from_file(path), robot_width=1.5, algorithm=algorithm), doc)
+
+
+def test_validate_reports_problems_with_cells_and_messages():
+    r = cairn.validate(cairn.Shape.from_file("shapes/adversarial/hole-one-cell.shape"))
+    assert not r.valid
+    assert r.problems[0]["kind"] == "hole"
+    assert r.problems[0]["cells"] and isinstance(r.problems[0]["cells"][0], tuple)
+    assert r.problems[0]["message"]
+    assert "hole" in str(r)
+    well_formed_pictures(r)
+    w = cairn.validate(cairn.Shape.from_file("shapes/adversarial/marker-interior-1b.shape"),
+                       algorithm="1B")
+    assert w.valid and w.warnings
+
+
+def test_validate_refuses_unknown_options():
+    s = cairn.Shape.from_file("shapes/default.shape")
+    with pytest.raises(cairn.InputError) as e:
+        cairn.validate(s, algorithm="3")
+    assert e.value.file == "--algorithm"
+    with pytest.raises(cairn.InputError):
+        cairn.validate(s, robot_width=0)
+
+
+# ---- verify and replay ------------------------------------------------------------------------
+
+@pytest.mark.parametrize("path", SMALL)
+def test_verify_row_equals_the_cli(path):
+    code, doc = cli("verify", path, "--rules", "row")
+    r = cairn.verify(cairn.Shape.from_file(path), rules="row")
+    same(r, doc)
+    assert r.verdict == doc["verdict"]
+    assert {"correct": 0, "counterexample": 1, "incomplete": 3}[r.verdict] == code
+    assert (r.states, r.transitions) == (doc["states"], doc["transitions"])
+
+
+@pytest.mark.parametrize("path", VALID_SMALL[::2])
+@pytest.mark.parametrize("rules", ["physical", "alg1", "alg2-fixed"])
+def test_verify_other_rule_sets_equals_the_cli(path, rules):
+    code, doc = cli("verify", path, "--rules", rules)
+    if code == 2:
+        with pytest.raises(cairn.InputError) as e:
+            cairn.verify(cairn.Shape.from_file(path), rules=rules)
+        assert e.value.message == doc["error"]["message"]
+        return
+    same(cairn.verify(cairn.Shape.from_file(path), rules=rules), doc)
+
+
+def test_verify_options_equal_the_cli():
+    path = "shapes/default.shape"
+    s = cairn.Shape.from_file(path)
+    for args, kwargs in [
+        (["--rules", "physical", "--explore-all"], dict(rules="physical", explore_all=True)),
+        (["--rules", "row", "--max-states", "100"], dict(rules="row", max_states=100)),
+        (["--rules", "alg1", "--variant", "1C"], dict(rules="alg1", variant="1C")),
+        (["--rules", "row", "--marker", "1,0"], dict(rules="row", marker="1,0")),
+        (["--rules", "row", "--symmetry"], dict(rules="row", symmetry=True)),
+        (["--rules", "row", "--threads", "1", "--max-memory", "1G"],
+         dict(rules="row", threads=1, max_memory="1G")),
+        (["--rules", "row", "--engine", "induction"], dict(rules="row", engine="induction")),
+    ]:
+        code, doc = cli("verify", path, *args)
+        same(cairn.verify(s, **kwargs), doc)
+
+
+def test_a_limit_ends_the_run_incomplete():
+    r = cairn.verify(cairn.Shape.from_file("shapes/default.shape"), rules="row", max_states=100)
+    assert r.verdict == "incomplete" and r.limit == "states"
+    assert r.counterexample is None
+
+
+def test_a_counterexample_has_its_trace_and_violation_and_replays():
+    path = "shapes/default.shape"
+    s = cairn.Shape.from_file(path)
+    r = cairn.verify(s, rules="physical")
+    assert r.verdict == "counterexample"
+    cx = r.counterexample
+    assert cx.violation in ("dead_end", "blocked", "trapped")
+    assert cx.trace and all(isinstance(c, tuple) for c in cx.trace)
+    assert cx.cells and cx.violations[0]["kind"] == cx.violation
+    assert (0, 0) in cx.structure
+    well_formed_pictures(r)
+    assert 'class="cairn"' in r._repr_html_()
+
+    replayed = cairn.replay(s, cx.trace, rules="physical")
+    trace_text = " ".join(f"{x},{y}" for x, y in cx.trace)
+    code, doc = cli("replay", path, "--rules", "physical", "--trace", trace_text)
+    assert code == 1
+    same(replayed, doc)
+    assert replayed.refused is None and replayed.violations
+    assert replayed.violations[0][0] == cx.violation
+    well_formed_pictures(replayed)
+    # The text form of a trace is accepted too, as the CLI takes it.
+    same(cairn.replay(s, trace_text, rules="physical"), doc)
+
+
+def test_a_refused_replay_equals_the_cli():
+    path = "shapes/default.shape"
+    code, doc = cli("replay", path, "--rules", "row", "--trace", "-2,3")
+    r = cairn.replay(cairn.Shape.from_file(path), [(-2, 3)], rules="row")
+    same(r, doc)
+    assert code == 1 and r.refused == 1
+    well_formed_pictures(r)
+
+
+def test_verify_and_replay_refuse_bad_options():
+    s = cairn.Shape.from_file("shapes/default.shape")
+    with pytest.raises(cairn.InputError) as e:
+        cairn.verify(s, rules="nonsense")
+    assert e.value.file == "--rules"
+    with pytest.raises(cairn.InputError):
+        cairn.verify(s, rules="row", engine="magic")
+    with pytest.raises(cairn.InputError):
+        cairn.verify(s, rules="row", variant="1A")
+    with pytest.raises(cairn.InputError):
+        cairn.verify(s, rules="row", marker="9,9")
+    with pytest.raises(cairn.InputError):
+        cairn.replay(s, "0,0", rules="row")  # the marker is no step
+    with pytest.raises(cairn.InputError):
+        cairn.replay(s, "1,x", rules="row")
+    bar = cairn.Shape.from_cells([(x, 0) for x in range(600)], marker=(0, 0))
+    with pytest.raises(cairn.InputError, match="at most 512"):
+        cairn.verify(bar, rules="row", engine="explicit")
+
+
+# ---- simulate ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("path", VALID_SMALL[::4])
+@pytest.mark.parametrize("algorithm", ["1B", "2"])
+def test_simulate_equals_the_cli(path, algorithm):
+    code, doc = cli("simulate", path, "--algorithm", algorithm, "--robots", "4", "--runs", "2",
+                    "--seed", "7")
+    s = cairn.Shape.from_file(path)
+    if code == 1 and "runs" not in doc:
+        with pytest.raises(cairn.DesignError) as e:
+            cairn.simulate(s, algorithm=algorithm, robots=4, runs=2, seed=7)
+        same(e.value.validation, doc)
+        return
+    r = cairn.simulate(s, algorithm=algorithm, robots=4, runs=2, seed=7)
+    same(r, doc)
+    assert r.complete == (code == 0)
+    assert [run["seed"] for run in r.runs] == [7, 8]
+
+
+def test_simulate_defaults_and_options_equal_the_cli():
+    path = "shapes/default.shape"
+    s = cairn.Shape.from_file(path)
+    _, doc = cli("simulate", path, "--algorithm", "2")
+    r = cairn.simulate(s)
+    same(r, doc)
+    well_formed_pictures(r)
+    assert 'class="robot"' in r._repr_svg_() or 'class="block"' in r._repr_svg_()
+    _, doc = cli("simulate", path, "--algorithm", "1A", "--collisions", "wait", "--robots", "3",
+                 "--travel-ticks", "3", "--max-ticks", "50")
+    same(cairn.simulate(s, algorithm="1A", collisions="wait", robots=3, travel_ticks=3,
+                        max_ticks=50), doc)
+    _, doc = cli("simulate", path, "--algorithm", "2", "--alg2-literal", "--drop-on-robot")
+    same(cairn.simulate(s, algorithm="2", alg2_literal=True, drop_on_robot=True), doc)
+
+
+def test_simulate_an_invalid_design_raises_design_error_unless_forced():
+    path = "shapes/adversarial/hole-one-cell.shape"
+    s = cairn.Shape.from_file(path)
+    with pytest.raises(cairn.DesignError) as e:
+        cairn.simulate(s, algorithm="2")
+    assert not e.value.validation.valid
+    _, doc = cli("simulate", path, "--algorithm", "2", "--force")
+    same(cairn.simulate(s, algorithm="2", force=True), doc)
+    with pytest.raises(cairn.InputError):
+        cairn.simulate(s, algorithm="9")
+    with pytest.raises(cairn.InputError):
+        cairn.simulate(s, robots=0)
+
+
+# ---- plan --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("path,robots", [("shapes/default.shape", 2), ("shapes/paper/square-03.shape", 1),
+                                         ("shapes/adversarial/plus-cross.shape", 3)])
+def test_plan_equals_the_cli(path, robots):
+    code, doc = cli("plan", path, "--robots", robots)
+    r = cairn.plan(cairn.Shape.from_file(path), robots=robots)
+    same(r, doc)
+    assert r.ok == (code == 0)
+    assert len(r.rounds) == doc["rounds"]
+    well_formed_pictures(r)
+
+
+def test_plan_options_equal_the_cli():
+    path = "shapes/default.shape"
+    _, doc = cli("plan", path, "--rules", "physical", "--robots", "2", "--seed", "3",
+                 "--max-states", "1000", "--marker", "1,0")
+    same(cairn.plan(cairn.Shape.from_file(path), rules="physical", robots=2, seed=3,
+                    max_states=1000, marker="1,0"), doc)
+    with pytest.raises(cairn.InputError):
+        cairn.plan(cairn.Shape.from_file(path), robots=0)
+
+
+def test_version_is_the_cli_s():
+    import subprocess
+    from conftest import BINARY
+    assert subprocess.run([BINARY, "--version"], capture_output=True, text=True).stdout.strip() \
+        == "cairn " + cairn.__version__
