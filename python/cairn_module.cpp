@@ -34,12 +34,14 @@
 #include "reports/PlanReport.h"
 #include "reports/SimulateReport.h"
 #include "reports/SwarmSvg.h"
+#include "reports/SweepReport.h"
 #include "reports/SymbolicReport.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
 #include "tools/CmdVerifySymbolic.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/SweepSupport.h"
 #include "verifier/Interrupt.h"
 #include "verifier/Replay.h"
 
@@ -200,7 +202,7 @@ Shape shapeFromCells(py::object cells, py::object marker, const std::string& nam
   header.robotWidth = robotWidth;
   if (!markerEdge.empty()) {
     const auto edge = geometry::parseDirection(markerEdge);
-    if (!edge) throw InputError(name, 0, 0, "marker_edge must be north, south, east or west");
+    if (!edge) throw InputError(name, 0, 0, "marker_edge must be north, south, east or west, not '" + markerEdge + "'");
     header.markerEdge = edge;
   }
   std::sort(given.begin(), given.end(), geometry::rowMajorLess);
@@ -249,7 +251,7 @@ geometry::ValidationOptions validationOptions(std::optional<double> robotWidth,
   if (algorithm) vo.algorithm = tools::robotAlgorithmByName(*algorithm).markerRules;
   if (robotWidth) {
     if (!(*robotWidth > 0 && *robotWidth <= geometry::kMaxRobotWidth))
-      throw InputError("robot_width", 0, 0, "expected a width above 0 and at most 1e6");
+      throw InputError("--robot-width", 0, 0, "expected a width above 0 and at most 1e6");
     vo.robotWidth = *robotWidth;
   }
   return vo;
@@ -337,11 +339,11 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   const std::string variantAsked = variantIn.value_or("");
   const std::string maxMemoryText = byteSize(maxMemory);
   const std::string certificatePath = certificate.value_or("");
-  if (!(timeLimit >= 0)) throw InputError("time_limit", 0, 0, "expected seconds >= 0");
+  if (!(timeLimit >= 0)) throw InputError("--time-limit", 0, 0, "expected seconds >= 0");
   if (threads > tools::kMaxThreads)
-    throw InputError("threads", 0, 0, "expected at most " + std::to_string(tools::kMaxThreads));
+    throw InputError("--threads", 0, 0, "expected at most " + std::to_string(tools::kMaxThreads));
   if (symmetry && (engine == "induction" || engine == "pdr" || !certificatePath.empty()))
-    throw InputError("symmetry", 0, 0,
+    throw InputError("--symmetry", 0, 0,
                      "reduces the explicit search; it cannot be combined with engine induction "
                      "or pdr, nor with a certificate");
   auto result = std::make_shared<VerifyResult>();
@@ -430,14 +432,14 @@ std::shared_ptr<ReplayResult> replay(const Shape& shape, py::object trace,
   try {
     result->trace = verifier::parseTrace(traceText(trace));
   } catch (const std::invalid_argument& e) {
-    throw InputError("trace", 0, 0, e.what());
+    throw InputError("--trace", 0, 0, e.what());
   }
   const auto rules =
       tools::makeRuleSet(info, result->shape.map, shape.file, variant.value_or(""));
   try {
     result->replay = verifier::replay(result->shape.map, *rules, result->trace);
   } catch (const std::invalid_argument& e) {
-    throw InputError("trace", 0, 0, e.what());
+    throw InputError("--trace", 0, 0, e.what());
   } catch (const std::length_error& e) {
     throw InputError(shape.file, 0, 0, e.what());
   }
@@ -459,11 +461,16 @@ struct SimulateResult {
 
 py::object simulate(const Shape& shape, const std::string& algorithmName, int robots, int runs,
                     std::uint64_t seed, const std::string& collisions, bool dropOnRobot,
-                    bool alg2Literal, std::uint64_t maxTicks, int travelTicks, bool force) {
-  if (robots < 1 || robots > 10000) throw InputError("robots", 0, 0, "expected 1 to 10000 robots");
-  if (runs < 1 || runs > 1000000) throw InputError("runs", 0, 0, "expected 1 to 1000000 runs");
+                    bool alg2Literal, std::uint64_t maxTicks, int travelTicks, bool force,
+                    double miscountRate, double dropRate, int robotLoss,
+                    std::uint64_t robotLossTick) {
+  for (const auto& [rate, option] : {std::pair{miscountRate, "--miscount-rate"}, {dropRate, "--drop-rate"}})
+    if (!(rate >= 0 && rate <= 1)) throw InputError(option, 0, 0, "expected a probability, 0 to 1");
+  if (robotLoss < 0) throw InputError("--robot-loss", 0, 0, "expected N >= 0 robots");
+  if (robots < 1 || robots > 10000) throw InputError("--robots", 0, 0, "expected 1 to 10000 robots");
+  if (runs < 1 || runs > 1000000) throw InputError("--runs", 0, 0, "expected 1 to 1000000 runs");
   if (travelTicks < 1 || travelTicks > 60000)
-    throw InputError("travel_ticks", 0, 0, "expected 1 to 60000 ticks");
+    throw InputError("--travel-ticks", 0, 0, "expected 1 to 60000 ticks");
   const planner::RobotAlgorithmInfo& algorithm = tools::robotAlgorithmByName(algorithmName);
   geometry::ValidationOptions vo;
   vo.algorithm = algorithm.markerRules;
@@ -482,6 +489,10 @@ py::object simulate(const Shape& shape, const std::string& algorithmName, int ro
   so.alg2Literal = alg2Literal;
   so.travelTicks = travelTicks;
   so.maxTicks = maxTicks;
+  so.faults.miscountRate = miscountRate;
+  so.faults.dropRate = dropRate;
+  so.faults.robotLoss = robotLoss;
+  so.faults.robotLossTick = robotLossTick;
   so.seed = seed;
   auto result = std::make_shared<SimulateResult>();
   result->shape = shape;
@@ -523,9 +534,9 @@ py::object plan(const Shape& shape, const std::string& rulesName, unsigned robot
                 std::optional<std::string> variant, std::optional<std::string> marker,
                 unsigned seed, std::uint64_t maxStates, double dropTimeBudget,
                 std::optional<std::string> robotFile) {
-  if (robots == 0 || robots > 10000) throw InputError("robots", 0, 0, "expected 1 to 10000 robots");
+  if (robots == 0 || robots > 10000) throw InputError("--robots", 0, 0, "expected 1 to 10000 robots");
   if (!(dropTimeBudget >= 0 && dropTimeBudget <= 3600))
-    throw InputError("drop_time_budget", 0, 0, "expected 0 to 3600 seconds");
+    throw InputError("--drop-time-budget", 0, 0, "expected 0 to 3600 seconds");
   auto result = std::make_shared<PlanResult>();
   result->shape = shape;
   ShapeMap& design = result->shape.map;
@@ -549,6 +560,58 @@ py::object plan(const Shape& shape, const std::string& rulesName, unsigned robot
     }
   });
   return finish(result, result->interrupted);
+}
+
+// ---- sweep -----------------------------------------------------------------------------------
+
+struct SweepResult {
+  std::vector<std::string> labels;
+  bool holes = false;
+  int minCells = 1, maxCells = 1;
+  verifier::SweepResult result;
+  nlohmann::json document() const {
+    return reports::sweepDocument(labels, holes, result, minCells, maxCells);
+  }
+  std::string text() const {
+    const std::string how = reports::sweepStopped(result, minCells);
+    return reports::sweepTable(labels, result.state.rows) +
+           (how.empty() ? "" : "incomplete: " + how + "\n");
+  }
+  // The first failure of the first rule set that has one; None when every design holds.
+  std::optional<std::string> svg() const {
+    for (std::size_t r = 0; r < labels.size(); ++r)
+      for (const auto& row : result.state.rows[r])
+        if (row.firstFailure) return reports::firstFailureSvg(labels[r], row);
+    return std::nullopt;
+  }
+  std::string html() const { return htmlOf(svg().value_or(""), text()); }
+};
+
+py::object sweep(int maxCells, py::object rules, int minCells, bool holes,
+                 std::optional<std::string> variant, unsigned threads, double timeLimit) {
+  std::vector<std::string> names;
+  if (py::isinstance<py::str>(rules))
+    names.push_back(py::cast<std::string>(rules));
+  else
+    names = py::cast<std::vector<std::string>>(rules);
+  if (!(timeLimit >= 0)) throw InputError("--time-limit", 0, 0, "expected seconds >= 0");
+  if (threads > tools::kMaxThreads)
+    throw InputError("--threads", 0, 0, "expected at most " + std::to_string(tools::kMaxThreads));
+  tools::SweepRequest request = tools::sweepRequest(minCells, maxCells, names, variant.value_or(""),
+                                                    holes, threads, timeLimit);
+  auto result = std::make_shared<SweepResult>();
+  result->labels = request.labels;
+  result->holes = holes;
+  result->minCells = minCells;
+  result->maxCells = maxCells;
+  const bool interrupted = runInterruptibly([&] {
+    try {
+      result->result = verifier::runSweep(request.options);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--rules", 0, 0, e.what());
+    }
+  });
+  return finish(result, interrupted);
 }
 
 // Every result class: to_dict(), the text report as str(), and the notebook pictures.
@@ -708,8 +771,10 @@ PYBIND11_MODULE(_cairn, m) {
         py::arg("robots") = 10, py::arg("runs") = 1, py::arg("seed") = 1,
         py::arg("collisions") = "", py::arg("drop_on_robot") = false,
         py::arg("alg2_literal") = false, py::arg("max_ticks") = 0, py::arg("travel_ticks") = 1,
-        py::arg("force") = false,
-        "cairn simulate: robots building the design; run r uses seed + r");
+        py::arg("force") = false, py::arg("miscount_rate") = 0.0, py::arg("drop_rate") = 0.0,
+        py::arg("robot_loss") = 0, py::arg("robot_loss_tick") = 0,
+        "cairn simulate: robots building the design; run r uses seed + r (robot_loss N at "
+        "robot_loss_tick is --robot-loss N@TICK; tick 0: when half the blocks are placed)");
 
   resultClass<PlanResult>(m, "PlanResult", "What plan() found")
       .def_property_readonly("ok", [](const PlanResult& r) { return !r.interrupted && r.plan.ok(); })
@@ -726,4 +791,18 @@ PYBIND11_MODULE(_cairn, m) {
         py::arg("max_states") = 2000000, py::arg("drop_time_budget") = 1.0,
         py::arg("robot") = py::none(),
         "cairn plan: rounds for K robots and an OMPL-planned drop per block");
+
+  resultClass<SweepResult>(m, "SweepResult", "What sweep() found")
+      .def_property_readonly("complete", [](const SweepResult& r) {
+        return r.result.limit == verifier::Limit::None;
+      })
+      .def_property_readonly("limit", [](const SweepResult& r) -> py::object {
+        if (r.result.limit == verifier::Limit::None) return py::none();
+        return py::str(std::string(verifier::limitName(r.result.limit)));
+      });
+  m.def("sweep", &sweep, py::arg("max_cells"), py::arg("rules") = "row", py::arg("min_cells") = 1,
+        py::arg("holes") = false, py::arg("variant") = py::none(), py::arg("threads") = 0,
+        py::arg("time_limit") = 0.0,
+        "cairn sweep: every free polyomino of min_cells to max_cells cells with every marker "
+        "under each rule set (`rules`: a name, 'row,physical', or a list); no --out");
 }

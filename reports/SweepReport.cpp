@@ -288,4 +288,56 @@ std::string failureSvg(const std::vector<Cell>& design, const SweepFailure& fail
   return svg.render();
 }
 
+std::string sweepStopped(const verifier::SweepResult& result, int minCells) {
+  if (result.limit == verifier::Limit::None) return "";
+  std::string how = std::string(result.limit == verifier::Limit::Time ? "stopped by --time-limit"
+                                                                      : "interrupted") +
+                    " at " + std::to_string(result.stoppedAtCells) + " cells after " +
+                    std::to_string(result.stoppedAfterDesigns) + " designs of that size";
+  for (const auto& row : result.state.rows.front())
+    if (row.cells == result.stoppedAtCells) how += " (of " + std::to_string(row.designsTotal) + ")";
+  if (result.stoppedAtCells > minCells)
+    how += "; sizes " + std::to_string(minCells) + " to " +
+           std::to_string(result.stoppedAtCells - 1) + " are complete";
+  return how;
+}
+
+nlohmann::json sweepDocument(const std::vector<std::string>& labels, bool holes,
+                             const verifier::SweepResult& result, int minCells, int maxCells) {
+  nlohmann::json doc;
+  if (labels.size() == 1) {
+    doc = sweepJson(labels[0], holes, result.state.rows[0]);
+  } else {
+    nlohmann::json sweeps = nlohmann::json::array();
+    for (std::size_t r = 0; r < labels.size(); ++r)
+      sweeps.push_back(sweepJson(labels[r], holes, result.state.rows[r]));
+    doc = {{"sweeps", sweeps}};
+  }
+  const bool stopped = result.limit != verifier::Limit::None;
+  doc["min_cells"] = minCells;
+  doc["max_cells"] = maxCells;
+  doc["complete"] = !stopped;
+  doc["limit"] = stopped ? nlohmann::json(std::string(verifier::limitName(result.limit)))
+                         : nlohmann::json(nullptr);
+  doc["limit_detail"] = stopped ? nlohmann::json{{"cells", result.stoppedAtCells},
+                                                 {"designs_done", result.stoppedAfterDesigns},
+                                                 {"message", sweepStopped(result, minCells)}}
+                                : nlohmann::json(nullptr);
+  if (stopped) doc["verdict"] = "incomplete";
+  doc["run_seconds"] = result.seconds;
+  return doc;
+}
+
+std::string firstFailureSvg(const std::string& label, const verifier::SweepRow& row) {
+  const verifier::SweepFailure& f = *row.firstFailure;
+  std::string caption = label + ", " + std::to_string(row.cells) + " cells: " +
+                        std::string(verifier::toString(f.kind)) + " after " +
+                        std::to_string(f.trace.size()) +
+                        (f.trace.size() == 1 ? " attachment" : " attachments");
+  if (f.where.edge)
+    caption += " (marker-edge " +
+               std::string(geometry::toString(f.where.orientation.apply(*f.where.edge))) + ")";
+  return failureSvg(row.firstFailingCells, f, caption);
+}
+
 }  // namespace cairn::reports

@@ -28,6 +28,16 @@ verifier::SweepRow sweepRowFromJson(const nlohmann::json& j);
 nlohmann::json sweepJson(const std::string& label, bool holes,
                          const std::vector<verifier::SweepRow>& rows);
 
+// How a sweep stopped early, in words: "interrupted at 9 cells after 12 designs of that size (of
+// 1285); sizes 1 to 8 are complete" (or "stopped by --time-limit ..."); "" when it did not stop.
+std::string sweepStopped(const verifier::SweepResult& result, int minCells);
+
+// SPEC §4's sweep document of a whole run: sweepJson for one rule set, or {"sweeps": [...]} for
+// several, with min_cells, max_cells, complete, limit, limit_detail (null, or {"cells",
+// "designs_done", "message": sweepStopped}), "verdict": "incomplete" when stopped, run_seconds.
+nlohmann::json sweepDocument(const std::vector<std::string>& labels, bool holes,
+                             const verifier::SweepResult& result, int minCells, int maxCells);
+
 // The table: one line per rule set and size; the last column is the CPU time of that rule set
 // (summed over threads).
 std::string sweepTable(const std::vector<std::string>& labels,
@@ -58,5 +68,8 @@ std::string failingShapeText(const verifier::SweepRules& rules, int cells, std::
 // marker ringed, sites still to fill grey, the cells the violation names red; caption given.
 std::string failureSvg(const std::vector<geometry::Cell>& design,
                        const verifier::SweepFailure& failure, const std::string& caption);
+// failureSvg of a row's first failure, captioned with the rule set's label, the size, the
+// violation and the trace's length. \pre row.firstFailure
+std::string firstFailureSvg(const std::string& label, const verifier::SweepRow& row);
 
 }  // namespace cairn::reports

@@ -31,6 +31,7 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "tools/SweepSupport.h"
 #include "verifier/Interrupt.h"
 #include "verifier/RuleSet.h"
 #include "verifier/Sweep.h"
@@ -142,45 +143,10 @@ std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
 }
 
 int runSweep(const SweepCliOptions& o) {
-  if (o.maxCells < 1 || o.maxCells > geometry::kMaxPolyominoCells)
-    throw InputError("--max-cells", 0, 0,
-                     "expected 1 to " + std::to_string(geometry::kMaxPolyominoCells) + ", not " +
-                         std::to_string(o.maxCells));
-  if (o.minCells < 1 || o.minCells > o.maxCells)
-    throw InputError("--min-cells", 0, 0,
-                     "expected 1 to --max-cells (" + std::to_string(o.maxCells) + "), not " +
-                         std::to_string(o.minCells));
-  verifier::SweepOptions options;
-  options.minCells = o.minCells;
-  options.maxCells = o.maxCells;
-  options.holes = o.holes ? geometry::HoleClass::WithHoles : geometry::HoleClass::HoleFree;
-  std::vector<std::string> labels;
-  bool anyAlg1 = false;
-  for (const std::string& group : o.rules) {
-    for (const std::string& token : splitList(group)) {
-      if (token.empty()) continue;
-      try {
-        options.rules.push_back(verifier::parseSweepRules(token, o.variant));
-      } catch (const std::invalid_argument& e) {
-        throw InputError("--rules", 0, 0, e.what());
-      }
-      anyAlg1 = anyAlg1 || options.rules.back().info->name == "alg1";
-      const std::string label = options.rules.back().label();
-      if (std::find(labels.begin(), labels.end(), label) != labels.end())
-        throw InputError("--rules", 0, 0, "names " + label + " twice");
-      labels.push_back(label);
-    }
-  }
-  if (options.rules.empty()) throw InputError("--rules", 0, 0, "names no rule set");
-  if (!o.variant.empty() && !anyAlg1)
-    throw InputError("--variant", 0, 0, "applies to --rules alg1 only");
-  const std::vector<std::string>& variants = verifier::ruleSetNamed("alg1").variants;
-  if (!o.variant.empty() && std::find(variants.begin(), variants.end(), o.variant) == variants.end())
-    throw InputError("--variant", 0, 0,
-                     "expected " + verifier::alternatives(variants) + ", not '" + o.variant + "'");
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  options.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
-  options.timeLimitSeconds = o.timeLimit;
+  SweepRequest request = sweepRequest(o.minCells, o.maxCells, o.rules, o.variant, o.holes,
+                                      o.threads, o.timeLimit);
+  verifier::SweepOptions& options = request.options;
+  const std::vector<std::string>& labels = request.labels;
 
   // --out: the directory, the earlier state, the failing designs as they are found.
   std::vector<std::vector<verifier::SweepRow>> earlier;
@@ -251,36 +217,17 @@ int runSweep(const SweepCliOptions& o) {
         if (!row.firstFailure) continue;
         const fs::path dir = fs::path(o.out) / directoryName(labels[r]);
         fs::create_directories(dir);
-        const verifier::SweepFailure& f = *row.firstFailure;
-        std::string caption = labels[r] + ", " + std::to_string(row.cells) + " cells: " +
-                              std::string(verifier::toString(f.kind)) + " after " +
-                              std::to_string(f.trace.size()) +
-                              (f.trace.size() == 1 ? " attachment" : " attachments");
-        if (f.where.edge)
-          caption += " (marker-edge " +
-                     std::string(geometry::toString(f.where.orientation.apply(*f.where.edge))) + ")";
         writeOutputFile(
             (dir / ("first-failure-" + std::to_string(row.cells) + ".svg")).string(),
-            reports::failureSvg(row.firstFailingCells, *row.firstFailure, caption));
+            reports::firstFailureSvg(labels[r], row));
       }
   }
 
-  std::string how;
-  if (stopped) {
-    how = std::string(result.limit == verifier::Limit::Time ? "stopped by --time-limit"
-                                                            : "interrupted") +
-          " at " + std::to_string(result.stoppedAtCells) + " cells after " +
-          std::to_string(result.stoppedAfterDesigns) + " designs of that size";
-    for (const auto& row : result.state.rows.front())
-      if (row.cells == result.stoppedAtCells)
-        how += " (of " + std::to_string(row.designsTotal) + ")";
-    if (result.stoppedAtCells > o.minCells)
-      how += "; sizes " + std::to_string(o.minCells) + " to " +
-             std::to_string(result.stoppedAtCells - 1) + " are complete";
+  const std::string how = reports::sweepStopped(result, o.minCells);
+  if (stopped)
     std::cerr << "cairn sweep: " << how
               << (o.out.empty() ? "; with --out DIR a second run continues from there\n"
                                 : "; run the same command again to continue\n");
-  }
 
   // The designs --max-files left unwritten, per rule set and size.
   std::string unwritten;
@@ -309,28 +256,9 @@ int runSweep(const SweepCliOptions& o) {
   };
 
   if (o.json) {
-    nlohmann::json doc;
-    if (labels.size() == 1) {
-      doc = reports::sweepJson(labels[0], o.holes, result.state.rows[0]);
-      addFileCounts(doc, 0);
-    } else {
-      nlohmann::json sweeps = nlohmann::json::array();
-      for (std::size_t r = 0; r < labels.size(); ++r)
-        sweeps.push_back(reports::sweepJson(labels[r], o.holes, result.state.rows[r]));
-      for (std::size_t r = 0; r < labels.size(); ++r) addFileCounts(sweeps[r], r);
-      doc = {{"sweeps", sweeps}};
-    }
-    doc["min_cells"] = o.minCells;
-    doc["max_cells"] = o.maxCells;
-    doc["complete"] = !stopped;
-    doc["limit"] = stopped ? nlohmann::json(std::string(verifier::limitName(result.limit)))
-                           : nlohmann::json(nullptr);
-    doc["limit_detail"] = stopped ? nlohmann::json{{"cells", result.stoppedAtCells},
-                                                   {"designs_done", result.stoppedAfterDesigns},
-                                                   {"message", how}}
-                                  : nlohmann::json(nullptr);
-    if (stopped) doc["verdict"] = "incomplete";
-    doc["run_seconds"] = result.seconds;
+    nlohmann::json doc = reports::sweepDocument(labels, o.holes, result, o.minCells, o.maxCells);
+    for (std::size_t r = 0; r < labels.size(); ++r)
+      addFileCounts(labels.size() == 1 ? doc : doc["sweeps"][r], r);
     if (!o.out.empty()) doc["max_files"] = o.maxFiles;
     printJson(doc);
   } else {

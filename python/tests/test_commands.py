@@ -55,15 +55,6 @@ def test_validate_reports_problems_with_cells_and_messages():
     assert w.valid and w.warnings
 
 
-def test_validate_refuses_unknown_options():
-    s = cairn.Shape.from_file("shapes/default.shape")
-    with pytest.raises(cairn.InputError) as e:
-        cairn.validate(s, algorithm="3")
-    assert e.value.file == "--algorithm"
-    with pytest.raises(cairn.InputError):
-        cairn.validate(s, robot_width=0)
-
-
 # ---- verify and replay ------------------------------------------------------------------------
 
 @pytest.mark.parametrize("path", SMALL)
@@ -145,21 +136,39 @@ def test_a_refused_replay_equals_the_cli():
     well_formed_pictures(r)
 
 
-def test_verify_and_replay_refuse_bad_options():
-    s = cairn.Shape.from_file("shapes/default.shape")
+# Each bad option, named in InputError.file as the command names it (--rules); None: an error
+# of the design's file.
+BAD_CALLS = [
+    (cairn.validate, dict(algorithm="3"), "--algorithm"),
+    (cairn.validate, dict(robot_width=0), "--robot-width"),
+    (cairn.verify, dict(rules="nonsense"), "--rules"),
+    (cairn.verify, dict(rules="row", engine="magic"), "--engine"),
+    (cairn.verify, dict(rules="row", variant="1A"), "--variant"),
+    (cairn.verify, dict(rules="row", marker="9,9"), None),
+    (cairn.verify, dict(rules="row", marker="9"), "--marker"),
+    (cairn.verify, dict(rules="row", threads=100000), "--threads"),
+    (cairn.verify, dict(rules="row", engine="pdr", symmetry=True), "--symmetry"),
+    (cairn.replay, dict(trace="0,0", rules="row"), "--trace"),  # the marker is no step
+    (cairn.replay, dict(trace="1,x", rules="row"), "--trace"),
+    (cairn.simulate, dict(algorithm="9"), "--algorithm"),
+    (cairn.simulate, dict(robots=0), "--robots"),
+    (cairn.simulate, dict(collisions="bump"), "--collisions"),
+    (cairn.simulate, dict(drop_rate=2), "--drop-rate"),
+    (cairn.simulate, dict(miscount_rate=-0.1), "--miscount-rate"),
+    (cairn.plan, dict(robots=0), "--robots"),
+    (cairn.plan, dict(rules="nonsense"), "--rules"),
+]
+
+
+@pytest.mark.parametrize("function,kwargs,option", BAD_CALLS)
+def test_bad_options_raise_input_error(function, kwargs, option):
     with pytest.raises(cairn.InputError) as e:
-        cairn.verify(s, rules="nonsense")
-    assert e.value.file == "--rules"
-    with pytest.raises(cairn.InputError):
-        cairn.verify(s, rules="row", engine="magic")
-    with pytest.raises(cairn.InputError):
-        cairn.verify(s, rules="row", variant="1A")
-    with pytest.raises(cairn.InputError):
-        cairn.verify(s, rules="row", marker="9,9")
-    with pytest.raises(cairn.InputError):
-        cairn.replay(s, "0,0", rules="row")  # the marker is no step
-    with pytest.raises(cairn.InputError):
-        cairn.replay(s, "1,x", rules="row")
+        function(cairn.Shape.from_file("shapes/default.shape"), **kwargs)
+    assert e.value.file == (option or "shapes/default.shape")
+    assert e.value.message
+
+
+def test_the_explicit_verifier_s_cell_limit_is_the_cli_s():
     bar = cairn.Shape.from_cells([(x, 0) for x in range(600)], marker=(0, 0))
     with pytest.raises(cairn.InputError, match="at most 512"):
         cairn.verify(bar, rules="row", engine="explicit")
@@ -198,6 +207,12 @@ def test_simulate_defaults_and_options_equal_the_cli():
                         max_ticks=50), doc)
     _, doc = cli("simulate", path, "--algorithm", "2", "--alg2-literal", "--drop-on-robot")
     same(cairn.simulate(s, algorithm="2", alg2_literal=True, drop_on_robot=True), doc)
+    _, doc = cli("simulate", path, "--algorithm", "1B", "--miscount-rate", "0.05", "--drop-rate",
+                 "0.1", "--robot-loss", "2@30", "--runs", "3")
+    same(cairn.simulate(s, algorithm="1B", miscount_rate=0.05, drop_rate=0.1, robot_loss=2,
+                        robot_loss_tick=30, runs=3), doc)
+    _, doc = cli("simulate", path, "--algorithm", "1B", "--robot-loss", "3")
+    same(cairn.simulate(s, algorithm="1B", robot_loss=3), doc)
 
 
 def test_simulate_an_invalid_design_raises_design_error_unless_forced():
@@ -208,10 +223,6 @@ def test_simulate_an_invalid_design_raises_design_error_unless_forced():
     assert not e.value.validation.valid
     _, doc = cli("simulate", path, "--algorithm", "2", "--force")
     same(cairn.simulate(s, algorithm="2", force=True), doc)
-    with pytest.raises(cairn.InputError):
-        cairn.simulate(s, algorithm="9")
-    with pytest.raises(cairn.InputError):
-        cairn.simulate(s, robots=0)
 
 
 # ---- plan --------------------------------------------------------------------------------------
@@ -233,8 +244,6 @@ def test_plan_options_equal_the_cli():
                  "--max-states", "1000", "--marker", "1,0")
     same(cairn.plan(cairn.Shape.from_file(path), rules="physical", robots=2, seed=3,
                     max_states=1000, marker="1,0"), doc)
-    with pytest.raises(cairn.InputError):
-        cairn.plan(cairn.Shape.from_file(path), robots=0)
 
 
 def test_version_is_the_cli_s():
@@ -242,3 +251,35 @@ def test_version_is_the_cli_s():
     from conftest import BINARY
     assert subprocess.run([BINARY, "--version"], capture_output=True, text=True).stdout.strip() \
         == "cairn " + cairn.__version__
+
+
+# ---- sweep -------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("args,kwargs", [
+    (["--max-cells", "5", "--rules", "row"], dict(max_cells=5)),
+    (["--max-cells", "6", "--min-cells", "4", "--rules", "row,physical"],
+     dict(max_cells=6, min_cells=4, rules="row,physical")),
+    (["--max-cells", "5", "--rules", "alg1", "--variant", "1C", "--holes"],
+     dict(max_cells=5, rules=["alg1"], variant="1C", holes=True)),
+])
+def test_sweep_equals_the_cli(args, kwargs):
+    code, doc = cli("sweep", *args)
+    r = cairn.sweep(**kwargs)
+    same(r, doc)
+    assert r.complete and r.limit is None
+    assert str(r).strip()
+    if r._repr_svg_() is not None:
+        well_formed_pictures(r)
+
+
+def test_sweep_failures_are_drawn_and_bad_options_refused():
+    r = cairn.sweep(max_cells=6, min_cells=6, rules="physical")
+    assert any(size["first_failure"] for size in r.to_dict()["sizes"])
+    well_formed_pictures(r)
+    for kwargs, option in [(dict(max_cells=0), "--max-cells"),
+                           (dict(max_cells=4, min_cells=5), "--min-cells"),
+                           (dict(max_cells=4, rules="row,row"), "--rules"),
+                           (dict(max_cells=4, variant="1A"), "--variant")]:
+        with pytest.raises(cairn.InputError) as e:
+            cairn.sweep(**kwargs)
+        assert e.value.file == option

@@ -64,6 +64,12 @@ def test_ctrl_c_ends_simulate_as_incomplete():
     assert got["limit"] == "interrupted" and got["handler_back"]
 
 
+def test_ctrl_c_ends_sweep_as_incomplete():
+    got = interrupt("cairn.sweep(max_cells=16, rules='row')", path="shapes/default.shape")
+    assert got["raised"] == "Interrupted" and got["verdict"] == "incomplete"
+    assert got["limit"] == "interrupted" and got["handler_back"]
+
+
 def test_a_call_does_not_hold_the_gil():
     # Half a second of search (time_limit), in another thread.
     shape = cairn.Shape.from_file(LONG)
