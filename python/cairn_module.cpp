@@ -325,6 +325,31 @@ py::object counterexampleObject(const VerifyResult& r) {
             py::arg("violations") = violations);
 }
 
+// verify(all_markers=True): every design cell as the marker.
+struct AllMarkersResult {
+  Shape shape;
+  std::string rules;
+  std::string variant;
+  bool exploreAll = false;
+  std::vector<reports::MarkerRun> runs;
+  nlohmann::json document() const {
+    nlohmann::json doc = reports::allMarkersJson(rules, runs, exploreAll, variant);
+    reports::addDesignFields(doc, shape.file, shape.map.size());
+    return doc;
+  }
+  std::string text() const {
+    return reports::allMarkersText(shape.file, rules, runs, exploreAll, variant);
+  }
+  // The first failing marker's counterexample, as the document's "counterexample" is.
+  std::string svg() const {
+    for (const auto& run : runs)
+      if (run.result && run.result->counterexample &&
+          !run.result->counterexample->violations.empty())
+        return reports::counterexampleSvg(run.design, *run.result->counterexample);
+    return reports::designSvg(shape.map, {});
+  }
+};
+
 std::string byteSize(py::object value) {
   if (value.is_none()) return "";
   if (py::isinstance<py::int_>(value)) return std::to_string(py::cast<std::uint64_t>(value));
@@ -335,7 +360,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
                   std::optional<std::string> variantIn, std::optional<std::string> marker,
                   std::uint64_t maxStates, py::object maxMemory, double timeLimit,
                   unsigned threads, const std::string& engine, bool exploreAll, bool symmetry,
-                  std::optional<std::string> certificate) {
+                  std::optional<std::string> certificate, bool allMarkers) {
   const std::string variantAsked = variantIn.value_or("");
   const std::string maxMemoryText = byteSize(maxMemory);
   const std::string certificatePath = certificate.value_or("");
@@ -351,10 +376,12 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   ShapeMap& design = result->shape.map;
   const std::string& file = result->shape.file;
   const bool symbolic = tools::wantsSymbolic(
-      engine, certificatePath, design, rulesName, false,
+      engine, certificatePath, design, rulesName, allMarkers,
       maxStates != 0 || !maxMemoryText.empty() || exploreAll || symmetry);
   if (!symbolic)
     tools::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
+  if (allMarkers && marker)
+    throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
   if (marker) {
     design = tools::relocateMarker(file, design, *marker);
     result->marker = *marker;
@@ -377,6 +404,17 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   search.maxMemoryBytes = tools::memoryLimit(maxMemoryText);
   search.timeLimitSeconds = timeLimit;
   search.threads = tools::searchThreads(threads);
+  if (allMarkers) {
+    auto all = std::make_shared<AllMarkersResult>();
+    all->shape = result->shape;
+    all->rules = info.name;
+    all->variant = result->variant;
+    all->exploreAll = exploreAll;
+    const bool interrupted = runInterruptibly([&] {
+      all->runs = tools::exploreAllMarkers(design, info, variantAsked, search, file, symmetry);
+    });
+    return finish(all, interrupted);
+  }
   const auto rules = tools::makeRuleSet(info, design, file, variantAsked);
   const bool interrupted = runInterruptibly([&] {
     result->verification =
@@ -735,9 +773,22 @@ PYBIND11_MODULE(_cairn, m) {
         py::arg("max_states") = 0, py::arg("max_memory") = py::none(),
         py::arg("time_limit") = 0.0, py::arg("threads") = 0, py::arg("engine") = "auto",
         py::arg("explore_all") = false, py::arg("symmetry") = false,
-        py::arg("certificate") = py::none(),
+        py::arg("certificate") = py::none(), py::arg("all_markers") = false,
         "cairn verify: every order of attachment under a rule set; the options are the "
-        "command's (max_memory in bytes or as '2G'; 0 means no limit)");
+        "command's (max_memory in bytes or as '2G'; 0 means no limit). With all_markers=True, "
+        "every design cell as the marker: an AllMarkersResult");
+
+  resultClass<AllMarkersResult>(m, "AllMarkersResult", "What verify(all_markers=True) found")
+      .def_property_readonly("verdict", [](const AllMarkersResult& r) {
+        return std::string(verifier::toString(reports::combinedVerdict(r.runs)));
+      })
+      .def_property_readonly("markers", [](const AllMarkersResult& r) {
+        py::list out;
+        for (const auto& run : r.runs)
+          out.append(py::make_tuple(py::make_tuple(run.marker.x, run.marker.y),
+                                    run.result ? verdictOf(*run.result) : std::string("skipped")));
+        return out;
+      }, "(marker, verdict) per design cell, the marker in the file's frame");
 
   resultClass<ReplayResult>(m, "ReplayResult", "What replay() found")
       .def_property_readonly("refused",

@@ -209,33 +209,11 @@ int runVerify(const VerifyOptions& o) {
     return exitCodeFor(v.verdict);
   }
 
-  // Every design cell as the marker, sharing one memory pool so that pages touched by one run
-  // are reused by the next.
-  verifier::BlockPool pool;
-  search.pool = &pool;
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<reports::MarkerRun> runs;
-  for (const geometry::Cell m : design.cells()) {
-    reports::MarkerRun run{m, design.withMarkerAt(m), std::nullopt, {}};
-    std::unique_ptr<verifier::RuleSet> rules;
-    try {
-      rules = info.make(run.design, o.variant);
-    } catch (const std::invalid_argument& e) {
-      run.skipped = e.what();
-      runs.push_back(std::move(run));
-      continue;
-    }
-    verifier::SearchOptions each = search;
-    if (o.timeLimit > 0) {
-      const double used =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      each.timeLimitSeconds = std::max(o.timeLimit - used, 1e-9);
-    }
-    each.progress = progressPrinter("marker " + geometry::toString(m) + ": ", design.size() - 1);
-    run.result = exploreDesign(run.design, *rules, info, o.variant, each, o.file, o.symmetry,
-                                " (marker " + geometry::toString(m) + ")");
-    runs.push_back(std::move(run));
-  }
+  const std::vector<reports::MarkerRun> runs = exploreAllMarkers(
+      design, info, o.variant, search, o.file, o.symmetry,
+      [&](geometry::Cell m, verifier::SearchOptions& each) {
+        each.progress = progressPrinter("marker " + geometry::toString(m) + ": ", design.size() - 1);
+      });
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
          return reports::allMarkersJson(info.name, runs, o.exploreAll, variant);

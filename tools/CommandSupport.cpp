@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "geometry/Validation.h"
 #include "reports/Document.h"
 #include "tools/OptionChecks.h"
+#include "verifier/BlockPool.h"
 #include "verifier/DesignSymmetry.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/Replay.h"
@@ -168,6 +170,39 @@ verifier::Verification exploreDesign(const geometry::ShapeMap& design,
   } catch (const std::length_error& e) {
     throw InputError(file, 0, 0, e.what());
   }
+}
+
+std::vector<reports::MarkerRun> exploreAllMarkers(
+    const geometry::ShapeMap& design, const verifier::RuleSetInfo& info, const std::string& variant,
+    verifier::SearchOptions search, const std::string& file, bool symmetry,
+    const std::function<void(geometry::Cell, verifier::SearchOptions&)>& beforeEach) {
+  verifier::BlockPool pool;
+  search.pool = &pool;
+  const double timeLimit = search.timeLimitSeconds;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<reports::MarkerRun> runs;
+  for (const geometry::Cell m : design.cells()) {
+    reports::MarkerRun run{m, design.withMarkerAt(m), std::nullopt, {}};
+    std::unique_ptr<verifier::RuleSet> rules;
+    try {
+      rules = info.make(run.design, variant);
+    } catch (const std::invalid_argument& e) {
+      run.skipped = e.what();
+      runs.push_back(std::move(run));
+      continue;
+    }
+    verifier::SearchOptions each = search;
+    if (timeLimit > 0) {
+      const double used =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      each.timeLimitSeconds = std::max(timeLimit - used, 1e-9);
+    }
+    if (beforeEach) beforeEach(m, each);
+    run.result = exploreDesign(run.design, *rules, info, variant, each, file, symmetry,
+                               " (marker " + geometry::toString(m) + ")");
+    runs.push_back(std::move(run));
+  }
+  return runs;
 }
 
 namespace {

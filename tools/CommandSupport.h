@@ -13,6 +13,7 @@
 #include "geometry/ShapeMap.h"
 #include "planner/RobotAlgorithms.h"
 #include "planner/Simulator.h"
+#include "reports/VerifyReport.h"
 #include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
 #include "tools/OutputFile.h"
@@ -83,6 +84,15 @@ verifier::Verification exploreDesign(const geometry::ShapeMap& design,
                                      const verifier::SearchOptions& options,
                                      const std::string& file, bool symmetry,
                                      const std::string& where = {});
+
+// verify --all-markers: exploreDesign with every design cell as the marker in turn, sharing one
+// memory pool so that pages touched by one run are reused by the next; a cell where the rule set
+// cannot be built is skipped with the reason. `search`'s time limit covers all markers.
+// `beforeEach`, when set, adjusts a marker's options first (its progress line).
+std::vector<reports::MarkerRun> exploreAllMarkers(
+    const geometry::ShapeMap& design, const verifier::RuleSetInfo& info, const std::string& variant,
+    verifier::SearchOptions search, const std::string& file, bool symmetry,
+    const std::function<void(geometry::Cell, verifier::SearchOptions&)>& beforeEach = {});
 
 // Prints `doc` as the single JSON document on stdout (SPEC §4: nothing else goes there).
 void printJson(const nlohmann::json& doc);

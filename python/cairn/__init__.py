@@ -8,6 +8,7 @@ call ends the run as incomplete and raises Interrupted (a KeyboardInterrupt) car
 
 from ._cairn import __version__  # noqa: F401  (the CLI's --version)
 from ._cairn import (
+    AllMarkersResult,
     DesignError,
     InputError,
     Interrupted,
@@ -27,6 +28,7 @@ from ._cairn import (
 )
 
 __all__ = [
+    "AllMarkersResult",
     "DesignError",
     "InputError",
     "Interrupted",

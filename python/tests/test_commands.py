@@ -283,3 +283,25 @@ def test_sweep_failures_are_drawn_and_bad_options_refused():
         with pytest.raises(cairn.InputError) as e:
             cairn.sweep(**kwargs)
         assert e.value.file == option
+
+
+# ---- verify --all-markers ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("path,rules", [("shapes/default.shape", "row"),
+                                        ("shapes/default.shape", "physical"),
+                                        ("shapes/adversarial/plus-cross.shape", "alg1"),
+                                        ("shapes/paper/square-03.shape", "alg2-fixed")])
+def test_verify_all_markers_equals_the_cli(path, rules):
+    code, doc = cli("verify", path, "--rules", rules, "--all-markers")
+    r = cairn.verify(cairn.Shape.from_file(path), rules=rules, all_markers=True)
+    same(r, doc)
+    assert r.verdict == doc["verdict"]
+    assert [list(m) for m, _ in r.markers] == [m["marker"] for m in doc["markers"]]
+    assert [v for _, v in r.markers] == [m["verdict"] for m in doc["markers"]]
+    well_formed_pictures(r)
+
+
+def test_all_markers_refuses_a_marker():
+    with pytest.raises(cairn.InputError) as e:
+        cairn.verify(cairn.Shape.from_file("shapes/default.shape"), all_markers=True, marker="1,0")
+    assert e.value.file == "--marker"
