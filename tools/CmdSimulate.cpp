@@ -122,41 +122,41 @@ int runSimulate(const SimulateCliOptions& o) {
     so.snapshotEvery = o.snapshotEvery ? o.snapshotEvery : 10;
   }
 
+  so.seed = o.seed;
   std::vector<planner::RunResult> results;
   const auto started = std::chrono::steady_clock::now();
   ProgressLine line("simulate");
-  for (int i = 0; i < o.runs; ++i) {
-    so.seed = o.seed + static_cast<std::uint64_t>(i);
-    if (!o.snapshots.empty())
-      so.snapshot = [&o, seed = so.seed](const planner::SwarmView& v) {
-        writeOutputFile(
-            (std::filesystem::path(o.snapshots) /
-             ("seed" + std::to_string(seed) + "-tick" + std::to_string(v.tick) + ".svg"))
-                .string(),
-            reports::swarmSvg(v));
+  try {
+    results = planner::simulateRuns(design, so, o.runs, [&](int i, planner::SimulationOptions& run) {
+      if (!o.snapshots.empty())
+        run.snapshot = [&o, seed = run.seed](const planner::SwarmView& v) {
+          writeOutputFile(
+              (std::filesystem::path(o.snapshots) /
+               ("seed" + std::to_string(seed) + "-tick" + std::to_string(v.tick) + ".svg"))
+                  .string(),
+              reports::swarmSvg(v));
+        };
+      run.progress = [&, i](std::uint64_t tick, std::size_t blocks) {
+        if (!line.due()) return;
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        // Blocks go in at a roughly steady pace, so the runs' block counts give the estimate.
+        const double done =
+            (static_cast<double>(i) + static_cast<double>(blocks) / design.size()) / o.runs;
+        line.show("run " + std::to_string(i + 1) + " of " + std::to_string(o.runs) + " " +
+                  progressBar(done, 12) + " tick " + std::to_string(tick) + ", " +
+                  std::to_string(blocks) + " of " + std::to_string(design.size()) + " blocks" +
+                  (done > 0 ? ", ~" + roughDuration(seconds * (1 - done) / done) + " left" : ""));
       };
-    so.progress = [&, i](std::uint64_t tick, std::size_t blocks) {
-      if (!line.due()) return;
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      // Blocks go in at a roughly steady pace, so the runs' block counts give the estimate.
-      const double done = (static_cast<double>(i) + static_cast<double>(blocks) / design.size()) /
-                          o.runs;
-      line.show("run " + std::to_string(i + 1) + " of " + std::to_string(o.runs) + " " +
-                progressBar(done, 12) + " tick " + std::to_string(tick) + ", " +
-                std::to_string(blocks) + " of " + std::to_string(design.size()) + " blocks" +
-                (done > 0 ? ", ~" + roughDuration(seconds * (1 - done) / done) + " left" : ""));
-    };
-    if (verifier::interruptRequested()) break;
-    try {
-      results.push_back(planner::simulateRun(design, so));
-    } catch (const std::invalid_argument&) {
-      throw;
-    } catch (const std::logic_error& e) {
-      std::cerr << "cairn simulate: error: " << e.what() << "\n";
-      if (o.json) printJson({{"error", e.what()}});
-      return kFails;
-    }
+    });
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::logic_error& e) {
+    line.done();
+    std::cerr << "cairn simulate: error: " << e.what() << "
+";
+    if (o.json) printJson({{"error", e.what()}});
+    return kFails;
   }
 
   line.done();
@@ -165,14 +165,8 @@ int runSimulate(const SimulateCliOptions& o) {
     std::cerr << "cairn simulate: interrupted after " << results.size() << " of " << o.runs
               << " runs" << (results.empty() || !results.back().interrupted ? "" : " (the last one cut short)")
               << "\n";
-  reports::SimulationSummary summary;
-  summary.file = o.file;
-  summary.algorithm = o.algorithm;
-  summary.robots = o.robots;
-  summary.collisions = planner::toString(so.collisions);
-  if (!algorithm.protocols.empty()) summary.protocol = algorithm.protocolFor(o.alg2Literal);
-  summary.runs = std::move(results);
-  summary.interrupted = interrupted;
+  const reports::SimulationSummary summary =
+      reports::summarizeRuns(o.file, o.algorithm, so, std::move(results), interrupted);
   emit({o.json, "", 0, false}, [&] { return reports::simulationJson(summary); },
        [&] { return reports::simulationText(summary); });
   const bool allComplete = reports::allComplete(summary);

@@ -84,13 +84,6 @@ struct VerifyOptions {
   bool distributed() const { return mpi || !checkpoint.empty() || !resume.empty(); }
 };
 
-// --max-memory, or by default a share of what the machine (or its cgroup, or ulimit) allows, so
-// that a search ends with an answer instead of the OOM killer.
-std::uint64_t memoryLimit(const std::string& option) {
-  if (!option.empty()) return parseByteSize("--max-memory", option);
-  return verifier::defaultMemoryLimit();
-}
-
 // The progress line and early warning of one explicit search; `prefix` names the marker under
 // --all-markers.
 std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOptions& o,
@@ -112,35 +105,6 @@ std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOp
     setup.instead += "--symmetry where the design is symmetric";
   }
   return searchProgressLine(std::move(setup));
-}
-
-// With `symmetry`, the reduced search (verifier/DesignSymmetry.h); a note on stderr when the
-// design has no symmetry the rule set respects, so that the run is in fact unreduced.
-verifier::Verification exploreOrThrow(const geometry::ShapeMap& design,
-                                      const verifier::RuleSet& rules,
-                                      const verifier::RuleSetInfo& info, const std::string& variant,
-                                      const verifier::SearchOptions& options,
-                                      const std::string& file, bool symmetry,
-                                      const std::string& where = {}) {
-  try {
-    if (symmetry) {
-      verifier::DesignSymmetry group;
-      try {
-        group = verifier::symmetryFor(design, info, variant, rules);
-      } catch (const std::invalid_argument& e) {
-        throw InputError("--symmetry", 0, 0, e.what());
-      }
-      if (group.order() == 1)
-        std::fprintf(stderr,
-                     "cairn verify: %s%s: the design has no symmetry about the marker that %s is "
-                     "invariant under; --symmetry explores every state\n",
-                     file.c_str(), where.c_str(), info.name.c_str());
-      return verifier::exploreSymmetric(design, rules, info.name, options, group);
-    }
-    return verifier::explore(design, rules, info.name, options);
-  } catch (const std::length_error& e) {
-    throw InputError(file, 0, 0, e.what());
-  }
 }
 
 int exitCodeFor(verifier::Verdict v) {
@@ -358,8 +322,7 @@ int runVerify(const VerifyOptions& o) {
   // The default share of the machine is divided among the ranks on it; --max-memory is per rank.
   if (o.mpi && o.maxMemory.empty()) search.maxMemoryBytes /= mpi::ranksOnThisMachine();
   search.timeLimitSeconds = o.timeLimit;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
+  search.threads = searchThreads(o.threads);
   // From the start: ProgressLine decides what is shown and when.
   search.progressDelay = 0;
   search.progressInterval = 0.2;
@@ -375,11 +338,10 @@ int runVerify(const VerifyOptions& o) {
     const verifier::Verification v =
         o.distributed()
             ? exploreDistributed(design, *rules, info, variant, search, o, cost)
-            : exploreOrThrow(design, *rules, info, o.variant, search, o.file, o.symmetry);
+            : exploreDesign(design, *rules, info, o.variant, search, o.file, o.symmetry);
     emit({o.json, o.file, design.size(), o.resources},
          [&] {
-           nlohmann::json doc = reports::verificationJson(v, o.exploreAll);
-           doc["engine"] = "explicit";
+           nlohmann::json doc = reports::explicitVerificationJson(v, o.exploreAll, variant);
            if (o.mpi)
              doc["mpi"] = {{"ranks", cost.ranks},
                            {"bytes_sent", cost.bytesSent},
@@ -395,7 +357,6 @@ int runVerify(const VerifyOptions& o) {
                  {"written", cost.checkpoints},
                  {"resumed_from", o.resume.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.resume)},
                  {"resumed_layer", cost.resumedLayer}};
-           doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
            if (o.resources) doc["resources"] = reports::resourcesJson(v);
            return doc;
          },
@@ -405,38 +366,14 @@ int runVerify(const VerifyOptions& o) {
     return exitCodeFor(v.verdict);
   }
 
-  // Every design cell as the marker, sharing one memory pool so that pages touched by one run
-  // are reused by the next.
-  verifier::BlockPool pool;
-  search.pool = &pool;
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<reports::MarkerRun> runs;
-  for (const geometry::Cell m : design.cells()) {
-    reports::MarkerRun run{m, design.withMarkerAt(m), std::nullopt, {}};
-    std::unique_ptr<verifier::RuleSet> rules;
-    try {
-      rules = info.make(run.design, o.variant);
-    } catch (const std::invalid_argument& e) {
-      run.skipped = e.what();
-      runs.push_back(std::move(run));
-      continue;
-    }
-    verifier::SearchOptions each = search;
-    if (o.timeLimit > 0) {
-      const double used =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      each.timeLimitSeconds = std::max(o.timeLimit - used, 1e-9);
-    }
-    each.progress = progressLine(o, each, design.size(), "marker " + geometry::toString(m) + ": ");
-    run.result = exploreOrThrow(run.design, *rules, info, o.variant, each, o.file, o.symmetry,
-                                " (marker " + geometry::toString(m) + ")");
-    runs.push_back(std::move(run));
-  }
+  const std::vector<reports::MarkerRun> runs = exploreAllMarkers(
+      design, info, o.variant, search, o.file, o.symmetry,
+      [&](geometry::Cell m, verifier::SearchOptions& each) {
+        each.progress = progressLine(o, each, design.size(), "marker " + geometry::toString(m) + ": ");
+      });
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
-         nlohmann::json doc = reports::allMarkersJson(info.name, runs, o.exploreAll);
-         doc["variant"] = variant.empty() ? nlohmann::json(nullptr) : nlohmann::json(variant);
-         return doc;
+         return reports::allMarkersJson(info.name, runs, o.exploreAll, variant);
        },
        [&] { return reports::allMarkersText(o.file, info.name, runs, o.exploreAll, variant); });
   return exitCodeFor(reports::combinedVerdict(runs));
