@@ -31,21 +31,7 @@ std::string_view toString(ScheduleStrategy s) {
 
 namespace {
 
-using Bits = std::array<Word, kMaxWords>;
-
-bool testBit(const Bits& b, std::size_t i) { return (b[i >> 6] >> (i & 63)) & 1u; }
-void setBit(Bits& b, std::size_t i) { b[i >> 6] |= Word{1} << (i & 63); }
-std::size_t popcount(const Bits& b) {
-  std::size_t n = 0;
-  for (Word w : b) n += static_cast<std::size_t>(std::popcount(w));
-  return n;
-}
-template <class F>
-void forEachBit(const Bits& b, F&& f) {
-  for (std::size_t i = 0; i < kMaxWords; ++i)
-    for (Word v = b[i]; v != 0; v &= v - 1)
-      f(i * 64 + static_cast<std::size_t>(std::countr_zero(v)));
-}
+using Bits = CellBits<kMaxWords>;
 
 // A search state: P and the protocol states that the orders leading to it may have left (one
 // for rule sets without protocol state: the empty string). Sorted and unique.
@@ -60,7 +46,7 @@ class ScheduleProblem {
   ScheduleProblem(const geometry::ShapeMap& design, const verifier::RuleSet& rules)
       : design_(design), masks_(design), rules_(rules), words_(masks_.words()),
         protocolBytes_(rules.protocolBytes()) {
-    for (std::size_t i = 0; i < design.size(); ++i) setBit(all_, i);
+    for (std::size_t i = 0; i < design.size(); ++i) all_.set(i);
     // Breadth-first distance from the marker through design cells.
     distance_.assign(design.size(), design.size());
     std::vector<std::size_t> queue{masks_.markerIndex()};
@@ -95,7 +81,7 @@ class ScheduleProblem {
 
   Node initial() const {
     Node n;
-    setBit(n.p, masks_.markerIndex());
+    n.p.set(masks_.markerIndex());
     std::string proto(protocolBytes_, '\0');
     if (protocolBytes_ != 0) rules_.initialProtocol(bytes(proto));
     n.protocols.push_back(std::move(proto));
@@ -105,7 +91,7 @@ class ScheduleProblem {
   Bits attachable(const Bits& p, const std::string& protocol) const {
     Bits out{};
     rules_.attachable(view(p), cbytes(protocol),
-                      verifier::CellSetRef{std::span<Word>(out.data(), words_)});
+                      verifier::CellSetRef{std::span<Word>(out.w.data(), words_)});
     return out;
   }
   // The protocol state after attaching `site` to `p` (p before the attachment).
@@ -127,7 +113,7 @@ class ScheduleProblem {
 
   std::vector<Cell> cellsOf(const Bits& b) const {
     std::vector<Cell> out;
-    forEachBit(b, [&](std::size_t i) { out.push_back(design_.cells()[i]); });
+    b.forEach([&](std::size_t i) { out.push_back(design_.cells()[i]); });
     return out;
   }
 
@@ -135,11 +121,11 @@ class ScheduleProblem {
   template <std::size_t K>
   bool violatesK(const Bits& p) const {
     CellBits<K> b;
-    for (std::size_t i = 0; i < K; ++i) b.w[i] = p[i];
+    for (std::size_t i = 0; i < K; ++i) b.w[i] = p.w[i];
     return masks_.blockedSites(b).any() || masks_.unreachable(b).any();
   }
   verifier::CellSetView view(const Bits& p) const {
-    return {std::span<const Word>(p.data(), words_)};
+    return {std::span<const Word>(p.w.data(), words_)};
   }
   static std::span<const std::uint8_t> cbytes(const std::string& s) {
     return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
@@ -173,7 +159,7 @@ SubsetEntry entryFor(const ScheduleProblem& e, Bits p, std::vector<std::string> 
   bool first = true;
   for (const std::string& proto : protocols) {
     const Bits a = e.attachable(p, proto);
-    for (std::size_t i = 0; i < kMaxWords; ++i) s.attachable[i] = first ? a[i] : s.attachable[i] & a[i];
+    s.attachable = first ? a : s.attachable & a;
     first = false;
   }
   s.protocols = std::move(protocols);
@@ -202,9 +188,9 @@ class RoundEnumerator {
     // A new site must be attachable after every subset of the round so far, in every order.
     Bits candidates = entries[0].attachable;
     for (const SubsetEntry& s : entries)
-      for (std::size_t i = 0; i < kMaxWords; ++i) candidates[i] &= s.attachable[i];
+      candidates &= s.attachable;
     std::vector<std::size_t> sites;
-    forEachBit(candidates, [&](std::size_t i) {
+    candidates.forEach([&](std::size_t i) {
       if (i >= from) sites.push_back(i);
     });
     const std::size_t r = round.size();
@@ -216,7 +202,7 @@ class RoundEnumerator {
       for (std::size_t m = entries.size(); m < next.size() && valid; ++m) {
         const std::size_t q = m - entries.size();  // Q: the subset of the old round
         Bits p = entries[q].p;
-        setBit(p, site);
+        p.set(site);
         if (e_.violates(p)) {
           valid = false;
           break;
@@ -236,7 +222,7 @@ class RoundEnumerator {
         // The sites of the old round not in Q must stay attachable after Q ∪ {site}.
         if (m + 1 < next.size())
           for (std::size_t j = 0; j < r; ++j)
-            if (!((q >> j) & 1u) && !testBit(next[m].attachable, round[j])) valid = false;
+            if (!((q >> j) & 1u) && !next[m].attachable.test(round[j])) valid = false;
       }
       if (!valid) continue;
       round.push_back(site);
@@ -252,7 +238,7 @@ class RoundEnumerator {
 };
 
 std::string keyOf(const Node& n, std::size_t words) {
-  std::string key(reinterpret_cast<const char*>(n.p.data()), words * sizeof(Word));
+  std::string key(reinterpret_cast<const char*>(n.p.w.data()), words * sizeof(Word));
   for (const std::string& proto : n.protocols) key += proto;
   return key;
 }
@@ -269,15 +255,13 @@ std::string stuckReasonFor(const ScheduleProblem& e, const Node& node, std::stri
   bool first = true;
   for (const std::string& proto : node.protocols) {
     const Bits a = e.attachable(node.p, proto);
-    for (std::size_t i = 0; i < kMaxWords; ++i) {
-      any[i] |= a[i];
-      every[i] = first ? a[i] : every[i] & a[i];
-    }
+    any |= a;
+    every = first ? a : every & a;
     first = false;
   }
-  if (popcount(any) == 0)
+  if (any.count() == 0)
     return "dead end: no site of S \\ P is attachable under " + std::string(rulesName);
-  if (popcount(every) == 0)
+  if (every.count() == 0)
     return "the sites " + cellList(e.cellsOf(any)) +
            " are attachable only after some of the orders the previous round may have taken";
   return "every attachable site (" + cellList(e.cellsOf(every)) +
@@ -328,7 +312,7 @@ struct Record {
 // (then s.rounds holds it) and sets s.budgetHit when it ran out of states.
 bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best, Schedule& s) {
   const auto start = std::chrono::steady_clock::now();
-  auto lastReport = start;
+  verifier::ProgressPacer pacer(o);
   const std::size_t n = e.cells();
   const std::size_t words = verifier::paddedWordsFor(n);
   std::vector<std::vector<Record>> layers(1);
@@ -343,19 +327,21 @@ bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t
       rounds.run(layers[layer][i].node, [&](const std::vector<std::size_t>& round,
                                             const SubsetEntry& full) {
         // An interruption ends the exact search as its budget does; the caller discards the plan.
-        if (++s.statesExplored > o.stateBudget || verifier::interruptRequested()) {
+        // So do the time limit, polled with the progress every 4096 states.
+        if (o.overStates(++s.statesExplored) || verifier::interruptRequested()) {
           s.budgetHit = true;
           return false;
         }
-        if ((s.statesExplored & 4095) == 0 && o.progress) {
-          const auto now = std::chrono::steady_clock::now();
-          if (now - lastReport > std::chrono::seconds(1)) {
-            lastReport = now;
-            o.progress({layer, s.statesExplored,
-                        std::chrono::duration<double>(now - start).count()});
+        if ((s.statesExplored & 4095) == 0) {
+          const double seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (o.clock(seconds) != verifier::Limit::None) {
+            s.budgetHit = true;
+            return false;
           }
+          pacer.maybe(seconds, [&] { return verifier::SearchProgress{layer, s.statesExplored, seconds, 0}; });
         }
-        const std::size_t remaining = n - popcount(full.p);
+        const std::size_t remaining = n - full.p.count();
         if (layer + 1 + (remaining + o.robots - 1) / o.robots >= best) return true;
         Record r{{full.p, full.protocols}, i, round};
         if (remaining == 0) {
@@ -540,7 +526,7 @@ std::optional<Schedule> tryExact(ScheduleRun& run, std::uint64_t budget) {
   const Schedule greedySchedule = *run.best;
   Schedule s = greedySchedule;
   ScheduleOptions o = run.options;
-  o.stateBudget = budget;
+  o.maxStates = budget;
   const std::size_t best =
       s.complete ? s.rounds.size() : std::numeric_limits<std::size_t>::max();
   const bool shorter = exactSearch(run.e, o, best, s);
@@ -589,7 +575,7 @@ std::optional<Schedule> tryDropAwareSearch(ScheduleRun& run, std::uint64_t budge
   for (std::size_t r = 0; r < s.rounds.size() && failing == 0; ++r) {
     ++s.feasibilityChecks;
     if (!options.roundFeasible(run.e.cellsOf(p), s.rounds[r])) failing = r + 1;
-    for (Cell c : s.rounds[r]) setBit(p, static_cast<std::size_t>(run.design.indexOf(c)));
+    for (Cell c : s.rounds[r]) p.set(static_cast<std::size_t>(run.design.indexOf(c)));
   }
   if (failing == 0) return s;
   run.ruleLevel = s;
@@ -663,7 +649,7 @@ struct StrategyEntry {
 };
 constexpr StrategyEntry kStrategies[] = {
     {ScheduleStrategy::Greedy, &ScheduleOptions::greedyCandidates, &tryGreedy},
-    {ScheduleStrategy::Exact, &ScheduleOptions::stateBudget, &tryExact},
+    {ScheduleStrategy::Exact, &ScheduleOptions::maxStates, &tryExact},
     {ScheduleStrategy::DropAwareSearch, &ScheduleOptions::feasibilityBudget, &tryDropAwareSearch},
     {ScheduleStrategy::OneRobotCompaction, nullptr, &tryCompaction},
 };
@@ -703,11 +689,11 @@ std::string applyRound(const ScheduleProblem& e, Node& node, std::vector<std::si
       Bits p = node.p;
       std::string proto = start;
       for (std::size_t site : sites) {
-        if (!testBit(e.attachable(p, proto), site))
+        if (!e.attachable(p, proto).test(site))
           return where + ": " + geometry::toString(e.design().cells()[site]) +
                  " is not attachable after " + cellList(e.cellsOf(p));
         proto = e.attach(p, proto, site);
-        setBit(p, site);
+        p.set(site);
         if (e.violates(p))
           return where + ": attaching " + geometry::toString(e.design().cells()[site]) +
                  " leaves a blocked or trapped site";
@@ -715,7 +701,7 @@ std::string applyRound(const ScheduleProblem& e, Node& node, std::vector<std::si
       after.push_back(proto);
     }
   } while (std::next_permutation(sites.begin(), sites.end()));
-  for (std::size_t site : sites) setBit(node.p, site);
+  for (std::size_t site : sites) node.p.set(site);
   std::sort(after.begin(), after.end());
   after.erase(std::unique(after.begin(), after.end()), after.end());
   node.protocols = std::move(after);
@@ -736,7 +722,7 @@ std::string checkSchedule(const geometry::ShapeMap& design, const verifier::Rule
     std::vector<std::size_t> sites;
     for (Cell c : rounds[r]) {
       const int i = design.indexOf(c);
-      if (i < 0 || testBit(node.p, static_cast<std::size_t>(i)) ||
+      if (i < 0 || node.p.test(static_cast<std::size_t>(i)) ||
           std::find(sites.begin(), sites.end(), static_cast<std::size_t>(i)) != sites.end())
         return where + ": " + geometry::toString(c) + " is not an empty design site";
       sites.push_back(static_cast<std::size_t>(i));

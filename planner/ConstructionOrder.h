@@ -23,6 +23,7 @@
 #include "geometry/Cell.h"
 #include "geometry/ShapeMap.h"
 #include "verifier/RuleSet.h"
+#include "verifier/SearchLimits.h"
 
 namespace cairn::planner {
 
@@ -33,7 +34,7 @@ std::string toString(ScheduleMethod m);  // "exact" | "greedy"
 // tried on the problem with its budget and may replace the schedule so far.
 // - Greedy: the preferred valid round at each step (budget: greedyCandidates per step).
 // - Exact: breadth-first by round for fewer rounds, when the greedy misses the lower bound and
-//   the design has at most exactMaxCells cells (budget: stateBudget).
+//   the design has at most exactMaxCells cells (budget: maxStates).
 // - DropAwareSearch: when roundFeasible is set and a round fails it, depth-first over rounds that
 //   pass (budget: feasibilityBudget, at most 2000 for several robots).
 // - OneRobotCompaction: several robots and a failed round: the one-robot drop-feasible schedule
@@ -50,20 +51,18 @@ struct ScheduleProvenance {
   std::vector<ScheduleStrategy> tried;
 };
 
-struct ScheduleProgress {
-  std::size_t round = 0;       // the BFS layer being expanded
-  std::uint64_t states = 0;    // partial structures generated so far
-  double seconds = 0;
-};
-
-struct ScheduleOptions {
+// The shared limits (verifier/SearchLimits.h) bound the exact search: maxStates counts the
+// partial structures it generates (2 million unless set), an interruption ends it as the budget
+// does, and its progress reports give the round being expanded as `layer` and the states
+// generated so far, about once a second. The greedy and drop-aware searches have their own
+// budgets below.
+struct ScheduleOptions : verifier::SearchLimits {
+  ScheduleOptions() { maxStates = 2000000; }
   unsigned robots = 1;                  // K >= 1
   std::size_t exactMaxCells = 40;       // exact search only up to this many design cells
-  std::uint64_t stateBudget = 2000000;  // exact search: states generated before giving up
   // Greedy: candidate rounds examined per step before taking the best found (they come in
   // row-major order, so the first candidate is the row-major first-fit round).
   std::uint64_t greedyCandidates = 4096;
-  std::function<void(const ScheduleProgress&)> progress;  // called about once a second
   // Optional physical check of a candidate round (BuildPlan passes "every drop of the round
   // can be planned"): `placed` is P, row-major, `round` the round's sites. When set and the
   // rule-level schedule has a round that fails it, the schedule is searched again depth-first

@@ -37,9 +37,9 @@ std::span<const std::uint8_t> ByteStateSet::bytesOf(std::uint32_t id) const {
   return {arena_.data() + offsets_[id], static_cast<std::size_t>(offsets_[id + 1] - offsets_[id])};
 }
 
-std::optional<std::uint32_t> ByteStateSet::find(std::span<const std::uint8_t> bytes) const {
+std::optional<std::uint32_t> ByteStateSet::find(std::span<const std::uint8_t> bytes,
+                                                std::uint64_t h) const {
   if (slots_.empty()) return std::nullopt;
-  const std::uint64_t h = hashOf(bytes);
   const std::size_t mask = slots_.size() - 1;
   for (std::size_t i = static_cast<std::size_t>(h) & mask;; i = (i + 1) & mask) {
     const std::uint32_t slot = slots_[i];
@@ -66,9 +66,9 @@ void ByteStateSet::grow() {
   }
 }
 
-std::pair<std::uint32_t, bool> ByteStateSet::insert(std::span<const std::uint8_t> bytes) {
+std::pair<std::uint32_t, bool> ByteStateSet::insert(std::span<const std::uint8_t> bytes,
+                                                    std::uint64_t h) {
   if (static_cast<double>(count_ + 1) > kMaxLoad * static_cast<double>(slots_.size())) grow();
-  const std::uint64_t h = hashOf(bytes);
   const std::size_t mask = slots_.size() - 1;
   std::size_t i = static_cast<std::size_t>(h) & mask;
   for (; slots_[i] != 0; i = (i + 1) & mask) {
@@ -109,7 +109,8 @@ std::vector<std::pair<std::size_t, std::size_t>> InterleavingGraph::stepsTo(
 std::uint64_t InterleavingGraph::memoryBytes() const {
   return parent.capacity() * sizeof(std::uint32_t) + via.capacity() * sizeof(std::uint32_t) +
          flags.capacity() + edgeBegin.capacity() * sizeof(std::uint64_t) +
-         edges.capacity() * sizeof(std::uint32_t) + level.capacity() * sizeof(std::uint16_t);
+         edges.capacity() * sizeof(std::uint32_t) + level.capacity() * sizeof(std::uint16_t) +
+         orbit.capacity() * sizeof(std::uint16_t);
 }
 
 namespace {

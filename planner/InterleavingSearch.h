@@ -9,8 +9,13 @@
 // transition advances a layer, so the state graph is a DAG and earlier layers can be dropped.
 // Robot steps that only walk do not advance, the walk graph has cycles (a robot circling the
 // perimeter), and liveness needs backward reachability over the whole graph, so neither the
-// layer discipline nor the dropped layers fit. The hot loop is a template over the machine; the
-// graph analysis (liveness, traces) is plain code in InterleavingSearch.cpp.
+// layer discipline nor the dropped layers fit. What it shares with the layered search: the
+// limits and the progress report (verifier/SearchLimits.h) and the thread team (verifier/
+// ThreadTeam.h). Each BFS depth is expanded a slice at a time: the threads expand and encode
+// the slice's states in parallel, one thread numbers the new successors in the order a
+// sequential search meets them, and the threads classify the new states in parallel; so ids,
+// counts and traces are the same for every thread count. The hot loop is a template over the
+// machine; the graph analysis (liveness, traces) is plain code in InterleavingSearch.cpp.
 //
 // A machine M (planner/Swarm.h is the real one; tests use toy machines) provides
 //
@@ -25,16 +30,22 @@
 //   void successors(const State&, std::size_t r, std::vector<Successor>& out) const;
 //   // optional: the same with a 4th argument `false` that may leave the labels empty
 //   bool complete(const State&) const;  // the goal: the structure equals the design
+//   // optional: the state of its bytes (encode's inverse, up to what encode merges); the search
+//   // then keeps no state objects, only the bytes
+//   void decode(std::span<const std::uint8_t>, State&) const;
+//   // optional, for a machine whose encode merges symmetric states: how many states the bytes
+//   // stand for (InterleavingGraph::orbit)
+//   std::uint16_t orbit(std::span<const std::uint8_t>) const;
 //
 // Complete states are goals: they are recorded and not expanded (what robots do after the
 // design is finished is not a question this search asks).
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <concepts>
 #include <cstdint>
 #include <cstring>
-#include <deque>
 #include <functional>
 #include <optional>
 #include <span>
@@ -45,7 +56,9 @@
 
 #include "verifier/Interrupt.h"
 #include "verifier/MemoryBudget.h"
+#include "verifier/SearchLimits.h"
 #include "verifier/SearchTypes.h"
+#include "verifier/ThreadTeam.h"
 
 namespace cairn::planner {
 
@@ -69,14 +82,23 @@ concept InterleavingMachine =
 class ByteStateSet {
  public:
   // The id of `bytes`, and whether it was new. Ids are dense and never change.
-  std::pair<std::uint32_t, bool> insert(std::span<const std::uint8_t> bytes);
-  std::optional<std::uint32_t> find(std::span<const std::uint8_t> bytes) const;
+  std::pair<std::uint32_t, bool> insert(std::span<const std::uint8_t> bytes) {
+    return insert(bytes, hashOf(bytes));
+  }
+  std::optional<std::uint32_t> find(std::span<const std::uint8_t> bytes) const {
+    return find(bytes, hashOf(bytes));
+  }
+  // The same with the bytes' hashOf computed already (by another thread).
+  std::pair<std::uint32_t, bool> insert(std::span<const std::uint8_t> bytes, std::uint64_t hash);
+  std::optional<std::uint32_t> find(std::span<const std::uint8_t> bytes, std::uint64_t hash) const;
+  static std::uint64_t hashOf(std::span<const std::uint8_t> bytes);
+  // The bytes of every state (the arena without the table).
+  std::uint64_t storedBytes() const { return arena_.size(); }
   std::size_t size() const { return count_; }
   std::span<const std::uint8_t> bytesOf(std::uint32_t id) const;
   std::uint64_t memoryBytes() const;
 
  private:
-  static std::uint64_t hashOf(std::span<const std::uint8_t> bytes);
   void grow();
   std::size_t fixedSize_ = 0;  // the common length while every record has it
   bool variable_ = false;
@@ -114,6 +136,9 @@ struct InterleavingGraph {
   // The caller's progress measure of each state (Swarm: blocks attached); an edge between two
   // levels is a progress step. All zero when the caller gives none.
   std::vector<std::uint16_t> level;
+  // Under a machine's symmetry reduction (its optional orbit()), the states each stored state
+  // stands for; empty otherwise.
+  std::vector<std::uint16_t> orbit;
 
   std::size_t size() const { return flags.size(); }
   std::size_t expanded() const { return edgeBegin.size() - 1; }
@@ -127,15 +152,11 @@ struct InterleavingGraph {
   std::uint64_t memoryBytes() const;
 };
 
-struct InterleavingOptions {
-  std::uint64_t maxStates = 0;       // 0: no limit; distinct states
-  std::uint64_t maxMemoryBytes = 0;  // 0: no limit; the state set, the graph and the frontier
-  double timeLimitSeconds = 0;       // 0: no limit
-  // Called at most every progressInterval seconds once the search has run progressDelay
-  // seconds; `layer` is the BFS depth being expanded.
-  std::function<void(const verifier::SearchProgress&)> progress;
-  double progressDelay = 1.0;
-  double progressInterval = 0.5;
+// The shared limits (verifier/SearchLimits.h): maxStates counts distinct states (the stored
+// ones: under a machine's reduction, one per class), maxMemoryBytes bounds the state set, the
+// graph and the resident set; progress reports give the BFS depth being expanded as `layer`.
+struct InterleavingOptions : verifier::SearchLimits {
+  unsigned threads = 2;  // expansion threads (0: one); the results do not depend on them
 };
 
 struct InterleavingResult {
@@ -144,6 +165,7 @@ struct InterleavingResult {
   verifier::Limit limit = verifier::Limit::None;
   std::size_t depth = 0;  // BFS depth reached (the deepest state's distance from the initial)
   std::uint64_t peakMemoryBytes = 0;
+  std::uint64_t storedStateBytes = 0;  // the state set's encodings, all states together
   double seconds = 0;
   bool finished() const { return limit == verifier::Limit::None; }
 };
@@ -189,121 +211,228 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   using Clock = std::chrono::steady_clock;
   using State = typename M::State;
   using Successor = typename M::Successor;
+  using Bytes = std::span<const std::uint8_t>;
+  constexpr bool kDecodes = requires(const M& m, Bytes b, State& s) { m.decode(b, s); };
+  constexpr bool kOrbits = requires(const M& m, Bytes b) { m.orbit(b); };
   const auto start = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
   InterleavingResult result;
   InterleavingGraph& g = result.graph;
   ByteStateSet seen;
-  std::deque<State> frontier;  // the states reached and not yet expanded, in id order
-  std::vector<std::uint8_t> bytes;
-  std::vector<Successor> out;
   const std::size_t robots = machine.robots();
   // The step from a parent is packed as robot << 24 | choice.
   if (robots > 255) throw std::length_error("the interleaving search takes at most 255 robots");
+  verifier::ThreadTeam team(options.threads == 0 ? 1 : options.threads);
+  verifier::ProgressPacer pacer(options);
+  // A machine that cannot decode its bytes keeps the states of the layer being expanded and of
+  // the next one; one that can is expanded from the state set itself.
+  std::vector<State> frontier, nextFrontier;
 
-  auto memory = [&] {
-    return seen.memoryBytes() + g.memoryBytes() + frontier.size() * sizeof(State) +
-           out.capacity() * sizeof(Successor);
+  // Phase A's output for a run of consecutive parents, in their order.
+  struct Pending {
+    std::uint32_t offset, length, via;
+    std::uint64_t hash;
   };
-  // The id of `s`, recording it when it is new.
-  auto add = [&](const State& s, std::uint32_t parent, std::uint32_t via,
-                 std::size_t depth) -> std::uint32_t {
-    bytes.clear();
-    machine.encode(s, bytes);
-    const auto [id, fresh] = seen.insert(bytes);
-    if (!fresh) return id;
+  struct Chunk {
+    std::uint32_t first = 0, count = 0;
+    bool done = false;                // every parent of the chunk was expanded
+    std::vector<std::uint8_t> bytes;  // the successors' encodings, back to back
+    std::vector<Pending> successors;
+    std::vector<std::uint32_t> ends;  // per parent: the end of its successors
+    std::vector<State> states;        // the successors themselves, without decode()
+  };
+  struct Scratch {
+    std::vector<Successor> out;
+    State state{};
+  };
+  std::vector<Scratch> scratch(team.size());
+  std::atomic<int> stoppedBy{static_cast<int>(verifier::Limit::None)};
+  auto stopWith = [&](verifier::Limit l) {
+    int none = static_cast<int>(verifier::Limit::None);
+    stoppedBy.compare_exchange_strong(none, static_cast<int>(l));
+  };
+  auto memory = [&] { return seen.memoryBytes() + g.memoryBytes(); };
+
+  // Fills in what is known of a state from itself alone: complete, the safety mask, the level
+  // and the orbit. Threads classify distinct states.
+  auto classify = [&](std::uint32_t id, const State& s) {
     std::uint8_t f = 0;
     if (machine.complete(s)) f |= InterleavingGraph::kComplete;
     f |= static_cast<std::uint8_t>(static_cast<SafetyMask>(safety(s)) & 0x1f)
          << InterleavingGraph::kSafetyShift;
+    g.flags[id] = f;
+    g.level[id] = static_cast<std::uint16_t>(level(s));
+    if constexpr (kOrbits) g.orbit[id] = machine.orbit(seen.bytesOf(id));
+  };
+  auto record = [&](std::uint32_t parent, std::uint32_t via, std::size_t depth) {
     g.parent.push_back(parent);
     g.via.push_back(via);
-    g.flags.push_back(f);
-    g.level.push_back(static_cast<std::uint16_t>(level(s)));
+    g.flags.push_back(0);
+    g.level.push_back(0);
+    if constexpr (kOrbits) g.orbit.push_back(1);
     if (g.depthStates.size() <= depth) g.depthStates.resize(depth + 1, 0);
     ++g.depthStates[depth];
-    if (!(f & InterleavingGraph::kComplete)) frontier.push_back(s);
-    return id;
   };
 
-  add(machine.initial(), 0, 0, 0);
-  std::uint32_t next = 0;           // the state being expanded
-  std::uint64_t levelEnd = 1;       // first id of the next depth
-  std::size_t depth = 0;            // depth of state `next`
-  double nextProgress = options.progressDelay;
-  std::uint64_t sinceCheck = 0;
-  for (; next < g.size(); ++next) {
-    while (next >= levelEnd) {
-      ++depth;
-      levelEnd = g.size();
-    }
-    if (g.complete(next)) {  // a goal: no edges
-      g.edgeBegin.push_back(g.edges.size());
-      continue;
-    }
-    if (++sinceCheck >= 256) {
-      sinceCheck = 0;
-      const double t = elapsed();
-      const std::uint64_t mem = memory();
-      result.peakMemoryBytes = std::max(result.peakMemoryBytes, mem);
-      if (options.timeLimitSeconds > 0 && t > options.timeLimitSeconds) {
-        result.limit = verifier::Limit::Time;
-        break;
+  {
+    const State s0 = machine.initial();
+    std::vector<std::uint8_t> bytes;
+    machine.encode(s0, bytes);
+    seen.insert(bytes);
+    record(0, 0, 0);
+    classify(0, s0);
+    if constexpr (!kDecodes) frontier.push_back(s0);
+  }
+
+  // Layer by layer, a slice of parents at a time: A expands the slice in parallel into chunks,
+  // B numbers the successors in the order a sequential breadth-first search meets them (so that
+  // ids, parents and counterexamples do not depend on the threads), C classifies the new states
+  // in parallel.
+  constexpr std::uint32_t kChunk = 64;
+  constexpr std::uint32_t kSlice = 1u << 15;
+  std::uint32_t levelBegin = 0, levelEnd = 1;
+  std::size_t depth = 0;
+  bool stop = false;
+  while (levelBegin < levelEnd && !stop) {
+    for (std::uint32_t sliceBegin = levelBegin; sliceBegin < levelEnd && !stop;) {
+      const std::uint32_t sliceEnd = std::min<std::uint32_t>(levelEnd, sliceBegin + kSlice);
+      std::vector<Chunk> chunks((sliceEnd - sliceBegin + kChunk - 1) / kChunk);
+      std::atomic<std::size_t> nextChunk{0};
+      const std::uint64_t memoryNow = memory();
+      result.peakMemoryBytes = std::max(result.peakMemoryBytes, memoryNow);
+      team.run([&](unsigned t) {
+        Scratch& sc = scratch[t];
+        for (;;) {
+          if (stoppedBy.load(std::memory_order_relaxed) != 0) return;
+          const std::size_t c = nextChunk.fetch_add(1, std::memory_order_relaxed);
+          if (c >= chunks.size()) return;
+          const double now = elapsed();
+          verifier::Limit l = options.clock(now);
+          // Its own count misses allocator slack and vector growth: the resident set is the
+          // bound.
+          if (l == verifier::Limit::None && options.maxMemoryBytes > 0 &&
+              (memoryNow > options.maxMemoryBytes ||
+               verifier::residentAtLeast(options.maxMemoryBytes - options.maxMemoryBytes / 16)))
+            l = verifier::Limit::Memory;
+          if (l != verifier::Limit::None) {
+            stopWith(l);
+            return;
+          }
+          if (t == 0)
+            pacer.maybe(now, [&] { return verifier::SearchProgress{depth, g.size(), now, memoryNow}; });
+          Chunk& ch = chunks[c];
+          ch.first = sliceBegin + static_cast<std::uint32_t>(c) * kChunk;
+          ch.count = std::min(kChunk, sliceEnd - ch.first);
+          for (std::uint32_t id = ch.first; id < ch.first + ch.count; ++id) {
+            if (!g.complete(id)) {  // a goal has no edges
+              const State* s = nullptr;
+              if constexpr (kDecodes) {
+                machine.decode(seen.bytesOf(id), sc.state);
+                s = &sc.state;
+              } else {
+                s = &frontier[id - levelBegin];
+              }
+              for (std::size_t r = 0; r < robots; ++r) {
+                sc.out.clear();
+                // Labels are for traces, which replaySteps rebuilds: skip them when the machine
+                // can.
+                if constexpr (requires { machine.successors(*s, r, sc.out, false); })
+                  machine.successors(*s, r, sc.out, false);
+                else
+                  machine.successors(*s, r, sc.out);
+                for (std::size_t k = 0; k < sc.out.size(); ++k) {
+                  const auto offset = static_cast<std::uint32_t>(ch.bytes.size());
+                  machine.encode(sc.out[k].state, ch.bytes);
+                  const auto length = static_cast<std::uint32_t>(ch.bytes.size() - offset);
+                  ch.successors.push_back(
+                      {offset, length, static_cast<std::uint32_t>(r << 24 | k),
+                       ByteStateSet::hashOf(Bytes(ch.bytes.data() + offset, length))});
+                  if constexpr (!kDecodes) ch.states.push_back(std::move(sc.out[k].state));
+                }
+              }
+            }
+            ch.ends.push_back(static_cast<std::uint32_t>(ch.successors.size()));
+          }
+          ch.done = true;
+        }
+      });
+
+      const std::uint32_t fresh = static_cast<std::uint32_t>(g.size());
+      for (Chunk& ch : chunks) {
+        if (!ch.done) {  // a limit stopped phase A before this chunk
+          stop = true;
+          break;
+        }
+        std::uint32_t begin = 0;
+        for (std::uint32_t i = 0; i < ch.count && !stop; ++i) {
+          const std::uint32_t id = ch.first + i;
+          const std::uint32_t end = ch.ends[i];
+          if (g.complete(id)) {
+            g.edgeBegin.push_back(g.edges.size());
+            continue;
+          }
+          const std::size_t edgesBefore = g.edges.size();
+          for (std::uint32_t k = begin; k < end; ++k) {
+            const Pending& p = ch.successors[k];
+            const Bytes b(ch.bytes.data() + p.offset, p.length);
+            // Only a new state would exceed the limit; an edge to a known one is fine.
+            if (options.maxStates > 0 && g.size() >= options.maxStates &&
+                !seen.find(b, p.hash)) {
+              g.edges.resize(edgesBefore);  // this state stays unexpanded
+              stopWith(verifier::Limit::States);
+              stop = true;
+              break;
+            }
+            const auto [to, isNew] = seen.insert(b, p.hash);
+            if (isNew) {
+              record(id, p.via, depth + 1);
+              if constexpr (!kDecodes) nextFrontier.push_back(std::move(ch.states[k]));
+            }
+            g.edges.push_back(to);
+          }
+          if (stop) break;
+          result.transitions += end - begin;
+          g.flags[id] |= InterleavingGraph::kExpanded |
+                         (end == begin ? InterleavingGraph::kTerminal : 0);
+          g.edgeBegin.push_back(g.edges.size());
+          begin = end;
+        }
+        if (stop) break;
       }
-      if (verifier::interruptRequested()) {
-        result.limit = verifier::Limit::Interrupted;
-        break;
-      }
-      // Its own count misses allocator slack and vector growth: the resident set is the bound.
-      if (options.maxMemoryBytes > 0 &&
-          (mem > options.maxMemoryBytes ||
-           verifier::residentAtLeast(options.maxMemoryBytes - options.maxMemoryBytes / 16))) {
-        result.limit = verifier::Limit::Memory;
-        break;
-      }
-      if (options.progress && t >= nextProgress) {
-        options.progress({depth, g.size(), t, mem});
-        nextProgress = t + options.progressInterval;
-      }
-    }
-    const State s = std::move(frontier.front());
-    frontier.pop_front();
-    bool any = false;
-    bool stopped = false;
-    const std::size_t edgesBefore = g.edges.size();
-    for (std::size_t r = 0; r < robots && !stopped; ++r) {
-      out.clear();
-      // Labels are for traces, which replaySteps rebuilds: skip them here when the machine can.
-      if constexpr (requires { machine.successors(s, r, out, false); })
-        machine.successors(s, r, out, false);
-      else
-        machine.successors(s, r, out);
-      for (std::size_t c = 0; c < out.size(); ++c) {
-        if (options.maxStates > 0 && g.size() >= options.maxStates) {
-          // Only a new state would exceed the limit; an edge to a known one is fine.
-          bytes.clear();
-          machine.encode(out[c].state, bytes);
-          if (!seen.find(bytes)) {
-            stopped = true;
-            break;
+      chunks.clear();
+      chunks.shrink_to_fit();
+
+      const std::uint32_t freshEnd = static_cast<std::uint32_t>(g.size());
+      std::atomic<std::uint32_t> nextNew{fresh};
+      team.run([&](unsigned t) {
+        Scratch& sc = scratch[t];
+        for (;;) {
+          const std::uint32_t a = nextNew.fetch_add(256, std::memory_order_relaxed);
+          if (a >= freshEnd) return;
+          for (std::uint32_t id = a; id < std::min(freshEnd, a + 256); ++id) {
+            if constexpr (kDecodes) {
+              machine.decode(seen.bytesOf(id), sc.state);
+              classify(id, sc.state);
+            } else {
+              classify(id, nextFrontier[id - levelEnd]);
+            }
           }
         }
-        const auto id = add(out[c].state, next, static_cast<std::uint32_t>(r << 24 | c), depth + 1);
-        g.edges.push_back(id);
-        any = true;
-      }
+      });
+      sliceBegin = sliceEnd;
     }
-    if (stopped) {
-      g.edges.resize(edgesBefore);  // this state stays unexpanded
-      result.limit = verifier::Limit::States;
-      break;
+    levelBegin = levelEnd;
+    levelEnd = static_cast<std::uint32_t>(g.size());
+    ++depth;
+    if constexpr (!kDecodes) {
+      frontier.swap(nextFrontier);
+      nextFrontier.clear();
     }
-    result.transitions += g.edges.size() - edgesBefore;
-    g.flags[next] |= InterleavingGraph::kExpanded | (any ? 0 : InterleavingGraph::kTerminal);
-    g.edgeBegin.push_back(g.edges.size());
   }
+  result.limit = static_cast<verifier::Limit>(stoppedBy.load());
   result.depth = g.depthStates.empty() ? 0 : g.depthStates.size() - 1;
+  result.storedStateBytes = seen.storedBytes();
   result.peakMemoryBytes = std::max(result.peakMemoryBytes, memory());
   result.seconds = elapsed();
   return result;

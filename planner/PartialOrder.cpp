@@ -6,10 +6,16 @@
 #include <boost/graph/topological_sort.hpp>
 #include <boost/graph/transitive_reduction.hpp>
 #include <cstring>
+#include <span>
+#include <string>
+#include <utility>
 #include <stdexcept>
 
+#include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
-#include "verifier/Interrupt.h"
+#include "verifier/LayeredSearch.h"
+#include "verifier/SearchListener.h"
+#include "verifier/StructureModel.h"
 
 namespace cairn::planner {
 
@@ -18,104 +24,103 @@ using verifier::Word;
 
 namespace {
 
-using Bits = std::array<Word, kMaxWords>;
+// The partial order's model for the layered search: the verifier's (verifier/StructureModel.h)
+// with no property checked, so that no state is a counterexample and every reachable state is
+// expanded.
+template <std::size_t K>
+class OrderModel {
+ public:
+  static constexpr std::size_t kKeyWords = K;
+  using Key = typename verifier::StructureModel<K>::Key;
 
-// Keys of one word: P itself (designs of at most 64 cells, no protocol state).
-struct WordCodec {
-  const verifier::RuleSet& rules;
-  Word initial(std::size_t marker) const { return Word{1} << marker; }
-  Bits structure(Word k) const { return Bits{k}; }
-  void expand(Word k, std::vector<Word>& out) const {
-    Word a = 0;
-    rules.attachable({std::span<const Word>(&k, 1)}, {},
-                     verifier::CellSetRef{std::span<Word>(&a, 1)});
-    for (; a != 0; a &= a - 1) out.push_back(k | (a & (~a + 1)));
+  OrderModel(const verifier::DesignMasks& masks, const verifier::RuleSet& rules)
+      : base_(masks, rules) {}
+  std::size_t structureWords() const { return base_.structureWords(); }
+  Key initial() const { return base_.initial(); }
+  template <class Emit>
+  verifier::StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
+    verifier::StateCheck c = base_.expand(s, successors, std::forward<Emit>(emit));
+    c.violations = 0;
+    return c;
   }
+  template <class F>
+  void predecessors(const Key& s, F&& f) const {
+    base_.predecessors(s, std::forward<F>(f));
+  }
+
+ private:
+  verifier::StructureModel<K> base_;
 };
 
-// Keys of P's words followed by the protocol bytes.
-struct StringCodec {
-  const verifier::RuleSet& rules;
-  std::size_t words;
-  std::size_t protocolBytes;
-  std::string initial(std::size_t marker) const {
-    std::string k(words * sizeof(Word) + protocolBytes, '\0');
-    Bits p{};
-    p[marker >> 6] |= Word{1} << (marker & 63);
-    std::memcpy(k.data(), p.data(), words * sizeof(Word));
-    if (protocolBytes != 0) rules.initialProtocol(protocolOf(k));
-    return k;
-  }
-  Bits structure(const std::string& k) const {
-    Bits p{};
-    std::memcpy(p.data(), k.data(), words * sizeof(Word));
-    return p;
-  }
-  void expand(const std::string& k, std::vector<std::string>& out) const {
-    const Bits p = structure(k);
-    Bits a{};
-    rules.attachable({std::span<const Word>(p.data(), words)}, constProtocolOf(k),
-                     verifier::CellSetRef{std::span<Word>(a.data(), words)});
-    for (std::size_t w = 0; w < words; ++w)
-      for (Word v = a[w]; v != 0; v &= v - 1) {
-        const std::size_t site = w * 64 + static_cast<std::size_t>(std::countr_zero(v));
-        std::string n = k;
-        Bits q = p;
-        q[w] |= v & (~v + 1);
-        std::memcpy(n.data(), q.data(), words * sizeof(Word));
-        if (protocolBytes != 0)
-          rules.attach({std::span<const Word>(p.data(), words)}, constProtocolOf(k), site,
-                       protocolOf(n));
-        out.push_back(std::move(n));
-      }
-  }
-  std::span<std::uint8_t> protocolOf(std::string& k) const {
-    return {reinterpret_cast<std::uint8_t*>(k.data()) + words * sizeof(Word), protocolBytes};
-  }
-  std::span<const std::uint8_t> constProtocolOf(const std::string& k) const {
-    return {reinterpret_cast<const std::uint8_t*>(k.data()) + words * sizeof(Word),
-            protocolBytes};
-  }
-};
+// Collects, per thread and merged at each layer end, the union of the reachable structures
+// without each cell a (notBefore[a]) and of all of them (placed): a precedes b iff b is placed
+// and b is in no structure without a. Union is idempotent, so the states that share a structure
+// (protocol states) change nothing.
+class OrderListener final : public verifier::SearchListener {
+ public:
+  OrderListener(std::size_t cells, std::size_t words)
+      : cells_(cells), words_(words), notBefore_(cells), placed_{} {}
 
-// Layer by layer; calls onStructure once per distinct P of each layer. Returns false when the
-// cap stopped it.
-template <class Codec, class OnStructure>
-bool enumerateLayers(const Codec& codec, std::size_t marker, const PartialOrderOptions& o,
-                     PartialOrder& result, OnStructure&& onStructure) {
-  using Key = decltype(codec.initial(marker));
-  std::vector<Key> layer{codec.initial(marker)};
-  std::vector<Bits> structures;
-  while (!layer.empty()) {
-    result.protocolStates += layer.size();
-    structures.clear();
-    for (const Key& k : layer) structures.push_back(codec.structure(k));
-    std::sort(structures.begin(), structures.end());
-    structures.erase(std::unique(structures.begin(), structures.end()), structures.end());
-    result.states += structures.size();
-    for (const Bits& p : structures) onStructure(p);
-    ++result.layers;
-    if (o.progress) o.progress(result.layers, result.protocolStates);
-    std::vector<Key> next;
-    for (const Key& k : layer) {
-      if (verifier::interruptRequested()) return false;
-      codec.expand(k, next);
-      if (next.size() > 2 * o.maxStates + 1024) {
-        // Bound memory before the layer is complete too.
-        std::sort(next.begin(), next.end());
-        next.erase(std::unique(next.begin(), next.end()), next.end());
-        if (result.protocolStates + next.size() > o.maxStates) return false;
-      }
+  void start(unsigned threads) override { local_.assign(threads, Local{cells_}); }
+  void onState(unsigned thread, std::span<const Word> key, const verifier::StateCheck&) override {
+    Local& l = local_[thread];
+    Bits p{};
+    for (std::size_t w = 0; w < words_; ++w) p.w[w] = key[w];
+    l.placed |= p;
+    for (std::size_t a = 0; a < cells_; ++a)
+      if (!p.test(a)) l.notBefore[a] |= p;
+  }
+  void onLayerEnd(std::size_t, const verifier::SearchStats&) override {
+    for (Local& l : local_) {
+      placed_ |= l.placed;
+      for (std::size_t a = 0; a < cells_; ++a) notBefore_[a] |= l.notBefore[a];
+      l = Local{cells_};
     }
-    std::sort(next.begin(), next.end());
-    next.erase(std::unique(next.begin(), next.end()), next.end());
-    if (result.protocolStates + next.size() > o.maxStates) return false;
-    layer = std::move(next);
   }
-  return true;
+
+  bool precedes(std::size_t a, std::size_t b) const {
+    return a != b && placed_.test(b) && !notBefore_[a].test(b);
+  }
+
+ private:
+  using Bits = verifier::CellBits<kMaxWords>;
+  struct Local {
+    explicit Local(std::size_t cells) : notBefore(cells) {}
+    std::vector<Bits> notBefore;
+    Bits placed{};
+  };
+  std::size_t cells_, words_;
+  std::vector<Bits> notBefore_;
+  Bits placed_;
+  std::vector<Local> local_;
+};
+
+template <std::size_t K>
+verifier::SearchStats enumerate(const verifier::DesignMasks& masks,
+                                const verifier::RuleSet& rules,
+                                const verifier::SearchOptions& options) {
+  const OrderModel<K> model(masks, rules);
+  verifier::LayeredSearch<OrderModel<K>> search(model, options);
+  return search.run();
 }
 
-bool testBit(const Bits& b, std::size_t i) { return (b[i >> 6] >> (i & 63)) & 1u; }
+verifier::SearchStats enumerateWithKeyWidth(std::size_t k, const verifier::DesignMasks& masks,
+                                            const verifier::RuleSet& rules,
+                                            const verifier::SearchOptions& options) {
+  switch (k) {
+    case 1: return enumerate<1>(masks, rules, options);
+    case 2: return enumerate<2>(masks, rules, options);
+    case 4: return enumerate<4>(masks, rules, options);
+    case 8: return enumerate<8>(masks, rules, options);
+    case 16: return enumerate<16>(masks, rules, options);
+    case 32: return enumerate<32>(masks, rules, options);
+    case 64: return enumerate<64>(masks, rules, options);
+    default:
+      throw std::length_error("the rule set's protocol state (" +
+                              std::to_string(rules.protocolBytes()) +
+                              " bytes) needs keys wider than the verifier's 512 bytes");
+  }
+}
 
 }  // namespace
 
@@ -123,29 +128,30 @@ PartialOrder computePartialOrder(const geometry::ShapeMap& design, const verifie
                                  const PartialOrderOptions& options) {
   const verifier::DesignMasks masks(design);
   const std::size_t n = design.size();
-  const std::size_t words = masks.words();
   PartialOrder result;
   result.cells = design.cells();
-  // notBefore[a]: the union of the reachable structures without a; a precedes b iff b is in no
-  // such structure (and b is placed in some reachable structure at all).
-  std::vector<Bits> notBefore(n, Bits{});
-  Bits placed{};
-  auto onStructure = [&](const Bits& p) {
-    for (std::size_t w = 0; w < words; ++w) placed[w] |= p[w];
-    for (std::size_t a = 0; a < n; ++a)
-      if (!testBit(p, a))
-        for (std::size_t w = 0; w < words; ++w) notBefore[a][w] |= p[w];
-  };
-  if (rules.protocolBytes() == 0 && n <= 64)
-    result.complete =
-        enumerateLayers(WordCodec{rules}, masks.markerIndex(), options, result, onStructure);
-  else
-    result.complete = enumerateLayers(StringCodec{rules, words, rules.protocolBytes()},
-                                      masks.markerIndex(), options, result, onStructure);
+  OrderListener listener(n, masks.words());
+  verifier::SearchOptions search;
+  static_cast<verifier::SearchLimits&>(search) = options;
+  search.exploreAll = true;
+  search.threads = options.threads;
+  search.listener = &listener;
+  const std::size_t k =
+      verifier::StructureModel<1>::keyWordsFor(n, rules.protocolBytes());
+  verifier::SearchStats stats;
+  try {
+    stats = enumerateWithKeyWidth(k, masks, rules, search);
+  } catch (const std::bad_alloc&) {
+    // The system refused memory before any limit: incomplete, with what the layers done found.
+    stats.limit = verifier::Limit::Memory;
+  }
+  result.complete = stats.limit == verifier::Limit::None;
+  result.states = stats.states;
+  result.protocolStates = stats.protocolStates;
+  result.layers = stats.layers;
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b)
-      if (a != b && testBit(placed, b) && !testBit(notBefore[a], b))
-        result.precedes.emplace_back(a, b);
+      if (listener.precedes(a, b)) result.precedes.emplace_back(a, b);
   result.reduction = transitiveReduction(n, result.precedes);
   return result;
 }

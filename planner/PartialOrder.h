@@ -6,10 +6,13 @@
 // rule set permits from the marker, including prefixes that end in a dead end; for a correct
 // rule set these are the prefixes of complete orders. The marker precedes every other cell.
 //
-// The reachable states are enumerated layer by layer (sorted unique keys: P as one 64-bit word
-// for designs of at most 64 cells without protocol state, P plus protocol bytes otherwise). When
-// the state cap is reached the result is `complete = false`: the pairs found are then only
-// candidates (an unseen state could refute any of them).
+// The reachable states are enumerated by the verifier's layered search (verifier/LayeredSearch.h,
+// on the verifier's own state model with no property checked), so the enumeration has its
+// threads, limits and compact layers; a listener (verifier/SearchListener.h) collects the
+// structures per thread and merges them at each layer end. When a limit stops it (the state cap
+// counts distinct partial structures, as verify's --max-states does) the result is
+// `complete = false`: the pairs found are then only candidates (an unseen state could refute any
+// of them).
 
 #include <cstdint>
 #include <functional>
@@ -20,12 +23,15 @@
 #include "geometry/Cell.h"
 #include "geometry/ShapeMap.h"
 #include "verifier/RuleSet.h"
+#include "verifier/SearchLimits.h"
 
 namespace cairn::planner {
 
-struct PartialOrderOptions {
-  std::uint64_t maxStates = 2000000;  // distinct (P, protocol) states before giving up
-  std::function<void(std::size_t layer, std::uint64_t states)> progress;  // after each layer
+// The shared limits (verifier/SearchLimits.h): maxStates counts distinct (P, protocol) states
+// (2 million unless set); memory, time and an interruption end the enumeration as incomplete.
+struct PartialOrderOptions : verifier::SearchLimits {
+  PartialOrderOptions() { maxStates = 2000000; }
+  unsigned threads = 2;
 };
 
 struct PartialOrder {

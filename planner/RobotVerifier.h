@@ -66,6 +66,31 @@ struct RobotCounterexample {
   SwarmView view;      // ... drawn (its design pointer is the verified Swarm's)
 };
 
+// Counts over robot-level states.
+struct RobotCounts {
+  std::uint64_t states = 0;
+  std::uint64_t transitions = 0;
+  std::uint64_t completeStates = 0;
+  std::uint64_t deadlocks = 0;
+  std::uint64_t stuck = 0;
+  std::array<std::uint64_t, kRobotProperties> violations{};
+};
+
+// Robot symmetry (verifyRobots' `symmetry`): whether it was applied, why not, and the counts of
+// the states stored, one per class of states equal up to a permutation of robot ids.
+struct RobotSymmetry {
+  bool applied = false;
+  std::string reason;  // when not applied: why the robots are not interchangeable
+  RobotCounts stored;  // when applied
+};
+
+// Robot symmetry is computed for at most this many robots (orbit sizes up to 8! = 40320).
+inline constexpr std::size_t kMaxSymmetricRobots = 8;
+
+// "" when the robots of `swarm` are interchangeable (renumbering them maps steps to steps), else
+// why not.
+std::string robotSymmetryObstacle(const Swarm& swarm);
+
 struct RobotVerification {
   std::string rules;  // "robots:1A", "robots:2" (alg2-fixed), "robots:2-literal"
   verifier::Verdict verdict = verifier::Verdict::Incomplete;
@@ -73,8 +98,13 @@ struct RobotVerification {
   std::string algorithm;   // "1A", ...
   std::string collisions;  // toString(CollisionSemantics)
   std::string protocol;    // Swarm::protocolName()
-  bool reduced = false;  // states merged by CanonicalSwarm (see verifyRobots)
+  bool reduced = false;  // states merged by the stored encoding (see verifyRobots)
+  unsigned threads = 1;  // expansion threads
+  // The states and transitions the counts stand for: with robot symmetry, each stored state
+  // counted with its orbit, so they are the counts without it.
   std::uint64_t states = 0;
+  std::uint64_t storedStates = 0;      // the states stored (one per orbit under symmetry)
+  std::uint64_t storedStateBytes = 0;  // their encodings, together
   std::uint64_t transitions = 0;
   std::uint64_t completeStates = 0;
   std::uint64_t deadlocks = 0;  // incomplete states where no robot can act
@@ -88,6 +118,7 @@ struct RobotVerification {
   std::uint64_t peakMemoryBytes = 0;
   double seconds = 0;
   std::optional<RobotCounterexample> counterexample;
+  std::optional<RobotSymmetry> symmetry;  // asked for
 };
 
 // "robots:" + the algorithm ("1A", "1B", "1C", "2"; "2-literal" for the literal protocol).
@@ -100,9 +131,14 @@ std::string robotRulesName(const Swarm& swarm);
 // shortest to a dead end. A limit that stops the search first gives `incomplete`, unless a violation
 // that needs no more states (a safety violation or a deadlock) was found by then.
 // `reduce`: merge states that differ only in fields no robot reads again (RobotVerifier.cpp,
-// CanonicalSwarm); the verdict is the same, the state count smaller. false explores Swarm's own
-// encoding (the tests compare the two).
+// StoredSwarm); the verdict is the same, the state count smaller. false explores Swarm's own
+// states (the tests compare the two).
+// `symmetry`: also merge states equal up to a permutation of robot ids, when the robots are
+// interchangeable (robotSymmetryObstacle); the verdict and the counts are the same (each stored
+// state counts for its orbit), the states stored fewer, and the counterexample a shortest one
+// (possibly another of the same length, with other robot ids). Implies `reduce`.
+// States are stored in a few bits a field (about 2-3 bytes a robot; storedStateBytes).
 RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& options,
-                               bool reduce = true);
+                               bool reduce = true, bool symmetry = false);
 
 }  // namespace cairn::planner

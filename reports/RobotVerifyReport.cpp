@@ -1,5 +1,6 @@
 #include "reports/RobotVerifyReport.h"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -14,6 +15,14 @@ namespace {
 
 std::string plural(std::uint64_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// The average bytes of one stored state's encoding (planner/RobotVerifier.cpp, StoredSwarm),
+// to two decimals.
+double storedStateBytes(const planner::RobotVerification& v) {
+  if (v.storedStates == 0) return 0;
+  return std::round(100.0 * static_cast<double>(v.storedStateBytes) /
+                    static_cast<double>(v.storedStates)) / 100.0;
 }
 
 }  // namespace
@@ -55,8 +64,29 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
     if (v.limit != verifier::Limit::Interrupted)
       limitDetail["option"] = "--" + std::string(verifier::toString(v.limit));
   }
+  nlohmann::json symmetry = nullptr;
+  if (v.symmetry) {
+    const auto& r = *v.symmetry;
+    symmetry = {{"applied", r.applied},
+                {"reason", r.applied ? nlohmann::json(nullptr) : nlohmann::json(r.reason)}};
+    if (r.applied) {
+      const auto& c = r.stored;
+      symmetry["states_stored"] = c.states;
+      symmetry["transitions_stored"] = c.transitions;
+      symmetry["complete_states_stored"] = c.completeStates;
+      symmetry["deadlocks_stored"] = c.deadlocks;
+      symmetry["stuck_stored"] = c.stuck;
+      nlohmann::json stored = nlohmann::json::object();
+      for (std::size_t i = 0; i < planner::kRobotProperties; ++i)
+        stored[std::string(planner::toString(static_cast<planner::RobotProperty>(i)))] =
+            c.violations[i];
+      symmetry["violations_stored"] = stored;
+    }
+  }
   return {{"rules", v.rules},
           {"states", v.states},
+          {"robot_symmetry", symmetry},
+          {"stored_state_bytes", storedStateBytes(v)},
           {"transitions", v.transitions},
           {"verdict", std::string(verifier::toString(v.verdict))},
           {"violations", violations},
@@ -139,6 +169,21 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.2f s", v.seconds);
   out << secs << "\n";
+  char bytes[32];
+  std::snprintf(bytes, sizeof bytes, "%.2f", storedStateBytes(v));
+  out << "  stored: " << plural(v.storedStates, "state", "states") << ", " << bytes
+      << " bytes each\n";
+  if (v.symmetry) {
+    const auto& r = *v.symmetry;
+    if (r.applied)
+      out << "  robot symmetry: the robots are interchangeable; stored "
+          << plural(r.stored.states, "state", "states") << " and "
+          << plural(r.stored.transitions, "transition", "transitions")
+          << ", one per permutation class, standing for the " << v.states << " and "
+          << v.transitions << " above\n";
+    else
+      out << "  robot symmetry: not applied (" << r.reason << ")\n";
+  }
   if (v.violations[0] + v.violations[1] + v.violations[2] + v.violations[3] != 0)
     out << "  violating states: dead end " << v.violations[0] << " (deadlocks " << v.deadlocks
         << ", stuck " << v.stuck << "), blocked " << v.violations[1] << ", trapped " << v.violations[2] << ", misplaced "

@@ -139,7 +139,7 @@ TEST_CASE("a state budget of 1 falls back to greedy and says so") {
   const auto row = rules("row", s);
   ScheduleOptions o;
   o.robots = 2;
-  o.stateBudget = 1;
+  o.maxStates = 1;
   const Schedule r = scheduleRounds(s, *row, "row", o);
   CHECK(r.complete);
   CHECK(r.budgetHit);

@@ -83,10 +83,11 @@ int runPlan(const PlanOptions& o) {
   auto progress = std::make_shared<Progress>();
   planner::BuildPlanOptions options;
   options.schedule.robots = o.robots;
-  options.schedule.stateBudget = o.maxStates;
-  options.schedule.progress = [progress](const planner::ScheduleProgress& p) {
+  options.schedule.maxStates = o.maxStates;
+  options.schedule.progressInterval = 1;
+  options.schedule.progress = [progress](const verifier::SearchProgress& p) {
     std::fprintf(stderr, "cairn plan: exact schedule search, round %zu, %.2f M states, %.1f s\n",
-                 p.round + 1, p.states / 1e6, p.seconds);
+                 p.layer + 1, p.states / 1e6, p.seconds);
   };
   options.drops.seed = o.seed;
   options.drops.timeBudgetSeconds = o.dropTimeBudget;
@@ -101,10 +102,10 @@ int runPlan(const PlanOptions& o) {
     if (!o.orderDot.empty() || !o.orderSvg.empty()) {
       planner::PartialOrderOptions po;
       po.maxStates = o.orderMaxStates;
-      po.progress = [progress](std::size_t layer, std::uint64_t states) {
+      po.progress = [progress](const verifier::SearchProgress& p) {
         if (progress->due())
-          std::fprintf(stderr, "cairn plan: partial order, layer %zu, %.2f M states\n", layer,
-                       states / 1e6);
+          std::fprintf(stderr, "cairn plan: partial order, layer %zu, %.2f M states\n", p.layer,
+                       p.states / 1e6);
       };
       order = planner::computePartialOrder(design, *rules, po);
     }
@@ -164,10 +165,10 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
   sub->add_option("--order-svg", o->orderSvg, "write the partial order as an SVG drawing");
   sub->add_option("--max-states", o->maxStates,
                   "states the exact schedule search may generate before falling back to greedy "
-                  "(default 2000000)");
+                  "(default 2000000; 0: no limit)");
   sub->add_option("--order-max-states", o->orderMaxStates,
                   "states the partial order may enumerate before it is incomplete (default "
-                  "2000000)");
+                  "2000000; 0: no limit)");
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
                   "seconds each drop may take before it fails as no-approach (default 1)")
       ->check(finiteNumber(0, 3600, true));

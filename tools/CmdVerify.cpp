@@ -158,6 +158,8 @@ int runRobotVerify(const VerifyOptions& o) {
   search.maxStates = o.maxStates;
   search.maxMemoryBytes = memoryLimit(o.maxMemory);
   search.timeLimitSeconds = o.timeLimit;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
   search.progress = [](const verifier::SearchProgress& p) {
     std::fprintf(stderr, "cairn verify: depth %zu, %.2f M states, %.2f M states/s, %.0f MB\n",
                  p.layer, p.states / 1e6, p.seconds > 0 ? p.states / p.seconds / 1e6 : 0.0,
@@ -165,7 +167,7 @@ int runRobotVerify(const VerifyOptions& o) {
   };
   planner::RobotVerification v;
   try {
-    v = planner::verifyRobots(*swarm, search);
+    v = planner::verifyRobots(*swarm, search, true, o.symmetry);
   } catch (const std::length_error& e) {
     throw InputError(o.file, 0, 0, e.what());
   } catch (const std::bad_alloc&) {
@@ -191,8 +193,6 @@ int runVerify(const VerifyOptions& o) {
   const bool robotOptions = !o.algorithm.empty() || !o.collisions.empty() || o.dropOnRobot ||
                             o.alg2Literal;
   if (o.robots > 0) {
-    if (o.symmetry)
-      throw InputError("--symmetry", 0, 0, "applies to rule sets (--rules), not to --robots");
     return runRobotVerify(o);
   }
   if (robotOptions)
@@ -318,7 +318,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                   "stop (incomplete, exit 3) after SECONDS (over all markers with --all-markers)")
       ->check(seconds());
   sub->add_option("--threads", o->threads,
-                  "search threads (default: 2, or fewer cores; the robot-level search uses one)")
+                  "search threads (default: 2, or fewer cores)")
       ->check(CLI::Range(0u, kMaxThreads));
   sub->add_option("--engine", o->engine,
                   "explicit (exhaustive search), induction (template invariants, Houdini, "
@@ -332,7 +332,11 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                 "explore one partial structure per orbit under the symmetries of the square that "
                 "map the design onto itself about the marker and that the rule set respects: the "
                 "same verdict and counts; the JSON's `symmetry` holds the group and the states "
-                "explored (--max-states counts those); not for alg1 1A");
+                "explored (--max-states counts those); not for alg1 1A. With --robots: one state "
+                "per class of states equal up to a permutation of robot ids, when the robots are "
+                "interchangeable (1A, 1C; 1B under --collisions wait or --drop-on-robot): the "
+                "same verdict and counts; the JSON's `robot_symmetry` holds the states stored "
+                "(--max-states counts those), or why it was not applied");
   sub->add_option("--robots", o->robots,
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set")

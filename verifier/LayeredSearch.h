@@ -40,6 +40,7 @@
 #include "verifier/MemoryBudget.h"
 #include "verifier/ByteStream.h"
 #include "verifier/Model.h"
+#include "verifier/SearchListener.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
 
@@ -465,6 +466,7 @@ SearchStats LayeredSearch<Model>::run() {
   savedLimit_ = pool_->limit();
   if (options_.maxMemoryBytes != 0) pool_->setLimit(options_.maxMemoryBytes);
   SearchStats stats;
+  if (options_.listener) options_.listener->start(team_->size());
 
   // Layer 0: the initial state alone.
   {
@@ -566,6 +568,7 @@ SearchStats LayeredSearch<Model>::run() {
     stats.orbits.states += current_.orbitStates;
     stats.orbits.layerStates.push_back(current_.orbitStates);
     stats.layers = layer + 1;
+    if (options_.listener) options_.listener->onLayerEnd(layer, stats);
     statesDone_ = stats.states;
     fanout_ = current_.keys ? static_cast<double>(successors) / current_.keys : 1;
 
@@ -710,6 +713,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       for (std::uint32_t j = 0; j < piece.count; ++j) {
         const Key& s = piece.keys[j];
         const StateCheck c = model_.expand(s, successors, emit);
+        if (options_.listener) options_.listener->onState(t, std::span<const Word>(s.data(), K), c);
         w.transitions += c.transitions;
         w.orbitKeys += c.orbit;
         w.orbitTransitions += std::uint64_t{c.transitions} * c.orbit;

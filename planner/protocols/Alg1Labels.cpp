@@ -29,6 +29,15 @@ class Alg1Labels final : public Alg1Protocol {
 
   bool locatesOnArrival() const override { return true; }
 
+  // The robot that wins a shared site learns its label and the others do not, so who wins (the
+  // lowest id) matters; robots never share a site they both attach at under `wait`, and under
+  // drop-on-robot anyone may attach.
+  std::string robotIdsMatter(const SwarmOptions& options) const override {
+    if (!options.collisions.shareSites || options.collisions.dropOnRobot) return {};
+    return "1B robots that share a site they all want leave it in id order, and only the "
+           "winner learns the new block's label";
+  }
+
   void startWalk(Swarm::State& s, std::size_t r) const override {
     std::fill_n(walkMap(s, r), words_, Word{0});
   }

@@ -39,6 +39,9 @@ class Alg1Protocol : public RobotProtocol {
                  geometry::Cell error) const override;
   std::size_t permittedSites(const Swarm::State& s) const override;
   bool anySitePermitted(const Swarm::State& s) const override;
+  // Without robot memory beyond a trip (1A, 1C), the winner of a shared site and the robots
+  // that back off all end at the cache with nothing kept: ids decide nothing.
+  std::string robotIdsMatter(const SwarmOptions&) const override { return {}; }
 
   // Lines 7-13 once, for a robot believing itself at belief.pose. Variants with another rule
   // override this; the default is the paper's (verifier::alg1Step).

@@ -112,6 +112,10 @@ class Alg2Protocol final : public RobotProtocol {
   // The blocks answer for the site: every robot that stands on an attachable site wants it.
   bool wantsSite(const Swarm::State&, std::size_t, Cell, Cell) const override { return true; }
 
+  std::string robotIdsMatter(const SwarmOptions&) const override {
+    return "Alg 2 grants a contested row lock to the robot with the lower id";
+  }
+
   void attached(Swarm::State& s, CellSetView before, std::size_t site) const override {
     std::vector<std::uint8_t> next(s.faces.size());
     rules_->attach(before, s.faces, site, next);

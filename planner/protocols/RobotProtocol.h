@@ -114,6 +114,14 @@ class RobotProtocol {
   // Zeroes what of robot r's protocol state no future step reads once r is Away or Lost, so the
   // robot-level search merges states that differ only there (planner/RobotVerifier.cpp).
   virtual void canonicalize(Swarm::State&, std::size_t /*r*/) const {}
+  // Why a robot's id can change what happens under `options`, "" when it cannot: then the
+  // robots are interchangeable (renumbering them maps every step to a step), and the robot-level
+  // search may merge states equal up to a permutation of robot ids (planner/RobotVerifier.h).
+  // The core breaks one tie by id (robots sharing a site they all want: the lowest attaches);
+  // a protocol that answers "" must make the winner's and the losers' futures the same.
+  virtual std::string robotIdsMatter(const SwarmOptions& /*options*/) const {
+    return "the protocol does not say that robot ids play no part in it";
+  }
   // Alg 2: the face states of the blocks drawn (SwarmView::faces).
   virtual void drawFaces(const Swarm::State&, SwarmView&) const {}
 };
