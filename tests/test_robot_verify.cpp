@@ -294,6 +294,136 @@ TEST_CASE("robot level: merging states no robot can tell apart changes no verdic
       }
 }
 
+namespace {
+
+void checkSameCounts(const planner::RobotVerification& a, const planner::RobotVerification& b) {
+  CHECK(a.verdict == b.verdict);
+  CHECK(a.states == b.states);
+  CHECK(a.transitions == b.transitions);
+  CHECK(a.completeStates == b.completeStates);
+  CHECK(a.deadlocks == b.deadlocks);
+  CHECK(a.stuck == b.stuck);
+  CHECK(a.violations == b.violations);
+  CHECK(a.depth == b.depth);
+  CHECK(a.livenessChecked == b.livenessChecked);
+}
+
+}  // namespace
+
+TEST_CASE("robot level: robot symmetry keeps the verdict and the full counts, stores fewer") {
+  // Interchangeable robots (1A, 1C; 1B when no two robots share a site they both want, or
+  // anyone may drop on a robot): each stored state stands for its orbit under permutations of
+  // the robot ids, so the counts it reports are those of the search without symmetry.
+  const auto tee = shape("marker-edge = south\n.#.\n#M#\n");
+  const auto bar = shape("marker-edge = west\nM###\n");
+  const auto square2 = shapeFile("shapes/paper/square-02.shape");
+  struct Case {
+    const geometry::ShapeMap* design;
+    geometry::Algorithm a;
+    int robots;
+    bool share, dropOnRobot;
+  };
+  for (const Case& c : {Case{&tee, geometry::Algorithm::A1A, 2, true, false},
+                        Case{&tee, geometry::Algorithm::A1C, 3, false, false},
+                        Case{&bar, geometry::Algorithm::A1C, 3, true, true},
+                        Case{&square2, geometry::Algorithm::A1A, 2, true, false},
+                        Case{&square2, geometry::Algorithm::A1B, 2, false, false},
+                        Case{&bar, geometry::Algorithm::A1B, 2, true, true}}) {
+    INFO(geometry::toString(c.a) << ", " << c.robots << " robots on " << c.design->size()
+                                 << " cells, share " << c.share << ", drop-on-robot "
+                                 << c.dropOnRobot);
+    planner::SwarmOptions o;
+    o.collisions.shareSites = c.share;
+    o.collisions.dropOnRobot = c.dropOnRobot;
+    const planner::Swarm swarm(*c.design, c.a, c.robots, o);
+    CHECK(planner::robotSymmetryObstacle(swarm).empty());
+    const auto plain = planner::verifyRobots(swarm, {}, true, false);
+    const auto reduced = planner::verifyRobots(swarm, {}, true, true);
+    checkSameCounts(plain, reduced);
+    REQUIRE(reduced.symmetry);
+    CHECK(reduced.symmetry->applied);
+    CHECK(reduced.storedStates == reduced.symmetry->stored.states);
+    CHECK(reduced.storedStates < plain.storedStates);
+    CHECK(plain.storedStates == plain.states);
+    // Without a trip's memory, each class holds at most K! states.
+    CHECK(reduced.storedStates * (c.robots == 3 ? 6 : 2) >= plain.states);
+    CHECK(reduced.counterexample.has_value() == plain.counterexample.has_value());
+    CHECK(!reduced.symmetry->stored.transitions == !plain.transitions);
+  }
+}
+
+TEST_CASE("robot level: robot symmetry is not applied where a robot id decides") {
+  // 1B sharing sites: the lowest id wins a shared site and learns its label; Alg 2: the lower
+  // id wins a contested row lock. The search then runs without it, with the same results.
+  const auto tee = shape("marker-edge = south\n.#.\n#M#\n");
+  for (auto a : {geometry::Algorithm::A1B, geometry::Algorithm::A2}) {
+    INFO(geometry::toString(a));
+    const planner::Swarm swarm(tee, a, 2);
+    CHECK(!planner::robotSymmetryObstacle(swarm).empty());
+    const auto plain = planner::verifyRobots(swarm, {}, true, false);
+    const auto asked = planner::verifyRobots(swarm, {}, true, true);
+    checkSameCounts(plain, asked);
+    REQUIRE(asked.symmetry);
+    CHECK(!asked.symmetry->applied);
+    CHECK(asked.symmetry->reason == planner::robotSymmetryObstacle(swarm));
+    CHECK(asked.storedStates == plain.storedStates);
+  }
+}
+
+TEST_CASE("robot level: one thread and two give the same graph, counts and trace") {
+  // The threads expand a slice of a depth; one thread numbers the new states in the order a
+  // sequential search meets them, so every id and parent is the same.
+  const auto tromino = shape("##\nM.\n");
+  const auto tee = shape("marker-edge = south\n.#.\n#M#\n");
+  for (const auto* design : {&tromino, &tee})
+    for (auto a : {geometry::Algorithm::A1B, geometry::Algorithm::A1C, geometry::Algorithm::A2})
+      for (bool literal : {false, true}) {
+        if (literal && a != geometry::Algorithm::A2) continue;
+        planner::SwarmOptions o;
+        o.alg2Literal = literal;
+        const planner::Swarm swarm(*design, a, design == &tromino ? 3 : 2, o);
+        INFO(geometry::toString(a) << (literal ? " literal" : "") << " on " << design->size()
+                                   << " cells");
+        planner::InterleavingOptions one, two;
+        one.threads = 1;
+        two.threads = 2;
+        for (bool symmetry : {false, true}) {
+          const auto a1 = planner::verifyRobots(swarm, one, true, symmetry);
+          const auto a2 = planner::verifyRobots(swarm, two, true, symmetry);
+          checkSameCounts(a1, a2);
+          CHECK(a1.storedStates == a2.storedStates);
+          CHECK(a1.storedStateBytes == a2.storedStateBytes);
+          REQUIRE(a1.counterexample.has_value() == a2.counterexample.has_value());
+          if (a1.counterexample) {
+            CHECK(a1.counterexample->path == a2.counterexample->path);
+            CHECK(a1.counterexample->steps == a2.counterexample->steps);
+          }
+        }
+        // A state limit stops both at the same state.
+        one.maxStates = two.maxStates = 300;
+        const auto l1 = planner::verifyRobots(swarm, one);
+        const auto l2 = planner::verifyRobots(swarm, two);
+        checkSameCounts(l1, l2);
+      }
+}
+
+TEST_CASE("robot level: stored states take a few bits a field, at most 32 bytes here") {
+  // Three robots on the 3 x 3 square, 1B (robots carry two label maps each): one bit a cell,
+  // the robots' sites inside the widened bounding box, no position errors.
+  const auto square = shapeFile("shapes/paper/square-03.shape");
+  planner::InterleavingOptions o;
+  o.maxStates = 20000;
+  for (auto a : {geometry::Algorithm::A1B, geometry::Algorithm::A2}) {
+    INFO(geometry::toString(a));
+    const planner::Swarm swarm(square, a, 3);
+    const auto v = planner::verifyRobots(swarm, o);
+    REQUIRE(v.storedStates > 0);
+    CHECK(v.storedStateBytes <= 32 * v.storedStates);
+    // Swarm's own encoding takes several times as many.
+    CHECK(bytesOf(swarm, swarm.initial()).size() * v.storedStates > 2 * v.storedStateBytes);
+  }
+}
+
 TEST_CASE("robot level: two robots on the 3x3 square (1A, 1C, 2), both collision rules") {
   const auto square = shapeFile("shapes/paper/square-03.shape");
   for (auto a : {geometry::Algorithm::A1A, geometry::Algorithm::A1C, geometry::Algorithm::A2})
