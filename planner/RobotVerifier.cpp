@@ -472,12 +472,7 @@ RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& op
       if (stuck && !firstStuck) firstStuck = s;
     }
   }
-  v.states = all.states;
-  v.transitions = all.transitions;
-  v.completeStates = all.completeStates;
-  v.deadlocks = all.deadlocks;
-  v.stuck = all.stuck;
-  v.violations = all.violations;
+  static_cast<RobotCounts&>(v) = all;
   v.storedStates = stored.states;
   if (v.symmetry) v.symmetry->stored = stored;
 

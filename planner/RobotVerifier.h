@@ -71,9 +71,13 @@ struct RobotCounts {
   std::uint64_t states = 0;
   std::uint64_t transitions = 0;
   std::uint64_t completeStates = 0;
-  std::uint64_t deadlocks = 0;
-  std::uint64_t stuck = 0;
+  std::uint64_t deadlocks = 0;  // incomplete states where no robot can act
+  std::uint64_t stuck = 0;      // incomplete states from which no block is ever attached again
+  // States violating each RobotProperty. dead_end is exact only when the search finished
+  // (RobotVerification::livenessChecked); otherwise it counts the deadlocks found, which are
+  // dead ends for sure.
   std::array<std::uint64_t, kRobotProperties> violations{};
+  friend bool operator==(const RobotCounts&, const RobotCounts&) = default;
 };
 
 // Robot symmetry (verifyRobots' `symmetry`): whether it was applied, why not, and the counts of
@@ -91,7 +95,9 @@ inline constexpr std::size_t kMaxSymmetricRobots = 8;
 // why not.
 std::string robotSymmetryObstacle(const Swarm& swarm);
 
-struct RobotVerification {
+// The counts (RobotCounts) are of the states and transitions the stored ones stand for: with
+// robot symmetry, each stored state counted with its orbit, so they are the counts without it.
+struct RobotVerification : RobotCounts {
   std::string rules;  // "robots:1A", "robots:2" (alg2-fixed), "robots:2-literal"
   verifier::Verdict verdict = verifier::Verdict::Incomplete;
   std::size_t robots = 0;
@@ -100,18 +106,8 @@ struct RobotVerification {
   std::string protocol;    // Swarm::protocolName()
   bool reduced = false;  // states merged by the stored encoding (see verifyRobots)
   unsigned threads = 1;  // expansion threads
-  // The states and transitions the counts stand for: with robot symmetry, each stored state
-  // counted with its orbit, so they are the counts without it.
-  std::uint64_t states = 0;
   std::uint64_t storedStates = 0;      // the states stored (one per orbit under symmetry)
   std::uint64_t storedStateBytes = 0;  // their encodings, together
-  std::uint64_t transitions = 0;
-  std::uint64_t completeStates = 0;
-  std::uint64_t deadlocks = 0;  // incomplete states where no robot can act
-  std::uint64_t stuck = 0;      // incomplete states from which no block is ever attached again
-  // States violating each RobotProperty. dead_end is exact only when livenessChecked (the search
-  // finished); otherwise it counts the deadlocks found, which are dead ends for sure.
-  std::array<std::uint64_t, kRobotProperties> violations{};
   bool livenessChecked = false;
   std::size_t depth = 0;  // the longest shortest path (BFS depth) explored
   verifier::Limit limit = verifier::Limit::None;

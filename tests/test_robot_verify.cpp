@@ -298,12 +298,8 @@ namespace {
 
 void checkSameCounts(const planner::RobotVerification& a, const planner::RobotVerification& b) {
   CHECK(a.verdict == b.verdict);
-  CHECK(a.states == b.states);
-  CHECK(a.transitions == b.transitions);
-  CHECK(a.completeStates == b.completeStates);
-  CHECK(a.deadlocks == b.deadlocks);
-  CHECK(a.stuck == b.stuck);
-  CHECK(a.violations == b.violations);
+  CHECK(static_cast<const planner::RobotCounts&>(a) == static_cast<const planner::RobotCounts&>(b));
+  CHECK(a.states == b.states);  // named as well, for a failure's message
   CHECK(a.depth == b.depth);
   CHECK(a.livenessChecked == b.livenessChecked);
 }
