@@ -211,6 +211,26 @@ TEST_CASE("partial order of small designs against hand-computed relations") {
   }
 }
 
+TEST_CASE("partial order: the layered search's threads change nothing") {
+  // The enumeration runs on verifier/LayeredSearch.h with a listener that keeps one accumulator
+  // per thread and merges them at each layer end.
+  for (const char* name : {"row", "alg2", "adjacent"}) {
+    INFO(name);
+    const ShapeMap s = shape("###\n#M#\n##.\n");
+    PartialOrderOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const PartialOrder a = computePartialOrder(s, *rules(name, s), one);
+    const PartialOrder b = computePartialOrder(s, *rules(name, s), two);
+    CHECK(a.complete);
+    CHECK(a.precedes == b.precedes);
+    CHECK(a.reduction == b.reduction);
+    CHECK(a.states == b.states);
+    CHECK(a.protocolStates == b.protocolStates);
+    CHECK(a.layers == b.layers);
+  }
+}
+
 TEST_CASE("partial order as Graphviz DOT") {
   const ShapeMap s = shape("M##\n");
   const PartialOrder o = computePartialOrder(s, *rules("row", s));
