@@ -339,7 +339,7 @@ bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t
             s.budgetHit = true;
             return false;
           }
-          pacer.maybe(seconds, [&] { return verifier::SearchProgress{layer, s.statesExplored, seconds, 0}; });
+          pacer.maybe(seconds, [&] { return verifier::SearchProgress{layer, s.statesExplored, seconds, 0, {}}; });
         }
         const std::size_t remaining = n - full.p.count();
         if (layer + 1 + (remaining + o.robots - 1) / o.robots >= best) return true;

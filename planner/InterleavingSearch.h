@@ -320,7 +320,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
             return;
           }
           if (t == 0)
-            pacer.maybe(now, [&] { return verifier::SearchProgress{depth, g.size(), now, memoryNow}; });
+            pacer.maybe(now, [&] { return verifier::SearchProgress{depth, g.size(), now, memoryNow, {}}; });
           Chunk& ch = chunks[c];
           ch.first = sliceBegin + static_cast<std::uint32_t>(c) * kChunk;
           ch.count = std::min(kChunk, sliceEnd - ch.first);

@@ -13,6 +13,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "verifier/Interrupt.h"
 
@@ -56,6 +57,9 @@ struct SearchProgress {
   std::uint64_t states = 0;  // the search's own count of the states done so far
   double seconds = 0;        // since the search started
   std::uint64_t memoryBytes = 0;  // the search's own memory; 0 when it does not count it
+  // The distinct projections of each layer completed so far, where the search keeps them (the
+  // layered search does; verifier/SearchEstimate.h extrapolates them).
+  std::vector<std::uint64_t> layerStates;
 };
 
 struct SearchLimits {
