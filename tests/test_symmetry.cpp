@@ -234,9 +234,12 @@ TEST_CASE("cairn verify --symmetry: the document, the text, the replay line, ref
   r = runCairn("verify " + sq5 + " --rules row --symmetry --engine pdr");
   CHECK(r.exitCode == 2);
   CHECK(r.err.find("--symmetry") != std::string::npos);
-  r = runCairn("verify " + sq5 + " --robots 1 --algorithm 1B --symmetry");
-  CHECK(r.exitCode == 2);
-  CHECK(r.err.find("--symmetry") != std::string::npos);
+  // With --robots it is robot symmetry, which 1B sharing sites does not allow: said, not refused.
+  r = runCairn("verify " + sq5 + " --robots 2 --algorithm 1B --symmetry --max-states 100 --json");
+  CHECK(r.exitCode == 3);
+  const auto robots = nlohmann::json::parse(r.out)["robot_symmetry"];
+  CHECK(robots["applied"] == false);
+  CHECK(robots["reason"].get<std::string>().find("1B") != std::string::npos);
 
   // A design without symmetry about its marker: unreduced, with a note.
   r = runCairn("verify " + sq5 + " --rules row --marker 1,2 --symmetry --json");
