@@ -139,7 +139,7 @@ TEST_CASE("a state budget of 1 falls back to greedy and says so") {
   const auto row = rules("row", s);
   ScheduleOptions o;
   o.robots = 2;
-  o.stateBudget = 1;
+  o.maxStates = 1;
   const Schedule r = scheduleRounds(s, *row, "row", o);
   CHECK(r.complete);
   CHECK(r.budgetHit);
@@ -208,6 +208,26 @@ TEST_CASE("partial order of small designs against hand-computed relations") {
     PartialOrderOptions opts;
     opts.maxStates = 2;
     CHECK_FALSE(computePartialOrder(s, *rules("row", s), opts).complete);
+  }
+}
+
+TEST_CASE("partial order: the layered search's threads change nothing") {
+  // The enumeration runs on verifier/LayeredSearch.h with a listener that keeps one accumulator
+  // per thread and merges them at each layer end.
+  for (const char* name : {"row", "alg2", "adjacent"}) {
+    INFO(name);
+    const ShapeMap s = shape("###\n#M#\n##.\n");
+    PartialOrderOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const PartialOrder a = computePartialOrder(s, *rules(name, s), one);
+    const PartialOrder b = computePartialOrder(s, *rules(name, s), two);
+    CHECK(a.complete);
+    CHECK(a.precedes == b.precedes);
+    CHECK(a.reduction == b.reduction);
+    CHECK(a.states == b.states);
+    CHECK(a.protocolStates == b.protocolStates);
+    CHECK(a.layers == b.layers);
   }
 }
 

@@ -71,10 +71,11 @@ int runPlan(const PlanOptions& o) {
   auto progress = std::make_shared<ProgressLine>("plan");
   planner::BuildPlanOptions options;
   options.schedule.robots = o.robots;
-  options.schedule.stateBudget = o.maxStates;
-  options.schedule.progress = [progress](const planner::ScheduleProgress& p) {
+  options.schedule.maxStates = o.maxStates;
+  options.schedule.progressInterval = 1;
+  options.schedule.progress = [progress](const verifier::SearchProgress& p) {
     if (progress->due())
-      progress->show("exact schedule search, round " + std::to_string(p.round + 1) + ", " +
+      progress->show("exact schedule search, round " + std::to_string(p.layer + 1) + ", " +
                      roughCount(static_cast<double>(p.states)) + " states, " +
                      roughDuration(p.seconds));
   };
@@ -93,10 +94,10 @@ int runPlan(const PlanOptions& o) {
     if (!o.orderDot.empty() || !o.orderSvg.empty()) {
       planner::PartialOrderOptions po;
       po.maxStates = o.orderMaxStates;
-      po.progress = [progress](std::size_t layer, std::uint64_t states) {
+      po.progress = [progress](const verifier::SearchProgress& p) {
         if (progress->due())
-          progress->show("partial order, layer " + std::to_string(layer) + ", " +
-                         roughCount(static_cast<double>(states)) + " states");
+          progress->show("partial order, layer " + std::to_string(p.layer) + ", " +
+                         roughCount(static_cast<double>(p.states)) + " states");
       };
       order = planner::computePartialOrder(design, *rules, po);
     }
@@ -154,10 +155,10 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
   sub->add_option("--order-svg", o->orderSvg, "write the partial order as an SVG drawing");
   sub->add_option("--max-states", o->maxStates,
                   "states the exact schedule search may generate before falling back to greedy "
-                  "(default 2000000)");
+                  "(default 2000000; 0: no limit)");
   sub->add_option("--order-max-states", o->orderMaxStates,
                   "states the partial order may enumerate before it is incomplete (default "
-                  "2000000)");
+                  "2000000; 0: no limit)");
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
                   "seconds each drop may take before it fails as no-approach (default 1)")
       ->check(finiteNumber(0, 3600, true));

@@ -41,6 +41,7 @@
 #include "verifier/ByteStream.h"
 #include "verifier/KeyCoding.h"
 #include "verifier/Model.h"
+#include "verifier/SearchListener.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
 
@@ -406,6 +407,7 @@ SearchStats LayeredSearch<Model>::run() {
   savedLimit_ = pool_->limit();
   if (options_.maxMemoryBytes != 0) pool_->setLimit(options_.maxMemoryBytes);
   SearchStats stats;
+  if (options_.listener) options_.listener->start(team_->size());
 
   // Layer 0: the initial state alone.
   {
@@ -507,6 +509,7 @@ SearchStats LayeredSearch<Model>::run() {
     stats.orbits.states += current_.orbitStates;
     stats.orbits.layerStates.push_back(current_.orbitStates);
     stats.layers = layer + 1;
+    if (options_.listener) options_.listener->onLayerEnd(layer, stats);
     statesDone_ = stats.states;
     if (options_.progress) layersDone_ = stats.layerStates;
     fanout_ = current_.keys ? static_cast<double>(successors) / current_.keys : 1;
@@ -652,6 +655,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       for (std::uint32_t j = 0; j < piece.count; ++j) {
         const Key& s = piece.keys[j];
         const StateCheck c = model_.expand(s, successors, emit);
+        if (options_.listener) options_.listener->onState(t, std::span<const Word>(s.data(), K), c);
         w.transitions += c.transitions;
         w.orbitKeys += c.orbit;
         w.orbitTransitions += std::uint64_t{c.transitions} * c.orbit;
