@@ -587,7 +587,7 @@ py::object plan(const Shape& shape, const std::string& rulesName, unsigned robot
   const auto rules = tools::makeRuleSet(info, design, shape.file, variant.value_or(""));
   planner::BuildPlanOptions options;
   options.schedule.robots = robots;
-  options.schedule.stateBudget = maxStates;
+  options.schedule.maxStates = maxStates;
   options.drops.seed = seed;
   options.drops.timeBudgetSeconds = dropTimeBudget;
   result->interrupted = runInterruptibly([&] {
