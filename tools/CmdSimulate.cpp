@@ -153,8 +153,7 @@ int runSimulate(const SimulateCliOptions& o) {
     throw;
   } catch (const std::logic_error& e) {
     line.done();
-    std::cerr << "cairn simulate: error: " << e.what() << "
-";
+    std::cerr << "cairn simulate: error: " << e.what() << "\n";
     if (o.json) printJson({{"error", e.what()}});
     return kFails;
   }
