@@ -73,7 +73,10 @@ std::optional<std::string> fingerprintDifference(const std::string& stored,
     return out;
   };
   const auto a = lines(stored), b = lines(wanted);
-  for (const auto& [key, value] : b) {
+  // Not a structured binding: clang 14 cannot capture one in the lambda.
+  for (const auto& entry : b) {
+    const std::string& key = entry.first;
+    const std::string& value = entry.second;
     auto it = std::find_if(a.begin(), a.end(), [&](const auto& kv) { return kv.first == key; });
     const std::string old = it == a.end() ? "(none)" : it->second;
     if (old != value)
