@@ -600,11 +600,10 @@ TEST_CASE("the estimate of a search's total states brackets the truth on a real 
   std::size_t peak = 0;
   for (std::size_t k = 0; k < layers.size(); ++k)
     if (layers[k] > layers[peak]) peak = k;
-  std::vector<cairn::verifier::LayerSample> seen;
-  double soFar = 0;
   for (std::size_t k = 0; k < last; ++k) {
     CAPTURE(k);
-    const auto e = cairn::verifier::estimateTotalStates(seen, k, last, soFar);
+    const auto e = cairn::verifier::estimateTotalStates(
+        std::span<const std::uint64_t>(layers.data(), k), last);
     if (k < 7) {
       CHECK_FALSE(e.has_value());
     } else if (e) {
@@ -615,7 +614,5 @@ TEST_CASE("the estimate of a search's total states brackets the truth on a real 
     } else {
       CHECK(k < peak);  // only while the layers still grow faster and faster
     }
-    seen.push_back({k, k, static_cast<double>(layers[k])});
-    soFar += static_cast<double>(layers[k]);
   }
 }

@@ -52,13 +52,13 @@ void checkCellLimit(const std::string& file, const geometry::ShapeMap& design, s
                        " takes at most " + std::to_string(limit));
 }
 
-bool warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
+void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
                    std::optional<geometry::Algorithm> algorithm, std::optional<double> robotWidth) {
   geometry::ValidationOptions options;
   options.algorithm = algorithm;
   options.robotWidth = robotWidth;
   const geometry::ValidationReport report = geometry::validate(design, options);
-  if (report.valid) return true;
+  if (report.valid) return;
   std::cerr << warningPrefix() << file << " is not a valid design";
   if (robotWidth) std::cerr << " for a robot " << *robotWidth << " blocks wide";
   std::cerr << " (";
@@ -70,7 +70,6 @@ bool warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, co
   }
   std::cerr << "; see `cairn validate" << (robotWidth ? " --robot`" : "`") << "); " << doing
             << " it anyway\n";
-  return false;
 }
 
 planner::RobotModel robotModel(const std::string& option) {

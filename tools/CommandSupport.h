@@ -39,9 +39,8 @@ void checkCellLimit(const std::string& file, const geometry::ShapeMap& design, s
 
 // Commands that work on any design that parses (SPEC §3) warn on stderr when it fails validation
 // (for `algorithm`, when given; with `robotWidth` instead of the file's): "cairn: warning: F is
-// not a valid design (hole; see `cairn validate`); <doing> it anyway". Returns whether it was
-// valid.
-bool warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
+// not a valid design (hole; see `cairn validate`); <doing> it anyway".
+void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, const char* doing,
                    std::optional<geometry::Algorithm> algorithm = std::nullopt,
                    std::optional<double> robotWidth = std::nullopt);
 

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include "tools/Terminal.h"
@@ -20,21 +19,9 @@ constexpr double kWarnMargin = 2;
 struct State {
   SearchProgressSetup setup;
   ProgressLine line;
-  std::vector<verifier::LayerSample> samples;
   bool warned = false;
 
   explicit State(SearchProgressSetup s) : setup(std::move(s)), line(setup.command) {}
-
-  void record(const verifier::SearchProgress& p) {
-    samples.clear();
-    for (std::size_t k = 0; k < p.layerStates.size(); ++k)
-      samples.push_back({k, k, static_cast<double>(p.layerStates[k])});
-  }
-
-  std::optional<verifier::StatesEstimate> total(const verifier::SearchProgress& p) const {
-    return verifier::estimateTotalStates(samples, p.layer, setup.lastLayer,
-                                         static_cast<double>(p.states));
-  }
 
   void warn(const verifier::SearchProgress& p, double states, double rate) {
     if (warned || p.states < 100000) return;
@@ -63,28 +50,25 @@ struct State {
   }
 
   void operator()(const verifier::SearchProgress& p) {
-    record(p);
     const double rate = p.seconds > 0 ? p.states / p.seconds : 0;
-    const auto estimate = total(p);
+    const auto estimate = verifier::estimateTotalStates(p.layerStates, setup.lastLayer);
     if (estimate) warn(p, estimate->low, rate);
-    const std::optional<double> all =
-        estimate ? std::optional<double>(estimate->central) : std::nullopt;
+    const double all = estimate ? estimate->central : 0;  // 0: no estimate yet
     if (!line.due()) return;
     char head[160];
     std::snprintf(head, sizeof head, "%slayer %zu of at most %zu ", setup.prefix.c_str(), p.layer,
                   setup.lastLayer);
     std::string text = head;
-    if (all && *all > 0) {
-      text += progressBar(p.states / *all, 12) + " " + roughCount(p.states) + " of ~" +
-              roughCount(*all) + " states";
+    if (all > 0) {
+      text += progressBar(p.states / all, 12) + " " + roughCount(p.states) + " of ~" +
+              roughCount(all) + " states";
     } else {
       text += progressBar(static_cast<double>(p.layer) / std::max<std::size_t>(setup.lastLayer, 1),
                           12) +
               " " + roughCount(p.states) + " states";
     }
     text += ", " + roughCount(rate) + "/s, " + roughBytes(p.memoryBytes);
-    if (all && rate > 0 && *all > p.states)
-      text += ", ~" + roughDuration((*all - p.states) / rate) + " left";
+    if (rate > 0 && all > p.states) text += ", ~" + roughDuration((all - p.states) / rate) + " left";
     line.show(text);
   }
 };

@@ -28,10 +28,10 @@ std::optional<std::array<double, 3>> solve3(const Matrix& a, const std::array<do
   return x;
 }
 
-// Least squares parabola through (x, log states) of the last `count` samples and, with
+// Least squares parabola through (x, log states) of the last `count` layers and, with
 // `anchorWeight` > 0, through (1, 0): the last layer's one state. x is the layer over lastLayer,
 // so that the normal equations stay well conditioned on designs of thousands of layers.
-std::optional<std::array<double, 3>> fit(std::span<const LayerSample> samples, std::size_t count,
+std::optional<std::array<double, 3>> fit(std::span<const std::uint64_t> layers, std::size_t count,
                                          double scale, double anchorWeight) {
   Matrix a{};
   std::array<double, 3> b{};
@@ -42,10 +42,8 @@ std::optional<std::array<double, 3>> fit(std::span<const LayerSample> samples, s
       b[r] += w * f[r] * y;
     }
   };
-  for (std::size_t i = samples.size() - std::min(count, samples.size()); i < samples.size(); ++i) {
-    const auto& s = samples[i];
-    add((s.first + s.last) / 2.0 / scale, std::log(std::max(s.states, 1.0)), 1.0);
-  }
+  for (std::size_t k = layers.size() - std::min(count, layers.size()); k < layers.size(); ++k)
+    add(k / scale, std::log(std::max(static_cast<double>(layers[k]), 1.0)), 1.0);
   if (anchorWeight > 0) add(1.0, 0.0, anchorWeight);
   return solve3(a, b);
 }
@@ -63,14 +61,16 @@ double total(const std::array<double, 3>& c, std::size_t nextLayer, std::size_t 
 
 }  // namespace
 
-std::optional<StatesEstimate> estimateTotalStates(std::span<const LayerSample> samples,
-                                                  std::size_t nextLayer, std::size_t lastLayer,
-                                                  double statesSoFar) {
+std::optional<StatesEstimate> estimateTotalStates(std::span<const std::uint64_t> layerStates,
+                                                  std::size_t lastLayer) {
+  const std::size_t nextLayer = layerStates.size();
   // Before layer 7 the sizes are shaped by the marker's neighbourhood more than by the design.
-  if (samples.size() < 5 || nextLayer < 7 || nextLayer > lastLayer + 1) return std::nullopt;
+  if (nextLayer < 7 || nextLayer > lastLayer + 1) return std::nullopt;
+  double statesSoFar = 0;
+  for (std::uint64_t n : layerStates) statesSoFar += static_cast<double>(n);
   const double scale = static_cast<double>(std::max<std::size_t>(lastLayer, 1));
-  const auto local = fit(samples, 5, scale, 0);
-  const auto anchored = fit(samples, 6, scale, 3);
+  const auto local = fit(layerStates, 5, scale, 0);
+  const auto anchored = fit(layerStates, 6, scale, 3);
   if (!local || !anchored || (*local)[2] >= 0) return std::nullopt;
   StatesEstimate e;
   e.low = total(*local, nextLayer, lastLayer, scale, statesSoFar);

@@ -6,38 +6,31 @@
 // Two parabolas are fitted to the logarithms of the last layer sizes seen (the profiles of the
 // library's squares rise and fall like binomial coefficients, close to a parabola in log
 // space):
-// - `low`, through the last five samples only. The layers' growth slows down more and more
+// - `low`, through the last five layers only. The layers' growth slows down more and more
 //   slowly, so this parabola peaks too early: on the 6 x 6 and 7 x 7 squares under row it gave
 //   0.09-0.5 of the true total from layer 7 to the peak and within 20% after it. Callers warn
 //   only when even `low` misses a limit.
-// - an anchored one, through the last six samples and the last layer's single state (the
+// - an anchored one, through the last six layers and the last layer's single state (the
 //   finished design), which peaks too late: 100x high on the 7 x 7 square after 6 of its 48
 //   layers, 2x after 15. `central` is the geometric mean of the two: within 0.7-2.2x of the
 //   true total on those squares from layer 7 on, exact near the end.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 
 namespace cairn::verifier {
-
-// The mean size of the layers [first, last] (one layer when equal).
-struct LayerSample {
-  std::size_t first = 0, last = 0;
-  double states = 0;
-};
 
 struct StatesEstimate {
   double low = 0;      // most likely below the true total (see above)
   double central = 0;  // the best guess
 };
 
-// The estimated states of layers 0..lastLayer: `statesSoFar` (layers before `nextLayer`) plus
-// the fitted sizes of layers nextLayer..lastLayer. Empty before layer 7, with fewer than five
-// samples, or while the layers still grow faster and faster (no peak in sight).
-// \pre samples ordered by layer, disjoint, each states >= 1, all before nextLayer.
-std::optional<StatesEstimate> estimateTotalStates(std::span<const LayerSample> samples,
-                                                  std::size_t nextLayer, std::size_t lastLayer,
-                                                  double statesSoFar);
+// The estimated states of layers 0..lastLayer, given the sizes of the layers completed so far
+// (`layerStates`, layer 0 first): their sum plus the fitted sizes of the layers still to come.
+// Empty before layer 7, or while the layers still grow faster and faster (no peak in sight).
+std::optional<StatesEstimate> estimateTotalStates(std::span<const std::uint64_t> layerStates,
+                                                  std::size_t lastLayer);
 
 }  // namespace cairn::verifier
