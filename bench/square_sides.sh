@@ -7,8 +7,8 @@
 # structure per orbit of the square's symmetries about the marker), beside each other. Per run:
 # states (the full count, the same in both), states explored, layers, search seconds, CPU seconds
 # and peak RSS of the process (/usr/bin/time), the engine's peak and the stored layers, and bytes
-# per explored state. FULL_MAX_SIDE (default 8) is the largest side run without --symmetry: the 9 x 9
-# full search needs about 4.3 G states, more than this machine's memory allows. Extra verify
+# per explored state. FULL_MAX_SIDE (default 8) is the largest side run without --symmetry: the
+# 9 x 9 square has 4.2 G states, about 15 GB without the reduction (3 GB with it). Extra verify
 # options go in VERIFY_ARGS. Run by hand under `nice`, not by ctest. Needs python3, /usr/bin/time.
 
 set -euo pipefail
