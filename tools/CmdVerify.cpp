@@ -4,7 +4,7 @@
 //  [--mpi] [--checkpoint FILE [--checkpoint-every SECONDS]] [--resume FILE]`
 // `cairn verify FILE --robots K --algorithm 1A|1B|1C|2 [--collisions share|wait]
 //  [--drop-on-robot] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
-//  [--max-memory BYTES] [--time-limit SECONDS]`
+//  [--max-memory BYTES] [--time-limit SECONDS] [--threads N] [--symmetry] [--mpi]`
 //
 // Exhaustive verification of a rule set on a design (SPEC §3), or with --robots of the robot step
 // machines (SPEC §5, planner/RobotVerifier.h: every interleaving of K robots' single steps): exit
@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "geometry/InputError.h"
+#include "planner/DistributedRobotSearch.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
 #include "reports/RobotVerifyReport.h"
@@ -161,8 +162,14 @@ void checkDistributedOptions(const VerifyOptions& o) {
                      "packages openmpi-bin and libopenmpi-dev)");
   if (o.mpi && !mpi::started())
     throw InputError("--mpi", 0, 0, "MPI did not start");
-  if (o.robots > 0)
-    throw InputError(what, 0, 0, "applies to rule sets (--rules), not yet to --robots");
+  if (o.robots > 0) {
+    // The robot-level search spreads over ranks but keeps no checkpoints.
+    if (!o.checkpoint.empty() || !o.resume.empty())
+      throw InputError(!o.checkpoint.empty() ? "--checkpoint" : "--resume", 0, 0,
+                       "applies to rule sets (--rules): the robot-level search (--robots) writes "
+                       "no checkpoints");
+    return;
+  }
   if (o.allMarkers) throw InputError(what, 0, 0, "cannot be combined with --all-markers");
   if (o.symmetry) throw InputError(what, 0, 0, "cannot be combined with --symmetry");
   if (o.engine == "induction" || o.engine == "pdr" || !o.certificate.empty())
@@ -251,6 +258,8 @@ int runRobotVerify(const VerifyOptions& o) {
   planner::InterleavingOptions search;
   search.maxStates = o.maxStates;
   search.maxMemoryBytes = memoryLimit(o.maxMemory);
+  // The default share of the machine is divided among the ranks on it; --max-memory is per rank.
+  if (o.mpi && o.maxMemory.empty()) search.maxMemoryBytes /= mpi::ranksOnThisMachine();
   search.timeLimitSeconds = o.timeLimit;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
@@ -262,11 +271,23 @@ int runRobotVerify(const VerifyOptions& o) {
                  roughBytes(p.memoryBytes));
   };
   planner::RobotVerification v;
+  planner::DistributedRobotStats cost;
+  verifier::Communicator* comm = o.mpi ? &mpi::world() : nullptr;
+  const bool spread = comm != nullptr && comm->size() > 1;
   try {
-    v = planner::verifyRobots(*swarm, search, true, o.symmetry);
+    if (o.mpi) {
+      planner::DistributedRobotOptions d;
+      d.comm = comm;
+      v = planner::verifyRobotsDistributed(*swarm, search, true, o.symmetry, d, &cost);
+    } else {
+      v = planner::verifyRobots(*swarm, search, true, o.symmetry);
+    }
   } catch (const std::length_error& e) {
+    // Every rank refuses the design alike, before any exchange.
     throw InputError(o.file, 0, 0, e.what());
   } catch (const std::bad_alloc&) {
+    // One rank out of memory would leave the others waiting in a collective.
+    if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
     // The system refused memory before the limit was reached: still an answer.
     v = planner::RobotVerification{};
     v.rules = "robots";
@@ -274,10 +295,23 @@ int runRobotVerify(const VerifyOptions& o) {
     v.algorithm = o.algorithm;
     v.verdict = verifier::Verdict::Incomplete;
     v.limit = verifier::Limit::Memory;
+  } catch (const std::exception& e) {
+    if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
+    throw;
   }
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
          nlohmann::json doc = reports::robotVerificationJson(v, *swarm);
+         if (o.mpi)
+           doc["mpi"] = {{"ranks", cost.ranks},
+                         {"bytes_sent", cost.bytesSent},
+                         {"bytes_sent_per_state",
+                          v.storedStates ? static_cast<double>(cost.bytesSent) /
+                                               static_cast<double>(v.storedStates)
+                                         : 0.0},
+                         {"exchange_rounds", cost.rounds},
+                         {"liveness_rounds", cost.livenessRounds},
+                         {"layer_seconds", cost.layerSeconds}};
          if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
          return doc;
        },
@@ -444,9 +478,12 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_flag("--alg2-literal", o->alg2Literal,
                 "with --robots --algorithm 2: the literal Alg 2 protocol (alg2), not alg2-fixed");
   sub->add_flag("--mpi", o->mpi,
-                "under mpirun: spread the rule-level search over the ranks (states owned by a "
-                "hash, successors exchanged between layers); the same verdict, counts and "
-                "counterexample; rank 0 prints");
+                "under mpirun: spread the search over the ranks (states owned by a hash, "
+                "successors exchanged in rounds per layer or BFS depth; with --robots also the "
+                "backward reachability of dead_end); the same verdict, counts and "
+                "counterexample as one process; rank 0 prints. Not with --all-markers; with "
+                "--rules not with --symmetry; with --robots one thread a rank and no "
+                "--checkpoint");
   sub->add_option("--checkpoint", o->checkpoint,
                   "write the search state to FILE at layer boundaries (and when a limit or a "
                   "signal stops the search), to continue with --resume")
