@@ -276,3 +276,87 @@ TEST_CASE("verify without --mpi never starts MPI") {
   CHECK(comparable(plain.out) == comparable(normal.out));
   CHECK(withMpi.exitCode != 0);
 }
+
+// ---- robot level (--robots) ------------------------------------------------------------------
+
+namespace {
+
+struct RobotCase {
+  const char* shape;
+  const char* args;
+  int exitCode;
+  const char* kind;  // the counterexample's, or "" for none
+};
+// A correct design (with robot symmetry), a safety counterexample, a dead end after 20 steps,
+// and a --max-states cut inside a BFS depth.
+const RobotCase kRobotCases[] = {
+    {"paper/square-02.shape", "--robots 3 --algorithm 1A --symmetry", 0, ""},
+    {"paper/square-02.shape", "--robots 2 --algorithm 1B", 0, ""},
+    {"adversarial/hole-one-cell.shape", "--robots 2 --algorithm 2", 1, "blocked"},
+    {"adversarial/marker-edge-into-notch-1a.shape", "--robots 2 --algorithm 2 --collisions wait", 1,
+     "dead_end"},
+    {"paper/square-02.shape", "--robots 2 --algorithm 1B --max-states 777", 3, ""},
+};
+
+// Every robot-level case run by `run` with --mpi against the single-process run, the documents
+// compared as text once the seconds and the `mpi` object are taken out.
+void robotAgreesWithSingleProcess(cairn::test::CliResult (*run)(const std::string&), int ranks) {
+  std::size_t compared = 0;
+  for (const RobotCase& c : kRobotCases) {
+    INFO(c.shape << " " << c.args << " on " << ranks << " ranks");
+    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
+    const auto one = runCairn(args);
+    REQUIRE(one.exitCode == c.exitCode);
+    const auto spread = run(args + " --mpi");
+    REQUIRE(spread.exitCode == c.exitCode);
+    const auto doc = nlohmann::json::parse(spread.out);
+    CHECK(doc["mpi"]["ranks"] == ranks);
+    if (ranks > 1) CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
+    const auto single = comparable(one.out);
+    REQUIRE(single["states"].get<std::uint64_t>() > 0);
+    if (*c.kind == 0)
+      CHECK(single["counterexample"].is_null());
+    else
+      CHECK(single["counterexample"]["kind"] == c.kind);
+    CHECK(comparable(spread.out).dump() == single.dump());
+    ++compared;
+  }
+  CHECK(compared == std::size(kRobotCases));
+}
+
+}  // namespace
+
+TEST_CASE("verify --robots --mpi on two ranks gives the single-process document") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  robotAgreesWithSingleProcess(runOnTwoRanks, 2);
+}
+
+TEST_CASE("verify --robots --mpi without mpirun runs as one process with the same document") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  robotAgreesWithSingleProcess(runCairn, 1);
+}
+
+TEST_CASE("verify --robots --mpi refuses checkpoints, and a time limit gives exit 3 on every rank") {
+  const std::string args = "verify " + design("paper/square-03.shape") + " --robots 3 --algorithm 1B";
+  for (const char* option : {" --checkpoint /tmp/cairn-robot.ck", " --resume /tmp/cairn-robot.ck"}) {
+    const auto r = runCairn(args + option);
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("writes no checkpoints") != std::string::npos);
+  }
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  const auto limited = runOnTwoRanks(args + " --json --mpi --time-limit 1");
+  REQUIRE(limited.exitCode == 3);
+  const auto doc = nlohmann::json::parse(limited.out);
+  CHECK(doc["verdict"] == "incomplete");
+  CHECK(doc["limit"] == "time");
+  CHECK(doc["liveness_checked"] == false);
+}
