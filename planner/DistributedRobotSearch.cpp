@@ -163,7 +163,7 @@ class Driver {
 
   State scratch_{};
   std::vector<typename M::Successor> out_;
-  std::vector<std::uint8_t> bytes_;
+  std::vector<std::uint8_t> bytes_, received_;
 };
 
 template <class M>
@@ -174,16 +174,26 @@ void Driver<M>::receive(const std::vector<std::uint8_t>& recv,
     const std::uint8_t* end = recv.data() + from[static_cast<std::size_t>(r) + 1];
     std::uint64_t parent = 0;
     std::uint32_t parentLocal = 0;
+    std::vector<std::uint8_t>& last = received_;  // the previous state from this rank
+    last.clear();
     while (p < end) {
       const std::uint64_t tag = getVar(p);
-      const auto via = static_cast<std::uint32_t>(tag >> 1);
+      const auto via = static_cast<std::uint32_t>(tag >> 2);
       if (tag & 1) {
         parent += getVar(p);
         parentLocal = static_cast<std::uint32_t>(getVar(p));
       }
-      const auto length = static_cast<std::size_t>(getVar(p));
-      const Bytes b(p, length);
-      p += length;
+      if (tag & 2) {
+        const std::uint8_t* mask = p;
+        p += (last.size() + 7) / 8;
+        for (std::size_t j = 0; j < last.size(); ++j)
+          if (mask[j / 8] >> (j % 8) & 1) last[j] = *p++;
+      } else {
+        const auto length = static_cast<std::size_t>(getVar(p));
+        last.assign(p, p + length);
+        p += length;
+      }
+      const Bytes b(last.data(), last.size());
       const auto [id, isNew] = set_.insert(b, ByteStateSet::hashOf(b));
       if (isNew) {
         add(static_cast<std::uint16_t>(r), parentLocal, via);
@@ -217,6 +227,7 @@ verifier::Limit Driver<M>::expandDepth(std::uint32_t lb, std::uint32_t le,
   std::vector<std::vector<std::uint8_t>> send(n);
   std::vector<std::uint32_t> lastParent(n);
   std::vector<std::uint64_t> lastGid(n);
+  std::vector<std::vector<std::uint8_t>> last(n);  // the state sent last to each rank this round
   std::vector<std::uint8_t> recv;
   std::vector<std::size_t> from;
   const std::size_t robots = machine_.robots();
@@ -224,6 +235,7 @@ verifier::Limit Driver<M>::expandDepth(std::uint32_t lb, std::uint32_t le,
   for (;;) {
     std::fill(lastParent.begin(), lastParent.end(), kUnnumbered);
     std::fill(lastGid.begin(), lastGid.end(), 0);
+    for (auto& l : last) l.clear();
     std::uint64_t pending = 0;
     verifier::Limit mine = verifier::Limit::None;
     for (std::size_t count = 0; pos < order.size() && pending < d_.roundBytes; ++pos, ++count) {
@@ -242,19 +254,33 @@ verifier::Limit Driver<M>::expandDepth(std::uint32_t lb, std::uint32_t le,
           const auto dest = static_cast<std::size_t>(ownerOf(ByteStateSet::hashOf(bytes_)));
           seed = seed || levelOf(out_[k].state) != level_[i];
           std::vector<std::uint8_t>& b = send[dest];
+          std::vector<std::uint8_t>& prev = last[dest];
           const std::size_t before = b.size();
           const std::uint64_t via = r << 24 | k;
-          if (lastParent[dest] != i) {
-            putVar(b, via << 1 | 1);
+          // Siblings differ in a few bytes (one robot's fields): a state as long as the one sent
+          // before it goes as a mask of the bytes that differ and those bytes.
+          const bool delta = prev.size() == bytes_.size() && !prev.empty();
+          const bool header = lastParent[dest] != i;
+          putVar(b, via << 2 | (delta ? 2u : 0u) | (header ? 1u : 0u));
+          if (header) {
             putVar(b, gid_[i] - lastGid[dest]);
             putVar(b, i);
             lastParent[dest] = i;
             lastGid[dest] = gid_[i];
-          } else {
-            putVar(b, via << 1);
           }
-          putVar(b, bytes_.size());
-          b.insert(b.end(), bytes_.begin(), bytes_.end());
+          if (delta) {
+            const std::size_t maskAt = b.size();
+            b.resize(maskAt + (bytes_.size() + 7) / 8, 0);
+            for (std::size_t j = 0; j < bytes_.size(); ++j)
+              if (bytes_[j] != prev[j]) {
+                b[maskAt + j / 8] = static_cast<std::uint8_t>(b[maskAt + j / 8] | 1u << (j % 8));
+                b.push_back(bytes_[j]);
+              }
+          } else {
+            putVar(b, bytes_.size());
+            b.insert(b.end(), bytes_.begin(), bytes_.end());
+          }
+          prev = bytes_;
           pending += b.size() - before;
           ++edges;
         }
