@@ -7,6 +7,7 @@
 #include <numeric>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -606,11 +607,11 @@ void Driver<M>::run(RobotVerification& v, ChosenState& chosen, bool& haveChosen,
         }
   }
 
-  std::array<std::uint64_t, 2> totals = {comm_.bytesSent(), 0};
-  comm_.sum(std::span<std::uint64_t>(totals.data(), 1));
+  std::array<std::uint64_t, 1> sent = {comm_.bytesSent()};
+  comm_.sum(sent);
   std::array<std::uint64_t, 1> peaks = {peak};
   comm_.max(peaks);
-  cost.bytesSent = totals[0];
+  cost.bytesSent = sent[0];
   v.peakMemoryBytes = peaks[0];
 }
 
