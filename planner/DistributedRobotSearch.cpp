@@ -408,8 +408,11 @@ void Driver<M>::backward(DistributedRobotStats& cost) {
   std::vector<std::uint8_t> recv;
   std::vector<std::size_t> from;
   for (;;) {
+    // A round's messages stay within the budget (MPI counts a buffer in an int); what is left
+    // in the queue waits for the next round.
     std::array<std::uint64_t, 1> sent = {0};
-    while (!queue.empty()) {
+    std::uint64_t pending = 0;
+    while (!queue.empty() && pending < d_.roundBytes) {
       const std::uint64_t q = queue.back();
       queue.pop_back();
       const auto t = static_cast<std::uint32_t>(q >> 1);
@@ -420,11 +423,15 @@ void Driver<M>::backward(DistributedRobotStats& cost) {
         if (r == rank_) {
           reach(local, which);
         } else {
-          putVar(send[static_cast<std::size_t>(r)], static_cast<std::uint64_t>(local) << 1 | which);
+          auto& b = send[static_cast<std::size_t>(r)];
+          const std::size_t before = b.size();
+          putVar(b, static_cast<std::uint64_t>(local) << 1 | which);
+          pending += b.size() - before;
           ++sent[0];
         }
       }
     }
+    sent[0] += queue.size();
     comm_.sum(sent);
     if (sent[0] == 0) break;  // nothing in flight anywhere, and every queue is empty
     comm_.allToAll(send, recv, from);

@@ -40,7 +40,7 @@ namespace cairn::planner {
 
 struct DistributedRobotOptions {
   verifier::Communicator* comm = nullptr;  // null: one process
-  // Successor bytes a rank gathers before an exchange round.
+  // Bytes a rank gathers before an exchange round (successors; "can reach" messages).
   std::uint64_t roundBytes = std::uint64_t{16} << 20;
 };
 
