@@ -1,5 +1,5 @@
 // `cairn sweep --max-cells N [--min-cells M] --rules R[,R...] [--variant 1A|1B|1C] [--holes]
-//  [--out DIR [--max-files N]] [--json] [--threads T] [--time-limit SECONDS]`
+//  [--out DIR [--max-files N]] [--json] [--threads T] [--time-limit SECONDS] [--mpi]`
 //
 // Verifies rule sets on every free polyomino of M..N cells with the marker at every cell
 // (verifier/Sweep.h): one line per rule set and size, or SPEC §4's sweep document with --json
@@ -13,8 +13,13 @@
 // failing on most designs of 14 cells does not leave a million files; 0 writes them all), an SVG of the first failing design of each size (DIR/<rules>/first-failure-<cells>.svg)
 // and the state of the sweep (DIR/sweep-state.json, rewritten every few seconds): the same
 // command run again continues where an interrupted run stopped, and prints the same table.
+//
+// --mpi, under mpirun: the designs are handed out to the ranks by rank 0 and their results folded
+// there (verifier/SweepDistribution.h), so everything printed and written is what one process
+// gives; rank 0 alone prints and writes, every rank returns the same exit code.
 
 #include <algorithm>
+#include <array>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +27,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -30,9 +36,11 @@
 #include "reports/SweepReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
 #include "tools/SweepSupport.h"
 #include "tools/Terminal.h"
+#include "verifier/DistributedSearch.h"
 #include "verifier/Interrupt.h"
 #include "verifier/RuleSet.h"
 #include "verifier/Sweep.h"
@@ -55,6 +63,7 @@ struct SweepCliOptions {
   unsigned threads = 0;
   double timeLimit = 0;
   std::uint64_t maxFiles = kDefaultMaxFiles;
+  bool mpi = false;
   static constexpr std::uint64_t kDefaultMaxFiles = 1000;
 };
 
@@ -131,18 +140,37 @@ std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
   }
 }
 
+// The `mpi` object of the JSON document: how the ranks shared the work.
+nlohmann::json mpiJson(const verifier::SweepDistribution& d) {
+  return {{"ranks", d.ranks},
+          {"designs_by_rank", d.designsByRank},
+          {"bytes_sent", d.bytesSent},
+          {"messages", d.messages}};
+}
+
 int runSweep(const SweepCliOptions& o) {
+  if (o.mpi && !mpi::available())
+    throw InputError("--mpi", 0, 0,
+                     "this cairn was built without MPI (configure with -DCAIRN_MPI=ON, Debian "
+                     "packages openmpi-bin and libopenmpi-dev)");
+  if (o.mpi && !mpi::started()) throw InputError("--mpi", 0, 0, "MPI did not start");
+  // Every rank checks the options alike, so a bad one ends every rank with the same error.
   SweepRequest request = sweepRequest(o.minCells, o.maxCells, o.rules, o.variant, o.holes,
                                       o.threads, o.timeLimit);
   verifier::SweepOptions& options = request.options;
   const std::vector<std::string>& labels = request.labels;
+  verifier::Communicator* comm = o.mpi ? &mpi::world() : nullptr;
+  // Rank 0 alone reads and writes --out, prints and shows progress.
+  const bool leader = comm == nullptr || comm->rank() == 0;
+  options.comm = comm;
 
   // --out: the directory, the earlier state, the failing designs as they are found.
   std::vector<std::vector<verifier::SweepRow>> earlier;
   verifier::SweepState resume;
   std::map<std::pair<std::size_t, int>, std::uint64_t> failingSeen;
   const std::string statePath = o.out.empty() ? "" : (fs::path(o.out) / "sweep-state.json").string();
-  if (!o.out.empty()) {
+  std::optional<InputError> outFailed;
+  if (!o.out.empty() && leader) try {
     std::error_code ec;
     fs::create_directories(o.out, ec);
     if (ec || !fs::is_directory(o.out))
@@ -167,7 +195,14 @@ int runSweep(const SweepCliOptions& o) {
     options.onCheckpoint = [&](const verifier::SweepState& s) {
       writeOutputFile(statePath, stateJson(labels, o.holes, o.maxFiles, s, earlier).dump(1) + "\n");
     };
+  } catch (const InputError& e) {
+    outFailed = e;
   }
+  // Under MPI the other ranks must not wait for a rank 0 that gave up on --out.
+  std::array<std::uint64_t, 1> failedAnywhere = {outFailed ? 1u : 0u};
+  if (comm != nullptr) comm->max(failedAnywhere);
+  if (outFailed) throw *outFailed;
+  if (failedAnywhere[0] != 0) throw verifier::PeerFailure("rank 0 cannot use --out");
   auto line = std::make_shared<ProgressLine>("sweep");
   options.progress = [line](const verifier::SweepProgress& p) {
     if (!line->due()) return;
@@ -181,23 +216,49 @@ int runSweep(const SweepCliOptions& o) {
   };
   options.progressInterval = 2;
 
+  if (!leader) options.progress = nullptr;
+
   std::signal(SIGINT, onSweepSignal);
   std::signal(SIGTERM, onSweepSignal);
   verifier::SweepResult result;
   try {
     result = verifier::runSweep(options, earlier.empty() ? nullptr : &resume);
   } catch (const std::invalid_argument& e) {
+    if (!leader) throw verifier::PeerFailure(e.what());
     throw InputError(o.out.empty() ? "--rules" : statePath, 0, 0, e.what());
+  } catch (const verifier::PeerFailure&) {
+    throw;  // rank 0 reports its own failure
+  } catch (const InputError&) {
+    if (!leader) throw verifier::PeerFailure("rank 0 failed");
+    throw;
+  } catch (const std::bad_alloc&) {
+    // Rank 0 ends the others in order; another rank cannot, and must not leave them waiting.
+    if (!leader) mpi::abortAll(kLimit, "out of memory");
+    throw;
+  } catch (const std::exception& e) {
+    if (!leader) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
+    throw;
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 
-  line->done();
   const bool stopped = result.limit != verifier::Limit::None;
-  std::fprintf(stderr, "cairn sweep: %.1f s with %u threads\n", result.seconds, options.threads);
   bool failed = false;
   for (const auto& rows : result.state.rows)
     for (const auto& row : rows) failed = failed || row.counterexampleTotal() + row.incomplete != 0;
+  // Every rank has rank 0's result, hence its exit code; only rank 0 says anything.
+  if (!leader) return stopped ? kLimit : failed ? kFails : kHolds;
+
+  line->done();
+  if (comm != nullptr) {
+    std::string byRank;
+    for (const std::uint64_t d : result.distribution.designsByRank)
+      byRank += (byRank.empty() ? "" : ", ") + std::to_string(d);
+    std::fprintf(stderr, "cairn sweep: %.1f s on %d ranks of %u threads (designs verified by rank: %s)\n",
+                 result.seconds, result.distribution.ranks, options.threads, byRank.c_str());
+  } else {
+    std::fprintf(stderr, "cairn sweep: %.1f s with %u threads\n", result.seconds, options.threads);
+  }
 
   if (!o.out.empty()) {
     writeOutputFile((fs::path(o.out) / "sweep.csv").string(),
@@ -250,6 +311,7 @@ int runSweep(const SweepCliOptions& o) {
     for (std::size_t r = 0; r < labels.size(); ++r)
       addFileCounts(labels.size() == 1 ? doc : doc["sweeps"][r], r);
     if (!o.out.empty()) doc["max_files"] = o.maxFiles;
+    if (comm != nullptr) doc["mpi"] = mpiJson(result.distribution);
     printJson(doc);
   } else {
     printText(reports::sweepTable(labels, result.state.rows) + unwritten +
@@ -287,10 +349,14 @@ const CommandRegistration registration(25, [](CLI::App& app) -> std::function<in
                   "size, the first in enumeration order (default 1000; 0: every one); the table, "
                   "the JSON and stderr say how many were not written");
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4's sweep document)");
-  sub->add_option("--threads", o->threads, "threads (default: 2, or fewer cores)");
+  sub->add_option("--threads", o->threads, "threads (default: 2, or fewer cores); per rank with --mpi");
   sub->add_option("--time-limit", o->timeLimit,
                   "stop after SECONDS of this run (exit 3); with --out, run again to continue")
       ->check(seconds());
+  sub->add_flag("--mpi", o->mpi,
+                "under mpirun: rank 0 hands the designs out to the ranks as they ask for them and "
+                "folds their results in enumeration order, so the output is the single-process "
+                "one; rank 0 alone prints and writes --out (without mpirun: one process)");
   return [o] { return runSweep(*o); };
 });
 

@@ -52,7 +52,13 @@ class MpiCommunicator final : public verifier::Communicator {
   MpiCommunicator() {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    // Point-to-point messages on a communicator of their own, so that no tag of theirs can
+    // match a message of anything else on MPI_COMM_WORLD.
+    MPI_Comm_dup(MPI_COMM_WORLD, &messages_);
   }
+  ~MpiCommunicator() override { MPI_Comm_free(&messages_); }
+  MpiCommunicator(const MpiCommunicator&) = delete;
+  MpiCommunicator& operator=(const MpiCommunicator&) = delete;
   int rank() const override { return rank_; }
   int size() const override { return size_; }
   void sum(std::span<std::uint64_t> v) override {
@@ -89,6 +95,22 @@ class MpiCommunicator final : public verifier::Communicator {
   std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) override {
     return collect(mine, false);
   }
+  void send(int to, std::span<const std::uint8_t> bytes) override {
+    MPI_Send(bytes.data(), toCount(bytes.size()), MPI_BYTE, to, 0, messages_);
+    if (to != rank_) bytesSent_ += bytes.size();
+  }
+  bool poll(int& from, std::vector<std::uint8_t>& bytes) override {
+    int arrived = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, 0, messages_, &arrived, &status);
+    if (!arrived) return false;
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    bytes.resize(static_cast<std::size_t>(count));
+    from = status.MPI_SOURCE;
+    MPI_Recv(bytes.data(), count, MPI_BYTE, from, 0, messages_, MPI_STATUS_IGNORE);
+    return true;
+  }
 
  private:
   std::vector<std::vector<std::uint8_t>> collect(std::span<const std::uint8_t> mine, bool all) {
@@ -119,6 +141,7 @@ class MpiCommunicator final : public verifier::Communicator {
     return out;
   }
   int rank_ = 0, size_ = 1;
+  MPI_Comm messages_ = MPI_COMM_NULL;
 };
 
 std::unique_ptr<MpiCommunicator>& worldPtr() {
@@ -138,7 +161,9 @@ bool started() { return startedFlag(); }
 
 void startIfAsked(int* argc, char*** argv) {
   if (!asked(*argc, *argv)) return;
-  MPI_Init(argc, argv);
+  // Funneled: `sweep --mpi` verifies on threads while the main thread alone talks MPI.
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
   startedFlag() = true;
   worldPtr() = std::make_unique<MpiCommunicator>();
   if (worldPtr()->rank() != 0) {

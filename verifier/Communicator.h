@@ -7,7 +7,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace cairn::verifier {
@@ -28,6 +30,14 @@ class Communicator {
   virtual std::vector<std::vector<std::uint8_t>> allGather(std::span<const std::uint8_t> mine) = 0;
   // Every rank's `mine`, by rank, on rank 0 (empty elsewhere).
   virtual std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) = 0;
+  // Point to point, not collective: for work one rank hands out as others ask for it
+  // (verifier/SweepDistribution.h). send() delivers `bytes` to rank `to`; messages from one rank
+  // to another arrive in the order sent. It may wait until `to` polls, so a protocol over it
+  // must never have two ranks sending to each other at once (request and reply do not).
+  virtual void send(int to, std::span<const std::uint8_t> bytes) = 0;
+  // A message sent here by any rank, if one has arrived: true with `from` and `bytes` set;
+  // false at once otherwise (the caller sleeps between polls rather than spin a core).
+  virtual bool poll(int& from, std::vector<std::uint8_t>& bytes) = 0;
   // Bytes this rank sent to other ranks so far (what it sent itself is not counted).
   std::uint64_t bytesSent() const { return bytesSent_; }
 
@@ -53,6 +63,20 @@ class LocalCommunicator final : public Communicator {
   std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) override {
     return allGather(mine);
   }
+  // The only rank is this one: a message to itself waits here until polled.
+  void send(int, std::span<const std::uint8_t> bytes) override {
+    mailbox_.emplace_back(bytes.begin(), bytes.end());
+  }
+  bool poll(int& from, std::vector<std::uint8_t>& bytes) override {
+    if (mailbox_.empty()) return false;
+    from = 0;
+    bytes = std::move(mailbox_.front());
+    mailbox_.pop_front();
+    return true;
+  }
+
+ private:
+  std::deque<std::vector<std::uint8_t>> mailbox_;
 };
 
 }  // namespace cairn::verifier

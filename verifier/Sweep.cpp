@@ -11,9 +11,11 @@
 
 #include "geometry/ShapeMap.h"
 #include "geometry/Validation.h"
+#include "verifier/Communicator.h"
 #include "verifier/CompactSearch.h"
 #include "verifier/DesignSymmetry.h"
 #include "verifier/Interrupt.h"
+#include "verifier/SweepDistribution.h"
 #include "verifier/ThreadTeam.h"
 
 namespace cairn::verifier {
@@ -319,19 +321,9 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct DesignResult {
-  bool buildable = false;
-  std::vector<DesignOutcome> outcomes;  // per rule set
-};
-
-struct Chunk {
-  std::uint64_t first = 0;
-  std::vector<DesignResult> results;
-  double cpuSeconds = 0;
-  bool done = false;
-};
-
-constexpr std::uint64_t kChunkDesigns = 16;
+using sweep::Chunk;
+using sweep::DesignResult;
+using sweep::kChunkDesigns;
 
 }  // namespace
 
@@ -339,10 +331,19 @@ SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
   if (options.rules.empty()) throw std::invalid_argument("a sweep needs at least one rule set");
   if (options.minCells < 1 || options.maxCells < options.minCells)
     throw std::invalid_argument("a sweep needs 1 <= min-cells <= max-cells");
+  LocalCommunicator alone;
+  Communicator& comm = options.comm != nullptr ? *options.comm : alone;
+  if (comm.rank() != 0) return sweep::serveSweep(options, comm);
+  // Rank 0 (or the only process) folds. With other ranks its main thread serves them while its
+  // own threads verify, from one counter of chunks (verifier/SweepDistribution.h).
+  sweep::Coordinator coordinator(comm);
+  const bool remote = coordinator.remote();
   const auto start = Clock::now();
   const std::size_t R = options.rules.size();
   SweepResult result;
   result.state.rows.assign(R, {});
+  result.distribution.ranks = comm.size();
+  result.distribution.designsByRank.assign(static_cast<std::size_t>(comm.size()), 0);
   const auto resumedRow = [&](std::size_t r, int n) -> const SweepRow* {
     if (resume == nullptr || r >= resume->rows.size()) return nullptr;
     for (const SweepRow& row : resume->rows[r])
@@ -357,174 +358,210 @@ SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
     if (stopLimit == Limit::None) stopLimit = l;
     stop.store(true);
   };
-  ThreadTeam team(options.threads == 0 ? 1 : options.threads);
+  const unsigned threads = options.threads == 0 ? 1 : options.threads;
+  ThreadTeam team(threads + (remote ? 1 : 0));
   double lastCheckpoint = 0, lastProgress = -1e9;
   std::uint64_t markersThisRun = 0;
   // Seconds per size measured in this run (for the estimate of what is left).
   std::vector<std::pair<int, double>> sizeCost;  // (cells, cpu seconds per design)
   std::vector<std::pair<int, double>> sizeCount;  // (cells, designs)
 
-  for (int n = options.minCells; n <= options.maxCells && !stop.load(); ++n) {
-    const auto sizeStart = Clock::now();
-    std::vector<SweepRow> rows(R);
-    bool allDone = true;
-    std::uint64_t from = 0;
-    for (std::size_t r = 0; r < R; ++r) {
-      if (const SweepRow* prior = resumedRow(r, n)) {
-        rows[r] = *prior;
-        from = r == 0 ? prior->designs : std::min(from, prior->designs);
-        allDone = allDone && prior->complete();
-      } else {
-        rows[r] = SweepRow{};
-        rows[r].cells = n;
-        from = 0;
-        allDone = false;
-      }
-    }
-    if (allDone) {
-      for (std::size_t r = 0; r < R; ++r) result.state.rows[r].push_back(rows[r]);
-      continue;
-    }
-    // Rows resumed at different points (not written by runSweep) restart the size.
-    for (std::size_t r = 0; r < R; ++r)
-      if (rows[r].designs != from) throw std::invalid_argument("resumed rows of one size disagree");
-    const geometry::FreePolyominoes designs(n, options.holes);
-    for (SweepRow& row : rows) row.designsTotal = designs.size();
-    if (from > designs.size())
-      throw std::invalid_argument("the resumed state has more designs than the enumeration");
-    const std::uint64_t chunks = (designs.size() - from + kChunkDesigns - 1) / kChunkDesigns;
-    std::vector<std::unique_ptr<Chunk>> slots(chunks);
-    std::atomic<std::uint64_t> nextChunk{0};
-    std::uint64_t folded = 0;  // chunks folded
-    std::mutex foldMutex;
-    const double wallBefore = rows.front().wallSeconds;
-    double cpuThisSize = 0;
-    std::uint64_t doneThisRun = 0;
-
-    const auto snapshot = [&] {
-      SweepState s = result.state;
+  try {
+    for (int n = options.minCells; n <= options.maxCells && !stop.load(); ++n) {
+      const auto sizeStart = Clock::now();
+      std::vector<SweepRow> rows(R);
+      bool allDone = true;
+      std::uint64_t from = 0;
       for (std::size_t r = 0; r < R; ++r) {
-        SweepRow row = rows[r];
-        row.wallSeconds = wallBefore + since(sizeStart);
-        s.rows[r].push_back(row);
+        if (const SweepRow* prior = resumedRow(r, n)) {
+          rows[r] = *prior;
+          from = r == 0 ? prior->designs : std::min(from, prior->designs);
+          allDone = allDone && prior->complete();
+        } else {
+          rows[r] = SweepRow{};
+          rows[r].cells = n;
+          from = 0;
+          allDone = false;
+        }
       }
-      return s;
-    };
-    const auto estimateLeft = [&](double& size, double& all) {
-      const std::uint64_t left = designs.size() - from - doneThisRun;
-      all = size = -1;
-      if (doneThisRun == 0) return;
-      const double perDesign = since(sizeStart) / static_cast<double>(doneThisRun);
-      size = perDesign * static_cast<double>(left);
-      if (n == options.maxCells) {
-        all = size;
-      } else if (!sizeCost.empty() && sizeCost.back().first == n - 1) {
-        // Later sizes: the growth from the last size to this one, per design and in count.
-        const double costRatio = (cpuThisSize / doneThisRun) / std::max(1e-9, sizeCost.back().second);
-        const double countRatio =
-            static_cast<double>(designs.size()) / std::max(1.0, sizeCount.back().second);
-        double t = size, sizeTime = perDesign * static_cast<double>(designs.size());
-        for (int k = n + 1; k <= options.maxCells; ++k) t += (sizeTime *= costRatio * countRatio);
-        all = t;
+      if (allDone) {
+        for (std::size_t r = 0; r < R; ++r) result.state.rows[r].push_back(rows[r]);
+        continue;
       }
-    };
+      // Rows resumed at different points (not written by runSweep) restart the size.
+      for (std::size_t r = 0; r < R; ++r)
+        if (rows[r].designs != from) throw std::invalid_argument("resumed rows of one size disagree");
+      const geometry::FreePolyominoes designs(n, options.holes);
+      for (SweepRow& row : rows) row.designsTotal = designs.size();
+      if (from > designs.size())
+        throw std::invalid_argument("the resumed state has more designs than the enumeration");
+      const std::uint64_t chunks = (designs.size() - from + kChunkDesigns - 1) / kChunkDesigns;
+      std::vector<std::unique_ptr<Chunk>> slots(chunks);
+      std::atomic<std::uint64_t> nextChunk{0};
+      std::uint64_t folded = 0;  // chunks folded
+      std::mutex foldMutex;
+      const double wallBefore = rows.front().wallSeconds;
+      double cpuThisSize = 0;
+      std::uint64_t doneThisRun = 0;
 
-    // Folds the chunks finished so far, in order. \pre foldMutex is held
-    const auto fold = [&] {
-      while (folded < chunks && slots[folded] && slots[folded]->done) {
-        Chunk& chunk = *slots[folded];
-        for (std::size_t i = 0; i < chunk.results.size(); ++i) {
-          const DesignResult& d = chunk.results[i];
-          const std::uint64_t index = chunk.first + i;
-          std::vector<Cell> cells;
-          for (std::size_t r = 0; r < R; ++r) {
-            const DesignOutcome& o = d.outcomes[r];
-            rows[r].add(o, d.buildable);
-            rows[r].cpuSeconds += o.seconds;
-            markersThisRun += o.classes;
-            if (o.failures.empty()) continue;
-            if (cells.empty()) cells = designs[index];
-            if (!rows[r].firstFailingDesign) {
-              rows[r].firstFailingDesign = index;
-              rows[r].firstFailure = *o.shortest();
-              rows[r].firstFailingCells = cells;
+      const auto snapshot = [&] {
+        SweepState s = result.state;
+        for (std::size_t r = 0; r < R; ++r) {
+          SweepRow row = rows[r];
+          row.wallSeconds = wallBefore + since(sizeStart);
+          s.rows[r].push_back(row);
+        }
+        return s;
+      };
+      const auto estimateLeft = [&](double& size, double& all) {
+        const std::uint64_t left = designs.size() - from - doneThisRun;
+        all = size = -1;
+        if (doneThisRun == 0) return;
+        const double perDesign = since(sizeStart) / static_cast<double>(doneThisRun);
+        size = perDesign * static_cast<double>(left);
+        if (n == options.maxCells) {
+          all = size;
+        } else if (!sizeCost.empty() && sizeCost.back().first == n - 1) {
+          // Later sizes: the growth from the last size to this one, per design and in count.
+          const double costRatio = (cpuThisSize / doneThisRun) / std::max(1e-9, sizeCost.back().second);
+          const double countRatio =
+              static_cast<double>(designs.size()) / std::max(1.0, sizeCount.back().second);
+          double t = size, sizeTime = perDesign * static_cast<double>(designs.size());
+          for (int k = n + 1; k <= options.maxCells; ++k) t += (sizeTime *= costRatio * countRatio);
+          all = t;
+        }
+      };
+
+      // Folds the chunks finished so far, in order. \pre foldMutex is held
+      const auto fold = [&] {
+        while (folded < chunks && slots[folded] && slots[folded]->done) {
+          Chunk& chunk = *slots[folded];
+          for (std::size_t i = 0; i < chunk.results.size(); ++i) {
+            const DesignResult& d = chunk.results[i];
+            const std::uint64_t index = chunk.first + i;
+            std::vector<Cell> cells;
+            for (std::size_t r = 0; r < R; ++r) {
+              const DesignOutcome& o = d.outcomes[r];
+              rows[r].add(o, d.buildable);
+              rows[r].cpuSeconds += o.seconds;
+              markersThisRun += o.classes;
+              if (o.failures.empty()) continue;
+              if (cells.empty()) cells = designs[index];
+              if (!rows[r].firstFailingDesign) {
+                rows[r].firstFailingDesign = index;
+                rows[r].firstFailure = *o.shortest();
+                rows[r].firstFailingCells = cells;
+              }
+              if (options.onFailure)
+                options.onFailure({r, n, index, cells, d.buildable, &o});
             }
-            if (options.onFailure)
-              options.onFailure({r, n, index, cells, d.buildable, &o});
           }
+          cpuThisSize += chunk.cpuSeconds;
+          doneThisRun += chunk.results.size();
+          result.distribution.designsByRank[static_cast<std::size_t>(chunk.rank)] += chunk.results.size();
+          slots[folded].reset();
+          ++folded;
         }
-        cpuThisSize += chunk.cpuSeconds;
-        doneThisRun += chunk.results.size();
-        slots[folded].reset();
-        ++folded;
-      }
-      const double now = since(start);
-      if (options.onCheckpoint && now - lastCheckpoint >= options.checkpointInterval) {
-        lastCheckpoint = now;
-        options.onCheckpoint(snapshot());
-      }
-      if (options.progress && now >= options.progressDelay &&
-          now - lastProgress >= options.progressInterval) {
-        lastProgress = now;
-        SweepProgress p;
-        p.cells = n;
-        p.done = from + doneThisRun;
-        p.total = designs.size();
-        p.markers = markersThisRun;
-        p.seconds = now;
-        estimateLeft(p.secondsLeftSize, p.secondsLeftAll);
-        options.progress(p);
-      }
-    };
+        const double now = since(start);
+        if (options.onCheckpoint && now - lastCheckpoint >= options.checkpointInterval) {
+          lastCheckpoint = now;
+          options.onCheckpoint(snapshot());
+        }
+        if (options.progress && now >= options.progressDelay &&
+            now - lastProgress >= options.progressInterval) {
+          lastProgress = now;
+          SweepProgress p;
+          p.cells = n;
+          p.done = from + doneThisRun;
+          p.total = designs.size();
+          p.markers = markersThisRun;
+          p.seconds = now;
+          estimateLeft(p.secondsLeftSize, p.secondsLeftAll);
+          options.progress(p);
+        }
+      };
 
-    team.run([&](unsigned) {
-      for (;;) {
-        if (stop.load(std::memory_order_relaxed)) return;
-        const std::uint64_t c = nextChunk.fetch_add(1);
-        if (c >= chunks) return;
-        auto chunk = std::make_unique<Chunk>();
-        chunk->first = from + c * kChunkDesigns;
-        const std::uint64_t last = std::min<std::uint64_t>(designs.size(), chunk->first + kChunkDesigns);
-        const double t0 = threadCpuSeconds();
-        for (std::uint64_t i = chunk->first; i < last; ++i) {
-          if (interruptRequested()) return requestStop(Limit::Interrupted);
-          if (options.timeLimitSeconds > 0 && since(start) >= options.timeLimitSeconds)
-            return requestStop(Limit::Time);
-          const std::vector<Cell> cells = designs[i];
-          DesignResult d;
-          d.buildable = robotBuildable(cells);
-          d.outcomes.reserve(R);
-          for (const SweepRules& rules : options.rules) d.outcomes.push_back(sweepDesign(cells, rules));
-          chunk->results.push_back(std::move(d));
+      const auto limitReached = [&] {
+        if (interruptRequested()) return Limit::Interrupted;
+        if (options.timeLimitSeconds > 0 && since(start) >= options.timeLimitSeconds) return Limit::Time;
+        return Limit::None;
+      };
+      const auto verify = [&] {
+        // Between two designs: a limit, or a stop another thread or rank asked for.
+        const auto stopNow = [&] {
+          const Limit l = limitReached();
+          return l != Limit::None || !stop.load(std::memory_order_relaxed) ? l : Limit::Interrupted;
+        };
+        for (;;) {
+          if (stop.load(std::memory_order_relaxed)) return;
+          const std::uint64_t c = nextChunk.fetch_add(1);
+          if (c >= chunks) return;
+          Limit stoppedBy = Limit::None;
+          std::unique_ptr<Chunk> chunk =
+              sweep::verifyChunk(designs, from + c * kChunkDesigns, options.rules, stopNow, stoppedBy);
+          if (!chunk) return requestStop(stoppedBy);
+          std::lock_guard<std::mutex> lock(foldMutex);
+          slots[c] = std::move(chunk);
+          fold();
         }
-        chunk->cpuSeconds = threadCpuSeconds() - t0;
-        chunk->done = true;
+      };
+
+      sweep::Coordinator::Size size;
+      size.cells = n;
+      size.from = from;
+      size.chunks = chunks;
+      size.nextChunk = &nextChunk;
+      size.deliver = [&](std::uint64_t c, std::unique_ptr<Chunk> chunk) {
         std::lock_guard<std::mutex> lock(foldMutex);
         slots[c] = std::move(chunk);
         fold();
-      }
-    });
+      };
+      size.finished = [&] {
+        std::lock_guard<std::mutex> lock(foldMutex);
+        return folded == chunks;
+      };
+      size.stopping = [&] { return stop.load(); };
+      size.requestStop = requestStop;
+      size.limitReached = limitReached;
 
-    const std::uint64_t reached = from + doneThisRun;
-    for (std::size_t r = 0; r < R; ++r) {
-      rows[r].wallSeconds = wallBefore + since(sizeStart);
-      result.state.rows[r].push_back(rows[r]);
+      team.run([&](unsigned t) {
+        try {
+          if (remote && t == 0)
+            coordinator.serveSize(size);
+          else
+            verify();
+        } catch (...) {
+          // The others end too, rather than wait for chunks that will not come.
+          stop.store(true);
+          throw;
+        }
+      });
+
+      const std::uint64_t reached = from + doneThisRun;
+      for (std::size_t r = 0; r < R; ++r) {
+        rows[r].wallSeconds = wallBefore + since(sizeStart);
+        result.state.rows[r].push_back(rows[r]);
+      }
+      if (reached == designs.size()) {
+        sizeCost.emplace_back(n, doneThisRun ? cpuThisSize / doneThisRun : 0);
+        sizeCount.emplace_back(n, static_cast<double>(designs.size()));
+      }
+      if (stop.load()) {
+        result.stoppedAtCells = n;
+        result.stoppedAfterDesigns = reached;
+      }
+      if (options.onCheckpoint) {
+        lastCheckpoint = since(start);
+        options.onCheckpoint(result.state);
+      }
     }
-    if (reached == designs.size()) {
-      sizeCost.emplace_back(n, doneThisRun ? cpuThisSize / doneThisRun : 0);
-      sizeCount.emplace_back(n, static_cast<double>(designs.size()));
-    }
-    if (stop.load()) {
-      result.stoppedAtCells = n;
-      result.stoppedAfterDesigns = reached;
-    }
-    if (options.onCheckpoint) {
-      lastCheckpoint = since(start);
-      options.onCheckpoint(result.state);
-    }
+  } catch (...) {
+    coordinator.finish(nullptr);  // every other rank ends with PeerFailure
+    throw;
   }
   result.limit = stopLimit;
   result.seconds = since(start);
+  coordinator.finish(&result);
   return result;
 }
 

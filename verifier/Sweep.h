@@ -179,6 +179,8 @@ struct SweepFailingDesign {
   const DesignOutcome* outcome = nullptr;  // valid during the call only
 };
 
+class Communicator;
+
 struct SweepOptions {
   int minCells = 1, maxCells = 1;
   geometry::HoleClass holes = geometry::HoleClass::HoleFree;
@@ -194,6 +196,18 @@ struct SweepOptions {
   // Called on the folding thread at most every progressInterval seconds after progressDelay.
   std::function<void(const SweepProgress&)> progress;
   double progressDelay = 1, progressInterval = 1;
+  // The ranks to spread the sweep over (verifier/SweepDistribution.h); null: this process alone.
+  // Every rank calls runSweep with the same options but `resume` and the callbacks, which rank 0
+  // alone uses (it alone folds); `threads` is per rank.
+  Communicator* comm = nullptr;
+};
+
+// How a sweep spread over ranks shared its work.
+struct SweepDistribution {
+  int ranks = 1;
+  std::vector<std::uint64_t> designsByRank;  // designs folded, by the rank that verified them
+  std::uint64_t bytesSent = 0;               // over all ranks, to other ranks
+  std::uint64_t messages = 0;                // requests of the other ranks rank 0 answered
 };
 
 struct SweepResult {
@@ -203,12 +217,15 @@ struct SweepResult {
   int stoppedAtCells = 0;
   std::uint64_t stoppedAfterDesigns = 0;
   double seconds = 0;  // this run
+  SweepDistribution distribution;
 };
 
 // Runs the sweep, continuing from `resume` when given (rows it holds for sizes in range are taken
 // as done up to their `designs`; they must come from a sweep with the same rules, hole class and
 // enumeration). Stops early, with limit set, when the time limit passes or verifier/Interrupt.h
-// is requested; the state then covers whole designs only.
+// is requested; the state then covers whole designs only. With options.comm every rank returns
+// the result rank 0 folded (seconds excepted), the same whatever the number of ranks; a rank
+// other than 0 throws PeerFailure (verifier/DistributedSearch.h) when rank 0 failed.
 SweepResult runSweep(const SweepOptions& options, const SweepState* resume = nullptr);
 
 // Whether a sweep state has every row of every size from minCells to maxCells complete.
