@@ -7,13 +7,17 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -275,4 +279,202 @@ TEST_CASE("verify without --mpi never starts MPI") {
   CHECK(plain.exitCode == 0);
   CHECK(comparable(plain.out) == comparable(normal.out));
   CHECK(withMpi.exitCode != 0);
+}
+
+// ---- sweep --mpi -----------------------------------------------------------------------------
+
+namespace {
+
+// The table without its last column (CPU seconds); at least `rows` lines or the test fails.
+std::string tableWithoutTimes(const std::string& table, std::size_t rows) {
+  std::istringstream in(table);
+  std::string out;
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line); ++lines)
+    out += line.substr(0, line.find_last_not_of(' ', line.find_last_of(' '))) + "\n";
+  REQUIRE(lines >= rows);
+  return out;
+}
+
+// sweep.csv without its time columns (cpu_seconds, wall_seconds), line by line.
+std::string csvWithoutTimes(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  std::vector<bool> keep;
+  {
+    std::istringstream h(header);
+    for (std::string field; std::getline(h, field, ',');)
+      keep.push_back(field != "cpu_seconds" && field != "wall_seconds");
+  }
+  REQUIRE(std::count(keep.begin(), keep.end(), false) == 2);
+  std::string out;
+  std::istringstream whole(csv);
+  for (std::string line; std::getline(whole, line);) {
+    std::istringstream l(line);
+    std::size_t i = 0;
+    for (std::string field; std::getline(l, field, ','); ++i)
+      if (i >= keep.size() || keep[i]) out += field + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// Every .shape file under `root`, by relative path, with `root` in their replay lines made "DIR".
+std::map<std::string, std::string> shapeFiles(const std::string& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
+    if (e.path().extension() == ".shape") {
+      std::string text = cairn::test::slurp(e.path().string());
+      for (std::size_t at; (at = text.find(root)) != std::string::npos;) text.replace(at, root.size(), "DIR");
+      files[std::filesystem::relative(e.path(), root).string()] = text;
+    }
+  return files;
+}
+
+std::string freshDir(const std::string& name) {
+  const std::string d = scratch(name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+struct SweepCase {
+  const char* args;
+  int exitCode;
+  std::size_t tableRows;  // lines of the table, its header included
+  bool failing;           // some design fails: --out holds .shape files
+};
+// A correct class, two rule sets with failures, and alg1 1A (every free face of the marker).
+const SweepCase kSweeps[] = {
+    {"--max-cells 6 --rules row", 0, 7, false},
+    {"--max-cells 7 --rules physical,alg1", 1, 15, true},
+    {"--max-cells 7 --min-cells 4 --rules alg1:1A,alg2", 1, 9, true},
+};
+
+}  // namespace
+
+TEST_CASE("sweep --mpi on two ranks prints and writes what one process does") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  std::uint64_t elsewhere = 0;  // designs rank 1 verified
+  for (const SweepCase& c : kSweeps) {
+    INFO("sweep " << c.args);
+    const std::string args = std::string("sweep ") + c.args;
+    // The table.
+    const auto one = runCairn(args);
+    REQUIRE(one.exitCode == c.exitCode);
+    const auto two = runOnTwoRanks(args + " --mpi");
+    REQUIRE(two.exitCode == c.exitCode);
+    CHECK(tableWithoutTimes(two.out, c.tableRows) == tableWithoutTimes(one.out, c.tableRows));
+    CHECK(two.err.find("on 2 ranks") != std::string::npos);
+    // The document and the --out directory.
+    const std::string dirOne = freshDir("sweep-one"), dirTwo = freshDir("sweep-two");
+    const auto oneJson = runCairn(args + " --json --out '" + dirOne + "'");
+    REQUIRE(oneJson.exitCode == c.exitCode);
+    const auto twoJson = runOnTwoRanks(args + " --json --mpi --out '" + dirTwo + "'");
+    REQUIRE(twoJson.exitCode == c.exitCode);
+    const auto doc = nlohmann::json::parse(twoJson.out);
+    REQUIRE(doc.contains("mpi"));
+    CHECK(doc["mpi"]["ranks"] == 2);
+    CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
+    // Every design was verified once, by one rank or the other.
+    std::uint64_t designs = 0, byRank = 0;
+    for (const auto& sweep : doc.contains("sweeps") ? doc["sweeps"] : nlohmann::json::array({doc})) {
+      designs = 0;
+      for (const auto& size : sweep["sizes"]) designs += size["designs"].get<std::uint64_t>();
+    }
+    REQUIRE(doc["mpi"]["designs_by_rank"].size() == 2);
+    for (const auto& d : doc["mpi"]["designs_by_rank"]) byRank += d.get<std::uint64_t>();
+    CHECK(designs > 0);
+    CHECK(byRank == designs);
+    elsewhere += doc["mpi"]["designs_by_rank"][1].get<std::uint64_t>();
+    CHECK(!nlohmann::json::parse(oneJson.out).contains("mpi"));
+    CHECK(comparable(twoJson.out) == comparable(oneJson.out));
+    CHECK(csvWithoutTimes(cairn::test::slurp(dirTwo + "/sweep.csv")) ==
+          csvWithoutTimes(cairn::test::slurp(dirOne + "/sweep.csv")));
+    const auto filesOne = shapeFiles(dirOne), filesTwo = shapeFiles(dirTwo);
+    CHECK(filesOne.empty() != c.failing);
+    CHECK(filesTwo == filesOne);
+    // Without mpirun, --mpi runs as one process, to the same document.
+    const auto alone = runCairn(args + " --json --mpi");
+    REQUIRE(alone.exitCode == c.exitCode);
+    CHECK(nlohmann::json::parse(alone.out)["mpi"]["ranks"] == 1);
+    CHECK(comparable(alone.out) == comparable(runCairn(args + " --json").out));
+    std::filesystem::remove_all(dirOne);
+    std::filesystem::remove_all(dirTwo);
+  }
+  // The work was shared, not all done by rank 0.
+  CHECK(elsewhere > 0);
+}
+
+TEST_CASE("sweep --mpi stopped by --time-limit on two ranks resumes from --out to the same table") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  const std::string whole = freshDir("sweep-whole"), parts = freshDir("sweep-parts");
+  const std::string command = "sweep --max-cells 9 --rules physical,alg2";
+  const auto full = runCairn(command + " --json --out '" + whole + "'");
+  REQUIRE(full.exitCode == 1);
+  // Each stopped run says how far it got, and the state it left says the same; the limit grows
+  // with every restart so that a loaded machine still gets through.
+  int stops = 0;
+  cairn::test::CliResult last;
+  for (int i = 0; i < 100; ++i) {
+    const double limit = 0.1 * (1.0 + i);
+    last = runOnTwoRanks(command + " --json --mpi --out '" + parts + "' --time-limit " +
+                         std::to_string(limit));
+    if (last.exitCode != 3) break;
+    ++stops;
+    CHECK(last.err.find("stopped by --time-limit at ") != std::string::npos);
+    const auto doc = nlohmann::json::parse(last.out);
+    CHECK(doc["complete"] == false);
+    REQUIRE(doc["limit"] == "time");
+    const int cells = doc["limit_detail"]["cells"];
+    const auto done = doc["limit_detail"]["designs_done"].get<std::uint64_t>();
+    const auto state = nlohmann::json::parse(cairn::test::slurp(parts + "/sweep-state.json"));
+    std::size_t checked = 0;
+    for (const auto& sweep : state["sweeps"])
+      for (const auto& size : sweep["sizes"]) {
+        if (size["cells"].get<int>() < cells) CHECK(size["complete"] == true);
+        if (size["cells"].get<int>() != cells) continue;
+        CHECK(size["designs"].get<std::uint64_t>() == done);
+        ++checked;
+      }
+    CHECK(checked == 2);
+  }
+  CHECK(stops >= 2);
+  REQUIRE(last.exitCode == 1);
+  CHECK(comparable(last.out) == comparable(full.out));
+  const auto fullTable = runCairn(command + " --out '" + whole + "'");
+  const auto partsTable = runOnTwoRanks(command + " --mpi --out '" + parts + "'");
+  REQUIRE(partsTable.exitCode == 1);
+  CHECK(tableWithoutTimes(partsTable.out, 19) == tableWithoutTimes(fullTable.out, 19));
+  const auto filesWhole = shapeFiles(whole);
+  CHECK(filesWhole.size() > 10);
+  CHECK(shapeFiles(parts) == filesWhole);
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(parts);
+}
+
+TEST_CASE("sweep --mpi: a rank 0 that cannot use --out ends every rank with exit 2") {
+  if (!haveMpi()) {
+    WARN("cairn was built without MPI; nothing to run");
+    return;
+  }
+  const std::string dir = freshDir("sweep-bad");
+  std::filesystem::create_directories(dir);
+  {
+    std::FILE* f = std::fopen((dir + "/sweep-state.json").c_str(), "w");
+    REQUIRE(f);
+    std::fputs("{\"format\": \"something else\"}\n", f);
+    std::fclose(f);
+  }
+  const auto r = runOnTwoRanks("sweep --max-cells 6 --rules row --mpi --out '" + dir + "'");
+  CHECK(r.exitCode == 2);
+  CHECK(r.err.find("not a cairn sweep state") != std::string::npos);
+  CHECK(r.out.empty());
+  std::filesystem::remove_all(dir);
 }

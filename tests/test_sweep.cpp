@@ -26,6 +26,7 @@
 #include "geometry/SquareSymmetry.h"
 #include "tests/CliRunner.h"
 #include "tests/JsonMasks.h"
+#include "verifier/Communicator.h"
 #include "verifier/CompactSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/Sweep.h"
@@ -457,6 +458,49 @@ TEST_CASE("sweep results do not depend on the number of threads") {
       CHECK(a.failingDesigns == b.failingDesigns);
       CHECK(a.firstFailingDesign == b.firstFailingDesign);
     }
+}
+
+TEST_CASE("sweep over a one-rank communicator is the sweep of one process") {
+  SweepOptions o;
+  o.minCells = 5;
+  o.maxCells = 7;
+  o.rules = {parseSweepRules("physical"), parseSweepRules("alg1:1A")};
+  o.threads = 2;
+  const SweepResult alone = runSweep(o);
+  cairn::verifier::LocalCommunicator local;
+  o.comm = &local;
+  const SweepResult one = runSweep(o);
+  REQUIRE(one.state.rows.size() == 2);
+  std::uint64_t designs = 0;
+  for (std::size_t r = 0; r < 2; ++r) {
+    REQUIRE(one.state.rows[r].size() == 3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const SweepRow &a = alone.state.rows[r][i], &b = one.state.rows[r][i];
+      CHECK(a.designs == b.designs);
+      CHECK(a.markers == b.markers);
+      CHECK(a.states == b.states);
+      CHECK(a.counterexamples == b.counterexamples);
+      CHECK(a.failingDesigns == b.failingDesigns);
+      CHECK(a.firstFailingDesign == b.firstFailingDesign);
+      if (r == 0) designs += b.designs;
+    }
+  }
+  CHECK(designs == 12 + 35 + 107);
+  CHECK(one.distribution.ranks == 1);
+  CHECK(one.distribution.designsByRank == std::vector<std::uint64_t>{designs});
+  CHECK(one.distribution.bytesSent == 0);
+  // A message to oneself waits until polled, in order.
+  const std::vector<std::uint8_t> a = {1, 2}, b = {3};
+  local.send(0, a);
+  local.send(0, b);
+  int from = -1;
+  std::vector<std::uint8_t> got;
+  REQUIRE(local.poll(from, got));
+  CHECK(from == 0);
+  CHECK(got == a);
+  REQUIRE(local.poll(from, got));
+  CHECK(got == b);
+  CHECK(!local.poll(from, got));
 }
 
 TEST_CASE("sweep verdicts equal single `cairn verify` runs on a sample") {

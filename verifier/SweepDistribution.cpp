@@ -462,6 +462,8 @@ void Coordinator::finish(SweepResult* result) {
   result->distribution = stats();
   result->distribution.designsByRank = std::move(byRank);
   const std::vector<std::uint8_t> end = endReply(result);
+  // Rank 0's own figure counts the result it sends too (the others' copy cannot hold its size).
+  result->distribution.bytesSent += end.size() * static_cast<std::uint64_t>(comm_.size() - 1);
   messages_ -= static_cast<std::uint64_t>(comm_.size() - 1);
   for (int r = 1; r < comm_.size(); ++r) reply(r, end);
 }
