@@ -1,7 +1,8 @@
 #pragma once
-// Open MPI for `verify --mpi` (README, "Beyond one machine"). MPI is started only when the
-// command line holds --mpi, so a run without it never touches MPI (no MPI_Init, nothing for a
-// user or a test to notice); under mpirun every rank runs the same command, rank 0 alone prints.
+// Open MPI for `verify --mpi` and `sweep --mpi` (README, "Beyond one machine"). MPI is started
+// only when the command line holds --mpi, so a run without it never touches MPI (no MPI_Init,
+// nothing for a user or a test to notice); under mpirun every rank runs the same command, rank 0
+// alone prints.
 
 #include <string>
 
