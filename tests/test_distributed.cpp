@@ -326,7 +326,8 @@ std::map<std::string, std::string> shapeFiles(const std::string& root) {
   for (const auto& e : std::filesystem::recursive_directory_iterator(root))
     if (e.path().extension() == ".shape") {
       std::string text = cairn::test::slurp(e.path().string());
-      for (std::size_t at; (at = text.find(root)) != std::string::npos;) text.replace(at, root.size(), "DIR");
+      for (std::size_t at; (at = text.find(root)) != std::string::npos;)
+        text.replace(at, root.size(), "DIR");
       files[std::filesystem::relative(e.path(), root).string()] = text;
     }
   return files;
@@ -381,7 +382,8 @@ TEST_CASE("sweep --mpi on two ranks prints and writes what one process does") {
     CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
     // Every design was verified once, by one rank or the other.
     std::uint64_t designs = 0, byRank = 0;
-    for (const auto& sweep : doc.contains("sweeps") ? doc["sweeps"] : nlohmann::json::array({doc})) {
+    const auto sweeps = doc.contains("sweeps") ? doc["sweeps"] : nlohmann::json::array({doc});
+    for (const auto& sweep : sweeps) {
       designs = 0;
       for (const auto& size : sweep["sizes"]) designs += size["designs"].get<std::uint64_t>();
     }

@@ -170,33 +170,38 @@ int runSweep(const SweepCliOptions& o) {
   std::map<std::pair<std::size_t, int>, std::uint64_t> failingSeen;
   const std::string statePath = o.out.empty() ? "" : (fs::path(o.out) / "sweep-state.json").string();
   std::optional<InputError> outFailed;
-  if (!o.out.empty() && leader) try {
-    std::error_code ec;
-    fs::create_directories(o.out, ec);
-    if (ec || !fs::is_directory(o.out))
-      throw InputError(o.out, 0, 0, "cannot create the --out directory: " + ec.message());
-    earlier = readState(statePath, labels, o.holes, o.maxFiles);
-    if (!earlier.empty()) resume.rows = earlier;
-    // Failing designs seen per rule set and size, those of the run resumed included, so that the
-    // files kept are the first --max-files in enumeration order whether or not it was interrupted.
-    for (std::size_t r = 0; r < labels.size(); ++r)
-      if (r < earlier.size())
-        for (const auto& row : earlier[r]) failingSeen[{r, row.cells}] = row.failingDesigns;
-    options.onFailure = [&](const verifier::SweepFailingDesign& f) {
-      if (o.maxFiles != 0 && failingSeen[{f.rules, f.cells}]++ >= o.maxFiles) return;
-      const fs::path dir = fs::path(o.out) / directoryName(labels[f.rules]) / std::to_string(f.cells);
-      fs::create_directories(dir);
-      char name[32];
-      std::snprintf(name, sizeof name, "%07llu.shape", static_cast<unsigned long long>(f.index));
-      const std::string file = (dir / name).string();
-      writeOutputFile(file, reports::failingShapeText(options.rules[f.rules], f.cells, f.index,
-                                                          f.design, f.buildable, *f.outcome, file));
-    };
-    options.onCheckpoint = [&](const verifier::SweepState& s) {
-      writeOutputFile(statePath, stateJson(labels, o.holes, o.maxFiles, s, earlier).dump(1) + "\n");
-    };
-  } catch (const InputError& e) {
-    outFailed = e;
+  if (!o.out.empty() && leader) {
+    try {
+      std::error_code ec;
+      fs::create_directories(o.out, ec);
+      if (ec || !fs::is_directory(o.out))
+        throw InputError(o.out, 0, 0, "cannot create the --out directory: " + ec.message());
+      earlier = readState(statePath, labels, o.holes, o.maxFiles);
+      if (!earlier.empty()) resume.rows = earlier;
+      // Failing designs seen per rule set and size, those of the run resumed included, so that
+      // the files kept are the first --max-files in enumeration order whether or not it was
+      // interrupted.
+      for (std::size_t r = 0; r < labels.size(); ++r)
+        if (r < earlier.size())
+          for (const auto& row : earlier[r]) failingSeen[{r, row.cells}] = row.failingDesigns;
+      options.onFailure = [&](const verifier::SweepFailingDesign& f) {
+        if (o.maxFiles != 0 && failingSeen[{f.rules, f.cells}]++ >= o.maxFiles) return;
+        const fs::path dir =
+            fs::path(o.out) / directoryName(labels[f.rules]) / std::to_string(f.cells);
+        fs::create_directories(dir);
+        char name[32];
+        std::snprintf(name, sizeof name, "%07llu.shape", static_cast<unsigned long long>(f.index));
+        const std::string file = (dir / name).string();
+        writeOutputFile(file, reports::failingShapeText(options.rules[f.rules], f.cells, f.index,
+                                                        f.design, f.buildable, *f.outcome, file));
+      };
+      options.onCheckpoint = [&](const verifier::SweepState& s) {
+        writeOutputFile(statePath,
+                        stateJson(labels, o.holes, o.maxFiles, s, earlier).dump(1) + "\n");
+      };
+    } catch (const InputError& e) {
+      outFailed = e;
+    }
   }
   // Under MPI the other ranks must not wait for a rank 0 that gave up on --out.
   std::array<std::uint64_t, 1> failedAnywhere = {outFailed ? 1u : 0u};
@@ -254,7 +259,8 @@ int runSweep(const SweepCliOptions& o) {
     std::string byRank;
     for (const std::uint64_t d : result.distribution.designsByRank)
       byRank += (byRank.empty() ? "" : ", ") + std::to_string(d);
-    std::fprintf(stderr, "cairn sweep: %.1f s on %d ranks of %u threads (designs verified by rank: %s)\n",
+    std::fprintf(stderr,
+                 "cairn sweep: %.1f s on %d ranks of %u threads (designs verified by rank: %s)\n",
                  result.seconds, result.distribution.ranks, options.threads, byRank.c_str());
   } else {
     std::fprintf(stderr, "cairn sweep: %.1f s with %u threads\n", result.seconds, options.threads);
@@ -349,7 +355,8 @@ const CommandRegistration registration(25, [](CLI::App& app) -> std::function<in
                   "size, the first in enumeration order (default 1000; 0: every one); the table, "
                   "the JSON and stderr say how many were not written");
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4's sweep document)");
-  sub->add_option("--threads", o->threads, "threads (default: 2, or fewer cores); per rank with --mpi");
+  sub->add_option("--threads", o->threads,
+                  "threads (default: 2, or fewer cores); per rank with --mpi");
   sub->add_option("--time-limit", o->timeLimit,
                   "stop after SECONDS of this run (exit 3); with --out, run again to continue")
       ->check(seconds());

@@ -122,7 +122,8 @@ SweepFailure getFailure(Reader& r) {
   SweepFailure f;
   f.where.orientation = geometry::Symmetry(r.u8());
   f.where.markerIndex = r.u32();
-  if (const std::uint8_t e = r.u8(); e != 0) f.where.edge = static_cast<geometry::Direction>((e - 1) & 3);
+  if (const std::uint8_t e = r.u8(); e != 0)
+    f.where.edge = static_cast<geometry::Direction>((e - 1) & 3);
   f.where.weight = r.u32();
   f.kind = static_cast<Property>(std::min<std::uint8_t>(r.u8(), 2));
   f.trace = r.cells();
@@ -494,7 +495,8 @@ SweepResult serveSweep(const SweepOptions& options, Communicator& comm) {
 
   const auto stopNow = [&]() -> Limit {
     if (interruptRequested()) return Limit::Interrupted;
-    if (options.timeLimitSeconds > 0 && since(start) >= options.timeLimitSeconds) return Limit::Time;
+    if (options.timeLimitSeconds > 0 && since(start) >= options.timeLimitSeconds)
+      return Limit::Time;
     std::lock_guard<std::mutex> lock(mutex);
     return stop ? Limit::Interrupted : Limit::None;  // rank 0's stop: the chunk is dropped
   };
@@ -564,7 +566,9 @@ SweepResult serveSweep(const SweepOptions& options, Communicator& comm) {
             if (failed) return;
             const bool idle = queue.empty() && busy == 0;
             const std::size_t held = queue.size() + busy;
-            q.want = stop ? 0 : static_cast<std::uint32_t>(std::max<std::size_t>(2 * threads, held) - held);
+            q.want = stop ? 0
+                          : static_cast<std::uint32_t>(std::max<std::size_t>(2 * threads, held) -
+                                                       held);
             if (ownLimit != Limit::None) {
               q.limit = ownLimit;
             }
