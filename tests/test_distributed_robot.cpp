@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <memory>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -65,6 +67,13 @@ class ThreadCommunicator final : public verifier::Communicator {
     auto all = allGather(mine);
     if (rank_ != 0) all.clear();
     return all;
+  }
+  // The robot-level search uses collectives only; point-to-point messages are the sweep's.
+  void send(int, std::span<const std::uint8_t>) override {
+    throw std::logic_error("the distributed robot search sent a point-to-point message");
+  }
+  bool poll(int&, std::vector<std::uint8_t>&) override {
+    throw std::logic_error("the distributed robot search polled for a message");
   }
 
  private:
