@@ -87,6 +87,17 @@ enable_testing()
 add_subdirectory(tests/fuzz)
 # ---- end of sanitizers and fuzzing ----------------------------------------------------------------
 
+# cairn spends its time in geometry/, verifier/ and planner/, which the build type optimizes. The
+# command layer (tools/), the renderers (reports/), the Python bindings and the test programs
+# orchestrate and print: in a Release build they are compiled at -O1, which costs a third less
+# compile time than -O3 there (CLI11, JSON and Catch2 templates) and no measurable run time.
+# Targets of those folders add CAIRN_LIGHT_OPTIMIZATION to their compile options.
+if(CAIRN_SANITIZE OR CAIRN_FUZZ)
+  set(CAIRN_LIGHT_OPTIMIZATION "")  # already -O1 throughout
+else()
+  set(CAIRN_LIGHT_OPTIMIZATION $<$<CONFIG:Release>:-O1>)
+endif()
+
 add_subdirectory(geometry)
 add_subdirectory(verifier)
 add_subdirectory(planner)

@@ -8,10 +8,8 @@ foreach(src ${CAIRN_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:cairn_catch_main>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  # The code under test is the libraries', built as configured; a test file itself is mostly
-  # Catch2 and JSON templates, whose -O3 costs 35-40 % more compile time than -O1 and buys the
-  # tests nothing measurable (CI builds every test from scratch).
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # The code under test is the libraries', built as configured (top-level CMakeLists.txt).
+  target_compile_options(${name} PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
   target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_planner cairn_reports
                         nlohmann_json::nlohmann_json Threads::Threads)
   # Tests find the binary and the shape library through these, never through the working dir.

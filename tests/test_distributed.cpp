@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -80,24 +81,34 @@ const Case kCases[] = {
     {"paper/fig5.shape", "--rules alg2 --explore-all", 1},
 };
 
+using Runner = cairn::test::CliResult (*)(const std::string&);
+
+// `verify SHAPE ARGS --json` as one ordinary process and by `run` with --mpi (on `ranks` ranks):
+// both end with `exitCode`, rank 0 alone prints (one document), and the two documents come back
+// comparable, the single-process one first.
+std::pair<nlohmann::json, nlohmann::json> bothWays(Runner run, int ranks, const char* shape,
+                                                   const char* args, int exitCode) {
+  const std::string command = "verify " + design(shape) + " " + args + " --json";
+  const auto one = runCairn(command);
+  REQUIRE(one.exitCode == exitCode);
+  const auto spread = run(command + " --mpi");
+  REQUIRE(spread.exitCode == exitCode);
+  const auto doc = nlohmann::json::parse(spread.out);
+  CHECK(doc["mpi"]["ranks"] == ranks);
+  if (ranks > 1) CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
+  return {comparable(one.out), comparable(spread.out)};
+}
+
 // Every case run by `run` with --mpi (on `ranks` ranks) against the ordinary single-process run.
-void agreesWithSingleProcess(cairn::test::CliResult (*run)(const std::string&), int ranks) {
+void agreesWithSingleProcess(Runner run, int ranks) {
   if (!haveMpi()) {
     WARN("cairn was built without MPI; nothing to run");
     return;
   }
   for (const Case& c : kCases) {
     INFO(c.shape << " " << c.args << " on " << ranks << " ranks");
-    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
-    const auto one = runCairn(args);
-    REQUIRE(one.exitCode == c.exitCode);
-    const auto spread = run(args + " --mpi");
-    REQUIRE(spread.exitCode == c.exitCode);
-    // Rank 0 alone prints: one document.
-    const auto doc = nlohmann::json::parse(spread.out);
-    CHECK(doc["mpi"]["ranks"] == ranks);
-    if (ranks > 1) CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
-    CHECK(comparable(spread.out) == comparable(one.out));
+    const auto [single, spread] = bothWays(run, ranks, c.shape, c.args, c.exitCode);
+    CHECK(spread == single);
   }
 }
 
@@ -304,25 +315,17 @@ const RobotCase kRobotCases[] = {
 
 // Every robot-level case run by `run` with --mpi against the single-process run, the documents
 // compared as text once the seconds and the `mpi` object are taken out.
-void robotAgreesWithSingleProcess(cairn::test::CliResult (*run)(const std::string&), int ranks) {
+void robotAgreesWithSingleProcess(Runner run, int ranks) {
   std::size_t compared = 0;
   for (const RobotCase& c : kRobotCases) {
     INFO(c.shape << " " << c.args << " on " << ranks << " ranks");
-    const std::string args = "verify " + design(c.shape) + " " + c.args + " --json";
-    const auto one = runCairn(args);
-    REQUIRE(one.exitCode == c.exitCode);
-    const auto spread = run(args + " --mpi");
-    REQUIRE(spread.exitCode == c.exitCode);
-    const auto doc = nlohmann::json::parse(spread.out);
-    CHECK(doc["mpi"]["ranks"] == ranks);
-    if (ranks > 1) CHECK(doc["mpi"]["bytes_sent"].get<std::uint64_t>() > 0);
-    const auto single = comparable(one.out);
+    const auto [single, spread] = bothWays(run, ranks, c.shape, c.args, c.exitCode);
     REQUIRE(single["states"].get<std::uint64_t>() > 0);
     if (*c.kind == 0)
       CHECK(single["counterexample"].is_null());
     else
       CHECK(single["counterexample"]["kind"] == c.kind);
-    CHECK(comparable(spread.out).dump() == single.dump());
+    CHECK(spread.dump() == single.dump());
     ++compared;
   }
   CHECK(compared == std::size(kRobotCases));

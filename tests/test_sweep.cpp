@@ -58,6 +58,17 @@ std::vector<Cell> canonical(const std::vector<Cell>& cells) {
   return best;
 }
 
+// Two sweeps' rows for one size agree in everything but the time fields.
+void checkSameRow(const SweepRow& a, const SweepRow& b) {
+  CHECK(a.designs == b.designs);
+  CHECK(a.markers == b.markers);
+  CHECK(a.states == b.states);
+  CHECK(a.transitions == b.transitions);
+  CHECK(a.counterexamples == b.counterexamples);
+  CHECK(a.failingDesigns == b.failingDesigns);
+  CHECK(a.firstFailingDesign == b.firstFailingDesign);
+}
+
 Verification verifyCompact(const cairn::geometry::ShapeMap& shape, const SweepRules& rules) {
   const auto rs = rules.info->make(shape, rules.variant);
   SearchOptions o;
@@ -449,15 +460,7 @@ TEST_CASE("sweep results do not depend on the number of threads") {
   o.threads = 3;
   const SweepResult three = runSweep(o);
   for (std::size_t r = 0; r < 2; ++r)
-    for (std::size_t i = 0; i < 3; ++i) {
-      const SweepRow &a = one.state.rows[r][i], &b = three.state.rows[r][i];
-      CHECK(a.markers == b.markers);
-      CHECK(a.states == b.states);
-      CHECK(a.transitions == b.transitions);
-      CHECK(a.counterexamples == b.counterexamples);
-      CHECK(a.failingDesigns == b.failingDesigns);
-      CHECK(a.firstFailingDesign == b.firstFailingDesign);
-    }
+    for (std::size_t i = 0; i < 3; ++i) checkSameRow(one.state.rows[r][i], three.state.rows[r][i]);
 }
 
 TEST_CASE("sweep over a one-rank communicator is the sweep of one process") {
@@ -475,14 +478,8 @@ TEST_CASE("sweep over a one-rank communicator is the sweep of one process") {
   for (std::size_t r = 0; r < 2; ++r) {
     REQUIRE(one.state.rows[r].size() == 3);
     for (std::size_t i = 0; i < 3; ++i) {
-      const SweepRow &a = alone.state.rows[r][i], &b = one.state.rows[r][i];
-      CHECK(a.designs == b.designs);
-      CHECK(a.markers == b.markers);
-      CHECK(a.states == b.states);
-      CHECK(a.counterexamples == b.counterexamples);
-      CHECK(a.failingDesigns == b.failingDesigns);
-      CHECK(a.firstFailingDesign == b.firstFailingDesign);
-      if (r == 0) designs += b.designs;
+      checkSameRow(alone.state.rows[r][i], one.state.rows[r][i]);
+      if (r == 0) designs += one.state.rows[r][i].designs;
     }
   }
   CHECK(designs == 12 + 35 + 107);

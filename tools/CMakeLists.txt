@@ -8,10 +8,12 @@ list(REMOVE_ITEM CAIRN_COMMANDS ${CMAKE_CURRENT_SOURCE_DIR}/CmdVerifySymbolic.cp
 add_library(cairn_cli STATIC CommandSupport.cpp OptionChecks.cpp OutputFile.cpp SearchProgressLine.cpp
             SweepSupport.cpp Terminal.cpp CmdVerifySymbolic.cpp)
 target_include_directories(cairn_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(cairn_cli PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
 target_link_libraries(cairn_cli PUBLIC cairn_geometry cairn_verifier cairn_planner cairn_reports CLI11::CLI11
                       nlohmann_json::nlohmann_json Threads::Threads)
 add_executable(cairn main.cpp Mpi.cpp Signals.cpp ${CAIRN_COMMANDS})
 target_link_libraries(cairn PRIVATE cairn_cli)
+target_compile_options(cairn PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
 target_compile_definitions(cairn PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
 
 # `verify --mpi` (tools/Mpi.h); CAIRN_HAVE_MPI comes from the top-level CMakeLists.txt.
