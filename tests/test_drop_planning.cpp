@@ -32,6 +32,11 @@ std::string errorOf(const std::string& json) {
   return "(no error)";
 }
 
+// The time budget of a drop that must succeed. The planner stops at its first path and its
+// restarts are seeded, so a budget no loaded machine exhausts changes nothing but whether a slow
+// machine fails the test: the default second did, on two shared cores.
+constexpr double kPatientSeconds = 60;
+
 RobotModel withMode(GripperMode g) {
   RobotModel m = defaultRobotModel();
   m.gripper = g;
@@ -146,6 +151,7 @@ TEST_CASE("a drop next to a single marker block succeeds and repeats under its s
     req.placed = {{0, 0}};
     req.site = {1, 0};
     req.seed = 7;
+    req.timeBudgetSeconds = kPatientSeconds;
     const DropResult r = DropPlanner(m).plan(req);
     INFO("mode " << toString(g) << ": " << r.reason);
     REQUIRE(r.ok);
@@ -177,6 +183,7 @@ TEST_CASE("a Dubins robot also reaches a site next to the marker") {
   req.placed = {{0, 0}};
   req.site = {0, 1};
   req.seed = 3;
+  req.timeBudgetSeconds = kPatientSeconds;
   const DropResult r = DropPlanner(m).plan(req);
   INFO(r.reason);
   REQUIRE(r.ok);
@@ -208,6 +215,7 @@ TEST_CASE("the same site in overhead mode is reached from the south, the base cl
   req.placed = {{-1, 0}, {1, 0}};
   req.site = {0, 0};
   req.seed = 11;
+  req.timeBudgetSeconds = kPatientSeconds;
   const DropResult r = DropPlanner(m).plan(req);
   INFO(r.reason);
   REQUIRE(r.ok);
@@ -284,6 +292,7 @@ TEST_CASE("every drop of a 6 x 6 square built row by row succeeds in both modes"
         req.placed = placed;
         req.site = {x, y};
         req.seed = static_cast<unsigned>(1 + placed.size());
+        req.timeBudgetSeconds = kPatientSeconds;
         const DropResult r = planner.plan(req);
         INFO("mode " << toString(g) << " site (" << x << ", " << y << "): " << r.reason);
         CHECK(r.ok);

@@ -29,9 +29,17 @@ namespace {
 
 constexpr std::size_t kMaxCells = 100;
 
+// The time budget of each drop. The planner stops at its first path and its restarts are seeded,
+// so a budget no loaded machine exhausts changes nothing but whether a slow machine fails a test
+// that expects every drop to succeed; the failures these tests expect are immediate (no drop
+// pose clears the blocks).
+constexpr double kPatientSeconds = 60;
+
 BuildPlan planRow(const ShapeMap& design, const RobotModel& robot) {
   const auto rules = cairn::verifier::ruleSetNamed("row").make(design, "");
-  return planBuild(design, *rules, "row", robot, {});
+  BuildPlanOptions options;
+  options.drops.timeBudgetSeconds = kPatientSeconds;
+  return planBuild(design, *rules, "row", robot, options);
 }
 
 // The robot the validation assumes: clearance c = 2 x robot-width is the side of the square that
@@ -174,7 +182,9 @@ TEST_CASE("blocks on opposite sides: planar has no clearance, overhead drops ove
   for (Cell c : order) rounds.push_back({c});
   RobotModel planar = defaultRobotModel();
   planar.gripper = GripperMode::Planar;
-  const std::vector<PlannedDrop> p = planDrops(design, rounds, planar, {});
+  DropOptions patient;
+  patient.timeBudgetSeconds = kPatientSeconds;
+  const std::vector<PlannedDrop> p = planDrops(design, rounds, planar, patient);
   REQUIRE(p.size() == 5);
   for (std::size_t i = 0; i < 4; ++i) CHECK(p[i].result.ok);
   CHECK(p[4].result.failure == DropFailure::NoClearance);
@@ -185,7 +195,7 @@ TEST_CASE("blocks on opposite sides: planar has no clearance, overhead drops ove
   // Overhead: the held block rides over (0, 0) and (2, 0) (2 in above 1.5-in blocks); the base
   // stays south of row 0, outside the structure. The drop succeeds, so Fig. 2A's rule is
   // conservative for the ER1's overhead gripper and exact for a planar one.
-  const std::vector<PlannedDrop> o = planDrops(design, rounds, defaultRobotModel(), {});
+  const std::vector<PlannedDrop> o = planDrops(design, rounds, defaultRobotModel(), patient);
   REQUIRE(o.size() == 5);
   CHECK(o[4].result.ok);
   CHECK(o[4].result.denseRecheckPassed);
@@ -203,6 +213,7 @@ TEST_CASE("two robots never fail where one succeeds: the corner-marker 8 x 8 squ
   const auto rules = cairn::verifier::ruleSetNamed("row").make(design, "");
   BuildPlanOptions options;
   options.schedule.robots = 2;
+  options.drops.timeBudgetSeconds = kPatientSeconds;
   const BuildPlan plan = planBuild(design, *rules, "row", defaultRobotModel(), options);
   REQUIRE(plan.schedule.complete);
   CHECK(plan.schedule.dropAware);

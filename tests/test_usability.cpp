@@ -38,11 +38,23 @@ std::string writeFile(const std::filesystem::path& p, const std::string& bytes) 
 
 const std::string kDefault = sourcePath("shapes/default.shape");
 
+// Whether this machine can open a pseudo-terminal at all: a chroot without /dev/pts mounted (a
+// fresh debootstrap root with only /proc bound in) cannot, and the terminal tests then say so
+// and check nothing, rather than fail on a machine that has no terminal to offer.
+bool terminalsAvailable() {
+  int master = -1, slave = -1;
+  if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) return false;
+  close(master);
+  close(slave);
+  return true;
+}
+
 // Runs cairn with stdout and stderr on a pseudo-terminal, as in a person's shell; `env` is
 // prepended to the command ("NO_COLOR=1"). The terminal turns "\n" into "\r\n".
 cairn::test::CliResult runOnTerminal(const std::string& args, const std::string& env = "") {
   int master = -1;
   const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  REQUIRE(pid >= 0);
   if (pid == 0) {
     const std::string cmd = "unset NO_COLOR; TERM=xterm " + env + " exec '" + CAIRN_BINARY +
                             "' " + args + " </dev/null";
@@ -291,6 +303,10 @@ TEST_CASE("fig7's exit code follows its findings") {
 }
 
 TEST_CASE("colour on a terminal only: never piped, with NO_COLOR or with --json") {
+  if (!terminalsAvailable()) {
+    WARN("no pseudo-terminal can be opened here (is /dev/pts mounted?); nothing to run");
+    return;
+  }
   const std::string hole = "'" + sourcePath("shapes/adversarial/hole-one-cell.shape") + "'";
   const auto tty = runOnTerminal("verify '" + kDefault + "' --rules row");
   CHECK(tty.exitCode == 0);
@@ -316,6 +332,10 @@ TEST_CASE("colour on a terminal only: never piped, with NO_COLOR or with --json"
 }
 
 TEST_CASE("progress: one line rewritten in place on a terminal, whole lines in a log") {
+  if (!terminalsAvailable()) {
+    WARN("no pseudo-terminal can be opened here (is /dev/pts mounted?); nothing to run");
+    return;
+  }
   // --max-states ends the 7 x 7 square's search after about a second, at the same state
   // whatever the machine.
   const std::string args = "verify '" + sourcePath("shapes/squares-centre/square-07.shape") +
