@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "planner/RobotSearchParts.h"
+#include "verifier/KeyCoding.h"
 #include "verifier/MemoryBudget.h"
 
 namespace cairn::planner {
@@ -21,22 +22,8 @@ using verifier::Communicator;
 
 namespace {
 
-void putVar(std::vector<std::uint8_t>& out, std::uint64_t v) {
-  while (v >= 0x80) {
-    out.push_back(static_cast<std::uint8_t>(v) | 0x80);
-    v >>= 7;
-  }
-  out.push_back(static_cast<std::uint8_t>(v));
-}
-
-std::uint64_t getVar(const std::uint8_t*& p) {
-  std::uint64_t v = 0;
-  for (unsigned shift = 0;; shift += 7) {
-    const std::uint8_t b = *p++;
-    v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
-    if ((b & 0x80) == 0) return v;
-  }
-}
+using verifier::key_coding::appendVarint;
+using verifier::key_coding::getVarint;
 
 constexpr std::uint32_t kUnnumbered = std::numeric_limits<std::uint32_t>::max();
 
@@ -178,11 +165,11 @@ void Driver<M>::receive(const std::vector<std::uint8_t>& recv,
     std::vector<std::uint8_t>& last = received_;  // the previous state from this rank
     last.clear();
     while (p < end) {
-      const std::uint64_t tag = getVar(p);
+      const std::uint64_t tag = getVarint(p);
       const auto via = static_cast<std::uint32_t>(tag >> 2);
       if (tag & 1) {
-        parent += getVar(p);
-        parentLocal = static_cast<std::uint32_t>(getVar(p));
+        parent += getVarint(p);
+        parentLocal = static_cast<std::uint32_t>(getVarint(p));
       }
       if (tag & 2) {
         const std::uint8_t* mask = p;
@@ -190,7 +177,7 @@ void Driver<M>::receive(const std::vector<std::uint8_t>& recv,
         for (std::size_t j = 0; j < last.size(); ++j)
           if (mask[j / 8] >> (j % 8) & 1) last[j] = *p++;
       } else {
-        const auto length = static_cast<std::size_t>(getVar(p));
+        const auto length = static_cast<std::size_t>(getVarint(p));
         last.assign(p, p + length);
         p += length;
       }
@@ -262,10 +249,10 @@ verifier::Limit Driver<M>::expandDepth(std::uint32_t lb, std::uint32_t le,
           // before it goes as a mask of the bytes that differ and those bytes.
           const bool delta = prev.size() == bytes_.size() && !prev.empty();
           const bool header = lastParent[dest] != i;
-          putVar(b, via << 2 | (delta ? 2u : 0u) | (header ? 1u : 0u));
+          appendVarint(b, via << 2 | (delta ? 2u : 0u) | (header ? 1u : 0u));
           if (header) {
-            putVar(b, gid_[i] - lastGid[dest]);
-            putVar(b, i);
+            appendVarint(b, gid_[i] - lastGid[dest]);
+            appendVarint(b, i);
             lastParent[dest] = i;
             lastGid[dest] = gid_[i];
           }
@@ -278,7 +265,7 @@ verifier::Limit Driver<M>::expandDepth(std::uint32_t lb, std::uint32_t le,
                 b.push_back(bytes_[j]);
               }
           } else {
-            putVar(b, bytes_.size());
+            appendVarint(b, bytes_.size());
             b.insert(b.end(), bytes_.begin(), bytes_.end());
           }
           prev = bytes_;
@@ -324,8 +311,8 @@ std::uint64_t Driver<M>::numberNew(std::uint64_t B, std::uint64_t E) {
   std::vector<std::vector<std::uint8_t>> send(n);
   for (std::uint32_t k = 0; k < fresh; ++k) {
     auto& b = send[rangeOf(keyParent_[k])];
-    putVar(b, keyParent_[k] - B);
-    putVar(b, via_[newBegin_ + k]);
+    appendVarint(b, keyParent_[k] - B);
+    appendVarint(b, via_[newBegin_ + k]);
   }
   std::vector<std::uint8_t> recv;
   std::vector<std::size_t> from;
@@ -341,8 +328,8 @@ std::uint64_t Driver<M>::numberNew(std::uint64_t B, std::uint64_t E) {
     const std::uint8_t* end = recv.data() + from[r + 1];
     while (p < end) {
       Entry e;
-      e.parent = getVar(p);
-      e.via = static_cast<std::uint32_t>(getVar(p));
+      e.parent = getVarint(p);
+      e.via = static_cast<std::uint32_t>(getVarint(p));
       e.source = static_cast<std::uint32_t>(r);
       e.index = fromSource[r]++;
       entries.push_back(e);
@@ -366,14 +353,14 @@ std::uint64_t Driver<M>::numberNew(std::uint64_t B, std::uint64_t E) {
     ids[entries[j].source][entries[j].index] = first + j;
   for (std::size_t r = 0; r < n; ++r) {
     send[r].clear();
-    for (std::uint64_t id : ids[r]) putVar(send[r], id);
+    for (std::uint64_t id : ids[r]) appendVarint(send[r], id);
   }
   entries = {};
   comm_.allToAll(send, recv, from);
   std::vector<const std::uint8_t*> cursor(n);
   for (std::size_t r = 0; r < n; ++r) cursor[r] = recv.data() + from[r];
   for (std::uint32_t k = 0; k < fresh; ++k)
-    gid_[newBegin_ + k] = static_cast<std::uint32_t>(E + getVar(cursor[rangeOf(keyParent_[k])]));
+    gid_[newBegin_ + k] = static_cast<std::uint32_t>(E + getVarint(cursor[rangeOf(keyParent_[k])]));
   return total;
 }
 
@@ -425,7 +412,7 @@ void Driver<M>::backward(DistributedRobotStats& cost) {
         } else {
           auto& b = send[static_cast<std::size_t>(r)];
           const std::size_t before = b.size();
-          putVar(b, static_cast<std::uint64_t>(local) << 1 | which);
+          appendVarint(b, static_cast<std::uint64_t>(local) << 1 | which);
           pending += b.size() - before;
           ++sent[0];
         }
@@ -440,7 +427,7 @@ void Driver<M>::backward(DistributedRobotStats& cost) {
     const std::uint8_t* p = recv.data();
     const std::uint8_t* end = recv.data() + recv.size();
     while (p < end) {
-      const std::uint64_t m = getVar(p);
+      const std::uint64_t m = getVarint(p);
       reach(static_cast<std::uint32_t>(m >> 1), static_cast<unsigned>(m & 1));
     }
   }

@@ -16,6 +16,7 @@
 #include "verifier/KeyCoding.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/StructureModel.h"
+#include "verifier/WireBytes.h"
 
 namespace cairn::verifier {
 namespace {
@@ -23,36 +24,12 @@ namespace {
 constexpr std::string_view kMagic = "cairn-checkpoint\n";
 constexpr std::uint64_t kFormat = 1;
 
-// Little-endian fields of a checkpoint and of the messages between ranks.
-void putU64(std::vector<std::uint8_t>& out, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-
-class Reader {
+// The fields of a checkpoint and of the messages between ranks; a short one is a damaged
+// checkpoint.
+class Reader : public WireReader<CheckpointMismatch> {
  public:
-  Reader(const std::uint8_t* p, std::size_t n) : p_(p), end_(p + n) {}
-  std::uint64_t u64() {
-    need(8);
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= std::uint64_t{p_[i]} << (8 * i);
-    p_ += 8;
-    return v;
-  }
-  std::span<const std::uint8_t> bytes(std::uint64_t n) {
-    need(n);
-    std::span<const std::uint8_t> s(p_, static_cast<std::size_t>(n));
-    p_ += n;
-    return s;
-  }
-  bool atEnd() const { return p_ == end_; }
-
- private:
-  void need(std::uint64_t n) const {
-    if (n > static_cast<std::uint64_t>(end_ - p_))
-      throw CheckpointMismatch("the checkpoint is truncated or damaged");
-  }
-  const std::uint8_t* p_;
-  const std::uint8_t* end_;
+  Reader(const std::uint8_t* p, std::size_t n)
+      : WireReader({p, n}, "the checkpoint is truncated or damaged") {}
 };
 
 // The first "key=value" line in which two fingerprints differ, worded for the user.

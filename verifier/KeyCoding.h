@@ -26,6 +26,11 @@ inline std::uint8_t* putVarint(std::uint8_t* out, Word v) {
   return out;
 }
 
+inline void appendVarint(std::vector<std::uint8_t>& out, Word v) {
+  std::uint8_t buf[10];
+  out.insert(out.end(), buf, putVarint(buf, v));
+}
+
 inline Word getVarint(const std::uint8_t*& p) {
   Word v = 0;
   for (int shift = 0;; shift += 7) {

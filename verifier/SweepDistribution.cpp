@@ -17,6 +17,7 @@
 #include "verifier/DistributedSearch.h"
 #include "verifier/Interrupt.h"
 #include "verifier/ThreadTeam.h"
+#include "verifier/WireBytes.h"
 
 namespace cairn::verifier::sweep {
 
@@ -29,12 +30,8 @@ namespace {
 class Writer {
  public:
   void u8(std::uint8_t v) { out_.push_back(v); }
-  void u32(std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-  void u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
+  void u32(std::uint32_t v) { putU32(out_, v); }
+  void u64(std::uint64_t v) { putU64(out_, v); }
   void i32(int v) { u32(static_cast<std::uint32_t>(v)); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
   void count(std::size_t n) { u64(n); }
@@ -55,28 +52,17 @@ class Writer {
   std::vector<std::uint8_t> out_;
 };
 
-class Reader {
+class Reader : public WireReader<std::runtime_error> {
  public:
-  explicit Reader(const std::vector<std::uint8_t>& in) : in_(in) {}
-  std::uint8_t u8() { return take(1)[0]; }
-  std::uint32_t u32() {
-    const std::uint8_t* p = take(4);
-    std::uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-    return v;
-  }
-  std::uint64_t u64() {
-    const std::uint8_t* p = take(8);
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-    return v;
-  }
+  explicit Reader(const std::vector<std::uint8_t>& in)
+      : WireReader(in, "a malformed sweep message between ranks") {}
+  std::uint8_t u8() { return bytes(1)[0]; }
   int i32() { return static_cast<int>(u32()); }
   double f64() { return std::bit_cast<double>(u64()); }
   // A count of items of at least `itemBytes` each, checked against what is left.
   std::size_t count(std::size_t itemBytes) {
     const std::uint64_t n = u64();
-    if (itemBytes != 0 && n > (in_.size() - at_) / itemBytes) malformed();
+    if (itemBytes != 0 && n > remaining() / itemBytes) fail();
     return static_cast<std::size_t>(n);
   }
   std::vector<Cell> cells() {
@@ -88,24 +74,10 @@ class Reader {
     return cs;
   }
   std::vector<std::uint8_t> bytes() {
-    const std::size_t n = count(1);
-    const std::uint8_t* p = take(n);
-    return {p, p + n};
+    const auto b = WireReader::bytes(count(1));
+    return {b.begin(), b.end()};
   }
-  bool atEnd() const { return at_ == in_.size(); }
-
- private:
-  [[noreturn]] static void malformed() {
-    throw std::runtime_error("a malformed sweep message between ranks");
-  }
-  const std::uint8_t* take(std::size_t n) {
-    if (n > in_.size() - at_) malformed();
-    const std::uint8_t* p = in_.data() + at_;
-    at_ += n;
-    return p;
-  }
-  const std::vector<std::uint8_t>& in_;
-  std::size_t at_ = 0;
+  using WireReader::bytes;
 };
 
 void putFailure(Writer& w, const SweepFailure& f) {
