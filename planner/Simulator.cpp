@@ -37,7 +37,8 @@ class Random {
 
 std::string toString(const CollisionSemantics& c) {
   return std::string(c.shareSites ? "share-sites" : "wait") + ", " +
-         (c.dropOnRobot ? "drop-on-robot" : "no-drop-on-robot");
+         (c.dropOnRobot ? "drop-on-robot" : "no-drop-on-robot") +
+         (c.firstWins ? ", first-wins" : "");
 }
 
 bool anyFaults(const FaultOptions& f) {

@@ -19,8 +19,14 @@ namespace cairn::planner {
 struct CollisionSemantics {
   bool shareSites = true;    // robots may stand on one site (pass each other); else one waits
   bool dropOnRobot = false;  // a block may be dropped on a site another robot stands on
+  // Robots that all want one site (they share it), and Alg 2 robots whose row-lock requests for
+  // one run are both out: false, the lowest id attaches (the others back off or are refused);
+  // true, whichever acts first attaches (the others back off, or recheck the site when they
+  // act). The second makes robot ids play no part, so that the robot-level search may merge
+  // states equal up to a permutation of robots (planner/RobotVerifier.h).
+  bool firstWins = false;
 };
-// e.g. "share-sites, no-drop-on-robot"
+// e.g. "share-sites, no-drop-on-robot"; ", first-wins" is appended when it is set
 std::string toString(const CollisionSemantics& c);
 
 struct FaultOptions {

@@ -308,15 +308,16 @@ std::string RobotStep::siteText() const { return geometry::toString(site); }
 // Who may attach at this site when other robots stand on it (share-sites). With drop-on-robot
 // anyone may (the others back off). Otherwise the attaching robot waits while a robot that does
 // not want this site stands on it (it is passing and leaves within three steps); when every robot
-// here wants it, the lowest id attaches and the others back off. (Letting the others "yield" by
-// walking on instead livelocks: at an inner corner a walker turns on the spot and never leaves.)
+// here wants it, the lowest id attaches and the others back off (under first-wins whoever acts
+// first does). (Letting the others "yield" by walking on instead livelocks: at an inner corner a
+// walker turns on the spot and never leaves.)
 bool RobotStep::mayAttach() const {
   if (swarm.options().collisions.dropOnRobot) return true;
   const RobotProtocol& protocol = swarm.protocol();
   for (std::size_t q = 0; q < state.robots.size(); ++q) {
     const RobotState& o = state.robots[q];
     if (q == r || !o.atStructure() || o.x != site.x || o.y != site.y) continue;
-    if (q < r) return false;
+    if (q < r && !swarm.options().collisions.firstWins) return false;
     // A Locating robot that establishes its position on its next step counts as Seeking.
     Cell error{o.dx, o.dy};
     if (o.phase == RobotPhase::Locating) {

@@ -501,7 +501,7 @@ py::object simulate(const Shape& shape, const std::string& algorithmName, int ro
                     std::uint64_t seed, const std::string& collisions, bool dropOnRobot,
                     bool alg2Literal, std::uint64_t maxTicks, int travelTicks, bool force,
                     double miscountRate, double dropRate, int robotLoss,
-                    std::uint64_t robotLossTick) {
+                    std::uint64_t robotLossTick, const std::string& ties) {
   for (const auto& [rate, option] : {std::pair{miscountRate, "--miscount-rate"}, {dropRate, "--drop-rate"}})
     if (!(rate >= 0 && rate <= 1)) throw InputError(option, 0, 0, "expected a probability, 0 to 1");
   if (robotLoss < 0) throw InputError("--robot-loss", 0, 0, "expected N >= 0 robots");
@@ -523,7 +523,7 @@ py::object simulate(const Shape& shape, const std::string& algorithmName, int ro
   so.algorithm = algorithm.markerRules;
   so.algorithmInfo = &algorithm;
   so.robots = robots;
-  so.collisions = tools::collisionsFor(algorithm, collisions, dropOnRobot);
+  so.collisions = tools::collisionsFor(algorithm, collisions, dropOnRobot, ties);
   so.alg2Literal = alg2Literal;
   so.travelTicks = travelTicks;
   so.maxTicks = maxTicks;
@@ -823,7 +823,7 @@ PYBIND11_MODULE(_cairn, m) {
         py::arg("collisions") = "", py::arg("drop_on_robot") = false,
         py::arg("alg2_literal") = false, py::arg("max_ticks") = 0, py::arg("travel_ticks") = 1,
         py::arg("force") = false, py::arg("miscount_rate") = 0.0, py::arg("drop_rate") = 0.0,
-        py::arg("robot_loss") = 0, py::arg("robot_loss_tick") = 0,
+        py::arg("robot_loss") = 0, py::arg("robot_loss_tick") = 0, py::arg("ties") = "",
         "cairn simulate: robots building the design; run r uses seed + r (robot_loss N at "
         "robot_loss_tick is --robot-loss N@TICK; tick 0: when half the blocks are placed)");
 

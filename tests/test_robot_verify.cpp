@@ -197,6 +197,8 @@ TEST_CASE("byte state set: dense ids, fixed then variable lengths, growth") {
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 
 #include "geometry/ShapeParser.h"
 #include "planner/RobotVerifier.h"
@@ -313,24 +315,37 @@ TEST_CASE("robot level: robot symmetry keeps the verdict and the full counts, st
   const auto tee = shape("marker-edge = south\n.#.\n#M#\n");
   const auto bar = shape("marker-edge = west\nM###\n");
   const auto square2 = shapeFile("shapes/paper/square-02.shape");
+  // Under first-wins (whoever acts first takes a shared site or a contested row) 1B and Alg 2
+  // are interchangeable too; the literal Alg 2 protocol's dead end must survive the merging.
+  const auto tromino = shape("##\nM.\n");
   struct Case {
     const geometry::ShapeMap* design;
     geometry::Algorithm a;
     int robots;
     bool share, dropOnRobot;
+    bool firstWins = false;
+    bool literal = false;
   };
   for (const Case& c : {Case{&tee, geometry::Algorithm::A1A, 2, true, false},
                         Case{&tee, geometry::Algorithm::A1C, 3, false, false},
                         Case{&bar, geometry::Algorithm::A1C, 3, true, true},
                         Case{&square2, geometry::Algorithm::A1A, 2, true, false},
                         Case{&square2, geometry::Algorithm::A1B, 2, false, false},
-                        Case{&bar, geometry::Algorithm::A1B, 2, true, true}}) {
+                        Case{&bar, geometry::Algorithm::A1B, 2, true, true},
+                        Case{&square2, geometry::Algorithm::A1B, 2, true, false, true},
+                        Case{&tromino, geometry::Algorithm::A1B, 3, true, false, true},
+                        Case{&square2, geometry::Algorithm::A2, 3, true, false, true},
+                        Case{&tee, geometry::Algorithm::A2, 3, true, false, true},
+                        Case{&tromino, geometry::Algorithm::A2, 3, true, false, true, true}}) {
     INFO(geometry::toString(c.a) << ", " << c.robots << " robots on " << c.design->size()
                                  << " cells, share " << c.share << ", drop-on-robot "
-                                 << c.dropOnRobot);
+                                 << c.dropOnRobot << ", first-wins " << c.firstWins
+                                 << ", literal " << c.literal);
     planner::SwarmOptions o;
     o.collisions.shareSites = c.share;
     o.collisions.dropOnRobot = c.dropOnRobot;
+    o.collisions.firstWins = c.firstWins;
+    o.alg2Literal = c.literal;
     const planner::Swarm swarm(*c.design, c.a, c.robots, o);
     CHECK(planner::robotSymmetryObstacle(swarm).empty());
     const auto plain = planner::verifyRobots(swarm, {}, true, false);
@@ -344,7 +359,93 @@ TEST_CASE("robot level: robot symmetry keeps the verdict and the full counts, st
     // Without a trip's memory, each class holds at most K! states.
     CHECK(reduced.storedStates * (c.robots == 3 ? 6 : 2) >= plain.states);
     CHECK(reduced.counterexample.has_value() == plain.counterexample.has_value());
+    if (plain.counterexample && reduced.counterexample) {
+      CHECK(reduced.counterexample->kind == plain.counterexample->kind);
+      CHECK(reduced.counterexample->path.size() == plain.counterexample->path.size());
+    }
+    CHECK(reduced.verdict == (c.literal ? verifier::Verdict::Counterexample
+                                        : verifier::Verdict::Correct));
     CHECK(!reduced.symmetry->stored.transitions == !plain.transitions);
+  }
+}
+
+namespace {
+
+// The first state, breadth first from the initial one, where `pick` accepts one of robot r's
+// successors (nullopt when none within `limit` states).
+template <class Pick>
+std::optional<std::pair<planner::Swarm::State, planner::Swarm::Successor>> findStep(
+    const planner::Swarm& swarm, std::size_t r, Pick pick, std::size_t limit = 200000) {
+  std::vector<planner::Swarm::State> queue{swarm.initial()};
+  std::set<std::vector<std::uint8_t>> seen;
+  std::vector<std::uint8_t> key;
+  std::vector<planner::Swarm::Successor> next;
+  for (std::size_t i = 0; i < queue.size() && queue.size() < limit; ++i) {
+    const planner::Swarm::State s = queue[i];
+    for (std::size_t q = 0; q < swarm.robots(); ++q) {
+      next.clear();
+      swarm.successors(s, q, next);
+      for (auto& n : next) {
+        if (q == r && pick(s, n)) return std::pair{s, n};
+        key.clear();
+        swarm.encode(n.state, key);
+        if (seen.insert(key).second) queue.push_back(std::move(n.state));
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("robot level: under first-wins a higher id takes a shared site or a contested row") {
+  const auto square2 = shapeFile("shapes/paper/square-02.shape");
+  planner::SwarmOptions first;
+  first.collisions.firstWins = true;
+
+  SECTION("1B: robot 1 attaches on a site robot 0 stands on and wants; robot 0 backs off") {
+    const planner::Swarm lowest(square2, geometry::Algorithm::A1B, 2);
+    const planner::Swarm anyone(square2, geometry::Algorithm::A1B, 2, first);
+    const auto found = findStep(anyone, 1, [](const auto& s, const auto& n) {
+      const planner::RobotState& a = s.robots[0];
+      const planner::RobotState& b = s.robots[1];
+      return startsWith(n.label, "robot 1 attaches") && a.atStructure() && a.x == b.x &&
+             a.y == b.y;
+    });
+    REQUIRE(found);
+    const auto& [s, step] = *found;
+    CHECK(step.state.robots[0].phase == planner::RobotPhase::Away);
+    // Under the lowest-id rule robot 1 waits there for robot 0, which attaches.
+    std::vector<planner::Swarm::Successor> next;
+    lowest.successors(s, 1, next);
+    CHECK(next.empty());
+    next.clear();
+    lowest.successors(s, 0, next);
+    REQUIRE(next.size() == 1);
+    CHECK(startsWith(next[0].label, "robot 0 attaches"));
+  }
+
+  SECTION("Alg 2: with both requests for one run out, robot 1 attaches first") {
+    const auto bar = shape("M###\n");
+    const planner::Swarm lowest(bar, geometry::Algorithm::A2, 2);
+    const planner::Swarm anyone(bar, geometry::Algorithm::A2, 2, first);
+    const auto contested = [](const auto& s, const auto& n) {
+      return s.robots[0].requesting && s.robots[1].requesting &&
+             startsWith(n.label, "robot 1 ");
+    };
+    const auto refused = findStep(lowest, 1, contested);
+    REQUIRE(refused);
+    const auto& [s, step] = *refused;
+    INFO(step.label);
+    CHECK(step.label.find("is refused the row lock") != std::string::npos);
+    std::vector<planner::Swarm::Successor> next;
+    anyone.successors(s, 1, next);
+    REQUIRE(next.size() == 1);
+    CHECK(startsWith(next[0].label, "robot 1 attaches"));
   }
 }
 
@@ -583,6 +684,17 @@ TEST_CASE("cli: verify --robots counterexample (exit 1), limit (exit 3), bad inp
     CHECK(doc["collisions"] == "wait, no-drop-on-robot");
     CHECK(doc["liveness_checked"] == false);
   }
+  {
+    // --ties first: named in the document, and robot symmetry applies to Alg 2.
+    const auto r = test::runCairn("verify '" + square +
+                                  "' --robots 2 --algorithm 2 --ties first --symmetry --json");
+    REQUIRE(r.exitCode == 0);
+    const auto doc = nlohmann::json::parse(r.out);
+    CHECK(doc["collisions"] == "share-sites, no-drop-on-robot, first-wins");
+    CHECK(doc["robot_symmetry"]["applied"] == true);
+    CHECK(doc["robot_symmetry"]["states_stored"].get<std::uint64_t>() <
+          doc["states"].get<std::uint64_t>());
+  }
   for (auto [args, message] :
        {std::pair<std::string, std::string>{"--robots 2",
                                             "--robots: needs --algorithm 1A, 1B, 1C or 2"},
@@ -592,7 +704,9 @@ TEST_CASE("cli: verify --robots counterexample (exit 1), limit (exit 3), bad inp
         {"--robots 2 --algorithm 1C --collisions bump",
          "--collisions: expected share or wait, not 'bump'"},
         {"--robots 2 --algorithm 1C --alg2-literal", "--alg2-literal: applies to --algorithm 2"},
+        {"--robots 2 --algorithm 1B --ties random", "--ties: random not in {lowest-id,first}"},
         {"--algorithm 1C", "need --robots K"},
+        {"--ties first", "--ties and --alg2-literal need --robots K"},
         {"", "--rules: is required (or --robots K --algorithm A"}}) {
     INFO(args);
     const auto r = test::runCairn("verify '" + square + "' " + args);

@@ -56,6 +56,12 @@ TEST_CASE("simulate --json: SPEC fields per run, extras and the summary", "[simu
   CHECK(!d1.contains("protocol"));
   CHECK(d1["collisions"] == "wait, no-drop-on-robot");
   CHECK(d1["runs"][0]["messages"] == 0);
+  const auto first = runCairn("simulate '" + sourcePath("shapes/default.shape") +
+                              "' --algorithm 1B --robots 4 --runs 2 --ties first --json");
+  REQUIRE(first.exitCode == 0);
+  const auto d2 = nlohmann::json::parse(first.out);
+  CHECK(d2["collisions"] == "share-sites, no-drop-on-robot, first-wins");
+  for (const auto& run : d2["runs"]) CHECK(run["complete"] == true);
 }
 
 TEST_CASE("simulate: text table and means", "[simulate]") {

@@ -401,6 +401,8 @@ TEST_CASE("collision semantics: waiting and dropping on robots both finish", "[s
         CHECK((r.displacedRobots > 0) == share);
       }
   CHECK(planner::toString(planner::CollisionSemantics{}) == "share-sites, no-drop-on-robot");
+  CHECK(planner::toString(planner::CollisionSemantics{false, true, true}) ==
+        "wait, drop-on-robot, first-wins");
 }
 
 TEST_CASE("snapshots: the view shows blocks, robots and Alg 2's faces", "[swarm]") {

@@ -1,5 +1,6 @@
 // `cairn simulate FILE --algorithm 1A|1B|1C|2 [--robots N] [--runs R] [--seed S] [--json]
 //  [--snapshots DIR] [--snapshot-every T] [--collisions share|wait] [--drop-on-robot]
+//  [--ties lowest-id|first]
 //  [--alg2-literal] [--miscount-rate p] [--drop-rate p] [--robot-loss N[@TICK]]
 //  [--max-ticks T] [--travel-ticks T]`
 //
@@ -42,6 +43,7 @@ struct SimulateCliOptions {
   std::uint64_t snapshotEvery = 0;
   std::string collisions;  // empty: the algorithm's default
   bool dropOnRobot = false;
+  std::string ties;  // empty: lowest-id
   bool alg2Literal = false;
   double miscountRate = 0;
   double dropRate = 0;
@@ -109,7 +111,7 @@ int runSimulate(const SimulateCliOptions& o) {
   so.algorithm = algorithm.markerRules;
   so.algorithmInfo = &algorithm;
   so.robots = o.robots;
-  so.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot);
+  so.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot, o.ties);
   so.alg2Literal = o.alg2Literal;
   so.travelTicks = o.travelTicks;
   so.faults.miscountRate = o.miscountRate;
@@ -203,6 +205,7 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
       ->check(CLI::IsMember(kCollisionNames));
   sub->add_flag("--drop-on-robot", o->dropOnRobot,
                 "a block may be attached on a site where another robot stands (it backs off)");
+  sub->add_option("--ties", o->ties, kTiesHelp)->check(CLI::IsMember(kTieNames));
   sub->add_flag("--alg2-literal", o->alg2Literal,
                 "Alg 2: the literal protocol (alg2) instead of alg2-fixed");
   sub->add_option("--miscount-rate", o->miscountRate,

@@ -3,7 +3,7 @@
 //  [--engine explicit|induction|pdr|auto] [--certificate FILE] [--symmetry]
 //  [--mpi] [--checkpoint FILE [--checkpoint-every SECONDS]] [--resume FILE]`
 // `cairn verify FILE --robots K --algorithm 1A|1B|1C|2 [--collisions share|wait]
-//  [--drop-on-robot] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
+//  [--drop-on-robot] [--ties lowest-id|first] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
 //  [--max-memory BYTES] [--time-limit SECONDS] [--threads N] [--symmetry] [--mpi]`
 //
 // Exhaustive verification of a rule set on a design (SPEC §3), or with --robots of the robot step
@@ -72,6 +72,7 @@ struct VerifyOptions {
   std::string algorithm;
   std::string collisions;
   bool dropOnRobot = false;
+  std::string ties;
   bool alg2Literal = false;
   std::string engine = "auto";
   std::string certificate;
@@ -242,7 +243,7 @@ int runRobotVerify(const VerifyOptions& o) {
   if (o.alg2Literal && !algorithm.hasLiteralProtocol())
     throw InputError("--alg2-literal", 0, 0, "applies to --algorithm 2 only");
   planner::SwarmOptions swarmOptions;
-  swarmOptions.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot);
+  swarmOptions.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot, o.ties);
   swarmOptions.alg2Literal = o.alg2Literal;
 
   geometry::ShapeMap design = loadShape(o.file);
@@ -322,13 +323,14 @@ int runRobotVerify(const VerifyOptions& o) {
 int runVerify(const VerifyOptions& o) {
   checkDistributedOptions(o);
   const bool robotOptions = !o.algorithm.empty() || !o.collisions.empty() || o.dropOnRobot ||
-                            o.alg2Literal;
+                            !o.ties.empty() || o.alg2Literal;
   if (o.robots > 0) {
     return runRobotVerify(o);
   }
   if (robotOptions)
     throw InputError("--robots", 0, 0,
-                     "--algorithm, --collisions, --drop-on-robot and --alg2-literal need --robots "
+                     "--algorithm, --collisions, --drop-on-robot, --ties and --alg2-literal need "
+                     "--robots "
                      "K (robot-level verification)");
   if (o.rules.empty())
     throw InputError("--rules", 0, 0,
@@ -462,7 +464,8 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                 "same verdict and counts; the JSON's `symmetry` holds the group and the states "
                 "explored (--max-states counts those); not for alg1 1A. With --robots: one state "
                 "per class of states equal up to a permutation of robot ids, when the robots are "
-                "interchangeable (1A, 1C; 1B under --collisions wait or --drop-on-robot): the "
+                "interchangeable (1A, 1C; 1B under --collisions wait, --drop-on-robot or --ties "
+                "first; 2 under --ties first): the "
                 "same verdict and counts; the JSON's `robot_symmetry` holds the states stored "
                 "(--max-states counts those), or why it was not applied");
   sub->add_option("--robots", o->robots,
@@ -475,6 +478,8 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                   "robot waits behind another)");
   sub->add_flag("--drop-on-robot", o->dropOnRobot,
                 "with --robots: a block may be dropped on a site another robot stands on");
+  sub->add_option("--ties", o->ties, std::string("with --robots: ") + kTiesHelp)
+      ->check(CLI::IsMember(kTieNames));
   sub->add_flag("--alg2-literal", o->alg2Literal,
                 "with --robots --algorithm 2: the literal Alg 2 protocol (alg2), not alg2-fixed");
   sub->add_flag("--mpi", o->mpi,

@@ -113,7 +113,8 @@ const planner::RobotAlgorithmInfo& robotAlgorithmByName(const std::string& name)
 }
 
 planner::CollisionSemantics collisionsFor(const planner::RobotAlgorithmInfo& algorithm,
-                                          const std::string& collisions, bool dropOnRobot) {
+                                          const std::string& collisions, bool dropOnRobot,
+                                          const std::string& ties) {
   planner::CollisionSemantics c = algorithm.collisions;
   if (collisions == "wait")
     c.shareSites = false;
@@ -124,6 +125,11 @@ planner::CollisionSemantics collisionsFor(const planner::RobotAlgorithmInfo& alg
                      "expected " + verifier::alternatives(kCollisionNames) + ", not '" +
                          collisions + "'");
   c.dropOnRobot = c.dropOnRobot || dropOnRobot;
+  if (ties == "first")
+    c.firstWins = true;
+  else if (!ties.empty() && ties != "lowest-id")
+    throw InputError("--ties", 0, 0,
+                     "expected " + verifier::alternatives(kTieNames) + ", not '" + ties + "'");
   return c;
 }
 

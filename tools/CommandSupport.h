@@ -56,11 +56,20 @@ planner::RobotModel robotModel(const std::string& option);
 // --algorithm listing the known names otherwise.
 const planner::RobotAlgorithmInfo& robotAlgorithmByName(const std::string& name);
 
-// The collision semantics of --collisions share|wait (empty: the algorithm's default) and
-// --drop-on-robot; any other --collisions is an InputError.
+// The collision semantics of --collisions share|wait (empty: the algorithm's default),
+// --drop-on-robot and --ties lowest-id|first (empty: lowest-id); any other --collisions or
+// --ties is an InputError.
 planner::CollisionSemantics collisionsFor(const planner::RobotAlgorithmInfo& algorithm,
-                                          const std::string& collisions, bool dropOnRobot);
+                                          const std::string& collisions, bool dropOnRobot,
+                                          const std::string& ties = "");
 inline const std::vector<std::string> kCollisionNames = {"share", "wait"};
+inline const std::vector<std::string> kTieNames = {"lowest-id", "first"};
+// --ties' help, shared by simulate and verify.
+inline constexpr const char* kTiesHelp =
+    "who attaches when robots that share a site all want it, and which of two Alg 2 robots "
+    "whose row-lock requests for one run are both out: lowest-id (the default; the others "
+    "back off or are refused) or first (whoever acts first; robot ids then play no part, so "
+    "verify --robots --symmetry applies to 1B and 2)";
 
 // The variant in force for `info` (its default when none was given), or "" for a rule set
 // without variants.

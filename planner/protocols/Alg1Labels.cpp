@@ -31,11 +31,12 @@ class Alg1Labels final : public Alg1Protocol {
 
   // The robot that wins a shared site learns its label and the others do not, so who wins (the
   // lowest id) matters; robots never share a site they both attach at under `wait`, and under
-  // drop-on-robot anyone may attach.
+  // drop-on-robot or first-wins anyone may attach.
   std::string robotIdsMatter(const SwarmOptions& options) const override {
-    if (!options.collisions.shareSites || options.collisions.dropOnRobot) return {};
+    const CollisionSemantics& c = options.collisions;
+    if (!c.shareSites || c.dropOnRobot || c.firstWins) return {};
     return "1B robots that share a site they all want leave it in id order, and only the "
-           "winner learns the new block's label";
+           "winner learns the new block's label (--ties first lets whoever acts first win)";
   }
 
   void startWalk(Swarm::State& s, std::size_t r) const override {

@@ -69,9 +69,11 @@ class Alg2Protocol final : public RobotProtocol {
       return step.commit();
     }
     const std::vector<RowLock> locks = locksAt(s, step.site);
-    if (rb.requesting) {
+    if (rb.requesting && !swarm_.options().collisions.firstWins) {
       // Lowest id wins: a pending request by a lower-id robot locking the same run (same face
-      // direction, a common block) refuses this one.
+      // direction, a common block) refuses this one. Under first-wins the first of them to act
+      // attaches, and the others find the site closed, or still attachable, when they act:
+      // every attachment is checked against the face states of its moment either way.
       for (std::size_t q = 0; q < step.r; ++q) {
         const RobotState& o = s.robots[q];
         if (o.phase != RobotPhase::Seeking || !o.requesting) continue;
@@ -112,8 +114,10 @@ class Alg2Protocol final : public RobotProtocol {
   // The blocks answer for the site: every robot that stands on an attachable site wants it.
   bool wantsSite(const Swarm::State&, std::size_t, Cell, Cell) const override { return true; }
 
-  std::string robotIdsMatter(const SwarmOptions&) const override {
-    return "Alg 2 grants a contested row lock to the robot with the lower id";
+  std::string robotIdsMatter(const SwarmOptions& options) const override {
+    if (options.collisions.firstWins) return {};
+    return "Alg 2 grants a contested row lock to the robot with the lower id (--ties first "
+           "lets whoever acts first attach)";
   }
 
   void attached(Swarm::State& s, CellSetView before, std::size_t site) const override {

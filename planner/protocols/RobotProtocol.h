@@ -117,8 +117,9 @@ class RobotProtocol {
   // Why a robot's id can change what happens under `options`, "" when it cannot: then the
   // robots are interchangeable (renumbering them maps every step to a step), and the robot-level
   // search may merge states equal up to a permutation of robot ids (planner/RobotVerifier.h).
-  // The core breaks one tie by id (robots sharing a site they all want: the lowest attaches);
-  // a protocol that answers "" must make the winner's and the losers' futures the same.
+  // The core breaks one tie by id (robots sharing a site they all want: the lowest attaches)
+  // unless CollisionSemantics::firstWins; a protocol that answers "" under the lowest-id rule
+  // must make the winner's and the losers' futures the same.
   virtual std::string robotIdsMatter(const SwarmOptions& /*options*/) const {
     return "the protocol does not say that robot ids play no part in it";
   }

@@ -207,6 +207,9 @@ def test_simulate_defaults_and_options_equal_the_cli():
                         max_ticks=50), doc)
     _, doc = cli("simulate", path, "--algorithm", "2", "--alg2-literal", "--drop-on-robot")
     same(cairn.simulate(s, algorithm="2", alg2_literal=True, drop_on_robot=True), doc)
+    _, doc = cli("simulate", path, "--algorithm", "1B", "--ties", "first", "--robots", "4")
+    assert doc["collisions"].endswith(", first-wins")
+    same(cairn.simulate(s, algorithm="1B", ties="first", robots=4), doc)
     _, doc = cli("simulate", path, "--algorithm", "1B", "--miscount-rate", "0.05", "--drop-rate",
                  "0.1", "--robot-loss", "2@30", "--runs", "3")
     same(cairn.simulate(s, algorithm="1B", miscount_rate=0.05, drop_rate=0.1, robot_loss=2,
