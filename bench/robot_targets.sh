@@ -12,6 +12,7 @@
 #   MAX_MEMORY   --max-memory per run (default 4G)
 #   ROBOTS       the robot counts to run (default "3 4")
 #   ALGORITHMS   default "1A 1B 1C 2"
+#   TIES         --ties: lowest-id (default) or first (robot symmetry then applies to 1B and 2)
 # Runs are niced: the machine is shared. A design is run for an algorithm only when
 # `validate --algorithm` accepts it (1A needs an outward marker edge).
 set -u
@@ -22,6 +23,7 @@ limit=${TIME_LIMIT:-120}
 memory=${MAX_MEMORY:-4G}
 robotCounts=${ROBOTS:-3 4}
 algorithms=${ALGORITHMS:-1A 1B 1C 2}
+ties=${TIES:-lowest-id}
 if [ $# -eq 0 ]; then
   set -- "$root"/shapes/paper/*.shape "$root"/shapes/squares-centre/*.shape \
     "$root"/shapes/adversarial/*.shape "$root"/shapes/default.shape
@@ -39,6 +41,7 @@ except Exception:
   print(0)'
 }
 
+echo "ties: $ties; time limit: $limit s; memory limit: $memory"
 printf '%-40s %5s %4s %6s %-14s %12s %12s %8s %7s %6s\n' design cells alg robots verdict states \
   stored seconds B/state MB
 for f in "$@"; do
@@ -51,7 +54,7 @@ for f in "$@"; do
     for a in $algorithms; do
       "$bin" validate "$f" --algorithm "$a" >/dev/null 2>&1 || continue
       out=$(nice /usr/bin/time -f '%M' "$bin" verify "$f" --robots "$k" --algorithm "$a" --symmetry \
-        --time-limit "$limit" --max-memory "$memory" --json 2>/tmp/robot_targets.$$.err)
+        --ties "$ties" --time-limit "$limit" --max-memory "$memory" --json 2>/tmp/robot_targets.$$.err)
       rss=$(tail -n 1 /tmp/robot_targets.$$.err)
       row=$(printf '%s' "$out" | python3 -c 'import json,sys
 d = json.load(sys.stdin)
