@@ -36,7 +36,7 @@ class Alg1Labels final : public Alg1Protocol {
     const CollisionSemantics& c = options.collisions;
     if (!c.shareSites || c.dropOnRobot || c.firstWins) return {};
     return "1B robots that share a site they all want leave it in id order, and only the "
-           "winner learns the new block's label (--ties first lets whoever acts first win)";
+           "winner learns the new block's label (first-wins ties let whoever acts first win)";
   }
 
   void startWalk(Swarm::State& s, std::size_t r) const override {

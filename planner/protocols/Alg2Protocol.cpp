@@ -116,8 +116,8 @@ class Alg2Protocol final : public RobotProtocol {
 
   std::string robotIdsMatter(const SwarmOptions& options) const override {
     if (options.collisions.firstWins) return {};
-    return "Alg 2 grants a contested row lock to the robot with the lower id (--ties first "
-           "lets whoever acts first attach)";
+    return "Alg 2 grants a contested row lock to the robot with the lower id (first-wins ties "
+           "let whoever acts first attach)";
   }
 
   void attached(Swarm::State& s, CellSetView before, std::size_t site) const override {
