@@ -140,8 +140,7 @@ class Driver {
     out.resize(at + key_coding::maxEncodedBytes<K>(keys.size()));
     std::uint8_t* end = key_coding::encode<K>(keys, out.data() + at);
     out.resize(static_cast<std::size_t>(end - out.data()));
-    const std::uint64_t length = out.size() - at;
-    for (int i = 0; i < 8; ++i) out[lengthAt + i] = static_cast<std::uint8_t>(length >> (8 * i));
+    setU64(out, lengthAt, out.size() - at);
   }
   // Reads what encodeRun() wrote, appending the keys. (Checkpoints carry a checksum, checked
   // before anything is decoded, so only a bug of cairn could make a run inconsistent.)

@@ -19,6 +19,12 @@ inline void putU64(std::vector<std::uint8_t>& out, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
 
+// Overwrites the 8 bytes at `at` (a field written before its value was known).
+// \pre at + 8 <= out.size()
+inline void setU64(std::vector<std::uint8_t>& out, std::size_t at, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+
 // Reads the fields of `in` in order; a field beyond its end throws Error(truncated).
 // \pre `in` and `truncated` outlive the reader
 template <class Error>
