@@ -33,8 +33,10 @@ class Alg1MarkerEdge final : public Alg1Protocol {
       return std::nullopt;
     }
     if (step.moveBlocked) return false;
+    // No count of the moves: nothing a 1A robot does depends on one (the marker-edge faces out of
+    // the design, so every tour passes it), and a count would only tell apart states that behave
+    // alike.
     step.walk(false);
-    ++rb.counter;
     step.say([&] { return "locating, " + step.walkText(); });
     return step.commit();
   }
