@@ -13,6 +13,7 @@
 #   ROBOTS       the robot counts to run (default "3 4")
 #   ALGORITHMS   default "1A 1B 1C 2"
 #   TIES         --ties: lowest-id (default) or first (robot symmetry then applies to 1B and 2)
+#   ABSTRACT_MEMORY  yes: 1B runs with --abstract-memory (planner/MemoryAbstraction.h; default no)
 # Runs are niced: the machine is shared. A design is run for an algorithm only when
 # `validate --algorithm` accepts it (1A needs an outward marker edge).
 set -u
@@ -24,6 +25,7 @@ memory=${MAX_MEMORY:-4G}
 robotCounts=${ROBOTS:-3 4}
 algorithms=${ALGORITHMS:-1A 1B 1C 2}
 ties=${TIES:-lowest-id}
+abstractMemory=${ABSTRACT_MEMORY:-no}
 if [ $# -eq 0 ]; then
   set -- "$root"/shapes/paper/*.shape "$root"/shapes/squares-centre/*.shape \
     "$root"/shapes/adversarial/*.shape "$root"/shapes/default.shape
@@ -41,7 +43,7 @@ except Exception:
   print(0)'
 }
 
-echo "ties: $ties; time limit: $limit s; memory limit: $memory"
+echo "ties: $ties; time limit: $limit s; memory limit: $memory; 1B memory abstracted: $abstractMemory"
 printf '%-40s %5s %4s %6s %-14s %12s %12s %8s %7s %6s\n' design cells alg robots verdict states \
   stored seconds B/state MB
 for f in "$@"; do
@@ -53,8 +55,11 @@ for f in "$@"; do
     [ "$cells" -le $max ] || continue
     for a in $algorithms; do
       "$bin" validate "$f" --algorithm "$a" >/dev/null 2>&1 || continue
+      abstract=
+      [ "$abstractMemory" = yes ] && [ "$a" = 1B ] && abstract=--abstract-memory
       out=$(nice /usr/bin/time -f '%M' "$bin" verify "$f" --robots "$k" --algorithm "$a" --symmetry \
-        --ties "$ties" --time-limit "$limit" --max-memory "$memory" --json 2>/tmp/robot_targets.$$.err)
+        --ties "$ties" --time-limit "$limit" --max-memory "$memory" $abstract --json \
+        2>/tmp/robot_targets.$$.err)
       rss=$(tail -n 1 /tmp/robot_targets.$$.err)
       row=$(printf '%s' "$out" | python3 -c 'import json,sys
 d = json.load(sys.stdin)

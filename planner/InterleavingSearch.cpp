@@ -152,6 +152,55 @@ std::vector<bool> canComplete(const InterleavingGraph& g) {
   return backwardReach(g, std::move(seeds));
 }
 
+std::vector<bool> canForceComplete(const InterleavingGraph& g,
+                                   const std::vector<bool>& universal) {
+  const std::size_t n = g.size();
+  std::vector<bool> win(n, false);
+  // Successors still to be won before a state is: one for the scheduler's states, every
+  // distinct one for the adversary's (a repeated edge counts once).
+  std::vector<std::uint32_t> need(n, 1);
+  std::vector<std::uint64_t> predBegin(n + 1, 0);
+  std::vector<std::uint32_t> preds;
+  {
+    std::vector<std::uint32_t> targets;
+    for (std::size_t s = 0; s < g.expanded(); ++s) {
+      targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s]),
+                     g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s + 1]));
+      std::sort(targets.begin(), targets.end());
+      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+      if (universal[s]) need[s] = static_cast<std::uint32_t>(targets.size());
+      for (std::uint32_t t : targets) ++predBegin[t + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) predBegin[i + 1] += predBegin[i];
+    preds.resize(predBegin[n]);
+    std::vector<std::uint64_t> fill(predBegin.begin(), predBegin.end() - 1);
+    for (std::size_t s = 0; s < g.expanded(); ++s) {
+      targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s]),
+                     g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s + 1]));
+      std::sort(targets.begin(), targets.end());
+      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+      for (std::uint32_t t : targets) preds[fill[t]++] = static_cast<std::uint32_t>(s);
+    }
+  }
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t s = 0; s < n; ++s)
+    if (g.complete(s)) {
+      win[s] = true;
+      queue.push_back(s);
+    }
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const std::uint32_t t = queue[q];
+    for (std::uint64_t e = predBegin[t]; e < predBegin[t + 1]; ++e) {
+      const std::uint32_t s = preds[e];
+      if (!win[s] && --need[s] == 0) {
+        win[s] = true;
+        queue.push_back(s);
+      }
+    }
+  }
+  return win;
+}
+
 std::vector<bool> canProgress(const InterleavingGraph& g) {
   std::vector<bool> seeds(g.size(), false);
   for (std::uint32_t s = 0; s < g.expanded(); ++s)

@@ -195,6 +195,13 @@ std::vector<bool> canComplete(const InterleavingGraph& graph);
 // is stuck for good (a deadlock, or robots walking round forever without attaching).
 // \pre result.finished()
 std::vector<bool> canProgress(const InterleavingGraph& graph);
+// Which states can force a complete state in the game where the successor of a state with
+// universal[s] is chosen by an adversary and that of any other state by the scheduler: the
+// attractor of the complete states. A universal state is won once all its successors are, any
+// other once one of them is; a state without successors is won only if complete.
+// \pre result.finished(), universal.size() == graph.size()
+std::vector<bool> canForceComplete(const InterleavingGraph& graph,
+                                   const std::vector<bool>& universal);
 
 // Replays `steps` ((robot, choice) pairs, as InterleavingGraph::stepsTo gives) from the initial
 // state: every successor taken, in order. Throws std::logic_error if a step does not exist

@@ -1,8 +1,9 @@
 #pragma once
 // What the robot-level search of one process (planner/RobotVerifier.cpp) and the one spread over
 // ranks (planner/DistributedRobotSearch.cpp) share, so that both store the same states in the
-// same bytes, check the same properties and report a counterexample the same way. Not for use
-// outside these two.
+// same bytes, check the same properties and report a counterexample the same way; the memory
+// abstraction (planner/MemoryAbstraction.cpp) stores its states the same way. Not for use
+// outside these three.
 
 #include <algorithm>
 #include <bit>

@@ -88,6 +88,14 @@ struct RobotSymmetry {
   RobotCounts stored;  // when applied
 };
 
+// The memory abstraction's own counts (planner/MemoryAbstraction.h), when it was used; each
+// abstract state counted with its orbit under robot symmetry.
+struct RobotMemoryAbstraction {
+  std::uint64_t knowledgeNodes = 0;   // the adversary's answers, one node per set (stored)
+  std::uint64_t unsafeStates = 0;     // abstract states with a misplaced, blocked or trapped site
+  std::uint64_t undecidedStates = 0;  // abstract states the scheduler cannot force to completion
+};
+
 // Robot symmetry is computed for at most this many robots (orbit sizes up to 8! = 40320).
 inline constexpr std::size_t kMaxSymmetricRobots = 8;
 
@@ -115,6 +123,7 @@ struct RobotVerification : RobotCounts {
   double seconds = 0;
   std::optional<RobotCounterexample> counterexample;
   std::optional<RobotSymmetry> symmetry;  // asked for
+  std::optional<RobotMemoryAbstraction> abstraction;  // verifyRobotsWithoutMemory's run
 };
 
 // "robots:" + the algorithm ("1A", "1B", "1C", "2"; "2-literal" for the literal protocol).

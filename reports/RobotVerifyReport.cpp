@@ -63,7 +63,14 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
     limitDetail = {{"depth", v.depth}, {"states", v.states}};
     if (v.limit != verifier::Limit::Interrupted)
       limitDetail["option"] = "--" + std::string(verifier::toString(v.limit));
+    // The abstraction could not decide: the exact search (without it) is the other answer.
+    if (v.limit == verifier::Limit::Engine && v.abstraction) limitDetail["option"] = "--abstract-memory";
   }
+  nlohmann::json abstraction = nullptr;
+  if (v.abstraction)
+    abstraction = {{"knowledge_nodes", v.abstraction->knowledgeNodes},
+                   {"unsafe_states", v.abstraction->unsafeStates},
+                   {"undecided_states", v.abstraction->undecidedStates}};
   nlohmann::json symmetry = nullptr;
   if (v.symmetry) {
     const auto& r = *v.symmetry;
@@ -86,6 +93,7 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
   return {{"rules", v.rules},
           {"states", v.states},
           {"robot_symmetry", symmetry},
+          {"memory_abstraction", abstraction},
           {"stored_state_bytes", storedStateBytes(v)},
           {"transitions", v.transitions},
           {"verdict", std::string(verifier::toString(v.verdict))},
@@ -183,6 +191,22 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
           << v.transitions << " above\n";
     else
       out << "  robot symmetry: not applied (" << r.reason << ")\n";
+  }
+  if (v.abstraction) {
+    const auto& a = *v.abstraction;
+    out << "  memory abstracted: the counts are of abstract states (robot memory forgotten), "
+        << plural(a.knowledgeNodes, "knowledge node", "knowledge nodes")
+        << " for the answers the memory could give; ";
+    if (!v.livenessChecked)
+      out << "not decided\n";
+    else if (a.unsafeStates + a.undecidedStates == 0)
+      out << "from every abstract state the robots can be scheduled to finish, whatever the "
+             "answers, and none is unsafe: a proof for the real robots\n";
+    else
+      out << plural(a.unsafeStates, "abstract state is", "abstract states are") << " unsafe and "
+          << a.undecidedStates
+          << " cannot be scheduled to finish for every answer: the abstraction forgets what "
+             "decides them (run without --abstract-memory for the exact search)\n";
   }
   if (v.violations[0] + v.violations[1] + v.violations[2] + v.violations[3] != 0)
     out << "  violating states: dead end " << v.violations[0] << " (deadlocks " << v.deadlocks

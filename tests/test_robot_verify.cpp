@@ -706,7 +706,7 @@ TEST_CASE("cli: verify --robots counterexample (exit 1), limit (exit 3), bad inp
         {"--robots 2 --algorithm 1C --alg2-literal", "--alg2-literal: applies to --algorithm 2"},
         {"--robots 2 --algorithm 1B --ties random", "--ties: random not in {lowest-id,first}"},
         {"--algorithm 1C", "need --robots K"},
-        {"--ties first", "--ties and --alg2-literal need --robots K"},
+        {"--ties first", "--alg2-literal and --abstract-memory need --robots K"},
         {"", "--rules: is required (or --robots K --algorithm A"}}) {
     INFO(args);
     const auto r = test::runCairn("verify '" + square + "' " + args);

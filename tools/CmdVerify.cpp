@@ -4,7 +4,8 @@
 //  [--mpi] [--checkpoint FILE [--checkpoint-every SECONDS]] [--resume FILE]`
 // `cairn verify FILE --robots K --algorithm 1A|1B|1C|2 [--collisions share|wait]
 //  [--drop-on-robot] [--ties lowest-id|first] [--alg2-literal] [--marker X,Y] [--json] [--max-states N]
-//  [--max-memory BYTES] [--time-limit SECONDS] [--threads N] [--symmetry] [--mpi]`
+//  [--max-memory BYTES] [--time-limit SECONDS] [--threads N] [--symmetry]
+//  [--abstract-memory | --mpi]`
 //
 // Exhaustive verification of a rule set on a design (SPEC §3), or with --robots of the robot step
 // machines (SPEC §5, planner/RobotVerifier.h: every interleaving of K robots' single steps): exit
@@ -30,6 +31,7 @@
 
 #include "geometry/InputError.h"
 #include "planner/DistributedRobotSearch.h"
+#include "planner/MemoryAbstraction.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
 #include "reports/RobotVerifyReport.h"
@@ -77,6 +79,7 @@ struct VerifyOptions {
   std::string engine = "auto";
   std::string certificate;
   bool symmetry = false;
+  bool abstractMemory = false;  // --robots: planner/MemoryAbstraction.h
   // The distributed driver (verifier/DistributedSearch.h): under mpirun, or for checkpoints.
   bool mpi = false;
   std::string checkpoint;
@@ -242,6 +245,8 @@ int runRobotVerify(const VerifyOptions& o) {
   const planner::RobotAlgorithmInfo& algorithm = robotAlgorithmByName(o.algorithm);
   if (o.alg2Literal && !algorithm.hasLiteralProtocol())
     throw InputError("--alg2-literal", 0, 0, "applies to --algorithm 2 only");
+  if (o.abstractMemory && o.mpi)
+    throw InputError("--abstract-memory", 0, 0, "cannot be combined with --mpi");
   planner::SwarmOptions swarmOptions;
   swarmOptions.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot, o.ties);
   swarmOptions.alg2Literal = o.alg2Literal;
@@ -255,6 +260,10 @@ int runRobotVerify(const VerifyOptions& o) {
     swarm.emplace(design, algorithm, o.robots, swarmOptions);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, std::string("algorithm ") + o.algorithm + ": " + e.what());
+  }
+  if (o.abstractMemory) {
+    if (const std::string why = planner::memoryAbstractionObstacle(*swarm); !why.empty())
+      throw InputError("--abstract-memory", 0, 0, why);
   }
   planner::InterleavingOptions search;
   search.maxStates = o.maxStates;
@@ -280,6 +289,8 @@ int runRobotVerify(const VerifyOptions& o) {
       planner::DistributedRobotOptions d;
       d.comm = comm;
       v = planner::verifyRobotsDistributed(*swarm, search, true, o.symmetry, d, &cost);
+    } else if (o.abstractMemory) {
+      v = planner::verifyRobotsWithoutMemory(*swarm, search, o.symmetry);
     } else {
       v = planner::verifyRobots(*swarm, search, true, o.symmetry);
     }
@@ -323,14 +334,14 @@ int runRobotVerify(const VerifyOptions& o) {
 int runVerify(const VerifyOptions& o) {
   checkDistributedOptions(o);
   const bool robotOptions = !o.algorithm.empty() || !o.collisions.empty() || o.dropOnRobot ||
-                            !o.ties.empty() || o.alg2Literal;
+                            !o.ties.empty() || o.alg2Literal || o.abstractMemory;
   if (o.robots > 0) {
     return runRobotVerify(o);
   }
   if (robotOptions)
     throw InputError("--robots", 0, 0,
-                     "--algorithm, --collisions, --drop-on-robot, --ties and --alg2-literal need "
-                     "--robots "
+                     "--algorithm, --collisions, --drop-on-robot, --ties, --alg2-literal and "
+                     "--abstract-memory need --robots "
                      "K (robot-level verification)");
   if (o.rules.empty())
     throw InputError("--rules", 0, 0,
@@ -482,6 +493,12 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
       ->check(CLI::IsMember(kTieNames));
   sub->add_flag("--alg2-literal", o->alg2Literal,
                 "with --robots --algorithm 2: the literal Alg 2 protocol (alg2), not alg2-fixed");
+  sub->add_flag("--abstract-memory", o->abstractMemory,
+                "with --robots, for robots that remember (1B): prove the design on the "
+                "abstraction that forgets their memory, an adversary answering what the memory "
+                "would decide (planner/MemoryAbstraction.h). `correct` is a proof for the real "
+                "robots; where the abstraction is too coarse the run is incomplete with limit "
+                "`engine` (never a counterexample: run without it for the exact search)");
   sub->add_flag("--mpi", o->mpi,
                 "under mpirun: spread the search over the ranks (states owned by a hash, "
                 "successors exchanged in rounds per layer or BFS depth; with --robots also the "

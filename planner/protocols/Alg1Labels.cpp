@@ -18,13 +18,17 @@ using verifier::Word;
 
 class Alg1Labels final : public Alg1Protocol {
  public:
-  explicit Alg1Labels(const Swarm& swarm) : Alg1Protocol(swarm, "1B"), words_(swarm.words()) {}
+  explicit Alg1Labels(const Swarm& swarm)
+      : Alg1Protocol(swarm, "1B"),
+        words_(swarm.words()),
+        marker_(swarm.design().indexOf({0, 0})),
+        enclosable_(std::ranges::all_of(geometry::kDirections, [&](geometry::Direction d) {
+          return swarm.design().contains(geometry::neighbour({0, 0}, d));
+        })) {}
 
   void initialize(Swarm::State& s) const override {
-    const auto marker = static_cast<std::size_t>(swarm_.design().indexOf({0, 0}));
     s.labels.assign(s.robots.size() * 2 * words_, 0);
-    for (std::size_t r = 0; r < s.robots.size(); ++r)
-      s.labels[r * 2 * words_ + (marker >> 6)] |= Word{1} << (marker & 63);
+    for (std::size_t r = 0; r < s.robots.size(); ++r) set(labelMap(s, r), marker_);
   }
 
   bool locatesOnArrival() const override { return true; }
@@ -66,8 +70,54 @@ class Alg1Labels final : public Alg1Protocol {
   }
 
   bool locatesNext(const Swarm::State& s, std::size_t q) const override {
-    const int left = swarm_.design().indexOf(geometry::leftCell(s.robots[q].pose()));
+    const int left = leftIndexOf(s, q);
     return left >= 0 && knows(s, q, left);
+  }
+
+  // Where the marker can be enclosed, the summary is the block attached last, in the label
+  // map of the robot that attached it: that robot knows it, and it lies on the outer contour
+  // (its robot stood beside it), so that robot can always find its position again, as the
+  // paper argues no robot can be lost for good. A marker with a face on the design's boundary
+  // keeps it on the outer contour, and the summary is none.
+  void summarizeMemory(const Swarm::State& before, std::size_t actor,
+                       Swarm::State& after) const override {
+    std::fill(after.labels.begin(), after.labels.end(), Word{0});
+    if (!enclosable_) return;
+    for (std::size_t w = 0; w < words_; ++w)
+      if (const Word added = after.structure[w] & ~before.structure[w]; added != 0) {
+        labelMap(after, actor)[w] = added;
+        return;
+      }
+    for (std::size_t r = 0; r < after.robots.size(); ++r)
+      if (after.robots[r].phase != RobotPhase::Lost)
+        std::copy_n(&before.labels[r * 2 * words_], words_, labelMap(after, r));
+  }
+
+  // The one question: does a Locating robot know the block on its left? (The marker it always
+  // knows, and the summary's robot its block; a Seeking robot reads its map only to correct a
+  // miscount, which the exhaustive successors never make.)
+  void memoryQuestions(const Swarm::State& s, std::vector<std::size_t>& robots) const override {
+    for (std::size_t r = 0; r < s.robots.size(); ++r) {
+      const int left = leftIndexOf(s, r);
+      if (s.robots[r].phase == RobotPhase::Locating && left >= 0 && left != marker_ &&
+          !knows(s, r, left))
+        robots.push_back(r);
+    }
+  }
+
+  void assumeMemory(Swarm::State& s, const std::vector<std::size_t>& robots,
+                    std::uint32_t answers) const override {
+    s.labels.resize(s.robots.size() * 2 * words_, 0);
+    for (std::size_t r = 0; r < s.robots.size(); ++r)
+      if (s.robots[r].phase != RobotPhase::Lost) set(labelMap(s, r), marker_);
+    for (std::size_t i = 0; i < robots.size(); ++i)
+      if (answers >> i & 1u) set(labelMap(s, robots[i]), leftIndexOf(s, robots[i]));
+  }
+
+  // Memory forgotten, the winner of a shared site and the robots that back off end alike, at
+  // the cache, as under 1A and 1C.
+  std::string robotIdsMatterWithoutMemory(const SwarmOptions& options) const override {
+    return Alg1Protocol::robotIdsMatter(options);
   }
 
   // A Lost robot's maps and an Away robot's walk map are never read again (an arrival clears the
@@ -105,11 +155,16 @@ class Alg1Labels final : public Alg1Protocol {
     const auto c = static_cast<std::size_t>(cell);
     return (s.labels[r * 2 * words_ + (c >> 6)] >> (c & 63)) & 1u;
   }
+  int leftIndexOf(const Swarm::State& s, std::size_t r) const {
+    return swarm_.design().indexOf(geometry::leftCell(s.robots[r].pose()));
+  }
   static void set(Word* map, int cell) {
     map[static_cast<std::size_t>(cell) >> 6] |= Word{1} << (cell & 63);
   }
 
   std::size_t words_;
+  int marker_;
+  bool enclosable_;  // the marker has no face on the design's boundary
 };
 
 }  // namespace

@@ -11,9 +11,12 @@
 // Thread safety: a protocol is immutable after construction; every const member function may be
 // called concurrently (the robot-level verifier expands states from several threads).
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geometry/Cell.h"
 #include "geometry/Perimeter.h"
@@ -125,6 +128,32 @@ class RobotProtocol {
   }
   // Alg 2: the face states of the blocks drawn (SwarmView::faces).
   virtual void drawFaces(const Swarm::State&, SwarmView&) const {}
+
+  // --- the memory abstraction (planner/MemoryAbstraction.h), for a protocol whose robots
+  // remember (Swarm::State::labels) ---
+  // An abstract state keeps of the memory only a summary that holds in every concrete state
+  // it stands for (none by default: labels all zero).
+  // Sets the summary of `after`, a step of robot `actor` from the abstract state `before`
+  // (after's memory is that of the concrete state the step was taken from, stepped).
+  virtual void summarizeMemory(const Swarm::State& /*before*/, std::size_t /*actor*/,
+                               Swarm::State& after) const {
+    std::fill(after.labels.begin(), after.labels.end(), 0);
+  }
+  // Appends the robots whose memory some robot's next step may read and the summary does not
+  // answer, in increasing id order. Contract: the memory is read only as one yes/no question
+  // per listed robot, so that a step's result, the memory itself aside, is decided by the
+  // abstract state (its summary included) and those answers.
+  virtual void memoryQuestions(const Swarm::State&, std::vector<std::size_t>& /*robots*/) const {}
+  // Replaces the summary in `s` by a memory that holds it, gives answer bit i to the question
+  // of robots[i] (as memoryQuestions listed them) and holds what the memory of every reachable
+  // state holds.
+  virtual void assumeMemory(Swarm::State&, const std::vector<std::size_t>& /*robots*/,
+                            std::uint32_t /*answers*/) const {}
+  // robotIdsMatter when the robots' memories are forgotten: "" when, memory aside, renumbering
+  // the robots maps every step to a step.
+  virtual std::string robotIdsMatterWithoutMemory(const SwarmOptions& options) const {
+    return robotIdsMatter(options);
+  }
 };
 
 }  // namespace cairn::planner

@@ -1,0 +1,107 @@
+#pragma once
+// Robot-level verification with the robots' memory forgotten (`verify --robots K
+// --abstract-memory`): a proof method for protocols whose robots remember what they saw (1B's
+// label maps and walk maps), whose exact state spaces multiply with every combination of
+// memories (planner/RobotVerifier.h explores them all).
+//
+// The abstraction keeps everything of a state but the memory (Swarm::State::labels), of which it
+// keeps only a summary that is true of every concrete state it stands for (for 1B on a design
+// whose marker can be enclosed: which robot attached the last block, which it knows;
+// RobotProtocol::summarizeMemory). A step
+// reads the memory only as one yes/no question for each of some robots (for 1B: does this
+// Locating robot know the block on its left?; RobotProtocol::memoryQuestions). An abstract
+// state with questions is a node of the adversary, who picks the answers (one knowledge node
+// per set of answers); a knowledge node, or an abstract state without questions, is a node of
+// the scheduler, whose successors are every robot's steps from a concrete state with those
+// answers (RobotProtocol::assumeMemory), memory forgotten again. So every concrete path maps to
+// an abstract one, and:
+//
+// - safety: if no abstract state has a misplaced block, a blocked or a trapped site, no
+//   reachable concrete state has one;
+// - dead ends: if from every abstract state the scheduler can force a complete state whatever
+//   the adversary answers (planner/InterleavingSearch.h, canForceComplete), then from every
+//   reachable concrete state a complete state is reachable: its memory answers the questions
+//   one way, and the scheduler's move for those answers is a step of the concrete state.
+//
+// Both together are the robot-level `correct` (AG EF complete and the three safety
+// properties). The converse does not hold: the adversary may answer in ways no real memory
+// does (forget a block a robot has just passed), so an abstract state may be unsafe or lost
+// where no concrete one is. Then the run is `incomplete` with limit `engine` (the method cannot
+// decide), never `counterexample`; the exact search is the one that finds counterexamples.
+//
+// With `symmetry`, states equal up to a permutation of robot ids are one, when the robots are
+// interchangeable once their memories are forgotten (RobotProtocol::robotIdsMatterWithoutMemory;
+// for 1B also under the lowest-id tie rule, which only decides who learns a label).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "planner/InterleavingSearch.h"
+#include "planner/RobotVerifier.h"
+#include "planner/Swarm.h"
+
+namespace cairn::planner {
+
+// "" when the memory abstraction applies to `swarm`, else why not (its robots keep no memory).
+std::string memoryAbstractionObstacle(const Swarm& swarm);
+
+// Verifies `swarm` on the abstraction: verdict `correct`, or `incomplete` (a limit; or limit
+// Engine when the abstraction cannot decide: RobotVerification::abstraction says why). The
+// counts (states, transitions, complete states, depth) are those of the abstract states, the
+// stored ones include the knowledge nodes. \pre memoryAbstractionObstacle(swarm) is ""
+RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const InterleavingOptions& options,
+                                            bool symmetry = false);
+
+namespace detail {
+
+// The abstraction as a machine for exploreInterleavings (exposed for the tests). A state is
+// an abstract state (knowledge 0) or one of its knowledge nodes (knowledge = answers + 1).
+class MemoryFreeSwarm {
+ public:
+  struct State {
+    Swarm::State swarm;          // memory forgotten (labels all zero)
+    std::uint32_t knowledge = 0;  // 0: an abstract state; else answers + 1
+  };
+  struct Successor {
+    State state;
+    std::string label;
+  };
+
+  MemoryFreeSwarm(const Swarm& swarm, bool symmetric);
+  ~MemoryFreeSwarm();
+  MemoryFreeSwarm(const MemoryFreeSwarm&) = delete;
+  MemoryFreeSwarm& operator=(const MemoryFreeSwarm&) = delete;
+
+  State initial() const;
+  std::size_t robots() const;
+  bool complete(const State& s) const;
+  // An abstract state with questions: robot 0's successors are its knowledge nodes, one per
+  // set of answers (the other robots have none). A knowledge node or an abstract state without
+  // questions: robot r's steps from the concrete state of those answers.
+  void successors(const State& s, std::size_t r, std::vector<Successor>& out,
+                  bool withLabels = true) const;
+  void encode(const State& s, std::vector<std::uint8_t>& out) const;
+  void decode(std::span<const std::uint8_t> bytes, State& s) const;
+  std::uint16_t orbit(std::span<const std::uint8_t> bytes) const;  // 1 unless symmetric
+
+  // The robots questioned in `s` (its robots as stored: sorted when symmetric).
+  std::vector<std::size_t> questions(const Swarm::State& s) const;
+  // A state of the swarm with its memory forgotten (the initial state's abstract form).
+  Swarm::State forget(Swarm::State s) const;
+  // The abstract form of `after`, a step of robot `actor` from the abstract state `before`
+  // (RobotProtocol::summarizeMemory).
+  Swarm::State summarize(const Swarm::State& before, std::size_t actor, Swarm::State after) const;
+
+ private:
+  struct Impl;
+  const Swarm& swarm_;
+  std::unique_ptr<Impl> impl_;
+  std::uint64_t serial_ = 0;
+};
+
+}  // namespace detail
+}  // namespace cairn::planner

@@ -1,0 +1,283 @@
+// The memory abstraction of robot-level verification (planner/MemoryAbstraction.h): the game
+// solver on a hand-made graph; the abstraction's steps against the real robots' (every reachable
+// 1B state, its memory forgotten, is an abstract state, and its steps are exactly those of the
+// knowledge node of its memory's answers); its verdicts against the exact search; the CLI.
+
+#include <catch2/catch.hpp>
+#include <deque>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "geometry/ShapeParser.h"
+#include "planner/InterleavingSearch.h"
+#include "planner/MemoryAbstraction.h"
+#include "planner/RobotVerifier.h"
+#include "planner/Swarm.h"
+#include "planner/protocols/RobotProtocol.h"
+#include "tests/CliRunner.h"
+
+using namespace cairn;
+using planner::InterleavingGraph;
+using planner::Swarm;
+using planner::detail::MemoryFreeSwarm;
+
+namespace {
+
+// A graph of n states with the given edges, expanded in id order; `complete` states are goals.
+InterleavingGraph gameGraph(std::size_t n, const std::vector<std::vector<std::uint32_t>>& edges,
+                            const std::set<std::uint32_t>& complete) {
+  InterleavingGraph g;
+  g.edgeBegin = {0};
+  for (std::uint32_t s = 0; s < n; ++s) {
+    g.flags.push_back(complete.count(s) ? InterleavingGraph::kComplete
+                                        : InterleavingGraph::kExpanded);
+    for (std::uint32_t t : edges[s]) g.edges.push_back(t);
+    g.edgeBegin.push_back(g.edges.size());
+  }
+  g.parent.assign(n, 0);
+  g.via.assign(n, 0);
+  g.level.assign(n, 0);
+  return g;
+}
+
+geometry::ShapeMap shapeFile(const std::string& relative) {
+  return geometry::readShapeFile(test::sourcePath(relative));
+}
+
+std::string bytesOf(const MemoryFreeSwarm& m, const MemoryFreeSwarm::State& s) {
+  std::vector<std::uint8_t> b;
+  m.encode(s, b);
+  return {b.begin(), b.end()};
+}
+
+// Every reachable state of the real robots, canonical, each with the abstract state of a path
+// to it (the summary of its memory depends on the path: who attached last).
+struct Reached {
+  Swarm::State concrete;
+  Swarm::State abstract;
+};
+std::vector<Reached> reachable(const Swarm& swarm, const MemoryFreeSwarm& machine) {
+  std::set<std::pair<std::vector<std::uint8_t>, std::string>> seen;
+  std::vector<Reached> all;
+  std::deque<Reached> queue;
+  auto visit = [&](Swarm::State s, Swarm::State a) {
+    swarm.canonicalize(s);
+    std::vector<std::uint8_t> b;
+    swarm.encode(s, b);
+    if (seen.insert({b, bytesOf(machine, {a, 0})}).second) {
+      all.push_back({s, a});
+      queue.push_back({std::move(s), std::move(a)});
+    }
+  };
+  visit(swarm.initial(), machine.initial().swarm);
+  std::vector<Swarm::Successor> out;
+  while (!queue.empty()) {
+    const Reached p = queue.front();
+    queue.pop_front();
+    if (swarm.complete(p.concrete)) continue;
+    for (std::size_t r = 0; r < swarm.robots(); ++r) {
+      out.clear();
+      swarm.successors(p.concrete, r, out, false);
+      for (auto& o : out) visit(o.state, machine.summarize(p.abstract, r, o.state));
+    }
+  }
+  return all;
+}
+
+// The encodings of the abstract states (not the knowledge nodes) the machine reaches.
+std::set<std::string> abstractStates(const MemoryFreeSwarm& m) {
+  std::set<std::string> seen, abstract;
+  std::deque<MemoryFreeSwarm::State> queue;
+  auto visit = [&](const MemoryFreeSwarm::State& s) {
+    const std::string b = bytesOf(m, s);
+    if (!seen.insert(b).second) return;
+    if (s.knowledge == 0) abstract.insert(b);
+    queue.push_back(s);
+  };
+  visit(m.initial());
+  std::vector<MemoryFreeSwarm::Successor> out;
+  while (!queue.empty()) {
+    const MemoryFreeSwarm::State s = queue.front();
+    queue.pop_front();
+    if (m.complete(s)) continue;
+    for (std::size_t r = 0; r < m.robots(); ++r) {
+      out.clear();
+      m.successors(s, r, out, false);
+      for (const auto& o : out) visit(o.state);
+    }
+  }
+  return abstract;
+}
+
+// The steps of every robot from machine state s, as encodings.
+std::multiset<std::string> stepsOf(const MemoryFreeSwarm& m, const MemoryFreeSwarm::State& s) {
+  std::multiset<std::string> steps;
+  std::vector<MemoryFreeSwarm::Successor> out;
+  for (std::size_t r = 0; r < m.robots(); ++r) {
+    out.clear();
+    m.successors(s, r, out, false);
+    for (const auto& o : out) steps.insert(bytesOf(m, o.state));
+  }
+  return steps;
+}
+
+struct Design {
+  const char* name;
+  geometry::ShapeMap shape;
+  int robots;
+};
+
+std::vector<Design> provedDesigns() {
+  return {{"L tromino", geometry::parseShape("#.\nM#\n", "L3"), 2},
+          {"2 x 2 square", shapeFile("shapes/paper/square-02.shape"), 2},
+          {"2 x 2 square", shapeFile("shapes/paper/square-02.shape"), 3},
+          {"6 cells", shapeFile("shapes/adversarial/crlf-no-trailing-newline.shape"), 2},
+          // The marker can be enclosed: the summary (who attached last) is kept.
+          {"plus", geometry::parseShape(".#.\n#M#\n.#.\n", "plus"), 2}};
+}
+
+}  // namespace
+
+TEST_CASE("the game: a state is won when the scheduler can force a complete state") {
+  //   0 (adversary) -> 1, 2;  1 -> 3 (complete), 4;  2 -> 4, 5;  4 -> 4;  5 (adversary) -> 3
+  const std::vector<std::vector<std::uint32_t>> edges = {{1, 2}, {3, 4}, {4, 5}, {}, {4}, {3}};
+  std::vector<bool> universal = {true, false, false, false, false, true};
+  auto win = planner::canForceComplete(gameGraph(6, edges, {3}), universal);
+  CHECK(win == std::vector<bool>{true, true, true, true, false, true});
+
+  // The adversary at 0 may now go to 4, which never completes; a repeated edge changes nothing.
+  const std::vector<std::vector<std::uint32_t>> lost = {{1, 4, 1}, {3, 4}, {4, 5}, {}, {4}, {3}};
+  win = planner::canForceComplete(gameGraph(6, lost, {3}), universal);
+  CHECK(win == std::vector<bool>{false, true, true, true, false, true});
+
+  // Without successors a state is won only if complete, whoever moves there.
+  universal = {true, false};
+  win = planner::canForceComplete(gameGraph(2, {{}, {}}, {}), universal);
+  CHECK(win == std::vector<bool>{false, false});
+}
+
+TEST_CASE("1B without memory: every reachable state is an abstract one, with the same steps") {
+  for (const Design& d : provedDesigns()) {
+    INFO(d.name << ", " << d.robots << " robots");
+    const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots);
+    const MemoryFreeSwarm machine(swarm, false);
+    const std::set<std::string> abstract = abstractStates(machine);
+    const auto& protocol = swarm.protocol();
+    std::size_t asked = 0;
+    for (const Reached& p : reachable(swarm, machine)) {
+      const Swarm::State& s = p.concrete;
+      REQUIRE(abstract.count(bytesOf(machine, {p.abstract, 0})) == 1);
+      // The answers this state's memory gives, and the knowledge node they pick.
+      const std::vector<std::size_t> questions = machine.questions(p.abstract);
+      std::uint32_t answers = 0;
+      for (std::size_t i = 0; i < questions.size(); ++i)
+        if (protocol.locatesNext(s, questions[i])) answers |= 1u << i;
+      const MemoryFreeSwarm::State node{p.abstract, questions.empty() ? 0 : answers + 1};
+      asked += !questions.empty();
+      // The real steps, abstracted, are the node's: the memory is read only through the
+      // questions and the summary.
+      std::multiset<std::string> real;
+      std::vector<Swarm::Successor> out;
+      if (!swarm.complete(s))
+        for (std::size_t r = 0; r < swarm.robots(); ++r) {
+          out.clear();
+          swarm.successors(s, r, out, false);
+          for (auto& o : out)
+            real.insert(bytesOf(machine, {machine.summarize(p.abstract, r, o.state), 0}));
+        }
+      REQUIRE(real == (swarm.complete(s) ? std::multiset<std::string>{} : stepsOf(machine, node)));
+    }
+    CHECK(asked > 0);
+  }
+}
+
+TEST_CASE("1B without memory proves what the exact search proves, with and without symmetry") {
+  for (const Design& d : provedDesigns()) {
+    INFO(d.name << ", " << d.robots << " robots");
+    const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots);
+    const auto exact = planner::verifyRobots(swarm, {});
+    REQUIRE(exact.verdict == verifier::Verdict::Correct);
+    const auto plain = planner::verifyRobotsWithoutMemory(swarm, {});
+    CHECK(plain.verdict == verifier::Verdict::Correct);
+    REQUIRE(plain.abstraction);
+    CHECK(plain.abstraction->unsafeStates == 0);
+    CHECK(plain.abstraction->undecidedStates == 0);
+    CHECK(plain.abstraction->knowledgeNodes > 0);
+    // Fewer states than the robots with their memories have.
+    CHECK(plain.states < exact.states);
+    const auto symmetric = planner::verifyRobotsWithoutMemory(swarm, {}, true);
+    REQUIRE(symmetric.symmetry);
+    CHECK(symmetric.symmetry->applied);
+    CHECK(symmetric.verdict == verifier::Verdict::Correct);
+    CHECK(symmetric.states == plain.states);
+    CHECK(symmetric.transitions == plain.transitions);
+    CHECK(symmetric.completeStates == plain.completeStates);
+    CHECK(symmetric.symmetry->stored.states < plain.states);
+  }
+}
+
+TEST_CASE("1B without memory on a design the exact search refutes does not say correct") {
+  // A thin hole: the exact search finds a blocked site; the abstraction finds unsafe abstract
+  // states and cannot decide (it never gives counterexamples).
+  const auto hole = shapeFile("shapes/adversarial/hole-thin-interior.shape");
+  const Swarm swarm(hole, geometry::Algorithm::A1B, 1);
+  REQUIRE(planner::verifyRobots(swarm, {}).verdict == verifier::Verdict::Counterexample);
+  for (bool symmetry : {false, true}) {
+    const auto v = planner::verifyRobotsWithoutMemory(swarm, {}, symmetry);
+    CHECK(v.verdict == verifier::Verdict::Incomplete);
+    CHECK(v.limit == verifier::Limit::Engine);
+    REQUIRE(v.abstraction);
+    CHECK(v.abstraction->unsafeStates > 0);
+    CHECK_FALSE(v.counterexample);
+  }
+}
+
+TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
+  const std::string square = test::sourcePath("shapes/paper/square-02.shape");
+  SECTION("a proof: exit 0, the abstraction's counts in the JSON and the text") {
+    auto r = test::runCairn("verify '" + square +
+                            "' --robots 2 --algorithm 1B --abstract-memory --json");
+    CHECK(r.exitCode == 0);
+    const auto doc = nlohmann::json::parse(r.out);
+    CHECK(doc["verdict"] == "correct");
+    REQUIRE(doc["memory_abstraction"].is_object());
+    CHECK(doc["memory_abstraction"]["undecided_states"] == 0);
+    CHECK(doc["memory_abstraction"]["unsafe_states"] == 0);
+    CHECK(doc["memory_abstraction"]["knowledge_nodes"].get<int>() > 0);
+    r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1B --abstract-memory");
+    CHECK(r.exitCode == 0);
+    CHECK(r.out.find("memory abstracted:") != std::string::npos);
+    CHECK(r.out.find("a proof for the real robots") != std::string::npos);
+    // Without it, no such field.
+    r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1B --json");
+    CHECK(nlohmann::json::parse(r.out)["memory_abstraction"].is_null());
+  }
+  SECTION("undecided: exit 3, limit engine, and what to run instead") {
+    const std::string hole = test::sourcePath("shapes/adversarial/hole-thin-interior.shape");
+    auto r = test::runCairn("verify '" + hole +
+                            "' --robots 1 --algorithm 1B --abstract-memory --json");
+    CHECK(r.exitCode == 3);
+    const auto doc = nlohmann::json::parse(r.out);
+    CHECK(doc["verdict"] == "incomplete");
+    CHECK(doc["limit"] == "engine");
+    CHECK(doc["limit_detail"]["option"] == "--abstract-memory");
+    CHECK(doc["memory_abstraction"]["unsafe_states"].get<long>() > 0);
+    r = test::runCairn("verify '" + hole + "' --robots 1 --algorithm 1B --abstract-memory");
+    CHECK(r.exitCode == 3);
+    CHECK(r.out.find("run without --abstract-memory for the exact search") != std::string::npos);
+  }
+  SECTION("refusals: usage errors, exit 2") {
+    auto r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1C --abstract-memory");
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("keeps no robot memory") != std::string::npos);
+    r = test::runCairn("verify '" + square + "' --rules row --abstract-memory");
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("--abstract-memory need --robots") != std::string::npos);
+    r = test::runCairn("verify '" + square +
+                       "' --robots 8 --algorithm 1B --abstract-memory");
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("at most 7 robots") != std::string::npos);
+  }
+}
