@@ -13,8 +13,9 @@ namespace cairn::planner {
 
 namespace {
 
-// The answers fit the byte after the stored state: at most 7 questions (the robots asked).
-constexpr std::size_t kMaxAbstractRobots = 7;
+// A node's knowledge fits the byte after the stored state: answers + 1 for at most 6 questions
+// (one per robot), or kPicked + a robot.
+constexpr std::size_t kMaxAbstractRobots = 6;
 
 }  // namespace
 
@@ -36,8 +37,8 @@ struct MemoryFreeSwarm::Impl {
   std::optional<StoredSwarm<true, false>> plain;
 };
 
-MemoryFreeSwarm::MemoryFreeSwarm(const Swarm& swarm, bool symmetric)
-    : swarm_(swarm), impl_(std::make_unique<Impl>()) {
+MemoryFreeSwarm::MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomposed)
+    : swarm_(swarm), impl_(std::make_unique<Impl>()), decomposed_(decomposed) {
   // A serial number, not the address, tells this machine's cached state (successors) from a
   // later machine's at the same address.
   static std::atomic<std::uint64_t> machines{0};
@@ -98,15 +99,26 @@ std::uint16_t MemoryFreeSwarm::orbit(std::span<const std::uint8_t> bytes) const 
   return impl_->symmetric ? impl_->symmetric->orbit(bytes.first(bytes.size() - 1)) : 1;
 }
 
+std::string MemoryFreeSwarm::answersText(const std::vector<std::size_t>& asked,
+                                         const std::vector<std::size_t>& which,
+                                         std::uint32_t answers) {
+  std::string text = "memory:";
+  for (std::size_t i : which)
+    text += std::string(text.size() == 7 ? " " : ", ") + "robot " + std::to_string(asked[i]) +
+            ((answers >> i & 1u) ? " knows" : " does not know") + " the block on its left";
+  return text;
+}
+
 void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Successor>& out,
                                  bool withLabels) const {
-  // The robots as stored, so that the answers of a knowledge node name the robots its decoded
-  // state has in the same places; and the concrete state of its answers. The search asks for
-  // each robot's steps in turn: both are kept for the next robot's call.
+  // The robots as stored, so that the answers of a node name the robots its decoded state has
+  // in the same places; its questions, and which of them each robot's step reads. The search
+  // asks for each robot's steps in turn: these are kept for the next robot's call.
   thread_local State given, canonical;
   thread_local std::vector<std::uint8_t> bytes;
   thread_local std::vector<std::size_t> asked;
-  thread_local Swarm::State concrete;
+  thread_local std::vector<std::vector<std::size_t>> reads;  // per robot, indices into asked
+  thread_local bool split = false;
   thread_local std::uint64_t owner = 0;
   if (owner != serial_ || s.knowledge != given.knowledge || !(s.swarm == given.swarm)) {
     owner = serial_;
@@ -118,36 +130,93 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
       decode(bytes, canonical);
     }
     asked = questions(canonical.swarm);
-    concrete = canonical.swarm;
-    swarm_.protocol().assumeMemory(concrete, asked,
-                                   canonical.knowledge == 0 ? 0 : canonical.knowledge - 1);
-  }
-  if (canonical.knowledge == 0 && !asked.empty()) {
-    if (r != 0) return;
-    for (std::uint32_t answers = 0; answers < (1u << asked.size()); ++answers) {
-      Successor k{{canonical.swarm, answers + 1}, {}};
-      if (withLabels) {
-        k.label = "memory:";
-        for (std::size_t i = 0; i < asked.size(); ++i)
-          k.label += std::string(i == 0 ? " " : ", ") + "robot " + std::to_string(asked[i]) +
-                     ((answers >> i & 1u) ? " knows" : " does not know") +
-                     " the block on its left";
+    reads = readsOf(canonical.swarm, asked);
+    split = decomposed_;
+    std::vector<bool> taken(asked.size(), false);
+    for (const auto& q : reads)
+      for (std::size_t i : q) {
+        split = split && !taken[i];
+        taken[i] = true;
       }
-      out.push_back(std::move(k));
+  }
+  thread_local Swarm::State concrete;
+  thread_local std::vector<Swarm::Successor> steps;
+  // Robot p's steps from the concrete state of `answers`; with `self` for none (p cannot act).
+  const auto stepsOf = [&](std::size_t p, std::uint32_t answers, const State* self) {
+    concrete = canonical.swarm;
+    swarm_.protocol().assumeMemory(concrete, asked, answers);
+    steps.clear();
+    swarm_.successors(concrete, p, steps, withLabels);
+    if (steps.empty() && self) out.push_back({*self, withLabels ? "cannot act" : ""});
+    for (Swarm::Successor& t : steps)
+      out.push_back({{summarize(canonical.swarm, p, std::move(t.state)), 0}, std::move(t.label)});
+  };
+
+  const std::uint32_t k = canonical.knowledge;
+  if (k >= kPicked) {
+    // Robot p picked: the adversary answers the questions its step reads; every answer must let
+    // it act (an answer that does not is a successor that is never won: this node itself).
+    if (r != 0) return;
+    const std::size_t p = k - kPicked;
+    const std::vector<std::size_t>& q = reads[p];
+    for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
+      std::uint32_t answers = 0;
+      for (std::size_t j = 0; j < q.size(); ++j)
+        if (combo >> j & 1u) answers |= 1u << q[j];
+      const std::size_t before = out.size();
+      stepsOf(p, answers, &canonical);
+      if (out.size() - before > 1)
+        throw std::logic_error("memory abstraction: a robot whose step reads memory has a choice");
     }
     return;
   }
-  thread_local std::vector<Swarm::Successor> steps;
-  steps.clear();
-  swarm_.successors(concrete, r, steps, withLabels);
-  for (Swarm::Successor& t : steps)
-    out.push_back({{summarize(canonical.swarm, r, std::move(t.state)), 0}, std::move(t.label)});
+  if (k != 0) {  // a knowledge node: every robot's steps under its answers
+    stepsOf(r, k - 1, nullptr);
+    return;
+  }
+  if (asked.empty() || (split && reads[r].empty())) {
+    stepsOf(r, 0, nullptr);
+    return;
+  }
+  if (split) {
+    // The robots' steps read disjoint questions: "for every answer, some robot's step wins" is
+    // "some robot's step wins for every answer to its own questions", so the scheduler picks
+    // the robot first.
+    Successor picked{{canonical.swarm, kPicked + static_cast<std::uint32_t>(r)}, {}};
+    if (withLabels) picked.label = "robot " + std::to_string(r) + " picked, " +
+                                   answersText(asked, reads[r], ~0u) + " or not";
+    out.push_back(std::move(picked));
+    return;
+  }
+  // Questions shared between robots' steps: the adversary answers them all first.
+  if (r != 0) return;
+  for (std::uint32_t answers = 0; answers < (1u << asked.size()); ++answers) {
+    std::vector<std::size_t> all(asked.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    out.push_back({{canonical.swarm, answers + 1},
+                   withLabels ? answersText(asked, all, answers) : std::string()});
+  }
+}
+
+std::vector<std::vector<std::size_t>> MemoryFreeSwarm::readsOf(
+    const Swarm::State& s, const std::vector<std::size_t>& asked) const {
+  // A robot's own question (its locating step), and those of the questioned robots on its site
+  // (whether they want it too decides whether it may attach: RobotStep::mayAttach).
+  std::vector<std::vector<std::size_t>> reads(s.robots.size());
+  for (std::size_t r = 0; r < s.robots.size(); ++r) {
+    const RobotState& o = s.robots[r];
+    for (std::size_t i = 0; i < asked.size(); ++i) {
+      const RobotState& q = s.robots[asked[i]];
+      if (asked[i] == r || (o.atStructure() && q.x == o.x && q.y == o.y)) reads[r].push_back(i);
+    }
+  }
+  return reads;
 }
 
 }  // namespace detail
 
 RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const InterleavingOptions& options,
-                                            bool symmetry) {
+                                            bool symmetry, bool decomposed) {
   using namespace detail;
   const DesignMasks masks(swarm.design());
   std::string obstacle;
@@ -157,12 +226,16 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
                    : swarm.protocol().robotIdsMatterWithoutMemory(swarm.options());
   }
   const bool symmetric = symmetry && obstacle.empty();
-  const MemoryFreeSwarm machine(swarm, symmetric);
+  const MemoryFreeSwarm machine(swarm, symmetric, decomposed);
   const SafetyCheck safety{masks};
-  // Level 1 marks the knowledge nodes (the search's progress measure is not used here).
+  // The level tells the nodes apart (the search's progress measure is not used here): 0 an
+  // abstract state, 1 a knowledge node, 2 a picked robot's node.
   const InterleavingResult r = exploreInterleavings(
       machine, [&](const MemoryFreeSwarm::State& s) { return safety(s.swarm); },
-      [](const MemoryFreeSwarm::State& s) { return std::uint16_t{s.knowledge != 0}; }, options);
+      [](const MemoryFreeSwarm::State& s) {
+        return static_cast<std::uint16_t>(s.knowledge == 0 ? 0 : s.knowledge < kPicked ? 1 : 2);
+      },
+      options);
   const InterleavingGraph& g = r.graph;
 
   RobotVerification v = robotVerificationFrame(swarm, options, true, symmetry, obstacle);
@@ -174,11 +247,13 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   v.seconds = r.seconds;
   v.livenessChecked = r.finished();
 
-  const auto knowledgeNode = [&](std::uint32_t s) { return g.level[s] != 0; };
+  // The adversary's nodes: picked robots' nodes, and abstract states whose successors are
+  // knowledge nodes.
+  const auto gameNode = [&](std::uint32_t s) { return g.level[s] != 0; };
   std::vector<bool> universal(g.size(), false);
   for (std::uint32_t s = 0; s < g.expanded(); ++s)
-    universal[s] = !knowledgeNode(s) && g.edgeBegin[s + 1] > g.edgeBegin[s] &&
-                   knowledgeNode(g.edges[g.edgeBegin[s]]);
+    universal[s] = g.level[s] == 2 || (g.level[s] == 0 && g.edgeBegin[s + 1] > g.edgeBegin[s] &&
+                                       g.level[g.edges[g.edgeBegin[s]]] == 1);
   std::vector<bool> win;
   if (v.livenessChecked) win = canForceComplete(g, universal);
 
@@ -186,11 +261,10 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   RobotCounts stored;
   for (std::uint32_t s = 0; s < g.size(); ++s) {
     const std::uint64_t w = g.orbit.empty() ? 1 : g.orbit[s];
-    const std::uint64_t steps =
-        s < g.expanded() && !universal[s] ? g.edgeBegin[s + 1] - g.edgeBegin[s] : 0;
-    v.transitions += steps * w;
-    stored.transitions += steps;
-    if (knowledgeNode(s)) {
+    const std::uint64_t edges = s < g.expanded() ? g.edgeBegin[s + 1] - g.edgeBegin[s] : 0;
+    v.transitions += edges * w;
+    stored.transitions += edges;
+    if (gameNode(s)) {
       ++a.knowledgeNodes;
       continue;
     }

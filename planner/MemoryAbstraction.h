@@ -51,27 +51,36 @@ std::string memoryAbstractionObstacle(const Swarm& swarm);
 
 // Verifies `swarm` on the abstraction: verdict `correct`, or `incomplete` (a limit; or limit
 // Engine when the abstraction cannot decide: RobotVerification::abstraction says why). The
-// counts (states, transitions, complete states, depth) are those of the abstract states, the
-// stored ones include the knowledge nodes. \pre memoryAbstractionObstacle(swarm) is ""
+// counts are those of the abstract states (states, complete states), of the game graph's edges
+// (transitions) and BFS depth; the stored states include the game's own nodes (knowledge and
+// picked-robot nodes, RobotMemoryAbstraction::knowledgeNodes). `decomposed`: see
+// detail::MemoryFreeSwarm (the same verdict either way). \pre memoryAbstractionObstacle(swarm)
+// is ""
 RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const InterleavingOptions& options,
-                                            bool symmetry = false);
+                                            bool symmetry = false, bool decomposed = true);
 
 namespace detail {
 
 // The abstraction as a machine for exploreInterleavings (exposed for the tests). A state is
-// an abstract state (knowledge 0) or one of its knowledge nodes (knowledge = answers + 1).
+// an abstract state (knowledge 0), or one of its game nodes: a knowledge node (answers + 1),
+// or the node of a robot the scheduler picked (kPicked + robot).
+inline constexpr std::uint32_t kPicked = 128;
+
 class MemoryFreeSwarm {
  public:
   struct State {
-    Swarm::State swarm;          // memory forgotten (labels all zero)
-    std::uint32_t knowledge = 0;  // 0: an abstract state; else answers + 1
+    Swarm::State swarm;           // memory reduced to the protocol's summary
+    std::uint32_t knowledge = 0;  // 0: an abstract state; see above
   };
   struct Successor {
     State state;
     std::string label;
   };
 
-  MemoryFreeSwarm(const Swarm& swarm, bool symmetric);
+  // `decomposed`: where the robots' steps read disjoint questions, let the scheduler pick a
+  // robot before the adversary answers its questions (an equivalent game with fewer nodes);
+  // false always lets the adversary answer every question first.
+  MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomposed = true);
   ~MemoryFreeSwarm();
   MemoryFreeSwarm(const MemoryFreeSwarm&) = delete;
   MemoryFreeSwarm& operator=(const MemoryFreeSwarm&) = delete;
@@ -79,9 +88,13 @@ class MemoryFreeSwarm {
   State initial() const;
   std::size_t robots() const;
   bool complete(const State& s) const;
-  // An abstract state with questions: robot 0's successors are its knowledge nodes, one per
-  // set of answers (the other robots have none). A knowledge node or an abstract state without
-  // questions: robot r's steps from the concrete state of those answers.
+  // An abstract state without questions, or a knowledge node: robot r's steps from the
+  // concrete state of those answers. An abstract state with questions: robot r's steps if they
+  // read none and the questions the robots read are disjoint, else the node of robot r picked;
+  // where they are not disjoint, robot 0's successors are the knowledge nodes, one per set of
+  // answers. A picked node: robot 0's successors are the picked robot's steps, one for each
+  // answer to its questions (the node itself where it cannot act). The adversary chooses among
+  // the successors of an abstract state with knowledge nodes and of a picked node.
   void successors(const State& s, std::size_t r, std::vector<Successor>& out,
                   bool withLabels = true) const;
   void encode(const State& s, std::vector<std::uint8_t>& out) const;
@@ -98,8 +111,15 @@ class MemoryFreeSwarm {
 
  private:
   struct Impl;
+  // Per robot, the indices into `asked` of the questions its next step reads.
+  std::vector<std::vector<std::size_t>> readsOf(const Swarm::State& s,
+                                                const std::vector<std::size_t>& asked) const;
+  static std::string answersText(const std::vector<std::size_t>& asked,
+                                 const std::vector<std::size_t>& which, std::uint32_t answers);
+
   const Swarm& swarm_;
   std::unique_ptr<Impl> impl_;
+  bool decomposed_;
   std::uint64_t serial_ = 0;
 };
 

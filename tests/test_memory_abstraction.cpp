@@ -3,6 +3,7 @@
 // 1B state, its memory forgotten, is an abstract state, and its steps are exactly those of the
 // knowledge node of its memory's answers); its verdicts against the exact search; the CLI.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <deque>
 #include <nlohmann/json.hpp>
@@ -215,6 +216,15 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
     CHECK(symmetric.transitions == plain.transitions);
     CHECK(symmetric.completeStates == plain.completeStates);
     CHECK(symmetric.symmetry->stored.states < plain.states);
+    // The game where the adversary always answers every question first: the same abstract
+    // states and verdict, more nodes of its own.
+    const auto full = planner::verifyRobotsWithoutMemory(swarm, {}, false, false);
+    CHECK(full.verdict == verifier::Verdict::Correct);
+    CHECK(full.states == plain.states);
+    CHECK(full.completeStates == plain.completeStates);
+    REQUIRE(full.abstraction);
+    CHECK(full.abstraction->undecidedStates == 0);
+    CHECK(full.abstraction->knowledgeNodes >= plain.abstraction->knowledgeNodes);
   }
 }
 
@@ -224,14 +234,18 @@ TEST_CASE("1B without memory on a design the exact search refutes does not say c
   const auto hole = shapeFile("shapes/adversarial/hole-thin-interior.shape");
   const Swarm swarm(hole, geometry::Algorithm::A1B, 1);
   REQUIRE(planner::verifyRobots(swarm, {}).verdict == verifier::Verdict::Counterexample);
-  for (bool symmetry : {false, true}) {
-    const auto v = planner::verifyRobotsWithoutMemory(swarm, {}, symmetry);
-    CHECK(v.verdict == verifier::Verdict::Incomplete);
-    CHECK(v.limit == verifier::Limit::Engine);
-    REQUIRE(v.abstraction);
-    CHECK(v.abstraction->unsafeStates > 0);
-    CHECK_FALSE(v.counterexample);
-  }
+  std::vector<std::uint64_t> unsafe;
+  for (bool symmetry : {false, true})
+    for (bool decomposed : {true, false}) {
+      const auto v = planner::verifyRobotsWithoutMemory(swarm, {}, symmetry, decomposed);
+      CHECK(v.verdict == verifier::Verdict::Incomplete);
+      CHECK(v.limit == verifier::Limit::Engine);
+      REQUIRE(v.abstraction);
+      CHECK(v.abstraction->unsafeStates > 0);
+      CHECK_FALSE(v.counterexample);
+      unsafe.push_back(v.abstraction->unsafeStates);
+    }
+  CHECK(std::count(unsafe.begin(), unsafe.end(), unsafe.front()) == 4);
 }
 
 TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
@@ -276,8 +290,8 @@ TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
     CHECK(r.exitCode == 2);
     CHECK(r.err.find("--abstract-memory need --robots") != std::string::npos);
     r = test::runCairn("verify '" + square +
-                       "' --robots 8 --algorithm 1B --abstract-memory");
+                       "' --robots 7 --algorithm 1B --abstract-memory");
     CHECK(r.exitCode == 2);
-    CHECK(r.err.find("at most 7 robots") != std::string::npos);
+    CHECK(r.err.find("at most 6 robots") != std::string::npos);
   }
 }
