@@ -160,9 +160,20 @@ TEST_CASE("the game: a state is won when the scheduler can force a complete stat
 }
 
 TEST_CASE("1B without memory: every reachable state is an abstract one, with the same steps") {
-  for (const Design& d : provedDesigns()) {
-    INFO(d.name << ", " << d.robots << " robots");
-    const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots);
+  // Every design under the default collisions, and the 2 x 2 square under the others.
+  std::vector<std::pair<Design, planner::SwarmOptions>> cases;
+  for (const Design& d : provedDesigns()) cases.push_back({d, {}});
+  const Design square{"2 x 2 square", shapeFile("shapes/paper/square-02.shape"), 2};
+  for (int variant = 0; variant < 3; ++variant) {
+    planner::SwarmOptions o;
+    if (variant == 0) o.collisions.shareSites = false;
+    if (variant == 1) o.collisions.dropOnRobot = true;
+    if (variant == 2) o.collisions.firstWins = true;
+    cases.push_back({square, o});
+  }
+  for (const auto& [d, options] : cases) {
+    INFO(d.name << ", " << d.robots << " robots, " << planner::toString(options.collisions));
+    const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots, options);
     const MemoryFreeSwarm machine(swarm, false);
     const std::set<std::string> abstract = abstractStates(machine);
     const auto& protocol = swarm.protocol();

@@ -74,18 +74,20 @@ class Alg1Labels final : public Alg1Protocol {
     return left >= 0 && knows(s, q, left);
   }
 
-  // Where the marker can be enclosed, the summary is the block attached last, in the label
-  // map of the robot that attached it: that robot knows it, and it lies on the outer contour
-  // (its robot stood beside it), so that robot can always find its position again, as the
-  // paper argues no robot can be lost for good. A marker with a face on the design's boundary
-  // keeps it on the outer contour, and the summary is none.
+  // Once the marker is enclosed, the summary is the block attached last, in the label map of
+  // the robot that attached it: that robot knows it, and it lies on the outer contour (its
+  // robot stood beside it), so that robot can always find its position again, as the paper
+  // argues no robot can be lost for good. A marker with a face on the design's boundary is
+  // never enclosed, and the summary is none.
   void summarizeMemory(const Swarm::State& before, std::size_t actor,
                        Swarm::State& after) const override {
     std::fill(after.labels.begin(), after.labels.end(), Word{0});
     if (!enclosable_) return;
     for (std::size_t w = 0; w < words_; ++w)
       if (const Word added = after.structure[w] & ~before.structure[w]; added != 0) {
-        labelMap(after, actor)[w] = added;
+        // Kept only once the marker's four neighbours are blocks: before, robots find the
+        // marker, and a summary would only multiply the states.
+        if (markerEnclosed(after)) labelMap(after, actor)[w] = added;
         return;
       }
     for (std::size_t r = 0; r < after.robots.size(); ++r)
@@ -154,6 +156,11 @@ class Alg1Labels final : public Alg1Protocol {
   bool knows(const Swarm::State& s, std::size_t r, int cell) const {
     const auto c = static_cast<std::size_t>(cell);
     return (s.labels[r * 2 * words_ + (c >> 6)] >> (c & 63)) & 1u;
+  }
+  bool markerEnclosed(const Swarm::State& s) const {
+    return std::ranges::all_of(geometry::kDirections, [&](geometry::Direction d) {
+      return swarm_.occupied(s, geometry::neighbour({0, 0}, d));
+    });
   }
   int leftIndexOf(const Swarm::State& s, std::size_t r) const {
     return swarm_.design().indexOf(geometry::leftCell(s.robots[r].pose()));
