@@ -115,30 +115,51 @@ std::uint64_t InterleavingGraph::memoryBytes() const {
 
 namespace {
 
+// The reversed edges as a compressed adjacency: the predecessors of t are
+// preds[begin[t] .. begin[t + 1]). With `distinct`, a source appears once per target however
+// many of its edges lead there.
+struct Predecessors {
+  std::vector<std::uint64_t> begin;
+  std::vector<std::uint32_t> preds;
+};
+
+Predecessors predecessorsOf(const InterleavingGraph& g, bool distinct) {
+  const std::size_t n = g.size();
+  Predecessors p;
+  p.begin.assign(n + 1, 0);
+  std::vector<std::uint32_t> targets;
+  // The targets of s: in edge order, or sorted and distinct.
+  const auto targetsOf = [&](std::size_t s) -> const std::vector<std::uint32_t>& {
+    targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s]),
+                   g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s + 1]));
+    if (distinct) {
+      std::sort(targets.begin(), targets.end());
+      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+    }
+    return targets;
+  };
+  for (std::size_t s = 0; s < g.expanded(); ++s)
+    for (std::uint32_t t : targetsOf(s)) ++p.begin[t + 1];
+  for (std::size_t i = 0; i < n; ++i) p.begin[i + 1] += p.begin[i];
+  p.preds.resize(p.begin[n]);
+  std::vector<std::uint64_t> fill(p.begin.begin(), p.begin.end() - 1);
+  for (std::size_t s = 0; s < g.expanded(); ++s)
+    for (std::uint32_t t : targetsOf(s)) p.preds[fill[t]++] = static_cast<std::uint32_t>(s);
+  return p;
+}
+
 // Every state that can reach a state of `seeds` along the edges (backward reachability).
 std::vector<bool> backwardReach(const InterleavingGraph& g, std::vector<bool> reach) {
-  const std::size_t n = g.size();
-  // The reversed edges as a compressed adjacency: predecessors of t are
-  // preds[predBegin[t] .. predBegin[t + 1]).
-  std::vector<std::uint64_t> predBegin(n + 1, 0);
-  for (std::uint32_t t : g.edges) ++predBegin[t + 1];
-  for (std::size_t i = 0; i < n; ++i) predBegin[i + 1] += predBegin[i];
-  std::vector<std::uint32_t> preds(g.edges.size());
-  {
-    std::vector<std::uint64_t> fill(predBegin.begin(), predBegin.end() - 1);
-    for (std::size_t s = 0; s < g.expanded(); ++s)
-      for (std::uint64_t e = g.edgeBegin[s]; e < g.edgeBegin[s + 1]; ++e)
-        preds[fill[g.edges[e]]++] = static_cast<std::uint32_t>(s);
-  }
+  const Predecessors p = predecessorsOf(g, false);
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t s = 0; s < n; ++s)
+  for (std::uint32_t s = 0; s < g.size(); ++s)
     if (reach[s]) queue.push_back(s);
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const std::uint32_t t = queue[q];
-    for (std::uint64_t e = predBegin[t]; e < predBegin[t + 1]; ++e)
-      if (!reach[preds[e]]) {
-        reach[preds[e]] = true;
-        queue.push_back(preds[e]);
+    for (std::uint64_t e = p.begin[t]; e < p.begin[t + 1]; ++e)
+      if (!reach[p.preds[e]]) {
+        reach[p.preds[e]] = true;
+        queue.push_back(p.preds[e]);
       }
   }
   return reach;
@@ -155,33 +176,15 @@ std::vector<bool> canComplete(const InterleavingGraph& g) {
 std::vector<bool> canForceComplete(const InterleavingGraph& g,
                                    const std::vector<bool>& universal) {
   const std::size_t n = g.size();
-  std::vector<bool> win(n, false);
+  const Predecessors p = predecessorsOf(g, true);
   // Successors still to be won before a state is: one for the scheduler's states, every
-  // distinct one for the adversary's (a repeated edge counts once).
+  // distinct one for the adversary's (its entries among the distinct predecessors).
   std::vector<std::uint32_t> need(n, 1);
-  std::vector<std::uint64_t> predBegin(n + 1, 0);
-  std::vector<std::uint32_t> preds;
-  {
-    std::vector<std::uint32_t> targets;
-    for (std::size_t s = 0; s < g.expanded(); ++s) {
-      targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s]),
-                     g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s + 1]));
-      std::sort(targets.begin(), targets.end());
-      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-      if (universal[s]) need[s] = static_cast<std::uint32_t>(targets.size());
-      for (std::uint32_t t : targets) ++predBegin[t + 1];
-    }
-    for (std::size_t i = 0; i < n; ++i) predBegin[i + 1] += predBegin[i];
-    preds.resize(predBegin[n]);
-    std::vector<std::uint64_t> fill(predBegin.begin(), predBegin.end() - 1);
-    for (std::size_t s = 0; s < g.expanded(); ++s) {
-      targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s]),
-                     g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s + 1]));
-      std::sort(targets.begin(), targets.end());
-      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-      for (std::uint32_t t : targets) preds[fill[t]++] = static_cast<std::uint32_t>(s);
-    }
-  }
+  for (std::uint32_t s = 0; s < n; ++s)
+    if (universal[s]) need[s] = 0;
+  for (std::uint32_t s : p.preds)
+    if (universal[s]) ++need[s];
+  std::vector<bool> win(n, false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t s = 0; s < n; ++s)
     if (g.complete(s)) {
@@ -190,8 +193,8 @@ std::vector<bool> canForceComplete(const InterleavingGraph& g,
     }
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const std::uint32_t t = queue[q];
-    for (std::uint64_t e = predBegin[t]; e < predBegin[t + 1]; ++e) {
-      const std::uint32_t s = preds[e];
+    for (std::uint64_t e = p.begin[t]; e < p.begin[t + 1]; ++e) {
+      const std::uint32_t s = p.preds[e];
       if (!win[s] && --need[s] == 0) {
         win[s] = true;
         queue.push_back(s);
