@@ -16,6 +16,7 @@ namespace {
 // A node's knowledge fits the byte after the stored state: answers + 1 for at most 6 questions
 // (one per robot), or kPicked + a robot.
 constexpr std::size_t kMaxAbstractRobots = 6;
+static_assert(kMaxAbstractRobots <= kMaxSymmetricRobots);
 
 }  // namespace
 
@@ -190,9 +191,9 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
   }
   // Questions shared between robots' steps: the adversary answers them all first.
   if (r != 0) return;
+  std::vector<std::size_t> all(asked.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   for (std::uint32_t answers = 0; answers < (1u << asked.size()); ++answers) {
-    std::vector<std::size_t> all(asked.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     out.push_back({{canonical.swarm, answers + 1},
                    withLabels ? answersText(asked, all, answers) : std::string()});
   }
@@ -219,12 +220,9 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
                                             bool symmetry, bool decomposed) {
   using namespace detail;
   const DesignMasks masks(swarm.design());
-  std::string obstacle;
-  if (symmetry) {
-    obstacle = swarm.robots() > kMaxSymmetricRobots
-                   ? robotSymmetryObstacle(swarm)
-                   : swarm.protocol().robotIdsMatterWithoutMemory(swarm.options());
-  }
+  // At most kMaxAbstractRobots robots, fewer than symmetry's own bound.
+  const std::string obstacle =
+      symmetry ? swarm.protocol().robotIdsMatterWithoutMemory(swarm.options()) : std::string();
   const bool symmetric = symmetry && obstacle.empty();
   const MemoryFreeSwarm machine(swarm, symmetric, decomposed);
   const SafetyCheck safety{masks};

@@ -9,12 +9,10 @@
 // whose marker can be enclosed: which robot attached the last block, which it knows;
 // RobotProtocol::summarizeMemory). A step
 // reads the memory only as one yes/no question for each of some robots (for 1B: does this
-// Locating robot know the block on its left?; RobotProtocol::memoryQuestions). An abstract
-// state with questions is a node of the adversary, who picks the answers (one knowledge node
-// per set of answers); a knowledge node, or an abstract state without questions, is a node of
-// the scheduler, whose successors are every robot's steps from a concrete state with those
-// answers (RobotProtocol::assumeMemory), memory forgotten again. So every concrete path maps to
-// an abstract one, and:
+// Locating robot know the block on its left?; RobotProtocol::memoryQuestions). An adversary
+// picks the answers, the scheduler a robot's step from a concrete state with those answers
+// (RobotProtocol::assumeMemory), whose result is summarized again (the game's nodes:
+// detail::MemoryFreeSwarm). So every concrete path maps to an abstract one, and:
 //
 // - safety: if no abstract state has a misplaced block, a blocked or a trapped site, no
 //   reachable concrete state has one;
@@ -46,7 +44,8 @@
 
 namespace cairn::planner {
 
-// "" when the memory abstraction applies to `swarm`, else why not (its robots keep no memory).
+// "" when the memory abstraction applies to `swarm`, else why not (its robots keep no memory,
+// or there are more than it handles).
 std::string memoryAbstractionObstacle(const Swarm& swarm);
 
 // Verifies `swarm` on the abstraction: verdict `correct`, or `incomplete` (a limit; or limit
