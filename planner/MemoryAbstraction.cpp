@@ -73,8 +73,8 @@ bool MemoryFreeSwarm::complete(const State& s) const {
   return s.knowledge == 0 && swarm_.complete(s.swarm);
 }
 
-std::vector<std::size_t> MemoryFreeSwarm::questions(const Swarm::State& s) const {
-  std::vector<std::size_t> asked;
+std::vector<MemoryQuestion> MemoryFreeSwarm::questions(const Swarm::State& s) const {
+  std::vector<MemoryQuestion> asked;
   swarm_.protocol().memoryQuestions(s, asked);
   return asked;
 }
@@ -100,13 +100,13 @@ std::uint16_t MemoryFreeSwarm::orbit(std::span<const std::uint8_t> bytes) const 
   return impl_->symmetric ? impl_->symmetric->orbit(bytes.first(bytes.size() - 1)) : 1;
 }
 
-std::string MemoryFreeSwarm::answersText(const std::vector<std::size_t>& asked,
+std::string MemoryFreeSwarm::answersText(const std::vector<MemoryQuestion>& asked,
                                          const std::vector<std::size_t>& which,
                                          std::uint32_t answers) {
   std::string text = "memory:";
   for (std::size_t i : which)
-    text += std::string(text.size() == 7 ? " " : ", ") + "robot " + std::to_string(asked[i]) +
-            ((answers >> i & 1u) ? " knows" : " does not know") + " the block on its left";
+    text += std::string(text.size() == 7 ? " " : ", ") + "robot " +
+            std::to_string(asked[i].robot) + " " + ((answers >> i & 1u) ? asked[i].yes : asked[i].no);
   return text;
 }
 
@@ -117,7 +117,7 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
   // asks for each robot's steps in turn: these are kept for the next robot's call.
   thread_local State given, canonical;
   thread_local std::vector<std::uint8_t> bytes;
-  thread_local std::vector<std::size_t> asked;
+  thread_local std::vector<MemoryQuestion> asked;
   thread_local std::vector<std::vector<std::size_t>> reads;  // per robot, indices into asked
   thread_local bool split = false;
   thread_local std::uint64_t owner = 0;
@@ -200,15 +200,17 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
 }
 
 std::vector<std::vector<std::size_t>> MemoryFreeSwarm::readsOf(
-    const Swarm::State& s, const std::vector<std::size_t>& asked) const {
-  // A robot's own question (its locating step), and those of the questioned robots on its site
-  // (whether they want it too decides whether it may attach: RobotStep::mayAttach).
+    const Swarm::State& s, const std::vector<MemoryQuestion>& asked) const {
+  // A robot's own questions (its locating step), and those of the questioned robots on its site
+  // that attaching there reads (whether they want it too: RobotStep::mayAttach).
   std::vector<std::vector<std::size_t>> reads(s.robots.size());
   for (std::size_t r = 0; r < s.robots.size(); ++r) {
     const RobotState& o = s.robots[r];
     for (std::size_t i = 0; i < asked.size(); ++i) {
-      const RobotState& q = s.robots[asked[i]];
-      if (asked[i] == r || (o.atStructure() && q.x == o.x && q.y == o.y)) reads[r].push_back(i);
+      const RobotState& q = s.robots[asked[i].robot];
+      if (asked[i].robot == r ||
+          (asked[i].readOnSite && o.atStructure() && q.x == o.x && q.y == o.y))
+        reads[r].push_back(i);
     }
   }
   return reads;

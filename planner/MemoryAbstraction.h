@@ -4,12 +4,13 @@
 // label maps and walk maps), whose exact state spaces multiply with every combination of
 // memories (planner/RobotVerifier.h explores them all).
 //
-// The abstraction keeps everything of a state but the memory (Swarm::State::labels), of which it
-// keeps only a summary that is true of every concrete state it stands for (for 1B on a design
-// whose marker can be enclosed: which robot attached the last block, which it knows;
-// RobotProtocol::summarizeMemory). A step
-// reads the memory only as one yes/no question for each of some robots (for 1B: does this
-// Locating robot know the block on its left?; RobotProtocol::memoryQuestions). An adversary
+// The abstraction keeps everything of a state but the memory (Swarm::State::labels, and for 1B
+// the Locating robots' move counts), of which it keeps only a summary that is true of every
+// concrete state it stands for (for 1B on a design whose marker can be enclosed: which robot
+// attached the last block, which it knows; and a lower bound on each Locating robot's slack
+// before it is lost; RobotProtocol::summarizeMemory). A step reads the memory only as yes/no
+// questions (for 1B: does this Locating robot know the block on its left? has it walked a full
+// tour?; RobotProtocol::memoryQuestions). An adversary
 // picks the answers, the scheduler a robot's step from a concrete state with those answers
 // (RobotProtocol::assumeMemory), whose result is summarized again (the game's nodes:
 // detail::MemoryFreeSwarm). So every concrete path maps to an abstract one, and:
@@ -41,6 +42,7 @@
 #include "planner/InterleavingSearch.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
+#include "planner/protocols/RobotProtocol.h"
 
 namespace cairn::planner {
 
@@ -100,8 +102,8 @@ class MemoryFreeSwarm {
   void decode(std::span<const std::uint8_t> bytes, State& s) const;
   std::uint16_t orbit(std::span<const std::uint8_t> bytes) const;  // 1 unless symmetric
 
-  // The robots questioned in `s` (its robots as stored: sorted when symmetric).
-  std::vector<std::size_t> questions(const Swarm::State& s) const;
+  // The questions asked in `s` (its robots as stored: sorted when symmetric).
+  std::vector<MemoryQuestion> questions(const Swarm::State& s) const;
   // A state of the swarm with its memory forgotten (the initial state's abstract form).
   Swarm::State forget(Swarm::State s) const;
   // The abstract form of `after`, a step of robot `actor` from the abstract state `before`
@@ -112,8 +114,8 @@ class MemoryFreeSwarm {
   struct Impl;
   // Per robot, the indices into `asked` of the questions its next step reads.
   std::vector<std::vector<std::size_t>> readsOf(const Swarm::State& s,
-                                                const std::vector<std::size_t>& asked) const;
-  static std::string answersText(const std::vector<std::size_t>& asked,
+                                                const std::vector<MemoryQuestion>& asked) const;
+  static std::string answersText(const std::vector<MemoryQuestion>& asked,
                                  const std::vector<std::size_t>& which, std::uint32_t answers);
 
   const Swarm& swarm_;

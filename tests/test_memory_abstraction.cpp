@@ -136,7 +136,9 @@ std::vector<Design> provedDesigns() {
           {"2 x 2 square", shapeFile("shapes/paper/square-02.shape"), 3},
           {"6 cells", shapeFile("shapes/adversarial/crlf-no-trailing-newline.shape"), 2},
           // The marker can be enclosed: the summary (who attached last) is kept.
-          {"plus", geometry::parseShape(".#.\n#M#\n.#.\n", "plus"), 2}};
+          {"plus", geometry::parseShape(".#.\n#M#\n.#.\n", "plus"), 2},
+          // A robot arriving after the marker is enclosed, knowing nothing else, is lost.
+          {"plus and a corner", geometry::parseShape(".#.\n#M#\n.##\n", "plus+1"), 2}};
 }
 
 }  // namespace
@@ -171,6 +173,8 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
     if (variant == 2) o.collisions.firstWins = true;
     cases.push_back({square, o});
   }
+  // The full-tour questions asked, and the reachable states whose robot has made one.
+  std::size_t toured = 0, lost = 0;
   for (const auto& [d, options] : cases) {
     INFO(d.name << ", " << d.robots << " robots, " << planner::toString(options.collisions));
     const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots, options);
@@ -182,10 +186,13 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
       const Swarm::State& s = p.concrete;
       REQUIRE(abstract.count(bytesOf(machine, {p.abstract, 0})) == 1);
       // The answers this state's memory gives, and the knowledge node they pick.
-      const std::vector<std::size_t> questions = machine.questions(p.abstract);
-      std::uint32_t answers = 0;
+      const std::vector<planner::MemoryQuestion> questions = machine.questions(p.abstract);
+      const std::uint32_t answers = protocol.memoryAnswers(s, questions);
       for (std::size_t i = 0; i < questions.size(); ++i)
-        if (protocol.locatesNext(s, questions[i])) answers |= 1u << i;
+        if (!questions[i].readOnSite) {  // 1B's other question: has the walk made a full tour?
+          ++toured;
+          lost += answers >> i & 1u;
+        }
       const MemoryFreeSwarm::State node{p.abstract, questions.empty() ? 0 : answers + 1};
       asked += !questions.empty();
       // The real steps, abstracted, are the node's: the memory is read only through the
@@ -203,6 +210,8 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
     }
     CHECK(asked > 0);
   }
+  CHECK(toured > lost);
+  CHECK(lost > 0);
 }
 
 TEST_CASE("1B without memory proves what the exact search proves, with and without symmetry") {

@@ -8,6 +8,7 @@
 // joins the label map once the robot has anchored itself.
 
 #include <algorithm>
+#include <optional>
 
 #include "planner/protocols/Alg1Protocol.h"
 
@@ -79,41 +80,85 @@ class Alg1Labels final : public Alg1Protocol {
   // robot stood beside it), so that robot can always find its position again, as the paper
   // argues no robot can be lost for good. A marker with a face on the design's boundary is
   // never enclosed, and the summary is none.
+  //
+  // A Locating robot's count of moves is kept as a lower bound on its slack: the contour's
+  // length, less the count, less the moves from its pose to the first block the abstract state
+  // says it knows (the marker, or the summary's block). Its own moves leave the slack as it is
+  // (the count and the distance change by one each), an arrival fixes it (the count is 0), and
+  // only a new block changes it, by what it changes the length and the distance. The robot is
+  // lost only where the slack is at most minus the distance, so the adversary is asked whether
+  // it is only where the bound allows it. A bound above kSlackCap is lowered to it (still a
+  // lower bound): the states of three robots' counts at every pose are what multiplied the
+  // abstract states, and a robot far from being lost needs no more than that.
   void summarizeMemory(const Swarm::State& before, std::size_t actor,
                        Swarm::State& after) const override {
-    std::fill(after.labels.begin(), after.labels.end(), Word{0});
-    if (!enclosable_) return;
-    for (std::size_t w = 0; w < words_; ++w)
-      if (const Word added = after.structure[w] & ~before.structure[w]; added != 0) {
-        // Kept only once the marker's four neighbours are blocks: before, robots find the
-        // marker, and a summary would only multiply the states.
-        if (markerEnclosed(after)) labelMap(after, actor)[w] = added;
-        return;
+    summarizeLabels(before, actor, after);
+    const bool changed = before.structure != after.structure;
+    for (std::size_t r = 0; r < after.robots.size(); ++r) {
+      RobotState& o = after.robots[r];
+      if (o.phase != RobotPhase::Locating) continue;
+      std::optional<int> slack;
+      if (before.robots[r].phase == RobotPhase::Locating) {  // the same walk
+        slack = slackOf(before.robots[r]);
+        if (slack && changed) {
+          const int from = knownDistance(before, r), to = knownDistance(after, r);
+          if (from < 0 || to < 0)
+            slack.reset();
+          else
+            *slack += contourLength(after) - contourLength(before) - (to - from);
+        }
+      } else if (const int d = knownDistance(after, r); d >= 0) {  // arrived, counting from 0
+        slack = contourLength(after) - d;
       }
-    for (std::size_t r = 0; r < after.robots.size(); ++r)
-      if (after.robots[r].phase != RobotPhase::Lost)
-        std::copy_n(&before.labels[r * 2 * words_], words_, labelMap(after, r));
-  }
-
-  // The one question: does a Locating robot know the block on its left? (The marker it always
-  // knows, and the summary's robot its block; a Seeking robot reads its map only to correct a
-  // miscount, which the exhaustive successors never make.)
-  void memoryQuestions(const Swarm::State& s, std::vector<std::size_t>& robots) const override {
-    for (std::size_t r = 0; r < s.robots.size(); ++r) {
-      const int left = leftIndexOf(s, r);
-      if (s.robots[r].phase == RobotPhase::Locating && left >= 0 && left != marker_ &&
-          !knows(s, r, left))
-        robots.push_back(r);
+      setSlack(o, slack);
     }
   }
 
-  void assumeMemory(Swarm::State& s, const std::vector<std::size_t>& robots,
+  // Does a Locating robot know the block on its left (the marker it always knows, and the
+  // summary's robot its block; a Seeking robot reads its map only to correct a miscount, which
+  // the exhaustive successors never make)? And, where its slack allows, has its walk reached a
+  // full tour?
+  void memoryQuestions(const Swarm::State& s, std::vector<MemoryQuestion>& out) const override {
+    for (std::size_t r = 0; r < s.robots.size(); ++r) {
+      if (s.robots[r].phase != RobotPhase::Locating) continue;
+      const int left = leftIndexOf(s, r);
+      if (left >= 0 && (left == marker_ || knows(s, r, left))) continue;
+      if (left >= 0)
+        out.push_back({r, true, kKnows, "knows the block on its left",
+                       "does not know the block on its left"});
+      if (mayBeLost(s, r))
+        out.push_back({r, false, kToured, "has walked a full tour", "has not walked a full tour"});
+    }
+  }
+
+  void assumeMemory(Swarm::State& s, const std::vector<MemoryQuestion>& questions,
                     std::uint32_t answers) const override {
     s.labels.resize(s.robots.size() * 2 * words_, 0);
-    for (std::size_t r = 0; r < s.robots.size(); ++r)
+    for (std::size_t r = 0; r < s.robots.size(); ++r) {
       if (s.robots[r].phase != RobotPhase::Lost) set(labelMap(s, r), marker_);
-    for (std::size_t i = 0; i < robots.size(); ++i)
-      if (answers >> i & 1u) set(labelMap(s, robots[i]), leftIndexOf(s, robots[i]));
+      if (s.robots[r].phase == RobotPhase::Locating) s.robots[r].counter = 0;
+    }
+    for (std::size_t i = 0; i < questions.size(); ++i) {
+      if (!(answers >> i & 1u)) continue;
+      const std::size_t r = questions[i].robot;
+      if (questions[i].kind == kKnows)
+        set(labelMap(s, r), leftIndexOf(s, r));
+      else
+        s.robots[r].counter = static_cast<std::uint32_t>(contourLength(s));
+    }
+  }
+
+  std::uint32_t memoryAnswers(const Swarm::State& s,
+                              const std::vector<MemoryQuestion>& questions) const override {
+    std::uint32_t answers = 0;
+    for (std::size_t i = 0; i < questions.size(); ++i) {
+      const std::size_t r = questions[i].robot;
+      const bool yes = questions[i].kind == kKnows
+                           ? locatesNext(s, r)
+                           : s.robots[r].counter >= static_cast<std::uint32_t>(contourLength(s));
+      if (yes) answers |= 1u << i;
+    }
+    return answers;
   }
 
   // Memory forgotten, the winner of a shared site and the robots that back off end alike, at
@@ -162,6 +207,52 @@ class Alg1Labels final : public Alg1Protocol {
       return swarm_.occupied(s, geometry::neighbour({0, 0}, d));
     });
   }
+  void summarizeLabels(const Swarm::State& before, std::size_t actor,
+                       Swarm::State& after) const {
+    std::fill(after.labels.begin(), after.labels.end(), Word{0});
+    if (!enclosable_) return;
+    for (std::size_t w = 0; w < words_; ++w)
+      if (const Word added = after.structure[w] & ~before.structure[w]; added != 0) {
+        // Kept only once the marker's four neighbours are blocks: before, robots find the
+        // marker, and a summary would only multiply the states.
+        if (markerEnclosed(after)) labelMap(after, actor)[w] = added;
+        return;
+      }
+    for (std::size_t r = 0; r < after.robots.size(); ++r)
+      if (after.robots[r].phase != RobotPhase::Lost)
+        std::copy_n(&before.labels[r * 2 * words_], words_, labelMap(after, r));
+  }
+  int contourLength(const Swarm::State& s) const {
+    return static_cast<int>(swarm_.outerContour(s).size());
+  }
+  // The moves robot r makes from its pose until a block the abstract state says it knows is on
+  // its left, or -1 when its walk never passes one.
+  int knownDistance(const Swarm::State& s, std::size_t r) const {
+    geometry::Pose p = s.robots[r].pose();
+    const auto occupied = [&](geometry::Cell c) { return swarm_.occupied(s, c); };
+    const int limit = 2 * contourLength(s) + 4;
+    for (int moves = 0; moves <= limit; ++moves) {
+      const int left = swarm_.design().indexOf(geometry::leftCell(p));
+      if (left >= 0 && (left == marker_ || knows(s, r, left))) return moves;
+      p = geometry::apply(p, geometry::nextMove(p, occupied));
+    }
+    return -1;
+  }
+  bool mayBeLost(const Swarm::State& s, std::size_t r) const {
+    const std::optional<int> slack = slackOf(s.robots[r]);
+    const int d = slack ? knownDistance(s, r) : -1;
+    return d < 0 || *slack + d <= 0;
+  }
+  // The slack's lower bound in a Locating robot's counter: 0 none known, else slack - floor + 1.
+  std::optional<int> slackOf(const RobotState& o) const {
+    if (o.counter == 0) return std::nullopt;
+    return static_cast<int>(o.counter) - 1 + kSlackFloor;
+  }
+  void setSlack(RobotState& o, std::optional<int> slack) const {
+    o.counter = !slack || *slack < kSlackFloor
+                    ? 0
+                    : static_cast<std::uint32_t>(std::min(*slack, kSlackCap) - kSlackFloor + 1);
+  }
   int leftIndexOf(const Swarm::State& s, std::size_t r) const {
     return swarm_.design().indexOf(geometry::leftCell(s.robots[r].pose()));
   }
@@ -169,6 +260,11 @@ class Alg1Labels final : public Alg1Protocol {
     map[static_cast<std::size_t>(cell) >> 6] |= Word{1} << (cell & 63);
   }
 
+  static constexpr std::uint8_t kKnows = 0, kToured = 1;
+  // Slacks kept apart: from kSlackFloor (below it, none known) to kSlackCap (and above). A cap
+  // of 3 gave the fewest abstract states on the 3 x 3 square with 3 robots (733,156; 761,258
+  // with 1 or 2, 2,469,902 with 5), all proved; the floor changed nothing there.
+  static constexpr int kSlackCap = 3, kSlackFloor = -3;
   std::size_t words_;
   int marker_;
   bool enclosable_;  // the marker has no face on the design's boundary
