@@ -94,6 +94,7 @@ void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) cons
   else
     impl_->plain->decode(body, s.swarm);
   s.knowledge = bytes.back();
+  s.decoded = true;
 }
 
 std::uint16_t MemoryFreeSwarm::orbit(std::span<const std::uint8_t> bytes) const {
@@ -125,7 +126,7 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
     owner = serial_;
     given = s;
     canonical = s;
-    if (impl_->symmetric) {
+    if (impl_->symmetric && !s.decoded) {
       bytes.clear();
       encode(s, bytes);
       decode(bytes, canonical);

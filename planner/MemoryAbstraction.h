@@ -72,6 +72,9 @@ class MemoryFreeSwarm {
   struct State {
     Swarm::State swarm;           // memory reduced to the protocol's summary
     std::uint32_t knowledge = 0;  // 0: an abstract state; see above
+    // Set by decode(): the robots are as stored, so successors() need not store and decode
+    // the state again to name them as its answers do.
+    bool decoded = false;
   };
   struct Successor {
     State state;
