@@ -13,8 +13,9 @@ namespace cairn::planner {
 
 namespace {
 
-// A node's knowledge fits the byte after the stored state: answers + 1 for at most 6 questions
-// (one per robot), or kPicked + a robot.
+// A node's knowledge is stored after the state: answers + 1, or a flag and a picked robot. One
+// byte holds the answers to 6 questions (1B asks at most two a robot, so 3 robots), two bytes
+// those to 14.
 constexpr std::size_t kMaxAbstractRobots = 6;
 static_assert(kMaxAbstractRobots <= kMaxSymmetricRobots);
 
@@ -46,6 +47,10 @@ MemoryFreeSwarm::MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomp
   serial_ = ++machines;
   if (!memoryAbstractionObstacle(swarm).empty())
     throw std::logic_error("memory abstraction: " + memoryAbstractionObstacle(swarm));
+  if (swarm.robots() > 3) {
+    knowledgeBytes_ = 2;
+    maxQuestions_ = 14;
+  }
   if (symmetric)
     impl_->symmetric.emplace(swarm);
   else
@@ -84,21 +89,27 @@ void MemoryFreeSwarm::encode(const State& s, std::vector<std::uint8_t>& out) con
     impl_->symmetric->encode(s.swarm, out);
   else
     impl_->plain->encode(s.swarm, out);
-  out.push_back(static_cast<std::uint8_t>(s.knowledge));
+  const unsigned flag = 1u << (8 * knowledgeBytes_ - 1);
+  const std::uint32_t v = s.knowledge < kPicked ? s.knowledge : flag | (s.knowledge - kPicked);
+  for (unsigned i = 0; i < knowledgeBytes_; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
 
 void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) const {
-  const auto body = bytes.first(bytes.size() - 1);
+  const auto body = bytes.first(bytes.size() - knowledgeBytes_);
   if (impl_->symmetric)
     impl_->symmetric->decode(body, s.swarm);
   else
     impl_->plain->decode(body, s.swarm);
-  s.knowledge = bytes.back();
+  std::uint32_t v = 0;
+  for (unsigned i = 0; i < knowledgeBytes_; ++i) v |= std::uint32_t{bytes[body.size() + i]} << (8 * i);
+  const unsigned flag = 1u << (8 * knowledgeBytes_ - 1);
+  s.knowledge = v & flag ? kPicked + (v & ~flag) : v;
   s.decoded = true;
 }
 
 std::uint16_t MemoryFreeSwarm::orbit(std::span<const std::uint8_t> bytes) const {
-  return impl_->symmetric ? impl_->symmetric->orbit(bytes.first(bytes.size() - 1)) : 1;
+  return impl_->symmetric ? impl_->symmetric->orbit(bytes.first(bytes.size() - knowledgeBytes_))
+                          : 1;
 }
 
 std::string MemoryFreeSwarm::answersText(const std::vector<MemoryQuestion>& asked,
@@ -192,6 +203,9 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
   }
   // Questions shared between robots' steps: the adversary answers them all first.
   if (r != 0) return;
+  if (asked.size() > maxQuestions_)
+    throw std::logic_error("memory abstraction: " + std::to_string(asked.size()) +
+                           " questions, more than a node's answers hold");
   std::vector<std::size_t> all(asked.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   for (std::uint32_t answers = 0; answers < (1u << asked.size()); ++answers) {

@@ -65,7 +65,7 @@ namespace detail {
 // The abstraction as a machine for exploreInterleavings (exposed for the tests). A state is
 // an abstract state (knowledge 0), or one of its game nodes: a knowledge node (answers + 1),
 // or the node of a robot the scheduler picked (kPicked + robot).
-inline constexpr std::uint32_t kPicked = 128;
+inline constexpr std::uint32_t kPicked = 1u << 15;
 
 class MemoryFreeSwarm {
  public:
@@ -125,6 +125,10 @@ class MemoryFreeSwarm {
   std::unique_ptr<Impl> impl_;
   bool decomposed_;
   std::uint64_t serial_ = 0;
+  // The bytes a node's knowledge takes after the stored state, and the questions its answers
+  // can hold (a question's answer is one bit of `knowledge - 1`).
+  unsigned knowledgeBytes_ = 1;
+  std::size_t maxQuestions_ = 6;
 };
 
 }  // namespace detail

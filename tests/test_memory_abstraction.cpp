@@ -248,6 +248,30 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
   }
 }
 
+TEST_CASE("1B without memory, 4 robots: a node's answers to more than 6 questions are kept") {
+  // Two questions a robot: with 4 robots up to 8, whose answers take two bytes.
+  const Swarm swarm(shapeFile("shapes/paper/square-02.shape"), geometry::Algorithm::A1B, 4);
+  for (bool symmetric : {false, true}) {
+    const MemoryFreeSwarm machine(swarm, symmetric);
+    for (std::uint32_t k : {0u, 1u, 129u, 256u, 1u << 14, planner::detail::kPicked,
+                            planner::detail::kPicked + 3}) {
+      INFO("knowledge " << k);
+      std::vector<std::uint8_t> bytes;
+      machine.encode({machine.initial().swarm, k}, bytes);
+      MemoryFreeSwarm::State back;
+      machine.decode(bytes, back);
+      CHECK(back.knowledge == k);
+    }
+  }
+  // Either game: the same abstract states and verdict.
+  const auto picked = planner::verifyRobotsWithoutMemory(swarm, {}, true);
+  const auto full = planner::verifyRobotsWithoutMemory(swarm, {}, true, false);
+  CHECK(picked.verdict == verifier::Verdict::Correct);
+  CHECK(full.verdict == verifier::Verdict::Correct);
+  CHECK(full.states == picked.states);
+  CHECK(full.completeStates == picked.completeStates);
+}
+
 TEST_CASE("1B without memory on a design the exact search refutes does not say correct") {
   // A thin hole: the exact search finds a blocked site; the abstraction finds unsafe abstract
   // states and cannot decide (it never gives counterexamples).
