@@ -27,8 +27,8 @@ std::string memoryAbstractionObstacle(const Swarm& swarm) {
            " keeps no robot memory, so there is nothing to abstract (the exact search is the "
            "same)";
   if (swarm.robots() > kMaxAbstractRobots)
-    return "the memory abstraction is computed for at most " +
-           std::to_string(kMaxAbstractRobots) + " robots";
+    return "the memory abstraction is computed for at most " + std::to_string(kMaxAbstractRobots) +
+           " robots";
   return {};
 }
 
@@ -47,10 +47,7 @@ MemoryFreeSwarm::MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomp
   serial_ = ++machines;
   if (!memoryAbstractionObstacle(swarm).empty())
     throw std::logic_error("memory abstraction: " + memoryAbstractionObstacle(swarm));
-  if (swarm.robots() > 3) {
-    knowledgeBytes_ = 2;
-    maxQuestions_ = 14;
-  }
+  if (swarm.robots() > 3) knowledgeBytes_ = 2;
   if (symmetric)
     impl_->symmetric.emplace(swarm);
   else
@@ -89,9 +86,10 @@ void MemoryFreeSwarm::encode(const State& s, std::vector<std::uint8_t>& out) con
     impl_->symmetric->encode(s.swarm, out);
   else
     impl_->plain->encode(s.swarm, out);
-  const unsigned flag = 1u << (8 * knowledgeBytes_ - 1);
-  const std::uint32_t v = s.knowledge < kPicked ? s.knowledge : flag | (s.knowledge - kPicked);
-  for (unsigned i = 0; i < knowledgeBytes_; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  const std::uint32_t v =
+      s.knowledge < kPicked ? s.knowledge : pickedFlag() | (s.knowledge - kPicked);
+  for (unsigned i = 0; i < knowledgeBytes_; ++i)
+    out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
 
 void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) const {
@@ -101,9 +99,9 @@ void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) cons
   else
     impl_->plain->decode(body, s.swarm);
   std::uint32_t v = 0;
-  for (unsigned i = 0; i < knowledgeBytes_; ++i) v |= std::uint32_t{bytes[body.size() + i]} << (8 * i);
-  const unsigned flag = 1u << (8 * knowledgeBytes_ - 1);
-  s.knowledge = v & flag ? kPicked + (v & ~flag) : v;
+  for (unsigned i = 0; i < knowledgeBytes_; ++i)
+    v |= std::uint32_t{bytes[body.size() + i]} << (8 * i);
+  s.knowledge = v & pickedFlag() ? kPicked + (v & ~pickedFlag()) : v;
   s.decoded = true;
 }
 
@@ -117,8 +115,8 @@ std::string MemoryFreeSwarm::answersText(const std::vector<MemoryQuestion>& aske
                                          std::uint32_t answers) {
   std::string text = "memory:";
   for (std::size_t i : which)
-    text += std::string(text.size() == 7 ? " " : ", ") + "robot " +
-            std::to_string(asked[i].robot) + " " + ((answers >> i & 1u) ? asked[i].yes : asked[i].no);
+    text += std::string(text.size() == 7 ? " " : ", ") + "robot " + std::to_string(asked[i].robot) +
+            " " + ((answers >> i & 1u) ? asked[i].yes : asked[i].no);
   return text;
 }
 
@@ -196,14 +194,15 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
     // "some robot's step wins for every answer to its own questions", so the scheduler picks
     // the robot first.
     Successor picked{{canonical.swarm, kPicked + static_cast<std::uint32_t>(r)}, {}};
-    if (withLabels) picked.label = "robot " + std::to_string(r) + " picked, " +
-                                   answersText(asked, reads[r], ~0u) + " or not";
+    if (withLabels)
+      picked.label = "robot " + std::to_string(r) + " picked, " +
+                     answersText(asked, reads[r], ~0u) + " or not";
     out.push_back(std::move(picked));
     return;
   }
   // Questions shared between robots' steps: the adversary answers them all first.
   if (r != 0) return;
-  if (asked.size() > maxQuestions_)
+  if (asked.size() > maxQuestions())
     throw std::logic_error("memory abstraction: " + std::to_string(asked.size()) +
                            " questions, more than a node's answers hold");
   std::vector<std::size_t> all(asked.size());

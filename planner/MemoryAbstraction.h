@@ -125,10 +125,11 @@ class MemoryFreeSwarm {
   std::unique_ptr<Impl> impl_;
   bool decomposed_;
   std::uint64_t serial_ = 0;
-  // The bytes a node's knowledge takes after the stored state, and the questions its answers
-  // can hold (a question's answer is one bit of `knowledge - 1`).
+  // The bytes a node's knowledge takes after the stored state: the top bit flags a picked
+  // robot, the others hold answers + 1 (a question's answer is one bit of `knowledge - 1`).
   unsigned knowledgeBytes_ = 1;
-  std::size_t maxQuestions_ = 6;
+  std::uint32_t pickedFlag() const { return 1u << (8 * knowledgeBytes_ - 1); }
+  std::size_t maxQuestions() const { return 8 * knowledgeBytes_ - 2; }
 };
 
 }  // namespace detail

@@ -253,8 +253,8 @@ TEST_CASE("1B without memory, 4 robots: a node's answers to more than 6 question
   const Swarm swarm(shapeFile("shapes/paper/square-02.shape"), geometry::Algorithm::A1B, 4);
   for (bool symmetric : {false, true}) {
     const MemoryFreeSwarm machine(swarm, symmetric);
-    for (std::uint32_t k : {0u, 1u, 129u, 256u, 1u << 14, planner::detail::kPicked,
-                            planner::detail::kPicked + 3}) {
+    for (std::uint32_t k :
+         {0u, 1u, 129u, 256u, 1u << 14, planner::detail::kPicked, planner::detail::kPicked + 3}) {
       INFO("knowledge " << k);
       std::vector<std::uint8_t> bytes;
       machine.encode({machine.initial().swarm, k}, bytes);
@@ -314,8 +314,8 @@ TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
   }
   SECTION("undecided: exit 3, limit engine, and what to run instead") {
     const std::string hole = test::sourcePath("shapes/adversarial/hole-thin-interior.shape");
-    auto r = test::runCairn("verify '" + hole +
-                            "' --robots 1 --algorithm 1B --abstract-memory --json");
+    auto r =
+        test::runCairn("verify '" + hole + "' --robots 1 --algorithm 1B --abstract-memory --json");
     CHECK(r.exitCode == 3);
     const auto doc = nlohmann::json::parse(r.out);
     CHECK(doc["verdict"] == "incomplete");
@@ -333,8 +333,7 @@ TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
     r = test::runCairn("verify '" + square + "' --rules row --abstract-memory");
     CHECK(r.exitCode == 2);
     CHECK(r.err.find("--abstract-memory need --robots") != std::string::npos);
-    r = test::runCairn("verify '" + square +
-                       "' --robots 7 --algorithm 1B --abstract-memory");
+    r = test::runCairn("verify '" + square + "' --robots 7 --algorithm 1B --abstract-memory");
     CHECK(r.exitCode == 2);
     CHECK(r.err.find("at most 6 robots") != std::string::npos);
   }

@@ -56,7 +56,7 @@ class Alg1Labels final : public Alg1Protocol {
       step.locatedNow = true;
       return std::nullopt;
     }
-    if (rb.counter >= swarm_.outerContour(step.state).size()) {
+    if (walkedFullTour(step.state, step.r)) {
       rb.phase = RobotPhase::Lost;
       ++step.counted.lostRobots;
       step.say([] { return "is lost: a full tour from its arrival passed no block it knows"; });
@@ -122,7 +122,7 @@ class Alg1Labels final : public Alg1Protocol {
     for (std::size_t r = 0; r < s.robots.size(); ++r) {
       if (s.robots[r].phase != RobotPhase::Locating) continue;
       const int left = leftIndexOf(s, r);
-      if (left >= 0 && (left == marker_ || knows(s, r, left))) continue;
+      if (summaryKnows(s, r, left)) continue;
       if (left >= 0)
         out.push_back({r, true, kKnows, "knows the block on its left",
                        "does not know the block on its left"});
@@ -153,9 +153,7 @@ class Alg1Labels final : public Alg1Protocol {
     std::uint32_t answers = 0;
     for (std::size_t i = 0; i < questions.size(); ++i) {
       const std::size_t r = questions[i].robot;
-      const bool yes = questions[i].kind == kKnows
-                           ? locatesNext(s, r)
-                           : s.robots[r].counter >= static_cast<std::uint32_t>(contourLength(s));
+      const bool yes = questions[i].kind == kKnows ? locatesNext(s, r) : walkedFullTour(s, r);
       if (yes) answers |= 1u << i;
     }
     return answers;
@@ -177,8 +175,7 @@ class Alg1Labels final : public Alg1Protocol {
  protected:
   // A known label on its left gives the robot its position.
   bool readsPosition(const RobotStep& step) const override {
-    return step.leftIndex >= 0 &&
-           (step.locatedNow || knows(step.state, step.r, step.leftIndex));
+    return step.leftIndex >= 0 && (step.locatedNow || knows(step.state, step.r, step.leftIndex));
   }
 
   // Having anchored itself, the robot knows the labels of its walk; it learns the one on its left
@@ -207,8 +204,7 @@ class Alg1Labels final : public Alg1Protocol {
       return swarm_.occupied(s, geometry::neighbour({0, 0}, d));
     });
   }
-  void summarizeLabels(const Swarm::State& before, std::size_t actor,
-                       Swarm::State& after) const {
+  void summarizeLabels(const Swarm::State& before, std::size_t actor, Swarm::State& after) const {
     std::fill(after.labels.begin(), after.labels.end(), Word{0});
     if (!enclosable_) return;
     for (std::size_t w = 0; w < words_; ++w)
@@ -222,6 +218,15 @@ class Alg1Labels final : public Alg1Protocol {
       if (after.robots[r].phase != RobotPhase::Lost)
         std::copy_n(&before.labels[r * 2 * words_], words_, labelMap(after, r));
   }
+  // Whether robot r's count of Locating moves has reached the outer contour's length.
+  bool walkedFullTour(const Swarm::State& s, std::size_t r) const {
+    return s.robots[r].counter >= swarm_.outerContour(s).size();
+  }
+  // Whether the abstract state says robot r knows design cell `cell` (-1: none): the marker,
+  // which every robot knows, or the summary's block.
+  bool summaryKnows(const Swarm::State& s, std::size_t r, int cell) const {
+    return cell >= 0 && (cell == marker_ || knows(s, r, cell));
+  }
   int contourLength(const Swarm::State& s) const {
     return static_cast<int>(swarm_.outerContour(s).size());
   }
@@ -233,7 +238,7 @@ class Alg1Labels final : public Alg1Protocol {
     const int limit = 2 * contourLength(s) + 4;
     for (int moves = 0; moves <= limit; ++moves) {
       const int left = swarm_.design().indexOf(geometry::leftCell(p));
-      if (left >= 0 && (left == marker_ || knows(s, r, left))) return moves;
+      if (summaryKnows(s, r, left)) return moves;
       p = geometry::apply(p, geometry::nextMove(p, occupied));
     }
     return -1;
