@@ -1,6 +1,8 @@
 #include "planner/InterleavingSearch.h"
 
+#include <algorithm>
 #include <bit>
+#include <stdexcept>
 
 namespace cairn::planner {
 
@@ -98,8 +100,7 @@ std::uint64_t ByteStateSet::memoryBytes() const {
          slots_.capacity() * sizeof(std::uint32_t) + tags_.capacity();
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> InterleavingGraph::stepsTo(
-    std::uint32_t s) const {
+std::vector<std::pair<std::size_t, std::size_t>> InterleavingGraph::stepsTo(std::uint32_t s) const {
   std::vector<std::pair<std::size_t, std::size_t>> steps;
   for (; s != 0; s = parent[s]) steps.emplace_back(via[s] >> 24, via[s] & 0xffffffu);
   std::reverse(steps.begin(), steps.end());
@@ -110,47 +111,35 @@ std::uint64_t InterleavingGraph::memoryBytes() const {
   return parent.capacity() * sizeof(std::uint32_t) + via.capacity() * sizeof(std::uint32_t) +
          flags.capacity() + edgeBegin.capacity() * sizeof(std::uint64_t) +
          edges.capacity() * sizeof(std::uint32_t) + level.capacity() * sizeof(std::uint16_t) +
-         orbit.capacity() * sizeof(std::uint16_t);
+         orbit.capacity() * sizeof(std::uint16_t) + joined.capacity() / 8;
 }
 
 namespace {
 
 // The reversed edges as a compressed adjacency: the predecessors of t are
-// preds[begin[t] .. begin[t + 1]). With `distinct`, a source appears once per target however
-// many of its edges lead there.
+// preds[begin[t] .. begin[t + 1]), a source once per edge.
 struct Predecessors {
   std::vector<std::uint64_t> begin;
   std::vector<std::uint32_t> preds;
 };
 
-Predecessors predecessorsOf(const InterleavingGraph& g, bool distinct) {
+Predecessors predecessorsOf(const InterleavingGraph& g) {
   const std::size_t n = g.size();
   Predecessors p;
   p.begin.assign(n + 1, 0);
-  std::vector<std::uint32_t> targets;
-  // The targets of s: in edge order, or sorted and distinct.
-  const auto targetsOf = [&](std::size_t s) -> const std::vector<std::uint32_t>& {
-    targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s]),
-                   g.edges.begin() + static_cast<std::ptrdiff_t>(g.edgeBegin[s + 1]));
-    if (distinct) {
-      std::sort(targets.begin(), targets.end());
-      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-    }
-    return targets;
-  };
-  for (std::size_t s = 0; s < g.expanded(); ++s)
-    for (std::uint32_t t : targetsOf(s)) ++p.begin[t + 1];
+  for (std::size_t e = 0; e < g.edgeBegin[g.expanded()]; ++e) ++p.begin[g.edges[e] + 1];
   for (std::size_t i = 0; i < n; ++i) p.begin[i + 1] += p.begin[i];
   p.preds.resize(p.begin[n]);
   std::vector<std::uint64_t> fill(p.begin.begin(), p.begin.end() - 1);
   for (std::size_t s = 0; s < g.expanded(); ++s)
-    for (std::uint32_t t : targetsOf(s)) p.preds[fill[t]++] = static_cast<std::uint32_t>(s);
+    for (std::uint64_t e = g.edgeBegin[s]; e < g.edgeBegin[s + 1]; ++e)
+      p.preds[fill[g.edges[e]]++] = static_cast<std::uint32_t>(s);
   return p;
 }
 
 // Every state that can reach a state of `seeds` along the edges (backward reachability).
 std::vector<bool> backwardReach(const InterleavingGraph& g, std::vector<bool> reach) {
-  const Predecessors p = predecessorsOf(g, false);
+  const Predecessors p = predecessorsOf(g);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t s = 0; s < g.size(); ++s)
     if (reach[s]) queue.push_back(s);
@@ -173,17 +162,55 @@ std::vector<bool> canComplete(const InterleavingGraph& g) {
   return backwardReach(g, std::move(seeds));
 }
 
-std::vector<bool> canForceComplete(const InterleavingGraph& g,
-                                   const std::vector<bool>& universal) {
+std::vector<bool> canForceComplete(const InterleavingGraph& g, const std::vector<bool>& universal) {
   const std::size_t n = g.size();
-  const Predecessors p = predecessorsOf(g, true);
-  // Successors still to be won before a state is: one for the scheduler's states, every
-  // distinct one for the adversary's (its entries among the distinct predecessors).
-  std::vector<std::uint32_t> need(n, 1);
-  for (std::uint32_t s = 0; s < n; ++s)
-    if (universal[s]) need[s] = 0;
-  for (std::uint32_t s : p.preds)
-    if (universal[s]) ++need[s];
+  // The choices that lead into each state, as reversed edges: a scheduler's single edge names
+  // its source state; a group (a universal state's successors, a run of joined edges) names
+  // the group, which is won once each of its distinct targets is, and then wins its owner.
+  constexpr std::uint32_t kGroup = 1u << 31;
+  if (n >= kGroup) throw std::length_error("the game takes fewer than 2^31 states");
+  std::vector<std::uint32_t> owner, need;  // per group
+  std::vector<std::uint64_t> begin(n + 1, 0);
+  std::vector<std::uint32_t> into;
+  std::vector<std::uint32_t> targets;
+  // Calls visit(choice, target) once per distinct target of every choice; the groups are
+  // numbered in the same order on every pass, and recorded on the first.
+  const auto forEachChoice = [&](bool first, auto&& visit) {
+    std::uint32_t groups = 0;
+    for (std::uint32_t s = 0; s < g.expanded(); ++s) {
+      const std::uint64_t end = g.edgeBegin[s + 1];
+      for (std::uint64_t e = g.edgeBegin[s]; e < end;) {
+        std::uint64_t run = e + 1;
+        if (universal[s])
+          run = end;
+        else if (!g.joined.empty())
+          while (run < end && g.joined[run]) ++run;
+        if (run == e + 1 && !universal[s]) {
+          visit(s, g.edges[e]);
+        } else {
+          targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(e),
+                         g.edges.begin() + static_cast<std::ptrdiff_t>(run));
+          std::sort(targets.begin(), targets.end());
+          targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+          if (first) {
+            owner.push_back(s);
+            need.push_back(static_cast<std::uint32_t>(targets.size()));
+          }
+          for (std::uint32_t t : targets) visit(kGroup | groups, t);
+          ++groups;
+        }
+        e = run;
+      }
+    }
+  };
+  forEachChoice(true, [&](std::uint32_t, std::uint32_t t) { ++begin[t + 1]; });
+  for (std::size_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
+  into.resize(begin[n]);
+  std::vector<std::uint64_t> fill(begin.begin(), begin.end() - 1);
+  forEachChoice(false, [&](std::uint32_t choice, std::uint32_t t) { into[fill[t]++] = choice; });
+  fill.clear();
+  fill.shrink_to_fit();
+
   std::vector<bool> win(n, false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t s = 0; s < n; ++s)
@@ -193,9 +220,14 @@ std::vector<bool> canForceComplete(const InterleavingGraph& g,
     }
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const std::uint32_t t = queue[q];
-    for (std::uint64_t e = p.begin[t]; e < p.begin[t + 1]; ++e) {
-      const std::uint32_t s = p.preds[e];
-      if (!win[s] && --need[s] == 0) {
+    for (std::uint64_t e = begin[t]; e < begin[t + 1]; ++e) {
+      std::uint32_t s = into[e];
+      if (s & kGroup) {
+        const std::uint32_t group = s & ~kGroup;
+        if (--need[group] != 0) continue;
+        s = owner[group];
+      }
+      if (!win[s]) {
         win[s] = true;
         queue.push_back(s);
       }

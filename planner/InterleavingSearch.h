@@ -29,6 +29,9 @@
 //   // (the same state gives the same list): a trace is replayed by its (robot, choice) indices
 //   void successors(const State&, std::size_t r, std::vector<Successor>& out) const;
 //   // optional: the same with a 4th argument `false` that may leave the labels empty
+//   // optional: Successor::joined; a successor with it set is one the adversary, not the
+//   // scheduler, chooses between it and the one before it in the same list (a run of joined
+//   // successors is one choice of the scheduler's: InterleavingGraph::joined)
 //   bool complete(const State&) const;  // the goal: the structure equals the design
 //   // optional: the state of its bytes (encode's inverse, up to what encode merges); the search
 //   // then keeps no state objects, only the bytes
@@ -132,6 +135,10 @@ struct InterleavingGraph {
   // expanded in id order, so edgeBegin has one entry per expanded state plus one.
   std::vector<std::uint64_t> edgeBegin{0};
   std::vector<std::uint32_t> edges;
+  // For a machine whose successors can be joined (see above), one flag per edge: edges[e] is
+  // joined to edges[e - 1], so that the scheduler's choice is the whole run and the adversary
+  // picks within it (canForceComplete). Empty for a machine without joined successors.
+  std::vector<bool> joined;
   std::vector<std::uint64_t> depthStates;  // distinct states first reached at each depth
   // The caller's progress measure of each state (Swarm: blocks attached); an edge between two
   // levels is a progress step. All zero when the caller gives none.
@@ -198,7 +205,8 @@ std::vector<bool> canProgress(const InterleavingGraph& graph);
 // Which states can force a complete state in the game where the successor of a state with
 // universal[s] is chosen by an adversary and that of any other state by the scheduler: the
 // attractor of the complete states. A universal state is won once all its successors are, any
-// other once one of them is; a state without successors is won only if complete.
+// other once one of its choices is: an edge, or a run of joined edges (InterleavingGraph::
+// joined) all of whose targets are won; a state without successors is won only if complete.
 // \pre result.finished(), universal.size() == graph.size()
 std::vector<bool> canForceComplete(const InterleavingGraph& graph,
                                    const std::vector<bool>& universal);
@@ -221,6 +229,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   using Bytes = std::span<const std::uint8_t>;
   constexpr bool kDecodes = requires(const M& m, Bytes b, State& s) { m.decode(b, s); };
   constexpr bool kOrbits = requires(const M& m, Bytes b) { m.orbit(b); };
+  constexpr bool kJoins = requires(const Successor& x) { x.joined; };
   const auto start = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
@@ -240,6 +249,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   struct Pending {
     std::uint32_t offset, length, via;
     std::uint64_t hash;
+    bool joined;
   };
   struct Chunk {
     std::uint32_t first = 0, count = 0;
@@ -352,9 +362,11 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
                   const auto offset = static_cast<std::uint32_t>(ch.bytes.size());
                   machine.encode(sc.out[k].state, ch.bytes);
                   const auto length = static_cast<std::uint32_t>(ch.bytes.size() - offset);
+                  bool joined = false;
+                  if constexpr (kJoins) joined = k != 0 && sc.out[k].joined;
                   ch.successors.push_back(
                       {offset, length, static_cast<std::uint32_t>(r << 24 | k),
-                       ByteStateSet::hashOf(Bytes(ch.bytes.data() + offset, length))});
+                       ByteStateSet::hashOf(Bytes(ch.bytes.data() + offset, length)), joined});
                   if constexpr (!kDecodes) ch.states.push_back(std::move(sc.out[k].state));
                 }
               }
@@ -387,6 +399,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
             if (options.maxStates > 0 && g.size() >= options.maxStates &&
                 !seen.find(b, p.hash)) {
               g.edges.resize(edgesBefore);  // this state stays unexpanded
+              if constexpr (kJoins) g.joined.resize(edgesBefore);
               stopWith(verifier::Limit::States);
               stop = true;
               break;
@@ -397,6 +410,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
               if constexpr (!kDecodes) nextFrontier.push_back(std::move(ch.states[k]));
             }
             g.edges.push_back(to);
+            if constexpr (kJoins) g.joined.push_back(p.joined);
           }
           if (stop) break;
           result.transitions += end - begin;

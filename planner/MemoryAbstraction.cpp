@@ -13,10 +13,10 @@ namespace cairn::planner {
 
 namespace {
 
-// A node's knowledge is stored after the state: answers + 1, or a flag and a picked robot. One
-// byte holds the answers to 6 questions (1B asks at most two a robot, so 3 robots), two bytes
-// those to 14.
+// 1B asks at most two questions a robot, and a node's answers hold kMaxGroupQuestions.
 constexpr std::size_t kMaxAbstractRobots = 6;
+static_assert(2 * kMaxAbstractRobots <= detail::MemoryFreeSwarm::kMaxGroupQuestions);
+static_assert(kMaxAbstractRobots < (1u << (16 - detail::MemoryFreeSwarm::kGroupShift)));
 static_assert(kMaxAbstractRobots <= kMaxSymmetricRobots);
 
 }  // namespace
@@ -47,7 +47,6 @@ MemoryFreeSwarm::MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomp
   serial_ = ++machines;
   if (!memoryAbstractionObstacle(swarm).empty())
     throw std::logic_error("memory abstraction: " + memoryAbstractionObstacle(swarm));
-  if (swarm.robots() > 3) knowledgeBytes_ = 2;
   if (symmetric)
     impl_->symmetric.emplace(swarm);
   else
@@ -86,10 +85,8 @@ void MemoryFreeSwarm::encode(const State& s, std::vector<std::uint8_t>& out) con
     impl_->symmetric->encode(s.swarm, out);
   else
     impl_->plain->encode(s.swarm, out);
-  const std::uint32_t v =
-      s.knowledge < kPicked ? s.knowledge : pickedFlag() | (s.knowledge - kPicked);
   for (unsigned i = 0; i < knowledgeBytes_; ++i)
-    out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    out.push_back(static_cast<std::uint8_t>(s.knowledge >> (8 * i)));
 }
 
 void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) const {
@@ -101,7 +98,7 @@ void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) cons
   std::uint32_t v = 0;
   for (unsigned i = 0; i < knowledgeBytes_; ++i)
     v |= std::uint32_t{bytes[body.size() + i]} << (8 * i);
-  s.knowledge = v & pickedFlag() ? kPicked + (v & ~pickedFlag()) : v;
+  s.knowledge = v;
   s.decoded = true;
 }
 
@@ -129,7 +126,10 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
   thread_local std::vector<std::uint8_t> bytes;
   thread_local std::vector<MemoryQuestion> asked;
   thread_local std::vector<std::vector<std::size_t>> reads;  // per robot, indices into asked
-  thread_local bool split = false;
+  // The robots whose steps share questions, as groups: per robot the lowest robot of its group
+  // (all robots in one group when the game is not decomposed), and per group its questions.
+  thread_local std::vector<std::size_t> groupOf;
+  thread_local std::vector<std::vector<std::size_t>> groupQuestions;
   thread_local std::uint64_t owner = 0;
   if (owner != serial_ || s.knowledge != given.knowledge || !(s.swarm == given.swarm)) {
     owner = serial_;
@@ -142,13 +142,17 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
     }
     asked = questions(canonical.swarm);
     reads = readsOf(canonical.swarm, asked);
-    split = decomposed_;
-    std::vector<bool> taken(asked.size(), false);
-    for (const auto& q : reads)
-      for (std::size_t i : q) {
-        split = split && !taken[i];
-        taken[i] = true;
-      }
+    groupQuestions.assign(reads.size(), {});
+    groupOf.assign(reads.size(), 0);
+    if (decomposed_) groupOf = groupsOf(reads, asked.size());
+    for (std::size_t p = 0; p < reads.size(); ++p) {
+      std::vector<std::size_t>& q = groupQuestions[groupOf[p]];
+      q.insert(q.end(), reads[p].begin(), reads[p].end());
+    }
+    for (std::vector<std::size_t>& q : groupQuestions) {
+      std::sort(q.begin(), q.end());
+      q.erase(std::unique(q.begin(), q.end()), q.end());
+    }
   }
   thread_local Swarm::State concrete;
   thread_local std::vector<Swarm::Successor> steps;
@@ -162,55 +166,80 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
     for (Swarm::Successor& t : steps)
       out.push_back({{summarize(canonical.swarm, p, std::move(t.state)), 0}, std::move(t.label)});
   };
+  // The answers of combination `combo` of the questions q, as bits of `asked`.
+  const auto answersOf = [](const std::vector<std::size_t>& q, std::uint32_t combo) {
+    std::uint32_t answers = 0;
+    for (std::size_t j = 0; j < q.size(); ++j)
+      if (combo >> j & 1u) answers |= 1u << q[j];
+    return answers;
+  };
 
   const std::uint32_t k = canonical.knowledge;
-  if (k >= kPicked) {
-    // Robot p picked: the adversary answers the questions its step reads; every answer must let
-    // it act (an answer that does not is a successor that is never won: this node itself).
-    if (r != 0) return;
-    const std::size_t p = k - kPicked;
-    const std::vector<std::size_t>& q = reads[p];
-    for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
-      std::uint32_t answers = 0;
-      for (std::size_t j = 0; j < q.size(); ++j)
-        if (combo >> j & 1u) answers |= 1u << q[j];
-      const std::size_t before = out.size();
-      stepsOf(p, answers, &canonical);
-      if (out.size() - before > 1)
-        throw std::logic_error("memory abstraction: a robot whose step reads memory has a choice");
-    }
+  const std::size_t group = groupOf[r];
+  if (k != 0) {  // a knowledge node: the steps of its group's robots under its answers
+    const std::uint32_t tag = k >> kGroupShift;  // 0: every robot's
+    if (tag == 0 || group + 1 == tag) stepsOf(r, (k & kAnswersMask) - 1, nullptr);
     return;
   }
-  if (k != 0) {  // a knowledge node: every robot's steps under its answers
-    stepsOf(r, k - 1, nullptr);
-    return;
-  }
-  if (asked.empty() || (split && reads[r].empty())) {
+  const std::vector<std::size_t>& q = groupQuestions[group];
+  if (q.empty()) {
     stepsOf(r, 0, nullptr);
     return;
   }
-  if (split) {
-    // The robots' steps read disjoint questions: "for every answer, some robot's step wins" is
-    // "some robot's step wins for every answer to its own questions", so the scheduler picks
-    // the robot first.
-    Successor picked{{canonical.swarm, kPicked + static_cast<std::uint32_t>(r)}, {}};
-    if (withLabels)
-      picked.label = "robot " + std::to_string(r) + " picked, " +
-                     answersText(asked, reads[r], ~0u) + " or not";
-    out.push_back(std::move(picked));
+  // The adversary answers the questions of r's group, then the scheduler picks a step of one
+  // of its robots. Groups read disjoint questions, and "for every answer, some robot's step
+  // wins" is "in some group, for every answer to its questions, some robot's step wins", so
+  // the scheduler picks the group first: its successors are one choice of the scheduler's,
+  // joined, among which the adversary picks.
+  if (decomposed_ && std::count(groupOf.begin(), groupOf.end(), group) == 1) {
+    // A group of one robot: its steps, one per answer (this state itself where an answer does
+    // not let it act: a successor never won through this choice).
+    for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
+      const std::uint32_t answers = answersOf(q, combo);
+      const std::size_t before = out.size();
+      stepsOf(r, answers, &canonical);
+      if (out.size() - before != 1)
+        throw std::logic_error("memory abstraction: a robot whose step reads memory has a choice");
+      out.back().joined = combo != 0;
+      if (withLabels) out.back().label = answersText(asked, q, answers) + "; " + out.back().label;
+    }
     return;
   }
-  // Questions shared between robots' steps: the adversary answers them all first.
-  if (r != 0) return;
-  if (asked.size() > maxQuestions())
-    throw std::logic_error("memory abstraction: " + std::to_string(asked.size()) +
+  // Robots sharing questions: the group's lowest robot gives a knowledge node per answer.
+  if (r != group) return;
+  if (q.size() > kMaxGroupQuestions)
+    throw std::logic_error("memory abstraction: " + std::to_string(q.size()) +
                            " questions, more than a node's answers hold");
-  std::vector<std::size_t> all(asked.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  for (std::uint32_t answers = 0; answers < (1u << asked.size()); ++answers) {
-    out.push_back({{canonical.swarm, answers + 1},
-                   withLabels ? answersText(asked, all, answers) : std::string()});
+  const std::uint32_t tag = decomposed_ ? static_cast<std::uint32_t>(group + 1) << kGroupShift : 0;
+  for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
+    const std::uint32_t answers = answersOf(q, combo);
+    out.push_back({{canonical.swarm, tag | (answers + 1)},
+                   withLabels ? answersText(asked, q, answers) : std::string(),
+                   combo != 0});
   }
+}
+
+std::vector<std::size_t> MemoryFreeSwarm::groupsOf(
+    const std::vector<std::vector<std::size_t>>& reads, std::size_t questions) {
+  // Union of the robots that read a question, each group named by its lowest robot.
+  std::vector<std::size_t> group(reads.size());
+  for (std::size_t p = 0; p < group.size(); ++p) group[p] = p;
+  const auto find = [&](std::size_t p) {
+    while (group[p] != p) p = group[p] = group[group[p]];
+    return p;
+  };
+  std::vector<std::size_t> reader(questions, reads.size());
+  for (std::size_t p = 0; p < reads.size(); ++p)
+    for (std::size_t i : reads[p]) {
+      if (reader[i] == reads.size()) {
+        reader[i] = p;
+        continue;
+      }
+      const std::size_t a = find(reader[i]), b = find(p);
+      if (a != b) group[std::max(a, b)] = std::min(a, b);
+    }
+  for (std::size_t p = 0; p < group.size(); ++p) group[p] = find(p);
+  return group;
 }
 
 std::vector<std::vector<std::size_t>> MemoryFreeSwarm::readsOf(
@@ -243,11 +272,11 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   const MemoryFreeSwarm machine(swarm, symmetric, decomposed);
   const SafetyCheck safety{masks};
   // The level tells the nodes apart (the search's progress measure is not used here): 0 an
-  // abstract state, 1 a knowledge node, 2 a picked robot's node.
+  // abstract state, 1 a knowledge node.
   const InterleavingResult r = exploreInterleavings(
       machine, [&](const MemoryFreeSwarm::State& s) { return safety(s.swarm); },
       [](const MemoryFreeSwarm::State& s) {
-        return static_cast<std::uint16_t>(s.knowledge == 0 ? 0 : s.knowledge < kPicked ? 1 : 2);
+        return static_cast<std::uint16_t>(s.knowledge == 0 ? 0 : 1);
       },
       options);
   const InterleavingGraph& g = r.graph;
@@ -261,13 +290,10 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   v.seconds = r.seconds;
   v.livenessChecked = r.finished();
 
-  // The adversary's nodes: picked robots' nodes, and abstract states whose successors are
-  // knowledge nodes.
+  // The adversary's choices are the joined runs of edges (knowledge nodes, or a robot's steps
+  // under each answer): no node is the adversary's alone.
   const auto gameNode = [&](std::uint32_t s) { return g.level[s] != 0; };
-  std::vector<bool> universal(g.size(), false);
-  for (std::uint32_t s = 0; s < g.expanded(); ++s)
-    universal[s] = g.level[s] == 2 || (g.level[s] == 0 && g.edgeBegin[s + 1] > g.edgeBegin[s] &&
-                                       g.level[g.edges[g.edgeBegin[s]]] == 1);
+  const std::vector<bool> universal(g.size(), false);
   std::vector<bool> win;
   if (v.livenessChecked) win = canForceComplete(g, universal);
 

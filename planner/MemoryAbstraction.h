@@ -53,8 +53,8 @@ std::string memoryAbstractionObstacle(const Swarm& swarm);
 // Verifies `swarm` on the abstraction: verdict `correct`, or `incomplete` (a limit; or limit
 // Engine when the abstraction cannot decide: RobotVerification::abstraction says why). The
 // counts are those of the abstract states (states, complete states), of the game graph's edges
-// (transitions) and BFS depth; the stored states include the game's own nodes (knowledge and
-// picked-robot nodes, RobotMemoryAbstraction::knowledgeNodes). `decomposed`: see
+// (transitions) and BFS depth; the stored states include the game's own nodes (knowledge
+// nodes, RobotMemoryAbstraction::knowledgeNodes). `decomposed`: see
 // detail::MemoryFreeSwarm (the same verdict either way). \pre memoryAbstractionObstacle(swarm)
 // is ""
 RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const InterleavingOptions& options,
@@ -63,9 +63,10 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
 namespace detail {
 
 // The abstraction as a machine for exploreInterleavings (exposed for the tests). A state is
-// an abstract state (knowledge 0), or one of its game nodes: a knowledge node (answers + 1),
-// or the node of a robot the scheduler picked (kPicked + robot).
-inline constexpr std::uint32_t kPicked = 1u << 15;
+// an abstract state (knowledge 0), or a game node of one: a knowledge node, whose knowledge
+// holds answers + 1 (a question's answer is one bit of the answers) and, above kGroupShift,
+// the robots whose steps it gives: 1 + the lowest robot of a group that shares questions, or
+// 0 for every robot.
 
 class MemoryFreeSwarm {
  public:
@@ -79,11 +80,17 @@ class MemoryFreeSwarm {
   struct Successor {
     State state;
     std::string label;
+    bool joined = false;  // the adversary chooses between it and the one before it
   };
 
-  // `decomposed`: where the robots' steps read disjoint questions, let the scheduler pick a
-  // robot before the adversary answers its questions (an equivalent game with fewer nodes);
-  // false always lets the adversary answer every question first.
+  // A knowledge node's answers (13 bits: answers + 1 of at most 12 questions) and its group.
+  static constexpr unsigned kGroupShift = 13;
+  static constexpr std::uint32_t kAnswersMask = (1u << kGroupShift) - 1;
+  static constexpr std::size_t kMaxGroupQuestions = kGroupShift - 1;
+
+  // `decomposed`: let the scheduler pick a group of robots that share questions (a robot, in
+  // the usual case) before the adversary answers that group's questions (an equivalent game
+  // with fewer nodes); false always lets the adversary answer every question first.
   MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomposed = true);
   ~MemoryFreeSwarm();
   MemoryFreeSwarm(const MemoryFreeSwarm&) = delete;
@@ -92,13 +99,13 @@ class MemoryFreeSwarm {
   State initial() const;
   std::size_t robots() const;
   bool complete(const State& s) const;
-  // An abstract state without questions, or a knowledge node: robot r's steps from the
-  // concrete state of those answers. An abstract state with questions: robot r's steps if they
-  // read none and the questions the robots read are disjoint, else the node of robot r picked;
-  // where they are not disjoint, robot 0's successors are the knowledge nodes, one per set of
-  // answers. A picked node: robot 0's successors are the picked robot's steps, one for each
-  // answer to its questions (the node itself where it cannot act). The adversary chooses among
-  // the successors of an abstract state with knowledge nodes and of a picked node.
+  // An abstract state whose robot r reads no questions, or a knowledge node of r's group:
+  // robot r's steps from the concrete state of those answers. Otherwise the robots are grouped
+  // by the questions their steps read (those that share one are in one group): robot r alone
+  // in its group gives its steps, one for each answer to its questions (the state itself where
+  // it cannot act), joined, so that the scheduler picks the robot and the adversary the
+  // answer; the lowest robot of a larger group gives the group's knowledge nodes, one per set
+  // of answers to its questions, joined. With `decomposed` false, all robots are one group.
   void successors(const State& s, std::size_t r, std::vector<Successor>& out,
                   bool withLabels = true) const;
   void encode(const State& s, std::vector<std::uint8_t>& out) const;
@@ -118,6 +125,10 @@ class MemoryFreeSwarm {
   // Per robot, the indices into `asked` of the questions its next step reads.
   std::vector<std::vector<std::size_t>> readsOf(const Swarm::State& s,
                                                 const std::vector<MemoryQuestion>& asked) const;
+  // Per robot, the lowest robot of its group: robots whose steps read a common question, and
+  // transitively, are one group.
+  static std::vector<std::size_t> groupsOf(const std::vector<std::vector<std::size_t>>& reads,
+                                           std::size_t questions);
   static std::string answersText(const std::vector<MemoryQuestion>& asked,
                                  const std::vector<std::size_t>& which, std::uint32_t answers);
 
@@ -125,11 +136,8 @@ class MemoryFreeSwarm {
   std::unique_ptr<Impl> impl_;
   bool decomposed_;
   std::uint64_t serial_ = 0;
-  // The bytes a node's knowledge takes after the stored state: the top bit flags a picked
-  // robot, the others hold answers + 1 (a question's answer is one bit of `knowledge - 1`).
-  unsigned knowledgeBytes_ = 1;
-  std::uint32_t pickedFlag() const { return 1u << (8 * knowledgeBytes_ - 1); }
-  std::size_t maxQuestions() const { return 8 * knowledgeBytes_ - 2; }
+  // The bytes a node's knowledge takes after the stored state.
+  static constexpr unsigned knowledgeBytes_ = 2;
 };
 
 }  // namespace detail

@@ -161,6 +161,29 @@ TEST_CASE("the game: a state is won when the scheduler can force a complete stat
   CHECK(win == std::vector<bool>{false, false});
 }
 
+TEST_CASE("the game: a run of joined edges is one choice, won once all its targets are") {
+  // 0 -> [1, 2] or [3, 1]; 1 complete; 2 -> 2 (never completes); 3 -> [1, 1] (a repeated target).
+  const std::vector<std::vector<std::uint32_t>> edges = {{1, 2, 3, 1}, {}, {2}, {1, 1}};
+  const std::vector<bool> universal(4, false);
+  InterleavingGraph g = gameGraph(4, edges, {1});
+  g.joined = {false, true, false, true, false, false, true};
+  CHECK(planner::canForceComplete(g, universal) == std::vector<bool>{true, true, false, true});
+
+  // The run [3, 1] now ends in 2 as well: neither choice of 0 is won.
+  g = gameGraph(4, {{1, 2, 3, 2}, {}, {2}, {1, 1}}, {1});
+  g.joined = {false, true, false, true, false, false, true};
+  CHECK(planner::canForceComplete(g, universal) == std::vector<bool>{false, true, false, true});
+
+  // Unjoined, every edge is a choice of its own.
+  g.joined.assign(g.edges.size(), false);
+  CHECK(planner::canForceComplete(g, universal) == std::vector<bool>{true, true, false, true});
+
+  // A run that contains its own source is won only through another choice.
+  g = gameGraph(2, {{0, 1}, {}}, {1});
+  g.joined = {false, true};
+  CHECK(planner::canForceComplete(g, {false, false}) == std::vector<bool>{false, true});
+}
+
 TEST_CASE("1B without memory: every reachable state is an abstract one, with the same steps") {
   // Every design under the default collisions, and the 2 x 2 square under the others.
   std::vector<std::pair<Design, planner::SwarmOptions>> cases;
@@ -225,7 +248,6 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
     REQUIRE(plain.abstraction);
     CHECK(plain.abstraction->unsafeStates == 0);
     CHECK(plain.abstraction->undecidedStates == 0);
-    CHECK(plain.abstraction->knowledgeNodes > 0);
     // Fewer states than the robots with their memories have.
     CHECK(plain.states < exact.states);
     const auto symmetric = planner::verifyRobotsWithoutMemory(swarm, {}, true);
@@ -237,24 +259,26 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
     CHECK(symmetric.completeStates == plain.completeStates);
     CHECK(symmetric.symmetry->stored.states < plain.states);
     // The game where the adversary always answers every question first: the same abstract
-    // states and verdict, more nodes of its own.
+    // states and verdict, more nodes of its own (the decomposed game keeps them only where
+    // robots share questions).
     const auto full = planner::verifyRobotsWithoutMemory(swarm, {}, false, false);
     CHECK(full.verdict == verifier::Verdict::Correct);
     CHECK(full.states == plain.states);
     CHECK(full.completeStates == plain.completeStates);
     REQUIRE(full.abstraction);
     CHECK(full.abstraction->undecidedStates == 0);
-    CHECK(full.abstraction->knowledgeNodes >= plain.abstraction->knowledgeNodes);
+    CHECK(full.abstraction->knowledgeNodes > plain.abstraction->knowledgeNodes);
   }
 }
 
-TEST_CASE("1B without memory, 4 robots: a node's answers to more than 6 questions are kept") {
-  // Two questions a robot: with 4 robots up to 8, whose answers take two bytes.
+TEST_CASE("1B without memory, 4 robots: a node's answers to 12 questions and its group are kept") {
+  // Two questions a robot: with 4 robots up to 8, with 6 robots 12; the group above them.
   const Swarm swarm(shapeFile("shapes/paper/square-02.shape"), geometry::Algorithm::A1B, 4);
   for (bool symmetric : {false, true}) {
     const MemoryFreeSwarm machine(swarm, symmetric);
     for (std::uint32_t k :
-         {0u, 1u, 129u, 256u, 1u << 14, planner::detail::kPicked, planner::detail::kPicked + 3}) {
+         {0u, 1u, 129u, 256u, MemoryFreeSwarm::kAnswersMask,
+          (1u << MemoryFreeSwarm::kGroupShift) + 1, (6u << MemoryFreeSwarm::kGroupShift) + 4096u}) {
       INFO("knowledge " << k);
       std::vector<std::uint8_t> bytes;
       machine.encode({machine.initial().swarm, k}, bytes);
@@ -303,7 +327,7 @@ TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
     REQUIRE(doc["memory_abstraction"].is_object());
     CHECK(doc["memory_abstraction"]["undecided_states"] == 0);
     CHECK(doc["memory_abstraction"]["unsafe_states"] == 0);
-    CHECK(doc["memory_abstraction"]["knowledge_nodes"].get<int>() > 0);
+    CHECK(doc["memory_abstraction"]["knowledge_nodes"].is_number_unsigned());
     r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1B --abstract-memory");
     CHECK(r.exitCode == 0);
     CHECK(r.out.find("memory abstracted:") != std::string::npos);
