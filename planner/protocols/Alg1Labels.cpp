@@ -266,10 +266,14 @@ class Alg1Labels final : public Alg1Protocol {
   }
 
   static constexpr std::uint8_t kKnows = 0, kToured = 1;
-  // Slacks kept apart: from kSlackFloor (below it, none known) to kSlackCap (and above). A cap
-  // of 3 gave the fewest abstract states on the 3 x 3 square with 3 robots (733,156; 761,258
-  // with 1 or 2, 2,469,902 with 5), all proved; the floor changed nothing there.
-  static constexpr int kSlackCap = 3, kSlackFloor = -3;
+  // Slacks kept apart: from kSlackFloor (below it, none known) to kSlackCap (and above). Both
+  // 1 make the bound one bit, "at least 1" or none known: every arrival has it (the block it
+  // counts to lies ahead on the contour), which is what keeps the robot that attached last
+  // from being lost. Finer bounds told more states apart than they saved questions where the
+  // marker can be enclosed: 7,126,585 abstract states with cap 3 and floor -3 on the
+  // centre-marker 3 x 3 square with 3 robots, 3,487,441 with the bit (but 733,156 against
+  // 814,688 on the 3 x 3 square whose marker has a face on the boundary).
+  static constexpr int kSlackCap = 1, kSlackFloor = 1;
   std::size_t words_;
   int marker_;
   bool enclosable_;  // the marker has no face on the design's boundary
