@@ -246,9 +246,9 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   std::vector<State> frontier, nextFrontier;
 
   // Phase A's output for a run of consecutive parents, in their order.
-  struct Pending {
-    std::uint32_t offset, length, via;
+  struct Pending {  // the hash first and the flag last: 24 bytes, as without the flag
     std::uint64_t hash;
+    std::uint32_t offset, length, via;
     bool joined;
   };
   struct Chunk {
@@ -365,8 +365,8 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
                   bool joined = false;
                   if constexpr (kJoins) joined = k != 0 && sc.out[k].joined;
                   ch.successors.push_back(
-                      {offset, length, static_cast<std::uint32_t>(r << 24 | k),
-                       ByteStateSet::hashOf(Bytes(ch.bytes.data() + offset, length)), joined});
+                      {ByteStateSet::hashOf(Bytes(ch.bytes.data() + offset, length)), offset,
+                       length, static_cast<std::uint32_t>(r << 24 | k), joined});
                   if constexpr (!kDecodes) ch.states.push_back(std::move(sc.out[k].state));
                 }
               }
