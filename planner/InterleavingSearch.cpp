@@ -111,7 +111,8 @@ std::uint64_t InterleavingGraph::memoryBytes() const {
   return parent.capacity() * sizeof(std::uint32_t) + via.capacity() * sizeof(std::uint32_t) +
          flags.capacity() + edgeBegin.capacity() * sizeof(std::uint64_t) +
          edges.capacity() * sizeof(std::uint32_t) + level.capacity() * sizeof(std::uint16_t) +
-         orbit.capacity() * sizeof(std::uint16_t) + joined.capacity() / 8;
+         orbit.capacity() * sizeof(std::uint16_t) + joined.capacity() / 8 +
+         orElse.capacity() / 8;
 }
 
 namespace {
@@ -162,56 +163,70 @@ std::vector<bool> canComplete(const InterleavingGraph& g) {
   return backwardReach(g, std::move(seeds));
 }
 
-std::vector<bool> canForceComplete(const InterleavingGraph& g, const std::vector<bool>& universal) {
+std::vector<bool> canForceComplete(const InterleavingGraph& g) {
   const std::size_t n = g.size();
-  // The choices that lead into each state, as reversed edges: a scheduler's single edge names
-  // its source state; a group (a universal state's successors, a run of joined edges) names
-  // the group, which is won once each of its distinct targets is, and then wins its owner.
-  constexpr std::uint32_t kGroup = 1u << 31;
-  if (n >= kGroup) throw std::length_error("the game takes fewer than 2^31 states");
+  // The choices that lead into each state, as reversed edges: a choice of one answer names its
+  // source state (any target of it wins the source); a choice of several answers names its
+  // group, which is won once each answer is, and then wins its owner; an answer of one target
+  // names the group too, one of several targets names the answer, which counts for its group
+  // once, when its first target is won.
+  constexpr std::uint32_t kGroup = 1u << 31, kAnswer = 1u << 30;
+  if (n >= kAnswer) throw std::length_error("the game takes fewer than 2^30 states");
   std::vector<std::uint32_t> owner, need;  // per group
+  std::vector<std::uint32_t> groupOf;      // per answer of several targets
   std::vector<std::uint64_t> begin(n + 1, 0);
   std::vector<std::uint32_t> into;
-  std::vector<std::uint32_t> targets;
-  // Calls visit(choice, target) once per distinct target of every choice; the groups are
-  // numbered in the same order on every pass, and recorded on the first.
-  const auto forEachChoice = [&](bool first, auto&& visit) {
-    std::uint32_t groups = 0;
+  const auto flag = [](const std::vector<bool>& f, std::uint64_t e) { return !f.empty() && f[e]; };
+  // Calls visit(entry, target) once per edge; groups and answers are numbered in the same order
+  // on every pass, and recorded on the first.
+  const auto forEachEdge = [&](bool first, auto&& visit) {
+    std::uint32_t groups = 0, answers = 0;
     for (std::uint32_t s = 0; s < g.expanded(); ++s) {
       const std::uint64_t end = g.edgeBegin[s + 1];
       for (std::uint64_t e = g.edgeBegin[s]; e < end;) {
+        // The choice [e, run) and its answers.
         std::uint64_t run = e + 1;
-        if (universal[s])
-          run = end;
-        else if (!g.joined.empty())
-          while (run < end && g.joined[run]) ++run;
-        if (run == e + 1 && !universal[s]) {
-          visit(s, g.edges[e]);
-        } else {
-          targets.assign(g.edges.begin() + static_cast<std::ptrdiff_t>(e),
-                         g.edges.begin() + static_cast<std::ptrdiff_t>(run));
-          std::sort(targets.begin(), targets.end());
-          targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-          if (first) {
-            owner.push_back(s);
-            need.push_back(static_cast<std::uint32_t>(targets.size()));
-          }
-          for (std::uint32_t t : targets) visit(kGroup | groups, t);
-          ++groups;
+        std::uint32_t count = 1;
+        for (; run < end && (flag(g.joined, run) || flag(g.orElse, run)); ++run)
+          count += !flag(g.orElse, run);
+        if (count == 1) {
+          for (; e < run; ++e) visit(s, g.edges[e]);
+          continue;
         }
-        e = run;
+        if (first) {
+          if (groups + 1 >= kAnswer) throw std::length_error("the game takes fewer than 2^30 choices");
+          owner.push_back(s);
+          need.push_back(count);
+        }
+        while (e < run) {
+          std::uint64_t stop = e + 1;
+          while (stop < run && flag(g.orElse, stop)) ++stop;
+          if (stop == e + 1) {
+            visit(kGroup | groups, g.edges[e]);
+          } else {
+            if (first) {
+              if (answers + 1 >= kAnswer)
+                throw std::length_error("the game takes fewer than 2^30 answers");
+              groupOf.push_back(groups);
+            }
+            for (; e < stop; ++e) visit(kAnswer | answers, g.edges[e]);
+            ++answers;
+          }
+          e = stop;
+        }
+        ++groups;
       }
     }
   };
-  forEachChoice(true, [&](std::uint32_t, std::uint32_t t) { ++begin[t + 1]; });
+  forEachEdge(true, [&](std::uint32_t, std::uint32_t t) { ++begin[t + 1]; });
   for (std::size_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
   into.resize(begin[n]);
   std::vector<std::uint64_t> fill(begin.begin(), begin.end() - 1);
-  forEachChoice(false, [&](std::uint32_t choice, std::uint32_t t) { into[fill[t]++] = choice; });
+  forEachEdge(false, [&](std::uint32_t entry, std::uint32_t t) { into[fill[t]++] = entry; });
   fill.clear();
   fill.shrink_to_fit();
 
-  std::vector<bool> win(n, false);
+  std::vector<bool> win(n, false), answered(groupOf.size(), false);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t s = 0; s < n; ++s)
     if (g.complete(s)) {
@@ -222,6 +237,12 @@ std::vector<bool> canForceComplete(const InterleavingGraph& g, const std::vector
     const std::uint32_t t = queue[q];
     for (std::uint64_t e = begin[t]; e < begin[t + 1]; ++e) {
       std::uint32_t s = into[e];
+      if ((s & (kGroup | kAnswer)) == kAnswer) {
+        const std::uint32_t answer = s & ~kAnswer;
+        if (answered[answer]) continue;
+        answered[answer] = true;
+        s = kGroup | groupOf[answer];
+      }
       if (s & kGroup) {
         const std::uint32_t group = s & ~kGroup;
         if (--need[group] != 0) continue;

@@ -32,6 +32,9 @@
 //   // optional: Successor::joined; a successor with it set is one the adversary, not the
 //   // scheduler, chooses between it and the one before it in the same list (a run of joined
 //   // successors is one choice of the scheduler's: InterleavingGraph::joined)
+//   // optional, with joined: Successor::orElse; a successor with it set is another the
+//   // scheduler may take for the same choice of the adversary's as the one before it (an
+//   // answer with several steps: InterleavingGraph::orElse)
 //   bool complete(const State&) const;  // the goal: the structure equals the design
 //   // optional: the state of its bytes (encode's inverse, up to what encode merges); the search
 //   // then keeps no state objects, only the bytes
@@ -139,6 +142,10 @@ struct InterleavingGraph {
   // joined to edges[e - 1], so that the scheduler's choice is the whole run and the adversary
   // picks within it (canForceComplete). Empty for a machine without joined successors.
   std::vector<bool> joined;
+  // For a machine whose successors can be joined and offered together, one flag per edge:
+  // edges[e] is another target of the adversary's answer that edges[e - 1] belongs to, so that
+  // the answer is won once any of its targets is. Empty for a machine without them.
+  std::vector<bool> orElse;
   std::vector<std::uint64_t> depthStates;  // distinct states first reached at each depth
   // The caller's progress measure of each state (Swarm: blocks attached); an edge between two
   // levels is a progress step. All zero when the caller gives none.
@@ -202,14 +209,15 @@ std::vector<bool> canComplete(const InterleavingGraph& graph);
 // is stuck for good (a deadlock, or robots walking round forever without attaching).
 // \pre result.finished()
 std::vector<bool> canProgress(const InterleavingGraph& graph);
-// Which states can force a complete state in the game where the successor of a state with
-// universal[s] is chosen by an adversary and that of any other state by the scheduler: the
-// attractor of the complete states. A universal state is won once all its successors are, any
-// other once one of its choices is: an edge, or a run of joined edges (InterleavingGraph::
-// joined) all of whose targets are won; a state without successors is won only if complete.
-// \pre result.finished(), universal.size() == graph.size()
-std::vector<bool> canForceComplete(const InterleavingGraph& graph,
-                                   const std::vector<bool>& universal);
+// Which states can force a complete state in the game where the scheduler picks a choice of a
+// state, the adversary one of the choice's answers, and the scheduler one of the answer's
+// targets: the attractor of the complete states. A choice is a run of joined edges
+// (InterleavingGraph::joined), an answer a run of edges each with orElse after its first
+// (InterleavingGraph::orElse); without the flags every edge is a choice of one answer of one
+// target. A state is won once one of its choices is, a choice once all its answers are, an
+// answer once one of its targets is; a state without successors is won only if complete.
+// \pre result.finished()
+std::vector<bool> canForceComplete(const InterleavingGraph& graph);
 
 // Replays `steps` ((robot, choice) pairs, as InterleavingGraph::stepsTo gives) from the initial
 // state: every successor taken, in order. Throws std::logic_error if a step does not exist
@@ -230,6 +238,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   constexpr bool kDecodes = requires(const M& m, Bytes b, State& s) { m.decode(b, s); };
   constexpr bool kOrbits = requires(const M& m, Bytes b) { m.orbit(b); };
   constexpr bool kJoins = requires(const Successor& x) { x.joined; };
+  constexpr bool kOffers = kJoins && requires(const Successor& x) { x.orElse; };
   const auto start = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
@@ -246,10 +255,10 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   std::vector<State> frontier, nextFrontier;
 
   // Phase A's output for a run of consecutive parents, in their order.
-  struct Pending {  // the hash first and the flag last: 24 bytes, as without the flag
+  struct Pending {  // the hash first and the flags last: 24 bytes, as without them
     std::uint64_t hash;
     std::uint32_t offset, length, via;
-    bool joined;
+    bool joined, orElse;
   };
   struct Chunk {
     std::uint32_t first = 0, count = 0;
@@ -362,11 +371,12 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
                   const auto offset = static_cast<std::uint32_t>(ch.bytes.size());
                   machine.encode(sc.out[k].state, ch.bytes);
                   const auto length = static_cast<std::uint32_t>(ch.bytes.size() - offset);
-                  bool joined = false;
+                  bool joined = false, orElse = false;
                   if constexpr (kJoins) joined = k != 0 && sc.out[k].joined;
+                  if constexpr (kOffers) orElse = k != 0 && sc.out[k].orElse;
                   ch.successors.push_back(
                       {ByteStateSet::hashOf(Bytes(ch.bytes.data() + offset, length)), offset,
-                       length, static_cast<std::uint32_t>(r << 24 | k), joined});
+                       length, static_cast<std::uint32_t>(r << 24 | k), joined, orElse});
                   if constexpr (!kDecodes) ch.states.push_back(std::move(sc.out[k].state));
                 }
               }
@@ -400,6 +410,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
                 !seen.find(b, p.hash)) {
               g.edges.resize(edgesBefore);  // this state stays unexpanded
               if constexpr (kJoins) g.joined.resize(edgesBefore);
+              if constexpr (kOffers) g.orElse.resize(edgesBefore);
               stopWith(verifier::Limit::States);
               stop = true;
               break;
@@ -411,6 +422,7 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
             }
             g.edges.push_back(to);
             if constexpr (kJoins) g.joined.push_back(p.joined);
+            if constexpr (kOffers) g.orElse.push_back(p.orElse);
           }
           if (stop) break;
           result.transitions += end - begin;

@@ -13,10 +13,9 @@ namespace cairn::planner {
 
 namespace {
 
-// 1B asks at most two questions a robot, and a node's answers hold kMaxGroupQuestions.
+// 1B asks at most two questions a robot, and a group's answers cover kMaxGroupQuestions.
 constexpr std::size_t kMaxAbstractRobots = 6;
 static_assert(2 * kMaxAbstractRobots <= detail::MemoryFreeSwarm::kMaxGroupQuestions);
-static_assert(kMaxAbstractRobots < (1u << (16 - detail::MemoryFreeSwarm::kGroupShift)));
 static_assert(kMaxAbstractRobots <= kMaxSymmetricRobots);
 
 }  // namespace
@@ -66,13 +65,11 @@ Swarm::State MemoryFreeSwarm::summarize(const Swarm::State& before, std::size_t 
   return after;
 }
 
-MemoryFreeSwarm::State MemoryFreeSwarm::initial() const { return {forget(swarm_.initial()), 0}; }
+MemoryFreeSwarm::State MemoryFreeSwarm::initial() const { return {forget(swarm_.initial())}; }
 
 std::size_t MemoryFreeSwarm::robots() const { return swarm_.robots(); }
 
-bool MemoryFreeSwarm::complete(const State& s) const {
-  return s.knowledge == 0 && swarm_.complete(s.swarm);
-}
+bool MemoryFreeSwarm::complete(const State& s) const { return swarm_.complete(s.swarm); }
 
 std::vector<MemoryQuestion> MemoryFreeSwarm::questions(const Swarm::State& s) const {
   std::vector<MemoryQuestion> asked;
@@ -85,26 +82,18 @@ void MemoryFreeSwarm::encode(const State& s, std::vector<std::uint8_t>& out) con
     impl_->symmetric->encode(s.swarm, out);
   else
     impl_->plain->encode(s.swarm, out);
-  for (unsigned i = 0; i < knowledgeBytes_; ++i)
-    out.push_back(static_cast<std::uint8_t>(s.knowledge >> (8 * i)));
 }
 
 void MemoryFreeSwarm::decode(std::span<const std::uint8_t> bytes, State& s) const {
-  const auto body = bytes.first(bytes.size() - knowledgeBytes_);
   if (impl_->symmetric)
-    impl_->symmetric->decode(body, s.swarm);
+    impl_->symmetric->decode(bytes, s.swarm);
   else
-    impl_->plain->decode(body, s.swarm);
-  std::uint32_t v = 0;
-  for (unsigned i = 0; i < knowledgeBytes_; ++i)
-    v |= std::uint32_t{bytes[body.size() + i]} << (8 * i);
-  s.knowledge = v;
+    impl_->plain->decode(bytes, s.swarm);
   s.decoded = true;
 }
 
 std::uint16_t MemoryFreeSwarm::orbit(std::span<const std::uint8_t> bytes) const {
-  return impl_->symmetric ? impl_->symmetric->orbit(bytes.first(bytes.size() - knowledgeBytes_))
-                          : 1;
+  return impl_->symmetric ? impl_->symmetric->orbit(bytes) : 1;
 }
 
 std::string MemoryFreeSwarm::answersText(const std::vector<MemoryQuestion>& asked,
@@ -117,105 +106,105 @@ std::string MemoryFreeSwarm::answersText(const std::vector<MemoryQuestion>& aske
   return text;
 }
 
+namespace {
+
+// What successors() and stepsUnder() know of the state they were last asked about, per thread:
+// the search asks for each robot's steps in turn.
+struct Given {
+  std::uint64_t owner = 0;  // the machine's serial number
+  MemoryFreeSwarm::State given, canonical;
+  std::vector<std::uint8_t> bytes;
+  std::vector<MemoryQuestion> asked;
+  // Per robot the lowest robot of its group, per group its questions (indices into asked)
+  // and its robots.
+  std::vector<std::size_t> groupOf;
+  std::vector<std::vector<std::size_t>> groupQuestions, groupRobots;
+  Swarm::State concrete;
+  std::vector<Swarm::Successor> steps;
+};
+thread_local Given cache;
+
+}  // namespace
+
+void MemoryFreeSwarm::prepare(const State& s) const {
+  // The robots as stored, so that the answers name the robots its decoded state has in the
+  // same places.
+  Given& c = cache;
+  if (c.owner == serial_ && s.swarm == c.given.swarm) return;
+  c.owner = serial_;
+  c.given = s;
+  c.canonical = s;
+  if (impl_->symmetric && !s.decoded) {
+    c.bytes.clear();
+    encode(s, c.bytes);
+    decode(c.bytes, c.canonical);
+  }
+  c.asked = questions(c.canonical.swarm);
+  const std::vector<std::vector<std::size_t>> reads = readsOf(c.canonical.swarm, c.asked);
+  c.groupOf.assign(reads.size(), 0);
+  if (decomposed_) c.groupOf = groupsOf(reads, c.asked.size());
+  c.groupQuestions.assign(reads.size(), {});
+  c.groupRobots.assign(reads.size(), {});
+  for (std::size_t p = 0; p < reads.size(); ++p) {
+    std::vector<std::size_t>& q = c.groupQuestions[c.groupOf[p]];
+    q.insert(q.end(), reads[p].begin(), reads[p].end());
+    c.groupRobots[c.groupOf[p]].push_back(p);
+  }
+  for (std::vector<std::size_t>& q : c.groupQuestions) {
+    std::sort(q.begin(), q.end());
+    q.erase(std::unique(q.begin(), q.end()), q.end());
+  }
+}
+
+void MemoryFreeSwarm::stepsOf(std::size_t r, std::uint32_t answers, std::vector<Successor>& out,
+                              bool withLabels) const {
+  Given& c = cache;
+  c.concrete = c.canonical.swarm;
+  swarm_.protocol().assumeMemory(c.concrete, c.asked, answers);
+  c.steps.clear();
+  swarm_.successors(c.concrete, r, c.steps, withLabels);
+  for (Swarm::Successor& t : c.steps)
+    out.push_back({{summarize(c.canonical.swarm, r, std::move(t.state))}, std::move(t.label)});
+}
+
+void MemoryFreeSwarm::stepsUnder(const State& s, std::uint32_t answers, std::size_t r,
+                                 std::vector<Successor>& out) const {
+  prepare(s);
+  stepsOf(r, answers, out, true);
+}
+
 void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Successor>& out,
                                  bool withLabels) const {
-  // The robots as stored, so that the answers of a node name the robots its decoded state has
-  // in the same places; its questions, and which of them each robot's step reads. The search
-  // asks for each robot's steps in turn: these are kept for the next robot's call.
-  thread_local State given, canonical;
-  thread_local std::vector<std::uint8_t> bytes;
-  thread_local std::vector<MemoryQuestion> asked;
-  thread_local std::vector<std::vector<std::size_t>> reads;  // per robot, indices into asked
-  // The robots whose steps share questions, as groups: per robot the lowest robot of its group
-  // (all robots in one group when the game is not decomposed), and per group its questions.
-  thread_local std::vector<std::size_t> groupOf;
-  thread_local std::vector<std::vector<std::size_t>> groupQuestions;
-  thread_local std::uint64_t owner = 0;
-  if (owner != serial_ || s.knowledge != given.knowledge || !(s.swarm == given.swarm)) {
-    owner = serial_;
-    given = s;
-    canonical = s;
-    if (impl_->symmetric && !s.decoded) {
-      bytes.clear();
-      encode(s, bytes);
-      decode(bytes, canonical);
-    }
-    asked = questions(canonical.swarm);
-    reads = readsOf(canonical.swarm, asked);
-    groupQuestions.assign(reads.size(), {});
-    groupOf.assign(reads.size(), 0);
-    if (decomposed_) groupOf = groupsOf(reads, asked.size());
-    for (std::size_t p = 0; p < reads.size(); ++p) {
-      std::vector<std::size_t>& q = groupQuestions[groupOf[p]];
-      q.insert(q.end(), reads[p].begin(), reads[p].end());
-    }
-    for (std::vector<std::size_t>& q : groupQuestions) {
-      std::sort(q.begin(), q.end());
-      q.erase(std::unique(q.begin(), q.end()), q.end());
-    }
-  }
-  thread_local Swarm::State concrete;
-  thread_local std::vector<Swarm::Successor> steps;
-  // Robot p's steps from the concrete state of `answers`; with `self` for none (p cannot act).
-  const auto stepsOf = [&](std::size_t p, std::uint32_t answers, const State* self) {
-    concrete = canonical.swarm;
-    swarm_.protocol().assumeMemory(concrete, asked, answers);
-    steps.clear();
-    swarm_.successors(concrete, p, steps, withLabels);
-    if (steps.empty() && self) out.push_back({*self, withLabels ? "cannot act" : ""});
-    for (Swarm::Successor& t : steps)
-      out.push_back({{summarize(canonical.swarm, p, std::move(t.state)), 0}, std::move(t.label)});
-  };
-  // The answers of combination `combo` of the questions q, as bits of `asked`.
-  const auto answersOf = [](const std::vector<std::size_t>& q, std::uint32_t combo) {
-    std::uint32_t answers = 0;
-    for (std::size_t j = 0; j < q.size(); ++j)
-      if (combo >> j & 1u) answers |= 1u << q[j];
-    return answers;
-  };
-
-  const std::uint32_t k = canonical.knowledge;
-  const std::size_t group = groupOf[r];
-  if (k != 0) {  // a knowledge node: the steps of its group's robots under its answers
-    const std::uint32_t tag = k >> kGroupShift;  // 0: every robot's
-    if (tag == 0 || group + 1 == tag) stepsOf(r, (k & kAnswersMask) - 1, nullptr);
-    return;
-  }
-  const std::vector<std::size_t>& q = groupQuestions[group];
+  prepare(s);
+  const Given& c = cache;
+  const std::size_t group = c.groupOf[r];
+  const std::vector<std::size_t>& q = c.groupQuestions[group];
   if (q.empty()) {
-    stepsOf(r, 0, nullptr);
+    stepsOf(r, 0, out, withLabels);
     return;
   }
   // The adversary answers the questions of r's group, then the scheduler picks a step of one
   // of its robots. Groups read disjoint questions, and "for every answer, some robot's step
   // wins" is "in some group, for every answer to its questions, some robot's step wins", so
-  // the scheduler picks the group first: its successors are one choice of the scheduler's,
-  // joined, among which the adversary picks.
-  if (decomposed_ && std::count(groupOf.begin(), groupOf.end(), group) == 1) {
-    // A group of one robot: its steps, one per answer (this state itself where an answer does
-    // not let it act: a successor never won through this choice).
-    for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
-      const std::uint32_t answers = answersOf(q, combo);
-      const std::size_t before = out.size();
-      stepsOf(r, answers, &canonical);
-      if (out.size() - before != 1)
-        throw std::logic_error("memory abstraction: a robot whose step reads memory has a choice");
-      out.back().joined = combo != 0;
-      if (withLabels) out.back().label = answersText(asked, q, answers) + "; " + out.back().label;
-    }
-    return;
-  }
-  // Robots sharing questions: the group's lowest robot gives a knowledge node per answer.
+  // the scheduler picks the group first: the group's lowest robot gives the whole choice.
   if (r != group) return;
   if (q.size() > kMaxGroupQuestions)
     throw std::logic_error("memory abstraction: " + std::to_string(q.size()) +
-                           " questions, more than a node's answers hold");
-  const std::uint32_t tag = decomposed_ ? static_cast<std::uint32_t>(group + 1) << kGroupShift : 0;
+                           " questions, more than a group's answers cover");
+  const std::vector<std::size_t>& robots = c.groupRobots[group];
+  if (robots.size() > 1) sharedAnswers_.fetch_add(1u << q.size(), std::memory_order_relaxed);
   for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
-    const std::uint32_t answers = answersOf(q, combo);
-    out.push_back({{canonical.swarm, tag | (answers + 1)},
-                   withLabels ? answersText(asked, q, answers) : std::string(),
-                   combo != 0});
+    std::uint32_t answers = 0;
+    for (std::size_t j = 0; j < q.size(); ++j)
+      if (combo >> j & 1u) answers |= 1u << q[j];
+    const std::size_t first = out.size();
+    for (std::size_t p : robots) stepsOf(p, answers, out, withLabels);
+    if (out.size() == first) out.push_back({c.canonical, withLabels ? "cannot act" : ""});
+    for (std::size_t i = first; i < out.size(); ++i) {
+      out[i].joined = i == first && combo != 0;
+      out[i].orElse = i != first;
+      if (withLabels) out[i].label = answersText(c.asked, q, answers) + "; " + out[i].label;
+    }
   }
 }
 
@@ -271,14 +260,8 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   const bool symmetric = symmetry && obstacle.empty();
   const MemoryFreeSwarm machine(swarm, symmetric, decomposed);
   const SafetyCheck safety{masks};
-  // The level tells the nodes apart (the search's progress measure is not used here): 0 an
-  // abstract state, 1 a knowledge node.
   const InterleavingResult r = exploreInterleavings(
-      machine, [&](const MemoryFreeSwarm::State& s) { return safety(s.swarm); },
-      [](const MemoryFreeSwarm::State& s) {
-        return static_cast<std::uint16_t>(s.knowledge == 0 ? 0 : 1);
-      },
-      options);
+      machine, [&](const MemoryFreeSwarm::State& s) { return safety(s.swarm); }, options);
   const InterleavingGraph& g = r.graph;
 
   RobotVerification v = robotVerificationFrame(swarm, options, true, symmetry, obstacle);
@@ -290,24 +273,17 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   v.seconds = r.seconds;
   v.livenessChecked = r.finished();
 
-  // The adversary's choices are the joined runs of edges (knowledge nodes, or a robot's steps
-  // under each answer): no node is the adversary's alone.
-  const auto gameNode = [&](std::uint32_t s) { return g.level[s] != 0; };
-  const std::vector<bool> universal(g.size(), false);
   std::vector<bool> win;
-  if (v.livenessChecked) win = canForceComplete(g, universal);
+  if (v.livenessChecked) win = canForceComplete(g);
 
   RobotMemoryAbstraction a;
+  a.knowledgeNodes = machine.sharedAnswers();
   RobotCounts stored;
   for (std::uint32_t s = 0; s < g.size(); ++s) {
     const std::uint64_t w = g.orbit.empty() ? 1 : g.orbit[s];
     const std::uint64_t edges = s < g.expanded() ? g.edgeBegin[s + 1] - g.edgeBegin[s] : 0;
     v.transitions += edges * w;
     stored.transitions += edges;
-    if (gameNode(s)) {
-      ++a.knowledgeNodes;
-      continue;
-    }
     v.states += w;
     ++stored.states;
     v.completeStates += g.complete(s) * w;

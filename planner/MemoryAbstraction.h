@@ -32,6 +32,7 @@
 // interchangeable once their memories are forgotten (RobotProtocol::robotIdsMatterWithoutMemory;
 // for 1B also under the lowest-id tie rule, which only decides who learns a label).
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -53,8 +54,8 @@ std::string memoryAbstractionObstacle(const Swarm& swarm);
 // Verifies `swarm` on the abstraction: verdict `correct`, or `incomplete` (a limit; or limit
 // Engine when the abstraction cannot decide: RobotVerification::abstraction says why). The
 // counts are those of the abstract states (states, complete states), of the game graph's edges
-// (transitions) and BFS depth; the stored states include the game's own nodes (knowledge
-// nodes, RobotMemoryAbstraction::knowledgeNodes). `decomposed`: see
+// (transitions) and BFS depth; the game's answers are edges of the abstract states, not states
+// (RobotMemoryAbstraction::knowledgeNodes counts those of shared questions). `decomposed`: see
 // detail::MemoryFreeSwarm (the same verdict either way). \pre memoryAbstractionObstacle(swarm)
 // is ""
 RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const InterleavingOptions& options,
@@ -62,17 +63,16 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
 
 namespace detail {
 
-// The abstraction as a machine for exploreInterleavings (exposed for the tests). A state is
-// an abstract state (knowledge 0), or a game node of one: a knowledge node, whose knowledge
-// holds answers + 1 (a question's answer is one bit of the answers) and, above kGroupShift,
-// the robots whose steps it gives: 1 + the lowest robot of a group that shares questions, or
-// 0 for every robot.
+// The abstraction as a machine for exploreInterleavings (exposed for the tests). Its states are
+// the abstract states; the game is in the marks of their successors (InterleavingSearch.h,
+// canForceComplete): the scheduler picks a group of robots, the adversary the answers to the
+// group's questions (joined), the scheduler a step of one of the group's robots under them
+// (orElse).
 
 class MemoryFreeSwarm {
  public:
   struct State {
-    Swarm::State swarm;           // memory reduced to the protocol's summary
-    std::uint32_t knowledge = 0;  // 0: an abstract state; see above
+    Swarm::State swarm;  // memory reduced to the protocol's summary
     // Set by decode(): the robots are as stored, so successors() need not store and decode
     // the state again to name them as its answers do.
     bool decoded = false;
@@ -81,12 +81,11 @@ class MemoryFreeSwarm {
     State state;
     std::string label;
     bool joined = false;  // the adversary chooses between it and the one before it
+    bool orElse = false;  // for the same answers, the scheduler may take it or the one before
   };
 
-  // A knowledge node's answers (13 bits: answers + 1 of at most 12 questions) and its group.
-  static constexpr unsigned kGroupShift = 13;
-  static constexpr std::uint32_t kAnswersMask = (1u << kGroupShift) - 1;
-  static constexpr std::size_t kMaxGroupQuestions = kGroupShift - 1;
+  // The most questions a group's answers cover (2^12 answers).
+  static constexpr std::size_t kMaxGroupQuestions = 12;
 
   // `decomposed`: let the scheduler pick a group of robots that share questions (a robot, in
   // the usual case) before the adversary answers that group's questions (an equivalent game
@@ -99,18 +98,24 @@ class MemoryFreeSwarm {
   State initial() const;
   std::size_t robots() const;
   bool complete(const State& s) const;
-  // An abstract state whose robot r reads no questions, or a knowledge node of r's group:
-  // robot r's steps from the concrete state of those answers. Otherwise the robots are grouped
-  // by the questions their steps read (those that share one are in one group): robot r alone
-  // in its group gives its steps, one for each answer to its questions (the state itself where
-  // it cannot act), joined, so that the scheduler picks the robot and the adversary the
-  // answer; the lowest robot of a larger group gives the group's knowledge nodes, one per set
-  // of answers to its questions, joined. With `decomposed` false, all robots are one group.
+  // The robots are grouped by the questions their steps read (those that share one are in one
+  // group; with `decomposed` false, all robots are one group). A robot that reads none gives its
+  // steps. The lowest robot of a group that reads questions gives the group's choice: for each
+  // set of answers to the group's questions (the first of each joined to the one before), the
+  // steps of the group's robots from the concrete state of those answers (each after the first
+  // orElse), or the state itself where none can act (an answer never won through this choice).
+  // Every call that gives a group of several robots adds its sets of answers to sharedAnswers().
   void successors(const State& s, std::size_t r, std::vector<Successor>& out,
                   bool withLabels = true) const;
   void encode(const State& s, std::vector<std::uint8_t>& out) const;
   void decode(std::span<const std::uint8_t> bytes, State& s) const;
   std::uint16_t orbit(std::span<const std::uint8_t> bytes) const;  // 1 unless symmetric
+  // Robot r's steps from the concrete state of `answers` (bits of questions(s.swarm)), as the
+  // game gives them.
+  void stepsUnder(const State& s, std::uint32_t answers, std::size_t r,
+                  std::vector<Successor>& out) const;
+  // The sets of answers given so far to questions that several robots' steps share.
+  std::uint64_t sharedAnswers() const { return sharedAnswers_.load(std::memory_order_relaxed); }
 
   // The questions asked in `s` (its robots as stored: sorted when symmetric).
   std::vector<MemoryQuestion> questions(const Swarm::State& s) const;
@@ -122,6 +127,12 @@ class MemoryFreeSwarm {
 
  private:
   struct Impl;
+  // Fills this thread's record of `s` (its canonical form, questions and groups) unless it
+  // holds it already.
+  void prepare(const State& s) const;
+  // Robot p's steps from the concrete state of `answers`, for the state prepare() was given.
+  void stepsOf(std::size_t p, std::uint32_t answers, std::vector<Successor>& out,
+               bool withLabels) const;
   // Per robot, the indices into `asked` of the questions its next step reads.
   std::vector<std::vector<std::size_t>> readsOf(const Swarm::State& s,
                                                 const std::vector<MemoryQuestion>& asked) const;
@@ -136,8 +147,7 @@ class MemoryFreeSwarm {
   std::unique_ptr<Impl> impl_;
   bool decomposed_;
   std::uint64_t serial_ = 0;
-  // The bytes a node's knowledge takes after the stored state.
-  static constexpr unsigned knowledgeBytes_ = 2;
+  mutable std::atomic<std::uint64_t> sharedAnswers_{0};
 };
 
 }  // namespace detail

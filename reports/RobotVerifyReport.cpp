@@ -195,8 +195,8 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
   if (v.abstraction) {
     const auto& a = *v.abstraction;
     out << "  memory abstracted: the counts are of abstract states (robot memory forgotten), "
-        << plural(a.knowledgeNodes, "knowledge node", "knowledge nodes")
-        << " for the answers the memory could give; ";
+        << plural(a.knowledgeNodes, "set", "sets")
+        << " of answers to questions that several robots' steps share; ";
     if (!v.livenessChecked)
       out << "not decided\n";
     else if (a.unsafeStates + a.undecidedStates == 0)

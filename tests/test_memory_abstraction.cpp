@@ -1,11 +1,13 @@
 // The memory abstraction of robot-level verification (planner/MemoryAbstraction.h): the game
 // solver on a hand-made graph; the abstraction's steps against the real robots' (every reachable
 // 1B state, its memory forgotten, is an abstract state, and its steps are exactly those of the
-// knowledge node of its memory's answers); its verdicts against the exact search; the CLI.
+// abstraction under its memory's answers); its verdicts against the exact search; the CLI.
 
 #include <algorithm>
+#include <bit>
 #include <catch2/catch.hpp>
 #include <deque>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -67,7 +69,7 @@ std::vector<Reached> reachable(const Swarm& swarm, const MemoryFreeSwarm& machin
     swarm.canonicalize(s);
     std::vector<std::uint8_t> b;
     swarm.encode(s, b);
-    if (seen.insert({b, bytesOf(machine, {a, 0})}).second) {
+    if (seen.insert({b, bytesOf(machine, {a})}).second) {
       all.push_back({s, a});
       queue.push_back({std::move(s), std::move(a)});
     }
@@ -87,15 +89,12 @@ std::vector<Reached> reachable(const Swarm& swarm, const MemoryFreeSwarm& machin
   return all;
 }
 
-// The encodings of the abstract states (not the knowledge nodes) the machine reaches.
-std::set<std::string> abstractStates(const MemoryFreeSwarm& m) {
-  std::set<std::string> seen, abstract;
+// The abstract states the machine reaches, by their encodings.
+std::map<std::string, MemoryFreeSwarm::State> abstractStates(const MemoryFreeSwarm& m) {
+  std::map<std::string, MemoryFreeSwarm::State> seen;
   std::deque<MemoryFreeSwarm::State> queue;
   auto visit = [&](const MemoryFreeSwarm::State& s) {
-    const std::string b = bytesOf(m, s);
-    if (!seen.insert(b).second) return;
-    if (s.knowledge == 0) abstract.insert(b);
-    queue.push_back(s);
+    if (seen.emplace(bytesOf(m, s), s).second) queue.push_back(s);
   };
   visit(m.initial());
   std::vector<MemoryFreeSwarm::Successor> out;
@@ -109,19 +108,32 @@ std::set<std::string> abstractStates(const MemoryFreeSwarm& m) {
       for (const auto& o : out) visit(o.state);
     }
   }
-  return abstract;
+  return seen;
 }
 
-// The steps of every robot from machine state s, as encodings.
-std::multiset<std::string> stepsOf(const MemoryFreeSwarm& m, const MemoryFreeSwarm::State& s) {
+// The steps of every robot from abstract state s under `answers`, as encodings.
+std::multiset<std::string> stepsUnder(const MemoryFreeSwarm& m, const MemoryFreeSwarm::State& s,
+                                      std::uint32_t answers) {
   std::multiset<std::string> steps;
   std::vector<MemoryFreeSwarm::Successor> out;
   for (std::size_t r = 0; r < m.robots(); ++r) {
     out.clear();
-    m.successors(s, r, out, false);
+    m.stepsUnder(s, answers, r, out);
     for (const auto& o : out) steps.insert(bytesOf(m, o.state));
   }
   return steps;
+}
+
+// A state's successors for one robot as the game reads them: choices, of answers, of targets.
+using Choices = std::vector<std::vector<std::multiset<std::string>>>;
+Choices choicesOf(const MemoryFreeSwarm& m, const std::vector<MemoryFreeSwarm::Successor>& out) {
+  Choices c;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (k == 0 || (!out[k].joined && !out[k].orElse)) c.emplace_back();
+    if (!out[k].orElse || k == 0) c.back().emplace_back();
+    c.back().back().insert(bytesOf(m, out[k].state));
+  }
+  return c;
 }
 
 struct Design {
@@ -144,44 +156,66 @@ std::vector<Design> provedDesigns() {
 }  // namespace
 
 TEST_CASE("the game: a state is won when the scheduler can force a complete state") {
-  //   0 (adversary) -> 1, 2;  1 -> 3 (complete), 4;  2 -> 4, 5;  4 -> 4;  5 (adversary) -> 3
-  const std::vector<std::vector<std::uint32_t>> edges = {{1, 2}, {3, 4}, {4, 5}, {}, {4}, {3}};
-  std::vector<bool> universal = {true, false, false, false, false, true};
-  auto win = planner::canForceComplete(gameGraph(6, edges, {3}), universal);
-  CHECK(win == std::vector<bool>{true, true, true, true, false, true});
+  //   0 -> [1, 2] (the adversary's);  1 -> 3 (complete), 4;  2 -> 4, 5;  4 -> 4;  5 -> [3]
+  InterleavingGraph g = gameGraph(6, {{1, 2}, {3, 4}, {4, 5}, {}, {4}, {3}}, {3});
+  g.joined = {false, true, false, false, false, false, false, false};
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{true, true, true, true, false, true});
 
   // The adversary at 0 may now go to 4, which never completes; a repeated edge changes nothing.
-  const std::vector<std::vector<std::uint32_t>> lost = {{1, 4, 1}, {3, 4}, {4, 5}, {}, {4}, {3}};
-  win = planner::canForceComplete(gameGraph(6, lost, {3}), universal);
-  CHECK(win == std::vector<bool>{false, true, true, true, false, true});
+  g = gameGraph(6, {{1, 4, 1}, {3, 4}, {4, 5}, {}, {4}, {3}}, {3});
+  g.joined = {false, true, true, false, false, false, false, false, false};
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{false, true, true, true, false, true});
 
   // Without successors a state is won only if complete, whoever moves there.
-  universal = {true, false};
-  win = planner::canForceComplete(gameGraph(2, {{}, {}}, {}), universal);
-  CHECK(win == std::vector<bool>{false, false});
+  CHECK(planner::canForceComplete(gameGraph(2, {{}, {}}, {})) == std::vector<bool>{false, false});
 }
 
 TEST_CASE("the game: a run of joined edges is one choice, won once all its targets are") {
   // 0 -> [1, 2] or [3, 1]; 1 complete; 2 -> 2 (never completes); 3 -> [1, 1] (a repeated target).
   const std::vector<std::vector<std::uint32_t>> edges = {{1, 2, 3, 1}, {}, {2}, {1, 1}};
-  const std::vector<bool> universal(4, false);
   InterleavingGraph g = gameGraph(4, edges, {1});
   g.joined = {false, true, false, true, false, false, true};
-  CHECK(planner::canForceComplete(g, universal) == std::vector<bool>{true, true, false, true});
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{true, true, false, true});
 
   // The run [3, 1] now ends in 2 as well: neither choice of 0 is won.
   g = gameGraph(4, {{1, 2, 3, 2}, {}, {2}, {1, 1}}, {1});
   g.joined = {false, true, false, true, false, false, true};
-  CHECK(planner::canForceComplete(g, universal) == std::vector<bool>{false, true, false, true});
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{false, true, false, true});
 
   // Unjoined, every edge is a choice of its own.
   g.joined.assign(g.edges.size(), false);
-  CHECK(planner::canForceComplete(g, universal) == std::vector<bool>{true, true, false, true});
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{true, true, false, true});
 
   // A run that contains its own source is won only through another choice.
   g = gameGraph(2, {{0, 1}, {}}, {1});
   g.joined = {false, true};
-  CHECK(planner::canForceComplete(g, {false, false}) == std::vector<bool>{false, true});
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{false, true});
+}
+
+TEST_CASE("the game: an answer of several edges is won once one of its targets is") {
+  // 0 -> one choice of two answers, [1 or 2] and [3 or 2]; 1 complete; 2 -> 2; 3 -> [1].
+  InterleavingGraph g = gameGraph(4, {{1, 2, 3, 2}, {}, {2}, {1}}, {1});
+  g.joined = {false, false, true, false, false, false};
+  g.orElse = {false, true, false, true, false, false};
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{true, true, false, true});
+
+  // The second answer is now [2 or 2]: the adversary picks it and 0 is lost.
+  g = gameGraph(4, {{1, 2, 2, 2}, {}, {2}, {1}}, {1});
+  g.joined = {false, false, true, false, false, false};
+  g.orElse = {false, true, false, true, false, false};
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{false, true, false, true});
+
+  // One answer of several targets is a choice of each: [2 or 3] wins 0 through 3.
+  g = gameGraph(4, {{2, 3}, {}, {2}, {1}}, {1});
+  g.joined = {false, false, false, false};
+  g.orElse = {false, true, false, false};
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{true, true, false, true});
+
+  // An answer counts once however many of its targets are won: [1 or 1] and [2] is lost.
+  g = gameGraph(4, {{1, 1, 2}, {}, {2}, {1}}, {1});
+  g.joined = {false, false, true, false, false};
+  g.orElse = {false, true, false, false, false};
+  CHECK(planner::canForceComplete(g) == std::vector<bool>{false, true, false, true});
 }
 
 TEST_CASE("1B without memory: every reachable state is an abstract one, with the same steps") {
@@ -202,13 +236,13 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
     INFO(d.name << ", " << d.robots << " robots, " << planner::toString(options.collisions));
     const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots, options);
     const MemoryFreeSwarm machine(swarm, false);
-    const std::set<std::string> abstract = abstractStates(machine);
+    const std::map<std::string, MemoryFreeSwarm::State> abstract = abstractStates(machine);
     const auto& protocol = swarm.protocol();
     std::size_t asked = 0;
     for (const Reached& p : reachable(swarm, machine)) {
       const Swarm::State& s = p.concrete;
-      REQUIRE(abstract.count(bytesOf(machine, {p.abstract, 0})) == 1);
-      // The answers this state's memory gives, and the knowledge node they pick.
+      REQUIRE(abstract.count(bytesOf(machine, {p.abstract})) == 1);
+      // The answers this state's memory gives.
       const std::vector<planner::MemoryQuestion> questions = machine.questions(p.abstract);
       const std::uint32_t answers = protocol.memoryAnswers(s, questions);
       for (std::size_t i = 0; i < questions.size(); ++i)
@@ -216,10 +250,9 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
           ++toured;
           lost += answers >> i & 1u;
         }
-      const MemoryFreeSwarm::State node{p.abstract, questions.empty() ? 0 : answers + 1};
       asked += !questions.empty();
-      // The real steps, abstracted, are the node's: the memory is read only through the
-      // questions and the summary.
+      // The real steps, abstracted, are the abstraction's under those answers: the memory is
+      // read only through the questions and the summary.
       std::multiset<std::string> real;
       std::vector<Swarm::Successor> out;
       if (!swarm.complete(s))
@@ -227,9 +260,10 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
           out.clear();
           swarm.successors(s, r, out, false);
           for (auto& o : out)
-            real.insert(bytesOf(machine, {machine.summarize(p.abstract, r, o.state), 0}));
+            real.insert(bytesOf(machine, {machine.summarize(p.abstract, r, o.state)}));
         }
-      REQUIRE(real == (swarm.complete(s) ? std::multiset<std::string>{} : stepsOf(machine, node)));
+      REQUIRE(real == (swarm.complete(s) ? std::multiset<std::string>{}
+                                         : stepsUnder(machine, {p.abstract}, answers)));
     }
     CHECK(asked > 0);
   }
@@ -271,22 +305,66 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
   }
 }
 
-TEST_CASE("1B without memory, 4 robots: a node's answers to 12 questions and its group are kept") {
-  // Two questions a robot: with 4 robots up to 8, with 6 robots 12; the group above them.
-  const Swarm swarm(shapeFile("shapes/paper/square-02.shape"), geometry::Algorithm::A1B, 4);
-  for (bool symmetric : {false, true}) {
-    const MemoryFreeSwarm machine(swarm, symmetric);
-    for (std::uint32_t k :
-         {0u, 1u, 129u, 256u, MemoryFreeSwarm::kAnswersMask,
-          (1u << MemoryFreeSwarm::kGroupShift) + 1, (6u << MemoryFreeSwarm::kGroupShift) + 4096u}) {
-      INFO("knowledge " << k);
-      std::vector<std::uint8_t> bytes;
-      machine.encode({machine.initial().swarm, k}, bytes);
-      MemoryFreeSwarm::State back;
-      machine.decode(bytes, back);
-      CHECK(back.knowledge == k);
+TEST_CASE("1B without memory: a group's choice gives its robots' steps under every answer") {
+  // With shared sites robots meet and share questions. Not decomposed, the state's one choice
+  // is every set of answers, each with every robot's steps under it (or the state itself).
+  // Decomposed, the choices' answers multiply to every set of answers (groups read disjoint
+  // questions), each answer's targets are steps under some answers, and every robot's steps
+  // under every answer are in some choice.
+  std::size_t shared = 0, offered = 0;
+  for (int robots : {2, 3}) {
+    const Swarm swarm(shapeFile("shapes/paper/square-02.shape"), geometry::Algorithm::A1B, robots);
+    for (bool decomposed : {true, false}) {
+      INFO(robots << " robots, decomposed " << decomposed);
+      const MemoryFreeSwarm machine(swarm, true, decomposed);
+      std::vector<MemoryFreeSwarm::Successor> out;
+      for (const auto& [bytes, s] : abstractStates(machine)) {
+        if (machine.complete(s)) continue;
+        const std::size_t questions = machine.questions(s.swarm).size();
+        REQUIRE(questions <= MemoryFreeSwarm::kMaxGroupQuestions);
+        std::set<std::string> all;  // every robot's steps under every answer
+        for (std::uint32_t a = 0; a < (1u << questions); ++a)
+          for (const std::string& t : stepsUnder(machine, s, a)) all.insert(t);
+        std::set<std::string> given;
+        std::size_t product = 1;
+        for (std::size_t r = 0; r < machine.robots(); ++r) {
+          out.clear();
+          machine.successors(s, r, out, false);
+          const Choices choices = choicesOf(machine, out);
+          if (!decomposed && questions > 0) {
+            REQUIRE(choices.size() == (r == 0 ? 1u : 0u));
+            if (r == 0) {
+              REQUIRE(choices[0].size() == (std::size_t{1} << questions));
+              for (std::uint32_t a = 0; a < (1u << questions); ++a) {
+                const std::multiset<std::string> steps = stepsUnder(machine, s, a);
+                CHECK(choices[0][a] == (steps.empty() ? std::multiset<std::string>{bytes} : steps));
+              }
+            }
+          }
+          for (const auto& choice : choicesOf(machine, out)) {
+            CHECK(std::has_single_bit(choice.size()));
+            product *= choice.size();
+            for (const auto& answer : choice) {
+              offered += answer.size() > 1;
+              for (const std::string& t : answer) {
+                CHECK((all.count(t) == 1 || t == bytes));
+                given.insert(t);
+              }
+            }
+          }
+        }
+        CHECK(product == (std::size_t{1} << questions));
+        for (const std::string& t : all) CHECK(given.count(t) == 1);
+      }
+      shared += machine.sharedAnswers();
     }
   }
+  CHECK(shared > 0);
+  CHECK(offered > 0);
+}
+
+TEST_CASE("1B without memory, 4 robots: either game proves the 2 x 2 square") {
+  const Swarm swarm(shapeFile("shapes/paper/square-02.shape"), geometry::Algorithm::A1B, 4);
   // Either game: the same abstract states and verdict.
   const auto picked = planner::verifyRobotsWithoutMemory(swarm, {}, true);
   const auto full = planner::verifyRobotsWithoutMemory(swarm, {}, true, false);
