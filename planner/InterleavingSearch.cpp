@@ -111,8 +111,7 @@ std::uint64_t InterleavingGraph::memoryBytes() const {
   return parent.capacity() * sizeof(std::uint32_t) + via.capacity() * sizeof(std::uint32_t) +
          flags.capacity() + edgeBegin.capacity() * sizeof(std::uint64_t) +
          edges.capacity() * sizeof(std::uint32_t) + level.capacity() * sizeof(std::uint16_t) +
-         orbit.capacity() * sizeof(std::uint16_t) + joined.capacity() / 8 +
-         orElse.capacity() / 8;
+         orbit.capacity() * sizeof(std::uint16_t) + joined.capacity() / 8 + orElse.capacity() / 8;
 }
 
 namespace {
@@ -194,7 +193,8 @@ std::vector<bool> canForceComplete(const InterleavingGraph& g) {
           continue;
         }
         if (first) {
-          if (groups + 1 >= kAnswer) throw std::length_error("the game takes fewer than 2^30 choices");
+          if (groups + 1 >= kAnswer)
+            throw std::length_error("the game takes fewer than 2^30 choices");
           owner.push_back(s);
           need.push_back(count);
         }

@@ -115,10 +115,9 @@ struct Given {
   MemoryFreeSwarm::State given, canonical;
   std::vector<std::uint8_t> bytes;
   std::vector<MemoryQuestion> asked;
-  // Per robot the lowest robot of its group, per group its questions (indices into asked)
-  // and its robots.
+  // Per robot the lowest robot of its group, per group its questions (indices into asked).
   std::vector<std::size_t> groupOf;
-  std::vector<std::vector<std::size_t>> groupQuestions, groupRobots;
+  std::vector<std::vector<std::size_t>> groupQuestions;
   Swarm::State concrete;
   std::vector<Swarm::Successor> steps;
 };
@@ -144,11 +143,9 @@ void MemoryFreeSwarm::prepare(const State& s) const {
   c.groupOf.assign(reads.size(), 0);
   if (decomposed_) c.groupOf = groupsOf(reads, c.asked.size());
   c.groupQuestions.assign(reads.size(), {});
-  c.groupRobots.assign(reads.size(), {});
   for (std::size_t p = 0; p < reads.size(); ++p) {
     std::vector<std::size_t>& q = c.groupQuestions[c.groupOf[p]];
     q.insert(q.end(), reads[p].begin(), reads[p].end());
-    c.groupRobots[c.groupOf[p]].push_back(p);
   }
   for (std::vector<std::size_t>& q : c.groupQuestions) {
     std::sort(q.begin(), q.end());
@@ -191,14 +188,15 @@ void MemoryFreeSwarm::successors(const State& s, std::size_t r, std::vector<Succ
   if (q.size() > kMaxGroupQuestions)
     throw std::logic_error("memory abstraction: " + std::to_string(q.size()) +
                            " questions, more than a group's answers cover");
-  const std::vector<std::size_t>& robots = c.groupRobots[group];
-  if (robots.size() > 1) sharedAnswers_.fetch_add(1u << q.size(), std::memory_order_relaxed);
+  if (std::count(c.groupOf.begin(), c.groupOf.end(), group) > 1)
+    sharedAnswers_.fetch_add(1u << q.size(), std::memory_order_relaxed);
   for (std::uint32_t combo = 0; combo < (1u << q.size()); ++combo) {
     std::uint32_t answers = 0;
     for (std::size_t j = 0; j < q.size(); ++j)
       if (combo >> j & 1u) answers |= 1u << q[j];
     const std::size_t first = out.size();
-    for (std::size_t p : robots) stepsOf(p, answers, out, withLabels);
+    for (std::size_t p = 0; p < c.groupOf.size(); ++p)
+      if (c.groupOf[p] == group) stepsOf(p, answers, out, withLabels);
     if (out.size() == first) out.push_back({c.canonical, withLabels ? "cannot act" : ""});
     for (std::size_t i = first; i < out.size(); ++i) {
       out[i].joined = i == first && combo != 0;

@@ -12,7 +12,7 @@
 // questions (for 1B: does this Locating robot know the block on its left? has it walked a full
 // tour?; RobotProtocol::memoryQuestions). An adversary
 // picks the answers, the scheduler a robot's step from a concrete state with those answers
-// (RobotProtocol::assumeMemory), whose result is summarized again (the game's nodes:
+// (RobotProtocol::assumeMemory), whose result is summarized again (the game:
 // detail::MemoryFreeSwarm). So every concrete path maps to an abstract one, and:
 //
 // - safety: if no abstract state has a misplaced block, a blocked or a trapped site, no

@@ -293,8 +293,8 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
     CHECK(symmetric.completeStates == plain.completeStates);
     CHECK(symmetric.symmetry->stored.states < plain.states);
     // The game where the adversary always answers every question first: the same abstract
-    // states and verdict, more nodes of its own (the decomposed game keeps them only where
-    // robots share questions).
+    // states and verdict, more sets of answers to shared questions (there every robot shares
+    // every question; decomposed, only robots whose steps read a common question do).
     const auto full = planner::verifyRobotsWithoutMemory(swarm, {}, false, false);
     CHECK(full.verdict == verifier::Verdict::Correct);
     CHECK(full.states == plain.states);
@@ -341,7 +341,7 @@ TEST_CASE("1B without memory: a group's choice gives its robots' steps under eve
               }
             }
           }
-          for (const auto& choice : choicesOf(machine, out)) {
+          for (const auto& choice : choices) {
             CHECK(std::has_single_bit(choice.size()));
             product *= choice.size();
             for (const auto& answer : choice) {
