@@ -1,11 +1,12 @@
-// `cairn check-certificate FILE --rules NAME CERT [--json] [--time-limit SECONDS]`
+// `cairn check-certificate FILE --rules NAME CERT [--marker X,Y] [--json] [--time-limit SECONDS]`
 //
 // Re-checks an invariant written by `cairn verify --certificate` (format:
 // verifier/symbolic/Invariant.h) with CaDiCaL alone, against the rule set's circuit: the marker
 // alone satisfies it, one step from any state satisfying it satisfies it again, and no state
 // satisfying it is bad. Exit 0 when all three hold, 1 with the failing clause and a state when
-// one does not, 2 for a malformed certificate or one made for another design, 3 at the time
-// limit.
+// one does not, 2 for a malformed certificate or one made for another design or rule set, 3 at
+// the time limit or on SIGINT/SIGTERM. --marker relocates the marker as `verify --marker` does,
+// so that a certificate of such a run names the same design.
 
 #include <fstream>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
+#include "verifier/Interrupt.h"
 #include "verifier/symbolic/Invariant.h"
 
 namespace cairn::tools {
@@ -29,6 +31,7 @@ struct CheckCertificateOptions {
   std::string file;
   std::string rules;
   std::string certificate;
+  std::string marker;
   double timeLimit = 0;
   bool json = false;
 };
@@ -42,15 +45,12 @@ std::string readCertificate(const std::string& path) {
 }
 
 int runCheckCertificate(const CheckCertificateOptions& o) {
-  const geometry::ShapeMap design = loadShape(o.file);
-  sym::ParsedCertificate cert;
-  try {
-    cert = sym::parseCertificate(readCertificate(o.certificate), design);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(o.certificate, 0, 0, e.what());
-  }
+  geometry::ShapeMap design = loadShape(o.file);
+  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
+  const sym::ParsedCertificate cert =
+      sym::parseCertificate(readCertificate(o.certificate), design, o.certificate);
   if (cert.rules != o.rules)
-    throw InputError(o.certificate, 0, 0,
+    throw InputError(o.certificate, static_cast<int>(cert.rulesLine), 0,
                      "the certificate is for the rule set '" + cert.rules + "', not '" + o.rules +
                          "'");
   sym::Circuit circuit;
@@ -64,10 +64,15 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   try {
     check = sym::checkInvariant(circuit, design, cert.invariant, deadline);
   } catch (const std::runtime_error&) {
+    // The solver was stopped: by the deadline or by an interruption request (Deadline polls both).
+    const bool interrupted = verifier::interruptRequested();
     if (o.json)
-      printJson({{"holds", nullptr}, {"verdict", "incomplete"}, {"limit", {{"name", "time-limit"}}}});
+      printJson({{"holds", nullptr},
+                 {"verdict", "incomplete"},
+                 {"limit", interrupted ? "interrupted" : "time"}});
     else
-      std::cout << "incomplete: stopped by --time-limit\n";
+      std::cout << (interrupted ? "incomplete: interrupted\n"
+                                : "incomplete: stopped by --time-limit\n");
     return kLimit;
   }
   std::string clauseText;
@@ -80,6 +85,7 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   if (o.json) {
     nlohmann::json doc = {{"holds", check.holds},
                           {"rules", o.rules},
+                          {"version", cert.version},
                           {"clauses", cert.invariant.clauses.size()},
                           {"definitions", cert.invariant.defs.size()},
                           {"failed", check.holds ? nlohmann::json(nullptr) : nlohmann::json(check.failed)}};
@@ -129,6 +135,9 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set the certificate was made for")->required();
   sub->add_option("CERT", o->certificate, "certificate file")->required();
+  sub->add_option("--marker", o->marker,
+                  "the marker at X,Y of the file's marker-relative coordinates, as given to "
+                  "verify --marker");
   sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")
       ->check(seconds());
   sub->add_flag("--json", o->json, "print one JSON document");

@@ -1,11 +1,13 @@
 #include "verifier/symbolic/Invariant.h"
 
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
-#include "verifier/Replay.h"
+#include "geometry/InputError.h"
 
 namespace cairn::verifier::symbolic {
 
@@ -106,7 +108,7 @@ std::string designHash(const geometry::ShapeMap& design) {
 }
 
 std::string termText(const geometry::ShapeMap& design, const Invariant& inv, Term t) {
-  std::string s = t.negated ? "-" : "";
+  std::string s = t.negated ? "!" : "";
   const auto cellText = [&](std::size_t i) {
     const geometry::Cell c = design.cells()[i];
     return std::to_string(c.x) + "," + std::to_string(c.y);
@@ -124,10 +126,10 @@ std::string termText(const geometry::ShapeMap& design, const Invariant& inv, Ter
 std::string writeCertificate(const geometry::ShapeMap& design, const std::string& rules,
                              const Invariant& inv) {
   std::ostringstream out;
-  out << "cairn-certificate 1\n"
-      << "# An inductive invariant: cells are marker-relative x,y; -t negates; each def is the\n"
-      << "# or/and of its terms. Check with: cairn check-certificate DESIGN --rules " << rules
-      << " THIS\n"
+  out << "cairn-certificate " << kCertificateVersion << "\n"
+      << "# An inductive invariant of " << rules << " on this design: a cell is x,y relative to\n"
+      << "# the marker, !t negates the term t, each def is the or/and of its terms.\n"
+      << "# Check with: cairn check-certificate DESIGN --rules " << rules << " THIS\n"
       << "design " << designHash(design) << "\nrules " << rules << "\ncells " << design.size()
       << "\n";
   for (std::size_t d = 0; d < inv.defs.size(); ++d) {
@@ -140,100 +142,265 @@ std::string writeCertificate(const geometry::ShapeMap& design, const std::string
     for (Term t : c) out << " " << termText(design, inv, t);
     out << "\n";
   }
+  out << "end " << inv.defs.size() << " " << inv.clauses.size() << "\n";
   return out.str();
 }
 
-ParsedCertificate parseCertificate(const std::string& text, const geometry::ShapeMap& design) {
+namespace {
+
+// One word of a line and its column (1-based).
+struct Word {
+  std::string_view text;
+  int column = 0;
+};
+
+std::vector<Word> wordsOf(std::string_view line) {
+  std::vector<Word> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) out.push_back({line.substr(start, i - start), static_cast<int>(start + 1)});
+  }
+  return out;
+}
+
+// A decimal integer with an optional leading '-' (no '+', no spaces) that fits an int.
+std::optional<long long> integerOf(std::string_view s, long long lo, long long hi) {
+  std::size_t i = 0;
+  const bool negative = !s.empty() && s[0] == '-';
+  if (negative) ++i;
+  if (i == s.size()) return std::nullopt;
+  long long v = 0;
+  for (; i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9') return std::nullopt;
+    v = v * 10 + (s[i] - '0');
+    if (v > hi + 1) return std::nullopt;
+  }
+  v = negative ? -v : v;
+  if (v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+bool isNameStart(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+}
+
+bool isName(std::string_view s) {
+  if (s.empty() || !isNameStart(s[0])) return false;
+  for (char c : s)
+    if (!isNameStart(c) && !(c >= '0' && c <= '9')) return false;
+  return true;
+}
+
+// The cell or face bit `body` names ("x,y" or "x,y:DIR:B"), or why it names none.
+struct CellReading {
+  std::optional<Term> term;
+  std::string error;
+};
+
+CellReading readCellTerm(std::string_view body, bool negated, const geometry::ShapeMap& design,
+                         const Invariant& inv) {
+  const std::size_t colon = body.find(':');
+  const std::string_view cellPart = body.substr(0, colon);
+  const std::size_t comma = cellPart.find(',');
+  constexpr long long lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+  const auto x = comma == std::string_view::npos ? std::nullopt
+                                                 : integerOf(cellPart.substr(0, comma), lo, hi);
+  const auto y = comma == std::string_view::npos ? std::nullopt
+                                                 : integerOf(cellPart.substr(comma + 1), lo, hi);
+  if (!x || !y)
+    return {std::nullopt, "malformed cell '" + std::string(cellPart) +
+                              "' (expected x,y: two integers, marker-relative)"};
+  const geometry::Cell cell{static_cast<int>(*x), static_cast<int>(*y)};
+  const int i = design.indexOf(cell);
+  if (i < 0)
+    return {std::nullopt, "the cell " + std::string(cellPart) +
+                              " is not a design cell (cells are relative to the marker, 0,0)"};
+  if (colon == std::string_view::npos) return {inv.cell(static_cast<std::size_t>(i), negated), ""};
+  const std::string_view rest = body.substr(colon + 1);
+  const std::size_t second = rest.find(':');
+  const std::string_view dir = rest.substr(0, second);
+  const std::string_view bit =
+      second == std::string_view::npos ? std::string_view() : rest.substr(second + 1);
+  std::optional<geometry::Direction> d;
+  for (geometry::Direction k : geometry::kDirections)
+    if (geometry::toString(k) == dir) d = k;
+  if (!d || (bit != "0" && bit != "1"))
+    return {std::nullopt, "malformed face bit '" + std::string(body) +
+                              "' (expected x,y:east|north|west|south:0|1)"};
+  return {inv.faceBit(static_cast<std::size_t>(i), *d, bit == "1" ? 1 : 0, negated), ""};
+}
+
+}  // namespace
+
+ParsedCertificate parseCertificate(const std::string& text, const geometry::ShapeMap& design,
+                                   const std::string& file) {
   ParsedCertificate cert;
-  cert.invariant.cells = design.size();
-  std::map<std::string, std::uint32_t> names;
-  std::istringstream in(text);
-  std::string line;
+  Invariant& inv = cert.invariant;
+  inv.cells = design.size();
+  std::map<std::string, std::uint32_t, std::less<>> names;
   std::size_t lineNo = 0;
-  bool sawHeader = false, sawDesign = false;
-  const auto fail = [&](const std::string& why) {
-    throw std::invalid_argument("line " + std::to_string(lineNo) + ": " + why);
+  std::size_t designLine = 0, cellsLine = 0;
+  bool sawEnd = false;
+  const auto error = [&](int column, const std::string& why) {
+    return InputError(file, static_cast<int>(lineNo), column, why);
   };
-  const auto term = [&](std::string w) {
-    Term t;
-    if (!w.empty() && w[0] == '-') t.negated = true, w.erase(0, 1);
-    if (w.find(',') != std::string::npos) {
-      const std::size_t colon = w.find(':');
-      const std::string cellPart = w.substr(0, colon);
-      const auto cell = parseCell(cellPart);
-      if (!cell) fail("malformed cell '" + cellPart + "'");
-      const int i = design.indexOf(*cell);
-      if (i < 0) fail("the cell " + cellPart + " is not a design cell");
-      t.ref = static_cast<std::uint32_t>(i);
-      if (colon != std::string::npos) {
-        const std::string rest = w.substr(colon + 1);
-        const std::size_t second = rest.find(':');
-        const std::string dir = rest.substr(0, second);
-        const std::string bit = second == std::string::npos ? "" : rest.substr(second + 1);
-        std::optional<geometry::Direction> d;
-        for (geometry::Direction x : geometry::kDirections)
-          if (geometry::toString(x) == dir) d = x;
-        if (!d || (bit != "0" && bit != "1"))
-          fail("malformed face bit '" + w + "' (expected x,y:east|north|west|south:0|1)");
-        t = cert.invariant.faceBit(static_cast<std::size_t>(i), *d, bit == "1" ? 1 : 0, t.negated);
+  const auto term = [&](const Word& w) {
+    std::string_view s = w.text;
+    bool negated = false;
+    if (cert.version >= 2) {
+      if (s[0] == '!') negated = true, s.remove_prefix(1);
+      if (s.empty()) throw error(w.column, "'!' must be followed by the term it negates");
+      if (s[0] == '!') throw error(w.column, "'" + std::string(w.text) + "' negates twice");
+    } else if (s[0] == '-' && s.size() > 1 && !(s[1] >= '0' && s[1] <= '9')) {
+      // Version 1 wrote a negation as '-': "--1,2" is not (-1, 2), "-d3" is not d3.
+      negated = true, s.remove_prefix(1);
+    } else if (s[0] == '-') {
+      // Version 1 wrote both the cell (-1, 2) and "not (1, 2)" as "-1,2". Where the design
+      // holds only one of the two cells the term means that one; where it holds both, no
+      // reading of the file is sure.
+      // The writer printed x with std::to_string, so "-0,y" is not the cell (0, y).
+      const CellReading cell =
+          s[1] == '0' ? CellReading{} : readCellTerm(s, false, design, inv);
+      const CellReading notCell = readCellTerm(s.substr(1), true, design, inv);
+      if (cell.term && notCell.term) {
+        const std::string_view cellPart = s.substr(0, s.find(':'));
+        throw error(w.column, "version 1 wrote '" + std::string(w.text) +
+                                  "' both for the cell " + std::string(cellPart) +
+                                  " and for not " + std::string(cellPart.substr(1)) +
+                                  ", and both are design cells; write the certificate again "
+                                  "with cairn verify --certificate (version " +
+                                  std::to_string(kCertificateVersion) + " negates with '!')");
       }
-    } else {
-      const auto it = names.find(w);
-      if (it == names.end()) fail("'" + w + "' is used before it is defined");
-      t.ref = it->second;
+      if (cell.term) return *cell.term;
+      if (notCell.term) return *notCell.term;
+      throw error(w.column, cell.term || cell.error.empty() ? notCell.error : cell.error);
     }
+    if (s[0] == '-' || (s[0] >= '0' && s[0] <= '9')) {
+      const CellReading cell = readCellTerm(s, negated, design, inv);
+      if (!cell.term) throw error(w.column, cell.error);
+      return *cell.term;
+    }
+    const auto it = names.find(s);
+    if (it == names.end()) {
+      if (cert.version >= 2 && !isName(s))
+        throw error(w.column, "expected a cell x,y, a face bit x,y:DIR:B or a defined name, not '" +
+                                  std::string(w.text) + "'");
+      throw error(w.column, "'" + std::string(s) + "' is used before it is defined");
+    }
+    Term t{it->second, negated};
     return t;
   };
-  while (std::getline(in, line)) {
+  const auto expectWords = [&](const std::vector<Word>& words, std::size_t n, const char* form) {
+    if (words.size() != n)
+      throw error(words[0].column, std::string("expected '") + form + "' on this line");
+  };
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t next = text.find('\n', pos);
+    if (next == std::string::npos) next = text.size();
+    std::string_view line(text.data() + pos, next - pos);
+    pos = next + 1;
     ++lineNo;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (!sawHeader) {
-      std::string version;
-      words >> version;
-      if (key != "cairn-certificate" || version != "1")
-        fail("expected 'cairn-certificate 1' as the first line");
-      sawHeader = true;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::vector<Word> words = wordsOf(line);
+    if (words.empty() || words[0].text[0] == '#') continue;
+    if (sawEnd) throw error(words[0].column, "nothing but comments may follow the 'end' line");
+    const std::string_view key = words[0].text;
+    if (cert.version == 0) {
+      if (key != "cairn-certificate")
+        throw error(words[0].column, "expected 'cairn-certificate " +
+                                         std::to_string(kCertificateVersion) +
+                                         "' as the first line: this is not a cairn certificate");
+      expectWords(words, 2, "cairn-certificate VERSION");
+      if (words[1].text == "1" || words[1].text == "2")
+        cert.version = words[1].text[0] - '0';
+      else
+        throw error(words[1].column, "the certificate format version '" +
+                                         std::string(words[1].text) +
+                                         "' is unknown: this cairn reads versions 1 and 2");
       continue;
     }
+    const bool header = key == "design" || key == "rules" || key == "cells";
+    if (header && (key == "design" ? designLine : key == "rules" ? cert.rulesLine : cellsLine))
+      throw error(words[0].column, "a second '" + std::string(key) + "' line");
+    if ((key == "def" || key == "clause" || key == "end") &&
+        (designLine == 0 || cert.rulesLine == 0 || cellsLine == 0))
+      throw error(words[0].column, std::string("the 'design', 'rules' and 'cells' lines must "
+                                               "precede the first '") +
+                                       std::string(key) + "' line");
     if (key == "design") {
-      std::string h;
-      words >> h;
-      if (h != designHash(design))
-        fail("the certificate was made for another design (hash " + h + ", this design " +
-             designHash(design) + ")");
-      sawDesign = true;
+      expectWords(words, 2, "design HASH");
+      if (words[1].text != designHash(design))
+        throw error(words[1].column, "the certificate was made for another design (hash " +
+                                         std::string(words[1].text) + ", this design " +
+                                         designHash(design) +
+                                         "; a certificate of verify --marker X,Y needs the "
+                                         "same --marker)");
+      designLine = lineNo;
     } else if (key == "rules") {
-      words >> cert.rules;
+      expectWords(words, 2, "rules NAME");
+      cert.rules = words[1].text;
+      cert.rulesLine = lineNo;
     } else if (key == "cells") {
-      std::size_t n = 0;
-      words >> n;
-      if (n != design.size()) fail("the certificate names " + std::to_string(n) + " cells");
+      expectWords(words, 2, "cells N");
+      const auto n = integerOf(words[1].text, 0, std::numeric_limits<int>::max());
+      if (!n || static_cast<std::size_t>(*n) != design.size())
+        throw error(words[1].column, "the certificate names " + std::string(words[1].text) +
+                                         " cells, the design has " +
+                                         std::to_string(design.size()));
+      cellsLine = lineNo;
     } else if (key == "def") {
-      std::string name, kind, w;
-      words >> name >> kind;
-      if (kind != "or" && kind != "and") fail("expected 'or' or 'and' after the name");
-      if (name.empty() || name.find(',') != std::string::npos || name[0] == '-' ||
-          names.count(name))
-        fail("bad or repeated definition name '" + name + "'");
+      if (words.size() < 3) throw error(words[0].column, "expected 'def NAME or|and TERM...'");
+      const std::string_view name = words[1].text, kind = words[2].text;
+      const bool nameOk = cert.version >= 2 ? isName(name)
+                                            : name.find(',') == std::string_view::npos &&
+                                                  name[0] != '-';
+      if (!nameOk)
+        throw error(words[1].column, "a definition's name is a letter or '_' and then letters, "
+                                     "digits or '_', not '" +
+                                         std::string(name) + "'");
+      if (names.count(name))
+        throw error(words[1].column, "'" + std::string(name) + "' is defined twice");
+      if (kind != "or" && kind != "and")
+        throw error(words[2].column, "expected 'or' or 'and' after the name, not '" +
+                                         std::string(kind) + "'");
       std::vector<Term> args;
-      while (words >> w) args.push_back(term(w));
-      names[name] = cert.invariant.define(kind == "and", std::move(args)).ref;
+      for (std::size_t k = 3; k < words.size(); ++k) args.push_back(term(words[k]));
+      names.emplace(std::string(name), inv.define(kind == "and", std::move(args)).ref);
     } else if (key == "clause") {
       std::vector<Term> c;
-      std::string w;
-      while (words >> w) c.push_back(term(w));
-      cert.invariant.clauses.push_back(std::move(c));
+      for (std::size_t k = 1; k < words.size(); ++k) c.push_back(term(words[k]));
+      inv.clauses.push_back(std::move(c));
       cert.clauseLines.push_back(lineNo);
+    } else if (key == "end" && cert.version >= 2) {
+      expectWords(words, 3, "end DEFINITIONS CLAUSES");
+      const auto defs = integerOf(words[1].text, 0, std::numeric_limits<long long>::max() - 1);
+      const auto clauses = integerOf(words[2].text, 0, std::numeric_limits<long long>::max() - 1);
+      if (!defs || static_cast<std::size_t>(*defs) != inv.defs.size() || !clauses ||
+          static_cast<std::size_t>(*clauses) != inv.clauses.size())
+        throw error(words[1].column, "the 'end' line counts " + std::string(words[1].text) +
+                                         " definitions and " + std::string(words[2].text) +
+                                         " clauses, the file holds " +
+                                         std::to_string(inv.defs.size()) + " and " +
+                                         std::to_string(inv.clauses.size()));
+      sawEnd = true;
     } else {
-      fail("unknown item '" + key + "'");
+      throw error(words[0].column, "unknown item '" + std::string(key) + "'");
     }
   }
-  if (!sawHeader) throw std::invalid_argument("not a cairn certificate (empty)");
-  if (!sawDesign) throw std::invalid_argument("the certificate has no 'design' line");
+  if (cert.version == 0)
+    throw InputError(file, 0, 0, "not a cairn certificate: no 'cairn-certificate' line");
+  if (designLine == 0 || cert.rulesLine == 0 || cellsLine == 0)
+    throw InputError(file, static_cast<int>(lineNo), 0,
+                     std::string("the certificate has no '") +
+                         (designLine == 0 ? "design" : cert.rulesLine == 0 ? "rules" : "cells") +
+                         "' line");
+  if (cert.version >= 2 && !sawEnd)
+    throw InputError(file, static_cast<int>(lineNo), 0,
+                     "the file ends without the 'end' line: the certificate is truncated");
   return cert;
 }
 

@@ -7,23 +7,42 @@
 // equivalences, so an invariant with definitions states no more than its clauses with every
 // name expanded. They keep the interval templates linear in a run's length (see Induction.h).
 //
-// Certificate format (text, one item a line, `#` starts a comment line):
+// Certificate format, version 2 (text, one item a line; a line whose first word starts with `#`
+// is a comment; words are separated by spaces or tabs):
 //
-//   cairn-certificate 1
+//   cairn-certificate 2
 //   design <16 hex digits: FNV-1a 64 of the cells, row-major, as "x,y;">
 //   rules <rule set>
 //   cells <number of design cells>
 //   def <name> or|and <term> <term> ...
 //   clause <term> <term> ...
+//   end <number of defs> <number of clauses>
 //
-// A term is a marker-relative cell "x,y", a face bit "x,y:DIR:B" (DIR east, north, west or
-// south, B 0 or 1: bit B of that face's state, closed 00, open 01, corner 10, done 11 as bit 1
-// bit 0; only alg2 and alg2-fixed have face states) or a name defined above, each optionally
-// prefixed by "-" (negation). Names are [A-Za-z_][A-Za-z0-9_]*; every definition precedes its first use.
+// The design, rules and cells lines come once each, before the first def or clause; the end line
+// is the last item, so a truncated file is refused rather than read as a weaker invariant.
+// A term is one of
+//   x,y        the cell (x, y) holds a block; x and y are decimal integers relative to the
+//              marker (0,0), as every coordinate cairn prints (so "-1,2" is the cell west of
+//              the marker's column, two rows north);
+//   x,y:DIR:B  bit B (0 or 1) of the state of that cell's face DIR (east, north, west or
+//              south): closed 00, open 01, corner 10, done 11 as bit 1 bit 0; only alg2 and
+//              alg2-fixed have face states, elsewhere (and toward a non-design cell) the bit is
+//              the constant false;
+//   name       a name defined on an earlier def line: [A-Za-z_][A-Za-z0-9_]*;
+// each optionally prefixed by "!" (negation). No coordinate and no name starts with "!", and
+// every cell term starts with a digit or "-", every name with a letter or "_": each word has
+// one reading.
+//
+// Version 1 negated with "-", so that "-1,2" was both the cell (-1, 2) and "not (1, 2)". The
+// reader still accepts it where the design decides: a term "-x,y" means the one of the two
+// cells that is a design cell, and is refused (exit 2, naming the line) where both are. Version 1
+// has no end line.
+//
 // `cairn check-certificate` checks, with CaDiCaL alone, that the marker-only state satisfies
 // every clause, that one step of the rule set's circuit from any state satisfying all clauses
 // satisfies each clause again, and that no state satisfying all clauses is bad (dead end,
-// blocked or trapped; verifier/symbolic/Circuit.h).
+// blocked or trapped; verifier/symbolic/Circuit.h). It needs nothing of how the clauses were
+// found.
 
 #include <cstdint>
 #include <optional>
@@ -96,13 +115,21 @@ std::string designHash(const geometry::ShapeMap& design);
 
 std::string writeCertificate(const geometry::ShapeMap& design, const std::string& rules,
                              const Invariant& inv);
+// The format version writeCertificate writes.
+inline constexpr int kCertificateVersion = 2;
+
 struct ParsedCertificate {
+  int version = 0;
   std::string rules;
+  std::size_t rulesLine = 0;
   Invariant invariant;
   std::vector<std::size_t> clauseLines;  // line of each clause, for messages
 };
-// Throws std::invalid_argument("line N: ...") when malformed or made for another design.
-ParsedCertificate parseCertificate(const std::string& text, const geometry::ShapeMap& design);
+// Reads version 2 and version 1 (see above). Throws cairn::InputError naming `file`, the line
+// and the column when the text is malformed or made for another design (its hash or cell count
+// differ); the rule set is returned, not checked.
+ParsedCertificate parseCertificate(const std::string& text, const geometry::ShapeMap& design,
+                                   const std::string& file = "certificate");
 
 struct CertificateCheck {
   bool holds = false;
