@@ -40,6 +40,39 @@ std::vector<int> Cnf::frame(const Aig& aig, const std::vector<int>& latches) {
   return map;
 }
 
+std::vector<int> Cnf::frame(const Aig& aig, const std::vector<int>& latches,
+                            const std::vector<Lit>& roots) {
+  std::vector<bool> needed(aig.maxVar() + 1, false);
+  std::vector<std::uint32_t> todo;
+  for (Lit l : roots) todo.push_back(varOf(l));
+  while (!todo.empty()) {
+    const std::uint32_t v = todo.back();
+    todo.pop_back();
+    if (needed[v]) continue;
+    needed[v] = true;
+    if (!aig.isGate(v)) continue;
+    const Aig::Gate& g = aig.gateOf(v);
+    todo.push_back(varOf(g.a));
+    todo.push_back(varOf(g.b));
+  }
+  std::vector<int> map(aig.maxVar() + 1, 0);
+  map[0] = -true_;
+  for (std::size_t i = 0; i < aig.inputCount(); ++i) map[1 + i] = fresh();
+  for (std::size_t i = 0; i < aig.latchCount(); ++i) map[1 + aig.inputCount() + i] = latches[i];
+  // Gates are numbered above their operands, so one ascending pass encodes the cone in order.
+  for (std::uint32_t v = static_cast<std::uint32_t>(1 + aig.inputCount() + aig.latchCount());
+       v <= aig.maxVar(); ++v) {
+    if (!needed[v]) continue;
+    const Aig::Gate& g = aig.gateOf(v);
+    const int a = lit(map, g.a), b = lit(map, g.b), o = fresh();
+    map[v] = o;
+    clause({-o, a});
+    clause({-o, b});
+    clause({o, -a, -b});
+  }
+  return map;
+}
+
 int Cnf::andOf(int a, int b) {
   const int o = fresh();
   clause({-o, a});

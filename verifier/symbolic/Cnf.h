@@ -22,6 +22,11 @@ class Cnf {
   // One copy of `aig` whose latches are the given solver literals (fresh inputs): the solver
   // literal of every AIG variable, indexed by variable (index 0 is the constant true).
   std::vector<int> frame(const Aig& aig, const std::vector<int>& latches);
+  // The same with only the gates in the cone of `roots` (every input and latch is mapped; a
+  // gate outside the cone maps to 0, which no caller may use): a query about a few outputs
+  // leaves the rest of the circuit out of the solver.
+  std::vector<int> frame(const Aig& aig, const std::vector<int>& latches,
+                         const std::vector<Lit>& roots);
   // Fresh latch variables.
   std::vector<int> freshLatches(const Aig& aig);
   // The latches' initial values as constants.

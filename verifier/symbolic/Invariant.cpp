@@ -1,11 +1,14 @@
 #include "verifier/symbolic/Invariant.h"
 
+#include <atomic>
 #include <cstdio>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <system_error>
+#include <thread>
 
 #include "geometry/InputError.h"
 
@@ -453,10 +456,116 @@ std::vector<geometry::Cell> structureOf(const geometry::ShapeMap& design,
 
 }  // namespace
 
+namespace {
+
+// The state variables of one frame of the circuit in `cnf`, encoding only the cone of `roots`,
+// and the invariant's definitions over them; with `next`, also the state after one step.
+StepEncoding encodeCone(Cnf& cnf, const Circuit& circuit, const Invariant& inv,
+                        std::vector<Lit> roots, bool next) {
+  const auto faceLatchNext = [&](Lit l) {
+    return l == kFalse ? kFalse
+                       : circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).next;
+  };
+  if (next) {
+    for (Lit l : circuit.next) roots.push_back(l);
+    for (const auto& cellFaces : circuit.face)
+      for (const auto& bits : cellFaces)
+        for (Lit l : bits) roots.push_back(faceLatchNext(l));
+  }
+  StepEncoding e;
+  e.map = cnf.frame(circuit.aig, cnf.freshLatches(circuit.aig), roots);
+  for (std::size_t i = 0; i < circuit.block.size(); ++i) {
+    e.cur.push_back(Cnf::lit(e.map, circuit.block[i]));
+    if (next) e.nxt.push_back(Cnf::lit(e.map, circuit.next[i]));
+  }
+  for (std::size_t i = 0; i < circuit.block.size(); ++i)
+    for (int d = 0; d < 4; ++d)
+      for (int b = 0; b < 2; ++b) {
+        const Lit l = circuit.face.empty() ? kFalse : circuit.face[i][d][b];
+        e.cur.push_back(Cnf::lit(e.map, l));
+        if (next) e.nxt.push_back(Cnf::lit(e.map, faceLatchNext(l)));
+      }
+  e.curDefs = encodeDefinitions(cnf, inv, e.cur);
+  if (next) e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt);
+  return e;
+}
+
+// Stops a solver at the deadline or when the other question has already failed.
+class Stop : public CaDiCaL::Terminator {
+ public:
+  Stop(Deadline& deadline, const std::atomic<bool>& other) : deadline_(deadline), other_(other) {}
+  bool terminate() override { return other_.load() || deadline_.terminate(); }
+
+ private:
+  Deadline& deadline_;
+  const std::atomic<bool>& other_;
+};
+
+// One solver holding the invariant over the state before a step. solve() returns 0 when
+// stopped.
+struct Query {
+  CaDiCaL::Solver solver;
+  Cnf cnf{solver};
+  StepEncoding e;
+  Query(const Circuit& circuit, const Invariant& inv, std::vector<Lit> roots, bool next,
+        Stop& stop) {
+    solver.connect_terminator(&stop);
+    e = encodeCone(cnf, circuit, inv, std::move(roots), next);
+    for (const auto& c : inv.clauses) {
+      for (Term t : c) solver.add(termLit(inv, e.cur, e.curDefs, t));
+      solver.add(0);
+    }
+  }
+  std::vector<bool> model(const std::vector<int>& lits, std::size_t n) {
+    std::vector<bool> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = Cnf::isTrue(solver, lits[i]);
+    return p;
+  }
+};
+
+// Consecution: the first clause that a step from a state satisfying every clause can falsify.
+// Fills r (failed "step") when there is one; false at the deadline.
+bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
+                Stop& stop, CertificateCheck& r) {
+  Query q(circuit, inv, {}, true, stop);
+  const std::size_t n = design.size();
+  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
+    for (Term t : inv.clauses[j]) q.solver.assume(-termLit(inv, q.e.nxt, q.e.nxtDefs, t));
+    const int res = q.solver.solve();
+    if (res == 0) return false;
+    if (res == 20) continue;
+    r.failed = "step";
+    r.clause = j;
+    const auto before = q.model(q.e.cur, n), after = q.model(q.e.nxt, n);
+    r.state = structureOf(design, before);
+    for (std::size_t i = 0; i < n; ++i)
+      if (after[i] && !before[i]) r.site = design.cells()[i];
+    return true;
+  }
+  return true;
+}
+
+// Safety: a state satisfying every clause that is bad. Fills r (failed "bad") when there is one.
+bool checkBad(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
+              Stop& stop, CertificateCheck& r) {
+  Query q(circuit, inv, {circuit.bad, circuit.blocked, circuit.trapped}, false, stop);
+  q.solver.assume(Cnf::lit(q.e.map, circuit.bad));
+  const int res = q.solver.solve();
+  if (res == 0) return false;
+  if (res == 20) return true;
+  r.failed = "bad";
+  r.state = structureOf(design, q.model(q.e.cur, design.size()));
+  r.badKind = Cnf::isTrue(q.solver, Cnf::lit(q.e.map, circuit.blocked))   ? "blocked"
+              : Cnf::isTrue(q.solver, Cnf::lit(q.e.map, circuit.trapped)) ? "trapped"
+                                                                          : "dead_end";
+  return true;
+}
+
+}  // namespace
+
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& inv, Deadline& deadline) {
   CertificateCheck r;
-  const std::size_t n = design.size();
   // Initial state: the marker alone.
   const std::vector<bool> init = initialState(circuit, inv);
   const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
@@ -470,51 +579,28 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
       return r;
     }
   }
-  CaDiCaL::Solver solver;
-  solver.connect_terminator(&deadline);
-  Cnf cnf(solver);
-  const StepEncoding step = encodeStep(cnf, circuit, inv);
-  // Named references, not a structured binding: clang 14 cannot capture those in a lambda.
-  const auto& map = step.map;
-  const auto& cur = step.cur;
-  const auto& nxt = step.nxt;
-  const auto& curDefs = step.curDefs;
-  const auto& nxtDefs = step.nxtDefs;
-  for (const auto& c : inv.clauses) {
-    for (Term t : c) solver.add(termLit(inv, cur, curDefs, t));
-    solver.add(0);
+  // Consecution and safety are independent questions, each in its own solver with only its cone
+  // of the circuit: they run side by side (the second in a thread, when one can be made), and a
+  // failing step is reported before a bad state, as when they run one after the other.
+  CertificateCheck steps, bad;
+  bool stepsDone = false, badDone = false;
+  std::atomic<bool> stepFailed{false}, never{false};
+  Stop stopBad(deadline, stepFailed), stopSteps(deadline, never);
+  std::thread second;
+  try {
+    second = std::thread([&] { badDone = checkBad(circuit, design, inv, stopBad, bad); });
+  } catch (const std::system_error&) {
+    // No thread: the same questions in turn.
   }
-  const auto model = [&](const std::vector<int>& lits) {
-    std::vector<bool> p(n);
-    for (std::size_t i = 0; i < n; ++i) p[i] = Cnf::isTrue(solver, lits[i]);
-    return p;
-  };
-  const auto solve = [&]() {
-    const int res = solver.solve();
-    if (res == 0) throw std::runtime_error("time-limit");
-    return res == 10;
-  };
-  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
-    for (Term t : inv.clauses[j]) solver.assume(-termLit(inv, nxt, nxtDefs, t));
-    if (solve()) {
-      r.failed = "step";
-      r.clause = j;
-      const auto before = model(cur), after = model(nxt);
-      r.state = structureOf(design, before);
-      for (std::size_t i = 0; i < n; ++i)
-        if (after[i] && !before[i]) r.site = design.cells()[i];
-      return r;
-    }
-  }
-  solver.assume(Cnf::lit(map, circuit.bad));
-  if (solve()) {
-    r.failed = "bad";
-    r.state = structureOf(design, model(cur));
-    r.badKind = Cnf::isTrue(solver, Cnf::lit(map, circuit.blocked))   ? "blocked"
-                : Cnf::isTrue(solver, Cnf::lit(map, circuit.trapped)) ? "trapped"
-                                                                 : "dead_end";
-    return r;
-  }
+  stepsDone = checkSteps(circuit, design, inv, stopSteps, steps);
+  if (stepsDone && !steps.failed.empty()) stepFailed = true;  // the bad state is not needed
+  if (second.joinable())
+    second.join();
+  else if (stepsDone && steps.failed.empty())
+    badDone = checkBad(circuit, design, inv, stopBad, bad);
+  if (stepsDone && !steps.failed.empty()) return steps;
+  if (!stepsDone || !badDone) throw std::runtime_error("time-limit");
+  if (!bad.failed.empty()) return bad;
   r.holds = true;
   return r;
 }
