@@ -184,23 +184,30 @@ TEST_CASE("certificates: the proof checks, tampered ones fail with the clause an
   CHECK(doc["states"].is_null());
   CHECK(doc["invariant_clauses"] == r.invariant.clauses.size());
   CHECK(test::runCairn("check-certificate " + shape + " --rules row " + good).exitCode == 0);
-  // Drop the breaking clause's line from the file.
+  // Drop the breaking clause's line from the file (and count one clause less on the end line).
   std::string lines = test::slurp(good), kept;
   std::size_t clauseNo = 0;
   std::istringstream in(lines);
+  const std::string endLine = "end " + std::to_string(parsed.invariant.defs.size()) + " ";
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("clause", 0) == 0 && clauseNo++ == *breaking) continue;
+    if (line.rfind("end ", 0) == 0) line = endLine + std::to_string(clauseNo - 1);
     kept += line + "\n";
   }
+  // One more clause, before the end line.
+  const auto withClause = [&](const std::string& terms) {
+    return lines.substr(0, lines.rfind("end ")) + "clause " + terms + "\n" + endLine +
+           std::to_string(parsed.invariant.clauses.size() + 1) + "\n";
+  };
   std::ofstream(bad) << kept;
   const auto br = test::runCairn("check-certificate " + shape + " --rules row " + bad);
   CHECK(br.exitCode == 1);
   CHECK(br.out.find("does not hold") != std::string::npos);
-  std::ofstream(bad) << lines << "clause -1,0\n";
+  std::ofstream(bad) << withClause("!1,0");
   const auto nr = test::runCairn("check-certificate " + shape + " --rules row " + bad);
   CHECK(nr.exitCode == 1);
   CHECK(nr.out.find("is not preserved: attaching at (1, 0)") != std::string::npos);
-  std::ofstream(bad) << lines << "clause 2,0\n";
+  std::ofstream(bad) << withClause("2,0");
   const auto ir = test::runCairn("check-certificate " + shape + " --rules row " + bad);
   CHECK(ir.exitCode == 1);
   CHECK(ir.out.find("false for the marker alone") != std::string::npos);

@@ -1,0 +1,404 @@
+// Certificates (verifier/symbolic/Invariant.h): what `verify --certificate` writes,
+// `check-certificate` accepts, on every valid library design and on designs whose cells lie on
+// every side of the marker (negative coordinates); and every tampered certificate is refused,
+// with exit 1 (it does not hold) or 2 (malformed), naming the line and saying why.
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "geometry/ShapeWriter.h"
+#include "tests/CliRunner.h"
+#include "tests/ShapeLibrary.h"
+#include "verifier/Explorer.h"
+#include "verifier/RuleSet.h"
+#include "verifier/symbolic/Circuit.h"
+#include "verifier/symbolic/Induction.h"
+#include "verifier/symbolic/Invariant.h"
+
+using namespace cairn;
+using namespace cairn::verifier::symbolic;
+
+namespace {
+
+std::string scratch(const std::string& what) {
+  return "/tmp/cairn_cert_" + std::to_string(::getpid()) + "_" + what;
+}
+
+std::string shellQuoted(const std::string& path) { return "'" + path + "'"; }
+
+void writeFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::vector<std::string> linesOf(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const std::string& l : lines) out += l + "\n";
+  return out;
+}
+
+// `verify FILE --rules R --engine induction --certificate C`, then `check-certificate`: both
+// exit 0. Returns whether verify proved it (exit 0); a proof whose certificate is refused fails.
+bool roundTrip(const std::string& shape, const std::string& rules, const std::string& extra = "") {
+  const std::string cert = scratch("roundtrip.cert");
+  std::remove(cert.c_str());
+  const auto v = test::runCairn("verify " + shellQuoted(shape) + " --rules " + rules + extra +
+                                " --engine induction --time-limit 120 --certificate " + cert);
+  INFO("verify: " << v.out << v.err);
+  if (v.exitCode != 0) return false;
+  const auto c =
+      test::runCairn("check-certificate " + shellQuoted(shape) + " --rules " + rules + extra + " " + cert);
+  INFO("check-certificate: " << c.out << c.err);
+  CHECK(c.exitCode == 0);
+  CHECK(c.out.find("the certificate holds") != std::string::npos);
+  std::remove(cert.c_str());
+  return true;
+}
+
+// A comb: a spine along the south, teeth two wide going north, with the marker on the cell
+// (mx, my) of the grid below (the cell at column mx of row my, counting from the north-west).
+std::string combText(std::size_t mx, std::size_t my) {
+  std::vector<std::string> rows = {"##..##..##", "##..##..##", "##..##..##", "##########",
+                                   "##########"};
+  rows[my][mx] = 'M';
+  std::string text = "name = comb\n";
+  for (const std::string& r : rows) text += r + "\n";
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("certificates round-trip on every valid library design: row") {
+  std::size_t proved = 0;
+  for (const test::LibraryShape& s : test::validLibraryShapes()) {
+    INFO(s.path);
+    // Induction proves row on every valid library design (Induction.h); each certificate checks.
+    CHECK(roundTrip(s.path, "row"));
+    ++proved;
+  }
+  CHECK(proved > 80u);
+}
+
+TEST_CASE("certificates round-trip wherever induction proves the other rule sets") {
+  // The block protocols' face candidates make induction slow past a few dozen cells
+  // (bench/RESULTS.md): up to 25 cells for them, 64 for adjacent and physical, which are proved
+  // only on the few designs where they are correct.
+  std::map<std::string, std::size_t> proofs;
+  for (const auto& [rules, maxCells] : std::vector<std::pair<std::string, std::size_t>>{
+           {"adjacent", 64}, {"physical", 64}, {"alg2", 25}, {"alg2-fixed", 25}}) {
+    for (const test::LibraryShape& s : test::validLibraryShapes("shapes", maxCells)) {
+      INFO(s.path << " under " << rules);
+      const Circuit circuit = buildCircuit(s.design, rules);
+      Deadline d(120);
+      const InductionResult r = proveByInduction(circuit, s.design, d);
+      REQUIRE(r.status != InductionResult::Status::Limit);
+      if (r.status != InductionResult::Status::Proved) continue;
+      ++proofs[rules];
+      // Through the text, as the commands do.
+      const std::string text = writeCertificate(s.design, rules, r.invariant);
+      const ParsedCertificate parsed = parseCertificate(text, s.design);
+      CHECK(parsed.rules == rules);
+      CHECK(parsed.invariant.clauses.size() == r.invariant.clauses.size());
+      Deadline d2(120);
+      const CertificateCheck c = checkInvariant(circuit, s.design, parsed.invariant, d2);
+      INFO("failed: " << c.failed << " clause " << (c.clause ? *c.clause : 0));
+      CHECK(c.holds);
+    }
+  }
+  // Both protocols are proved on small squares, both baselines on the designs of 1-2 cells.
+  CHECK(proofs["alg2"] >= 5u);
+  CHECK(proofs["alg2-fixed"] >= 5u);
+  CHECK(proofs["adjacent"] >= 2u);
+  CHECK(proofs["physical"] >= 2u);
+}
+
+TEST_CASE("certificates round-trip with the marker on every side of the design's centre") {
+  // The comb with its marker in each corner region and in the middle: cells lie west, east,
+  // south and north of the marker, so both coordinates take negative values. Through
+  // verify --marker as well, which check-certificate must be given too.
+  const std::string shape = scratch("comb.shape");
+  std::size_t proved = 0;
+  for (const auto& [mx, my] : std::vector<std::pair<std::size_t, std::size_t>>{
+           {9, 0}, {8, 4}, {0, 0}, {5, 3}, {1, 4}, {9, 4}, {4, 4}}) {
+    INFO("marker at column " << mx << ", row " << my);
+    writeFile(shape, combText(mx, my));
+    const geometry::ShapeMap design = geometry::readShapeFile(shape);
+    verifier::SearchOptions search;
+    search.threads = 1;
+    const verifier::Verification explicitResult =
+        verifier::explore(design, *verifier::ruleSetNamed("row").make(design, ""), "row", search);
+    REQUIRE(explicitResult.verdict != verifier::Verdict::Incomplete);
+    const bool proof = roundTrip(shape, "row");
+    // Induction never proves what explicit search refutes; here it proves every correct one.
+    CHECK(proof == (explicitResult.verdict == verifier::Verdict::Correct));
+    proved += proof;
+  }
+  CHECK(proved >= 5u);
+  // The marker moved by --marker to the comb's north-east tooth: x and y of most cells < 0.
+  writeFile(shape, combText(0, 4));
+  CHECK(roundTrip(shape, "row", " --marker 9,4"));
+  const geometry::ShapeMap moved = geometry::readShapeFile(shape).withMarkerAt({9, 4});
+  CHECK(moved.bounds().minX == -9);
+  CHECK(moved.bounds().minY == -4);
+  // The default design, the one of the report: cells west of the marker.
+  CHECK(roundTrip(test::sourcePath("shapes/default.shape"), "row"));
+  std::remove(shape.c_str());
+}
+
+namespace {
+
+// The default design's row certificate and, for the tampering cases, the index of a clause the
+// proof needs and of a literal whose flip breaks it.
+struct Tamperable {
+  std::string shape = test::sourcePath("shapes/default.shape");
+  geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath("shapes/default.shape"));
+  std::string text;
+  std::vector<std::string> lines;
+  std::vector<std::size_t> clauseLines;  // 0-based indices into lines
+};
+
+Tamperable defaultCertificate() {
+  Tamperable t;
+  const std::string cert = scratch("default.cert");
+  const auto v = test::runCairn("verify " + shellQuoted(t.shape) +
+                                " --rules row --engine induction --certificate " + cert);
+  REQUIRE(v.exitCode == 0);
+  t.text = test::slurp(cert);
+  std::remove(cert.c_str());
+  t.lines = linesOf(t.text);
+  for (std::size_t i = 0; i < t.lines.size(); ++i)
+    if (t.lines[i].rfind("clause ", 0) == 0) t.clauseLines.push_back(i);
+  REQUIRE(t.clauseLines.size() > 10);
+  return t;
+}
+
+struct Checked {
+  int exitCode;
+  std::string out, err;
+};
+
+Checked check(const Tamperable& t, const std::string& text, const std::string& rules = "row") {
+  const std::string cert = scratch("tampered.cert");
+  writeFile(cert, text);
+  const auto r = test::runCairn("check-certificate " + shellQuoted(t.shape) + " --rules " + rules +
+                                " " + cert);
+  std::remove(cert.c_str());
+  return {r.exitCode, r.out, r.err};
+}
+
+// The end line for `lines` as they now are.
+std::vector<std::string> withEndRecounted(std::vector<std::string> lines) {
+  std::size_t defs = 0, clauses = 0;
+  for (const std::string& l : lines) {
+    defs += l.rfind("def ", 0) == 0;
+    clauses += l.rfind("clause ", 0) == 0;
+  }
+  for (std::string& l : lines)
+    if (l.rfind("end ", 0) == 0) l = "end " + std::to_string(defs) + " " + std::to_string(clauses);
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("check-certificate refuses tampered certificates, naming the line and why") {
+  const Tamperable t = defaultCertificate();
+  REQUIRE(t.lines[0] == "cairn-certificate 2");
+  REQUIRE(check(t, t.text).exitCode == 0);
+  const Circuit circuit = buildCircuit(t.design, "row");
+  const ParsedCertificate parsed = parseCertificate(t.text, t.design);
+
+  SECTION("a clause the proof needs, dropped: exit 1 with the clause that fails") {
+    // The first clause without which the rest is no proof (found with the library's checker).
+    std::optional<std::size_t> needed;
+    for (std::size_t j = 0; j < parsed.invariant.clauses.size() && !needed; ++j) {
+      Invariant without = parsed.invariant;
+      without.clauses.erase(without.clauses.begin() + static_cast<std::ptrdiff_t>(j));
+      Deadline d(60);
+      if (!checkInvariant(circuit, t.design, without, d).holds) needed = j;
+    }
+    REQUIRE(needed);
+    std::vector<std::string> lines = t.lines;
+    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(t.clauseLines[*needed]));
+    const Checked r = check(t, joined(withEndRecounted(lines)));
+    CHECK(r.exitCode == 1);
+    CHECK(r.out.find("the certificate does not hold") != std::string::npos);
+    CHECK(std::regex_search(r.out, std::regex("the clause on line [0-9]+ \\(.*\\) is not "
+                                              "preserved|has a (dead_end|blocked|trapped) "
+                                              "violation")));
+    CHECK(r.out.find("structure:") != std::string::npos);
+    // The same file with the end line as written: refused as malformed, before any check.
+    const Checked m = check(t, joined(lines));
+    CHECK(m.exitCode == 2);
+    const std::string defs = std::to_string(parsed.invariant.defs.size());
+    CHECK(m.err.find("the 'end' line counts " + defs + " definitions and " +
+                     std::to_string(t.clauseLines.size()) + " clauses, the file holds " + defs +
+                     " and " + std::to_string(t.clauseLines.size() - 1)) != std::string::npos);
+  }
+
+  SECTION("a literal flipped: exit 1 naming a clause's line") {
+    // Flip the first literal of every clause in turn ('!' added or removed) until the checker
+    // refuses; a flip that leaves a valid invariant (none expected) is skipped.
+    bool refused = false;
+    for (std::size_t k = 0; k < t.clauseLines.size() && !refused; ++k) {
+      std::vector<std::string> lines = t.lines;
+      std::string& l = lines[t.clauseLines[k]];
+      const std::size_t at = std::string("clause ").size();
+      if (l[at] == '!')
+        l.erase(at, 1);
+      else
+        l.insert(at, "!");
+      const Checked r = check(t, joined(lines));
+      REQUIRE(r.exitCode != 2);
+      if (r.exitCode == 0) continue;
+      refused = true;
+      CHECK(r.exitCode == 1);
+      CHECK(std::regex_search(r.out, std::regex("the clause on line [0-9]+ \\(.*\\) is (false for "
+                                                "the marker alone|not preserved)|has a "
+                                                "(dead_end|blocked|trapped) violation")));
+      // Flipping a literal of a clause the marker alone satisfies only by that literal is
+      // caught at the initial state, and the message names that very line.
+      if (r.out.find("false for the marker alone") != std::string::npos)
+        CHECK(r.out.find("line " + std::to_string(t.clauseLines[k] + 1) + " (") !=
+              std::string::npos);
+    }
+    CHECK(refused);
+  }
+
+  SECTION("a cell renamed to one outside the design: exit 2 with line and column") {
+    // Line 8 is "def d0 or -2,2 -1,2"; (-3, 2) is west of the design.
+    std::vector<std::string> lines = t.lines;
+    REQUIRE(lines[7] == "def d0 or -2,2 -1,2");
+    lines[7] = "def d0 or -3,2 -1,2";
+    const Checked r = check(t, joined(lines));
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find(":8:11: the cell -3,2 is not a design cell") != std::string::npos);
+    // A cell of the design under another name is no error of form: the checker decides.
+    lines[7] = "def d0 or 2,2 -1,2";
+    CHECK(check(t, joined(lines)).exitCode != 2);
+  }
+
+  SECTION("a wrong design hash: exit 2 naming the line") {
+    std::string text = t.text;
+    const std::size_t at = text.find("design ") + 7;
+    text[at] = text[at] == '0' ? '1' : '0';
+    const Checked r = check(t, text);
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find(":5:8: the certificate was made for another design") != std::string::npos);
+    // Another design altogether.
+    const std::string cert = scratch("other.cert");
+    writeFile(cert, t.text);
+    const auto o = test::runCairn(
+        "check-certificate " + shellQuoted(test::sourcePath("shapes/paper/square-05.shape")) +
+        " --rules row " + cert);
+    std::remove(cert.c_str());
+    CHECK(o.exitCode == 2);
+    CHECK(o.err.find(":5:8: the certificate was made for another design") != std::string::npos);
+  }
+
+  SECTION("a wrong rule set: exit 2 for a mismatch, exit 1 when the rules line is changed") {
+    const Checked mismatch = check(t, t.text, "physical");
+    CHECK(mismatch.exitCode == 2);
+    CHECK(mismatch.err.find(":6: the certificate is for the rule set 'row', not 'physical'") !=
+          std::string::npos);
+    std::string text = t.text;
+    text.replace(text.find("rules row\n"), 10, "rules physical\n");
+    const Checked r = check(t, text, "physical");
+    CHECK(r.exitCode == 1);
+    CHECK(r.out.find("the certificate does not hold") != std::string::npos);
+  }
+
+  SECTION("a truncated file: exit 2, at a line end or inside a line") {
+    const std::size_t cut = t.text.find('\n', t.text.size() / 2) + 1;
+    const Checked r = check(t, t.text.substr(0, cut));
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("the file ends without the 'end' line: the certificate is truncated") !=
+          std::string::npos);
+    // Inside a cell term ("-2," of "-2,2"): malformed, with the line and column.
+    const std::size_t inTerm = t.text.find("-2,2") + 3;
+    const Checked m = check(t, t.text.substr(0, inTerm));
+    CHECK(m.exitCode == 2);
+    CHECK(m.err.find(":8:11: malformed cell '-2,'") != std::string::npos);
+    CHECK(check(t, "").exitCode == 2);
+  }
+
+  SECTION("garbage and near misses: exit 2 with the reason") {
+    const auto refused = [&](const std::string& text, const std::string& message) {
+      INFO(text);
+      const Checked r = check(t, text);
+      CHECK(r.exitCode == 2);
+      CHECK(r.err.find(message) != std::string::npos);
+    };
+    refused(std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10),
+            ":1:1: expected 'cairn-certificate 2' as the first line");
+    refused("cairn-certificate 3\n", ":1:19: the certificate format version '3' is unknown");
+    std::vector<std::string> lines = t.lines;
+    lines[t.clauseLines[0]] += " !!0,0";
+    refused(joined(lines), "' negates twice");
+    lines = t.lines;
+    lines[t.clauseLines[0]] += " d99";
+    refused(joined(lines), "'d99' is used before it is defined");
+    lines = t.lines;
+    lines[t.clauseLines[0]] += " 0,0:up:1";
+    refused(joined(lines), "malformed face bit '0,0:up:1'");
+    lines = t.lines;
+    lines.push_back("clause 0,0");
+    refused(joined(lines), "nothing but comments may follow the 'end' line");
+    lines = t.lines;
+    lines.insert(lines.begin() + 6, "rules row");
+    refused(joined(lines), ":7:1: a second 'rules' line");
+  }
+}
+
+TEST_CASE("version 1 certificates are read where the design decides every term") {
+  // Version 1 is version 2 with '-' for '!' and without the end line.
+  const auto asVersion1 = [](const std::string& v2) {
+    std::string out;
+    for (std::string line : linesOf(v2)) {
+      if (line.rfind("end ", 0) == 0) continue;
+      if (line == "cairn-certificate 2") line = "cairn-certificate 1";
+      if (line[0] != '#')
+        for (std::size_t i = 0; i < line.size(); ++i)
+          if (line[i] == '!') line[i] = '-';
+      out += line + "\n";
+    }
+    return out;
+  };
+  const auto v1Check = [&](const std::string& file) {
+    const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(file));
+    Deadline d(60);
+    const InductionResult r = proveByInduction(buildCircuit(design, "row"), design, d);
+    REQUIRE(r.status == InductionResult::Status::Proved);
+    const std::string cert = scratch("v1.cert");
+    writeFile(cert, asVersion1(writeCertificate(design, "row", r.invariant)));
+    const auto c = test::runCairn("check-certificate " + shellQuoted(test::sourcePath(file)) +
+                                  " --rules row --json " + cert);
+    std::remove(cert.c_str());
+    return c;
+  };
+  // The marker in the corner: no cell has x < 0, every "-x,y" is a negation.
+  const auto corner = v1Check("shapes/paper/square-05.shape");
+  CHECK(corner.exitCode == 0);
+  CHECK(nlohmann::json::parse(corner.out)["version"] == 1);
+  // The default design holds both (-2, 2) and (2, 2): "-2,2" is refused, naming version 1.
+  const auto tee = v1Check("shapes/default.shape");
+  CHECK(tee.exitCode == 2);
+  CHECK(tee.err.find(":8:11: version 1 wrote '-2,2' both for the cell -2,2 and for not 2,2") !=
+        std::string::npos);
+}
