@@ -1,7 +1,9 @@
 #include "tests/fuzz/FuzzTargets.h"
 
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "geometry/InputError.h"
@@ -10,7 +12,10 @@
 #include "geometry/Validation.h"
 #include "planner/RobotModel.h"
 #include "verifier/Replay.h"
+#include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
+#include "verifier/symbolic/Circuit.h"
+#include "verifier/symbolic/Invariant.h"
 
 namespace cairn::fuzz {
 namespace {
@@ -132,9 +137,153 @@ void robotTarget(std::string_view bytes) {
           "toJson: the written robot model parses to another model");
 }
 
+namespace {
+
+namespace sym = verifier::symbolic;
+
+// The designs certificates are read for: the demo's T (cells west of the marker) and an L
+// whose marker is its north-east end (every other cell west or south of it). Their seeds in
+// corpus/certificate/ were written by `cairn verify --certificate` for these very texts.
+const std::vector<ShapeMap>& certificateDesigns() {
+  static const std::vector<ShapeMap> designs = [] {
+    std::vector<ShapeMap> d;
+    d.push_back(geometry::parseShape("name = tee\nmarker-edge = south\n"
+                                     "######\n######\n..##..\n..M#..\n",
+                                     "tee"));
+    d.push_back(geometry::parseShape("###M\n#...\n#...\n", "ell"));
+    return d;
+  }();
+  return designs;
+}
+
+// What one (design, rule set) pair is, computed once: the circuit, whether explicit search finds
+// the rule set correct, and every reachable state as the invariant's state variables (cells,
+// then face bits).
+struct CertificateModel {
+  sym::Circuit circuit;
+  bool correct = false;
+  std::vector<std::vector<bool>> reachable;
+};
+
+const CertificateModel& certificateModel(std::size_t design, const std::string& rules) {
+  static std::map<std::pair<std::size_t, std::string>, CertificateModel> models;
+  const auto key = std::make_pair(design, rules);
+  if (const auto it = models.find(key); it != models.end()) return it->second;
+  const ShapeMap& shape = certificateDesigns()[design];
+  CertificateModel m;
+  m.circuit = sym::buildCircuit(shape, rules);
+  verifier::SearchOptions search;
+  search.threads = 1;
+  m.correct = verifier::explore(shape, *verifier::ruleSetNamed(rules).make(shape, ""), rules,
+                                search)
+                  .verdict == verifier::Verdict::Correct;
+  // Breadth-first over the circuit's own states, each step one site's input code.
+  const sym::Aig& aig = m.circuit.aig;
+  sym::Invariant shapeOnly;
+  shapeOnly.cells = shape.size();
+  std::vector<bool> start(aig.latchCount());
+  for (std::size_t i = 0; i < start.size(); ++i) start[i] = aig.latch(i).init;
+  std::set<std::vector<bool>> seen{start};
+  std::vector<std::vector<bool>> todo{start};
+  while (!todo.empty()) {
+    const std::vector<bool> latches = todo.back();
+    todo.pop_back();
+    std::vector<bool> state(shapeOnly.vars(), false);
+    for (std::size_t site = 0; site < shape.size(); ++site) {
+      const std::vector<bool> values = aig.evaluate(m.circuit.inputsChoosing(site), latches);
+      if (site == 0) {
+        for (std::size_t i = 0; i < shape.size(); ++i) {
+          state[i] = sym::Aig::valueOf(values, m.circuit.block[i]);
+          if (m.circuit.face.empty()) continue;
+          for (int d = 0; d < 4; ++d)
+            for (int b = 0; b < 2; ++b)
+              state[shape.size() + 8 * i + 2 * d + b] =
+                  sym::Aig::valueOf(values, m.circuit.face[i][d][b]);
+        }
+        m.reachable.push_back(state);
+      }
+      std::vector<bool> next(latches.size());
+      for (std::size_t l = 0; l < next.size(); ++l)
+        next[l] = sym::Aig::valueOf(values, aig.latch(l).next);
+      if (seen.insert(next).second) todo.push_back(std::move(next));
+    }
+  }
+  return models.emplace(key, std::move(m)).first->second;
+}
+
+bool sameTerms(const std::vector<sym::Term>& a, const std::vector<sym::Term>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].ref != b[i].ref || a[i].negated != b[i].negated) return false;
+  return true;
+}
+
+}  // namespace
+
+void certificateTarget(std::string_view bytes) {
+  const std::string text(bytes);
+  std::size_t which = 0;
+  for (std::size_t d = 0; d < certificateDesigns().size(); ++d)
+    if (text.find("design " + sym::designHash(certificateDesigns()[d])) != std::string::npos)
+      which = d;
+  const ShapeMap& design = certificateDesigns()[which];
+  sym::ParsedCertificate cert;
+  try {
+    cert = sym::parseCertificate(text, design, "fuzz.cert");
+  } catch (const InputError&) {
+    return;
+  }
+  const sym::Invariant& inv = cert.invariant;
+  require(cert.version == 1 || cert.version == 2, "parseCertificate: a version it does not know");
+  require(cert.clauseLines.size() == inv.clauses.size(),
+          "parseCertificate: a clause without its line");
+  // Written back (always version 2), the certificate reads as the same invariant.
+  const sym::ParsedCertificate again =
+      sym::parseCertificate(sym::writeCertificate(design, cert.rules, inv), design, "written.cert");
+  require(again.version == sym::kCertificateVersion && again.rules == cert.rules &&
+              again.invariant.defs.size() == inv.defs.size() &&
+              again.invariant.clauses.size() == inv.clauses.size(),
+          "writeCertificate: the written certificate has other items");
+  for (std::size_t d = 0; d < inv.defs.size(); ++d)
+    require(again.invariant.defs[d].conjunction == inv.defs[d].conjunction &&
+                sameTerms(again.invariant.defs[d].args, inv.defs[d].args),
+            "writeCertificate: a definition reads back otherwise");
+  for (std::size_t j = 0; j < inv.clauses.size(); ++j)
+    require(sameTerms(again.invariant.clauses[j], inv.clauses[j]),
+            "writeCertificate: a clause reads back otherwise");
+  if (!sym::circuitSupports(cert.rules)) return;  // check-certificate refuses it (exit 2)
+  const CertificateModel& model = certificateModel(which, cert.rules);
+  sym::Deadline deadline(5);
+  sym::CertificateCheck check;
+  try {
+    check = sym::checkInvariant(model.circuit, design, inv, deadline);
+  } catch (const std::runtime_error&) {
+    return;  // the time limit (exit 3)
+  }
+  if (!check.holds) {
+    require(!check.failed.empty(), "checkInvariant: refused without saying why");
+    require(check.failed == "bad" || (check.clause && *check.clause < inv.clauses.size()),
+            "checkInvariant: a failing clause that is not one");
+    return;
+  }
+  // Holding means: an inductive invariant of the marker alone that excludes every bad state. So
+  // the rule set is correct here, and every reachable state satisfies every clause.
+  require(model.correct, "checkInvariant: a certificate holds for a rule set with a counterexample");
+  for (const std::vector<bool>& state : model.reachable) {
+    const std::vector<bool> defs = sym::evaluateDefinitions(inv, state);
+    for (const auto& clause : inv.clauses) {
+      bool sat = false;
+      for (sym::Term t : clause) sat = sat || sym::termValue(inv, state, defs, t);
+      require(sat, "checkInvariant: a certificate holds that a reachable state falsifies");
+    }
+  }
+}
+
 const std::vector<Target>& targets() {
-  static const std::vector<Target> all = {
-      {"shape", shapeTarget}, {"replay", replayTarget}, {"robot", robotTarget}};
+  static const std::vector<Target> all = {{"shape", shapeTarget},
+                                          {"replay", replayTarget},
+                                          {"robot", robotTarget},
+                                          {"certificate", certificateTarget}};
   return all;
 }
 

@@ -35,12 +35,19 @@ void replayTarget(std::string_view bytes);
 // survive the JSON round trip unchanged.
 void robotTarget(std::string_view bytes);
 
+// Parses the bytes as a certificate (`cairn check-certificate`) for one of two small built-in
+// designs (the one whose hash the text names; the first otherwise), with cells on every side of
+// the marker. What parses must be written back to the same invariant; what its rule set has a
+// circuit for is checked, and a certificate that holds must contain every reachable state and
+// be for a rule set that explicit search finds correct there.
+void certificateTarget(std::string_view bytes);
+
 struct Target {
   const char* name;  // also the folder of its corpus and regressions
   void (*run)(std::string_view bytes);
 };
 
-// shape, replay, robot.
+// shape, replay, robot, certificate.
 const std::vector<Target>& targets();
 // nullptr when unknown.
 const Target* findTarget(std::string_view name);
