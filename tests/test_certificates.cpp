@@ -157,6 +157,18 @@ TEST_CASE("certificates round-trip with the marker on every side of the design's
   const geometry::ShapeMap moved = geometry::readShapeFile(shape).withMarkerAt({9, 4});
   CHECK(moved.bounds().minX == -9);
   CHECK(moved.bounds().minY == -4);
+  // Without the same --marker the certificate names another design, and the message says so.
+  const std::string cert = scratch("moved.cert");
+  REQUIRE(test::runCairn("verify " + shellQuoted(shape) +
+                         " --rules row --marker 9,4 --engine induction --certificate " + cert)
+              .exitCode == 0);
+  const auto unmoved =
+      test::runCairn("check-certificate " + shellQuoted(shape) + " --rules row " + cert);
+  CHECK(unmoved.exitCode == 2);
+  CHECK(unmoved.err.find(":5:8: the certificate was made for another design") !=
+        std::string::npos);
+  CHECK(unmoved.err.find("needs the same --marker") != std::string::npos);
+  std::remove(cert.c_str());
   // The default design, the one of the report: cells west of the marker.
   CHECK(roundTrip(test::sourcePath("shapes/default.shape"), "row"));
   std::remove(shape.c_str());
