@@ -3,10 +3,9 @@
 // every side of the marker (negative coordinates); and every tampered certificate is refused,
 // with exit 1 (it does not hold) or 2 (malformed), naming the line and saying why.
 
-#include <catch2/catch.hpp>
-
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -63,8 +62,8 @@ bool roundTrip(const std::string& shape, const std::string& rules, const std::st
                                 " --engine induction --time-limit 120 --certificate " + cert);
   INFO("verify: " << v.out << v.err);
   if (v.exitCode != 0) return false;
-  const auto c =
-      test::runCairn("check-certificate " + shellQuoted(shape) + " --rules " + rules + extra + " " + cert);
+  const auto c = test::runCairn("check-certificate " + shellQuoted(shape) + " --rules " + rules +
+                                extra + " " + cert);
   INFO("check-certificate: " << c.out << c.err);
   CHECK(c.exitCode == 0);
   CHECK(c.out.find("the certificate holds") != std::string::npos);
@@ -165,8 +164,7 @@ TEST_CASE("certificates round-trip with the marker on every side of the design's
   const auto unmoved =
       test::runCairn("check-certificate " + shellQuoted(shape) + " --rules row " + cert);
   CHECK(unmoved.exitCode == 2);
-  CHECK(unmoved.err.find(":5:8: the certificate was made for another design") !=
-        std::string::npos);
+  CHECK(unmoved.err.find(":5:8: the certificate was made for another design") != std::string::npos);
   CHECK(unmoved.err.find("needs the same --marker") != std::string::npos);
   std::remove(cert.c_str());
   // The default design, the one of the report: cells west of the marker.
@@ -316,9 +314,9 @@ TEST_CASE("check-certificate refuses tampered certificates, naming the line and 
     // Another design altogether.
     const std::string cert = scratch("other.cert");
     writeFile(cert, t.text);
-    const auto o = test::runCairn(
-        "check-certificate " + shellQuoted(test::sourcePath("shapes/paper/square-05.shape")) +
-        " --rules row " + cert);
+    const auto o = test::runCairn("check-certificate " +
+                                  shellQuoted(test::sourcePath("shapes/paper/square-05.shape")) +
+                                  " --rules row " + cert);
     std::remove(cert.c_str());
     CHECK(o.exitCode == 2);
     CHECK(o.err.find(":5:8: the certificate was made for another design") != std::string::npos);
@@ -357,7 +355,9 @@ TEST_CASE("check-certificate refuses tampered certificates, naming the line and 
       CHECK(r.exitCode == 2);
       CHECK(r.err.find(message) != std::string::npos);
     };
-    refused(std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10),
+    refused(std::string("\x7f"
+                        "ELF\x02\x01\x01\0\0\0",
+                        10),
             ":1:1: expected 'cairn-certificate 2' as the first line");
     refused("cairn-certificate 3\n", ":1:19: the certificate format version '3' is unknown");
     std::vector<std::string> lines = t.lines;

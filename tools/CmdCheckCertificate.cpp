@@ -50,9 +50,9 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   const sym::ParsedCertificate cert =
       sym::parseCertificate(readCertificate(o.certificate), design, o.certificate);
   if (cert.rules != o.rules)
-    throw InputError(o.certificate, static_cast<int>(cert.rulesLine), 0,
-                     "the certificate is for the rule set '" + cert.rules + "', not '" + o.rules +
-                         "'");
+    throw InputError(
+        o.certificate, static_cast<int>(cert.rulesLine), 0,
+        "the certificate is for the rule set '" + cert.rules + "', not '" + o.rules + "'");
   sym::Circuit circuit;
   try {
     circuit = sym::buildCircuit(design, o.rules);
@@ -83,18 +83,20 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
       clauseText += (clauseText.empty() ? "" : " ") + sym::termText(design, cert.invariant, t);
   }
   if (o.json) {
-    nlohmann::json doc = {{"holds", check.holds},
-                          {"rules", o.rules},
-                          {"version", cert.version},
-                          {"clauses", cert.invariant.clauses.size()},
-                          {"definitions", cert.invariant.defs.size()},
-                          {"failed", check.holds ? nlohmann::json(nullptr) : nlohmann::json(check.failed)}};
+    nlohmann::json doc = {
+        {"holds", check.holds},
+        {"rules", o.rules},
+        {"version", cert.version},
+        {"clauses", cert.invariant.clauses.size()},
+        {"definitions", cert.invariant.defs.size()},
+        {"failed", check.holds ? nlohmann::json(nullptr) : nlohmann::json(check.failed)}};
     if (!check.holds) {
       doc["clause"] = check.clause ? nlohmann::json(clauseText) : nlohmann::json(nullptr);
       doc["line"] = check.clause ? nlohmann::json(line) : nlohmann::json(nullptr);
       doc["state"] = reports::cellsJson(check.state);
       doc["site"] = check.site ? reports::cellJson(*check.site) : nlohmann::json(nullptr);
-      doc["bad_kind"] = check.badKind.empty() ? nlohmann::json(nullptr) : nlohmann::json(check.badKind);
+      doc["bad_kind"] =
+          check.badKind.empty() ? nlohmann::json(nullptr) : nlohmann::json(check.badKind);
     }
     printJson(doc);
   } else {
@@ -138,8 +140,7 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
   sub->add_option("--marker", o->marker,
                   "the marker at X,Y of the file's marker-relative coordinates, as given to "
                   "verify --marker");
-  sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")
-      ->check(seconds());
+  sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")->check(seconds());
   sub->add_flag("--json", o->json, "print one JSON document");
   return [o] { return runCheckCertificate(*o); };
 });

@@ -147,9 +147,10 @@ namespace sym = verifier::symbolic;
 const std::vector<ShapeMap>& certificateDesigns() {
   static const std::vector<ShapeMap> designs = [] {
     std::vector<ShapeMap> d;
-    d.push_back(geometry::parseShape("name = tee\nmarker-edge = south\n"
-                                     "######\n######\n..##..\n..M#..\n",
-                                     "tee"));
+    d.push_back(
+        geometry::parseShape("name = tee\nmarker-edge = south\n"
+                             "######\n######\n..##..\n..M#..\n",
+                             "tee"));
     d.push_back(geometry::parseShape("###M\n#...\n#...\n", "ell"));
     return d;
   }();
@@ -174,9 +175,9 @@ const CertificateModel& certificateModel(std::size_t design, const std::string& 
   m.circuit = sym::buildCircuit(shape, rules);
   verifier::SearchOptions search;
   search.threads = 1;
-  m.correct = verifier::explore(shape, *verifier::ruleSetNamed(rules).make(shape, ""), rules,
-                                search)
-                  .verdict == verifier::Verdict::Correct;
+  m.correct =
+      verifier::explore(shape, *verifier::ruleSetNamed(rules).make(shape, ""), rules, search)
+          .verdict == verifier::Verdict::Correct;
   // Breadth-first over the circuit's own states, each step one site's input code.
   const sym::Aig& aig = m.circuit.aig;
   sym::Invariant shapeOnly;
@@ -268,7 +269,8 @@ void certificateTarget(std::string_view bytes) {
   }
   // Holding means: an inductive invariant of the marker alone that excludes every bad state. So
   // the rule set is correct here, and every reachable state satisfies every clause.
-  require(model.correct, "checkInvariant: a certificate holds for a rule set with a counterexample");
+  require(model.correct,
+          "checkInvariant: a certificate holds for a rule set with a counterexample");
   for (const std::vector<bool>& state : model.reachable) {
     const std::vector<bool> defs = sym::evaluateDefinitions(inv, state);
     for (const auto& clause : inv.clauses) {

@@ -186,9 +186,7 @@ std::optional<long long> integerOf(std::string_view s, long long lo, long long h
   return v;
 }
 
-bool isNameStart(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
-}
+bool isNameStart(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; }
 
 bool isName(std::string_view s) {
   if (s.empty() || !isNameStart(s[0])) return false;
@@ -209,8 +207,8 @@ CellReading readCellTerm(std::string_view body, bool negated, const geometry::Sh
   const std::string_view cellPart = body.substr(0, colon);
   const std::size_t comma = cellPart.find(',');
   constexpr long long lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
-  const auto x = comma == std::string_view::npos ? std::nullopt
-                                                 : integerOf(cellPart.substr(0, comma), lo, hi);
+  const auto x =
+      comma == std::string_view::npos ? std::nullopt : integerOf(cellPart.substr(0, comma), lo, hi);
   const auto y = comma == std::string_view::npos ? std::nullopt
                                                  : integerOf(cellPart.substr(comma + 1), lo, hi);
   if (!x || !y)
@@ -265,14 +263,13 @@ ParsedCertificate parseCertificate(const std::string& text, const geometry::Shap
       // holds only one of the two cells the term means that one; where it holds both, no
       // reading of the file is sure.
       // The writer printed x with std::to_string, so "-0,y" is not the cell (0, y).
-      const CellReading cell =
-          s[1] == '0' ? CellReading{} : readCellTerm(s, false, design, inv);
+      const CellReading cell = s[1] == '0' ? CellReading{} : readCellTerm(s, false, design, inv);
       const CellReading notCell = readCellTerm(s.substr(1), true, design, inv);
       if (cell.term && notCell.term) {
         const std::string_view cellPart = s.substr(0, s.find(':'));
-        throw error(w.column, "version 1 wrote '" + std::string(w.text) +
-                                  "' both for the cell " + std::string(cellPart) +
-                                  " and for not " + std::string(cellPart.substr(1)) +
+        throw error(w.column, "version 1 wrote '" + std::string(w.text) + "' both for the cell " +
+                                  std::string(cellPart) + " and for not " +
+                                  std::string(cellPart.substr(1)) +
                                   ", and both are design cells; write the certificate again "
                                   "with cairn verify --certificate (version " +
                                   std::to_string(kCertificateVersion) + " negates with '!')");
@@ -352,24 +349,24 @@ ParsedCertificate parseCertificate(const std::string& text, const geometry::Shap
       const auto n = integerOf(words[1].text, 0, std::numeric_limits<int>::max());
       if (!n || static_cast<std::size_t>(*n) != design.size())
         throw error(words[1].column, "the certificate names " + std::string(words[1].text) +
-                                         " cells, the design has " +
-                                         std::to_string(design.size()));
+                                         " cells, the design has " + std::to_string(design.size()));
       cellsLine = lineNo;
     } else if (key == "def") {
       if (words.size() < 3) throw error(words[0].column, "expected 'def NAME or|and TERM...'");
       const std::string_view name = words[1].text, kind = words[2].text;
-      const bool nameOk = cert.version >= 2 ? isName(name)
-                                            : name.find(',') == std::string_view::npos &&
-                                                  name[0] != '-';
+      const bool nameOk = cert.version >= 2
+                              ? isName(name)
+                              : name.find(',') == std::string_view::npos && name[0] != '-';
       if (!nameOk)
-        throw error(words[1].column, "a definition's name is a letter or '_' and then letters, "
-                                     "digits or '_', not '" +
-                                         std::string(name) + "'");
+        throw error(words[1].column,
+                    "a definition's name is a letter or '_' and then letters, "
+                    "digits or '_', not '" +
+                        std::string(name) + "'");
       if (names.count(name))
         throw error(words[1].column, "'" + std::string(name) + "' is defined twice");
       if (kind != "or" && kind != "and")
-        throw error(words[2].column, "expected 'or' or 'and' after the name, not '" +
-                                         std::string(kind) + "'");
+        throw error(words[2].column,
+                    "expected 'or' or 'and' after the name, not '" + std::string(kind) + "'");
       std::vector<Term> args;
       for (std::size_t k = 3; k < words.size(); ++k) args.push_back(term(words[k]));
       names.emplace(std::string(name), inv.define(kind == "and", std::move(args)).ref);
@@ -399,7 +396,9 @@ ParsedCertificate parseCertificate(const std::string& text, const geometry::Shap
   if (designLine == 0 || cert.rulesLine == 0 || cellsLine == 0)
     throw InputError(file, static_cast<int>(lineNo), 0,
                      std::string("the certificate has no '") +
-                         (designLine == 0 ? "design" : cert.rulesLine == 0 ? "rules" : "cells") +
+                         (designLine == 0       ? "design"
+                          : cert.rulesLine == 0 ? "rules"
+                                                : "cells") +
                          "' line");
   if (cert.version >= 2 && !sawEnd)
     throw InputError(file, static_cast<int>(lineNo), 0,
@@ -421,7 +420,8 @@ StepEncoding encodeStep(Cnf& cnf, const Circuit& circuit, const Invariant& inv) 
         const Lit l = circuit.face.empty() ? kFalse : circuit.face[i][d][b];
         e.cur.push_back(Cnf::lit(e.map, l));
         e.nxt.push_back(Cnf::lit(
-            e.map, l == kFalse ? kFalse : circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).next));
+            e.map, l == kFalse ? kFalse
+                               : circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).next));
       }
   e.curDefs = encodeDefinitions(cnf, inv, e.cur);
   e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt);
@@ -463,8 +463,7 @@ namespace {
 StepEncoding encodeCone(Cnf& cnf, const Circuit& circuit, const Invariant& inv,
                         std::vector<Lit> roots, bool next) {
   const auto faceLatchNext = [&](Lit l) {
-    return l == kFalse ? kFalse
-                       : circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).next;
+    return l == kFalse ? kFalse : circuit.aig.latch(varOf(l) - 1 - circuit.aig.inputCount()).next;
   };
   if (next) {
     for (Lit l : circuit.next) roots.push_back(l);
