@@ -334,6 +334,16 @@ TEST_CASE("check-certificate refuses tampered certificates, naming the line and 
     CHECK(r.out.find("the certificate does not hold") != std::string::npos);
   }
 
+  SECTION("every clause dropped: exit 1 with a bad state of the first kind asked, blocked") {
+    std::vector<std::string> lines;
+    for (const std::string& l : t.lines)
+      if (l.rfind("def ", 0) != 0 && l.rfind("clause ", 0) != 0) lines.push_back(l);
+    const Checked r = check(t, joined(withEndRecounted(lines)));
+    CHECK(r.exitCode == 1);
+    CHECK(r.out.find("a state satisfying every clause has a blocked violation") !=
+          std::string::npos);
+  }
+
   SECTION("a truncated file: exit 2, at a line end or inside a line") {
     const std::size_t cut = t.text.find('\n', t.text.size() / 2) + 1;
     const Checked r = check(t, t.text.substr(0, cut));

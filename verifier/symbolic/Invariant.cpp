@@ -545,18 +545,24 @@ bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const 
 }
 
 // Safety: a state satisfying every clause that is bad. Fills r (failed "bad") when there is one.
+// Bad is blocked, trapped or dead end (Circuit.h), asked one at a time, each with its own cone:
+// three narrow questions are far easier for the solver than their disjunction (on the 40 x 40
+// square 3.5 s of CPU against 17 s), and a state both blocked and trapped is reported blocked.
 bool checkBad(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
               Stop& stop, CertificateCheck& r) {
-  Query q(circuit, inv, {circuit.bad, circuit.blocked, circuit.trapped}, false, stop);
-  q.solver.assume(Cnf::lit(q.e.map, circuit.bad));
-  const int res = q.solver.solve();
-  if (res == 0) return false;
-  if (res == 20) return true;
-  r.failed = "bad";
-  r.state = structureOf(design, q.model(q.e.cur, design.size()));
-  r.badKind = Cnf::isTrue(q.solver, Cnf::lit(q.e.map, circuit.blocked))   ? "blocked"
-              : Cnf::isTrue(q.solver, Cnf::lit(q.e.map, circuit.trapped)) ? "trapped"
-                                                                          : "dead_end";
+  const std::pair<Lit, const char*> kinds[] = {
+      {circuit.blocked, "blocked"}, {circuit.trapped, "trapped"}, {circuit.deadEnd, "dead_end"}};
+  for (const auto& [root, kind] : kinds) {
+    Query q(circuit, inv, {root}, false, stop);
+    q.solver.assume(Cnf::lit(q.e.map, root));
+    const int res = q.solver.solve();
+    if (res == 0) return false;
+    if (res == 20) continue;
+    r.failed = "bad";
+    r.state = structureOf(design, q.model(q.e.cur, design.size()));
+    r.badKind = kind;
+    return true;
+  }
   return true;
 }
 
