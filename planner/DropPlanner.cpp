@@ -41,6 +41,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Termination-condition checks (about one per RRTConnect iteration) per restart.
 constexpr long kIterationsPerAttempt = 400;
+// How many cells before the site, along the free route, a drop into a corridor starts.
+constexpr std::size_t kRouteLead = 3;
 
 // The rotation of a held square away from the grid: squares repeat every 90 degrees.
 double gridRotationError(double yaw) {
@@ -50,7 +52,12 @@ double gridRotationError(double yaw) {
   return std::min(r, q - r);
 }
 
-double normaliseAngle(double a) { return std::remainder(a, 2 * kPi); }
+// Into [-pi, pi), the range OMPL's SO(2) bounds accept: std::remainder alone leaves pi at pi,
+// and a pose facing west (a drop pose, a start east of the structure) would fail the bounds.
+double normaliseAngle(double a) {
+  const double r = std::remainder(a, 2 * kPi);
+  return r >= kPi ? r - 2 * kPi : r;
+}
 
 Pose toPose(const ob::State* s) {
   const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
@@ -248,6 +255,77 @@ void quietOmpl() {
   std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
 }
 
+// Whether the lattice cells strictly between `from` (a start candidate level with the site) and
+// the site are all free: then the approach is a straight drive, as on every site of a convex
+// structure.
+bool straightApproach(const std::vector<Cell>& placed, const Pose& from, Cell site) {
+  const int dx = from.x < site.x - 0.5 ? -1 : from.x > site.x + 0.5 ? 1 : 0;
+  const int dy = from.y < site.y - 0.5 ? -1 : from.y > site.y + 0.5 ? 1 : 0;
+  const int steps = static_cast<int>(std::floor(std::max(std::abs(from.x - site.x),
+                                                         std::abs(from.y - site.y))));
+  for (int k = 1; k <= steps; ++k) {
+    const Cell c{site.x + k * dx, site.y + k * dy};
+    if (std::find(placed.begin(), placed.end(), c) != placed.end()) return false;
+  }
+  return true;
+}
+
+// A site deep in a corridor (a spiral built from its outer end, a comb's tooth) has no straight
+// approach from outside the structure, and a sampling planner given the whole maze from the
+// bounding box spends its budget without finding the way. The robot does not come from there: it
+// follows the perimeter to the site (SPEC §5), so its drop starts a few steps before the site on
+// the shortest route from outside the structure. The route is one of w x w windows of free cells
+// (w the robot's passage width rounded up, as SPEC §2's clearance judges a design), so that a
+// door narrower than the robot is never passed; the last few steps are the planner's to find.
+// Returns the windows' centres, nearest the site first (the windows holding the site excluded);
+// empty when no window route reaches the site from outside.
+std::vector<Vector2d> freeRouteToSite(const std::vector<Cell>& placed, Cell site,
+                                      const geometry::Box& box, int margin, int w) {
+  const int x0 = box.minX - margin, y0 = box.minY - margin;
+  const int cw = box.maxX - box.minX + 1 + 2 * margin, ch = box.maxY - box.minY + 1 + 2 * margin;
+  const auto cellAt = [&](int x, int y) { return static_cast<std::size_t>((y - y0) * cw + (x - x0)); };
+  std::vector<char> blocked(static_cast<std::size_t>(cw) * ch, 0);
+  for (Cell c : placed) blocked[cellAt(c.x, c.y)] = 1;
+  // Windows by their south-west cell, over the positions that fit in the grown box.
+  const int ww = cw - w + 1, wh = ch - w + 1;
+  if (ww <= 0 || wh <= 0) return {};
+  const auto free = [&](int x, int y) {
+    for (int j = 0; j < w; ++j)
+      for (int i = 0; i < w; ++i)
+        if (blocked[cellAt(x + i, y + j)]) return false;
+    return true;
+  };
+  const auto windowAt = [&](int x, int y) { return static_cast<std::size_t>((y - y0) * ww + (x - x0)); };
+  std::vector<int> parent(static_cast<std::size_t>(ww) * wh, -1);
+  std::vector<Cell> queue;
+  for (int y = site.y - w + 1; y <= site.y; ++y)
+    for (int x = site.x - w + 1; x <= site.x; ++x)
+      if (x >= x0 && y >= y0 && x < x0 + ww && y < y0 + wh && free(x, y)) {
+        parent[windowAt(x, y)] = -2;  // a window holding the site: where the route ends
+        queue.push_back({x, y});
+      }
+  const Cell steps[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  const double half = (w - 1) / 2.0;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Cell c = queue[head];
+    if (c.x == x0 || c.y == y0 || c.x == x0 + ww - 1 || c.y == y0 + wh - 1) {
+      std::vector<Vector2d> route;
+      for (int i = static_cast<int>(windowAt(c.x, c.y)); parent[i] != -2; i = parent[i])
+        route.emplace_back(x0 + i % ww + half, y0 + i / ww + half);
+      std::reverse(route.begin(), route.end());
+      return route;
+    }
+    for (const Cell d : steps) {
+      const Cell n{c.x + d.x, c.y + d.y};
+      if (n.x < x0 || n.y < y0 || n.x >= x0 + ww || n.y >= y0 + wh) continue;
+      if (parent[windowAt(n.x, n.y)] != -1 || !free(n.x, n.y)) continue;
+      parent[windowAt(n.x, n.y)] = static_cast<int>(windowAt(c.x, c.y));
+      queue.push_back(n);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string toString(DropFailure f) {
@@ -358,6 +436,29 @@ DropResult DropPlanner::plan(const DropRequest& req) const {
     if (it == candidates.end())
       return fail(DropFailure::NoStart, "no free start pose around the structure");
     start = *it;
+    if (!straightApproach(req.placed, start, req.site)) {
+      // On the route, kRouteLead windows back from the site (or nearer where the route is
+      // shorter), facing along it toward the site; shifted half a cell sideways where the
+      // window's centre leaves the base too little room.
+      const int w = std::max(1, static_cast<int>(std::ceil(passageWidth(model_) - 1e-9)));
+      const std::vector<Vector2d> route = freeRouteToSite(
+          req.placed, req.site, box, static_cast<int>(std::ceil(off)) + w, w);
+      bool found = false;
+      for (std::size_t lead : {kRouteLead, kRouteLead + 1, kRouteLead - 1, kRouteLead + 2}) {
+        if (found || lead == 0 || lead > route.size()) continue;
+        const Vector2d c = route[lead - 1];
+        const Vector2d toward = lead >= 2 ? route[lead - 2] : site;
+        const double yaw = std::atan2(toward.y() - c.y(), toward.x() - c.x());
+        for (const double side : {0.0, 0.5, -0.5}) {
+          const Pose p{c.x() - side * std::sin(yaw), c.y() + side * std::cos(yaw), yaw};
+          if (valid(p)) {
+            start = p;
+            found = true;
+            break;
+          }
+        }
+      }
+    }
   }
 
   // RRTConnect's time to a solution is heavy-tailed when the goal region is thin (planar mode:

@@ -2,6 +2,7 @@
 // OMPL-planned drops under fixed seeds. No assertion looks at wall-clock time.
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -303,4 +304,45 @@ TEST_CASE("every drop of a 6 x 6 square built row by row succeeds in both modes"
     CHECK(ok == 35);
     CHECK(rechecked == 35);
   }
+}
+
+TEST_CASE("a start pose facing west is inside the state space") {
+  // OMPL keeps yaws in [-pi, pi): a pose given with yaw pi must be normalised, not refused.
+  DropRequest req;
+  req.placed = {{0, 0}};
+  req.site = {1, 0};
+  req.start = Pose{5.0, 0.0, kPi};
+  req.timeBudgetSeconds = kPatientSeconds;
+  const DropResult r = DropPlanner(defaultRobotModel()).plan(req);
+  CHECK(r.failure != DropFailure::NoStart);
+  CHECK(r.ok);
+}
+
+TEST_CASE("a site at the inner end of a spiral corridor is approached along the corridor") {
+  // A square spiral of blocks 3 wide around a corridor 3 wide, built from its outer end: the last
+  // site is its innermost cell, two turns of the corridor away from the outside. From the
+  // bounding box no sampling planner finds that way within a drop's budget; the robot follows
+  // the corridor, so the drop starts on it.
+  std::vector<Cell> path{{0, 0}};
+  const Cell dirs[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  for (int i = 0; i < 8; ++i) {
+    const int length = (i / 2 + 1) * 6;
+    for (int s = 0; s < length; ++s)
+      path.push_back({path.back().x + dirs[i % 4].x, path.back().y + dirs[i % 4].y});
+  }
+  DropRequest req;
+  for (const Cell p : path)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const Cell c{p.x + a, p.y + b};
+        if (std::find(req.placed.begin(), req.placed.end(), c) == req.placed.end())
+          req.placed.push_back(c);
+      }
+  req.site = {0, 0};
+  req.placed.erase(std::find(req.placed.begin(), req.placed.end(), req.site));
+  req.timeBudgetSeconds = 2;
+  const DropResult r = DropPlanner(defaultRobotModel()).plan(req);
+  INFO(r.reason);
+  CHECK(r.ok);
+  CHECK(r.denseRecheckPassed);
 }
