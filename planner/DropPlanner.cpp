@@ -261,8 +261,8 @@ void quietOmpl() {
 bool straightApproach(const std::vector<Cell>& placed, const Pose& from, Cell site) {
   const int dx = from.x < site.x - 0.5 ? -1 : from.x > site.x + 0.5 ? 1 : 0;
   const int dy = from.y < site.y - 0.5 ? -1 : from.y > site.y + 0.5 ? 1 : 0;
-  const int steps = static_cast<int>(std::floor(std::max(std::abs(from.x - site.x),
-                                                         std::abs(from.y - site.y))));
+  const int steps =
+      static_cast<int>(std::floor(std::max(std::abs(from.x - site.x), std::abs(from.y - site.y))));
   for (int k = 1; k <= steps; ++k) {
     const Cell c{site.x + k * dx, site.y + k * dy};
     if (std::find(placed.begin(), placed.end(), c) != placed.end()) return false;
@@ -283,7 +283,9 @@ std::vector<Vector2d> freeRouteToSite(const std::vector<Cell>& placed, Cell site
                                       const geometry::Box& box, int margin, int w) {
   const int x0 = box.minX - margin, y0 = box.minY - margin;
   const int cw = box.maxX - box.minX + 1 + 2 * margin, ch = box.maxY - box.minY + 1 + 2 * margin;
-  const auto cellAt = [&](int x, int y) { return static_cast<std::size_t>((y - y0) * cw + (x - x0)); };
+  const auto cellAt = [&](int x, int y) {
+    return static_cast<std::size_t>((y - y0) * cw + (x - x0));
+  };
   std::vector<char> blocked(static_cast<std::size_t>(cw) * ch, 0);
   for (Cell c : placed) blocked[cellAt(c.x, c.y)] = 1;
   // Windows by their south-west cell, over the positions that fit in the grown box.
@@ -295,7 +297,9 @@ std::vector<Vector2d> freeRouteToSite(const std::vector<Cell>& placed, Cell site
         if (blocked[cellAt(x + i, y + j)]) return false;
     return true;
   };
-  const auto windowAt = [&](int x, int y) { return static_cast<std::size_t>((y - y0) * ww + (x - x0)); };
+  const auto windowAt = [&](int x, int y) {
+    return static_cast<std::size_t>((y - y0) * ww + (x - x0));
+  };
   std::vector<int> parent(static_cast<std::size_t>(ww) * wh, -1);
   std::vector<Cell> queue;
   for (int y = site.y - w + 1; y <= site.y; ++y)
@@ -441,8 +445,8 @@ DropResult DropPlanner::plan(const DropRequest& req) const {
       // shorter), facing along it toward the site; shifted half a cell sideways where the
       // window's centre leaves the base too little room.
       const int w = std::max(1, static_cast<int>(std::ceil(passageWidth(model_) - 1e-9)));
-      const std::vector<Vector2d> route = freeRouteToSite(
-          req.placed, req.site, box, static_cast<int>(std::ceil(off)) + w, w);
+      const std::vector<Vector2d> route =
+          freeRouteToSite(req.placed, req.site, box, static_cast<int>(std::ceil(off)) + w, w);
       bool found = false;
       for (std::size_t lead : {kRouteLead, kRouteLead + 1, kRouteLead - 1, kRouteLead + 2}) {
         if (found || lead == 0 || lead > route.size()) continue;
@@ -481,11 +485,10 @@ DropResult DropPlanner::plan(const DropRequest& req) const {
     // exact distance ties). Linear search gave identical paths, 2-3x slower.
     planner->setup();
     long checks = 0;
-    const ob::PlannerTerminationCondition ptc(
-        [&] {
-          return ++checks > kIterationsPerAttempt || elapsed() >= req.timeBudgetSeconds ||
-                 verifier::interruptRequested();
-        });
+    const ob::PlannerTerminationCondition ptc([&] {
+      return ++checks > kIterationsPerAttempt || elapsed() >= req.timeBudgetSeconds ||
+             verifier::interruptRequested();
+    });
     ++attempts;
     if (planner->solve(ptc) == ob::PlannerStatus::EXACT_SOLUTION) solved = pdef;
   }
