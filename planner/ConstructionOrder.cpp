@@ -250,7 +250,8 @@ std::string cellList(const std::vector<Cell>& cells) {
 }
 
 // Why no valid round exists from `node`.
-std::string stuckReasonFor(const ScheduleProblem& e, const Node& node, std::string_view rulesName) {
+// The sites attachable in some, and in every, protocol state the rounds so far may have left.
+std::pair<Bits, Bits> attachableSomeEvery(const ScheduleProblem& e, const Node& node) {
   Bits any{}, every{};
   bool first = true;
   for (const std::string& proto : node.protocols) {
@@ -259,6 +260,11 @@ std::string stuckReasonFor(const ScheduleProblem& e, const Node& node, std::stri
     every = first ? a : every & a;
     first = false;
   }
+  return {any, every};
+}
+
+std::string stuckReasonFor(const ScheduleProblem& e, const Node& node, std::string_view rulesName) {
+  const auto [any, every] = attachableSomeEvery(e, node);
   if (any.count() == 0)
     return "dead end: no site of S \\ P is attachable under " + std::string(rulesName);
   if (every.count() == 0)
@@ -293,11 +299,18 @@ void greedy(const ScheduleProblem& e, const ScheduleOptions& o, std::string_view
       s.complete = false;
       s.stuckStructure = e.cellsOf(node.p);
       s.stuckReason = stuckReasonFor(e, node, rulesName);
+      if (attachableSomeEvery(e, node).first.count() == 0) {
+        s.deadEndTrace.emplace();
+        for (const auto& round : s.rounds)
+          s.deadEndTrace->insert(s.deadEndTrace->end(), round.begin(), round.end());
+      }
       return;
     }
     s.rounds.push_back(roundCells(e, best));
     node.p = bestEntry.p;
     node.protocols = std::move(bestEntry.protocols);
+    if (o.stageProgress)
+      o.stageProgress("greedy schedule: cells placed", node.p.count() - 1, e.cells() - 1);
   }
   s.complete = true;
 }
@@ -412,6 +425,9 @@ bool feasibleSearch(const ScheduleProblem& e, const ScheduleOptions& o, Schedule
       const auto& [round, child] = top.candidates[top.next++];
       if (dead.count(keyOf(child, words))) continue;
       ++s.feasibilityChecks;
+      if (o.stageProgress)
+        o.stageProgress("drop-aware search: rounds checked", s.feasibilityChecks,
+                        o.feasibilityBudget);
       if (!o.roundFeasible(e.cellsOf(top.node.p), roundCells(e, round))) continue;
       Node next = child;
       stack.push_back(frameFor(std::move(next)));
@@ -449,6 +465,8 @@ std::optional<Schedule> compactSequential(const ScheduleProblem& e, const Schedu
     for (Cell c : round) order.push_back(static_cast<std::size_t>(e.design().indexOf(c)));
   Node node = e.initial();
   for (std::size_t i = 0; i < order.size();) {
+    if (o.stageProgress)
+      o.stageProgress("grouping the one-robot order into rounds: sites", i, order.size());
     std::size_t len = 1;
     while (len < o.robots && i + len < order.size()) {
       std::vector<std::size_t> group(order.begin() + static_cast<std::ptrdiff_t>(i),
@@ -537,6 +555,7 @@ std::optional<Schedule> tryExact(ScheduleRun& run, std::uint64_t budget) {
     s.optimal = true;
     s.stuckStructure.clear();
     s.stuckReason.clear();
+    s.deadEndTrace.reset();
     s.note = "exact: breadth-first search over " + std::to_string(s.statesExplored) +
              " partial structures" +
              (greedySchedule.complete
@@ -574,6 +593,8 @@ std::optional<Schedule> tryDropAwareSearch(ScheduleRun& run, std::uint64_t budge
   std::size_t failing = 0;
   for (std::size_t r = 0; r < s.rounds.size() && failing == 0; ++r) {
     ++s.feasibilityChecks;
+    if (options.stageProgress)
+      options.stageProgress("checking the drops of the schedule: rounds", r, s.rounds.size());
     if (!options.roundFeasible(run.e.cellsOf(p), s.rounds[r])) failing = r + 1;
     for (Cell c : s.rounds[r]) p.set(static_cast<std::size_t>(run.design.indexOf(c)));
   }
@@ -592,20 +613,23 @@ std::optional<Schedule> tryDropAwareSearch(ScheduleRun& run, std::uint64_t budge
     s.dropAware = true;
     s.feasibilityChecks = t.feasibilityChecks;
     s.note += "; round " + std::to_string(failing) +
-              " fails the physical check and the drop-aware search found no schedule (" +
+              " has a drop that cannot be planned (no collision-free approach while the round's "
+              "other blocks are placed), and the drop-aware search found no schedule whose "
+              "every drop can be planned (" +
               std::to_string(t.feasibilityChecks) + " rounds checked)";
     return s;  // the rule-level rounds, and their provenance, are kept
   }
   t.method = ScheduleMethod::Greedy;
   t.optimal = t.rounds.size() == s.lowerBound || (s.optimal && t.rounds.size() == s.rounds.size());
-  t.note = "drop-aware search (round " + std::to_string(failing) + " of the " +
-           toString(s.method) + " schedule has a drop that cannot be planned; " +
+  t.note = "drop-aware search: round " + std::to_string(failing) + " of the " +
+           toString(s.method) + " schedule (" + std::to_string(s.rounds.size()) +
+           " rounds when drops are not planned) has a drop that cannot be planned, so the "
+           "rounds were searched again taking only rounds whose every drop can be planned (" +
            std::to_string(t.feasibilityChecks) + " rounds checked): " +
            (t.optimal ? "optimal, " + std::string(t.rounds.size() == s.lowerBound
                                                        ? "it meets the lower bound"
                                                        : "as many rounds as the exact schedule")
-                      : "not proven optimal (" + std::to_string(s.rounds.size()) +
-                            " rounds ignoring drops)");
+                      : "not proven optimal");
   t.provenance = {ScheduleStrategy::DropAwareSearch, dfsOptions.feasibilityBudget,
                   t.feasibilityChecks, {}};
   return t;
@@ -620,6 +644,11 @@ std::optional<Schedule> tryCompaction(ScheduleRun& run, std::uint64_t) {
   ScheduleOptions one = options;
   one.robots = 1;
   one.progress = nullptr;
+  if (options.stageProgress)
+    one.stageProgress = [&options](std::string_view stage, std::uint64_t done,
+                                   std::uint64_t total) {
+      options.stageProgress("one-robot order, " + std::string(stage), done, total);
+    };
   const Schedule sequential = scheduleRounds(run.design, run.rules, run.rulesName, one);
   if (!sequential.complete) return std::nullopt;
   std::optional<Schedule> compacted = compactSequential(run.e, options, sequential);
@@ -632,10 +661,12 @@ std::optional<Schedule> tryCompaction(ScheduleRun& run, std::uint64_t) {
   c.lowerBound = s.lowerBound;
   c.optimal = c.rounds.size() == s.lowerBound;
   c.note = "drop-aware: round " + std::to_string(run.failingRound) + " of the " +
-           toString(s.method) + " schedule has a drop that cannot be planned; the " +
-           "one-robot drop-feasible order grouped into rounds of up to " +
-           std::to_string(options.robots) + " (" + std::to_string(c.rounds.size()) +
-           " rounds; " + std::to_string(s.rounds.size()) + " ignoring drops)";
+           toString(s.method) + " schedule (" + std::to_string(s.rounds.size()) +
+           " rounds when drops are not planned) has a drop that cannot be planned, so the order "
+           "one robot builds with every drop planned was grouped into rounds of up to " +
+           std::to_string(options.robots) + " sites whose drops can all be planned together (" +
+           std::to_string(c.rounds.size()) + " rounds; at least " +
+           std::to_string(s.lowerBound) + " for " + std::to_string(options.robots) + " robots)";
   c.provenance = {ScheduleStrategy::OneRobotCompaction, 0, c.feasibilityChecks, {}};
   return c;
 }

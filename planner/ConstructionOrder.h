@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,6 +73,13 @@ struct ScheduleOptions : verifier::SearchLimits {
                      const std::vector<geometry::Cell>& round)>
       roundFeasible;
   std::uint64_t feasibilityBudget = 20000;  // roundFeasible calls of that search
+  // Every stage besides the exact search (which reports through `progress`) calls this, on the
+  // calling thread, each time it advances: `stage` says what runs, in words a progress line can
+  // show; `done` of `total` counts its units (cells placed, rounds checked). Not paced: the
+  // caller decides what to print. The drop checks behind roundFeasible can take a second each,
+  // so without it a long plan is silent until its drops are planned.
+  std::function<void(std::string_view stage, std::uint64_t done, std::uint64_t total)>
+      stageProgress;
 };
 
 struct Schedule {
@@ -89,6 +97,11 @@ struct Schedule {
   // When !complete: the partial structure where the schedule got stuck (row-major) and why.
   std::vector<geometry::Cell> stuckStructure;
   std::string stuckReason;
+  // When the schedule got stuck at a dead end of the rule set (no site of S \ P attachable, in
+  // whichever order the rounds were taken): the rounds' sites in order, an attachment sequence
+  // from the marker to that dead end. It is a counterexample to the rule set (SPEC §3), not
+  // necessarily a shortest one (empty when the marker alone is the dead end); none otherwise.
+  std::optional<std::vector<geometry::Cell>> deadEndTrace;
   // When !complete: whether the exact search proved that no complete schedule exists at all.
   bool provenImpossible = false;
   // roundFeasible was set and the rule-level schedule failed it, so the drop-aware search ran;

@@ -10,6 +10,7 @@
 #include "reports/GridText.h"
 #include "reports/JsonCells.h"
 #include "reports/SvgGrid.h"
+#include "verifier/Property.h"
 
 namespace cairn::reports {
 
@@ -69,9 +70,15 @@ std::string planBudgetAdvice(const BuildPlan& plan) {
     return s.budgetHit ? "no complete order was found before the exact schedule search reached "
                          "--max-states, and none was shown impossible: a larger --max-states may "
                          "find one"
-                       : "the greedy schedule got stuck and the design is too large for the exact "
-                         "search, so no complete order was found and none was shown impossible "
-                         "(`cairn verify` decides whether the rule set can finish this design)";
+                       : s.deadEndTrace
+                             ? "the greedy schedule reached a dead end of the rule set (the "
+                               "counterexample above) and the design is too large for the exact "
+                               "search, so no complete order was found and none was shown "
+                               "impossible: another order may still finish the design"
+                             : "the greedy schedule got stuck and the design is too large for the "
+                               "exact search, so no complete order was found and none was shown "
+                               "impossible (`cairn verify` decides whether the rule set can "
+                               "finish this design)";
   return "every failed drop found no collision-free path within --drop-time-budget; a path may "
          "still exist, and a larger budget may find it";
 }
@@ -88,8 +95,9 @@ nlohmann::json planJson(const BuildPlan& plan, const planner::PartialOrder* orde
 }
 
 std::string planText(const std::string& file, const geometry::ShapeMap& design,
-                     const BuildPlan& plan, const planner::PartialOrder* order) {
-  std::string text = planText(file, design, plan);
+                     const BuildPlan& plan, const planner::PartialOrder* order,
+                     const VerifyAsked& asked) {
+  std::string text = planText(file, design, plan, asked);
   if (order)
     text += "partial order: " + std::to_string(order->precedes.size()) + " pairs, " +
             std::to_string(order->reduction.size()) +
@@ -125,6 +133,10 @@ nlohmann::json planJson(const BuildPlan& plan) {
     failure = {{"kind", failureKind(s)},
                {"message", s.stuckReason},
                {"structure", cellsJson(s.stuckStructure)}};
+    // A dead end of the rule set, as verify's counterexample field writes one.
+    if (s.deadEndTrace)
+      failure["counterexample"] = {{"kind", std::string(toString(verifier::Property::DeadEnd))},
+                                   {"trace", cellsJson(*s.deadEndTrace)}};
   } else if (!plan.ok()) {
     const PlannedDrop& d = *plan.failedDrops().front();
     failure = {{"kind", toString(d.result.failure)},
@@ -152,7 +164,7 @@ nlohmann::json planJson(const BuildPlan& plan) {
 }
 
 std::string planText(const std::string& file, const geometry::ShapeMap& design,
-                     const BuildPlan& plan) {
+                     const BuildPlan& plan, const VerifyAsked& asked) {
   const planner::Schedule& s = plan.schedule;
   std::ostringstream out;
   out << "plan of " << file << " (" << design.size() << " cells) under " << s.rules << " with "
@@ -207,6 +219,12 @@ std::string planText(const std::string& file, const geometry::ShapeMap& design,
     for (Cell c : s.stuckStructure) out << " " << geometry::toString(c);
     out << ": " << s.stuckReason << "\n";
     if (s.provenImpossible) out << "(" << s.note << ")\n";
+    if (s.deadEndTrace)
+      out << "the rule set is not correct for this design: attaching the schedule's sites in "
+             "the order above ("
+          << s.deadEndTrace->size() << (s.deadEndTrace->size() == 1 ? " attachment" : " attachments")
+          << ") reaches this dead end, a counterexample (`cairn verify` looks for the shortest)\n"
+          << "replay it: " << replayCommand(file, s.rules, *s.deadEndTrace, asked) << "\n";
   }
   for (const PlannedDrop* d : plan.failedDrops()) {
     out << "drop at " << geometry::toString(d->site) << " (round " << d->round

@@ -9,6 +9,7 @@
 
 #include "geometry/ShapeMap.h"
 #include "planner/BuildPlan.h"
+#include "reports/VerifyReport.h"
 #include "planner/PartialOrder.h"
 
 namespace cairn::reports {
@@ -29,11 +30,14 @@ nlohmann::json interruptedPlanJson(const std::string& file, const std::string& r
 
 // The verdict first, the schedule as a grid of round glyphs (reports/GridText.h's stepGlyph,
 // with its legend), a table of drops and the verdict again. `file` names the design.
+// A dead end the schedule reached is printed as a counterexample with its `cairn replay` line,
+// which takes the marker and Alg 1 variant the plan was asked with from `asked`.
 std::string planText(const std::string& file, const geometry::ShapeMap& design,
-                     const planner::BuildPlan& plan);
+                     const planner::BuildPlan& plan, const VerifyAsked& asked = {});
 // The same followed by a line on the partial order when `order` is given.
 std::string planText(const std::string& file, const geometry::ShapeMap& design,
-                     const planner::BuildPlan& plan, const planner::PartialOrder* order);
+                     const planner::BuildPlan& plan, const planner::PartialOrder* order,
+                     const VerifyAsked& asked = {});
 
 // One self-contained <svg> document.
 std::string planSvg(const geometry::ShapeMap& design, const planner::BuildPlan& plan);

@@ -225,10 +225,15 @@ std::string rulesLabel(const std::string& rules, const std::string& variant) {
 
 std::string replayCommand(const std::string& file, const Verification& v, const VerifyAsked& asked) {
   if (!v.counterexample) return "";
+  return replayCommand(file, v.rules, v.counterexample->trace, asked);
+}
+
+std::string replayCommand(const std::string& file, const std::string& rules,
+                          const std::vector<Cell>& steps, const VerifyAsked& asked) {
   std::string trace;
-  for (Cell c : v.counterexample->trace)
+  for (Cell c : steps)
     trace += (trace.empty() ? "" : " ") + std::to_string(c.x) + "," + std::to_string(c.y);
-  std::string cmd = "cairn replay " + shellWord(file) + " --rules " + v.rules;
+  std::string cmd = "cairn replay " + shellWord(file) + " --rules " + rules;
   if (!asked.variant.empty()) cmd += " --variant " + asked.variant;
   if (!asked.marker.empty()) cmd += " --marker " + shellWord(asked.marker);
   // An empty trace (the marker alone is the counterexample) still needs the argument.

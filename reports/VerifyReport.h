@@ -59,6 +59,9 @@ std::string rulesLabel(const std::string& rules, const std::string& variant);
 // The exact command that replays `v`'s counterexample (empty without one).
 std::string replayCommand(const std::string& file, const verifier::Verification& v,
                           const VerifyAsked& asked = {});
+// The same for any attachment sequence under the rule set `rules` (a plan's dead end).
+std::string replayCommand(const std::string& file, const std::string& rules,
+                          const std::vector<geometry::Cell>& trace, const VerifyAsked& asked = {});
 
 // One marker position of --all-markers.
 struct MarkerRun {

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,7 @@
 #include "planner/PartialOrder.h"
 #include "reports/PlanReport.h"
 #include "tests/CliRunner.h"
+#include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
 
 using cairn::geometry::Cell;
@@ -115,11 +117,39 @@ TEST_CASE("alg2 read literally dead-ends on the L-tromino: the plan names where"
   CHECK(r.stuckStructure == std::vector<Cell>{{0, 0}, {0, 1}});
   CHECK(r.stuckReason == "dead end: no site of S \\ P is attachable under alg2");
   CHECK(r.rounds == std::vector<std::vector<Cell>>{{{0, 1}}});
+  // The greedy's order to that dead end is a counterexample to alg2.
+  REQUIRE(r.deadEndTrace);
+  CHECK(*r.deadEndTrace == std::vector<Cell>{{0, 1}});
   // alg2-fixed completes it.
   const auto fixed = rules("alg2-fixed", s);
   const Schedule f = scheduleRounds(s, *fixed, "alg2-fixed", {});
   CHECK(f.complete);
   CHECK(f.rounds.size() == 2);
+}
+
+TEST_CASE("a dead end the greedy schedule reaches beyond the exact search is a counterexample") {
+  // A U of 44 cells, more than the exact search takes: alg2 read literally locks rows so that
+  // the greedy order dead-ends. The trace must replay, step by step, to a dead end.
+  const std::string grid =
+      "##......##\n##......##\n##......##\n##......##\n##......##\n##......##\n"
+      "##########\n####M#####\n";
+  const ShapeMap s = shape(grid);
+  REQUIRE(s.size() == 44);
+  const auto alg2 = rules("alg2", s);
+  const Schedule r = scheduleRounds(s, *alg2, "alg2", {});
+  CHECK_FALSE(r.complete);
+  CHECK_FALSE(r.provenImpossible);
+  REQUIRE(r.deadEndTrace);
+  const auto replayed = cairn::verifier::replay(s, *alg2, *r.deadEndTrace);
+  CHECK_FALSE(replayed.refused);
+  REQUIRE(replayed.violations.size() == 1);
+  CHECK(replayed.violations[0].kind == cairn::verifier::Property::DeadEnd);
+  CHECK(replayed.structure == r.stuckStructure);
+  // row finishes the same design: no dead end is reported where there is none.
+  const auto row = rules("row", s);
+  const Schedule ok = scheduleRounds(s, *row, "row", {});
+  CHECK(ok.complete);
+  CHECK_FALSE(ok.deadEndTrace);
 }
 
 TEST_CASE("the default design: row with 1, 2, 3 robots") {
@@ -292,6 +322,24 @@ TEST_CASE("cairn plan exit codes and messages") {
   CHECK(stuck.exitCode == 1);
   CHECK(stuck.out.find("no complete order: stuck at the partial structure (0, 0) (0, 1): dead "
                        "end: no site of S \\ P is attachable under alg2") != std::string::npos);
+  // The dead end comes with the line that replays it, and that line shows the dead end.
+  const std::string replayLine = "replay it: cairn replay " + tromino + " --rules alg2 --trace \"0,1\"";
+  CHECK(stuck.out.find(replayLine + "\n") != std::string::npos);
+  const auto replayed = runCairn("replay " + tromino + " --rules alg2 --trace \"0,1\"");
+  CHECK(replayed.exitCode == 1);
+  CHECK(replayed.out.find("dead end") != std::string::npos);
+  const auto stuckJson = runCairn("plan " + tromino + " --rules alg2 --json");
+  const auto doc = nlohmann::json::parse(stuckJson.out);
+  CHECK(doc["failure"]["counterexample"] ==
+        nlohmann::json::parse(R"({"kind": "dead_end", "trace": [[0, 1]]})"));
+
+  // Progress starts with the schedule's first stage, not only once drops are planned: a
+  // schedule whose drop checks take minutes must not be silent.
+  ::setenv("CAIRN_PROGRESS_DELAY", "0", 1);
+  const auto shown = runCairn("plan " + tee + " --robots 2");
+  ::unsetenv("CAIRN_PROGRESS_DELAY");
+  CHECK(shown.exitCode == 0);
+  CHECK(shown.err.rfind("cairn plan: greedy schedule: cells placed 2 of 15\n", 0) == 0);
 
   const auto missing = runCairn("plan /nonexistent/x.shape");
   CHECK(missing.exitCode == 2);

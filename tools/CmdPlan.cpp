@@ -79,6 +79,12 @@ int runPlan(const PlanOptions& o) {
                      roughCount(static_cast<double>(p.states)) + " states, " +
                      roughDuration(p.seconds));
   };
+  options.schedule.stageProgress = [progress](std::string_view stage, std::uint64_t done,
+                                              std::uint64_t total) {
+    if (progress->due())
+      progress->show(std::string(stage) + " " + std::to_string(done) + " of " +
+                     std::to_string(total));
+  };
   options.drops.seed = o.seed;
   options.drops.timeBudgetSeconds = o.dropTimeBudget;
   options.drops.progress = [progress](std::size_t done, std::size_t total) {
@@ -123,7 +129,10 @@ int runPlan(const PlanOptions& o) {
 
   emit({o.json, o.file, design.size(), false},
        [&] { return reports::planJson(plan, order ? &*order : nullptr); },
-       [&] { return reports::planText(o.file, design, plan, order ? &*order : nullptr); });
+       [&] {
+         return reports::planText(o.file, design, plan, order ? &*order : nullptr,
+                                  {o.marker, variantInForce(info, o.variant)});
+       });
   if (plan.outcome() == planner::PlanOutcome::Failed) return kFails;
   if (plan.outcome() == planner::PlanOutcome::OutOfBudget) return kLimit;
   if (order && !order->complete) return kLimit;
