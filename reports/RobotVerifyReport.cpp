@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "planner/MemoryAbstraction.h"
 #include "reports/GridText.h"
 #include "reports/JsonCells.h"
 
@@ -28,7 +29,8 @@ double storedStateBytes(const planner::RobotVerification& v) {
 }  // namespace
 
 nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
-                                     const planner::Swarm& swarm) {
+                                     const planner::Swarm& swarm,
+                                     const std::vector<std::string>& instead) {
   nlohmann::json violations;
   for (std::size_t p = 0; p < planner::kRobotProperties; ++p)
     violations[std::string(planner::toString(static_cast<planner::RobotProperty>(p)))] = v.violations[p];
@@ -65,6 +67,7 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
       limitDetail["option"] = "--" + std::string(verifier::toString(v.limit));
     // The abstraction could not decide: the exact search (without it) is the other answer.
     if (v.limit == verifier::Limit::Engine && v.abstraction) limitDetail["option"] = "--abstract-memory";
+    if (!instead.empty()) limitDetail["instead"] = instead;
   }
   nlohmann::json abstraction = nullptr;
   if (v.abstraction)
@@ -144,8 +147,24 @@ std::string drawRobotState(const geometry::ShapeMap& design, const planner::Swar
   });
 }
 
+std::vector<std::string> robotAlternatives(const planner::RobotVerification& v,
+                                           const planner::Swarm& swarm, bool abstractMemory,
+                                           bool symmetry) {
+  const bool budget = v.limit == verifier::Limit::States || v.limit == verifier::Limit::Memory ||
+                      v.limit == verifier::Limit::Time;
+  if (v.verdict != verifier::Verdict::Incomplete || !budget) return {};
+  std::vector<std::string> out;
+  // The exact search multiplies the states by every robot's memory (label maps, walk counters);
+  // the abstraction forgets it, which is what proves 1B beyond two robots.
+  if (!abstractMemory && planner::memoryAbstractionObstacle(swarm).empty())
+    out.push_back("--abstract-memory");
+  if (!symmetry) out.push_back("--symmetry");
+  return out;
+}
+
 std::string robotVerificationText(const std::string& file, const geometry::ShapeMap& design,
-                                  const planner::RobotVerification& v) {
+                                  const planner::RobotVerification& v,
+                                  const std::vector<std::string>& instead) {
   std::ostringstream out;
   out << v.rules << ", " << plural(v.robots, "robot", "robots") << " (" << v.collisions;
   if (!v.protocol.empty()) out << ", protocol " << v.protocol;
@@ -217,6 +236,18 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
         << plural(v.states, "state", "states")
         << (v.livenessChecked ? "" : "; liveness (dead ends other than deadlocks) not checked")
         << "\n";
+  if (!instead.empty()) {
+    out << "  the exact search may not finish this design: try";
+    for (const std::string& option : instead) {
+      out << " " << option;
+      if (option == "--abstract-memory")
+        out << " (forgets robot memory; an adversary answers what it would decide)";
+      else if (option == "--symmetry")
+        out << " (one state per permutation of interchangeable robots)";
+      if (&option != &instead.back()) out << ",";
+    }
+    out << "\n";
+  }
   if (!v.counterexample) return out.str();
   const auto& c = *v.counterexample;
   out << "shortest interleaving:\n";

@@ -428,6 +428,31 @@ TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
     CHECK(r.exitCode == 3);
     CHECK(r.out.find("run without --abstract-memory for the exact search") != std::string::npos);
   }
+  SECTION("a budget's stop names what may finish: the abstraction where it applies") {
+    const std::string plus = test::sourcePath("shapes/adversarial/plus-cross.shape");
+    const std::string capped = "' --robots 3 --max-states 1000 --algorithm ";
+    auto r = test::runCairn("verify '" + plus + capped + "1B --json");
+    CHECK(r.exitCode == 3);
+    auto doc = nlohmann::json::parse(r.out);
+    CHECK(doc["limit"] == "states");
+    CHECK(doc["rules"] == "robots:1B");
+    CHECK(doc["limit_detail"]["instead"] ==
+          nlohmann::json::parse(R"(["--abstract-memory", "--symmetry"])"));
+    r = test::runCairn("verify '" + plus + capped + "1B");
+    CHECK(r.out.find("the exact search may not finish this design: try --abstract-memory (") !=
+          std::string::npos);
+    // 1C keeps no robot memory to forget; what was asked for already is not offered again.
+    r = test::runCairn("verify '" + plus + capped + "1C --json");
+    CHECK(nlohmann::json::parse(r.out)["limit_detail"]["instead"] ==
+          nlohmann::json::parse(R"(["--symmetry"])"));
+    r = test::runCairn("verify '" + plus + capped + "1B --abstract-memory --symmetry --json");
+    CHECK(r.exitCode == 3);
+    CHECK_FALSE(nlohmann::json::parse(r.out)["limit_detail"].contains("instead"));
+    // A proof offers nothing.
+    r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1B");
+    CHECK(r.exitCode == 0);
+    CHECK(r.out.find("may not finish") == std::string::npos);
+  }
   SECTION("refusals: usage errors, exit 2") {
     auto r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1C --abstract-memory");
     CHECK(r.exitCode == 2);

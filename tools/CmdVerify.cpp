@@ -302,7 +302,7 @@ int runRobotVerify(const VerifyOptions& o) {
     if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
     // The system refused memory before the limit was reached: still an answer.
     v = planner::RobotVerification{};
-    v.rules = "robots";
+    v.rules = planner::robotRulesName(*swarm);
     v.robots = o.robots;
     v.algorithm = o.algorithm;
     v.verdict = verifier::Verdict::Incomplete;
@@ -311,9 +311,11 @@ int runRobotVerify(const VerifyOptions& o) {
     if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
     throw;
   }
+  const std::vector<std::string> instead =
+      reports::robotAlternatives(v, *swarm, o.abstractMemory, o.symmetry);
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
-         nlohmann::json doc = reports::robotVerificationJson(v, *swarm);
+         nlohmann::json doc = reports::robotVerificationJson(v, *swarm, instead);
          if (o.mpi)
            doc["mpi"] = {{"ranks", cost.ranks},
                          {"bytes_sent", cost.bytesSent},
@@ -327,7 +329,7 @@ int runRobotVerify(const VerifyOptions& o) {
          if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
          return doc;
        },
-       [&] { return reports::robotVerificationText(o.file, design, v); });
+       [&] { return reports::robotVerificationText(o.file, design, v, instead); });
   return exitCodeFor(v.verdict);
 }
 
