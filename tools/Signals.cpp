@@ -1,8 +1,10 @@
 #include "tools/Signals.h"
 
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 
@@ -13,7 +15,17 @@
 namespace cairn::tools {
 namespace {
 
-std::atomic<int> received{0};
+// When the first signal arrived (CLOCK_MONOTONIC, ns); 0 before it. A lock-free atomic, so the
+// handler may read and write it.
+std::atomic<long long> firstSignalNs{0};
+static_assert(std::atomic<long long>::is_always_lock_free);
+
+long long monotonicNs() {
+  // clock_gettime is async-signal-safe (POSIX.1-2008).
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<long long>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
 
 void say(const char* text) {
   // write(2) is async-signal-safe; iostreams are not.
@@ -22,11 +34,16 @@ void say(const char* text) {
 }
 
 void onSignal(int) {
-  if (received.fetch_add(1) == 0) {
+  // Never 0, so that 0 keeps meaning "no signal yet".
+  const long long now = std::max(monotonicNs(), 1LL);
+  long long first = 0;
+  if (firstSignalNs.compare_exchange_strong(first, now)) {
     verifier::requestInterrupt();
     say("\ncairn: interrupted; stopping at the next safe point (interrupt again to stop at once)\n");
     return;
   }
+  // The echo of the first signal (timeout's second kill, the process group's copy): one request.
+  if (now - first < kSignalRepeatWindowNs) return;
   removePendingTemporaryFile();
   verifier::endChildProcesses();
   say("cairn: interrupted again; stopped at once, no result\n");
