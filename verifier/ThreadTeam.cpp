@@ -1,18 +1,44 @@
 #include "verifier/ThreadTeam.h"
 
+#include <new>
+#include <system_error>
+
 namespace cairn::verifier {
 
+ThreadStartError::ThreadStartError(unsigned started, unsigned requested, const std::string& why)
+    : std::runtime_error("could not start " + std::to_string(requested) + " threads: the system " +
+                         "refused thread " + std::to_string(started + 1) + " (" + why +
+                         "); ask for fewer threads or raise the process's limits"),
+      started_(started),
+      requested_(requested) {}
+
 ThreadTeam::ThreadTeam(unsigned size) : size_(size < 1 ? 1 : size) {
-  for (unsigned i = 1; i < size_; ++i) workers_.emplace_back([this, i] { work(i); });
+  try {
+    workers_.reserve(size_ - 1);
+    for (unsigned i = 1; i < size_; ++i) workers_.emplace_back([this, i] { work(i); });
+  } catch (const std::system_error& e) {
+    // Without this, the vector's joinable threads would end the process (std::terminate) while
+    // the started workers still wait on start_.
+    const auto started = static_cast<unsigned>(workers_.size()) + 1;
+    stopWorkers();
+    throw ThreadStartError(started, size_, e.code().message());
+  } catch (const std::bad_alloc&) {
+    const auto started = static_cast<unsigned>(workers_.size()) + 1;
+    stopWorkers();
+    throw ThreadStartError(started, size_, "out of memory");
+  }
 }
 
-ThreadTeam::~ThreadTeam() {
+ThreadTeam::~ThreadTeam() { stopWorkers(); }
+
+void ThreadTeam::stopWorkers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
   }
   start_.notify_all();
   for (auto& t : workers_) t.join();
+  workers_.clear();
 }
 
 void ThreadTeam::run(const std::function<void(unsigned)>& f) {

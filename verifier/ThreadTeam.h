@@ -4,16 +4,33 @@
 // runs a few phases per layer, so the workers are kept rather than started per phase.
 //
 // An exception thrown by f on any thread is rethrown by run() on the caller (the first one).
+//
+// When the system refuses a thread (RLIMIT_NPROC, address space under ulimit -v, the kernel's
+// thread limit), the constructor stops and joins the workers it did start and throws
+// ThreadStartError: a team is all its threads or none, because the callers divide their work
+// among size() of them and would wait for ever on a share nobody runs.
 
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
 namespace cairn::verifier {
+
+class ThreadStartError : public std::runtime_error {
+ public:
+  ThreadStartError(unsigned started, unsigned requested, const std::string& why);
+  unsigned started() const { return started_; }
+  unsigned requested() const { return requested_; }
+
+ private:
+  unsigned started_, requested_;
+};
 
 class ThreadTeam {
  public:
@@ -28,6 +45,7 @@ class ThreadTeam {
 
  private:
   void work(unsigned index);
+  void stopWorkers();
 
   unsigned size_;
   std::vector<std::thread> workers_;
