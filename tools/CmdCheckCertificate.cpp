@@ -15,6 +15,7 @@
 
 #include "geometry/InputError.h"
 #include "reports/JsonCells.h"
+#include "tools/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
@@ -25,6 +26,10 @@ namespace {
 
 namespace sym = verifier::symbolic;
 
+// Far more than any design within the verifier's limits needs, and bounded so that a device
+// that never ends is refused rather than read until memory runs out.
+constexpr std::uint64_t kMaxCertificateBytes = std::uint64_t{1} << 30;
+
 struct CheckCertificateOptions {
   std::string file;
   std::string rules;
@@ -33,12 +38,9 @@ struct CheckCertificateOptions {
   bool json = false;
 };
 
+// A FIFO or a device is waited for interruptibly (tools/BlockingIo.h).
 std::string readCertificate(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot read the certificate");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return readWholeFile(path, "the certificate", kMaxCertificateBytes);
 }
 
 int runCheckCertificate(const CheckCertificateOptions& o) {

@@ -14,6 +14,7 @@
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
 #include "reports/Document.h"
+#include "tools/BlockingIo.h"
 #include "tools/OptionChecks.h"
 #include "tools/Terminal.h"
 #include "verifier/BlockPool.h"
@@ -26,17 +27,9 @@ namespace cairn::tools {
 geometry::ShapeMap loadShape(const std::string& path) {
   try {
     if (path == "-") {
-      // Standard input, read once and bounded like a file.
-      std::string text;
-      char buf[65536];
-      while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
-        text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
-        if (text.size() > geometry::kMaxShapeFileBytes)
-          throw InputError("<stdin>", 0, 0,
-                           "more than the limit of " +
-                               std::to_string(geometry::kMaxShapeFileBytes >> 20) + " MiB");
-      }
-      return geometry::parseShape(text, "<stdin>");
+      // Standard input, read once and bounded like a file; waited for interruptibly.
+      return geometry::parseShape(
+          readWholeFile("-", "the design", geometry::kMaxShapeFileBytes), "<stdin>");
     }
     return geometry::readShapeFile(path);
   } catch (const std::length_error& e) {
@@ -74,7 +67,9 @@ void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, co
 
 planner::RobotModel robotModel(const std::string& option) {
   if (option.empty() || option == "default") return planner::defaultRobotModel();
-  return planner::readRobotModel(option);
+  // Read here rather than by planner::readRobotModel, so that a FIFO is waited for
+  // interruptibly; a robot model is a few hundred bytes.
+  return planner::parseRobotModel(readWholeFile(option, "the robot model", 1 << 20), option);
 }
 
 geometry::ShapeMap relocateMarker(const std::string& file, const geometry::ShapeMap& design,

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "geometry/InputError.h"
+#include "tools/BlockingIo.h"
 
 namespace cairn::tools {
 namespace {
@@ -65,21 +66,15 @@ void checkDirectoryWritable(const std::string& path, const std::string& dir,
 }
 
 void writeAll(int fd, const std::string& text, const std::string& path) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int e = errno;
-      ::close(fd);
-      fail(path, errnoText(e));
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int e = writeAllInterruptibly(fd, text, path); e != 0) {
+    ::close(fd);
+    fail(path, errnoText(e));
   }
 }
 
 void writeDirectly(const std::string& path, const std::string& text, bool truncate) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | (truncate ? O_TRUNC : 0));
+  // A FIFO waits here for its reader, interruptibly.
+  const int fd = openForWritingInterruptibly(path, truncate ? O_TRUNC : 0);
   if (fd < 0) fail(path, errnoText(errno));
   writeAll(fd, text, path);
   if (::close(fd) != 0) fail(path, errnoText(errno));
