@@ -111,8 +111,6 @@ int runFig7(const Fig7Options& o) {
   auto& settings = data.settings;
   settings.sizes = parseSizes(o.sizes);
   settings.algorithms = parseAlgorithms(o.algorithms);
-  checkRange("--runs", o.runs, 1, 1000);
-  checkRange("--robots", o.robots, 1, 1000);
   if (o.marker == "corner")
     settings.marker = reports::Fig7Marker::Corner;
   else if (o.marker == "centre" || o.marker == "center")
@@ -233,14 +231,17 @@ const CommandRegistration registration(45, [](CLI::App& app) -> std::function<in
       "complete and every finding holds, 1 a run incomplete or a finding fails, 2 input error, 3 "
       "interrupted.");
   sub->add_option("--sizes", o->sizes, "side lengths, comma-separated (default 4,6,...,20)");
-  sub->add_option("--runs", o->runs, "runs per size and algorithm (default 10)");
-  sub->add_option("--robots", o->robots, "robots per run (default 10)");
-  sub->add_option("--seed", o->seed, "run r uses seed S + r (default 1)");
+  sub->add_option("--runs", o->runs, "runs per size and algorithm (default 10)")
+      ->check(wholeNumber(1, 1000));
+  sub->add_option("--robots", o->robots, "robots per run (default 10)")->check(wholeNumber(1, 1000));
+  sub->add_option("--seed", o->seed, "run r uses seed S + r (default 1)")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--algorithms", o->algorithms, "comma-separated (default 1A,1B,1C,2)");
   sub->add_option("--marker", o->marker,
                   "corner or centre for 1B, 1C and 2 (default centre; 1A always corner)");
   sub->add_option("--max-ticks", o->maxTicks,
-                  "stop each run after this many ticks (default 0: the simulator's bound)");
+                  "stop each run after this many ticks (default 0: the simulator's bound)")
+      ->check(wholeNumber(0, kMaxTicks));
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4) instead of the table");
   sub->add_option("--out", o->out, "write fig7.csv, fig7-steps.svg and fig7-sites.svg here");
   return [o] { return runFig7(*o); };

@@ -56,8 +56,6 @@ int runPlan(const PlanOptions& o) {
   for (const auto& [path, option] : {std::pair{o.svg, "--svg"}, {o.orderDot, "--order-dot"},
                                       {o.orderSvg, "--order-svg"}})
     if (!path.empty()) checkOutputPath(path, option);
-  if (o.robots == 0) throw InputError("--robots", 0, 0, "expected at least 1 robot");
-  if (o.robots > 10000) throw InputError("--robots", 0, 0, "expected at most 10000 robots");
   geometry::ShapeMap design = loadShape(o.file);
   checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "plan");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
@@ -142,12 +140,14 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set (see `cairn rules`; default row)");
   sub->add_option("--variant", o->variant, "Alg 1 variant for --rules alg1: 1A, 1B, 1C");
-  sub->add_option("--robots", o->robots, "robots K: at most K sites per round (default 1)");
+  sub->add_option("--robots", o->robots, "robots K: at most K sites per round (default 1)")
+      ->check(wholeNumber(1, kMaxPlanRobots));
   sub->add_option("--robot", o->robotFile,
                   "robot model JSON, or `default`: the paper's ER1 (the default)");
   sub->add_option("--marker", o->marker,
                   "use the design cell X,Y (in the file's marker frame) as the marker");
-  sub->add_option("--seed", o->seed, "seed of the drop planner (default 1)");
+  sub->add_option("--seed", o->seed, "seed of the drop planner (default 1)")
+      ->check(wholeNumber(0, maxOf<unsigned>()));
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4)");
   sub->add_option("--svg", o->svg, "write an SVG of the schedule and the drop paths");
   sub->add_option("--order-dot", o->orderDot,
@@ -155,10 +155,12 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
   sub->add_option("--order-svg", o->orderSvg, "write the partial order as an SVG drawing");
   sub->add_option("--max-states", o->maxStates,
                   "states the exact schedule search may generate before falling back to greedy "
-                  "(default 2000000; 0: no limit)");
+                  "(default 2000000; 0: no limit)")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--order-max-states", o->orderMaxStates,
                   "states the partial order may enumerate before it is incomplete (default "
-                  "2000000; 0: no limit)");
+                  "2000000; 0: no limit)")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
                   "seconds each drop may take before it fails as no-approach (default 1)")
       ->check(finiteNumber(0, 3600, true));

@@ -411,10 +411,11 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
   sub->add_flag("--no-simulate", o->noSimulate, "leave out the simulation section");
   sub->add_flag("--no-plan", o->noPlan, "leave out the plan section");
   sub->add_option("--robots", o->robots, "robots per simulation run (default 10)")
-      ->check(CLI::Range(1, 1000));
+      ->check(wholeNumber(1, 1000));
   sub->add_option("--runs", o->runs, "simulation runs per algorithm, seeds 1.. (default 3)")
-      ->check(CLI::Range(1, 100));
-  sub->add_option("--max-states", o->maxStates, "per verification (default 50000000)");
+      ->check(wholeNumber(1, 100));
+  sub->add_option("--max-states", o->maxStates, "per verification (default 50000000)")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)")
       ->check(seconds());
   sub->add_option("--drop-time-budget", o->dropTimeBudget,

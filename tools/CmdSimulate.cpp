@@ -187,10 +187,11 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
       ->required()
       ->check(CLI::IsMember(planner::robotAlgorithmList()));
   sub->add_option("--robots", o->robots, "number of robots (default 10)")
-      ->check(CLI::Range(1, 10000));
+      ->check(wholeNumber(1, 10000));
   sub->add_option("--runs", o->runs, "number of runs; run r uses seed S + r (default 1)")
-      ->check(CLI::Range(1, 1000000));
-  sub->add_option("--seed", o->seed, "seed of the first run (default 1)");
+      ->check(wholeNumber(1, 1000000));
+  sub->add_option("--seed", o->seed, "seed of the first run (default 1)")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4)");
   sub->add_option("--snapshots", o->snapshots,
                   "write SVG snapshots seed<S>-tick<T>.svg into this directory (created; "
@@ -215,10 +216,11 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
       ->check(probability());
   sub->add_option("--robot-loss", o->robotLoss,
                   "N[@TICK]: remove N robots at TICK (default: when half the blocks are placed)");
-  sub->add_option("--max-ticks", o->maxTicks, "tick limit (default derived from the design)");
+  sub->add_option("--max-ticks", o->maxTicks, "tick limit (default derived from the design)")
+      ->check(wholeNumber(0, kMaxTicks));
   sub->add_option("--travel-ticks", o->travelTicks,
                   "ticks from the structure to the cache and back (default 1)")
-      ->check(CLI::Range(1, 60000));
+      ->check(wholeNumber(1, 60000));
   return [o] { return runSimulate(*o); };
 });
 

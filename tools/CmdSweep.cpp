@@ -33,6 +33,7 @@
 #include <thread>
 
 #include "geometry/InputError.h"
+#include "geometry/Polyominoes.h"
 #include "reports/SweepReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
@@ -335,8 +336,11 @@ const CommandRegistration registration(25, [](CLI::App& app) -> std::function<in
       "markers that are images of each other under the design's symmetries once. Exit 0 all "
       "correct, 1 some counterexample, 2 input error, 3 stopped by --time-limit or an "
       "interruption (re-run with the same --out to continue).");
-  sub->add_option("--max-cells", o->maxCells, "largest design size, in cells")->required();
-  sub->add_option("--min-cells", o->minCells, "smallest design size (default 1)");
+  sub->add_option("--max-cells", o->maxCells, "largest design size, in cells")
+      ->required()
+      ->check(wholeNumber(1, geometry::kMaxPolyominoCells));
+  sub->add_option("--min-cells", o->minCells, "smallest design size (default 1)")
+      ->check(wholeNumber(1, geometry::kMaxPolyominoCells));
   sub->add_option("--rules", o->rules,
                   "rule sets, comma-separated (see `cairn rules`); alg1 takes a variant as "
                   "alg1:1A, alg1:1B or alg1:1C")
@@ -353,10 +357,12 @@ const CommandRegistration registration(25, [](CLI::App& app) -> std::function<in
   sub->add_option("--max-files", o->maxFiles,
                   "with --out: write at most N failing designs as .shape files per rule set and "
                   "size, the first in enumeration order (default 1000; 0: every one); the table, "
-                  "the JSON and stderr say how many were not written");
+                  "the JSON and stderr say how many were not written")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_flag("--json", o->json, "print one JSON document (SPEC §4's sweep document)");
   sub->add_option("--threads", o->threads,
-                  "threads (default: 2, or fewer cores); per rank with --mpi");
+                  "threads (default: 2, or fewer cores); per rank with --mpi")
+      ->check(wholeNumber(0, kMaxThreads));
   sub->add_option("--time-limit", o->timeLimit,
                   "stop after SECONDS of this run (exit 3); with --out, run again to continue")
       ->check(seconds());

@@ -450,7 +450,8 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                 "do not stop at the first violating layer: expand every reachable state, so that "
                 "states, transitions and violations are totals");
   sub->add_option("--max-states", o->maxStates,
-                  "stop (incomplete, exit 3) before checking more than N states");
+                  "stop (incomplete, exit 3) before checking more than N states")
+      ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--max-memory", o->maxMemory,
                   "stop (incomplete, exit 3) before the process uses more than BYTES of memory "
                   "(suffixes K, M, G, T: powers of 1024; default 80% of the memory available: "
@@ -460,7 +461,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
       ->check(seconds());
   sub->add_option("--threads", o->threads,
                   "search threads (default: 2, or fewer cores)")
-      ->check(CLI::Range(0u, kMaxThreads));
+      ->check(wholeNumber(0, kMaxThreads));
   sub->add_option("--engine", o->engine,
                   "explicit (exhaustive search), induction (template invariants, Houdini, "
                   "CaDiCaL), pdr (ABC's PDR with BMC), or auto (the default: explicit up to 40 "
@@ -482,7 +483,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--robots", o->robots,
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set")
-      ->check(CLI::Range(1, 64));
+      ->check(wholeNumber(1, 64));
   sub->add_option("--algorithm", o->algorithm, "with --robots: " + planner::robotAlgorithmNames());
   sub->add_option("--collisions", o->collisions,
                   "with --robots: share (robots may stand on one site; the default) or wait (a "

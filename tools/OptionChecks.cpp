@@ -1,8 +1,10 @@
 #include "tools/OptionChecks.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -47,11 +49,88 @@ std::vector<std::string> splitList(const std::string& text) {
   return parts;
 }
 
+namespace {
+
+constexpr const char* kWholeNumberValidator = "whole-number";
+
+// The digits of `text` as a number, or nothing when they are not all digits; `overflow` when
+// they are but the number exceeds 2^64 - 1.
+std::optional<std::uint64_t> decimalValue(const std::string& text, bool& overflow) {
+  overflow = false;
+  if (text.empty()) return std::nullopt;
+  std::uint64_t v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    const auto digit = static_cast<std::uint64_t>(c - '0');
+    if (v > (std::numeric_limits<std::uint64_t>::max() - digit) / 10) overflow = true;
+    v = v * 10 + digit;
+  }
+  return v;
+}
+
+// "-12", "+3", "12": a sign followed by digits, which is a number a person meant, outside the
+// range when negative; anything else is not a whole number.
+bool signedDigits(const std::string& text) {
+  const std::size_t from = !text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0;
+  if (from == text.size()) return false;
+  for (std::size_t i = from; i < text.size(); ++i)
+    if (text[i] < '0' || text[i] > '9') return false;
+  return true;
+}
+
+}  // namespace
+
+std::string wholeNumberProblem(const std::string& text, std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
+  bool overflow = false;
+  const auto value = decimalValue(text, overflow);
+  if (value && !overflow && *value >= lo && *value <= hi) return "";
+  // A negative number, a number that overflows, or one outside the range: the range, and the
+  // number as typed.
+  if (signedDigits(text) && text.size() <= 64) return "expected " + range + ", not " + text;
+  std::string shown = text.size() > 64 ? text.substr(0, 64) + "..." : text;
+  for (char& c : shown)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return "expected a whole number from " + range + ", not '" + shown + "'";
+}
+
+CLI::Validator wholeNumber(std::uint64_t lo, std::uint64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) { return wholeNumberProblem(text, lo, hi); },
+      "INTEGER in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]")
+      .name(kWholeNumberValidator);
+}
+
+void guardIntegerOptions(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands({})) {
+    guardIntegerOptions(*sub);
+    for (CLI::Option* opt : sub->get_options()) {
+      const std::string type = opt->get_type_name();
+      const std::string base = type.substr(0, type.find(':'));
+      if (base != "INT" && base != "UINT") continue;
+      try {
+        opt->get_validator(kWholeNumberValidator);
+        continue;  // the option states its own range
+      } catch (const CLI::OptionNotFound&) {
+      }
+      opt->check(wholeNumber(0, base == "INT" ? maxOf<int>() : maxOf<std::uint64_t>()));
+    }
+  }
+}
+
+std::uint64_t parseWholeNumber(const std::string& option, const std::string& text,
+                               std::uint64_t lo, std::uint64_t hi) {
+  if (const std::string why = wholeNumberProblem(text, lo, hi); !why.empty())
+    throw InputError(option, 0, 0, why);
+  bool overflow = false;
+  return *decimalValue(text, overflow);
+}
+
 void checkRange(const std::string& option, long long value, long long lo, long long hi) {
   if (value < lo || value > hi)
     throw InputError(option, 0, 0,
-                     "expected " + std::to_string(lo) + " to " + std::to_string(hi) + ", not " +
-                         std::to_string(value));
+                     wholeNumberProblem(std::to_string(value), static_cast<std::uint64_t>(std::max(lo, 0LL)),
+                                        static_cast<std::uint64_t>(std::max(hi, 0LL))));
 }
 
 std::uint64_t parseByteSize(const std::string& option, const std::string& text) {

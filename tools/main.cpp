@@ -11,12 +11,15 @@
 #include <vector>
 
 #include "geometry/InputError.h"
+#include "tools/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/Mpi.h"
+#include "tools/OptionChecks.h"
 #include "tools/Signals.h"
 #include "tools/Terminal.h"
 #include "verifier/Interrupt.h"
+#include "verifier/ThreadTeam.h"
 
 namespace cairn::tools {
 
@@ -65,6 +68,20 @@ int outOfMemory(bool json, const CLI::App* sub) {
     cairn::tools::printJson({{"command", sub ? sub->get_name() : ""},
                              {"verdict", "incomplete"},
                              {"limit", "memory"}});
+  return kLimit;
+}
+
+// A signal while a FIFO or a device was being waited for (tools/BlockingIo.h): stopped before
+// an answer, as at any other safe point (SPEC §4.1).
+int interruptedWhileBlocked(bool json, const CLI::App* sub,
+                            const cairn::tools::InterruptedWhileBlocked& e) {
+  cairn::tools::eraseProgress();
+  std::cerr << "cairn: " << e.what() << "; stopped, no result\n";
+  if (json)
+    cairn::tools::printJson({{"command", sub ? sub->get_name() : ""},
+                             {"verdict", "incomplete"},
+                             {"limit", "interrupted"},
+                             {"waiting_for", e.path()}});
   return kLimit;
 }
 
@@ -126,6 +143,7 @@ int runCairn(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) commands.emplace_back(subs.back(), std::move(run));
   }
+  guardIntegerOptions(app);
   std::vector<std::string> names;
   for (const auto& [sub, run] : commands) names.push_back(sub->get_name());
   // `cairn help [CMD]` and `-V` as people type them; a first word that names no subcommand is
@@ -166,6 +184,13 @@ int runCairn(int argc, char** argv) {
       }
   } catch (const cairn::InputError& e) {
     return inputError(json, "input", e.what(), &e);
+  } catch (const cairn::verifier::ThreadStartError& e) {
+    // Asked for more threads than the system gives (verifier/ThreadTeam.h): the request is what
+    // the user can change.
+    const cairn::InputError error("--threads", 0, 0, e.what());
+    return inputError(json, "input", error.what(), &error);
+  } catch (const cairn::tools::InterruptedWhileBlocked& e) {
+    return interruptedWhileBlocked(json, chosen, e);
   } catch (const std::bad_alloc&) {
     return outOfMemory(json, chosen);
   } catch (const std::invalid_argument& e) {
