@@ -9,6 +9,7 @@
 // limit stopped a verification first or the run was interrupted.
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -272,15 +273,46 @@ std::vector<std::string> expandInputs(const std::vector<std::string>& args) {
   return files;
 }
 
-// Page names from the file names, made distinct when two folders hold the same name.
+// A design file's name as the stem of its page: letters, digits, '-', '_' and '.' kept, every run
+// of other bytes (control characters, '#', '?', '%', '&', quotes, spaces, ':', '/', '\\',
+// non-ASCII) replaced by one '_', and a leading '.' or '-' (a hidden file, an option) prefixed
+// with '_'. So the name is the same file name and the same relative URL: the link in index.html
+// needs no encoding, can hold no scheme (no ':'), and names the file that was written.
+std::string pageStem(const std::string& fileName) {
+  std::string stem;
+  for (const char ch : fileName) {
+    const auto c = static_cast<unsigned char>(ch);
+    const bool kept = std::isalnum(c) != 0 && c < 0x80;
+    if (kept || c == '-' || c == '_' || c == '.')
+      stem += ch;
+    else if (stem.empty() || stem.back() != '_')
+      stem += '_';
+  }
+  if (stem.empty() || stem == "_") return "design";
+  if (stem.front() == '.' || stem.front() == '-') stem.insert(stem.begin(), '_');
+  // A file name has at most 255 bytes; ".html" and a "-N" suffix must fit.
+  if (stem.size() > 200) stem.resize(200);
+  return stem;
+}
+
+// The one place that decides a page's file name: the page is written under it and index.html
+// links to it. Distinct when two folders hold the same name (or two names sanitise alike), and
+// compared without case so that a case-insensitive file system keeps them apart too.
 std::vector<std::string> pageNames(const std::vector<std::string>& files) {
-  std::vector<std::string> names;
+  std::vector<std::string> names, folded;
+  const auto fold = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
   for (const auto& f : files) {
-    std::string stem = f == "-" ? "stdin" : fs::path(f).stem().string();
+    const std::string stem = f == "-" ? "stdin" : pageStem(fs::path(f).stem().string());
     std::string name = stem + ".html";
-    for (int k = 2; std::find(names.begin(), names.end(), name) != names.end() || name == "index.html"; ++k)
+    for (int k = 2; std::find(folded.begin(), folded.end(), fold(name)) != folded.end() ||
+                    fold(name) == "index.html";
+         ++k)
       name = stem + "-" + std::to_string(k) + ".html";
     names.push_back(name);
+    folded.push_back(fold(name));
   }
   return names;
 }
