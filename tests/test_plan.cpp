@@ -298,7 +298,7 @@ TEST_CASE("cairn plan exit codes and messages") {
   CHECK(missing.err.find("/nonexistent/x.shape") != std::string::npos);
   const auto zero = runCairn("plan " + tee + " --robots 0");
   CHECK(zero.exitCode == 2);
-  CHECK(zero.err.find("--robots: expected at least 1 robot") != std::string::npos);
+  CHECK(zero.err.find("--robots: expected 1 to 10000, not 0") != std::string::npos);
   const auto rulesBad = runCairn("plan " + tee + " --rules nope");
   CHECK(rulesBad.exitCode == 2);
   CHECK(rulesBad.err.find("unknown rule set 'nope'") != std::string::npos);

@@ -260,11 +260,13 @@ TEST_CASE("SIGTERM during verify --engine pdr ends ABC and removes its scratch f
     CHECK(tmp.entries().empty());
   }
   {
-    // The second signal ends cairn at once; its handler ends ABC and removes the file.
+    // A second signal 5 ms after the first (GNU timeout's pattern) is the same request: still
+    // the document, and ABC ended and its file removed.
     TempDir tmp;
     const AbcRun twice = interruptAbc(tmp, 2);
     REQUIRE(twice.abc != 0);
     CHECK(twice.exitCode == 3);
+    CHECK(document({twice.exitCode, twice.out, ""})["limit"] == "interrupted");
     bool gone = false;
     for (int i = 0; i < 40 && !gone; ++i) {
       gone = ended(twice.abc);
