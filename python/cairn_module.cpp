@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "geometry/InputError.h"
+#include "geometry/Polyominoes.h"
 #include "geometry/ShapeParser.h"
 #include "geometry/ShapeWriter.h"
 #include "geometry/Validation.h"
@@ -44,6 +47,7 @@
 #include "tools/SweepSupport.h"
 #include "verifier/Interrupt.h"
 #include "verifier/Replay.h"
+#include "verifier/ThreadTeam.h"
 
 namespace py = pybind11;
 
@@ -66,6 +70,46 @@ PyObject* interruptedType = nullptr;
   for (const auto& [name, value] : attributes) error.attr(name) = value;
   PyErr_SetObject(type, error.ptr());
   throw py::error_already_set();
+}
+
+// ---- numbers ---------------------------------------------------------------------------------
+
+// Every number is checked as the command checks its option (tools/OptionChecks.h), with the same
+// message, raised as cairn.InputError naming the option. A bool, a float or a str given for a
+// count is refused as "2.5" typed on the command line is, never cast; an int of any size is
+// compared as the digits a user would type.
+std::string argumentText(py::handle value) {
+  if (py::isinstance<py::bool_>(value)) return py::str(value);
+  if (py::isinstance<py::int_>(value)) return py::str(value);
+  if (py::isinstance<py::float_>(value)) return py::repr(value);
+  return py::repr(value);
+}
+
+std::uint64_t countArgument(py::handle value, const char* option, std::uint64_t lo,
+                            std::uint64_t hi) {
+  return tools::parseWholeNumber(option, argumentText(value), lo, hi);
+}
+
+// A float option (an int is accepted as its value, as the command accepts "5"); `problem` is
+// the command's check of the text.
+template <class Problem>
+double numberArgument(py::handle value, const char* option, Problem problem) {
+  const bool number =
+      !py::isinstance<py::bool_>(value) && (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value));
+  const std::string text = argumentText(value);
+  const std::string why = number ? problem(text) : problem("'" + text + "'");
+  if (!why.empty()) throw InputError(option, 0, 0, why);
+  return py::cast<double>(value);
+}
+
+double secondsArgument(py::handle value, const char* option) {
+  return numberArgument(value, option, [](const std::string& t) { return tools::secondsProblem(t); });
+}
+
+double rangeArgument(py::handle value, const char* option, double lo, double hi, bool openLow) {
+  return numberArgument(value, option, [&](const std::string& t) {
+    return tools::finiteNumberProblem(t, lo, hi, openLow);
+  });
 }
 
 // ---- interrupts ------------------------------------------------------------------------------
@@ -138,6 +182,49 @@ py::list cellList(const std::vector<Cell>& cells) {
 
 // ---- Shape -----------------------------------------------------------------------------------
 
+// A pair of ints, each within int's range (a cell's coordinate); anything else is an InputError
+// of `name` saying what was given.
+std::pair<int, int> pairOf(py::handle item, const char* what, const std::string& name) {
+  const auto refuse = [&] {
+    throw InputError(name, 0, 0,
+                     std::string(what) + " must be a pair of integers from " +
+                         std::to_string(std::numeric_limits<int>::min()) + " to " +
+                         std::to_string(std::numeric_limits<int>::max()) + ", not " +
+                         std::string(py::repr(item)));
+  };
+  if (!py::isinstance<py::sequence>(item) || py::isinstance<py::str>(item) || py::len(item) != 2)
+    refuse();
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(item);
+  int v[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    const py::object x = s[static_cast<std::size_t>(i)];
+    if (py::isinstance<py::bool_>(x) || !py::isinstance<py::int_>(x)) refuse();
+    const long long n = PyLong_AsLongLong(x.ptr());
+    if (n == -1 && PyErr_Occurred()) {
+      PyErr_Clear();
+      refuse();
+    }
+    if (n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max()) refuse();
+    v[i] = static_cast<int>(n);
+  }
+  return {v[0], v[1]};
+}
+
+// A design's name (and the file it stands for in messages): printable text on one line, as the
+// parser requires of a file's `name =` (geometry/ShapeParser.cpp).
+void checkName(const std::string& name) {
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t') || c == 0x7F) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "0x%02X", c);
+      throw InputError("name", 0, 0,
+                       std::string("control character ") + buf +
+                           " in the name; a name is printable text on one line");
+    }
+  }
+}
+
 // A design and the name it is shown under ("file" in documents and messages).
 struct Shape {
   ShapeMap map;
@@ -147,6 +234,7 @@ struct Shape {
 Shape shapeFromFile(const std::string& path) { return {tools::loadShape(path), path}; }
 
 Shape shapeFromText(const std::string& text, const std::string& name) {
+  checkName(name);
   try {
     return {geometry::parseShape(text, name), name};
   } catch (const std::length_error& e) {
@@ -154,21 +242,15 @@ Shape shapeFromText(const std::string& text, const std::string& name) {
   }
 }
 
-std::pair<int, int> pairOf(py::handle item, const char* what) {
-  if (!py::isinstance<py::sequence>(item) || py::isinstance<py::str>(item) ||
-      py::len(item) != 2)
-    throw py::type_error(std::string(what) + " must be a pair of integers");
-  const py::sequence s = py::reinterpret_borrow<py::sequence>(item);
-  return {py::cast<int>(s[0]), py::cast<int>(s[1])};
-}
 
 // Cells as (x, y) pairs, x east and y north; or a 2-D boolean array drawn as a shape file is
 // (row 0 the northmost, True a design cell), its marker given as (row, column).
 Shape shapeFromCells(py::object cells, py::object marker, const std::string& name,
-                     const std::string& markerEdge, double robotWidth) {
+                     const std::string& markerEdge, py::object robotWidth) {
+  checkName(name);
   std::vector<Cell> given;
   Cell markerCell{};
-  const std::pair<int, int> m = pairOf(marker, "marker");
+  const std::pair<int, int> m = pairOf(marker, "marker", name);
   if (py::hasattr(cells, "ndim") && py::hasattr(cells, "dtype")) {
     if (py::cast<int>(cells.attr("ndim")) != 2)
       throw py::value_error("an array of cells must be 2-D (rows north to south)");
@@ -184,10 +266,24 @@ Shape shapeFromCells(py::object cells, py::object marker, const std::string& nam
     markerCell = {m.second, height - 1 - m.first};
   } else {
     for (py::handle item : cells) {
-      const auto [x, y] = pairOf(item, "each cell");
+      const auto [x, y] = pairOf(item, "each cell", name);
       given.push_back({x, y});
     }
     markerCell = {m.first, m.second};
+  }
+  // The box in 64 bits before any subtraction: cells at both ends of int's range would
+  // overflow it. The same message as a file's box (geometry/ShapeMap.cpp).
+  if (!given.empty()) {
+    std::int64_t minX = given[0].x, maxX = minX, minY = given[0].y, maxY = minY;
+    for (const Cell c : given) {
+      minX = std::min<std::int64_t>(minX, c.x), maxX = std::max<std::int64_t>(maxX, c.x);
+      minY = std::min<std::int64_t>(minY, c.y), maxY = std::max<std::int64_t>(maxY, c.y);
+    }
+    const std::int64_t width = maxX - minX + 1, height = maxY - minY + 1;
+    if (width * height > ShapeMap::kMaxBoxSites)
+      throw InputError(name, 0, 0,
+                       "design bounding box of " + std::to_string(width) + " x " +
+                           std::to_string(height) + " sites exceeds the limit of 5000 x 5000");
   }
   bool hasMarker = false;
   for (Cell& c : given) {
@@ -199,7 +295,7 @@ Shape shapeFromCells(py::object cells, py::object marker, const std::string& nam
   // of SPEC §1 that a file does.
   geometry::ShapeHeader header;
   header.name = name;
-  header.robotWidth = robotWidth;
+  header.robotWidth = rangeArgument(robotWidth, "robot_width", 0, geometry::kMaxRobotWidth, true);
   if (!markerEdge.empty()) {
     const auto edge = geometry::parseDirection(markerEdge);
     if (!edge) throw InputError(name, 0, 0, "marker_edge must be north, south, east or west, not '" + markerEdge + "'");
@@ -243,21 +339,18 @@ py::list problemList(const std::vector<geometry::Problem>& problems) {
   return out;
 }
 
-geometry::ValidationOptions validationOptions(std::optional<double> robotWidth,
+geometry::ValidationOptions validationOptions(const py::object& robotWidth,
                                               const std::optional<std::string>& algorithm,
                                               bool allProblems) {
   geometry::ValidationOptions vo;
   if (allProblems) vo.maxProblems = vo.maxCellsPerProblem = 0;
   if (algorithm) vo.algorithm = tools::robotAlgorithmByName(*algorithm).markerRules;
-  if (robotWidth) {
-    if (!(*robotWidth > 0 && *robotWidth <= geometry::kMaxRobotWidth))
-      throw InputError("--robot-width", 0, 0, "expected a width above 0 and at most 1e6");
-    vo.robotWidth = *robotWidth;
-  }
+  if (!robotWidth.is_none())
+    vo.robotWidth = rangeArgument(robotWidth, "--robot-width", 0, geometry::kMaxRobotWidth, true);
   return vo;
 }
 
-std::shared_ptr<ValidationResult> validate(const Shape& shape, std::optional<double> robotWidth,
+std::shared_ptr<ValidationResult> validate(const Shape& shape, py::object robotWidth,
                                            std::optional<std::string> algorithm,
                                            bool allProblems) {
   const geometry::ValidationOptions vo = validationOptions(robotWidth, algorithm, allProblems);
@@ -352,21 +445,23 @@ struct AllMarkersResult {
 
 std::string byteSize(py::object value) {
   if (value.is_none()) return "";
-  if (py::isinstance<py::int_>(value)) return std::to_string(py::cast<std::uint64_t>(value));
-  return py::cast<std::string>(value);
+  // As typed: "-1" and "2.5e30" are refused by parseByteSize with the command's message.
+  if (py::isinstance<py::str>(value)) return py::cast<std::string>(value);
+  return argumentText(value);
 }
 
 py::object verify(const Shape& shapeIn, const std::string& rulesName,
                   std::optional<std::string> variantIn, std::optional<std::string> marker,
-                  std::uint64_t maxStates, py::object maxMemory, double timeLimit,
-                  unsigned threads, const std::string& engine, bool exploreAll, bool symmetry,
+                  py::object maxStatesArg, py::object maxMemory, py::object timeLimitArg,
+                  py::object threadsArg, const std::string& engine, bool exploreAll, bool symmetry,
                   std::optional<std::string> certificate, bool allMarkers) {
   const std::string variantAsked = variantIn.value_or("");
   const std::string maxMemoryText = byteSize(maxMemory);
   const std::string certificatePath = certificate.value_or("");
-  if (!(timeLimit >= 0)) throw InputError("--time-limit", 0, 0, "expected seconds >= 0");
-  if (threads > tools::kMaxThreads)
-    throw InputError("--threads", 0, 0, "expected at most " + std::to_string(tools::kMaxThreads));
+  const std::uint64_t maxStates =
+      countArgument(maxStatesArg, "--max-states", 0, tools::maxOf<std::uint64_t>());
+  const double timeLimit = secondsArgument(timeLimitArg, "--time-limit");
+  const auto threads = static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
   if (symmetry && (engine == "induction" || engine == "pdr" || !certificatePath.empty()))
     throw InputError("--symmetry", 0, 0,
                      "reduces the explicit search; it cannot be combined with engine induction "
@@ -452,7 +547,7 @@ std::string traceText(py::object trace) {
   if (py::isinstance<py::str>(trace)) return py::cast<std::string>(trace);
   std::string joined;
   for (py::handle item : trace) {
-    const auto [x, y] = pairOf(item, "each trace step");
+    const auto [x, y] = pairOf(item, "each trace step", "--trace");
     joined += (joined.empty() ? "" : " ") + std::to_string(x) + "," + std::to_string(y);
   }
   return joined;
@@ -497,18 +592,24 @@ struct SimulateResult {
   }
 };
 
-py::object simulate(const Shape& shape, const std::string& algorithmName, int robots, int runs,
-                    std::uint64_t seed, const std::string& collisions, bool dropOnRobot,
-                    bool alg2Literal, std::uint64_t maxTicks, int travelTicks, bool force,
-                    double miscountRate, double dropRate, int robotLoss,
-                    std::uint64_t robotLossTick, const std::string& ties) {
-  for (const auto& [rate, option] : {std::pair{miscountRate, "--miscount-rate"}, {dropRate, "--drop-rate"}})
-    if (!(rate >= 0 && rate <= 1)) throw InputError(option, 0, 0, "expected a probability, 0 to 1");
-  if (robotLoss < 0) throw InputError("--robot-loss", 0, 0, "expected N >= 0 robots");
-  if (robots < 1 || robots > 10000) throw InputError("--robots", 0, 0, "expected 1 to 10000 robots");
-  if (runs < 1 || runs > 1000000) throw InputError("--runs", 0, 0, "expected 1 to 1000000 runs");
-  if (travelTicks < 1 || travelTicks > 60000)
-    throw InputError("--travel-ticks", 0, 0, "expected 1 to 60000 ticks");
+py::object simulate(const Shape& shape, const std::string& algorithmName, py::object robotsArg,
+                    py::object runsArg, py::object seedArg, const std::string& collisions,
+                    bool dropOnRobot, bool alg2Literal, py::object maxTicksArg,
+                    py::object travelTicksArg, bool force, py::object miscountRateArg,
+                    py::object dropRateArg, py::object robotLossArg, py::object robotLossTickArg,
+                    const std::string& ties) {
+  // The ranges of the command's options (tools/CmdSimulate.cpp).
+  const double miscountRate = rangeArgument(miscountRateArg, "--miscount-rate", 0, 1, false);
+  const double dropRate = rangeArgument(dropRateArg, "--drop-rate", 0, 1, false);
+  const auto robots = static_cast<int>(countArgument(robotsArg, "--robots", 1, 10000));
+  const auto runs = static_cast<int>(countArgument(runsArg, "--runs", 1, 1000000));
+  const std::uint64_t seed = countArgument(seedArg, "--seed", 0, tools::maxOf<std::uint64_t>());
+  const std::uint64_t maxTicks = countArgument(maxTicksArg, "--max-ticks", 0, tools::kMaxTicks);
+  const auto travelTicks = static_cast<int>(countArgument(travelTicksArg, "--travel-ticks", 1, 60000));
+  const auto robotLoss =
+      static_cast<int>(countArgument(robotLossArg, "--robot-loss", 0, tools::maxOf<int>()));
+  const std::uint64_t robotLossTick =
+      countArgument(robotLossTickArg, "--robot-loss", 0, tools::maxOf<std::uint64_t>());
   const planner::RobotAlgorithmInfo& algorithm = tools::robotAlgorithmByName(algorithmName);
   geometry::ValidationOptions vo;
   vo.algorithm = algorithm.markerRules;
@@ -568,20 +669,23 @@ struct PlanResult {
   std::string svg() const { return reports::planSvg(shape.map, plan); }
 };
 
-py::object plan(const Shape& shape, const std::string& rulesName, unsigned robots,
+py::object plan(const Shape& shape, const std::string& rulesName, py::object robotsArg,
                 std::optional<std::string> variant, std::optional<std::string> marker,
-                unsigned seed, std::uint64_t maxStates, double dropTimeBudget,
+                py::object seedArg, py::object maxStatesArg, py::object dropTimeBudgetArg,
                 std::optional<std::string> robotFile) {
-  if (robots == 0 || robots > 10000) throw InputError("--robots", 0, 0, "expected 1 to 10000 robots");
-  if (!(dropTimeBudget >= 0 && dropTimeBudget <= 3600))
-    throw InputError("--drop-time-budget", 0, 0, "expected 0 to 3600 seconds");
+  // The ranges of the command's options (tools/CmdPlan.cpp).
+  const auto robots = static_cast<unsigned>(countArgument(robotsArg, "--robots", 1, tools::kMaxPlanRobots));
+  const auto seed = static_cast<unsigned>(countArgument(seedArg, "--seed", 0, tools::maxOf<unsigned>()));
+  const std::uint64_t maxStates =
+      countArgument(maxStatesArg, "--max-states", 0, tools::maxOf<std::uint64_t>());
+  const double dropTimeBudget = rangeArgument(dropTimeBudgetArg, "--drop-time-budget", 0, 3600, true);
   auto result = std::make_shared<PlanResult>();
   result->shape = shape;
   ShapeMap& design = result->shape.map;
   tools::checkCellLimit(shape.file, design, verifier::kMaxVerifierCells, "plan");
   if (marker) design = tools::relocateMarker(shape.file, design, *marker);
   const planner::RobotModel robot =
-      robotFile ? planner::readRobotModel(*robotFile) : planner::defaultRobotModel();
+      robotFile ? tools::robotModel(*robotFile) : planner::defaultRobotModel();
   const verifier::RuleSetInfo& info = tools::ruleSetByName(rulesName, variant.value_or(""));
   result->rules = info.name;
   const auto rules = tools::makeRuleSet(info, design, shape.file, variant.value_or(""));
@@ -625,16 +729,21 @@ struct SweepResult {
   std::string html() const { return htmlOf(svg().value_or(""), text()); }
 };
 
-py::object sweep(int maxCells, py::object rules, int minCells, bool holes,
-                 std::optional<std::string> variant, unsigned threads, double timeLimit) {
+py::object sweep(py::object maxCellsArg, py::object rules, py::object minCellsArg, bool holes,
+                 std::optional<std::string> variant, py::object threadsArg,
+                 py::object timeLimitArg) {
+  // The ranges of the command's options (tools/CmdSweep.cpp); sweepRequest checks the rest.
+  const auto maxCells =
+      static_cast<int>(countArgument(maxCellsArg, "--max-cells", 1, geometry::kMaxPolyominoCells));
+  const auto minCells =
+      static_cast<int>(countArgument(minCellsArg, "--min-cells", 1, geometry::kMaxPolyominoCells));
+  const auto threads = static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
+  const double timeLimit = secondsArgument(timeLimitArg, "--time-limit");
   std::vector<std::string> names;
   if (py::isinstance<py::str>(rules))
     names.push_back(py::cast<std::string>(rules));
   else
     names = py::cast<std::vector<std::string>>(rules);
-  if (!(timeLimit >= 0)) throw InputError("--time-limit", 0, 0, "expected seconds >= 0");
-  if (threads > tools::kMaxThreads)
-    throw InputError("--threads", 0, 0, "expected at most " + std::to_string(tools::kMaxThreads));
   tools::SweepRequest request = tools::sweepRequest(minCells, maxCells, names, variant.value_or(""),
                                                     holes, threads, timeLimit);
   auto result = std::make_shared<SweepResult>();
@@ -705,9 +814,7 @@ PYBIND11_MODULE(_cairn, m) {
   m.attr("DesignError") = py::handle(designErrorType);
   m.attr("Interrupted") = py::handle(interruptedType);
   py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
+    const auto raise = [](const InputError& e) {
       py::object error = py::reinterpret_borrow<py::object>(inputErrorType)(e.what());
       error.attr("file") = e.file();
       // None where the CLI's error document has null: the whole file, or an option.
@@ -715,6 +822,14 @@ PYBIND11_MODULE(_cairn, m) {
       error.attr("column") = e.column() > 0 ? py::object(py::int_(e.column())) : py::none();
       error.attr("message") = e.message();
       PyErr_SetObject(inputErrorType, error.ptr());
+    };
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      raise(e);
+    } catch (const verifier::ThreadStartError& e) {
+      // As the command reports it (tools/main.cpp): the thread count is what to change.
+      raise(InputError("--threads", 0, 0, e.what()));
     }
   });
 

@@ -18,26 +18,34 @@ std::string readableNumber(double v) {
   return buf;
 }
 
+namespace {
+
+std::string rangeText(double lo, double hi, bool openLow) {
+  return std::string(openLow ? "(" : "[") + readableNumber(lo) + ", " + readableNumber(hi) + "]";
+}
+
+}  // namespace
+
+std::string finiteNumberProblem(const std::string& text, double lo, double hi, bool openLow) {
+  const std::string range = rangeText(lo, hi, openLow);
+  double v = 0;
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    return "expected a number in " + range + ", not '" + text + "'";
+  if (!std::isfinite(v)) return "expected a finite number in " + range + ", not '" + text + "'";
+  if (v < lo || v > hi || (openLow && v == lo)) return "expected a number in " + range + ", not " + text;
+  return "";
+}
+
 CLI::Validator finiteNumber(double lo, double hi, bool openLow) {
-  const std::string range =
-      std::string(openLow ? "(" : "[") + readableNumber(lo) + ", " + readableNumber(hi) + "]";
   return CLI::Validator(
-      [lo, hi, openLow, range](std::string& text) -> std::string {
-        double v = 0;
-        std::size_t used = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size())
-          return "expected a number in " + range + ", not '" + text + "'";
-        if (!std::isfinite(v)) return "expected a finite number in " + range + ", not '" + text + "'";
-        if (v < lo || v > hi || (openLow && v == lo))
-          return "expected a number in " + range + ", not " + text;
-        return "";
-      },
-      "NUMBER in " + range);
+      [lo, hi, openLow](std::string& text) { return finiteNumberProblem(text, lo, hi, openLow); },
+      "NUMBER in " + rangeText(lo, hi, openLow));
 }
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -163,6 +171,12 @@ std::uint64_t parseByteSize(const std::string& option, const std::string& text) 
 
 CLI::Validator probability() { return finiteNumber(0, 1); }
 
-CLI::Validator seconds(bool positive) { return finiteNumber(0, 365.0 * 24 * 3600, positive); }
+constexpr double kMaxSeconds = 365.0 * 24 * 3600;
+
+CLI::Validator seconds(bool positive) { return finiteNumber(0, kMaxSeconds, positive); }
+
+std::string secondsProblem(const std::string& text, bool positive) {
+  return finiteNumberProblem(text, 0, kMaxSeconds, positive);
+}
 
 }  // namespace cairn::tools

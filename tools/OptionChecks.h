@@ -15,6 +15,13 @@ namespace cairn::tools {
 // A finite number in [lo, hi] (in (lo, hi] when openLow).
 CLI::Validator finiteNumber(double lo, double hi, bool openLow = false);
 
+// finiteNumber's message for `text`, or "" when it is accepted; the Python module checks its
+// float arguments with it (as their repr: "inf", "nan"), so that both say the same.
+std::string finiteNumberProblem(const std::string& text, double lo, double hi, bool openLow = false);
+
+// The same for seconds(): [0, 1 year], or (0, 1 year] when positive.
+std::string secondsProblem(const std::string& text, bool positive = false);
+
 // A probability: a finite number in [0, 1].
 CLI::Validator probability();
 

@@ -60,7 +60,7 @@ def test_from_cells_refuses_what_a_file_cannot_say():
         cairn.Shape.from_cells([(0, 0)], marker=(0, 0), marker_edge="up")
     with pytest.raises(cairn.InputError):
         cairn.Shape.from_cells([(0, 0)], marker=(0, 0), robot_width=-1)
-    with pytest.raises(TypeError):
+    with pytest.raises(cairn.InputError, match="must be a pair of integers"):
         cairn.Shape.from_cells([(0, 0, 0)], marker=(0, 0))
 
 
