@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -20,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "geometry/ShapeMap.h"
 #include "tests/CliRunner.h"
 #include "verifier/ThreadTeam.h"
 
@@ -421,6 +423,26 @@ TEST_CASE("every integer option refuses a negative, an overflowing or a non-deci
       CHECK(r.exitCode == 2);
       CHECK(r.err.find(option + ": expected a whole number from " + range + ", not '" + value +
                        "'") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("a bounding box spanning int's range is refused by its size, not wrapped") {
+  using cairn::geometry::Cell;
+  using cairn::geometry::ShapeMap;
+  const int most = std::numeric_limits<int>::max(), least = std::numeric_limits<int>::min();
+  for (const auto& [cells, box] : std::vector<std::pair<std::vector<Cell>, std::string>>{
+           {{{0, 0}, {most, 0}}, "2147483648 x 1"},
+           {{{0, 0}, {most, most}}, "2147483648 x 2147483648"},
+           {{{least, 0}, {most, 0}}, "4294967296 x 1"},
+           {{{0, least}, {0, most}}, "1 x 4294967296"}}) {
+    INFO(box);
+    try {
+      ShapeMap map(cells, {});
+      FAIL("accepted");
+    } catch (const std::length_error& e) {
+      CHECK(std::string(e.what()) ==
+            "design bounding box of " + box + " sites exceeds the limit of 5000 x 5000");
     }
   }
 }
