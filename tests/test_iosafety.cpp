@@ -120,6 +120,22 @@ struct Child {
 
 void sleepMs(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
 
+// Waits until `pid` sleeps in poll(2) (its wait for the FIFO), as /proc/PID/wchan tells; where
+// the kernel does not say, a second.
+void awaitPolling(pid_t pid) {
+  const std::string path = "/proc/" + std::to_string(pid) + "/wchan";
+  for (int i = 0; i < 2000; ++i) {
+    const std::string wchan = slurp(path);
+    if (wchan.empty() || wchan == "0") {
+      sleepMs(1000);
+      return;
+    }
+    if (wchan.find("poll") != std::string::npos) return;
+    sleepMs(10);
+  }
+  FAIL("cairn never waited in poll(2)");
+}
+
 const char* kStopping = "stopping at the next safe point";
 const char* kStoppedAtOnce = "stopped at once, no result";
 
@@ -266,7 +282,7 @@ TEST_CASE("a FIFO with no reader or writer does not hold off SIGINT or SIGTERM")
   for (const auto& c : cases) {
     INFO(c.args[0] << " " << c.args.back());
     Child child(d, c.args, c.in);
-    sleepMs(300);  // long enough to be blocked on the FIFO
+    awaitPolling(child.pid);
     ::kill(child.pid, c.signal);
     const auto signalled = Clock::now();
     const int code = child.wait(10);
