@@ -5,6 +5,10 @@
 // plain blocking open(2) or read(2) would never return; here every wait is a poll(2) of at most
 // a tenth of a second that rechecks verifier::interruptRequested() and ends with
 // InterruptedWhileBlocked, which the command line turns into exit 3 with "limit": "interrupted".
+//
+// Standard output and error are not waited for here: what goes there is the answer itself (or
+// the report of the stop), and a reader that stalls it is stopped by a signal sent again after
+// cairn said it is stopping (tools/Signals.h), which ends the process at once.
 
 #include <cstdint>
 #include <stdexcept>
