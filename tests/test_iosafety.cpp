@@ -415,6 +415,7 @@ TEST_CASE("every integer option refuses a negative, an overflowing or a non-deci
       {"simulate " + shape + " --algorithm 1B", "--seed 0 to 18446744073709551615"},
       {"simulate " + shape + " --algorithm 1B", "--max-ticks 0 to 1000000000000"},
       {"simulate " + shape + " --algorithm 1B", "--travel-ticks 1 to 60000"},
+      {"simulate " + shape + " --algorithm 1B", "--snapshot-every 1 to 1000000000000"},
       {"sweep --rules row", "--max-cells 1 to 30"},
       {"sweep --rules row --max-cells 3", "--min-cells 1 to 30"},
       {"sweep --rules row --max-cells 3", "--max-files 0 to 18446744073709551615"},

@@ -199,7 +199,7 @@ const CommandRegistration registration(35, [](CLI::App& app) -> std::function<in
   sub->add_flag("--force", o->force,
                 "simulate a design that fails validation for the algorithm (with a warning)");
   sub->add_option("--snapshot-every", o->snapshotEvery, "ticks between snapshots (default 10)")
-      ->check(finiteNumber(0, 1e12, true));
+      ->check(wholeNumber(1, kMaxTicks));
   sub->add_option("--collisions", o->collisions,
                   "share: robots may share a site (default); wait: a robot waits while its next "
                   "site holds a robot")
