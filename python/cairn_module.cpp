@@ -10,7 +10,6 @@
 
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
 #include <signal.h>
 
 #include <algorithm>
@@ -94,8 +93,8 @@ std::uint64_t countArgument(py::handle value, const char* option, std::uint64_t 
 // the command's check of the text.
 template <class Problem>
 double numberArgument(py::handle value, const char* option, Problem problem) {
-  const bool number =
-      !py::isinstance<py::bool_>(value) && (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value));
+  const bool number = !py::isinstance<py::bool_>(value) &&
+                      (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value));
   const std::string text = argumentText(value);
   const std::string why = number ? problem(text) : problem("'" + text + "'");
   if (!why.empty()) throw InputError(option, 0, 0, why);
@@ -103,7 +102,8 @@ double numberArgument(py::handle value, const char* option, Problem problem) {
 }
 
 double secondsArgument(py::handle value, const char* option) {
-  return numberArgument(value, option, [](const std::string& t) { return tools::secondsProblem(t); });
+  return numberArgument(value, option,
+                        [](const std::string& t) { return tools::secondsProblem(t); });
 }
 
 double rangeArgument(py::handle value, const char* option, double lo, double hi, bool openLow) {
@@ -242,7 +242,6 @@ Shape shapeFromText(const std::string& text, const std::string& name) {
   }
 }
 
-
 // Cells as (x, y) pairs, x east and y north; or a 2-D boolean array drawn as a shape file is
 // (row 0 the northmost, True a design cell), its marker given as (row, column).
 Shape shapeFromCells(py::object cells, py::object marker, const std::string& name,
@@ -351,8 +350,7 @@ geometry::ValidationOptions validationOptions(const py::object& robotWidth,
 }
 
 std::shared_ptr<ValidationResult> validate(const Shape& shape, py::object robotWidth,
-                                           std::optional<std::string> algorithm,
-                                           bool allProblems) {
+                                           std::optional<std::string> algorithm, bool allProblems) {
   const geometry::ValidationOptions vo = validationOptions(robotWidth, algorithm, allProblems);
   auto result = std::make_shared<ValidationResult>(ValidationResult{shape, {}});
   {
@@ -461,7 +459,8 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   const std::uint64_t maxStates =
       countArgument(maxStatesArg, "--max-states", 0, tools::maxOf<std::uint64_t>());
   const double timeLimit = secondsArgument(timeLimitArg, "--time-limit");
-  const auto threads = static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
+  const auto threads =
+      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
   if (symmetry && (engine == "induction" || engine == "pdr" || !certificatePath.empty()))
     throw InputError("--symmetry", 0, 0,
                      "reduces the explicit search; it cannot be combined with engine induction "
@@ -605,7 +604,8 @@ py::object simulate(const Shape& shape, const std::string& algorithmName, py::ob
   const auto runs = static_cast<int>(countArgument(runsArg, "--runs", 1, 1000000));
   const std::uint64_t seed = countArgument(seedArg, "--seed", 0, tools::maxOf<std::uint64_t>());
   const std::uint64_t maxTicks = countArgument(maxTicksArg, "--max-ticks", 0, tools::kMaxTicks);
-  const auto travelTicks = static_cast<int>(countArgument(travelTicksArg, "--travel-ticks", 1, 60000));
+  const auto travelTicks =
+      static_cast<int>(countArgument(travelTicksArg, "--travel-ticks", 1, 60000));
   const auto robotLoss =
       static_cast<int>(countArgument(robotLossArg, "--robot-loss", 0, tools::maxOf<int>()));
   const std::uint64_t robotLossTick =
@@ -674,11 +674,14 @@ py::object plan(const Shape& shape, const std::string& rulesName, py::object rob
                 py::object seedArg, py::object maxStatesArg, py::object dropTimeBudgetArg,
                 std::optional<std::string> robotFile) {
   // The ranges of the command's options (tools/CmdPlan.cpp).
-  const auto robots = static_cast<unsigned>(countArgument(robotsArg, "--robots", 1, tools::kMaxPlanRobots));
-  const auto seed = static_cast<unsigned>(countArgument(seedArg, "--seed", 0, tools::maxOf<unsigned>()));
+  const auto robots =
+      static_cast<unsigned>(countArgument(robotsArg, "--robots", 1, tools::kMaxPlanRobots));
+  const auto seed =
+      static_cast<unsigned>(countArgument(seedArg, "--seed", 0, tools::maxOf<unsigned>()));
   const std::uint64_t maxStates =
       countArgument(maxStatesArg, "--max-states", 0, tools::maxOf<std::uint64_t>());
-  const double dropTimeBudget = rangeArgument(dropTimeBudgetArg, "--drop-time-budget", 0, 3600, true);
+  const double dropTimeBudget =
+      rangeArgument(dropTimeBudgetArg, "--drop-time-budget", 0, 3600, true);
   auto result = std::make_shared<PlanResult>();
   result->shape = shape;
   ShapeMap& design = result->shape.map;
@@ -737,7 +740,8 @@ py::object sweep(py::object maxCellsArg, py::object rules, py::object minCellsAr
       static_cast<int>(countArgument(maxCellsArg, "--max-cells", 1, geometry::kMaxPolyominoCells));
   const auto minCells =
       static_cast<int>(countArgument(minCellsArg, "--min-cells", 1, geometry::kMaxPolyominoCells));
-  const auto threads = static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
+  const auto threads =
+      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
   const double timeLimit = secondsArgument(timeLimitArg, "--time-limit");
   std::vector<std::string> names;
   if (py::isinstance<py::str>(rules))

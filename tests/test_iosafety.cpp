@@ -2,8 +2,8 @@
 // link to a script, hang the process, ignore SIGINT/SIGTERM, lose the interrupted answer, or be
 // taken for another number.
 
-#include <signal.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -70,7 +70,8 @@ double secondsSince(Clock::time_point t) {
 struct Child {
   pid_t pid = -1;
   std::string outPath, errPath;
-  Child(const TempDir& dir, const std::vector<std::string>& args, const std::string& in = "/dev/null") {
+  Child(const TempDir& dir, const std::vector<std::string>& args,
+        const std::string& in = "/dev/null") {
     static int n = 0;
     outPath = dir / ("child" + std::to_string(n) + ".out");
     errPath = dir / ("child" + std::to_string(n++) + ".err");
@@ -146,12 +147,21 @@ const char* kStoppedAtOnce = "stopped at once, no result";
 TEST_CASE("report pages are named from sanitised file names, and every link names a page written") {
   TempDir d;
   fs::create_directories(d.path / "designs");
-  const std::vector<std::string> hostile = {
-      "javascript:alert(6)", "data:text,x", std::string("ctl\x01\x1f") + "name\x7f",
-      "a#b",                 "q?x=1",            "pct%41",
-      "quo\"te'<b>",         "sp ace",           "\xc3\xbcn\xc3\xaf",
-      ".hidden",             "-dash",            "back\\slash",
-      "index",               "INDEX",            "plain"};
+  const std::vector<std::string> hostile = {"javascript:alert(6)",
+                                            "data:text,x",
+                                            std::string("ctl\x01\x1f") + "name\x7f",
+                                            "a#b",
+                                            "q?x=1",
+                                            "pct%41",
+                                            "quo\"te'<b>",
+                                            "sp ace",
+                                            "\xc3\xbcn\xc3\xaf",
+                                            ".hidden",
+                                            "-dash",
+                                            "back\\slash",
+                                            "index",
+                                            "INDEX",
+                                            "plain"};
   for (const auto& name : hostile)
     std::ofstream(d.path / "designs" / (name + ".shape"), std::ios::binary) << "##\nM#\n";
   const auto r = runCairn("report " + q(d / "designs") + " --rules row --no-simulate -o " +
@@ -166,8 +176,8 @@ TEST_CASE("report pages are named from sanitised file names, and every link name
   const std::regex link("(href|src)=\"([^\"]*)\"");
   const std::regex safe("[A-Za-z0-9_][A-Za-z0-9._-]*\\.html");
   std::set<std::string> linked;
-  for (auto it = std::sregex_iterator(index.begin(), index.end(), link); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(index.begin(), index.end(), link);
+       it != std::sregex_iterator(); ++it) {
     const std::string target = (*it)[2];
     INFO(target);
     // A relative path of safe characters: no scheme, no control character, nothing a URL reads
@@ -230,7 +240,8 @@ TEST_CASE("a thread team the system cannot start is an error, never a hang") {
       cairn::verifier::ThreadTeam team(256);
       std::_Exit(10);  // every thread started: the limit did not bite
     } catch (const cairn::verifier::ThreadStartError& e) {
-      const bool told = std::string(e.what()).find("could not start 256 threads") != std::string::npos;
+      const bool told =
+          std::string(e.what()).find("could not start 256 threads") != std::string::npos;
       std::_Exit(e.started() >= 1 && e.started() < 256 && told ? 0 : 11);
     }
   }
@@ -241,14 +252,17 @@ TEST_CASE("a thread team the system cannot start is an error, never a hang") {
   CHECK(WEXITSTATUS(status) == 0);
 }
 
-TEST_CASE("verify and sweep under an address-space limit too small for their threads end with exit 2") {
+TEST_CASE(
+    "verify and sweep under an address-space limit too small for their threads end with exit 2") {
   TempDir d;
   const std::string square = q(sourcePath("shapes/paper/square-10.shape"));
-  for (const std::string& args : {"verify " + square + " --rules row --engine explicit --threads 256 --json",
-                                  std::string("sweep --max-cells 5 --rules row --threads 256 --json")}) {
+  for (const std::string& args :
+       {"verify " + square + " --rules row --engine explicit --threads 256 --json",
+        std::string("sweep --max-cells 5 --rules row --threads 256 --json")}) {
     const auto start = Clock::now();
-    const auto r = runCairn("--version >/dev/null; ulimit -s 8192; ulimit -v 1000000; exec timeout -k 5 60 '" +
-                            std::string(CAIRN_BINARY) + "' " + args);
+    const auto r =
+        runCairn("--version >/dev/null; ulimit -s 8192; ulimit -v 1000000; exec timeout -k 5 60 '" +
+                 std::string(CAIRN_BINARY) + "' " + args);
     INFO(args << "\n" << r.err);
     CHECK(secondsSince(start) < 30);
     CHECK(r.exitCode == 2);

@@ -69,7 +69,8 @@ std::string readWholeFile(const std::string& path, const std::string& what,
   // Standard input keeps its flags (its file description is shared with the shell); poll says
   // when a read will not block. Anything else is opened non-blocking, so that a FIFO with no
   // writer does not hold the open(2).
-  const int fd = standardInput ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  const int fd =
+      standardInput ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) throw InputError(shown, 0, 0, "cannot read " + what + ": " + std::strerror(errno));
   struct Closer {
     int fd;
@@ -93,9 +94,9 @@ std::string readWholeFile(const std::string& path, const std::string& what,
     }
     text.append(buf, static_cast<std::size_t>(n));
     if (text.size() > maxBytes)
-      throw InputError(shown, 0, 0,
-                       what + " is larger than the limit of " + std::to_string(maxBytes >> 20) +
-                           " MiB");
+      throw InputError(
+          shown, 0, 0,
+          what + " is larger than the limit of " + std::to_string(maxBytes >> 20) + " MiB");
   }
   return text;
 }

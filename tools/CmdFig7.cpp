@@ -233,7 +233,8 @@ const CommandRegistration registration(45, [](CLI::App& app) -> std::function<in
   sub->add_option("--sizes", o->sizes, "side lengths, comma-separated (default 4,6,...,20)");
   sub->add_option("--runs", o->runs, "runs per size and algorithm (default 10)")
       ->check(wholeNumber(1, 1000));
-  sub->add_option("--robots", o->robots, "robots per run (default 10)")->check(wholeNumber(1, 1000));
+  sub->add_option("--robots", o->robots, "robots per run (default 10)")
+      ->check(wholeNumber(1, 1000));
   sub->add_option("--seed", o->seed, "run r uses seed S + r (default 1)")
       ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--algorithms", o->algorithms, "comma-separated (default 1A,1B,1C,2)");

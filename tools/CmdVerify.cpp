@@ -459,8 +459,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--time-limit", o->timeLimit,
                   "stop (incomplete, exit 3) after SECONDS (over all markers with --all-markers)")
       ->check(seconds());
-  sub->add_option("--threads", o->threads,
-                  "search threads (default: 2, or fewer cores)")
+  sub->add_option("--threads", o->threads, "search threads (default: 2, or fewer cores)")
       ->check(wholeNumber(0, kMaxThreads));
   sub->add_option("--engine", o->engine,
                   "explicit (exhaustive search), induction (template invariants, Houdini, "

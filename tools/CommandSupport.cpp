@@ -28,8 +28,8 @@ geometry::ShapeMap loadShape(const std::string& path) {
   try {
     if (path == "-") {
       // Standard input, read once and bounded like a file; waited for interruptibly.
-      return geometry::parseShape(
-          readWholeFile("-", "the design", geometry::kMaxShapeFileBytes), "<stdin>");
+      return geometry::parseShape(readWholeFile("-", "the design", geometry::kMaxShapeFileBytes),
+                                  "<stdin>");
     }
     return geometry::readShapeFile(path);
   } catch (const std::length_error& e) {

@@ -38,7 +38,8 @@ std::string finiteNumberProblem(const std::string& text, double lo, double hi, b
   if (used == 0 || used != text.size())
     return "expected a number in " + range + ", not '" + text + "'";
   if (!std::isfinite(v)) return "expected a finite number in " + range + ", not '" + text + "'";
-  if (v < lo || v > hi || (openLow && v == lo)) return "expected a number in " + range + ", not " + text;
+  if (v < lo || v > hi || (openLow && v == lo))
+    return "expected a number in " + range + ", not " + text;
   return "";
 }
 
@@ -103,9 +104,8 @@ std::string wholeNumberProblem(const std::string& text, std::uint64_t lo, std::u
 }
 
 CLI::Validator wholeNumber(std::uint64_t lo, std::uint64_t hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& text) { return wholeNumberProblem(text, lo, hi); },
-      "INTEGER in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]")
+  return CLI::Validator([lo, hi](std::string& text) { return wholeNumberProblem(text, lo, hi); },
+                        "INTEGER in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]")
       .name(kWholeNumberValidator);
 }
 
@@ -126,8 +126,8 @@ void guardIntegerOptions(CLI::App& app) {
   }
 }
 
-std::uint64_t parseWholeNumber(const std::string& option, const std::string& text,
-                               std::uint64_t lo, std::uint64_t hi) {
+std::uint64_t parseWholeNumber(const std::string& option, const std::string& text, std::uint64_t lo,
+                               std::uint64_t hi) {
   if (const std::string why = wholeNumberProblem(text, lo, hi); !why.empty())
     throw InputError(option, 0, 0, why);
   bool overflow = false;
@@ -136,9 +136,10 @@ std::uint64_t parseWholeNumber(const std::string& option, const std::string& tex
 
 void checkRange(const std::string& option, long long value, long long lo, long long hi) {
   if (value < lo || value > hi)
-    throw InputError(option, 0, 0,
-                     wholeNumberProblem(std::to_string(value), static_cast<std::uint64_t>(std::max(lo, 0LL)),
-                                        static_cast<std::uint64_t>(std::max(hi, 0LL))));
+    throw InputError(
+        option, 0, 0,
+        wholeNumberProblem(std::to_string(value), static_cast<std::uint64_t>(std::max(lo, 0LL)),
+                           static_cast<std::uint64_t>(std::max(hi, 0LL))));
 }
 
 std::uint64_t parseByteSize(const std::string& option, const std::string& text) {

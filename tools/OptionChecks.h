@@ -17,7 +17,8 @@ CLI::Validator finiteNumber(double lo, double hi, bool openLow = false);
 
 // finiteNumber's message for `text`, or "" when it is accepted; the Python module checks its
 // float arguments with it (as their repr: "inf", "nan"), so that both say the same.
-std::string finiteNumberProblem(const std::string& text, double lo, double hi, bool openLow = false);
+std::string finiteNumberProblem(const std::string& text, double lo, double hi,
+                                bool openLow = false);
 
 // The same for seconds(): [0, 1 year], or (0, 1 year] when positive.
 std::string secondsProblem(const std::string& text, bool positive = false);
@@ -46,8 +47,8 @@ void guardIntegerOptions(CLI::App& app);
 
 // The value of a text that wholeNumberProblem accepts, or an InputError of `option` with its
 // message.
-std::uint64_t parseWholeNumber(const std::string& option, const std::string& text,
-                               std::uint64_t lo, std::uint64_t hi);
+std::uint64_t parseWholeNumber(const std::string& option, const std::string& text, std::uint64_t lo,
+                               std::uint64_t hi);
 
 // The largest --max-ticks of simulate and fig7: far beyond any run's derived bound, and far from
 // overflowing a tick counter.
