@@ -203,7 +203,7 @@ TEST_CASE("report pages are named from sanitised file names, and every link name
 
 // ---- threads ---------------------------------------------------------------------------------
 
-TEST_CASE("--threads has one upper bound, the same for verify and sweep") {
+TEST_CASE("thread counts have one upper bound, the same for verify and sweep") {
   TempDir d;
   const std::string shape = q(d.write("t.shape", kTee));
   for (const std::string& args : {"verify " + shape + " --rules row --threads 257",
