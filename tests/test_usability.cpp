@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "reports/GridText.h"
 #include "reports/HtmlReport.h"
@@ -424,4 +425,31 @@ TEST_CASE("plan: out of time is incomplete (exit 3), shown impossible is FAILED 
         "failed");
   const auto fine = nlohmann::json::parse(runCairn("plan '" + kDefault + "' --json").out);
   CHECK(fine["outcome"] == (fine["ok"] == true ? "ok" : "out-of-budget"));
+}
+
+TEST_CASE("simulate and robot-level verify repeat validation's warnings") {
+  // An interior marker is only a warning for 1B, but robots do get lost: the run must say so.
+  const std::string interior = sourcePath("shapes/adversarial/marker-interior-1b.shape");
+  const auto sim = runCairn("simulate '" + interior + "' --algorithm 1B --robots 3 --runs 1");
+  CHECK(sim.exitCode == 0);
+  CHECK_THAT(sim.err, Catch::Contains("get lost"));
+  CHECK_THAT(sim.err, Catch::Contains("(marker-interior)\n"));
+  const auto robots = runCairn("verify '" + interior + "' --robots 1 --algorithm 1B");
+  CHECK_THAT(robots.err, Catch::Contains("(marker-interior)\n"));
+  // A boundary marker draws no warning.
+  const auto quiet = runCairn("simulate '" + kDefault + "' --algorithm 1B --robots 3 --runs 1");
+  CHECK(quiet.err.find("warning") == std::string::npos);
+}
+
+TEST_CASE("fig7's progress timings are rounded for a person") {
+  ::setenv("CAIRN_PROGRESS_DELAY", "0", 1);
+  const auto r = runCairn("fig7 --sizes 3 --runs 2 --algorithms 1A");
+  ::unsetenv("CAIRN_PROGRESS_DELAY");
+  CHECK(r.exitCode == 0);
+  const auto at = r.err.find("2 runs in ");
+  REQUIRE(at != std::string::npos);
+  const std::string rest = r.err.substr(at + 10, r.err.find('\n', at) - at - 10);
+  // Never a raw double such as 0.000361167 or 5.17e-05.
+  INFO(rest);
+  CHECK(std::regex_match(rest, std::regex("under 1 ms|[0-9]+ ms|[0-9]+\\.[0-9]{2} s")));
 }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -87,6 +88,17 @@ std::vector<geometry::Algorithm> parseAlgorithms(const std::string& s) {
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// A log line of timings is read, not parsed: "under 1 ms", "245 ms", "12.30 s".
+std::string secondsText(double seconds) {
+  if (seconds < 0.001) return "under 1 ms";
+  char buf[32];
+  if (seconds < 1)
+    std::snprintf(buf, sizeof buf, "%.0f ms", seconds * 1000);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f s", seconds);
+  return buf;
 }
 
 // simulateRun throws std::logic_error when a run without faults ends short of the design for a
@@ -172,7 +184,7 @@ int runFig7(const Fig7Options& o) {
       }
       std::ostringstream note;
       note << "side " << n << ", " << geometry::toString(a) << " (" << reports::toString(m)
-           << " marker): " << o.runs << " runs in " << secondsSince(t) << " s";
+           << " marker): " << o.runs << " runs in " << secondsText(secondsSince(t));
       line.note(note.str());
       data.series.push_back(std::move(series));
     }
@@ -195,7 +207,7 @@ int runFig7(const Fig7Options& o) {
     return kLimit;
   }
   std::ostringstream all;
-  all << "all runs in " << secondsSince(start) << " s";
+  all << "all runs in " << secondsText(secondsSince(start));
   line.note(all.str());
 
   if (!o.out.empty()) {

@@ -105,7 +105,8 @@ int runSimulate(const SimulateCliOptions& o) {
               << "; nothing simulated (--force simulates it anyway)\n";
     return kFails;
   }
-  if (!validation.valid) warnIfInvalid(o.file, design, "simulating", algorithm.markerRules);
+  if (!validation.valid || !validation.warnings.empty())
+    warnIfInvalid(o.file, design, "simulating", algorithm.markerRules);
 
   planner::SimulationOptions so;
   so.algorithm = algorithm.markerRules;

@@ -58,6 +58,10 @@ void warnIfInvalid(const std::string& file, const geometry::ShapeMap& design, co
   options.algorithm = algorithm;
   options.robotWidth = robotWidth;
   const geometry::ValidationReport report = geometry::validate(design, options);
+  // Validation's warnings (an interior marker for 1B: robots may get lost) matter to the run as
+  // much as its problems do, so they are repeated here.
+  for (const geometry::Problem& w : report.warnings)
+    std::cerr << warningPrefix() << file << ": " << w.message << " (" << w.kind << ")\n";
   if (report.valid) return;
   std::cerr << warningPrefix() << file << " is not a valid design";
   if (robotWidth) std::cerr << " for a robot " << *robotWidth << " blocks wide";
