@@ -714,6 +714,16 @@ TEST_CASE("cli: verify --robots counterexample (exit 1), limit (exit 3), bad inp
     CHECK(r.err.find(message) != std::string::npos);
     CHECK(r.out.empty());
   }
+  // A required option left out is a usage error, as CLI11's own refusals are, with the option in
+  // the message.
+  for (const std::string args : {"", "--robots 2"}) {
+    const auto r = test::runCairn("verify '" + square + "' " + args + " --json");
+    CHECK(r.exitCode == 2);
+    const auto error = nlohmann::json::parse(r.out)["error"];
+    CHECK(error["kind"] == "usage");
+    CHECK(error["file"].is_null());
+    CHECK(error["message"].get<std::string>().rfind("--r", 0) == 0);
+  }
   // 1A needs a marker-edge facing out of the design.
   const auto r = test::runCairn("verify '" + test::sourcePath("shapes/adversarial/plus-cross.shape") +
                                 "' --robots 2 --algorithm 1A");

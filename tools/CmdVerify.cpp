@@ -241,7 +241,7 @@ int runRobotVerify(const VerifyOptions& o) {
                      "robot-level verification takes --algorithm, not --rules or --variant");
   if (o.allMarkers) throw InputError("--robots", 0, 0, "cannot be combined with --all-markers");
   if (o.algorithm.empty())
-    throw InputError("--robots", 0, 0, "needs --algorithm " + planner::robotAlgorithmNames());
+    throw UsageError("--robots", "needs --algorithm " + planner::robotAlgorithmNames());
   const planner::RobotAlgorithmInfo& algorithm = robotAlgorithmByName(o.algorithm);
   if (o.alg2Literal && !algorithm.hasLiteralProtocol())
     throw InputError("--alg2-literal", 0, 0, "applies to --algorithm 2 only");
@@ -346,7 +346,7 @@ int runVerify(const VerifyOptions& o) {
                      "--abstract-memory need --robots "
                      "K (robot-level verification)");
   if (o.rules.empty())
-    throw InputError("--rules", 0, 0,
+    throw UsageError("--rules",
                      "is required (or --robots K --algorithm A for robot-level verification)");
   if (o.symmetry && (o.engine == "induction" || o.engine == "pdr" || !o.certificate.empty()))
     throw InputError("--symmetry", 0, 0,

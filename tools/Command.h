@@ -11,9 +11,20 @@
 #include <string>
 #include <vector>
 
+#include "geometry/InputError.h"
+
 namespace cairn::tools {
 
 enum ExitCode : int { kHolds = 0, kFails = 1, kUsage = 2, kLimit = 3 };
+
+// An option missing or in a combination the command cannot take, found after CLI11 parsed the
+// line: the same exit code as an input error, but SPEC §4.1's error kind "usage", as CLI11's
+// own refusals have.
+class UsageError : public InputError {
+ public:
+  UsageError(const std::string& option, const std::string& message)
+      : InputError(option, 0, 0, message) {}
+};
 
 // Adds the subcommand (with its options) to `app` and returns what to run when it was chosen.
 using CommandFactory = std::function<std::function<int()>(CLI::App& app)>;

@@ -182,6 +182,8 @@ int runCairn(int argc, char** argv) {
         chosen = sub;
         return run();
       }
+  } catch (const UsageError& e) {
+    return inputError(json, "usage", e.what(), nullptr);
   } catch (const cairn::InputError& e) {
     return inputError(json, "input", e.what(), &e);
   } catch (const cairn::verifier::ThreadStartError& e) {
