@@ -881,9 +881,11 @@ PYBIND11_MODULE(_cairn, m) {
   resultClass<VerifyResult>(m, "VerifyResult", "What verify() found")
       .def_property_readonly("verdict", [](const VerifyResult& r) { return verdictOf(r.verification); })
       .def_property_readonly("rules", [](const VerifyResult& r) { return r.verification.rules; })
-      .def_property_readonly("states", [](const VerifyResult& r) { return r.verification.stats.states; })
-      .def_property_readonly("transitions",
-                             [](const VerifyResult& r) { return r.verification.stats.transitions; })
+      // As the JSON document has them: None where a symbolic engine counted no states.
+      .def_property_readonly("states",
+                             [](const VerifyResult& r) { return toPython(r.document()["states"]); })
+      .def_property_readonly(
+          "transitions", [](const VerifyResult& r) { return toPython(r.document()["transitions"]); })
       .def_property_readonly("limit", [](const VerifyResult& r) { return limitOf(r.verification); })
       .def_property_readonly("counterexample", &counterexampleObject,
                              "None, or .violation, .trace, .cells, .structure, .violations");

@@ -96,6 +96,15 @@ def test_verify_options_equal_the_cli():
         same(cairn.verify(s, **kwargs), doc)
 
 
+def test_a_symbolic_proof_counts_no_states_as_the_json_says():
+    path = "shapes/default.shape"
+    code, doc = cli("verify", path, "--rules", "row", "--engine", "induction")
+    r = cairn.verify(cairn.Shape.from_file(path), rules="row", engine="induction")
+    assert code == 0 and r.verdict == "correct"
+    assert doc["states"] is None and r.states is None
+    assert r.transitions == doc["transitions"]
+
+
 def test_a_limit_ends_the_run_incomplete():
     r = cairn.verify(cairn.Shape.from_file("shapes/default.shape"), rules="row", max_states=100)
     assert r.verdict == "incomplete" and r.limit == "states"
