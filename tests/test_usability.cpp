@@ -367,7 +367,14 @@ TEST_CASE("verify says early when the search cannot finish, and what to try inst
   CHECK_THAT(big.err, Catch::Contains("cairn: warning: the search is estimated to need at least "));
   CHECK_THAT(big.err, Catch::Contains("of at most 143 layers); it will probably stop at "
                                       "--max-states 1500000 without an answer"));
-  CHECK_THAT(big.err, Catch::Contains("try --engine induction or --engine pdr"));
+  CHECK_THAT(big.err, Catch::Contains("try --engine induction or --engine pdr, or --symmetry\n"));
+  // --symmetry is offered only where it would reduce the search: 1B's walks have a direction,
+  // and the centre-marker square has no symmetry that alg1 respects.
+  const auto chiral = runCairn("verify '" + sourcePath("shapes/squares-centre/square-12.shape") +
+                               "' --rules alg1 --variant 1B --engine explicit --max-states 1500000");
+  CHECK(chiral.exitCode == 3);
+  CHECK_THAT(chiral.err, Catch::Contains("it will probably stop at --max-states 1500000"));
+  CHECK(chiral.err.find("--symmetry") == std::string::npos);
   // One that does finish within its limit is not warned about.
   const auto fits = runCairn("verify '" + sourcePath("shapes/squares-centre/square-06.shape") +
                              "' --rules row --engine explicit --max-states 800000");

@@ -89,12 +89,23 @@ struct VerifyOptions {
   bool distributed() const { return mpi || !checkpoint.empty() || !resume.empty(); }
 };
 
+// Whether --symmetry would shrink this search: the rule set admits a reduction and the design
+// has a symmetry about its marker that the rule set respects.
+bool symmetryWouldReduce(const geometry::ShapeMap& design, const verifier::RuleSetInfo& info,
+                         const std::string& variant, const verifier::RuleSet& rules) {
+  try {
+    return verifier::symmetryFor(design, info, variant, rules).order() > 1;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
 // The progress line and early warning of one explicit search; `prefix` names the marker under
-// --all-markers.
-std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOptions& o,
-                                                                  const verifier::SearchOptions& s,
-                                                                  std::size_t cells,
-                                                                  std::string prefix) {
+// --all-markers. `symmetryHelps`: whether --symmetry would reduce the search (unknown: the
+// warning says "where the design is symmetric").
+std::function<void(const verifier::SearchProgress&)> progressLine(
+    const VerifyOptions& o, const verifier::SearchOptions& s, std::size_t cells,
+    std::string prefix, std::optional<bool> symmetryHelps = std::nullopt) {
   SearchProgressSetup setup;
   setup.prefix = std::move(prefix);
   setup.lastLayer = cells - 1;
@@ -105,9 +116,9 @@ std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOp
   if (verifier::symbolic::circuitSupports(o.rules) && !o.allMarkers)
     setup.instead = "the symbolic engines have no state limit: try --engine induction or "
                     "--engine pdr";
-  if (!o.symmetry) {
+  if (!o.symmetry && symmetryHelps.value_or(true)) {
     setup.instead += setup.instead.empty() ? "try " : ", or ";
-    setup.instead += "--symmetry where the design is symmetric";
+    setup.instead += symmetryHelps ? "--symmetry" : "--symmetry where the design is symmetric";
   }
   return searchProgressLine(std::move(setup));
 }
@@ -381,8 +392,9 @@ int runVerify(const VerifyOptions& o) {
         {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json}));
 
   if (!o.allMarkers) {
-    search.progress = progressLine(o, search, design.size(), "");
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
+    search.progress = progressLine(o, search, design.size(), "",
+                                   !o.symmetry && symmetryWouldReduce(design, info, o.variant, *rules));
     verifier::DistributedStats cost;
     const verifier::Verification v =
         o.distributed()

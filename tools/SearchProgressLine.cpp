@@ -15,6 +15,8 @@ namespace {
 // A warning needs even the low estimate to miss a limit by this factor: a false "cannot finish"
 // would send users away from searches that end.
 constexpr double kWarnMargin = 2;
+// Beyond this ratio of the best guess to the low estimate, the progress line gives both.
+constexpr double kWideEstimate = 10;
 
 struct State {
   SearchProgressSetup setup;
@@ -54,12 +56,19 @@ struct State {
     const auto estimate = verifier::estimateTotalStates(p.layerStates, setup.lastLayer);
     if (estimate) warn(p, estimate->low, rate);
     const double all = estimate ? estimate->central : 0;  // 0: no estimate yet
+    // The warning above quotes the low estimate ("at least"); where the best guess lies far
+    // above it the line says both, so the two never seem to contradict each other.
+    const double low = estimate ? estimate->low : 0;
+    const bool wide = all > kWideEstimate * low;
     if (!line.due()) return;
     char head[160];
     std::snprintf(head, sizeof head, "%slayer %zu of at most %zu ", setup.prefix.c_str(), p.layer,
                   setup.lastLayer);
     std::string text = head;
-    if (all > 0) {
+    if (all > 0 && wide) {
+      text += progressBar(p.states / all, 12) + " " + roughCount(p.states) + " of at least ~" +
+              roughCount(low) + " states (maybe ~" + roughCount(all) + ")";
+    } else if (all > 0) {
       text += progressBar(p.states / all, 12) + " " + roughCount(p.states) + " of ~" +
               roughCount(all) + " states";
     } else {
@@ -68,7 +77,10 @@ struct State {
               " " + roughCount(p.states) + " states";
     }
     text += ", " + roughCount(rate) + "/s, " + roughBytes(p.memoryBytes);
-    if (rate > 0 && all > p.states) text += ", ~" + roughDuration((all - p.states) / rate) + " left";
+    if (rate > 0 && wide && low > p.states)
+      text += ", at least ~" + roughDuration((low - p.states) / rate) + " left";
+    else if (rate > 0 && !wide && all > p.states)
+      text += ", ~" + roughDuration((all - p.states) / rate) + " left";
     line.show(text);
   }
 };
