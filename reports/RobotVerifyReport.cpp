@@ -8,15 +8,12 @@
 #include "planner/MemoryAbstraction.h"
 #include "reports/GridText.h"
 #include "reports/JsonCells.h"
+#include "reports/Words.h"
 
 namespace cairn::reports {
 
 
 namespace {
-
-std::string plural(std::uint64_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
 
 // The average bytes of one stored state's encoding (planner/RobotVerifier.cpp, StoredSwarm),
 // to two decimals.

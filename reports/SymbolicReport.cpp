@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "reports/VerifyReport.h"
+#include "reports/Words.h"
 
 namespace cairn::reports {
 
@@ -48,7 +49,9 @@ std::string symbolicVerificationText(const std::string& file, const geometry::Sh
   std::ostringstream out;
   out << first << "\n  engine " << o.engine;
   if (o.invariantClauses) out << ", " << *o.invariantClauses << " invariant clauses";
-  if (o.frames) out << ", " << *o.frames << (o.engine == "bmc" ? " steps" : " frames");
+  if (o.frames)
+    out << ", " << (o.engine == "bmc" ? plural(*o.frames, "step", "steps")
+                                      : plural(*o.frames, "frame", "frames"));
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.2f s", o.seconds);
   out << ", " << secs << " (states not counted)\n";

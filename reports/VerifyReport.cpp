@@ -9,6 +9,7 @@
 
 #include "reports/GridText.h"
 #include "reports/JsonCells.h"
+#include "reports/Words.h"
 
 namespace cairn::reports {
 
@@ -84,10 +85,6 @@ std::string seconds(double s) {
 bool drawable(const geometry::ShapeMap& design) {
   const auto& b = design.bounds();
   return !b.empty() && b.width() <= kMaxVerifyDrawnWidth && b.height() <= kMaxVerifyDrawnHeight;
-}
-
-std::string plural(std::uint64_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
 std::string drawDesign(const geometry::ShapeMap& design) {

@@ -460,3 +460,11 @@ TEST_CASE("fig7's progress timings are rounded for a person") {
   INFO(rest);
   CHECK(std::regex_match(rest, std::regex("under 1 ms|[0-9]+ ms|[0-9]+\\.[0-9]{2} s")));
 }
+
+TEST_CASE("a symbolic proof's frame count agrees with its noun") {
+  // PDR proves the 2 x 2 square at its first frame: "1 frame", never "1 frames".
+  const auto r = runCairn("verify '" + sourcePath("shapes/paper/square-02.shape") +
+                          "' --rules row --engine pdr");
+  CHECK(r.exitCode == 0);
+  CHECK_THAT(r.out, Catch::Contains("engine pdr, 1 frame, "));
+}
