@@ -308,7 +308,7 @@ TEST_CASE("SIGINT during robot-level verify ends with exit 3 and an incomplete d
 
 TEST_CASE("a memory limit (--max-memory) bounds the whole process and ends incomplete, never correct") {
   const auto r = runCairn("verify " + q(sourcePath("shapes/paper/square-10.shape")) +
-                          " --rules row --max-memory 100M --json --resources");
+                          " --rules row --engine explicit --max-memory 100M --json --resources");
   INFO(r.err);
   REQUIRE(r.exitCode == 3);
   const auto doc = document(r);

@@ -354,8 +354,7 @@ int runVerify(const VerifyOptions& o) {
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
   const bool symbolic =
       wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers,
-                    o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll || o.symmetry ||
-                        o.distributed());
+                    o.maxStates != 0 || o.exploreAll || o.symmetry || o.distributed());
   if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (o.allMarkers && !o.marker.empty())
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
@@ -376,7 +375,8 @@ int runVerify(const VerifyOptions& o) {
   warnIfInvalid(o.file, design, "verifying");
   if (symbolic)
     return exitCodeFor(runSymbolicVerify(
-        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json}));
+        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json,
+         o.maxMemory}));
 
   if (!o.allMarkers) {
     search.progress = progressLine(o, search, design.size(), "");
@@ -452,7 +452,8 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--max-states", o->maxStates,
                   "stop (incomplete, exit 3) before checking more than N states");
   sub->add_option("--max-memory", o->maxMemory,
-                  "stop (incomplete, exit 3) before the process uses more than BYTES of memory "
+                  "stop (incomplete, exit 3) before the process uses more than BYTES of memory, "
+                  "whichever the engine; ABC's PDR gets half of what is left as its own limit "
                   "(suffixes K, M, G, T: powers of 1024; default 80% of the memory available: "
                   "physical memory, or a cgroup or ulimit bound when lower)");
   sub->add_option("--time-limit", o->timeLimit,
@@ -464,8 +465,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--engine", o->engine,
                   "explicit (exhaustive search), induction (template invariants, Houdini, "
                   "CaDiCaL), pdr (ABC's PDR with BMC), or auto (the default: explicit up to 40 "
-                  "cells or with --max-states/--max-memory/--explore-all, else induction then "
-                  "pdr)");
+                  "cells or with --max-states/--explore-all, else induction then pdr)");
   sub->add_option("--certificate", o->certificate,
                   "with an induction proof, write the invariant to this file (check it with "
                   "`cairn check-certificate`)");

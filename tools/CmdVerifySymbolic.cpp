@@ -12,6 +12,7 @@
 #include "tools/CommandSupport.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Replay.h"
+#include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Engine.h"
 
 namespace cairn::tools {
@@ -90,6 +91,7 @@ verifier::Verification asVerification(const SymbolicRequest& r, const sym::Symbo
 SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   sym::SymbolicOptions options;
   options.timeLimitSeconds = r.timeLimit;
+  options.maxMemoryBytes = memoryLimit(r.maxMemory);
   options.progress = [](const std::string& line) {
     std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
   };
@@ -118,6 +120,7 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
 }
 
 verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
+  sym::keepUntilExit();
   const SymbolicRun run = symbolicVerify(r);
   emit({r.json, r.file, r.design->size(), false},
        [&] {

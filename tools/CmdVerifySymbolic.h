@@ -21,13 +21,15 @@ struct SymbolicRequest {
   std::string certificate;
   double timeLimit = 0;
   bool json = false;
+  std::string maxMemory;  // --max-memory as given; "": the default share of the machine
 };
 
 // Whether `--engine E` (with --certificate C) takes the symbolic path for this design; throws
 // InputError for an unknown engine or a combination that cannot work. `auto` is explicit for
 // small designs (verifier/symbolic/Engine.h), for rule sets without a circuit, with
 // --all-markers, and when an option of explicit search (`explicitOptions`: --max-states,
-// --max-memory, --explore-all) was given; --certificate makes it symbolic.
+// --explore-all, --symmetry, the distributed driver's) was given; --certificate makes it
+// symbolic. (--max-memory binds every engine, so it chooses none.)
 bool wantsSymbolic(const std::string& engine, const std::string& certificate,
                    const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
                    bool explicitOptions);
@@ -41,7 +43,9 @@ struct SymbolicRun {
 };
 SymbolicRun symbolicVerify(const SymbolicRequest& request);
 
-// Prints the report; returns the verdict (the exit code follows from it).
+// Prints the report; returns the verdict (the exit code follows from it). For a command that
+// ends after it: the engines' circuit and solvers are left to the exit, not freed
+// (verifier/symbolic/Disposal.h).
 verifier::Verdict runSymbolicVerify(const SymbolicRequest& request);
 
 }  // namespace cairn::tools

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "verifier/symbolic/Cnf.h"
+
 namespace cairn::verifier::symbolic {
 
 using geometry::Cell;
@@ -25,8 +27,8 @@ constexpr Face2 kClosed{kFalse, kFalse}, kOpen{kTrue, kFalse}, kCorner{kFalse, k
 
 class Builder {
  public:
-  Builder(const geometry::ShapeMap& design, std::string_view rules)
-      : design_(design), n_(design.size()), nbr_(design.size()) {
+  Builder(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget)
+      : design_(design), n_(design.size()), nbr_(design.size()), budget_(budget) {
     c_.rules = std::string(rules);
     c_.protocol = rules == "alg2" || rules == "alg2-fixed";
     fixed_ = rules == "alg2-fixed";
@@ -48,6 +50,7 @@ class Builder {
       std::vector<Lit> wider;
       wider.reserve(sel.size() * 2);
       for (Lit s : sel) {
+        tick(wider.size());
         wider.push_back(g.andOf(s, negate(c_.siteInputs[b])));
         wider.push_back(g.andOf(s, c_.siteInputs[b]));
       }
@@ -55,11 +58,15 @@ class Builder {
     }
     // sel[v] is the code whose bits, most significant first, spell v.
     c_.attachable.assign(n_, kFalse);
-    for (std::size_t i = 0; i < n_; ++i) c_.attachable[i] = attachable(i);
+    for (std::size_t i = 0; i < n_; ++i) {
+      tick(i);
+      c_.attachable[i] = attachable(i);
+    }
     go_.assign(n_, kFalse);
     for (std::size_t i = 0; i < n_; ++i) go_[i] = g.andOf(sel[i], c_.attachable[i]);
     c_.next.assign(n_, kTrue);
     for (std::size_t i = 0; i < n_; ++i) {
+      tick(i);
       if (i == marker_) continue;
       c_.next[i] = g.orOf(c_.block[i], go_[i]);
       g.setNext(static_cast<std::size_t>(c_.cellLatch[i]), c_.next[i]);
@@ -71,6 +78,10 @@ class Builder {
   }
 
  private:
+  // Polls the budget every 256 steps of a loop over cells (a few thousand gates).
+  void tick(std::size_t step) {
+    if (budget_ != nullptr && (step & 0xff) == 0) budget_->poll();
+  }
   std::string cellName(std::size_t i) const {
     return std::to_string(design_.cells()[i].x) + "," + std::to_string(design_.cells()[i].y);
   }
@@ -88,13 +99,16 @@ class Builder {
     while ((std::size_t{1} << bits) < n_) ++bits;
     for (std::size_t b = 0; b < bits; ++b) c_.siteInputs.push_back(g.addInput("site" + std::to_string(b)));
     c_.region.assign(n_, kFalse);
-    for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t i = 0; i < n_; ++i) {
+      tick(i);
       if (i != marker_ && !exterior_.seed[i]) c_.region[i] = g.addInput("region " + cellName(i));
+    }
     for (std::size_t h = 0; h < exterior_.holes.size(); ++h)
       holeInputs_.push_back(g.addInput("hole" + std::to_string(h)));
     c_.block.assign(n_, kTrue);
     c_.cellLatch.assign(n_, -1);
     for (std::size_t i = 0; i < n_; ++i) {
+      tick(i);
       if (i == marker_) continue;
       c_.cellLatch[i] = static_cast<int>(g.latchCount());
       c_.block[i] = g.addLatch(false, cellName(i));
@@ -203,6 +217,7 @@ class Builder {
     Aig& g = c_.aig;
     for (std::size_t q = 0; q < n_; ++q)
       for (Direction f : kDirections) {
+        if (f == Direction::East) tick(q);
         if (!inDesign(q, f)) continue;
         const Face2 old = faceOf(q, f);
         const Lit locked = g.orOf(lockReaches(q, f, geometry::leftOf(f)),
@@ -229,6 +244,7 @@ class Builder {
     Aig& g = c_.aig;
     std::vector<Lit> all, anyAttachable, blockedSites;
     for (std::size_t i = 0; i < n_; ++i) {
+      tick(i);
       all.push_back(c_.block[i]);
       anyAttachable.push_back(c_.attachable[i]);
       const Lit opposite = g.orOf(
@@ -244,6 +260,7 @@ class Builder {
     for (std::size_t h = 0; h < exterior_.holes.size(); ++h)
       for (std::size_t d : exterior_.holes[h]) holesOf[d].push_back(h);
     for (std::size_t i = 0; i < n_; ++i) {
+      tick(i);
       const Lit r = c_.region[i];
       if (r == kFalse) continue;
       some.push_back(r);
@@ -265,6 +282,7 @@ class Builder {
   const geometry::ShapeMap& design_;
   std::size_t n_;
   std::vector<std::array<int, 4>> nbr_;
+  Deadline* budget_;
   std::size_t marker_ = 0;
   bool fixed_ = false;
   Exterior exterior_;
@@ -286,7 +304,7 @@ bool circuitSupports(std::string_view rules) {
   return std::find(n.begin(), n.end(), rules) != n.end();
 }
 
-Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules) {
+Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget) {
   if (rules == "alg1")
     throw std::invalid_argument(
         "alg1 has no circuit encoding: its attachable sites are where a robot walking the "
@@ -300,7 +318,7 @@ Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules) {
   if (!circuitSupports(rules))
     throw std::invalid_argument("no circuit encoding for the rule set '" + std::string(rules) +
                                 "'; encoded: adjacent, physical, row, alg2, alg2-fixed");
-  return Builder(design, rules).build();
+  return Builder(design, rules, budget).build();
 }
 
 std::vector<bool> Circuit::latchValues(const std::vector<bool>& p,

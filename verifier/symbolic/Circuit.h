@@ -41,6 +41,8 @@
 
 namespace cairn::verifier::symbolic {
 
+class Deadline;  // verifier/symbolic/Cnf.h
+
 struct Circuit {
   std::string rules;
   bool protocol = false;  // alg2 / alg2-fixed: face latches
@@ -68,8 +70,10 @@ bool circuitSupports(std::string_view rules);
 const std::vector<std::string>& circuitRuleSets();
 
 // \pre design contains its marker. Throws std::invalid_argument for a rule set without an
-// encoding (alg1; the message says why).
-Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules);
+// encoding (alg1; the message says why). With a budget, polls it every few hundred cells
+// (LimitReached: a circuit of a million cells takes minutes and gigabytes to build).
+Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules,
+                     Deadline* budget = nullptr);
 
 // Cells from which a robot steps straight outside, and the design cells bordering each enclosed
 // hole (as DesignMasks computes them, without its 512-cell limit).

@@ -3,10 +3,11 @@
 #include <limits>
 
 #include "verifier/Interrupt.h"
+#include "verifier/MemoryBudget.h"
 
 namespace cairn::verifier::symbolic {
 
-Cnf::Cnf(CaDiCaL::Solver& s) : s_(s) {
+Cnf::Cnf(CaDiCaL::Solver& s, Deadline* budget) : s_(s), budget_(budget) {
   true_ = fresh();
   clause({true_});
 }
@@ -50,7 +51,18 @@ int Cnf::andOf(int a, int b) {
 
 int Cnf::orOf(int a, int b) { return -andOf(-a, -b); }
 
-Deadline::Deadline(double seconds) : start_(std::chrono::steady_clock::now()), seconds_(seconds) {}
+void Cnf::pollBudget() { budget_->poll(); }
+
+void Cnf::reserve(std::size_t more) {
+  if (more > static_cast<std::size_t>(std::numeric_limits<int>::max() - vars_))
+    throw LimitReached(Limit::Memory);  // more variables than CaDiCaL can number
+  if (budget_ != nullptr) budget_->poll();
+  s_.reserve(vars_ + static_cast<int>(more));
+  if (budget_ != nullptr) budget_->poll();
+}
+
+Deadline::Deadline(double seconds, std::uint64_t maxMemoryBytes)
+    : start_(std::chrono::steady_clock::now()), seconds_(seconds), maxMemory_(maxMemoryBytes) {}
 
 double Deadline::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -60,7 +72,30 @@ double Deadline::remaining() const {
   return seconds_ > 0 ? seconds_ - elapsed() : std::numeric_limits<double>::infinity();
 }
 
-bool Deadline::expired() { return interruptRequested() || (seconds_ > 0 && elapsed() > seconds_); }
+bool Deadline::expired() {
+  if (limit_.load() != 0) return true;
+  Limit reached = Limit::None;
+  if (interruptRequested()) {
+    reached = Limit::Interrupted;
+  } else {
+    const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::steady_clock::now() - start_)
+                                 .count();
+    if (seconds_ > 0 && static_cast<double>(now) > seconds_ * 1e9) {
+      reached = Limit::Time;
+    } else if (const std::uint64_t cap = maxMemory_.load(); cap != 0) {
+      // /proc/self/statm costs a few microseconds; CaDiCaL asks thousands of times a second.
+      std::int64_t due = nextMemoryRead_.load();
+      if (now >= due && nextMemoryRead_.compare_exchange_strong(due, now + 10'000'000) &&
+          residentAtLeast(cap))
+        reached = Limit::Memory;
+    }
+  }
+  if (reached == Limit::None) return false;
+  int none = 0;
+  limit_.compare_exchange_strong(none, static_cast<int>(reached));
+  return true;
+}
 
 bool Deadline::terminate() { return expired(); }
 

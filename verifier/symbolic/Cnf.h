@@ -1,22 +1,40 @@
 #pragma once
-// Tseitin encoding of an Aig into CaDiCaL, one copy per time frame, and the stop hook that lets
-// a long SAT call honour --time-limit and interruption.
+// Tseitin encoding of an Aig into CaDiCaL, one copy per time frame, and the budget that lets the
+// symbolic engines honour --time-limit, --max-memory and an interruption: inside a long SAT call
+// (CaDiCaL's terminator) and while they build their encodings (Deadline::poll).
 
 #include <cadical.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
+#include "verifier/SearchLimits.h"
 #include "verifier/symbolic/Aig.h"
 
 namespace cairn::verifier::symbolic {
 
+class Deadline;
+
 class Cnf {
  public:
-  explicit Cnf(CaDiCaL::Solver& s);
-  int fresh() { return ++vars_; }
+  // With a budget, every 4096th fresh variable polls it (Deadline::poll, which may throw
+  // LimitReached): a frame or the definitions of a large design add millions of clauses, for
+  // seconds, and stop at a limit all the same.
+  explicit Cnf(CaDiCaL::Solver& s, Deadline* budget = nullptr);
+  int fresh() {
+    if (budget_ != nullptr && (vars_ & 0xfff) == 0) pollBudget();
+    return ++vars_;
+  }
   int trueLit() const { return true_; }
+  int vars() const { return vars_; }
+
+  // Makes room in the solver for `more` variables past vars(), in one step: CaDiCaL doubles its
+  // per-variable tables whenever a new variable exceeds them, a spike of twice the tables' size
+  // (about 150 bytes a variable) that the memory limit would only see afterwards.
+  void reserve(std::size_t more);
   CaDiCaL::Solver& solver() { return s_; }
 
   // One copy of `aig` whose latches are the given solver literals (fresh inputs): the solver
@@ -41,23 +59,50 @@ class Cnf {
   }
 
  private:
+  void pollBudget();
+
   CaDiCaL::Solver& s_;
+  Deadline* budget_;
   int vars_ = 0;
   int true_ = 0;
 };
 
-// Stops a solve() at a deadline (steady clock; none when zero) or on an interruption request.
+// Thrown by Deadline::poll() when a limit is reached while an encoding is being built; the
+// engine that started the building catches it and ends incomplete with `limit`.
+class LimitReached : public std::runtime_error {
+ public:
+  explicit LimitReached(Limit l) : std::runtime_error("a limit was reached"), limit(l) {}
+  Limit limit;
+};
+
+// The budget of a symbolic run: a deadline (steady clock; none when zero), an interruption
+// request, and the resident memory of the whole process (verifier/MemoryBudget.h; none when
+// zero), read at most every 10 ms. It is CaDiCaL's terminator in every SAT call of the engines,
+// and their constructions poll it. The first limit reached is kept: every later call answers
+// the same, with the same limit(). Thread-safe (the PDR/BMC portfolio polls it from two threads).
 class Deadline : public CaDiCaL::Terminator {
  public:
-  explicit Deadline(double seconds);
+  explicit Deadline(double seconds, std::uint64_t maxMemoryBytes = 0);
   bool terminate() override;
   bool expired();
+  // Throws LimitReached when expired().
+  void poll() {
+    if (expired()) throw LimitReached(limit());
+  }
+  // Interrupted, Time or Memory once expired(); None before.
+  Limit limit() const { return static_cast<Limit>(limit_.load()); }
   double elapsed() const;
   double remaining() const;  // +inf without a deadline
+  std::uint64_t memoryLimit() const { return maxMemory_.load(); }
+  // From now on, a lower memory limit (memory set aside for a child process); 0 stays "none".
+  void setMemoryLimit(std::uint64_t bytes) { maxMemory_.store(bytes); }
 
  private:
   std::chrono::steady_clock::time_point start_;
   double seconds_;
+  std::atomic<std::uint64_t> maxMemory_;
+  std::atomic<std::int64_t> nextMemoryRead_{0};  // nanoseconds after start_
+  std::atomic<int> limit_{0};
 };
 
 }  // namespace cairn::verifier::symbolic

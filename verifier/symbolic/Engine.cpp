@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,15 +12,21 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <condition_variable>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
+#include <mutex>
+#include <new>
 #include <regex>
 #include <stdexcept>
 #include <thread>
 
 #include "verifier/ChildProcesses.h"
 #include "verifier/Interrupt.h"
+#include "verifier/MemoryBudget.h"
 #include "verifier/symbolic/Circuit.h"
+#include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Induction.h"
 
 extern char** environ;
@@ -39,7 +46,17 @@ class Cancellable : public CaDiCaL::Terminator {
   const std::atomic<bool>* cancel_;
 };
 
-Limit limitNow() { return interruptRequested() ? Limit::Interrupted : Limit::Time; }
+// The limit that ended a SAT call (a solve() that returns 0 was stopped by its terminator).
+Limit limitOf(const Deadline& deadline) {
+  if (deadline.limit() != Limit::None) return deadline.limit();
+  return interruptRequested() ? Limit::Interrupted : Limit::Time;
+}
+
+std::string mebibytes(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f MiB", static_cast<double>(bytes) / 1048576.0);
+  return text;
+}
 
 }  // namespace
 
@@ -47,30 +64,52 @@ bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& ru
   return !circuitSupports(rules) || design.size() <= kAutoExplicitCells;
 }
 
-SymbolicOutcome bmc(const Circuit& circuit, const geometry::ShapeMap& design, Deadline& deadline,
-                    std::size_t maxDepth, const std::function<void(const std::string&)>& progress,
-                    const std::atomic<bool>* cancel) {
-  SymbolicOutcome out;
-  out.engine = "bmc";
-  CaDiCaL::Solver solver;
+std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {
+  const std::uint64_t gatesPerCell = rules == "row"                           ? 15
+                                     : rules == "alg2" || rules == "alg2-fixed" ? 42
+                                                                                : 11;
+  return static_cast<std::uint64_t>(cells) * gatesPerCell *
+         (kAigBytesPerGate + kFrameBytesPerGate);
+}
+
+std::uint64_t frameBytesAtLeast(std::size_t gates) {
+  return static_cast<std::uint64_t>(gates) * kFrameBytesPerGate;
+}
+
+namespace {
+
+SymbolicOutcome bmcWithin(const Circuit& circuit, const geometry::ShapeMap& design,
+                          Deadline& deadline, std::size_t maxDepth,
+                          const std::function<void(const std::string&)>& progress,
+                          const std::atomic<bool>* cancel, SymbolicOutcome& out) {
+  const Disposable<CaDiCaL::Solver> solverOwner = makeDisposable<CaDiCaL::Solver>();
+  CaDiCaL::Solver& solver = *solverOwner;
   Cancellable stop(deadline, cancel);
   solver.connect_terminator(&stop);
-  Cnf cnf(solver);
-  std::vector<std::vector<int>> frames{cnf.frame(circuit.aig, cnf.initialLatches(circuit.aig))};
+  Cnf cnf(solver, &deadline);
+  const Aig& aig = circuit.aig;
+  // Each frame: room for its variables first (Cnf::reserve), and none that cannot fit.
+  const auto makeRoom = [&] {
+    const std::uint64_t cap = deadline.memoryLimit();
+    if (cap != 0 && residentBytes() + frameBytesAtLeast(aig.gateCount()) > cap)
+      throw LimitReached(Limit::Memory);
+    cnf.reserve(aig.inputCount() + aig.gateCount() + 1);
+  };
+  makeRoom();
+  std::vector<std::vector<int>> frames{cnf.frame(aig, cnf.initialLatches(aig))};
   for (std::size_t depth = 0;; ++depth) {
+    out.frames = depth;
     const std::vector<int>& f = frames.back();
     solver.assume(Cnf::lit(f, circuit.bad));
     const int res = solver.solve();
     if (res == 0) {
-      out.limit = cancel && cancel->load() ? Limit::None : limitNow();
+      out.limit = cancel && cancel->load() ? Limit::None : limitOf(deadline);
       out.reason = "bounded model checking found no counterexample within " +
                    std::to_string(depth) + " steps";
-      out.frames = depth;
       return out;
     }
     if (res == 10) {
       out.verdict = Verdict::Counterexample;
-      out.frames = depth;
       for (std::size_t k = 0; k + 1 < frames.size(); ++k)
         for (std::size_t i = 0; i < design.size(); ++i)
           if (!Cnf::isTrue(solver, Cnf::lit(frames[k], circuit.block[i])) &&
@@ -87,16 +126,36 @@ SymbolicOutcome bmc(const Circuit& circuit, const geometry::ShapeMap& design, De
     }
     if (progress) progress("bmc: no counterexample of " + std::to_string(depth) + " steps");
     if (maxDepth != 0 && depth >= maxDepth) {
-      out.frames = depth;
       out.reason = "no counterexample within " + std::to_string(depth) + " steps";
       return out;
     }
     // The next frame's latches are this frame's next-state functions.
-    std::vector<int> latches(circuit.aig.latchCount());
-    for (std::size_t l = 0; l < latches.size(); ++l)
-      latches[l] = Cnf::lit(f, circuit.aig.latch(l).next);
-    frames.push_back(cnf.frame(circuit.aig, latches));
+    std::vector<int> latches(aig.latchCount());
+    for (std::size_t l = 0; l < latches.size(); ++l) latches[l] = Cnf::lit(f, aig.latch(l).next);
+    makeRoom();
+    frames.push_back(cnf.frame(aig, latches));
   }
+}
+
+}  // namespace
+
+SymbolicOutcome bmc(const Circuit& circuit, const geometry::ShapeMap& design, Deadline& deadline,
+                    std::size_t maxDepth, const std::function<void(const std::string&)>& progress,
+                    const std::atomic<bool>* cancel) {
+  SymbolicOutcome out;
+  out.engine = "bmc";
+  try {
+    return bmcWithin(circuit, design, deadline, maxDepth, progress, cancel, out);
+  } catch (const LimitReached& e) {
+    out.limit = e.limit;
+  } catch (const std::bad_alloc&) {
+    out.limit = Limit::Memory;
+  }
+  // Stopped while adding the frame after depth `frames`, which had no counterexample.
+  out.reason = out.frames ? "bounded model checking found no counterexample within " +
+                                std::to_string(*out.frames) + " steps"
+                          : "bounded model checking stopped while it built its first frame";
+  return out;
 }
 
 namespace {
@@ -105,6 +164,11 @@ struct AbcAnswer {
   enum class Kind { Proved, Falsified, Unknown } kind = Kind::Unknown;
   std::optional<std::size_t> frames;
   std::string log;
+  // ABC ended by a signal that cairn did not send while it had an address-space limit: it
+  // crashes when an allocation fails (SIGSEGV), so its share of the memory ran out.
+  bool outOfMemory = false;
+  std::uint64_t memoryLimit = 0;  // its RLIMIT_AS; 0: none
+  int signal = 0;                 // the signal that ended it, 0 when it exited
 };
 
 // The executable `name` stands for: itself when it holds a slash, else the first match on PATH;
@@ -164,10 +228,14 @@ class ScratchCircuit {
   std::optional<ChildRegistration> registration_;
 };
 
-// Runs `abc -c "read_aiger F; pdr -T S"` and reads its verdict; kills it when `cancel` is set,
-// the deadline passes or an interruption is requested (Deadline::expired). The child asks the
-// kernel for SIGKILL when the thread that started it ends (PR_SET_PDEATHSIG), so not even a
-// crash or SIGKILL of cairn leaves ABC running.
+// Runs `abc -c "read_aiger F; pdr -T S"` and reads its verdict; kills it when `cancel` is set
+// or at any limit of the deadline (Deadline::expired: the time, the memory of this process, an
+// interruption), polled every 0.1 s. S is a second past the deadline, so that the deadline, not
+// ABC's rounding of it, ends the run. With a memory limit, ABC gets half of what is left of it as
+// its address-space limit (RLIMIT_AS, set in the child), and this process's limit is lowered by
+// as much, so that the two together stay within it. The child asks the kernel for SIGKILL when
+// the thread that started it ends (PR_SET_PDEATHSIG), so not even a crash or SIGKILL of cairn
+// leaves ABC running.
 AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Deadline& deadline,
                     std::atomic<bool>& cancel) {
   const std::string exe = executableOnPath(options.abc);
@@ -178,7 +246,20 @@ AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Dead
   ScratchCircuit scratch(circuit);
   const double remaining = deadline.remaining();
   std::string script = "read_aiger " + scratch.path() + "; pdr";
-  if (std::isfinite(remaining)) script += " -T " + std::to_string(std::max(1, int(remaining)));
+  if (std::isfinite(remaining))
+    script += " -T " + std::to_string(std::max(1, static_cast<int>(std::ceil(remaining)) + 1));
+  AbcAnswer answer;
+  if (const std::uint64_t cap = deadline.memoryLimit(); cap != 0) {
+    const std::uint64_t used = residentBytes();
+    answer.memoryLimit = std::max<std::uint64_t>(cap > used ? (cap - used) / 2 : 0, 1);
+    deadline.setMemoryLimit(cap - std::min(cap - 1, answer.memoryLimit));
+  }
+  // Lowered from cairn's own (ulimit -v) only: the hard limit stays, so setrlimit cannot fail.
+  struct rlimit abcMemory {};
+  const bool limitAbc = answer.memoryLimit != 0 && ::getrlimit(RLIMIT_AS, &abcMemory) == 0;
+  if (limitAbc && (abcMemory.rlim_cur == RLIM_INFINITY || abcMemory.rlim_cur > answer.memoryLimit))
+    abcMemory.rlim_cur = answer.memoryLimit;
+  answer.memoryLimit = limitAbc ? abcMemory.rlim_cur : 0;
   std::vector<std::string> args{options.abc, "-c", script};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -196,14 +277,14 @@ AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Dead
     // Async-signal-safe calls only until exec.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(126);  // cairn ended before the request took effect
+    if (limitAbc && ::setrlimit(RLIMIT_AS, &abcMemory) != 0) ::_exit(125);
     ::dup2(pipefd[1], 1);
     ::dup2(pipefd[1], 2);
     ::execve(exe.c_str(), argv.data(), environ);
-    ::_exit(127);
+    ::_exit(errno == ENOMEM ? 124 : 127);
   }
   scratch.registration().setPid(pid);
   ::close(pipefd[1]);
-  AbcAnswer answer;
   char buf[4096];
   bool killed = false;
   for (;;) {
@@ -225,8 +306,22 @@ AbcAnswer runAbcPdr(const Circuit& circuit, const SymbolicOptions& options, Dead
   }
   scratch.registration().setPid(0);
   if (killed) return answer;
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    throw std::runtime_error("cannot run ABC ('" + exe + "')");
+  // Under its memory limit, an ABC that cannot even be loaded (execve's ENOMEM, 124, or the
+  // dynamic loader's failure to map a library, 127) ran out of memory too.
+  const int exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
+  if ((exitCode == 124 || exitCode == 127) && answer.memoryLimit != 0 &&
+      answer.log.find("Property") == std::string::npos) {
+    answer.outOfMemory = true;
+    return answer;
+  }
+  if (exitCode == 127) throw std::runtime_error("cannot run ABC ('" + exe + "')");
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 125)
+    throw std::runtime_error("cannot give ABC its memory limit (setrlimit failed)");
+  if (WIFSIGNALED(status)) {
+    answer.signal = WTERMSIG(status);
+    answer.outOfMemory = answer.memoryLimit != 0;
+    return answer;
+  }
   std::smatch m;
   if (answer.log.find("Property proved") != std::string::npos) {
     answer.kind = AbcAnswer::Kind::Proved;
@@ -245,9 +340,16 @@ SymbolicOutcome pdrPortfolio(const Circuit& circuit, const geometry::ShapeMap& d
                              const SymbolicOptions& options, Deadline& deadline) {
   std::atomic<bool> cancelBmc{false}, cancelAbc{false};
   SymbolicOutcome fromBmc;
+  std::exception_ptr bmcFailure;
   std::thread bmcThread([&] {
-    fromBmc = bmc(circuit, design, deadline, 0, options.progress, &cancelBmc);
-    if (fromBmc.verdict == Verdict::Counterexample) cancelAbc = true;
+    try {
+      fromBmc = bmc(circuit, design, deadline, 0, options.progress, &cancelBmc);
+    } catch (...) {
+      bmcFailure = std::current_exception();
+    }
+    // A counterexample ends ABC. BMC out of memory (its next frame would not fit, or the system
+    // refused it) leaves ABC to go on: a proof needs PDR, not BMC.
+    if (bmcFailure || fromBmc.verdict == Verdict::Counterexample) cancelAbc = true;
   });
   AbcAnswer abc;
   try {
@@ -260,23 +362,39 @@ SymbolicOutcome pdrPortfolio(const Circuit& circuit, const geometry::ShapeMap& d
   // A proof ends BMC; a counterexample from PDR leaves BMC to find the shortest one (it is at
   // most as deep as PDR's frame).
   if (abc.kind == AbcAnswer::Kind::Proved) cancelBmc = true;
-  if (abc.kind == AbcAnswer::Kind::Unknown && fromBmc.verdict != Verdict::Counterexample &&
-      !cancelAbc.load())
-    cancelBmc = true;  // ABC stopped at its time limit: so does the portfolio
+  if (abc.kind == AbcAnswer::Kind::Unknown && !cancelAbc.load())
+    cancelBmc = true;  // ABC stopped (a limit, its memory, its own end): so does the portfolio
   bmcThread.join();
+  if (bmcFailure) std::rethrow_exception(bmcFailure);
   if (fromBmc.verdict == Verdict::Counterexample) return fromBmc;
   SymbolicOutcome out;
   out.engine = "pdr";
+  out.frames = abc.frames;
   if (abc.kind == AbcAnswer::Kind::Proved) {
     out.verdict = Verdict::Correct;
-    out.frames = abc.frames;
     return out;
   }
-  out.limit = deadline.expired() ? limitNow() : Limit::None;
-  if (out.limit == Limit::None)
-    out.reason = abc.kind == AbcAnswer::Kind::Falsified
-                     ? "ABC's PDR reported a counterexample that BMC did not confirm"
-                     : "ABC's PDR gave no answer";
+  out.limit = deadline.limit();
+  const bool bmcOutOfMemory = fromBmc.limit == Limit::Memory;
+  if (out.limit == Limit::None && abc.outOfMemory) {
+    out.limit = Limit::Memory;
+    out.reason = "ABC's PDR ended (" +
+                 (abc.signal != 0 ? "signal " + std::to_string(abc.signal)
+                                  : std::string("it could not load")) +
+                 ") within its share of the memory limit, an address space of " +
+                 mebibytes(abc.memoryLimit);
+  } else if (out.limit == Limit::None && abc.kind == AbcAnswer::Kind::Falsified) {
+    out.limit = bmcOutOfMemory ? Limit::Memory : Limit::None;
+    out.reason = bmcOutOfMemory ? "ABC's PDR reported a counterexample, and BMC, which gives its "
+                                  "trace, stopped at the memory limit: " + fromBmc.reason
+                                : "ABC's PDR reported a counterexample that BMC did not confirm";
+  } else if (out.limit == Limit::None) {
+    out.reason = abc.signal != 0 ? "ABC's PDR ended by signal " + std::to_string(abc.signal)
+                                 : "ABC's PDR gave no answer";
+  }
+  if (bmcOutOfMemory && out.limit != Limit::Memory)
+    out.reason += (out.reason.empty() ? "" : "; ") + std::string("BMC stopped at the memory "
+                                                                 "limit: ") + fromBmc.reason;
   return out;
 }
 
@@ -290,26 +408,42 @@ SymbolicOutcome finished(SymbolicOutcome out, Deadline& deadline) {
 
 }  // namespace
 
-SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::string& rules,
-                                   const std::string& engine, const SymbolicOptions& options) {
-  Deadline deadline(options.timeLimitSeconds);
-  const Circuit circuit = buildCircuit(design, rules);
-  SymbolicOutcome out;
+namespace {
+
+// Incomplete for memory before a part of the encoding is built: `why` says what it needs.
+SymbolicOutcome refused(SymbolicOutcome out, const std::string& why, std::uint64_t need,
+                        std::uint64_t cap, const SymbolicOptions& options, Deadline& deadline) {
+  out.limit = Limit::Memory;
+  out.reason = why + " need at least " + mebibytes(need) + " beside the " +
+               mebibytes(residentBytes()) + " in use, more than the memory limit of " +
+               mebibytes(cap) + ": refused before building them";
+  if (options.progress) options.progress(out.reason);
+  return finished(out, deadline);
+}
+
+SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& design,
+                           const std::string& engine, const SymbolicOptions& options,
+                           Deadline& deadline, SymbolicOutcome out,
+                           std::atomic<bool>& portfolio) {
   if (engine == "induction" || engine == "symbolic") {
     // The protocols' face candidates can take induction past any time limit while BMC would
     // find a counterexample in seconds: under `auto` with a time limit, induction gets half of
     // it and the PDR/BMC portfolio the rest.
     const bool share = engine == "symbolic" && circuit.protocol && options.timeLimitSeconds > 0;
-    Deadline inductionDeadline(share ? options.timeLimitSeconds / 2 : options.timeLimitSeconds);
+    std::optional<Deadline> half;
+    if (share)
+      half.emplace(std::max(1e-6, options.timeLimitSeconds / 2 - deadline.elapsed()),
+                   deadline.memoryLimit());
     const InductionResult r =
-        proveByInduction(circuit, design, inductionDeadline, options.progress);
+        proveByInduction(circuit, design, share ? *half : deadline, options.progress);
     out.engine = "induction";
     out.frames = 1;
     if (r.status == InductionResult::Status::Proved) {
       out.verdict = Verdict::Correct;
       out.invariantClauses = r.invariant.clauses.size();
       out.invariant = r.invariant;
-    } else if (r.status == InductionResult::Status::Limit && share && !deadline.expired()) {
+    } else if (r.status == InductionResult::Status::Limit && share && r.limit == Limit::Time &&
+               !deadline.expired()) {
       out.reason = "induction stopped at half the time limit";
     } else if (r.status == InductionResult::Status::Limit) {
       out.limit = r.limit;
@@ -319,16 +453,140 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
     if (options.progress && out.verdict != Verdict::Correct && !out.reason.empty())
       options.progress(out.reason);
     if (engine == "induction" || out.verdict == Verdict::Correct || out.limit != Limit::None)
+      return out;
+  }
+  const std::string inductionReason = out.reason;
+  portfolio = true;
+  out = pdrPortfolio(circuit, design, options, deadline);
+  if (!inductionReason.empty() && out.verdict == Verdict::Incomplete)
+    out.reason = out.reason.empty() ? inductionReason : inductionReason + "; " + out.reason;
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
+// Everything after the checks of verifySymbolically, on one deadline; `portfolio` is set when the
+// PDR/BMC portfolio starts.
+SymbolicOutcome verifyWithin(const geometry::ShapeMap& design, const std::string& rules,
+                             const std::string& engine, const SymbolicOptions& options,
+                             Deadline& deadline, std::atomic<bool>& portfolio) {
+  SymbolicOutcome out;
+  out.engine = engine == "pdr" ? "pdr" : "induction";
+  const std::uint64_t cap = options.maxMemoryBytes;
+  if (const std::uint64_t need = encodingBytesAtLeast(design.size(), rules);
+      cap != 0 && residentBytes() + need > cap)
+    return refused(out,
+                   "the circuit of these " + std::to_string(design.size()) + " cells under " +
+                       rules + " and one frame of it in the SAT solver",
+                   need, cap, options, deadline);
+  try {
+    Disposable<Circuit> circuit;
+    try {
+      circuit = makeDisposable<Circuit>(buildCircuit(design, rules, &deadline));
+    } catch (const LimitReached& e) {
+      out.limit = e.limit;
+      out.reason = "stopped while building the circuit";
       return finished(out, deadline);
+    }
+    // Now from the gates themselves (2-5 times the lower bound above on a square).
+    if (const std::uint64_t need = frameBytesAtLeast(circuit->aig.gateCount());
+        cap != 0 && residentBytes() + need > cap)
+      return refused(out,
+                     "the " + std::to_string(circuit->aig.gateCount()) +
+                         " gates of the circuit as one frame in the SAT solver",
+                     need, cap, options, deadline);
+    return finished(runEngines(*circuit, design, engine, options, deadline, out, portfolio),
+                    deadline);
+  } catch (const std::bad_alloc&) {
+    // The system refused memory before the limit was reached (ulimit -v): still an answer.
+    SymbolicOutcome stopped;
+    stopped.engine = portfolio.load() ? "pdr" : out.engine;
+    stopped.limit = Limit::Memory;
+    stopped.reason = "out of memory below the memory limit (the system refused an allocation)";
+    return finished(stopped, deadline);
   }
-  if (engine == "pdr" || engine == "symbolic") {
-    const std::string inductionReason = out.reason;
-    out = pdrPortfolio(circuit, design, options, deadline);
-    if (!inductionReason.empty() && out.verdict == Verdict::Incomplete)
-      out.reason = out.reason.empty() ? inductionReason : inductionReason + "; " + out.reason;
-    return finished(out, deadline);
+}
+
+// A run on a thread of its own, which the caller may leave behind (keepUntilExit()): what the
+// thread reads is here, shared, so that it outlives the caller's objects.
+struct DetachableRun {
+  DetachableRun(const geometry::ShapeMap& d, const std::string& r, const std::string& e,
+                const SymbolicOptions& o)
+      : design(d), rules(r), engine(e), options(o),
+        deadline(o.timeLimitSeconds, o.maxMemoryBytes) {}
+  const geometry::ShapeMap design;
+  const std::string rules, engine;
+  const SymbolicOptions options;
+  Deadline deadline;
+  std::atomic<bool> portfolio{false};
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;  // under mutex, as are the two below
+  SymbolicOutcome outcome;
+  std::exception_ptr failure;
+};
+
+}  // namespace
+
+SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::string& rules,
+                                   const std::string& engine, const SymbolicOptions& options) {
+  if (engine != "induction" && engine != "pdr" && engine != "symbolic")
+    throw std::invalid_argument("unknown symbolic engine '" + engine + "'");
+  // A rule set without a circuit: the reason, before anything is measured or built.
+  if (!circuitSupports(rules)) (void)buildCircuit(design, rules);
+  if (!keepingUntilExit()) {
+    Deadline deadline(options.timeLimitSeconds, options.maxMemoryBytes);
+    std::atomic<bool> portfolio{false};
+    return verifyWithin(design, rules, engine, options, deadline, portfolio);
   }
-  throw std::invalid_argument("unknown symbolic engine '" + engine + "'");
+  // A process that ends after its report: the engines run on a thread that this one watches,
+  // and that it leaves to the exit when it has not stopped kAbandonSeconds after a limit.
+  // CaDiCaL asks its terminator only between decisions: a run of conflicts and learned units
+  // on a large formula can keep it from asking for seconds, and no call can stop it then.
+  const auto run = std::make_shared<DetachableRun>(design, rules, engine, options);
+  std::thread worker([run] {
+    SymbolicOutcome out;
+    std::exception_ptr failure;
+    try {
+      out = verifyWithin(run->design, run->rules, run->engine, run->options, run->deadline,
+                         run->portfolio);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(run->mutex);
+    run->outcome = std::move(out);
+    run->failure = failure;
+    run->done = true;
+    run->finished.notify_all();
+  });
+  std::optional<double> limitSeen;
+  std::unique_lock<std::mutex> lock(run->mutex);
+  while (!run->finished.wait_for(lock, std::chrono::milliseconds(10), [&] { return run->done; })) {
+    if (!run->deadline.expired()) continue;
+    const double now = run->deadline.elapsed();
+    if (!limitSeen) limitSeen = now;
+    if (now - *limitSeen < kAbandonSeconds) continue;
+    lock.unlock();
+    worker.detach();
+    // ABC, if it runs, and its scratch file go now; the thread and the solvers with the exit.
+    endChildProcesses();
+    SymbolicOutcome out;
+    out.engine = run->portfolio.load() ? "pdr" : engine == "pdr" ? "pdr" : "induction";
+    out.limit = run->deadline.limit();
+    char why[128];
+    std::snprintf(why, sizeof why,
+                  "the engine had not stopped %.1f s after the limit (inside the SAT solver) and was "
+                  "left to the exit",
+                  kAbandonSeconds);
+    out.reason = why;
+    return finished(out, run->deadline);
+  }
+  lock.unlock();
+  worker.join();
+  if (run->failure) std::rethrow_exception(run->failure);
+  return std::move(run->outcome);
 }
 
 }  // namespace cairn::verifier::symbolic

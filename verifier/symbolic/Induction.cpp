@@ -1,9 +1,11 @@
 #include "verifier/symbolic/Induction.h"
 
 #include <map>
+#include <new>
 #include <stdexcept>
 
 #include "verifier/Interrupt.h"
+#include "verifier/symbolic/Disposal.h"
 
 namespace cairn::verifier::symbolic {
 
@@ -34,7 +36,10 @@ Term orOf(Invariant& inv, const std::vector<Term>& ts) {
 
 }  // namespace
 
-Invariant candidateInvariant(const geometry::ShapeMap& design) {
+Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget) {
+  const auto tick = [budget](std::size_t step) {
+    if (budget != nullptr && (step & 0x3ff) == 0) budget->poll();
+  };
   Invariant inv;
   inv.cells = design.size();
   const auto index = [&](Cell c) { return design.indexOf(c); };
@@ -43,6 +48,7 @@ Invariant candidateInvariant(const geometry::ShapeMap& design) {
   for (bool rows : {true, false}) {
     const Cell step = rows ? Cell{1, 0} : Cell{0, 1};
     for (std::size_t i = 0; i < design.size(); ++i) {
+      tick(i);
       const Cell c = design.cells()[i];
       if (design.contains({c.x - step.x, c.y - step.y})) continue;
       std::vector<Term> run;
@@ -59,6 +65,7 @@ Invariant candidateInvariant(const geometry::ShapeMap& design) {
     std::vector<Term> lines;
     std::vector<int> lineOf;
     for (int l = lo; l <= hi; ++l) {
+      tick(static_cast<std::size_t>(l - lo) << 4);
       std::vector<Term> cells;
       for (int o = olo; o <= ohi; ++o)
         if (index(at(l, o)) >= 0) cells.push_back(inv.cell(static_cast<std::size_t>(index(at(l, o)))));
@@ -84,12 +91,14 @@ Invariant candidateInvariant(const geometry::ShapeMap& design) {
   return inv;
 }
 
-void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design) {
+void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design,
+                       Deadline& budget) {
   if (!circuit.protocol) return;
   using geometry::Direction;
   const auto index = [&](Cell c) { return design.indexOf(c); };
   for (std::size_t q = 0; q < design.size(); ++q)
     for (Direction f : geometry::kDirections) {
+      if (f == Direction::East && (q & 0x3f) == 0) budget.poll();
       const int si = index(geometry::neighbour(design.cells()[q], f));
       if (si < 0) continue;
       const auto s = static_cast<std::size_t>(si);
@@ -137,17 +146,28 @@ void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::S
     }
 }
 
-InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMap& design,
-                                 Deadline& deadline,
-                                 const std::function<void(const std::string&)>& progress) {
-  InductionResult result;
-  Invariant all = candidateInvariant(design);
-  addFaceCandidates(all, circuit, design);
+namespace {
+
+// The limit that stopped a SAT call or a poll (a solve() that returns 0 was stopped by the
+// deadline, its terminator).
+Limit limitOf(const Deadline& deadline) {
+  if (deadline.limit() != Limit::None) return deadline.limit();
+  return interruptRequested() ? Limit::Interrupted : Limit::Time;
+}
+
+// proveByInduction's work, which may throw LimitReached from a poll of the deadline while it
+// builds; `result` holds what was counted so far.
+InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design,
+                        Deadline& deadline,
+                        const std::function<void(const std::string&)>& progress,
+                        InductionResult& result) {
+  Invariant all = candidateInvariant(design, &deadline);
+  addFaceCandidates(all, circuit, design, deadline);
   result.candidates = all.clauses.size();
   const std::size_t n = design.size();
   const auto stopped = [&]() {
     result.status = InductionResult::Status::Limit;
-    result.limit = interruptRequested() ? Limit::Interrupted : Limit::Time;
+    result.limit = limitOf(deadline);
     return result;
   };
 
@@ -158,9 +178,16 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   for (std::size_t j = 0; j < all.clauses.size(); ++j)
     for (Term t : all.clauses[j]) active[j] = active[j] || termValue(all, init, initDefs, t);
 
-  CaDiCaL::Solver solver;
+  const Disposable<CaDiCaL::Solver> solverOwner = makeDisposable<CaDiCaL::Solver>();
+  CaDiCaL::Solver& solver = *solverOwner;
   solver.connect_terminator(&deadline);
-  Cnf cnf(solver);
+  Cnf cnf(solver, &deadline);
+  // Every variable this proof will use, at once (Cnf::reserve): the step, both copies of the
+  // definitions, and per candidate a guard (one per round, and a round drops one at least) or
+  // the batched driver's three literals.
+  const std::size_t candidates = all.clauses.size();
+  cnf.reserve(circuit.aig.inputCount() + circuit.aig.latchCount() + circuit.aig.gateCount() +
+              2 * all.defs.size() + (circuit.protocol ? 3 * candidates : candidates) + 1024);
   const StepEncoding step = encodeStep(cnf, circuit, all);
   // Named references, not a structured binding: clang 14 cannot capture those in a lambda.
   const auto& map = step.map;
@@ -179,11 +206,11 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   // the batched driver); the protocol rule sets' thousands of face candidates drop in bulk, where
   // one call per counterexample step is (2x on alg2, square-06).
   const bool batched = circuit.protocol;
-  std::vector<int> a, y, fails;
+  std::vector<int> a, y, fails, groupGuard;
+  std::size_t groupSize = 1;
   int anyFails = 0;
   const auto assumeActive = [&]() {
-    for (std::size_t j = 0; j < a.size(); ++j) solver.assume(active[j] ? a[j] : -a[j]);
-    if (batched) solver.assume(-anyFails);
+    for (const int g : groupGuard) solver.assume(g);
   };
   if (!batched) {
   // Houdini. Each round switches the clauses of the candidates still standing on with one guard
@@ -195,6 +222,7 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
     ++result.rounds;
     const int guard = cnf.fresh();
     for (std::size_t j = 0; j < all.clauses.size(); ++j) {
+      if ((j & 0xfff) == 0) deadline.poll();
       if (!active[j]) continue;
       solver.add(-guard);
       for (Term t : all.clauses[j]) solver.add(termLit(all, cur, curDefs, t));
@@ -228,8 +256,15 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   // that is false only when the clause fails after the step; one permanent clause asks, under
   // the assumption `anyFails`, for some active candidate with y false. Each model is a step from
   // the conjunction of the active candidates that falsifies some of them: all it falsifies are
-  // dropped (deactivated by assuming -a[j]). UNSAT is the fixpoint: every remaining clause is
-  // preserved by a step from the conjunction of the remaining ones.
+  // dropped (deactivated for good by the unit -a[j]). UNSAT is the fixpoint: every remaining
+  // clause is preserved by a step from the conjunction of the remaining ones.
+  //
+  // The active candidates are switched on through groups of about sqrt(m): one guard literal
+  // per group implies a[j] for its active members, and a group that loses a member gets a fresh
+  // guard (the old one retired by a unit). Assuming every a[j] instead, each a decision level
+  // of its own, has CaDiCaL run through conflict after conflict for minutes on a large design
+  // (200,000 face candidates on the 50 × 50 square), a stretch in which it never asks its
+  // terminator, so no time limit could end it; a few hundred guards do not.
   const std::size_t m = all.clauses.size();
   a.resize(m), y.resize(m);
   fails.resize(m);
@@ -239,31 +274,52 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   for (std::size_t j = 0; j < m; ++j) solver.add(fails[j]);
   solver.add(0);
   for (std::size_t j = 0; j < m; ++j) {
+    if ((j & 0xfff) == 0) deadline.poll();
     solver.add(-a[j]);
     for (Term t : all.clauses[j]) solver.add(termLit(all, cur, curDefs, t));
     solver.add(0);
     for (Term t : all.clauses[j]) cnf.clause({y[j], -termLit(all, nxt, nxtDefs, t)});
     cnf.clause({-fails[j], -y[j]});
     cnf.clause({-fails[j], a[j]});
+    if (!active[j]) cnf.clause({-a[j]});
   }
+  while (groupSize * groupSize < m) ++groupSize;
+  groupGuard.assign((m + groupSize - 1) / groupSize, 0);
+  const auto guardGroup = [&](std::size_t g) {
+    if (groupGuard[g] != 0) cnf.clause({-groupGuard[g]});
+    groupGuard[g] = cnf.fresh();
+    for (std::size_t j = g * groupSize; j < std::min(m, (g + 1) * groupSize); ++j)
+      if (active[j]) cnf.clause({-groupGuard[g], a[j]});
+  };
+  for (std::size_t g = 0; g < groupGuard.size(); ++g) guardGroup(g);
   for (;;) {
     if (deadline.expired()) return stopped();
     ++result.rounds;
-    for (std::size_t j = 0; j < m; ++j) solver.assume(active[j] ? a[j] : -a[j]);
+    assumeActive();
     solver.assume(anyFails);
     ++result.satCalls;
     const int res = solver.solve();
     if (res == 0) return stopped();
     if (res == 20) break;
-    std::size_t dropped = 0, standing = 0;
+    // Read the whole model before any clause is added (that ends it).
+    std::vector<std::size_t> dropped;
+    std::size_t standing = 0;
     for (std::size_t k = 0; k < m; ++k) {
       standing += active[k];
-      if (active[k] && !holdsNext(k)) active[k] = false, ++dropped;
+      if (active[k] && !holdsNext(k)) dropped.push_back(k);
     }
     if (progress)
       progress("induction step " + std::to_string(result.rounds) + ": " +
-               std::to_string(standing) + " candidates, " + std::to_string(dropped) + " dropped");
-    if (dropped == 0) throw std::logic_error("Houdini: a failing step dropped no candidate");
+               std::to_string(standing) + " candidates, " + std::to_string(dropped.size()) +
+               " dropped");
+    if (dropped.empty()) throw std::logic_error("Houdini: a failing step dropped no candidate");
+    std::size_t lastGroup = groupGuard.size();
+    for (const std::size_t k : dropped) {
+      active[k] = false;
+      cnf.clause({-a[k]});
+    }
+    for (const std::size_t k : dropped)  // ascending, so each group once
+      if (k / groupSize != lastGroup) guardGroup(lastGroup = k / groupSize);
   }
 
   }
@@ -278,6 +334,7 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
   // Inv ⇒ ¬bad.
   if (batched) {
     assumeActive();
+    solver.assume(-anyFails);
   } else {
     const int guard = cnf.fresh();
     for (const auto& c : survivors.clauses) {
@@ -301,6 +358,24 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
                     " inductive template clauses allow a state with " + kind +
                     " (maybe unreachable)";
   }
+  return result;
+}
+
+}  // namespace
+
+InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMap& design,
+                                 Deadline& deadline,
+                                 const std::function<void(const std::string&)>& progress) {
+  InductionResult result;
+  try {
+    return houdini(circuit, design, deadline, progress, result);
+  } catch (const LimitReached& e) {
+    result.limit = e.limit;
+  } catch (const std::bad_alloc&) {
+    // The system refused memory before the limit was reached (ulimit -v): still an answer.
+    result.limit = Limit::Memory;
+  }
+  result.status = InductionResult::Status::Limit;
   return result;
 }
 

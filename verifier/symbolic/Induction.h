@@ -45,8 +45,9 @@
 
 namespace cairn::verifier::symbolic {
 
-// Every template instance for the design, before Houdini.
-Invariant candidateInvariant(const geometry::ShapeMap& design);
+// Every template instance for the design, before Houdini. With a budget, polls it (it may throw
+// LimitReached).
+Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget = nullptr);
 
 struct InductionResult {
   enum class Status { Proved, NotProved, Limit } status = Status::NotProved;
@@ -58,6 +59,8 @@ struct InductionResult {
   std::string reason;  // why not proved
 };
 
+// Every limit of `deadline` (time, memory, an interruption) is honoured while the candidates and
+// the CNF are built as well as in each SAT call: then the status is Limit, with the limit.
 InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMap& design,
                                  Deadline& deadline,
                                  const std::function<void(const std::string&)>& progress = {});
