@@ -452,8 +452,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--max-states", o->maxStates,
                   "stop (incomplete, exit 3) before checking more than N states");
   sub->add_option("--max-memory", o->maxMemory,
-                  "stop (incomplete, exit 3) before the process uses more than BYTES of memory, "
-                  "whichever the engine; ABC's PDR gets half of what is left as its own limit "
+                  "stop (incomplete, exit 3) before the process uses more than BYTES of memory "
                   "(suffixes K, M, G, T: powers of 1024; default 80% of the memory available: "
                   "physical memory, or a cgroup or ulimit bound when lower)");
   sub->add_option("--time-limit", o->timeLimit,

@@ -29,12 +29,6 @@ class Cnf {
     return ++vars_;
   }
   int trueLit() const { return true_; }
-  int vars() const { return vars_; }
-
-  // Makes room in the solver for `more` variables past vars(), in one step: CaDiCaL doubles its
-  // per-variable tables whenever a new variable exceeds them, a spike of twice the tables' size
-  // (about 150 bytes a variable) that the memory limit would only see afterwards.
-  void reserve(std::size_t more);
   CaDiCaL::Solver& solver() { return s_; }
 
   // One copy of `aig` whose latches are the given solver literals (fresh inputs): the solver
@@ -57,6 +51,12 @@ class Cnf {
     for (int l : ls) s_.add(l);
     s_.add(0);
   }
+
+  int vars() const { return vars_; }
+  // Makes room in the solver for `more` variables past vars(), in one step: CaDiCaL doubles its
+  // per-variable tables whenever a new variable exceeds them, a spike of twice the tables' size
+  // (about 150 bytes a variable) that the memory limit would only see afterwards.
+  void reserve(std::size_t more);
 
  private:
   void pollBudget();
