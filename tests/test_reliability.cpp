@@ -278,10 +278,14 @@ TEST_CASE("SIGTERM during verify --engine pdr ends ABC and removes its scratch f
 TEST_CASE("SIGTERM during simulate, fig7, plan and report ends with exit 3 and a document") {
   TempDir d;
   const std::string square = q(sourcePath("shapes/paper/square-20.shape"));
+  // Work that no machine finishes within the second before the signal. The plan: the drops into
+  // the spiral's 2-wide corridor each use up the planner's 1 s budget of wall-clock time without
+  // a path (the 20 x 20 square's plan takes a few seconds here, under one on a fast machine).
+  const std::string spiral = q(sourcePath("shapes/adversarial/spiral-wide.shape"));
   for (const std::string& args :
        {"simulate " + square + " --algorithm 1A --robots 2 --runs 100000 --json",
         std::string("fig7 --sizes 20 --runs 1000 --json"),
-        "plan " + square + " --robots 2 --json --svg " + q(d / "plan.svg"),
+        "plan " + spiral + " --robots 2 --json --svg " + q(d / "plan.svg"),
         "report " + square + " --rules row --time-limit 600 --json -o " + q(d / "r.html")}) {
     const auto r = runAndSignal(args, "TERM", 1.0);
     INFO(args << "\n" << r.err);

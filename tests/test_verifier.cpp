@@ -494,16 +494,19 @@ TEST_CASE("limits end the search with incomplete and exit code 3") {
   CHECK(r.out.find("incomplete") != std::string::npos);
   CHECK(r.out.find("stopped by --max-states at layer 2 after 5 states") != std::string::npos);
 
-  // row has no counterexample on squares, so only the limits can end these early.
+  // row has no counterexample on squares, so only the limits can end these early. The engine is
+  // pinned: `auto` proves the 12 x 12 square by induction, within 0.3 s on a fast machine, while
+  // no machine searches its states explicitly in that time.
   r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-09.shape") +
-               "' --rules row --max-memory 2M --json");
+               "' --rules row --engine explicit --max-memory 2M --json");
   CHECK(r.exitCode == 3);
   CHECK(nlohmann::json::parse(r.out)["limit"] == "memory");
 
   r = runCairn("verify '" + sourcePath("shapes/squares-centre/square-12.shape") +
-               "' --rules row --time-limit 0.3 --json");
+               "' --rules row --engine explicit --time-limit 0.3 --json");
   CHECK(r.exitCode == 3);
   CHECK(nlohmann::json::parse(r.out)["limit"] == "time");
+  CHECK(nlohmann::json::parse(r.out)["engine"] == "explicit");
 
   r = runCairn("verify '" + sourcePath("shapes/paper/square-03.shape") +
                "' --rules row --max-memory 12X");
