@@ -575,10 +575,10 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
     SymbolicOutcome out;
     out.engine = run->portfolio.load() ? "pdr" : engine == "pdr" ? "pdr" : "induction";
     out.limit = run->deadline.limit();
-    char why[128];
+    char why[256];
     std::snprintf(why, sizeof why,
-                  "the engine had not stopped %.1f s after the limit (inside the SAT solver) and was "
-                  "left to the exit",
+                  "the engine had not stopped %.1f s after the limit (in a step that does not "
+                  "poll it: a SAT call, a table that grows) and was left to the exit",
                   kAbandonSeconds);
     out.reason = why;
     return finished(out, run->deadline);
