@@ -21,7 +21,7 @@ struct SymbolicRequest {
   std::string certificate;
   double timeLimit = 0;
   bool json = false;
-  std::string maxMemory;  // --max-memory as given; "": the default share of the machine
+  std::string maxMemory = "";  // --max-memory as given; "": the default share of the machine
 };
 
 // Whether `--engine E` (with --certificate C) takes the symbolic path for this design; throws
