@@ -50,7 +50,8 @@ struct TempDir {
   std::string operator/(const std::string& name) const { return (path / name).string(); }
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(path))
+      names.push_back(e.path().filename().string());
     return names;
   }
 };
@@ -89,8 +90,7 @@ Measured runShell(const TempDir& dir, const std::string& script) {
   const std::string out = dir / ("run" + std::to_string(n) + ".out"),
                     err = dir / ("run" + std::to_string(n) + ".err");
   ++n;
-  const std::string command =
-      "exec >" + q(out) + " 2>" + q(err) + " </dev/null; " + script;
+  const std::string command = "exec >" + q(out) + " 2>" + q(err) + " </dev/null; " + script;
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
@@ -153,17 +153,16 @@ TEST_CASE("every symbolic engine ends at --time-limit on a design no machine fin
   struct Case {
     std::string file, rules, engine, answering;
   };
-  for (const Case& c : {Case{big, "row", "induction", "induction"}, Case{big, "row", "pdr", "pdr"},
-                        Case{big, "row", "auto", "induction"},
-                        Case{protocol, "alg2", "induction", "induction"},
-                        Case{protocol, "alg2-fixed", "pdr", "pdr"},
-                        Case{protocol, "alg2", "auto", "pdr"}}) {
+  for (const Case& c :
+       {Case{big, "row", "induction", "induction"}, Case{big, "row", "pdr", "pdr"},
+        Case{big, "row", "auto", "induction"}, Case{protocol, "alg2", "induction", "induction"},
+        Case{protocol, "alg2-fixed", "pdr", "pdr"}, Case{protocol, "alg2", "auto", "pdr"}}) {
     INFO(c.rules << " --engine " << c.engine << " on " << c.file);
     // The default memory cap here: the engines are held to it too.
-    const auto doc = stoppedBy(runMeasured(dir, "verify " + q(c.file) + " --rules " + c.rules +
-                                                    " --engine " + c.engine +
-                                                    " --time-limit 1 --json"),
-                               "time");
+    const auto doc =
+        stoppedBy(runMeasured(dir, "verify " + q(c.file) + " --rules " + c.rules + " --engine " +
+                                       c.engine + " --time-limit 1 --json"),
+                  "time");
     CHECK(doc["engine"] == c.answering);
     CHECK(doc["limit_detail"]["option"] == "--time-limit");
     CHECK(doc["limit_detail"]["engine"] == c.answering);
@@ -171,8 +170,9 @@ TEST_CASE("every symbolic engine ends at --time-limit on a design no machine fin
   // The 1000 × 1000 square under the default memory cap: stopped while its circuit is built
   // (minutes and gigabytes), or refused up front where the cap is below what it needs.
   const bool fits = encodingBytesAtLeast(1'000'000, "row") < defaultMemoryLimit();
-  stoppedBy(runMeasured(dir, "verify " + q(squareFile(dir, 1000)) + " --rules row --time-limit 1 --json"),
-            fits ? "time" : "memory");
+  stoppedBy(
+      runMeasured(dir, "verify " + q(squareFile(dir, 1000)) + " --rules row --time-limit 1 --json"),
+      fits ? "time" : "memory");
   // Nothing of ABC's was left in $TMPDIR.
   TempDir scratch;
   stoppedBy(runMeasured(dir, "verify " + q(big) + " --rules row --engine pdr --time-limit 1 --json",
@@ -186,7 +186,8 @@ TEST_CASE("SIGINT and SIGTERM end every symbolic engine with exit 3 and limit in
   const std::string big = squareFile(dir, 120), protocol = squareFile(dir, 40);
   for (const auto& [file, rules, engine, signal] :
        {std::tuple{big, "row", "induction", "INT"}, std::tuple{big, "row", "pdr", "TERM"},
-        std::tuple{protocol, "alg2", "induction", "TERM"}, std::tuple{protocol, "alg2", "pdr", "INT"}}) {
+        std::tuple{protocol, "alg2", "induction", "TERM"},
+        std::tuple{protocol, "alg2", "pdr", "INT"}}) {
     INFO(rules << " --engine " << engine << ", SIG" << signal);
     // The signal goes to cairn itself; timeout bounds the whole script (whose paths hold no
     // quotes or spaces).
@@ -263,12 +264,14 @@ TEST_CASE("ABC runs under its share of the memory limit and ends at the deadline
     const std::string path =
         fakeAbc(dir, "ulimit -v > " + q(limitFile) + "\nkill -SEGV $$\nsleep 5");
     const Measured m = runMeasured(
-        dir, "verify " + q(file) + " --rules row --engine pdr --max-memory 1G --time-limit 50 --json",
+        dir,
+        "verify " + q(file) + " --rules row --engine pdr --max-memory 1G --time-limit 50 --json",
         path);
     const auto doc = stoppedBy(m, "memory");
     CHECK(doc["engine"] == "pdr");
-    CHECK(std::string(doc["reason"]).find("ABC's PDR ended (signal 11) within its share of the "
-                                          "memory limit") != std::string::npos);
+    CHECK(std::string(doc["reason"])
+              .find("ABC's PDR ended (signal 11) within its share of the "
+                    "memory limit") != std::string::npos);
     // Half of what cairn left of 1 GiB, in KiB.
     const std::string limit = test::slurp(limitFile);
     INFO("ulimit -v in ABC: " << limit);

@@ -374,9 +374,8 @@ int runVerify(const VerifyOptions& o) {
   search.progressInterval = 0.2;
   warnIfInvalid(o.file, design, "verifying");
   if (symbolic)
-    return exitCodeFor(runSymbolicVerify(
-        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json,
-         o.maxMemory}));
+    return exitCodeFor(runSymbolicVerify({o.file, &design, &info, o.variant, o.engine,
+                                          o.certificate, o.timeLimit, o.json, o.maxMemory}));
 
   if (!o.allMarkers) {
     search.progress = progressLine(o, search, design.size(), "");

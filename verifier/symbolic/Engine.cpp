@@ -11,8 +11,8 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <fstream>
@@ -65,11 +65,10 @@ bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& ru
 }
 
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {
-  const std::uint64_t gatesPerCell = rules == "row"                           ? 15
+  const std::uint64_t gatesPerCell = rules == "row"                             ? 15
                                      : rules == "alg2" || rules == "alg2-fixed" ? 42
                                                                                 : 11;
-  return static_cast<std::uint64_t>(cells) * gatesPerCell *
-         (kAigBytesPerGate + kFrameBytesPerGate);
+  return static_cast<std::uint64_t>(cells) * gatesPerCell * (kAigBytesPerGate + kFrameBytesPerGate);
 }
 
 std::uint64_t frameBytesAtLeast(std::size_t gates) {
@@ -386,15 +385,19 @@ SymbolicOutcome pdrPortfolio(const Circuit& circuit, const geometry::ShapeMap& d
   } else if (out.limit == Limit::None && abc.kind == AbcAnswer::Kind::Falsified) {
     out.limit = bmcOutOfMemory ? Limit::Memory : Limit::None;
     out.reason = bmcOutOfMemory ? "ABC's PDR reported a counterexample, and BMC, which gives its "
-                                  "trace, stopped at the memory limit: " + fromBmc.reason
+                                  "trace, stopped at the memory limit: " +
+                                      fromBmc.reason
                                 : "ABC's PDR reported a counterexample that BMC did not confirm";
   } else if (out.limit == Limit::None) {
     out.reason = abc.signal != 0 ? "ABC's PDR ended by signal " + std::to_string(abc.signal)
                                  : "ABC's PDR gave no answer";
   }
   if (bmcOutOfMemory && out.limit != Limit::Memory)
-    out.reason += (out.reason.empty() ? "" : "; ") + std::string("BMC stopped at the memory "
-                                                                 "limit: ") + fromBmc.reason;
+    out.reason += (out.reason.empty() ? "" : "; ") +
+                  std::string(
+                      "BMC stopped at the memory "
+                      "limit: ") +
+                  fromBmc.reason;
   return out;
 }
 
@@ -423,8 +426,7 @@ SymbolicOutcome refused(SymbolicOutcome out, const std::string& why, std::uint64
 
 SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& design,
                            const std::string& engine, const SymbolicOptions& options,
-                           Deadline& deadline, SymbolicOutcome out,
-                           std::atomic<bool>& portfolio) {
+                           Deadline& deadline, SymbolicOutcome out, std::atomic<bool>& portfolio) {
   if (engine == "induction" || engine == "symbolic") {
     // The protocols' face candidates can take induction past any time limit while BMC would
     // find a counterexample in seconds: under `auto` with a time limit, induction gets half of
@@ -514,7 +516,10 @@ SymbolicOutcome verifyWithin(const geometry::ShapeMap& design, const std::string
 struct DetachableRun {
   DetachableRun(const geometry::ShapeMap& d, const std::string& r, const std::string& e,
                 const SymbolicOptions& o)
-      : design(d), rules(r), engine(e), options(o),
+      : design(d),
+        rules(r),
+        engine(e),
+        options(o),
         deadline(o.timeLimitSeconds, o.maxMemoryBytes) {}
   const geometry::ShapeMap design;
   const std::string rules, engine;
