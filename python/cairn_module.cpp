@@ -471,7 +471,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   const std::string& file = result->shape.file;
   const bool symbolic = tools::wantsSymbolic(
       engine, certificatePath, design, rulesName, allMarkers,
-      maxStates != 0 || !maxMemoryText.empty() || exploreAll || symmetry);
+      maxStates != 0 || exploreAll || symmetry);
   if (!symbolic)
     tools::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (allMarkers && marker)
@@ -484,8 +484,14 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   result->variant = tools::variantInForce(info, variantAsked);
   result->exploreAll = exploreAll;
   if (symbolic) {
-    const tools::SymbolicRequest request{file,   &design,         &info,     variantAsked,
-                                         engine, certificatePath, timeLimit, true};
+    tools::SymbolicRequest request{file,   &design,         &info,     variantAsked,
+                                   engine, certificatePath, timeLimit, true};
+    request.maxMemory = maxMemoryText;
+    // The engine's rounds go to the "cairn" logger, not to the interpreter's stderr.
+    request.log = [](const std::string& line) {
+      py::gil_scoped_acquire gil;
+      py::module_::import("logging").attr("getLogger")("cairn").attr("info")(line);
+    };
     const bool interrupted = runInterruptibly([&] {
       result->symbolic = tools::symbolicVerify(request);
     });

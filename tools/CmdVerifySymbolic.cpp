@@ -92,9 +92,13 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   sym::SymbolicOptions options;
   options.timeLimitSeconds = r.timeLimit;
   options.maxMemoryBytes = memoryLimit(r.maxMemory);
-  options.progress = [](const std::string& line) {
-    std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
+  const auto log = [&r](const std::string& line) {
+    if (r.log)
+      r.log(line);
+    else
+      std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
   };
+  options.progress = log;
   const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
   sym::SymbolicOutcome o;
   try {
@@ -109,10 +113,10 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
                           sym::writeCertificate(*r.design, r.info->name, o.invariant));
       written = r.certificate;
     } else {
-      std::fprintf(stderr, "cairn verify: no certificate written: %s\n",
-                   o.verdict == verifier::Verdict::Correct
-                       ? "the proof came from PDR, whose invariant cairn does not keep"
-                       : "nothing was proved");
+      log(std::string("no certificate written: ") +
+          (o.verdict == verifier::Verdict::Correct
+               ? "the proof came from PDR, whose invariant cairn does not keep"
+               : "nothing was proved"));
     }
   }
   verifier::Verification v = asVerification(r, o);

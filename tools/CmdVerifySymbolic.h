@@ -3,6 +3,7 @@
 // verifier/symbolic/Engine.h, their counterexamples replayed under the explicit rule set, and the
 // certificate file. Kept out of CmdVerify.cpp so that the explicit path stays as it was.
 
+#include <functional>
 #include <string>
 
 #include "geometry/ShapeMap.h"
@@ -22,6 +23,9 @@ struct SymbolicRequest {
   double timeLimit = 0;
   bool json = false;
   std::string maxMemory = "";  // --max-memory as given; "": the default share of the machine
+  // Where the engine's log lines go (its rounds, a certificate not written); empty: stderr as
+  // "cairn verify: <line>". The Python module hands them to its logger instead.
+  std::function<void(const std::string&)> log = {};
 };
 
 // Whether `--engine E` (with --certificate C) takes the symbolic path for this design; throws

@@ -105,6 +105,24 @@ def test_a_symbolic_proof_counts_no_states_as_the_json_says():
     assert r.transitions == doc["transitions"]
 
 
+def test_the_engines_log_lines_go_to_the_cairn_logger(caplog, capfd):
+    import logging
+    shape = cairn.Shape.from_file("shapes/paper/square-20.shape")
+    with caplog.at_level(logging.INFO, logger="cairn"):
+        r = cairn.verify(shape, rules="row")
+    assert r.verdict == "correct"
+    assert any(rec.name == "cairn" and "induction round" in rec.getMessage()
+               for rec in caplog.records)
+    assert "induction round" not in capfd.readouterr().err
+
+
+def test_max_memory_bounds_the_symbolic_engine_rather_than_choosing_explicit_search():
+    # As on the command line: a 400-cell square under auto is proved symbolically within the cap.
+    r = cairn.verify(cairn.Shape.from_file("shapes/paper/square-20.shape"), rules="row",
+                     max_memory="2G")
+    assert r.verdict == "correct" and r.states is None
+
+
 def test_a_limit_ends_the_run_incomplete():
     r = cairn.verify(cairn.Shape.from_file("shapes/default.shape"), rules="row", max_states=100)
     assert r.verdict == "incomplete" and r.limit == "states"
