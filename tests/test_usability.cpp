@@ -468,3 +468,20 @@ TEST_CASE("a symbolic proof's frame count agrees with its noun") {
   CHECK(r.exitCode == 0);
   CHECK_THAT(r.out, Catch::Contains("engine pdr, 1 frame, "));
 }
+
+TEST_CASE("a limit bounds the engines auto chooses; an option of explicit search says it chose") {
+  const std::string big = "'" + sourcePath("shapes/paper/square-20.shape") + "'";
+  // --max-memory binds every engine: auto still proves the 400-cell square symbolically.
+  const auto bound = runCairn("verify " + big + " --rules row --max-memory 3G --json");
+  CHECK(bound.exitCode == 0);
+  CHECK(nlohmann::json::parse(bound.out)["engine"] != "explicit");
+  // --max-states counts explicit states: auto searches explicitly, and says why on stderr.
+  const auto states = runCairn("verify " + big + " --rules row --max-states 1000 --json");
+  CHECK(states.exitCode == 3);
+  CHECK(nlohmann::json::parse(states.out)["engine"] == "explicit");
+  CHECK_THAT(states.err, Catch::Contains("are options of explicit search, so --engine auto "
+                                         "searches explicitly here"));
+  // Where auto would search explicitly anyway, nothing is said.
+  const auto small = runCairn("verify '" + kDefault + "' --rules row --max-states 1000");
+  CHECK(small.err.find("options of explicit search") == std::string::npos);
+}

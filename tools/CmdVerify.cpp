@@ -365,9 +365,17 @@ int runVerify(const VerifyOptions& o) {
                      "or pdr, nor with --certificate");
   geometry::ShapeMap design = loadShape(o.file);
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
+  const bool explicitOptions = o.maxStates != 0 || o.exploreAll || o.symmetry || o.distributed();
   const bool symbolic =
-      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers,
-                    o.maxStates != 0 || o.exploreAll || o.symmetry || o.distributed());
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers, explicitOptions);
+  // An option of explicit search makes auto search explicitly where it would have chosen a
+  // symbolic engine: said, so that a proof that is fast without the option is not lost silently.
+  if (!symbolic && o.engine == "auto" && explicitOptions &&
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers, false))
+    std::cerr << "cairn verify: --max-states, --explore-all, --symmetry, --mpi, --checkpoint and "
+                 "--resume are options of explicit search, so --engine auto searches explicitly "
+                 "here; without them it would use the symbolic engines on this "
+              << design.size() << "-cell design\n";
   if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (o.allMarkers && !o.marker.empty())
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
