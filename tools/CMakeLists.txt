@@ -5,7 +5,7 @@ file(GLOB CAIRN_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Cmd*.cpp)
 # colours and progress lines) is a library, so that the Python module (python/) calls the very
 # functions the commands call.
 list(REMOVE_ITEM CAIRN_COMMANDS ${CMAKE_CURRENT_SOURCE_DIR}/CmdVerifySymbolic.cpp)
-add_library(cairn_cli STATIC CommandSupport.cpp OptionChecks.cpp OutputFile.cpp SearchProgressLine.cpp
+add_library(cairn_cli STATIC CommandSupport.cpp OptionChecks.cpp OutputFile.cpp ResumeFile.cpp SearchProgressLine.cpp
             SweepSupport.cpp Terminal.cpp CmdVerifySymbolic.cpp)
 target_include_directories(cairn_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cairn_cli PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})

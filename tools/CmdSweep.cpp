@@ -38,6 +38,7 @@
 #include "tools/CommandSupport.h"
 #include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
+#include "tools/ResumeFile.h"
 #include "tools/SweepSupport.h"
 #include "tools/Terminal.h"
 #include "verifier/DistributedSearch.h"
@@ -50,7 +51,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kStateFormat = "cairn-sweep-state 1";
+// Format 2 added the cairn version and the checksum.
+constexpr const char* kStateFormat = "cairn-sweep-state 2";
+
+// FNV-1a of the state without its "checksum" field, as dump() writes it (nlohmann keeps the
+// keys sorted and prints every number so that it reads back the same, so the digest of what was
+// read equals the digest of what was written).
+std::string stateChecksum(nlohmann::json j) {
+  j.erase("checksum");
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : j.dump()) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
 
 struct SweepCliOptions {
   int maxCells = 0;
@@ -66,11 +80,6 @@ struct SweepCliOptions {
   bool mpi = false;
   static constexpr std::uint64_t kDefaultMaxFiles = 1000;
 };
-
-extern "C" void onSweepSignal(int sig) {
-  verifier::requestInterrupt();
-  std::signal(sig, SIG_DFL);  // a second one ends the process
-}
 
 std::string directoryName(const std::string& label) {
   std::string d = label;
@@ -95,47 +104,84 @@ nlohmann::json stateJson(const std::vector<std::string>& labels, bool holes, std
               [](const verifier::SweepRow& a, const verifier::SweepRow& b) { return a.cells < b.cells; });
     sweeps.push_back(reports::sweepJson(labels[r], holes, rows));
   }
-  return {{"format", kStateFormat},
-          {"rules", labels},
-          {"holes", holes},
-          {"max_files", maxFiles},
-          {"sweeps", sweeps}};
+  nlohmann::json j = {{"format", kStateFormat},
+                      {"cairn", CAIRN_VERSION},
+                      {"rules", labels},
+                      {"holes", holes},
+                      {"max_files", maxFiles},
+                      {"sweeps", sweeps}};
+  j["checksum"] = stateChecksum(j);
+  return j;
 }
 
 // Rows of an earlier run from DIR/sweep-state.json, per rule set; empty when there is none.
-// A state of other rules or another hole class is an input error.
-// So is one written under another --max-files, whose files the counts would misdescribe.
+// Anything else at that path than the regular file a sweep wrote is an input error: not a
+// regular file, empty, not JSON, another format, a checksum that differs, another cairn, a
+// state of other rules, another hole class or another --max-files (whose files the counts would
+// misdescribe), or rows no sweep can have written (verifier::checkSweepRow).
 std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
                                                        const std::vector<std::string>& labels,
                                                        bool holes, std::uint64_t maxFiles) {
-  std::ifstream f(path);
-  if (!f) return {};
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (st.type() == fs::file_type::not_found) return {};
+  const std::string text = readResumeFile(path, "a sweep state");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(f);
-    if (j.at("format").get<std::string>() != kStateFormat)
-      throw InputError(path, 0, 0, "not a cairn sweep state (format '" +
-                                       j.at("format").get<std::string>() + "')");
+    j = nlohmann::json::parse(text);
+    if (!j.is_object()) throw InputError(path, 0, 0, "not a cairn sweep state (not a JSON object)");
+    const std::string format = j.at("format").get<std::string>();
+    if (format == "cairn-sweep-state 1")
+      throw InputError(path, 0, 0,
+                       "a sweep state of format 1, written by an older cairn (it has no "
+                       "checksum); remove it to sweep again, or use another --out directory");
+    if (format != kStateFormat)
+      throw InputError(path, 0, 0, "not a cairn sweep state (format '" + format + "')");
+    if (!j.contains("checksum") || j.at("checksum").get<std::string>() != stateChecksum(j))
+      throw InputError(path, 0, 0, "the sweep state is damaged (its checksum differs)");
+    const std::string version = j.at("cairn").get<std::string>();
+    if (version != CAIRN_VERSION)
+      throw InputError(path, 0, 0,
+                       "a sweep state of cairn " + version + ", this is cairn " + CAIRN_VERSION +
+                           "; remove it to sweep again, or use another --out directory");
     if (j.at("rules").get<std::vector<std::string>>() != labels || j.at("holes").get<bool>() != holes)
       throw InputError(path, 0, 0,
                        "holds a sweep of other rule sets or another hole class (" +
                            j.at("rules").dump() + (j.at("holes").get<bool>() ? ", --holes" : "") +
                            "); use another --out directory or remove it");
-    // States written before the cap existed have no max_files: they wrote every failing design.
-    const std::uint64_t earlierCap = j.value("max_files", std::uint64_t{0});
+    const std::uint64_t earlierCap = j.at("max_files").get<std::uint64_t>();
     if (earlierCap != maxFiles)
       throw InputError(path, 0, 0,
                        "holds a sweep run with --max-files " + std::to_string(earlierCap) +
                            "; continue it with the same --max-files, or use another --out "
                            "directory");
     std::vector<std::vector<verifier::SweepRow>> rows;
-    for (const auto& s : j.at("sweeps")) {
+    const auto& sweeps = j.at("sweeps");
+    if (!sweeps.is_array() || sweeps.size() != labels.size())
+      throw InputError(path, 0, 0, "has the wrong number of sweeps");
+    for (std::size_t r = 0; r < labels.size(); ++r) {
+      const auto& s = sweeps[r];
+      if (s.at("rules").get<std::string>() != labels[r] || s.at("holes").get<bool>() != holes)
+        throw InputError(path, 0, 0, "its sweep " + std::to_string(r) + " is not of " + labels[r]);
       rows.emplace_back();
-      for (const auto& r : s.at("sizes")) rows.back().push_back(reports::sweepRowFromJson(r));
+      for (const auto& size : s.at("sizes")) {
+        rows.back().push_back(reports::sweepRowFromJson(size));
+        verifier::checkSweepRow(rows.back().back());
+        if (rows.back().size() > 1 && rows.back()[rows.back().size() - 2].cells >= size.at("cells"))
+          throw InputError(path, 0, 0, "its sizes are not in ascending order");
+      }
+      // Sizes are swept in order: only the last one may be under way.
+      for (std::size_t i = 0; i + 1 < rows.back().size(); ++i)
+        if (!rows.back()[i].complete())
+          throw InputError(path, 0, 0,
+                           "its row of " + std::to_string(rows.back()[i].cells) +
+                               " cells is unfinished but a larger size follows");
     }
-    if (rows.size() != labels.size()) throw InputError(path, 0, 0, "has the wrong number of sweeps");
     return rows;
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // nlohmann's errors, and checkSweepRow's.
     throw InputError(path, 0, 0, std::string("malformed sweep state: ") + e.what());
   }
 }
@@ -223,8 +269,9 @@ int runSweep(const SweepCliOptions& o) {
 
   if (!leader) options.progress = nullptr;
 
-  std::signal(SIGINT, onSweepSignal);
-  std::signal(SIGTERM, onSweepSignal);
+  // SIGINT and SIGTERM are main()'s (tools/Signals.h) from start to end: a first one stops the
+  // sweep between designs, and one that comes after it stopped is no reason to leave the files
+  // below half-written (a second one ends the process, removing the file being written).
   verifier::SweepResult result;
   try {
     result = verifier::runSweep(options, earlier.empty() ? nullptr : &resume);
@@ -244,9 +291,6 @@ int runSweep(const SweepCliOptions& o) {
     if (!leader) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
     throw;
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-
   const bool stopped = result.limit != verifier::Limit::None;
   bool failed = false;
   for (const auto& rows : result.state.rows)

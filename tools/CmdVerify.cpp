@@ -41,6 +41,7 @@
 #include "tools/CmdVerifySymbolic.h"
 #include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
+#include "tools/ResumeFile.h"
 #include "tools/SearchProgressLine.h"
 #include "tools/Terminal.h"
 #include "verifier/BlockPool.h"
@@ -86,7 +87,8 @@ struct VerifyOptions {
   double checkpointEvery = 60;
   bool checkpointEveryGiven = false;
   std::string resume;
-  bool distributed() const { return mpi || !checkpoint.empty() || !resume.empty(); }
+  bool resumeGiven = false;  // even as an empty name, which is refused rather than ignored
+  bool distributed() const { return mpi || !checkpoint.empty() || resumeGiven; }
 };
 
 // The progress line and early warning of one explicit search; `prefix` names the marker under
@@ -146,14 +148,6 @@ std::string fingerprintOf(const geometry::ShapeMap& design, const std::string& r
          (variant.empty() ? "none" : variant) + "\nexplore-all=" + (exploreAll ? "yes" : "no");
 }
 
-std::string readCheckpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, std::string("cannot read the checkpoint: ") + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The options the distributed driver cannot honour, refused before any work.
 void checkDistributedOptions(const VerifyOptions& o) {
   if (o.checkpointEveryGiven && o.checkpoint.empty())
@@ -168,7 +162,7 @@ void checkDistributedOptions(const VerifyOptions& o) {
     throw InputError("--mpi", 0, 0, "MPI did not start");
   if (o.robots > 0) {
     // The robot-level search spreads over ranks but keeps no checkpoints.
-    if (!o.checkpoint.empty() || !o.resume.empty())
+    if (!o.checkpoint.empty() || o.resumeGiven)
       throw InputError(!o.checkpoint.empty() ? "--checkpoint" : "--resume", 0, 0,
                        "applies to rule sets (--rules): the robot-level search (--robots) writes "
                        "no checkpoints");
@@ -192,11 +186,11 @@ verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
   verifier::DistributedOptions d;
   if (o.mpi) d.comm = &mpi::world();
   d.fingerprint = fingerprintOf(design, info.name, variant, o.exploreAll);
-  if (!o.resume.empty()) {
+  if (o.resumeGiven) {
     // Every rank reads the file; one that cannot must not leave the others waiting.
     std::optional<InputError> unreadable;
     try {
-      d.resume = readCheckpoint(o.resume);
+      d.resume = readResumeFile(o.resume, "a checkpoint");
     } catch (const InputError& e) {
       unreadable = e;
     }
@@ -398,7 +392,7 @@ int runVerify(const VerifyOptions& o) {
                                                    : 0.0},
                            {"exchange_rounds", cost.rounds},
                            {"layer_seconds", cost.layerSeconds}};
-           if (!o.checkpoint.empty() || !o.resume.empty())
+           if (!o.checkpoint.empty() || o.resumeGiven)
              doc["checkpoint"] = {
                  {"file", o.checkpoint.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.checkpoint)},
                  {"written", cost.checkpoints},
@@ -518,7 +512,8 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--resume", o->resume,
                   "continue the search a --checkpoint FILE recorded (same design, rule set, "
                   "variant and --explore-all), to the same answer as one uninterrupted run")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->each([o](const std::string&) { o->resumeGiven = true; });
   return [o] { return runVerify(*o); };
 });
 

@@ -104,8 +104,9 @@ class Driver {
     return key_coding::sameStructure<K>(a, b, w_);
   }
   // The rank that owns every key with this projection.
-  int owner(const Key& k) const {
-    if (size_ == 1) return 0;
+  int owner(const Key& k) const { return ownerAmong(k, static_cast<std::uint64_t>(size_)); }
+  int ownerAmong(const Key& k, std::uint64_t ranks) const {
+    if (ranks == 1) return 0;
     std::uint64_t h = 0;
     for (std::size_t i = 0; i < w_; ++i) {
       h ^= k[i];
@@ -113,8 +114,7 @@ class Driver {
       h *= 0xff51afd7ed558ccdull;
       h ^= h >> 33;
     }
-    return static_cast<int>((static_cast<unsigned __int128>(h) * static_cast<unsigned>(size_)) >>
-                            64);
+    return static_cast<int>((static_cast<unsigned __int128>(h) * ranks) >> 64);
   }
   void sortUnique(std::vector<Key>& v) {
     key_coding::sortKeys<K>(v, sortBuffer_);
@@ -142,8 +142,8 @@ class Driver {
     out.resize(static_cast<std::size_t>(end - out.data()));
     setU64(out, lengthAt, out.size() - at);
   }
-  // Reads what encodeRun() wrote, appending the keys. (Checkpoints carry a checksum, checked
-  // before anything is decoded, so only a bug of cairn could make a run inconsistent.)
+  // Reads what encodeRun() wrote, appending the keys: the messages between the ranks of one run
+  // (a checkpoint is read by readRun() below).
   static void decodeRun(Reader& in, std::vector<Key>& out) {
     const std::uint64_t n = in.u64();
     const std::span<const std::uint8_t> bytes = in.bytes(in.u64());
@@ -154,6 +154,40 @@ class Driver {
     key_coding::decode<K>(p, n, out.data() + at);
     if (p != bytes.data() + bytes.size())
       throw CheckpointMismatch("the checkpoint is damaged (a layer's encoding)");
+  }
+
+  // decodeRun() for a checkpoint's bytes, which may be anything: the count is checked against
+  // the bytes before anything is allocated, and the encoding is read within its bounds.
+  static void readRun(Reader& in, std::vector<Key>& out) {
+    const std::uint64_t n = in.u64();
+    const std::span<const std::uint8_t> bytes = in.bytes(in.u64());
+    if (n > bytes.size() / key_coding::minEncodedBytes<K>())
+      throw CheckpointMismatch("the checkpoint is damaged: a layer's size exceeds its bytes");
+    out.resize(static_cast<std::size_t>(n));
+    const std::uint8_t* p = bytes.data();
+    const std::uint8_t* end = bytes.data() + bytes.size();
+    if (!key_coding::decodeChecked<K>(p, end, out.size(), out.data()) || p != end)
+      throw CheckpointMismatch("the checkpoint is damaged: a layer's encoding");
+  }
+  // Whether `k` can be a state of layer `layer`: P holds the marker and layer + 1 design cells,
+  // and the key's bytes past the protocol state are zero.
+  bool wellFormed(const Key& k, std::size_t layer) const {
+    const std::size_t cells = model_.cells();
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < w_; ++i) {
+      const std::size_t base = 64 * i;
+      // The bits of word i at and beyond the design's last cell.
+      Word outside = ~Word{0};
+      if (base < cells) outside = cells - base >= 64 ? 0 : ~Word{0} << (cells - base);
+      if ((k[i] & outside) != 0) return false;
+      count += static_cast<std::size_t>(__builtin_popcountll(k[i]));
+    }
+    const std::size_t m = model_.markerIndex();
+    if (count != layer + 1 || ((k[m >> 6] >> (m & 63)) & 1u) == 0) return false;
+    const auto* tail = reinterpret_cast<const std::uint8_t*>(k.data() + w_);
+    for (std::size_t b = model_.protocolBytes(); b < (K - w_) * 8; ++b)
+      if (tail[b] != 0) return false;
+    return true;
   }
 
   Stored store(const std::vector<Key>& keys) const;
@@ -177,6 +211,7 @@ class Driver {
   std::vector<Stored> stored_;  // layers 0 .. current - 1 (none once the path is known)
   std::vector<Key> current_;    // this rank's share of the layer to expand, sorted
   std::vector<Key> path_;
+  bool resumed_ = false;  // the stored layers came from a checkpoint
   std::size_t decodedLayer_ = ~std::size_t{0}, decodedBlock_ = 0;
   std::vector<Key> decoded_;
   std::vector<Key> sortBuffer_;
@@ -275,8 +310,15 @@ void Driver<K>::reconstruct(const Key& violating, std::size_t layer) {
       for (std::size_t w = 0; w < K; ++w) k[w] = in.u64();
       if (i < best) best = i, cur = k;
     }
-    if (best == std::numeric_limits<std::uint64_t>::max())
+    if (best == std::numeric_limits<std::uint64_t>::max()) {
+      // The layers a checkpoint brought are checked for what can be checked without searching
+      // them again; one whose layers do not lead to one another was not written by this search.
+      if (resumed_)
+        throw CheckpointMismatch("the checkpoint is damaged: its layer " + std::to_string(j) +
+                                 " holds no predecessor of a state of layer " +
+                                 std::to_string(j + 1));
       throw std::logic_error("cairn internal error: a counterexample could not be walked back");
+    }
     path_.push_back(cur);
   }
   std::reverse(path_.begin(), path_.end());
@@ -310,12 +352,6 @@ void Driver<K>::exchange(std::vector<std::vector<Key>>& out, std::vector<Key>& i
     Reader in(recv.data() + begin, end - begin);
     decodeRun(in, incoming);
   }
-}
-
-std::uint64_t checksum(const std::uint8_t* p, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
-  return h;
 }
 
 // The checkpoint: the header, the fingerprint, the counts so far and the path when known (the
@@ -356,7 +392,7 @@ void Driver<K>::checkpoint(DistributedStats& cost) {
       putU64(out, p.size());
       out.insert(out.end(), p.begin(), p.end());
     }
-    putU64(out, checksum(out.data(), out.size()));
+    putU64(out, checkpointChecksum({reinterpret_cast<const char*>(out.data()), out.size()}));
     try {
       d_.writeCheckpoint(std::string(out.begin(), out.end()));
     } catch (...) {
@@ -371,13 +407,20 @@ void Driver<K>::checkpoint(DistributedStats& cost) {
   ++cost.checkpoints;
 }
 
+// Reads a checkpoint back. Everything a crafted file could make impossible is checked before it
+// is used (the checksum only catches damage): the counts against each other and against the
+// design, every key as a state of its layer, the order and owner of the keys in every part, and
+// the counterexample path step by step. So a file this search did not write is refused with a
+// CheckpointMismatch that says what is wrong, never an internal error or an allocation out of
+// bounds.
 template <std::size_t K>
 void Driver<K>::resume(const std::string& text, DistributedStats& cost) {
   const auto* data = reinterpret_cast<const std::uint8_t*>(text.data());
+  if (text.empty()) throw CheckpointMismatch("the file is empty, not a cairn checkpoint");
   if (text.size() < kMagic.size() + 16 || text.compare(0, kMagic.size(), kMagic) != 0)
-    throw CheckpointMismatch("not a cairn checkpoint");
+    throw CheckpointMismatch("not a cairn checkpoint (its first line is not 'cairn-checkpoint')");
   Reader sum(data + text.size() - 8, 8);
-  if (sum.u64() != checksum(data, text.size() - 8))
+  if (sum.u64() != checkpointChecksum(std::string_view(text).substr(0, text.size() - 8)))
     throw CheckpointMismatch("the checkpoint is truncated or damaged (its checksum differs)");
   Reader in(data + kMagic.size(), text.size() - kMagic.size() - 8);
   const std::uint64_t format = in.u64();
@@ -387,47 +430,118 @@ void Driver<K>::resume(const std::string& text, DistributedStats& cost) {
   const auto fp = in.bytes(in.u64());
   if (auto diff = fingerprintDifference(std::string(fp.begin(), fp.end()), d_.fingerprint))
     throw CheckpointMismatch(*diff);
-  if (in.u64() != K) throw CheckpointMismatch("the checkpoint has another key width");
-  stats_.layers = in.u64();
+  const auto damaged = [](const std::string& what) {
+    return CheckpointMismatch("the checkpoint is damaged: " + what);
+  };
+  const std::uint64_t width = in.u64();
+  if (width != K)
+    throw damaged("its keys are " + std::to_string(width) + " words wide, those of this design " +
+                  "and rule set " + std::to_string(K));
+  const std::size_t cells = model_.cells();
+  const std::uint64_t layers = in.u64();
+  // Layer L holds structures of L + 1 cells; the search ends after the layer of the whole design.
+  if (layers >= cells)
+    throw damaged(std::to_string(layers) + " layers done, more than a design of " +
+                  std::to_string(cells) + " cells has before its last");
+  stats_.layers = static_cast<std::size_t>(layers);
   stats_.states = in.u64();
   stats_.protocolStates = in.u64();
   stats_.transitions = in.u64();
   for (std::uint64_t& v : stats_.violations) v = in.u64();
   stats_.layerStates.resize(stats_.layers);
-  for (std::uint64_t& v : stats_.layerStates) v = in.u64();
-  stats_.counterexampleViolations = static_cast<std::uint8_t>(in.u64());
-  stats_.counterexampleLayer = in.u64();
-  path_.resize(in.u64());
-  for (Key& k : path_)
-    for (std::size_t i = 0; i < K; ++i) k[i] = in.u64();
+  std::uint64_t total = 0;
+  for (std::uint64_t& v : stats_.layerStates) {
+    v = in.u64();
+    if (v == 0 || v > stats_.states) throw damaged("a layer's size is 0 or beyond the states");
+    total += v;
+  }
+  if (total != stats_.states) throw damaged("the layer sizes do not add up to the states");
+  if (stats_.protocolStates < stats_.states)
+    throw damaged("fewer protocol states than partial structures");
+  for (std::uint64_t v : stats_.violations)
+    if (v > stats_.protocolStates) throw damaged("more violations than states");
+  const std::uint64_t mask = in.u64(), cxLayer = in.u64(), pathLength = in.u64();
+  if (pathLength == 0) {
+    if (mask != 0 || cxLayer != 0) throw damaged("a counterexample's violations without its path");
+  } else {
+    // Without --explore-all the layer that holds a counterexample ends the search.
+    if (!options_.exploreAll) throw damaged("a counterexample path in a search that stops at one");
+    if (mask == 0 || mask > 7 || cxLayer >= layers || pathLength != cxLayer + 1)
+      throw damaged("its counterexample path does not fit its layers");
+  }
+  stats_.counterexampleViolations = static_cast<std::uint8_t>(mask);
+  stats_.counterexampleLayer = static_cast<std::size_t>(cxLayer);
+  path_.resize(static_cast<std::size_t>(pathLength));
+  for (std::size_t j = 0; j < path_.size(); ++j) {
+    for (std::size_t i = 0; i < K; ++i) path_[j][i] = in.u64();
+    bool follows = j == 0 ? path_[0] == model_.initial() : false;
+    if (j > 0)
+      model_.expand(path_[j - 1], true, [&](const Key& n) { follows = follows || n == path_[j]; });
+    if (!wellFormed(path_[j], j) || !follows)
+      throw damaged("step " + std::to_string(j) + " of its counterexample path is no attachment");
+  }
+  if (!path_.empty() && model_.expand(path_.back(), false, [](const Key&) {}).violations != mask)
+    throw damaged("its counterexample's last state does not show the violations it names");
+
+  // Every rank's part: its stored layers (none once the path is known), then its share of the
+  // current layer, each sorted, each key owned by that part's rank among as many ranks as parts.
   const std::uint64_t parts = in.u64();
-  std::vector<std::vector<Key>> layers;
+  if (parts == 0 || parts > in.remaining() / 16) throw damaged("its number of parts");
+  const std::size_t storedLayers = path_.empty() ? stats_.layers : 0;
+  std::vector<std::vector<Key>> layersHere(storedLayers + 1);
+  std::vector<std::uint64_t> projections(storedLayers + 1, 0), keyCount(storedLayers + 1, 0);
   std::vector<Key> keys;
   for (std::uint64_t r = 0; r < parts; ++r) {
     const auto bytes = in.bytes(in.u64());
     Reader part(bytes.data(), bytes.size());
-    const std::uint64_t stored = part.u64();
-    if (r == 0) {
-      if (stored > stats_.layers) throw CheckpointMismatch("the checkpoint is damaged");
-      layers.resize(stored + 1);
-    } else if (stored + 1 != layers.size()) {
-      throw CheckpointMismatch("the checkpoint is damaged (its parts disagree)");
-    }
-    for (auto& layer : layers) {
+    if (part.u64() != storedLayers)
+      throw damaged("part " + std::to_string(r) + " does not hold " + std::to_string(storedLayers) +
+                    " stored layers and the current one");
+    for (std::size_t j = 0; j <= storedLayers; ++j) {
+      const std::size_t layer = j == storedLayers ? stats_.layers : j;
       keys.clear();
-      decodeRun(part, keys);
-      for (const Key& k : keys)
-        if (owner(k) == rank_) layer.push_back(k);
+      readRun(part, keys);
+      for (std::size_t i = 0; i < keys.size(); ++i) {
+        const Key& k = keys[i];
+        if (!wellFormed(k, layer))
+          throw damaged("a key of layer " + std::to_string(layer) + " is no state of that layer");
+        if (i > 0 && !keyLess(keys[i - 1], k))
+          throw damaged("the keys of layer " + std::to_string(layer) + " are not in order");
+        if (ownerAmong(k, parts) != static_cast<int>(r))
+          throw damaged("part " + std::to_string(r) + " holds a key another part owns");
+        if (i == 0 || !sameStructure(keys[i - 1], k)) ++projections[j];
+        if (ownerAmong(k, static_cast<std::uint64_t>(size_)) == rank_) layersHere[j].push_back(k);
+      }
+      keyCount[j] += keys.size();
     }
+    if (!part.atEnd()) throw damaged("part " + std::to_string(r) + " has bytes beyond its layers");
   }
-  if (parts == 0 || !in.atEnd()) throw CheckpointMismatch("the checkpoint is damaged");
-  for (std::size_t j = 0; j + 1 < layers.size(); ++j) {
-    std::sort(layers[j].begin(), layers[j].end(), keyLess);
-    stored_.push_back(store(layers[j]));
-    layers[j] = {};
+  if (!in.atEnd()) throw damaged("bytes beyond its parts");
+  if (keyCount[storedLayers] == 0) throw damaged("its current layer is empty");
+  if (storedLayers > 0) {
+    std::uint64_t stored = 0;
+    for (std::size_t j = 0; j < storedLayers; ++j) {
+      if (projections[j] != stats_.layerStates[j])
+        throw damaged("layer " + std::to_string(j) + " holds " + std::to_string(projections[j]) +
+                      " partial structures, its count says " +
+                      std::to_string(stats_.layerStates[j]));
+      stored += keyCount[j];
+    }
+    if (stored != stats_.protocolStates)
+      throw damaged("its stored layers do not hold its protocol states");
   }
-  current_ = std::move(layers.back());
-  std::sort(current_.begin(), current_.end(), keyLess);
+  // The marker alone is layer 0 (when the checkpoint holds that layer).
+  if (storedLayers > 0 || stats_.layers == 0) {
+    if (keyCount[0] != 1) throw damaged("layer 0 is not the marker alone");
+    for (const Key& k : layersHere[0])
+      if (k != model_.initial()) throw damaged("layer 0 is not the marker alone");
+  }
+  for (std::size_t j = 0; j < storedLayers; ++j) {
+    stored_.push_back(store(layersHere[j]));  // sorted: a part's order, one owner per key
+    layersHere[j] = {};
+  }
+  current_ = std::move(layersHere.back());
+  resumed_ = true;
   cost.resumedLayer = stats_.layers;
 }
 
@@ -435,8 +549,8 @@ template <std::size_t K>
 SearchStats Driver<K>::run(DistributedStats& cost) {
   start_ = Clock::now();
   cost.ranks = size_;
-  if (!d_.resume.empty()) {
-    resume(d_.resume, cost);
+  if (d_.resume) {
+    resume(*d_.resume, cost);
   } else {
     const Key initial = model_.initial();
     if (owner(initial) == rank_) current_.push_back(initial);
@@ -631,6 +745,12 @@ Verification runDistributed(const geometry::ShapeMap& design, const DesignMasks&
 
 
 }  // namespace
+
+std::uint64_t checkpointChecksum(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : bytes) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ull;
+  return h;
+}
 
 Verification exploreDistributed(const geometry::ShapeMap& design, const RuleSet& rules,
                                 std::string_view rulesName, const SearchOptions& options,

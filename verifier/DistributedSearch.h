@@ -20,7 +20,9 @@
 // The driver is single-threaded per rank; SearchOptions::threads, pool and
 // successorBudgetBytes are ignored.
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -53,8 +55,10 @@ struct DistributedOptions {
   // What the run is ("key=value" lines: version, design, rules, options); stored in every
   // checkpoint and compared line by line on resume.
   std::string fingerprint;
-  // A checkpoint's bytes to continue from (read by every rank); empty: start at the marker.
-  std::string resume;
+  // A checkpoint's bytes to continue from (read by every rank); none: start at the marker.
+  // Bytes that are not a whole checkpoint of this very run (empty ones included) are a
+  // CheckpointMismatch, never a fresh start.
+  std::optional<std::string> resume;
   // Rank 0 hands every checkpoint to this; null: none are written. It may throw; the search
   // then ends on every rank, rank 0 rethrowing.
   std::function<void(const std::string&)> writeCheckpoint;
@@ -74,6 +78,10 @@ struct DistributedStats {
   std::size_t resumedLayer = 0;     // the layer a resume continued at (0: none)
   std::vector<double> layerSeconds; // per layer expanded by this run, as rank 0 saw it
 };
+
+// The checksum a checkpoint ends with (FNV-1a, 64 bits, stored little-endian): of every byte
+// before it.
+std::uint64_t checkpointChecksum(std::string_view bytes);
 
 // verifier::explore() of `rules` on `design`, spread over options' ranks. Throws
 // CheckpointMismatch for a checkpoint it cannot resume, std::length_error as explore() does.

@@ -77,6 +77,48 @@ void decode(const std::uint8_t*& p, std::size_t count, std::array<Word, K>* out)
   }
 }
 
+// decode() for bytes that may be damaged (a checkpoint): reads nothing at or past `end`, and
+// returns false when the keys end early, a varint is longer than a word, or a key names a word
+// beyond K. The keys it returns need not be sorted: the caller checks what it relies on.
+template <std::size_t K>
+bool decodeChecked(const std::uint8_t*& p, const std::uint8_t* end, std::size_t count,
+                   std::array<Word, K>* out) {
+  const auto varint = [&](Word& v) {
+    v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      if (p == end) return false;
+      const std::uint8_t b = *p++;
+      v |= static_cast<Word>(b & 0x7f) << shift;
+      if ((b & 0x80) == 0) return true;
+    }
+    return false;
+  };
+  std::array<Word, K> prev{};
+  for (std::size_t i = 0; i < count; ++i) {
+    std::array<Word, K> k = prev;
+    std::size_t d = 0;
+    if constexpr (K > 1) {
+      if (p == end) return false;
+      d = *p++;
+      if (d >= K) return false;
+    }
+    Word delta = 0;
+    if (!varint(delta)) return false;
+    k[d] = prev[d] + delta;
+    for (std::size_t j = d + 1; j < K; ++j)
+      if (!varint(k[j])) return false;
+    out[i] = k;
+    prev = k;
+  }
+  return true;
+}
+
+// The fewest bytes encode() writes for one key (a lower bound to check a stored count with).
+template <std::size_t K>
+constexpr std::size_t minEncodedBytes() {
+  return K > 1 ? 2 : 1;
+}
+
 // Key order: word by word, word 0 most significant (std::array's operators go through memcmp).
 template <std::size_t K>
 bool keyLess(const std::array<Word, K>& a, const std::array<Word, K>& b) {

@@ -50,6 +50,8 @@ class StructureModel {
   }
 
   std::size_t structureWords() const { return w_; }
+  std::size_t cells() const { return masks_.cells(); }
+  std::size_t markerIndex() const { return masks_.markerIndex(); }
   std::size_t protocolBytes() const { return protocolBytes_; }
 
   Key initial() const {

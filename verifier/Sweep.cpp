@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -257,8 +258,11 @@ DesignOutcome sweepDesign(const std::vector<Cell>& design, const SweepRules& rul
         ++o.correct;
         break;
       case Verdict::Incomplete:
-        ++o.incomplete;
-        break;
+        // The sweep sets no limit of its own on a class: only an interruption stops one, and
+        // what it stopped is no verdict.
+        o.stoppedBy = v.stats.limit == Limit::None ? Limit::Interrupted : v.stats.limit;
+        o.seconds = threadCpuSeconds() - t0;
+        return o;
       case Verdict::Counterexample: {
         const Counterexample& cx = *v.counterexample;
         ++o.counterexamples[static_cast<std::size_t>(cx.kind)];
@@ -301,6 +305,82 @@ void SweepRow::add(const DesignOutcome& o, bool isBuildable) {
       buildableCounterexamples += o.failures.size();
     }
   }
+}
+
+void checkSweepRow(const SweepRow& row) {
+  const auto impossible = [&](const std::string& what) {
+    return std::invalid_argument("the sweep state's row of " + std::to_string(row.cells) +
+                                 " cells is impossible: " + what);
+  };
+  if (row.cells < 1 || row.cells > geometry::kMaxPolyominoCells)
+    throw std::invalid_argument("the sweep state has a row of " + std::to_string(row.cells) +
+                                " cells; sweeps have 1 to " +
+                                std::to_string(geometry::kMaxPolyominoCells));
+  if (row.designs > row.designsTotal) throw impossible("more designs done than there are");
+  if (row.buildable > row.designs || row.failingDesigns > row.designs)
+    throw impossible("more buildable or failing designs than designs");
+  if (row.buildableFailingDesigns > std::min(row.buildable, row.failingDesigns))
+    throw impossible("more buildable failing designs than buildable or failing ones");
+  if (row.incomplete != 0)
+    throw impossible("it holds incomplete markers, which a sweep verifies again rather than "
+                     "records (a cairn before this one recorded the designs an interruption "
+                     "stopped); remove the state to sweep again");
+  const std::uint64_t failing = row.counterexampleTotal();
+  if (row.correct + failing != row.markers)
+    throw impossible("its verdicts do not add up to its markers");
+  if (row.markers < row.designs || row.markersRaw < row.markers ||
+      row.orientations < row.designs)
+    throw impossible("fewer markers or orientations than designs");
+  if (row.states < row.markers || row.maxStates > row.states)
+    throw impossible("its state counts");
+  if (row.counterexamplesRaw < failing || row.buildableCounterexamples > failing ||
+      (row.failingDesigns == 0) != (failing == 0) || row.failingDesigns > failing)
+    throw impossible("its counterexamples do not match its failing designs");
+  if (!(row.cpuSeconds >= 0) || !(row.wallSeconds >= 0) || !std::isfinite(row.cpuSeconds) ||
+      !std::isfinite(row.wallSeconds))
+    throw impossible("its seconds");
+  if (row.firstFailingDesign.has_value() != (row.failingDesigns != 0) ||
+      row.firstFailure.has_value() != (row.failingDesigns != 0))
+    throw impossible("a first failure without failing designs, or none with them");
+  if (!row.firstFailure) return;
+  if (*row.firstFailingDesign >= row.designs) throw impossible("its first failure is not done yet");
+  // The first failure's design: row.cells distinct cells, normalized, 4-connected.
+  std::vector<Cell> cells = row.firstFailingCells;
+  std::sort(cells.begin(), cells.end(), geometry::rowMajorLess);
+  const bool distinct = std::adjacent_find(cells.begin(), cells.end()) == cells.end();
+  if (cells.size() != static_cast<std::size_t>(row.cells) || !distinct)
+    throw impossible("its first failing design has not " + std::to_string(row.cells) +
+                     " distinct cells");
+  int minX = cells.front().x, minY = cells.front().y;
+  for (Cell c : cells) minX = std::min(minX, c.x), minY = std::min(minY, c.y);
+  if (minX != 0 || minY != 0) throw impossible("its first failing design is not normalized");
+  std::vector<Cell> reached = {cells.front()};
+  std::vector<bool> seen(cells.size(), false);
+  seen[0] = true;
+  for (std::size_t i = 0; i < reached.size(); ++i)
+    for (Direction d : geometry::kDirections) {
+      const int j = indexIn(cells, geometry::neighbour(reached[i], d));
+      if (j >= 0 && !seen[static_cast<std::size_t>(j)]) {
+        seen[static_cast<std::size_t>(j)] = true;
+        reached.push_back(cells[static_cast<std::size_t>(j)]);
+      }
+    }
+  if (reached.size() != cells.size()) throw impossible("its first failing design is disconnected");
+  const SweepFailure& f = *row.firstFailure;
+  if (f.where.markerIndex >= cells.size() || f.where.weight == 0)
+    throw impossible("its first failure's marker");
+  // The trace and the violation's cells lie in the design about its marker; the trace never
+  // attaches at the marker or twice at one cell.
+  const geometry::ShapeMap shape = caseShape(row.firstFailingCells, f.where);
+  std::vector<Cell> trace = f.trace;
+  std::sort(trace.begin(), trace.end(), geometry::rowMajorLess);
+  if (trace.size() >= cells.size() || std::adjacent_find(trace.begin(), trace.end()) != trace.end())
+    throw impossible("its first failure's trace repeats a cell or is too long");
+  for (Cell c : f.trace)
+    if (shape.indexOf(c) < 0 || c == Cell{0, 0})
+      throw impossible("its first failure's trace leaves the design");
+  for (Cell c : f.cells)
+    if (shape.indexOf(c) < 0) throw impossible("its first failure's cells leave the design");
 }
 
 bool sweepComplete(const SweepState& state, int minCells, int maxCells) {
@@ -385,6 +465,15 @@ SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
         }
       }
       if (allDone) {
+        // A finished size of a state read back is taken as it is, once its number of designs
+        // is the enumeration's.
+        const std::uint64_t count = geometry::FreePolyominoes(n, options.holes).size();
+        for (std::size_t r = 0; r < R; ++r)
+          if (rows[r].designsTotal != count)
+            throw std::invalid_argument("the resumed state has " +
+                                        std::to_string(rows[r].designsTotal) + " designs of " +
+                                        std::to_string(n) + " cells, the enumeration " +
+                                        std::to_string(count));
         for (std::size_t r = 0; r < R; ++r) result.state.rows[r].push_back(rows[r]);
         continue;
       }
@@ -392,6 +481,11 @@ SweepResult runSweep(const SweepOptions& options, const SweepState* resume) {
       for (std::size_t r = 0; r < R; ++r)
         if (rows[r].designs != from) throw std::invalid_argument("resumed rows of one size disagree");
       const geometry::FreePolyominoes designs(n, options.holes);
+      for (const SweepRow& row : rows)
+        if (row.designs != 0 && row.designsTotal != designs.size())
+          throw std::invalid_argument("the resumed state has " + std::to_string(row.designsTotal) +
+                                      " designs of " + std::to_string(n) +
+                                      " cells, the enumeration " + std::to_string(designs.size()));
       for (SweepRow& row : rows) row.designsTotal = designs.size();
       if (from > designs.size())
         throw std::invalid_argument("the resumed state has more designs than the enumeration");

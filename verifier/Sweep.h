@@ -97,6 +97,10 @@ struct DesignOutcome {
   double seconds = 0;                              // CPU time verifying them
   // Every failing class, in case order; empty when the design is correct everywhere.
   std::vector<SweepFailure> failures;
+  // Not None when a limit (an interruption) cut a class's search short: the outcome is then no
+  // result of the design, and a sweep must neither fold nor record it, but verify the design
+  // again when it continues. The classes after that one are not verified at all.
+  Limit stoppedBy = Limit::None;
   // The failure with the shortest counterexample (ties: the first), when any.
   const SweepFailure* shortest() const;
 };
@@ -118,7 +122,8 @@ geometry::Cell orientedMarker(const std::vector<geometry::Cell>& design, const S
 geometry::ShapeMap caseShape(const std::vector<geometry::Cell>& design, const SweepCase& c,
                              const std::string& name = {});
 
-// Verifies every class of one design under one rule set.
+// Verifies every class of one design under one rule set. An interruption (verifier/Interrupt.h)
+// that reaches a class's search ends it early with stoppedBy set.
 DesignOutcome sweepDesign(const std::vector<geometry::Cell>& design, const SweepRules& rules);
 
 // Whether the design passes SPEC §2 for robot width 1 (hole-free, connected, no concavity too
@@ -154,6 +159,12 @@ struct SweepRow {
   bool complete() const { return designs == designsTotal; }
   void add(const DesignOutcome& o, bool buildable);
 };
+
+// Throws std::invalid_argument naming the first figure of `row` that no sweep can have written
+// (counts that do not add up, more of a kind than designs, a first failure outside its design),
+// so that a sweep state read back is checked before it is continued. The number of designs of
+// the size is checked by runSweep, which enumerates them.
+void checkSweepRow(const SweepRow& row);
 
 // Where a sweep stands: finished rows, and the size under way (designs [0, designs) done).
 struct SweepState {

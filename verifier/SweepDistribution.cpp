@@ -329,7 +329,15 @@ std::unique_ptr<Chunk> verifyChunk(const geometry::FreePolyominoes& designs, std
     DesignResult d;
     d.buildable = robotBuildable(cells);
     d.outcomes.reserve(rules.size());
-    for (const SweepRules& r : rules) d.outcomes.push_back(sweepDesign(cells, r));
+    for (const SweepRules& r : rules) {
+      d.outcomes.push_back(sweepDesign(cells, r));
+      // A design whose search a limit cut short has no result yet: the chunk is abandoned
+      // as a whole, so that the sweep continues from its first design.
+      if (const Limit l = d.outcomes.back().stoppedBy; l != Limit::None) {
+        stoppedBy = l;
+        return nullptr;
+      }
+    }
     chunk->results.push_back(std::move(d));
   }
   ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);

@@ -53,8 +53,9 @@ struct Chunk {
 };
 
 // Verifies designs [first, first + kChunkDesigns) (those that exist) under every rule set.
-// `stopNow` is asked before each design; when it says anything but Limit::None the chunk is
-// abandoned (null is returned) and `stoppedBy` set to that limit.
+// `stopNow` is asked before each design; when it says anything but Limit::None, or a limit cut
+// a design's search short (DesignOutcome::stoppedBy), the chunk is abandoned (null is returned,
+// nothing of it is folded) and `stoppedBy` set to that limit.
 std::unique_ptr<Chunk> verifyChunk(const geometry::FreePolyominoes& designs, std::uint64_t first,
                                    const std::vector<SweepRules>& rules,
                                    const std::function<Limit()>& stopNow, Limit& stoppedBy);
