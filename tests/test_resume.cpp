@@ -263,3 +263,300 @@ TEST_CASE("verify --checkpoint/--resume interrupted at random moments ends with 
     fs::remove_all(dir);
   }
 }
+
+// ---- what is not a checkpoint -----------------------------------------------------------------
+
+namespace {
+
+std::uint64_t getU64(const std::string& b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= std::uint64_t{static_cast<std::uint8_t>(b[at + i])} << (8 * i);
+  return v;
+}
+
+void setU64(std::string& b, std::size_t at, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) b[at + i] = static_cast<char>(v >> (8 * i));
+}
+
+// The checksum recomputed, as a crafted file would have it.
+std::string resealed(std::string b) {
+  setU64(b, b.size() - 8, cairn::verifier::checkpointChecksum(std::string_view(b).substr(0, b.size() - 8)));
+  return b;
+}
+
+// Where the fields of a checkpoint are (verifier/DistributedSearch.cpp writes them in this
+// order): the magic line, the format, the fingerprint, then from `width` on the key width, the
+// layers done, the counts, the layer sizes, the counterexample, and the parts.
+struct Layout {
+  std::size_t fingerprint = 0, width = 0, layers = 0, states = 0, layerSizes = 0, mask = 0,
+              pathLength = 0, path = 0, parts = 0;
+};
+
+Layout layoutOf(const std::string& b) {
+  Layout l;
+  const std::size_t magic = std::string("cairn-checkpoint\n").size();
+  l.fingerprint = magic + 16;
+  l.width = l.fingerprint + getU64(b, magic + 8);
+  l.layers = l.width + 8;
+  l.states = l.width + 16;
+  l.layerSizes = l.width + 64;
+  l.mask = l.layerSizes + 8 * getU64(b, l.layers);
+  l.pathLength = l.mask + 16;
+  l.path = l.pathLength + 8;
+  l.parts = l.path + 8 * getU64(b, l.width) * getU64(b, l.pathLength);
+  return l;
+}
+
+// `cairn verify ARGS --resume FILE`: exit 2, the message names the file and says `says`, and no
+// internal error or C++ exception text reaches the user.
+void refused(const std::string& args, const std::string& file, const std::string& says) {
+  INFO("--resume " << file << ": expecting '" << says << "'");
+  const auto r = runCairn(args + " --resume '" + file + "'");
+  INFO(r.err);
+  CHECK(r.exitCode == 2);
+  CHECK(r.err.find(says) != std::string::npos);
+  CHECK(r.err.find("internal error") == std::string::npos);
+  CHECK(r.err.find("std::") == std::string::npos);
+  CHECK(r.err.find("vector") == std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("verify --resume accepts only a whole checkpoint of this run; anything else is exit 2") {
+  const std::string dir = tempDir("refuse"), ck = dir + "/alg2.ck";
+  const std::string same =
+      "verify '" + sourcePath("shapes/squares-centre/square-05.shape") + "' --rules alg2";
+  REQUIRE(runCairn(same + " --checkpoint '" + ck + "' --checkpoint-every 0 --max-states 2000")
+              .exitCode == 3);
+  const std::string bytes = slurp(ck);
+  const Layout at = layoutOf(bytes);
+  REQUIRE(getU64(bytes, at.layers) >= 3);
+
+  // Not a regular file, or an empty one: never a fresh start from the marker.
+  writeFile(dir + "/empty.ck", "");
+  refused(same, dir + "/empty.ck", "is empty, not a checkpoint");
+  fs::create_directories(dir + "/folder.ck");
+  refused(same, dir + "/folder.ck", "is a directory, not a checkpoint");
+  refused(same, "/dev/null", "is a character device, not a checkpoint");
+  REQUIRE(::mkfifo((dir + "/fifo.ck").c_str(), 0600) == 0);
+  refused(same, dir + "/fifo.ck", "is a FIFO, not a checkpoint");  // and it does not wait
+  refused(same, dir + "/missing.ck", "cannot read a checkpoint: No such file");
+  {
+    const auto r = runCairn(same + " --resume ''");
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("expected a checkpoint file") != std::string::npos);
+  }
+  // Damaged, foreign or of another version.
+  writeFile(dir + "/cut.ck", bytes.substr(0, bytes.size() - 100));
+  refused(same, dir + "/cut.ck", "truncated or damaged (its checksum differs)");
+  writeFile(dir + "/text.ck", "cairn-checkpoint\nnot really\n");
+  refused(same, dir + "/text.ck", "not a cairn checkpoint");
+  refused(same, sourcePath("shapes/squares-centre/square-05.shape"), "not a cairn checkpoint");
+  std::string crafted = bytes;
+  setU64(crafted, 17, 2);
+  writeFile(dir + "/format.ck", resealed(crafted));
+  refused(same, dir + "/format.ck", "the checkpoint has format 2, this cairn reads format 1");
+  crafted = bytes;
+  const std::size_t version = crafted.find("cairn=", at.fingerprint) + 6;
+  crafted[version] = crafted[version] == '9' ? '8' : '9';
+  writeFile(dir + "/version.ck", resealed(crafted));
+  refused(same, dir + "/version.ck", "the checkpoint was written for cairn ");
+  refused("verify '" + sourcePath("shapes/squares-centre/square-04.shape") + "' --rules alg2", ck,
+          "the checkpoint was written for design");
+
+  // Crafted with the checksum recomputed: impossible contents are named, never used.
+  struct Craft {
+    const char* name;
+    std::size_t field;
+    std::uint64_t value;
+    const char* says;
+  };
+  const std::uint64_t layers = getU64(bytes, at.layers), states = getU64(bytes, at.states);
+  const Craft crafts[] = {
+      {"layers", at.layers, std::uint64_t{1} << 40, "layers done, more than a design of 25 cells"},
+      {"layers-25", at.layers, 25, "layers done, more than a design of 25 cells"},
+      {"width", at.width, 3, "its keys are 3 words wide"},
+      {"states", at.states, states + 1, "the layer sizes do not add up to the states"},
+      {"layer-0", at.layerSizes, 0, "a layer's size is 0"},
+      {"layer-1", at.layerSizes + 8, getU64(bytes, at.layerSizes + 8) + 1,
+       "the layer sizes do not add up"},
+      {"violations", at.width + 40, states * 100, "more violations than states"},
+      {"mask", at.mask, 3, "a counterexample's violations without its path"},
+      {"path", at.pathLength, layers, "a counterexample path in a search that stops at one"},
+      {"parts", at.parts, std::uint64_t{1} << 60, "its number of parts"},
+      {"part-size", at.parts + 8, std::uint64_t{1} << 50, "truncated or damaged"},
+      {"stored", at.parts + 16, layers + 1, "part 0 does not hold"},
+      {"layer-count", at.parts + 24, std::uint64_t{1} << 61, "a layer's size exceeds its bytes"},
+  };
+  for (const Craft& c : crafts) {
+    crafted = bytes;
+    setU64(crafted, c.field, c.value);
+    writeFile(dir + "/" + c.name + ".ck", resealed(crafted));
+    refused(same, dir + "/" + c.name + ".ck", c.says);
+  }
+  // Bytes past the last part.
+  crafted = bytes;
+  crafted.insert(crafted.size() - 8, std::string(8, '\0'));
+  writeFile(dir + "/tail.ck", resealed(crafted));
+  refused(same, dir + "/tail.ck", "bytes beyond its parts");
+
+  // Every byte of the keys changed in turn (a sample, seeded), the checksum recomputed: whatever
+  // the result, an answer (a verdict or a limit) or exit 2 with a message, never a crash or an
+  // internal error. The resumed runs stop at a few thousand states.
+  std::mt19937 random(11);
+  std::uniform_int_distribution<std::size_t> where(at.parts + 8, bytes.size() - 9);
+  int refusedCount = 0;
+  for (int i = 0; i < 40; ++i) {
+    crafted = bytes;
+    const std::size_t p = where(random);
+    crafted[p] = static_cast<char>(crafted[p] ^ (1 << (i % 8)));
+    writeFile(dir + "/flip.ck", resealed(crafted));
+    const auto r = runCairn(same + " --max-states 4000 --resume '" + dir + "/flip.ck'");
+    INFO("byte " << p << " bit " << i % 8 << ": " << r.err);
+    CHECK((r.exitCode == 1 || r.exitCode == 2 || r.exitCode == 3));
+    if (r.exitCode == 2) {
+      ++refusedCount;
+      CHECK(r.err.find("cannot resume from this checkpoint: the checkpoint is damaged") !=
+            std::string::npos);
+    }
+    CHECK(r.err.find("internal error") == std::string::npos);
+  }
+  CHECK(refusedCount > 20);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("verify --resume checks a counterexample path a checkpoint carries, step by step") {
+  const std::string dir = tempDir("path"), ck = dir + "/path.ck";
+  const std::string same = "verify '" + sourcePath("shapes/squares-centre/square-05.shape") +
+                           "' --rules physical --explore-all";
+  // Stopped after the counterexample (found at 4 attachments) is known.
+  REQUIRE(runCairn(same + " --checkpoint '" + ck + "' --checkpoint-every 0 --max-states 3000")
+              .exitCode == 1);
+  const std::string bytes = slurp(ck);
+  const Layout at = layoutOf(bytes);
+  const std::uint64_t width = getU64(bytes, at.width), length = getU64(bytes, at.pathLength);
+  REQUIRE(length == 5);
+  // The untouched checkpoint resumes to the uninterrupted document.
+  const auto whole = runCairn(same + " --json");
+  const auto resumed = runCairn(same + " --json --resume '" + ck + "'");
+  REQUIRE(resumed.exitCode == 1);
+  CHECK(comparable(resumed.out) == comparable(whole.out));
+  std::string crafted = bytes;
+  // Step 2 replaced by step 1: no attachment leads there.
+  for (std::uint64_t w = 0; w < width; ++w)
+    setU64(crafted, at.path + 8 * (2 * width + w), getU64(bytes, at.path + 8 * (width + w)));
+  writeFile(dir + "/step.ck", resealed(crafted));
+  refused(same, dir + "/step.ck", "step 2 of its counterexample path is no attachment");
+  crafted = bytes;
+  setU64(crafted, at.mask, 7);  // the state does not show all three violations
+  writeFile(dir + "/mask.ck", resealed(crafted));
+  refused(same, dir + "/mask.ck", "its counterexample's last state does not show");
+  crafted = bytes;
+  setU64(crafted, at.mask + 8, 9);  // the counterexample's layer against its path
+  writeFile(dir + "/cxlayer.ck", resealed(crafted));
+  refused(same, dir + "/cxlayer.ck", "its counterexample path does not fit its layers");
+  fs::remove_all(dir);
+}
+
+// ---- what is not a sweep state ----------------------------------------------------------------
+
+namespace {
+
+// The checksum of sweep-state.json, as cairn sweep computes it (FNV-1a of the document without
+// its checksum, as nlohmann::json::dump() prints it).
+std::string stateChecksum(nlohmann::json j) {
+  j.erase("checksum");
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : j.dump()) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+}  // namespace
+
+TEST_CASE("sweep --out continues only from its own sweep-state.json; anything else is exit 2") {
+  const std::string dir = tempDir("state"), state = dir + "/sweep-state.json";
+  const std::string command = "sweep --max-cells 7 --rules row,physical --out '" + dir + "'";
+  const auto first = runCairn(command + " --json");
+  REQUIRE(first.exitCode == 1);
+  // Run again on a finished state: the same document.
+  const auto again = runCairn(command + " --json");
+  REQUIRE(again.exitCode == 1);
+  CHECK(comparable(again.out) == comparable(first.out));
+  const std::string good = slurp(state);
+  const nlohmann::json doc = nlohmann::json::parse(good);
+  CHECK(doc["format"] == "cairn-sweep-state 2");
+  CHECK(doc["checksum"] == stateChecksum(doc));
+
+  const auto refusedState = [&](const std::string& says) {
+    INFO("expecting '" << says << "'");
+    const auto r = runCairn(command);
+    INFO(r.err);
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find(state) != std::string::npos);
+    CHECK(r.err.find(says) != std::string::npos);
+    CHECK(r.err.find("internal error") == std::string::npos);
+  };
+  writeFile(state, "");
+  refusedState("is empty, not a sweep state");
+  writeFile(state, "hello");
+  refusedState("malformed sweep state");
+  fs::remove(state);
+  fs::create_directories(state);
+  refusedState("is a directory, not a sweep state");
+  fs::remove(state);
+  REQUIRE(::mkfifo(state.c_str(), 0600) == 0);
+  refusedState("is a FIFO, not a sweep state");
+  fs::remove(state);
+
+  const auto craft = [&](auto change, bool reseal) {
+    nlohmann::json j = doc;
+    change(j);
+    if (reseal) j["checksum"] = stateChecksum(j);
+    writeFile(state, j.dump(1));
+  };
+  auto& row7 = doc["sweeps"][1]["sizes"][6];  // physical, 7 cells
+  REQUIRE(row7["cells"] == 7);
+  REQUIRE(row7["failing_designs"].get<int>() > 0);
+  craft([](nlohmann::json& j) { j["format"] = "cairn-sweep-state 1"; j.erase("checksum"); }, false);
+  refusedState("a sweep state of format 1, written by an older cairn");
+  craft([](nlohmann::json& j) { j["sweeps"][1]["sizes"][6]["correct"] = 1; }, false);
+  refusedState("the sweep state is damaged (its checksum differs)");
+  craft([](nlohmann::json& j) { j["cairn"] = "0.0.0"; }, true);
+  refusedState("a sweep state of cairn 0.0.0");
+  // The markers an interruption used to leave in the table.
+  craft([&](nlohmann::json& j) {
+    auto& r = j["sweeps"][1]["sizes"][6];
+    r["correct"] = r["correct"].get<int>() - 5;
+    r["incomplete"] = 5;
+  }, true);
+  refusedState("row of 7 cells is impossible: it holds incomplete markers");
+  craft([](nlohmann::json& j) {
+    auto& r = j["sweeps"][0]["sizes"][3];
+    r["correct"] = r["correct"].get<int>() + 1;
+  }, true);
+  refusedState("row of 4 cells is impossible: its verdicts do not add up to its markers");
+  craft([](nlohmann::json& j) {
+    auto& r = j["sweeps"][1]["sizes"][6];
+    r["designs"] = r["designs"].get<int>() + 1;
+    r["designs_total"] = r["designs_total"].get<int>() + 1;
+    r["orientations"] = r["orientations"].get<int>() + 1;
+  }, true);
+  refusedState("the resumed state has 108 designs of 7 cells, the enumeration 107");
+  craft([](nlohmann::json& j) {
+    j["sweeps"][1]["sizes"][6]["first_failure"]["trace"] = {{40, 40}};
+  }, true);
+  refusedState("its first failure's trace leaves the design");
+  craft([](nlohmann::json& j) { j["sweeps"][1]["sizes"][6]["first_failure"]["marker_index"] = 70; },
+        true);
+  refusedState("its first failure's marker");
+  craft([](nlohmann::json& j) { j["sweeps"][1]["sizes"][6]["cells"] = 3; }, true);
+  refusedState("its sizes are not in ascending order");
+  craft([](nlohmann::json& j) { j["sweeps"][1]["sizes"][6]["states"] = "many"; }, true);
+  refusedState("malformed sweep state");
+  // The state it wrote is accepted again.
+  writeFile(state, good);
+  CHECK(runCairn(command).exitCode == 1);
+  fs::remove_all(dir);
+}

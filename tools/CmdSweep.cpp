@@ -166,9 +166,9 @@ std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
       rows.emplace_back();
       for (const auto& size : s.at("sizes")) {
         rows.back().push_back(reports::sweepRowFromJson(size));
-        verifier::checkSweepRow(rows.back().back());
         if (rows.back().size() > 1 && rows.back()[rows.back().size() - 2].cells >= size.at("cells"))
           throw InputError(path, 0, 0, "its sizes are not in ascending order");
+        verifier::checkSweepRow(rows.back().back());
       }
       // Sizes are swept in order: only the last one may be under way.
       for (std::size_t i = 0; i + 1 < rows.back().size(); ++i)

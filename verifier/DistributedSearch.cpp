@@ -198,6 +198,7 @@ class Driver {
                 DistributedStats& cost);
   void checkpoint(DistributedStats& cost);
   void resume(const std::string& bytes, DistributedStats& cost);
+  void checkCurrentLayer(DistributedStats& cost);
 
   const Model& model_;
   const SearchOptions& options_;
@@ -536,13 +537,50 @@ void Driver<K>::resume(const std::string& text, DistributedStats& cost) {
     for (const Key& k : layersHere[0])
       if (k != model_.initial()) throw damaged("layer 0 is not the marker alone");
   }
+  // Each part is sorted; the keys this rank keeps of several parts are sorted together.
   for (std::size_t j = 0; j < storedLayers; ++j) {
-    stored_.push_back(store(layersHere[j]));  // sorted: a part's order, one owner per key
+    std::sort(layersHere[j].begin(), layersHere[j].end(), keyLess);
+    stored_.push_back(store(layersHere[j]));
     layersHere[j] = {};
   }
   current_ = std::move(layersHere.back());
+  std::sort(current_.begin(), current_.end(), keyLess);
   resumed_ = true;
   cost.resumedLayer = stats_.layers;
+}
+
+// A resumed current layer must be what the last stored layer leads to: that layer is expanded
+// once more (the work of one layer) and its successors compared with the current layer, on every
+// rank for the keys it owns. So no key of the layer the search continues from can have been
+// added, removed or altered. (Once a counterexample is known under --explore-all the stored
+// layers are gone, and the checks of resume() are all there is.)
+template <std::size_t K>
+void Driver<K>::checkCurrentLayer(DistributedStats& cost) {
+  if (stored_.empty()) return;
+  std::vector<Key> previous;
+  loadStored(stored_.back(), previous);
+  std::vector<std::vector<Key>> out(static_cast<std::size_t>(size_));
+  std::vector<Key> incoming;
+  std::size_t compactAt = std::size_t{1} << 20;
+  for (std::size_t i = 0; i < previous.size(); ++i) {
+    model_.expand(previous[i], true,
+                  [&](const Key& n) { out[static_cast<std::size_t>(owner(n))].push_back(n); });
+    if ((i & 4095) == 4095)
+      for (auto& bucket : out)
+        if (bucket.size() > compactAt) {
+          sortUnique(bucket);
+          compactAt = std::max(compactAt, 2 * bucket.size());
+        }
+  }
+  previous = {};
+  exchange(out, incoming, cost);
+  sortUnique(incoming);
+  std::array<std::uint64_t, 1> differs = {incoming != current_ ? 1u : 0u};
+  comm_.max(differs);
+  if (differs[0] != 0)
+    throw CheckpointMismatch("the checkpoint is damaged: its layer " +
+                             std::to_string(stats_.layers) + " is not what its layer " +
+                             std::to_string(stats_.layers - 1) + " leads to");
 }
 
 template <std::size_t K>
@@ -551,6 +589,7 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
   cost.ranks = size_;
   if (d_.resume) {
     resume(*d_.resume, cost);
+    checkCurrentLayer(cost);
   } else {
     const Key initial = model_.initial();
     if (owner(initial) == rank_) current_.push_back(initial);
