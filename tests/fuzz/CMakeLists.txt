@@ -11,7 +11,7 @@ target_link_libraries(cairn_fuzz_regress PRIVATE cairn_fuzz_targets)
 set_target_properties(cairn_fuzz_regress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 set(CAIRN_FUZZ_SEEDS_shape ${PROJECT_SOURCE_DIR}/shapes)
-foreach(target shape replay robot)
+foreach(target shape replay robot checkpoint)
   # A folder appears once it holds a file (git keeps no empty folders): re-run cmake then.
   set(inputs ${CAIRN_FUZZ_SEEDS_${target}})
   foreach(folder regressions corpus)

@@ -9,6 +9,7 @@
 #include "geometry/ShapeWriter.h"
 #include "geometry/Validation.h"
 #include "planner/RobotModel.h"
+#include "verifier/DistributedSearch.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
 
@@ -132,9 +133,71 @@ void robotTarget(std::string_view bytes) {
           "toJson: the written robot model parses to another model");
 }
 
+const std::vector<CheckpointRun>& checkpointRuns() {
+  // The T of the replay target under row (correct) and alg2 (protocol state, a counterexample),
+  // and the ring under physical with --explore-all (the counterexample's path is stored).
+  static const std::vector<CheckpointRun> runs = {
+      {"fuzz=checkpoint\nrun=tee row", "name = tee\n######\n######\n..##..\n..M#..\n", "row",
+       false},
+      {"fuzz=checkpoint\nrun=tee alg2", "name = tee\n######\n######\n..##..\n..M#..\n",
+       "alg2", false},
+      {"fuzz=checkpoint\nrun=ring physical explore-all", "###\n#.#\n#.#\nM##\n", "physical",
+       true},
+  };
+  return runs;
+}
+
+namespace {
+
+void resumeOn(const CheckpointRun& run, const std::string& bytes) {
+  const ShapeMap design = geometry::parseShape(run.shape, "checkpoint-run.shape");
+  const std::unique_ptr<verifier::RuleSet> rules = verifier::ruleSetNamed(run.rules).make(design, "");
+  verifier::SearchOptions options;
+  options.exploreAll = run.exploreAll;
+  options.maxStates = 20000;  // whatever a crafted file claims, the run stays small
+  verifier::DistributedOptions d;
+  d.fingerprint = run.fingerprint;
+  d.resume = bytes;
+  verifier::Verification v;
+  try {
+    v = verifier::exploreDistributed(design, *rules, run.rules, options, d);
+  } catch (const verifier::CheckpointMismatch&) {
+    return;
+  }
+  std::uint64_t states = 0;
+  for (const std::uint64_t n : v.stats.layerStates) states += n;
+  require(states == v.stats.states, "resume: the layer sizes do not add up to the states");
+  require(v.stats.protocolStates >= v.stats.states, "resume: fewer protocol states than states");
+  if (v.verdict == verifier::Verdict::Counterexample) {
+    const verifier::ReplayResult r = verifier::replay(design, *rules, v.counterexample->trace);
+    require(!r.refused, "resume: the counterexample's trace is refused by its rule set");
+    bool shown = false;
+    for (const auto& x : r.violations) shown = shown || x.kind == v.counterexample->kind;
+    require(shown, "resume: the counterexample does not replay to its violation");
+  }
+}
+
+}  // namespace
+
+void checkpointTarget(std::string_view bytes) {
+  const std::string asIs(bytes);
+  std::string sealed = asIs;
+  if (sealed.size() >= 8) {
+    const std::uint64_t sum =
+        verifier::checkpointChecksum(std::string_view(sealed).substr(0, sealed.size() - 8));
+    for (int i = 0; i < 8; ++i) sealed[sealed.size() - 8 + i] = static_cast<char>(sum >> (8 * i));
+  }
+  for (const CheckpointRun& run : checkpointRuns()) {
+    resumeOn(run, asIs);
+    if (sealed != asIs) resumeOn(run, sealed);
+  }
+}
+
 const std::vector<Target>& targets() {
-  static const std::vector<Target> all = {
-      {"shape", shapeTarget}, {"replay", replayTarget}, {"robot", robotTarget}};
+  static const std::vector<Target> all = {{"shape", shapeTarget},
+                                          {"replay", replayTarget},
+                                          {"robot", robotTarget},
+                                          {"checkpoint", checkpointTarget}};
   return all;
 }
 

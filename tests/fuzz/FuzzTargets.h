@@ -35,12 +35,28 @@ void replayTarget(std::string_view bytes);
 // survive the JSON round trip unchanged.
 void robotTarget(std::string_view bytes);
 
+// Resumes the bytes as a checkpoint (`verify --resume`) of small built-in runs, as they are and
+// with their checksum recomputed (so that crafted contents reach the checks past it): a refusal
+// (verifier::CheckpointMismatch) is the documented answer; what is accepted must resume to a
+// consistent result whose counterexample replays to its violation.
+void checkpointTarget(std::string_view bytes);
+
+// The runs the checkpoint target resumes: each checkpoint names one of them in its fingerprint.
+// The seeds in corpus/checkpoint/ are real checkpoints of these runs (make-checkpoint-seeds.sh).
+struct CheckpointRun {
+  const char* fingerprint;  // the whole fingerprint a checkpoint of the run carries
+  const char* shape;        // the design, as .shape text
+  const char* rules;
+  bool exploreAll;
+};
+const std::vector<CheckpointRun>& checkpointRuns();
+
 struct Target {
   const char* name;  // also the folder of its corpus and regressions
   void (*run)(std::string_view bytes);
 };
 
-// shape, replay, robot.
+// shape, replay, robot, checkpoint.
 const std::vector<Target>& targets();
 // nullptr when unknown.
 const Target* findTarget(std::string_view name);

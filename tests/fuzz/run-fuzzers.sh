@@ -13,11 +13,11 @@ build=$(cd "${1:?usage: run-fuzzers.sh BUILD_DIR [SECONDS] [TARGET...]}" && pwd)
 seconds=${2:-60}
 shift $(( $# >= 2 ? 2 : 1 ))
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(shape replay robot)
+[ ${#targets[@]} -gt 0 ] || targets=(shape replay robot checkpoint)
 
 # Input sizes: the largest seed of each kind fits, and the validator's cost per input stays small
 # (a shape of 1 KiB has at most about 1000 bounding-box sites).
-declare -A max_len=([shape]=1024 [replay]=512 [robot]=512)
+declare -A max_len=([shape]=1024 [replay]=512 [robot]=512 [checkpoint]=65536)
 # A single input slower than this (sanitizers included) is reported as a hang.
 timeout_s=${CAIRN_FUZZ_TIMEOUT:-10}
 
