@@ -91,6 +91,8 @@ struct SweepFailure {
 struct DesignOutcome {
   std::uint64_t classes = 0, raw = 0, orientations = 0;
   std::uint64_t states = 0, maxStates = 0, transitions = 0;
+  // `incomplete` stays 0: a class an interruption stopped is no verdict (stoppedBy below); the
+  // field is kept for the documents that carry it.
   std::uint64_t correct = 0, incomplete = 0;
   std::array<std::uint64_t, 3> counterexamples{};  // classes failing, by primary Property
   std::uint64_t counterexamplesRaw = 0;            // configurations they stand for
