@@ -20,6 +20,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -173,18 +174,27 @@ TEST_CASE("a sweep interrupted at random moments, many times, ends with the unin
   // used to leave their markers `incomplete` in the resumed table.
   const std::string command = "sweep --max-cells 10 --rules row,physical --json";
   const std::string whole = tempDir("sweep-whole");
+  const auto began = std::chrono::steady_clock::now();
   const auto full = runCairn(command + " --out '" + whole + "'");
+  // The moments are drawn up to half the uninterrupted run's time, whatever the machine's speed,
+  // so that every run is stopped somewhere in its work; how many stops it takes is not asserted
+  // on time but reached: rounds go on until enough interruptions have landed.
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::steady_clock::now() - began);
   REQUIRE(full.exitCode == 1);
   const auto wholeFiles = outFiles(whole);
   REQUIRE(wholeFiles.size() > 400);
 
   std::mt19937 random(20261223);
+  constexpr int kInterruptions = 20;
   int landed = 0;  // interruptions that stopped a run (exit 3)
-  for (int round = 0; round < 4; ++round) {
+  int round = 0;
+  for (; round < 3 || (landed < kInterruptions && round < 100); ++round) {
     INFO("round " << round);
     const std::string parts = tempDir("sweep-parts"), scratch = tempDir("sweep-scratch");
     // Moments from start-up (before the signal handler, even) to well into the run.
-    std::uniform_int_distribution<int> moment(5, 450);
+    std::uniform_int_distribution<int> moment(
+        5, std::max(50, static_cast<int>(took.count() / 2)));
     Interrupted last;
     int runs = 0;
     for (; runs < 200; ++runs) {
@@ -215,7 +225,8 @@ TEST_CASE("a sweep interrupted at random moments, many times, ends with the unin
     fs::remove_all(scratch);
   }
   // Enough interruptions that some came in the middle of a design.
-  CHECK(landed >= 12);
+  INFO(round << " rounds");
+  CHECK(landed >= kInterruptions);
   fs::remove_all(whole);
 }
 
@@ -237,10 +248,14 @@ TEST_CASE("verify --checkpoint/--resume interrupted at random moments ends with 
     INFO(c.shape << " " << c.args);
     const std::string command =
         "verify '" + sourcePath("shapes/" + std::string(c.shape)) + "' " + c.args + " --json";
+    const auto began = std::chrono::steady_clock::now();
     const auto whole = runCairn(command);
     REQUIRE(whole.exitCode == c.exitCode);
+    // Up to half the uninterrupted run's time, so that the first run is stopped on any machine.
+    const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::steady_clock::now() - began);
     const std::string dir = tempDir("verify-chain"), ck = dir + "/run.ck";
-    std::uniform_int_distribution<int> moment(5, 400);
+    std::uniform_int_distribution<int> moment(5, std::max(20, static_cast<int>(took.count() / 2)));
     Interrupted last;
     int landed = 0;
     for (int run = 0; run < 300; ++run) {
