@@ -192,12 +192,13 @@ TEST_CASE("a sweep interrupted at random moments, many times, ends with the unin
   for (; round < 3 || (landed < kInterruptions && round < 100); ++round) {
     INFO("round " << round);
     const std::string parts = tempDir("sweep-parts"), scratch = tempDir("sweep-scratch");
-    // Moments from start-up (before the signal handler, even) to well into the run.
-    std::uniform_int_distribution<int> moment(
-        5, std::max(50, static_cast<int>(took.count() / 2)));
+    // Moments from start-up (before the signal handler, even) to well into the run; the range
+    // widens a little with every run, so that a run always gets further on a loaded machine.
+    const int upTo = std::max(50, static_cast<int>(took.count() / 2));
     Interrupted last;
     int runs = 0;
     for (; runs < 200; ++runs) {
+      std::uniform_int_distribution<int> moment(5, upTo + upTo * runs / 16);
       last = runInterrupted(command + " --out '" + parts + "'",
                             std::chrono::milliseconds(moment(random)), scratch);
       if (last.signalled) continue;  // stopped before it could say anything: the state stands
@@ -255,11 +256,15 @@ TEST_CASE("verify --checkpoint/--resume interrupted at random moments ends with 
     const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(
         std::chrono::steady_clock::now() - began);
     const std::string dir = tempDir("verify-chain"), ck = dir + "/run.ck";
-    std::uniform_int_distribution<int> moment(5, std::max(20, static_cast<int>(took.count() / 2)));
+    // The range widens with every run: a resume re-reads and checks the checkpoint, and a run
+    // stopped before it finishes a layer makes no progress, so a fixed range could stop every run
+    // before that.
+    const int upTo = std::max(20, static_cast<int>(took.count() / 2));
     Interrupted last;
     int landed = 0;
     for (int run = 0; run < 300; ++run) {
       const std::string resume = fs::exists(ck) ? " --resume '" + ck + "'" : "";
+      std::uniform_int_distribution<int> moment(5, upTo + upTo * run / 8);
       last = runInterrupted(command + resume + " --checkpoint '" + ck + "' --checkpoint-every 0",
                             std::chrono::milliseconds(moment(random)), dir);
       if (last.signalled) continue;
@@ -337,7 +342,7 @@ void refused(const std::string& args, const std::string& file, const std::string
 
 }  // namespace
 
-TEST_CASE("verify --resume accepts only a whole checkpoint of this run; anything else is exit 2") {
+TEST_CASE("verify --resume accepts only a whole checkpoint of this run, anything else is exit 2") {
   const std::string dir = tempDir("refuse"), ck = dir + "/alg2.ck";
   const std::string same =
       "verify '" + sourcePath("shapes/squares-centre/square-05.shape") + "' --rules alg2";
@@ -490,7 +495,7 @@ std::string stateChecksum(nlohmann::json j) {
 
 }  // namespace
 
-TEST_CASE("sweep --out continues only from its own sweep-state.json; anything else is exit 2") {
+TEST_CASE("sweep --out continues only from its own sweep-state.json, anything else is exit 2") {
   const std::string dir = tempDir("state"), state = dir + "/sweep-state.json";
   const std::string command = "sweep --max-cells 7 --rules row,physical --out '" + dir + "'";
   const auto first = runCairn(command + " --json");
