@@ -23,6 +23,7 @@
 
 #include "geometry/ShapeMap.h"
 #include "tests/CliRunner.h"
+#include "tests/TempDir.h"
 #include "verifier/ThreadTeam.h"
 
 using cairn::test::runCairn;
@@ -33,23 +34,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("cairn_iosafe_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return (path / name).string();
-  }
+struct TempDir : cairn::test::TempDir {
+  TempDir() : cairn::test::TempDir("cairn_iosafe") {}
 };
 
 std::string q(const std::string& s) { return "'" + s + "'"; }

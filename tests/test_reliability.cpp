@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "tests/CliRunner.h"
+#include "tests/TempDir.h"
 #include "tests/JsonMasks.h"
 
 using cairn::test::runCairn;
@@ -27,31 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh directory, removed with the object.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("cairn_rel_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return (path / name).string();
-  }
-  // Names in the directory, to see that no temporary file was left behind.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path)) names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
+struct TempDir : cairn::test::TempDir {
+  TempDir() : cairn::test::TempDir("cairn_rel") {}
 };
 
 std::string q(const std::string& s) { return "'" + s + "'"; }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "tests/CliRunner.h"
+#include "tests/TempDir.h"
 #include "verifier/Interrupt.h"
 #include "verifier/MemoryBudget.h"
 #include "verifier/symbolic/Circuit.h"
@@ -35,25 +36,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("cairn_symlimits_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path))
-      names.push_back(e.path().filename().string());
-    return names;
-  }
+struct TempDir : cairn::test::TempDir {
+  TempDir() : cairn::test::TempDir("cairn_symlimits") {}
 };
 
 std::string q(const std::string& s) { return "'" + s + "'"; }
