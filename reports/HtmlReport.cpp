@@ -258,7 +258,8 @@ const char* kStyle =
     "svg{display:block;margin:.5em 0}.strip{display:flex;flex-wrap:wrap;gap:6px}"
     ".strip figure{margin:0;font-size:80%}.player .frame{display:inline-block;margin:0 4px}"
     ".player.js .frame{display:none}.player.js .frame.on{display:block}"
-    "th{cursor:pointer}section{margin-top:1.5em}";
+    "th{cursor:pointer}section{margin-top:1.5em}"
+    ".baseline{font-size:70%;font-weight:normal;background:#eee;padding:.1em .4em}";
 
 // Every .player steps through its frames; tables with class "sortable" sort by a clicked column.
 const char* kScript =
@@ -328,20 +329,53 @@ std::string renderHtml(const DesignReport& r) {
   for (std::size_t k = 0; k < r.verifications.size(); ++k) {
     const auto& ver = r.verifications[k];
     const std::string variant = k < r.variants.size() ? r.variants[k] : "";
+    const VerificationSource source =
+        k < r.sources.size() ? r.sources[k] : VerificationSource{"explicit", "", false};
+    const bool counted = source.engine == "explicit";
     h << "<h3>Rule set <code>" << escapeHtml(ver.rules) << "</code>"
-      << (variant.empty() ? "" : " (" + variant + ")") << "</h3>\n<p class=\""
-      << verdictClass(ver.verdict) << "\">";
+      << (variant.empty() ? "" : " (" + variant + ")")
+      << (source.baseline ? " <span class=\"baseline\">baseline: expected to fail</span>" : "")
+      << "</h3>\n";
+    if (source.baseline)
+      h << "<p><small>A known-unsafe reference rule set, shown for comparison with the paper's "
+           "rules; its counterexamples do not count against the design, and it is never planned "
+           "under.</small></p>\n";
+    // A baseline's counterexample is the expected answer: drawn as a finding, not an alarm.
+    const std::string cls = source.baseline && ver.verdict == verifier::Verdict::Counterexample
+                                ? std::string("warn")
+                                : verdictClass(ver.verdict);
+    h << "<p class=\"" << cls << "\">";
     if (ver.verdict == verifier::Verdict::Correct)
       h << "<b>Correct</b>: no order of attachment reaches a dead end, a blocked site or a trapped site.";
     else if (ver.verdict == verifier::Verdict::Counterexample)
-      h << "<b>Counterexample</b>: " << ver.counterexample->trace.size()
-        << " attachments reach a " << verifier::describe(ver.counterexample->kind) << ".";
-    else
+      h << "<b>Counterexample</b>: " << ver.counterexample->trace.size() << " attachments reach a "
+        << verifier::describe(ver.counterexample->kind)
+        << (source.baseline ? ", as expected of a baseline." : ".");
+    else if (counted)
       h << "<b>Incomplete</b>: the search was stopped by " << verifier::limitPhrase(ver.stats.limit)
         << " after " << ver.stats.states << " states.";
-    h << "</p>\n<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></tr><tr><td>"
-      << ver.stats.states << "</td><td>" << ver.stats.transitions << "</td><td>" << ver.stats.layers
-      << "</td><td>" << number(ver.stats.seconds, "%.3f") << "</td></tr></table>\n";
+    else
+      h << "<b>Incomplete</b>: "
+        << escapeHtml(ver.stats.limit == verifier::Limit::Engine
+                          ? "the engine ended without an answer" +
+                                (source.reason.empty() ? std::string() : " (" + source.reason + ")")
+                          : "stopped by " + std::string(verifier::limitPhrase(ver.stats.limit)))
+        << ".";
+    h << "</p>\n<p class=\"engine\">Engine: <b>" << escapeHtml(source.engine) << "</b>"
+      << (counted ? " (explicit search of every reachable partial structure)"
+          : source.engine == "induction"
+              ? " (an inductive invariant over the design's circuit; no states counted)"
+              : " (a symbolic engine over the design's circuit; no states counted)")
+      << ".</p>\n";
+    if (counted)
+      h << "<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></"
+           "tr><tr><td>"
+        << ver.stats.states << "</td><td>" << ver.stats.transitions << "</td><td>"
+        << ver.stats.layers << "</td><td>" << number(ver.stats.seconds, "%.3f")
+        << "</td></tr></table>\n";
+    else
+      h << "<table><tr><th>seconds</th></tr><tr><td>" << number(ver.stats.seconds, "%.3f")
+        << "</td></tr></table>\n";
     h << layerPlotSvg(ver.stats.layerStates);
     if (ver.counterexample) {
       const auto& c = *ver.counterexample;
@@ -452,7 +486,13 @@ std::string renderIndex(const std::vector<IndexEntry>& entries) {
       << "</td><td class=\"" << (e.valid ? "ok\">yes" : "bad\">no") << "</td><td>";
     for (const auto& [rules, verdict] : e.verdicts)
       h << "<code>" << escapeHtml(rules) << "</code> "
-        << "<span class=\"" << (verdict == "correct" ? "ok" : verdict == "counterexample" ? "bad" : "warn")
+        << (std::find(e.baselines.begin(), e.baselines.end(), rules) != e.baselines.end()
+                ? "<small>(baseline)</small> "
+                : "")
+        << "<span class=\""
+        << (verdict == "correct"          ? "ok"
+            : verdict == "counterexample" ? "bad"
+                                          : "warn")
         << "\">" << escapeHtml(verdict) << "</span><br/>";
     h << "</td><td>" << escapeHtml(e.plan) << "</td></tr>\n";
   }

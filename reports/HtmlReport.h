@@ -26,6 +26,13 @@ struct SimulationSection {
   std::vector<std::uint64_t> frameTicks;
 };
 
+// How a verification was decided and how the page should read it.
+struct VerificationSource {
+  std::string engine;     // "explicit", "induction", "pdr", "bmc": the engine that answered
+  std::string reason;     // a symbolic engine's word on why it gave no answer, or ""
+  bool baseline = false;  // a known-unsafe reference rule set (verifier/RuleSet.h)
+};
+
 // The report model: everything the page shows, computed elsewhere (tools/CmdReport.cpp).
 struct DesignReport {
   std::string file;
@@ -33,6 +40,7 @@ struct DesignReport {
   geometry::ValidationReport validation;
   std::vector<verifier::Verification> verifications;
   std::vector<std::string> variants;  // per verification: the Alg 1 variant in force, or ""
+  std::vector<VerificationSource> sources;     // per verification (absent: explicit, no baseline)
   std::vector<SimulationSection> simulations;  // empty: the section says it was not asked
   std::optional<planner::BuildPlan> plan;
   std::string planSkipped;  // why there is no plan, when there is none
@@ -52,6 +60,7 @@ struct IndexEntry {
   std::size_t cells = 0;
   bool valid = false;
   std::vector<std::pair<std::string, std::string>> verdicts;  // rule set -> verdict
+  std::vector<std::string> baselines;  // those of the rule sets that are baselines
   std::string plan;   // "8 rounds", "failed", "-"
   std::string thumbnail;  // a small <svg> of the design
 };

@@ -79,6 +79,14 @@ TEST_CASE("the registry lists the six rule sets in order and names them in error
                     "alg2-fixed, alg1");
 }
 
+TEST_CASE("the registry marks the known-unsafe reference rule sets as baselines") {
+  std::vector<std::string> baselines;
+  for (const auto& r : ruleSets())
+    if (r.baseline) baselines.push_back(r.name);
+  // SPEC §4.2: physical, adjacent and the literal alg2; the paper's own rules are not.
+  CHECK(baselines == std::vector<std::string>{"adjacent", "physical", "alg2"});
+}
+
 TEST_CASE("adjacent permits every empty site next to the structure") {
   const ShapeMap d = shape(kSquare3);
   CHECK(attachableSites("adjacent", d, {}) == std::set<Cell>{{1, 0}, {0, -1}});

@@ -12,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "reports/GridText.h"
 #include "reports/HtmlReport.h"
@@ -291,6 +292,98 @@ TEST_CASE("report: several designs give one page each with the five sections and
   CHECK_THAT(page, Catch::Contains("cairn replay "));
   // Several designs without -o DIR is a usage error, before any work.
   CHECK(runCairn("report '" + kDefault + "' '" + holed + "'").exitCode == 2);
+  std::filesystem::remove_all(dir);
+}
+
+// A square of side n with the marker in the middle of its bottom row.
+static std::string squareShape(int n) {
+  std::string text = "name = square\n";
+  for (int y = 0; y < n; ++y) {
+    std::string row(static_cast<std::size_t>(n), '#');
+    if (y == n - 1) row[static_cast<std::size_t>(n / 2)] = 'M';
+    text += row + "\n";
+  }
+  return text;
+}
+
+// The page's "reproduce" lines, unescaped.
+static std::vector<std::string> reproduceLines(const std::string& html) {
+  const auto at = html.find("id=\"reproduce\"");
+  const auto pre = html.find("<pre>", at), end = html.find("</pre>", pre);
+  std::string text = html.substr(pre + 5, end - pre - 5);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"&quot;", "\""}, {"&#39;", "'"}, {"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}}) {
+    for (auto i = text.find(from); i != std::string::npos; i = text.find(from, i + to.size()))
+      text.replace(i, from.size(), to);
+  }
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+TEST_CASE(
+    "report decides each verdict as verify does: a 20 x 20 square proved, planned and reproduced") {
+  // Explicit search of the 400-cell square stops at any limit; verify's engine choice proves
+  // `row` by induction, and the page must say so, plan under it and print the same command.
+  const auto dir = scratchDir("report-size");
+  const auto square = writeFile(dir / "sq20.shape", squareShape(20));
+  const auto page = dir / "sq20.html";
+  const auto r = runCairn("report '" + square + "' --rules row,physical --no-simulate --json -o '" +
+                          page.string() + "'");
+  INFO(r.err);
+  CHECK(r.exitCode == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  REQUIRE(doc["verifications"].size() == 2);
+  const auto& row = doc["verifications"][0];
+  CHECK(row["rules"] == "row");
+  CHECK(row["verdict"] == "correct");
+  CHECK(row["engine"] == "induction");
+  CHECK(row["baseline"] == false);
+  CHECK(doc["verifications"][1]["baseline"] == true);
+  REQUIRE_FALSE(doc["plan"].is_null());
+  const std::string html = cairn::test::slurp(page.string());
+  CHECK_THAT(html, Catch::Contains("Engine: <b>induction</b>"));
+  CHECK_THAT(html, !Catch::Contains("Not planned"));
+  // The page's verify line for row prints the page's verdict and engine.
+  std::string verifyRow;
+  for (const auto& line : reproduceLines(html))
+    if (line.rfind("cairn verify ", 0) == 0 && line.find("--rules row") != std::string::npos)
+      verifyRow = line;
+  REQUIRE_FALSE(verifyRow.empty());
+  const auto again = runCairn(verifyRow.substr(std::string("cairn ").size()) + " --json");
+  INFO(verifyRow << "\n" << again.out << again.err);
+  CHECK(again.exitCode == 0);
+  const auto verified = nlohmann::json::parse(again.out);
+  CHECK(verified["verdict"] == "correct");
+  CHECK(verified["engine"] == "induction");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("report: a baseline's counterexample is shown as expected and does not fail the report") {
+  const auto dir = scratchDir("report-baseline");
+  const auto page = dir / "tee.html";
+  // physical, adjacent and alg2 all have counterexamples on the demo design (verify says so).
+  const auto r =
+      runCairn("report '" + kDefault + "' --rules row,physical,adjacent,alg2 --runs 1 --json -o '" +
+               page.string() + "'");
+  INFO(r.err);
+  CHECK(r.exitCode == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  REQUIRE(doc["verifications"].size() == 4);
+  for (std::size_t k = 1; k < 4; ++k) {
+    CHECK(doc["verifications"][k]["verdict"] == "counterexample");
+    CHECK(doc["verifications"][k]["baseline"] == true);
+  }
+  CHECK(doc["plan"]["rules"] == "row");
+  const std::string html = cairn::test::slurp(page.string());
+  CHECK_THAT(html, Catch::Contains("baseline: expected to fail"));
+  CHECK_THAT(html, Catch::Contains("as expected of a baseline"));
+  // A baseline alone: still no failure, but nothing to plan under.
+  const auto alone = runCairn("report '" + kDefault + "' --rules physical --no-simulate --json");
+  CHECK(alone.exitCode == 0);
+  CHECK(nlohmann::json::parse(alone.out)["plan"].is_null());
   std::filesystem::remove_all(dir);
 }
 

@@ -24,8 +24,10 @@
 #include "reports/HtmlReport.h"
 #include "reports/PlanReport.h"
 #include "reports/SwarmSvg.h"
+#include "reports/SymbolicReport.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
+#include "tools/CmdVerifySymbolic.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
@@ -51,7 +53,11 @@ struct ReportOptions {
   bool noPlan = false;
   int robots = 10;
   int runs = 3;
-  std::uint64_t maxStates = 50'000'000;
+  // As `cairn verify` has them (no state limit, its default memory share, engine auto), but for
+  // a time limit per verification so that a report always ends.
+  std::string engine = "auto";
+  std::uint64_t maxStates = 0;
+  std::string maxMemory;
   double timeLimit = 60;
   double dropTimeBudget = 0.2;
 };
@@ -130,8 +136,21 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
 
 struct PageResult {
   reports::DesignReport report;
+  std::vector<nlohmann::json> verificationDocs;  // per verification, as `verify --json` has it
   int code = kHolds;
 };
+
+// The `cairn verify` command that gives the page's verdict for `rules`: the report's engine and
+// limits, each written out where it differs from verify's default.
+std::string verifyCommand(const std::string& fileWord, const std::string& rules,
+                          const ReportOptions& o) {
+  std::string cmd = "cairn verify " + fileWord + " --rules " + rules;
+  if (o.engine != "auto") cmd += " --engine " + o.engine;
+  if (o.maxStates != 0) cmd += " --max-states " + std::to_string(o.maxStates);
+  if (!o.maxMemory.empty()) cmd += " --max-memory " + reports::shellWord(o.maxMemory);
+  if (o.timeLimit != 0) cmd += " --time-limit " + readableNumber(o.timeLimit);
+  return cmd;
+}
 
 PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
                      const ReportOptions& o, std::size_t index, std::size_t total) {
@@ -147,31 +166,53 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   verifier::SearchOptions so;
   so.maxStates = o.maxStates;
   so.timeLimitSeconds = o.timeLimit;
-  so.maxMemoryBytes = verifier::defaultMemoryLimit();
+  so.maxMemoryBytes = memoryLimit(o.maxMemory);
   so.progressDelay = 0;  // ProgressLine decides what is shown and when
   so.progressInterval = 0.2;
   for (std::size_t i = 0; i < o.rules.size() && !verifier::interruptRequested(); ++i) {
     const auto& info = ruleSetByName(o.rules[i], "");
     stage(index, total, file,
-          "verifying " + o.rules[i] + " (" + std::to_string(i + 1) + " of " +
-              std::to_string(o.rules.size()) + ")");
-    const auto rules = makeRuleSet(info, design, file, "");
-    SearchProgressSetup setup;
-    setup.command = "report";
-    setup.prefix = (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) +
-                                    "] "
-                              : std::string()) +
-                   file + ": " + o.rules[i] + ", ";
-    setup.lastLayer = design.size() - 1;
-    setup.maxStates = so.maxStates;
-    setup.maxMemoryBytes = so.maxMemoryBytes;
-    setup.timeLimitSeconds = so.timeLimitSeconds;
-    setup.instead = "the page will show it as incomplete";
-    so.progress = searchProgressLine(std::move(setup));
-    report.verifications.push_back(verifier::explore(design, *rules, info.name, so));
+          "verifying " + o.rules[i] + (info.baseline ? " (a baseline, expected to fail; " : " (") +
+              std::to_string(i + 1) + " of " + std::to_string(o.rules.size()) + ")");
+    // The engine `cairn verify` would take with the same options, so that the page's verdict
+    // is the one its reproduce line prints.
+    const bool symbolic = wantsSymbolic(o.engine, "", design, info.name, false,
+                                        o.maxStates != 0 || !o.maxMemory.empty());
+    reports::VerificationSource source;
+    source.baseline = info.baseline;
+    if (symbolic) {
+      SymbolicRun run =
+          symbolicVerify({file, &design, &info, "", o.engine, "", o.timeLimit, false});
+      source.engine = run.outcome.engine;
+      source.reason = run.outcome.reason;
+      page.verificationDocs.push_back(
+          reports::symbolicVerificationJson(run.verification, run.outcome, ""));
+      report.verifications.push_back(std::move(run.verification));
+    } else {
+      const auto rules = makeRuleSet(info, design, file, "");
+      SearchProgressSetup setup;
+      setup.command = "report";
+      setup.prefix =
+          (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) + "] "
+                     : std::string()) +
+          file + ": " + o.rules[i] + ", ";
+      setup.lastLayer = design.size() - 1;
+      setup.maxStates = so.maxStates;
+      setup.maxMemoryBytes = so.maxMemoryBytes;
+      setup.timeLimitSeconds = so.timeLimitSeconds;
+      setup.instead = "the page will show it as incomplete";
+      so.progress = searchProgressLine(std::move(setup));
+      source.engine = "explicit";
+      report.verifications.push_back(verifier::explore(design, *rules, info.name, so));
+      page.verificationDocs.push_back(
+          reports::verificationJson(report.verifications.back(), false));
+      page.verificationDocs.back()["engine"] = "explicit";
+    }
+    page.verificationDocs.back()["baseline"] = info.baseline;
+    report.sources.push_back(source);
     report.variants.push_back(variantInForce(info, ""));
     const auto& v = report.verifications.back();
-    report.commands.push_back("cairn verify " + f + " --rules " + info.name);
+    report.commands.push_back(verifyCommand(f, info.name, o));
     const std::string replay = reports::replayCommand(file, v);
     if (!replay.empty()) report.commands.push_back(replay);
   }
@@ -191,14 +232,19 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   if (!o.noPlan && !verifier::interruptRequested()) {
     // The plan follows the first rule set that is correct on this design: a plan under a rule
     // set with a counterexample would only restate it.
+    // A baseline is never planned under: its rules are known to be unsafe on other designs.
     const verifier::Verification* chosen = nullptr;
-    for (const auto& v : report.verifications)
-      if (v.verdict == verifier::Verdict::Correct) {
-        chosen = &v;
-        break;
-      }
-    if (!chosen) {
-      report.planSkipped = "Not planned: no rule set verified here is correct on this design.";
+    for (std::size_t k = 0; k < report.verifications.size() && !chosen; ++k)
+      if (report.verifications[k].verdict == verifier::Verdict::Correct &&
+          !report.sources[k].baseline)
+        chosen = &report.verifications[k];
+    if (chosen && design.size() > verifier::kMaxVerifierCells) {
+      report.planSkipped = "Not planned: the planner takes at most " +
+                           std::to_string(verifier::kMaxVerifierCells) + " cells.";
+    } else if (!chosen) {
+      report.planSkipped =
+          "Not planned: no rule set verified here that is not a baseline is correct on this "
+          "design.";
     } else {
       stage(index, total, file, "planning under " + chosen->rules);
       const auto& info = ruleSetByName(chosen->rules, "");
@@ -216,14 +262,22 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
       }
     }
   }
-  report.commands.push_back("cairn report " + f + " --rules " + joined(o.rules) + " --robots " +
-                            std::to_string(o.robots) + " --runs " + std::to_string(o.runs) +
-                            " -o report.html");
+  std::string again = "cairn report " + f + " --rules " + joined(o.rules) + " --robots " +
+                      std::to_string(o.robots) + " --runs " + std::to_string(o.runs);
+  if (o.engine != "auto") again += " --engine " + o.engine;
+  if (o.maxStates != 0) again += " --max-states " + std::to_string(o.maxStates);
+  if (!o.maxMemory.empty()) again += " --max-memory " + reports::shellWord(o.maxMemory);
+  if (o.timeLimit != 60) again += " --time-limit " + readableNumber(o.timeLimit);
+  report.commands.push_back(again + " -o report.html");
 
   int& code = page.code;
   if (!report.validation.valid) code = kFails;
-  for (const auto& v : report.verifications) {
-    if (v.verdict == verifier::Verdict::Counterexample) code = kFails;
+  for (std::size_t k = 0; k < report.verifications.size(); ++k) {
+    const auto& v = report.verifications[k];
+    // A baseline is expected to fail (SPEC §4.2): its counterexample is the page's figure, not
+    // a failure of the design.
+    if (v.verdict == verifier::Verdict::Counterexample && !report.sources[k].baseline)
+      code = kFails;
     if (v.verdict == verifier::Verdict::Incomplete && code == kHolds) code = kLimit;
   }
   for (const auto& s : report.simulations)
@@ -242,8 +296,7 @@ nlohmann::json pageJson(const PageResult& p) {
                         {"simulations", nlohmann::json::array()},
                         {"plan", nullptr},
                         {"commands", r.commands}};
-  for (const auto& v : r.verifications)
-    doc["verifications"].push_back(reports::verificationJson(v, false));
+  for (const auto& v : p.verificationDocs) doc["verifications"].push_back(v);
   for (const auto& s : r.simulations) {
     if (!s.skipped.empty())
       doc["simulations"].push_back({{"algorithm", s.algorithm}, {"skipped", s.skipped}});
@@ -352,8 +405,16 @@ int runReport(const ReportOptions& o) {
   std::vector<geometry::ShapeMap> designs;
   for (const auto& f : files) {
     designs.push_back(loadShape(f));
-    checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells, "report (it verifies)");
-    for (const auto& name : o.rules) makeRuleSet(ruleSetByName(name, ""), designs.back(), f, "");
+    // The explicit verifier's cell limit holds where it is the engine; the symbolic ones take
+    // larger designs.
+    for (const auto& name : o.rules) {
+      if (!wantsSymbolic(o.engine, "", designs.back(), name, false,
+                         o.maxStates != 0 || !o.maxMemory.empty()))
+        checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells,
+                       "report (it verifies " + name + " by explicit search)");
+      if (designs.back().size() <= verifier::kMaxVerifierCells)
+        makeRuleSet(ruleSetByName(name, ""), designs.back(), f, "");
+    }
   }
 
   std::vector<PageResult> pages;
@@ -410,8 +471,11 @@ int runReport(const ReportOptions& o) {
     e.name = r.design->name();
     e.cells = r.design->size();
     e.valid = r.validation.valid;
-    for (const auto& v : r.verifications)
+    for (std::size_t k = 0; k < r.verifications.size(); ++k) {
+      const auto& v = r.verifications[k];
       e.verdicts.emplace_back(v.rules, std::string(verifier::toString(v.verdict)));
+      if (r.sources[k].baseline) e.baselines.push_back(v.rules);
+    }
     e.plan = !r.plan ? std::string("-")
              : r.plan->ok() ? std::to_string(r.plan->schedule.rounds.size()) + " rounds"
                             : std::string("failed");
@@ -446,8 +510,16 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
       ->check(wholeNumber(1, 1000));
   sub->add_option("--runs", o->runs, "simulation runs per algorithm, seeds 1.. (default 3)")
       ->check(wholeNumber(1, 100));
-  sub->add_option("--max-states", o->maxStates, "per verification (default 50000000)")
+  sub->add_option("--engine", o->engine,
+                  "explicit, induction, pdr or auto (default), as `cairn verify --engine`")
+      ->check(CLI::IsMember({"auto", "explicit", "induction", "pdr"}));
+  sub->add_option("--max-states", o->maxStates,
+                  "per explicit verification (default: none; with auto, as for verify, it "
+                  "chooses explicit search)")
       ->check(wholeNumber(0, maxOf<std::uint64_t>()));
+  sub->add_option("--max-memory", o->maxMemory,
+                  "per explicit verification, as for verify (default: verify's share of the "
+                  "machine)");
   sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)")
       ->check(seconds());
   sub->add_option("--drop-time-budget", o->dropTimeBudget,

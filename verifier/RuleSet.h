@@ -86,6 +86,10 @@ struct RuleSetInfo {
   std::vector<std::string> variants = {};
   // The variant `make` builds when given none (alg1: "1B"); what reports name as in force.
   std::string defaultVariant = {};
+  // A known-unsafe reference rule set (SPEC §4.2: physical, adjacent, the literal alg2): kept to
+  // show what the paper's rules add, expected to have counterexamples on most designs. Reports
+  // show it as a baseline, do not count its counterexamples as failures and never plan under it.
+  bool baseline = false;
 };
 
 // "a", "a or b", "a, b or c": a list of alternatives in a message.

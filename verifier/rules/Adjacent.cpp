@@ -20,11 +20,15 @@ class Adjacent final : public MaskRuleSet<Adjacent> {
 }  // namespace
 
 RuleSetInfo adjacentRuleSet() {
-  return {"adjacent", "any empty design site next to the structure (the naive baseline)",
-          "Section III (attachment next to existing blocks), without the constraints of Fig. 2",
-          [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
-            return std::make_unique<Adjacent>(design);
-          }};
+  RuleSetInfo info{
+      "adjacent", "any empty design site next to the structure (the naive baseline)",
+      "Section III (attachment next to existing blocks), without the constraints of Fig. 2",
+      [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
+        return std::make_unique<Adjacent>(design);
+      }};
+  // The naive baseline: it ignores the physical constraint, so most designs have blocked sites.
+  info.baseline = true;
+  return info;
 }
 
 }  // namespace cairn::verifier

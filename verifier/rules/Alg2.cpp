@@ -204,10 +204,14 @@ std::vector<std::size_t> rowLockPath(const geometry::ShapeMap& design, CellSetVi
 }
 
 RuleSetInfo alg2RuleSet() {
-  return {"alg2",
-          "the communicating-block protocol read literally: face states open/closed/corner/done, "
-          "row-lock messages and the f function",
-          "Section IV-D, Alg. 2, Figs. 4-5", &makeLiteral};
+  RuleSetInfo info{
+      "alg2",
+      "the communicating-block protocol read literally: face states open/closed/corner/done, "
+      "row-lock messages and the f function",
+      "Section IV-D, Alg. 2, Figs. 4-5", &makeLiteral};
+  // The protocol as written has counterexamples (alg2-fixed corrects it): a baseline.
+  info.baseline = true;
+  return info;
 }
 
 }  // namespace cairn::verifier

@@ -22,11 +22,16 @@ class Physical final : public MaskRuleSet<Physical> {
 }  // namespace
 
 RuleSetInfo physicalRuleSet() {
-  return {"physical", "adjacent and not between two blocks on opposite sides",
-          "Section III, the physical constraint of Fig. 2A",
-          [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
-            return std::make_unique<Physical>(design);
-          }};
+  RuleSetInfo info{
+      "physical", "adjacent and not between two blocks on opposite sides",
+      "Section III, the physical constraint of Fig. 2A",
+      [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
+        return std::make_unique<Physical>(design);
+      }};
+  // The physical constraint alone is unsafe (Fig. 2B: it can leave a site that fills last
+  // trapped): a baseline for what the row rules add.
+  info.baseline = true;
+  return info;
 }
 
 }  // namespace cairn::verifier
