@@ -63,8 +63,10 @@ std::string counterexampleSvg(const geometry::ShapeMap& design, const verifier::
   for (auto cell : c.cells())
     if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
       g.paint(cell, CellPaint::Problem);
-  g.caption("numbers: attachment order; grey: still to fill; red: the " +
-            std::string(verifier::describe(c.kind)));
+  const bool printed = c.trace.empty() || g.labelFits(std::to_string(c.trace.size()));
+  g.caption(
+      std::string(printed ? "numbers: attachment order" : "hover a block: its attachment step") +
+      "; grey: still to fill; red: the " + std::string(verifier::describe(c.kind)));
   return g.render();
 }
 
@@ -219,35 +221,79 @@ std::string designFigure(const geometry::ShapeMap& d, const geometry::Validation
   return s.str();
 }
 
-// The partial structure after `steps` attachments of the trace, small.
-std::string traceFrame(const geometry::ShapeMap& d, const verifier::Counterexample& c,
-                       std::size_t steps, int cellSize) {
-  const geometry::Box box = grown(d.bounds());
-  SvgGrid g(box, cellSize);
-  for (auto cell : d.cells()) g.paint(cell, CellPaint::ToFill);
-  g.paint({0, 0}, CellPaint::Marker);
-  for (std::size_t i = 0; i < steps && i < c.trace.size(); ++i) {
-    g.paint(c.trace[i], i + 1 == steps ? CellPaint::Highlight : CellPaint::Block);
-    g.label(c.trace[i], std::to_string(i + 1));
-  }
-  if (steps == c.trace.size())
-    for (auto cell : c.cells())
-      if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
-        g.paint(cell, CellPaint::Problem);
-  return g.render();
+// Cells as "x,y;x,y;...", the form the page's script reads.
+std::string cellList(const std::vector<geometry::Cell>& cells) {
+  std::string out;
+  for (const geometry::Cell c : cells)
+    out += (out.empty() ? "" : ";") + std::to_string(c.x) + "," + std::to_string(c.y);
+  return out;
 }
 
-// A row of frames, one shown large at a time by the page's stepper script; without script
-// every frame is shown.
-void player(std::ostringstream& h, const std::string& id, const std::vector<std::string>& frames,
-            const std::vector<std::string>& captions) {
-  h << "<div class=\"player\" id=\"" << id << "\">\n<div class=\"controls\">"
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (static_cast<unsigned char>(ch) < 0x20) continue;
+    out += ch;
+  }
+  return out + "\"";
+}
+
+// What a data player shows: the structure growing along `order`, frame k holding its first
+// counts[k] blocks (the last of them amber when `highlightLast`), the robots of the frame, and
+// `red` cells in the last frame.
+struct PlayerData {
+  std::vector<geometry::Cell> order;
+  std::vector<std::size_t> counts;
+  std::vector<std::string> captions;
+  std::vector<std::vector<planner::RobotMark>> robots;  // per frame, or empty
+  std::vector<geometry::Cell> red;
+  bool highlightLast = false;
+};
+
+// A player that the page's script draws from data (a few bytes per block and frame, not a
+// picture per frame). `fallback`, a picture of the last frame, is what a page read without
+// script shows. Step numbers are printed where a cell is large enough to read them and are
+// the blocks' tooltips everywhere.
+void dataPlayer(std::ostringstream& h, const std::string& id, const geometry::ShapeMap& d,
+                const PlayerData& p, int cellSize, const std::string& fallback) {
+  const geometry::Box box = grown(d.bounds());
+  std::string caps = "[", robots;
+  for (std::size_t i = 0; i < p.captions.size(); ++i)
+    caps += (i ? "," : "") + jsonString(p.captions[i]);
+  caps += "]";
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    if (i) robots += "|";
+    for (std::size_t k = 0; k < p.robots[i].size(); ++k) {
+      const auto& r = p.robots[i][k];
+      robots += (k ? ";" : "") + std::to_string(r.site.x) + "," + std::to_string(r.site.y) + "," +
+                (r.lost       ? "2"
+                 : r.carrying ? "1"
+                              : "0");
+    }
+  }
+  std::string counts;
+  for (std::size_t i = 0; i < p.counts.size(); ++i)
+    counts += (i ? "," : "") + std::to_string(p.counts[i]);
+  const std::size_t longest = std::to_string(p.order.size()).size();
+  const bool numbers = cellSize * 0.45 >= SvgGrid::kMinLabelPixels &&
+                       static_cast<double>(longest) * cellSize * 0.45 * 0.6 <= cellSize - 2;
+  h << "<div class=\"player drawn\" id=\"" << id << "\" data-box=\"" << box.minX << "," << box.minY
+    << "," << box.maxX << "," << box.maxY << "\" data-cell=\"" << cellSize << "\" data-numbers=\""
+    << (numbers ? 1 : 0) << "\" data-last=\"" << (p.highlightLast ? 1 : 0) << "\" data-cells=\""
+    << cellList(d.cells()) << "\" data-order=\"" << cellList(p.order) << "\" data-counts=\""
+    << counts << "\" data-robots=\"" << robots << "\" data-red=\"" << cellList(p.red)
+    << "\" data-captions=\"" << escapeXml(caps)
+    << "\">\n<div class=\"controls\">"
        "<button type=\"button\" data-step=\"-1\">&#9664; previous</button> "
        "<button type=\"button\" data-step=\"1\">next &#9654;</button> "
-       "<span class=\"caption\"></span></div>\n";
-  for (std::size_t i = 0; i < frames.size(); ++i)
-    h << "<figure class=\"frame\" data-caption=\"" << escapeXml(captions[i]) << "\">" << frames[i]
-      << "<figcaption>" << escapeHtml(captions[i]) << "</figcaption></figure>\n";
+       "<input type=\"range\" min=\"0\" max=\""
+    << (p.counts.empty() ? 0 : p.counts.size() - 1)
+    << "\" value=\"0\"/> <span class=\"caption\"></span></div>\n<div class=\"view\">" << fallback
+    << "</div>\n";
+  if (!numbers)
+    h << "<p><small>The cells are too small for step numbers: hover a block to read its "
+         "attachment step.</small></p>\n";
   h << "</div>\n";
 }
 
@@ -261,9 +307,51 @@ const char* kStyle =
     "th{cursor:pointer}section{margin-top:1.5em}"
     ".baseline{font-size:70%;font-weight:normal;background:#eee;padding:.1em .4em}";
 
-// Every .player steps through its frames; tables with class "sortable" sort by a clicked column.
+// Every .player.drawn draws its frames from its data attributes (dataPlayer); every other
+// .player steps through its frames; tables with class "sortable" sort by a clicked column.
 const char* kScript =
-    "document.querySelectorAll('.player').forEach(function(p){"
+    "function cairnCells(s){return s?s.split(';').map(function(t){return "
+    "t.split(',').map(Number)}):[]}"
+    "document.querySelectorAll('.player.drawn').forEach(function(p){"
+    "var a=function(n){return p.getAttribute('data-'+n)},b=a('box').split(',').map(Number),"
+    "cs=Number(a('cell')),cells=cairnCells(a('cells')),order=cairnCells(a('order')),"
+    "counts=a('counts')?a('counts').split(',').map(Number):[0],caps=JSON.parse(a('captions')),"
+    "robots=a('robots').split('|').map(cairnCells),red=cairnCells(a('red')),nums=a('numbers')=='1',"
+    "last=a('last')=='1',view=p.querySelector('.view'),c=p.querySelector('.caption'),"
+    "range=p.querySelector('input'),i=0,inside={};cells.forEach(function(q){inside[q]=1});"
+    "var W=(b[2]-b[0]+1)*cs,H=(b[3]-b[1]+1)*cs;"
+    "function X(x){return (x-b[0])*cs}function Y(y){return (b[3]-y)*cs}"
+    "function cell(q,fill,stroke,tip){return '<rect x=\"'+X(q[0])+'\" y=\"'+Y(q[1])+'\" "
+    "width=\"'+cs+"
+    "'\" height=\"'+cs+'\" fill=\"'+fill+'\" stroke=\"'+stroke+'\" stroke-width=\"1\">'+"
+    "(tip?'<title>'+tip+'</title>':'')+'</rect>'}"
+    "function show(){var n=counts[i],at={},s='<svg width=\"'+W+'\" height=\"'+H+"
+    "'\"><rect width=\"'+W+'\" height=\"'+H+'\" fill=\"#111111\"/>';"
+    "for(var k=0;k<n&&k<order.length;k++)at[order[k]]=k+1;"
+    "cells.forEach(function(q){var k=at[q],m=q[0]==0&&q[1]==0;"
+    "s+=cell(q,m||k?(k&&k==n&&last?'#f2b33d':'#ffffff'):'#b8b8b8','#666',k?'step '+k:m?'the "
+    "marker':'')});"
+    "for(var k=0;k<n&&k<order.length;k++)if(!inside[order[k]])"
+    "s+=cell(order[k],'#ffffff','#e0453a','step '+(k+1)+' (outside the design)');"
+    "if(i==counts.length-1)red.forEach(function(q){if(!at[q])s+=cell(q,'#e0453a','#666','the "
+    "violation')});"
+    "if(nums)for(var k=0;k<n&&k<order.length;k++)s+='<text x=\"'+(X(order[k][0])+cs/2)+'\" y=\"'+"
+    "(Y(order[k][1])+cs*0.68)+'\" font-size=\"'+cs*0.45+'\" text-anchor=\"middle\" "
+    "font-family=\"sans-serif\" pointer-events=\"none\">'+(k+1)+'</text>';"
+    "s+='<circle cx=\"'+(X(0)+cs/2)+'\" cy=\"'+(Y(0)+cs/2)+'\" r=\"'+cs*0.3+"
+    "'\" fill=\"none\" stroke=\"#333\" stroke-width=\"2\" pointer-events=\"none\"/>';"
+    "(robots[i]||[]).forEach(function(r){s+='<circle cx=\"'+(X(r[0])+cs/2)+'\" "
+    "cy=\"'+(Y(r[1])+cs/2)+"
+    "'\" r=\"'+cs*0.35+'\" fill=\"'+(r[2]==1?'#8b5a2b':'none')+'\" "
+    "stroke=\"'+(r[2]==2?'#e0453a':'#8b5a2b')+"
+    "'\" stroke-width=\"2\"><title>robot'+(r[2]==2?' (lost)':r[2]==1?' carrying a "
+    "block':'')+'</title></circle>'});"
+    "view.innerHTML=s+'</svg>';range.value=i;c.textContent=(i+1)+' of '+counts.length+': "
+    "'+(caps[i]||'')}"
+    "p.querySelectorAll('button').forEach(function(e){e.addEventListener('click',function(){"
+    "i=(i+counts.length+Number(e.getAttribute('data-step')))%counts.length;show()})});"
+    "range.addEventListener('input',function(){i=Number(range.value);show()});show()});"
+    "document.querySelectorAll('.player:not(.drawn)').forEach(function(p){"
     "var f=p.querySelectorAll('.frame'),c=p.querySelector('.caption'),i=0;if(!f.length)return;"
     "p.classList.add('js');function show(){f.forEach(function(e,k){e.classList.toggle('on',k==i)});"
     "c.textContent=(i+1)+' of '+f.length+': '+f[i].getAttribute('data-caption')}"
@@ -273,7 +361,8 @@ const char* kScript =
     "t.querySelectorAll('th').forEach(function(th,col){th.addEventListener('click',function(){"
     "var rows=Array.prototype.slice.call(t.querySelectorAll('tr')).slice(1),"
     "up=th.getAttribute('data-up')!='1';th.setAttribute('data-up',up?'1':'0');"
-    "rows.sort(function(a,b){var x=a.children[col].getAttribute('data-key')||a.children[col].textContent,"
+    "rows.sort(function(a,b){var "
+    "x=a.children[col].getAttribute('data-key')||a.children[col].textContent,"
     "y=b.children[col].getAttribute('data-key')||b.children[col].textContent,"
     "nx=parseFloat(x),ny=parseFloat(y),r=(isNaN(nx)||isNaN(ny))?x.localeCompare(y):nx-ny;"
     "return up?r:-r});rows.forEach(function(r){t.appendChild(r)})})})});";
@@ -381,22 +470,25 @@ std::string renderHtml(const DesignReport& r) {
       const auto& c = *ver.counterexample;
       h << "<p>Trace (marker-relative):";
       for (auto cell : c.trace) h << " <code>" << cell.x << "," << cell.y << "</code>";
-      h << "</p>\n<div class=\"strip\">\n";
-      const int small = std::clamp(cellSizeFor(box) / 3, 4, 10);
-      std::vector<std::string> frames, captions;
+      h << "</p>\n";
+      PlayerData data;
+      data.order = c.trace;
+      data.highlightLast = true;
+      for (auto cell : c.cells())
+        if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
+          data.red.push_back(cell);
       for (std::size_t i = 0; i <= c.trace.size(); ++i) {
         const std::string caption =
             i == 0 ? std::string("the marker alone")
                    : "step " + std::to_string(i) + ": " + geometry::toString(c.trace[i - 1]);
-        h << "<figure>" << traceFrame(d, c, i, small) << "<figcaption>" << escapeHtml(caption)
-          << "</figcaption></figure>\n";
-        frames.push_back(traceFrame(d, c, i, cellSizeFor(box)));
-        captions.push_back(i == c.trace.size()
-                               ? caption + " (red: the " + std::string(verifier::describe(c.kind)) + ")"
-                               : caption);
+        data.counts.push_back(i);
+        data.captions.push_back(i == c.trace.size()
+                                    ? caption + " (red: the " +
+                                          std::string(verifier::describe(c.kind)) + ")"
+                                    : caption);
       }
-      h << "</div>\n";
-      player(h, "trace-" + std::to_string(k), frames, captions);
+      dataPlayer(h, "trace-" + std::to_string(k), d, data, cellSizeFor(box),
+                 counterexampleSvg(d, c));
     }
   }
   h << "</section>\n";
@@ -424,14 +516,25 @@ std::string renderHtml(const DesignReport& r) {
     }
     h << "</table>\n" << algorithmChartSvg(r.simulations);
     for (const auto& sim : r.simulations) {
-      if (sim.frames.empty()) continue;
+      if (sim.frameBlocks.empty()) continue;
       h << "<h3>Alg " << escapeHtml(sim.algorithm) << ", " << sim.summary.robots
         << " robots, seed " << (sim.summary.runs.empty() ? 0 : sim.summary.runs.front().seed)
         << ": the build tick by tick</h3>\n";
-      std::vector<std::string> captions;
-      for (auto t : sim.frameTicks)
-        captions.push_back("Alg " + sim.algorithm + ", tick " + std::to_string(t));
-      player(h, "build-" + sim.algorithm, sim.frames, captions);
+      PlayerData data;
+      data.order = sim.order;
+      data.counts = sim.frameBlocks;
+      data.robots = sim.frameRobots;
+      for (std::size_t i = 0; i < sim.frameTicks.size(); ++i)
+        data.captions.push_back("Alg " + sim.algorithm + ", tick " +
+                                std::to_string(sim.frameTicks[i]) + ", " +
+                                std::to_string(sim.frameBlocks[i]) + " blocks");
+      // Without script: the finished structure.
+      SvgGrid g(box, cellSizeFor(box));
+      for (auto cell : d.cells()) g.paint(cell, CellPaint::ToFill);
+      for (std::size_t i = 0; i < sim.order.size() && i < sim.frameBlocks.back(); ++i)
+        g.paint(sim.order[i], CellPaint::Block);
+      g.paint({0, 0}, CellPaint::Marker);
+      dataPlayer(h, "build-" + sim.algorithm, d, data, cellSizeFor(box), g.render());
     }
   } else if (!r.simulations.empty()) {
     for (const auto& sim : r.simulations)

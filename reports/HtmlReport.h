@@ -3,14 +3,14 @@
 // design drawn in the paper's colours, its validation problems, and for each rule set the verdict,
 // a plot of reachable states per layer and the counterexample drawn step by step.
 
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "geometry/ShapeMap.h"
 #include "geometry/Validation.h"
 #include "planner/BuildPlan.h"
+#include "planner/SwarmView.h"
 #include "reports/SimulateReport.h"
 #include "verifier/Explorer.h"
 
@@ -21,9 +21,13 @@ struct SimulationSection {
   std::string algorithm;  // "1A", "1B", "1C", "2"
   std::string skipped;    // why it was not simulated (the design is invalid for it), or empty
   SimulationSummary summary;
-  // The first run drawn every few ticks (reports/SwarmSvg.h), for the player.
-  std::vector<std::string> frames;
+  // The first run, for the player that the page's script draws: the blocks in the order they
+  // were attached (misplaced ones included), and some ticks with how many blocks stood then and
+  // where the robots were. Data, not pictures, so that a 400-cell build stays a few kilobytes.
+  std::vector<geometry::Cell> order;
   std::vector<std::uint64_t> frameTicks;
+  std::vector<std::size_t> frameBlocks;                      // per frame: a prefix of `order`
+  std::vector<std::vector<planner::RobotMark>> frameRobots;  // per frame
 };
 
 // How a verification was decided and how the page should read it.

@@ -22,6 +22,12 @@ const char* fillOf(CellPaint p) {
 
 SvgGrid::SvgGrid(geometry::Box box, int cellSize) : box_(box), cellSize_(cellSize) {}
 
+bool SvgGrid::labelFits(const std::string& label) const {
+  // Printed at 0.45 of the cell; sans-serif digits are about 0.6 of the font size wide.
+  const double font = cellSize_ * 0.45;
+  return font >= kMinLabelPixels && static_cast<double>(label.size()) * font * 0.6 <= cellSize_ - 2;
+}
+
 std::string SvgGrid::render() const {
   const int w = box_.width() * cellSize_, h = box_.height() * cellSize_;
   const int captionHeight = caption_.empty() ? 0 : 20;
@@ -37,12 +43,19 @@ std::string SvgGrid::render() const {
       const auto it = paints_.find(c);
       const CellPaint p = it == paints_.end() ? CellPaint::Empty : it->second;
       const int px = (x - box_.minX) * cellSize_, py = (box_.maxY - y) * cellSize_;
+      const auto l = labels_.find(c);
       svg << "<rect x=\"" << px << "\" y=\"" << py << "\" width=\"" << cellSize_ << "\" height=\""
-          << cellSize_ << "\" fill=\"" << fillOf(p) << "\" stroke=\"#666\" stroke-width=\"1\"/>\n";
+          << cellSize_ << "\" fill=\"" << fillOf(p) << "\" stroke=\"#666\" stroke-width=\"1\"";
+      // Every label is the cell's tooltip too: where it is too small to print, that is how it
+      // is read.
+      if (l != labels_.end())
+        svg << "><title>" << escapeXml(l->second) << "</title></rect>\n";
+      else
+        svg << "/>\n";
       if (p == CellPaint::Marker)
         svg << "<circle cx=\"" << px + cellSize_ / 2.0 << "\" cy=\"" << py + cellSize_ / 2.0
             << "\" r=\"" << cellSize_ * 0.3 << "\" fill=\"none\" stroke=\"#333\" stroke-width=\"2\"/>\n";
-      if (auto l = labels_.find(c); l != labels_.end())
+      if (l != labels_.end() && labelFits(l->second))
         svg << "<text x=\"" << px + cellSize_ / 2.0 << "\" y=\"" << py + cellSize_ * 0.68
             << "\" font-size=\"" << cellSize_ * 0.45 << "\" text-anchor=\"middle\" fill=\""
             << (p == CellPaint::Empty ? "#fff" : "#000") << "\">" << escapeXml(l->second)

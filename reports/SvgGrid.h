@@ -28,8 +28,12 @@ class SvgGrid {
   explicit SvgGrid(geometry::Box box, int cellSize = 24);
 
   void paint(geometry::Cell c, CellPaint p) { paints_[c] = p; }
-  // Writes `label` (e.g. the attachment step) in the cell.
+  // Writes `label` (e.g. the attachment step) in the cell where it can be read (labelFits), and
+  // always as the cell's tooltip (<title>), so that small cells are read by hovering.
   void label(geometry::Cell c, std::string label) { labels_[c] = std::move(label); }
+  // Whether `label` is printed in its cell: at least kMinLabelPixels high and as wide as the cell.
+  static constexpr double kMinLabelPixels = 7;
+  bool labelFits(const std::string& label) const;
   void caption(std::string text) { caption_ = std::move(text); }
 
   // An <svg> element with width/height set; no external references.

@@ -330,7 +330,7 @@ TEST_CASE(
   const auto dir = scratchDir("report-size");
   const auto square = writeFile(dir / "sq20.shape", squareShape(20));
   const auto page = dir / "sq20.html";
-  const auto r = runCairn("report '" + square + "' --rules row,physical --no-simulate --json -o '" +
+  const auto r = runCairn("report '" + square + "' --rules row,physical --runs 1 --json -o '" +
                           page.string() + "'");
   INFO(r.err);
   CHECK(r.exitCode == 0);
@@ -346,6 +346,11 @@ TEST_CASE(
   const std::string html = cairn::test::slurp(page.string());
   CHECK_THAT(html, Catch::Contains("Engine: <b>induction</b>"));
   CHECK_THAT(html, !Catch::Contains("Not planned"));
+  // The build players hold data that the page's script draws, not a picture per frame: the
+  // 400-cell page with every section stays small.
+  CHECK(html.size() <= 2'000'000);
+  CHECK_THAT(html, Catch::Contains("class=\"player drawn\" id=\"build-1B\""));
+  CHECK_THAT(html, Catch::Contains("class=\"player drawn\" id=\"trace-1\""));
   // The page's verify line for row prints the page's verdict and engine.
   std::string verifyRow;
   for (const auto& line : reproduceLines(html))

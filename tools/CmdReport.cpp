@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "geometry/InputError.h"
@@ -62,9 +63,9 @@ struct ReportOptions {
   double dropTimeBudget = 0.2;
 };
 
-// The most frames a build player holds: enough to follow it, few enough for a light page.
-constexpr std::size_t kMaxFrames = 24;
-
+// The most frames a build player holds: a frame is a block count and the robots' sites, so many
+// are cheap; enough to follow the build tick by tick on designs of a few hundred cells.
+constexpr std::size_t kMaxFrames = 200;
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -99,15 +100,23 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
   section.summary.robots = o.robots;
   section.summary.collisions = planner::toString(so.collisions);
   if (a == geometry::Algorithm::A2) section.summary.protocol = "alg2-fixed";
-  std::vector<std::string> frames;
-  std::vector<std::uint64_t> ticks;
+  // Every tick of the first run is seen, so that the attachment order is complete; the robots
+  // are kept for evenly spaced ticks only.
+  struct Tick {
+    std::uint64_t tick;
+    std::size_t blocks;
+    std::vector<planner::RobotMark> robots;
+  };
+  std::vector<Tick> ticks;
+  std::set<std::pair<int, int>> placed;
   for (int r = 0; r < o.runs && !verifier::interruptRequested(); ++r) {
     so.seed = 1 + static_cast<std::uint64_t>(r);
     if (r == 0) {
       so.snapshotEvery = 1;
       so.snapshot = [&](const planner::SwarmView& view) {
-        frames.push_back(reports::swarmSvg(view));
-        ticks.push_back(view.tick);
+        for (const geometry::Cell c : view.blocks)
+          if (placed.insert({c.x, c.y}).second) section.order.push_back(c);
+        ticks.push_back({view.tick, section.order.size(), view.robots});
       };
     } else {
       so.snapshotEvery = 0;
@@ -125,11 +134,12 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
   }
   section.summary.interrupted = verifier::interruptRequested();
   // Evenly spaced frames, the last (the finished structure) always among them.
-  const std::size_t n = frames.size();
+  const std::size_t n = ticks.size();
   for (std::size_t k = 0; k < std::min(n, kMaxFrames); ++k) {
     const std::size_t i = n <= kMaxFrames ? k : (k * (n - 1)) / (kMaxFrames - 1);
-    section.frames.push_back(frames[i]);
-    section.frameTicks.push_back(ticks[i]);
+    section.frameTicks.push_back(ticks[i].tick);
+    section.frameBlocks.push_back(ticks[i].blocks);
+    section.frameRobots.push_back(std::move(ticks[i].robots));
   }
   return section;
 }
