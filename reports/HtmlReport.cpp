@@ -12,6 +12,18 @@
 namespace cairn::reports {
 namespace {
 
+// The width in pixels of a number of `chars` characters at the pages' 10-11 px sans-serif: at
+// most 6.5 px a digit (a '-' is narrower), rounded up.
+int axisLabelWidth(int chars) { return (chars * 13 + 1) / 2; }
+
+// The smallest step (1, 2, 5, 10, 20, 50, ...) of labels `pitch` pixels apart that leaves
+// `room` pixels per label.
+int labelStep(int room, double pitch) {
+  for (int decade = 1;; decade *= 10)
+    for (int m : {1, 2, 5})
+      if (m * decade * pitch >= room) return m * decade;
+}
+
 geometry::Box grown(geometry::Box b) {
   return {b.minX - 1, b.minY - 1, b.maxX + 1, b.maxY + 1};
 }
@@ -96,14 +108,16 @@ std::string layerPlotSvg(const std::vector<std::uint64_t>& layerStates) {
       << "\" text-anchor=\"end\">" << (decade == 0 ? "1" : "1e" + std::to_string(decade))
       << "</text>\n";
   }
-  const int labelEvery = std::max(1, (n + 11) / 12);
+  const int labelEvery =
+      labelStep(axisLabelWidth(static_cast<int>(std::to_string(n - 1).size())) + 6, barWidth);
   for (int i = 0; i < n; ++i) {
     const double h = layerBarHeight(layerStates[static_cast<std::size_t>(i)], top, height);
     const int x = left + i * barWidth;
     s << "<rect class=\"bar\" x=\"" << x << "\" y=\"" << height - h << "\" width=\""
       << barWidth - 1 << "\" height=\"" << h << "\" fill=\"#4a7ab5\"><title>layer " << i << ": "
       << layerStates[static_cast<std::size_t>(i)] << " states</title></rect>\n";
-    if (i % labelEvery == 0 || i == n - 1)
+    // The last layer is always labelled; a regular label too close to it gives way.
+    if (i == n - 1 || (i % labelEvery == 0 && n - 1 - i >= labelEvery))
       s << "<text x=\"" << x + (barWidth - 1) / 2.0 << "\" y=\"" << height + 14
         << "\" text-anchor=\"middle\">" << i << "</text>\n";
   }
@@ -194,13 +208,19 @@ std::string designFigure(const geometry::ShapeMap& d, const geometry::Validation
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"design\" width=\"" << w + pad + 4
     << "\" height=\"" << h + pad + 4 << "\" font-family=\"sans-serif\" font-size=\"10\">\n";
-  const int every = std::max(1, 16 / cellSize);
+  // Labels on the multiples of a step, so that 0 is always among them, and far enough apart
+  // never to touch: the widest label across, a line of text down.
+  const int widest =
+      static_cast<int>(std::max(std::to_string(box.minX).size(), std::to_string(box.maxX).size()));
+  const int everyX = labelStep(axisLabelWidth(widest) + 4, cellSize);
+  const int everyY = labelStep(12, cellSize);
+  const auto on = [](int v, int every) { return ((v % every) + every) % every == 0; };
   for (int x = box.minX; x <= box.maxX; ++x)
-    if ((x - box.minX) % every == 0 || x == 0)
+    if (on(x, everyX))
       s << "<text x=\"" << pad + (x - box.minX) * cellSize + cellSize / 2.0 << "\" y=\"" << pad - 6
         << "\" text-anchor=\"middle\">" << x << "</text>\n";
   for (int y = box.maxY; y >= box.minY; --y)
-    if ((box.maxY - y) % every == 0 || y == 0)
+    if (on(y, everyY))
       s << "<text x=\"" << pad - 4 << "\" y=\"" << pad + (box.maxY - y) * cellSize + cellSize * 0.65
         << "\" text-anchor=\"end\">" << y << "</text>\n";
   s << "<g transform=\"translate(" << pad << " " << pad << ")\">\n" << grid << "</g>\n";
@@ -593,9 +613,11 @@ std::string renderIndex(const std::vector<IndexEntry>& entries) {
                 ? "<small>(baseline)</small> "
                 : "")
         << "<span class=\""
-        << (verdict == "correct"          ? "ok"
-            : verdict == "counterexample" ? "bad"
-                                          : "warn")
+        << (verdict == "correct" ? "ok"
+            : verdict == "counterexample" &&
+                    std::find(e.baselines.begin(), e.baselines.end(), rules) == e.baselines.end()
+                ? "bad"
+                : "warn")
         << "\">" << escapeHtml(verdict) << "</span><br/>";
     h << "</td><td>" << escapeHtml(e.plan) << "</td></tr>\n";
   }

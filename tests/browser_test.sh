@@ -26,3 +26,25 @@ timeout 60 "$browser" "${flags[@]}" --screenshot="$dir/shot.png" "file://$dir/ou
 if [ -n "$keep" ]; then cp "$dir/shot.png" "$keep"; echo "screenshot: $keep"; fi
 python3 "$src/tests/check_report_page.py" "$dir/shot.png" "$src/shapes/default.shape" \
   "$dir/out/default.html" "$dir/out/holed.html" "$dir/out/index.html"
+
+# A design of real size: a 20 x 20 square (400 cells). Its page must stay small (the players
+# hold data, not pictures), be drawn right, and every player's script must have drawn a frame.
+python3 - "$dir/sq20.shape" <<'PY'
+import sys
+rows = ["#" * 20] * 19 + ["#" * 10 + "M" + "#" * 9]
+open(sys.argv[1], "w").write("name = sq20\n" + "\n".join(rows) + "\n")
+PY
+"$cairn" report "$dir/sq20.shape" -o "$dir/sq20.html" --runs 1 2>"$dir/sq20.err" \
+  || { echo "report on the 400-cell square failed:"; cat "$dir/sq20.err"; exit 1; }
+size=$(stat -c %s "$dir/sq20.html")
+[ "$size" -le 2000000 ] || { echo "the 400-cell page has $size bytes (more than 2 MB)"; exit 1; }
+timeout 60 "$browser" "${flags[@]}" --screenshot="$dir/sq20.png" "file://$dir/sq20.html" \
+  >"$dir/chromium.log" 2>&1 || { cat "$dir/chromium.log"; exit 1; }
+python3 "$src/tests/check_report_page.py" "$dir/sq20.png" "$dir/sq20.shape" "$dir/sq20.html"
+timeout 60 "$browser" "${flags[@]}" --dump-dom "file://$dir/sq20.html" >"$dir/sq20.dom" \
+  2>"$dir/chromium.log" || { cat "$dir/chromium.log"; exit 1; }
+players=$(grep -o 'class="player drawn"' "$dir/sq20.html" | wc -l)
+drawn=$(grep -o 'class="caption">1 of [0-9]*' "$dir/sq20.dom" | wc -l)
+[ "$players" -ge 4 ] && [ "$drawn" -eq "$players" ] \
+  || { echo "the script drew $drawn of $players players"; exit 1; }
+echo "sq20.html: $size bytes, $drawn players drawn by the page's script"

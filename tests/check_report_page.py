@@ -85,7 +85,8 @@ def check_screenshot(png, shape):
             inside = 0 < j < rows - 1 and 0 < i < cols - 1 and i - 1 < len(grid[j - 1]) \
                 and grid[j - 1][i - 1] in "#M"
             # A fifth of the way in: clear of the marker's ring and of the grid lines.
-            x, y = x0 + i * cell + cell // 5 + 1, y0 + j * cell + cell // 5 + 1
+            # Near the corner of the site: clear of the marker's ring at every cell size.
+            x, y = x0 + i * cell + cell // 8 + 1, y0 + j * cell + cell // 8 + 1
             p = px[y][x]
             ok = near(p, (255, 255, 255), 12) if inside else near(p, black, 12)
             if not ok:

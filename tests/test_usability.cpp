@@ -392,6 +392,58 @@ TEST_CASE("report: a baseline's counterexample is shown as expected and does not
   std::filesystem::remove_all(dir);
 }
 
+// The labels of an SVG's `<text x=.. y=..>` elements in one row (the same y), left to right.
+static std::vector<std::pair<double, std::string>> labelRow(const std::string& svg, double y) {
+  std::vector<std::pair<double, std::string>> row;
+  const std::regex text(R"re(<text x="([-0-9.]+)" y="([-0-9.]+)"[^>]*>([^<]*)</text>)re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text); it != std::sregex_iterator();
+       ++it)
+    if (std::stod((*it)[2]) == y) row.emplace_back(std::stod((*it)[1]), (*it)[3]);
+  std::sort(row.begin(), row.end());
+  return row;
+}
+
+// Centred labels at 10-11 px sans-serif, 6.5 px a character at most, need this far apart to
+// leave 4 px between them.
+static void checkNoOverlap(const std::vector<std::pair<double, std::string>>& row) {
+  for (std::size_t i = 1; i < row.size(); ++i) {
+    INFO(row[i - 1].second << " at " << row[i - 1].first << ", " << row[i].second << " at "
+                           << row[i].first);
+    CHECK(row[i].first - row[i - 1].first >=
+          (row[i - 1].second.size() + row[i].second.size()) * 6.5 / 2 + 4);
+  }
+}
+
+TEST_CASE("report: axis labels never overlap, on a wide design and a plot of many layers") {
+  // The 208-cell U's box runs from x = -11 to 10: labels of three characters, 21 px apart.
+  std::string u = "name = u\n";
+  for (int y = 0; y < 20; ++y) {
+    std::string row = y < 16 ? "#####..........#####" : "####################";
+    if (y == 19) row[10] = 'M';
+    u += row + "\n";
+  }
+  const auto dir = scratchDir("report-labels");
+  const auto shape = writeFile(dir / "u.shape", u);
+  const auto r = runCairn("report '" + shape + "' --rules row --no-simulate --no-plan");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto at = r.out.find("class=\"design\"");
+  REQUIRE(at != std::string::npos);
+  const std::string figure = r.out.substr(at, r.out.find("</svg>", at) - at);
+  const auto top = labelRow(figure, 22);  // the x axis, above the grid
+  REQUIRE(top.size() >= 5);
+  CHECK(std::find_if(top.begin(), top.end(), [](const auto& l) { return l.second == "0"; }) !=
+        top.end());
+  checkNoOverlap(top);
+  // Bars 3 px wide: the last layer's label must not crowd the regular one before it.
+  const auto plot = cairn::reports::layerPlotSvg(std::vector<std::uint64_t>(206, 5));
+  const auto axis = labelRow(plot, 174);
+  REQUIRE(axis.size() >= 3);
+  CHECK(axis.back().second == "205");
+  checkNoOverlap(axis);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("fig7's exit code follows its findings") {
   const auto r = runCairn("fig7 --sizes 4 --runs 1 --algorithms 1A,2");
   INFO(r.out << r.err);

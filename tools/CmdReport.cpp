@@ -380,18 +380,31 @@ std::vector<std::string> pageNames(const std::vector<std::string>& files) {
   return names;
 }
 
+// The index's picture of a design: its cells dark on a light ground, scaled so that the larger
+// side is about 96 px (a site at least 2 px), the marker red. Light, so that the space a design
+// leaves empty (a U's inside) reads as background and the shape as the figure.
 std::string thumbnail(const geometry::ShapeMap& d) {
   const geometry::Box b = d.bounds();
   const int side = std::max(b.width(), b.height()) + 2;
-  const int cell = std::clamp(64 / std::max(side, 1), 1, 8);
+  const int cell = std::clamp(96 / std::max(side, 1), 2, 8);
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\"" << (b.width() + 2) * cell
-    << "\" height=\"" << (b.height() + 2) * cell << "\"><rect width=\"100%\" height=\"100%\" "
-       "fill=\"#111111\"/>";
-  for (auto c : d.cells())
-    s << "<rect x=\"" << (c.x - b.minX + 1) * cell << "\" y=\"" << (b.maxY - c.y + 1) * cell
-      << "\" width=\"" << cell << "\" height=\"" << cell << "\" fill=\"#ffffff\"/>";
-  s << "</svg>";
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\""
+    << (b.width() + 2) * cell << "\" height=\"" << (b.height() + 2) * cell
+    << "\"><rect width=\"100%\" height=\"100%\" "
+       "fill=\"#f4f4f0\" stroke=\"#cccccc\"/>";
+  // One rectangle per run of cells in a row: a few hundred bytes for a 400-cell square.
+  const auto cells = d.cells();
+  std::set<std::pair<int, int>> filled;
+  for (auto c : cells) filled.insert({c.y, c.x});
+  for (auto it = filled.begin(); it != filled.end();) {
+    const int y = it->first, x0 = it->second;
+    int x1 = x0;
+    for (++it; it != filled.end() && it->first == y && it->second == x1 + 1; ++it) ++x1;
+    s << "<rect x=\"" << (x0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY - y + 1) * cell
+      << "\" width=\"" << (x1 - x0 + 1) * cell << "\" height=\"" << cell << "\" fill=\"#3d5a80\"/>";
+  }
+  s << "<rect x=\"" << (0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY + 1) * cell << "\" width=\""
+    << cell << "\" height=\"" << cell << "\" fill=\"#e0453a\"/></svg>";
   return s.str();
 }
 
