@@ -1,12 +1,15 @@
 // `cairn report FILE... [-o PATH] [--rules LIST] [--robots K] [--runs R] [--no-simulate]
-//  [--no-plan] [--json] [--max-states N] [--time-limit S] [--drop-time-budget S]`
+//  [--no-plan] [--json] [--engine E] [--max-states N] [--max-memory B] [--time-limit S]
+//  [--drop-time-budget S]`
 //
 // One self-contained HTML page per design: validation, verification per rule set, simulation per
 // algorithm, a plan and the commands that reproduce each figure. One FILE and -o NAME.html (or no
 // -o: stdout) gives that page; several files, a folder, or -o DIR/ give DIR/<name>.html per
-// design and DIR/index.html. Exit 0 every design valid and every rule set correct, 1 anything fails (an
-// invalid design, a counterexample, an incomplete simulation run, a failed plan), 2 bad input, 3 a
-// limit stopped a verification first or the run was interrupted.
+// design and DIR/index.html. Verdicts are decided as `cairn verify` decides them (its engine
+// choice and limits). Exit 0 every design valid and every rule set correct, 1 anything fails (an
+// invalid design, a counterexample of a rule set that is not a baseline, an incomplete simulation
+// run, a failed plan), 2 bad input, 3 a limit stopped a verification first or the run was
+// interrupted.
 
 #include <algorithm>
 #include <cctype>
@@ -517,8 +520,10 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
       "report",
       "Write one self-contained HTML page per design (validation, verification per rule set, "
       "simulation per algorithm, a plan, and the commands that reproduce each figure); several "
-      "files or a folder also give index.html. Exit 0 all valid and correct, 1 something fails "
-      "(invalid design, counterexample, incomplete run, failed plan), 2 input error, 3 a limit "
+      "files or a folder also give index.html. Verdicts as `cairn verify` gives them; baselines "
+      "(physical, adjacent, alg2) are expected to fail. Exit 0 all valid and correct, 1 "
+      "something fails (invalid design, counterexample of a rule set that is not a baseline, "
+      "incomplete run, failed plan), 2 input error, 3 a limit "
       "stopped a verification or the run was interrupted.");
   sub->add_option("FILE", o->files, "shape files (.shape) or folders of them; - for stdin")
       ->required();
