@@ -439,7 +439,7 @@ std::string renderHtml(const DesignReport& r) {
     const auto& ver = r.verifications[k];
     const std::string variant = k < r.variants.size() ? r.variants[k] : "";
     const VerificationSource source =
-        k < r.sources.size() ? r.sources[k] : VerificationSource{"explicit", "", false};
+        k < r.sources.size() ? r.sources[k] : VerificationSource{"explicit", "", "", false};
     const bool counted = source.engine == "explicit";
     h << "<h3>Rule set <code>" << escapeHtml(ver.rules) << "</code>"
       << (variant.empty() ? "" : " (" + variant + ")")
@@ -475,7 +475,7 @@ std::string renderHtml(const DesignReport& r) {
           : source.engine == "induction"
               ? " (an inductive invariant over the design's circuit; no states counted)"
               : " (a symbolic engine over the design's circuit; no states counted)")
-      << ".</p>\n";
+      << (source.detail.empty() ? "" : ": " + escapeHtml(source.detail)) << ".</p>\n";
     if (counted)
       h << "<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></"
            "tr><tr><td>"

@@ -34,6 +34,9 @@ struct SimulationSection {
 struct VerificationSource {
   std::string engine;     // "explicit", "induction", "pdr", "bmc": the engine that answered
   std::string reason;     // a symbolic engine's word on why it gave no answer, or ""
+  // A symbolic engine's own figures as `verify` prints them ("378 invariant clauses", "4
+  // steps"), or "".
+  std::string detail;
   bool baseline = false;  // a known-unsafe reference rule set (verifier/RuleSet.h)
 };
 

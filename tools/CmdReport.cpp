@@ -198,6 +198,12 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
           symbolicVerify({file, &design, &info, "", o.engine, "", o.timeLimit, false});
       source.engine = run.outcome.engine;
       source.reason = run.outcome.reason;
+      // The figures `verify` prints beside the engine (reports/SymbolicReport.cpp).
+      if (run.outcome.invariantClauses)
+        source.detail = std::to_string(*run.outcome.invariantClauses) + " invariant clauses";
+      if (run.outcome.frames && run.outcome.engine != "induction")
+        source.detail += (source.detail.empty() ? "" : ", ") + std::to_string(*run.outcome.frames) +
+                         (run.outcome.engine == "bmc" ? " steps" : " frames");
       page.verificationDocs.push_back(
           reports::symbolicVerificationJson(run.verification, run.outcome, ""));
       report.verifications.push_back(std::move(run.verification));
