@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 
+#include "geometry/ShapeParser.h"
 #include "reports/GridText.h"
 #include "reports/HtmlReport.h"
 #include "tests/CliRunner.h"
@@ -442,6 +443,30 @@ TEST_CASE("report: axis labels never overlap, on a wide design and a plot of man
   CHECK(axis.back().second == "205");
   checkNoOverlap(axis);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("counterexample pictures: step numbers where they can be read, on hover everywhere") {
+  using cairn::geometry::Cell;
+  cairn::verifier::Counterexample cx;
+  cx.kind = cairn::verifier::Property::DeadEnd;
+  cx.violations.push_back({cx.kind, {}});
+  // 21 x 21 sites drawn at 21 px: a two-digit step fits its cell, so it is printed.
+  const auto small = cairn::geometry::parseShape(squareShape(20), "test");
+  for (int x = -9; x <= 9; ++x) cx.trace.push_back({x, 1});
+  cx.structure = cx.trace;
+  const std::string readable = cairn::reports::counterexampleSvg(small, cx);
+  CHECK_THAT(readable, Catch::Contains("<title>19</title>"));
+  CHECK_THAT(readable, Catch::Contains(">19</text>"));
+  CHECK_THAT(readable, Catch::Contains("numbers: attachment order"));
+  // 60 x 60 sites at 7 px: no number could be read; each is the block's tooltip instead.
+  const auto large = cairn::geometry::parseShape(squareShape(60), "test");
+  cx.trace.clear();
+  for (int y = 1; y <= 50; ++y) cx.trace.push_back({0, y});
+  cx.structure = cx.trace;
+  const std::string hover = cairn::reports::counterexampleSvg(large, cx);
+  CHECK_THAT(hover, Catch::Contains("<title>50</title>"));
+  CHECK_THAT(hover, !Catch::Contains(">50</text>"));
+  CHECK_THAT(hover, Catch::Contains("hover a block"));
 }
 
 TEST_CASE("fig7's exit code follows its findings") {

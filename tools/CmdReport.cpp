@@ -434,6 +434,7 @@ int runReport(const ReportOptions& o) {
       checkOutputDirectory(o.out, "-o");
   }
   // Everything is read and checked before the first (long) verification.
+  memoryLimit(o.maxMemory);
   std::vector<geometry::ShapeMap> designs;
   for (const auto& f : files) {
     designs.push_back(loadShape(f));
