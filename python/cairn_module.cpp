@@ -471,7 +471,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   const std::string& file = result->shape.file;
   const bool symbolic = tools::wantsSymbolic(
       engine, certificatePath, design, rulesName, allMarkers,
-      maxStates != 0 || !maxMemoryText.empty() || exploreAll || symmetry);
+      maxStates != 0 || exploreAll || symmetry);
   if (!symbolic)
     tools::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (allMarkers && marker)
@@ -484,8 +484,14 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   result->variant = tools::variantInForce(info, variantAsked);
   result->exploreAll = exploreAll;
   if (symbolic) {
-    const tools::SymbolicRequest request{file,   &design,         &info,     variantAsked,
-                                         engine, certificatePath, timeLimit, true};
+    tools::SymbolicRequest request{file,   &design,         &info,     variantAsked,
+                                   engine, certificatePath, timeLimit, true};
+    request.maxMemory = maxMemoryText;
+    // The engine's rounds go to the "cairn" logger, not to the interpreter's stderr.
+    request.log = [](const std::string& line) {
+      py::gil_scoped_acquire gil;
+      py::module_::import("logging").attr("getLogger")("cairn").attr("info")(line);
+    };
     const bool interrupted = runInterruptibly([&] {
       result->symbolic = tools::symbolicVerify(request);
     });
@@ -881,9 +887,11 @@ PYBIND11_MODULE(_cairn, m) {
   resultClass<VerifyResult>(m, "VerifyResult", "What verify() found")
       .def_property_readonly("verdict", [](const VerifyResult& r) { return verdictOf(r.verification); })
       .def_property_readonly("rules", [](const VerifyResult& r) { return r.verification.rules; })
-      .def_property_readonly("states", [](const VerifyResult& r) { return r.verification.stats.states; })
-      .def_property_readonly("transitions",
-                             [](const VerifyResult& r) { return r.verification.stats.transitions; })
+      // As the JSON document has them: None where a symbolic engine counted no states.
+      .def_property_readonly("states",
+                             [](const VerifyResult& r) { return toPython(r.document()["states"]); })
+      .def_property_readonly(
+          "transitions", [](const VerifyResult& r) { return toPython(r.document()["transitions"]); })
       .def_property_readonly("limit", [](const VerifyResult& r) { return limitOf(r.verification); })
       .def_property_readonly("counterexample", &counterexampleObject,
                              "None, or .violation, .trace, .cells, .structure, .violations");

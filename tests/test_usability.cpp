@@ -542,7 +542,14 @@ TEST_CASE("verify says early when the search cannot finish, and what to try inst
   CHECK_THAT(big.err, Catch::Contains("cairn: warning: the search is estimated to need at least "));
   CHECK_THAT(big.err, Catch::Contains("of at most 143 layers); it will probably stop at "
                                       "--max-states 1500000 without an answer"));
-  CHECK_THAT(big.err, Catch::Contains("try --engine induction or --engine pdr"));
+  CHECK_THAT(big.err, Catch::Contains("try --engine induction or --engine pdr, or --symmetry\n"));
+  // --symmetry is offered only where it would reduce the search: 1B's walks have a direction,
+  // and the centre-marker square has no symmetry that alg1 respects.
+  const auto chiral = runCairn("verify '" + sourcePath("shapes/squares-centre/square-12.shape") +
+                               "' --rules alg1 --variant 1B --engine explicit --max-states 1500000");
+  CHECK(chiral.exitCode == 3);
+  CHECK_THAT(chiral.err, Catch::Contains("it will probably stop at --max-states 1500000"));
+  CHECK(chiral.err.find("--symmetry") == std::string::npos);
   // One that does finish within its limit is not warned about.
   const auto fits = runCairn("verify '" + sourcePath("shapes/squares-centre/square-06.shape") +
                              "' --rules row --engine explicit --max-states 800000");
@@ -627,4 +634,29 @@ TEST_CASE("fig7's progress timings are rounded for a person") {
   // Never a raw double such as 0.000361167 or 5.17e-05.
   INFO(rest);
   CHECK(std::regex_match(rest, std::regex("under 1 ms|[0-9]+ ms|[0-9]+\\.[0-9]{2} s")));
+}
+
+TEST_CASE("a symbolic proof's frame count agrees with its noun") {
+  // PDR proves the 2 x 2 square at its first frame: "1 frame", never "1 frames".
+  const auto r = runCairn("verify '" + sourcePath("shapes/paper/square-02.shape") +
+                          "' --rules row --engine pdr");
+  CHECK(r.exitCode == 0);
+  CHECK_THAT(r.out, Catch::Contains("engine pdr, 1 frame, "));
+}
+
+TEST_CASE("a limit bounds the engines auto chooses; an option of explicit search says it chose") {
+  const std::string big = "'" + sourcePath("shapes/paper/square-20.shape") + "'";
+  // --max-memory binds every engine: auto still proves the 400-cell square symbolically.
+  const auto bound = runCairn("verify " + big + " --rules row --max-memory 3G --json");
+  CHECK(bound.exitCode == 0);
+  CHECK(nlohmann::json::parse(bound.out)["engine"] != "explicit");
+  // --max-states counts explicit states: auto searches explicitly, and says why on stderr.
+  const auto states = runCairn("verify " + big + " --rules row --max-states 1000 --json");
+  CHECK(states.exitCode == 3);
+  CHECK(nlohmann::json::parse(states.out)["engine"] == "explicit");
+  CHECK_THAT(states.err, Catch::Contains("are options of explicit search, so --engine auto "
+                                         "searches explicitly here"));
+  // Where auto would search explicitly anyway, nothing is said.
+  const auto small = runCairn("verify '" + kDefault + "' --rules row --max-states 1000");
+  CHECK(small.err.find("options of explicit search") == std::string::npos);
 }

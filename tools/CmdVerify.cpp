@@ -89,12 +89,23 @@ struct VerifyOptions {
   bool distributed() const { return mpi || !checkpoint.empty() || !resume.empty(); }
 };
 
+// Whether --symmetry would shrink this search: the rule set admits a reduction and the design
+// has a symmetry about its marker that the rule set respects.
+bool symmetryWouldReduce(const geometry::ShapeMap& design, const verifier::RuleSetInfo& info,
+                         const std::string& variant, const verifier::RuleSet& rules) {
+  try {
+    return verifier::symmetryFor(design, info, variant, rules).order() > 1;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
 // The progress line and early warning of one explicit search; `prefix` names the marker under
-// --all-markers.
-std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOptions& o,
-                                                                  const verifier::SearchOptions& s,
-                                                                  std::size_t cells,
-                                                                  std::string prefix) {
+// --all-markers. `symmetryHelps`: whether --symmetry would reduce the search (unknown: the
+// warning says "where the design is symmetric").
+std::function<void(const verifier::SearchProgress&)> progressLine(
+    const VerifyOptions& o, const verifier::SearchOptions& s, std::size_t cells,
+    std::string prefix, std::optional<bool> symmetryHelps = std::nullopt) {
   SearchProgressSetup setup;
   setup.prefix = std::move(prefix);
   setup.lastLayer = cells - 1;
@@ -105,9 +116,9 @@ std::function<void(const verifier::SearchProgress&)> progressLine(const VerifyOp
   if (verifier::symbolic::circuitSupports(o.rules) && !o.allMarkers)
     setup.instead = "the symbolic engines have no state limit: try --engine induction or "
                     "--engine pdr";
-  if (!o.symmetry) {
+  if (!o.symmetry && symmetryHelps.value_or(true)) {
     setup.instead += setup.instead.empty() ? "try " : ", or ";
-    setup.instead += "--symmetry where the design is symmetric";
+    setup.instead += symmetryHelps ? "--symmetry" : "--symmetry where the design is symmetric";
   }
   return searchProgressLine(std::move(setup));
 }
@@ -354,10 +365,17 @@ int runVerify(const VerifyOptions& o) {
                      "or pdr, nor with --certificate");
   geometry::ShapeMap design = loadShape(o.file);
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
+  const bool explicitOptions = o.maxStates != 0 || o.exploreAll || o.symmetry || o.distributed();
   const bool symbolic =
-      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers,
-                    o.maxStates != 0 || !o.maxMemory.empty() || o.exploreAll || o.symmetry ||
-                        o.distributed());
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers, explicitOptions);
+  // An option of explicit search makes auto search explicitly where it would have chosen a
+  // symbolic engine: said, so that a proof that is fast without the option is not lost silently.
+  if (!symbolic && o.engine == "auto" && explicitOptions &&
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers, false))
+    std::cerr << "cairn verify: --max-states, --explore-all, --symmetry, --mpi, --checkpoint and "
+                 "--resume are options of explicit search, so --engine auto searches explicitly "
+                 "here; without them it would use the symbolic engines on this "
+              << design.size() << "-cell design\n";
   if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (o.allMarkers && !o.marker.empty())
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
@@ -377,12 +395,13 @@ int runVerify(const VerifyOptions& o) {
   search.progressInterval = 0.2;
   warnIfInvalid(o.file, design, "verifying");
   if (symbolic)
-    return exitCodeFor(runSymbolicVerify(
-        {o.file, &design, &info, o.variant, o.engine, o.certificate, o.timeLimit, o.json}));
+    return exitCodeFor(runSymbolicVerify({o.file, &design, &info, o.variant, o.engine,
+                                          o.certificate, o.timeLimit, o.json, o.maxMemory}));
 
   if (!o.allMarkers) {
-    search.progress = progressLine(o, search, design.size(), "");
     const auto rules = makeRuleSet(info, design, o.file, o.variant);
+    search.progress = progressLine(o, search, design.size(), "",
+                                   !o.symmetry && symmetryWouldReduce(design, info, o.variant, *rules));
     verifier::DistributedStats cost;
     const verifier::Verification v =
         o.distributed()
@@ -466,8 +485,7 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--engine", o->engine,
                   "explicit (exhaustive search), induction (template invariants, Houdini, "
                   "CaDiCaL), pdr (ABC's PDR with BMC), or auto (the default: explicit up to 40 "
-                  "cells or with --max-states/--max-memory/--explore-all, else induction then "
-                  "pdr)");
+                  "cells or with --max-states/--explore-all, else induction then pdr)");
   sub->add_option("--certificate", o->certificate,
                   "with an induction proof, write the invariant to this file (check it with "
                   "`cairn check-certificate`)");

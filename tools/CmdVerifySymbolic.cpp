@@ -12,6 +12,7 @@
 #include "tools/CommandSupport.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Replay.h"
+#include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Engine.h"
 
 namespace cairn::tools {
@@ -90,9 +91,14 @@ verifier::Verification asVerification(const SymbolicRequest& r, const sym::Symbo
 SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   sym::SymbolicOptions options;
   options.timeLimitSeconds = r.timeLimit;
-  options.progress = [](const std::string& line) {
-    std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
+  options.maxMemoryBytes = memoryLimit(r.maxMemory);
+  const auto log = [&r](const std::string& line) {
+    if (r.log)
+      r.log(line);
+    else
+      std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
   };
+  options.progress = log;
   const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
   sym::SymbolicOutcome o;
   try {
@@ -107,10 +113,10 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
                           sym::writeCertificate(*r.design, r.info->name, o.invariant));
       written = r.certificate;
     } else {
-      std::fprintf(stderr, "cairn verify: no certificate written: %s\n",
-                   o.verdict == verifier::Verdict::Correct
-                       ? "the proof came from PDR, whose invariant cairn does not keep"
-                       : "nothing was proved");
+      log(std::string("no certificate written: ") +
+          (o.verdict == verifier::Verdict::Correct
+               ? "the proof came from PDR, whose invariant cairn does not keep"
+               : "nothing was proved"));
     }
   }
   verifier::Verification v = asVerification(r, o);
@@ -118,6 +124,7 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
 }
 
 verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
+  sym::keepUntilExit();
   const SymbolicRun run = symbolicVerify(r);
   emit({r.json, r.file, r.design->size(), false},
        [&] {
