@@ -189,13 +189,24 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
               std::to_string(i + 1) + " of " + std::to_string(o.rules.size()) + ")");
     // The engine `cairn verify` would take with the same options, so that the page's verdict
     // is the one its reproduce line prints.
-    const bool symbolic = wantsSymbolic(o.engine, "", design, info.name, false,
-                                        o.maxStates != 0 || !o.maxMemory.empty());
+    const bool symbolic = wantsSymbolic(o.engine, "", design, info.name, false, o.maxStates != 0);
+    if (!symbolic && o.engine == "auto" && o.maxStates != 0 &&
+        wantsSymbolic(o.engine, "", design, info.name, false, false))
+      stage(index, total, file,
+            "--max-states is an option of explicit search, so " + info.name +
+                " is searched explicitly; without it the symbolic engines would verify it");
     reports::VerificationSource source;
     source.baseline = info.baseline;
     if (symbolic) {
-      SymbolicRun run =
-          symbolicVerify({file, &design, &info, "", o.engine, "", o.timeLimit, false});
+      const std::string prefix =
+          (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) + "] "
+                     : std::string()) +
+          file + ": " + info.name + ", ";
+      SymbolicRun run = symbolicVerify({file, &design, &info, "", o.engine, "", o.timeLimit, false,
+                                        o.maxMemory, [&](const std::string& line) {
+                                          eraseProgress();
+                                          std::cerr << "cairn report: " << prefix << line << "\n";
+                                        }});
       source.engine = run.outcome.engine;
       source.reason = run.outcome.reason;
       // The figures `verify` prints beside the engine (reports/SymbolicReport.cpp).
@@ -441,8 +452,7 @@ int runReport(const ReportOptions& o) {
     // The explicit verifier's cell limit holds where it is the engine; the symbolic ones take
     // larger designs.
     for (const auto& name : o.rules) {
-      if (!wantsSymbolic(o.engine, "", designs.back(), name, false,
-                         o.maxStates != 0 || !o.maxMemory.empty()))
+      if (!wantsSymbolic(o.engine, "", designs.back(), name, false, o.maxStates != 0))
         checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells,
                        "report (it verifies " + name + " by explicit search)");
       if (designs.back().size() <= verifier::kMaxVerifierCells)
@@ -553,8 +563,8 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
                   "chooses explicit search)")
       ->check(wholeNumber(0, maxOf<std::uint64_t>()));
   sub->add_option("--max-memory", o->maxMemory,
-                  "per explicit verification, as for verify (default: verify's share of the "
-                  "machine)");
+                  "per verification, every engine, as for verify (default: verify's share of "
+                  "the machine)");
   sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)")
       ->check(seconds());
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
