@@ -27,7 +27,6 @@
 #include "reports/Escape.h"
 #include "reports/HtmlReport.h"
 #include "reports/PlanReport.h"
-#include "reports/SwarmSvg.h"
 #include "reports/SymbolicReport.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
