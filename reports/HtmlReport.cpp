@@ -12,6 +12,18 @@
 namespace cairn::reports {
 namespace {
 
+// The width in pixels of a number of `chars` characters at the pages' 10-11 px sans-serif: at
+// most 6.5 px a digit (a '-' is narrower), rounded up.
+int axisLabelWidth(int chars) { return (chars * 13 + 1) / 2; }
+
+// The smallest step (1, 2, 5, 10, 20, 50, ...) of labels `pitch` pixels apart that leaves
+// `room` pixels per label.
+int labelStep(int room, double pitch) {
+  for (int decade = 1;; decade *= 10)
+    for (int m : {1, 2, 5})
+      if (m * decade * pitch >= room) return m * decade;
+}
+
 geometry::Box grown(geometry::Box b) {
   return {b.minX - 1, b.minY - 1, b.maxX + 1, b.maxY + 1};
 }
@@ -63,8 +75,10 @@ std::string counterexampleSvg(const geometry::ShapeMap& design, const verifier::
   for (auto cell : c.cells())
     if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
       g.paint(cell, CellPaint::Problem);
-  g.caption("numbers: attachment order; grey: still to fill; red: the " +
-            std::string(verifier::describe(c.kind)));
+  const bool printed = c.trace.empty() || g.labelFits(std::to_string(c.trace.size()));
+  g.caption(
+      std::string(printed ? "numbers: attachment order" : "hover a block: its attachment step") +
+      "; grey: still to fill; red: the " + std::string(verifier::describe(c.kind)));
   return g.render();
 }
 
@@ -94,14 +108,16 @@ std::string layerPlotSvg(const std::vector<std::uint64_t>& layerStates) {
       << "\" text-anchor=\"end\">" << (decade == 0 ? "1" : "1e" + std::to_string(decade))
       << "</text>\n";
   }
-  const int labelEvery = std::max(1, (n + 11) / 12);
+  const int labelEvery =
+      labelStep(axisLabelWidth(static_cast<int>(std::to_string(n - 1).size())) + 6, barWidth);
   for (int i = 0; i < n; ++i) {
     const double h = layerBarHeight(layerStates[static_cast<std::size_t>(i)], top, height);
     const int x = left + i * barWidth;
     s << "<rect class=\"bar\" x=\"" << x << "\" y=\"" << height - h << "\" width=\""
       << barWidth - 1 << "\" height=\"" << h << "\" fill=\"#4a7ab5\"><title>layer " << i << ": "
       << layerStates[static_cast<std::size_t>(i)] << " states</title></rect>\n";
-    if (i % labelEvery == 0 || i == n - 1)
+    // The last layer is always labelled; a regular label too close to it gives way.
+    if (i == n - 1 || (i % labelEvery == 0 && n - 1 - i >= labelEvery))
       s << "<text x=\"" << x + (barWidth - 1) / 2.0 << "\" y=\"" << height + 14
         << "\" text-anchor=\"middle\">" << i << "</text>\n";
   }
@@ -192,13 +208,19 @@ std::string designFigure(const geometry::ShapeMap& d, const geometry::Validation
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"design\" width=\"" << w + pad + 4
     << "\" height=\"" << h + pad + 4 << "\" font-family=\"sans-serif\" font-size=\"10\">\n";
-  const int every = std::max(1, 16 / cellSize);
+  // Labels on the multiples of a step, so that 0 is always among them, and far enough apart
+  // never to touch: the widest label across, a line of text down.
+  const int widest =
+      static_cast<int>(std::max(std::to_string(box.minX).size(), std::to_string(box.maxX).size()));
+  const int everyX = labelStep(axisLabelWidth(widest) + 4, cellSize);
+  const int everyY = labelStep(12, cellSize);
+  const auto on = [](int v, int every) { return ((v % every) + every) % every == 0; };
   for (int x = box.minX; x <= box.maxX; ++x)
-    if ((x - box.minX) % every == 0 || x == 0)
+    if (on(x, everyX))
       s << "<text x=\"" << pad + (x - box.minX) * cellSize + cellSize / 2.0 << "\" y=\"" << pad - 6
         << "\" text-anchor=\"middle\">" << x << "</text>\n";
   for (int y = box.maxY; y >= box.minY; --y)
-    if ((box.maxY - y) % every == 0 || y == 0)
+    if (on(y, everyY))
       s << "<text x=\"" << pad - 4 << "\" y=\"" << pad + (box.maxY - y) * cellSize + cellSize * 0.65
         << "\" text-anchor=\"end\">" << y << "</text>\n";
   s << "<g transform=\"translate(" << pad << " " << pad << ")\">\n" << grid << "</g>\n";
@@ -219,35 +241,79 @@ std::string designFigure(const geometry::ShapeMap& d, const geometry::Validation
   return s.str();
 }
 
-// The partial structure after `steps` attachments of the trace, small.
-std::string traceFrame(const geometry::ShapeMap& d, const verifier::Counterexample& c,
-                       std::size_t steps, int cellSize) {
-  const geometry::Box box = grown(d.bounds());
-  SvgGrid g(box, cellSize);
-  for (auto cell : d.cells()) g.paint(cell, CellPaint::ToFill);
-  g.paint({0, 0}, CellPaint::Marker);
-  for (std::size_t i = 0; i < steps && i < c.trace.size(); ++i) {
-    g.paint(c.trace[i], i + 1 == steps ? CellPaint::Highlight : CellPaint::Block);
-    g.label(c.trace[i], std::to_string(i + 1));
-  }
-  if (steps == c.trace.size())
-    for (auto cell : c.cells())
-      if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
-        g.paint(cell, CellPaint::Problem);
-  return g.render();
+// Cells as "x,y;x,y;...", the form the page's script reads.
+std::string cellList(const std::vector<geometry::Cell>& cells) {
+  std::string out;
+  for (const geometry::Cell c : cells)
+    out += (out.empty() ? "" : ";") + std::to_string(c.x) + "," + std::to_string(c.y);
+  return out;
 }
 
-// A row of frames, one shown large at a time by the page's stepper script; without script
-// every frame is shown.
-void player(std::ostringstream& h, const std::string& id, const std::vector<std::string>& frames,
-            const std::vector<std::string>& captions) {
-  h << "<div class=\"player\" id=\"" << id << "\">\n<div class=\"controls\">"
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (static_cast<unsigned char>(ch) < 0x20) continue;
+    out += ch;
+  }
+  return out + "\"";
+}
+
+// What a data player shows: the structure growing along `order`, frame k holding its first
+// counts[k] blocks (the last of them amber when `highlightLast`), the robots of the frame, and
+// `red` cells in the last frame.
+struct PlayerData {
+  std::vector<geometry::Cell> order;
+  std::vector<std::size_t> counts;
+  std::vector<std::string> captions;
+  std::vector<std::vector<planner::RobotMark>> robots;  // per frame, or empty
+  std::vector<geometry::Cell> red;
+  bool highlightLast = false;
+};
+
+// A player that the page's script draws from data (a few bytes per block and frame, not a
+// picture per frame). `fallback`, a picture of the last frame, is what a page read without
+// script shows. Step numbers are printed where a cell is large enough to read them and are
+// the blocks' tooltips everywhere.
+void dataPlayer(std::ostringstream& h, const std::string& id, const geometry::ShapeMap& d,
+                const PlayerData& p, int cellSize, const std::string& fallback) {
+  const geometry::Box box = grown(d.bounds());
+  std::string caps = "[", robots;
+  for (std::size_t i = 0; i < p.captions.size(); ++i)
+    caps += (i ? "," : "") + jsonString(p.captions[i]);
+  caps += "]";
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    if (i) robots += "|";
+    for (std::size_t k = 0; k < p.robots[i].size(); ++k) {
+      const auto& r = p.robots[i][k];
+      robots += (k ? ";" : "") + std::to_string(r.site.x) + "," + std::to_string(r.site.y) + "," +
+                (r.lost       ? "2"
+                 : r.carrying ? "1"
+                              : "0");
+    }
+  }
+  std::string counts;
+  for (std::size_t i = 0; i < p.counts.size(); ++i)
+    counts += (i ? "," : "") + std::to_string(p.counts[i]);
+  const std::size_t longest = std::to_string(p.order.size()).size();
+  const bool numbers = cellSize * 0.45 >= SvgGrid::kMinLabelPixels &&
+                       static_cast<double>(longest) * cellSize * 0.45 * 0.6 <= cellSize - 2;
+  h << "<div class=\"player drawn\" id=\"" << id << "\" data-box=\"" << box.minX << "," << box.minY
+    << "," << box.maxX << "," << box.maxY << "\" data-cell=\"" << cellSize << "\" data-numbers=\""
+    << (numbers ? 1 : 0) << "\" data-last=\"" << (p.highlightLast ? 1 : 0) << "\" data-cells=\""
+    << cellList(d.cells()) << "\" data-order=\"" << cellList(p.order) << "\" data-counts=\""
+    << counts << "\" data-robots=\"" << robots << "\" data-red=\"" << cellList(p.red)
+    << "\" data-captions=\"" << escapeXml(caps)
+    << "\">\n<div class=\"controls\">"
        "<button type=\"button\" data-step=\"-1\">&#9664; previous</button> "
        "<button type=\"button\" data-step=\"1\">next &#9654;</button> "
-       "<span class=\"caption\"></span></div>\n";
-  for (std::size_t i = 0; i < frames.size(); ++i)
-    h << "<figure class=\"frame\" data-caption=\"" << escapeXml(captions[i]) << "\">" << frames[i]
-      << "<figcaption>" << escapeHtml(captions[i]) << "</figcaption></figure>\n";
+       "<input type=\"range\" min=\"0\" max=\""
+    << (p.counts.empty() ? 0 : p.counts.size() - 1)
+    << "\" value=\"0\"/> <span class=\"caption\"></span></div>\n<div class=\"view\">" << fallback
+    << "</div>\n";
+  if (!numbers)
+    h << "<p><small>The cells are too small for step numbers: hover a block to read its "
+         "attachment step.</small></p>\n";
   h << "</div>\n";
 }
 
@@ -258,11 +324,54 @@ const char* kStyle =
     "svg{display:block;margin:.5em 0}.strip{display:flex;flex-wrap:wrap;gap:6px}"
     ".strip figure{margin:0;font-size:80%}.player .frame{display:inline-block;margin:0 4px}"
     ".player.js .frame{display:none}.player.js .frame.on{display:block}"
-    "th{cursor:pointer}section{margin-top:1.5em}";
+    "th{cursor:pointer}section{margin-top:1.5em}"
+    ".baseline{font-size:70%;font-weight:normal;background:#eee;padding:.1em .4em}";
 
-// Every .player steps through its frames; tables with class "sortable" sort by a clicked column.
+// Every .player.drawn draws its frames from its data attributes (dataPlayer); every other
+// .player steps through its frames; tables with class "sortable" sort by a clicked column.
 const char* kScript =
-    "document.querySelectorAll('.player').forEach(function(p){"
+    "function cairnCells(s){return s?s.split(';').map(function(t){return "
+    "t.split(',').map(Number)}):[]}"
+    "document.querySelectorAll('.player.drawn').forEach(function(p){"
+    "var a=function(n){return p.getAttribute('data-'+n)},b=a('box').split(',').map(Number),"
+    "cs=Number(a('cell')),cells=cairnCells(a('cells')),order=cairnCells(a('order')),"
+    "counts=a('counts')?a('counts').split(',').map(Number):[0],caps=JSON.parse(a('captions')),"
+    "robots=a('robots').split('|').map(cairnCells),red=cairnCells(a('red')),nums=a('numbers')=='1',"
+    "last=a('last')=='1',view=p.querySelector('.view'),c=p.querySelector('.caption'),"
+    "range=p.querySelector('input'),i=0,inside={};cells.forEach(function(q){inside[q]=1});"
+    "var W=(b[2]-b[0]+1)*cs,H=(b[3]-b[1]+1)*cs;"
+    "function X(x){return (x-b[0])*cs}function Y(y){return (b[3]-y)*cs}"
+    "function cell(q,fill,stroke,tip){return '<rect x=\"'+X(q[0])+'\" y=\"'+Y(q[1])+'\" "
+    "width=\"'+cs+"
+    "'\" height=\"'+cs+'\" fill=\"'+fill+'\" stroke=\"'+stroke+'\" stroke-width=\"1\">'+"
+    "(tip?'<title>'+tip+'</title>':'')+'</rect>'}"
+    "function show(){var n=counts[i],at={},s='<svg width=\"'+W+'\" height=\"'+H+"
+    "'\"><rect width=\"'+W+'\" height=\"'+H+'\" fill=\"#111111\"/>';"
+    "for(var k=0;k<n&&k<order.length;k++)at[order[k]]=k+1;"
+    "cells.forEach(function(q){var k=at[q],m=q[0]==0&&q[1]==0;"
+    "s+=cell(q,m||k?(k&&k==n&&last?'#f2b33d':'#ffffff'):'#b8b8b8','#666',k?'step '+k:m?'the "
+    "marker':'')});"
+    "for(var k=0;k<n&&k<order.length;k++)if(!inside[order[k]])"
+    "s+=cell(order[k],'#ffffff','#e0453a','step '+(k+1)+' (outside the design)');"
+    "if(i==counts.length-1)red.forEach(function(q){if(!at[q])s+=cell(q,'#e0453a','#666','the "
+    "violation')});"
+    "if(nums)for(var k=0;k<n&&k<order.length;k++)s+='<text x=\"'+(X(order[k][0])+cs/2)+'\" y=\"'+"
+    "(Y(order[k][1])+cs*0.68)+'\" font-size=\"'+cs*0.45+'\" text-anchor=\"middle\" "
+    "font-family=\"sans-serif\" pointer-events=\"none\">'+(k+1)+'</text>';"
+    "s+='<circle cx=\"'+(X(0)+cs/2)+'\" cy=\"'+(Y(0)+cs/2)+'\" r=\"'+cs*0.3+"
+    "'\" fill=\"none\" stroke=\"#333\" stroke-width=\"2\" pointer-events=\"none\"/>';"
+    "(robots[i]||[]).forEach(function(r){s+='<circle cx=\"'+(X(r[0])+cs/2)+'\" "
+    "cy=\"'+(Y(r[1])+cs/2)+"
+    "'\" r=\"'+cs*0.35+'\" fill=\"'+(r[2]==1?'#8b5a2b':'none')+'\" "
+    "stroke=\"'+(r[2]==2?'#e0453a':'#8b5a2b')+"
+    "'\" stroke-width=\"2\"><title>robot'+(r[2]==2?' (lost)':r[2]==1?' carrying a "
+    "block':'')+'</title></circle>'});"
+    "view.innerHTML=s+'</svg>';range.value=i;c.textContent=(i+1)+' of '+counts.length+': "
+    "'+(caps[i]||'')}"
+    "p.querySelectorAll('button').forEach(function(e){e.addEventListener('click',function(){"
+    "i=(i+counts.length+Number(e.getAttribute('data-step')))%counts.length;show()})});"
+    "range.addEventListener('input',function(){i=Number(range.value);show()});show()});"
+    "document.querySelectorAll('.player:not(.drawn)').forEach(function(p){"
     "var f=p.querySelectorAll('.frame'),c=p.querySelector('.caption'),i=0;if(!f.length)return;"
     "p.classList.add('js');function show(){f.forEach(function(e,k){e.classList.toggle('on',k==i)});"
     "c.textContent=(i+1)+' of '+f.length+': '+f[i].getAttribute('data-caption')}"
@@ -272,7 +381,8 @@ const char* kScript =
     "t.querySelectorAll('th').forEach(function(th,col){th.addEventListener('click',function(){"
     "var rows=Array.prototype.slice.call(t.querySelectorAll('tr')).slice(1),"
     "up=th.getAttribute('data-up')!='1';th.setAttribute('data-up',up?'1':'0');"
-    "rows.sort(function(a,b){var x=a.children[col].getAttribute('data-key')||a.children[col].textContent,"
+    "rows.sort(function(a,b){var "
+    "x=a.children[col].getAttribute('data-key')||a.children[col].textContent,"
     "y=b.children[col].getAttribute('data-key')||b.children[col].textContent,"
     "nx=parseFloat(x),ny=parseFloat(y),r=(isNaN(nx)||isNaN(ny))?x.localeCompare(y):nx-ny;"
     "return up?r:-r});rows.forEach(function(r){t.appendChild(r)})})})});";
@@ -328,41 +438,77 @@ std::string renderHtml(const DesignReport& r) {
   for (std::size_t k = 0; k < r.verifications.size(); ++k) {
     const auto& ver = r.verifications[k];
     const std::string variant = k < r.variants.size() ? r.variants[k] : "";
+    const VerificationSource source =
+        k < r.sources.size() ? r.sources[k] : VerificationSource{"explicit", "", "", false};
+    const bool counted = source.engine == "explicit";
     h << "<h3>Rule set <code>" << escapeHtml(ver.rules) << "</code>"
-      << (variant.empty() ? "" : " (" + variant + ")") << "</h3>\n<p class=\""
-      << verdictClass(ver.verdict) << "\">";
+      << (variant.empty() ? "" : " (" + variant + ")")
+      << (source.baseline ? " <span class=\"baseline\">baseline: expected to fail</span>" : "")
+      << "</h3>\n";
+    if (source.baseline)
+      h << "<p><small>A known-unsafe reference rule set, shown for comparison with the paper's "
+           "rules; its counterexamples do not count against the design, and it is never planned "
+           "under.</small></p>\n";
+    // A baseline's counterexample is the expected answer: drawn as a finding, not an alarm.
+    const std::string cls = source.baseline && ver.verdict == verifier::Verdict::Counterexample
+                                ? std::string("warn")
+                                : verdictClass(ver.verdict);
+    h << "<p class=\"" << cls << "\">";
     if (ver.verdict == verifier::Verdict::Correct)
       h << "<b>Correct</b>: no order of attachment reaches a dead end, a blocked site or a trapped site.";
     else if (ver.verdict == verifier::Verdict::Counterexample)
-      h << "<b>Counterexample</b>: " << ver.counterexample->trace.size()
-        << " attachments reach a " << verifier::describe(ver.counterexample->kind) << ".";
-    else
+      h << "<b>Counterexample</b>: " << ver.counterexample->trace.size() << " attachments reach a "
+        << verifier::describe(ver.counterexample->kind)
+        << (source.baseline ? ", as expected of a baseline." : ".");
+    else if (counted)
       h << "<b>Incomplete</b>: the search was stopped by " << verifier::limitPhrase(ver.stats.limit)
         << " after " << ver.stats.states << " states.";
-    h << "</p>\n<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></tr><tr><td>"
-      << ver.stats.states << "</td><td>" << ver.stats.transitions << "</td><td>" << ver.stats.layers
-      << "</td><td>" << number(ver.stats.seconds, "%.3f") << "</td></tr></table>\n";
+    else
+      h << "<b>Incomplete</b>: "
+        << escapeHtml(ver.stats.limit == verifier::Limit::Engine
+                          ? "the engine ended without an answer" +
+                                (source.reason.empty() ? std::string() : " (" + source.reason + ")")
+                          : "stopped by " + std::string(verifier::limitPhrase(ver.stats.limit)))
+        << ".";
+    h << "</p>\n<p class=\"engine\">Engine: <b>" << escapeHtml(source.engine) << "</b>"
+      << (counted ? " (explicit search of every reachable partial structure)"
+          : source.engine == "induction"
+              ? " (an inductive invariant over the design's circuit; no states counted)"
+              : " (a symbolic engine over the design's circuit; no states counted)")
+      << (source.detail.empty() ? "" : ": " + escapeHtml(source.detail)) << ".</p>\n";
+    if (counted)
+      h << "<table><tr><th>states</th><th>transitions</th><th>layers</th><th>seconds</th></"
+           "tr><tr><td>"
+        << ver.stats.states << "</td><td>" << ver.stats.transitions << "</td><td>"
+        << ver.stats.layers << "</td><td>" << number(ver.stats.seconds, "%.3f")
+        << "</td></tr></table>\n";
+    else
+      h << "<table><tr><th>seconds</th></tr><tr><td>" << number(ver.stats.seconds, "%.3f")
+        << "</td></tr></table>\n";
     h << layerPlotSvg(ver.stats.layerStates);
     if (ver.counterexample) {
       const auto& c = *ver.counterexample;
       h << "<p>Trace (marker-relative):";
       for (auto cell : c.trace) h << " <code>" << cell.x << "," << cell.y << "</code>";
-      h << "</p>\n<div class=\"strip\">\n";
-      const int small = std::clamp(cellSizeFor(box) / 3, 4, 10);
-      std::vector<std::string> frames, captions;
+      h << "</p>\n";
+      PlayerData data;
+      data.order = c.trace;
+      data.highlightLast = true;
+      for (auto cell : c.cells())
+        if (std::find(c.structure.begin(), c.structure.end(), cell) == c.structure.end())
+          data.red.push_back(cell);
       for (std::size_t i = 0; i <= c.trace.size(); ++i) {
         const std::string caption =
             i == 0 ? std::string("the marker alone")
                    : "step " + std::to_string(i) + ": " + geometry::toString(c.trace[i - 1]);
-        h << "<figure>" << traceFrame(d, c, i, small) << "<figcaption>" << escapeHtml(caption)
-          << "</figcaption></figure>\n";
-        frames.push_back(traceFrame(d, c, i, cellSizeFor(box)));
-        captions.push_back(i == c.trace.size()
-                               ? caption + " (red: the " + std::string(verifier::describe(c.kind)) + ")"
-                               : caption);
+        data.counts.push_back(i);
+        data.captions.push_back(i == c.trace.size()
+                                    ? caption + " (red: the " +
+                                          std::string(verifier::describe(c.kind)) + ")"
+                                    : caption);
       }
-      h << "</div>\n";
-      player(h, "trace-" + std::to_string(k), frames, captions);
+      dataPlayer(h, "trace-" + std::to_string(k), d, data, cellSizeFor(box),
+                 counterexampleSvg(d, c));
     }
   }
   h << "</section>\n";
@@ -390,14 +536,25 @@ std::string renderHtml(const DesignReport& r) {
     }
     h << "</table>\n" << algorithmChartSvg(r.simulations);
     for (const auto& sim : r.simulations) {
-      if (sim.frames.empty()) continue;
+      if (sim.frameBlocks.empty()) continue;
       h << "<h3>Alg " << escapeHtml(sim.algorithm) << ", " << sim.summary.robots
         << " robots, seed " << (sim.summary.runs.empty() ? 0 : sim.summary.runs.front().seed)
         << ": the build tick by tick</h3>\n";
-      std::vector<std::string> captions;
-      for (auto t : sim.frameTicks)
-        captions.push_back("Alg " + sim.algorithm + ", tick " + std::to_string(t));
-      player(h, "build-" + sim.algorithm, sim.frames, captions);
+      PlayerData data;
+      data.order = sim.order;
+      data.counts = sim.frameBlocks;
+      data.robots = sim.frameRobots;
+      for (std::size_t i = 0; i < sim.frameTicks.size(); ++i)
+        data.captions.push_back("Alg " + sim.algorithm + ", tick " +
+                                std::to_string(sim.frameTicks[i]) + ", " +
+                                std::to_string(sim.frameBlocks[i]) + " blocks");
+      // Without script: the finished structure.
+      SvgGrid g(box, cellSizeFor(box));
+      for (auto cell : d.cells()) g.paint(cell, CellPaint::ToFill);
+      for (std::size_t i = 0; i < sim.order.size() && i < sim.frameBlocks.back(); ++i)
+        g.paint(sim.order[i], CellPaint::Block);
+      g.paint({0, 0}, CellPaint::Marker);
+      dataPlayer(h, "build-" + sim.algorithm, d, data, cellSizeFor(box), g.render());
     }
   } else if (!r.simulations.empty()) {
     for (const auto& sim : r.simulations)
@@ -452,7 +609,15 @@ std::string renderIndex(const std::vector<IndexEntry>& entries) {
       << "</td><td class=\"" << (e.valid ? "ok\">yes" : "bad\">no") << "</td><td>";
     for (const auto& [rules, verdict] : e.verdicts)
       h << "<code>" << escapeHtml(rules) << "</code> "
-        << "<span class=\"" << (verdict == "correct" ? "ok" : verdict == "counterexample" ? "bad" : "warn")
+        << (std::find(e.baselines.begin(), e.baselines.end(), rules) != e.baselines.end()
+                ? "<small>(baseline)</small> "
+                : "")
+        << "<span class=\""
+        << (verdict == "correct" ? "ok"
+            : verdict == "counterexample" &&
+                    std::find(e.baselines.begin(), e.baselines.end(), rules) == e.baselines.end()
+                ? "bad"
+                : "warn")
         << "\">" << escapeHtml(verdict) << "</span><br/>";
     h << "</td><td>" << escapeHtml(e.plan) << "</td></tr>\n";
   }

@@ -3,14 +3,14 @@
 // design drawn in the paper's colours, its validation problems, and for each rule set the verdict,
 // a plot of reachable states per layer and the counterexample drawn step by step.
 
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "geometry/ShapeMap.h"
 #include "geometry/Validation.h"
 #include "planner/BuildPlan.h"
+#include "planner/SwarmView.h"
 #include "reports/SimulateReport.h"
 #include "verifier/Explorer.h"
 
@@ -21,9 +21,23 @@ struct SimulationSection {
   std::string algorithm;  // "1A", "1B", "1C", "2"
   std::string skipped;    // why it was not simulated (the design is invalid for it), or empty
   SimulationSummary summary;
-  // The first run drawn every few ticks (reports/SwarmSvg.h), for the player.
-  std::vector<std::string> frames;
+  // The first run, for the player that the page's script draws: the blocks in the order they
+  // were attached (misplaced ones included), and some ticks with how many blocks stood then and
+  // where the robots were. Data, not pictures, so that a 400-cell build stays a few kilobytes.
+  std::vector<geometry::Cell> order;
   std::vector<std::uint64_t> frameTicks;
+  std::vector<std::size_t> frameBlocks;                      // per frame: a prefix of `order`
+  std::vector<std::vector<planner::RobotMark>> frameRobots;  // per frame
+};
+
+// How a verification was decided and how the page should read it.
+struct VerificationSource {
+  std::string engine;     // "explicit", "induction", "pdr", "bmc": the engine that answered
+  std::string reason;     // a symbolic engine's word on why it gave no answer, or ""
+  // A symbolic engine's own figures as `verify` prints them ("378 invariant clauses", "4
+  // steps"), or "".
+  std::string detail;
+  bool baseline = false;  // a known-unsafe reference rule set (verifier/RuleSet.h)
 };
 
 // The report model: everything the page shows, computed elsewhere (tools/CmdReport.cpp).
@@ -33,6 +47,7 @@ struct DesignReport {
   geometry::ValidationReport validation;
   std::vector<verifier::Verification> verifications;
   std::vector<std::string> variants;  // per verification: the Alg 1 variant in force, or ""
+  std::vector<VerificationSource> sources;     // per verification (absent: explicit, no baseline)
   std::vector<SimulationSection> simulations;  // empty: the section says it was not asked
   std::optional<planner::BuildPlan> plan;
   std::string planSkipped;  // why there is no plan, when there is none
@@ -52,6 +67,7 @@ struct IndexEntry {
   std::size_t cells = 0;
   bool valid = false;
   std::vector<std::pair<std::string, std::string>> verdicts;  // rule set -> verdict
+  std::vector<std::string> baselines;  // those of the rule sets that are baselines
   std::string plan;   // "8 rounds", "failed", "-"
   std::string thumbnail;  // a small <svg> of the design
 };

@@ -12,7 +12,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
+#include "geometry/ShapeParser.h"
 #include "reports/GridText.h"
 #include "reports/HtmlReport.h"
 #include "tests/CliRunner.h"
@@ -292,6 +294,179 @@ TEST_CASE("report: several designs give one page each with the five sections and
   // Several designs without -o DIR is a usage error, before any work.
   CHECK(runCairn("report '" + kDefault + "' '" + holed + "'").exitCode == 2);
   std::filesystem::remove_all(dir);
+}
+
+// A square of side n with the marker in the middle of its bottom row.
+static std::string squareShape(int n) {
+  std::string text = "name = square\n";
+  for (int y = 0; y < n; ++y) {
+    std::string row(static_cast<std::size_t>(n), '#');
+    if (y == n - 1) row[static_cast<std::size_t>(n / 2)] = 'M';
+    text += row + "\n";
+  }
+  return text;
+}
+
+// The page's "reproduce" lines, unescaped.
+static std::vector<std::string> reproduceLines(const std::string& html) {
+  const auto at = html.find("id=\"reproduce\"");
+  const auto pre = html.find("<pre>", at), end = html.find("</pre>", pre);
+  std::string text = html.substr(pre + 5, end - pre - 5);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"&quot;", "\""}, {"&#39;", "'"}, {"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}}) {
+    for (auto i = text.find(from); i != std::string::npos; i = text.find(from, i + to.size()))
+      text.replace(i, from.size(), to);
+  }
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+TEST_CASE(
+    "report decides each verdict as verify does: a 20 x 20 square proved, planned and reproduced") {
+  // Explicit search of the 400-cell square stops at any limit; verify's engine choice proves
+  // `row` by induction, and the page must say so, plan under it and print the same command.
+  const auto dir = scratchDir("report-size");
+  const auto square = writeFile(dir / "sq20.shape", squareShape(20));
+  const auto page = dir / "sq20.html";
+  const auto r = runCairn("report '" + square + "' --rules row,physical --runs 1 --json -o '" +
+                          page.string() + "'");
+  INFO(r.err);
+  CHECK(r.exitCode == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  REQUIRE(doc["verifications"].size() == 2);
+  const auto& row = doc["verifications"][0];
+  CHECK(row["rules"] == "row");
+  CHECK(row["verdict"] == "correct");
+  CHECK(row["engine"] == "induction");
+  CHECK(row["baseline"] == false);
+  CHECK(doc["verifications"][1]["baseline"] == true);
+  REQUIRE_FALSE(doc["plan"].is_null());
+  const std::string html = cairn::test::slurp(page.string());
+  CHECK_THAT(html, Catch::Contains("Engine: <b>induction</b>"));
+  CHECK_THAT(html, !Catch::Contains("Not planned"));
+  // The build players hold data that the page's script draws, not a picture per frame: the
+  // 400-cell page with every section stays small.
+  CHECK(html.size() <= 2'000'000);
+  CHECK_THAT(html, Catch::Contains("class=\"player drawn\" id=\"build-1B\""));
+  CHECK_THAT(html, Catch::Contains("class=\"player drawn\" id=\"trace-1\""));
+  // The page's verify line for row prints the page's verdict and engine.
+  std::string verifyRow;
+  for (const auto& line : reproduceLines(html))
+    if (line.rfind("cairn verify ", 0) == 0 && line.find("--rules row") != std::string::npos)
+      verifyRow = line;
+  REQUIRE_FALSE(verifyRow.empty());
+  const auto again = runCairn(verifyRow.substr(std::string("cairn ").size()) + " --json");
+  INFO(verifyRow << "\n" << again.out << again.err);
+  CHECK(again.exitCode == 0);
+  const auto verified = nlohmann::json::parse(again.out);
+  CHECK(verified["verdict"] == "correct");
+  CHECK(verified["engine"] == "induction");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("report: a baseline's counterexample is shown as expected and does not fail the report") {
+  const auto dir = scratchDir("report-baseline");
+  const auto page = dir / "tee.html";
+  // physical, adjacent and alg2 all have counterexamples on the demo design (verify says so).
+  const auto r =
+      runCairn("report '" + kDefault + "' --rules row,physical,adjacent,alg2 --runs 1 --json -o '" +
+               page.string() + "'");
+  INFO(r.err);
+  CHECK(r.exitCode == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  REQUIRE(doc["verifications"].size() == 4);
+  for (std::size_t k = 1; k < 4; ++k) {
+    CHECK(doc["verifications"][k]["verdict"] == "counterexample");
+    CHECK(doc["verifications"][k]["baseline"] == true);
+  }
+  CHECK(doc["plan"]["rules"] == "row");
+  const std::string html = cairn::test::slurp(page.string());
+  CHECK_THAT(html, Catch::Contains("baseline: expected to fail"));
+  CHECK_THAT(html, Catch::Contains("as expected of a baseline"));
+  // A baseline alone: still no failure, but nothing to plan under.
+  const auto alone = runCairn("report '" + kDefault + "' --rules physical --no-simulate --json");
+  CHECK(alone.exitCode == 0);
+  CHECK(nlohmann::json::parse(alone.out)["plan"].is_null());
+  std::filesystem::remove_all(dir);
+}
+
+// The labels of an SVG's `<text x=.. y=..>` elements in one row (the same y), left to right.
+static std::vector<std::pair<double, std::string>> labelRow(const std::string& svg, double y) {
+  std::vector<std::pair<double, std::string>> row;
+  const std::regex text(R"re(<text x="([-0-9.]+)" y="([-0-9.]+)"[^>]*>([^<]*)</text>)re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text); it != std::sregex_iterator();
+       ++it)
+    if (std::stod((*it)[2]) == y) row.emplace_back(std::stod((*it)[1]), (*it)[3]);
+  std::sort(row.begin(), row.end());
+  return row;
+}
+
+// Centred labels at 10-11 px sans-serif, 6.5 px a character at most, need this far apart to
+// leave 4 px between them.
+static void checkNoOverlap(const std::vector<std::pair<double, std::string>>& row) {
+  for (std::size_t i = 1; i < row.size(); ++i) {
+    INFO(row[i - 1].second << " at " << row[i - 1].first << ", " << row[i].second << " at "
+                           << row[i].first);
+    CHECK(row[i].first - row[i - 1].first >=
+          (row[i - 1].second.size() + row[i].second.size()) * 6.5 / 2 + 4);
+  }
+}
+
+TEST_CASE("report: axis labels never overlap, on a wide design and a plot of many layers") {
+  // The 208-cell U's box runs from x = -11 to 10: labels of three characters, 21 px apart.
+  std::string u = "name = u\n";
+  for (int y = 0; y < 20; ++y) {
+    std::string row = y < 16 ? "#####..........#####" : "####################";
+    if (y == 19) row[10] = 'M';
+    u += row + "\n";
+  }
+  const auto dir = scratchDir("report-labels");
+  const auto shape = writeFile(dir / "u.shape", u);
+  const auto r = runCairn("report '" + shape + "' --rules row --no-simulate --no-plan");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto at = r.out.find("class=\"design\"");
+  REQUIRE(at != std::string::npos);
+  const std::string figure = r.out.substr(at, r.out.find("</svg>", at) - at);
+  const auto top = labelRow(figure, 22);  // the x axis, above the grid
+  REQUIRE(top.size() >= 5);
+  CHECK(std::find_if(top.begin(), top.end(), [](const auto& l) { return l.second == "0"; }) !=
+        top.end());
+  checkNoOverlap(top);
+  // Bars 3 px wide: the last layer's label must not crowd the regular one before it.
+  const auto plot = cairn::reports::layerPlotSvg(std::vector<std::uint64_t>(206, 5));
+  const auto axis = labelRow(plot, 174);
+  REQUIRE(axis.size() >= 3);
+  CHECK(axis.back().second == "205");
+  checkNoOverlap(axis);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("counterexample pictures: step numbers where they can be read, on hover everywhere") {
+  using cairn::geometry::Cell;
+  cairn::verifier::Counterexample cx;
+  cx.kind = cairn::verifier::Property::DeadEnd;
+  cx.violations.push_back({cx.kind, {}});
+  // 21 x 21 sites drawn at 21 px: a two-digit step fits its cell, so it is printed.
+  const auto small = cairn::geometry::parseShape(squareShape(20), "test");
+  for (int x = -9; x <= 9; ++x) cx.trace.push_back({x, 1});
+  cx.structure = cx.trace;
+  const std::string readable = cairn::reports::counterexampleSvg(small, cx);
+  CHECK_THAT(readable, Catch::Contains("<title>19</title>"));
+  CHECK_THAT(readable, Catch::Contains(">19</text>"));
+  CHECK_THAT(readable, Catch::Contains("numbers: attachment order"));
+  // 60 x 60 sites at 7 px: no number could be read; each is the block's tooltip instead.
+  const auto large = cairn::geometry::parseShape(squareShape(60), "test");
+  cx.trace.clear();
+  for (int y = 1; y <= 50; ++y) cx.trace.push_back({0, y});
+  cx.structure = cx.trace;
+  const std::string hover = cairn::reports::counterexampleSvg(large, cx);
+  CHECK_THAT(hover, Catch::Contains("<title>50</title>"));
+  CHECK_THAT(hover, !Catch::Contains(">50</text>"));
+  CHECK_THAT(hover, Catch::Contains("hover a block"));
 }
 
 TEST_CASE("fig7's exit code follows its findings") {

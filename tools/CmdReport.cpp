@@ -1,18 +1,22 @@
 // `cairn report FILE... [-o PATH] [--rules LIST] [--robots K] [--runs R] [--no-simulate]
-//  [--no-plan] [--json] [--max-states N] [--time-limit S] [--drop-time-budget S]`
+//  [--no-plan] [--json] [--engine E] [--max-states N] [--max-memory B] [--time-limit S]
+//  [--drop-time-budget S]`
 //
 // One self-contained HTML page per design: validation, verification per rule set, simulation per
 // algorithm, a plan and the commands that reproduce each figure. One FILE and -o NAME.html (or no
 // -o: stdout) gives that page; several files, a folder, or -o DIR/ give DIR/<name>.html per
-// design and DIR/index.html. Exit 0 every design valid and every rule set correct, 1 anything fails (an
-// invalid design, a counterexample, an incomplete simulation run, a failed plan), 2 bad input, 3 a
-// limit stopped a verification first or the run was interrupted.
+// design and DIR/index.html. Verdicts are decided as `cairn verify` decides them (its engine
+// choice and limits). Exit 0 every design valid and every rule set correct, 1 anything fails (an
+// invalid design, a counterexample of a rule set that is not a baseline, an incomplete simulation
+// run, a failed plan), 2 bad input, 3 a limit stopped a verification first or the run was
+// interrupted.
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "geometry/InputError.h"
@@ -23,9 +27,10 @@
 #include "reports/Escape.h"
 #include "reports/HtmlReport.h"
 #include "reports/PlanReport.h"
-#include "reports/SwarmSvg.h"
+#include "reports/SymbolicReport.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
+#include "tools/CmdVerifySymbolic.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
@@ -51,14 +56,18 @@ struct ReportOptions {
   bool noPlan = false;
   int robots = 10;
   int runs = 3;
-  std::uint64_t maxStates = 50'000'000;
+  // As `cairn verify` has them (no state limit, its default memory share, engine auto), but for
+  // a time limit per verification so that a report always ends.
+  std::string engine = "auto";
+  std::uint64_t maxStates = 0;
+  std::string maxMemory;
   double timeLimit = 60;
   double dropTimeBudget = 0.2;
 };
 
-// The most frames a build player holds: enough to follow it, few enough for a light page.
-constexpr std::size_t kMaxFrames = 24;
-
+// The most frames a build player holds: a frame is a block count and the robots' sites, so many
+// are cheap; enough to follow the build tick by tick on designs of a few hundred cells.
+constexpr std::size_t kMaxFrames = 200;
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -93,15 +102,23 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
   section.summary.robots = o.robots;
   section.summary.collisions = planner::toString(so.collisions);
   if (a == geometry::Algorithm::A2) section.summary.protocol = "alg2-fixed";
-  std::vector<std::string> frames;
-  std::vector<std::uint64_t> ticks;
+  // Every tick of the first run is seen, so that the attachment order is complete; the robots
+  // are kept for evenly spaced ticks only.
+  struct Tick {
+    std::uint64_t tick;
+    std::size_t blocks;
+    std::vector<planner::RobotMark> robots;
+  };
+  std::vector<Tick> ticks;
+  std::set<std::pair<int, int>> placed;
   for (int r = 0; r < o.runs && !verifier::interruptRequested(); ++r) {
     so.seed = 1 + static_cast<std::uint64_t>(r);
     if (r == 0) {
       so.snapshotEvery = 1;
       so.snapshot = [&](const planner::SwarmView& view) {
-        frames.push_back(reports::swarmSvg(view));
-        ticks.push_back(view.tick);
+        for (const geometry::Cell c : view.blocks)
+          if (placed.insert({c.x, c.y}).second) section.order.push_back(c);
+        ticks.push_back({view.tick, section.order.size(), view.robots});
       };
     } else {
       so.snapshotEvery = 0;
@@ -119,19 +136,33 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
   }
   section.summary.interrupted = verifier::interruptRequested();
   // Evenly spaced frames, the last (the finished structure) always among them.
-  const std::size_t n = frames.size();
+  const std::size_t n = ticks.size();
   for (std::size_t k = 0; k < std::min(n, kMaxFrames); ++k) {
     const std::size_t i = n <= kMaxFrames ? k : (k * (n - 1)) / (kMaxFrames - 1);
-    section.frames.push_back(frames[i]);
-    section.frameTicks.push_back(ticks[i]);
+    section.frameTicks.push_back(ticks[i].tick);
+    section.frameBlocks.push_back(ticks[i].blocks);
+    section.frameRobots.push_back(std::move(ticks[i].robots));
   }
   return section;
 }
 
 struct PageResult {
   reports::DesignReport report;
+  std::vector<nlohmann::json> verificationDocs;  // per verification, as `verify --json` has it
   int code = kHolds;
 };
+
+// The `cairn verify` command that gives the page's verdict for `rules`: the report's engine and
+// limits, each written out where it differs from verify's default.
+std::string verifyCommand(const std::string& fileWord, const std::string& rules,
+                          const ReportOptions& o) {
+  std::string cmd = "cairn verify " + fileWord + " --rules " + rules;
+  if (o.engine != "auto") cmd += " --engine " + o.engine;
+  if (o.maxStates != 0) cmd += " --max-states " + std::to_string(o.maxStates);
+  if (!o.maxMemory.empty()) cmd += " --max-memory " + reports::shellWord(o.maxMemory);
+  if (o.timeLimit != 0) cmd += " --time-limit " + readableNumber(o.timeLimit);
+  return cmd;
+}
 
 PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
                      const ReportOptions& o, std::size_t index, std::size_t total) {
@@ -147,31 +178,70 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   verifier::SearchOptions so;
   so.maxStates = o.maxStates;
   so.timeLimitSeconds = o.timeLimit;
-  so.maxMemoryBytes = verifier::defaultMemoryLimit();
+  so.maxMemoryBytes = memoryLimit(o.maxMemory);
   so.progressDelay = 0;  // ProgressLine decides what is shown and when
   so.progressInterval = 0.2;
   for (std::size_t i = 0; i < o.rules.size() && !verifier::interruptRequested(); ++i) {
     const auto& info = ruleSetByName(o.rules[i], "");
     stage(index, total, file,
-          "verifying " + o.rules[i] + " (" + std::to_string(i + 1) + " of " +
-              std::to_string(o.rules.size()) + ")");
-    const auto rules = makeRuleSet(info, design, file, "");
-    SearchProgressSetup setup;
-    setup.command = "report";
-    setup.prefix = (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) +
-                                    "] "
-                              : std::string()) +
-                   file + ": " + o.rules[i] + ", ";
-    setup.lastLayer = design.size() - 1;
-    setup.maxStates = so.maxStates;
-    setup.maxMemoryBytes = so.maxMemoryBytes;
-    setup.timeLimitSeconds = so.timeLimitSeconds;
-    setup.instead = "the page will show it as incomplete";
-    so.progress = searchProgressLine(std::move(setup));
-    report.verifications.push_back(verifier::explore(design, *rules, info.name, so));
+          "verifying " + o.rules[i] + (info.baseline ? " (a baseline, expected to fail; " : " (") +
+              std::to_string(i + 1) + " of " + std::to_string(o.rules.size()) + ")");
+    // The engine `cairn verify` would take with the same options, so that the page's verdict
+    // is the one its reproduce line prints.
+    const bool symbolic = wantsSymbolic(o.engine, "", design, info.name, false, o.maxStates != 0);
+    if (!symbolic && o.engine == "auto" && o.maxStates != 0 &&
+        wantsSymbolic(o.engine, "", design, info.name, false, false))
+      stage(index, total, file,
+            "--max-states is an option of explicit search, so " + info.name +
+                " is searched explicitly; without it the symbolic engines would verify it");
+    reports::VerificationSource source;
+    source.baseline = info.baseline;
+    if (symbolic) {
+      const std::string prefix =
+          (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) + "] "
+                     : std::string()) +
+          file + ": " + info.name + ", ";
+      SymbolicRun run = symbolicVerify({file, &design, &info, "", o.engine, "", o.timeLimit, false,
+                                        o.maxMemory, [&](const std::string& line) {
+                                          eraseProgress();
+                                          std::cerr << "cairn report: " << prefix << line << "\n";
+                                        }});
+      source.engine = run.outcome.engine;
+      source.reason = run.outcome.reason;
+      // The figures `verify` prints beside the engine (reports/SymbolicReport.cpp).
+      if (run.outcome.invariantClauses)
+        source.detail = std::to_string(*run.outcome.invariantClauses) + " invariant clauses";
+      if (run.outcome.frames && run.outcome.engine != "induction")
+        source.detail += (source.detail.empty() ? "" : ", ") + std::to_string(*run.outcome.frames) +
+                         (run.outcome.engine == "bmc" ? " steps" : " frames");
+      page.verificationDocs.push_back(
+          reports::symbolicVerificationJson(run.verification, run.outcome, ""));
+      report.verifications.push_back(std::move(run.verification));
+    } else {
+      const auto rules = makeRuleSet(info, design, file, "");
+      SearchProgressSetup setup;
+      setup.command = "report";
+      setup.prefix =
+          (total > 1 ? "[" + std::to_string(index + 1) + "/" + std::to_string(total) + "] "
+                     : std::string()) +
+          file + ": " + o.rules[i] + ", ";
+      setup.lastLayer = design.size() - 1;
+      setup.maxStates = so.maxStates;
+      setup.maxMemoryBytes = so.maxMemoryBytes;
+      setup.timeLimitSeconds = so.timeLimitSeconds;
+      setup.instead = "the page will show it as incomplete";
+      so.progress = searchProgressLine(std::move(setup));
+      source.engine = "explicit";
+      report.verifications.push_back(verifier::explore(design, *rules, info.name, so));
+      page.verificationDocs.push_back(
+          reports::verificationJson(report.verifications.back(), false));
+      page.verificationDocs.back()["engine"] = "explicit";
+    }
+    page.verificationDocs.back()["baseline"] = info.baseline;
+    report.sources.push_back(source);
     report.variants.push_back(variantInForce(info, ""));
     const auto& v = report.verifications.back();
-    report.commands.push_back("cairn verify " + f + " --rules " + info.name);
+    report.commands.push_back(verifyCommand(f, info.name, o));
     const std::string replay = reports::replayCommand(file, v);
     if (!replay.empty()) report.commands.push_back(replay);
   }
@@ -191,14 +261,19 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   if (!o.noPlan && !verifier::interruptRequested()) {
     // The plan follows the first rule set that is correct on this design: a plan under a rule
     // set with a counterexample would only restate it.
+    // A baseline is never planned under: its rules are known to be unsafe on other designs.
     const verifier::Verification* chosen = nullptr;
-    for (const auto& v : report.verifications)
-      if (v.verdict == verifier::Verdict::Correct) {
-        chosen = &v;
-        break;
-      }
-    if (!chosen) {
-      report.planSkipped = "Not planned: no rule set verified here is correct on this design.";
+    for (std::size_t k = 0; k < report.verifications.size() && !chosen; ++k)
+      if (report.verifications[k].verdict == verifier::Verdict::Correct &&
+          !report.sources[k].baseline)
+        chosen = &report.verifications[k];
+    if (chosen && design.size() > verifier::kMaxVerifierCells) {
+      report.planSkipped = "Not planned: the planner takes at most " +
+                           std::to_string(verifier::kMaxVerifierCells) + " cells.";
+    } else if (!chosen) {
+      report.planSkipped =
+          "Not planned: no rule set verified here that is not a baseline is correct on this "
+          "design.";
     } else {
       stage(index, total, file, "planning under " + chosen->rules);
       const auto& info = ruleSetByName(chosen->rules, "");
@@ -216,14 +291,22 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
       }
     }
   }
-  report.commands.push_back("cairn report " + f + " --rules " + joined(o.rules) + " --robots " +
-                            std::to_string(o.robots) + " --runs " + std::to_string(o.runs) +
-                            " -o report.html");
+  std::string again = "cairn report " + f + " --rules " + joined(o.rules) + " --robots " +
+                      std::to_string(o.robots) + " --runs " + std::to_string(o.runs);
+  if (o.engine != "auto") again += " --engine " + o.engine;
+  if (o.maxStates != 0) again += " --max-states " + std::to_string(o.maxStates);
+  if (!o.maxMemory.empty()) again += " --max-memory " + reports::shellWord(o.maxMemory);
+  if (o.timeLimit != 60) again += " --time-limit " + readableNumber(o.timeLimit);
+  report.commands.push_back(again + " -o report.html");
 
   int& code = page.code;
   if (!report.validation.valid) code = kFails;
-  for (const auto& v : report.verifications) {
-    if (v.verdict == verifier::Verdict::Counterexample) code = kFails;
+  for (std::size_t k = 0; k < report.verifications.size(); ++k) {
+    const auto& v = report.verifications[k];
+    // A baseline is expected to fail (SPEC §4.2): its counterexample is the page's figure, not
+    // a failure of the design.
+    if (v.verdict == verifier::Verdict::Counterexample && !report.sources[k].baseline)
+      code = kFails;
     if (v.verdict == verifier::Verdict::Incomplete && code == kHolds) code = kLimit;
   }
   for (const auto& s : report.simulations)
@@ -242,8 +325,7 @@ nlohmann::json pageJson(const PageResult& p) {
                         {"simulations", nlohmann::json::array()},
                         {"plan", nullptr},
                         {"commands", r.commands}};
-  for (const auto& v : r.verifications)
-    doc["verifications"].push_back(reports::verificationJson(v, false));
+  for (const auto& v : p.verificationDocs) doc["verifications"].push_back(v);
   for (const auto& s : r.simulations) {
     if (!s.skipped.empty())
       doc["simulations"].push_back({{"algorithm", s.algorithm}, {"skipped", s.skipped}});
@@ -317,18 +399,31 @@ std::vector<std::string> pageNames(const std::vector<std::string>& files) {
   return names;
 }
 
+// The index's picture of a design: its cells dark on a light ground, scaled so that the larger
+// side is about 96 px (a site at least 2 px), the marker red. Light, so that the space a design
+// leaves empty (a U's inside) reads as background and the shape as the figure.
 std::string thumbnail(const geometry::ShapeMap& d) {
   const geometry::Box b = d.bounds();
   const int side = std::max(b.width(), b.height()) + 2;
-  const int cell = std::clamp(64 / std::max(side, 1), 1, 8);
+  const int cell = std::clamp(96 / std::max(side, 1), 2, 8);
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\"" << (b.width() + 2) * cell
-    << "\" height=\"" << (b.height() + 2) * cell << "\"><rect width=\"100%\" height=\"100%\" "
-       "fill=\"#111111\"/>";
-  for (auto c : d.cells())
-    s << "<rect x=\"" << (c.x - b.minX + 1) * cell << "\" y=\"" << (b.maxY - c.y + 1) * cell
-      << "\" width=\"" << cell << "\" height=\"" << cell << "\" fill=\"#ffffff\"/>";
-  s << "</svg>";
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\""
+    << (b.width() + 2) * cell << "\" height=\"" << (b.height() + 2) * cell
+    << "\"><rect width=\"100%\" height=\"100%\" "
+       "fill=\"#f4f4f0\" stroke=\"#cccccc\"/>";
+  // One rectangle per run of cells in a row: a few hundred bytes for a 400-cell square.
+  const auto cells = d.cells();
+  std::set<std::pair<int, int>> filled;
+  for (auto c : cells) filled.insert({c.y, c.x});
+  for (auto it = filled.begin(); it != filled.end();) {
+    const int y = it->first, x0 = it->second;
+    int x1 = x0;
+    for (++it; it != filled.end() && it->first == y && it->second == x1 + 1; ++it) ++x1;
+    s << "<rect x=\"" << (x0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY - y + 1) * cell
+      << "\" width=\"" << (x1 - x0 + 1) * cell << "\" height=\"" << cell << "\" fill=\"#3d5a80\"/>";
+  }
+  s << "<rect x=\"" << (0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY + 1) * cell << "\" width=\""
+    << cell << "\" height=\"" << cell << "\" fill=\"#e0453a\"/></svg>";
   return s.str();
 }
 
@@ -349,11 +444,19 @@ int runReport(const ReportOptions& o) {
       checkOutputDirectory(o.out, "-o");
   }
   // Everything is read and checked before the first (long) verification.
+  memoryLimit(o.maxMemory);
   std::vector<geometry::ShapeMap> designs;
   for (const auto& f : files) {
     designs.push_back(loadShape(f));
-    checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells, "report (it verifies)");
-    for (const auto& name : o.rules) makeRuleSet(ruleSetByName(name, ""), designs.back(), f, "");
+    // The explicit verifier's cell limit holds where it is the engine; the symbolic ones take
+    // larger designs.
+    for (const auto& name : o.rules) {
+      if (!wantsSymbolic(o.engine, "", designs.back(), name, false, o.maxStates != 0))
+        checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells,
+                       "report (it verifies " + name + " by explicit search)");
+      if (designs.back().size() <= verifier::kMaxVerifierCells)
+        makeRuleSet(ruleSetByName(name, ""), designs.back(), f, "");
+    }
   }
 
   std::vector<PageResult> pages;
@@ -410,8 +513,11 @@ int runReport(const ReportOptions& o) {
     e.name = r.design->name();
     e.cells = r.design->size();
     e.valid = r.validation.valid;
-    for (const auto& v : r.verifications)
+    for (std::size_t k = 0; k < r.verifications.size(); ++k) {
+      const auto& v = r.verifications[k];
       e.verdicts.emplace_back(v.rules, std::string(verifier::toString(v.verdict)));
+      if (r.sources[k].baseline) e.baselines.push_back(v.rules);
+    }
     e.plan = !r.plan ? std::string("-")
              : r.plan->ok() ? std::to_string(r.plan->schedule.rounds.size()) + " rounds"
                             : std::string("failed");
@@ -430,8 +536,10 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
       "report",
       "Write one self-contained HTML page per design (validation, verification per rule set, "
       "simulation per algorithm, a plan, and the commands that reproduce each figure); several "
-      "files or a folder also give index.html. Exit 0 all valid and correct, 1 something fails "
-      "(invalid design, counterexample, incomplete run, failed plan), 2 input error, 3 a limit "
+      "files or a folder also give index.html. Verdicts as `cairn verify` gives them; baselines "
+      "(physical, adjacent, alg2) are expected to fail. Exit 0 all valid and correct, 1 "
+      "something fails (invalid design, counterexample of a rule set that is not a baseline, "
+      "incomplete run, failed plan), 2 input error, 3 a limit "
       "stopped a verification or the run was interrupted.");
   sub->add_option("FILE", o->files, "shape files (.shape) or folders of them; - for stdin")
       ->required();
@@ -446,8 +554,16 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
       ->check(wholeNumber(1, 1000));
   sub->add_option("--runs", o->runs, "simulation runs per algorithm, seeds 1.. (default 3)")
       ->check(wholeNumber(1, 100));
-  sub->add_option("--max-states", o->maxStates, "per verification (default 50000000)")
+  sub->add_option("--engine", o->engine,
+                  "explicit, induction, pdr or auto (default), as `cairn verify --engine`")
+      ->check(CLI::IsMember({"auto", "explicit", "induction", "pdr"}));
+  sub->add_option("--max-states", o->maxStates,
+                  "per explicit verification (default: none; with auto, as for verify, it "
+                  "chooses explicit search)")
       ->check(wholeNumber(0, maxOf<std::uint64_t>()));
+  sub->add_option("--max-memory", o->maxMemory,
+                  "per verification, every engine, as for verify (default: verify's share of "
+                  "the machine)");
   sub->add_option("--time-limit", o->timeLimit, "seconds per verification (default 60)")
       ->check(seconds());
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
