@@ -25,20 +25,7 @@ std::vector<int> Cnf::initialLatches(const Aig& aig) const {
 }
 
 std::vector<int> Cnf::frame(const Aig& aig, const std::vector<int>& latches) {
-  std::vector<int> map(aig.maxVar() + 1, 0);
-  map[0] = -true_;  // variable 0 is the constant false: literal 0 false, 1 true
-  for (std::size_t i = 0; i < aig.inputCount(); ++i) map[1 + i] = fresh();
-  for (std::size_t i = 0; i < aig.latchCount(); ++i) map[1 + aig.inputCount() + i] = latches[i];
-  for (std::uint32_t v = static_cast<std::uint32_t>(1 + aig.inputCount() + aig.latchCount());
-       v <= aig.maxVar(); ++v) {
-    const Aig::Gate& g = aig.gateOf(v);
-    const int a = lit(map, g.a), b = lit(map, g.b), o = fresh();
-    map[v] = o;
-    clause({-o, a});
-    clause({-o, b});
-    clause({o, -a, -b});
-  }
-  return map;
+  return encodeFrame(aig, latches, std::vector<bool>(aig.maxVar() + 1, true));
 }
 
 std::vector<int> Cnf::frame(const Aig& aig, const std::vector<int>& latches,
@@ -56,11 +43,16 @@ std::vector<int> Cnf::frame(const Aig& aig, const std::vector<int>& latches,
     todo.push_back(varOf(g.a));
     todo.push_back(varOf(g.b));
   }
+  return encodeFrame(aig, latches, needed);
+}
+
+std::vector<int> Cnf::encodeFrame(const Aig& aig, const std::vector<int>& latches,
+                                  const std::vector<bool>& needed) {
   std::vector<int> map(aig.maxVar() + 1, 0);
-  map[0] = -true_;
+  map[0] = -true_;  // variable 0 is the constant false: literal 0 false, 1 true
   for (std::size_t i = 0; i < aig.inputCount(); ++i) map[1 + i] = fresh();
   for (std::size_t i = 0; i < aig.latchCount(); ++i) map[1 + aig.inputCount() + i] = latches[i];
-  // Gates are numbered above their operands, so one ascending pass encodes the cone in order.
+  // Gates are numbered above their operands, so one ascending pass encodes them in order.
   for (std::uint32_t v = static_cast<std::uint32_t>(1 + aig.inputCount() + aig.latchCount());
        v <= aig.maxVar(); ++v) {
     if (!needed[v]) continue;

@@ -65,6 +65,9 @@ class Cnf {
 
  private:
   void pollBudget();
+  // The gates v with needed[v], in ascending order (operands before the gates that use them).
+  std::vector<int> encodeFrame(const Aig& aig, const std::vector<int>& latches,
+                               const std::vector<bool>& needed);
 
   CaDiCaL::Solver& s_;
   Deadline* budget_;
