@@ -224,7 +224,8 @@ std::string planText(const std::string& file, const geometry::ShapeMap& design,
              "the order above ("
           << s.deadEndTrace->size() << (s.deadEndTrace->size() == 1 ? " attachment" : " attachments")
           << ") reaches this dead end, a counterexample (`cairn verify` looks for the shortest)\n"
-          << "replay it: " << replayCommand(file, s.rules, *s.deadEndTrace, asked) << "\n";
+          << "replay it: " << asTyped(replayCommand(file, s.rules, *s.deadEndTrace, asked))
+          << "\n";
   }
   for (const PlannedDrop* d : plan.failedDrops()) {
     out << "drop at " << geometry::toString(d->site) << " (round " << d->round

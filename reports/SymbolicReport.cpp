@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "reports/Escape.h"
 #include "reports/VerifyReport.h"
 #include "reports/Words.h"
 
@@ -59,8 +60,10 @@ std::string symbolicVerificationText(const std::string& file, const geometry::Sh
     out << "  stopped by " << limitPhrase(v.stats.limit) << "\n";
   if (!o.reason.empty()) out << "  " << o.reason << "\n";
   if (!certificate.empty())
-    out << "  certificate written to " << certificate << " (check it: cairn check-certificate "
-        << file << " --rules " << v.rules << " " << certificate << ")\n";
+    out << "  certificate written to " << certificate << " (check it: "
+        << asTyped("cairn check-certificate " + shellWord(file) + " --rules " + v.rules + " " +
+                   shellWord(certificate))
+        << ")\n";
   out << rest;
   return out.str();
 }

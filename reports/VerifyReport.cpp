@@ -190,7 +190,12 @@ std::string verdictWords(const Verification& v) {
 
 
 std::string replayHint(const std::string& file, const Verification& v, const VerifyAsked& asked) {
-  return "replay it: " + replayCommand(file, v, asked) + "\n";
+  return "replay it: " + asTyped(replayCommand(file, v, asked)) + "\n";
+}
+
+std::string& programNameStore() {
+  static std::string name = "cairn";
+  return name;
 }
 
 std::string counterexampleText(const geometry::ShapeMap& design, const Verification& v) {
@@ -215,6 +220,14 @@ std::string counterexampleText(const geometry::ShapeMap& design, const Verificat
 }
 
 }  // namespace
+
+void setProgramName(std::string name) { programNameStore() = std::move(name); }
+
+std::string asTyped(const std::string& command) {
+  static const std::string cairn = "cairn ";
+  if (command.rfind(cairn, 0) != 0) return command;
+  return programNameStore() + " " + command.substr(cairn.size());
+}
 
 std::string rulesLabel(const std::string& rules, const std::string& variant) {
   return variant.empty() ? rules : rules + " (" + variant + ")";

@@ -59,6 +59,13 @@ std::string rulesLabel(const std::string& rules, const std::string& variant);
 // The exact command that replays `v`'s counterexample (empty without one).
 std::string replayCommand(const std::string& file, const verifier::Verification& v,
                           const VerifyAsked& asked = {});
+// The program the printed hints run ("replay it: ...", "check it: ..."): "cairn" unless the front
+// end names how the binary was run (tools/main.cpp: the path typed, when it was run by a path),
+// so that a hint pasted back into the shell runs this very binary. Pages keep "cairn".
+void setProgramName(std::string name);
+// `command` ("cairn replay ...") with its leading "cairn" as the program was run.
+std::string asTyped(const std::string& command);
+
 // The same for any attachment sequence under the rule set `rules` (a plan's dead end).
 std::string replayCommand(const std::string& file, const std::string& rules,
                           const std::vector<geometry::Cell>& trace, const VerifyAsked& asked = {});

@@ -323,7 +323,8 @@ TEST_CASE("cairn plan exit codes and messages") {
   CHECK(stuck.out.find("no complete order: stuck at the partial structure (0, 0) (0, 1): dead "
                        "end: no site of S \\ P is attachable under alg2") != std::string::npos);
   // The dead end comes with the line that replays it, and that line shows the dead end.
-  const std::string replayLine = "replay it: cairn replay " + tromino + " --rules alg2 --trace \"0,1\"";
+  const std::string replayLine = "replay it: " + std::string(CAIRN_BINARY) + " replay " + tromino +
+                                 " --rules alg2 --trace \"0,1\"";
   CHECK(stuck.out.find(replayLine + "\n") != std::string::npos);
   const auto replayed = runCairn("replay " + tromino + " --rules alg2 --trace \"0,1\"");
   CHECK(replayed.exitCode == 1);

@@ -122,9 +122,11 @@ TEST_CASE("verify --marker: the header names the marker and the replay hint work
   REQUIRE(r.exitCode == 1);
   CHECK_THAT(r.out, Catch::Contains("marker at the file's (1,1)"));
   CHECK_THAT(r.out, !Catch::Contains("marker (0, 0))"));
-  const auto at = r.out.find("replay it: cairn ");
+  // The hint names the binary as it was run (by its path here), so it runs pasted back as is.
+  const std::string prefix = "replay it: " + std::string(CAIRN_BINARY) + " ";
+  const auto at = r.out.find(prefix);
   REQUIRE(at != std::string::npos);
-  std::string hint = r.out.substr(at + std::string("replay it: cairn ").size());
+  std::string hint = r.out.substr(at + prefix.size());
   hint = hint.substr(0, hint.find('\n'));
   CHECK_THAT(hint, Catch::Contains("--marker 1,1"));
   // The hint, pasted back: the same violation, not an error.
@@ -659,4 +661,19 @@ TEST_CASE("a limit bounds the engines auto chooses; an option of explicit search
   // Where auto would search explicitly anyway, nothing is said.
   const auto small = runCairn("verify '" + kDefault + "' --rules row --max-states 1000");
   CHECK(small.err.find("options of explicit search") == std::string::npos);
+}
+
+TEST_CASE("hints name the binary as it was run: its path, or cairn when found on PATH") {
+  const std::string physical = " verify '" + kDefault + "' --rules physical";
+  const auto byPath = runCairn(physical);
+  CHECK_THAT(byPath.out, Catch::Contains("replay it: " + std::string(CAIRN_BINARY) + " replay "));
+  // Run by its name from PATH: the hint says cairn, as a user who installed it types.
+  const std::string dir = std::filesystem::path(CAIRN_BINARY).parent_path().string();
+  const std::string out = std::filesystem::temp_directory_path() / "cairn_test_byname.out";
+  const std::string cmd =
+      "PATH='" + dir + "':\"$PATH\" cairn" + physical + " >'" + out + "' 2>/dev/null";
+  CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 1);
+  const std::string byName = cairn::test::slurp(out);
+  std::remove(out.c_str());
+  CHECK_THAT(byName, Catch::Contains("\nreplay it: cairn replay " + kDefault + " "));
 }

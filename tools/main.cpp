@@ -8,9 +8,12 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "geometry/InputError.h"
+#include "reports/Escape.h"
+#include "reports/VerifyReport.h"
 #include "tools/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
@@ -125,6 +128,10 @@ namespace {
 int runCairn(int argc, char** argv) {
   using namespace cairn::tools;
   installSignalHandlers();
+  // Run by a path (build/cairn, ./cairn): the printed hints name that path, which works where
+  // `cairn` is not on PATH; run by its name, they say `cairn`.
+  if (argc > 0 && std::string_view(argv[0]).find('/') != std::string_view::npos)
+    cairn::reports::setProgramName(cairn::reports::shellWord(argv[0]));
   bool json = false;
   for (int i = 1; i < argc; ++i) json = json || std::string(argv[i]) == "--json";
   CLI::App app{
