@@ -1,6 +1,7 @@
 #include "reports/HtmlReport.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -267,6 +268,8 @@ struct PlayerData {
   std::vector<std::size_t> counts;
   std::vector<std::string> captions;
   std::vector<std::vector<planner::RobotMark>> robots;  // per frame, or empty
+  // Alg 2: per frame, the face states of its blocks (by position in `order`), or empty.
+  std::vector<std::vector<std::array<std::uint8_t, 4>>> faces;
   std::vector<geometry::Cell> red;
   bool highlightLast = false;
 };
@@ -289,7 +292,21 @@ void dataPlayer(std::ostringstream& h, const std::string& id, const geometry::Sh
       robots += (k ? ";" : "") + std::to_string(r.site.x) + "," + std::to_string(r.site.y) + "," +
                 (r.lost       ? "2"
                  : r.carrying ? "1"
-                              : "0");
+                              : "0") +
+                "," + std::to_string(static_cast<int>(r.heading));
+    }
+  }
+  // Face states as the changes since the previous frame ("k:ENWS", one digit per face), so a
+  // 400-cell build costs a few bytes per attachment, not four digits per block and frame.
+  std::string faces;
+  for (std::size_t i = 0; i < p.faces.size(); ++i) {
+    if (i) faces += "|";
+    bool first = true;
+    for (std::size_t k = 0; k < p.faces[i].size(); ++k) {
+      if (i > 0 && k < p.faces[i - 1].size() && p.faces[i - 1][k] == p.faces[i][k]) continue;
+      faces += (first ? "" : ";") + std::to_string(k) + ":";
+      for (const std::uint8_t f : p.faces[i][k]) faces += static_cast<char>('0' + (f < 4 ? f : 0));
+      first = false;
     }
   }
   std::string counts;
@@ -302,7 +319,8 @@ void dataPlayer(std::ostringstream& h, const std::string& id, const geometry::Sh
     << "," << box.maxX << "," << box.maxY << "\" data-cell=\"" << cellSize << "\" data-numbers=\""
     << (numbers ? 1 : 0) << "\" data-last=\"" << (p.highlightLast ? 1 : 0) << "\" data-cells=\""
     << cellList(d.cells()) << "\" data-order=\"" << cellList(p.order) << "\" data-counts=\""
-    << counts << "\" data-robots=\"" << robots << "\" data-red=\"" << cellList(p.red)
+    << counts << "\" data-robots=\"" << robots << "\" data-faces=\"" << faces
+    << "\" data-red=\"" << cellList(p.red)
     << "\" data-captions=\"" << escapeXml(caps)
     << "\">\n<div class=\"controls\">"
        "<button type=\"button\" data-step=\"-1\">&#9664; previous</button> "
@@ -314,6 +332,13 @@ void dataPlayer(std::ostringstream& h, const std::string& id, const geometry::Sh
   if (!numbers)
     h << "<p><small>The cells are too small for step numbers: hover a block to read its "
          "attachment step.</small></p>\n";
+  if (!p.faces.empty())
+    h << "<p><small>Face states (bars along each block's faces): <b style=\"color:#d62728\">"
+         "closed</b>, <b style=\"color:#2ca02c\">open</b>, <b style=\"color:#f2b33d\">corner</b>, "
+         "<b style=\"color:#1f77b4\">done</b>.</small></p>\n";
+  if (!p.robots.empty())
+    h << "<p><small>Robots: brown when carrying a block, hollow without one, red when lost; the "
+         "tick from a robot's centre points where it is heading.</small></p>\n";
   h << "</div>\n";
 }
 
@@ -336,10 +361,16 @@ const char* kScript =
     "var a=function(n){return p.getAttribute('data-'+n)},b=a('box').split(',').map(Number),"
     "cs=Number(a('cell')),cells=cairnCells(a('cells')),order=cairnCells(a('order')),"
     "counts=a('counts')?a('counts').split(',').map(Number):[0],caps=JSON.parse(a('captions')),"
-    "robots=a('robots').split('|').map(cairnCells),red=cairnCells(a('red')),nums=a('numbers')=='1',"
+    "robots=a('robots').split('|').map(cairnCells),fs=[],st={},red=cairnCells(a('red')),"
+    "nums=a('numbers')=='1',"
     "last=a('last')=='1',view=p.querySelector('.view'),c=p.querySelector('.caption'),"
     "range=p.querySelector('input'),i=0,inside={};cells.forEach(function(q){inside[q]=1});"
-    "var W=(b[2]-b[0]+1)*cs,H=(b[3]-b[1]+1)*cs;"
+    "var W=(b[2]-b[0]+1)*cs,H=(b[3]-b[1]+1)*cs,bt=Math.max(1,Math.round(cs/6)),"
+    "FC=['#d62728','#2ca02c','#f2b33d','#1f77b4'],FN=['closed','open','corner','done'];"
+    // Face states come as each frame's changes: fs[i] is frame i's whole state, by position in
+    // the order of attachment.
+    "if(a('faces'))a('faces').split('|').forEach(function(f){st=Object.assign({},st);"
+    "if(f)f.split(';').forEach(function(t){var q=t.split(':');st[q[0]]=q[1]});fs.push(st)});"
     "function X(x){return (x-b[0])*cs}function Y(y){return (b[3]-y)*cs}"
     "function cell(q,fill,stroke,tip){return '<rect x=\"'+X(q[0])+'\" y=\"'+Y(q[1])+'\" "
     "width=\"'+cs+"
@@ -355,17 +386,28 @@ const char* kScript =
     "s+=cell(order[k],'#ffffff','#e0453a','step '+(k+1)+' (outside the design)');"
     "if(i==counts.length-1)red.forEach(function(q){if(!at[q])s+=cell(q,'#e0453a','#666','the "
     "violation')});"
+    "if(fs[i])for(var k=0;k<n&&k<order.length;k++){var v=fs[i][k];if(v)for(var d=0;d<4;d++){"
+    "var x=X(order[k][0]),y=Y(order[k][1]),g=Number(v[d])||0,r=[[x+cs-1-bt,y+1,bt,cs-2],"
+    "[x+1,y+1,cs-2,bt],[x+1,y+1,bt,cs-2],[x+1,y+cs-1-bt,cs-2,bt]][d];s+='<rect "
+    "class=\"face-bar '+FN[g]+'\" x=\"'+r[0]+'\" y=\"'+r[1]+'\" width=\"'+r[2]+'\" "
+    "height=\"'+r[3]+'\" fill=\"'+FC[g]+'\" pointer-events=\"none\"/>'}}"
     "if(nums)for(var k=0;k<n&&k<order.length;k++)s+='<text x=\"'+(X(order[k][0])+cs/2)+'\" y=\"'+"
     "(Y(order[k][1])+cs*0.68)+'\" font-size=\"'+cs*0.45+'\" text-anchor=\"middle\" "
     "font-family=\"sans-serif\" pointer-events=\"none\">'+(k+1)+'</text>';"
     "s+='<circle cx=\"'+(X(0)+cs/2)+'\" cy=\"'+(Y(0)+cs/2)+'\" r=\"'+cs*0.3+"
     "'\" fill=\"none\" stroke=\"#333\" stroke-width=\"2\" pointer-events=\"none\"/>';"
-    "(robots[i]||[]).forEach(function(r){s+='<circle cx=\"'+(X(r[0])+cs/2)+'\" "
-    "cy=\"'+(Y(r[1])+cs/2)+"
-    "'\" r=\"'+cs*0.35+'\" fill=\"'+(r[2]==1?'#8b5a2b':'none')+'\" "
-    "stroke=\"'+(r[2]==2?'#e0453a':'#8b5a2b')+"
-    "'\" stroke-width=\"2\"><title>robot'+(r[2]==2?' (lost)':r[2]==1?' carrying a "
-    "block':'')+'</title></circle>'});"
+    "(robots[i]||[]).forEach(function(r){var cx=X(r[0])+cs/2,cy=Y(r[1])+cs/2,rr=cs*0.35,"
+    "h=r.length>3?r[3]:-1;s+='<g class=\"robot\"><title>robot'+(h>=0?' heading '+"
+    "['east','north','west','south'][h]:'')+(r[2]==2?' (lost)':r[2]==1?', carrying a block':'')+"
+    "'</title><circle cx=\"'+cx+'\" cy=\"'+cy+'\" r=\"'+rr+'\" "
+    "fill=\"'+(r[2]==1?'#8b5a2b':'none')+'\" stroke=\"'+(r[2]==2?'#e0453a':'#8b5a2b')+"
+    "'\" stroke-width=\"2\"/>';"
+    // The heading as a tick from the centre past the rim (north is up on the page): light on a
+    // brown (carrying) robot, brown on a hollow one, red on a lost one.
+    "if(h>=0)s+='<line class=\"heading\" x1=\"'+cx+'\" y1=\"'+cy+'\" "
+    "x2=\"'+(cx+[1,0,-1,0][h]*rr*1.35)+'\" y2=\"'+(cy+[0,-1,0,1][h]*rr*1.35)+'\" "
+    "stroke=\"'+(r[2]==2?'#e0453a':r[2]==1?'#f5deb3':'#8b5a2b')+'\" stroke-width=\"2\" "
+    "stroke-linecap=\"round\"/>';s+='</g>'});"
     "view.innerHTML=s+'</svg>';range.value=i;c.textContent=(i+1)+' of '+counts.length+': "
     "'+(caps[i]||'')}"
     "p.querySelectorAll('button').forEach(function(e){e.addEventListener('click',function(){"
@@ -544,6 +586,7 @@ std::string renderHtml(const DesignReport& r) {
       data.order = sim.order;
       data.counts = sim.frameBlocks;
       data.robots = sim.frameRobots;
+      data.faces = sim.frameFaces;
       for (std::size_t i = 0; i < sim.frameTicks.size(); ++i)
         data.captions.push_back("Alg " + sim.algorithm + ", tick " +
                                 std::to_string(sim.frameTicks[i]) + ", " +

@@ -3,6 +3,7 @@
 // design drawn in the paper's colours, its validation problems, and for each rule set the verdict,
 // a plot of reachable states per layer and the counterexample drawn step by step.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ struct SimulationSection {
   std::vector<std::uint64_t> frameTicks;
   std::vector<std::size_t> frameBlocks;                      // per frame: a prefix of `order`
   std::vector<std::vector<planner::RobotMark>> frameRobots;  // per frame
+  // Alg 2 only (empty otherwise): per frame, the face states of its blocks in `order`'s order,
+  // each east, north, west, south as planner::SwarmView::faces has them.
+  std::vector<std::vector<std::array<std::uint8_t, 4>>> frameFaces;
 };
 
 // How a verification was decided and how the page should read it.

@@ -48,3 +48,22 @@ drawn=$(grep -o 'class="caption">1 of [0-9]*' "$dir/sq20.dom" | wc -l)
 [ "$players" -ge 4 ] && [ "$drawn" -eq "$players" ] \
   || { echo "the script drew $drawn of $players players"; exit 1; }
 echo "sq20.html: $size bytes, $drawn players drawn by the page's script"
+
+# Alg 2's player at its middle frame: the script must draw the face states and the robots'
+# headings that the page's data holds. A copy of the page gets a script, run after the page's
+# own, that moves the player's slider and the player to the top (a headless screenshot shows the
+# top of the page, whatever was scrolled).
+python3 - "$dir/sq20.html" "$dir/sq20-mid.html" <<'PY'
+import sys
+page = open(sys.argv[1], encoding="utf-8").read()
+move = ("<script>var p=document.getElementById('build-2'),r=p.querySelector('input');"
+        "r.value=Math.floor(Number(r.max)/2);r.dispatchEvent(new Event('input'));"
+        "document.body.insertBefore(p,document.body.firstChild)</script>")
+open(sys.argv[2], "w", encoding="utf-8").write(page.replace("</body>", move + "</body>"))
+PY
+timeout 60 "$browser" "${flags[@]}" --screenshot="$dir/sq20-mid.png" "file://$dir/sq20-mid.html" \
+  >"$dir/chromium.log" 2>&1 || { cat "$dir/chromium.log"; exit 1; }
+timeout 60 "$browser" "${flags[@]}" --dump-dom "file://$dir/sq20-mid.html" >"$dir/sq20-mid.dom" \
+  2>"$dir/chromium.log" || { cat "$dir/chromium.log"; exit 1; }
+python3 "$src/tests/check_report_page.py" --player "$dir/sq20-mid.png" "$dir/sq20.html" \
+  "$dir/sq20-mid.dom" build-2

@@ -7,6 +7,13 @@ check_report_page.py SHOT.png DESIGN.shape PAGE.html...
     colour (white) and each other site of its box in the empty colour (black);
   - every page is well-formed XML and references nothing outside itself (no http:, no file
     outside the folder, no <link>, no CSS url() or @import).
+
+check_report_page.py --player SHOT.png PAGE.html DOM.html PLAYER_ID
+  - the player's frame that the script drew (DOM.html, the page's DOM after its script ran) has
+    one face bar per face of every block standing in that frame, each in its state's colour and
+    as many of each state as the page's data holds for the frame (Alg 2's face states), and one
+    heading tick per robot pointing the robot's way;
+  - the screenshot, taken with the player in view, shows each of those face colours.
 """
 import re
 import struct
@@ -113,7 +120,79 @@ def check_page(path):
     return ids
 
 
+FACE_COLOURS = {"closed": "#d62728", "open": "#2ca02c", "corner": "#f2b33d", "done": "#1f77b4"}
+FACE_NAMES = ["closed", "open", "corner", "done"]
+
+
+def player_div(text, player):
+    start = text.index(f'id="{player}"')
+    start = text.rindex("<div", 0, start)
+    end = text.index('<div class="player', start + 1) if '<div class="player' in text[start + 1:] \
+        else len(text)
+    return text[start:end]
+
+
+def check_player(png, page, dom, player):
+    html = open(page, encoding="utf-8").read()
+    tag = re.search(r'<div class="player drawn" id="%s"[^>]*>' % re.escape(player), html)
+    assert tag, f"{page}: no player {player} drawn by the script"
+    tag = tag.group(0)
+    def attr(name):
+        found = re.search(r'data-%s="([^"]*)"' % name, tag)
+        assert found, f"{player}: the player has no data-{name}"
+        return found.group(1)
+    counts = [int(c) for c in attr("counts").split(",")]
+    frames = attr("faces").split("|")
+    robots = attr("robots").split("|")
+    assert len(frames) == len(counts), f"{player}: {len(frames)} face frames, {len(counts)} frames"
+    drawn = player_div(open(dom, encoding="utf-8").read(), player)
+    shown = re.search(r'class="caption">(\d+) of (\d+)', drawn)
+    assert shown, f"{player}: the script drew no frame"
+    k = int(shown.group(1)) - 1
+    # The data holds each frame's changes: replay them up to the frame shown.
+    state = {}
+    for f in frames[:k + 1]:
+        for item in filter(None, f.split(";")):
+            block, faces = item.split(":")
+            state[int(block)] = faces
+    expected = {name: 0 for name in FACE_NAMES}
+    for block in range(counts[k]):
+        assert block in state and len(state[block]) == 4, f"{player}: block {block} has no faces"
+        for digit in state[block]:
+            expected[FACE_NAMES[int(digit)]] += 1
+    bars = re.findall(r'<rect class="face-bar (\w+)"[^>]*fill="([^"]*)"', drawn)
+    got = {name: 0 for name in FACE_NAMES}
+    for name, fill in bars:
+        assert fill == FACE_COLOURS[name], f"{player}: a {name} face bar is {fill}"
+        got[name] += 1
+    assert got == expected, f"{player} frame {k + 1}: face bars {got}, the data holds {expected}"
+    present = [n for n in FACE_NAMES if expected[n]]
+    assert len(present) >= 2, f"{player} frame {k + 1}: only {present} faces, pick a busier frame"
+    # Headings: one tick per robot, from its centre towards east, north, west or south.
+    marks = [r.split(",") for r in filter(None, robots[k].split(";"))]
+    ticks = re.findall(r'<line class="heading" x1="([-\d.e]+)" y1="([-\d.e]+)" '
+                       r'x2="([-\d.e]+)" y2="([-\d.e]+)"', drawn)
+    assert len(ticks) == len(marks), f"{player}: {len(ticks)} heading ticks, {len(marks)} robots"
+    for m, (x1, y1, x2, y2) in zip(marks, ticks):
+        dx, dy = float(x2) - float(x1), float(y2) - float(y1)
+        way = ["east", "north", "west", "south"][int(m[3])]
+        want = {"east": dx > 0 and dy == 0, "north": dy < 0 and dx == 0,
+                "west": dx < 0 and dy == 0, "south": dy > 0 and dx == 0}[way]
+        assert want, f"{player}: the robot at {m[0]},{m[1]} heads {way}, its tick is ({dx}, {dy})"
+    width, height, px = read_png(png)
+    seen = {}
+    for n in present:
+        rgb = tuple(int(FACE_COLOURS[n][i:i + 2], 16) for i in (1, 3, 5))
+        seen[n] = sum(1 for row in px for p in row if near(p, rgb, 10))
+        assert seen[n] >= 8, f"{player}: the screenshot shows no {n} faces ({FACE_COLOURS[n]})"
+    print(f"{player} frame {k + 1} of {len(counts)}: face bars {got}, {len(ticks)} heading ticks; "
+          f"screenshot pixels {seen}")
+
+
 def main():
+    if sys.argv[1] == "--player":
+        check_player(*sys.argv[2:6])
+        return
     png, shape, pages = sys.argv[1], sys.argv[2], sys.argv[3:]
     check_screenshot(png, shape)
     for page in pages:

@@ -6,15 +6,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "geometry/ShapeParser.h"
+#include "planner/Simulator.h"
 #include "reports/GridText.h"
 #include "reports/HtmlReport.h"
 #include "tests/CliRunner.h"
@@ -366,6 +369,98 @@ TEST_CASE(
   const auto verified = nlohmann::json::parse(again.out);
   CHECK(verified["verdict"] == "correct");
   CHECK(verified["engine"] == "induction");
+  std::filesystem::remove_all(dir);
+}
+
+// A data attribute of the player `id` on a report page, or "<none>".
+static std::string playerData(const std::string& html, const std::string& id,
+                              const std::string& name) {
+  const auto at = html.find("class=\"player drawn\" id=\"" + id + "\"");
+  if (at == std::string::npos) return "<none>";
+  const auto end = html.find('>', at);
+  const auto key = html.find(" data-" + name + "=\"", at);
+  if (key == std::string::npos || key > end) return "<none>";
+  const auto from = key + name.size() + 8;
+  return html.substr(from, html.find('"', from) - from);
+}
+
+static std::vector<std::string> splitOn(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(s);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  if (!s.empty() && s.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+TEST_CASE("report: Alg 2's player carries each frame's face states and every robot's heading") {
+  const auto dir = scratchDir("report-faces");
+  const auto page = dir / "default.html";
+  const auto r = runCairn("report '" + kDefault + "' --rules row --runs 1 --no-plan -o '" +
+                          page.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const std::string html = cairn::test::slurp(page.string());
+  const auto order = splitOn(playerData(html, "build-2", "order"), ';');
+  const auto counts = splitOn(playerData(html, "build-2", "counts"), ',');
+  const auto frames = splitOn(playerData(html, "build-2", "faces"), '|');
+  REQUIRE(counts.size() > 2);
+  REQUIRE(frames.size() == counts.size());
+  // The changes of each frame, replayed, give every standing block its four faces.
+  std::map<std::size_t, std::string> state;
+  std::set<char> seen;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    for (const auto& item : splitOn(frames[f], ';')) {
+      if (item.empty()) continue;
+      const auto colon = item.find(':');
+      REQUIRE(colon != std::string::npos);
+      const std::string faces = item.substr(colon + 1);
+      REQUIRE(faces.size() == 4);
+      for (const char c : faces) {
+        CHECK((c >= '0' && c <= '3'));
+        seen.insert(c);
+      }
+      state[std::stoul(item.substr(0, colon))] = faces;
+    }
+    for (std::size_t k = 0; k < std::stoul(counts[f]); ++k) CHECK(state.count(k) == 1);
+  }
+  CHECK(seen.size() >= 3);  // states change as the build goes on: not one flat colour
+  // The last frame holds the simulator's own face states for the same run (seed 1, 10 robots).
+  cairn::planner::SimulationOptions so;
+  so.algorithm = cairn::geometry::Algorithm::A2;
+  so.robots = 10;
+  so.seed = 1;
+  so.snapshotEvery = 1;
+  cairn::planner::SwarmView last;
+  so.snapshot = [&](const cairn::planner::SwarmView& v) { last = v; };
+  cairn::planner::simulateRun(cairn::geometry::readShapeFile(kDefault), so);
+  REQUIRE(last.faces.size() == last.blocks.size());
+  REQUIRE(order.size() == last.blocks.size());
+  for (std::size_t i = 0; i < last.blocks.size(); ++i) {
+    const std::string cell =
+        std::to_string(last.blocks[i].x) + "," + std::to_string(last.blocks[i].y);
+    const auto k = static_cast<std::size_t>(std::find(order.begin(), order.end(), cell) -
+                                            order.begin());
+    REQUIRE(k < order.size());
+    std::string want;
+    for (const auto f : last.faces[i]) want += static_cast<char>('0' + f);
+    INFO("block " << cell);
+    CHECK(state[k] == want);
+  }
+  // Every robot of every frame has a heading (east, north, west, south: 0 to 3), and they vary.
+  std::set<std::string> headings;
+  for (const auto& frame : splitOn(playerData(html, "build-2", "robots"), '|'))
+    for (const auto& robot : splitOn(frame, ';')) {
+      if (robot.empty()) continue;
+      const auto fields = splitOn(robot, ',');
+      REQUIRE(fields.size() == 4);
+      CHECK((fields[3] == "0" || fields[3] == "1" || fields[3] == "2" || fields[3] == "3"));
+      headings.insert(fields[3]);
+    }
+  CHECK(headings.size() >= 2);
+  // Face states belong to Alg 2 only; its player says what their colours mean.
+  CHECK(playerData(html, "build-1A", "faces").empty());
+  CHECK_THAT(html, Catch::Contains("Face states (bars along each block's faces)"));
   std::filesystem::remove_all(dir);
 }
 

@@ -12,9 +12,11 @@
 // interrupted.
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -108,17 +110,24 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
     std::uint64_t tick;
     std::size_t blocks;
     std::vector<planner::RobotMark> robots;
+    std::vector<std::array<std::uint8_t, 4>> faces;  // Alg 2: by position in section.order
   };
   std::vector<Tick> ticks;
-  std::set<std::pair<int, int>> placed;
+  std::map<std::pair<int, int>, std::size_t> placed;  // a block's position in section.order
   for (int r = 0; r < o.runs && !verifier::interruptRequested(); ++r) {
     so.seed = 1 + static_cast<std::uint64_t>(r);
     if (r == 0) {
       so.snapshotEvery = 1;
       so.snapshot = [&](const planner::SwarmView& view) {
         for (const geometry::Cell c : view.blocks)
-          if (placed.insert({c.x, c.y}).second) section.order.push_back(c);
-        ticks.push_back({view.tick, section.order.size(), view.robots});
+          if (placed.insert({{c.x, c.y}, section.order.size()}).second) section.order.push_back(c);
+        std::vector<std::array<std::uint8_t, 4>> faces;
+        if (!view.faces.empty()) {
+          faces.resize(section.order.size(), {0, 0, 0, 0});
+          for (std::size_t i = 0; i < view.faces.size() && i < view.blocks.size(); ++i)
+            faces[placed.at({view.blocks[i].x, view.blocks[i].y})] = view.faces[i];
+        }
+        ticks.push_back({view.tick, section.order.size(), view.robots, std::move(faces)});
       };
     } else {
       so.snapshotEvery = 0;
@@ -142,7 +151,9 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
     section.frameTicks.push_back(ticks[i].tick);
     section.frameBlocks.push_back(ticks[i].blocks);
     section.frameRobots.push_back(std::move(ticks[i].robots));
+    if (!ticks[i].faces.empty()) section.frameFaces.push_back(std::move(ticks[i].faces));
   }
+  if (section.frameFaces.size() != section.frameTicks.size()) section.frameFaces.clear();
   return section;
 }
 
