@@ -179,13 +179,20 @@ def check_player(png, page, dom, player):
         want = {"east": dx > 0 and dy == 0, "north": dy < 0 and dx == 0,
                 "west": dx < 0 and dy == 0, "south": dy > 0 and dx == 0}[way]
         assert want, f"{player}: the robot at {m[0]},{m[1]} heads {way}, its tick is ({dx}, {dy})"
+    # Robots sharing a site stand in slots of it: every robot drawn at a centre of its own.
+    centres = re.findall(r'<g class="robot"><title>[^<]*</title><circle cx="([-\d.e]+)" '
+                         r'cy="([-\d.e]+)"', drawn)
+    assert len(set(centres)) == len(marks), \
+        f"{player}: {len(marks)} robots drawn at {len(set(centres))} distinct centres"
+    shared = len(marks) - len({(m[0], m[1]) for m in marks})
     width, height, px = read_png(png)
     seen = {}
     for n in present:
         rgb = tuple(int(FACE_COLOURS[n][i:i + 2], 16) for i in (1, 3, 5))
         seen[n] = sum(1 for row in px for p in row if near(p, rgb, 10))
         assert seen[n] >= 8, f"{player}: the screenshot shows no {n} faces ({FACE_COLOURS[n]})"
-    print(f"{player} frame {k + 1} of {len(counts)}: face bars {got}, {len(ticks)} heading ticks; "
+    print(f"{player} frame {k + 1} of {len(counts)}: face bars {got}, {len(ticks)} heading ticks "
+          f"({shared} robots on a site shared with another); "
           f"screenshot pixels {seen}")
 
 
