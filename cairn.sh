@@ -146,7 +146,8 @@ sanitizer_tests() {
 fuzzing() {
   configure_sanitized
   log "building the fuzzers in $FUZZ_DIR with $JOBS jobs"
-  cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_shape fuzz_replay fuzz_robot || return 1
+  cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_shape fuzz_replay fuzz_robot fuzz_certificate \
+    fuzz_checkpoint || return 1
   log "fuzzing each target for $FUZZ_SECONDS s"
   tests/fuzz/run-fuzzers.sh "$FUZZ_DIR" "$FUZZ_SECONDS"
 }
