@@ -22,10 +22,13 @@
 #include <vector>
 
 #include "geometry/ShapeMap.h"
+#include "tests/CliDocument.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDir.h"
 #include "verifier/ThreadTeam.h"
 
+using cairn::test::document;
+using cairn::test::q;
 using cairn::test::runCairn;
 using cairn::test::slurp;
 using cairn::test::sourcePath;
@@ -38,15 +41,7 @@ struct TempDir : cairn::test::TempDir {
   TempDir() : cairn::test::TempDir("cairn_iosafe") {}
 };
 
-std::string q(const std::string& s) { return "'" + s + "'"; }
-
 const std::string kTee = "#####\n..M..\n..#..\n";
-
-nlohmann::json document(const cairn::test::CliResult& r) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  REQUIRE_NOTHROW(nlohmann::json::parse(r.out));
-  return nlohmann::json::parse(r.out);
-}
 
 double secondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();

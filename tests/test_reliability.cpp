@@ -17,10 +17,13 @@
 #include <string>
 #include <thread>
 
+#include "tests/CliDocument.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDir.h"
 #include "tests/JsonMasks.h"
 
+using cairn::test::document;
+using cairn::test::q;
 using cairn::test::runCairn;
 using cairn::test::slurp;
 using cairn::test::sourcePath;
@@ -32,16 +35,7 @@ struct TempDir : cairn::test::TempDir {
   TempDir() : cairn::test::TempDir("cairn_rel") {}
 };
 
-std::string q(const std::string& s) { return "'" + s + "'"; }
-
 const std::string kTee = "#####\n..M..\n..#..\n";
-
-// The JSON document on stdout, which must parse.
-nlohmann::json document(const cairn::test::CliResult& r) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  REQUIRE_NOTHROW(nlohmann::json::parse(r.out));
-  return nlohmann::json::parse(r.out);
-}
 
 // Runs `args` in the background, sends `signal` after `delay` seconds, waits; the exit code and
 // both streams as runCairn gives them.

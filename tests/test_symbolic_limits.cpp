@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/CliDocument.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDir.h"
 #include "verifier/Interrupt.h"
@@ -32,6 +33,7 @@
 using namespace cairn;
 using namespace cairn::verifier;
 using namespace cairn::verifier::symbolic;
+using cairn::test::q;
 namespace fs = std::filesystem;
 
 namespace {
@@ -39,8 +41,6 @@ namespace {
 struct TempDir : cairn::test::TempDir {
   TempDir() : cairn::test::TempDir("cairn_symlimits") {}
 };
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
 
 // The full side × side square, marker in its north-west corner, as a shape file.
 std::string squareFile(const TempDir& dir, int side) {
