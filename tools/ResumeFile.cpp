@@ -1,13 +1,13 @@
 #include "tools/ResumeFile.h"
 
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <limits>
 
 #include "geometry/InputError.h"
+#include "tools/BlockingIo.h"
 
 namespace cairn::tools {
 namespace {
@@ -33,26 +33,11 @@ std::string readResumeFile(const std::string& path, const std::string& what) {
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, 0, 0, "cannot read " + what + ": " + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) throw refuse("is " + kindOf(st.st_mode));
-  // O_NONBLOCK: should the path have become a FIFO since, the open does not wait for a writer.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw InputError(path, 0, 0, "cannot read " + what + ": " + std::strerror(errno));
-  std::string bytes;
-  try {
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw refuse("is " + kindOf(st.st_mode));
-    bytes.reserve(static_cast<std::size_t>(st.st_size));
-    char buffer[1 << 16];
-    for (;;) {
-      const ssize_t n = ::read(fd, buffer, sizeof buffer);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) throw InputError(path, 0, 0, "cannot read " + what + ": " + std::strerror(errno));
-      if (n == 0) break;
-      bytes.append(buffer, static_cast<std::size_t>(n));
-    }
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  ::close(fd);
+  // Read as every other input file is: should the path have become a FIFO since, the read
+  // waits for it interruptibly rather than blocking past a signal.
+  // ("./-": readWholeFile reads "-" as standard input, and this is a file of that name.)
+  const std::string bytes = readWholeFile(path == "-" ? "./-" : path, what,
+                                          std::numeric_limits<std::uint64_t>::max());
   if (bytes.empty()) throw refuse("is empty");
   return bytes;
 }
