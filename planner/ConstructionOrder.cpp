@@ -249,7 +249,6 @@ std::string cellList(const std::vector<Cell>& cells) {
   return s;
 }
 
-// Why no valid round exists from `node`.
 // The sites attachable in some, and in every, protocol state the rounds so far may have left.
 std::pair<Bits, Bits> attachableSomeEvery(const ScheduleProblem& e, const Node& node) {
   Bits any{}, every{};
@@ -263,8 +262,10 @@ std::pair<Bits, Bits> attachableSomeEvery(const ScheduleProblem& e, const Node& 
   return {any, every};
 }
 
-std::string stuckReasonFor(const ScheduleProblem& e, const Node& node, std::string_view rulesName) {
-  const auto [any, every] = attachableSomeEvery(e, node);
+// Why no valid round exists from a node; `attachable` is attachableSomeEvery of that node.
+std::string stuckReasonFor(const ScheduleProblem& e, const std::pair<Bits, Bits>& attachable,
+                           std::string_view rulesName) {
+  const auto& [any, every] = attachable;
   if (any.count() == 0)
     return "dead end: no site of S \\ P is attachable under " + std::string(rulesName);
   if (every.count() == 0)
@@ -298,8 +299,9 @@ void greedy(const ScheduleProblem& e, const ScheduleOptions& o, std::string_view
     if (best.empty()) {
       s.complete = false;
       s.stuckStructure = e.cellsOf(node.p);
-      s.stuckReason = stuckReasonFor(e, node, rulesName);
-      if (attachableSomeEvery(e, node).first.count() == 0) {
+      const auto attachable = attachableSomeEvery(e, node);
+      s.stuckReason = stuckReasonFor(e, attachable, rulesName);
+      if (attachable.first.count() == 0) {
         s.deadEndTrace.emplace();
         for (const auto& round : s.rounds)
           s.deadEndTrace->insert(s.deadEndTrace->end(), round.begin(), round.end());
