@@ -13,6 +13,10 @@ Families:
 - shapes/adversarial/spiral-*.shape: square spirals of a 1-thick wall around a corridor of width g.
 - shapes/adversarial/bar-long-1x400.shape: a long thin bar.
 - shapes/adversarial/crlf-*.shape and no-trailing-newline-*.shape: byte-exact line-ending cases.
+- shapes/real-size/*.shape: designs of 171 to 1,600 cells of the kinds teams build (an L, a U, a
+  comb, 3-wide spiral corridors, a 40 x 40 square) and a 16 x 16 square with two holes touching
+  at a corner. They are what the symbolic engines and the certificates are measured on; the
+  tests that run explicit search on library designs leave them out by size.
 """
 
 from pathlib import Path
@@ -152,7 +156,133 @@ def misc():
     ], newline="\r\n", trailing=False)
 
 
+def render(cells, marker):
+    """The grid lines of the design `cells` (a set of (x, y), y growing north) with the marker at
+    `marker`: the northmost row first, trailing empty cells dropped (SPEC 1: they read as '.')."""
+    xs = [x for x, _ in cells]
+    ys = [y for _, y in cells]
+    lines = []
+    for y in range(max(ys), min(ys) - 1, -1):
+        row = ""
+        for x in range(min(xs), max(xs) + 1):
+            row += "M" if (x, y) == marker else ("#" if (x, y) in cells else ".")
+        lines.append(row.rstrip("."))
+    return lines
+
+
+def box(x0, y0, width, height):
+    return {(x, y) for x in range(x0, x0 + width) for y in range(y0, y0 + height)}
+
+
+def spiral_corridor(width, gap, cells):
+    """A corridor of blocks `width` wide winding outwards as a square spiral (east, north, west,
+    south, ...) with `gap` empty cells between its turns, from its inner end at (0, 0); it stops
+    once it holds `cells` cells (a multiple of `width`, so the last step is a whole cross-section).
+    A width x width brush is swept along a square spiral path of pitch width + gap."""
+    assert cells % width == 0
+    pitch = width + gap
+    moves = [(1, 0), (0, 1), (-1, 0), (0, -1)]
+    out = box(0, 0, width, width)
+    x = y = 0
+    turn = 0
+    while True:
+        length = (turn // 2 + 1) * pitch
+        dx, dy = moves[turn % 4]
+        for _ in range(length):
+            x, y = x + dx, y + dy
+            out |= box(x, y, width, width)
+            if len(out) >= cells:
+                assert len(out) == cells
+                return out
+        turn += 1
+
+
+def real_size_file(name, header, cells, marker, extra=()):
+    write(f"real-size/{name}.shape", header + [GENERATED, f"name = {name}"] + list(extra) +
+          render(cells, marker))
+
+
+def real_size():
+    # An L: two arms 30 long and 3 wide sharing the corner block, marker at the outer corner.
+    ell = box(0, 0, 3, 30) | box(0, 0, 30, 3)
+    assert len(ell) == 171
+    real_size_file("ell-30x3", [
+        "; expect: valid",
+        "; algorithm: 1A",
+        "; expect-warnings: none",
+        "; why: an L whose arms are 30 long and 3 wide (171 cells), marker at the outer corner with",
+        "; why: its distinct edge facing south, out of the shape: solid, no concavity narrower than 27.",
+    ], ell, (0, 0), ["marker-edge = south"])
+
+    # A U, 20 wide and 20 tall: a base 4 tall and two arms 4 wide; marker in the middle of the base's
+    # south side (the base has several runs per column, the arms' rows two runs each).
+    u = box(0, 0, 20, 4) | box(0, 4, 4, 16) | box(16, 4, 4, 16)
+    assert len(u) == 208
+    real_size_file("u-20x20", [
+        "; expect: valid",
+        "; algorithm: 1A",
+        "; expect-warnings: none",
+        "; why: a U 20 wide and 20 tall, base 4 tall, arms 4 wide (208 cells), marker in the middle of",
+        "; why: the base's south side, distinct edge south; the bay between the arms is 12 wide.",
+    ], u, (10, 0), ["marker-edge = south"])
+
+    # A comb in a 20 x 20 box: a 20 x 10 back and five teeth 2 wide and 10 long, 2 apart (the last
+    # bay opens east as well as north).
+    comb = box(0, 0, 20, 10)
+    for t in range(5):
+        comb |= box(4 * t, 10, 2, 10)
+    assert len(comb) == 300
+    real_size_file("comb-20x20", [
+        "; expect: valid",
+        "; algorithm: 1A",
+        "; expect-warnings: none",
+        "; why: a 20 x 20 comb: a 20 x 10 back and five teeth 2 wide and 10 long (300 cells), bays 2",
+        "; why: wide (exactly the clearance of two robots), marker in the middle of the back's south",
+        "; why: side, distinct edge south.",
+    ], comb, (10, 0), ["marker-edge = south"])
+
+    # Spiral corridors 3 wide with 2 empty cells between the turns, marker at the inner end, its
+    # west face (the corridor's end) the distinct edge.
+    for cells in (171, 459):
+        spiral = spiral_corridor(3, 2, cells)
+        real_size_file(f"spiral-corridor-3-wide-{cells}", [
+            "; expect: valid",
+            "; algorithm: 1A",
+            "; expect-warnings: none",
+            f"; why: a corridor of blocks 3 wide winding outwards as a square spiral ({cells} cells),",
+            "; why: 2 empty cells between its turns (the clearance of two robots, so no narrow",
+            "; why: concavity), marker at the inner end with its distinct edge west, the corridor's end.",
+        ], spiral, (0, 0), ["marker-edge = west"])
+
+    side = 40
+    real_size_file("square-centre-40", [
+        "; expect: valid",
+        "; algorithm: 1B",
+        "; expect-warnings: marker-interior",
+        "; why: the 40 x 40 square (1,600 cells) with the marker in the centre (column 21, row 20",
+        "; why: from the north): no face on the boundary, so Alg 1B warns; the design is valid.",
+    ], box(0, 0, side, side), (side // 2, side // 2))
+
+    # Two one-cell holes touching at a corner: the diagonal gap does not connect them (SPEC 2), and
+    # the two design cells beside both holes can be walled in together.
+    # The marker diagonally next to the first hole makes the trap as shallow as it gets (10 steps;
+    # 13 with the marker four cells south of the holes).
+    marker = (6, 6)
+    holed = box(0, 0, 16, 16) - {(7, 7), (8, 8)}
+    assert len(holed) == 254
+    real_size_file("square-16-two-holes", [
+        "; expect: hole",
+        "; hole-cells: 2",
+        "; why: intentionally invalid: a 16 x 16 square with two one-cell holes touching at a corner",
+        "; why: at (1, 1) and (2, 2) from the marker: two holes, since a diagonal gap does not connect;",
+        "; why: 254 cells.",
+        "; why: Under `row` a site next to both holes can be walled in: the shortest counterexample",
+        "; why: is a trapped site after 10 attachments, shallow on a large design.",
+    ], holed, marker)
+
+
 if __name__ == "__main__":
     squares()
     spirals()
     misc()
+    real_size()
