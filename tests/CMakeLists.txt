@@ -16,17 +16,24 @@ foreach(src ${CAIRN_TESTS})
   target_compile_definitions(${name} PRIVATE
     CAIRN_BINARY="$<TARGET_FILE:cairn>"
     CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(name STREQUAL "test_distributed")
-    # mpirun for the runs on two ranks; empty when cairn is built without MPI.
-    if(CAIRN_HAVE_MPI)
-      target_compile_definitions(${name} PRIVATE CAIRN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-    else()
-      target_compile_definitions(${name} PRIVATE CAIRN_MPIEXEC="")
-    endif()
-  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_dependencies(${name} cairn)
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  if(name STREQUAL "test_distributed")
+    # mpirun for the runs on two ranks; empty when cairn is built without MPI. Then the cases
+    # tagged [mpi] are hidden in the binary and registered as disabled, so ctest reports them as
+    # not run ("Not Run (Disabled)"), never as passed.
+    target_compile_definitions(${name} PRIVATE CAIRN_HAVE_MPI=${CAIRN_HAVE_MPI})
+    if(CAIRN_HAVE_MPI)
+      target_compile_definitions(${name} PRIVATE CAIRN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+      catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+    else()
+      target_compile_definitions(${name} PRIVATE CAIRN_MPIEXEC="")
+      catch_discover_tests(${name} TEST_PREFIX "${name}: " TEST_SPEC "~[mpi]")
+      catch_discover_tests(${name} TEST_PREFIX "${name}: " TEST_SPEC "[mpi]" PROPERTIES DISABLED TRUE)
+    endif()
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  endif()
 endforeach()
 
 # Installing into a scratch prefix and running the installed binary.

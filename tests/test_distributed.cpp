@@ -36,7 +36,22 @@ std::string mpirun() {
          "' -q -np 2 --oversubscribe --allow-run-as-root '" + CAIRN_BINARY + "' ";
 }
 
-bool haveMpi() { return std::string(CAIRN_MPIEXEC).size() != 0; }
+bool haveMpi() { return CAIRN_HAVE_MPI != 0; }
+
+// The cases that need mpirun carry the tag MPI_CASE. Built without MPI they are hidden ([.]) from
+// a plain run of this binary, and tests/CMakeLists.txt registers them with ctest as disabled, so
+// they are reported as not run instead of passing with nothing checked. Run by name anyway, they
+// fail and say why.
+#if CAIRN_HAVE_MPI
+#define MPI_CASE "[mpi]"
+#else
+#define MPI_CASE "[.][mpi]"
+#endif
+
+void requireMpi() {
+  if (!haveMpi())
+    FAIL("cairn was built without MPI (CAIRN_MPI=OFF or no MPI found): this case needs mpirun");
+}
 
 // Runs `mpirun -np 2 cairn ARGS` as runCairn() runs cairn.
 cairn::test::CliResult runOnTwoRanks(const std::string& args) {
@@ -101,10 +116,7 @@ std::pair<nlohmann::json, nlohmann::json> bothWays(Runner run, int ranks, const 
 
 // Every case run by `run` with --mpi (on `ranks` ranks) against the ordinary single-process run.
 void agreesWithSingleProcess(Runner run, int ranks) {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+  requireMpi();
   for (const Case& c : kCases) {
     INFO(c.shape << " " << c.args << " on " << ranks << " ranks");
     const auto [single, spread] = bothWays(run, ranks, c.shape, c.args, c.exitCode);
@@ -114,19 +126,17 @@ void agreesWithSingleProcess(Runner run, int ranks) {
 
 }  // namespace
 
-TEST_CASE("verify --mpi on two ranks gives the single-process verdict, counts and counterexample") {
+TEST_CASE("verify --mpi on two ranks gives the single-process verdict, counts and counterexample",
+          MPI_CASE) {
   agreesWithSingleProcess(runOnTwoRanks, 2);
 }
 
-TEST_CASE("verify --mpi without mpirun runs as one process with the same answer") {
+TEST_CASE("verify --mpi without mpirun runs as one process with the same answer", MPI_CASE) {
   agreesWithSingleProcess(runCairn, 1);
 }
 
-TEST_CASE("verify --mpi stops every rank at a limit with exit 3") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("verify --mpi stops every rank at a limit with exit 3", MPI_CASE) {
+  requireMpi();
   const std::string base = "verify " + design("squares-centre/square-05.shape") + " --rules row --json --mpi";
   const auto states = runOnTwoRanks(base + " --max-states 5000");
   REQUIRE(states.exitCode == 3);
@@ -274,11 +284,8 @@ TEST_CASE("verify --resume refuses a checkpoint of another run with exit 2 and s
   std::filesystem::remove(cut);
 }
 
-TEST_CASE("verify without --mpi never starts MPI") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("verify without --mpi never starts MPI", MPI_CASE) {
+  requireMpi();
   // A transport that does not exist makes MPI_Init fail: a run that started MPI would end there.
   const std::string args = "verify " + design("paper/fig5.shape") + " --rules row --json";
   const auto normal = runCairn(args);
@@ -333,33 +340,29 @@ void robotAgreesWithSingleProcess(Runner run, int ranks) {
 
 }  // namespace
 
-TEST_CASE("verify --robots --mpi on two ranks gives the single-process document") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("verify --robots --mpi on two ranks gives the single-process document", MPI_CASE) {
+  requireMpi();
   robotAgreesWithSingleProcess(runOnTwoRanks, 2);
 }
 
-TEST_CASE("verify --robots --mpi without mpirun runs as one process with the same document") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("verify --robots --mpi without mpirun runs as one process with the same document",
+          MPI_CASE) {
+  requireMpi();
   robotAgreesWithSingleProcess(runCairn, 1);
 }
 
-TEST_CASE("verify --robots --mpi refuses checkpoints, and a time limit gives exit 3 on every rank") {
+TEST_CASE("verify --robots refuses checkpoints") {
   const std::string args = "verify " + design("paper/square-03.shape") + " --robots 3 --algorithm 1B";
   for (const char* option : {" --checkpoint /tmp/cairn-robot.ck", " --resume /tmp/cairn-robot.ck"}) {
     const auto r = runCairn(args + option);
     CHECK(r.exitCode == 2);
     CHECK(r.err.find("writes no checkpoints") != std::string::npos);
   }
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+}
+
+TEST_CASE("verify --robots --mpi: a time limit gives exit 3 on every rank", MPI_CASE) {
+  requireMpi();
+  const std::string args = "verify " + design("paper/square-03.shape") + " --robots 3 --algorithm 1B";
   const auto limited = runOnTwoRanks(args + " --json --mpi --time-limit 1");
   REQUIRE(limited.exitCode == 3);
   const auto doc = nlohmann::json::parse(limited.out);
@@ -441,11 +444,8 @@ const SweepCase kSweeps[] = {
 
 }  // namespace
 
-TEST_CASE("sweep --mpi on two ranks prints and writes what one process does") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("sweep --mpi on two ranks prints and writes what one process does", MPI_CASE) {
+  requireMpi();
   std::uint64_t elsewhere = 0;  // designs rank 1 verified
   for (const SweepCase& c : kSweeps) {
     INFO("sweep " << c.args);
@@ -498,11 +498,9 @@ TEST_CASE("sweep --mpi on two ranks prints and writes what one process does") {
   CHECK(elsewhere > 0);
 }
 
-TEST_CASE("sweep --mpi stopped by --time-limit on two ranks resumes from --out to the same table") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("sweep --mpi stopped by --time-limit on two ranks resumes from --out to the same table",
+          MPI_CASE) {
+  requireMpi();
   const std::string whole = freshDir("sweep-whole"), parts = freshDir("sweep-parts");
   const std::string command = "sweep --max-cells 9 --rules physical,alg2";
   const auto full = runCairn(command + " --json --out '" + whole + "'");
@@ -548,11 +546,8 @@ TEST_CASE("sweep --mpi stopped by --time-limit on two ranks resumes from --out t
   std::filesystem::remove_all(parts);
 }
 
-TEST_CASE("sweep --mpi: a rank 0 that cannot use --out ends every rank with exit 2") {
-  if (!haveMpi()) {
-    WARN("cairn was built without MPI; nothing to run");
-    return;
-  }
+TEST_CASE("sweep --mpi: a rank 0 that cannot use --out ends every rank with exit 2", MPI_CASE) {
+  requireMpi();
   const std::string dir = freshDir("sweep-bad");
   std::filesystem::create_directories(dir);
   {
