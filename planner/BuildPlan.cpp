@@ -1,9 +1,4 @@
-// Besides DropPlanner.cpp, the one file that includes OMPL: only its curve interpolation, to
-// draw drop paths as the robot drives them.
 #include "planner/BuildPlan.h"
-
-#include <ompl/base/spaces/DubinsStateSpace.h>
-#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,42 +40,6 @@ std::vector<const PlannedDrop*> BuildPlan::failedDrops() const {
   std::vector<const PlannedDrop*> out;
   for (const PlannedDrop& d : drops)
     if (!d.result.ok) out.push_back(&d);
-  return out;
-}
-
-std::vector<Pose> samplePath(const RobotModel& robot, const std::vector<Pose>& waypoints,
-                             double spacing) {
-  namespace ob = ompl::base;
-  std::unique_ptr<ob::SE2StateSpace> space;
-  if (robot.turning == TurningModel::Dubins)
-    space = std::make_unique<ob::DubinsStateSpace>(robot.turningRadius);
-  else
-    space = std::make_unique<ob::ReedsSheppStateSpace>(robot.turningRadius);
-  std::vector<Pose> out;
-  if (waypoints.empty()) return out;
-  out.push_back(waypoints.front());
-  ob::State* from = space->allocState();
-  ob::State* to = space->allocState();
-  ob::State* at = space->allocState();
-  auto set = [](ob::State* s, const Pose& p) {
-    auto* se2 = s->as<ob::SE2StateSpace::StateType>();
-    se2->setXY(p.x, p.y);
-    se2->setYaw(p.yaw);
-  };
-  for (std::size_t i = 1; i < waypoints.size(); ++i) {
-    set(from, waypoints[i - 1]);
-    set(to, waypoints[i]);
-    const double length = space->distance(from, to);
-    const int steps = std::max(1, static_cast<int>(std::ceil(length / spacing)));
-    for (int k = 1; k <= steps; ++k) {
-      space->interpolate(from, to, static_cast<double>(k) / steps, at);
-      const auto* se2 = at->as<ob::SE2StateSpace::StateType>();
-      out.push_back({se2->getX(), se2->getY(), se2->getYaw()});
-    }
-  }
-  space->freeState(from);
-  space->freeState(to);
-  space->freeState(at);
   return out;
 }
 

@@ -33,11 +33,6 @@ struct PlannedDrop {
   std::vector<Pose> curve;
 };
 
-// Samples the path through `waypoints` along the robot's Reeds-Shepp or Dubins curves, at most
-// `spacing` blocks apart, first and last waypoint included.
-std::vector<Pose> samplePath(const RobotModel& robot, const std::vector<Pose>& waypoints,
-                             double spacing = 0.05);
-
 struct DropOptions {
   // A drop's seed: seed + 7919 * (row-major index of the site) + 104729 * (blocks in its
   // structure), so a drop is planned alike whichever search asked for it first.

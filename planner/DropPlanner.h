@@ -61,6 +61,12 @@ struct DropResult {
   int attempts = 0;        // RRTConnect restarts used (a fixed iteration count each)
 };
 
+// Samples the path through `waypoints` along the robot's Reeds-Shepp or Dubins curves, at most
+// `spacing` blocks apart, first and last waypoint included (to draw a drop path as the robot
+// drives it: straight lines between waypoints would cut through blocks).
+std::vector<Pose> samplePath(const RobotModel& robot, const std::vector<Pose>& waypoints,
+                             double spacing = 0.05);
+
 class DropPlanner {
  public:
   explicit DropPlanner(RobotModel model) : model_(model) {}
