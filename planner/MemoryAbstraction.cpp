@@ -275,7 +275,7 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   if (v.livenessChecked) win = canForceComplete(g);
 
   RobotMemoryAbstraction a;
-  a.knowledgeNodes = machine.sharedAnswers();
+  a.sharedAnswers = machine.sharedAnswers();
   RobotCounts stored;
   for (std::uint32_t s = 0; s < g.size(); ++s) {
     const std::uint64_t w = g.orbit.empty() ? 1 : g.orbit[s];

@@ -55,7 +55,7 @@ std::string memoryAbstractionObstacle(const Swarm& swarm);
 // Engine when the abstraction cannot decide: RobotVerification::abstraction says why). The
 // counts are those of the abstract states (states, complete states), of the game graph's edges
 // (transitions) and BFS depth; the game's answers are edges of the abstract states, not states
-// (RobotMemoryAbstraction::knowledgeNodes counts those of shared questions). `decomposed`: see
+// (RobotMemoryAbstraction::sharedAnswers counts those of shared questions). `decomposed`: see
 // detail::MemoryFreeSwarm (the same verdict either way). \pre memoryAbstractionObstacle(swarm)
 // is ""
 RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const InterleavingOptions& options,

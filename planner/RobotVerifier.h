@@ -91,7 +91,7 @@ struct RobotSymmetry {
 // The memory abstraction's own counts (planner/MemoryAbstraction.h), when it was used; each
 // abstract state counted with its orbit under robot symmetry.
 struct RobotMemoryAbstraction {
-  std::uint64_t knowledgeNodes = 0;   // the game's sets of answers to shared questions (edges)
+  std::uint64_t sharedAnswers = 0;    // the game's sets of answers to shared questions (edges)
   std::uint64_t unsafeStates = 0;     // abstract states with a misplaced, blocked or trapped site
   std::uint64_t undecidedStates = 0;  // abstract states the scheduler cannot force to completion
 };

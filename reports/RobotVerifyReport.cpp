@@ -68,7 +68,7 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
   }
   nlohmann::json abstraction = nullptr;
   if (v.abstraction)
-    abstraction = {{"knowledge_nodes", v.abstraction->knowledgeNodes},
+    abstraction = {{"shared_answers", v.abstraction->sharedAnswers},
                    {"unsafe_states", v.abstraction->unsafeStates},
                    {"undecided_states", v.abstraction->undecidedStates}};
   nlohmann::json symmetry = nullptr;
@@ -211,7 +211,7 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
   if (v.abstraction) {
     const auto& a = *v.abstraction;
     out << "  memory abstracted: the counts are of abstract states (robot memory forgotten), "
-        << plural(a.knowledgeNodes, "set", "sets")
+        << plural(a.sharedAnswers, "set", "sets")
         << " of answers to questions that several robots' steps share; ";
     if (!v.livenessChecked)
       out << "not decided\n";

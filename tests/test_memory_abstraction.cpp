@@ -301,7 +301,7 @@ TEST_CASE("1B without memory proves what the exact search proves, with and witho
     CHECK(full.completeStates == plain.completeStates);
     REQUIRE(full.abstraction);
     CHECK(full.abstraction->undecidedStates == 0);
-    CHECK(full.abstraction->knowledgeNodes > plain.abstraction->knowledgeNodes);
+    CHECK(full.abstraction->sharedAnswers > plain.abstraction->sharedAnswers);
   }
 }
 
@@ -405,7 +405,7 @@ TEST_CASE("verify --abstract-memory: reports, exit codes and refusals") {
     REQUIRE(doc["memory_abstraction"].is_object());
     CHECK(doc["memory_abstraction"]["undecided_states"] == 0);
     CHECK(doc["memory_abstraction"]["unsafe_states"] == 0);
-    CHECK(doc["memory_abstraction"]["knowledge_nodes"].is_number_unsigned());
+    CHECK(doc["memory_abstraction"]["shared_answers"].is_number_unsigned());
     r = test::runCairn("verify '" + square + "' --robots 2 --algorithm 1B --abstract-memory");
     CHECK(r.exitCode == 0);
     CHECK(r.out.find("memory abstracted:") != std::string::npos);
