@@ -85,14 +85,35 @@ std::string combText(std::size_t mx, std::size_t my) {
 }  // namespace
 
 TEST_CASE("certificates round-trip on every valid library design: row") {
-  std::size_t proved = 0;
-  for (const test::LibraryShape& s : test::validLibraryShapes()) {
+  // Up to 512 cells: the 40 x 40 square (1,600 cells) takes a minute to prove and half a minute
+  // to check on an idle machine, past the 120 s limit on a busy one; bench/library_table.py
+  // round-trips it.
+  std::size_t proved = 0, undecided = 0;
+  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 512)) {
     INFO(s.path);
-    // Induction proves row on every valid library design (Induction.h); each certificate checks.
+    if (test::headerValue(test::slurp(s.path), "row-induction") == "incomplete") {
+      // A design whose header says today's templates leave row undecided on it: induction stops
+      // with limit `engine` (it never claims a counterexample); a proof must round-trip.
+      const auto v = test::runCairn("verify " + shellQuoted(s.path) +
+                                    " --rules row --engine induction --time-limit 120 --json");
+      INFO(v.out << v.err);
+      if (v.exitCode == 0) {
+        CHECK(roundTrip(s.path, "row"));
+        ++proved;
+        continue;
+      }
+      REQUIRE(v.exitCode == 3);
+      CHECK(nlohmann::json::parse(v.out)["limit"] == "engine");
+      ++undecided;
+      continue;
+    }
+    // Induction proves row on every other valid library design (Induction.h); each certificate
+    // checks.
     CHECK(roundTrip(s.path, "row"));
     ++proved;
   }
   CHECK(proved > 80u);
+  CHECK(undecided <= 2u);
 }
 
 TEST_CASE("certificates round-trip wherever induction proves the other rule sets") {
