@@ -371,6 +371,34 @@ TEST_CASE("row is correct on every valid design of at most 40 cells in shapes/, 
   CHECK(runs > 300);
 }
 
+TEST_CASE("library designs whose header names row's shortest counterexample give exactly it") {
+  // `; row-counterexample: KIND STEPS` (shapes/README.md): explicit search finds a KIND violation
+  // after STEPS attachments, no shorter one, and the trace replays to it.
+  std::size_t checked = 0;
+  for (const std::string& file : cairn::test::shapeFiles("shapes")) {
+    const std::string expected =
+        cairn::test::headerValue(cairn::test::slurp(file), "row-counterexample");
+    if (expected.empty()) continue;
+    INFO(file << ": " << expected);
+    std::istringstream in(expected);
+    std::string kind;
+    std::size_t steps = 0;
+    REQUIRE(in >> kind >> steps);
+    const ShapeMap d = cairn::geometry::readShapeFile(file);
+    const auto rules = ruleSetNamed("row").make(d, "");
+    const Verification v = explore(d, *rules, "row", SearchOptions{});
+    REQUIRE(v.verdict == Verdict::Counterexample);
+    REQUIRE(v.counterexample);
+    CHECK(std::string(toString(v.counterexample->kind)) == kind);
+    CHECK(v.counterexample->trace.size() == steps);
+    const ReplayResult r = replay(d, *rules, v.counterexample->trace);
+    CHECK_FALSE(r.refused);
+    CHECK_FALSE(r.violations.empty());
+    ++checked;
+  }
+  CHECK(checked >= 1u);
+}
+
 // ---- rule sets with protocol state
 // ------------------------------------------------------------------
 

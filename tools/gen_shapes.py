@@ -279,6 +279,7 @@ def real_size():
         "; why: 254 cells.",
         "; why: Under `row` a site next to both holes can be walled in: the shortest counterexample",
         "; why: is a trapped site after 10 attachments, shallow on a large design.",
+        "; row-counterexample: trapped 10",
     ], holed, marker)
 
 
