@@ -14,7 +14,8 @@ circuit encoding, the same command without it), and on a proof that wrote a cert
 
 and prints a Markdown table: design, cells, rule set, verdict, engine, seconds (of verify, wall),
 certificate checked (yes, no with the reason, or a dash where the proof wrote none: explicit search
-proves without an invariant). Progress goes to stderr, the table to stdout (or --out).
+proves without an invariant); then a summary per rule set (verdicts, certificates checked of those
+written). Progress goes to stderr, the table to stdout (or --out).
 
 Run time: one verify per (design, rule set) pair, about 750 for the library; most finish in well
 under a second, but every pair that no engine decides costs the whole --time-limit (and a proof's
@@ -149,6 +150,23 @@ def certificate_flags(cairn):
     return flags
 
 
+def summary(pairs, rows):
+    """Per rule set: how many designs got each verdict, and how many proofs' certificates
+    checked."""
+    out = ["| rule set | designs | correct | counterexample | incomplete | other | certificates checked |",
+           "|---|---|---|---|---|---|---|"]
+    for name, _, _ in RULE_SETS:
+        mine = [r for (_, _, n, _), r in zip(pairs, rows) if n == name]
+        count = {k: sum(1 for r in mine if r[0].startswith(k))
+                 for k in ("correct", "counterexample", "incomplete")}
+        other = len(mine) - sum(count.values())
+        written = [r for r in mine if r[3] != "—"]
+        checked = sum(1 for r in written if r[3] == "yes")
+        out.append(f"| {name} | {len(mine)} | {count['correct']} | {count['counterexample']} | "
+                   f"{count['incomplete']} | {other} | {checked} of {len(written)} |")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("designs", nargs="*", help="shape files (default: the whole library)")
@@ -187,6 +205,8 @@ def main():
         shown = d.resolve().relative_to(ROOT) if d.resolve().is_relative_to(ROOT) else d
         lines.append(f"| `{shown}` | {cells} | {name} | {verdict} | {engine} | {seconds:.2f} | "
                      f"{checked} |")
+    lines.append("")
+    lines += summary(pairs, rows)
     lines.append("")
     lines.append(f"{len(pairs)} runs of {len(designs)} designs, `--time-limit {a.time_limit:g}`, "
                  f"{a.jobs} at a time: {total / 60:.1f} min in all; load average "
