@@ -57,7 +57,7 @@ def run(command, timeout):
     limit by far is killed (exit None)."""
     start = time.monotonic()
     try:
-        p = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+        p = subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
         return p.returncode, p.stdout, p.stderr, time.monotonic() - start
     except subprocess.TimeoutExpired as e:
         return None, e.stdout or "", e.stderr or "", time.monotonic() - start
@@ -80,6 +80,9 @@ def library(cairn, designs):
                          if "invalid-input" not in p.parts)
     out = []
     for d in designs:
+        # Relative to the source tree (the commands run there), so messages name short paths.
+        d = Path(d).resolve()
+        d = d.relative_to(ROOT) if d.is_relative_to(ROOT) else d
         doc = validate(cairn, d)
         if doc["valid"]:
             out.append((Path(d), doc["cells"], validate(cairn, d, "1A")["valid"]))
@@ -177,6 +180,8 @@ def main():
     ap.add_argument("--max-memory", default="4G", help="per verify (default 4G)")
     ap.add_argument("--out", help="write the table here instead of stdout")
     a = ap.parse_args()
+    if os.sep in a.cairn:
+        a.cairn = str(Path(a.cairn).resolve())  # the commands run in the source tree
 
     start = time.monotonic()
     load = os.getloadavg()[0]
@@ -195,15 +200,15 @@ def main():
             i = futures[f]
             rows[i] = f.result()
             d, cells, name, _ = pairs[i]
-            print(f"[{done}/{len(pairs)}] {d.relative_to(ROOT) if d.is_absolute() else d} "
-                  f"{name}: {rows[i][0]}, {rows[i][2]:.2f} s", file=sys.stderr)
+            print(f"[{done}/{len(pairs)}] {d} {name}: {rows[i][0]}, {rows[i][2]:.2f} s",
+                  file=sys.stderr)
     total = time.monotonic() - start
 
     lines = ["| design | cells | rule set | verdict | engine | seconds | certificate checked |",
              "|---|---|---|---|---|---|---|"]
     for (d, cells, name, _), (verdict, engine, seconds, checked) in zip(pairs, rows):
-        shown = d.resolve().relative_to(ROOT) if d.resolve().is_relative_to(ROOT) else d
-        lines.append(f"| `{shown}` | {cells} | {name} | {verdict} | {engine} | {seconds:.2f} | "
+        verdict, checked = verdict.replace("|", "\\|"), checked.replace("|", "\\|")
+        lines.append(f"| `{d}` | {cells} | {name} | {verdict} | {engine} | {seconds:.2f} | "
                      f"{checked} |")
     lines.append("")
     lines += summary(pairs, rows)
