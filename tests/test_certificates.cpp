@@ -86,8 +86,8 @@ std::string combText(std::size_t mx, std::size_t my) {
 
 TEST_CASE("certificates round-trip on every valid library design: row") {
   // Up to 512 cells: the 40 x 40 square (1,600 cells) takes a minute to prove and half a minute
-  // to check on an idle machine, past the 120 s limit on a busy one; bench/library_table.py
-  // round-trips it.
+  // to check on a quiet machine, past the 120 s limit on a busy one; bench/library_table.py
+  // round-trips it (shapes/README.md).
   std::size_t proved = 0, undecided = 0;
   for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 512)) {
     INFO(s.path);
