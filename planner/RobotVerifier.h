@@ -96,6 +96,25 @@ struct RobotMemoryAbstraction {
   std::uint64_t undecidedStates = 0;  // abstract states the scheduler cannot force to completion
 };
 
+// The abstraction for any number of robots (planner/AnyRobotsSearch.h), when it was used.
+struct AnyRobotsAbstraction {
+  // Shared states: a structure with the blocks' protocol state (Alg 2's faces), each reached by
+  // some number of robots.
+  std::uint64_t sharedStates = 0;
+  // Abstract states: (shared state, local state some robot may be in there) pairs.
+  std::uint64_t localStates = 0;
+  std::uint64_t largestLocalSet = 0;  // the most local states of one shared state
+  std::uint64_t steps = 0;            // robot steps computed, each beside one companion or none
+  bool safetyProved = false;          // no reachable shared state is unsafe, for every K
+  bool livenessProved = false;        // ... and the design can be finished from every state
+  std::string fairness;  // the collision rule the liveness argument uses (docs/robots-any.md)
+  std::string reason;    // why the abstraction did not decide, when it did not
+  // The concrete count whose exact search (verifyRobots) gave the counterexample; 0 if none.
+  std::size_t robotsInCounterexample = 0;
+  // The counts tried to replay what the abstraction found, each with its verdict, in order.
+  std::vector<std::pair<std::size_t, std::string>> replays;
+};
+
 // Robot symmetry is computed for at most this many robots (orbit sizes up to 8! = 40320).
 inline constexpr std::size_t kMaxSymmetricRobots = 8;
 
@@ -124,6 +143,7 @@ struct RobotVerification : RobotCounts {
   std::optional<RobotCounterexample> counterexample;
   std::optional<RobotSymmetry> symmetry;  // asked for
   std::optional<RobotMemoryAbstraction> abstraction;  // verifyRobotsWithoutMemory's run
+  std::optional<AnyRobotsAbstraction> anyRobots;      // verifyAnyRobots' run: "robots": "any"
 };
 
 // "robots:" + the algorithm ("1A", "1B", "1C", "2"; "2-literal" for the literal protocol).

@@ -90,8 +90,27 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
       symmetry["violations_stored"] = stored;
     }
   }
+  nlohmann::json any = nullptr, robots = v.robots, inCounterexample = nullptr;
+  if (v.anyRobots) {
+    const auto& a = *v.anyRobots;
+    nlohmann::json replays = nlohmann::json::array();
+    for (const auto& [k, verdict] : a.replays) replays.push_back({{"robots", k}, {"verdict", verdict}});
+    any = {{"shared_states", a.sharedStates},
+           {"local_states", a.localStates},
+           {"largest_local_set", a.largestLocalSet},
+           {"steps", a.steps},
+           {"safety_proved", a.safetyProved},
+           {"liveness_proved", a.livenessProved},
+           {"fairness", a.fairness.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.fairness)},
+           {"reason", a.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.reason)},
+           {"replays", replays}};
+    robots = "any";
+    if (a.robotsInCounterexample != 0) inCounterexample = a.robotsInCounterexample;
+  }
   return {{"rules", v.rules},
           {"states", v.states},
+          {"any_robots", any},
+          {"robots_in_counterexample", inCounterexample},
           {"robot_symmetry", symmetry},
           {"memory_abstraction", abstraction},
           {"stored_state_bytes", storedStateBytes(v)},
@@ -100,7 +119,7 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
           {"violations", violations},
           {"counterexample", cx},
           {"steps", steps},
-          {"robots", v.robots},
+          {"robots", robots},
           {"algorithm", v.algorithm},
           {"collisions", v.collisions},
           {"protocol", v.protocol.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.protocol)},
@@ -163,13 +182,21 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
                                   const planner::RobotVerification& v,
                                   const std::vector<std::string>& instead) {
   std::ostringstream out;
-  out << v.rules << ", " << plural(v.robots, "robot", "robots") << " (" << v.collisions;
+  const planner::AnyRobotsAbstraction* any = v.anyRobots ? &*v.anyRobots : nullptr;
+  out << v.rules << ", "
+      << (any ? std::string("any number of robots") : plural(v.robots, "robot", "robots")) << " ("
+      << v.collisions;
   if (!v.protocol.empty()) out << ", protocol " << v.protocol;
   out << ") on " << file << " (" << plural(design.size(), "cell", "cells") << "): ";
   switch (v.verdict) {
     case verifier::Verdict::Correct:
-      out << "correct: every interleaving can still finish the design from every reachable "
-             "state, and no state has a misplaced block, a blocked site or a trapped site\n";
+      if (any)
+        out << "correct for any number of robots: no reachable state of any count has a "
+               "misplaced block, a blocked site or a trapped site, and from every one the design "
+               "can still be finished\n";
+      else
+        out << "correct: every interleaving can still finish the design from every reachable "
+               "state, and no state has a misplaced block, a blocked site or a trapped site\n";
       break;
     case verifier::Verdict::Incomplete:
       out << "incomplete\n";
@@ -183,7 +210,10 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
                   : c.stuck    ? std::string("a dead end where no block is attached any more")
                                : std::string("a dead end"))
           << " after " << plural(c.steps.size(), "step", "steps") << " ("
-          << plural(c.trace.size(), "attachment", "attachments") << ")\n";
+          << plural(c.trace.size(), "attachment", "attachments") << ")";
+      if (any && any->robotsInCounterexample != 0)
+        out << " with " << plural(any->robotsInCounterexample, "robot", "robots");
+      out << "\n";
       break;
     }
   }
@@ -195,8 +225,23 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
   out << secs << "\n";
   char bytes[32];
   std::snprintf(bytes, sizeof bytes, "%.2f", storedStateBytes(v));
-  out << "  stored: " << plural(v.storedStates, "state", "states") << ", " << bytes
-      << " bytes each\n";
+  if (!any)
+    out << "  stored: " << plural(v.storedStates, "state", "states") << ", " << bytes
+        << " bytes each\n";
+  if (any) {
+    out << "  any number of robots: " << plural(any->sharedStates, "shared state", "shared states")
+        << " (structures with the blocks' state), " << plural(any->localStates, "abstract state", "abstract states")
+        << " (the most local states of one shared state: " << any->largestLocalSet << "), "
+        << plural(any->steps, "robot step", "robot steps") << " computed\n";
+    if (any->safetyProved)
+      out << "  safety proved for every number of robots"
+          << (any->livenessProved ? "; the design can still be finished, assuming " + any->fairness
+                                  : std::string())
+          << "\n";
+    if (!any->reason.empty()) out << "  " << any->reason << "\n";
+    for (const auto& [k, verdict] : any->replays)
+      out << "  exact search with " << plural(k, "robot", "robots") << ": " << verdict << "\n";
+  }
   if (v.symmetry) {
     const auto& r = *v.symmetry;
     if (r.applied)

@@ -30,6 +30,7 @@
 #include <thread>
 
 #include "geometry/InputError.h"
+#include "planner/AnyRobotsSearch.h"
 #include "planner/DistributedRobotSearch.h"
 #include "planner/MemoryAbstraction.h"
 #include "planner/RobotVerifier.h"
@@ -70,8 +71,9 @@ struct VerifyOptions {
   std::uint64_t maxStates = 0;
   double timeLimit = 0;
   unsigned threads = 0;
-  // Robot level (--robots K > 0).
+  // Robot level (--robots K > 0, or --robots any: robots 1 and anyRobots).
   int robots = 0;
+  bool anyRobots = false;  // planner/AnyRobotsSearch.h
   std::string algorithm;
   std::string collisions;
   bool dropOnRobot = false;
@@ -252,6 +254,10 @@ int runRobotVerify(const VerifyOptions& o) {
     throw InputError("--alg2-literal", 0, 0, "applies to --algorithm 2 only");
   if (o.abstractMemory && o.mpi)
     throw InputError("--abstract-memory", 0, 0, "cannot be combined with --mpi");
+  if (o.anyRobots && (o.abstractMemory || o.mpi || o.symmetry))
+    throw InputError("--robots", 0, 0,
+                     "any: the abstraction for any number of robots cannot be combined with "
+                     "--abstract-memory, --mpi or --symmetry");
   planner::SwarmOptions swarmOptions;
   swarmOptions.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot, o.ties);
   swarmOptions.alg2Literal = o.alg2Literal;
@@ -278,6 +284,24 @@ int runRobotVerify(const VerifyOptions& o) {
   search.timeLimitSeconds = o.timeLimit;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
+  if (o.anyRobots) {
+    planner::AnyRobotsOptions any;
+    static_cast<planner::InterleavingOptions&>(any) = search;
+    planner::RobotVerification v;
+    try {
+      v = planner::verifyAnyRobots(design, algorithm, swarmOptions, any);
+    } catch (const std::length_error& e) {
+      throw InputError(o.file, 0, 0, e.what());
+    }
+    emit({o.json, o.file, design.size(), o.resources},
+         [&] {
+           nlohmann::json doc = reports::robotVerificationJson(v, *swarm);
+           if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
+           return doc;
+         },
+         [&] { return reports::robotVerificationText(o.file, design, v); });
+    return exitCodeFor(v.verdict);
+  }
   auto line = std::make_shared<ProgressLine>("verify");
   search.progress = [line](const verifier::SearchProgress& p) {
     if (line->due())
@@ -493,10 +517,17 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                 "first; 2 under --ties first): the "
                 "same verdict and counts; the JSON's `robot_symmetry` holds the states stored "
                 "(--max-states counts those), or why it was not applied");
-  sub->add_option("--robots", o->robots,
-                  "robot-level verification: every interleaving of K robots' single steps "
-                  "(planner/RobotVerifier.h) instead of a rule set")
-      ->check(wholeNumber(1, 64));
+  sub->add_option_function<std::string>(
+         "--robots",
+         [o](const std::string& text) {
+           o->anyRobots = text == "any";
+           o->robots = o->anyRobots ? 1 : static_cast<int>(parseWholeNumber("--robots", text, 1, 64));
+         },
+         "robot-level verification: every interleaving of K robots' single steps "
+         "(planner/RobotVerifier.h) instead of a rule set; `any`: a proof for every number of "
+         "robots (planner/AnyRobotsSearch.h, docs/robots-any.md) for 1A, 1C and 2, a "
+         "counterexample only when the exact search of a count K replays it")
+      ->type_name("K|any");
   sub->add_option("--algorithm", o->algorithm, "with --robots: " + planner::robotAlgorithmNames());
   sub->add_option("--collisions", o->collisions,
                   "with --robots: share (robots may stand on one site; the default) or wait (a "

@@ -111,6 +111,14 @@ class Alg2Protocol final : public RobotProtocol {
     return step.commit();
   }
 
+  // A requesting robot reads every robot with a request out (the lowest id wins a contested
+  // row, wherever along the row it stands).
+  bool mayReadRobot(const Swarm::State& s, std::size_t r, std::size_t q) const override {
+    const RobotState& o = s.robots[q];
+    return RobotProtocol::mayReadRobot(s, r, q) ||
+           (s.robots[r].requesting && o.phase == RobotPhase::Seeking && o.requesting);
+  }
+
   // The blocks answer for the site: every robot that stands on an attachable site wants it.
   bool wantsSite(const Swarm::State&, std::size_t, Cell, Cell) const override { return true; }
 

@@ -12,6 +12,7 @@
 // called concurrently (the robot-level verifier expands states from several threads).
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -139,6 +140,19 @@ class RobotProtocol {
   }
   // Alg 2: the face states of the blocks drawn (SwarmView::faces).
   virtual void drawFaces(const Swarm::State&, SwarmView&) const {}
+
+  // Whether the next step of robot r in `s` may read robot q (q != r) at all: its phase, pose or
+  // flags. The abstraction for any number of robots (planner/AnyRobotsSearch.h) computes a
+  // robot's steps beside every companion this admits, so it must hold every robot a step can
+  // read. The core reads the robots on r's site (who may attach) and on the site of r's next
+  // move (wait semantics); an arrival reads every robot at the structure, but only to refuse
+  // poses. The default admits every robot at the structure within one cell of r (either axis);
+  // a protocol that reads further must say so.
+  virtual bool mayReadRobot(const Swarm::State& s, std::size_t r, std::size_t q) const {
+    const RobotState& a = s.robots[r];
+    const RobotState& b = s.robots[q];
+    return b.atStructure() && std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1;
+  }
 
   // --- the memory abstraction (planner/MemoryAbstraction.h), for a protocol whose robots
   // remember (Swarm::State::labels, and what they count while Locating) ---

@@ -1,0 +1,65 @@
+#pragma once
+// Robot-level verification for any number of robots (`verify --robots any`): one proof that
+// holds for every count K, where planner/RobotVerifier.h proves one K at a time and its state
+// space multiplies with every robot added. The argument is in docs/robots-any.md.
+//
+// The abstraction keeps the shared state exactly (the attached blocks and the blocks' protocol
+// state, Alg 2's faces) and, per shared state G, the set L(G) of local states (phase, pose,
+// flags) that some robot may be in while the world is G. A robot in any state of L(G) may take
+// any of its steps, computed by the real step machine (planner/Swarm.h) beside one companion
+// robot in any state of L(G) that the step may read (RobotProtocol::mayReadRobot), with either
+// robot the lower id, or beside none. A step that only moves or asks adds the robot's new state
+// to L(G); an attachment leads to G' = G plus the block, and L(G') receives every state of L(G)
+// but those standing on the attached site (they back off to the cache) and the two robots' new
+// states. Every shared state is a layer (its blocks), so L(G) is complete before G's
+// attachments are taken.
+//
+// - Safety: every concrete state of every K has its world among the G reached and each robot's
+//   state in L(G) (the simulation of docs/robots-any.md), so if no G reached has a misplaced
+//   block, a blocked or a trapped site, none does for any K.
+// - The design can still be finished (from every reachable state a complete one is reachable,
+//   as verifyRobots decides for one K): argued for share-sites collisions and the paper's
+//   memoryless algorithms (1A, 1C, 2 either protocol) from a solo check: from every state of
+//   L(G) a robot alone on G attaches within finitely many steps. The lowest-id robot at the
+//   structure is then never kept waiting for good (docs/robots-any.md), so some block is always
+//   attached next. Under wait collisions, or for another algorithm, only safety is proved and
+//   the run is `incomplete` (limit `engine`) with the reason.
+//
+// Where the abstraction finds an unsafe G or a state whose solo run never attaches, that may be
+// an artefact of the abstraction, so it is never reported as such: the exact search is run for
+// K = 1, 2, ... up to AnyRobotsOptions::replayRobots, and the first K with a counterexample gives
+// the verdict, printed with that K. If none has one, the run is `incomplete`, limit `engine`.
+//
+// Robots that remember (1B's label maps) are not covered: the run is `incomplete`, limit
+// `engine`, before any search.
+
+#include <cstddef>
+
+#include "geometry/ShapeMap.h"
+#include "planner/InterleavingSearch.h"
+#include "planner/RobotAlgorithms.h"
+#include "planner/RobotVerifier.h"
+#include "planner/Swarm.h"
+
+namespace cairn::planner {
+
+struct AnyRobotsOptions : InterleavingOptions {
+  // The counts whose exact search may replay what the abstraction found: 1 .. replayRobots.
+  std::size_t replayRobots = 4;
+};
+
+// "" when the abstraction applies to the algorithm (its robots keep no memory beyond a trip),
+// else why not.
+std::string anyRobotsObstacle(const Swarm& swarm);
+
+// Verifies `design` under `algorithm` for every number of robots. The result's `anyRobots` holds
+// the abstraction's counts; `states` counts its abstract states (shared state, local state) and
+// `transitions` the robot steps computed, unless the verdict is a counterexample, whose counts
+// and trace are those of the exact search with anyRobots->robotsInCounterexample robots.
+// Throws std::invalid_argument where Swarm does (the design does not suit the algorithm) and
+// std::length_error where verifyRobots does.
+RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
+                                  const RobotAlgorithmInfo& algorithm, const SwarmOptions& swarm,
+                                  const AnyRobotsOptions& options);
+
+}  // namespace cairn::planner
