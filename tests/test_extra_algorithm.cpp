@@ -13,36 +13,13 @@
 #include "planner/Simulator.h"
 #include "planner/Swarm.h"
 #include "planner/protocols/Alg1Protocol.h"
+#include "tests/Alg1Eager.h"
 
 using namespace cairn;
 
 namespace {
 
-class Alg1Eager final : public planner::Alg1Protocol {
- public:
-  explicit Alg1Eager(const planner::Swarm& swarm) : Alg1Protocol(swarm, "1C-eager") {}
-
-  verifier::Alg1Step decide(const verifier::Alg1Robot& belief,
-                            const planner::BeliefWorld& world) const override {
-    // The paper's rule, with seen-row-start taken as always true.
-    return verifier::alg1Step({belief.pose, true}, world);
-  }
-
- protected:
-  bool readsPosition(const planner::RobotStep&) const override { return true; }  // as 1C
-};
-
-planner::RobotAlgorithmInfo eagerAlgorithm() {
-  planner::RobotAlgorithmInfo info;
-  info.name = "1C-eager";
-  info.description = "Alg 1C attaching at every end of a row (tests only)";
-  info.source = "tests/test_extra_algorithm.cpp";
-  info.markerRules = geometry::Algorithm::A1C;
-  info.make = [](const planner::Swarm& swarm) -> std::unique_ptr<planner::RobotProtocol> {
-    return std::make_unique<Alg1Eager>(swarm);
-  };
-  return info;
-}
+using test::eagerAlgorithm;
 
 const bool registered = (planner::registerRobotAlgorithm(eagerAlgorithm()), true);
 

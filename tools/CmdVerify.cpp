@@ -73,6 +73,7 @@ struct VerifyOptions {
   unsigned threads = 0;
   // Robot level (--robots K > 0, or --robots any: robots 1 and anyRobots).
   int robots = 0;
+  std::string robotsText;  // as given: K or "any"
   bool anyRobots = false;  // planner/AnyRobotsSearch.h
   std::string algorithm;
   std::string collisions;
@@ -517,16 +518,16 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                 "first; 2 under --ties first): the "
                 "same verdict and counts; the JSON's `robot_symmetry` holds the states stored "
                 "(--max-states counts those), or why it was not applied");
-  sub->add_option_function<std::string>(
-         "--robots",
-         [o](const std::string& text) {
-           o->anyRobots = text == "any";
-           o->robots = o->anyRobots ? 1 : static_cast<int>(parseWholeNumber("--robots", text, 1, 64));
-         },
-         "robot-level verification: every interleaving of K robots' single steps "
-         "(planner/RobotVerifier.h) instead of a rule set; `any`: a proof for every number of "
-         "robots (planner/AnyRobotsSearch.h, docs/robots-any.md) for 1A, 1C and 2, a "
-         "counterexample only when the exact search of a count K replays it")
+  sub->add_option("--robots", o->robotsText,
+                  "robot-level verification: every interleaving of K robots' single steps "
+                  "(planner/RobotVerifier.h) instead of a rule set; `any`: a proof for every "
+                  "number of robots (planner/AnyRobotsSearch.h, docs/robots-any.md) for 1A, 1C "
+                  "and 2, a counterexample only when the exact search of a count K replays it")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return text == "any" ? std::string() : wholeNumberProblem(text, 1, 64);
+          },
+          "K|any"))
       ->type_name("K|any");
   sub->add_option("--algorithm", o->algorithm, "with --robots: " + planner::robotAlgorithmNames());
   sub->add_option("--collisions", o->collisions,
@@ -565,7 +566,13 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
                   "variant and --explore-all), to the same answer as one uninterrupted run")
       ->type_name("FILE")
       ->each([o](const std::string&) { o->resumeGiven = true; });
-  return [o] { return runVerify(*o); };
+  return [o] {
+    if (!o->robotsText.empty()) {
+      o->anyRobots = o->robotsText == "any";
+      o->robots = o->anyRobots ? 1 : static_cast<int>(std::stoi(o->robotsText));
+    }
+    return runVerify(*o);
+  };
 });
 
 }  // namespace

@@ -1,0 +1,295 @@
+// Robot-level verification for any number of robots (planner/AnyRobotsSearch.h): the
+// abstraction never proves a design where the exact search of some count K finds a
+// counterexample (on every small library design, every algorithm it covers and every collision
+// rule), its counterexamples are the exact search's with the K it names, and the CLI prints
+// "robots": "any".
+
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "geometry/ShapeParser.h"
+#include "planner/AnyRobotsSearch.h"
+#include "planner/RobotAlgorithms.h"
+#include "planner/RobotVerifier.h"
+#include "planner/Swarm.h"
+#include "planner/protocols/Alg1Protocol.h"
+#include "tests/Alg1Eager.h"
+#include "tests/CliRunner.h"
+#include "tests/ShapeLibrary.h"
+#include "tests/TempDir.h"
+
+using namespace cairn;
+
+namespace {
+
+// Alg 1C under the collision rule Swarm once had (planner/README.md, "Does concurrency break
+// ..."): a robot that wants its site while a lower-id robot standing there wants it too yields:
+// it takes the site as taken and walks on, its seen-row-start flag still set. Its step reads the
+// robot beside it, which a one-robot abstraction would miss.
+class Alg1Yield final : public planner::Alg1Protocol {
+ public:
+  explicit Alg1Yield(const planner::Swarm& swarm) : Alg1Protocol(swarm, "1C-yield") {}
+
+  bool seek(planner::RobotStep& step) const override {
+    const planner::RobotState& rb = step.robot;
+    const verifier::Alg1Robot belief{{step.site, rb.heading}, rb.seenRowStart};
+    if (decide(belief, planner::BeliefWorld{swarm_, step.state, {0, 0}}).attach)
+      for (std::size_t q = 0; q < step.r; ++q) {
+        const planner::RobotState& o = step.state.robots[q];
+        if (o.phase != planner::RobotPhase::Seeking || o.x != step.site.x || o.y != step.site.y ||
+            !wantsSite(step.state, q, step.site, {0, 0}))
+          continue;
+        if (step.moveBlocked) return false;
+        step.walk(false);
+        step.say([&] { return "yields " + step.siteText() + ", " + step.walkText(); });
+        return step.commit();
+      }
+    return Alg1Protocol::seek(step);
+  }
+
+ protected:
+  bool readsPosition(const planner::RobotStep&) const override { return true; }  // as 1C
+  std::string robotIdsMatter(const planner::SwarmOptions&) const override {
+    return "the higher id yields";
+  }
+};
+
+planner::RobotAlgorithmInfo yieldAlgorithm() {
+  planner::RobotAlgorithmInfo info;
+  info.name = "1C-yield";
+  info.description = "Alg 1C whose robots yield a contested site and walk on (tests only)";
+  info.source = "tests/test_robots_any.cpp";
+  info.markerRules = geometry::Algorithm::A1C;
+  info.make = [](const planner::Swarm& swarm) -> std::unique_ptr<planner::RobotProtocol> {
+    return std::make_unique<Alg1Yield>(swarm);
+  };
+  return info;
+}
+
+const bool registered = (planner::registerRobotAlgorithm(test::eagerAlgorithm()),
+                         planner::registerRobotAlgorithm(yieldAlgorithm()), true);
+
+const planner::RobotAlgorithmInfo& algorithm(const std::string& name) {
+  REQUIRE(registered);
+  const planner::RobotAlgorithmInfo* info = planner::findRobotAlgorithm(name);
+  REQUIRE(info != nullptr);
+  return *info;
+}
+
+geometry::ShapeMap shape(const std::string& text) { return geometry::parseShape(text, "test"); }
+
+planner::RobotVerification any(const geometry::ShapeMap& design, const std::string& a,
+                               planner::SwarmOptions o = {}) {
+  return planner::verifyAnyRobots(design, algorithm(a), o, {});
+}
+
+planner::RobotVerification exact(const geometry::ShapeMap& design, const std::string& a,
+                                 int robots, planner::SwarmOptions o = {},
+                                 std::uint64_t maxStates = 0) {
+  const planner::Swarm swarm(design, algorithm(a), robots, o);
+  planner::InterleavingOptions options;
+  options.maxStates = maxStates;
+  return planner::verifyRobots(swarm, options, true,
+                               planner::robotSymmetryObstacle(swarm).empty());
+}
+
+struct Semantics {
+  const char* name;
+  planner::SwarmOptions options;
+};
+
+std::vector<Semantics> everySemantics() {
+  std::vector<Semantics> out;
+  out.push_back({"share", {}});
+  planner::SwarmOptions wait;
+  wait.collisions.shareSites = false;
+  out.push_back({"wait", wait});
+  planner::SwarmOptions drop;
+  drop.collisions.dropOnRobot = true;
+  out.push_back({"drop-on-robot", drop});
+  planner::SwarmOptions first;
+  first.collisions.firstWins = true;
+  out.push_back({"first-wins", first});
+  return out;
+}
+
+// Checks `a` (the abstraction's run) against the exact search of 1..maxRobots robots: never
+// `correct` where one finds a counterexample, and a counterexample only as one of them gives it.
+// Returns whether some count found a counterexample.
+bool agrees(const geometry::ShapeMap& design, const std::string& alg,
+            const planner::SwarmOptions& o, const planner::RobotVerification& a, int maxRobots) {
+  REQUIRE(a.anyRobots);
+  bool failing = false;
+  for (int k = 1; k <= maxRobots; ++k) {
+    const auto e = exact(design, alg, k, o, 3'000'000);
+    if (e.verdict == verifier::Verdict::Incomplete) break;
+    if (e.verdict == verifier::Verdict::Counterexample) {
+      failing = true;
+      CHECK(a.verdict != verifier::Verdict::Correct);
+    }
+    if (a.anyRobots->robotsInCounterexample == static_cast<std::size_t>(k)) {
+      REQUIRE(e.verdict == verifier::Verdict::Counterexample);
+      REQUIRE(a.counterexample);
+      CHECK(a.counterexample->kind == e.counterexample->kind);
+      CHECK(a.counterexample->steps == e.counterexample->steps);
+    }
+  }
+  if (a.verdict == verifier::Verdict::Counterexample) {
+    CHECK(a.anyRobots->robotsInCounterexample >= 1);
+    CHECK(a.anyRobots->robotsInCounterexample <= static_cast<std::size_t>(maxRobots));
+  }
+  return failing;
+}
+
+}  // namespace
+
+TEST_CASE("any robots: never correct where a count K finds a counterexample, library designs") {
+  std::size_t runs = 0, proved = 0;
+  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 9)) {
+    for (const std::string alg : {"1A", "1C", "2", "2-literal", "1B"}) {
+      for (const Semantics& sem : everySemantics()) {
+        planner::SwarmOptions o = sem.options;
+        o.alg2Literal = alg == "2-literal";
+        const std::string name = alg == "2-literal" ? "2" : alg;
+        std::optional<planner::RobotVerification> a;
+        try {
+          a = any(s.design, name, o);
+        } catch (const std::invalid_argument&) {
+          continue;  // 1A without a marker edge facing out
+        }
+        INFO(s.path << " " << alg << " " << sem.name);
+        ++runs;
+        proved += a->verdict == verifier::Verdict::Correct;
+        if (alg == "1B") {  // robots with memory: outside the abstraction
+          CHECK(a->verdict == verifier::Verdict::Incomplete);
+          CHECK(a->limit == verifier::Limit::Engine);
+          continue;
+        }
+        // Wait collisions: only safety is argued, never a proof of the whole.
+        if (!sem.options.collisions.shareSites) CHECK(a->verdict != verifier::Verdict::Correct);
+        const int maxRobots = sem.name == std::string("share") ? (s.design.size() <= 6 ? 4 : 3)
+                                                               : 2;
+        agrees(s.design, name, o, *a, maxRobots);
+      }
+    }
+  }
+  CHECK(runs > 100);
+  CHECK(proved > 40);  // the paper's algorithms under share-sites: proved
+}
+
+TEST_CASE("any robots: the yield-and-walk-on rule's 15-step gap on the 3 x 3 square") {
+  const geometry::ShapeMap square =
+      geometry::readShapeFile(test::sourcePath("shapes/paper/square-03.shape"));
+  // One robot alone never meets the rule: the abstraction must consider a pair.
+  CHECK(exact(square, "1C-yield", 1).verdict == verifier::Verdict::Correct);
+  const auto two = exact(square, "1C-yield", 2);
+  REQUIRE(two.verdict == verifier::Verdict::Counterexample);
+  CHECK(two.counterexample->kind == planner::RobotProperty::Blocked);
+  CHECK(two.counterexample->steps.size() == 15);
+  const auto a = any(square, "1C-yield");
+  REQUIRE(a.verdict == verifier::Verdict::Counterexample);
+  CHECK(a.anyRobots->robotsInCounterexample == 2);
+  CHECK(!a.anyRobots->safetyProved);
+  CHECK(a.counterexample->kind == planner::RobotProperty::Blocked);
+  CHECK(a.counterexample->steps == two.counterexample->steps);
+  CHECK(a.counterexample->trace ==
+        std::vector<geometry::Cell>{{0, -1}, {1, 0}, {2, 0}, {2, -1}});
+  // The rule Swarm has instead (the lowest id attaches, the others back off) is proved.
+  CHECK(any(square, "1C").verdict == verifier::Verdict::Correct);
+}
+
+TEST_CASE("any robots: the test-only 1C-eager's blocked site, with one robot") {
+  const auto rows = shape("marker-edge = west\n###\nM##\n");
+  const auto a = any(rows, "1C-eager");
+  REQUIRE(a.verdict == verifier::Verdict::Counterexample);
+  CHECK(a.anyRobots->robotsInCounterexample == 1);
+  CHECK(a.counterexample->kind == planner::RobotProperty::Blocked);
+  CHECK(a.anyRobots->reason.find("a blocked site") != std::string::npos);
+  agrees(rows, "1C-eager", {}, a, 3);
+  // Safety proved, but the liveness argument covers only the paper's algorithms.
+  const auto bar = shape("marker-edge = west\nM###\n");
+  const auto b = any(bar, "1C-eager");
+  CHECK(b.verdict == verifier::Verdict::Incomplete);
+  CHECK(b.limit == verifier::Limit::Engine);
+  CHECK(b.anyRobots->safetyProved);
+  CHECK(!b.anyRobots->livenessProved);
+  CHECK(b.anyRobots->reason.find("argued for the paper's algorithms") != std::string::npos);
+}
+
+TEST_CASE("any robots: the literal Alg 2's dead end on the L tromino, with one robot") {
+  const auto tromino = shape("##\nM.\n");
+  planner::SwarmOptions o;
+  o.alg2Literal = true;
+  const auto a = any(tromino, "2", o);
+  CHECK(a.rules == "robots:2-literal");
+  REQUIRE(a.verdict == verifier::Verdict::Counterexample);
+  CHECK(a.anyRobots->safetyProved);  // no unsafe state: the design just cannot be finished
+  CHECK(a.anyRobots->robotsInCounterexample == 1);
+  const auto& cx = *a.counterexample;
+  CHECK(cx.kind == planner::RobotProperty::DeadEnd);
+  CHECK(cx.stuck);
+  CHECK(cx.trace == std::vector<geometry::Cell>{{0, 1}});
+  agrees(tromino, "2", o, a, 3);
+  // alg2-fixed is proved there.
+  CHECK(any(tromino, "2").verdict == verifier::Verdict::Correct);
+}
+
+TEST_CASE("any robots: exact counts on the 2-cell bar under 1C") {
+  // M# : one shared state before the attachment (the marker) and the complete one; the counts
+  // are the abstraction's own, pinned so that a change to it shows.
+  const auto bar = shape("M#\n");
+  const auto a = any(bar, "1C");
+  REQUIRE(a.verdict == verifier::Verdict::Correct);
+  CHECK(a.anyRobots->sharedStates == 2);
+  CHECK(a.anyRobots->safetyProved);
+  CHECK(a.anyRobots->livenessProved);
+  CHECK(a.completeStates == 1);
+  // Away, and each pose of the marker's outer contour with seen-row-start clear or set.
+  const planner::Swarm one(bar, geometry::Algorithm::A1C, 1);
+  CHECK(a.anyRobots->largestLocalSet == 1 + 2 * one.outerContour(one.initial()).size());
+}
+
+TEST_CASE("cli: verify --robots any prints \"robots\": \"any\" and the abstraction's counts") {
+  test::TempDir dir;
+  const std::string file = dir.write("l3.shape", "marker-edge = west\n#.\nM#\n");
+  auto r = test::runCairn("verify '" + file + "' --robots any --algorithm 1C --json");
+  REQUIRE(r.exitCode == 0);
+  auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc["robots"] == "any");
+  CHECK(doc["verdict"] == "correct");
+  CHECK(doc["robots_in_counterexample"].is_null());
+  CHECK(doc["any_robots"]["safety_proved"] == true);
+  CHECK(doc["any_robots"]["liveness_proved"] == true);
+  CHECK(doc["any_robots"]["shared_states"].get<int>() >= 3);
+  CHECK(doc["states"] == doc["any_robots"]["local_states"]);
+
+  r = test::runCairn("verify '" + file + "' --robots any --algorithm 1C");
+  REQUIRE(r.exitCode == 0);
+  CHECK(r.out.find("robots:1C, any number of robots (share-sites") != std::string::npos);
+  CHECK(r.out.find("correct for any number of robots") != std::string::npos);
+
+  const std::string tromino = dir.write("tromino.shape", "##\nM.\n");
+  r = test::runCairn("verify '" + tromino + "' --robots any --algorithm 2 --alg2-literal --json");
+  REQUIRE(r.exitCode == 1);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["verdict"] == "counterexample");
+  CHECK(doc["robots"] == "any");
+  CHECK(doc["robots_in_counterexample"] == 1);
+  CHECK(doc["counterexample"]["kind"] == "dead_end");
+
+  r = test::runCairn("verify '" + file + "' --robots any --algorithm 1B --json");
+  REQUIRE(r.exitCode == 3);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["verdict"] == "incomplete");
+  CHECK(doc["limit"] == "engine");
+  CHECK(doc["any_robots"]["reason"].get<std::string>().find("remember") != std::string::npos);
+
+  r = test::runCairn("verify '" + file + "' --robots many --algorithm 1C");
+  CHECK(r.exitCode == 2);
+  r = test::runCairn("verify '" + file + "' --robots any --algorithm 1C --symmetry");
+  CHECK(r.exitCode == 2);
+}
