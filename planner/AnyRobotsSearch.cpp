@@ -383,8 +383,10 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   AnyRobotsAbstraction a;
   const std::string liveness = livenessObstacle(pair);
   a.fairness = liveness.empty()
-                   ? "share-sites: the lowest-id robot at the structure is never kept from "
-                     "attaching for good (docs/robots-any.md)"
+                   ? "a free scheduler, as for --robots K: from every reachable state some "
+                     "schedule finishes the design (share-sites: the lowest-id robot at the "
+                     "structure attaches next, robots passing its site moved aside; "
+                     "docs/robots-any.md)"
                    : "";
   if (const std::string why = anyRobotsObstacle(pair); !why.empty()) {
     a.reason = why;

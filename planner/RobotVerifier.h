@@ -107,7 +107,7 @@ struct AnyRobotsAbstraction {
   std::uint64_t steps = 0;            // robot steps computed, each beside one companion or none
   bool safetyProved = false;          // no reachable shared state is unsafe, for every K
   bool livenessProved = false;        // ... and the design can be finished from every state
-  std::string fairness;  // the collision rule the liveness argument uses (docs/robots-any.md)
+  std::string fairness;  // the scheduler the liveness argument assumes (docs/robots-any.md)
   std::string reason;    // why the abstraction did not decide, when it did not
   // The concrete count whose exact search (verifyRobots) gave the counterexample; 0 if none.
   std::size_t robotsInCounterexample = 0;

@@ -64,6 +64,8 @@ nlohmann::json robotVerificationJson(const planner::RobotVerification& v,
       limitDetail["option"] = "--" + std::string(verifier::toString(v.limit));
     // The abstraction could not decide: the exact search (without it) is the other answer.
     if (v.limit == verifier::Limit::Engine && v.abstraction) limitDetail["option"] = "--abstract-memory";
+    // --robots any that could not decide: the exact search of a count K is the other answer.
+    if (v.limit == verifier::Limit::Engine && v.anyRobots) limitDetail["option"] = "--robots";
     if (!instead.empty()) limitDetail["instead"] = instead;
   }
   nlohmann::json abstraction = nullptr;
@@ -235,7 +237,7 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
         << plural(any->steps, "robot step", "robot steps") << " computed\n";
     if (any->safetyProved)
       out << "  safety proved for every number of robots"
-          << (any->livenessProved ? "; the design can still be finished, assuming " + any->fairness
+          << (any->livenessProved ? "; the design can still be finished, under " + any->fairness
                                   : std::string())
           << "\n";
     if (!any->reason.empty()) out << "  " << any->reason << "\n";
