@@ -20,8 +20,8 @@
 
 namespace cairn::planner {
 
-using geometry::Cell;
 using detail::SafetyCheck;
+using geometry::Cell;
 
 namespace {
 
@@ -256,15 +256,16 @@ class Abstraction {
     }
     const std::vector<Cell> had = pair_.structure(before), now = pair_.structure(after);
     std::vector<Cell> added;
-    std::set_difference(now.begin(), now.end(), had.begin(), had.end(),
-                        std::back_inserter(added), geometry::rowMajorLess);
+    std::set_difference(now.begin(), now.end(), had.begin(), had.end(), std::back_inserter(added),
+                        geometry::rowMajorLess);
     const Cell site = added.front();
     const RobotState& o = before.robots[q];
-    const bool displaced = o.atStructure() && siteOf(o) == site &&
-                           after.robots[q] == RobotState{RobotPhase::Away};
+    const bool displaced =
+        o.atStructure() && siteOf(o) == site && after.robots[q] == RobotState{RobotPhase::Away};
     if (!(after.robots[q] == o) && !displaced) {
-      broken_ = "an attachment changed another robot's state other than by sending it from the "
-                "attached site";
+      broken_ =
+          "an attachment changed another robot's state other than by sending it from the "
+          "attached site";
       return false;
     }
     Attachment& at = out[sharedKey(after)];
@@ -315,8 +316,8 @@ class Abstraction {
       }
       for (const std::string& k : path) attaches[k] = result;
       if (!result) {
-        notLiveRobot_ = std::string(toString(start.phase)) + " at " +
-                        geometry::toString(start.pose());
+        notLiveRobot_ =
+            std::string(toString(start.phase)) + " at " + geometry::toString(start.pose());
         return false;
       }
     }
@@ -349,9 +350,10 @@ std::string propertiesText(SafetyMask m) {
   std::string text;
   for (RobotProperty p : {RobotProperty::Misplaced, RobotProperty::Blocked, RobotProperty::Trapped})
     if (m & detail::bitOf(p))
-      text += (text.empty() ? "" : ", ") + std::string(p == RobotProperty::Misplaced ? "a misplaced block"
-                                                       : p == RobotProperty::Blocked ? "a blocked site"
-                                                                                     : "a trapped site");
+      text += (text.empty() ? "" : ", ") +
+              std::string(p == RobotProperty::Misplaced ? "a misplaced block"
+                          : p == RobotProperty::Blocked ? "a blocked site"
+                                                        : "a trapped site");
   return text;
 }
 
@@ -427,9 +429,10 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
     case Abstraction::Outcome::Proved:
       a.safetyProved = true;
       if (!liveness.empty()) {
-        a.reason = "no reachable state has a misplaced block, a blocked or a trapped site, for "
-                   "every number of robots; " +
-                   liveness;
+        a.reason =
+            "no reachable state has a misplaced block, a blocked or a trapped site, for "
+            "every number of robots; " +
+            liveness;
         return finish(verifier::Verdict::Incomplete, verifier::Limit::Engine);
       }
       a.livenessProved = true;
@@ -444,15 +447,17 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   std::string found;
   if (outcome == Abstraction::Outcome::Unsafe) {
     const std::uint32_t g = *abs.found();
-    found = "the abstraction reaches " + propertiesText(SafetyCheck{verifier::DesignMasks(design)}(abs.world(g))) +
+    found = "the abstraction reaches " +
+            propertiesText(SafetyCheck{verifier::DesignMasks(design)}(abs.world(g))) +
             " after attaching " + cellsText(abs.pathTo(g));
   } else {
     a.safetyProved = true;
     const std::uint32_t g = *abs.notLive();
-    found = "no reachable state has a misplaced block, a blocked or a trapped site, for every "
-            "number of robots; but a robot " +
-            abs.notLiveRobot() + " on the structure after attaching " +
-            cellsText(abs.pathTo(g)) + " never attaches when alone";
+    found =
+        "no reachable state has a misplaced block, a blocked or a trapped site, for every "
+        "number of robots; but a robot " +
+        abs.notLiveRobot() + " on the structure after attaching " + cellsText(abs.pathTo(g)) +
+        " never attaches when alone";
   }
   for (std::size_t k = 1; k <= search.replayRobots; ++k) {
     InterleavingOptions exact = search;

@@ -612,6 +612,40 @@ std::string renderHtml(const DesignReport& r) {
   }
   h << "</section>\n";
 
+  if (!r.robotLevel.empty()) {
+    h << "<section id=\"robot-level\"><h2>Robot-level verification</h2>\n<p>Every interleaving "
+         "of the robots' single steps, for any number of robots (docs/robots-any.md); default "
+         "collision semantics.</p>\n<table><tr><th>algorithm</th><th>verdict</th><th>for</th>"
+         "<th>abstract states</th><th>note</th></tr>\n";
+    for (const auto& rl : r.robotLevel) {
+      if (!rl.skipped.empty()) {
+        h << "<tr><td>Alg " << escapeHtml(rl.algorithm) << "</td><td>-</td><td>-</td><td>-</td><td>"
+          << escapeHtml(rl.skipped) << "</td></tr>\n";
+        continue;
+      }
+      const auto& v = rl.result;
+      const auto* a = v.anyRobots ? &*v.anyRobots : nullptr;
+      const bool ok = v.verdict == verifier::Verdict::Correct;
+      const bool bad = v.verdict == verifier::Verdict::Counterexample;
+      std::string who = ok         ? "any number of robots"
+                        : bad && a ? std::to_string(a->robotsInCounterexample) +
+                                         (a->robotsInCounterexample == 1 ? " robot" : " robots")
+                                   : "-";
+      std::string note = a ? a->reason : std::string();
+      if (bad && v.counterexample)
+        note = std::string(planner::toString(v.counterexample->kind)) + " after " +
+               std::to_string(v.counterexample->steps.size()) + " steps" +
+               (note.empty() ? "" : "; " + note);
+      if (v.limit != verifier::Limit::None && v.limit != verifier::Limit::Engine)
+        note = "stopped by " + verifier::limitPhrase(v.limit);
+      const char* rowClass = ok ? "ok" : bad ? "bad" : "warn";
+      h << "<tr class=\"" << rowClass << "\"><td>Alg " << escapeHtml(rl.algorithm) << "</td><td><b>"
+        << verifier::toString(v.verdict) << "</b></td><td>" << escapeHtml(who) << "</td><td>"
+        << (a ? a->localStates : 0) << "</td><td>" << escapeHtml(note) << "</td></tr>\n";
+    }
+    h << "</table>\n</section>\n";
+  }
+
   h << "<section id=\"plan\"><h2>Plan</h2>\n";
   if (!r.plan) {
     h << "<p>" << escapeHtml(r.planSkipped.empty() ? "Not planned." : r.planSkipped) << "</p>\n";

@@ -11,6 +11,7 @@
 #include "geometry/ShapeMap.h"
 #include "geometry/Validation.h"
 #include "planner/BuildPlan.h"
+#include "planner/RobotVerifier.h"
 #include "planner/SwarmView.h"
 #include "reports/SimulateReport.h"
 #include "verifier/Explorer.h"
@@ -34,6 +35,13 @@ struct SimulationSection {
   std::vector<std::vector<std::array<std::uint8_t, 4>>> frameFaces;
 };
 
+// One algorithm's robot-level verification for any number of robots (planner/AnyRobotsSearch.h).
+struct RobotLevelSection {
+  std::string algorithm;  // "1A", "1C", "2"
+  std::string skipped;    // why it was not run (the design is invalid for it), or empty
+  planner::RobotVerification result;
+};
+
 // How a verification was decided and how the page should read it.
 struct VerificationSource {
   std::string engine;     // "explicit", "induction", "pdr", "bmc": the engine that answered
@@ -53,13 +61,16 @@ struct DesignReport {
   std::vector<std::string> variants;  // per verification: the Alg 1 variant in force, or ""
   std::vector<VerificationSource> sources;     // per verification (absent: explicit, no baseline)
   std::vector<SimulationSection> simulations;  // empty: the section says it was not asked
+  // Empty: no robot-level section (it is asked for with `report --robots-any`).
+  std::vector<RobotLevelSection> robotLevel;
   std::optional<planner::BuildPlan> plan;
   std::string planSkipped;  // why there is no plan, when there is none
   std::vector<std::string> commands;  // the exact commands that reproduce every figure
 };
 
 // A complete HTML document (inline CSS, SVG and one small script; no external references), with
-// sections id="validation", "verification", "simulation", "plan" and "reproduce". Well-formed
+// sections id="validation", "verification", "simulation", "plan" and "reproduce" (and
+// "robot-level" when the report holds robot-level runs). Well-formed
 // XML as well as HTML, so that any XML parser can check it.
 std::string renderHtml(const DesignReport& report);
 

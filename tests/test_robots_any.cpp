@@ -87,14 +87,12 @@ planner::RobotVerification any(const geometry::ShapeMap& design, const std::stri
   return planner::verifyAnyRobots(design, algorithm(a), o, {});
 }
 
-planner::RobotVerification exact(const geometry::ShapeMap& design, const std::string& a,
-                                 int robots, planner::SwarmOptions o = {},
-                                 std::uint64_t maxStates = 0) {
+planner::RobotVerification exact(const geometry::ShapeMap& design, const std::string& a, int robots,
+                                 planner::SwarmOptions o = {}, std::uint64_t maxStates = 0) {
   const planner::Swarm swarm(design, algorithm(a), robots, o);
   planner::InterleavingOptions options;
   options.maxStates = maxStates;
-  return planner::verifyRobots(swarm, options, true,
-                               planner::robotSymmetryObstacle(swarm).empty());
+  return planner::verifyRobots(swarm, options, true, planner::robotSymmetryObstacle(swarm).empty());
 }
 
 struct Semantics {
@@ -171,8 +169,7 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         }
         // Wait collisions: only safety is argued, never a proof of the whole.
         if (!sem.options.collisions.shareSites) CHECK(a->verdict != verifier::Verdict::Correct);
-        const int maxRobots = sem.name == std::string("share") ? (s.design.size() <= 6 ? 4 : 3)
-                                                               : 2;
+        const int maxRobots = sem.name == std::string("share") ? (s.design.size() <= 6 ? 4 : 3) : 2;
         agrees(s.design, name, o, *a, maxRobots);
       }
     }
@@ -196,8 +193,7 @@ TEST_CASE("any robots: the yield-and-walk-on rule's 15-step gap on the 3 x 3 squ
   CHECK(!a.anyRobots->safetyProved);
   CHECK(a.counterexample->kind == planner::RobotProperty::Blocked);
   CHECK(a.counterexample->steps == two.counterexample->steps);
-  CHECK(a.counterexample->trace ==
-        std::vector<geometry::Cell>{{0, -1}, {1, 0}, {2, 0}, {2, -1}});
+  CHECK(a.counterexample->trace == std::vector<geometry::Cell>{{0, -1}, {1, 0}, {2, 0}, {2, -1}});
   // The rule Swarm has instead (the lowest id attaches, the others back off) is proved.
   CHECK(any(square, "1C").verdict == verifier::Verdict::Correct);
 }

@@ -1,6 +1,6 @@
 // `cairn report FILE... [-o PATH] [--rules LIST] [--robots K] [--runs R] [--no-simulate]
-//  [--no-plan] [--json] [--engine E] [--max-states N] [--max-memory B] [--time-limit S]
-//  [--drop-time-budget S]`
+//  [--robots-any] [--no-plan] [--json] [--engine E] [--max-states N] [--max-memory B]
+//  [--time-limit S] [--drop-time-budget S]`
 //
 // One self-contained HTML page per design: validation, verification per rule set, simulation per
 // algorithm, a plan and the commands that reproduce each figure. One FILE and -o NAME.html (or no
@@ -23,6 +23,7 @@
 
 #include "geometry/InputError.h"
 #include "geometry/Validation.h"
+#include "planner/AnyRobotsSearch.h"
 #include "planner/BuildPlan.h"
 #include "planner/RobotModel.h"
 #include "planner/Simulator.h"
@@ -55,6 +56,7 @@ struct ReportOptions {
   std::string out;
   bool json = false;
   bool noSimulate = false;
+  bool robotsAny = false;  // the robot-level section: verify --robots any per algorithm
   bool noPlan = false;
   int robots = 10;
   int runs = 3;
@@ -269,6 +271,38 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
                                   " --seed 1");
     }
   }
+  if (o.robotsAny) {
+    for (geometry::Algorithm a :
+         {geometry::Algorithm::A1A, geometry::Algorithm::A1C, geometry::Algorithm::A2}) {
+      if (verifier::interruptRequested()) break;
+      reports::RobotLevelSection section;
+      section.algorithm = std::string(geometry::toString(a));
+      geometry::ValidationOptions vo;
+      vo.algorithm = a;
+      const auto valid = geometry::validate(design, vo);
+      if (!valid.valid) {
+        section.skipped = "the design is not valid for Alg " + section.algorithm + " (" +
+                          valid.problems.front().kind + ")";
+      } else {
+        stage(index, total, file,
+              "robot-level verification of Alg " + section.algorithm + " for any number of robots");
+        planner::AnyRobotsOptions ao;
+        ao.timeLimitSeconds = o.timeLimit;
+        ao.maxMemoryBytes = memoryLimit(o.maxMemory);
+        const planner::RobotAlgorithmInfo& info = planner::robotAlgorithm(a);
+        planner::SwarmOptions so;
+        so.collisions = info.collisions;
+        try {
+          section.result = planner::verifyAnyRobots(design, info, so, ao);
+          report.commands.push_back("cairn verify " + f + " --robots any --algorithm " +
+                                    section.algorithm);
+        } catch (const std::exception& e) {
+          section.skipped = e.what();
+        }
+      }
+      report.robotLevel.push_back(std::move(section));
+    }
+  }
   if (!o.noPlan && !verifier::interruptRequested()) {
     // The plan follows the first rule set that is correct on this design: a plan under a rule
     // set with a counterexample would only restate it.
@@ -308,6 +342,7 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   if (o.maxStates != 0) again += " --max-states " + std::to_string(o.maxStates);
   if (!o.maxMemory.empty()) again += " --max-memory " + reports::shellWord(o.maxMemory);
   if (o.timeLimit != 60) again += " --time-limit " + readableNumber(o.timeLimit);
+  if (o.robotsAny) again += " --robots-any";
   report.commands.push_back(again + " -o report.html");
 
   int& code = page.code;
@@ -322,6 +357,8 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   }
   for (const auto& s : report.simulations)
     if (s.skipped.empty() && !reports::allComplete(s.summary)) code = kFails;
+  for (const auto& rl : report.robotLevel)
+    if (rl.skipped.empty() && rl.result.verdict == verifier::Verdict::Counterexample) code = kFails;
   if (report.plan && report.plan->outcome() == planner::PlanOutcome::Failed) code = kFails;
   if (report.plan && report.plan->outcome() == planner::PlanOutcome::OutOfBudget && code == kHolds)
     code = kLimit;
@@ -344,6 +381,26 @@ nlohmann::json pageJson(const PageResult& p) {
       doc["simulations"].push_back(reports::simulationJson(s.summary));
   }
   if (r.plan) doc["plan"] = reports::planJson(*r.plan);
+  if (!r.robotLevel.empty()) {
+    doc["robot_level"] = nlohmann::json::array();
+    for (const auto& rl : r.robotLevel) {
+      nlohmann::json e = {{"algorithm", rl.algorithm}, {"robots", "any"}};
+      if (!rl.skipped.empty()) {
+        e["skipped"] = rl.skipped;
+      } else {
+        const auto& a = rl.result.anyRobots;
+        e["verdict"] = std::string(verifier::toString(rl.result.verdict));
+        e["limit"] = rl.result.limit == verifier::Limit::None
+                         ? nlohmann::json(nullptr)
+                         : nlohmann::json(std::string(verifier::limitName(rl.result.limit)));
+        e["robots_in_counterexample"] = a && a->robotsInCounterexample != 0
+                                            ? nlohmann::json(a->robotsInCounterexample)
+                                            : nlohmann::json(nullptr);
+        e["reason"] = a && !a->reason.empty() ? nlohmann::json(a->reason) : nlohmann::json(nullptr);
+      }
+      doc["robot_level"].push_back(e);
+    }
+  }
   return doc;
 }
 
@@ -560,6 +617,9 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
                   "by several designs) for the pages and index.html (created)");
   sub->add_flag("--json", o->json, "print one JSON document instead of HTML on stdout");
   sub->add_flag("--no-simulate", o->noSimulate, "leave out the simulation section");
+  sub->add_flag("--robots-any", o->robotsAny,
+                "add a robot-level section: verify --robots any for Alg 1A, 1C and 2 (a proof "
+                "for every number of robots), each within --time-limit");
   sub->add_flag("--no-plan", o->noPlan, "leave out the plan section");
   sub->add_option("--robots", o->robots, "robots per simulation run (default 10)")
       ->check(wholeNumber(1, 1000));
