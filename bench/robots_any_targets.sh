@@ -32,23 +32,25 @@ except Exception:
   print(0)'
 }
 
+# sh has no local variables: run's own are prefixed, so that the callers' loop variables survive.
 run() {
-  f=$1
-  a=$2
-  cells=$3
-  "$bin" validate "$f" --algorithm "$a" >/dev/null 2>&1 || return
-  load=$(cut -d' ' -f1 /proc/loadavg)
-  mem=
-  [ -n "$memory" ] && mem="--max-memory $memory"
-  out=$(nice /usr/bin/time -f '%M' "$bin" verify "$f" --robots any --algorithm "$a" \
-    --time-limit "$limit" $mem --json 2>"$tmp")
-  kb=$(tail -1 "$tmp")
-  printf '%s' "$out" | python3 -c 'import json,sys
+  run_f=$1
+  run_a=$2
+  run_cells=$3
+  "$bin" validate "$run_f" --algorithm "$run_a" >/dev/null 2>&1 || return 0
+  run_load=$(cut -d' ' -f1 /proc/loadavg)
+  run_mem=
+  [ -n "$memory" ] && run_mem="--max-memory $memory"
+  run_out=$(nice /usr/bin/time -f '%M' "$bin" verify "$run_f" --robots any --algorithm "$run_a" \
+    --time-limit "$limit" $run_mem --json 2>"$tmp")
+  run_kb=$(tail -1 "$tmp")
+  printf '%s' "$run_out" | python3 -c 'import json,sys
 d = json.load(sys.stdin); a = d["any_robots"] or {}
 print("%-44s %5s %3s %-14s %8.2f %7.1f %9s %10s %5s %s" % (sys.argv[1], sys.argv[2], sys.argv[3],
   d["verdict"] + ("" if d["limit"] is None else "/" + d["limit"]), d["elapsed_seconds"],
   int(sys.argv[4]) / 1024.0, a.get("shared_states", "-"), a.get("local_states", "-"),
-  sys.argv[5], d.get("robots_in_counterexample") or ""))' "${f#$root/}" "$cells" "$a" "$kb" "$load"
+  sys.argv[5], d.get("robots_in_counterexample") or ""))' "${run_f#$root/}" "$run_cells" "$run_a" \
+    "$run_kb" "$run_load"
 }
 
 tmp=$(mktemp)
