@@ -289,3 +289,26 @@ TEST_CASE("cli: verify --robots any prints \"robots\": \"any\" and the abstracti
   r = test::runCairn("verify '" + file + "' --robots any --algorithm 1C --symmetry");
   CHECK(r.exitCode == 2);
 }
+
+TEST_CASE("cli: report --robots-any adds a robot-level section naming any number of robots") {
+  test::TempDir dir;
+  const std::string file = dir.write("l3.shape", "marker-edge = west\n#.\nM#\n");
+  const std::string page = dir / "page.html";
+  const auto r = test::runCairn("report '" + file + "' --robots-any --no-simulate --no-plan -o '" +
+                                page + "'");
+  REQUIRE(r.exitCode == 0);
+  const std::string html = test::slurp(page);
+  const auto at = html.find("<section id=\"robot-level\">");
+  REQUIRE(at != std::string::npos);
+  const std::string section = html.substr(at, html.find("</section>", at) - at);
+  for (const char* alg : {"Alg 1A", "Alg 1C", "Alg 2"})
+    CHECK(section.find(alg) != std::string::npos);
+  CHECK(section.find("<td>any number of robots</td>") != std::string::npos);
+  CHECK(html.find("cairn verify") != std::string::npos);
+  CHECK(html.find("--robots any --algorithm 2") != std::string::npos);
+  // Without the flag the page has no such section.
+  const auto plain =
+      test::runCairn("report '" + file + "' --no-simulate --no-plan -o '" + page + "'");
+  REQUIRE(plain.exitCode == 0);
+  CHECK(test::slurp(page).find("id=\"robot-level\"") == std::string::npos);
+}
