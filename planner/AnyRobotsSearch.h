@@ -43,6 +43,9 @@
 
 namespace cairn::planner {
 
+// The limits as InterleavingOptions has them, but maxStates bounds the shared states (worlds)
+// and `threads` is not used (one thread); the replays by the exact search take them as they are
+// (the time limit is what is left of it).
 struct AnyRobotsOptions : InterleavingOptions {
   // The counts whose exact search may replay what the abstraction found: 1 .. replayRobots.
   std::size_t replayRobots = 4;
