@@ -146,20 +146,36 @@ bool agrees(const geometry::ShapeMap& design, const std::string& alg,
 }  // namespace
 
 TEST_CASE("any robots: never correct where a count K finds a counterexample, library designs") {
-  std::size_t runs = 0, proved = 0;
-  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 9)) {
-    for (const std::string alg : {"1A", "1C", "2", "2-literal", "1B"}) {
+  // The library's small designs under the paper's algorithms, and three designs whose
+  // algorithms fail there (the test-only 1C-eager and 1C-yield, the literal Alg 2), so that the
+  // sweep meets counterexamples under every collision rule.
+  struct Case {
+    std::string name;
+    geometry::ShapeMap design;
+    std::vector<std::string> algorithms;
+  };
+  std::vector<Case> cases;
+  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 9))
+    cases.push_back({s.path, s.design, {"1A", "1C", "2", "2-literal", "1B"}});
+  cases.push_back({"L tromino", shape("##\nM.\n"), {"2-literal"}});
+  cases.push_back({"two rows", shape("marker-edge = west\n###\nM##\n"), {"1C-eager"}});
+  cases.push_back({"3 x 3",
+                   geometry::readShapeFile(test::sourcePath("shapes/paper/square-03.shape")),
+                   {"1C-yield"}});
+  std::size_t runs = 0, proved = 0, failing = 0;
+  for (const Case& c : cases) {
+    for (const std::string& alg : c.algorithms) {
       for (const Semantics& sem : everySemantics()) {
         planner::SwarmOptions o = sem.options;
         o.alg2Literal = alg == "2-literal";
         const std::string name = alg == "2-literal" ? "2" : alg;
         std::optional<planner::RobotVerification> a;
         try {
-          a = any(s.design, name, o);
+          a = any(c.design, name, o);
         } catch (const std::invalid_argument&) {
           continue;  // 1A without a marker edge facing out
         }
-        INFO(s.path << " " << alg << " " << sem.name);
+        INFO(c.name << " " << alg << " " << sem.name);
         ++runs;
         proved += a->verdict == verifier::Verdict::Correct;
         if (alg == "1B") {  // robots with memory: outside the abstraction
@@ -169,13 +185,14 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         }
         // Wait collisions: only safety is argued, never a proof of the whole.
         if (!sem.options.collisions.shareSites) CHECK(a->verdict != verifier::Verdict::Correct);
-        const int maxRobots = sem.name == std::string("share") ? (s.design.size() <= 6 ? 4 : 3) : 2;
-        agrees(s.design, name, o, *a, maxRobots);
+        const int maxRobots = sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2;
+        failing += agrees(c.design, name, o, *a, maxRobots);
       }
     }
   }
   CHECK(runs > 100);
-  CHECK(proved > 40);  // the paper's algorithms under share-sites: proved
+  CHECK(proved > 40);   // the paper's algorithms under share-sites: proved
+  CHECK(failing >= 8);  // the three failing algorithms, under (almost) every rule
 }
 
 TEST_CASE("any robots: the yield-and-walk-on rule's 15-step gap on the 3 x 3 square") {
