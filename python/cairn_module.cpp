@@ -487,6 +487,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
     tools::SymbolicRequest request{file,   &design,         &info,     variantAsked,
                                    engine, certificatePath, timeLimit, true};
     request.maxMemory = maxMemoryText;
+    request.marker = marker.value_or("");
     // The engine's rounds go to the "cairn" logger, not to the interpreter's stderr.
     request.log = [](const std::string& line) {
       py::gil_scoped_acquire gil;
@@ -496,6 +497,8 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
       result->symbolic = tools::symbolicVerify(request);
     });
     result->verification = result->symbolic->verification;
+    // Explicit search answered first under auto: its counts, reported as explicit search's.
+    if (result->symbolic->explicitAnswered) result->symbolic.reset();
     return finish(result, interrupted);
   }
   verifier::SearchOptions search;

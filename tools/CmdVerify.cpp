@@ -388,9 +388,12 @@ int runVerify(const VerifyOptions& o) {
   search.progressDelay = 0;
   search.progressInterval = 0.2;
   warnIfInvalid(o.file, design, "verifying");
-  if (symbolic)
-    return exitCodeFor(runSymbolicVerify({o.file, &design, &info, o.variant, o.engine,
-                                          o.certificate, o.timeLimit, o.json, o.maxMemory}));
+  if (symbolic) {
+    SymbolicRequest request{o.file,        &design,     &info,  o.variant,   o.engine,
+                            o.certificate, o.timeLimit, o.json, o.maxMemory};
+    request.marker = o.marker;
+    return exitCodeFor(runSymbolicVerify(request));
+  }
 
   if (!o.allMarkers) {
     const auto rules = makeRuleSet(info, design, o.file, o.variant);

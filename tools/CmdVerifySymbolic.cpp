@@ -8,12 +8,14 @@
 
 #include "geometry/InputError.h"
 #include "reports/SymbolicReport.h"
+#include "reports/VerifyReport.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Replay.h"
 #include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Engine.h"
+#include "verifier/symbolic/Portfolio.h"
 
 namespace cairn::tools {
 
@@ -100,9 +102,27 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   };
   options.progress = log;
   const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
+  // A certificate needs an induction proof, which explicit search's answer would not give.
+  const bool portfolio = r.engine == "auto" && r.certificate.empty();
   sym::SymbolicOutcome o;
   try {
-    o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
+    if (portfolio) {
+      const auto rules = makeRuleSet(*r.info, *r.design, r.file, r.variant);
+      sym::PortfolioOptions p;
+      p.symbolic = options;
+      p.engine = engine;
+      sym::PortfolioOutcome both = sym::verifyPortfolio(*r.design, *rules, r.info->name, p);
+      if (both.explicitAnswered) {
+        SymbolicRun run;
+        run.outcome = std::move(both.symbolic);
+        run.verification = std::move(*both.explicitSearch);
+        run.explicitAnswered = true;
+        return run;
+      }
+      o = std::move(both.symbolic);
+    } else {
+      o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
+    }
   } catch (const std::invalid_argument& e) {
     throw InputError(r.file, 0, 0, e.what());
   }
@@ -126,6 +146,16 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
 verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
   sym::keepUntilExit();
   const SymbolicRun run = symbolicVerify(r);
+  if (run.explicitAnswered) {
+    const std::string variant = variantInForce(*r.info, r.variant);
+    emit({r.json, r.file, r.design->size(), false},
+         [&] { return reports::explicitVerificationJson(run.verification, false, variant); },
+         [&] {
+           return reports::verificationText(r.file, *r.design, run.verification, false,
+                                            {r.marker, variant});
+         });
+    return run.verification.verdict;
+  }
   emit({r.json, r.file, r.design->size(), false},
        [&] {
          return reports::symbolicVerificationJson(run.verification, run.outcome, run.certificate);

@@ -26,6 +26,7 @@ struct SymbolicRequest {
   // Where the engine's log lines go (its rounds, a certificate not written); empty: stderr as
   // "cairn verify: <line>". The Python module hands them to its logger instead.
   std::function<void(const std::string&)> log = {};
+  std::string marker = "";  // --marker as given (for the text report of explicit search)
 };
 
 // Whether `--engine E` (with --certificate C) takes the symbolic path for this design; throws
@@ -39,11 +40,15 @@ bool wantsSymbolic(const std::string& engine, const std::string& certificate,
                    bool explicitOptions);
 
 // The run without its report: the engine's outcome, the same as the explicit engine's
-// Verification, and the certificate file written ("" when none).
+// Verification, and the certificate file written ("" when none). Under `auto` (without
+// --certificate, on a design explicit search can hold) the run is the portfolio of
+// verifier/symbolic/Portfolio.h: when explicit search answered first, `explicitAnswered` is set
+// and `verification` is its own, state counts included (reported as `--engine explicit` reports).
 struct SymbolicRun {
   verifier::symbolic::SymbolicOutcome outcome;
   verifier::Verification verification;
   std::string certificate;
+  bool explicitAnswered = false;
 };
 SymbolicRun symbolicVerify(const SymbolicRequest& request);
 

@@ -258,10 +258,12 @@ class LayeredSearch {
   // An interruption (verifier/Interrupt.h) stops the search the way the clock does, at the same
   // safe points; stopReason() tells the two apart.
   bool timeUp() const {
-    return interruptRequested() ||
+    return interruptRequested() || options_.cancelled() ||
            (options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds);
   }
-  static Limit stopReason() { return interruptRequested() ? Limit::Interrupted : Limit::Time; }
+  Limit stopReason() const {
+    return interruptRequested() || options_.cancelled() ? Limit::Interrupted : Limit::Time;
+  }
   std::uint64_t memoryBytes() const {
     return pool_->bytes() + scratchBytes_.load(std::memory_order_relaxed);
   }

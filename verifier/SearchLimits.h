@@ -8,6 +8,7 @@
 // serves them all.
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -70,6 +71,10 @@ struct SearchLimits {
   double timeLimitSeconds = 0;       // 0: no limit
   // An interruption (verifier/Interrupt.h) is the fourth limit: it is process-wide, so it has no
   // field; every search polls it where it polls the clock (clock() below).
+  // A request that concerns this search alone (another engine of a portfolio answered first):
+  // polled with the clock and reported as Interrupted, which the requester knows to discard.
+  // Not owned; null: none.
+  const std::atomic<bool>* cancel = nullptr;
 
   // Called from a search thread at most every progressInterval seconds once the search has run
   // for progressDelay seconds.
@@ -80,10 +85,11 @@ struct SearchLimits {
   // The limit of the clock at `seconds` into the search: Interrupted when an interruption was
   // requested, Time past the time limit, else None.
   Limit clock(double seconds) const {
-    if (interruptRequested()) return Limit::Interrupted;
+    if (interruptRequested() || cancelled()) return Limit::Interrupted;
     if (timeLimitSeconds > 0 && seconds >= timeLimitSeconds) return Limit::Time;
     return Limit::None;
   }
+  bool cancelled() const { return cancel != nullptr && cancel->load(std::memory_order_relaxed); }
   bool overStates(std::uint64_t states) const { return maxStates != 0 && states > maxStates; }
 };
 

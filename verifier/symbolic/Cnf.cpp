@@ -86,8 +86,11 @@ void Cnf::reserve(std::size_t more) {
   if (budget_ != nullptr) budget_->poll();
 }
 
-Deadline::Deadline(double seconds, std::uint64_t maxMemoryBytes)
-    : start_(std::chrono::steady_clock::now()), seconds_(seconds), maxMemory_(maxMemoryBytes) {}
+Deadline::Deadline(double seconds, std::uint64_t maxMemoryBytes, const std::atomic<bool>* cancel)
+    : start_(std::chrono::steady_clock::now()),
+      seconds_(seconds),
+      maxMemory_(maxMemoryBytes),
+      cancel_(cancel) {}
 
 double Deadline::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -100,7 +103,7 @@ double Deadline::remaining() const {
 bool Deadline::expired() {
   if (limit_.load() != 0) return true;
   Limit reached = Limit::None;
-  if (interruptRequested()) {
+  if (interruptRequested() || (cancel_ != nullptr && cancel_->load())) {
     reached = Limit::Interrupted;
   } else {
     const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(

@@ -90,7 +90,10 @@ class LimitReached : public std::runtime_error {
 // the same, with the same limit(). Thread-safe (the PDR/BMC portfolio polls it from two threads).
 class Deadline : public CaDiCaL::Terminator {
  public:
-  explicit Deadline(double seconds, std::uint64_t maxMemoryBytes = 0);
+  // `cancel` (not owned; null: none) ends the run as an interruption does, but for this run
+  // alone: a portfolio sets it when another engine has answered.
+  explicit Deadline(double seconds, std::uint64_t maxMemoryBytes = 0,
+                    const std::atomic<bool>* cancel = nullptr);
   bool terminate() override;
   bool expired();
   // Throws LimitReached when expired().
@@ -104,6 +107,7 @@ class Deadline : public CaDiCaL::Terminator {
   std::uint64_t memoryLimit() const { return maxMemory_.load(); }
   // From now on, a lower memory limit (memory set aside for a child process); 0 stays "none".
   void setMemoryLimit(std::uint64_t bytes) { maxMemory_.store(bytes); }
+  const std::atomic<bool>* cancel() const { return cancel_; }
 
  private:
   std::chrono::steady_clock::time_point start_;
@@ -111,6 +115,7 @@ class Deadline : public CaDiCaL::Terminator {
   std::atomic<std::uint64_t> maxMemory_;
   std::atomic<std::int64_t> nextMemoryRead_{0};  // nanoseconds after start_
   std::atomic<int> limit_{0};
+  const std::atomic<bool>* cancel_;
 };
 
 }  // namespace cairn::verifier::symbolic

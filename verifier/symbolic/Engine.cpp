@@ -435,7 +435,7 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
     std::optional<Deadline> half;
     if (share)
       half.emplace(std::max(1e-6, options.timeLimitSeconds / 2 - deadline.elapsed()),
-                   deadline.memoryLimit());
+                   deadline.memoryLimit(), deadline.cancel());
     const InductionResult r =
         proveByInduction(circuit, design, share ? *half : deadline, options.progress);
     out.engine = "induction";
@@ -520,7 +520,7 @@ struct DetachableRun {
         rules(r),
         engine(e),
         options(o),
-        deadline(o.timeLimitSeconds, o.maxMemoryBytes) {}
+        deadline(o.timeLimitSeconds, o.maxMemoryBytes, o.cancel) {}
   const geometry::ShapeMap design;
   const std::string rules, engine;
   const SymbolicOptions options;
@@ -542,7 +542,7 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
   // A rule set without a circuit: the reason, before anything is measured or built.
   if (!circuitSupports(rules)) (void)buildCircuit(design, rules);
   if (!keepingUntilExit()) {
-    Deadline deadline(options.timeLimitSeconds, options.maxMemoryBytes);
+    Deadline deadline(options.timeLimitSeconds, options.maxMemoryBytes, options.cancel);
     std::atomic<bool> portfolio{false};
     return verifyWithin(design, rules, engine, options, deadline, portfolio);
   }

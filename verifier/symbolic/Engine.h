@@ -12,6 +12,7 @@
 // process the other half. A design whose encoding cannot fit is refused before it is built: by
 // encodingBytesAtLeast() from its cell count, and once the circuit is built, from its gates.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -31,6 +32,9 @@ struct SymbolicOptions {
   std::uint64_t maxMemoryBytes = 0;  // the process's resident memory; 0: none
   std::function<void(const std::string&)> progress;
   std::string abc = "berkeley-abc";  // the ABC binary, looked up on PATH
+  // Stops the run as an interruption would, for this run alone (verifier/symbolic/Portfolio.h
+  // sets it when explicit search has answered); not owned, null: none.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct SymbolicOutcome {

@@ -1,0 +1,171 @@
+#include "verifier/symbolic/Portfolio.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string_view>
+#include <thread>
+
+#include "verifier/DesignMasks.h"
+#include "verifier/symbolic/Circuit.h"
+#include "verifier/symbolic/Disposal.h"
+
+namespace cairn::verifier::symbolic {
+
+namespace {
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f s", s);
+  return text;
+}
+
+std::string mebibytes(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f MiB", static_cast<double>(bytes) / 1048576.0);
+  return text;
+}
+
+// "correct", or "counterexample (trapped, 10 steps)"; `kind` may be empty.
+std::string answerWords(Verdict verdict, std::string_view kind, std::size_t steps) {
+  if (verdict == Verdict::Correct) return "correct";
+  std::string words = "counterexample (";
+  if (!kind.empty()) words += std::string(kind) + ", ";
+  return words + std::to_string(steps) + (steps == 1 ? " step)" : " steps)");
+}
+
+// Who answered: set once, by the first side with a definite answer.
+enum Winner : int { kNone = 0, kExplicit = 1, kSymbolic = 2 };
+
+}  // namespace
+
+PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet& rules,
+                                 const std::string& rulesName, const PortfolioOptions& options) {
+  if (!circuitSupports(rulesName)) (void)buildCircuit(design, rulesName);  // its reason
+  const auto say = [&](const std::string& line) {
+    if (options.symbolic.progress) options.symbolic.progress("auto: " + line);
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const auto since = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  // The symbolic side's flag outlives this call when its engines are left to the exit
+  // (verifySymbolically after keepUntilExit()), which still poll it then.
+  const Disposable<std::atomic<bool>> stopSymbolic = makeDisposable<std::atomic<bool>>(false);
+  std::atomic<bool> stopExplicit{false};
+  std::atomic<int> winner{kNone};
+
+  PortfolioOutcome out;
+  SearchOptions search;
+  search.timeLimitSeconds = options.symbolic.timeLimitSeconds;
+  search.maxMemoryBytes = static_cast<std::uint64_t>(
+      static_cast<double>(options.symbolic.maxMemoryBytes) * kExplicitMemoryShare);
+  search.threads = std::max(1u, options.explicitThreads);
+  search.cancel = &stopExplicit;
+  const std::string symbolicSide =
+      options.engine == "symbolic" ? "induction, then pdr/bmc," : options.engine;
+  std::exception_ptr explicitFailure;
+  std::optional<std::thread> explicitThread;
+  if (design.size() > kMaxVerifierCells) {
+    out.explicitSkipped = "explicit search holds at most " + std::to_string(kMaxVerifierCells) +
+                          " cells";
+  } else {
+    say("explicit search (" + std::to_string(search.threads) +
+        (search.threads == 1 ? " thread" : " threads") +
+        (search.maxMemoryBytes ? ", up to " + mebibytes(search.maxMemoryBytes) : std::string()) +
+        ") and " + symbolicSide + " in parallel; the first answer wins");
+    explicitThread.emplace([&] {
+      try {
+        Verification v = explore(design, rules, rulesName, search);
+        const bool definite = v.verdict != Verdict::Incomplete;
+        out.explicitSearch = std::move(v);
+        int none = kNone;
+        if (definite && winner.compare_exchange_strong(none, kExplicit)) {
+          stopSymbolic->store(true);
+          const Verification& r = *out.explicitSearch;
+          say("explicit search answered first: " +
+              answerWords(r.verdict,
+                          r.counterexample ? toString(r.counterexample->kind) : "",
+                          r.counterexample ? r.counterexample->trace.size() : 0) +
+              " after " + std::to_string(r.stats.states) + " states in " + seconds(since()) +
+              "; stopping the symbolic engines");
+        } else if (!definite && !stopExplicit.load() && out.explicitSearch->stats.limit ==
+                                                            Limit::Memory) {
+          say("explicit search stopped at its share of the memory limit (" +
+              mebibytes(search.maxMemoryBytes) + ") after " +
+              std::to_string(out.explicitSearch->stats.states) + " states, " + seconds(since()) +
+              "; the symbolic engines go on");
+        }
+      } catch (const std::length_error& e) {
+        // The design's states do not fit the explicit verifier's keys: the symbolic side alone.
+        out.explicitSkipped = e.what();
+        say("explicit search cannot run here (" + out.explicitSkipped +
+            "); the symbolic engines go on");
+      } catch (...) {
+        explicitFailure = std::current_exception();
+      }
+    });
+  }
+  if (!out.explicitSkipped.empty() && !explicitThread)
+    say(out.explicitSkipped + ": " + symbolicSide + " alone");
+
+  SymbolicOptions symbolic = options.symbolic;
+  symbolic.cancel = stopSymbolic.get();
+  try {
+    out.symbolic = verifySymbolically(design, rulesName, options.engine, symbolic);
+  } catch (...) {
+    stopExplicit = true;
+    if (explicitThread) explicitThread->join();
+    throw;
+  }
+  const bool definite = out.symbolic.verdict != Verdict::Incomplete;
+  int none = kNone;
+  if (definite && winner.compare_exchange_strong(none, kSymbolic)) {
+    stopExplicit = true;
+    if (explicitThread)
+      say(out.symbolic.engine + " answered first: " +
+          answerWords(out.symbolic.verdict,
+                      out.symbolic.violated.empty() ? "" : toString(out.symbolic.violated.front()),
+                      out.symbolic.trace.size()) +
+          " in " +
+          seconds(since()) + "; stopping explicit search");
+  } else if (winner.load() == kExplicit) {
+    say("stopped " + out.symbolic.engine + " after " + seconds(since()));
+  } else if (explicitThread) {
+    say(out.symbolic.engine + " stopped without an answer" +
+        (out.symbolic.limit != Limit::None
+             ? " (" + std::string(limitName(out.symbolic.limit)) + ")"
+             : std::string()) +
+        "; explicit search goes on");
+  }
+  if (explicitThread) explicitThread->join();
+  if (explicitFailure) std::rethrow_exception(explicitFailure);
+  out.explicitAnswered = winner.load() == kExplicit;
+  if (winner.load() == kSymbolic && out.explicitSearch)
+    say("stopped explicit search after " + std::to_string(out.explicitSearch->stats.states) +
+        " states");
+  if (winner.load() != kNone) return out;
+
+  // Neither answered: the symbolic side's limit, and where explicit search stopped.
+  SymbolicOutcome& s = out.symbolic;
+  std::string explicitWords;
+  if (out.explicitSearch) {
+    const SearchStats& st = out.explicitSearch->stats;
+    explicitWords = "explicit search stopped by " +
+                    (st.limit == Limit::Memory
+                         ? "its share of the memory limit (" + mebibytes(search.maxMemoryBytes) +
+                               ")"
+                         : limitPhrase(st.limit)) +
+                    " after " + std::to_string(st.states) + " states";
+  } else if (!out.explicitSkipped.empty()) {
+    explicitWords = "explicit search did not run: " + out.explicitSkipped;
+  }
+  if (!explicitWords.empty()) s.reason = s.reason.empty() ? explicitWords : s.reason + "; " + explicitWords;
+  // The run ended when its last side did.
+  s.seconds = since();
+  return out;
+}
+
+}  // namespace cairn::verifier::symbolic

@@ -1,0 +1,64 @@
+#pragma once
+// `--engine auto` above the designs it searches explicitly: explicit breadth-first search
+// (verifier/Explorer.h) beside the symbolic engines (verifier/symbolic/Engine.h: induction, then
+// the PDR/BMC pair), within one set of limits, and the first definite answer (correct or a
+// counterexample) wins. A shallow counterexample that explicit search finds in a second then
+// never waits for BMC to unroll its frames, and a proof that induction finds in a second never
+// waits for explicit search to enumerate its states.
+//
+// Limits. The time limit and an interruption bind both sides alike. Explicit search gets
+// kExplicitMemoryShare of the memory limit, measured as the resident memory of the whole
+// process (so it also stops when the symbolic side has grown past that share); the symbolic side
+// keeps the whole limit, which includes what explicit search holds while it runs, and gives ABC
+// its half of what is left as before. Explicit search that stops at its share, or that cannot
+// hold the design at all (more than kMaxVerifierCells cells, keys too wide), leaves the symbolic
+// side running: it is not a limit of the run. The loser is stopped through its own cancellation
+// flag (SearchLimits::cancel, SymbolicOptions::cancel) at its next poll; ABC is killed within
+// 0.1 s, and the explicit search's threads are joined before this returns.
+
+#include <optional>
+#include <string>
+
+#include "geometry/ShapeMap.h"
+#include "verifier/Explorer.h"
+#include "verifier/RuleSet.h"
+#include "verifier/symbolic/Engine.h"
+
+namespace cairn::verifier::symbolic {
+
+inline constexpr double kExplicitMemoryShare = 0.5;
+
+struct PortfolioOptions {
+  // The time and memory limits of the whole run, the progress lines of both sides ("auto: ..."
+  // for what the portfolio does), and ABC.
+  SymbolicOptions symbolic;
+  // The symbolic side: an engine of verifySymbolically ("symbolic": induction, then PDR/BMC).
+  std::string engine = "symbolic";
+  // Explicit search's threads: the symbolic side keeps a core busy (two during PDR/BMC).
+  unsigned explicitThreads = 1;
+};
+
+struct PortfolioOutcome {
+  // The side whose answer this is: true when explicit search answered first; then
+  // `explicitSearch` is the answer (with its state counts), else `symbolic` is.
+  bool explicitAnswered = false;
+  // What explicit search found or how far it got; nullopt when it did not run, and then
+  // `explicitSkipped` says why.
+  std::optional<Verification> explicitSearch;
+  std::string explicitSkipped;
+  // The symbolic side's outcome. When neither side answered, the run's outcome: its limit, and
+  // its reason, which then also says where explicit search stopped.
+  SymbolicOutcome symbolic;
+  // "explicit" or the symbolic engine that answered; when neither did, the symbolic engine that
+  // ran last.
+  std::string engine() const { return explicitAnswered ? "explicit" : symbolic.engine; }
+};
+
+// Runs both sides and returns when one has answered and the other has stopped, or when both
+// have stopped without an answer. Throws what verifySymbolically throws (a rule set without a
+// circuit, ABC that cannot run), after explicit search has stopped.
+// \pre rules was made for this very design (same marker); circuitSupports(rulesName)
+PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet& rules,
+                                 const std::string& rulesName, const PortfolioOptions& options);
+
+}  // namespace cairn::verifier::symbolic
