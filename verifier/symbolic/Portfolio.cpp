@@ -1,5 +1,7 @@
 #include "verifier/symbolic/Portfolio.h"
 
+#include <malloc.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -56,6 +58,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   const Disposable<std::atomic<bool>> stopSymbolic = makeDisposable<std::atomic<bool>>(false);
   std::atomic<bool> stopExplicit{false};
   std::atomic<int> winner{kNone};
+  std::atomic<bool> explicitDone{false};
 
   PortfolioOutcome out;
   SearchOptions search;
@@ -106,6 +109,10 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
       } catch (...) {
         explicitFailure = std::current_exception();
       }
+      // What the search's own threads allocated outside its pool goes back to the system, for
+      // the symbolic side (and ABC's share of what is left) to have.
+      ::malloc_trim(0);
+      explicitDone = true;
     });
   }
   if (!out.explicitSkipped.empty() && !explicitThread)
@@ -133,7 +140,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
           seconds(since()) + "; stopping explicit search");
   } else if (winner.load() == kExplicit) {
     say("stopped " + out.symbolic.engine + " after " + seconds(since()));
-  } else if (explicitThread) {
+  } else if (explicitThread && !explicitDone.load()) {
     say(out.symbolic.engine + " stopped without an answer" +
         (out.symbolic.limit != Limit::None
              ? " (" + std::string(limitName(out.symbolic.limit)) + ")"
