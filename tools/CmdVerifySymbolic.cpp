@@ -102,8 +102,10 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   };
   options.progress = log;
   const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
-  // A certificate needs an induction proof, which explicit search's answer would not give.
-  const bool portfolio = r.engine == "auto" && r.certificate.empty();
+  // A certificate needs an induction proof, which explicit search's answer would not give;
+  // past kMaxVerifierCells there is no explicit rule set to search with.
+  const bool portfolio = r.engine == "auto" && r.certificate.empty() &&
+                         r.design->size() <= verifier::kMaxVerifierCells;
   sym::SymbolicOutcome o;
   try {
     if (portfolio) {
@@ -121,6 +123,12 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
       }
       o = std::move(both.symbolic);
     } else {
+      if (r.engine == "auto")
+        log(std::string("auto: induction, then pdr/bmc, without explicit search (") +
+            (r.certificate.empty() ? "it holds at most " +
+                                         std::to_string(verifier::kMaxVerifierCells) + " cells"
+                                   : std::string("a certificate needs an induction proof")) +
+            ")");
       o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
     }
   } catch (const std::invalid_argument& e) {
