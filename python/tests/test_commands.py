@@ -105,6 +105,23 @@ def test_a_symbolic_proof_counts_no_states_as_the_json_says():
     assert r.transitions == doc["transitions"]
 
 
+def test_auto_gives_explicit_searchs_answer_as_the_cli_does(tmp_path, caplog):
+    # The 16 x 16 square with two holes touching at a corner: explicit search, beside the
+    # symbolic engines, finds the trapped site in ten steps long before BMC reaches them.
+    import logging
+    rows = ["".join("M" if (x, y) == (7, 7) else "." if (x, y) in ((7, 8), (8, 7)) else "#"
+                    for x in range(16)) for y in range(15, -1, -1)]
+    path = tmp_path / "two-holes.shape"
+    path.write_text("\n".join(rows) + "\n")
+    code, doc = cli("verify", path, "--rules", "row", "--max-memory", "2G")
+    with caplog.at_level(logging.INFO, logger="cairn"):
+        r = cairn.verify(cairn.Shape.from_file(str(path)), rules="row", max_memory="2G")
+    assert code == 1 and doc["engine"] == "explicit"
+    same(r, doc)
+    assert any("auto: explicit search answered first" in rec.getMessage()
+               for rec in caplog.records)
+
+
 def test_the_engines_log_lines_go_to_the_cairn_logger(caplog, capfd):
     import logging
     shape = cairn.Shape.from_file("shapes/paper/square-20.shape")
