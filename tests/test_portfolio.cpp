@@ -98,7 +98,8 @@ nlohmann::json parsed(const Run& r) {
 
 }  // namespace
 
-TEST_CASE("auto answers with explicit search's counterexample where explicit search finds it first") {
+TEST_CASE(
+    "auto answers with explicit search's counterexample where explicit search finds it first") {
   test::TempDir dir("cairn_portfolio");
   const std::string file = dir.write("two-holes.shape", twoHoleSquare());
   const Run viaExplicit = runCli("verify " + q(file) + " --rules row --engine explicit --json");
@@ -180,8 +181,9 @@ TEST_CASE("limits end the portfolio with exit 3 and the limit that ended it") {
   {
     // Too little memory for the circuit's frame: the symbolic side is refused, and explicit
     // search stops at its half of the limit; neither is an answer.
-    const Run r = runCli("verify " + q(file) + " --rules alg2-fixed --max-memory 30M --time-limit 50 "
-                        "--json");
+    const Run r = runCli("verify " + q(file) +
+                         " --rules alg2-fixed --max-memory 30M --time-limit 50 "
+                         "--json");
     const auto doc = stopped(r, "memory");
     CHECK(doc["limit_detail"]["option"] == "--max-memory");
     CHECK_THAT(std::string(doc["reason"]),

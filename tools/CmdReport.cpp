@@ -217,16 +217,24 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
                                           eraseProgress();
                                           std::cerr << "cairn report: " << prefix << line << "\n";
                                         }});
-      source.engine = run.outcome.engine;
-      source.reason = run.outcome.reason;
-      // The figures `verify` prints beside the engine (reports/SymbolicReport.cpp).
-      if (run.outcome.invariantClauses)
-        source.detail = std::to_string(*run.outcome.invariantClauses) + " invariant clauses";
-      if (run.outcome.frames && run.outcome.engine != "induction")
-        source.detail += (source.detail.empty() ? "" : ", ") + std::to_string(*run.outcome.frames) +
-                         (run.outcome.engine == "bmc" ? " steps" : " frames");
-      page.verificationDocs.push_back(
-          reports::symbolicVerificationJson(run.verification, run.outcome, ""));
+      if (run.explicitAnswered) {
+        // auto's portfolio: explicit search answered first, with its counts.
+        source.engine = "explicit";
+        page.verificationDocs.push_back(reports::verificationJson(run.verification, false));
+        page.verificationDocs.back()["engine"] = "explicit";
+      } else {
+        source.engine = run.outcome.engine;
+        source.reason = run.outcome.reason;
+        // The figures `verify` prints beside the engine (reports/SymbolicReport.cpp).
+        if (run.outcome.invariantClauses)
+          source.detail = std::to_string(*run.outcome.invariantClauses) + " invariant clauses";
+        if (run.outcome.frames && run.outcome.engine != "induction")
+          source.detail += (source.detail.empty() ? "" : ", ") +
+                           std::to_string(*run.outcome.frames) +
+                           (run.outcome.engine == "bmc" ? " steps" : " frames");
+        page.verificationDocs.push_back(
+            reports::symbolicVerificationJson(run.verification, run.outcome, ""));
+      }
       report.verifications.push_back(std::move(run.verification));
     } else {
       const auto rules = makeRuleSet(info, design, file, "");

@@ -125,9 +125,9 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
     } else {
       if (r.engine == "auto")
         log(std::string("auto: induction, then pdr/bmc, without explicit search (") +
-            (r.certificate.empty() ? "it holds at most " +
-                                         std::to_string(verifier::kMaxVerifierCells) + " cells"
-                                   : std::string("a certificate needs an induction proof")) +
+            (r.certificate.empty()
+                 ? "it holds at most " + std::to_string(verifier::kMaxVerifierCells) + " cells"
+                 : std::string("a certificate needs an induction proof")) +
             ")");
       o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
     }

@@ -72,8 +72,8 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   std::exception_ptr explicitFailure;
   std::optional<std::thread> explicitThread;
   if (design.size() > kMaxVerifierCells) {
-    out.explicitSkipped = "explicit search holds at most " + std::to_string(kMaxVerifierCells) +
-                          " cells";
+    out.explicitSkipped =
+        "explicit search holds at most " + std::to_string(kMaxVerifierCells) + " cells";
   } else {
     say("explicit search (" + std::to_string(search.threads) +
         (search.threads == 1 ? " thread" : " threads") +
@@ -89,13 +89,12 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
           stopSymbolic->store(true);
           const Verification& r = *out.explicitSearch;
           say("explicit search answered first: " +
-              answerWords(r.verdict,
-                          r.counterexample ? toString(r.counterexample->kind) : "",
+              answerWords(r.verdict, r.counterexample ? toString(r.counterexample->kind) : "",
                           r.counterexample ? r.counterexample->trace.size() : 0) +
               " after " + std::to_string(r.stats.states) + " states in " + seconds(since()) +
               "; stopping the symbolic engines");
-        } else if (!definite && !stopExplicit.load() && out.explicitSearch->stats.limit ==
-                                                            Limit::Memory) {
+        } else if (!definite && !stopExplicit.load() &&
+                   out.explicitSearch->stats.limit == Limit::Memory) {
           say("explicit search stopped at its share of the memory limit (" +
               mebibytes(search.maxMemoryBytes) + ") after " +
               std::to_string(out.explicitSearch->stats.states) + " states, " + seconds(since()) +
@@ -123,9 +122,16 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   try {
     out.symbolic = verifySymbolically(design, rulesName, options.engine, symbolic);
   } catch (...) {
-    stopExplicit = true;
-    if (explicitThread) explicitThread->join();
-    throw;
+    // A failure of the symbolic side (ABC that cannot run) after explicit search has answered
+    // changes nothing; before, it is the run's.
+    if (winner.load() != kExplicit) {
+      stopExplicit = true;
+      if (explicitThread) explicitThread->join();
+      throw;
+    }
+    out.symbolic = SymbolicOutcome{};
+    out.symbolic.engine = options.engine == "pdr" ? "pdr" : "induction";
+    out.symbolic.limit = Limit::Interrupted;
   }
   const bool definite = out.symbolic.verdict != Verdict::Incomplete;
   int none = kNone;
@@ -136,15 +142,13 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
           answerWords(out.symbolic.verdict,
                       out.symbolic.violated.empty() ? "" : toString(out.symbolic.violated.front()),
                       out.symbolic.trace.size()) +
-          " in " +
-          seconds(since()) + "; stopping explicit search");
+          " in " + seconds(since()) + "; stopping explicit search");
   } else if (winner.load() == kExplicit) {
     say("stopped " + out.symbolic.engine + " after " + seconds(since()));
   } else if (explicitThread && !explicitDone.load()) {
     say(out.symbolic.engine + " stopped without an answer" +
-        (out.symbolic.limit != Limit::None
-             ? " (" + std::string(limitName(out.symbolic.limit)) + ")"
-             : std::string()) +
+        (out.symbolic.limit != Limit::None ? " (" + std::string(limitName(out.symbolic.limit)) + ")"
+                                           : std::string()) +
         "; explicit search goes on");
   }
   if (explicitThread) explicitThread->join();
@@ -161,15 +165,15 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   if (out.explicitSearch) {
     const SearchStats& st = out.explicitSearch->stats;
     explicitWords = "explicit search stopped by " +
-                    (st.limit == Limit::Memory
-                         ? "its share of the memory limit (" + mebibytes(search.maxMemoryBytes) +
-                               ")"
-                         : limitPhrase(st.limit)) +
+                    (st.limit == Limit::Memory ? "its share of the memory limit (" +
+                                                     mebibytes(search.maxMemoryBytes) + ")"
+                                               : limitPhrase(st.limit)) +
                     " after " + std::to_string(st.states) + " states";
   } else if (!out.explicitSkipped.empty()) {
     explicitWords = "explicit search did not run: " + out.explicitSkipped;
   }
-  if (!explicitWords.empty()) s.reason = s.reason.empty() ? explicitWords : s.reason + "; " + explicitWords;
+  if (!explicitWords.empty())
+    s.reason = s.reason.empty() ? explicitWords : s.reason + "; " + explicitWords;
   // The run ended when its last side did.
   s.seconds = since();
   return out;
