@@ -86,8 +86,9 @@ Run shell(const std::string& script) {
 }
 
 // `cairn ARGS` under `timeout 60` (exit 124 or 137, which no check accepts, when it does not end).
-Run runCli(const std::string& args) {
-  return shell("exec timeout -k 5 60 " + q(CAIRN_BINARY) + " " + args);
+Run runCli(const std::string& args, const std::string& env = "") {
+  return shell((env.empty() ? "exec " : "exec env " + env + " ") + "timeout -k 5 60 " +
+               q(CAIRN_BINARY) + " " + args);
 }
 
 nlohmann::json parsed(const Run& r) {
@@ -191,6 +192,21 @@ TEST_CASE("limits end the portfolio with exit 3 and the limit that ended it") {
                                "MiB)"));
     CHECK_THAT(r.err, Catch::Contains("auto: explicit search stopped at its share of the memory "
                                       "limit (15 MiB)"));
+  }
+  {
+    // An ABC that gives no answer ends the symbolic side (limit engine) at half the time, when
+    // induction has had its half; explicit search goes on, and the time limit ends the run.
+    const fs::path bin = dir.path / "bin";
+    fs::create_directories(bin);
+    std::ofstream(bin / "berkeley-abc") << "#!/bin/sh\nexit 0\n";
+    fs::permissions(bin / "berkeley-abc", fs::perms::owner_all);
+    const Run r = runCli("verify " + q(file) + " --rules alg2-fixed --time-limit 4 --json",
+                         "PATH=" + bin.string() + ":" + std::getenv("PATH"));
+    const auto doc = stopped(r, "time");
+    CHECK(doc["engine"] == "pdr");
+    CHECK_THAT(std::string(doc["reason"]), Catch::Contains("ABC's PDR gave no answer"));
+    CHECK_THAT(r.err, Catch::Contains("auto: pdr stopped without an answer (engine); explicit "
+                                      "search goes on"));
   }
   for (const char* signal : {"INT", "TERM"}) {
     INFO("SIG" << signal);

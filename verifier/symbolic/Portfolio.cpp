@@ -59,6 +59,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   std::atomic<bool> stopExplicit{false};
   std::atomic<int> winner{kNone};
   std::atomic<bool> explicitDone{false};
+  double explicitEnded = 0, symbolicEnded = 0;  // seconds since the start; read after the join
 
   PortfolioOutcome out;
   SearchOptions search;
@@ -111,6 +112,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
       // What the search's own threads allocated outside its pool goes back to the system, for
       // the symbolic side (and ABC's share of what is left) to have.
       ::malloc_trim(0);
+      explicitEnded = since();
       explicitDone = true;
     });
   }
@@ -133,6 +135,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
     out.symbolic.engine = options.engine == "pdr" ? "pdr" : "induction";
     out.symbolic.limit = Limit::Interrupted;
   }
+  symbolicEnded = since();
   const bool definite = out.symbolic.verdict != Verdict::Incomplete;
   int none = kNone;
   if (definite && winner.compare_exchange_strong(none, kSymbolic)) {
@@ -174,6 +177,11 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   }
   if (!explicitWords.empty())
     s.reason = s.reason.empty() ? explicitWords : s.reason + "; " + explicitWords;
+  // The limit is the one that ended the side that ran last: a symbolic engine that gave up
+  // (limit engine) early, beside explicit search that ran to --time-limit, ended at the time.
+  if (out.explicitSearch && explicitEnded > symbolicEnded &&
+      out.explicitSearch->stats.limit != Limit::None)
+    s.limit = out.explicitSearch->stats.limit;
   // The run ended when its last side did.
   s.seconds = since();
   return out;
