@@ -35,6 +35,7 @@ constexpr std::uint64_t kMaxCertificateBytes = std::uint64_t{1} << 30;
 struct CheckCertificateOptions {
   std::string file;
   std::string rules;
+  std::string variant;
   std::string certificate;
   std::string marker;
   double timeLimit = 0;
@@ -51,13 +52,16 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   const sym::ParsedCertificate cert =
       sym::parseCertificate(readCertificate(o.certificate), design, o.certificate);
-  if (cert.rules != o.rules)
-    throw InputError(
-        o.certificate, static_cast<int>(cert.rulesLine), 0,
-        "the certificate is for the rule set '" + cert.rules + "', not '" + o.rules + "'");
+  // A rule set with variants is checked for one of them (alg1:1B).
+  const std::string rules = sym::circuitKey(o.rules, o.variant);
+  if (cert.rules != rules)
+    throw InputError(o.certificate, static_cast<int>(cert.rulesLine), 0,
+                     "the certificate is for the rule set '" + cert.rules + "', not '" + rules +
+                         "'" +
+                         (cert.rules.find(':') != std::string::npos ? " (give --variant)" : ""));
   sym::Circuit circuit;
   try {
-    circuit = sym::buildCircuit(design, o.rules);
+    circuit = sym::buildCircuit(design, rules);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, e.what());
   }
@@ -87,7 +91,7 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   if (o.json) {
     nlohmann::json doc = {
         {"holds", check.holds},
-        {"rules", o.rules},
+        {"rules", rules},
         {"version", cert.version},
         {"clauses", cert.invariant.clauses.size()},
         {"definitions", cert.invariant.defs.size()},
@@ -106,8 +110,8 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
     if (check.holds) {
       out << "the certificate holds: " << cert.invariant.clauses.size() << " clauses ("
           << cert.invariant.defs.size() << " definitions) are satisfied by the marker alone, "
-          << "preserved by every " << o.rules << " step and exclude every dead end, blocked "
-          << "site and trapped site, so " << o.rules << " is correct on " << o.file << "\n";
+          << "preserved by every " << rules << " step and exclude every dead end, blocked "
+          << "site and trapped site, so " << rules << " is correct on " << o.file << "\n";
     } else {
       out << "the certificate does not hold: ";
       if (check.failed == "initial")
@@ -139,6 +143,8 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set the certificate was made for")->required();
   sub->add_option("CERT", o->certificate, "certificate file")->required();
+  sub->add_option("--variant", o->variant,
+                  "Alg 1 variant for --rules alg1: 1A, 1B (default), 1C, as given to verify");
   sub->add_option("--marker", o->marker,
                   "the marker at X,Y of the file's marker-relative coordinates, as given to "
                   "verify --marker");

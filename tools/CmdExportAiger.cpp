@@ -22,21 +22,23 @@ namespace {
 struct ExportAigerOptions {
   std::string file;
   std::string rules;
+  std::string variant;
   std::string output;
   bool ascii = false;
 };
 
 int runExportAiger(const ExportAigerOptions& o) {
   const geometry::ShapeMap design = loadShape(o.file);
+  const std::string rules = verifier::symbolic::circuitKey(o.rules, o.variant);
   verifier::symbolic::Circuit circuit;
   try {
-    circuit = verifier::symbolic::buildCircuit(design, o.rules);
+    circuit = verifier::symbolic::buildCircuit(design, rules);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, e.what());
   }
   const bool binary = !o.output.empty() && !o.ascii &&
                       !(o.output.size() >= 4 && o.output.substr(o.output.size() - 4) == ".aag");
-  const std::string comment = "cairn safety circuit, encoding 1\nrules " + o.rules + "\ndesign " +
+  const std::string comment = "cairn safety circuit, encoding 1\nrules " + rules + "\ndesign " +
                               verifier::symbolic::designHash(design) + " (" +
                               std::to_string(design.size()) +
                               " cells)\noutput bad = dead end | blocked | trapped\n";
@@ -55,8 +57,12 @@ const CommandRegistration registration(62, [](CLI::App& app) -> std::function<in
       "Write the design and rule set as an AIGER safety circuit (output `bad`: dead end, blocked "
       "or trapped), for ABC and other hardware model checkers. Exit 0 written, 2 input error.");
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
-  sub->add_option("--rules", o->rules, "rule set: adjacent, physical, row, alg2 or alg2-fixed")
+  sub->add_option("--rules", o->rules,
+                  "rule set: adjacent, physical, row, alg2, alg2-fixed or alg1 (an "
+                  "over-approximation of Alg 1's sites: a proof holds for alg1, a "
+                  "counterexample may not)")
       ->required();
+  sub->add_option("--variant", o->variant, "Alg 1 variant for --rules alg1: 1A, 1B (default), 1C");
   sub->add_option("-o,--output", o->output,
                   "write to this file (binary AIGER unless it ends in .aag) instead of stdout "
                   "(ASCII)");

@@ -12,6 +12,7 @@
 #include "tools/CommandSupport.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Replay.h"
+#include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Engine.h"
 
@@ -102,7 +103,8 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
   sym::SymbolicOutcome o;
   try {
-    o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
+    o = sym::verifySymbolically(*r.design, sym::circuitKey(r.info->name, r.variant), engine,
+                                options);
   } catch (const std::invalid_argument& e) {
     throw InputError(r.file, 0, 0, e.what());
   }
@@ -110,7 +112,8 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   if (!r.certificate.empty()) {
     if (o.verdict == verifier::Verdict::Correct && o.engine == "induction") {
       writeOutputFile(r.certificate,
-                          sym::writeCertificate(*r.design, r.info->name, o.invariant));
+                      sym::writeCertificate(*r.design, sym::circuitKey(r.info->name, r.variant),
+                                            o.invariant));
       written = r.certificate;
     } else {
       log(std::string("no certificate written: ") +

@@ -26,6 +26,10 @@
 
 namespace cairn::verifier {
 
+namespace symbolic {
+struct SiteEncoding;  // verifier/symbolic/SiteEncoding.h
+}
+
 class RuleSet {
  public:
   virtual ~RuleSet() = default;
@@ -90,6 +94,10 @@ struct RuleSetInfo {
   // show what the paper's rules add, expected to have counterexamples on most designs. Reports
   // show it as a baseline, do not count its counterexamples as failures and never plan under it.
   bool baseline = false;
+  // The rule set's own circuit encoding of its attachable sites (verifier/symbolic/
+  // SiteEncoding.h), for rule sets whose encoder lives in their own file; nullptr for those that
+  // verifier/symbolic/Circuit.cpp encodes itself, and for those without a circuit.
+  void (*encodeAttachable)(symbolic::SiteEncoding&) = nullptr;
 };
 
 // "a", "a or b", "a, b or c": a list of alternatives in a message.

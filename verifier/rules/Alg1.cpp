@@ -6,16 +6,14 @@
 #include <vector>
 
 #include "verifier/Alg1Step.h"
+#include "verifier/rules/Alg1Circuit.h"
 
 namespace cairn::verifier {
-namespace {
 
 using geometry::Cell;
 using geometry::Pose;
 
-// Whether `site` (not a design cell) is 4-connected through non-design cells to the outside of
-// the design's bounding box. Then it is outside every P ⊆ S too, for every partial structure.
-bool outsideEveryStructure(const geometry::ShapeMap& design, Cell site) {
+bool alg1StartOutsideEveryStructure(const geometry::ShapeMap& design, Cell site) {
   geometry::Box box = design.bounds();
   box = {box.minX - 1, box.minY - 1, box.maxX + 1, box.maxY + 1};
   if (!box.contains(site)) return true;
@@ -40,12 +38,14 @@ bool outsideEveryStructure(const geometry::ShapeMap& design, Cell site) {
   return false;
 }
 
+namespace {
+
 class Alg1Rules final : public RuleSet {
  public:
   // `start` is set for 1A only.
   Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start)
       : design_(design), start_(start) {
-    if (start_) startAlwaysOutside_ = outsideEveryStructure(design_, start_->site);
+    if (start_) startAlwaysOutside_ = alg1StartOutsideEveryStructure(design_, start_->site);
   }
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
@@ -172,7 +172,8 @@ RuleSetInfo alg1RuleSet() {
   return {"alg1",
           "where a robot running Alg 1 (lines 5-13) attaches; variant 1A enters at the marker's "
           "distinct edge, 1B/1C anywhere on the perimeter",
-          "Section IV-A to IV-C, Alg. 1", &makeAlg1, {"1A", "1B", "1C"}, "1B"};
+          "Section IV-A to IV-C, Alg. 1", &makeAlg1, {"1A", "1B", "1C"}, "1B", false,
+          &encodeAlg1Attachable};
 }
 
 }  // namespace cairn::verifier

@@ -23,4 +23,9 @@ namespace cairn::verifier {
 
 RuleSetInfo alg1RuleSet();
 
+// Whether `site` (not a design cell) is 4-connected through non-design cells to the outside of
+// the design's bounding box. Then it is outside every P ⊆ S too: 1A's start site is then on the
+// outer contour of every partial structure.
+bool alg1StartOutsideEveryStructure(const geometry::ShapeMap& design, geometry::Cell site);
+
 }  // namespace cairn::verifier

@@ -5,7 +5,9 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "verifier/RuleSet.h"
 #include "verifier/symbolic/Cnf.h"
+#include "verifier/symbolic/SiteEncoding.h"
 
 namespace cairn::verifier::symbolic {
 
@@ -27,8 +29,10 @@ constexpr Face2 kClosed{kFalse, kFalse}, kOpen{kTrue, kFalse}, kCorner{kFalse, k
 
 class Builder {
  public:
-  Builder(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget)
-      : design_(design), n_(design.size()), nbr_(design.size()), budget_(budget) {
+  Builder(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget,
+          const RuleSetInfo* own = nullptr, std::string_view variant = {})
+      : design_(design), n_(design.size()), nbr_(design.size()), budget_(budget), own_(own),
+        variant_(variant) {
     c_.rules = std::string(rules);
     c_.protocol = rules == "alg2" || rules == "alg2-fixed";
     fixed_ = rules == "alg2-fixed";
@@ -58,9 +62,16 @@ class Builder {
     }
     // sel[v] is the code whose bits, most significant first, spell v.
     c_.attachable.assign(n_, kFalse);
-    for (std::size_t i = 0; i < n_; ++i) {
-      tick(i);
-      c_.attachable[i] = attachable(i);
+    if (own_ != nullptr) {
+      c_.overApproximate = true;
+      SiteEncoding e{design_, variant_, g, c_.block, budget_};
+      own_->encodeAttachable(e);
+      c_.attachable = std::move(e.attachable);
+    } else {
+      for (std::size_t i = 0; i < n_; ++i) {
+        tick(i);
+        c_.attachable[i] = attachable(i);
+      }
     }
     go_.assign(n_, kFalse);
     for (std::size_t i = 0; i < n_; ++i) go_[i] = g.andOf(sel[i], c_.attachable[i]);
@@ -283,6 +294,8 @@ class Builder {
   std::size_t n_;
   std::vector<std::array<int, 4>> nbr_;
   Deadline* budget_;
+  const RuleSetInfo* own_;  // a rule set with its own encoder (RuleSetInfo::encodeAttachable)
+  std::string_view variant_;
   std::size_t marker_ = 0;
   bool fixed_ = false;
   Exterior exterior_;
@@ -293,31 +306,51 @@ class Builder {
 
 }  // namespace
 
+namespace {
+
+// The rule set named by a circuit key ("alg1:1A" names alg1, variant 1A), when it has its own
+// encoder.
+const RuleSetInfo* ownEncoder(std::string_view key) {
+  const RuleSetInfo* info = findRuleSet(key.substr(0, key.find(':')));
+  return info != nullptr && info->encodeAttachable != nullptr ? info : nullptr;
+}
+
+}  // namespace
+
 const std::vector<std::string>& circuitRuleSets() {
-  static const std::vector<std::string> names = {"adjacent", "physical", "row", "alg2",
-                                                 "alg2-fixed"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"adjacent", "physical", "row", "alg2", "alg2-fixed"};
+    for (const RuleSetInfo& r : ruleSets())
+      if (r.encodeAttachable != nullptr) n.push_back(r.name);
+    return n;
+  }();
   return names;
 }
 
 bool circuitSupports(std::string_view rules) {
+  if (ownEncoder(rules) != nullptr) return true;
   const auto& n = circuitRuleSets();
   return std::find(n.begin(), n.end(), rules) != n.end();
 }
 
+std::string circuitKey(std::string_view rules, std::string_view variant) {
+  const RuleSetInfo* info = findRuleSet(rules);
+  if (info == nullptr || info->variants.empty()) return std::string(rules);
+  return std::string(rules) + ":" +
+         std::string(variant.empty() ? std::string_view(info->defaultVariant) : variant);
+}
+
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget) {
-  if (rules == "alg1")
-    throw std::invalid_argument(
-        "alg1 has no circuit encoding: its attachable sites are where a robot walking the "
-        "structure's perimeter from the marker's distinct edge (1A) or from any perimeter site "
-        "(1B, 1C) first passes the variant's concavity tests, so whether a site is attachable "
-        "depends on a walk along the whole perimeter, not on a local test of the site's "
-        "neighbours and runs as for the other rule sets; unrolled into one step of a circuit the "
-        "walk costs gates for every (site, perimeter position) pair, O(n^2), and the variants' "
-        "start rules add the walk's start and heading, which cairn does not build. Use "
-        "--engine explicit");
+  if (const RuleSetInfo* own = ownEncoder(rules)) {
+    const std::size_t colon = rules.find(':');
+    const std::string_view variant =
+        colon == std::string_view::npos ? std::string_view{} : rules.substr(colon + 1);
+    const std::string key = circuitKey(own->name, variant);
+    return Builder(design, key, budget, own, variant).build();
+  }
   if (!circuitSupports(rules))
     throw std::invalid_argument("no circuit encoding for the rule set '" + std::string(rules) +
-                                "'; encoded: adjacent, physical, row, alg2, alg2-fixed");
+                                "'; encoded: " + alternatives(circuitRuleSets()));
   return Builder(design, rules, budget).build();
 }
 

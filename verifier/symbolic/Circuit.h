@@ -46,6 +46,10 @@ class Deadline;  // verifier/symbolic/Cnf.h
 struct Circuit {
   std::string rules;
   bool protocol = false;  // alg2 / alg2-fixed: face latches
+  // The attachable literals over-approximate the rule set (alg1: see verifier/rules/
+  // Alg1Circuit.cpp): a proof holds for the rule set, a counterexample may be the
+  // abstraction's own and must replay under the rule set before it is reported.
+  bool overApproximate = false;
   Aig aig;
   std::vector<Lit> block;       // per design cell; kTrue for the marker
   std::vector<int> cellLatch;   // per design cell: its latch, -1 for the marker
@@ -65,13 +69,21 @@ struct Circuit {
   std::vector<bool> inputsChoosing(std::size_t site) const;
 };
 
-// The rule sets encoded: adjacent, physical, row, alg2-fixed, alg2.
+// The rule sets encoded: adjacent, physical, row, alg2-fixed, alg2, and those with their own
+// encoder (RuleSetInfo::encodeAttachable: alg1). `rules` may be a circuit key (below).
 bool circuitSupports(std::string_view rules);
 const std::vector<std::string>& circuitRuleSets();
 
-// \pre design contains its marker. Throws std::invalid_argument for a rule set without an
-// encoding (alg1; the message says why). With a budget, polls it every few hundred cells
-// (LimitReached: a circuit of a million cells takes minutes and gigabytes to build).
+// The name a circuit, its AIGER comment and its certificates carry: the rule set's name, and
+// for a rule set that takes variants also the variant (the default when "" is given), as
+// "alg1:1B". A certificate names one variant (1A's encoder refuses designs that 1B's takes).
+std::string circuitKey(std::string_view rules, std::string_view variant);
+
+// \pre design contains its marker. `rules` is a rule set's name or a circuit key ("alg1" means
+// its default variant). Throws std::invalid_argument for a rule set without an encoding, or
+// when the rule set's encoder refuses the design or variant (the message says why). With a
+// budget, polls it every few hundred cells (LimitReached: a circuit of a million cells takes
+// minutes and gigabytes to build).
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules,
                      Deadline* budget = nullptr);
 

@@ -23,8 +23,11 @@
 #include <thread>
 
 #include "verifier/ChildProcesses.h"
+#include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/MemoryBudget.h"
+#include "verifier/Replay.h"
+#include "verifier/RuleSet.h"
 #include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Induction.h"
@@ -61,12 +64,14 @@ std::string mebibytes(std::uint64_t bytes) {
 }  // namespace
 
 bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& rules) {
+  // The same size rule for every rule set with a circuit, alg1 included.
   return !circuitSupports(rules) || design.size() <= kAutoExplicitCells;
 }
 
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {
   const std::uint64_t gatesPerCell = rules == "row"                             ? 15
                                      : rules == "alg2" || rules == "alg2-fixed" ? 42
+                                     : rules.substr(0, rules.find(':')) == "alg1" ? 11
                                                                                 : 11;
   return static_cast<std::uint64_t>(cells) * gatesPerCell * (kAigBytesPerGate + kFrameBytesPerGate);
 }
@@ -413,6 +418,48 @@ SymbolicOutcome finished(SymbolicOutcome out, Deadline& deadline) {
 
 namespace {
 
+// A counterexample of an over-approximating circuit (Circuit::overApproximate) replayed under
+// the rule set itself (`key` is the circuit key, verifier/symbolic/Circuit.h): reported when it
+// replays to a violation, with the violations the rule set sees; otherwise the abstraction's
+// own, and the answer is incomplete (limit engine) with the reason.
+SymbolicOutcome confirmedUnderRules(SymbolicOutcome out, const geometry::ShapeMap& design,
+                                    const std::string& key) {
+  const std::size_t colon = key.find(':');
+  const RuleSetInfo& info = ruleSetNamed(key.substr(0, colon));
+  const std::string variant = colon == std::string::npos ? "" : key.substr(colon + 1);
+  std::string kinds;
+  for (Property p : out.violated) kinds += (kinds.empty() ? "" : " and ") + std::string(toString(p));
+  std::string why;
+  if (design.size() > kMaxVerifierCells) {
+    why = "the design has more than " + std::to_string(kMaxVerifierCells) +
+          " cells, too many to replay the trace under " + info.name;
+  } else {
+    const std::unique_ptr<RuleSet> rules = info.make(design, variant);
+    const ReplayResult r = replay(design, *rules, out.trace);
+    if (!r.refused && !r.violations.empty()) {
+      out.violated.clear();
+      for (const Violation& v : r.violations) out.violated.push_back(v.kind);
+      return out;
+    }
+    if (r.refused) {
+      const ReplayStep& step = r.steps[*r.refused];
+      why = "its step " + std::to_string(*r.refused + 1) + ", " + geometry::toString(step.cell) +
+            ", is not a site " + info.name + " attaches at" +
+            (step.reason.empty() ? "" : " (" + step.reason + ")");
+    } else {
+      why = "under " + info.name + " the state it reaches violates nothing";
+    }
+  }
+  SymbolicOutcome abstract;
+  abstract.engine = out.engine;
+  abstract.frames = out.frames;
+  abstract.limit = Limit::Engine;
+  abstract.reason = "the abstraction allows a " + std::to_string(out.trace.size()) +
+                    "-step trace to a state with " + (kinds.empty() ? "a violation" : kinds) +
+                    " that " + info.name + " does not follow: " + why;
+  return abstract;
+}
+
 // Incomplete for memory before a part of the encoding is built: `why` says what it needs.
 SymbolicOutcome refused(SymbolicOutcome out, const std::string& why, std::uint64_t need,
                         std::uint64_t cap, const SymbolicOptions& options, Deadline& deadline) {
@@ -499,8 +546,10 @@ SymbolicOutcome verifyWithin(const geometry::ShapeMap& design, const std::string
                      "the " + std::to_string(circuit->aig.gateCount()) +
                          " gates of the circuit as one frame in the SAT solver",
                      need, cap, options, deadline);
-    return finished(runEngines(*circuit, design, engine, options, deadline, out, portfolio),
-                    deadline);
+    SymbolicOutcome answer = runEngines(*circuit, design, engine, options, deadline, out, portfolio);
+    if (circuit->overApproximate && answer.verdict == Verdict::Counterexample)
+      answer = confirmedUnderRules(std::move(answer), design, rules);
+    return finished(std::move(answer), deadline);
   } catch (const std::bad_alloc&) {
     // The system refused memory before the limit was reached (ulimit -v): still an answer.
     SymbolicOutcome stopped;

@@ -57,6 +57,10 @@ SymbolicOutcome bmc(const Circuit& circuit, const geometry::ShapeMap& design, De
                     const std::atomic<bool>* cancel = nullptr);
 
 // `engine` is "induction", "pdr" or "symbolic" (induction, then PDR with what time is left).
+// `rules` is a rule set's name or a circuit key (verifier/symbolic/Circuit.h: "alg1:1A"). A
+// counterexample of an over-approximating circuit (alg1) is reported only when it replays under
+// the rule set; otherwise the outcome is incomplete, limit engine, and `reason` names the
+// trace and why it is the abstraction's own.
 // Throws std::invalid_argument for a rule set without a circuit, std::runtime_error when ABC
 // cannot be run. After keepUntilExit() (verifier/symbolic/Disposal.h) the engines run on a
 // thread of their own, which is left to the process's exit when it has not stopped
@@ -68,7 +72,7 @@ inline constexpr double kAbandonSeconds = 0.3;
 
 // Whether `--engine auto` verifies this design explicitly: at most kAutoExplicitCells cells
 // (the 6 × 6 square, 36 cells, has 709,207 `row` states and takes about a second; the 8 × 8
-// has 232 M). Rule sets without a circuit (alg1) are always explicit.
+// has 232 M). Rule sets without a circuit are always explicit.
 inline constexpr std::size_t kAutoExplicitCells = 40;
 bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& rules);
 

@@ -1,0 +1,24 @@
+#pragma once
+// The circuit encoding of the `alg1` rule set (RuleSetInfo::encodeAttachable): an
+// over-approximation of the sites where a robot running Alg 1 attaches, built from tests of the
+// cells around each site only. See Alg1Circuit.cpp for the encoding and the argument that it is
+// sound, and docs/rules-alg1-alg2.md.
+
+#include <cstddef>
+
+namespace cairn::verifier {
+
+namespace symbolic {
+struct SiteEncoding;  // verifier/symbolic/SiteEncoding.h
+}
+
+// How many corners back (beyond the walls between them) the encoding follows the robot's
+// seen-row-start flag before it assumes the flag may be set.
+inline constexpr std::size_t kAlg1FlagCorners = 4;
+
+// Fills e.attachable. Throws std::invalid_argument for a variant `make` refuses, and for 1A on a
+// design where the start site can lie inside a hole of a partial structure (the robot then
+// cannot reach its start, which no local test sees).
+void encodeAlg1Attachable(symbolic::SiteEncoding& e);
+
+}  // namespace cairn::verifier
