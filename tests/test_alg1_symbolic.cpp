@@ -164,49 +164,60 @@ TEST_CASE("alg1 circuit: library designs of up to 40 cells, 1A, 1B and 1C") {
 }
 
 TEST_CASE("alg1 circuit: a counterexample of the abstraction is reported only when it replays") {
-  // Search the small designs with holes for both kinds: an abstract counterexample that alg1
-  // does not follow (explicit search proves the design) and one that it does.
-  std::size_t spurious = 0, real = 0;
-  for (int n = 7; n <= 8 && (spurious == 0 || real == 0); ++n)
-    geometry::forEachFreePolyomino(n, geometry::HoleClass::WithHoles, [&](const std::vector<geometry::Cell>& cells) {
-      for (std::size_t m = 0; m < cells.size(); ++m) {
-        if (spurious > 0 && real > 0) return;
-        const geometry::ShapeMap design = withMarker(cells, m);
-        const std::unique_ptr<RuleSet> rules = alg1RuleSet().make(design, "1B");
-        SearchOptions search;
-        search.threads = 1;
-        const Verification ex = explore(design, *rules, "alg1", search);
-        const Circuit circuit = buildCircuit(design, "alg1:1B");
-        Deadline d(60);
-        const SymbolicOutcome raw = bmc(circuit, design, d, design.size(), {});
-        if (raw.verdict != Verdict::Counterexample) continue;
-        const ReplayResult replayed = replay(design, *rules, raw.trace);
-        const bool follows = !replayed.refused && !replayed.violations.empty();
-        if (follows ? real > 0 : spurious > 0) continue;
-        INFO("design of " << n << " cells, marker " << m);
-        SymbolicOptions options;
-        options.timeLimitSeconds = 60;
-        const SymbolicOutcome o = verifySymbolically(design, "alg1:1B", "pdr", options);
-        if (follows) {
-          // A real counterexample: reported, and it replays to a violation.
-          REQUIRE(ex.verdict == Verdict::Counterexample);
-          REQUIRE(o.verdict == Verdict::Counterexample);
-          const ReplayResult r = replay(design, *rules, o.trace);
-          CHECK_FALSE(r.refused);
-          CHECK_FALSE(r.violations.empty());
-          ++real;
-        } else {
-          // The abstraction's own: incomplete, limit engine, with the reason.
-          CHECK(o.verdict == Verdict::Incomplete);
-          CHECK(o.limit == Limit::Engine);
-          CHECK(o.reason.find("the abstraction allows a") != std::string::npos);
-          CHECK(o.reason.find("that alg1 does not follow") != std::string::npos);
-          if (ex.verdict == Verdict::Correct) ++spurious;
-        }
-      }
-    });
-  CHECK(spurious > 0);
-  CHECK(real > 0);
+  // The abstraction is tight on small designs: among those of 7 and 8 cells with holes, BMC on
+  // the circuit finds no counterexample that alg1 does not follow. So the spurious case is built
+  // by hand: a trace that alg1 refuses, as an engine would hand it over.
+  const geometry::ShapeMap bar = geometry::parseShape("M###\n", "test");
+  SymbolicOutcome abstract;
+  abstract.engine = "pdr";
+  abstract.verdict = Verdict::Counterexample;
+  abstract.trace = {{2, 0}};  // not adjacent to the marker: no robot attaches there
+  abstract.violated = {Property::DeadEnd};
+  const SymbolicOutcome o = confirmUnderRules(abstract, bar, "alg1:1B");
+  CHECK(o.verdict == Verdict::Incomplete);
+  CHECK(o.limit == Limit::Engine);
+  CHECK(o.engine == "pdr");
+  CHECK(o.trace.empty());
+  CHECK(o.reason ==
+        "the abstraction allows a 1-step trace to a state with dead_end that alg1 does not follow: "
+        "its step 1, (2, 0), is not a site alg1 attaches at (no robot running Alg 1 attaches at "
+        "(2, 0): robots starting anywhere on the perimeter attach only at (1, 0))");
+  // A trace alg1 follows but whose state violates nothing under alg1.
+  abstract.trace = {{1, 0}};
+  const SymbolicOutcome clean = confirmUnderRules(abstract, bar, "alg1:1B");
+  CHECK(clean.verdict == Verdict::Incomplete);
+  CHECK(clean.reason.find("under alg1 the state it reaches violates nothing") != std::string::npos);
+  // Past the explicit rule sets' size the trace cannot be replayed, so it is not reported.
+  const geometry::ShapeMap longBar = geometry::parseShape("M" + std::string(600, '#') + "\n", "test");
+  const SymbolicOutcome large = confirmUnderRules(abstract, longBar, "alg1:1B");
+  CHECK(large.verdict == Verdict::Incomplete);
+  CHECK(large.reason.find("more than 512 cells, too many to replay") != std::string::npos);
+
+  // Real counterexamples (designs with holes): the engines report them, and they replay; the
+  // violations are alg1's own.
+  std::size_t real = 0;
+  geometry::forEachFreePolyomino(8, geometry::HoleClass::WithHoles, [&](const std::vector<geometry::Cell>& cells) {
+    for (std::size_t m = 0; m < cells.size() && real < 3; ++m) {
+      const geometry::ShapeMap design = withMarker(cells, m);
+      const std::unique_ptr<RuleSet> rules = alg1RuleSet().make(design, "1B");
+      SearchOptions search;
+      search.threads = 1;
+      const Verification ex = explore(design, *rules, "alg1", search);
+      if (ex.verdict != Verdict::Counterexample) continue;
+      INFO("design of 8 cells, marker " << m);
+      SymbolicOptions options;
+      options.timeLimitSeconds = 60;
+      const SymbolicOutcome s = verifySymbolically(design, "alg1:1B", "pdr", options);
+      REQUIRE(s.verdict == Verdict::Counterexample);
+      const ReplayResult r = replay(design, *rules, s.trace);
+      CHECK_FALSE(r.refused);
+      REQUIRE_FALSE(r.violations.empty());
+      CHECK(s.violated.front() == r.violations.front().kind);
+      CHECK(s.trace.size() == ex.counterexample->trace.size());
+      ++real;
+    }
+  });
+  CHECK(real == 3);
 }
 
 TEST_CASE("alg1 through the CLI: verify --engine induction, certificates, export-aiger") {

@@ -416,13 +416,7 @@ SymbolicOutcome finished(SymbolicOutcome out, Deadline& deadline) {
 
 }  // namespace
 
-namespace {
-
-// A counterexample of an over-approximating circuit (Circuit::overApproximate) replayed under
-// the rule set itself (`key` is the circuit key, verifier/symbolic/Circuit.h): reported when it
-// replays to a violation, with the violations the rule set sees; otherwise the abstraction's
-// own, and the answer is incomplete (limit engine) with the reason.
-SymbolicOutcome confirmedUnderRules(SymbolicOutcome out, const geometry::ShapeMap& design,
+SymbolicOutcome confirmUnderRules(SymbolicOutcome out, const geometry::ShapeMap& design,
                                     const std::string& key) {
   const std::size_t colon = key.find(':');
   const RuleSetInfo& info = ruleSetNamed(key.substr(0, colon));
@@ -459,6 +453,8 @@ SymbolicOutcome confirmedUnderRules(SymbolicOutcome out, const geometry::ShapeMa
                     " that " + info.name + " does not follow: " + why;
   return abstract;
 }
+
+namespace {
 
 // Incomplete for memory before a part of the encoding is built: `why` says what it needs.
 SymbolicOutcome refused(SymbolicOutcome out, const std::string& why, std::uint64_t need,
@@ -548,7 +544,7 @@ SymbolicOutcome verifyWithin(const geometry::ShapeMap& design, const std::string
                      need, cap, options, deadline);
     SymbolicOutcome answer = runEngines(*circuit, design, engine, options, deadline, out, portfolio);
     if (circuit->overApproximate && answer.verdict == Verdict::Counterexample)
-      answer = confirmedUnderRules(std::move(answer), design, rules);
+      answer = confirmUnderRules(std::move(answer), design, rules);
     return finished(std::move(answer), deadline);
   } catch (const std::bad_alloc&) {
     // The system refused memory before the limit was reached (ulimit -v): still an answer.

@@ -70,6 +70,15 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
 
 inline constexpr double kAbandonSeconds = 0.3;
 
+// A counterexample of an over-approximating circuit (Circuit::overApproximate) replayed under
+// the rule set itself (`key`: a circuit key, verifier/symbolic/Circuit.h). Returned as it is,
+// with the violations the rule set sees, when it replays to a violation; otherwise it is the
+// abstraction's own (or, past kMaxVerifierCells, cannot be replayed), and the result is
+// incomplete, limit engine, with a reason that names the trace's length and why.
+// \pre abstract.verdict == Verdict::Counterexample
+SymbolicOutcome confirmUnderRules(SymbolicOutcome abstract, const geometry::ShapeMap& design,
+                                  const std::string& key);
+
 // Whether `--engine auto` verifies this design explicitly: at most kAutoExplicitCells cells
 // (the 6 × 6 square, 36 cells, has 709,207 `row` states and takes about a second; the 8 × 8
 // has 232 M). Rule sets without a circuit are always explicit.

@@ -91,6 +91,35 @@ Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget)
   return inv;
 }
 
+void addSupportCandidates(Invariant& inv, const Circuit& circuit,
+                          const geometry::ShapeMap& design, Deadline& budget) {
+  if (!circuit.overApproximate) return;
+  // Distances from the marker through design cells (breadth first).
+  const std::size_t n = design.size(), none = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> dist(n, none);
+  std::vector<std::size_t> queue{static_cast<std::size_t>(design.indexOf({0, 0}))};
+  dist[queue[0]] = 0;
+  for (std::size_t k = 0; k < queue.size(); ++k)
+    for (geometry::Direction d : geometry::kDirections) {
+      const int j = design.indexOf(geometry::neighbour(design.cells()[queue[k]], d));
+      if (j >= 0 && dist[static_cast<std::size_t>(j)] == none) {
+        dist[static_cast<std::size_t>(j)] = dist[queue[k]] + 1;
+        queue.push_back(static_cast<std::size_t>(j));
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((i & 0x3ff) == 0) budget.poll();
+    if (dist[i] == 0 || dist[i] == none) continue;
+    std::vector<Term> clause{inv.cell(i, true)};
+    for (geometry::Direction d : geometry::kDirections) {
+      const int j = design.indexOf(geometry::neighbour(design.cells()[i], d));
+      if (j >= 0 && dist[static_cast<std::size_t>(j)] < dist[i])
+        clause.push_back(inv.cell(static_cast<std::size_t>(j)));
+    }
+    inv.clauses.push_back(std::move(clause));
+  }
+}
+
 void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design,
                        Deadline& budget) {
   if (!circuit.protocol) return;
@@ -163,6 +192,7 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
                         InductionResult& result) {
   Invariant all = candidateInvariant(design, &deadline);
   addFaceCandidates(all, circuit, design, deadline);
+  addSupportCandidates(all, circuit, design, deadline);
   result.candidates = all.clauses.size();
   const std::size_t n = design.size();
   const auto stopped = [&]() {

@@ -22,6 +22,11 @@
 //   is 00 when q is empty and done when s holds a block; when s is empty, for each cube over
 //   s's two side neighbours and "s's run across f holds a block" (the inputs of the row
 //   criterion), one clause per face value excluded. Houdini keeps the values that cube allows.
+// - support (over-approximating circuits only, alg1): a block other than the marker has a block
+//   beside it that is nearer the marker, by the distance through design cells. Alg 1 grows the
+//   structure outwards along the perimeter, and the clauses exclude the disconnected states
+//   that the interval clauses allow on designs whose runs a gap splits (rooms, rings, spirals):
+//   from such a state the abstraction can reach a blocked one.
 // On rectangles the cell clauses are satisfied exactly by the convex polyominoes containing the
 // marker, which is what `row` reaches, and they are inductive for `row` there. They need no
 // connectivity template on designs whose lines meet S in several runs (U, comb, spiral): the run
