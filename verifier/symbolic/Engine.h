@@ -87,7 +87,7 @@ bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& ru
 
 // The least memory that the circuit and one frame of it in CaDiCaL take for a design of `cells`
 // cells under `rules` (every engine builds both): the fewest gates per cell of any design shape
-// (a one-cell-wide bar: 11 for adjacent and physical, 15 for row, 42 for the block protocols;
+// (a one-cell-wide bar: 11 for adjacent and physical, 15 for row, 18 for alg1, 42 for the block protocols;
 // a square has 2-5 times as many) times the bytes per gate below. A lower bound, so that no
 // design that could fit is refused.
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules);
