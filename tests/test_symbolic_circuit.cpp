@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 #include <vector>
@@ -40,6 +41,27 @@ std::vector<Word> wordsOf(const std::vector<bool>& p, std::size_t words) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p[i]) w[i >> 6] |= Word{1} << (i & 63);
   return w;
+}
+
+// Whether the blocks of p are 4-connected.
+bool connected(const geometry::ShapeMap& design, const std::vector<bool>& p) {
+  const std::size_t n = design.size();
+  std::vector<std::size_t> todo;
+  std::vector<bool> seen(n, false);
+  for (std::size_t i = 0; i < n && todo.empty(); ++i)
+    if (p[i]) todo.push_back(i), seen[i] = true;
+  std::size_t reached = 0;
+  while (!todo.empty()) {
+    const std::size_t i = todo.back();
+    todo.pop_back();
+    ++reached;
+    for (geometry::Direction d : geometry::kDirections) {
+      const int j = design.indexOf(geometry::neighbour(design.cells()[i], d));
+      if (j >= 0 && p[static_cast<std::size_t>(j)] && !seen[static_cast<std::size_t>(j)])
+        seen[static_cast<std::size_t>(j)] = true, todo.push_back(static_cast<std::size_t>(j));
+    }
+  }
+  return reached == static_cast<std::size_t>(std::count(p.begin(), p.end(), true));
 }
 
 }  // namespace
@@ -123,7 +145,11 @@ TEST_CASE("the circuit's sites, successors and bad output equal the rule sets' o
         for (std::size_t i = 0; i < n; ++i) {
           const bool expected = (out[i >> 6] >> (i & 63)) & 1u;
           anyAttachable = anyAttachable || expected;
-          REQUIRE(Aig::valueOf(values, circuit.attachable[i]) == expected);
+          // An over-approximating circuit (alg1) admits every site of the rule set, maybe more.
+          if (circuit.overApproximate)
+            REQUIRE((!expected || Aig::valueOf(values, circuit.attachable[i])));
+          else
+            REQUIRE(Aig::valueOf(values, circuit.attachable[i]) == expected);
         }
         const auto violations = violationsOf(design, masks, {w}, anyAttachable);
         bool deadEnd = false, blocked = false, trapped = false;
@@ -132,7 +158,15 @@ TEST_CASE("the circuit's sites, successors and bad output equal the rule sets' o
           blocked = blocked || v.kind == Property::Blocked;
           trapped = trapped || v.kind == Property::Trapped;
         }
-        REQUIRE(Aig::valueOf(values, circuit.deadEnd) == deadEnd);
+        if (!circuit.overApproximate) {
+          REQUIRE(Aig::valueOf(values, circuit.deadEnd) == deadEnd);
+        } else {
+          // Its dead end implies the rule set's; on a connected P with no trapped site they are
+          // equal (alg1 has a site whenever a design site borders P: docs/rules-alg1-alg2.md).
+          REQUIRE((!Aig::valueOf(values, circuit.deadEnd) || deadEnd));
+          if (!trapped && connected(design, st.p))
+            REQUIRE(Aig::valueOf(values, circuit.deadEnd) == deadEnd);
+        }
         REQUIRE(Aig::valueOf(values, circuit.blocked) == blocked);
         trappedStates += trapped;
         REQUIRE(Aig::valueOf(values, circuit.trapped) == trapped);
@@ -162,7 +196,8 @@ TEST_CASE("the circuit's sites, successors and bad output equal the rule sets' o
         }
         // A refused or occupied site leaves the state as it is.
         const std::size_t other = rng() % n;
-        if (!((out[other >> 6] >> (other & 63)) & 1u)) {
+        if (!((out[other >> 6] >> (other & 63)) & 1u) &&
+            !Aig::valueOf(values, circuit.attachable[other])) {
           const auto v3 = circuit.aig.evaluate(circuit.inputsChoosing(other), latches);
           for (std::size_t l = 0; l < latches.size(); ++l)
             REQUIRE(Aig::valueOf(v3, circuit.aig.latch(l).next) == latches[l]);

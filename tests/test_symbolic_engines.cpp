@@ -237,7 +237,7 @@ TEST_CASE("verify --engine pdr gives a replayable counterexample, export-aiger w
   const auto ex = test::runCairn("export-aiger " + shape + " --rules row");
   CHECK(ex.exitCode == 0);
   CHECK(ex.out.rfind("aag ", 0) == 0);
-  CHECK(test::runCairn("export-aiger " + shape + " --rules alg1").exitCode == 2);
+  CHECK(test::runCairn("export-aiger " + shape + " --rules alg1").exitCode == 0);
   // Induction alone cannot prove physical (it has counterexamples): incomplete, and the limit
   // is the engine's method, not a budget (SPEC §4.1).
   const auto in = test::runCairn("verify " + shape + " --rules physical --engine induction --json");

@@ -25,8 +25,9 @@
 // an invariant of the circuit that excludes blocked and trapped holds in alg1's reachable states.
 //
 // Dead ends need the converse direction, which holds without the circuit: in a state with no
-// trapped site and P ≠ S, S is connected, so some empty design site next to P lies in the
-// unbounded empty region and is on the outer contour; a robot walking that contour with its flag
+// trapped site where some empty design site borders P (where none does, no site passes the
+// circuit's test either, so its dead end is alg1's), that site lies in the unbounded empty
+// region and is on the outer contour; a robot walking that contour with its flag
 // set attaches at the end of the first stretch of design-site poses it meets, and it meets one
 // within a round (docs/rules-alg1-alg2.md, "When does a robot circle forever?"). So every alg1
 // state that is neither trapped nor complete has a successor, for 1B and 1C, and for 1A when its
