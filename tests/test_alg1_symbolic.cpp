@@ -6,13 +6,13 @@
 // the tests count those cases and print the coverage, they do not fail on them. A counterexample
 // of the circuit is reported only when it replays under the alg1 rule set.
 
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
-#include <nlohmann/json.hpp>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "geometry/Polyominoes.h"
 #include "tests/CliRunner.h"
@@ -81,7 +81,8 @@ bool compare(const geometry::ShapeMap& design, const std::string& variant, Tally
   CHECK(ex.verdict == Verdict::Correct);
   if (ex.verdict != Verdict::Correct) return false;
   ++t.proved;
-  const ParsedCertificate parsed = parseCertificate(writeCertificate(design, key, r.invariant), design);
+  const ParsedCertificate parsed =
+      parseCertificate(writeCertificate(design, key, r.invariant), design);
   CHECK(parsed.rules == key);
   CHECK(checkInvariant(circuit, design, parsed.invariant, d).holds);
   // Tampered: "cell j never holds a block" for a non-marker cell j. Alg 1 completes the design,
@@ -102,8 +103,7 @@ void printTally(const std::string& what, const Tally& t) {
       "%s: %zu cases, explicit correct %zu / counterexample %zu; induction proved %zu of the "
       "%zu correct (%.1f %%), %zu refused (1A start in a hole)\n",
       what.c_str(), t.cases, t.explicitCorrect, t.explicitCounterexamples, t.proved,
-      t.explicitCorrect, t.explicitCorrect ? 100.0 * t.proved / t.explicitCorrect : 0.0,
-      t.refused);
+      t.explicitCorrect, t.explicitCorrect ? 100.0 * t.proved / t.explicitCorrect : 0.0, t.refused);
 }
 
 }  // namespace
@@ -111,13 +111,14 @@ void printTally(const std::string& what, const Tally& t) {
 TEST_CASE("alg1 circuit: every design of up to 8 cells, holes included, every marker, 1B") {
   Tally t;
   for (int n = 2; n <= 8; ++n)
-    geometry::forEachFreePolyomino(n, geometry::HoleClass::All, [&](const std::vector<geometry::Cell>& cells) {
-      for (std::size_t m = 0; m < cells.size(); ++m) {
-        const geometry::ShapeMap design = withMarker(cells, m);
-        INFO("design of " << n << " cells, marker " << m);
-        compare(design, "1B", t);
-      }
-    });
+    geometry::forEachFreePolyomino(n, geometry::HoleClass::All,
+                                   [&](const std::vector<geometry::Cell>& cells) {
+                                     for (std::size_t m = 0; m < cells.size(); ++m) {
+                                       const geometry::ShapeMap design = withMarker(cells, m);
+                                       INFO("design of " << n << " cells, marker " << m);
+                                       compare(design, "1B", t);
+                                     }
+                                   });
   printTally("alg1 1B, designs of 2-8 cells", t);
   CHECK(t.explicitCounterexamples > 0);  // designs with holes, where 1B fails
   CHECK(t.proved > 0);
@@ -126,15 +127,18 @@ TEST_CASE("alg1 circuit: every design of up to 8 cells, holes included, every ma
 TEST_CASE("alg1 circuit: every design of up to 7 cells, every marker and outward edge, 1A") {
   Tally t;
   for (int n = 2; n <= 7; ++n)
-    geometry::forEachFreePolyomino(n, geometry::HoleClass::All, [&](const std::vector<geometry::Cell>& cells) {
-      for (std::size_t m = 0; m < cells.size(); ++m)
-        for (geometry::Direction e : geometry::kDirections) {
-          const geometry::ShapeMap design = withMarker(cells, m, e);
-          if (design.contains(geometry::neighbour({0, 0}, e))) continue;
-          INFO("design of " << n << " cells, marker " << m << ", edge " << geometry::toString(e));
-          compare(design, "1A", t);
-        }
-    });
+    geometry::forEachFreePolyomino(n, geometry::HoleClass::All,
+                                   [&](const std::vector<geometry::Cell>& cells) {
+                                     for (std::size_t m = 0; m < cells.size(); ++m)
+                                       for (geometry::Direction e : geometry::kDirections) {
+                                         const geometry::ShapeMap design = withMarker(cells, m, e);
+                                         if (design.contains(geometry::neighbour({0, 0}, e)))
+                                           continue;
+                                         INFO("design of " << n << " cells, marker " << m
+                                                           << ", edge " << geometry::toString(e));
+                                         compare(design, "1A", t);
+                                       }
+                                   });
   printTally("alg1 1A, designs of 2-7 cells", t);
   CHECK(t.proved > 0);
 }
@@ -188,7 +192,8 @@ TEST_CASE("alg1 circuit: a counterexample of the abstraction is reported only wh
   CHECK(clean.verdict == Verdict::Incomplete);
   CHECK(clean.reason.find("under alg1 the state it reaches violates nothing") != std::string::npos);
   // Past the explicit rule sets' size the trace cannot be replayed, so it is not reported.
-  const geometry::ShapeMap longBar = geometry::parseShape("M" + std::string(600, '#') + "\n", "test");
+  const geometry::ShapeMap longBar =
+      geometry::parseShape("M" + std::string(600, '#') + "\n", "test");
   const SymbolicOutcome large = confirmUnderRules(abstract, longBar, "alg1:1B");
   CHECK(large.verdict == Verdict::Incomplete);
   CHECK(large.reason.find("more than 512 cells, too many to replay") != std::string::npos);
@@ -196,27 +201,28 @@ TEST_CASE("alg1 circuit: a counterexample of the abstraction is reported only wh
   // Real counterexamples (designs with holes): the engines report them, and they replay; the
   // violations are alg1's own.
   std::size_t real = 0;
-  geometry::forEachFreePolyomino(8, geometry::HoleClass::WithHoles, [&](const std::vector<geometry::Cell>& cells) {
-    for (std::size_t m = 0; m < cells.size() && real < 3; ++m) {
-      const geometry::ShapeMap design = withMarker(cells, m);
-      const std::unique_ptr<RuleSet> rules = alg1RuleSet().make(design, "1B");
-      SearchOptions search;
-      search.threads = 1;
-      const Verification ex = explore(design, *rules, "alg1", search);
-      if (ex.verdict != Verdict::Counterexample) continue;
-      INFO("design of 8 cells, marker " << m);
-      SymbolicOptions options;
-      options.timeLimitSeconds = 60;
-      const SymbolicOutcome s = verifySymbolically(design, "alg1:1B", "pdr", options);
-      REQUIRE(s.verdict == Verdict::Counterexample);
-      const ReplayResult r = replay(design, *rules, s.trace);
-      CHECK_FALSE(r.refused);
-      REQUIRE_FALSE(r.violations.empty());
-      CHECK(s.violated.front() == r.violations.front().kind);
-      CHECK(s.trace.size() == ex.counterexample->trace.size());
-      ++real;
-    }
-  });
+  geometry::forEachFreePolyomino(
+      8, geometry::HoleClass::WithHoles, [&](const std::vector<geometry::Cell>& cells) {
+        for (std::size_t m = 0; m < cells.size() && real < 3; ++m) {
+          const geometry::ShapeMap design = withMarker(cells, m);
+          const std::unique_ptr<RuleSet> rules = alg1RuleSet().make(design, "1B");
+          SearchOptions search;
+          search.threads = 1;
+          const Verification ex = explore(design, *rules, "alg1", search);
+          if (ex.verdict != Verdict::Counterexample) continue;
+          INFO("design of 8 cells, marker " << m);
+          SymbolicOptions options;
+          options.timeLimitSeconds = 60;
+          const SymbolicOutcome s = verifySymbolically(design, "alg1:1B", "pdr", options);
+          REQUIRE(s.verdict == Verdict::Counterexample);
+          const ReplayResult r = replay(design, *rules, s.trace);
+          CHECK_FALSE(r.refused);
+          REQUIRE_FALSE(r.violations.empty());
+          CHECK(s.violated.front() == r.violations.front().kind);
+          CHECK(s.trace.size() == ex.counterexample->trace.size());
+          ++real;
+        }
+      });
   CHECK(real == 3);
 }
 
@@ -224,19 +230,22 @@ TEST_CASE("alg1 through the CLI: verify --engine induction, certificates, export
   const std::string shape = "'" + test::sourcePath("shapes/squares-centre/square-07.shape") + "'";
   const std::string cert = "/tmp/cairn_alg1_cert_" + std::to_string(::getpid());
   const std::string bad = cert + ".bad";
-  const auto vr = test::runCairn("verify " + shape +
-                                 " --rules alg1 --variant 1C --engine induction --json --certificate " + cert);
+  const auto vr =
+      test::runCairn("verify " + shape +
+                     " --rules alg1 --variant 1C --engine induction --json --certificate " + cert);
   REQUIRE(vr.exitCode == 0);
   const auto doc = nlohmann::json::parse(vr.out);
   CHECK(doc["verdict"] == "correct");
   CHECK(doc["engine"] == "induction");
   const std::string text = test::slurp(cert);
   CHECK(text.find("\nrules alg1:1C\n") != std::string::npos);
-  CHECK(test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1C " + cert).exitCode == 0);
+  CHECK(test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1C " + cert)
+            .exitCode == 0);
   // The certificate names its variant: another variant is an input error.
   const auto other = test::runCairn("check-certificate " + shape + " --rules alg1 " + cert);
   CHECK(other.exitCode == 2);
-  CHECK(other.err.find("is for the rule set 'alg1:1C', not 'alg1:1B' (give --variant)") != std::string::npos);
+  CHECK(other.err.find("is for the rule set 'alg1:1C', not 'alg1:1B' (give --variant)") !=
+        std::string::npos);
   // Tampered: a clause that no block ever joins the marker's east side is refused.
   const std::string endLine = text.substr(text.rfind("end "));
   std::istringstream words(endLine);
@@ -245,7 +254,8 @@ TEST_CASE("alg1 through the CLI: verify --engine induction, certificates, export
   words >> endWord >> defs >> clauses;
   std::ofstream(bad) << text.substr(0, text.rfind("end ")) << "clause !1,0\nend " << defs << " "
                      << clauses + 1 << "\n";
-  const auto br = test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1C " + bad);
+  const auto br =
+      test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1C " + bad);
   CHECK(br.exitCode == 1);
   CHECK(br.out.find("is not preserved: attaching at (1, 0)") != std::string::npos);
   // export-aiger writes alg1's circuit.

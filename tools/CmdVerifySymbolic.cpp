@@ -111,9 +111,9 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   std::string written;
   if (!r.certificate.empty()) {
     if (o.verdict == verifier::Verdict::Correct && o.engine == "induction") {
-      writeOutputFile(r.certificate,
-                      sym::writeCertificate(*r.design, sym::circuitKey(r.info->name, r.variant),
-                                            o.invariant));
+      writeOutputFile(
+          r.certificate,
+          sym::writeCertificate(*r.design, sym::circuitKey(r.info->name, r.variant), o.invariant));
       written = r.certificate;
     } else {
       log(std::string("no certificate written: ") +

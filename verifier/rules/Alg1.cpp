@@ -172,7 +172,11 @@ RuleSetInfo alg1RuleSet() {
   return {"alg1",
           "where a robot running Alg 1 (lines 5-13) attaches; variant 1A enters at the marker's "
           "distinct edge, 1B/1C anywhere on the perimeter",
-          "Section IV-A to IV-C, Alg. 1", &makeAlg1, {"1A", "1B", "1C"}, "1B", false,
+          "Section IV-A to IV-C, Alg. 1",
+          &makeAlg1,
+          {"1A", "1B", "1C"},
+          "1B",
+          false,
           &encodeAlg1Attachable};
 }
 

@@ -17,12 +17,13 @@
 // the design's box, where the unrolling stops) and round at most kAlg1FlagCorners corners, with
 // flag taken as true where it stops, this is implied by the exact flag. The walk back usually
 // stops earlier by itself: at a corner on a design site a robot attaches or sets the flag,
-// whatever it carried, so there the value is exact. So attachable(c) = c empty ∧ ∃ heading h with a block on the left of (c, h):
-// A((c,h), false) ∨ (A((c,h), true) ∧ flag_k(c,h)) holds at every site where some alg1 robot
-// attaches, for 1B and 1C (any start pose) and for 1A (its start pose is one of 1B's when it lies
-// on the outer contour, and otherwise it attaches nowhere). It also admits poses on the contours
-// of enclosed empty regions, which only adds behaviours. So the circuit over-approximates alg1:
-// an invariant of the circuit that excludes blocked and trapped holds in alg1's reachable states.
+// whatever it carried, so there the value is exact. So attachable(c) = c empty ∧ ∃ heading h with a
+// block on the left of (c, h): A((c,h), false) ∨ (A((c,h), true) ∧ flag_k(c,h)) holds at every site
+// where some alg1 robot attaches, for 1B and 1C (any start pose) and for 1A (its start pose is one
+// of 1B's when it lies on the outer contour, and otherwise it attaches nowhere). It also admits
+// poses on the contours of enclosed empty regions, which only adds behaviours. So the circuit
+// over-approximates alg1: an invariant of the circuit that excludes blocked and trapped holds in
+// alg1's reachable states.
 //
 // Dead ends need the converse direction, which holds without the circuit: in a state with no
 // trapped site where some empty design site borders P (where none does, no site passes the
@@ -51,9 +52,9 @@ namespace {
 using geometry::Cell;
 using geometry::Direction;
 using geometry::Pose;
-using symbolic::Lit;
 using symbolic::kFalse;
 using symbolic::kTrue;
+using symbolic::Lit;
 using symbolic::negate;
 
 class Encoder {
@@ -73,7 +74,8 @@ class Encoder {
       Lit any = kFalse;
       for (Direction h : geometry::kDirections) {
         const Pose q{c, h};
-        const Lit here = g_.orOf(attach(q, false), g_.andOf(attach(q, true), flag(q, kAlg1FlagCorners)));
+        const Lit here =
+            g_.orOf(attach(q, false), g_.andOf(attach(q, true), flag(q, kAlg1FlagCorners)));
         any = g_.orOf(any, g_.andOf(occupied(geometry::leftCell(q)), here));
       }
       e_.attachable[i] = g_.andOf(negate(e_.block[i]), any);

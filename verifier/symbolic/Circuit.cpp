@@ -31,7 +31,11 @@ class Builder {
  public:
   Builder(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget,
           const RuleSetInfo* own = nullptr, std::string_view variant = {})
-      : design_(design), n_(design.size()), nbr_(design.size()), budget_(budget), own_(own),
+      : design_(design),
+        n_(design.size()),
+        nbr_(design.size()),
+        budget_(budget),
+        own_(own),
         variant_(variant) {
     c_.rules = std::string(rules);
     c_.protocol = rules == "alg2" || rules == "alg2-fixed";

@@ -69,10 +69,10 @@ bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& ru
 }
 
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {
-  const std::uint64_t gatesPerCell = rules == "row"                             ? 15
-                                     : rules == "alg2" || rules == "alg2-fixed" ? 42
+  const std::uint64_t gatesPerCell = rules == "row"                               ? 15
+                                     : rules == "alg2" || rules == "alg2-fixed"   ? 42
                                      : rules.substr(0, rules.find(':')) == "alg1" ? 18
-                                                                                : 11;
+                                                                                  : 11;
   return static_cast<std::uint64_t>(cells) * gatesPerCell * (kAigBytesPerGate + kFrameBytesPerGate);
 }
 
@@ -417,12 +417,13 @@ SymbolicOutcome finished(SymbolicOutcome out, Deadline& deadline) {
 }  // namespace
 
 SymbolicOutcome confirmUnderRules(SymbolicOutcome out, const geometry::ShapeMap& design,
-                                    const std::string& key) {
+                                  const std::string& key) {
   const std::size_t colon = key.find(':');
   const RuleSetInfo& info = ruleSetNamed(key.substr(0, colon));
   const std::string variant = colon == std::string::npos ? "" : key.substr(colon + 1);
   std::string kinds;
-  for (Property p : out.violated) kinds += (kinds.empty() ? "" : " and ") + std::string(toString(p));
+  for (Property p : out.violated)
+    kinds += (kinds.empty() ? "" : " and ") + std::string(toString(p));
   std::string why;
   if (design.size() > kMaxVerifierCells) {
     why = "the design has more than " + std::to_string(kMaxVerifierCells) +
@@ -542,7 +543,8 @@ SymbolicOutcome verifyWithin(const geometry::ShapeMap& design, const std::string
                      "the " + std::to_string(circuit->aig.gateCount()) +
                          " gates of the circuit as one frame in the SAT solver",
                      need, cap, options, deadline);
-    SymbolicOutcome answer = runEngines(*circuit, design, engine, options, deadline, out, portfolio);
+    SymbolicOutcome answer =
+        runEngines(*circuit, design, engine, options, deadline, out, portfolio);
     if (circuit->overApproximate && answer.verdict == Verdict::Counterexample)
       answer = confirmUnderRules(std::move(answer), design, rules);
     return finished(std::move(answer), deadline);

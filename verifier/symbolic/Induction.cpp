@@ -91,8 +91,8 @@ Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget)
   return inv;
 }
 
-void addSupportCandidates(Invariant& inv, const Circuit& circuit,
-                          const geometry::ShapeMap& design, Deadline& budget) {
+void addSupportCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design,
+                          Deadline& budget) {
   if (!circuit.overApproximate) return;
   // Distances from the marker through design cells (breadth first).
   const std::size_t n = design.size(), none = static_cast<std::size_t>(-1);

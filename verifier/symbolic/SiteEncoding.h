@@ -24,10 +24,10 @@ class Deadline;  // verifier/symbolic/Cnf.h
 
 struct SiteEncoding {
   const geometry::ShapeMap& design;
-  std::string_view variant;    // as RuleSetInfo::make takes it ("" for the default)
+  std::string_view variant;  // as RuleSetInfo::make takes it ("" for the default)
   Aig& aig;
-  std::span<const Lit> block;  // per design cell; kTrue for the marker
-  Deadline* budget = nullptr;  // polled every few hundred cells when set
+  std::span<const Lit> block;        // per design cell; kTrue for the marker
+  Deadline* budget = nullptr;        // polled every few hundred cells when set
   std::vector<Lit> attachable = {};  // the result, per design cell
 };
 
