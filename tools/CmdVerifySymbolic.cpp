@@ -13,6 +13,7 @@
 #include "tools/CommandSupport.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Replay.h"
+#include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Engine.h"
 #include "verifier/symbolic/Portfolio.h"
@@ -113,6 +114,7 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
       sym::PortfolioOptions p;
       p.symbolic = options;
       p.engine = engine;
+      p.circuit = sym::circuitKey(r.info->name, r.variant);
       sym::PortfolioOutcome both = sym::verifyPortfolio(*r.design, *rules, r.info->name, p);
       if (both.explicitAnswered) {
         SymbolicRun run;
@@ -129,7 +131,8 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
                  ? "it holds at most " + std::to_string(verifier::kMaxVerifierCells) + " cells"
                  : std::string("a certificate needs an induction proof")) +
             ")");
-      o = sym::verifySymbolically(*r.design, r.info->name, engine, options);
+      o = sym::verifySymbolically(*r.design, sym::circuitKey(r.info->name, r.variant), engine,
+                                  options);
     }
   } catch (const std::invalid_argument& e) {
     throw InputError(r.file, 0, 0, e.what());
@@ -137,8 +140,9 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   std::string written;
   if (!r.certificate.empty()) {
     if (o.verdict == verifier::Verdict::Correct && o.engine == "induction") {
-      writeOutputFile(r.certificate,
-                          sym::writeCertificate(*r.design, r.info->name, o.invariant));
+      writeOutputFile(
+          r.certificate,
+          sym::writeCertificate(*r.design, sym::circuitKey(r.info->name, r.variant), o.invariant));
       written = r.certificate;
     } else {
       log(std::string("no certificate written: ") +

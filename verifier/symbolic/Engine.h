@@ -61,6 +61,10 @@ SymbolicOutcome bmc(const Circuit& circuit, const geometry::ShapeMap& design, De
                     const std::atomic<bool>* cancel = nullptr);
 
 // `engine` is "induction", "pdr" or "symbolic" (induction, then PDR with what time is left).
+// `rules` is a rule set's name or a circuit key (verifier/symbolic/Circuit.h: "alg1:1A"). A
+// counterexample of an over-approximating circuit (alg1) is reported only when it replays under
+// the rule set; otherwise the outcome is incomplete, limit engine, and `reason` names the
+// trace and why it is the abstraction's own.
 // Throws std::invalid_argument for a rule set without a circuit, std::runtime_error when ABC
 // cannot be run. After keepUntilExit() (verifier/symbolic/Disposal.h) the engines run on a
 // thread of their own, which is left to the process's exit when it has not stopped
@@ -70,15 +74,24 @@ SymbolicOutcome verifySymbolically(const geometry::ShapeMap& design, const std::
 
 inline constexpr double kAbandonSeconds = 0.3;
 
+// A counterexample of an over-approximating circuit (Circuit::overApproximate) replayed under
+// the rule set itself (`key`: a circuit key, verifier/symbolic/Circuit.h). Returned as it is,
+// with the violations the rule set sees, when it replays to a violation; otherwise it is the
+// abstraction's own (or, past kMaxVerifierCells, cannot be replayed), and the result is
+// incomplete, limit engine, with a reason that names the trace's length and why.
+// \pre abstract.verdict == Verdict::Counterexample
+SymbolicOutcome confirmUnderRules(SymbolicOutcome abstract, const geometry::ShapeMap& design,
+                                  const std::string& key);
+
 // Whether `--engine auto` verifies this design explicitly: at most kAutoExplicitCells cells
 // (the 6 × 6 square, 36 cells, has 709,207 `row` states and takes about a second; the 8 × 8
-// has 232 M). Rule sets without a circuit (alg1) are always explicit.
+// has 232 M). Rule sets without a circuit are always explicit.
 inline constexpr std::size_t kAutoExplicitCells = 40;
 bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& rules);
 
 // The least memory that the circuit and one frame of it in CaDiCaL take for a design of `cells`
 // cells under `rules` (every engine builds both): the fewest gates per cell of any design shape
-// (a one-cell-wide bar: 11 for adjacent and physical, 15 for row, 42 for the block protocols;
+// (a one-cell-wide bar: 11 for adjacent and physical, 15 for row, 18 for alg1, 42 for the block protocols;
 // a square has 2-5 times as many) times the bytes per gate below. A lower bound, so that no
 // design that could fit is refused.
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules);

@@ -122,7 +122,8 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   SymbolicOptions symbolic = options.symbolic;
   symbolic.cancel = stopSymbolic.get();
   try {
-    out.symbolic = verifySymbolically(design, rulesName, options.engine, symbolic);
+    out.symbolic = verifySymbolically(design, options.circuit.empty() ? rulesName : options.circuit,
+                                      options.engine, symbolic);
   } catch (...) {
     // A failure of the symbolic side (ABC that cannot run) after explicit search has answered
     // changes nothing; before, it is the run's.

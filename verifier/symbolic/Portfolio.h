@@ -34,6 +34,9 @@ struct PortfolioOptions {
   SymbolicOptions symbolic;
   // The symbolic side: an engine of verifySymbolically ("symbolic": induction, then PDR/BMC).
   std::string engine = "symbolic";
+  // The circuit the symbolic side builds (circuitKey: "alg1:1A" names the variant); empty: the
+  // rule set's name.
+  std::string circuit;
   // Explicit search's threads: the symbolic side keeps a core busy (two during PDR/BMC).
   unsigned explicitThreads = 1;
 };
