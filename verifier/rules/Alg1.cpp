@@ -1,6 +1,8 @@
 #include "verifier/rules/Alg1.h"
 
+#include <atomic>
 #include <bit>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,20 +48,18 @@ class Alg1Rules final : public RuleSet {
   Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start)
       : design_(design), start_(start) {
     if (start_) startAlwaysOutside_ = outsideEveryStructure(design_, start_->site);
+    buildGrid();
   }
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
+    if (!start_) return anyStart(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
     const Pose anchor = geometry::outerPoseBelow(design_.cells()[lowestBlock(p)]);
-    if (start_) {
-      if (!startAlwaysOutside_ && !onContour(*start_, anchor, occupied)) return;
-      const Alg1Run run = runAlg1(Alg1Robot{*start_, false}, world);
-      if (run.attachedAt) out.set(static_cast<std::size_t>(design_.indexOf(run.attachedAt->site)));
-      return;
-    }
-    anyStart(anchor, world, out);
+    if (!startAlwaysOutside_ && !onContour(*start_, anchor, occupied)) return;
+    const Alg1Run run = runAlg1(Alg1Robot{*start_, false}, world);
+    if (run.attachedAt) out.set(static_cast<std::size_t>(design_.indexOf(run.attachedAt->site)));
   }
 
   // Cold path (replay): recomputes the robots' choice and names it.
@@ -104,43 +104,132 @@ class Alg1Rules final : public RuleSet {
 
   // The union, over every start pose q of the outer contour, of the site where a robot started
   // at (q, seen-row-start = false) attaches. Running each start separately costs O(N²) steps on
-  // a contour of N poses; instead, with A(q, flag) = alg1Step({q, flag}).attach:
-  // - a robot started at q attaches at q when A(q, false);
-  // - otherwise it moves on with flag false (and is then a robot started at the next pose, which
-  //   the union covers anyway), or with the flag just set, and then attaches at the first pose
-  //   r after q with A(r, true).
-  // So the union is {q : A(q, false)} ∪ {first r after q with A(r, true) : q sets the flag},
-  // found in at most two rounds of the contour.
-  void anyStart(Pose anchor, const DesignWorld& world, CellSetRef out) const {
-    const auto occupied = [&world](Cell c) { return world.occupied(c); };
-    bool pending = false;  // some pose since the last A(r, true) set the flag
-    Pose q = anchor;
-    for (int round = 0; round < 2; ++round) {
-      do {
-        const Alg1Step flagged = alg1Step(Alg1Robot{q, true}, world);
-        if (flagged.attach && pending) {
-          out.set(siteIndex(q));
-          pending = false;
+  // a contour of N poses. With the step's three tests at a pose q (alg1Step):
+  //   I(q): the site ahead is occupied (an inner corner),
+  //   E(q): end of row (an outer corner next, or the site ahead is not in the design),
+  //   D(q): q's site is in the design,
+  // a robot started at q attaches at q when D and I; otherwise it moves on with the flag still
+  // false (it is then a robot started at the next pose, which the union covers anyway), or with
+  // the flag just set when E (I and E exclude each other: an occupied site is in the design), and
+  // then attaches at the first pose r after q with D(r) and (I(r) or E(r)). So the union is
+  //   {q : D(q) and I(q)} ∪ {r : D(r), E(r), and the nearest pose before r (cyclically, r itself
+  //                              after a full round) that has E, or D and I, has E}.
+  // That needs one round of the contour: each end-of-row pose on a design site looks back to the
+  // last event seen, and the first event of the round looks back to the last one.
+  //
+  // The walk reads a padded byte grid of the design's bounding box (bit 0: a design cell, bit 1:
+  // occupied in P), one load per test and no coordinate arithmetic. \pre p holds the marker.
+  void anyStart(CellSetView p, CellSetRef out) const {
+    struct Scratch {
+      std::uint64_t owner = 0;
+      std::vector<std::uint8_t> grid;
+    };
+    // One grid per thread (the rule set is shared by the explorer's threads), filled with this
+    // rule set's design when another one used it last.
+    thread_local Scratch scratch;
+    if (scratch.owner != id_) {
+      scratch.grid = grid_;
+      scratch.owner = id_;
+    }
+    std::uint8_t* const g = scratch.grid.data();
+    std::size_t lowest = kNone;
+    for (std::size_t w = 0; w < p.words.size(); ++w)
+      for (Word v = p.words[w]; v != 0; v &= v - 1) {
+        const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(v));
+        if (lowest == kNone) lowest = i;
+        g[gridIndex_[i]] |= kOccupied;
+      }
+    if (lowest == kNone)
+      throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
+
+    const std::ptrdiff_t off[4] = {1, stride_, -1, -stride_};  // east, north, west, south
+    // The anchor: below the southmost (then westmost) block, facing east (outerPoseBelow).
+    const std::ptrdiff_t anchor = static_cast<std::ptrdiff_t>(gridIndex_[lowest]) - stride_;
+    const auto set = [&](std::ptrdiff_t at) {
+      out.set(static_cast<std::size_t>(cellAt_[static_cast<std::size_t>(at)]));
+    };
+    enum class Event : std::uint8_t { None, EndOfRow, InnerCorner };
+    Event last = Event::None;
+    std::ptrdiff_t firstLooksBack = -1;  // an end-of-row design site met before any event
+    std::ptrdiff_t at = anchor;
+    unsigned h = 0;
+    do {
+      const std::ptrdiff_t ahead = at + off[h];
+      const std::uint8_t a = g[ahead];
+      if (a & kOccupied) {  // inner corner: turn right on the spot
+        if (g[at] & kInDesign) {
+          set(at);
+          last = Event::InnerCorner;
         }
-        if (round == 0) {
-          const Alg1Step fresh = alg1Step(Alg1Robot{q, false}, world);
-          if (fresh.attach)
-            out.set(siteIndex(q));
-          else if (fresh.next.seenRowStart)
-            pending = true;
-        } else if (!pending) {
-          return;
+        h = (h + 3) & 3;
+        continue;
+      }
+      const unsigned l = (h + 1) & 3;
+      const std::ptrdiff_t aheadLeft = ahead + off[l];
+      const bool corner = !(g[aheadLeft] & kOccupied);
+      if (corner || !(a & kInDesign)) {  // end of row
+        if (g[at] & kInDesign) {
+          if (last == Event::EndOfRow)
+            set(at);
+          else if (last == Event::None)
+            firstLooksBack = at;
         }
-        q = geometry::nextPose(q, occupied);
-      } while (q != anchor);
+        last = Event::EndOfRow;
+      }
+      if (corner) {
+        at = aheadLeft;
+        h = l;
+      } else {
+        at = ahead;
+      }
+    } while (at != anchor || h != 0);
+    if (firstLooksBack >= 0 && last == Event::EndOfRow) set(firstLooksBack);
+
+    for (std::size_t w = 0; w < p.words.size(); ++w)
+      for (Word v = p.words[w]; v != 0; v &= v - 1)
+        g[gridIndex_[w * 64 + static_cast<std::size_t>(std::countr_zero(v))]] &= kInDesign;
+  }
+
+  static constexpr std::uint8_t kInDesign = 1, kOccupied = 2;
+  static constexpr std::size_t kNone = ~std::size_t{0};
+
+  // The byte grid of anyStart: the design's bounding box with a margin of two sites, so that
+  // every site a contour pose stands on or looks at (at most one step outside the box) is inside.
+  void buildGrid() {
+    const geometry::Box box = design_.bounds();
+    const int minX = box.minX - 2, minY = box.minY - 2;
+    stride_ = box.width() + 4;
+    grid_.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(box.height() + 4),
+                 0);
+    cellAt_.assign(grid_.size(), -1);
+    gridIndex_.resize(design_.size());
+    for (std::size_t i = 0; i < design_.size(); ++i) {
+      const Cell c = design_.cells()[i];
+      const std::size_t at =
+          static_cast<std::size_t>(c.y - minY) * static_cast<std::size_t>(stride_) +
+          static_cast<std::size_t>(c.x - minX);
+      grid_[at] = kInDesign;
+      cellAt_[at] = static_cast<std::int32_t>(i);
+      gridIndex_[i] = static_cast<std::uint32_t>(at);
     }
   }
 
-  std::size_t siteIndex(Pose q) const { return static_cast<std::size_t>(design_.indexOf(q.site)); }
+  static std::uint64_t nextId() {
+    static std::atomic<std::uint64_t> next{1};
+    return next.fetch_add(1, std::memory_order_relaxed);
+  }
 
   geometry::ShapeMap design_;
   std::optional<Pose> start_;
   bool startAlwaysOutside_ = true;
+  // anyStart's tables: the grid (kInDesign where the design has a cell), the design index of
+  // each grid site (-1 elsewhere), the grid site of each design cell, and a row's length.
+  std::vector<std::uint8_t> grid_;
+  std::vector<std::int32_t> cellAt_;
+  std::vector<std::uint32_t> gridIndex_;
+  std::ptrdiff_t stride_ = 0;
+  // Tells the per-thread grids of different rule sets apart (an address could be reused).
+  std::uint64_t id_ = nextId();
 };
 
 std::unique_ptr<RuleSet> makeAlg1(const geometry::ShapeMap& design, std::string_view variant) {
