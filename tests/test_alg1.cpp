@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -233,6 +234,57 @@ TEST_CASE("alg1 1B: the one-pass union equals running a robot from every perimet
       CHECK(attachableCells(design, *rules, p) == expected);
     }
   }
+}
+
+TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, on grown structures") {
+  // Larger designs than the exhaustive case above, with what the contour walk must get right:
+  // design gaps inside the bounding box (end of row without a corner), a hole the structure
+  // closes (a contour of its own that offers no start), a free-standing island, one-cell teeth,
+  // and a 3-wide L whose arms leave the walk far from the anchor. Structures are grown from the
+  // marker by attaching random adjacent design cells, seeded, and checked at every size.
+  const char* designs[] = {
+      "#######\n#######\n###M###\n#######\n#######\n",
+      "M######\n#.....#\n#.....#\n#.....#\n#######\n",
+      "M.....#\n#.....#\n#..#..#\n#.....#\n#######\n",
+      "M.#.#.#.#\n#########\n",
+      "##.##.\n######\n.#M###\n###..#\n#.####\n",
+      "###\n###\n###\n###\n###\n###\n###\n###\nM##########\n###########\n###########\n",
+  };
+  std::mt19937_64 random(2006);
+  std::size_t checked = 0;
+  for (const char* text : designs) {
+    INFO(text);
+    const auto design = shape(text);
+    const auto rules = alg1RuleSet().make(design, "1B");
+    const std::size_t n = design.size();
+    for (int run = 0; run < 60; ++run) {
+      std::vector<Word> p(wordsFor(n));
+      std::vector<Cell> blocks{Cell{0, 0}};
+      CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf({0, 0})));
+      while (blocks.size() < n) {
+        std::vector<Cell> open;
+        for (Cell b : blocks)
+          for (Direction d : geometry::kDirections) {
+            const Cell c = geometry::neighbour(b, d);
+            const int i = design.indexOf(c);
+            if (i >= 0 && !CellSetView{p}.test(static_cast<std::size_t>(i))) open.push_back(c);
+          }
+        if (open.empty()) break;  // the rest of the design is not connected to the marker
+        const Cell c = open[random() % open.size()];
+        CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf(c)));
+        blocks.push_back(c);
+        const DesignWorld world{design, CellSetView{p}};
+        std::set<Cell> expected;
+        for (const Pose& start : geometry::outerContour(blocks))
+          if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt)
+            expected.insert(at->site);
+        INFO("P = " << CellSetView{p}.count() << " blocks, the last at " << geometry::toString(c));
+        REQUIRE(attachableCells(design, *rules, p) == expected);
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked > 5000);
 }
 
 TEST_CASE("alg1: designs and variants it cannot use are refused with a reason") {
