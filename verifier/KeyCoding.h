@@ -182,7 +182,8 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
     }
     if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
   } else {
-    std::sort(v.begin(), v.end(), keyLess<K>);
+    // A lambda, not the function's address: std::sort then inlines the comparison.
+    std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess<K>(a, b); });
   }
 }
 
