@@ -11,7 +11,9 @@
 #   naive   bench_naive_bfs: std::unordered_set<uint64_t> BFS, rules re-implemented from SPEC.
 # For each: states, wall seconds, states per second, peak RSS and RSS bytes per state, all
 # measured by /usr/bin/time -v around the whole process (start-up and file reading included);
-# then the ratios cairn/spin and cairn/naive. Run by hand, not by ctest: it takes minutes.
+# then the ratios cairn/spin and cairn/naive, and a last line with the cairn/SPIN time ratio, the
+# machine and the load, to paste beside the figures. NAIVE=0 skips the naive BFS (the slowest
+# of the three). Run by hand, not by ctest: it takes minutes.
 # Needs spin, cc and /usr/bin/time (Debian packages spin, build-essential, time).
 
 set -euo pipefail
@@ -44,8 +46,11 @@ time_of() {
     END { print rss, wall, cpu }' "$1"
 }
 
-echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(free -g | awk '/^Mem:/ {print $2}') GB"
-echo "load:    $(cut -d" " -f1-3 /proc/loadavg) (1, 5, 15 min averages before the run)"
+model="$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
+load_before="$(cut -d" " -f1-3 /proc/loadavg)"
+run_naive="${NAIVE:-1}"
+echo "machine: $(nproc) cores, ${model:-unknown model}, $(free -g | awk '/^Mem:/ {print $2}') GB"
+echo "load:    $load_before (1, 5, 15 min averages before the run)"
 echo "design:  $shape, rules $rules"
 echo
 
@@ -84,9 +89,11 @@ read -r spin_rss spin_secs spin_cpu <<<"$(time_of "$work/spin.time")"
 spin_vector="$(sed -n 's/.*state-vector as stored = \(.*\)$/\1/p' "$work/spin.out")"
 
 # naive BFS
-/usr/bin/time -v -o "$work/naive.time" "$naive" "$shape" --rules "$rules" >"$work/naive.json"
-naive_states="$(sed -n 's/.*"states": \([0-9]*\),.*/\1/p' "$work/naive.json")"
-read -r naive_rss naive_secs naive_cpu <<<"$(time_of "$work/naive.time")"
+if [[ "$run_naive" != 0 ]]; then
+  /usr/bin/time -v -o "$work/naive.time" "$naive" "$shape" --rules "$rules" >"$work/naive.json"
+  naive_states="$(sed -n 's/.*"states": \([0-9]*\),.*/\1/p' "$work/naive.json")"
+  read -r naive_rss naive_secs naive_cpu <<<"$(time_of "$work/naive.time")"
+fi
 
 # states/s is per wall-clock second (cairn uses both cores, SPIN and naive one); CPU seconds
 # show how much of the wall time a loaded machine took away.
@@ -97,17 +104,24 @@ row() {  # name states seconds rss_kb cpu
 }
 row cairn "$cairn_states" "$cairn_secs" "$cairn_rss" "$cairn_cpu"
 row spin "$spin_states" "$spin_secs" "$spin_rss" "$spin_cpu"
-row naive "$naive_states" "$naive_secs" "$naive_rss" "$naive_cpu"
+[[ "$run_naive" != 0 ]] && row naive "$naive_states" "$naive_secs" "$naive_rss" "$naive_cpu"
 echo
 ratio() {  # name states_a secs_a rss_a states_b secs_b rss_b
   awk -v n="$1" -v sa="$2" -v ta="$3" -v ra="$4" -v sb="$5" -v tb="$6" -v rb="$7" \
     'BEGIN { printf "%-12s %.1fx states/s, %.1fx less peak memory\n", n, (ta > 0 && tb > 0 ? (sa / ta) / (sb / tb) : 0), rb / ra }'
 }
 ratio cairn/spin: "$cairn_states" "$cairn_secs" "$cairn_rss" "$spin_states" "$spin_secs" "$spin_rss"
-ratio cairn/naive: "$cairn_states" "$cairn_secs" "$cairn_rss" "$naive_states" "$naive_secs" "$naive_rss"
+[[ "$run_naive" != 0 ]] &&
+  ratio cairn/naive: "$cairn_states" "$cairn_secs" "$cairn_rss" "$naive_states" "$naive_secs" "$naive_rss"
 echo
 echo "cairn verdict: $cairn_verdict; spin errors: $spin_errors; spin state vector: $spin_vector; spin -w$hash_bits"
-if [[ "$cairn_states" != "$spin_states" || "$cairn_states" != "$naive_states" ]]; then
+# The figure the targets are stated in: SPIN's wall time over cairn's, on this machine, this run.
+awk -v m="${model:-unknown model}" -v c="$cairn_secs" -v s="$spin_secs" -v cc="$cairn_cpu" \
+  -v sc="$spin_cpu" -v b="$load_before" -v a="$(cut -d" " -f1-3 /proc/loadavg)" \
+  'BEGIN { printf "ratio: SPIN/cairn time %.1fx (%.2f s against %.2f s; per CPU second %.1fx) on %s, load %s before, %s after\n",
+           (c > 0 ? s / c : 0), s, c, (cc > 0 ? sc / cc : 0), m, b, a }'
+if [[ "$cairn_states" != "$spin_states" ]] ||
+  [[ "$run_naive" != 0 && "$cairn_states" != "$naive_states" ]]; then
   echo "verify_vs_spin: STATE COUNTS DISAGREE" >&2
   exit 1
 fi
