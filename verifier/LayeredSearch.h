@@ -627,12 +627,16 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   };
   auto emit = [&](const Key& key) {
     Key& seen = w.filter[static_cast<std::size_t>(hashOf(key) >> (64 - kFilterBits))];
-    if (keyEqual(seen, key)) return;
+    // Staged either way, and kept only when new: about half the successors are filtered, in no
+    // pattern a branch predictor could learn, and a mispredicted branch costs more than the
+    // bucket look-up.
+    const bool fresh = !keyEqual(seen, key);
     seen = key;
     const std::uint32_t b = bucketOf_[cellOf(key)];
     std::uint8_t& n = w.staged[b];
     w.stage[b].keys[n] = key;
-    if (++n == kStage) {
+    n = static_cast<std::uint8_t>(n + fresh);
+    if (n == kStage) {
       flush(b, kStage);
       n = 0;
     }
@@ -762,12 +766,19 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   if (!ok) return false;
   // The sort below needs a buffer as large again.
   if (!reserveKeys(w.uniques, size) || !reserveKeys(w.sortBuffer, size)) return false;
-  w.uniques.resize(size);
+  // Without a branch: half the slots are empty, in no pattern a predictor could learn. Every
+  // slot is written at the next free place, which the next non-empty one then overwrites, so the
+  // buffer needs one place more than it keeps.
+  if (!reserveKeys(w.uniques, size + 1)) return false;
+  w.uniques.resize(size + 1);
   {
     Key* out = w.uniques.data();
-    for (std::size_t i = 0; i < cap; ++i)
-      if (!isZero(w.table[i])) *out++ = w.table[i];
+    for (std::size_t i = 0; i < cap; ++i) {
+      *out = w.table[i];
+      out += !isZero(w.table[i]);
+    }
   }
+  w.uniques.resize(size);
   key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
   return true;
 }
