@@ -236,7 +236,8 @@ TEST_CASE("alg1 1B: the one-pass union equals running a robot from every perimet
   }
 }
 
-TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, on grown structures") {
+TEST_CASE(
+    "alg1 1B: the union equals running a robot from every perimeter pose, on grown structures") {
   // Larger designs than the exhaustive case above, with what the contour walk must get right:
   // design gaps inside the bounding box (end of row without a corner), a hole the structure
   // closes (a contour of its own that offers no start), a free-standing island, one-cell teeth,

@@ -199,8 +199,7 @@ class Alg1Rules final : public RuleSet {
     const geometry::Box box = design_.bounds();
     const int minX = box.minX - 2, minY = box.minY - 2;
     stride_ = box.width() + 4;
-    grid_.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(box.height() + 4),
-                 0);
+    grid_.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(box.height() + 4), 0);
     cellAt_.assign(grid_.size(), -1);
     gridIndex_.resize(design_.size());
     for (std::size_t i = 0; i < design_.size(); ++i) {
