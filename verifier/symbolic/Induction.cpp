@@ -1,7 +1,12 @@
 #include "verifier/symbolic/Induction.h"
 
+#include <array>
+#include <bit>
+#include <chrono>
+#include <cstdint>
 #include <map>
 #include <new>
+#include <random>
 #include <stdexcept>
 
 #include "verifier/Interrupt.h"
@@ -91,6 +96,55 @@ Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget)
   return inv;
 }
 
+// The face state as a function of the structure: what the row criterion says of the site s
+// across the face (done when s holds a block, open when s's run across the face holds none,
+// corner when a side neighbour of s holds one, closed otherwise; 00 when q holds no block), as
+// two equivalences per face bit. Where the protocol keeps its faces faithful to `row` these are
+// inductive together with the cell templates, and they replace the face latches by the cells
+// for the solver: one definition per bit instead of a clause per cube and value.
+void addFaceFunctionCandidates(Invariant& inv, const Circuit& circuit,
+                               const geometry::ShapeMap& design, Deadline& budget) {
+  if (!circuit.protocol) return;
+  using geometry::Direction;
+  const auto index = [&](Cell c) { return design.indexOf(c); };
+  std::map<std::pair<std::size_t, int>, Term> runMemo;
+  for (std::size_t q = 0; q < design.size(); ++q)
+    for (Direction f : geometry::kDirections) {
+      if (f == Direction::East && (q & 0x3f) == 0) budget.poll();
+      const int si = index(geometry::neighbour(design.cells()[q], f));
+      if (si < 0) continue;
+      const auto s = static_cast<std::size_t>(si);
+      const Term pq = inv.cell(q), ps = inv.cell(s);
+      std::vector<Term> sideOrBlock{ps};
+      for (Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
+        const int t = index(geometry::neighbour(design.cells()[s], side));
+        if (t >= 0) sideOrBlock.push_back(inv.cell(static_cast<std::size_t>(t)));
+      }
+      // s's run across f, identified by its first cell and its axis.
+      const Cell back = geometry::neighbour({0, 0}, geometry::leftOf(f));
+      Cell start = design.cells()[s];
+      while (index({start.x + back.x, start.y + back.y}) >= 0)
+        start = {start.x + back.x, start.y + back.y};
+      const std::pair<std::size_t, int> key{static_cast<std::size_t>(index(start)),
+                                            back.x != 0 ? 0 : 1};
+      auto it = runMemo.find(key);
+      if (it == runMemo.end()) {
+        std::vector<Term> run;
+        for (Cell c = start; index(c) >= 0; c = {c.x - back.x, c.y - back.y})
+          run.push_back(inv.cell(static_cast<std::size_t>(index(c))));
+        it = runMemo.emplace(key, run.size() == 1 ? run[0] : inv.define(false, run)).first;
+      }
+      const Term runEmpty{it->second.ref, !it->second.negated};
+      const Term e0 = inv.define(true, {pq, inv.define(false, {ps, runEmpty})});
+      const Term e1 = inv.define(true, {pq, inv.define(false, sideOrBlock)});
+      for (int bit = 0; bit < 2; ++bit) {
+        const Term b = inv.faceBit(q, f, bit), e = bit == 0 ? e0 : e1;
+        inv.clauses.push_back({{b.ref, true}, e});
+        inv.clauses.push_back({b, {e.ref, true}});
+      }
+    }
+}
+
 void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design,
                        Deadline& budget) {
   if (!circuit.protocol) return;
@@ -148,6 +202,114 @@ void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::S
 
 namespace {
 
+// Drops every active candidate that a reachable state falsifies, with no SAT call: random
+// attachment orders, 64 at a time (one per bit of a word), simulated on the circuit itself, each
+// step attaching a site drawn uniformly from the sites the circuit finds attachable. Such a
+// clause is in no inductive invariant that holds initially, so Houdini reaches the same fixpoint;
+// it only needs fewer steps (each a SAT call on the whole step encoding, and a step usually
+// drops one or two candidates, where one simulated run drops thousands at once). Batches run
+// until two in a row drop nothing, at most `maxBatches`, and not past `stopAt`. Deterministic:
+// the seed is fixed. Returns the number of candidates dropped.
+std::size_t simulateAndFilter(const Circuit& circuit, const Invariant& all,
+                              std::vector<bool>& active, Deadline& deadline,
+                              std::chrono::steady_clock::time_point stopAt,
+                              std::size_t maxBatches) {
+  using Word = std::uint64_t;
+  constexpr Word kAll = ~Word{0};
+  const Aig& g = circuit.aig;
+  const std::size_t inputs = g.inputCount(), latches = g.latchCount();
+  const std::size_t base = 1 + inputs + latches, n = circuit.block.size();
+  std::vector<Word> v(g.maxVar() + 1, 0);
+  const auto value = [&](Lit l) { return v[varOf(l)] ^ (isNegated(l) ? kAll : 0); };
+  const auto evaluate = [&]() {
+    for (std::size_t k = 0; k < g.gateCount(); ++k) {
+      const Aig::Gate& gate = g.gateOf(static_cast<std::uint32_t>(base + k));
+      v[base + k] = value(gate.a) & value(gate.b);
+    }
+  };
+  // The invariant's state variables as circuit literals.
+  std::vector<Lit> stateLit(all.vars(), kFalse);
+  for (std::size_t i = 0; i < n; ++i) {
+    stateLit[i] = circuit.block[i];
+    if (circuit.face.empty()) continue;
+    for (int d = 0; d < 4; ++d)
+      for (int b = 0; b < 2; ++b) stateLit[all.cells + 8 * i + 2 * d + b] = circuit.face[i][d][b];
+  }
+  std::vector<Word> defs(all.defs.size());
+  const auto termWord = [&](Term t) {
+    const Word w = t.ref < all.vars() ? value(stateLit[t.ref]) : defs[t.ref - all.vars()];
+    return t.negated ? ~w : w;
+  };
+  std::vector<std::size_t> standing;
+  for (std::size_t j = 0; j < all.clauses.size(); ++j)
+    if (active[j]) standing.push_back(j);
+  std::size_t dropped = 0;
+  const auto filter = [&]() {
+    for (std::size_t d = 0; d < all.defs.size(); ++d) {
+      const Definition& def = all.defs[d];
+      Word w = def.conjunction ? kAll : 0;
+      for (Term t : def.args) w = def.conjunction ? (w & termWord(t)) : (w | termWord(t));
+      defs[d] = w;
+    }
+    std::size_t kept = 0;
+    for (const std::size_t j : standing) {
+      Word w = 0;
+      for (Term t : all.clauses[j]) w |= termWord(t);
+      if (w == kAll)
+        standing[kept++] = j;
+      else
+        active[j] = false, ++dropped;
+    }
+    standing.resize(kept);
+  };
+  std::mt19937_64 random(0x9e3779b97f4a7c15ull);
+  std::array<std::size_t, 64> chosen{}, seen{};
+  std::size_t marker = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (circuit.cellLatch[i] < 0) marker = i;
+  std::size_t quiet = 0;
+  for (std::size_t batch = 0; batch < maxBatches && quiet < 2 && !standing.empty(); ++batch) {
+    if (std::chrono::steady_clock::now() >= stopAt) break;
+    const std::size_t before = dropped;
+    std::fill(v.begin(), v.end(), 0);
+    for (std::size_t l = 0; l < latches; ++l) v[1 + inputs + l] = g.latch(l).init ? kAll : 0;
+    for (std::size_t step = 0;; ++step) {
+      if ((step & 0x3f) == 0) deadline.poll();
+      evaluate();
+      filter();
+      // Each run attaches a site drawn uniformly from its attachable ones (reservoir sampling);
+      // a run with none (complete, or a dead end) names the marker, which no rule set attaches:
+      // a stutter step, its state unchanged.
+      chosen.fill(marker);
+      seen.fill(0);
+      Word any = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        Word w = value(circuit.attachable[i]);
+        any |= w;
+        while (w != 0) {
+          const int lane = std::countr_zero(w);
+          w &= w - 1;
+          if (random() % ++seen[static_cast<std::size_t>(lane)] == 0)
+            chosen[static_cast<std::size_t>(lane)] = i;
+        }
+      }
+      if (any == 0 || standing.empty()) break;
+      for (std::size_t b = 0; b < circuit.siteInputs.size(); ++b) {
+        Word w = 0;
+        for (std::size_t lane = 0; lane < 64; ++lane)
+          if ((chosen[lane] >> b) & 1u) w |= Word{1} << lane;
+        v[varOf(circuit.siteInputs[b])] = w;
+      }
+      evaluate();
+      std::vector<Word> nextLatch(latches);
+      for (std::size_t l = 0; l < latches; ++l) nextLatch[l] = value(g.latch(l).next);
+      for (std::size_t l = 0; l < latches; ++l) v[1 + inputs + l] = nextLatch[l];
+    }
+    quiet = dropped == before ? quiet + 1 : 0;
+  }
+  return dropped;
+}
+
 // The limit that stopped a SAT call or a poll (a solve() that returns 0 was stopped by the
 // deadline, its terminator).
 Limit limitOf(const Deadline& deadline) {
@@ -157,12 +319,14 @@ Limit limitOf(const Deadline& deadline) {
 
 // proveByInduction's work, which may throw LimitReached from a poll of the deadline while it
 // builds; `result` holds what was counted so far.
+// With `cubes`, the protocols' face candidates include the cube clauses (addFaceCandidates).
 InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design,
                         Deadline& deadline,
                         const std::function<void(const std::string&)>& progress,
-                        InductionResult& result) {
+                        InductionResult& result, bool cubes) {
   Invariant all = candidateInvariant(design, &deadline);
-  addFaceCandidates(all, circuit, design, deadline);
+  addFaceFunctionCandidates(all, circuit, design, deadline);
+  if (cubes) addFaceCandidates(all, circuit, design, deadline);
   result.candidates = all.clauses.size();
   const std::size_t n = design.size();
   const auto stopped = [&]() {
@@ -177,6 +341,19 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
   std::vector<bool> active(all.clauses.size(), false);
   for (std::size_t j = 0; j < all.clauses.size(); ++j)
     for (Term t : all.clauses[j]) active[j] = active[j] || termValue(all, init, initDefs, t);
+  {
+    // Simulation gets at most a tenth of the time left (a few seconds on the largest designs
+    // measured; its batches stop by themselves once they drop nothing).
+    const double share = std::min(deadline.remaining(), 3600.0) / 10;
+    const auto stopAt = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(share));
+    const std::size_t before = result.candidates;
+    const std::size_t simulated = simulateAndFilter(circuit, all, active, deadline, stopAt, 64);
+    if (progress)
+      progress("induction: simulation dropped " + std::to_string(simulated) + " of " +
+               std::to_string(before) + " candidates");
+  }
 
   const Disposable<CaDiCaL::Solver> solverOwner = makeDisposable<CaDiCaL::Solver>();
   CaDiCaL::Solver& solver = *solverOwner;
@@ -201,11 +378,13 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
     return false;
   };
 
-  // Two drivers of the same fixpoint. Without face candidates few candidates drop and one small
-  // SAT call per candidate is cheapest (bench/RESULTS.md: 3x less CPU for row on square-10 than
-  // the batched driver); the protocol rule sets' thousands of face candidates drop in bulk, where
-  // one call per counterexample step is (2x on alg2, square-06).
-  const bool batched = circuit.protocol;
+  // Two drivers of the same fixpoint. Where few candidates drop (the cell templates, the face
+  // functions, and whatever simulation left) one small SAT call per candidate is cheapest
+  // (bench/RESULTS.md: 3x less CPU for row on square-10 than the batched driver; for alg2-fixed
+  // on the 20 x 20 square 29 s against 125 s for one call asking for any failing candidate);
+  // the face cube candidates drop in bulk, where one call per counterexample step is (2x on
+  // alg2, square-06).
+  const bool batched = cubes;
   std::vector<int> a, y, fails, groupGuard;
   std::size_t groupSize = 1;
   int anyFails = 0;
@@ -368,7 +547,18 @@ InductionResult proveByInduction(const Circuit& circuit, const geometry::ShapeMa
                                  const std::function<void(const std::string&)>& progress) {
   InductionResult result;
   try {
-    return houdini(circuit, design, deadline, progress, result);
+    // The protocols first with the face functions alone (few candidates, each a definition of
+    // the face by the cells); only where that proves nothing, again with the cube clauses too,
+    // which Houdini thins from many more candidates (and which cover protocol states that are
+    // not a function of the structure).
+    houdini(circuit, design, deadline, progress, result, false);
+    if (!circuit.protocol || result.status != InductionResult::Status::NotProved) return result;
+    if (progress) progress("induction: again, with the face cube candidates");
+    InductionResult again;
+    again.rounds = result.rounds;
+    again.satCalls = result.satCalls;
+    result = again;
+    return houdini(circuit, design, deadline, progress, result, true);
   } catch (const LimitReached& e) {
     result.limit = e.limit;
   } catch (const std::bad_alloc&) {
