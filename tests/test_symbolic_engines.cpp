@@ -15,7 +15,9 @@
 #include <unistd.h>
 
 #include "tests/CliRunner.h"
+#include "geometry/Polyominoes.h"
 #include "tests/ShapeLibrary.h"
+#include "verifier/CompactSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
@@ -93,6 +95,60 @@ TEST_CASE("induction proves row on squares and never proves a rule set with a co
     Deadline d2(60);
     const InductionResult p = proveByInduction(buildCircuit(design, "physical"), design, d2);
     CHECK(p.status == InductionResult::Status::NotProved);
+  }
+}
+
+TEST_CASE("induction never proves a rule set that explicit search refutes: library and sweep") {
+  // The templates and the simulation filter only choose candidates; Houdini and the final query
+  // decide. Here that choice is checked end to end against explicit search: every library design
+  // of at most 40 cells with its marker, and every polyomino of up to 8 cells (holes from 7) with
+  // every marker. A proof where explicit search finds a counterexample would be a soundness bug;
+  // the counts show the sweep meets both verdicts.
+  std::vector<geometry::ShapeMap> designs;
+  for (const std::string& file : test::shapeFiles("shapes")) {
+    geometry::ShapeMap design = geometry::readShapeFile(file);
+    if (design.size() >= 2 && design.size() <= 40) designs.push_back(std::move(design));
+  }
+  const std::size_t library = designs.size();
+  CHECK(library > 40);
+  for (int n = 2; n <= 8; ++n)
+    geometry::forEachFreePolyomino(n, geometry::HoleClass::All,
+                                   [&](const std::vector<geometry::Cell>& cells) {
+                                     for (const geometry::Cell m : cells) {
+                                       std::vector<geometry::Cell> rel;
+                                       for (const geometry::Cell c : cells)
+                                         rel.push_back({c.x - m.x, c.y - m.y});
+                                       designs.emplace_back(rel);
+                                     }
+                                   });
+  for (const char* rules : {"row", "physical", "adjacent", "alg2", "alg2-fixed"}) {
+    INFO(rules);
+    std::size_t refuted = 0, proved = 0, both = 0;
+    for (std::size_t k = 0; k < designs.size(); ++k) {
+      const geometry::ShapeMap& design = designs[k];
+      const auto ruleSet = ruleSetNamed(rules).make(design, "");
+      SearchOptions search;
+      search.threads = 1;
+      const Verification v = exploreCompact(design, *ruleSet, rules, search);
+      REQUIRE(v.verdict != Verdict::Incomplete);
+      Deadline d(60);
+      const InductionResult r = proveByInduction(buildCircuit(design, rules), design, d);
+      INFO("design " << k << " of " << design.size() << " cells: " << r.reason);
+      REQUIRE(r.status != InductionResult::Status::Limit);
+      const bool isProved = r.status == InductionResult::Status::Proved;
+      if (v.verdict == Verdict::Counterexample) {
+        INFO((k < library ? "library design " : "sweep design ") << k << " of " << design.size()
+                                                                 << " cells");
+        CHECK_FALSE(isProved);
+        ++refuted;
+      } else {
+        proved += isProved;
+        ++both;
+      }
+    }
+    CHECK(refuted > 0);
+    CHECK(proved > 100);
+    CHECK(both >= proved);
   }
 }
 

@@ -1,5 +1,6 @@
 #include "verifier/symbolic/Induction.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <chrono>
@@ -60,6 +61,134 @@ Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget)
       for (Cell d = c; index(d) >= 0; d = {d.x + step.x, d.y + step.y})
         run.push_back(inv.cell(static_cast<std::size_t>(index(d))));
       addIntervalClauses(inv, run);
+    }
+  }
+  // Run overlaps: when two runs of consecutive lines that share a column (row runs) or a row
+  // (column runs) both hold blocks, some cell of one has its neighbour in the other holding a
+  // block too. The line overlaps below say this of whole lines, which a line crossing several
+  // corridors satisfies elsewhere; a spiral's corridors need it run by run.
+  for (bool rows : {true, false}) {
+    const Cell along = rows ? Cell{1, 0} : Cell{0, 1}, across = rows ? Cell{0, 1} : Cell{1, 0};
+    std::map<std::size_t, Term> runOr;  // by the run's first cell
+    const auto startOf = [&](Cell c) {
+      while (index({c.x - along.x, c.y - along.y}) >= 0) c = {c.x - along.x, c.y - along.y};
+      return c;
+    };
+    const auto anyOf = [&](Cell start) {
+      const auto key = static_cast<std::size_t>(index(start));
+      if (auto it = runOr.find(key); it != runOr.end()) return it->second;
+      std::vector<Term> run;
+      for (Cell d = start; index(d) >= 0; d = {d.x + along.x, d.y + along.y})
+        run.push_back(inv.cell(static_cast<std::size_t>(index(d))));
+      return runOr[key] = orOf(inv, run);
+    };
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      tick(i);
+      const Cell c = design.cells()[i];
+      if (design.contains({c.x - along.x, c.y - along.y})) continue;
+      // The run starting at c, and each run of the next line that it touches, in order.
+      std::map<std::size_t, std::vector<Term>> pairs;  // by the other run's first cell
+      for (Cell d = c; index(d) >= 0; d = {d.x + along.x, d.y + along.y}) {
+        const Cell e{d.x + across.x, d.y + across.y};
+        if (index(e) < 0) continue;
+        pairs[static_cast<std::size_t>(index(startOf(e)))].push_back(
+            inv.define(true, {inv.cell(static_cast<std::size_t>(index(d))),
+                              inv.cell(static_cast<std::size_t>(index(e)))}));
+      }
+      for (auto& [other, both] : pairs) {
+        Term a = anyOf(c), b = anyOf(design.cells()[other]);
+        a.negated = !a.negated, b.negated = !b.negated;
+        std::vector<Term> clause{a, b};
+        clause.insert(clause.end(), both.begin(), both.end());
+        inv.clauses.push_back(std::move(clause));
+      }
+    }
+  }
+  // Run trees: the runs of one axis, two of them adjacent where a cell of one has its
+  // neighbour in the other, form a tree on a hole-free design; the runs of a connected
+  // structure then form a subtree: for each run b and any two of its neighbours, not both
+  // subtrees beyond them hold blocks unless b does. Per b, over its neighbours' subtrees in
+  // order, "some earlier one holds a block" and the next one exclude each other unless b does:
+  // one clause per neighbour. True of every connected structure and preserved by every
+  // attachment next to a block, so inductive on its own; a spiral needs it, since no clause on
+  // whole lines or on two runs at a time sees that its corridor is built from one end.
+  for (bool rows : {true, false}) {
+    tick(0);
+    const Cell along = rows ? Cell{1, 0} : Cell{0, 1}, across = rows ? Cell{0, 1} : Cell{1, 0};
+    std::vector<int> runOf(design.size(), -1);
+    std::vector<std::vector<std::size_t>> members;
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      const Cell c = design.cells()[i];
+      if (design.contains({c.x - along.x, c.y - along.y})) continue;
+      members.emplace_back();
+      for (Cell d = c; index(d) >= 0; d = {d.x + along.x, d.y + along.y}) {
+        runOf[static_cast<std::size_t>(index(d))] = static_cast<int>(members.size() - 1);
+        members.back().push_back(static_cast<std::size_t>(index(d)));
+      }
+    }
+    const std::size_t runs = members.size();
+    std::vector<std::vector<std::size_t>> adj(runs);
+    std::size_t edges = 0;
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      const Cell c = design.cells()[i];
+      const int j = index({c.x + across.x, c.y + across.y});
+      if (j < 0) continue;
+      const auto a = static_cast<std::size_t>(runOf[i]), b = static_cast<std::size_t>(runOf[static_cast<std::size_t>(j)]);
+      if (std::find(adj[a].begin(), adj[a].end(), b) != adj[a].end()) continue;
+      adj[a].push_back(b), adj[b].push_back(a), ++edges;
+    }
+    // A tree: connected with E = V - 1 (a design may be disconnected, or have holes).
+    if (runs < 3 || edges + 1 != runs) continue;
+    std::vector<bool> reached(runs, false);
+    std::vector<std::size_t> todo{0};
+    reached[0] = true;
+    std::size_t count = 1;
+    while (!todo.empty()) {
+      const std::size_t r = todo.back();
+      todo.pop_back();
+      for (const std::size_t m : adj[r])
+        if (!reached[m]) reached[m] = true, ++count, todo.push_back(m);
+    }
+    if (count != runs) continue;
+    std::vector<Term> any(runs);
+    for (std::size_t r = 0; r < runs; ++r) {
+      std::vector<Term> cells;
+      for (const std::size_t i : members[r]) cells.push_back(inv.cell(i));
+      any[r] = orOf(inv, cells);
+    }
+    // beyond(b -> n): some run in n's subtree, away from b, holds a block. Built leaves first
+    // (an explicit post-order, so no recursion depth grows with the design).
+    std::map<std::pair<std::size_t, std::size_t>, Term> beyond;
+    const std::function<Term(std::size_t, std::size_t)> subtree = [&](std::size_t from,
+                                                                      std::size_t root) {
+      std::vector<std::pair<std::size_t, std::size_t>> order, stack{{from, root}};
+      while (!stack.empty()) {
+        const auto e = stack.back();
+        stack.pop_back();
+        if (beyond.count(e)) continue;
+        order.push_back(e);
+        for (const std::size_t m : adj[e.second])
+          if (m != e.first) stack.push_back({e.second, m});
+      }
+      for (std::size_t k = order.size(); k-- > 0;) {
+        const auto [b, n] = order[k];
+        if (beyond.count({b, n})) continue;
+        std::vector<Term> args{any[n]};
+        for (const std::size_t m : adj[n])
+          if (m != b) args.push_back(beyond.at({n, m}));
+        beyond.emplace(std::pair{b, n}, orOf(inv, args));
+      }
+      return beyond.at({from, root});
+    };
+    for (std::size_t b = 0; b < runs; ++b) {
+      tick(b);
+      if (adj[b].size() < 2) continue;
+      Term earlier = subtree(b, adj[b][0]);
+      for (std::size_t k = 1; k < adj[b].size(); ++k) {
+        const Term next = subtree(b, adj[b][k]);
+        inv.clauses.push_back({{earlier.ref, !earlier.negated}, any[b], {next.ref, !next.negated}});
+        if (k + 1 < adj[b].size()) earlier = inv.define(false, {earlier, next});
+      }
     }
   }
   // Line intervals and overlaps, for y lines then x lines.

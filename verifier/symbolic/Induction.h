@@ -18,20 +18,34 @@
 // - overlap: when lines y and y+1 both hold blocks, some column holds blocks in both (again true
 //   of every connected structure; with one run per line it says consecutive intervals overlap);
 //   likewise for consecutive columns.
-// - faces (alg2, alg2-fixed only): for a block q and a design site s across its face f, the face
-//   is 00 when q is empty and done when s holds a block; when s is empty, for each cube over
-//   s's two side neighbours and "s's run across f holds a block" (the inputs of the row
-//   criterion), one clause per face value excluded. Houdini keeps the values that cube allows.
+// - run overlaps: when two runs of consecutive lines that touch both hold blocks, some cell of
+//   one and its neighbour in the other both do (the line overlap, run by run);
+// - run trees: on a hole-free design the runs of one axis, adjacent where they touch, form a
+//   tree, and the runs holding blocks of a connected structure form a subtree of it (for each
+//   run b, at most one of the subtrees beyond b's neighbours holds blocks unless b does). This
+//   is inductive on its own for every rule set (an attached site lies in a run that holds a
+//   block or touches one that does);
+// - face functions (alg2, alg2-fixed only): for a block q and a design site s across its face f,
+//   each face bit is equivalent to its value under the row criterion: 00 when q is empty, done
+//   when s holds a block, else open when s's run across f holds none, corner when a side
+//   neighbour of s holds one, closed otherwise. Where these do not prove the design, Houdini runs
+//   again with face cubes added: for each cube over s's two side neighbours and "s's run across
+//   f holds a block", one clause per face value excluded (Houdini keeps what the cube allows).
+// Before Houdini, random attachment orders simulated on the circuit drop every candidate that a
+// reachable state falsifies (no such clause is in any inductive invariant holding initially), so
+// Houdini's SAT calls are left mostly with clauses that hold.
 // On rectangles the cell clauses are satisfied exactly by the convex polyominoes containing the
-// marker, which is what `row` reaches, and they are inductive for `row` there. They need no
-// connectivity template on designs whose lines meet S in several runs (U, comb, spiral): the run
-// interval clauses alone are inductive for `row` on any design (a site with a neighbour in its
-// run extends that run's interval; one without must find its run empty), they exclude a blocked
-// site (two blocks of one run around an empty cell) and, on hole-free designs, a trapped one (an
-// enclosed empty region is bounded within its row run by blocks on both sides); the line and
-// overlap clauses then exclude the dead end, which SAT checks per design. bench_induction_coverage
-// finds no design of up to 9 cells (with or without holes) and no library design where explicit
-// search proves row, physical or adjacent and induction does not (bench/RESULTS.md).
+// marker, which is what `row` reaches, and they are inductive for `row` there. On designs whose
+// lines meet S in several runs (U, comb, spiral) the run interval clauses alone are inductive
+// for `row` (a site with a neighbour in its run extends that run's interval; one without must
+// find its run empty), they exclude a blocked site (two blocks of one run around an empty cell)
+// and, on hole-free designs, a trapped one (an enclosed empty region is bounded within its row
+// run by blocks on both sides); the dead end is excluded by the line, overlap and run-tree
+// clauses together, which SAT checks per design: on a 3-wide spiral corridor the line clauses
+// alone admit a dead end made of pieces in different turns of the corridor, which the run trees
+// and run overlaps rule out. bench_induction_coverage finds no design of up to 8 cells (with or
+// without holes) and no library design where explicit search proves row, physical, adjacent,
+// alg2 or alg2-fixed and induction does not (bench/RESULTS.md).
 
 #include <cstddef>
 #include <functional>
