@@ -374,8 +374,10 @@ TEST_CASE("check-certificate refuses tampered certificates, naming the line and 
     lines[t.clauseLines[0]] += " !!0,0";
     refused(joined(lines), "' negates twice");
     lines = t.lines;
-    lines[t.clauseLines[0]] += " d99";
-    refused(joined(lines), "'d99' is used before it is defined");
+    // A name one past the last definition.
+    const std::string undefined = "d" + std::to_string(parsed.invariant.defs.size());
+    lines[t.clauseLines[0]] += " " + undefined;
+    refused(joined(lines), "'" + undefined + "' is used before it is defined");
     lines = t.lines;
     lines[t.clauseLines[0]] += " 0,0:up:1";
     refused(joined(lines), "malformed face bit '0,0:up:1'");
