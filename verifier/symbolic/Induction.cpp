@@ -403,7 +403,13 @@ std::size_t simulateAndFilter(const Circuit& circuit, const Invariant& all,
     std::fill(v.begin(), v.end(), 0);
     for (std::size_t l = 0; l < latches; ++l) v[1 + inputs + l] = g.latch(l).init ? kAll : 0;
     for (std::size_t step = 0;; ++step) {
-      if ((step & 0x3f) == 0) deadline.poll();
+      if ((step & 0xf) == 0) {
+        deadline.poll();
+        // A batch costs two evaluations of the circuit per step and one step per cell, so it
+        // grows with the square of the design: on a large one the clock ends it part-way (the
+        // states visited are reachable all the same).
+        if (std::chrono::steady_clock::now() >= stopAt) break;
+      }
       evaluate();
       filter();
       // Each run attaches a site drawn uniformly from its attachable ones (reservoir sampling);
@@ -471,9 +477,9 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
   for (std::size_t j = 0; j < all.clauses.size(); ++j)
     for (Term t : all.clauses[j]) active[j] = active[j] || termValue(all, init, initDefs, t);
   {
-    // Simulation gets at most a tenth of the time left (a few seconds on the largest designs
-    // measured; its batches stop by themselves once they drop nothing).
-    const double share = std::min(deadline.remaining(), 3600.0) / 10;
+    // Simulation gets a tenth of the time left, at most 20 s (its batches stop by themselves
+    // once two in a row drop nothing: well under a second each up to 1,600 cells).
+    const double share = std::min(deadline.remaining() / 10, 20.0);
     const auto stopAt = std::chrono::steady_clock::now() +
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(share));
