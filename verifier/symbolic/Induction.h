@@ -44,8 +44,10 @@
 // clauses together, which SAT checks per design: on a 3-wide spiral corridor the line clauses
 // alone admit a dead end made of pieces in different turns of the corridor, which the run trees
 // and run overlaps rule out. bench_induction_coverage finds no design of up to 8 cells (with or
-// without holes) and no library design where explicit search proves row, physical, adjacent,
-// alg2 or alg2-fixed and induction does not (bench/RESULTS.md).
+// without holes) where explicit search proves row, physical, adjacent, alg2 or alg2-fixed and
+// induction does not, and no library design for row, physical or adjacent (bench/RESULTS.md;
+// added candidates never prove less: the greatest inductive subset of a larger set contains
+// that of a smaller one).
 
 #include <cstddef>
 #include <functional>
