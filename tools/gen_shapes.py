@@ -252,7 +252,6 @@ def real_size():
             f"; why: a corridor of blocks 3 wide winding outwards as a square spiral ({cells} cells),",
             "; why: 2 empty cells between its turns (the clearance of two robots, so no narrow",
             "; why: concavity), marker at the inner end with its distinct edge west, the corridor's end.",
-            "; row-induction: incomplete",
         ], spiral, (0, 0), ["marker-edge = west"])
 
     side = 40
