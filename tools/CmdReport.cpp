@@ -87,18 +87,22 @@ void stage(std::size_t index, std::size_t total, const std::string& file, const 
   std::cerr << file << ": " << what << "\n";
 }
 
+// Why a section for algorithm `a` is skipped on this design: "" when the design is valid for it.
+std::string invalidFor(const geometry::ShapeMap& design, geometry::Algorithm a) {
+  geometry::ValidationOptions vo;
+  vo.algorithm = a;
+  const auto v = geometry::validate(design, vo);
+  if (v.valid) return {};
+  return "the design is not valid for Alg " + std::string(geometry::toString(a)) + " (" +
+         v.problems.front().kind + ")";
+}
+
 reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::Algorithm a,
                                     const ReportOptions& o) {
   reports::SimulationSection section;
   section.algorithm = std::string(geometry::toString(a));
-  geometry::ValidationOptions vo;
-  vo.algorithm = a;
-  const auto v = geometry::validate(design, vo);
-  if (!v.valid) {
-    section.skipped = "the design is not valid for Alg " + section.algorithm + " (" +
-                      v.problems.front().kind + ")";
-    return section;
-  }
+  section.skipped = invalidFor(design, a);
+  if (!section.skipped.empty()) return section;
   planner::SimulationOptions so;
   so.algorithm = a;
   so.robots = o.robots;
@@ -285,13 +289,8 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
       if (verifier::interruptRequested()) break;
       reports::RobotLevelSection section;
       section.algorithm = std::string(geometry::toString(a));
-      geometry::ValidationOptions vo;
-      vo.algorithm = a;
-      const auto valid = geometry::validate(design, vo);
-      if (!valid.valid) {
-        section.skipped = "the design is not valid for Alg " + section.algorithm + " (" +
-                          valid.problems.front().kind + ")";
-      } else {
+      section.skipped = invalidFor(design, a);
+      if (section.skipped.empty()) {
         stage(index, total, file,
               "robot-level verification of Alg " + section.algorithm + " for any number of robots");
         planner::AnyRobotsOptions ao;
