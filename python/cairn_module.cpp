@@ -381,7 +381,8 @@ struct VerifyResult {
   std::string text() const {
     if (symbolic)
       return reports::symbolicVerificationText(shape.file, shape.map, verification,
-                                               symbolic->outcome, symbolic->certificate);
+                                               symbolic->outcome, symbolic->certificate,
+                                               {marker, variant});
     return reports::verificationText(shape.file, shape.map, verification, exploreAll,
                                      {marker, variant});
   }

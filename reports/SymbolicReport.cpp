@@ -36,9 +36,9 @@ nlohmann::json symbolicVerificationJson(const verifier::Verification& v,
 std::string symbolicVerificationText(const std::string& file, const geometry::ShapeMap& design,
                                      const verifier::Verification& v,
                                      const verifier::symbolic::SymbolicOutcome& o,
-                                     const std::string& certificate) {
+                                     const std::string& certificate, const VerifyAsked& asked) {
   // The explicit report's first line and counterexample, without its state counts.
-  std::istringstream explicitText(verificationText(file, design, v, false));
+  std::istringstream explicitText(verificationText(file, design, v, false, asked));
   std::string first, line, rest;
   std::getline(explicitText, first);
   bool summary = true;
@@ -61,7 +61,9 @@ std::string symbolicVerificationText(const std::string& file, const geometry::Sh
   if (!o.reason.empty()) out << "  " << o.reason << "\n";
   if (!certificate.empty())
     out << "  certificate written to " << certificate << " (check it: "
-        << asTyped("cairn check-certificate " + shellWord(file) + " --rules " + v.rules + " " +
+        << asTyped("cairn check-certificate " + shellWord(file) + " --rules " + v.rules +
+                   (asked.variant.empty() ? "" : " --variant " + asked.variant) +
+                   (asked.marker.empty() ? "" : " --marker " + shellWord(asked.marker)) + " " +
                    shellWord(certificate))
         << ")\n";
   out << rest;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "geometry/ShapeMap.h"
+#include "reports/VerifyReport.h"
 #include "verifier/Explorer.h"
 #include "verifier/symbolic/Engine.h"
 
@@ -19,6 +20,6 @@ nlohmann::json symbolicVerificationJson(const verifier::Verification& v,
 std::string symbolicVerificationText(const std::string& file, const geometry::ShapeMap& design,
                                      const verifier::Verification& v,
                                      const verifier::symbolic::SymbolicOutcome& o,
-                                     const std::string& certificate);
+                                     const std::string& certificate, const VerifyAsked& asked = {});
 
 }  // namespace cairn::reports

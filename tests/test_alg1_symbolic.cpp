@@ -258,6 +258,19 @@ TEST_CASE("alg1 through the CLI: verify --engine induction, certificates, export
       test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1C " + bad);
   CHECK(br.exitCode == 1);
   CHECK(br.out.find("is not preserved: attaching at (1, 0)") != std::string::npos);
+  // The text report's hint, run as printed, checks the certificate: it names the variant and the
+  // marker verify was given.
+  const auto tr = test::runCairn("verify " + shape +
+                                 " --rules alg1 --variant 1C --marker 1,1 --engine induction "
+                                 "--certificate " + cert);
+  REQUIRE(tr.exitCode == 0);
+  CHECK(tr.out.find("alg1 (1C) on ") != std::string::npos);
+  const std::size_t hint = tr.out.find("check-certificate ");
+  REQUIRE(hint != std::string::npos);
+  const std::string typed = tr.out.substr(hint, tr.out.find(')', hint) - hint);
+  CHECK(typed.find(" --variant 1C") != std::string::npos);
+  CHECK(typed.find(" --marker 1,1") != std::string::npos);
+  CHECK(test::runCairn(typed).exitCode == 0);
   // export-aiger writes alg1's circuit.
   const auto ar = test::runCairn("export-aiger " + shape + " --rules alg1 --variant 1B");
   CHECK(ar.exitCode == 0);

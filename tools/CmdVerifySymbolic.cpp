@@ -174,7 +174,8 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
        },
        [&] {
          return reports::symbolicVerificationText(r.file, *r.design, run.verification,
-                                                  run.outcome, run.certificate);
+                                                  run.outcome, run.certificate,
+                                                  {r.marker, variantInForce(*r.info, r.variant)});
        });
   return run.verification.verdict;
 }
