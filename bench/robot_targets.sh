@@ -33,15 +33,7 @@ fi
 rows=$(mktemp)
 trap 'rm -f "$rows"' EXIT
 
-cellsOf() {
-  "$bin" validate "$1" --json 2>/dev/null |
-    python3 -c 'import json,sys
-try:
-  d = json.load(sys.stdin)
-  print(d["cells"] if d["valid"] else 0)
-except Exception:
-  print(0)'
-}
+. "$(dirname "$0")/design_cells.sh"
 
 echo "ties: $ties; time limit: $limit s; memory limit: $memory; 1B memory abstracted: $abstractMemory"
 printf '%-40s %5s %4s %6s %-14s %12s %12s %8s %7s %6s\n' design cells alg robots verdict states \

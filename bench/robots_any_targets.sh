@@ -22,15 +22,7 @@ shapes/paper/fig5-row-gap.shape shapes/adversarial/room-door-2-wide.shape
 shapes/adversarial/frame-door-2-wide.shape shapes/adversarial/staircase-v-flat.shape
 shapes/paper/square-07.shape shapes/squares-centre/square-07.shape}
 
-cellsOf() {
-  "$bin" validate "$1" --json 2>/dev/null |
-    python3 -c 'import json,sys
-try:
-  d = json.load(sys.stdin)
-  print(d["cells"] if d["valid"] else 0)
-except Exception:
-  print(0)'
-}
+. "$(dirname "$0")/design_cells.sh"
 
 # sh has no local variables: run's own are prefixed, so that the callers' loop variables survive.
 run() {
