@@ -254,6 +254,50 @@ void addSupportCandidates(Invariant& inv, const Circuit& circuit, const geometry
   }
 }
 
+// Calls fn(q, f, s) for every design cell q and face f whose neighbour s across f is a design
+// cell (the faces that carry latches), polling the budget every 64 cells.
+template <class Fn>
+void forEachLatchedFace(const geometry::ShapeMap& design, Deadline& budget, Fn&& fn) {
+  for (std::size_t q = 0; q < design.size(); ++q)
+    for (geometry::Direction f : geometry::kDirections) {
+      if (f == geometry::Direction::East && (q & 0x3f) == 0) budget.poll();
+      const int s = design.indexOf(geometry::neighbour(design.cells()[q], f));
+      if (s >= 0) fn(q, f, static_cast<std::size_t>(s));
+    }
+}
+
+// The design cells beside s to the left and to the right of f: the row criterion's side
+// neighbours of the site across face f.
+static std::vector<Term> sideTerms(const Invariant& inv, const geometry::ShapeMap& design,
+                                   std::size_t s, geometry::Direction f) {
+  std::vector<Term> sides;
+  for (geometry::Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
+    const int t = design.indexOf(geometry::neighbour(design.cells()[s], side));
+    if (t >= 0) sides.push_back(inv.cell(static_cast<std::size_t>(t)));
+  }
+  return sides;
+}
+
+// The first cell of s's run across f (the run runs from there towards rightOf(f)).
+static Cell runStart(const geometry::ShapeMap& design, std::size_t s, geometry::Direction f) {
+  const Cell back = geometry::neighbour({0, 0}, geometry::leftOf(f));
+  Cell start = design.cells()[s];
+  while (design.indexOf({start.x + back.x, start.y + back.y}) >= 0)
+    start = {start.x + back.x, start.y + back.y};
+  return start;
+}
+
+// "The run from `start` across f holds a block": the cell itself for a one-cell run, else the
+// disjunction of its cells, defined in `inv`.
+static Term runHolds(Invariant& inv, const geometry::ShapeMap& design, Cell start,
+                     geometry::Direction f) {
+  const Cell fwd = geometry::neighbour({0, 0}, geometry::rightOf(f));
+  std::vector<Term> run;
+  for (Cell c = start; design.indexOf(c) >= 0; c = {c.x + fwd.x, c.y + fwd.y})
+    run.push_back(inv.cell(static_cast<std::size_t>(design.indexOf(c))));
+  return run.size() == 1 ? run[0] : inv.define(false, run);
+}
+
 // The face state as a function of the structure: what the row criterion says of the site s
 // across the face (done when s holds a block, open when s's run across the face holds none,
 // corner when a side neighbour of s holds one, closed otherwise; 00 when q holds no block), as
@@ -263,99 +307,66 @@ void addSupportCandidates(Invariant& inv, const Circuit& circuit, const geometry
 void addFaceFunctionCandidates(Invariant& inv, const Circuit& circuit,
                                const geometry::ShapeMap& design, Deadline& budget) {
   if (!circuit.protocol) return;
-  using geometry::Direction;
-  const auto index = [&](Cell c) { return design.indexOf(c); };
+  // One definition per run, identified by its first cell and its axis.
   std::map<std::pair<std::size_t, int>, Term> runMemo;
-  for (std::size_t q = 0; q < design.size(); ++q)
-    for (Direction f : geometry::kDirections) {
-      if (f == Direction::East && (q & 0x3f) == 0) budget.poll();
-      const int si = index(geometry::neighbour(design.cells()[q], f));
-      if (si < 0) continue;
-      const auto s = static_cast<std::size_t>(si);
-      const Term pq = inv.cell(q), ps = inv.cell(s);
-      std::vector<Term> sideOrBlock{ps};
-      for (Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
-        const int t = index(geometry::neighbour(design.cells()[s], side));
-        if (t >= 0) sideOrBlock.push_back(inv.cell(static_cast<std::size_t>(t)));
-      }
-      // s's run across f, identified by its first cell and its axis.
-      const Cell back = geometry::neighbour({0, 0}, geometry::leftOf(f));
-      Cell start = design.cells()[s];
-      while (index({start.x + back.x, start.y + back.y}) >= 0)
-        start = {start.x + back.x, start.y + back.y};
-      const std::pair<std::size_t, int> key{static_cast<std::size_t>(index(start)),
-                                            back.x != 0 ? 0 : 1};
-      auto it = runMemo.find(key);
-      if (it == runMemo.end()) {
-        std::vector<Term> run;
-        for (Cell c = start; index(c) >= 0; c = {c.x - back.x, c.y - back.y})
-          run.push_back(inv.cell(static_cast<std::size_t>(index(c))));
-        it = runMemo.emplace(key, run.size() == 1 ? run[0] : inv.define(false, run)).first;
-      }
-      const Term runEmpty{it->second.ref, !it->second.negated};
-      const Term e0 = inv.define(true, {pq, inv.define(false, {ps, runEmpty})});
-      const Term e1 = inv.define(true, {pq, inv.define(false, sideOrBlock)});
-      for (int bit = 0; bit < 2; ++bit) {
-        const Term b = inv.faceBit(q, f, bit), e = bit == 0 ? e0 : e1;
-        inv.clauses.push_back({{b.ref, true}, e});
-        inv.clauses.push_back({b, {e.ref, true}});
-      }
+  forEachLatchedFace(design, budget, [&](std::size_t q, geometry::Direction f, std::size_t s) {
+    const Term pq = inv.cell(q), ps = inv.cell(s);
+    std::vector<Term> sideOrBlock{ps};
+    for (const Term t : sideTerms(inv, design, s, f)) sideOrBlock.push_back(t);
+    const Cell start = runStart(design, s, f);
+    const bool horizontal = geometry::neighbour({0, 0}, geometry::leftOf(f)).x != 0;
+    const std::pair<std::size_t, int> key{static_cast<std::size_t>(design.indexOf(start)),
+                                          horizontal ? 0 : 1};
+    auto it = runMemo.find(key);
+    if (it == runMemo.end()) it = runMemo.emplace(key, runHolds(inv, design, start, f)).first;
+    const Term runEmpty{it->second.ref, !it->second.negated};
+    const Term e0 = inv.define(true, {pq, inv.define(false, {ps, runEmpty})});
+    const Term e1 = inv.define(true, {pq, inv.define(false, sideOrBlock)});
+    for (int bit = 0; bit < 2; ++bit) {
+      const Term b = inv.faceBit(q, f, bit), e = bit == 0 ? e0 : e1;
+      inv.clauses.push_back({{b.ref, true}, e});
+      inv.clauses.push_back({b, {e.ref, true}});
     }
+  });
 }
 
 void addFaceCandidates(Invariant& inv, const Circuit& circuit, const geometry::ShapeMap& design,
                        Deadline& budget) {
   if (!circuit.protocol) return;
-  using geometry::Direction;
-  const auto index = [&](Cell c) { return design.indexOf(c); };
-  for (std::size_t q = 0; q < design.size(); ++q)
-    for (Direction f : geometry::kDirections) {
-      if (f == Direction::East && (q & 0x3f) == 0) budget.poll();
-      const int si = index(geometry::neighbour(design.cells()[q], f));
-      if (si < 0) continue;
-      const auto s = static_cast<std::size_t>(si);
-      const Term b0 = inv.faceBit(q, f, 0), b1 = inv.faceBit(q, f, 1);
-      const Term nb0{b0.ref, true}, nb1{b1.ref, true};
-      const Term pq = inv.cell(q), npq = inv.cell(q, true);
-      const Term ps = inv.cell(s), nps = inv.cell(s, true);
-      // No block: the byte is 0. Block beside block: done.
-      inv.clauses.push_back({pq, nb0});
-      inv.clauses.push_back({pq, nb1});
-      inv.clauses.push_back({npq, nps, b0});
-      inv.clauses.push_back({npq, nps, b1});
-      // Beside an empty site s: the value as a function of s's side neighbours and its run
-      // across f (the row criterion's inputs), one clause per value excluded per cube.
-      std::vector<Term> sides, run;
-      for (Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
-        const int t = index(geometry::neighbour(design.cells()[s], side));
-        if (t >= 0) sides.push_back(inv.cell(static_cast<std::size_t>(t)));
+  forEachLatchedFace(design, budget, [&](std::size_t q, geometry::Direction f, std::size_t s) {
+    const Term b0 = inv.faceBit(q, f, 0), b1 = inv.faceBit(q, f, 1);
+    const Term nb0{b0.ref, true}, nb1{b1.ref, true};
+    const Term pq = inv.cell(q), npq = inv.cell(q, true);
+    const Term ps = inv.cell(s), nps = inv.cell(s, true);
+    // No block: the byte is 0. Block beside block: done.
+    inv.clauses.push_back({pq, nb0});
+    inv.clauses.push_back({pq, nb1});
+    inv.clauses.push_back({npq, nps, b0});
+    inv.clauses.push_back({npq, nps, b1});
+    // Beside an empty site s: the value as a function of s's side neighbours and its run
+    // across f (the row criterion's inputs), one clause per value excluded per cube.
+    const std::vector<Term> sides = sideTerms(inv, design, s, f);
+    const Term runAny = runHolds(inv, design, runStart(design, s, f), f);
+    const std::size_t cubes = std::size_t{1} << (sides.size() + 1);
+    for (std::size_t cube = 0; cube < cubes; ++cube) {
+      std::vector<Term> negCube{npq, ps};
+      bool consistent = true;
+      for (std::size_t k = 0; k < sides.size(); ++k) {
+        const bool on = (cube >> k) & 1u;
+        if (on && !((cube >> sides.size()) & 1u)) consistent = false;  // a side block is in the run
+        negCube.push_back({sides[k].ref, on});
       }
-      const Cell back = geometry::neighbour({0, 0}, geometry::leftOf(f));
-      Cell start = design.cells()[s];
-      while (index({start.x + back.x, start.y + back.y}) >= 0) start = {start.x + back.x, start.y + back.y};
-      for (Cell c = start; index(c) >= 0; c = {c.x - back.x, c.y - back.y})
-        run.push_back(inv.cell(static_cast<std::size_t>(index(c))));
-      const Term runAny = run.size() == 1 ? run[0] : inv.define(false, run);
-      const std::size_t cubes = std::size_t{1} << (sides.size() + 1);
-      for (std::size_t cube = 0; cube < cubes; ++cube) {
-        std::vector<Term> negCube{npq, ps};
-        bool consistent = true;
-        for (std::size_t k = 0; k < sides.size(); ++k) {
-          const bool on = (cube >> k) & 1u;
-          if (on && !((cube >> sides.size()) & 1u)) consistent = false;  // a side block is in the run
-          negCube.push_back({sides[k].ref, on});
-        }
-        const bool runOn = (cube >> sides.size()) & 1u;
-        negCube.push_back({runAny.ref, runOn});
-        if (!consistent) continue;
-        for (int v = 0; v < 4; ++v) {
-          std::vector<Term> c = negCube;
-          c.push_back({b0.ref, (v & 1) != 0});
-          c.push_back({b1.ref, (v & 2) != 0});
-          inv.clauses.push_back(std::move(c));
-        }
+      const bool runOn = (cube >> sides.size()) & 1u;
+      negCube.push_back({runAny.ref, runOn});
+      if (!consistent) continue;
+      for (int v = 0; v < 4; ++v) {
+        std::vector<Term> c = negCube;
+        c.push_back({b0.ref, (v & 1) != 0});
+        c.push_back({b1.ref, (v & 2) != 0});
+        inv.clauses.push_back(std::move(c));
       }
     }
+  });
 }
 
 namespace {
