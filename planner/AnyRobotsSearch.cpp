@@ -61,8 +61,7 @@ bool sameShared(const Swarm::State& a, const Swarm::State& b) {
 std::string localKey(const RobotState& r) {
   char b[16];
   b[0] = static_cast<char>(r.phase);
-  b[1] = static_cast<char>(static_cast<int>(r.heading) | (r.seenRowStart ? 4 : 0) |
-                           (r.requesting ? 8 : 0));
+  b[1] = static_cast<char>(static_cast<int>(r.heading) | r.flags << 2);
   std::memcpy(b + 2, &r.x, 2);
   std::memcpy(b + 4, &r.y, 2);
   std::memcpy(b + 6, &r.dx, 2);

@@ -25,6 +25,9 @@ std::string memoryAbstractionObstacle(const Swarm& swarm) {
     return "algorithm " + swarm.algorithmInfo().name +
            " keeps no robot memory, so there is nothing to abstract (the exact search is the "
            "same)";
+  if (!swarm.protocol().memory())
+    return "algorithm " + swarm.algorithmInfo().name +
+           "'s protocol gives no abstraction of its robots' memory";
   if (swarm.robots() > kMaxAbstractRobots)
     return "the memory abstraction is computed for at most " + std::to_string(kMaxAbstractRobots) +
            " robots";
@@ -61,7 +64,7 @@ Swarm::State MemoryFreeSwarm::forget(Swarm::State s) const {
 
 Swarm::State MemoryFreeSwarm::summarize(const Swarm::State& before, std::size_t actor,
                                         Swarm::State after) const {
-  swarm_.protocol().summarizeMemory(before, actor, after);
+  swarm_.protocol().memory()->summarizeMemory(before, actor, after);
   return after;
 }
 
@@ -73,7 +76,7 @@ bool MemoryFreeSwarm::complete(const State& s) const { return swarm_.complete(s.
 
 std::vector<MemoryQuestion> MemoryFreeSwarm::questions(const Swarm::State& s) const {
   std::vector<MemoryQuestion> asked;
-  swarm_.protocol().memoryQuestions(s, asked);
+  swarm_.protocol().memory()->memoryQuestions(s, asked);
   return asked;
 }
 
@@ -157,7 +160,7 @@ void MemoryFreeSwarm::stepsOf(std::size_t r, std::uint32_t answers, std::vector<
                               bool withLabels) const {
   Given& c = cache;
   c.concrete = c.canonical.swarm;
-  swarm_.protocol().assumeMemory(c.concrete, c.asked, answers);
+  swarm_.protocol().memory()->assumeMemory(c.concrete, c.asked, answers);
   c.steps.clear();
   swarm_.successors(c.concrete, r, c.steps, withLabels);
   for (Swarm::Successor& t : c.steps)
@@ -253,8 +256,9 @@ RobotVerification verifyRobotsWithoutMemory(const Swarm& swarm, const Interleavi
   using namespace detail;
   const DesignMasks masks(swarm.design());
   // At most kMaxAbstractRobots robots, fewer than symmetry's own bound.
+  const ProtocolMemory* memory = swarm.protocol().memory();  // none: the machine refuses below
   const std::string obstacle =
-      symmetry ? swarm.protocol().robotIdsMatterWithoutMemory(swarm.options()) : std::string();
+      symmetry && memory ? memory->robotIdsMatterWithoutMemory(swarm.options()) : std::string();
   const bool symmetric = symmetry && obstacle.empty();
   const MemoryFreeSwarm machine(swarm, symmetric, decomposed);
   const SafetyCheck safety{masks};

@@ -8,11 +8,11 @@
 // the Locating robots' move counts), of which it keeps only a summary that is true of every
 // concrete state it stands for (for 1B on a design whose marker can be enclosed: which robot
 // attached the last block, which it knows; and a lower bound on each Locating robot's slack
-// before it is lost; RobotProtocol::summarizeMemory). A step reads the memory only as yes/no
+// before it is lost; ProtocolMemory::summarizeMemory). A step reads the memory only as yes/no
 // questions (for 1B: does this Locating robot know the block on its left? has it walked a full
-// tour?; RobotProtocol::memoryQuestions). An adversary
+// tour?; ProtocolMemory::memoryQuestions). An adversary
 // picks the answers, the scheduler a robot's step from a concrete state with those answers
-// (RobotProtocol::assumeMemory), whose result is summarized again (the game:
+// (ProtocolMemory::assumeMemory), whose result is summarized again (the game:
 // detail::MemoryFreeSwarm). So every concrete path maps to an abstract one, and:
 //
 // - safety: if no abstract state has a misplaced block, a blocked or a trapped site, no
@@ -29,7 +29,7 @@
 // decide), never `counterexample`; the exact search is the one that finds counterexamples.
 //
 // With `symmetry`, states equal up to a permutation of robot ids are one, when the robots are
-// interchangeable once their memories are forgotten (RobotProtocol::robotIdsMatterWithoutMemory;
+// interchangeable once their memories are forgotten (ProtocolMemory::robotIdsMatterWithoutMemory;
 // for 1B also under the lowest-id tie rule, which only decides who learns a label).
 
 #include <atomic>
@@ -122,7 +122,7 @@ class MemoryFreeSwarm {
   // A state of the swarm with its memory forgotten (the initial state's abstract form).
   Swarm::State forget(Swarm::State s) const;
   // The abstract form of `after`, a step of robot `actor` from the abstract state `before`
-  // (RobotProtocol::summarizeMemory).
+  // (ProtocolMemory::summarizeMemory).
   Swarm::State summarize(const Swarm::State& before, std::size_t actor, Swarm::State after) const;
 
  private:

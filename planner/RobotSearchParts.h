@@ -17,9 +17,11 @@
 #include <vector>
 
 #include "geometry/Cell.h"
+#include "planner/BitCoding.h"
 #include "planner/InterleavingSearch.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
+#include "planner/protocols/RobotProtocol.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 
@@ -53,81 +55,29 @@ struct SafetyCheck {
   }
 };
 
-class BitWriter {
- public:
-  explicit BitWriter(std::vector<std::uint8_t>& out) : out_(out) {}
-  void put(std::uint64_t v, unsigned bits) {  // \pre bits <= 64, v < 2^bits
-    if (bits == 0) return;
-    acc_ |= v << used_;
-    if (used_ + bits < 64) {
-      used_ += bits;
-      return;
-    }
-    append(acc_, 8);
-    acc_ = used_ == 0 ? 0 : v >> (64 - used_);
-    used_ = used_ + bits - 64;
-  }
-  void finish() {
-    append(acc_, (used_ + 7) / 8);
-    acc_ = 0;
-    used_ = 0;
-  }
-
- private:
-  void append(std::uint64_t w, unsigned bytes) {
-    const std::size_t at = out_.size();
-    out_.resize(at + bytes);
-    for (unsigned i = 0; i < bytes; ++i) out_[at + i] = static_cast<std::uint8_t>(w >> (8 * i));
-  }
-  std::vector<std::uint8_t>& out_;
-  std::uint64_t acc_ = 0;
-  unsigned used_ = 0;
-};
-
-class BitReader {
- public:
-  explicit BitReader(std::span<const std::uint8_t> in) : in_(in) {}
-  std::uint64_t get(unsigned bits) {  // \pre bits <= 64
-    if (bits == 0) return 0;
-    const std::size_t byte = pos_ >> 3;
-    const unsigned offset = static_cast<unsigned>(pos_ & 7);
-    std::uint64_t v = load(byte) >> offset;
-    if (offset != 0 && offset + bits > 64) v |= load(byte + 8) << (64 - offset);
-    if (bits < 64) v &= (std::uint64_t{1} << bits) - 1;
-    pos_ += bits;
-    return v;
-  }
-
- private:
-  std::uint64_t load(std::size_t byte) const {  // 8 bytes from `byte`, zero beyond the end
-    std::uint64_t w = 0;
-    for (std::size_t i = 0; i < 8 && byte + i < in_.size(); ++i)
-      w |= static_cast<std::uint64_t>(in_[byte + i]) << (8 * i);
-    return w;
-  }
-  std::span<const std::uint8_t> in_;
-  std::size_t pos_ = 0;
-};
-
 // Swarm as the robot-level search stores it: a few bits per field, and with `Canonical` the
 // fields no robot reads again zeroed (Swarm::canonicalize: the quotient is a bisimulation, same
 // successors in the same order and the same properties), with `Symmetric` the robots sorted as
 // well, so that states equal up to a permutation of robot ids are one (exact only when the
-// protocol says ids decide nothing: RobotProtocol::robotIdsMatter). Traces are replayed on Swarm
-// itself, so counterexamples show concrete states.
+// protocol says ids decide nothing: ProtocolSymmetry::robotIdsMatter). Traces are replayed on
+// Swarm itself, so counterexamples show concrete states.
 //
-// A state is stored compact (first bit 0) when it fits the design's field widths: structure one
-// bit a cell, no misplaced block, each robot's site inside the design's bounding box widened by
-// two, no position error, its counter below 4n + 16, and its protocol memory cell sets of the
-// design's width; else wide (first bit 1), every field at its full width. The exhaustive
-// successors make no faults, so the wide form is a safety net, not a case the search relies on.
+// The protocol's stores are written by the protocol itself (ProtocolStateCoding): the bytes
+// about the world after the structure, a robot's memory after its core fields; its flags are
+// stored as they are. A state is stored compact (first bit 0) when it fits the design's field
+// widths: structure one bit a cell, no misplaced block, each robot's site inside the design's
+// bounding box widened by two, no position error, its counter below 4n + 16, and the protocol's
+// stores at the protocol's compact widths; else wide (first bit 1), every field at its full
+// width. The exhaustive successors make no faults, so the wide form is a safety net, not a case
+// the search relies on.
 template <bool Canonical, bool Symmetric>
 class StoredSwarm {
  public:
   using State = Swarm::State;
   using Successor = Swarm::Successor;
 
-  explicit StoredSwarm(const Swarm& swarm) : swarm_(swarm) {
+  explicit StoredSwarm(const Swarm& swarm)
+      : swarm_(swarm), coding_(swarm.stateCoding()) {
     const auto& cells = swarm.design().cells();
     int minX = 0, maxX = 0, minY = 0, maxY = 0;
     for (const Cell& c : cells) {
@@ -142,12 +92,7 @@ class StoredSwarm {
     yBits_ = static_cast<unsigned>(std::bit_width(static_cast<unsigned>(maxY + 2 - y0_)));
     cells_ = cells.size();
     counterBits_ = static_cast<unsigned>(std::bit_width(4 * cells_ + 16));
-    const State s0 = swarm.initial();
-    faces_ = s0.faces.size();
-    robots_ = s0.robots.size();
-    memoryWords_ = robots_ == 0 ? 0 : s0.labels.size() / robots_;
-    if (memoryWords_ * robots_ != s0.labels.size())
-      throw std::logic_error("robot-level search: protocol memory is not per robot");
+    robots_ = swarm.robots();
   }
 
   State initial() const { return swarm_.initial(); }
@@ -174,7 +119,7 @@ class StoredSwarm {
         w.put(static_cast<std::uint32_t>(m.y), 32);
       }
     }
-    for (std::uint8_t f : c.faces) w.put(f, 8);
+    coding_.encodeShared(c, w, compact);
     thread_local std::vector<std::size_t> order;
     order.resize(robots_);
     for (std::size_t r = 0; r < robots_; ++r) order[r] = r;
@@ -200,10 +145,8 @@ class StoredSwarm {
         s.misplaced.push_back({x, y});
       }
     }
-    s.faces.resize(faces_);
-    for (auto& f : s.faces) f = static_cast<std::uint8_t>(in.get(8));
     s.robots.resize(robots_);
-    s.labels.assign(robots_ * memoryWords_, 0);
+    coding_.decodeShared(in, s, compact);
     for (std::size_t r = 0; r < robots_; ++r) getRobot(in, s, r, compact);
   }
 
@@ -228,49 +171,39 @@ class StoredSwarm {
  private:
   // Bits stored of structure word i: the design's cells in it when compact.
   unsigned bitsOfWord(std::size_t i, bool compact) const {
-    if (!compact) return 64;
-    const std::size_t below = 64 * i;
-    return below >= cells_ ? 0 : static_cast<unsigned>(std::min<std::size_t>(64, cells_ - below));
-  }
-  const verifier::Word* memoryOf(const State& s, std::size_t r) const {
-    return s.labels.data() + r * memoryWords_;
+    return cellSetWordBits(cells_, i, compact);
   }
   bool fits(const State& s) const {
-    if (!s.misplaced.empty() || s.labels.size() != robots_ * memoryWords_) return false;
-    const std::size_t words = swarm_.words();
+    if (!s.misplaced.empty()) return false;
     for (std::size_t r = 0; r < robots_; ++r) {
       const RobotState& o = s.robots[r];
       if (o.x < x0_ || o.y < y0_ || static_cast<unsigned>(o.x - x0_) >> xBits_ ||
           static_cast<unsigned>(o.y - y0_) >> yBits_ || o.dx != 0 || o.dy != 0 ||
           o.counter >> counterBits_)
         return false;
-      const verifier::Word* m = memoryOf(s, r);
-      for (std::size_t j = 0; j < memoryWords_; ++j) {
-        const unsigned bits = bitsOfWord(j % words, true);
-        if (bits < 64 && (m[j] >> bits) != 0) return false;
-      }
     }
-    return true;
+    return coding_.fitsCompact(s);
   }
   // The order of the fields, for Symmetric's sorting: any total order of the robot's whole
-  // record (state and memory) gives a canonical form.
+  // record (core fields, flags and the protocol's memory) gives a canonical form.
   bool robotLess(const State& s, std::size_t a, std::size_t b) const {
     const RobotState& p = s.robots[a];
     const RobotState& q = s.robots[b];
     const auto key = [](const RobotState& o) {
-      return std::tuple(static_cast<int>(o.phase), static_cast<int>(o.heading), o.seenRowStart,
-                        o.requesting, o.x, o.y, o.dx, o.dy, o.counter);
+      return std::tuple(static_cast<int>(o.phase), static_cast<int>(o.heading), o.flags, o.x, o.y,
+                        o.dx, o.dy, o.counter);
     };
     if (key(p) != key(q)) return key(p) < key(q);
-    return std::lexicographical_compare(memoryOf(s, a), memoryOf(s, a) + memoryWords_,
-                                        memoryOf(s, b), memoryOf(s, b) + memoryWords_);
+    return coding_.robotLess(s, a, b);
   }
   void putRobot(BitWriter& w, const State& s, std::size_t r, bool compact) const {
     const RobotState& o = s.robots[r];
+    if (o.flags >> kRobotFlagBits)
+      throw std::logic_error("robot-level search: a protocol flag beyond the " +
+                             std::to_string(kRobotFlagBits) + " bits of RobotState::flags");
     w.put(static_cast<std::uint8_t>(o.phase), compact ? 3 : 8);
     w.put(static_cast<std::uint8_t>(o.heading), compact ? 2 : 8);
-    w.put(o.seenRowStart, 1);
-    w.put(o.requesting, 1);
+    for (unsigned bit = 0; bit < kRobotFlagBits; ++bit) w.put((o.flags >> bit) & 1u, 1);
     if (compact) {
       w.put(static_cast<unsigned>(o.x - x0_), xBits_);
       w.put(static_cast<unsigned>(o.y - y0_), yBits_);
@@ -279,16 +212,15 @@ class StoredSwarm {
       for (std::int16_t v : {o.x, o.y, o.dx, o.dy}) w.put(static_cast<std::uint16_t>(v), 16);
       w.put(o.counter, 32);
     }
-    const std::size_t words = swarm_.words();
-    const verifier::Word* m = memoryOf(s, r);
-    for (std::size_t j = 0; j < memoryWords_; ++j) w.put(m[j], bitsOfWord(j % words, compact));
+    coding_.encodeRobot(s, r, w, compact);
   }
   void getRobot(BitReader& in, State& s, std::size_t r, bool compact) const {
     RobotState& o = s.robots[r];
     o.phase = static_cast<RobotPhase>(in.get(compact ? 3 : 8));
     o.heading = static_cast<geometry::Direction>(in.get(compact ? 2 : 8));
-    o.seenRowStart = in.get(1) != 0;
-    o.requesting = in.get(1) != 0;
+    o.flags = 0;
+    for (unsigned bit = 0; bit < kRobotFlagBits; ++bit)
+      o.flags = static_cast<std::uint8_t>(o.flags | in.get(1) << bit);
     if (compact) {
       o.x = static_cast<std::int16_t>(static_cast<int>(in.get(xBits_)) + x0_);
       o.y = static_cast<std::int16_t>(static_cast<int>(in.get(yBits_)) + y0_);
@@ -301,15 +233,14 @@ class StoredSwarm {
       o.dy = static_cast<std::int16_t>(in.get(16));
       o.counter = static_cast<std::uint32_t>(in.get(32));
     }
-    const std::size_t words = swarm_.words();
-    verifier::Word* m = s.labels.data() + r * memoryWords_;
-    for (std::size_t j = 0; j < memoryWords_; ++j) m[j] = in.get(bitsOfWord(j % words, compact));
+    coding_.decodeRobot(in, s, r, compact);
   }
 
   const Swarm& swarm_;
+  const ProtocolStateCoding& coding_;
   int x0_ = 0, y0_ = 0;
   unsigned xBits_ = 0, yBits_ = 0, counterBits_ = 0;
-  std::size_t cells_ = 0, faces_ = 0, robots_ = 0, memoryWords_ = 0;
+  std::size_t cells_ = 0, robots_ = 0;
 };
 
 // The cells that explain `kind` in state s.

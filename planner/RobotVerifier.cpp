@@ -103,7 +103,9 @@ std::string robotSymmetryObstacle(const Swarm& swarm) {
   if (swarm.robots() > kMaxSymmetricRobots)
     return "robot symmetry is computed for at most " + std::to_string(kMaxSymmetricRobots) +
            " robots";
-  return swarm.protocol().robotIdsMatter(swarm.options());
+  const ProtocolSymmetry* symmetry = swarm.protocol().symmetry();
+  if (!symmetry) return "the protocol does not say that robot ids play no part in it";
+  return symmetry->robotIdsMatter(swarm.options());
 }
 
 namespace detail {

@@ -132,7 +132,7 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
       const std::size_t n = std::min<std::size_t>(alive.size(), faults.robotLoss);
       for (std::size_t i = 0; i < n; ++i) {
         state.robots[alive[i]].phase = RobotPhase::Removed;
-        state.robots[alive[i]].requesting = false;
+        state.robots[alive[i]].flags = 0;  // nothing the protocol kept for it stays out
       }
       result.removedRobots = n;
       lossDone = true;

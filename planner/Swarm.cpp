@@ -63,6 +63,14 @@ Swarm::Swarm(const geometry::ShapeMap& design, const RobotAlgorithmInfo& algorit
   markerIndex_ = static_cast<std::size_t>(design_.indexOf({0, 0}));
   serial_ = nextSwarmSerial.fetch_add(1, std::memory_order_relaxed);
   protocol_ = info_->make(*this);
+  stateCoding_ = protocol_->stateCoding();
+  if (!stateCoding_) {
+    stateCoding_ = &noProtocolStateCoding();
+    const State s0 = initial();
+    if (!s0.faces.empty() || !s0.labels.empty())
+      throw std::logic_error("swarm: algorithm " + info_->name +
+                             " keeps protocol state but gives no coding for it");
+  }
 }
 
 Swarm::~Swarm() = default;
@@ -108,9 +116,7 @@ void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
   at = std::copy(s.faces.begin(), s.faces.end(), at);
   for (const RobotState& r : s.robots) {
     put(static_cast<std::uint8_t>(r.phase), 1);
-    put(static_cast<std::uint8_t>(r.heading) | (r.seenRowStart ? 4u : 0u) |
-            (r.requesting ? 8u : 0u),
-        1);
+    put(static_cast<std::uint8_t>(static_cast<unsigned>(r.heading) | (r.flags << 2u)), 1);
     put(static_cast<std::uint16_t>(r.x), 2);
     put(static_cast<std::uint16_t>(r.y), 2);
     put(static_cast<std::uint16_t>(r.dx), 2);
@@ -237,7 +243,7 @@ void Swarm::canonicalize(State& s) const {
     if (away || lost) o = RobotState{o.phase};
     // The counter is read only while Locating.
     if (o.phase == RobotPhase::Seeking) o.counter = 0;
-    if (away || lost) protocol_->canonicalize(s, r);
+    if (away || lost) stateCoding_->canonicalize(s, r);
   }
 }
 
@@ -254,8 +260,7 @@ void arrive(const Swarm& swarm, Swarm::State& s, std::size_t r, Pose p, std::str
   rb.x = static_cast<std::int16_t>(p.site.x);
   rb.y = static_cast<std::int16_t>(p.site.y);
   rb.heading = p.heading;
-  rb.seenRowStart = false;
-  rb.requesting = false;
+  rb.flags = 0;
   rb.dx = rb.dy = 0;
   rb.counter = 0;
   rb.phase = swarm.protocol().locatesOnArrival() ? RobotPhase::Locating : RobotPhase::Seeking;
@@ -420,7 +425,7 @@ SwarmView Swarm::view(const State& s) const {
   SwarmView v;
   v.design = &design_;
   v.blocks = structure(s);
-  protocol_->drawFaces(s, v);
+  if (const ProtocolDrawing* drawing = protocol_->drawing()) drawing->drawFaces(s, v);
   for (std::size_t r = 0; r < s.robots.size(); ++r) {
     const RobotState& o = s.robots[r];
     if (!o.atStructure() && o.phase != RobotPhase::Lost) continue;

@@ -46,12 +46,18 @@ enum class RobotPhase : std::uint8_t {
 
 std::string_view toString(RobotPhase p);
 
+// The bits of RobotState::flags a protocol may use; a protocol needing more keeps them in its
+// memory (Swarm::State::labels, planner/protocols/ProtocolStateCoding.h).
+constexpr unsigned kRobotFlagBits = 2;
+
 // One robot, in a few bytes (the exhaustive verifier stores millions of states).
 struct RobotState {
   RobotPhase phase = RobotPhase::Away;
   geometry::Direction heading = geometry::Direction::East;  // true heading
-  bool seenRowStart = false;                                // Alg 1 line 5/13
-  bool requesting = false;    // Alg 2: a row-lock request is out for this robot's site
+  // The protocol's bits for this robot (kRobotFlagBits of them), opaque to the core: cleared on
+  // arrival and when the robot is removed, stored and ordered as they are by the robot-level
+  // search. A protocol names its own (Alg 1: seen-row-start; Alg 2: a row-lock request out).
+  std::uint8_t flags = 0;
   std::int16_t x = 0, y = 0;  // true site, marker-relative (meaningful at the structure)
   // Believed position minus true position (the believed heading is the true one: see README).
   // Always 0 without miscount faults.
@@ -89,12 +95,14 @@ struct SwarmCounters {
 };
 
 class RobotProtocol;
+class ProtocolStateCoding;
 struct RobotAlgorithmInfo;
 
 class Swarm {
  public:
   // \pre design is valid for `algorithm` (geometry::validate); for 1A it has a marker-edge
-  // facing out of the design. Throws std::invalid_argument otherwise (as the alg1 rule set does).
+  // facing out of the design. Throws std::invalid_argument otherwise (as the alg1 rule set does),
+  // and std::logic_error for a protocol that keeps state without a coding for it.
   Swarm(const geometry::ShapeMap& design, geometry::Algorithm algorithm, int robots,
         SwarmOptions options = {});
   // Any registered algorithm (planner/RobotAlgorithms.h); the same preconditions for its own
@@ -104,17 +112,19 @@ class Swarm {
   ~Swarm();
   Swarm(Swarm&&) noexcept;
 
-  // The whole world: attached blocks, Alg 2's face states, every robot, 1B's label maps.
+  // The whole world: attached blocks, every robot, and the protocol's two stores. The stores
+  // are opaque to the core (copied and compared, never read); the protocol lays them out, fills
+  // them and says how the robot-level search stores them (planner/protocols/
+  // ProtocolStateCoding.h). Empty when the protocol keeps nothing there.
   struct State {
     std::vector<verifier::Word> structure;  // attached design cells, bit i = design.cells()[i]
     std::vector<geometry::Cell> misplaced;  // attached blocks outside the design, sorted
-    // Per-block protocol state, owned by the protocol (Alg 2: verifier::faceState layout); else
-    // empty.
+    // The protocol's bytes about the world (Alg 2: face states, verifier::faceState layout).
     std::vector<std::uint8_t> faces;
     std::vector<RobotState> robots;
-    // Per-robot protocol memory, owned by the protocol. 1B: per robot, two bit sets of
-    // wordsFor(cells) words each: the label map (blocks whose position it knows) then the
-    // temporary map of the current Locating walk. Else empty.
+    // The protocol's per-robot memory (1B: per robot, two bit sets of wordsFor(cells) words each:
+    // the label map, blocks whose position it knows, then the temporary map of the current
+    // Locating walk).
     std::vector<verifier::Word> labels;
     friend bool operator==(const State&, const State&) = default;
   };
@@ -136,6 +146,9 @@ class Swarm {
   geometry::Algorithm algorithm() const;
   const RobotAlgorithmInfo& algorithmInfo() const { return *info_; }
   const RobotProtocol& protocol() const { return *protocol_; }
+  // The protocol's coding of its state (planner/protocols/ProtocolStateCoding.h), or
+  // noProtocolStateCoding() when it keeps none.
+  const ProtocolStateCoding& stateCoding() const { return *stateCoding_; }
   std::size_t words() const { return words_; }
   const geometry::ShapeMap& design() const { return design_; }
   const SwarmOptions& options() const { return options_; }
@@ -198,6 +211,7 @@ class Swarm {
   // address could be reused by a later swarm; a serial number is not).
   std::uint64_t serial_ = 0;
   std::unique_ptr<RobotProtocol> protocol_;
+  const ProtocolStateCoding* stateCoding_ = nullptr;
 };
 
 }  // namespace cairn::planner

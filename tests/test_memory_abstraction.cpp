@@ -237,7 +237,7 @@ TEST_CASE("1B without memory: every reachable state is an abstract one, with the
     const Swarm swarm(d.shape, geometry::Algorithm::A1B, d.robots, options);
     const MemoryFreeSwarm machine(swarm, false);
     const std::map<std::string, MemoryFreeSwarm::State> abstract = abstractStates(machine);
-    const auto& protocol = swarm.protocol();
+    const auto& protocol = *swarm.protocol().memory();
     std::size_t asked = 0;
     for (const Reached& p : reachable(swarm, machine)) {
       const Swarm::State& s = p.concrete;

@@ -203,6 +203,7 @@ TEST_CASE("byte state set: dense ids, fixed then variable lengths, growth") {
 #include "geometry/ShapeParser.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
+#include "planner/protocols/Alg2Protocol.h"
 #include "tests/CliRunner.h"
 
 namespace {
@@ -434,7 +435,7 @@ TEST_CASE("robot level: under first-wins a higher id takes a shared site or a co
     const planner::Swarm lowest(bar, geometry::Algorithm::A2, 2);
     const planner::Swarm anyone(bar, geometry::Algorithm::A2, 2, first);
     const auto contested = [](const auto& s, const auto& n) {
-      return s.robots[0].requesting && s.robots[1].requesting &&
+      return planner::requestsRowLock(s.robots[0]) && planner::requestsRowLock(s.robots[1]) &&
              startsWith(n.label, "robot 1 ");
     };
     const auto refused = findStep(lowest, 1, contested);

@@ -36,7 +36,7 @@ class Alg1Yield final : public planner::Alg1Protocol {
 
   bool seek(planner::RobotStep& step) const override {
     const planner::RobotState& rb = step.robot;
-    const verifier::Alg1Robot belief{{step.site, rb.heading}, rb.seenRowStart};
+    const verifier::Alg1Robot belief{{step.site, rb.heading}, planner::seenRowStart(rb)};
     if (decide(belief, planner::BeliefWorld{swarm_, step.state, {0, 0}}).attach)
       for (std::size_t q = 0; q < step.r; ++q) {
         const planner::RobotState& o = step.state.robots[q];

@@ -17,11 +17,12 @@ namespace {
 
 using verifier::Word;
 
-class Alg1Labels final : public Alg1Protocol {
+class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public ProtocolStateCoding {
  public:
   explicit Alg1Labels(const Swarm& swarm)
       : Alg1Protocol(swarm, "1B"),
         words_(swarm.words()),
+        cells_(swarm.design().size()),
         marker_(swarm.design().indexOf({0, 0})),
         enclosable_(std::ranges::all_of(geometry::kDirections, [&](geometry::Direction d) {
           return swarm.design().contains(geometry::neighbour({0, 0}, d));
@@ -33,6 +34,40 @@ class Alg1Labels final : public Alg1Protocol {
   }
 
   bool locatesOnArrival() const override { return true; }
+
+  const ProtocolMemory* memory() const override { return this; }
+  const ProtocolStateCoding* stateCoding() const override { return this; }
+
+  // The stored form of the maps: each word at the width of a design cell set (compact), or 64.
+  bool fitsCompact(const Swarm::State& s) const override {
+    if (s.labels.size() != s.robots.size() * 2 * words_) return false;
+    for (std::size_t j = 0; j < s.labels.size(); ++j) {
+      const unsigned bits = cellSetWordBits(cells_, j % words_, true);
+      if (bits < 64 && (s.labels[j] >> bits) != 0) return false;
+    }
+    return true;
+  }
+  void encodeShared(const Swarm::State&, BitWriter&, bool) const override {}
+  void decodeShared(BitReader&, Swarm::State& s, bool) const override {
+    s.faces.clear();
+    s.labels.assign(s.robots.size() * 2 * words_, 0);
+  }
+  void encodeRobot(const Swarm::State& s, std::size_t r, BitWriter& out,
+                   bool compact) const override {
+    const Word* m = &s.labels[r * 2 * words_];
+    for (std::size_t j = 0; j < 2 * words_; ++j)
+      out.put(m[j], cellSetWordBits(cells_, j % words_, compact));
+  }
+  void decodeRobot(BitReader& in, Swarm::State& s, std::size_t r, bool compact) const override {
+    Word* m = labelMap(s, r);
+    for (std::size_t j = 0; j < 2 * words_; ++j)
+      m[j] = in.get(cellSetWordBits(cells_, j % words_, compact));
+  }
+  bool robotLess(const Swarm::State& s, std::size_t a, std::size_t b) const override {
+    const Word* p = &s.labels[a * 2 * words_];
+    const Word* q = &s.labels[b * 2 * words_];
+    return std::lexicographical_compare(p, p + 2 * words_, q, q + 2 * words_);
+  }
 
   // The robot that wins a shared site learns its label and the others do not, so who wins (the
   // lowest id) matters; robots never share a site they both attach at under `wait`, and under
@@ -275,6 +310,7 @@ class Alg1Labels final : public Alg1Protocol {
   // 814,688 on the 3 x 3 square whose marker has a face on the boundary).
   static constexpr int kSlackCap = 1, kSlackFloor = 1;
   std::size_t words_;
+  std::size_t cells_;
   int marker_;
   bool enclosable_;  // the marker has no face on the design's boundary
 };

@@ -56,7 +56,7 @@ class Alg1MarkerEdge final : public Alg1Protocol {
     const CellSetRef sites{mask};
     for (const RobotState& o : s.robots) {
       if (o.phase != RobotPhase::Seeking || o.dx != 0 || o.dy != 0) continue;
-      const verifier::Alg1Run run = verifier::runAlg1({o.pose(), o.seenRowStart}, world);
+      const verifier::Alg1Run run = verifier::runAlg1({o.pose(), seenRowStart(o)}, world);
       if (run.attachedAt) {
         const int i = swarm_.design().indexOf(run.attachedAt->site);
         if (i >= 0) sites.set(static_cast<std::size_t>(i));

@@ -26,7 +26,7 @@ bool Alg1Protocol::seek(RobotStep& step) const {
     ++step.counted.corrections;
   }
   const Cell error{rb.dx, rb.dy};
-  const verifier::Alg1Robot belief{{step.site + error, rb.heading}, rb.seenRowStart};
+  const verifier::Alg1Robot belief{{step.site + error, rb.heading}, seenRowStart(rb)};
   const verifier::Alg1Step decision = decide(belief, BeliefWorld{swarm_, step.state, error});
 
   if (decision.attach) {
@@ -47,7 +47,7 @@ bool Alg1Protocol::seek(RobotStep& step) const {
   }
   if (step.moveBlocked) return false;
   remember(step, false);
-  rb.seenRowStart = decision.next.seenRowStart;
+  setSeenRowStart(rb, decision.next.seenRowStart);
   step.walk(true);
   step.say([&] { return (step.locatedNow ? "recognises a known label, " : "") + step.walkText(); });
   return step.commit();
@@ -55,7 +55,7 @@ bool Alg1Protocol::seek(RobotStep& step) const {
 
 bool Alg1Protocol::wantsSite(const Swarm::State& s, std::size_t q, Cell site, Cell error) const {
   const RobotState& o = s.robots[q];
-  const verifier::Alg1Robot belief{{site + error, o.heading}, o.seenRowStart};
+  const verifier::Alg1Robot belief{{site + error, o.heading}, seenRowStart(o)};
   return decide(belief, BeliefWorld{swarm_, s, error}).attach;
 }
 

@@ -15,6 +15,15 @@
 
 namespace cairn::planner {
 
+// Alg 1's one protocol flag (RobotState::flags bit 0): the robot has passed the start of a row
+// (lines 5 and 13).
+constexpr std::uint8_t kSeenRowStartFlag = 1;
+inline bool seenRowStart(const RobotState& o) { return (o.flags & kSeenRowStartFlag) != 0; }
+inline void setSeenRowStart(RobotState& o, bool seen) {
+  o.flags =
+      static_cast<std::uint8_t>(seen ? o.flags | kSeenRowStartFlag : o.flags & ~kSeenRowStartFlag);
+}
+
 // The world a robot running Alg 1 sees, in its believed frame: occupancy is sensed (the true cell
 // is the believed one minus the robot's error), the design is read at the believed cell.
 struct BeliefWorld {
@@ -26,7 +35,7 @@ struct BeliefWorld {
   bool inDesign(geometry::Cell believed) const { return swarm.design().contains(believed); }
 };
 
-class Alg1Protocol : public RobotProtocol {
+class Alg1Protocol : public RobotProtocol, public ProtocolSymmetry {
  public:
   // `name` is the variant ("1A", ...); the alg1 rule set with robots starting anywhere (1B) counts
   // the permitted sites unless a variant says otherwise.
@@ -42,6 +51,7 @@ class Alg1Protocol : public RobotProtocol {
   // Without robot memory beyond a trip (1A, 1C), the winner of a shared site and the robots
   // that back off all end at the cache with nothing kept: ids decide nothing.
   std::string robotIdsMatter(const SwarmOptions&) const override { return {}; }
+  const ProtocolSymmetry* symmetry() const override { return this; }
 
   // Lines 7-13 once, for a robot believing itself at belief.pose. Variants with another rule
   // override this; the default is the paper's (verifier::alg1Step).

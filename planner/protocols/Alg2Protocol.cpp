@@ -28,7 +28,15 @@ std::uint64_t hops(const std::vector<RowLock>& locks) {
   return n;
 }
 
-class Alg2Protocol final : public RobotProtocol {
+void setRequesting(RobotState& o, bool requesting) {
+  o.flags = static_cast<std::uint8_t>(requesting ? o.flags | kRequestingFlag
+                                                 : o.flags & ~kRequestingFlag);
+}
+
+class Alg2Protocol final : public RobotProtocol,
+                           public ProtocolStateCoding,
+                           public ProtocolDrawing,
+                           public ProtocolSymmetry {
  public:
   Alg2Protocol(const Swarm& swarm, bool literal)
       : swarm_(swarm),
@@ -45,6 +53,24 @@ class Alg2Protocol final : public RobotProtocol {
     rules_->initialProtocol(s.faces);
   }
 
+  const ProtocolStateCoding* stateCoding() const override { return this; }
+  const ProtocolDrawing* drawing() const override { return this; }
+  const ProtocolSymmetry* symmetry() const override { return this; }
+
+  // The face states, a byte each in either form; the robots keep no memory.
+  bool fitsCompact(const Swarm::State& s) const override { return s.labels.empty(); }
+  void encodeShared(const Swarm::State& s, BitWriter& out, bool) const override {
+    for (std::uint8_t f : s.faces) out.put(f, 8);
+  }
+  void decodeShared(BitReader& in, Swarm::State& s, bool) const override {
+    s.faces.resize(rules_->protocolBytes());
+    for (auto& f : s.faces) f = static_cast<std::uint8_t>(in.get(8));
+    s.labels.clear();
+  }
+  void encodeRobot(const Swarm::State&, std::size_t, BitWriter&, bool) const override {}
+  void decodeRobot(BitReader&, Swarm::State&, std::size_t, bool) const override {}
+  bool robotLess(const Swarm::State&, std::size_t, std::size_t) const override { return false; }
+
   bool seek(RobotStep& step) const override {
     Swarm::State& s = step.state;
     RobotState& rb = step.robot;
@@ -54,14 +80,14 @@ class Alg2Protocol final : public RobotProtocol {
     const bool attachable =
         step.siteIndex >= 0 && CellSetView{mask}.test(static_cast<std::size_t>(step.siteIndex));
     const auto walkOn = [&](const auto& why) {
-      rb.requesting = false;
+      setRequesting(rb, false);
       if (!step.moveBlocked) step.walk(false);
       step.say([&] { return why() + (step.moveBlocked ? std::string() : ", " + step.walkText()); });
       return step.commit();
     };
 
     if (!attachable) {
-      if (rb.requesting)
+      if (requestsRowLock(rb))
         return walkOn([&] { return "is refused at " + step.siteText() + " (the row is closed now)"; });
       if (step.moveBlocked) return false;
       step.walk(false);
@@ -69,14 +95,14 @@ class Alg2Protocol final : public RobotProtocol {
       return step.commit();
     }
     const std::vector<RowLock> locks = locksAt(s, step.site);
-    if (rb.requesting && !swarm_.options().collisions.firstWins) {
+    if (requestsRowLock(rb) && !swarm_.options().collisions.firstWins) {
       // Lowest id wins: a pending request by a lower-id robot locking the same run (same face
       // direction, a common block) refuses this one. Under first-wins the first of them to act
       // attaches, and the others find the site closed, or still attachable, when they act:
       // every attachment is checked against the face states of its moment either way.
       for (std::size_t q = 0; q < step.r; ++q) {
         const RobotState& o = s.robots[q];
-        if (o.phase != RobotPhase::Seeking || !o.requesting) continue;
+        if (o.phase != RobotPhase::Seeking || !requestsRowLock(o)) continue;
         for (const RowLock& theirs : locksAt(s, {o.x, o.y}))
           for (const RowLock& mine : locks)
             if (theirs.face == mine.face &&
@@ -90,11 +116,11 @@ class Alg2Protocol final : public RobotProtocol {
             }
       }
     }
-    if (rb.requesting || locks.empty()) {
+    if (requestsRowLock(rb) || locks.empty()) {
       if (!step.mayAttach()) return false;  // waits for the robots standing here
       if (step.choice.dropFails) {
         ++step.counted.failedAttachments;
-        rb.requesting = false;
+        setRequesting(rb, false);
         step.say([&] { return "fails to attach at " + step.siteText() + " (keeps its block)"; });
         return step.commit();
       }
@@ -105,7 +131,7 @@ class Alg2Protocol final : public RobotProtocol {
     }
     // An open face: request the row lock. The request travels along the run and the
     // confirmations come back while the robot waits this one step.
-    rb.requesting = true;
+    setRequesting(rb, true);
     step.counted.messages += 2 * hops(locks);
     step.say([&] { return "requests the row lock at " + step.siteText(); });
     return step.commit();
@@ -116,7 +142,7 @@ class Alg2Protocol final : public RobotProtocol {
   bool mayReadRobot(const Swarm::State& s, std::size_t r, std::size_t q) const override {
     const RobotState& o = s.robots[q];
     return RobotProtocol::mayReadRobot(s, r, q) ||
-           (s.robots[r].requesting && o.phase == RobotPhase::Seeking && o.requesting);
+           (requestsRowLock(s.robots[r]) && o.phase == RobotPhase::Seeking && requestsRowLock(o));
   }
 
   // The blocks answer for the site: every robot that stands on an attachable site wants it.
@@ -142,7 +168,7 @@ class Alg2Protocol final : public RobotProtocol {
 
   bool anySitePermitted(const Swarm::State& s) const override {
     for (const RobotState& o : s.robots)
-      if (o.phase == RobotPhase::Seeking && o.requesting) return true;
+      if (o.phase == RobotPhase::Seeking && requestsRowLock(o)) return true;
     return permittedSites(s) > 0;
   }
 
