@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -446,4 +447,80 @@ TEST_CASE("version 1 certificates are read where the design decides every term")
   CHECK(tee.exitCode == 2);
   CHECK(tee.err.find(":8:11: version 1 wrote '-2,2' both for the cell -2,2 and for not 2,2") !=
         std::string::npos);
+}
+
+namespace {
+
+// The first clause of `inv` that a step from a state satisfying every clause can falsify, one
+// SAT call per clause: the question checkInvariant answers in chunks.
+std::optional<std::size_t> firstFailingClause(const Circuit& circuit, const Invariant& inv) {
+  CaDiCaL::Solver solver;
+  Cnf cnf(solver);
+  const StepEncoding e = encodeStep(cnf, circuit, inv);
+  for (const auto& c : inv.clauses) {
+    for (Term t : c) solver.add(termLit(inv, e.cur, e.curDefs, t));
+    solver.add(0);
+  }
+  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
+    for (Term t : inv.clauses[j]) solver.assume(-termLit(inv, e.nxt, e.nxtDefs, t));
+    if (solver.solve() == 10) return j;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TEST_CASE("check-certificate names the first clause a step falsifies, as one call per clause "
+          "would") {
+  // The checker asks whole chunks of clauses at once and halves a failing chunk; on invariants
+  // that fail at various positions (one clause dropped, or a literal of one removed) the clause
+  // it reports is the first that one SAT call per clause finds, and the step it shows from a
+  // state satisfying every clause falsifies that clause.
+  const geometry::ShapeMap design =
+      geometry::readShapeFile(test::sourcePath("shapes/real-size/u-20x20.shape"));
+  const Circuit circuit = buildCircuit(design, "row");
+  Deadline d(120);
+  const InductionResult proof = proveByInduction(circuit, design, d);
+  REQUIRE(proof.status == InductionResult::Status::Proved);
+  const Invariant& inv = proof.invariant;
+  REQUIRE(inv.clauses.size() > 300);
+  std::size_t stepFailures = 0;
+  std::set<std::size_t> positions;
+  for (std::size_t k = 0; k < inv.clauses.size() && stepFailures < 12; k += 1 + inv.clauses.size() / 40) {
+    for (const bool drop : {true, false}) {
+      Invariant weak = inv;
+      if (drop)
+        weak.clauses.erase(weak.clauses.begin() + static_cast<std::ptrdiff_t>(k));
+      else if (weak.clauses[k].size() > 1)
+        weak.clauses[k].pop_back();
+      else
+        continue;
+      Deadline dc(120);
+      const CertificateCheck c = checkInvariant(circuit, design, weak, dc);
+      const std::optional<std::size_t> first = firstFailingClause(circuit, weak);
+      INFO("clause " << k << (drop ? " dropped" : " shortened") << ": " << c.failed);
+      if (c.failed != "step") {
+        // Not a step failure: every clause is preserved (the certificate holds or admits a bad
+        // state).
+        CHECK(!first);
+        continue;
+      }
+      REQUIRE(first);
+      CHECK(*c.clause == *first);
+      positions.insert(*first);
+      ++stepFailures;
+      // The step shown: from the structure, attaching the site, falsifies the clause.
+      REQUIRE(c.site);
+      std::vector<bool> after(weak.vars(), false);
+      for (const geometry::Cell cell : c.state) after[static_cast<std::size_t>(design.indexOf(cell))] = true;
+      after[static_cast<std::size_t>(design.indexOf(*c.site))] = true;
+      const std::vector<bool> defs = evaluateDefinitions(weak, after);
+      bool holds = false;
+      for (Term t : weak.clauses[*c.clause]) holds = holds || termValue(weak, after, defs, t);
+      CHECK(!holds);
+    }
+  }
+  // Failures at several positions, so that the chunks' halving was exercised beyond the first.
+  CHECK(stepFailures >= 4u);
+  CHECK(positions.size() >= 3u);
 }

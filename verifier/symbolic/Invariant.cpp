@@ -524,21 +524,71 @@ struct Query {
 
 // Consecution: the first clause that a step from a state satisfying every clause can falsify.
 // Fills r (failed "step") when there is one; false at the deadline.
+//
+// The clauses are asked in chunks, not one SAT call each: a literal f[j] implies that clause j
+// is false after the step, and a constraint (CaDiCaL's clause for one call alone) asks for some
+// f[j] of the chunk. UNSAT settles the whole chunk at once (every clause of it is preserved),
+// and the chunk doubles, up to 256 clauses, while that keeps happening; a valid certificate
+// costs one call per few hundred clauses, not one per clause, as Houdini's round in the prover
+// does. Only a SAT answer, which a valid certificate never gives, costs more: the range before
+// the first clause the model falsifies is halved until no earlier clause fails, so the clause
+// reported is the first that fails, as when each is asked in turn.
 bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
                 Stop& stop, CertificateCheck& r) {
   Query q(circuit, inv, {}, true, stop);
-  const std::size_t n = design.size();
-  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
-    for (Term t : inv.clauses[j]) q.solver.assume(-termLit(inv, q.e.nxt, q.e.nxtDefs, t));
-    const int res = q.solver.solve();
-    if (res == 0) return false;
-    if (res == 20) continue;
+  const std::size_t n = design.size(), m = inv.clauses.size();
+  std::vector<int> f(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    f[j] = q.cnf.fresh();
+    for (Term t : inv.clauses[j]) q.cnf.clause({-f[j], -termLit(inv, q.e.nxt, q.e.nxtDefs, t)});
+  }
+  // Some clause of [lo, hi) fails after a step: the answer (10 SAT, 20 UNSAT, 0 stopped) and,
+  // when SAT, the first clause of the range whose f the model sets and the states before and
+  // after the step.
+  struct Answer {
+    int res = 0;
+    std::size_t first = 0;
+    std::vector<bool> before, after;
+  };
+  const auto failsIn = [&](std::size_t lo, std::size_t hi) {
+    Answer a;
+    for (std::size_t j = lo; j < hi; ++j) q.solver.constrain(f[j]);
+    q.solver.constrain(0);
+    a.res = q.solver.solve();
+    if (a.res == 10) {
+      a.before = q.model(q.e.cur, n), a.after = q.model(q.e.nxt, n);
+      a.first = lo;
+      while (!Cnf::isTrue(q.solver, f[a.first])) ++a.first;
+    }
+    return a;
+  };
+  constexpr std::size_t kMaxChunk = 256;
+  std::size_t chunk = 16;
+  for (std::size_t lo = 0; lo < m;) {
+    const std::size_t hi = std::min(m, lo + chunk);
+    Answer found = failsIn(lo, hi);
+    if (found.res == 0) return false;
+    if (found.res == 20) {
+      lo = hi;
+      chunk = std::min(2 * chunk, kMaxChunk);
+      continue;
+    }
+    // Every clause before lo is preserved, and found.first is not: halve [lo, found.first)
+    // until no earlier clause fails.
+    while (lo < found.first) {
+      const std::size_t mid = lo + (found.first - lo + 1) / 2;
+      Answer half = failsIn(lo, mid);
+      if (half.res == 0) return false;
+      if (half.res == 10)
+        found = std::move(half);
+      else
+        lo = mid;
+    }
     r.failed = "step";
-    r.clause = j;
-    const auto before = q.model(q.e.cur, n), after = q.model(q.e.nxt, n);
-    r.state = structureOf(design, before);
+    r.clause = found.first;
+    r.state = structureOf(design, found.before);
     for (std::size_t i = 0; i < n; ++i)
-      if (after[i] && !before[i]) r.site = design.cells()[i];
+      if (found.after[i] && !found.before[i]) r.site = design.cells()[i];
     return true;
   }
   return true;
@@ -567,6 +617,16 @@ bool checkBad(const Circuit& circuit, const geometry::ShapeMap& design, const In
 }
 
 }  // namespace
+
+std::optional<std::string> badStateAllowed(const Circuit& circuit,
+                                           const geometry::ShapeMap& design, const Invariant& inv,
+                                           Deadline& deadline) {
+  const std::atomic<bool> never{false};
+  Stop stop(deadline, never);
+  CertificateCheck bad;
+  if (!checkBad(circuit, design, inv, stop, bad)) return std::nullopt;
+  return bad.badKind;
+}
 
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& inv, Deadline& deadline) {

@@ -143,6 +143,14 @@ struct CertificateCheck {
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& inv, Deadline& deadline);
 
+// Whether some state satisfying every clause of `inv` is bad: "blocked", "trapped" or "dead_end"
+// (the first of these, in that order, that one is), "" when none is; nullopt when the deadline
+// stopped the search. The three questions are asked one at a time, each in a solver of its own
+// holding only its cone of the circuit, as check-certificate asks them.
+std::optional<std::string> badStateAllowed(const Circuit& circuit,
+                                           const geometry::ShapeMap& design, const Invariant& inv,
+                                           Deadline& deadline);
+
 // The text of a term as the certificate writes it.
 std::string termText(const geometry::ShapeMap& design, const Invariant& inv, Term t);
 
