@@ -82,10 +82,22 @@ Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget)
         run.push_back(inv.cell(static_cast<std::size_t>(index(d))));
       return runOr[key] = orOf(inv, run);
     };
+    // Runs per line (keyed by the coordinate across): where two consecutive lines have one run
+    // each, the run overlap is the line overlap below, clause for clause, and is left out (on a
+    // square that is every pair, 2 n (n - 1) definitions and 2 (n - 1) candidates fewer).
+    std::map<int, std::size_t> runsIn;
+    const auto lineOf = [&](Cell c) { return rows ? c.y : c.x; };
+    for (const Cell c : design.cells())
+      if (!design.contains({c.x - along.x, c.y - along.y})) ++runsIn[lineOf(c)];
+    const auto runsOf = [&](int line) {
+      const auto it = runsIn.find(line);
+      return it == runsIn.end() ? std::size_t{0} : it->second;
+    };
     for (std::size_t i = 0; i < design.size(); ++i) {
       tick(i);
       const Cell c = design.cells()[i];
       if (design.contains({c.x - along.x, c.y - along.y})) continue;
+      if (runsOf(lineOf(c)) == 1 && runsOf(lineOf(c) + 1) == 1) continue;
       // The run starting at c, and each run of the next line that it touches, in order.
       std::map<std::size_t, std::vector<Term>> pairs;  // by the other run's first cell
       for (Cell d = c; index(d) >= 0; d = {d.x + along.x, d.y + along.y}) {
@@ -536,14 +548,13 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
   solver.connect_terminator(&deadline);
   Cnf cnf(solver, &deadline);
   // Every variable this proof will use, at once (Cnf::reserve): the step, both copies of the
-  // definitions, and per candidate a guard (one per round, and a round drops one at least) or
-  // the batched driver's three literals.
+  // definitions, and per candidate a guard (one per round, and a round drops one at least) and
+  // its literal f (the chunked driver), or the batched driver's three literals.
   const std::size_t candidates = all.clauses.size();
   cnf.reserve(circuit.aig.inputCount() + circuit.aig.latchCount() + circuit.aig.gateCount() +
-              2 * all.defs.size() + (circuit.protocol ? 3 * candidates : candidates) + 1024);
+              2 * all.defs.size() + (circuit.protocol ? 3 * candidates : 2 * candidates) + 1024);
   const StepEncoding step = encodeStep(cnf, circuit, all);
   // Named references, not a structured binding: clang 14 cannot capture those in a lambda.
-  const auto& map = step.map;
   const auto& cur = step.cur;
   const auto& nxt = step.nxt;
   const auto& curDefs = step.curDefs;
@@ -573,35 +584,68 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
   // failures (with every other candidate the same counterexample step falsifies). A round that
   // drops nothing is the fixpoint: every remaining clause is preserved by a step from the
   // conjunction of the remaining ones.
+  //
+  // The candidates are asked in chunks: f[j] implies that candidate j is false after the step,
+  // and one SAT call asks, through a constraint (a clause for that call alone), whether some
+  // f[j] of the chunk holds. UNSAT keeps the whole chunk; a model drops every candidate it
+  // falsifies and the rest of the chunk is asked again. The chunk doubles after each UNSAT
+  // answer, up to kMaxChunk, and halves after a SAT one: where nearly every candidate holds
+  // (the cell templates after the simulation) that is one call per few hundred candidates
+  // instead of one each, and each call on a large step has a cost of its own (on the 100 x 100
+  // square, 20,000 of them were most of the proof). The fixpoint is the same: Houdini's greatest
+  // inductive subset does not depend on the order in which failures are found.
+  constexpr std::size_t kMaxChunk = 256;
+  std::vector<int> f(all.clauses.size(), 0);
+  for (std::size_t j = 0; j < all.clauses.size(); ++j) {
+    if ((j & 0xfff) == 0) deadline.poll();
+    if (!active[j]) continue;
+    f[j] = cnf.fresh();
+    for (Term t : all.clauses[j]) cnf.clause({-f[j], -termLit(all, nxt, nxtDefs, t)});
+  }
+  std::size_t chunk = 16;
   for (;;) {
     ++result.rounds;
     const int guard = cnf.fresh();
+    std::vector<std::size_t> standing;
     for (std::size_t j = 0; j < all.clauses.size(); ++j) {
       if ((j & 0xfff) == 0) deadline.poll();
       if (!active[j]) continue;
+      standing.push_back(j);
       solver.add(-guard);
       for (Term t : all.clauses[j]) solver.add(termLit(all, cur, curDefs, t));
       solver.add(0);
     }
-    std::size_t dropped = 0, standing = 0;
-    for (std::size_t j = 0; j < all.clauses.size(); ++j) standing += active[j];
-    for (std::size_t j = 0; j < all.clauses.size(); ++j) {
-      if (!active[j]) continue;
+    std::size_t dropped = 0;
+    for (std::size_t lo = 0; lo < standing.size();) {
       if (deadline.expired()) return stopped();
+      const std::size_t hi = std::min(standing.size(), lo + chunk);
+      bool asked = false;
+      for (std::size_t k = lo; k < hi; ++k)
+        if (active[standing[k]]) solver.constrain(f[standing[k]]), asked = true;
+      if (!asked) {
+        lo = hi;
+        continue;
+      }
+      solver.constrain(0);
       solver.assume(guard);
-      for (Term t : all.clauses[j]) solver.assume(-termLit(all, nxt, nxtDefs, t));
       ++result.satCalls;
       const int res = solver.solve();
       if (res == 0) return stopped();
-      if (res == 20) continue;
+      if (res == 20) {
+        lo = hi;
+        chunk = std::min(2 * chunk, kMaxChunk);
+        continue;
+      }
       for (std::size_t k = 0; k < all.clauses.size(); ++k)
         if (active[k] && !holdsNext(k)) active[k] = false, ++dropped;
+      chunk = std::max<std::size_t>(1, chunk / 2);
     }
     solver.add(-guard);
     solver.add(0);
     if (progress)
       progress("induction round " + std::to_string(result.rounds) + ": " +
-               std::to_string(standing) + " candidates, " + std::to_string(dropped) + " dropped");
+               std::to_string(standing.size()) + " candidates, " + std::to_string(dropped) +
+               " dropped");
     if (dropped == 0) break;
   }
 
@@ -686,29 +730,19 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
     if (active[j]) survivors.clauses.push_back(all.clauses[j]);
   result.invariant = survivors.pruned();
 
-  // Inv ⇒ ¬bad.
-  if (batched) {
-    assumeActive();
-    solver.assume(-anyFails);
-  } else {
-    const int guard = cnf.fresh();
-    for (const auto& c : survivors.clauses) {
-      solver.add(-guard);
-      for (Term t : c) solver.add(termLit(all, cur, curDefs, t));
-      solver.add(0);
-    }
-    solver.assume(guard);
-  }
-  solver.assume(Cnf::lit(map, circuit.bad));
+  // Inv ⇒ ¬bad, in solvers of their own holding only the cone of each kind of bad state: three
+  // narrow questions are far easier than their disjunction on the whole step (on the 40 x 40
+  // square, row, 27 s of 41 went to that one query).
   ++result.satCalls;
-  const int res = solver.solve();
-  if (res == 0) return stopped();
-  if (res == 20) {
+  const std::optional<std::string> bad = badStateAllowed(circuit, design, result.invariant,
+                                                         deadline);
+  if (!bad) return stopped();
+  if (bad->empty()) {
     result.status = InductionResult::Status::Proved;
   } else {
-    const char* kind = Cnf::isTrue(solver, Cnf::lit(map, circuit.blocked))   ? "a blocked site"
-                       : Cnf::isTrue(solver, Cnf::lit(map, circuit.trapped)) ? "a trapped site"
-                                                                             : "a dead end";
+    const char* kind = *bad == "blocked"   ? "a blocked site"
+                       : *bad == "trapped" ? "a trapped site"
+                                           : "a dead end";
     result.reason = std::string("the ") + std::to_string(survivors.clauses.size()) +
                     " inductive template clauses allow a state with " + kind +
                     " (maybe unreachable)";
