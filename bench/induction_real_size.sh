@@ -9,7 +9,10 @@
 # Run by hand under `nice`, not by ctest; each run is kept under 4 GB (ulimit -v).
 #
 # Cases: sq20c sq20k u208 comb300 spiral459 sq40 (alg2-fixed, --engine induction), the same with
-# a -auto suffix (the default engine), row-spiral459 row-sq100.
+# a -auto suffix (the default engine), row-spiral459 row-sq100, and alg1 by induction:
+# 1C-spiral459 1A-spiral459 (edge south) 1C-sq40 1C-sq40k 1A-sq40k (edge south; sq40k has the
+# marker in the south-west corner). The alg1 cases are not in the default list (the 40 x 40 ones
+# take up to 30 minutes each); name them.
 
 set -euo pipefail
 
@@ -27,10 +30,10 @@ trap 'rm -rf "$tmp"' EXIT
 python3 - "$tmp" <<'PY'
 import sys
 out = sys.argv[1]
-def write(name, cells, marker):
+def write(name, cells, marker, edge=None):
     S = set(cells)
     xs = [c[0] for c in S]; ys = [c[1] for c in S]
-    lines = [f"name = {name}"]
+    lines = [f"name = {name}"] + ([f"marker-edge = {edge}"] if edge else [])
     for y in range(max(ys), min(ys) - 1, -1):
         row = "".join("M" if (x, y) == marker else "#" if (x, y) in S else "."
                       for x in range(min(xs), max(xs) + 1))
@@ -40,6 +43,8 @@ sq = lambda n: [(x, y) for x in range(n) for y in range(n)]
 write("sq20c", sq(20), (10, 10))
 write("sq20k", sq(20), (0, 19))
 write("sq40", sq(40), (20, 20))
+write("sq40k", sq(40), (0, 0))
+write("sq40k-south", sq(40), (0, 0), "south")
 write("sq100", sq(100), (50, 50))
 # U: 20 wide, base 4 tall, arms 4 wide and 16 tall above it (208 cells).
 write("u208", [(x, y) for x in range(20) for y in range(4)] +
@@ -60,32 +65,35 @@ def spiral(width=3, gap=2, target=459):
         if len(cells) >= target: break
     return sorted(cells)
 write("spiral459", spiral(), (0, 0))
+write("spiral459-south", spiral(), (0, 0), "south")
 PY
 
-run() {  # case rules engine design
+run() {  # case rules engine design [variant]
   local name="$1" rules="$2" engine="$3" design="$tmp/$4.shape" cert="$tmp/$1.cert"
+  local variant=()
+  [[ -z "${5:-}" ]] || variant=(--variant "$5")
   local engineArgs=()
   [[ "$engine" == auto ]] || engineArgs=(--engine "$engine")
   local load; load="$(cut -d' ' -f1-3 /proc/loadavg)"
   local v c
-  v="$( (ulimit -v 4194304; "$cairn" verify "$design" --rules "$rules" "${engineArgs[@]}" \
+  v="$( (ulimit -v 4194304; /usr/bin/time -o "$tmp/cpu" -f '%U+%S' "$cairn" verify "$design" --rules "$rules" "${variant[@]}" "${engineArgs[@]}" \
           --certificate "$cert" --json 2>/dev/null) || true)"
   if [[ -s "$cert" ]]; then
-    c="$( { /usr/bin/time -f '%e' bash -c 'ulimit -v 4194304; "$0" check-certificate "$1" \
-            --rules "$2" "$3" --json >/dev/null; echo "rc=$?" >&2' "$cairn" "$design" "$rules" \
-            "$cert"; } 2>&1 | tr '\n' ' ')"
+    c="$( { /usr/bin/time -f '%e s (cpu %U+%S)' bash -c 'ulimit -v 4194304; "$0" check-certificate \
+            "$1" --rules "$2" "${@:4}" "$3" --json >/dev/null; echo "rc=$?" >&2' "$cairn" \
+            "$design" "$rules" "$cert" "${variant[@]}"; } 2>&1 | tr '\n' ' ')"
   else
     c="no certificate"
   fi
-  python3 - "$name" "$rules" "$engine" "$v" "$c" "$load" <<'PY'
+  python3 - "$name" "$rules" "$engine" "$v" "$c" "$load" "$(tail -1 "$tmp/cpu")" <<'PY'
 import json, sys
-name, rules, engine, doc, check, load = sys.argv[1:]
+name, rules, engine, doc, check, load, cpu = sys.argv[1:]
 try:
     d = json.loads(doc)
 except ValueError:
     d = {}
 print(f"{name:16} {rules:10} {engine:9} {d.get('verdict', '?'):11} engine={d.get('engine')} "
-      f"{d.get('elapsed_seconds', '?')} s  limit={d.get('limit')}  check: {check.strip()}  load {load}")
+      f"{d.get('elapsed_seconds', '?')} s (cpu {cpu})  limit={d.get('limit')}  check: {check.strip()}  load {load}")
 PY
 }
 
@@ -93,6 +101,11 @@ for c in "${cases[@]}"; do
   case "$c" in
     row-spiral459) run "$c" row induction spiral459 ;;
     row-sq100) run "$c" row induction sq100 ;;
+    1C-spiral459) run "$c" alg1 induction spiral459 1C ;;
+    1A-spiral459) run "$c" alg1 induction spiral459-south 1A ;;
+    1C-sq40) run "$c" alg1 induction sq40 1C ;;
+    1C-sq40k) run "$c" alg1 induction sq40k 1C ;;
+    1A-sq40k) run "$c" alg1 induction sq40k-south 1A ;;
     *-auto) run "$c" alg2-fixed auto "${c%-auto}" ;;
     *) run "$c" alg2-fixed induction "$c" ;;
   esac
