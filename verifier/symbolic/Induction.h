@@ -19,7 +19,8 @@
 //   of every connected structure; with one run per line it says consecutive intervals overlap);
 //   likewise for consecutive columns.
 // - run overlaps: when two runs of consecutive lines that touch both hold blocks, some cell of
-//   one and its neighbour in the other both do (the line overlap, run by run);
+//   one and its neighbour in the other both do (the line overlap, run by run; left out where
+//   both lines have one run, since it is then the line overlap itself);
 // - run trees: on a hole-free design the runs of one axis, adjacent where they touch, form a
 //   tree, and the runs holding blocks of a connected structure form a subtree of it (for each
 //   run b, at most one of the subtrees beyond b's neighbours holds blocks unless b does). This
@@ -38,7 +39,8 @@
 //   from such a state the abstraction can reach a blocked one.
 // Before Houdini, random attachment orders simulated on the circuit drop every candidate that a
 // reachable state falsifies (no such clause is in any inductive invariant holding initially), so
-// Houdini's SAT calls are left mostly with clauses that hold.
+// Houdini's SAT calls are left mostly with clauses that hold, and it asks them in chunks (one
+// call for up to 256 candidates, Induction.cpp) rather than one call each.
 // On rectangles the cell clauses are satisfied exactly by the convex polyominoes containing the
 // marker, which is what `row` reaches, and they are inductive for `row` there. On designs whose
 // lines meet S in several runs (U, comb, spiral) the run interval clauses alone are inductive
