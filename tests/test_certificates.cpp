@@ -473,9 +473,9 @@ std::optional<std::size_t> firstFailingClause(const Circuit& circuit, const Inva
 TEST_CASE("check-certificate names the first clause a step falsifies, as one call per clause "
           "would") {
   // The checker asks whole chunks of clauses at once and halves a failing chunk; on invariants
-  // that fail at various positions (one clause dropped, or a literal of one removed) the clause
-  // it reports is the first that one SAT call per clause finds, and the step it shows from a
-  // state satisfying every clause falsifies that clause.
+  // that fail at various positions (one clause dropped, a literal of one or of many removed) the
+  // clause it reports is the first that one SAT call per clause finds, and the step it shows
+  // from a state satisfying every clause falsifies that clause.
   const geometry::ShapeMap design =
       geometry::readShapeFile(test::sourcePath("shapes/real-size/u-20x20.shape"));
   const Circuit circuit = buildCircuit(design, "row");
@@ -486,19 +486,37 @@ TEST_CASE("check-certificate names the first clause a step falsifies, as one cal
   REQUIRE(inv.clauses.size() > 300);
   std::size_t stepFailures = 0;
   std::set<std::size_t> positions;
-  for (std::size_t k = 0; k < inv.clauses.size() && stepFailures < 12; k += 1 + inv.clauses.size() / 40) {
-    for (const bool drop : {true, false}) {
+  for (std::size_t k = 0; k < inv.clauses.size() && stepFailures < 18;
+       k += 1 + inv.clauses.size() / 40) {
+    for (const int how : {0, 1, 2}) {
+      // 0: clause k dropped; 1: its last literal removed; 2: the last literal of every second
+      // clause from k on removed, to have several clauses fail at once.
       Invariant weak = inv;
-      if (drop)
+      const bool drop = how == 0;
+      if (how == 0) {
         weak.clauses.erase(weak.clauses.begin() + static_cast<std::ptrdiff_t>(k));
-      else if (weak.clauses[k].size() > 1)
+      } else if (how == 1) {
+        if (weak.clauses[k].size() < 2) continue;
         weak.clauses[k].pop_back();
-      else
-        continue;
+      } else {
+        // Only where the marker alone still satisfies the shorter clause, so that the check
+        // gets past the initial state.
+        const std::vector<bool> init = initialState(circuit, weak);
+        const std::vector<bool> initDefs = evaluateDefinitions(weak, init);
+        for (std::size_t j = k; j < weak.clauses.size(); j += 2) {
+          if (weak.clauses[j].size() < 2) continue;
+          const Term last = weak.clauses[j].back();
+          weak.clauses[j].pop_back();
+          bool holds = false;
+          for (Term t : weak.clauses[j]) holds = holds || termValue(weak, init, initDefs, t);
+          if (!holds) weak.clauses[j].push_back(last);
+        }
+      }
       Deadline dc(120);
       const CertificateCheck c = checkInvariant(circuit, design, weak, dc);
       const std::optional<std::size_t> first = firstFailingClause(circuit, weak);
-      INFO("clause " << k << (drop ? " dropped" : " shortened") << ": " << c.failed);
+      INFO("clause " << k << (drop ? " dropped" : " shortened") << " (" << how << "): " << c.failed);
+      if (c.failed == "initial") continue;  // checked before any step
       if (c.failed != "step") {
         // Not a step failure: every clause is preserved (the certificate holds or admits a bad
         // state).
