@@ -31,11 +31,15 @@ nlohmann::json violationsJson(const std::vector<verifier::Violation>& vs) {
 nlohmann::json counterexampleJson(const Verification& v) {
   if (!v.counterexample) return nullptr;
   const auto& cx = *v.counterexample;
-  return {{"kind", std::string(toString(cx.kind))},
-          {"trace", cellsJson(cx.trace)},
-          {"cells", cellsJson(cx.cells())},
-          {"structure", cellsJson(cx.structure)},
-          {"violations", violationsJson(cx.violations)}};
+  nlohmann::json doc = {{"kind", std::string(toString(cx.kind))},
+                        {"trace", cellsJson(cx.trace)},
+                        {"cells", cellsJson(cx.cells())},
+                        {"structure", cellsJson(cx.structure)},
+                        {"violations", violationsJson(cx.violations)}};
+  // SPEC §3's counterexample is a shortest one; a trace whose minimality is not established
+  // (the directed search's) says so, and only such a trace carries the field.
+  if (!cx.shortest) doc["shortest"] = false;
+  return doc;
 }
 
 // SPEC §4.1 names the limit as a string; where the search stood goes beside it.
@@ -148,7 +152,10 @@ std::string summaryLine(const Verification& v, bool exploreAll) {
   if (v.protocol) out << " (" << s.protocolStates << " protocol states)";
   out << ", " << plural(s.transitions, "transition", "transitions") << ", "
       << plural(s.layers, "layer", "layers") << ", " << seconds(s.seconds) << "\n";
-  if (v.verdict == Verdict::Counterexample && !exploreAll)
+  if (v.verdict == Verdict::Counterexample && v.counterexample && !v.counterexample->shortest)
+    out << "  (found by the directed search, single walks through the rule set, replayed under "
+           "it; the states above are those of the trace; no shorter one is ruled out)\n";
+  else if (v.verdict == Verdict::Counterexample && !exploreAll)
     out << "  (stopped after layer " << s.counterexampleLayer
         << ", the first with a violation; --explore-all counts the whole state space)\n";
   if (s.violations[0] + s.violations[1] + s.violations[2] != 0)
@@ -202,7 +209,8 @@ std::string counterexampleText(const geometry::ShapeMap& design, const Verificat
   const auto& cx = *v.counterexample;
   std::ostringstream out;
   if (drawable(design)) out << "design:\n" << drawDesign(design);
-  out << "trace (marker-relative, shortest):\n";
+  out << (cx.shortest ? "trace (marker-relative, shortest):\n"
+                      : "trace (marker-relative; a counterexample, not shown to be shortest):\n");
   if (cx.trace.empty()) out << "  (none: the marker alone)\n";
   for (std::size_t i = 0; i < cx.trace.size(); ++i)
     out << "  " << (i + 1) << ". " << toString(cx.trace[i]) << "\n";

@@ -224,10 +224,10 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
                                           std::cerr << "cairn report: " << prefix << line << "\n";
                                         }});
       if (run.explicitAnswered) {
-        // auto's portfolio: explicit search answered first, with its counts.
-        source.engine = "explicit";
+        // auto's portfolio: explicit search (or the directed search) answered first.
+        source.engine = run.answeredBy;
         page.verificationDocs.push_back(reports::verificationJson(run.verification, false));
-        page.verificationDocs.back()["engine"] = "explicit";
+        page.verificationDocs.back()["engine"] = run.answeredBy;
       } else {
         source.engine = run.outcome.engine;
         source.reason = run.outcome.reason;

@@ -116,11 +116,16 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
       p.engine = engine;
       p.circuit = sym::circuitKey(r.info->name, r.variant);
       sym::PortfolioOutcome both = sym::verifyPortfolio(*r.design, *rules, r.info->name, p);
-      if (both.explicitAnswered) {
+      if (both.explicitAnswered || both.directedAnswered) {
         SymbolicRun run;
         run.outcome = std::move(both.symbolic);
-        run.verification = std::move(*both.explicitSearch);
+        run.verification =
+            std::move(both.directedAnswered ? *both.directedSearch : *both.explicitSearch);
         run.explicitAnswered = true;
+        if (both.directedAnswered) {
+          run.answeredBy = "directed";
+          run.directed = std::move(both.directed);
+        }
         return run;
       }
       o = std::move(both.symbolic);
@@ -161,7 +166,16 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
   if (run.explicitAnswered) {
     const std::string variant = variantInForce(*r.info, r.variant);
     emit({r.json, r.file, r.design->size(), false},
-         [&] { return reports::explicitVerificationJson(run.verification, false, variant); },
+         [&] {
+           nlohmann::json doc = reports::explicitVerificationJson(run.verification, false, variant);
+           if (run.directed) {
+             doc["engine"] = run.answeredBy;
+             doc["directed"] = {{"walks", run.directed->walks},
+                                {"attachments", run.directed->attachments},
+                                {"seconds", run.directed->seconds}};
+           }
+           return doc;
+         },
          [&] {
            return reports::verificationText(r.file, *r.design, run.verification, false,
                                             {r.marker, variant});

@@ -4,9 +4,11 @@
 // certificate file. Kept out of CmdVerify.cpp so that the explicit path stays as it was.
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "geometry/ShapeMap.h"
+#include "verifier/DirectedSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
 #include "verifier/symbolic/Engine.h"
@@ -49,6 +51,11 @@ struct SymbolicRun {
   verifier::Verification verification;
   std::string certificate;
   bool explicitAnswered = false;
+  // With explicitAnswered: the engine whose Verification it is, "explicit" or "directed" (the
+  // portfolio's directed search: its counterexample is not shown to be shortest); the directed
+  // search's walks when it answered.
+  std::string answeredBy = "explicit";
+  std::optional<verifier::DirectedSearchResult> directed;
 };
 SymbolicRun symbolicVerify(const SymbolicRequest& request);
 

@@ -43,6 +43,9 @@ struct Counterexample {
   std::vector<Violation> violations;      // every violation of the final state, kind first
   std::vector<geometry::Cell> trace;      // the attachments, in order, marker-relative
   std::vector<geometry::Cell> structure;  // the final partial structure, row-major
+  // Breadth-first search finds a shortest trace (SPEC §3); a directed search
+  // (verifier/DirectedSearch.h) finds one whose minimality is not established.
+  bool shortest = true;
   // The cells of the named violation (Violation::cells of `kind`).
   const std::vector<geometry::Cell>& cells() const { return violations.front().cells; }
 };

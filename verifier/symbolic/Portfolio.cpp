@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -39,7 +40,26 @@ std::string answerWords(Verdict verdict, std::string_view kind, std::size_t step
 }
 
 // Who answered: set once, by the first side with a definite answer.
-enum Winner : int { kNone = 0, kExplicit = 1, kSymbolic = 2 };
+enum Winner : int { kNone = 0, kExplicit = 1, kSymbolic = 2, kDirected = 3 };
+
+// The directed search's answer as explicit search's Verification would carry it: the states on
+// its trace (distinct, and reachable) and its attachments as transitions, no layers.
+Verification directedVerification(const std::string& rulesName, const RuleSet& rules,
+                                  const DirectedSearchResult& d) {
+  Verification v;
+  v.rules = rulesName;
+  v.verdict = d.verdict;
+  v.protocol = rules.protocolBytes() > 0;
+  v.stats.seconds = d.seconds;
+  v.stats.limit = d.limit;
+  if (d.counterexample) {
+    v.stats.states = d.counterexample->trace.size() + 1;
+    v.stats.protocolStates = v.stats.states;
+    v.stats.transitions = d.counterexample->trace.size();
+    v.counterexample = d.counterexample;
+  }
+  return v;
+}
 
 }  // namespace
 
@@ -57,6 +77,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   // (verifySymbolically after keepUntilExit()), which still poll it then.
   const Disposable<std::atomic<bool>> stopSymbolic = makeDisposable<std::atomic<bool>>(false);
   std::atomic<bool> stopExplicit{false};
+  std::atomic<bool> stopDirected{false};
   std::atomic<int> winner{kNone};
   std::atomic<bool> explicitDone{false};
   double explicitEnded = 0, symbolicEnded = 0;  // seconds since the start; read after the join
@@ -88,6 +109,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
         int none = kNone;
         if (definite && winner.compare_exchange_strong(none, kExplicit)) {
           stopSymbolic->store(true);
+          stopDirected = true;
           const Verification& r = *out.explicitSearch;
           say("explicit search answered first: " +
               answerWords(r.verdict, r.counterexample ? toString(r.counterexample->kind) : "",
@@ -119,6 +141,50 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   if (!out.explicitSkipped.empty() && !explicitThread)
     say(out.explicitSkipped + ": " + symbolicSide + " alone");
 
+  std::exception_ptr directedFailure;
+  std::optional<std::thread> directedThread;
+  if (options.directedWalks > 0 && design.size() <= kMaxVerifierCells) {
+    directedThread.emplace([&] {
+      try {
+        // Explicit search first has its chance at a shortest counterexample.
+        while (since() < kDirectedDelaySeconds && !explicitDone.load() && !stopDirected.load())
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        if (stopDirected.load()) return;
+        DirectedSearchOptions d;
+        d.seed = options.directedSeed;
+        d.maxWalks = options.directedWalks;
+        d.cancel = &stopDirected;
+        if (options.symbolic.timeLimitSeconds > 0)
+          d.timeLimitSeconds = std::max(0.001, options.symbolic.timeLimitSeconds - since());
+        say("directed search: up to " + std::to_string(d.maxWalks) +
+            " walks through the rule set, from " + seconds(since()));
+        DirectedSearchResult r = searchDirected(design, rules, d);
+        out.directed = r;
+        int none = kNone;
+        if (r.counterexample && winner.compare_exchange_strong(none, kDirected)) {
+          stopSymbolic->store(true);
+          stopExplicit = true;
+          out.directedSearch = directedVerification(rulesName, rules, r);
+          say("directed search answered first: " +
+              answerWords(Verdict::Counterexample, toString(r.counterexample->kind),
+                          r.counterexample->trace.size()) +
+              ", not shown to be shortest, after " + std::to_string(r.walks) +
+              (r.walks == 1 ? " walk" : " walks") + " in " + seconds(since()) +
+              "; stopping the other engines");
+        } else if (!r.counterexample && !stopDirected.load()) {
+          say("directed search found no counterexample in " + std::to_string(r.walks) +
+              (r.walks == 1 ? " walk" : " walks") + " (" + seconds(since()) +
+              "); that proves nothing, the other engines go on");
+        }
+      } catch (...) {
+        directedFailure = std::current_exception();
+      }
+    });
+  }
+  const auto joinDirected = [&] {
+    if (directedThread && directedThread->joinable()) directedThread->join();
+  };
+
   SymbolicOptions symbolic = options.symbolic;
   symbolic.cancel = stopSymbolic.get();
   try {
@@ -127,9 +193,11 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   } catch (...) {
     // A failure of the symbolic side (ABC that cannot run) after explicit search has answered
     // changes nothing; before, it is the run's.
-    if (winner.load() != kExplicit) {
+    if (winner.load() != kExplicit && winner.load() != kDirected) {
       stopExplicit = true;
+      stopDirected = true;
       if (explicitThread) explicitThread->join();
+      joinDirected();
       throw;
     }
     out.symbolic = SymbolicOutcome{};
@@ -141,13 +209,14 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   int none = kNone;
   if (definite && winner.compare_exchange_strong(none, kSymbolic)) {
     stopExplicit = true;
+    stopDirected = true;
     if (explicitThread)
       say(out.symbolic.engine + " answered first: " +
           answerWords(out.symbolic.verdict,
                       out.symbolic.violated.empty() ? "" : toString(out.symbolic.violated.front()),
                       out.symbolic.trace.size()) +
           " in " + seconds(since()) + "; stopping explicit search");
-  } else if (winner.load() == kExplicit) {
+  } else if (winner.load() == kExplicit || winner.load() == kDirected) {
     say("stopped " + out.symbolic.engine + " after " + seconds(since()));
   } else if (explicitThread && !explicitDone.load()) {
     say(out.symbolic.engine + " stopped without an answer" +
@@ -156,8 +225,14 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
         "; explicit search goes on");
   }
   if (explicitThread) explicitThread->join();
+  // Explicit search has stopped with no answer (or lost): the directed search's walks are
+  // bounded, and it stops at the time limit.
+  if (winner.load() != kNone) stopDirected = true;
+  joinDirected();
   if (explicitFailure) std::rethrow_exception(explicitFailure);
+  if (directedFailure) std::rethrow_exception(directedFailure);
   out.explicitAnswered = winner.load() == kExplicit;
+  out.directedAnswered = winner.load() == kDirected;
   if (winner.load() == kSymbolic && out.explicitSearch)
     say("stopped explicit search after " + std::to_string(out.explicitSearch->stats.states) +
         " states");
@@ -176,6 +251,10 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   } else if (!out.explicitSkipped.empty()) {
     explicitWords = "explicit search did not run: " + out.explicitSkipped;
   }
+  if (out.directed)
+    explicitWords += (explicitWords.empty() ? "" : "; ") + std::string("the directed search ") +
+                     "found no counterexample in " + std::to_string(out.directed->walks) +
+                     (out.directed->walks == 1 ? " walk" : " walks");
   if (!explicitWords.empty())
     s.reason = s.reason.empty() ? explicitWords : s.reason + "; " + explicitWords;
   // The limit is the one that ended the side that ran last: a symbolic engine that gave up

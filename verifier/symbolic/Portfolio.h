@@ -6,6 +6,14 @@
 // never waits for BMC to unroll its frames, and a proof that induction finds in a second never
 // waits for explicit search to enumerate its states.
 //
+// A third side, the directed search of verifier/DirectedSearch.h (single walks through the rule
+// set, for counterexamples deeper than breadth-first search and BMC reach), starts once explicit
+// search has had kDirectedDelaySeconds to find a shortest counterexample, or at once when explicit
+// search cannot hold the design. Its counterexample has been replayed under the rule set and is
+// not shown to be shortest (Counterexample::shortest false); it wins like any other answer. It
+// stops after PortfolioOptions::directedWalks walks (they find nothing on a correct design, and
+// the core they take is the other sides').
+//
 // Limits. The time limit and an interruption bind both sides alike. Explicit search gets
 // kExplicitMemoryShare of the memory limit, measured as the resident memory of the whole
 // process (so it also stops when the symbolic side has grown past that share); the symbolic side
@@ -20,6 +28,7 @@
 #include <string>
 
 #include "geometry/ShapeMap.h"
+#include "verifier/DirectedSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
 #include "verifier/symbolic/Engine.h"
@@ -27,6 +36,9 @@
 namespace cairn::verifier::symbolic {
 
 inline constexpr double kExplicitMemoryShare = 0.5;
+// A shallow counterexample is found shortest by explicit search within this; the directed
+// search's would not be.
+inline constexpr double kDirectedDelaySeconds = 1.0;
 
 struct PortfolioOptions {
   // The time and memory limits of the whole run, the progress lines of both sides ("auto: ..."
@@ -39,6 +51,9 @@ struct PortfolioOptions {
   std::string circuit;
   // Explicit search's threads: the symbolic side keeps a core busy (two during PDR/BMC).
   unsigned explicitThreads = 1;
+  // The directed search's walks (0: none); it stops earlier when another side answers.
+  std::uint64_t directedWalks = 1000;
+  std::uint64_t directedSeed = 1;
 };
 
 struct PortfolioOutcome {
@@ -52,9 +67,16 @@ struct PortfolioOutcome {
   // The symbolic side's outcome. When neither side answered, the run's outcome: its limit, and
   // its reason, which then also says where explicit search stopped.
   SymbolicOutcome symbolic;
-  // "explicit" or the symbolic engine that answered; when neither did, the symbolic engine that
-  // ran last.
-  std::string engine() const { return explicitAnswered ? "explicit" : symbolic.engine; }
+  // True when the directed search answered first; then `directedSearch` holds the answer, with
+  // `directed` the walks it took (explicitAnswered is then false).
+  bool directedAnswered = false;
+  std::optional<Verification> directedSearch;
+  std::optional<DirectedSearchResult> directed;
+  // "explicit", "directed" or the symbolic engine that answered; when none did, the symbolic
+  // engine that ran last.
+  std::string engine() const {
+    return explicitAnswered ? "explicit" : directedAnswered ? "directed" : symbolic.engine;
+  }
 };
 
 // Runs both sides and returns when one has answered and the other has stopped, or when both
