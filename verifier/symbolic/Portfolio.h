@@ -38,7 +38,7 @@ namespace cairn::verifier::symbolic {
 inline constexpr double kExplicitMemoryShare = 0.5;
 // A shallow counterexample is found shortest by explicit search within this; the directed
 // search's would not be.
-inline constexpr double kDirectedDelaySeconds = 1.0;
+inline constexpr double kDirectedDelaySeconds = 2.0;
 
 struct PortfolioOptions {
   // The time and memory limits of the whole run, the progress lines of both sides ("auto: ..."
