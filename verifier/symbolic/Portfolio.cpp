@@ -143,7 +143,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
 
   std::exception_ptr directedFailure;
   std::optional<std::thread> directedThread;
-  if (options.directedWalks > 0 && design.size() <= kMaxVerifierCells) {
+  if (options.directedAttachments > 0 && design.size() <= kMaxVerifierCells) {
     directedThread.emplace([&] {
       try {
         // Explicit search first has its chance at a shortest counterexample.
@@ -152,7 +152,8 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
         if (stopDirected.load()) return;
         DirectedSearchOptions d;
         d.seed = options.directedSeed;
-        d.maxWalks = options.directedWalks;
+        d.maxWalks = std::max<std::uint64_t>(
+            kMinDirectedWalks, options.directedAttachments / std::max<std::size_t>(1, design.size() - 1));
         d.cancel = &stopDirected;
         if (options.symbolic.timeLimitSeconds > 0)
           d.timeLimitSeconds = std::max(0.001, options.symbolic.timeLimitSeconds - since());

@@ -11,8 +11,8 @@
 // search has had kDirectedDelaySeconds to find a shortest counterexample, or at once when explicit
 // search cannot hold the design. Its counterexample has been replayed under the rule set and is
 // not shown to be shortest (Counterexample::shortest false); it wins like any other answer. It
-// stops after PortfolioOptions::directedWalks walks (they find nothing on a correct design, and
-// the core they take is the other sides').
+// stops after PortfolioOptions::directedAttachments attachments' worth of walks (they find
+// nothing on a correct design, and the core they take is the other sides').
 //
 // Limits. The time limit and an interruption bind both sides alike. Explicit search gets
 // kExplicitMemoryShare of the memory limit, measured as the resident memory of the whole
@@ -39,6 +39,7 @@ inline constexpr double kExplicitMemoryShare = 0.5;
 // A shallow counterexample is found shortest by explicit search within this; the directed
 // search's would not be.
 inline constexpr double kDirectedDelaySeconds = 2.0;
+inline constexpr std::uint64_t kMinDirectedWalks = 50;
 
 struct PortfolioOptions {
   // The time and memory limits of the whole run, the progress lines of both sides ("auto: ..."
@@ -51,8 +52,10 @@ struct PortfolioOptions {
   std::string circuit;
   // Explicit search's threads: the symbolic side keeps a core busy (two during PDR/BMC).
   unsigned explicitThreads = 1;
-  // The directed search's walks (0: none); it stops earlier when another side answers.
-  std::uint64_t directedWalks = 1000;
+  // The directed search's budget in attachments (0: no directed search): as many walks as make
+  // this many attachments on the design (a walk that completes it makes cells - 1), at least
+  // kMinDirectedWalks; it stops earlier when another side answers.
+  std::uint64_t directedAttachments = 100000;
   std::uint64_t directedSeed = 1;
 };
 
