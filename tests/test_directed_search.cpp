@@ -5,11 +5,12 @@
 // search and BMC do not (the 208-cell U after 79 attachments, the 459-cell spiral whose states no
 // explicit key holds).
 
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include "geometry/Polyominoes.h"
@@ -58,35 +59,36 @@ TEST_CASE("the directed search agrees with explicit search on every design of up
   for (const char* name : {"alg2", "physical", "row"}) {
     std::size_t found = 0, failing = 0, correct = 0;
     for (int n = 1; n <= 8; ++n) {
-      geometry::forEachFreePolyomino(n, geometry::HoleClass::All, [&](const std::vector<Cell>& cells) {
-        for (const Cell m : cells) {
-          std::vector<Cell> shifted;
-          for (const Cell c : cells) shifted.push_back({c.x - m.x, c.y - m.y});
-          const geometry::ShapeMap design(shifted);
-          const auto rules = ruleSetNamed(name).make(design, "");
-          SearchOptions search;
-          search.threads = 1;
-          const Verification e = explore(design, *rules, name, search);
-          REQUIRE(e.verdict != Verdict::Incomplete);
-          const DirectedSearchResult d = directed(design, *rules, 40);
-          INFO(name << " on " << n << " cells, marker " << geometry::toString(m));
-          if (e.verdict == Verdict::Correct) {
-            ++correct;
-            // Never a counterexample where explicit search proves.
-            CHECK(d.verdict == Verdict::Incomplete);
-            CHECK(d.limit == Limit::Engine);
-            CHECK_FALSE(d.counterexample);
-          } else {
-            ++failing;
-          }
-          if (d.counterexample) {
-            ++found;
-            REQUIRE(e.verdict == Verdict::Counterexample);
-            checkReplays(design, *rules, *d.counterexample);
-            CHECK(d.counterexample->trace.size() >= e.counterexample->trace.size());
-          }
-        }
-      });
+      geometry::forEachFreePolyomino(
+          n, geometry::HoleClass::All, [&](const std::vector<Cell>& cells) {
+            for (const Cell m : cells) {
+              std::vector<Cell> shifted;
+              for (const Cell c : cells) shifted.push_back({c.x - m.x, c.y - m.y});
+              const geometry::ShapeMap design(shifted);
+              const auto rules = ruleSetNamed(name).make(design, "");
+              SearchOptions search;
+              search.threads = 1;
+              const Verification e = explore(design, *rules, name, search);
+              REQUIRE(e.verdict != Verdict::Incomplete);
+              const DirectedSearchResult d = directed(design, *rules, 40);
+              INFO(name << " on " << n << " cells, marker " << geometry::toString(m));
+              if (e.verdict == Verdict::Correct) {
+                ++correct;
+                // Never a counterexample where explicit search proves.
+                CHECK(d.verdict == Verdict::Incomplete);
+                CHECK(d.limit == Limit::Engine);
+                CHECK_FALSE(d.counterexample);
+              } else {
+                ++failing;
+              }
+              if (d.counterexample) {
+                ++found;
+                REQUIRE(e.verdict == Verdict::Counterexample);
+                checkReplays(design, *rules, *d.counterexample);
+                CHECK(d.counterexample->trace.size() >= e.counterexample->trace.size());
+              }
+            }
+          });
     }
     INFO(name << ": " << failing << " failing design-marker pairs, " << correct << " correct, "
               << found << " found by the directed search");
@@ -99,9 +101,10 @@ TEST_CASE("the directed search agrees with explicit search on every design of up
 }
 
 TEST_CASE("the directed search reaches the literal alg2's deep dead ends", "[directed]") {
-  for (const auto& [file, depth] : {std::pair<const char*, std::size_t>{"shapes/real-size/u-20x20.shape", 79},
-                                   {"shapes/real-size/spiral-corridor-3-wide-459.shape", 23},
-                                   {"shapes/real-size/spiral-corridor-3-wide-171.shape", 23}}) {
+  for (const auto& [file, depth] :
+       {std::pair<const char*, std::size_t>{"shapes/real-size/u-20x20.shape", 79},
+        {"shapes/real-size/spiral-corridor-3-wide-459.shape", 23},
+        {"shapes/real-size/spiral-corridor-3-wide-171.shape", 23}}) {
     INFO(file);
     const auto design = geometry::readShapeFile(test::sourcePath(file));
     const auto rules = ruleSetNamed("alg2").make(design, "");

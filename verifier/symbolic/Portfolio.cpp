@@ -153,7 +153,8 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
         DirectedSearchOptions d;
         d.seed = options.directedSeed;
         d.maxWalks = std::max<std::uint64_t>(
-            kMinDirectedWalks, options.directedAttachments / std::max<std::size_t>(1, design.size() - 1));
+            kMinDirectedWalks,
+            options.directedAttachments / std::max<std::size_t>(1, design.size() - 1));
         d.cancel = &stopDirected;
         if (options.symbolic.timeLimitSeconds > 0)
           d.timeLimitSeconds = std::max(0.001, options.symbolic.timeLimitSeconds - since());
