@@ -17,6 +17,7 @@
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/MemoryBudget.h"
+#include "verifier/search/MemoryMargin.h"
 
 namespace cairn::planner {
 
@@ -198,7 +199,7 @@ class Abstraction {
       return verifier::Limit::States;
     peakBytes_ = std::max(peakBytes_, verifier::residentBytes());
     if (options_.maxMemoryBytes > 0 &&
-        verifier::residentAtLeast(options_.maxMemoryBytes - options_.maxMemoryBytes / 16))
+        verifier::search::nearMemoryLimit(options_.maxMemoryBytes))
       return verifier::Limit::Memory;
     return verifier::Limit::None;
   }

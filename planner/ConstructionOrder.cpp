@@ -13,6 +13,8 @@
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
+#include "verifier/search/KeyWidth.h"
+#include "verifier/search/LimitGuard.h"
 
 namespace cairn::planner {
 
@@ -103,12 +105,9 @@ class ScheduleProblem {
   }
   // SPEC §3 `blocked` or `trapped` holds for p.
   bool violates(const Bits& p) const {
-    switch (words_) {
-      case 1: return violatesK<1>(p);
-      case 2: return violatesK<2>(p);
-      case 4: return violatesK<4>(p);
-      default: return violatesK<8>(p);
-    }
+    return verifier::search::withKeyWidth<kMaxWords>(words_, 0, design_.size(), [&](auto width) {
+      return violatesK<decltype(width)::value>(p);
+    });
   }
 
   std::vector<Cell> cellsOf(const Bits& b) const {
@@ -326,8 +325,7 @@ struct Record {
 // Breadth-first by round. Returns true when it found a schedule strictly shorter than `best`
 // (then s.rounds holds it) and sets s.budgetHit when it ran out of states.
 bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best, Schedule& s) {
-  const auto start = std::chrono::steady_clock::now();
-  verifier::ProgressPacer pacer(o);
+  verifier::search::LimitGuard guard(o);
   const std::size_t n = e.cells();
   const std::size_t words = verifier::paddedWordsFor(n);
   std::vector<std::vector<Record>> layers(1);
@@ -348,13 +346,12 @@ bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t
           return false;
         }
         if ((s.statesExplored & 4095) == 0) {
-          const double seconds =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double seconds = guard.elapsed();
           if (o.clock(seconds) != verifier::Limit::None) {
             s.budgetHit = true;
             return false;
           }
-          pacer.maybe(seconds, [&] { return verifier::SearchProgress{layer, s.statesExplored, seconds, 0, {}}; });
+          guard.progressAt(seconds, [&] { return verifier::SearchProgress{layer, s.statesExplored, seconds, 0, {}}; });
         }
         const std::size_t remaining = n - full.p.count();
         if (layer + 1 + (remaining + o.robots - 1) / o.robots >= best) return true;

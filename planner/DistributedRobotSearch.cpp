@@ -14,6 +14,8 @@
 #include "planner/RobotSearchParts.h"
 #include "verifier/KeyCoding.h"
 #include "verifier/MemoryBudget.h"
+#include "verifier/search/LimitGuard.h"
+#include "verifier/search/MemoryMargin.h"
 
 namespace cairn::planner {
 
@@ -55,12 +57,11 @@ class Driver {
            DistributedRobotStats& cost);
 
  private:
-  using Clock = std::chrono::steady_clock;
   using State = typename M::State;
   using Bytes = std::span<const std::uint8_t>;
   static constexpr bool kOrbits = requires(const M& m, Bytes b) { m.orbit(b); };
 
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  double elapsed() const { return guard_.elapsed(); }
   int ownerOf(std::uint64_t hash) const {
     if (size_ == 1) return 0;
     // Remixed: the state set's table and tags use this hash's low and high bits.
@@ -77,10 +78,10 @@ class Driver {
   }
   // This rank's own reason to stop now (agreed with the others by the caller).
   verifier::Limit ownLimit() const {
-    verifier::Limit l = options_.clock(elapsed());
+    verifier::Limit l = guard_.clock();
     if (l == verifier::Limit::None && options_.maxMemoryBytes > 0 &&
         (memoryBytes() > options_.maxMemoryBytes ||
-         verifier::residentAtLeast(options_.maxMemoryBytes - options_.maxMemoryBytes / 16)))
+         guard_.memoryNear()))
       l = verifier::Limit::Memory;
     return l;
   }
@@ -130,7 +131,7 @@ class Driver {
   const DistributedRobotOptions& d_;
   Communicator& comm_;
   int rank_, size_;
-  Clock::time_point start_;
+  verifier::search::LimitGuard guard_{options_};
 
   // The states this rank owns, by local index (the state set's ids).
   ByteStateSet set_;
@@ -436,9 +437,8 @@ void Driver<M>::backward(DistributedRobotStats& cost) {
 template <class M>
 void Driver<M>::run(RobotVerification& v, ChosenState& chosen, bool& haveChosen,
                     DistributedRobotStats& cost) {
-  start_ = Clock::now();
+  guard_.restart();
   cost.ranks = size_;
-  verifier::ProgressPacer pacer(options_);
   {
     const State s0 = machine_.initial();
     machine_.encode(s0, bytes_);
@@ -462,7 +462,7 @@ void Driver<M>::run(RobotVerification& v, ChosenState& chosen, bool& haveChosen,
     limit = agreedLimit(ownLimit(), more);
     if (limit != verifier::Limit::None) break;
     if (rank_ == 0)
-      pacer.maybe(depthStart, [&] {
+      guard_.progressAt(depthStart, [&] {
         return verifier::SearchProgress{depth, E, depthStart, memoryBytes(), {}};
       });
     newBegin_ = static_cast<std::uint32_t>(gid_.size());

@@ -65,6 +65,8 @@
 #include "verifier/SearchLimits.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
+#include "verifier/search/LimitGuard.h"
+#include "verifier/search/MemoryMargin.h"
 
 namespace cairn::planner {
 
@@ -231,7 +233,6 @@ std::vector<typename M::Successor> replaySteps(
 template <InterleavingMachine M, class Safety, class Level>
 InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level&& level,
                                         const InterleavingOptions& options) {
-  using Clock = std::chrono::steady_clock;
   using State = typename M::State;
   using Successor = typename M::Successor;
   using Bytes = std::span<const std::uint8_t>;
@@ -239,8 +240,8 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   constexpr bool kOrbits = requires(const M& m, Bytes b) { m.orbit(b); };
   constexpr bool kJoins = requires(const Successor& x) { x.joined; };
   constexpr bool kOffers = kJoins && requires(const Successor& x) { x.orElse; };
-  const auto start = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  verifier::search::LimitGuard guard(options);
+  auto elapsed = [&] { return guard.elapsed(); };
 
   InterleavingResult result;
   InterleavingGraph& g = result.graph;
@@ -249,7 +250,6 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
   // The step from a parent is packed as robot << 24 | choice.
   if (robots > 255) throw std::length_error("the interleaving search takes at most 255 robots");
   verifier::ThreadTeam team(options.threads == 0 ? 1 : options.threads);
-  verifier::ProgressPacer pacer(options);
   // A machine that cannot decode its bytes keeps the states of the layer being expanded and of
   // the next one; one that can is expanded from the state set itself.
   std::vector<State> frontier, nextFrontier;
@@ -339,14 +339,14 @@ InterleavingResult exploreInterleavings(const M& machine, Safety&& safety, Level
           // bound.
           if (l == verifier::Limit::None && options.maxMemoryBytes > 0 &&
               (memoryNow > options.maxMemoryBytes ||
-               verifier::residentAtLeast(options.maxMemoryBytes - options.maxMemoryBytes / 16)))
+               guard.memoryNear()))
             l = verifier::Limit::Memory;
           if (l != verifier::Limit::None) {
             stopWith(l);
             return;
           }
           if (t == 0)
-            pacer.maybe(now, [&] { return verifier::SearchProgress{depth, g.size(), now, memoryNow, {}}; });
+            guard.progressAt(now, [&] { return verifier::SearchProgress{depth, g.size(), now, memoryNow, {}}; });
           Chunk& ch = chunks[c];
           ch.first = sliceBegin + static_cast<std::uint32_t>(c) * kChunk;
           ch.count = std::min(kChunk, sliceEnd - ch.first);

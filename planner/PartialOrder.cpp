@@ -16,6 +16,7 @@
 #include "verifier/LayeredSearch.h"
 #include "verifier/SearchListener.h"
 #include "verifier/StructureModel.h"
+#include "verifier/search/KeyWidth.h"
 
 namespace cairn::planner {
 
@@ -107,19 +108,9 @@ verifier::SearchStats enumerate(const verifier::DesignMasks& masks,
 verifier::SearchStats enumerateWithKeyWidth(std::size_t k, const verifier::DesignMasks& masks,
                                             const verifier::RuleSet& rules,
                                             const verifier::SearchOptions& options) {
-  switch (k) {
-    case 1: return enumerate<1>(masks, rules, options);
-    case 2: return enumerate<2>(masks, rules, options);
-    case 4: return enumerate<4>(masks, rules, options);
-    case 8: return enumerate<8>(masks, rules, options);
-    case 16: return enumerate<16>(masks, rules, options);
-    case 32: return enumerate<32>(masks, rules, options);
-    case 64: return enumerate<64>(masks, rules, options);
-    default:
-      throw std::length_error("the rule set's protocol state (" +
-                              std::to_string(rules.protocolBytes()) +
-                              " bytes) needs keys wider than the verifier's 512 bytes");
-  }
+  return verifier::search::withKeyWidth(k, rules.protocolBytes(), masks.cells(), [&](auto width) {
+    return enumerate<decltype(width)::value>(masks, rules, options);
+  });
 }
 
 }  // namespace

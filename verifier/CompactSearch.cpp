@@ -1,7 +1,6 @@
 #include "verifier/CompactSearch.h"
 
 #include <algorithm>
-#include <chrono>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -9,8 +8,11 @@
 
 #include "verifier/CounterexampleOf.h"
 #include "verifier/DesignMasks.h"
-#include "verifier/Interrupt.h"
+#include "verifier/SearchListener.h"
 #include "verifier/StructureModel.h"
+#include "verifier/search/KeyWidth.h"
+#include "verifier/search/LimitGuard.h"
+#include "verifier/search/WalkBack.h"
 
 namespace cairn::verifier {
 namespace {
@@ -20,7 +22,6 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
                  const SearchOptions& options) {
   using Model = StructureModel<K>;
   using Key = typename Model::Key;
-  using Clock = std::chrono::steady_clock;
   const Model model(masks, rules);
   const std::size_t w = model.structureWords();
   const auto keyLess = [](const Key& a, const Key& b) {
@@ -44,8 +45,7 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
     return true;
   };
 
-  const auto start = Clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  search::LimitGuard guard(options);
   Verification v;
   v.protocol = rules.protocolBytes() != 0;
   SearchStats& stats = v.stats;
@@ -60,25 +60,31 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
     return std::span<const Key>(keys.data() + begin[j], begin[j + 1] - begin[j]);
   };
   std::uint64_t peakKeys = 1;
+  if (options.listener) options.listener->start(1);
   std::vector<Key> path;
   for (std::size_t layer = 0;; ++layer) {
     const std::span<const Key> cur = layerOf(layer);
     std::uint64_t states = 0;
     for (std::size_t i = 0; i < cur.size(); ++i)
       if (i == 0 || !sameStructure(cur[i - 1], cur[i])) ++states;
-    if (options.maxStates != 0 && stats.states + states > options.maxStates) {
+    // The limits in the layered search's order: states, then the clock (an interruption
+    // before the time limit), then memory (this driver's own keys, then the resident set).
+    if (guard.overStates(stats.states + states)) {
       stats.limit = Limit::States;
-    } else if (options.timeLimitSeconds > 0 && elapsed() >= options.timeLimitSeconds) {
-      stats.limit = Limit::Time;
-    } else if (options.maxMemoryBytes != 0 && peakKeys * sizeof(Key) > options.maxMemoryBytes) {
+    } else if (const Limit l = guard.clock(); l != Limit::None) {
+      stats.limit = l;
+    } else if (options.maxMemoryBytes != 0 &&
+               (peakKeys * sizeof(Key) > options.maxMemoryBytes || guard.memoryNear())) {
       stats.limit = Limit::Memory;
-    } else if (interruptRequested()) {
-      stats.limit = Limit::Interrupted;
     }
     if (stats.limit != Limit::None) {
       stats.limitLayer = layer;
       break;
     }
+    guard.progress([&] {
+      return SearchProgress{layer, stats.states, guard.elapsed(), peakKeys * sizeof(Key),
+                            stats.layerStates};
+    });
 
     next.clear();
     bool violated = false;
@@ -87,6 +93,7 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
     for (const Key& s : cur) {
       const bool successors = options.exploreAll || !violated;
       const StateCheck c = model.expand(s, successors, [&](const Key& n) { next.push_back(n); });
+      if (options.listener) options.listener->onState(0, std::span<const Word>(s.data(), K), c);
       stats.transitions += c.transitions;
       if (c.violations != 0) {
         for (std::size_t p = 0; p < 3; ++p) stats.violations[p] += (c.violations >> p) & 1u;
@@ -98,34 +105,18 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
     stats.protocolStates += cur.size();
     stats.layerStates.push_back(states);
     stats.layers = layer + 1;
+    if (options.listener) options.listener->onLayerEnd(layer, stats);
 
     if (violated && path.empty()) {
       stats.counterexampleViolations = firstMask;
       stats.counterexampleLayer = layer;
-      // Walk back through the first candidate predecessor that leads to the state.
-      path.assign(1, first);
-      Key at = first;
-      for (std::size_t j = layer; j-- > 0;) {
+      const auto lookup = [&](std::size_t j, const Key& candidate) -> std::span<const Key> {
         const std::span<const Key> prior = layerOf(j);
-        std::optional<Key> found;
-        model.predecessors(at, [&](const Key& candidate) -> bool {
-          auto lo = std::lower_bound(prior.begin(), prior.end(), candidate, structureLess);
-          for (; lo != prior.end() && sameStructure(*lo, candidate); ++lo) {
-            bool hit = false;
-            model.expand(*lo, true, [&](const Key& n) { hit = hit || keyEqual(n, at); });
-            if (hit) {
-              found = *lo;
-              return true;
-            }
-          }
-          return false;
-        });
-        if (!found)
-          throw std::logic_error("cairn internal error: a counterexample could not be walked back");
-        at = *found;
-        path.push_back(at);
-      }
-      std::reverse(path.begin(), path.end());
+        const auto [lo, hi] = std::equal_range(prior.begin(), prior.end(), candidate, structureLess);
+        return {lo, hi};
+      };
+      if (!search::walkBack(model, first, layer, lookup, path))
+        throw std::logic_error("cairn internal error: a counterexample could not be walked back");
       if (!options.exploreAll) break;
     }
 
@@ -137,7 +128,7 @@ Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, con
     peakKeys = keys.size();
   }
   stats.peakMemoryBytes = peakKeys * sizeof(Key);
-  stats.seconds = elapsed();
+  stats.seconds = guard.elapsed();
 
   // The counterexample, worded as the explorer words it.
   if (!path.empty()) {
@@ -156,27 +147,11 @@ Verification exploreCompact(const geometry::ShapeMap& design, const RuleSet& rul
                             std::string_view rulesName, const SearchOptions& options) {
   const DesignMasks masks(design);
   const std::size_t k = StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
-  Verification v;
-  switch (k) {
-    case 1:
-      v = run<1>(design, masks, rules, options);
-      break;
-    case 2:
-      v = run<2>(design, masks, rules, options);
-      break;
-    case 4:
-      v = run<4>(design, masks, rules, options);
-      break;
-    case 8:
-      v = run<8>(design, masks, rules, options);
-      break;
-    case 16:
-      v = run<16>(design, masks, rules, options);
-      break;
-    default:
-      // Wider keys mean designs far beyond what this driver is for.
-      return explore(design, rules, rulesName, options);
-  }
+  // Wider keys mean designs far beyond what this driver is for.
+  if (!search::fitsKeyWidth<16>(k)) return explore(design, rules, rulesName, options);
+  Verification v = search::withKeyWidth<16>(
+      k, rules.protocolBytes(), design.size(),
+      [&](auto width) { return run<decltype(width)::value>(design, masks, rules, options); });
   v.rules = std::string(rulesName);
   return v;
 }

@@ -13,8 +13,11 @@
 // model and follows the same conventions; tests/test_sweep.cpp compares the two. It keeps every
 // layer in memory uncompressed (and each thread keeps its buffers' capacity for the next call),
 // so it is for state spaces of up to a few million keys; limits are
-// checked between layers. SearchOptions::threads, progress, pool and successorBudgetBytes are
-// ignored; Limit::Interrupted ends it between layers when verifier/Interrupt.h was requested.
+// checked between layers (verifier/search/LimitGuard.h: states, the clock and an interruption or
+// cancel, memory), and progress is reported between layers. The listener is called as the layered
+// search calls it, from one thread (start(1), every state, every layer end). threads, pool and
+// successorBudgetBytes tune the layered search's machinery, which this driver does not have: they
+// do not apply.
 
 #include <string_view>
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <utility>
 
 #include "verifier/CounterexampleOf.h"
@@ -17,6 +18,9 @@
 #include "verifier/MemoryBudget.h"
 #include "verifier/StructureModel.h"
 #include "verifier/WireBytes.h"
+#include "verifier/search/KeyWidth.h"
+#include "verifier/search/LimitGuard.h"
+#include "verifier/search/WalkBack.h"
 
 namespace cairn::verifier {
 namespace {
@@ -83,7 +87,6 @@ class Driver {
   const std::vector<Key>& path() const { return path_; }
 
  private:
-  using Clock = std::chrono::steady_clock;
   // A stored layer: its keys delta-encoded in blocks of about kBlockKeys, never splitting the
   // keys of one projection, so that the candidates of one projection are in one block.
   static constexpr std::size_t kBlockKeys = 1024;
@@ -121,15 +124,11 @@ class Driver {
     v.erase(std::unique(v.begin(), v.end()), v.end());
   }
   static Word hashOf(const Key& k) { return key_coding::hashOf<K>(k); }
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
-  bool timeUp() const {
-    return options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds;
-  }
-  bool memoryUp() const {
-    if (options_.maxMemoryBytes == 0) return false;
-    const std::uint64_t m = options_.maxMemoryBytes;
-    return residentAtLeast(m - std::min(m / 32, std::uint64_t{4} << 20));
-  }
+  double elapsed() const { return guard_.elapsed(); }
+  // The clock's two reasons apart, so that the ranks can agree on each.
+  bool interrupted() const { return guard_.clock() == Limit::Interrupted; }
+  bool timeUp() const { return guard_.clock() == Limit::Time; }
+  bool memoryUp() const { return guard_.memoryNear(); }
 
   // Appends the count, the byte length and the delta encoding of sorted keys.
   static void encodeRun(std::span<const Key> keys, std::vector<std::uint8_t>& out) {
@@ -206,7 +205,7 @@ class Driver {
   Communicator& comm_;
   int rank_, size_;
   std::size_t w_;
-  Clock::time_point start_;
+  search::LimitGuard guard_{options_};
 
   SearchStats stats_;
   std::vector<Stored> stored_;  // layers 0 .. current - 1 (none once the path is known)
@@ -278,28 +277,21 @@ void Driver<K>::reconstruct(const Key& violating, std::size_t layer) {
   Key cur = violating;
   for (std::size_t j = layer; j-- > 0;) {
     const auto& blocks = stored_[j].blocks;
-    std::uint64_t index = 0, foundIndex = std::numeric_limits<std::uint64_t>::max();
-    Key found{};
-    model_.predecessors(cur, [&](const Key& candidate) -> bool {
-      const std::uint64_t i = index++;
-      if (owner(candidate) != rank_) return false;
-      auto it = std::upper_bound(blocks.begin(), blocks.end(), candidate,
-                                 [&](const Key& c, const Block& b) { return structureLess(c, b.first); });
-      if (it == blocks.begin()) return false;
-      const auto& keys = decodeBlock(j, static_cast<std::size_t>(it - blocks.begin()) - 1);
-      auto lo = std::lower_bound(keys.begin(), keys.end(), candidate,
-                                 [&](const Key& a, const Key& c) { return structureLess(a, c); });
-      for (; lo != keys.end() && sameStructure(*lo, candidate); ++lo) {
-        bool hit = false;
-        model_.expand(*lo, true, [&](const Key& n) { hit = hit || n == cur; });
-        if (hit) {
-          foundIndex = i;
-          found = *lo;
-          return true;
-        }
-      }
-      return false;
-    });
+    // This rank's share of layer j: the candidates it owns.
+    const auto lookup = [&](std::size_t at, const Key& candidate) -> std::span<const Key> {
+      if (owner(candidate) != rank_) return {};
+      auto it = std::upper_bound(
+          blocks.begin(), blocks.end(), candidate,
+          [&](const Key& c, const Block& b) { return structureLess(c, b.first); });
+      if (it == blocks.begin()) return {};
+      const auto& keys = decodeBlock(at, static_cast<std::size_t>(it - blocks.begin()) - 1);
+      const auto [lo, hi] =
+          std::equal_range(keys.begin(), keys.end(), candidate,
+                           [&](const Key& a, const Key& b) { return structureLess(a, b); });
+      return {lo, hi};
+    };
+    std::uint64_t foundIndex = std::numeric_limits<std::uint64_t>::max();
+    const Key found = search::predecessorIn(model_, j, cur, lookup, &foundIndex).value_or(Key{});
     std::vector<std::uint8_t> mine;
     putU64(mine, foundIndex);
     for (std::size_t i = 0; i < K; ++i) putU64(mine, found[i]);
@@ -585,7 +577,7 @@ void Driver<K>::checkCurrentLayer(DistributedStats& cost) {
 
 template <std::size_t K>
 SearchStats Driver<K>::run(DistributedStats& cost) {
-  start_ = Clock::now();
+  guard_.restart();
   cost.ranks = size_;
   if (d_.resume) {
     resume(*d_.resume, cost);
@@ -595,7 +587,7 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
     if (owner(initial) == rank_) current_.push_back(initial);
   }
   const std::size_t first = stats_.layers;
-  double lastCheckpoint = 0, lastProgress = -1e9;
+  double lastCheckpoint = 0;
   std::uint64_t peakBytes = 0;
   auto engineBytes = [&](std::size_t more) {
     std::uint64_t b = (current_.size() + more) * sizeof(Key);
@@ -619,7 +611,7 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
     comm_.sum(counts);
     // Every rank stops at the same boundary for the same reason: the flags are agreed.
     std::array<std::uint64_t, 4> stop = {
-        interruptRequested() ? 1u : 0u, timeUp() ? 1u : 0u, memoryUp() ? 1u : 0u,
+        interrupted() ? 1u : 0u, timeUp() ? 1u : 0u, memoryUp() ? 1u : 0u,
         rank_ == 0 && d_.writeCheckpoint && layer > first &&
                 elapsed() - lastCheckpoint >= d_.checkpointEvery
             ? 1u
@@ -637,13 +629,10 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
       checkpoint(cost);
       lastCheckpoint = elapsed();
     }
-    if (rank_ == 0 && options_.progress) {
-      const double now = elapsed();
-      if (now >= options_.progressDelay && now - lastProgress >= options_.progressInterval) {
-        lastProgress = now;
-        options_.progress({layer, stats_.states, now, residentBytes(), stats_.layerStates});
-      }
-    }
+    if (rank_ == 0)
+      guard_.progress([&] {
+        return SearchProgress{layer, stats_.states, elapsed(), residentBytes(), stats_.layerStates};
+      });
 
     // Expand this rank's share, exchanging successors in rounds.
     std::vector<std::vector<Key>> out(static_cast<std::size_t>(size_));
@@ -675,7 +664,7 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
           if (!violated || keyLess(s, least)) least = s, leastMask = c.violations;
           violated = true;
         }
-        if ((next & 4095) == 4095 && (timeUp() || interruptRequested() || memoryUp())) {
+        if ((next & 4095) == 4095 && (timeUp() || interrupted() || memoryUp())) {
           ++next;
           break;
         }
@@ -687,7 +676,7 @@ SearchStats Driver<K>::run(DistributedStats& cost) {
       }
       engineBytes(incoming.size());
       std::array<std::uint64_t, 4> round = {next < current_.size() ? 1u : 0u,
-                                            interruptRequested() ? 1u : 0u, timeUp() ? 1u : 0u,
+                                            interrupted() ? 1u : 0u, timeUp() ? 1u : 0u,
                                             memoryUp() ? 1u : 0u};
       comm_.max(round);
       if (round[1] || round[2] || round[3]) {
@@ -798,23 +787,17 @@ Verification exploreDistributed(const geometry::ShapeMap& design, const RuleSet&
   Communicator& comm = distributed.comm ? *distributed.comm : local;
   DistributedStats ignored;
   DistributedStats& c = cost ? *cost : ignored;
+  // A listener is called on the thread that checks each state; here states are checked on
+  // every rank, in other processes, so none is called: refused rather than silently ignored.
+  if (options.listener)
+    throw std::invalid_argument(
+        "the distributed search calls no SearchListener: use the layered search (explore) for one");
   const DesignMasks masks(design);
   const std::size_t k = StructureModel<1>::keyWordsFor(design.size(), rules.protocolBytes());
-  Verification v;
-  switch (k) {
-    case 1: v = runDistributed<1>(design, masks, rules, options, distributed, comm, c); break;
-    case 2: v = runDistributed<2>(design, masks, rules, options, distributed, comm, c); break;
-    case 4: v = runDistributed<4>(design, masks, rules, options, distributed, comm, c); break;
-    case 8: v = runDistributed<8>(design, masks, rules, options, distributed, comm, c); break;
-    case 16: v = runDistributed<16>(design, masks, rules, options, distributed, comm, c); break;
-    case 32: v = runDistributed<32>(design, masks, rules, options, distributed, comm, c); break;
-    case 64: v = runDistributed<64>(design, masks, rules, options, distributed, comm, c); break;
-    default:
-      throw std::length_error("the rule set's protocol state (" +
-                              std::to_string(rules.protocolBytes()) + " bytes) on a design of " +
-                              std::to_string(design.size()) +
-                              " cells needs keys wider than the verifier's 512 bytes");
-  }
+  Verification v = search::withKeyWidth(k, rules.protocolBytes(), design.size(), [&](auto width) {
+    return runDistributed<decltype(width)::value>(design, masks, rules, options, distributed, comm,
+                                                  c);
+  });
   v.rules = std::string(rulesName);
   return v;
 }

@@ -18,7 +18,9 @@
 // layers gathered on rank 0, written through a callback, and a resume reads one back on every
 // rank, each keeping the keys it owns, so a run may be resumed on another number of ranks.
 // The driver is single-threaded per rank; SearchOptions::threads, pool and
-// successorBudgetBytes are ignored.
+// successorBudgetBytes tune machinery it does not have and do not apply; a listener is refused
+// (std::invalid_argument), since no one process checks every state. Limits, the cancel flag and
+// progress go through verifier/search/LimitGuard.h, agreed between the ranks.
 
 #include <cstdint>
 #include <functional>
@@ -84,7 +86,8 @@ struct DistributedStats {
 std::uint64_t checkpointChecksum(std::string_view bytes);
 
 // verifier::explore() of `rules` on `design`, spread over options' ranks. Throws
-// CheckpointMismatch for a checkpoint it cannot resume, std::length_error as explore() does.
+// CheckpointMismatch for a checkpoint it cannot resume, std::length_error as explore() does, and
+// std::invalid_argument for options.listener (states are checked on every rank: none is called).
 // \pre rules was made by a RuleSetInfo for this very design (same marker)
 Verification exploreDistributed(const geometry::ShapeMap& design, const RuleSet& rules,
                                 std::string_view rulesName, const SearchOptions& options,

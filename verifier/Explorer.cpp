@@ -11,6 +11,7 @@
 #include "verifier/LayeredSearch.h"
 #include "verifier/StructureModel.h"
 #include "verifier/SymmetricModel.h"
+#include "verifier/search/KeyWidth.h"
 
 namespace cairn::verifier {
 
@@ -124,43 +125,11 @@ Verification runSymmetric(const geometry::ShapeMap& design, const DesignMasks& m
 Verification runWithKeyWidth(std::size_t k, const geometry::ShapeMap& design,
                              const DesignMasks& masks, const RuleSet& rules,
                              const SearchOptions& options, const DesignSymmetry* symmetry) {
-  Verification v;
-  switch (k) {
-    case 1:
-      v = symmetry ? runSymmetric<1>(design, masks, rules, options, *symmetry)
-                   : run<1>(design, masks, rules, options);
-      break;
-    case 2:
-      v = symmetry ? runSymmetric<2>(design, masks, rules, options, *symmetry)
-                   : run<2>(design, masks, rules, options);
-      break;
-    case 4:
-      v = symmetry ? runSymmetric<4>(design, masks, rules, options, *symmetry)
-                   : run<4>(design, masks, rules, options);
-      break;
-    case 8:
-      v = symmetry ? runSymmetric<8>(design, masks, rules, options, *symmetry)
-                   : run<8>(design, masks, rules, options);
-      break;
-    case 16:
-      v = symmetry ? runSymmetric<16>(design, masks, rules, options, *symmetry)
-                   : run<16>(design, masks, rules, options);
-      break;
-    case 32:
-      v = symmetry ? runSymmetric<32>(design, masks, rules, options, *symmetry)
-                   : run<32>(design, masks, rules, options);
-      break;
-    case 64:
-      v = symmetry ? runSymmetric<64>(design, masks, rules, options, *symmetry)
-                   : run<64>(design, masks, rules, options);
-      break;
-    default:
-      throw std::length_error("the rule set's protocol state (" +
-                              std::to_string(rules.protocolBytes()) + " bytes) on a design of " +
-                              std::to_string(design.size()) +
-                              " cells needs keys wider than the verifier's 512 bytes");
-  }
-  return v;
+  return search::withKeyWidth(k, rules.protocolBytes(), design.size(), [&](auto width) {
+    constexpr std::size_t K = decltype(width)::value;
+    return symmetry ? runSymmetric<K>(design, masks, rules, options, *symmetry)
+                    : run<K>(design, masks, rules, options);
+  });
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@
 #include "verifier/SearchListener.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
+#include "verifier/search/LimitGuard.h"
+#include "verifier/search/MemoryMargin.h"
+#include "verifier/search/WalkBack.h"
 
 namespace cairn::verifier {
 
@@ -133,7 +137,6 @@ class LayeredSearch {
   const std::vector<Key>& path() const { return path_; }
 
  private:
-  using Clock = std::chrono::steady_clock;
   static constexpr std::size_t kKeysPerBlock = BlockPool::kBlockBytes / sizeof(Key);
   static_assert(kKeysPerBlock >= 1, "a key must fit in a block");
   // Successor bytes per bucket: its hash table (half as many slots as successors) then stays
@@ -254,15 +257,13 @@ class LayeredSearch {
     return key_coding::sameStructure<K>(a, b, w_);
   }
 
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  double elapsed() const { return guard_.elapsed(); }
   // An interruption (verifier/Interrupt.h) stops the search the way the clock does, at the same
   // safe points; stopReason() tells the two apart.
-  bool timeUp() const {
-    return interruptRequested() || options_.cancelled() ||
-           (options_.timeLimitSeconds > 0 && elapsed() >= options_.timeLimitSeconds);
-  }
+  bool timeUp() const { return guard_.clock() != Limit::None; }
   Limit stopReason() const {
-    return interruptRequested() || options_.cancelled() ? Limit::Interrupted : Limit::Time;
+    const Limit l = guard_.clock();
+    return l == Limit::None ? Limit::Time : l;
   }
   std::uint64_t memoryBytes() const {
     return pool_->bytes() + scratchBytes_.load(std::memory_order_relaxed);
@@ -282,16 +283,9 @@ class LayeredSearch {
   // Whether `bytes` more (a scratch vector about to grow) keep the process under --max-memory,
   // measured by its resident set; stops the search when they do not.
   bool roomFor(std::size_t bytes) {
-    if (options_.maxMemoryBytes == 0) return true;
-    if (!residentAtLeast(rssThreshold() > bytes ? rssThreshold() - bytes : 0)) return true;
+    if (!guard_.memoryNear(bytes)) return true;
     memoryStop_.store(true);
     return false;
-  }
-  // A little under the limit: what the search does after stopping (finishing the layer's checks,
-  // walking a counterexample back) must still fit.
-  std::uint64_t rssThreshold() const {
-    return options_.maxMemoryBytes -
-           std::min(options_.maxMemoryBytes / 32, std::uint64_t{4} << 20);
   }
   // Grows `v` to hold `n` keys when the memory allows (false, and the search stops, otherwise).
   bool reserveKeys(std::vector<Key>& v, std::size_t n) {
@@ -304,8 +298,7 @@ class LayeredSearch {
     // The pool counts only its own blocks; --max-memory bounds the whole process, so every
     // 64 blocks (256 KB) the resident set is compared with the limit as well.
     if (options_.maxMemoryBytes != 0 &&
-        acquisitions_.fetch_add(1, std::memory_order_relaxed) % 64 == 0 &&
-        residentAtLeast(rssThreshold())) {
+        acquisitions_.fetch_add(1, std::memory_order_relaxed) % 64 == 0 && guard_.memoryNear()) {
       memoryStop_.store(true);
       return nullptr;
     }
@@ -322,9 +315,9 @@ class LayeredSearch {
   void maybeProgress(std::size_t layer) {
     if (!options_.progress) return;
     const double now = elapsed();
-    if (now < options_.progressDelay || now - lastProgress_ < options_.progressInterval) return;
-    lastProgress_ = now;
-    options_.progress({layer, statesDone_, now, memoryBytes(), layersDone_});
+    guard_.progressAt(now, [&] {
+      return SearchProgress{layer, statesDone_, now, memoryBytes(), layersDone_};
+    });
   }
 
   void release(Layer& l) {
@@ -359,6 +352,7 @@ class LayeredSearch {
 
   const Model& model_;
   SearchOptions options_;
+  search::LimitGuard guard_{options_};  // after options_, which it reads
   std::size_t w_;
   unsigned mantissa_;
   std::size_t cells_;  // summary cells (buckets are ranges of them)
@@ -367,8 +361,6 @@ class LayeredSearch {
   std::uint64_t savedLimit_ = 0;
   std::unique_ptr<ThreadTeam> team_;
   std::vector<Worker> workers_;
-  Clock::time_point start_;
-  double lastProgress_ = -1e9;
   std::uint64_t statesDone_ = 0;
   std::vector<std::uint64_t> layersDone_;  // stats.layerStates, for the progress callback
 
@@ -405,7 +397,7 @@ class LayeredSearch {
 template <class Model>
 SearchStats LayeredSearch<Model>::run() {
   using namespace search_detail;
-  start_ = Clock::now();
+  guard_.restart();
   savedLimit_ = pool_->limit();
   if (options_.maxMemoryBytes != 0) pool_->setLimit(options_.maxMemoryBytes);
   SearchStats stats;
@@ -894,37 +886,21 @@ const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std:
 
 template <class Model>
 bool LayeredSearch<Model>::reconstruct(const Key& violating, std::size_t layer) {
-  path_.assign(1, violating);
-  Key cur = violating;
-  for (std::size_t j = layer; j-- > 0;) {
+  // All keys with one projection share a summary cell, hence one bucket and one segment: the
+  // last segment starting at or below the candidate.
+  const auto lookup = [&](std::size_t j, const Key& candidate) -> std::span<const Key> {
     const auto& segs = stored_[j];
-    std::optional<Key> found;
-    model_.predecessors(cur, [&](const Key& candidate) -> bool {
-      // All keys with one projection share a summary cell, hence one bucket and one segment:
-      // the last segment starting at or below the candidate.
-      auto it = std::upper_bound(
-          segs.begin(), segs.end(), candidate,
-          [&](const Key& c, const Segment& s) { return structureLess(c, s.first); });
-      if (it == segs.begin()) return false;
-      const auto& keys = decodeSegment(j, static_cast<std::size_t>(it - segs.begin()) - 1);
-      auto lo = std::lower_bound(keys.begin(), keys.end(), candidate,
-                                 [&](const Key& a, const Key& c) { return structureLess(a, c); });
-      for (; lo != keys.end() && sameStructure(*lo, candidate); ++lo) {
-        bool hit = false;
-        model_.expand(*lo, true, [&](const Key& n) { hit = hit || keyEqual(n, cur); });
-        if (hit) {
-          found = *lo;
-          return true;
-        }
-      }
-      return false;
-    });
-    if (!found) return false;
-    cur = *found;
-    path_.push_back(cur);
-  }
-  std::reverse(path_.begin(), path_.end());
-  return true;
+    auto it = std::upper_bound(
+        segs.begin(), segs.end(), candidate,
+        [&](const Key& c, const Segment& s) { return structureLess(c, s.first); });
+    if (it == segs.begin()) return {};
+    const auto& keys = decodeSegment(j, static_cast<std::size_t>(it - segs.begin()) - 1);
+    const auto [lo, hi] =
+        std::equal_range(keys.begin(), keys.end(), candidate,
+                         [&](const Key& a, const Key& b) { return structureLess(a, b); });
+    return {lo, hi};
+  };
+  return search::walkBack(model_, violating, layer, lookup, path_);
 }
 
 }  // namespace cairn::verifier
