@@ -80,7 +80,10 @@ struct ToyModel {
 };
 
 struct ToyLayers {
-  std::vector<std::vector<ToyModel::Key>> layers = {{{0}}, {{16}, {17}}, {{32}, {33}}};
+  using Key = ToyModel::Key;
+  std::vector<std::vector<Key>> layers = {
+      std::vector<Key>{Key{0}}, std::vector<Key>{Key{16}, Key{17}},
+      std::vector<Key>{Key{32}, Key{33}}};
   int lookups = 0;
   std::span<const ToyModel::Key> operator()(std::size_t j, const ToyModel::Key& c) {
     ++lookups;
@@ -118,7 +121,7 @@ TEST_CASE("predecessorIn reports the chosen candidate's position in the model's 
 TEST_CASE("walkBack says so when a layer holds no predecessor") {
   const ToyModel model;
   ToyLayers layers;
-  layers.layers[1] = {{48}};  // a layer that does not lead to layer 2
+  layers.layers[1] = std::vector<ToyModel::Key>{ToyModel::Key{48}};  // a layer that does not lead to layer 2
   std::vector<ToyModel::Key> path;
   CHECK_FALSE(search::walkBack(model, ToyModel::Key{33}, 2, layers, path));
 }
@@ -134,7 +137,8 @@ TEST_CASE("the memory margin is a 32nd of the limit, at most 4 MB") {
   if (residentBytes() != 0) {
     CHECK(search::nearMemoryLimit(std::uint64_t{1} << 20));  // this process holds more than 1 MB
     // Headroom about to be allocated counts against the limit.
-    CHECK(search::nearMemoryLimit(std::uint64_t{1} << 50, std::uint64_t{1} << 50));
+    const std::uint64_t huge = std::uint64_t{1} << 50;
+    CHECK(search::nearMemoryLimit(huge, search::memoryStopBytes(huge) - (std::uint64_t{1} << 20)));
   }
 }
 
