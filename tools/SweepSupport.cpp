@@ -28,7 +28,7 @@ SweepRequest sweepRequest(int minCells, int maxCells, const std::vector<std::str
   options.minCells = minCells;
   options.maxCells = maxCells;
   options.holes = holes ? geometry::HoleClass::WithHoles : geometry::HoleClass::HoleFree;
-  bool anyAlg1 = false;
+  const verifier::RuleSetInfo* withVariants = nullptr;  // the first rule set that takes --variant
   for (const std::string& group : rules) {
     for (const std::string& token : splitList(group)) {
       if (token.empty()) continue;
@@ -37,7 +37,8 @@ SweepRequest sweepRequest(int minCells, int maxCells, const std::vector<std::str
       } catch (const std::invalid_argument& e) {
         throw InputError("--rules", 0, 0, e.what());
       }
-      anyAlg1 = anyAlg1 || options.rules.back().info->name == "alg1";
+      if (withVariants == nullptr && !options.rules.back().info->variants.empty())
+        withVariants = options.rules.back().info;
       const std::string label = options.rules.back().label();
       if (std::find(labels.begin(), labels.end(), label) != labels.end())
         throw InputError("--rules", 0, 0, "names " + label + " twice");
@@ -45,12 +46,13 @@ SweepRequest sweepRequest(int minCells, int maxCells, const std::vector<std::str
     }
   }
   if (options.rules.empty()) throw InputError("--rules", 0, 0, "names no rule set");
-  if (!variant.empty() && !anyAlg1)
-    throw InputError("--variant", 0, 0, "applies to --rules alg1 only");
-  const std::vector<std::string>& variants = verifier::ruleSetNamed("alg1").variants;
-  if (!variant.empty() && std::find(variants.begin(), variants.end(), variant) == variants.end())
+  if (!variant.empty() && withVariants == nullptr)
     throw InputError("--variant", 0, 0,
-                     "expected " + verifier::alternatives(variants) + ", not '" + variant + "'");
+                     "applies to --rules " + verifier::ruleSetsWithVariants() + " only");
+  if (!variant.empty() && withVariants->findVariant(variant) == nullptr)
+    throw InputError("--variant", 0, 0,
+                     "expected " + verifier::alternatives(withVariants->variants) + ", not '" +
+                         variant + "'");
   options.threads = searchThreads(threads);
   options.timeLimitSeconds = timeLimit;
 

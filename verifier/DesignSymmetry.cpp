@@ -8,12 +8,8 @@ namespace cairn::verifier {
 using geometry::Symmetry;
 
 std::vector<Symmetry> invariantSymmetries(const RuleSetInfo& info, std::string_view variant) {
-  (void)variant;  // 1A is invariant under rotations too, when its marker edge turns with them
-  std::vector<Symmetry> group;
-  const bool rotationsOnly = info.name == "alg1";
-  for (Symmetry s : geometry::kSymmetries)
-    if (!rotationsOnly || s.isRotation()) group.push_back(s);
-  return group;
+  (void)variant;  // a marker-edge variant is invariant too, when its edge turns with the design
+  return info.symmetries;
 }
 
 namespace {
@@ -81,9 +77,10 @@ DesignSymmetry designSymmetry(const geometry::ShapeMap& design,
 
 DesignSymmetry symmetryFor(const geometry::ShapeMap& design, const RuleSetInfo& info,
                            std::string_view variant, const RuleSet& rules) {
-  if (info.name == "alg1" && variant == "1A")
+  if (const RuleSetVariant* v = info.findVariant(variant); v != nullptr && v->needsMarkerEdge)
     throw std::invalid_argument(
-        "--symmetry does not apply to alg1 1A: its robot starts at the marker's distinct edge, "
+        "--symmetry does not apply to " + info.name + " " + v->name +
+        ": its robot starts at the marker's distinct edge, "
         "and no symmetry of the square other than the identity fixes that edge");
   if (!rules.mapsProtocol())
     throw std::invalid_argument("--symmetry does not apply to " + info.name +

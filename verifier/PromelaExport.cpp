@@ -33,8 +33,9 @@
 // blocks) or trapped (enclosing a site needs at least four), and it is checked anyway.
 //
 // The guards are generated from SPEC §3's wording, cell by cell, as boolean expressions over
-// the cell bits: adjacency, the blocked test, and for `row` one agreement term per neighbouring
-// block. The trapped test is a flood fill over the bounding box padded by one cell: each line
+// the cell bits, each rule set writing its own (RuleSetInfo::promelaAttachable, from the
+// building blocks of verifier/PromelaGuards.h): adjacency, the blocked test, and for `row` one
+// agreement term per neighbouring block. The trapped test is a flood fill over the bounding box padded by one cell: each line
 // of it (a row; a column when the box is wider than kMaxPromelaLane) is an int bit mask, and
 // masks grow by one cell along and across lines per sweep until nothing changes.
 //
@@ -45,6 +46,8 @@
 #include <utility>
 
 #include "geometry/Cell.h"
+#include "verifier/PromelaGuards.h"
+#include "verifier/RuleSet.h"
 
 namespace cairn::verifier {
 namespace {
@@ -53,58 +56,14 @@ using geometry::Cell;
 using geometry::Direction;
 using geometry::ShapeMap;
 
-enum class Rules { Adjacent, Physical, Row };
-
-// A boolean Promela expression; "1" and "0" are the constants, which the combinators fold
-// away so that the guards stay readable (a site with no western cell gets no western term).
-struct Expr {
-  std::string text;
-  bool isTrue() const { return text == "1"; }
-  bool isFalse() const { return text == "0"; }
-};
-
-const Expr kTrue{"1"};
-const Expr kFalse{"0"};
-
-Expr anyOf(const std::vector<Expr>& terms) {
-  std::vector<const Expr*> kept;
-  for (const Expr& t : terms) {
-    if (t.isTrue()) return kTrue;
-    if (!t.isFalse()) kept.push_back(&t);
-  }
-  if (kept.empty()) return kFalse;
-  if (kept.size() == 1) return *kept[0];
-  std::string s = "(";
-  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? " || " : "") + kept[i]->text;
-  return {s + ")"};
-}
-
-Expr allOf(const std::vector<Expr>& terms) {
-  std::vector<const Expr*> kept;
-  for (const Expr& t : terms) {
-    if (t.isFalse()) return kFalse;
-    if (!t.isTrue()) kept.push_back(&t);
-  }
-  if (kept.empty()) return kTrue;
-  if (kept.size() == 1) return *kept[0];
-  std::string s = "(";
-  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? " && " : "") + kept[i]->text;
-  return {s + ")"};
-}
-
-// Operands are atoms (c12) or parenthesised, so a prefix `!` binds correctly.
-Expr notOf(const Expr& e) {
-  if (e.isTrue()) return kFalse;
-  if (e.isFalse()) return kTrue;
-  return {"!" + e.text};
-}
+using Expr = PromelaExpr;
 
 std::string var(int index) { return "c" + std::to_string(index); }
 
 class ModelWriter {
  public:
-  ModelWriter(const ShapeMap& design, Rules rules, std::string ruleName)
-      : s_(design), rules_(rules), ruleName_(std::move(ruleName)) {
+  ModelWriter(const ShapeMap& design, const RuleSetInfo& rules)
+      : s_(design), guards_(design), rules_(rules), ruleName_(rules.name) {
     const geometry::Box& b = s_.bounds();
     lanesAreRows_ = b.width() <= kMaxPromelaLane;
     if (!lanesAreRows_ && b.height() > kMaxPromelaLane)
@@ -130,58 +89,9 @@ class ModelWriter {
   }
 
  private:
-  // "c holds a block": its bit, or kFalse outside the design (P is a subset of S).
-  Expr cellAt(Cell c) const {
-    const int j = s_.indexOf(c);
-    return j < 0 ? kFalse : Expr{var(j)};
-  }
-  // "The cell next to cell i in direction d holds a block".
-  Expr neighbourOf(int i, Direction d) const {
-    return cellAt(geometry::neighbour(s_.cells()[i], d));
-  }
-
-  // Some block of P lies in the maximal run of design cells through cell i along `along`
-  // (East: its row, North: its column), beyond i's two neighbours on the run. i itself is
-  // empty (the guard requires it), and the neighbours can be left out because every use is
-  // "no block in the run, or a block at a neighbour on the run": a block at a neighbour
-  // satisfies it either way.
-  Expr lineHoldsBlockBeyondNeighbours(int i, Direction along) const {
-    std::vector<Expr> terms;
-    for (Direction d : {along, geometry::opposite(along)}) {
-      const Cell next = geometry::neighbour(s_.cells()[i], d);
-      if (!s_.contains(next)) continue;
-      for (Cell c = geometry::neighbour(next, d); s_.contains(c); c = geometry::neighbour(c, d))
-        terms.push_back(cellAt(c));
-    }
-    return anyOf(terms);
-  }
-
-  // SPEC §3, `physical`: c has blocks on two opposite sides.
-  Expr blockedAt(int i) const {
-    using enum Direction;
-    return anyOf({allOf({neighbourOf(i, West), neighbourOf(i, East)}),
-                  allOf({neighbourOf(i, South), neighbourOf(i, North)})});
-  }
-
-  Expr attachable(int i) const {
-    using enum Direction;
-    std::vector<Expr> terms{notOf({var(i)})};
-    terms.push_back(anyOf({neighbourOf(i, East), neighbourOf(i, North), neighbourOf(i, West),
-                           neighbourOf(i, South)}));
-    if (rules_ != Rules::Adjacent) terms.push_back(notOf(blockedAt(i)));
-    if (rules_ == Rules::Row) {
-      // Each neighbouring block must agree. Across a north/south face: no block in the row of
-      // c, or a block at c±(1,0). Across an east/west face: likewise with the column, c±(0,1).
-      const Expr rowAgrees = anyOf({notOf(lineHoldsBlockBeyondNeighbours(i, East)),
-                                    neighbourOf(i, West), neighbourOf(i, East)});
-      const Expr columnAgrees = anyOf({notOf(lineHoldsBlockBeyondNeighbours(i, North)),
-                                       neighbourOf(i, South), neighbourOf(i, North)});
-      for (Direction d : geometry::kDirections)
-        terms.push_back(anyOf(
-            {notOf(neighbourOf(i, d)), geometry::isHorizontal(d) ? columnAgrees : rowAgrees}));
-    }
-    return allOf(terms);
-  }
+  Expr blockedAt(int i) const { return guards_.blockedAt(i); }
+  // The rule set's own guard (RuleSetInfo::promelaAttachable).
+  Expr attachable(int i) const { return {rules_.promelaAttachable(guards_, i)}; }
 
   void writeHeader(std::ostringstream& o) const {
     // The name sits inside a one-line comment: a line break or "*/" in it would end the comment
@@ -327,7 +237,8 @@ class ModelWriter {
   static constexpr const char* kAll = "cairnAll";
 
   const ShapeMap& s_;
-  Rules rules_;
+  PromelaGuards guards_;
+  const RuleSetInfo& rules_;
   std::string ruleName_;
   bool lanesAreRows_ = true;
   int lanes_ = 0;                         // lines of the bounding box, without padding
@@ -337,24 +248,96 @@ class ModelWriter {
 
 }  // namespace
 
-const std::vector<std::string>& promelaRuleNames() {
-  static const std::vector<std::string> names{"adjacent", "physical", "row"};
+std::vector<std::string> promelaRuleNames() {
+  std::vector<std::string> names;
+  for (const RuleSetInfo* r : allRuleSets())
+    if (r->promelaAttachable != nullptr) names.push_back(r->name);
   return names;
 }
 
 std::string exportPromela(const ShapeMap& design, std::string_view rules) {
-  static const std::pair<std::string_view, Rules> kRules[] = {
-      {"adjacent", Rules::Adjacent}, {"physical", Rules::Physical}, {"row", Rules::Row}};
-  const Rules* chosen = nullptr;
-  for (const auto& [name, r] : kRules)
-    if (name == rules) chosen = &r;
-  if (!chosen)
+  const RuleSetInfo* chosen = findRuleSet(rules);
+  if (chosen == nullptr || chosen->promelaAttachable == nullptr) {
+    std::string known;
+    for (const std::string& name : promelaRuleNames()) known += (known.empty() ? "" : ", ") + name;
     throw std::invalid_argument("export-promela: unknown rule set '" + std::string(rules) +
-                                "'; the Promela export knows adjacent, physical, row");
+                                "'; the Promela export knows " + known);
+  }
   if (design.empty()) throw std::invalid_argument("export-promela: the design has no cells");
   if (!design.contains({0, 0}))
     throw std::invalid_argument("export-promela: the design has no marker at (0, 0)");
-  return ModelWriter(design, *chosen, std::string(rules)).write();
+  return ModelWriter(design, *chosen).write();
+}
+
+// ---- the guards' building blocks (verifier/PromelaGuards.h) -------------------------------------
+
+PromelaExpr anyOf(const std::vector<PromelaExpr>& terms) {
+  std::vector<const PromelaExpr*> kept;
+  for (const PromelaExpr& t : terms) {
+    if (t.isTrue()) return kPromelaTrue;
+    if (!t.isFalse()) kept.push_back(&t);
+  }
+  if (kept.empty()) return kPromelaFalse;
+  if (kept.size() == 1) return *kept[0];
+  std::string s = "(";
+  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? " || " : "") + kept[i]->text;
+  return {s + ")"};
+}
+
+PromelaExpr allOf(const std::vector<PromelaExpr>& terms) {
+  std::vector<const PromelaExpr*> kept;
+  for (const PromelaExpr& t : terms) {
+    if (t.isFalse()) return kPromelaFalse;
+    if (!t.isTrue()) kept.push_back(&t);
+  }
+  if (kept.empty()) return kPromelaTrue;
+  if (kept.size() == 1) return *kept[0];
+  std::string s = "(";
+  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? " && " : "") + kept[i]->text;
+  return {s + ")"};
+}
+
+PromelaExpr notOf(const PromelaExpr& e) {
+  if (e.isTrue()) return kPromelaFalse;
+  if (e.isFalse()) return kPromelaTrue;
+  return {"!" + e.text};
+}
+
+PromelaExpr PromelaGuards::cell(int i) const { return {var(i)}; }
+
+PromelaExpr PromelaGuards::cellAt(Cell c) const {
+  const int j = s_.indexOf(c);
+  return j < 0 ? kPromelaFalse : PromelaExpr{var(j)};
+}
+
+PromelaExpr PromelaGuards::neighbourOf(int i, Direction d) const {
+  return cellAt(geometry::neighbour(s_.cells()[static_cast<std::size_t>(i)], d));
+}
+
+PromelaExpr PromelaGuards::blockedAt(int i) const {
+  using enum Direction;
+  return anyOf({allOf({neighbourOf(i, West), neighbourOf(i, East)}),
+                allOf({neighbourOf(i, South), neighbourOf(i, North)})});
+}
+
+std::vector<PromelaExpr> PromelaGuards::adjacentTerms(int i) const {
+  using enum Direction;
+  return {notOf(cell(i)), anyOf({neighbourOf(i, East), neighbourOf(i, North),
+                                 neighbourOf(i, West), neighbourOf(i, South)})};
+}
+
+// i itself is empty (every guard requires it), and the neighbours can be left out because every
+// use is "no block in the run, or a block at a neighbour on the run": a block at a neighbour
+// satisfies it either way.
+PromelaExpr PromelaGuards::lineHoldsBlockBeyondNeighbours(int i, Direction along) const {
+  std::vector<PromelaExpr> terms;
+  for (Direction d : {along, geometry::opposite(along)}) {
+    const Cell next = geometry::neighbour(s_.cells()[static_cast<std::size_t>(i)], d);
+    if (!s_.contains(next)) continue;
+    for (Cell c = geometry::neighbour(next, d); s_.contains(c); c = geometry::neighbour(c, d))
+      terms.push_back(cellAt(c));
+  }
+  return anyOf(terms);
 }
 
 }  // namespace cairn::verifier

@@ -24,8 +24,9 @@ namespace cairn::verifier {
 // SPIN's stored states minus cairn's `states` for every exported model.
 inline constexpr long long kPromelaStateOffset = 0;
 
-// The rule sets the export encodes, in the order messages list them.
-const std::vector<std::string>& promelaRuleNames();
+// The rule sets the export encodes (those with RuleSetInfo::promelaAttachable), in the order
+// messages list them: registry order, then any test rule sets.
+std::vector<std::string> promelaRuleNames();
 
 // The Promela text for `design` under `rules`.
 // \pre design has its marker at (0, 0) (every ShapeMap from the parser has).

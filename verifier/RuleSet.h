@@ -1,7 +1,11 @@
 #pragma once
 // The contract between an attachment rule set (SPEC §3) and the explorer. One rule set per file
 // (verifier/rules/<Name>.{h,cpp}, each exposing `RuleSetInfo <name>RuleSet()`), listed by name in
-// verifier/rules/RuleSets.cpp; adding one touches that list, never the explorer.
+// verifier/rules/RuleSets.cpp; adding one touches that list, never the explorer. Everything else
+// about a rule set travels in its RuleSetInfo, so no caller compares its name: its variants and
+// their properties, its symmetry group, its circuit encoding (verifier/symbolic/SiteEncoding.h)
+// and its Promela guard (verifier/PromelaGuards.h). A rule set defined outside verifier/ (the
+// tests' own) joins with addTestRuleSet.
 //
 // A rule set answers, for a reachable state, which design sites may take the next block. Most rule
 // sets are functions of the partial structure P alone. Some (alg2: the blocks' face states) carry
@@ -77,31 +81,70 @@ class RuleSet {
   }
 };
 
+// One variant of a rule set (RuleSetInfo::variants), with the properties callers ask about, so
+// that no caller compares variant names.
+struct RuleSetVariant {
+  std::string name;  // as --variant and "rules:variant" spell it, e.g. "1A"
+  // The variant reads the marker's distinct edge (SPEC §2 `marker-edge`): a sweep tries every
+  // free face of the marker as that edge, and symmetry reduction on one design does not apply
+  // (no symmetry but the identity fixes the edge).
+  bool needsMarkerEdge = false;
+
+  friend bool operator==(const RuleSetVariant& v, std::string_view name) { return v.name == name; }
+};
+
+// The symmetries of the square, for RuleSetInfo::symmetries: the identity alone, the four
+// rotations, all eight. Identity first, then in Symmetry index order.
+std::vector<geometry::Symmetry> identitySymmetry();
+std::vector<geometry::Symmetry> rotationSymmetries();
+std::vector<geometry::Symmetry> allSymmetries();
+
+// Writes the Promela guard of one design cell (verifier/PromelaGuards.h).
+class PromelaGuards;
+
 // What `cairn rules` lists and how a rule set is built for a design.
 struct RuleSetInfo {
   std::string name;         // e.g. "row"
   std::string description;  // one line
   std::string source;       // where in the paper, e.g. "Section IV, Fig. 2A"
-  // Builds the rule set for a design. `variant` is the Alg 1 variant ("1A", "1B", "1C") for
-  // alg1 and ignored otherwise. Throws std::invalid_argument when the design
-  // cannot be used with this rule set (e.g. 1A without marker-edge); the CLI reports it.
+  // Builds the rule set for a design. `variant` is one of `variants` by name, or "" for the
+  // default, and ignored by rule sets without variants. Throws std::invalid_argument when the
+  // design cannot be used with this rule set (e.g. 1A without marker-edge); the CLI reports it.
   std::unique_ptr<RuleSet> (*make)(const geometry::ShapeMap& design, std::string_view variant);
-  // The variants `make` takes (alg1: "1A", "1B", "1C"); empty when it takes none.
-  std::vector<std::string> variants = {};
+  // The variants `make` takes (alg1: 1A, 1B, 1C); empty when it takes none.
+  std::vector<RuleSetVariant> variants = {};
   // The variant `make` builds when given none (alg1: "1B"); what reports name as in force.
   std::string defaultVariant = {};
   // A known-unsafe reference rule set (SPEC §4.2: physical, adjacent, the literal alg2): kept to
   // show what the paper's rules add, expected to have counterexamples on most designs. Reports
   // show it as a baseline, do not count its counterexamples as failures and never plan under it.
   bool baseline = false;
-  // The rule set's own circuit encoding of its attachable sites (verifier/symbolic/
-  // SiteEncoding.h), for rule sets whose encoder lives in their own file; nullptr for those that
-  // verifier/symbolic/Circuit.cpp encodes itself, and for those without a circuit.
+  // The rule set's circuit encoding (verifier/symbolic/SiteEncoding.h), nullptr for a rule set
+  // without one. `encodeAttachable` gives each cell's attachable literal; a rule set with protocol
+  // state in the circuit also gives `encodeFaces`, the next-state functions of the face latches
+  // that the circuit then declares (two per face toward a design cell, as alg2 stores them).
   void (*encodeAttachable)(symbolic::SiteEncoding&) = nullptr;
+  void (*encodeFaces)(symbolic::SiteEncoding&) = nullptr;
+  // Gates per design cell the encoding builds at least (what the symbolic engines' memory
+  // estimate reads before building it).
+  unsigned circuitGatesPerCell = 11;
+  // The rule set's Promela guard for design cell `cell` (verifier/PromelaExport.h), nullptr for a
+  // rule set the Promela export does not encode.
+  std::string (*promelaAttachable)(const PromelaGuards&, int cell) = nullptr;
+  // The symmetries of the square under which the rule set is invariant (verifier/
+  // DesignSymmetry.h: what it may reduce by), identity first. Each rule set states its own; the
+  // default, the identity alone, is what a chiral or unexamined rule set must have. Variants
+  // share the group (a marker-edge variant is refused where the edge would have to stay put).
+  std::vector<geometry::Symmetry> symmetries = identitySymmetry();
+
+  // The variant called `name` ("" is the default), nullptr when there is none.
+  const RuleSetVariant* findVariant(std::string_view name) const;
+  std::vector<std::string> variantNames() const;
 };
 
 // "a", "a or b", "a, b or c": a list of alternatives in a message.
 std::string alternatives(const std::vector<std::string>& names);
+std::string alternatives(const std::vector<RuleSetVariant>& variants);
 // The rule sets that take variants, as alternatives: "alg1".
 std::string ruleSetsWithVariants();
 
@@ -109,6 +152,13 @@ std::string ruleSetsWithVariants();
 const std::vector<RuleSetInfo>& ruleSets();
 // nullptr when unknown.
 const RuleSetInfo* findRuleSet(std::string_view name);
+// Adds a rule set that the built-ins do not list, for tests (a test-only rule set and its own
+// files). findRuleSet, ruleSetNamed and the circuit and Promela look-ups find it; ruleSets() and
+// `cairn rules` do not. Returns a reference that stays valid. Call it before any search starts
+// (it is not synchronised with look-ups).
+const RuleSetInfo& addTestRuleSet(RuleSetInfo info);
+// The built-ins and then the test rule sets.
+std::vector<const RuleSetInfo*> allRuleSets();
 // The rule set called `name`. Throws std::invalid_argument("unknown rule set 'x'; the rule sets
 // are: adjacent, physical, ...") otherwise.
 const RuleSetInfo& ruleSetNamed(std::string_view name);

@@ -35,15 +35,23 @@ SweepRules parseSweepRules(std::string_view token, std::string_view defaultVaria
   std::string variant(colon == std::string_view::npos ? defaultVariant : token.substr(colon + 1));
   SweepRules r;
   r.info = &ruleSetNamed(name);  // throws, listing the rule sets
-  if (r.info->name != "alg1") {
-    if (colon != std::string_view::npos)
-      throw std::invalid_argument("rule set " + r.info->name +
-                                  " has no variants; only alg1 takes :1A, :1B or :1C");
+  if (r.info->variants.empty()) {
+    if (colon != std::string_view::npos) {
+      std::string takes;
+      for (const RuleSetInfo* other : allRuleSets())
+        if (!other->variants.empty()) {
+          std::vector<std::string> spelled;
+          for (const RuleSetVariant& v : other->variants) spelled.push_back(":" + v.name);
+          takes += (takes.empty() ? "" : "; ") + other->name + " takes " + alternatives(spelled);
+        }
+      throw std::invalid_argument("rule set " + r.info->name + " has no variants; only " + takes);
+    }
     return r;
   }
-  if (variant.empty()) variant = "1B";
-  if (variant != "1A" && variant != "1B" && variant != "1C")
-    throw std::invalid_argument("alg1 variant '" + variant + "': expected 1A, 1B or 1C");
+  if (variant.empty()) variant = r.info->defaultVariant;
+  if (r.info->findVariant(variant) == nullptr)
+    throw std::invalid_argument(r.info->name + " variant '" + variant + "': expected " +
+                                alternatives(r.info->variants));
   r.variant = variant;
   return r;
 }

@@ -50,10 +50,14 @@ namespace cairn::verifier {
 // One rule set of a sweep.
 struct SweepRules {
   const RuleSetInfo* info = nullptr;
-  std::string variant;  // alg1: "1A", "1B" or "1C"; otherwise ""
+  std::string variant;  // one of info->variants by name (alg1: "1A", "1B" or "1C"); otherwise ""
   // "row", "alg1:1A": the name a sweep document's `rules` carries.
   std::string label() const;
-  bool perEdge() const { return variant == "1A"; }
+  // The variant reads the marker edge: every free face of the marker is tried as that edge.
+  bool perEdge() const {
+    const RuleSetVariant* v = variant.empty() ? nullptr : info->findVariant(variant);
+    return v != nullptr && v->needsMarkerEdge;
+  }
 };
 
 // Parses "row", "alg1:1A" (or "alg1" with `defaultVariant`). Throws std::invalid_argument naming

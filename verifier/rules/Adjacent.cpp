@@ -1,6 +1,8 @@
 #include "verifier/rules/Adjacent.h"
 
+#include "verifier/PromelaGuards.h"
 #include "verifier/rules/MaskRuleSet.h"
+#include "verifier/symbolic/SiteEncoding.h"
 
 namespace cairn::verifier {
 namespace {
@@ -17,6 +19,20 @@ class Adjacent final : public MaskRuleSet<Adjacent> {
   std::string ruleRefusal(const CellBits<kMaxWords>&, std::size_t) const { return {}; }
 };
 
+// The circuit (verifier/symbolic/SiteEncoding.h): exactly SPEC §3's adjacency test.
+void encodeAdjacent(symbolic::SiteEncoding& e) {
+  e.attachable.assign(e.design.size(), symbolic::kFalse);
+  for (std::size_t i = 0; i < e.design.size(); ++i) {
+    e.poll(i);
+    if (i != e.marker) e.attachable[i] = symbolic::adjacentTest(e, i).adjacent;
+  }
+}
+
+// The Promela guard (verifier/PromelaGuards.h): SPEC §3's adjacency, nothing else.
+std::string promelaAdjacent(const PromelaGuards& g, int i) {
+  return allOf(g.adjacentTerms(i)).text;
+}
+
 }  // namespace
 
 RuleSetInfo adjacentRuleSet() {
@@ -28,6 +44,9 @@ RuleSetInfo adjacentRuleSet() {
       }};
   // The naive baseline: it ignores the physical constraint, so most designs have blocked sites.
   info.baseline = true;
+  info.encodeAttachable = &encodeAdjacent;
+  info.promelaAttachable = &promelaAdjacent;
+  info.symmetries = allSymmetries();  // the test treats every direction alike
   return info;
 }
 

@@ -257,15 +257,19 @@ std::unique_ptr<RuleSet> makeAlg1(const geometry::ShapeMap& design, std::string_
 }  // namespace
 
 RuleSetInfo alg1RuleSet() {
-  return {"alg1",
-          "where a robot running Alg 1 (lines 5-13) attaches; variant 1A enters at the marker's "
-          "distinct edge, 1B/1C anywhere on the perimeter",
-          "Section IV-A to IV-C, Alg. 1",
-          &makeAlg1,
-          {"1A", "1B", "1C"},
-          "1B",
-          false,
-          &encodeAlg1Attachable};
+  return {.name = "alg1",
+          .description = "where a robot running Alg 1 (lines 5-13) attaches; variant 1A enters at "
+                         "the marker's distinct edge, 1B/1C anywhere on the perimeter",
+          .source = "Section IV-A to IV-C, Alg. 1",
+          .make = &makeAlg1,
+          .variants = {{"1A", /*needsMarkerEdge=*/true}, {"1B"}, {"1C"}},
+          .defaultVariant = "1B",
+          .baseline = false,
+          .encodeAttachable = &encodeAlg1Attachable,
+          .circuitGatesPerCell = 18,
+          // The four rotations only: the robot follows the perimeter counterclockwise, which a
+          // reflection makes clockwise.
+          .symmetries = rotationSymmetries()};
 }
 
 }  // namespace cairn::verifier

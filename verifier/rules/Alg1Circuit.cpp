@@ -156,6 +156,7 @@ void encodeAlg1Attachable(symbolic::SiteEncoding& e) {
           "--engine explicit");
   }
   Encoder(e).run();
+  e.overApproximate = true;  // the bounded look back at the flag (above)
 }
 
 }  // namespace cairn::verifier

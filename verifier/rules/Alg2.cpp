@@ -7,6 +7,7 @@
 
 #include "geometry/EnumNames.h"
 #include "geometry/ShapeMap.h"
+#include "verifier/rules/Alg2Circuit.h"
 
 namespace cairn::verifier {
 namespace {
@@ -211,6 +212,11 @@ RuleSetInfo alg2RuleSet() {
       "Section IV-D, Alg. 2, Figs. 4-5", &makeLiteral};
   // The protocol as written has counterexamples (alg2-fixed corrects it): a baseline.
   info.baseline = true;
+  info.encodeAttachable = &encodeAlg2Attachable;
+  info.encodeFaces = &encodeAlg2LiteralFaces;
+  info.circuitGatesPerCell = 42;
+  // The faces map block by block and face by face (mapProtocol); the row lock travels both ways.
+  info.symmetries = allSymmetries();
   return info;
 }
 

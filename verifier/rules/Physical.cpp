@@ -1,6 +1,8 @@
 #include "verifier/rules/Physical.h"
 
+#include "verifier/PromelaGuards.h"
 #include "verifier/rules/MaskRuleSet.h"
+#include "verifier/symbolic/SiteEncoding.h"
 
 namespace cairn::verifier {
 namespace {
@@ -19,6 +21,22 @@ class Physical final : public MaskRuleSet<Physical> {
   }
 };
 
+// The circuit (verifier/symbolic/SiteEncoding.h): exactly SPEC §3's physical test.
+void encodePhysical(symbolic::SiteEncoding& e) {
+  e.attachable.assign(e.design.size(), symbolic::kFalse);
+  for (std::size_t i = 0; i < e.design.size(); ++i) {
+    e.poll(i);
+    if (i != e.marker) e.attachable[i] = symbolic::physicalTest(e, i, symbolic::adjacentTest(e, i));
+  }
+}
+
+// The Promela guard (verifier/PromelaGuards.h): adjacent and not blocked.
+std::string promelaPhysical(const PromelaGuards& g, int i) {
+  std::vector<PromelaExpr> terms = g.adjacentTerms(i);
+  terms.push_back(notOf(g.blockedAt(i)));
+  return allOf(terms).text;
+}
+
 }  // namespace
 
 RuleSetInfo physicalRuleSet() {
@@ -31,6 +49,9 @@ RuleSetInfo physicalRuleSet() {
   // The physical constraint alone is unsafe (Fig. 2B: it can leave a site that fills last
   // trapped): a baseline for what the row rules add.
   info.baseline = true;
+  info.encodeAttachable = &encodePhysical;
+  info.promelaAttachable = &promelaPhysical;
+  info.symmetries = allSymmetries();  // opposite sides stay opposite under every symmetry
   return info;
 }
 

@@ -1,6 +1,11 @@
 #include "verifier/rules/Row.h"
 
+#include <unordered_map>
+#include <vector>
+
+#include "verifier/PromelaGuards.h"
 #include "verifier/rules/MaskRuleSet.h"
+#include "verifier/symbolic/SiteEncoding.h"
 
 namespace cairn::verifier {
 namespace {
@@ -66,14 +71,91 @@ class Row final : public MaskRuleSet<Row> {
   }
 };
 
+// The circuit (verifier/symbolic/SiteEncoding.h), exact: physical, and a site with blocks only
+// above or below (only beside) is refused when its row (column) holds a block anywhere; that
+// block cannot be a neighbour on the run, as the site has none, so it is a separated one.
+class RowEncoder {
+ public:
+  explicit RowEncoder(symbolic::SiteEncoding& e) : e_(e) {}
+
+  void run() {
+    e_.attachable.assign(e_.design.size(), symbolic::kFalse);
+    for (std::size_t i = 0; i < e_.design.size(); ++i) {
+      e_.poll(i);
+      if (i != e_.marker) e_.attachable[i] = attachable(i);
+    }
+  }
+
+ private:
+  using Lit = symbolic::Lit;
+
+  Lit attachable(std::size_t i) {
+    symbolic::Aig& g = e_.aig;
+    const symbolic::AdjacentTest a = symbolic::adjacentTest(e_, i);
+    const Lit physical = symbolic::physicalTest(e_, i, a);
+    const Lit needRow = g.andOf(a.vertical, symbolic::negate(a.horizontal));
+    const Lit needColumn = g.andOf(a.horizontal, symbolic::negate(a.vertical));
+    const Lit refused = g.orOf(g.andOf(needRow, runHit(true, i)),
+                               g.andOf(needColumn, runHit(false, i)));
+    return g.andOf(physical, symbolic::negate(refused));
+  }
+
+  // Some block in the maximal run (row or column) of design cells through i; memoised per run,
+  // which is identified by its first cell.
+  Lit runHit(bool row, std::size_t i) {
+    const Direction back = row ? Direction::West : Direction::South;
+    const Direction fwd = geometry::opposite(back);
+    std::size_t start = i;
+    while (e_.inDesign(start, back)) start = e_.at(start, back);
+    auto& memo = row ? rowHit_ : columnHit_;
+    if (auto it = memo.find(start); it != memo.end()) return it->second;
+    std::vector<Lit> cells;
+    for (std::size_t j = start;; j = e_.at(j, fwd)) {
+      cells.push_back(e_.block[j]);
+      if (!e_.inDesign(j, fwd)) break;
+    }
+    return memo[start] = e_.aig.orAll(cells);
+  }
+
+  symbolic::SiteEncoding& e_;
+  std::unordered_map<std::size_t, Lit> rowHit_, columnHit_;
+};
+
+// The Promela guard (verifier/PromelaGuards.h), from SPEC §3's wording: physical, and each
+// neighbouring block must agree. Across a north/south face: no block in the row of c, or a block
+// at c±(1,0) ("c±(1,0) holds one": either of the two cells). Across an east/west face: likewise
+// with the column, c±(0,1).
+std::string promelaRow(const PromelaGuards& g, int i) {
+  std::vector<PromelaExpr> terms = g.adjacentTerms(i);
+  terms.push_back(notOf(g.blockedAt(i)));
+  const PromelaExpr rowAgrees =
+      anyOf({notOf(g.lineHoldsBlockBeyondNeighbours(i, Direction::East)),
+             g.neighbourOf(i, Direction::West), g.neighbourOf(i, Direction::East)});
+  const PromelaExpr columnAgrees =
+      anyOf({notOf(g.lineHoldsBlockBeyondNeighbours(i, Direction::North)),
+             g.neighbourOf(i, Direction::South), g.neighbourOf(i, Direction::North)});
+  for (Direction d : geometry::kDirections)
+    terms.push_back(anyOf(
+        {notOf(g.neighbourOf(i, d)), geometry::isHorizontal(d) ? columnAgrees : rowAgrees}));
+  return allOf(terms).text;
+}
+
 }  // namespace
 
 RuleSetInfo rowRuleSet() {
-  return {"row", "physical, and no second separated block in a row or column (whole-row knowledge)",
-          "Section IV, the gap rule of Fig. 2B as Alg 2 states it (criteria 1 and 2)",
-          [](const geometry::ShapeMap& design, std::string_view) -> std::unique_ptr<RuleSet> {
+  return {.name = "row",
+          .description =
+              "physical, and no second separated block in a row or column (whole-row knowledge)",
+          .source = "Section IV, the gap rule of Fig. 2B as Alg 2 states it (criteria 1 and 2)",
+          .make = [](const geometry::ShapeMap& design,
+                     std::string_view) -> std::unique_ptr<RuleSet> {
             return std::make_unique<Row>(design);
-          }};
+          },
+          .encodeAttachable = [](symbolic::SiteEncoding& e) { RowEncoder(e).run(); },
+          .circuitGatesPerCell = 15,
+          .promelaAttachable = &promelaRow,
+          // Rows and columns alike, and both ends of a run alike.
+          .symmetries = allSymmetries()};
 }
 
 }  // namespace cairn::verifier

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <functional>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "verifier/RuleSet.h"
 #include "verifier/symbolic/Cnf.h"
@@ -19,27 +18,19 @@ namespace {
 
 constexpr int di(Direction d) { return static_cast<int>(d); }
 
-struct Face2 {
-  Lit b0, b1;
-};
-
-// FaceState numbering of verifier/rules/Alg2.h: closed 0, open 1, corner 2, done 3.
-constexpr Face2 kClosed{kFalse, kFalse}, kOpen{kTrue, kFalse}, kCorner{kFalse, kTrue},
-    kDone{kTrue, kTrue};
-
 class Builder {
  public:
-  Builder(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget,
-          const RuleSetInfo* own = nullptr, std::string_view variant = {})
+  // `key` is what the circuit is called (circuitKey), `own` the rule set whose encoders run.
+  Builder(const geometry::ShapeMap& design, std::string_view key, Deadline* budget,
+          const RuleSetInfo& own, std::string_view variant)
       : design_(design),
         n_(design.size()),
         nbr_(design.size()),
         budget_(budget),
         own_(own),
         variant_(variant) {
-    c_.rules = std::string(rules);
-    c_.protocol = rules == "alg2" || rules == "alg2-fixed";
-    fixed_ = rules == "alg2-fixed";
+    c_.rules = std::string(key);
+    c_.protocol = own.encodeFaces != nullptr;
     for (std::size_t i = 0; i < n_; ++i)
       for (Direction d : kDirections)
         nbr_[i][di(d)] = design.indexOf(geometry::neighbour(design.cells()[i], d));
@@ -66,17 +57,16 @@ class Builder {
     }
     // sel[v] is the code whose bits, most significant first, spell v.
     c_.attachable.assign(n_, kFalse);
-    if (own_ != nullptr) {
-      c_.overApproximate = true;
-      SiteEncoding e{design_, variant_, g, c_.block, budget_};
-      own_->encodeAttachable(e);
-      c_.attachable = std::move(e.attachable);
-    } else {
-      for (std::size_t i = 0; i < n_; ++i) {
-        tick(i);
-        c_.attachable[i] = attachable(i);
-      }
-    }
+    SiteEncoding e{design_, variant_, g, c_.block, budget_};
+    e.neighbours = nbr_;
+    e.marker = marker_;
+    own_.encodeAttachable(e);
+    if (e.attachable.size() != n_)
+      throw std::logic_error("the circuit encoder of " + own_.name + " gave " +
+                             std::to_string(e.attachable.size()) + " sites for " +
+                             std::to_string(n_) + " cells");
+    c_.attachable = std::move(e.attachable);
+    c_.overApproximate = e.overApproximate;
     go_.assign(n_, kFalse);
     for (std::size_t i = 0; i < n_; ++i) go_[i] = g.andOf(sel[i], c_.attachable[i]);
     c_.next.assign(n_, kTrue);
@@ -86,7 +76,11 @@ class Builder {
       c_.next[i] = g.orOf(c_.block[i], go_[i]);
       g.setNext(static_cast<std::size_t>(c_.cellLatch[i]), c_.next[i]);
     }
-    if (c_.protocol) faceTransitions();
+    if (c_.protocol) {
+      e.face = c_.face;
+      e.go = go_;
+      own_.encodeFaces(e);
+    }
     properties();
     g.addOutput(c_.bad, "bad");
     return std::move(c_);
@@ -142,119 +136,6 @@ class Builder {
       }
   }
 
-  Face2 faceOf(std::size_t i, Direction d) const {
-    return {c_.face[i][di(d)][0], c_.face[i][di(d)][1]};
-  }
-  Lit isOpen(Face2 f) { return c_.aig.andOf(f.b0, negate(f.b1)); }
-  Lit openOrCorner(Face2 f) { return c_.aig.xorOf(f.b0, f.b1); }
-  Face2 mux(Lit s, Face2 t, Face2 e) {
-    return {c_.aig.mux(s, t.b0, e.b0), c_.aig.mux(s, t.b1, e.b1)};
-  }
-  // f(done) = corner, f(open) = open, f(corner) = f(closed) = closed.
-  Face2 fOf(Face2 s) { return {c_.aig.andOf(s.b0, negate(s.b1)), c_.aig.andOf(s.b0, s.b1)}; }
-
-  Lit runHit(bool row, std::size_t i) {
-    // Memoised per run: the run is identified by its first cell.
-    const Direction back = row ? Direction::West : Direction::South;
-    const Direction fwd = geometry::opposite(back);
-    std::size_t start = i;
-    while (inDesign(start, back)) start = at(start, back);
-    auto& memo = row ? rowHit_ : columnHit_;
-    if (auto it = memo.find(start); it != memo.end()) return it->second;
-    std::vector<Lit> cells;
-    for (std::size_t j = start;; j = at(j, fwd)) {
-      cells.push_back(c_.block[j]);
-      if (!inDesign(j, fwd)) break;
-    }
-    return memo[start] = c_.aig.orAll(cells);
-  }
-
-  Lit attachable(std::size_t i) {
-    Aig& g = c_.aig;
-    if (i == marker_) return kFalse;
-    const Lit e = blockAt(i, Direction::East), w = blockAt(i, Direction::West),
-              nn = blockAt(i, Direction::North), s = blockAt(i, Direction::South);
-    const Lit horizontal = g.orOf(e, w), vertical = g.orOf(nn, s);
-    const Lit adjacent = g.andOf(negate(c_.block[i]), g.orOf(horizontal, vertical));
-    if (c_.rules == "adjacent") return adjacent;
-    const Lit opposite = g.orOf(g.andOf(e, w), g.andOf(nn, s));
-    const Lit physical = g.andOf(adjacent, negate(opposite));
-    if (c_.rules == "physical") return physical;
-    if (c_.rules == "row") {
-      const Lit needRow = g.andOf(vertical, negate(horizontal));
-      const Lit needColumn = g.andOf(horizontal, negate(vertical));
-      const Lit refused = g.orOf(g.andOf(needRow, runHit(true, i)),
-                                 g.andOf(needColumn, runHit(false, i)));
-      return g.andOf(physical, negate(refused));
-    }
-    // alg2: every adjacent block's face toward the site is open or corner.
-    Lit granted = kTrue;
-    for (Direction d : kDirections) {
-      if (!inDesign(i, d)) continue;
-      const Lit ok = openOrCorner(faceOf(at(i, d), geometry::opposite(d)));
-      granted = g.andOf(granted, g.orOf(negate(c_.block[at(i, d)]), ok));
-    }
-    return g.andOf(physical, granted);
-  }
-
-  // The face g of a block newly attached at `site` (Alg2Protocol::newFace).
-  Face2 newFace(std::size_t site, Direction d) {
-    Face2 v = kOpen;
-    // The first of left, right with a block wins: build from the last.
-    for (Direction x : {geometry::rightOf(d), geometry::leftOf(d)}) {
-      if (!inDesign(site, x)) continue;
-      const std::size_t behind = at(site, x);
-      const Face2 copied = fixed_ && !inDesign(behind, d) ? kOpen : fOf(faceOf(behind, d));
-      v = mux(c_.block[behind], copied, v);
-    }
-    return mux(blockAt(site, d), kDone, v);
-  }
-
-  // Whether the row lock started by a request at face `f` reaches q walking along `along`
-  // (Alg2Protocol::attach, step 1).
-  Lit lockReaches(std::size_t q, Direction f, Direction along) {
-    const std::size_t key = (q * 4 + di(f)) * 4 + di(along);
-    if (auto it = lock_.find(key); it != lock_.end()) return it->second;
-    Aig& g = c_.aig;
-    Lit r = kFalse;
-    const Direction back = geometry::opposite(along);
-    if (inDesign(q, f) && inDesign(q, back)) {
-      const std::size_t prev = at(q, back);
-      Lit start = kFalse;
-      if (inDesign(prev, f))
-        start = g.andOf(c_.block[prev], g.andOf(isOpen(faceOf(prev, f)), go_[at(prev, f)]));
-      r = g.andOf(c_.block[q], g.orOf(start, lockReaches(prev, f, along)));
-    }
-    return lock_[key] = r;
-  }
-
-  void faceTransitions() {
-    Aig& g = c_.aig;
-    for (std::size_t q = 0; q < n_; ++q)
-      for (Direction f : kDirections) {
-        if (f == Direction::East) tick(q);
-        if (!inDesign(q, f)) continue;
-        const Face2 old = faceOf(q, f);
-        const Lit locked = g.orOf(lockReaches(q, f, geometry::leftOf(f)),
-                                  lockReaches(q, f, geometry::rightOf(f)));
-        Face2 v = mux(g.andOf(locked, isOpen(old)), kClosed, old);
-        Lit corner = kFalse;
-        for (Direction side : {geometry::leftOf(f), geometry::rightOf(f)}) {
-          if (!inDesign(q, side)) continue;
-          const std::size_t b = at(q, side);
-          if (!inDesign(b, f)) continue;
-          corner = g.orOf(corner, g.andOf(c_.block[b], go_[at(b, f)]));
-        }
-        corner = g.andOf(corner, g.andOf(c_.block[q], negate(c_.block[at(q, f)])));
-        v = mux(corner, kCorner, v);
-        v = mux(g.andOf(c_.block[q], go_[at(q, f)]), kDone, v);
-        v = mux(go_[q], newFace(q, f), v);
-        const auto latchOf = [&](Lit l) { return varOf(l) - 1 - g.inputCount(); };
-        g.setNext(latchOf(old.b0), v.b0);
-        g.setNext(latchOf(old.b1), v.b1);
-      }
-  }
-
   void properties() {
     Aig& g = c_.aig;
     std::vector<Lit> all, anyAttachable, blockedSites;
@@ -298,44 +179,59 @@ class Builder {
   std::size_t n_;
   std::vector<std::array<int, 4>> nbr_;
   Deadline* budget_;
-  const RuleSetInfo* own_;  // a rule set with its own encoder (RuleSetInfo::encodeAttachable)
+  const RuleSetInfo& own_;
   std::string_view variant_;
   std::size_t marker_ = 0;
-  bool fixed_ = false;
   Exterior exterior_;
   Circuit c_;
   std::vector<Lit> holeInputs_, go_;
-  std::unordered_map<std::size_t, Lit> rowHit_, columnHit_, lock_;
 };
 
 }  // namespace
 
+void SiteEncoding::poll(std::size_t step) const {
+  if (budget != nullptr && (step & 0xff) == 0) budget->poll();
+}
+
+AdjacentTest adjacentTest(SiteEncoding& en, std::size_t i) {
+  Aig& g = en.aig;
+  const Lit e = en.blockAt(i, Direction::East), w = en.blockAt(i, Direction::West),
+            nn = en.blockAt(i, Direction::North), s = en.blockAt(i, Direction::South);
+  const Lit horizontal = g.orOf(e, w), vertical = g.orOf(nn, s);
+  const Lit adjacent = g.andOf(negate(en.block[i]), g.orOf(horizontal, vertical));
+  return {adjacent, horizontal, vertical};
+}
+
+Lit physicalTest(SiteEncoding& en, std::size_t i, const AdjacentTest& a) {
+  Aig& g = en.aig;
+  const Lit e = en.blockAt(i, Direction::East), w = en.blockAt(i, Direction::West),
+            nn = en.blockAt(i, Direction::North), s = en.blockAt(i, Direction::South);
+  const Lit opposite = g.orOf(g.andOf(e, w), g.andOf(nn, s));
+  return g.andOf(a.adjacent, negate(opposite));
+}
+
 namespace {
 
-// The rule set named by a circuit key ("alg1:1A" names alg1, variant 1A), when it has its own
+// The rule set named by a circuit key ("alg1:1A" names alg1, variant 1A), when it has an
 // encoder.
-const RuleSetInfo* ownEncoder(std::string_view key) {
-  const RuleSetInfo* info = findRuleSet(key.substr(0, key.find(':')));
-  return info != nullptr && info->encodeAttachable != nullptr ? info : nullptr;
+const RuleSetInfo* encoderOf(std::string_view key) {
+  const std::size_t colon = key.find(':');
+  const RuleSetInfo* info = findRuleSet(key.substr(0, colon));
+  if (info == nullptr || info->encodeAttachable == nullptr) return nullptr;
+  // Only a rule set with variants takes a key with one.
+  return colon == std::string_view::npos || !info->variants.empty() ? info : nullptr;
 }
 
 }  // namespace
 
-const std::vector<std::string>& circuitRuleSets() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {"adjacent", "physical", "row", "alg2", "alg2-fixed"};
-    for (const RuleSetInfo& r : ruleSets())
-      if (r.encodeAttachable != nullptr) n.push_back(r.name);
-    return n;
-  }();
-  return names;
+std::vector<std::string> circuitRuleSets() {
+  std::vector<std::string> n;
+  for (const RuleSetInfo* r : allRuleSets())
+    if (r->encodeAttachable != nullptr) n.push_back(r->name);
+  return n;
 }
 
-bool circuitSupports(std::string_view rules) {
-  if (ownEncoder(rules) != nullptr) return true;
-  const auto& n = circuitRuleSets();
-  return std::find(n.begin(), n.end(), rules) != n.end();
-}
+bool circuitSupports(std::string_view rules) { return encoderOf(rules) != nullptr; }
 
 std::string circuitKey(std::string_view rules, std::string_view variant) {
   const RuleSetInfo* info = findRuleSet(rules);
@@ -345,17 +241,14 @@ std::string circuitKey(std::string_view rules, std::string_view variant) {
 }
 
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget) {
-  if (const RuleSetInfo* own = ownEncoder(rules)) {
-    const std::size_t colon = rules.find(':');
-    const std::string_view variant =
-        colon == std::string_view::npos ? std::string_view{} : rules.substr(colon + 1);
-    const std::string key = circuitKey(own->name, variant);
-    return Builder(design, key, budget, own, variant).build();
-  }
-  if (!circuitSupports(rules))
+  const RuleSetInfo* own = encoderOf(rules);
+  if (own == nullptr)
     throw std::invalid_argument("no circuit encoding for the rule set '" + std::string(rules) +
                                 "'; encoded: " + alternatives(circuitRuleSets()));
-  return Builder(design, rules, budget).build();
+  const std::size_t colon = rules.find(':');
+  const std::string_view variant =
+      colon == std::string_view::npos ? std::string_view{} : rules.substr(colon + 1);
+  return Builder(design, circuitKey(own->name, variant), budget, *own, variant).build();
 }
 
 std::vector<bool> Circuit::latchValues(const std::vector<bool>& p,

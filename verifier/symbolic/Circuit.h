@@ -45,7 +45,7 @@ class Deadline;  // verifier/symbolic/Cnf.h
 
 struct Circuit {
   std::string rules;
-  bool protocol = false;  // alg2 / alg2-fixed: face latches
+  bool protocol = false;  // face latches (a rule set with RuleSetInfo::encodeFaces: alg2, alg2-fixed)
   // The attachable literals over-approximate the rule set (alg1: see verifier/rules/
   // Alg1Circuit.cpp): a proof holds for the rule set, a counterexample may be the
   // abstraction's own and must replay under the rule set before it is reported.
@@ -69,10 +69,11 @@ struct Circuit {
   std::vector<bool> inputsChoosing(std::size_t site) const;
 };
 
-// The rule sets encoded: adjacent, physical, row, alg2-fixed, alg2, and those with their own
-// encoder (RuleSetInfo::encodeAttachable: alg1). `rules` may be a circuit key (below).
+// The rule sets with a circuit encoding (RuleSetInfo::encodeAttachable, each in its rule set's
+// own files): adjacent, physical, row, alg2, alg2-fixed, alg1, in registry order, then any test
+// rule sets. `rules` may be a circuit key (below).
 bool circuitSupports(std::string_view rules);
-const std::vector<std::string>& circuitRuleSets();
+std::vector<std::string> circuitRuleSets();
 
 // The name a circuit, its AIGER comment and its certificates carry: the rule set's name, and
 // for a rule set that takes variants also the variant (the default when "" is given), as

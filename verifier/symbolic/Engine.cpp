@@ -69,10 +69,8 @@ bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& ru
 }
 
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {
-  const std::uint64_t gatesPerCell = rules == "row"                               ? 15
-                                     : rules == "alg2" || rules == "alg2-fixed"   ? 42
-                                     : rules.substr(0, rules.find(':')) == "alg1" ? 18
-                                                                                  : 11;
+  const RuleSetInfo* info = findRuleSet(rules.substr(0, rules.find(':')));
+  const std::uint64_t gatesPerCell = info != nullptr ? info->circuitGatesPerCell : 11;
   return static_cast<std::uint64_t>(cells) * gatesPerCell * (kAigBytesPerGate + kFrameBytesPerGate);
 }
 
