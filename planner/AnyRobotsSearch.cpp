@@ -13,6 +13,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "planner/RobotAlgorithms.h"
 #include "planner/RobotSearchParts.h"
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/DesignMasks.h"
@@ -28,11 +29,16 @@ namespace {
 // The algorithms and collision rules the liveness argument of docs/robots-any.md covers: the
 // paper's memoryless algorithms, robots sharing sites. Empty when it applies, else why not.
 std::string livenessObstacle(const Swarm& swarm) {
-  const std::string& name = swarm.algorithmInfo().name;
-  if (name != "1A" && name != "1C" && name != "2")
-    return "that the design can still be finished is argued for the paper's algorithms 1A, 1C "
-           "and 2 only, not for " +
-           name;
+  if (!swarm.algorithmInfo().livenessArgued) {
+    std::vector<std::string> argued;
+    for (const RobotAlgorithmInfo& a : robotAlgorithms())
+      if (a.livenessArgued) argued.push_back(a.name);
+    std::string list;  // "1A, 1C and 2"
+    for (std::size_t i = 0; i < argued.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == argued.size() ? " and " : ", ") + argued[i];
+    return "that the design can still be finished is argued for the paper's algorithms " + list +
+           " only, not for " + swarm.algorithmInfo().name;
+  }
   if (!swarm.options().collisions.shareSites)
     return "that the design can still be finished is argued for share-sites collisions only: "
            "under wait a robot can be kept waiting behind others";

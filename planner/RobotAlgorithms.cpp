@@ -23,9 +23,14 @@ std::deque<RobotAlgorithmInfo>& registry() {
 
 }  // namespace
 
+const RobotProtocolVariant* RobotAlgorithmInfo::protocolVariant(bool literal) const {
+  if (protocols.empty()) return nullptr;
+  return literal && protocols.size() > 1 ? &protocols[1] : &protocols[0];
+}
+
 std::string RobotAlgorithmInfo::protocolFor(bool literal) const {
-  if (protocols.empty()) return {};
-  return literal && protocols.size() > 1 ? protocols[1] : protocols[0];
+  const RobotProtocolVariant* v = protocolVariant(literal);
+  return v == nullptr ? std::string() : v->ruleSet->name;
 }
 
 const std::deque<RobotAlgorithmInfo>& robotAlgorithms() { return registry(); }

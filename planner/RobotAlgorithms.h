@@ -14,11 +14,20 @@
 
 #include "geometry/Algorithm.h"
 #include "planner/Simulator.h"
+#include "verifier/RuleSet.h"
 
 namespace cairn::planner {
 
 class RobotProtocol;
 class Swarm;
+
+// One protocol a robot algorithm can run, named once: the rule set that answers its sites
+// (verifier/RuleSet.h; its name is what simulate's and verify's "protocol" and a dead end's
+// reason print) and the suffix of the robot-level rules name, "robots:" + `rules`.
+struct RobotProtocolVariant {
+  const verifier::RuleSetInfo* ruleSet = nullptr;  // e.g. alg2-fixed
+  std::string rules;                               // e.g. "2"
+};
 
 struct RobotAlgorithmInfo {
   std::string name;         // as --algorithm takes it: "1A"
@@ -27,15 +36,20 @@ struct RobotAlgorithmInfo {
   // Whose marker rules (SPEC §2, geometry::validate) a design for this algorithm must satisfy.
   geometry::Algorithm markerRules = geometry::Algorithm::A1B;
   bool paper = false;  // one of the paper's four, which Fig. 7 compares
-  // The protocol variants, the default first ("alg2-fixed"), then the literal one that
-  // --alg2-literal selects ("alg2"); empty when the algorithm has no choice of protocol.
-  std::vector<std::string> protocols;
+  // docs/robots-any.md argues that any number of robots can still finish the design (the
+  // paper's memoryless algorithms: 1A, 1C, 2); verify --robots any checks that part only then.
+  bool livenessArgued = false;
+  // The protocol variants, the default first (alg2-fixed), then the literal one that
+  // --alg2-literal selects (alg2); empty when the algorithm has no choice of protocol.
+  std::vector<RobotProtocolVariant> protocols;
   CollisionSemantics collisions;  // the default collision semantics
   // Builds the protocol for a swarm (its design, options and robots are set). Throws
   // std::invalid_argument when the design cannot be used (e.g. 1A without a marker-edge).
   std::unique_ptr<RobotProtocol> (*make)(const Swarm& swarm) = nullptr;
 
-  // protocols[1] when `literal` and there is one, protocols[0], or "".
+  // protocols[1] when `literal` and there is one, protocols[0], or nullptr.
+  const RobotProtocolVariant* protocolVariant(bool literal) const;
+  // The name of protocolVariant(literal)'s rule set, or "".
   std::string protocolFor(bool literal) const;
   bool hasLiteralProtocol() const { return protocols.size() > 1; }
 };

@@ -10,6 +10,7 @@
 #include "planner/Swarm.h"
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/Interrupt.h"
+#include "verifier/RuleSet.h"
 
 namespace cairn::planner {
 namespace {
@@ -213,11 +214,13 @@ RunResult simulateRun(const geometry::ShapeMap& design, const SimulationOptions&
   for (verifier::Word w : state.structure) placed += static_cast<std::size_t>(std::popcount(w));
   result.missing = design.size() - placed;
 
-  // Without faults only these endings other than the design are explained: the literal Alg 2
-  // protocol's dead end (docs/rules-alg1-alg2.md), a deadlock of waiting robots (wait
-  // semantics), and a tick limit the caller chose.
+  // Without faults only these endings other than the design are explained: the dead end of a
+  // protocol whose rule set is a known-unsafe baseline (the literal Alg 2, docs/
+  // rules-alg1-alg2.md), a deadlock of waiting robots (wait semantics), and a tick limit the
+  // caller chose.
+  const verifier::RuleSetInfo* ruleSet = verifier::findRuleSet(swarm.protocol().ruleSetName());
   const bool explained = result.interrupted ||
-                         (result.end == RunEnd::DeadEnd && swarm.protocolName() == "alg2") ||
+                         (result.end == RunEnd::DeadEnd && ruleSet != nullptr && ruleSet->baseline) ||
                          result.end == RunEnd::Deadlock ||
                          (options.maxTicks != 0 && result.end == RunEnd::TickLimit);
   if (!result.complete && !anyFaults(faults) && !explained)

@@ -139,7 +139,8 @@ int runFig7(const Fig7Options& o) {
   base.robots = o.robots;
   base.maxTicks = o.maxTicks;
   data.semantics = planner::toString(base.collisions) + ", Alg 2 protocol " +
-                   (base.alg2Literal ? "alg2 (literal)" : "alg2-fixed") + ", travel " +
+                   planner::robotAlgorithm(geometry::Algorithm::A2).protocolFor(base.alg2Literal) +
+                   (base.alg2Literal ? " (literal)" : "") + ", travel " +
                    std::to_string(base.travelTicks) + " tick(s)";
   const auto start = std::chrono::steady_clock::now();
   // A run's cost grows about as side^3 (side^2 blocks, each a tour of about the side), which

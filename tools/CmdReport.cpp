@@ -109,7 +109,7 @@ reports::SimulationSection simulate(const geometry::ShapeMap& design, geometry::
   section.summary.algorithm = section.algorithm;
   section.summary.robots = o.robots;
   section.summary.collisions = planner::toString(so.collisions);
-  if (a == geometry::Algorithm::A2) section.summary.protocol = "alg2-fixed";
+  section.summary.protocol = planner::robotAlgorithm(a).protocolFor(false);
   // Every tick of the first run is seen, so that the attachment order is complete; the robots
   // are kept for evenly spaced ticks only.
   struct Tick {

@@ -23,6 +23,7 @@ RobotAlgorithmInfo alg1CoordinatesAlgorithm() {
   info.source = "Section IV-C, Alg. 1 (1C)";
   info.markerRules = geometry::Algorithm::A1C;
   info.paper = true;
+  info.livenessArgued = true;
   info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
     return std::make_unique<Alg1Coordinates>(swarm);
   };

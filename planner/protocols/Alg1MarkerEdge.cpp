@@ -79,6 +79,7 @@ RobotAlgorithmInfo alg1MarkerEdgeAlgorithm() {
   info.source = "Section IV-A, Alg. 1 (1A)";
   info.markerRules = geometry::Algorithm::A1A;
   info.paper = true;
+  info.livenessArgued = true;
   info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
     return std::make_unique<Alg1MarkerEdge>(swarm);
   };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "planner/RobotAlgorithms.h"
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/rules/Alg2.h"
 
@@ -30,15 +31,13 @@ std::uint64_t hops(const std::vector<RowLock>& locks) {
 
 class Alg2Protocol final : public RobotProtocol {
  public:
-  Alg2Protocol(const Swarm& swarm, bool literal)
-      : swarm_(swarm),
-        literal_(literal),
-        rules_(verifier::makeAlg2(swarm.design(), literal ? verifier::Alg2Variant::Literal
-                                                          : verifier::Alg2Variant::Fixed)) {}
+  Alg2Protocol(const Swarm& swarm, const RobotProtocolVariant& variant)
+      : swarm_(swarm), variant_(variant), rules_(variant.ruleSet->make(swarm.design(), "")) {}
 
-  std::string protocolName() const override { return literal_ ? "alg2" : "alg2-fixed"; }
-  std::string ruleSetName() const override { return protocolName(); }
-  std::string rulesName() const override { return literal_ ? "2-literal" : "2"; }
+  // One name per protocol: its rule set's (alg2Algorithm() below lists them).
+  std::string protocolName() const override { return variant_.ruleSet->name; }
+  std::string ruleSetName() const override { return variant_.ruleSet->name; }
+  std::string rulesName() const override { return variant_.rules; }
 
   void initialize(Swarm::State& s) const override {
     s.faces.assign(rules_->protocolBytes(), 0);
@@ -192,7 +191,7 @@ class Alg2Protocol final : public RobotProtocol {
   }
 
   const Swarm& swarm_;
-  bool literal_;
+  const RobotProtocolVariant& variant_;
   std::unique_ptr<verifier::RuleSet> rules_;
 };
 
@@ -205,9 +204,14 @@ RobotAlgorithmInfo alg2Algorithm() {
   info.source = "Section IV-D, Alg. 2";
   info.markerRules = geometry::Algorithm::A2;
   info.paper = true;
-  info.protocols = {"alg2-fixed", "alg2"};
+  info.livenessArgued = true;
+  // The default, then the literal protocol (--alg2-literal), with the rules names of SPEC §4's
+  // robot-level verification.
+  info.protocols = {{&verifier::ruleSetNamed("alg2-fixed"), "2"},
+                    {&verifier::ruleSetNamed("alg2"), "2-literal"}};
   info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
-    return std::make_unique<Alg2Protocol>(swarm, swarm.options().alg2Literal);
+    return std::make_unique<Alg2Protocol>(
+        swarm, *robotAlgorithm(geometry::Algorithm::A2).protocolVariant(swarm.options().alg2Literal));
   };
   return info;
 }
