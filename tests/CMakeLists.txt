@@ -44,3 +44,11 @@ add_test(NAME "install: cmake --install into a temporary prefix"
 add_test(NAME "browser: report pages rendered by headless chromium"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:cairn> ${PROJECT_SOURCE_DIR})
 set_tests_properties("browser: report pages rendered by headless chromium" PROPERTIES SKIP_RETURN_CODE 77)
+
+# The test-only rule set (tests/rules/EastNorth.h), in its own files, built into the test that
+# registers it.
+target_sources(test_rule_plugin PRIVATE rules/EastNorth.cpp)
+
+# No rule-set or algorithm name is compared outside its own files (the script says which).
+add_test(NAME "lint: no rule-set or algorithm name comparisons outside their own files"
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_name_comparisons.sh ${PROJECT_SOURCE_DIR})

@@ -35,15 +35,14 @@
 // The guards are generated from SPEC §3's wording, cell by cell, as boolean expressions over
 // the cell bits, each rule set writing its own (RuleSetInfo::promelaAttachable, from the
 // building blocks of verifier/PromelaGuards.h): adjacency, the blocked test, and for `row` one
-// agreement term per neighbouring block. The trapped test is a flood fill over the bounding box padded by one cell: each line
-// of it (a row; a column when the box is wider than kMaxPromelaLane) is an int bit mask, and
-// masks grow by one cell along and across lines per sweep until nothing changes.
-//
-// SPEC §3 reading for `row`: "c±(1,0) holds one" means either of the two cells holds a block.
+// agreement term per neighbouring block (verifier/rules/Row.cpp reads SPEC §3's "c±(1,0) holds
+// one" as either of the two cells holding a block). The trapped test is a flood fill over the
+// bounding box padded by one cell: each line of it (a row; a column when the box is wider than
+// kMaxPromelaLane) is an int bit mask, and masks grow by one cell along and across lines per
+// sweep until nothing changes.
 
 #include <sstream>
 #include <stdexcept>
-#include <utility>
 
 #include "geometry/Cell.h"
 #include "verifier/PromelaGuards.h"
@@ -322,8 +321,8 @@ PromelaExpr PromelaGuards::blockedAt(int i) const {
 
 std::vector<PromelaExpr> PromelaGuards::adjacentTerms(int i) const {
   using enum Direction;
-  return {notOf(cell(i)), anyOf({neighbourOf(i, East), neighbourOf(i, North),
-                                 neighbourOf(i, West), neighbourOf(i, South)})};
+  return {notOf(cell(i)), anyOf({neighbourOf(i, East), neighbourOf(i, North), neighbourOf(i, West),
+                                 neighbourOf(i, South)})};
 }
 
 // i itself is empty (every guard requires it), and the neighbours can be left out because every

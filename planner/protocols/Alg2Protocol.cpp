@@ -211,7 +211,8 @@ RobotAlgorithmInfo alg2Algorithm() {
                     {&verifier::ruleSetNamed("alg2"), "2-literal"}};
   info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
     return std::make_unique<Alg2Protocol>(
-        swarm, *robotAlgorithm(geometry::Algorithm::A2).protocolVariant(swarm.options().alg2Literal));
+        swarm,
+        *robotAlgorithm(geometry::Algorithm::A2).protocolVariant(swarm.options().alg2Literal));
   };
   return info;
 }

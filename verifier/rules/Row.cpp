@@ -95,8 +95,8 @@ class RowEncoder {
     const Lit physical = symbolic::physicalTest(e_, i, a);
     const Lit needRow = g.andOf(a.vertical, symbolic::negate(a.horizontal));
     const Lit needColumn = g.andOf(a.horizontal, symbolic::negate(a.vertical));
-    const Lit refused = g.orOf(g.andOf(needRow, runHit(true, i)),
-                               g.andOf(needColumn, runHit(false, i)));
+    const Lit refused =
+        g.orOf(g.andOf(needRow, runHit(true, i)), g.andOf(needColumn, runHit(false, i)));
     return g.andOf(physical, symbolic::negate(refused));
   }
 
@@ -135,8 +135,8 @@ std::string promelaRow(const PromelaGuards& g, int i) {
       anyOf({notOf(g.lineHoldsBlockBeyondNeighbours(i, Direction::North)),
              g.neighbourOf(i, Direction::South), g.neighbourOf(i, Direction::North)});
   for (Direction d : geometry::kDirections)
-    terms.push_back(anyOf(
-        {notOf(g.neighbourOf(i, d)), geometry::isHorizontal(d) ? columnAgrees : rowAgrees}));
+    terms.push_back(
+        anyOf({notOf(g.neighbourOf(i, d)), geometry::isHorizontal(d) ? columnAgrees : rowAgrees}));
   return allOf(terms).text;
 }
 

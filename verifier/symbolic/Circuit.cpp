@@ -60,6 +60,7 @@ class Builder {
     SiteEncoding e{design_, variant_, g, c_.block, budget_};
     e.neighbours = nbr_;
     e.marker = marker_;
+    if (c_.protocol) e.face = c_.face;
     own_.encodeAttachable(e);
     if (e.attachable.size() != n_)
       throw std::logic_error("the circuit encoder of " + own_.name + " gave " +
@@ -77,7 +78,6 @@ class Builder {
       g.setNext(static_cast<std::size_t>(c_.cellLatch[i]), c_.next[i]);
     }
     if (c_.protocol) {
-      e.face = c_.face;
       e.go = go_;
       own_.encodeFaces(e);
     }

@@ -14,7 +14,7 @@
 // std::invalid_argument when the design or variant cannot be encoded soundly (the message says
 // why).
 //
-// Contract of encodeFaces (after encodeAttachable, with `face` and `go` set). The circuit has
+// Contract of encodeFaces (after encodeAttachable, with `go` set). The circuit has
 // declared two latches per face toward a design cell, in alg2's layout (verifier/rules/Alg2.h:
 // FaceState's numbering, bit 0 and bit 1), all starting 0 except the marker's, which start 01
 // (open). The encoder sets every one of those latches' next-state function (Aig::setNext) and
@@ -46,8 +46,9 @@ struct SiteEncoding {
   // that neighbour is not a design cell.
   std::span<const std::array<int, 4>> neighbours = {};
   std::size_t marker = 0;  // the marker's design index
-  // For encodeFaces: face[cell][direction] = the two face latches (kFalse for faces without), and
-  // go[cell] = this step attaches at cell (the site chosen and attachable).
+  // For a rule set with encodeFaces, both of its encoders see face[cell][direction] = the two face
+  // latches (kFalse for faces without); encodeFaces also go[cell] = this step attaches at cell
+  // (the site chosen and attachable).
   std::span<const std::array<std::array<Lit, 2>, 4>> face = {};
   std::span<const Lit> go = {};
 
