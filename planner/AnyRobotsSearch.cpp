@@ -29,9 +29,9 @@ namespace {
 // paper's memoryless algorithms, robots sharing sites. Empty when it applies, else why not.
 std::string livenessObstacle(const Swarm& swarm) {
   const std::string& name = swarm.algorithmInfo().name;
-  if (name != "1A" && name != "1C" && name != "2")
-    return "that the design can still be finished is argued for the paper's algorithms 1A, 1C "
-           "and 2 only, not for " +
+  if (name != "1A" && name != "1B" && name != "1C" && name != "2")
+    return "that the design can still be finished is argued for the paper's algorithms 1A, 1B, "
+           "1C and 2 only, not for " +
            name;
   if (!swarm.options().collisions.shareSites)
     return "that the design can still be finished is argued for share-sites collisions only: "
@@ -57,8 +57,10 @@ bool sameShared(const Swarm::State& a, const Swarm::State& b) {
   return a.structure == b.structure && a.misplaced == b.misplaced && a.faces == b.faces;
 }
 
-// A robot's local state as bytes (every field: states differ exactly when their bytes do).
-std::string localKey(const RobotState& r) {
+// A robot's local state as bytes (every field, its memory summary included: states differ
+// exactly when their bytes do).
+std::string localKey(const AnyRobotsLocal& l) {
+  const RobotState& r = l.robot;
   char b[16];
   b[0] = static_cast<char>(r.phase);
   b[1] = static_cast<char>(static_cast<int>(r.heading) | (r.seenRowStart ? 4 : 0) |
@@ -68,37 +70,57 @@ std::string localKey(const RobotState& r) {
   std::memcpy(b + 6, &r.dx, 2);
   std::memcpy(b + 8, &r.dy, 2);
   std::memcpy(b + 10, &r.counter, 4);
-  return std::string(b, 14);
+  std::string key(b, 14);
+  key.append(reinterpret_cast<const char*>(l.memory.data()),
+             l.memory.size() * sizeof(verifier::Word));
+  return key;
 }
 
 Cell siteOf(const RobotState& r) { return {r.x, r.y}; }
 
 struct SharedState {
-  Swarm::State world;  // two robots' slots, overwritten per context
+  Swarm::State world;  // two robots' slots (and their memory), overwritten per context
   std::uint32_t parent = 0;
   Cell attached{0, 0};  // the block that made it from its parent's world
-  std::vector<RobotState> locals;
-  std::unordered_set<std::string> keys;
-  bool addLocal(const RobotState& r) {
-    if (!r.atStructure() && r.phase != RobotPhase::Away) return false;  // lost, removed
-    if (!keys.insert(localKey(r)).second) return false;
-    locals.push_back(r);
-    return true;
+  std::vector<AnyRobotsLocal> locals;
+  std::unordered_map<std::string, std::uint32_t> keys;
+  // For the memory argument: the local states of the robot that attached the block that made
+  // this world (the marker's world: every robot), and per local state those its own steps that
+  // attach nothing lead to.
+  std::vector<std::uint32_t> lastAttacher;
+  std::vector<std::vector<std::uint32_t>> edges;
+  // The index of `l` in `locals`, added if new; none for a robot no longer at the structure
+  // nor away (lost, removed: it never acts again).
+  std::optional<std::uint32_t> addLocal(const AnyRobotsLocal& l) {
+    if (!l.robot.atStructure() && l.robot.phase != RobotPhase::Away) return std::nullopt;
+    auto [it, isNew] = keys.try_emplace(localKey(l), static_cast<std::uint32_t>(locals.size()));
+    if (isNew) {
+      locals.push_back(l);
+      edges.emplace_back();
+    }
+    return it->second;
   }
 };
 
 // What an attachment from one shared state carries into the next: the site (robots there back
-// off) and the two robots' states after the step.
+// off), the two robots' states after the step and which of them attached.
 struct Attachment {
   Swarm::State world;
   Cell site{0, 0};
-  std::vector<RobotState> carried;
+  std::vector<AnyRobotsLocal> carried, attachers;
 };
 
 class Abstraction {
  public:
-  Abstraction(const Swarm& pair, const AnyRobotsOptions& options)
-      : pair_(pair), protocol_(pair.protocol()), masks_(pair.design()), options_(options) {}
+  Abstraction(const Swarm& pair, const AnyRobotsOptions& options, bool lastAttacherLiveness)
+      : pair_(pair),
+        protocol_(pair.protocol()),
+        masks_(pair.design()),
+        options_(options),
+        slice_(pair.initial().labels.size() / 2),
+        memory_(slice_ != 0),
+        lastAttacherLiveness_(lastAttacherLiveness),
+        pacer_(options) {}
 
   enum class Outcome { Proved, Unsafe, NotLive, Broken, Limit };
 
@@ -108,10 +130,14 @@ class Abstraction {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
     Swarm::State s0 = pair_.initial();
+    // The memory as the abstraction keeps it: the summary of the initial state, none.
+    std::fill(s0.labels.begin(), s0.labels.end(), verifier::Word{0});
     pair_.canonicalize(s0);
     layers_.assign(pair_.design().size() + 2, {});
     create(s0, 0, {0, 0});
-    states_[0].addLocal(RobotState{RobotPhase::Away});
+    // In the marker's world every robot knows the marker, which is all a last attacher would
+    // know: the memory argument starts from every robot.
+    states_[0].lastAttacher.push_back(*states_[0].addLocal(away()));
     if (SafetyCheck{masks_}(s0) != 0) {
       found_ = 0;
       return Outcome::Unsafe;
@@ -119,21 +145,25 @@ class Abstraction {
     for (std::size_t layer = 0; layer < layers_.size(); ++layer) {
       for (std::size_t k = 0; k < layers_[layer].size(); ++k) {
         const std::uint32_t g = layers_[layer][k];
+        depth_ = layer;
         if (const verifier::Limit l = limitNow(); l != verifier::Limit::None) {
           limit_ = l;
           return Outcome::Limit;
         }
-        depth_ = layer;
         std::map<std::string, Attachment> out;
         if (!pair_.complete(states_[g].world)) {
           if (!close(g, out)) return Outcome::Broken;
-          if (checkLiveness && !notLive_ && !solo(g)) notLive_ = g;
+          if (limit_ != verifier::Limit::None) return Outcome::Limit;
+          if (checkLiveness && !notLive_ && !(lastAttacherLiveness_ ? soloLastAttacher(g) : solo(g)))
+            notLive_ = g;
         } else {
           ++complete_;
         }
         SharedState& here = states_[g];
         a.localStates += here.locals.size();
+        localStates_ += here.locals.size();
         a.largestLocalSet = std::max<std::uint64_t>(a.largestLocalSet, here.locals.size());
+        if (options_.onShared) options_.onShared(here.world, here.locals);
         for (auto& [key, at] : out) {
           auto [it, isNew] = index_.try_emplace(key, static_cast<std::uint32_t>(states_.size()));
           if (isNew) {
@@ -144,15 +174,21 @@ class Abstraction {
             }
           }
           SharedState& next = states_[it->second];
-          next.addLocal(RobotState{RobotPhase::Away});
-          for (const RobotState& r : states_[g].locals)
-            if (!(r.atStructure() && siteOf(r) == at.site)) next.addLocal(r);
-          for (const RobotState& r : at.carried) next.addLocal(r);
+          const SharedState& from = states_[g];
+          next.addLocal(away());
+          for (const AnyRobotsLocal& r : from.locals)
+            if (!(r.robot.atStructure() && siteOf(r.robot) == at.site))
+              next.addLocal(carry(r, from.world, at.world));
+          for (const AnyRobotsLocal& r : at.carried) next.addLocal(r);
+          for (const AnyRobotsLocal& r : at.attachers)
+            if (const auto i = next.addLocal(r)) next.lastAttacher.push_back(*i);
         }
         // Its local states are no longer needed: only its place on the abstract path is.
         SharedState& done = states_[g];
-        std::vector<RobotState>().swap(done.locals);
-        std::unordered_set<std::string>().swap(done.keys);
+        std::vector<AnyRobotsLocal>().swap(done.locals);
+        std::unordered_map<std::string, std::uint32_t>().swap(done.keys);
+        std::vector<std::vector<std::uint32_t>>().swap(done.edges);
+        std::vector<std::uint32_t>().swap(done.lastAttacher);
       }
     }
     return notLive_ ? Outcome::NotLive : Outcome::Proved;
@@ -180,10 +216,25 @@ class Abstraction {
   const Swarm::State& world(std::uint32_t g) const { return states_[g].world; }
 
  private:
+  AnyRobotsLocal away() const {
+    return {RobotState{RobotPhase::Away}, std::vector<verifier::Word>(slice_, 0)};
+  }
+  // Puts `l` in robot slot `slot` of the two-robot state `s`.
+  void place(Swarm::State& s, std::size_t slot, const AnyRobotsLocal& l) const {
+    s.robots[slot] = l.robot;
+    std::copy(l.memory.begin(), l.memory.end(), s.labels.begin() + slot * slice_);
+  }
+  AnyRobotsLocal localOf(const Swarm::State& s, std::size_t slot) const {
+    AnyRobotsLocal l{s.robots[slot], {}};
+    l.memory.assign(s.labels.begin() + slot * slice_, s.labels.begin() + (slot + 1) * slice_);
+    return l;
+  }
+
   void create(const Swarm::State& world, std::uint32_t parent, Cell site) {
     SharedState s;
     s.world = world;
     s.world.robots.assign(2, RobotState{RobotPhase::Away});
+    s.world.labels.assign(2 * slice_, 0);
     s.parent = parent;
     s.attached = site;
     const std::uint32_t id = static_cast<std::uint32_t>(states_.size());
@@ -198,24 +249,84 @@ class Abstraction {
     if (options_.maxStates > 0 && states_.size() > options_.maxStates)
       return verifier::Limit::States;
     peakBytes_ = std::max(peakBytes_, verifier::residentBytes());
+    pacer_.maybe(now, [&] {
+      verifier::SearchProgress p;
+      p.layer = depth_;
+      p.states = localStates_;
+      p.seconds = now;
+      p.memoryBytes = verifier::residentBytes();
+      return p;
+    });
     if (options_.maxMemoryBytes > 0 &&
         verifier::residentAtLeast(options_.maxMemoryBytes - options_.maxMemoryBytes / 16))
       return verifier::Limit::Memory;
     return verifier::Limit::None;
   }
 
+  // Robot r's steps from the abstract two-robot state `s`, as the real step machine computes
+  // them. A protocol whose robots remember is asked its memory questions that r's step reads
+  // (r's own, and those of a robot on r's site that attaching there reads: the same reads as
+  // the memory abstraction's, planner/MemoryAbstraction.cpp); the adversary gives every
+  // combination of answers, and each result is summarized again.
+  void stepsOf(const Swarm::State& s, std::size_t r, std::vector<Swarm::Successor>& out) {
+    ++steps_;
+    if (!memory_) {
+      pair_.successors(s, r, out, false);
+      return;
+    }
+    asked_.clear();
+    protocol_.memoryQuestions(s, asked_);
+    reads_.clear();
+    const RobotState& me = s.robots[r];
+    for (std::size_t i = 0; i < asked_.size(); ++i) {
+      const RobotState& q = s.robots[asked_[i].robot];
+      if (asked_[i].robot == r ||
+          (asked_[i].readOnSite && me.atStructure() && q.x == me.x && q.y == me.y))
+        reads_.push_back(i);
+    }
+    for (std::uint32_t combo = 0; combo < (1u << reads_.size()); ++combo) {
+      std::uint32_t answers = 0;
+      for (std::size_t j = 0; j < reads_.size(); ++j)
+        if (combo >> j & 1u) answers |= 1u << reads_[j];
+      Swarm::State concrete = s;
+      protocol_.assumeMemory(concrete, asked_, answers);
+      const std::size_t first = out.size();
+      pair_.successors(concrete, r, out, false);
+      for (std::size_t i = first; i < out.size(); ++i)
+        protocol_.summarizeMemory(s, r, out[i].state);
+    }
+  }
+
+  // The summary of a robot in local state `l` that stands by while another robot attaches a
+  // block, world `from` becoming world `to` (the memory summary of a robot that does not act
+  // depends on its own state and the two worlds only: take() checks it on every attachment).
+  AnyRobotsLocal carry(const AnyRobotsLocal& l, const Swarm::State& from,
+                       const Swarm::State& to) const {
+    if (!memory_) return l;
+    Swarm::State before = from, after = to;
+    before.robots.assign(2, RobotState{RobotPhase::Away});
+    before.labels.assign(2 * slice_, 0);
+    place(before, 1, l);
+    after.robots = before.robots;
+    after.labels = before.labels;
+    protocol_.summarizeMemory(before, 0, after);
+    pair_.canonicalize(after);
+    return localOf(after, 1);
+  }
+
   // Every robot step from shared state g, beside every companion it may read; new local states
   // are added to g's set until none is new. Attachments go to `out` by the next world's key.
   // False when a step breaks the contract the abstraction rests on (`broken_` says how).
   bool close(std::uint32_t g, std::map<std::string, Attachment>& out) {
-    SharedState& here = states_[g];
-    Swarm::State ctx = here.world;
+    Swarm::State ctx = states_[g].world;
     std::vector<Swarm::Successor> next;
-    for (std::size_t i = 0; i < here.locals.size(); ++i) {
+    for (std::size_t i = 0; i < states_[g].locals.size(); ++i) {
       for (std::size_t j = 0; j <= i; ++j) {
         for (int order = 0; order < (i == j ? 1 : 2); ++order) {
-          ctx.robots[0] = here.locals[order == 0 ? i : j];
-          ctx.robots[1] = here.locals[order == 0 ? j : i];
+          const std::size_t at[2] = {order == 0 ? i : j, order == 0 ? j : i};
+          // Copies: adding local states may move the vector.
+          place(ctx, 0, AnyRobotsLocal(states_[g].locals[at[0]]));
+          place(ctx, 1, AnyRobotsLocal(states_[g].locals[at[1]]));
           for (std::size_t r = 0; r < 2; ++r) {
             const RobotState& me = ctx.robots[r];
             const RobotState& other = ctx.robots[1 - r];
@@ -225,29 +336,35 @@ class Abstraction {
                 !protocol_.mayReadRobot(ctx, r, 1 - r))
               continue;  // the same steps as beside no companion
             next.clear();
-            pair_.successors(ctx, r, next, false);
-            ++steps_;
+            stepsOf(ctx, r, next);
             for (Swarm::Successor& t : next)
-              if (!take(g, ctx, r, t.state, out)) return false;
+              if (!take(g, ctx, r, static_cast<std::uint32_t>(at[r]), t.state, out)) return false;
           }
         }
       }
-      if ((i & 63) == 63 && limitNow() != verifier::Limit::None) break;  // run() stops
+      if ((i & 63) == 63) {
+        if (const verifier::Limit l = limitNow(); l != verifier::Limit::None) {
+          limit_ = l;
+          return true;  // run() stops
+        }
+      }
     }
     return true;
   }
 
-  bool take(std::uint32_t g, const Swarm::State& before, std::size_t r, Swarm::State after,
-            std::map<std::string, Attachment>& out) {
+  bool take(std::uint32_t g, const Swarm::State& before, std::size_t r, std::uint32_t from,
+            Swarm::State after, std::map<std::string, Attachment>& out) {
     pair_.canonicalize(after);
     const std::size_t q = 1 - r;
     SharedState& here = states_[g];
+    const AnyRobotsLocal other = localOf(before, q), otherAfter = localOf(after, q);
     if (sameShared(before, after)) {
-      if (!(after.robots[q] == before.robots[q])) {
+      if (!(otherAfter == other)) {
         broken_ = "a step of one robot changed another robot's state without attaching";
         return false;
       }
-      here.addLocal(after.robots[r]);
+      if (const auto to = here.addLocal(localOf(after, r)); to && lastAttacherLiveness_)
+        here.edges[from].push_back(*to);
       return true;
     }
     if (pair_.blocks(after) != pair_.blocks(before) + 1) {
@@ -259,13 +376,13 @@ class Abstraction {
     std::set_difference(now.begin(), now.end(), had.begin(), had.end(), std::back_inserter(added),
                         geometry::rowMajorLess);
     const Cell site = added.front();
-    const RobotState& o = before.robots[q];
-    const bool displaced =
-        o.atStructure() && siteOf(o) == site && after.robots[q] == RobotState{RobotPhase::Away};
-    if (!(after.robots[q] == o) && !displaced) {
+    const RobotState& o = other.robot;
+    const bool displaced = o.atStructure() && siteOf(o) == site &&
+                           otherAfter.robot == RobotState{RobotPhase::Away};
+    if (!displaced && !(otherAfter == carry(other, before, after))) {
       broken_ =
           "an attachment changed another robot's state other than by sending it from the "
-          "attached site";
+          "attached site (or as its memory summary says of a robot standing by)";
       return false;
     }
     Attachment& at = out[sharedKey(after)];
@@ -273,8 +390,8 @@ class Abstraction {
       at.world = after;
       at.site = site;
     }
-    at.carried.push_back(after.robots[r]);
-    at.carried.push_back(after.robots[q]);
+    at.attachers.push_back(localOf(after, r));
+    at.carried.push_back(otherAfter);
     return true;
   }
 
@@ -288,14 +405,14 @@ class Abstraction {
     std::vector<std::string> path;
     std::unordered_set<std::string> onPath;
     std::vector<Swarm::Successor> next;
-    for (const RobotState& start : here.locals) {
-      if (!start.atStructure()) continue;
+    for (const AnyRobotsLocal& start : here.locals) {
+      if (!start.robot.atStructure()) continue;
       path.clear();
       onPath.clear();
-      RobotState cur = start;
+      RobotState cur = start.robot;
       bool result = false;
       for (;;) {
-        std::string key = localKey(cur);
+        std::string key = localKey({cur, {}});
         if (auto it = attaches.find(key); it != attaches.end()) {
           result = it->second;
           break;
@@ -317,7 +434,70 @@ class Abstraction {
       for (const std::string& k : path) attaches[k] = result;
       if (!result) {
         notLiveRobot_ =
-            std::string(toString(start.phase)) + " at " + geometry::toString(start.pose());
+            std::string(toString(start.robot.phase)) + " at " + geometry::toString(start.robot.pose());
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // The memory argument's solo check (docs/robots-any.md): every local state that the robot
+  // which attached the last block may be in (its seeds and their closure under its own steps
+  // beside any companion) attaches a block within finitely many of its own steps alone on g,
+  // whatever the adversary answers its memory questions. An away state arrives first (every
+  // pose). A cycle of local states, a state that cannot act and a robot that gets lost fail.
+  bool soloLastAttacher(std::uint32_t g) {
+    const SharedState& here = states_[g];
+    std::vector<char> reached(here.locals.size(), 0);
+    std::vector<std::uint32_t> todo = here.lastAttacher;
+    for (std::uint32_t i : todo) reached[i] = 1;
+    for (std::size_t k = 0; k < todo.size(); ++k)
+      for (std::uint32_t j : here.edges[todo[k]])
+        if (!reached[j]) {
+          reached[j] = 1;
+          todo.push_back(j);
+        }
+    Swarm::State ctx = here.world;
+    place(ctx, 1, away());
+    std::unordered_map<std::string, char> mark;  // 1 on the path, 2 attaches, 3 does not
+    const std::function<bool(const AnyRobotsLocal&)> attaches = [&](const AnyRobotsLocal& l) {
+      std::string key = localKey(l);
+      if (auto it = mark.find(key); it != mark.end()) return it->second == 2;
+      mark[key] = 1;
+      Swarm::State s = ctx;
+      place(s, 0, l);
+      bool ok = true;
+      std::vector<Swarm::Successor> next;
+      std::vector<MemoryQuestion> asked;  // robot 0's: the other slot is away
+      protocol_.memoryQuestions(s, asked);
+      for (std::uint32_t answers = 0; ok && answers < (1u << asked.size()); ++answers) {
+        Swarm::State concrete = s;
+        protocol_.assumeMemory(concrete, asked, answers);
+        next.clear();
+        pair_.successors(concrete, 0, next, false);
+        ok = !next.empty();
+        for (Swarm::Successor& t : next) {
+          if (!sameShared(s, t.state)) continue;  // attaches
+          protocol_.summarizeMemory(s, 0, t.state);
+          pair_.canonicalize(t.state);
+          const AnyRobotsLocal after = localOf(t.state, 0);
+          if (!after.robot.atStructure() || !attaches(after)) {
+            ok = false;
+            break;
+          }
+        }
+      }
+      mark[key] = ok ? 2 : 3;
+      return ok;
+    };
+    for (std::uint32_t i : todo) {
+      const AnyRobotsLocal start = here.locals[i];
+      if (!attaches(start)) {
+        notLiveRobot_ = "that attached the last block, " +
+                        std::string(toString(start.robot.phase)) +
+                        (start.robot.atStructure() ? " at " + geometry::toString(start.robot.pose())
+                                                   : std::string()) +
+                        ",";
         return false;
       }
     }
@@ -328,11 +508,17 @@ class Abstraction {
   const RobotProtocol& protocol_;
   verifier::DesignMasks masks_;
   const AnyRobotsOptions& options_;
+  std::size_t slice_;  // the words of one robot's memory (Swarm::State::labels)
+  bool memory_;        // the robots remember: the memory abstraction's summary is kept
+  bool lastAttacherLiveness_;
+  verifier::ProgressPacer pacer_;
   std::function<double()> elapsed_;
   std::vector<SharedState> states_;
   std::unordered_map<std::string, std::uint32_t> index_;
   std::vector<std::vector<std::uint32_t>> layers_;
-  std::uint64_t steps_ = 0, complete_ = 0, peakBytes_ = 0;
+  std::vector<MemoryQuestion> asked_;
+  std::vector<std::size_t> reads_;
+  std::uint64_t steps_ = 0, complete_ = 0, peakBytes_ = 0, localStates_ = 0;
   std::size_t depth_ = 0;
   verifier::Limit limit_ = verifier::Limit::None;
   std::string broken_, notLiveRobot_;
@@ -359,11 +545,8 @@ std::string propertiesText(SafetyMask m) {
 
 }  // namespace
 
-std::string anyRobotsObstacle(const Swarm& swarm) {
-  if (!swarm.initial().labels.empty())
-    return "algorithm " + swarm.algorithmInfo().name +
-           "'s robots remember labels from one step to the next; the abstraction for any number "
-           "of robots keeps a robot's local state exactly and covers memoryless robots only";
+std::string anyRobotsObstacle(const Swarm&) {
+  // Robots that remember (1B) are covered through the memory abstraction's summary.
   return {};
 }
 
@@ -384,12 +567,17 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   v.threads = 1;
   AnyRobotsAbstraction a;
   const std::string liveness = livenessObstacle(pair);
-  a.fairness = liveness.empty()
+  const bool remembers = !pair.initial().labels.empty();
+  a.fairness = !liveness.empty() ? ""
+               : remembers
                    ? "a free scheduler, as for --robots K: from every reachable state some "
+                     "schedule finishes the design (share-sites: the robot that attached the "
+                     "last block, which knows it, attaches next or a robot on its site does, "
+                     "robots passing its site moved aside; docs/robots-any.md)"
+                   : "a free scheduler, as for --robots K: from every reachable state some "
                      "schedule finishes the design (share-sites: the lowest-id robot at the "
                      "structure attaches next, robots passing its site moved aside; "
-                     "docs/robots-any.md)"
-                   : "";
+                     "docs/robots-any.md)";
   if (const std::string why = anyRobotsObstacle(pair); !why.empty()) {
     a.reason = why;
     v.verdict = verifier::Verdict::Incomplete;
@@ -402,7 +590,8 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
     throw std::length_error("the design has more than " +
                             std::to_string(verifier::kMaxVerifierCells) + " cells");
 
-  Abstraction abs(pair, search);
+  // Robots that remember: the progress argument follows the robot that attached the last block.
+  Abstraction abs(pair, search, remembers);
   const Abstraction::Outcome outcome = abs.run(a, liveness.empty());
   a.sharedStates = abs.sharedStates();
   a.steps = abs.steps();

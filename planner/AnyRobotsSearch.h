@@ -34,6 +34,8 @@
 // `engine`, before any search.
 
 #include <cstddef>
+#include <functional>
+#include <vector>
 
 #include "geometry/ShapeMap.h"
 #include "planner/InterleavingSearch.h"
@@ -46,9 +48,22 @@ namespace cairn::planner {
 // The limits as InterleavingOptions has them, but maxStates bounds the shared states (worlds)
 // and `threads` is not used (one thread); the replays by the exact search take them as they are
 // (the time limit is what is left of it).
+// One robot's local state in the abstraction: its phase, pose and flags, and for a protocol
+// whose robots remember, its part of Swarm::State::labels as the memory abstraction summarizes
+// it (RobotProtocol::summarizeMemory; empty for memoryless robots).
+struct AnyRobotsLocal {
+  RobotState robot;
+  std::vector<verifier::Word> memory;
+  friend bool operator==(const AnyRobotsLocal&, const AnyRobotsLocal&) = default;
+};
+
 struct AnyRobotsOptions : InterleavingOptions {
   // The counts whose exact search may replay what the abstraction found: 1 .. replayRobots.
   std::size_t replayRobots = 4;
+  // Called with each shared state reached (its world; the robot slots are not meaningful) and
+  // its local states L(G) once they are complete (the tests hold them against the states
+  // of a concrete count).
+  std::function<void(const Swarm::State&, const std::vector<AnyRobotsLocal>&)> onShared;
 };
 
 // "" when the abstraction applies to the algorithm (its robots keep no memory beyond a trip),
