@@ -6,13 +6,18 @@
 
 #include <catch2/catch.hpp>
 #include <cstdint>
+#include <cstring>
+#include <deque>
+#include <map>
 #include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "geometry/ShapeParser.h"
 #include "planner/AnyRobotsSearch.h"
+#include "planner/MemoryAbstraction.h"
 #include "planner/RobotAlgorithms.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
@@ -143,7 +148,139 @@ bool agrees(const geometry::ShapeMap& design, const std::string& alg,
   return failing;
 }
 
+// A world without its robots, as bytes.
+std::string worldKey(const planner::Swarm::State& s) {
+  std::string key(reinterpret_cast<const char*>(s.structure.data()),
+                  s.structure.size() * sizeof(verifier::Word));
+  for (geometry::Cell c : s.misplaced) key += geometry::toString(c);
+  key.push_back('|');
+  key.append(s.faces.begin(), s.faces.end());
+  return key;
+}
+
+// One robot's local state as bytes: every field of its RobotState, and its memory.
+std::string localKey(const planner::RobotState& r, const verifier::Word* memory,
+                     std::size_t words) {
+  std::string key = std::to_string(static_cast<int>(r.phase)) + "," +
+                    std::to_string(static_cast<int>(r.heading)) + "," +
+                    std::to_string(r.seenRowStart) + std::to_string(r.requesting) + "," +
+                    std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.dx) +
+                    "," + std::to_string(r.dy) + "," + std::to_string(r.counter) + ":";
+  key.append(reinterpret_cast<const char*>(memory), words * sizeof(verifier::Word));
+  return key;
+}
+
+// The abstraction's L(G) per world G, as keys.
+std::map<std::string, std::set<std::string>> localSets(const geometry::ShapeMap& design,
+                                                       const std::string& alg,
+                                                       const planner::SwarmOptions& o,
+                                                       planner::RobotVerification* run = nullptr) {
+  std::map<std::string, std::set<std::string>> sets;
+  planner::AnyRobotsOptions options;
+  options.onShared = [&](const planner::Swarm::State& world,
+                         const std::vector<planner::AnyRobotsLocal>& locals) {
+    std::set<std::string>& set = sets[worldKey(world)];
+    for (const planner::AnyRobotsLocal& l : locals)
+      set.insert(localKey(l.robot, l.memory.data(), l.memory.size()));
+  };
+  const planner::RobotVerification v = planner::verifyAnyRobots(design, algorithm(alg), o, options);
+  if (run) *run = v;
+  return sets;
+}
+
+// The simulation lemma of docs/robots-any.md, checked state by state: every state reachable
+// with `robots` robots (each robot's memory as the memory abstraction summarizes it along the
+// path, for robots that remember) has its world among those the abstraction reached and each
+// robot's local state in that world's L(G). Returns the concrete states checked.
+std::size_t checkSimulation(const geometry::ShapeMap& design, const std::string& alg, int robots,
+                            const planner::SwarmOptions& o) {
+  const planner::Swarm swarm(design, algorithm(alg), robots, o);
+  const bool remembers = !swarm.initial().labels.empty();
+  std::optional<planner::detail::MemoryFreeSwarm> machine;
+  if (remembers) machine.emplace(swarm, false, false);
+  const auto sets = localSets(design, alg, o);
+  const std::size_t words = remembers ? swarm.initial().labels.size() / swarm.robots() : 0;
+  struct Reached {
+    planner::Swarm::State concrete, abstract;
+  };
+  std::set<std::pair<std::vector<std::uint8_t>, std::vector<std::uint8_t>>> seen;
+  std::deque<Reached> queue;
+  std::size_t checked = 0, missing = 0;
+  const auto visit = [&](planner::Swarm::State c, planner::Swarm::State a) {
+    swarm.canonicalize(c);
+    swarm.canonicalize(a);
+    std::vector<std::uint8_t> bc, ba;
+    swarm.encode(c, bc);
+    if (remembers) swarm.encode(a, ba);
+    if (!seen.insert({bc, ba}).second) return;
+    ++checked;
+    const auto set = sets.find(worldKey(a));
+    if (set == sets.end()) {
+      ++missing;
+      return;
+    }
+    for (std::size_t r = 0; r < a.robots.size(); ++r) {
+      const planner::RobotState& rb = a.robots[r];
+      if (!rb.atStructure() && rb.phase != planner::RobotPhase::Away) continue;
+      const verifier::Word* memory = remembers ? &a.labels[r * words] : nullptr;
+      if (!set->second.contains(localKey(rb, memory, words))) ++missing;
+    }
+    queue.push_back({std::move(c), std::move(a)});
+  };
+  planner::Swarm::State a0 = swarm.initial();
+  if (remembers) a0 = machine->initial().swarm;
+  visit(swarm.initial(), a0);
+  std::vector<planner::Swarm::Successor> out;
+  while (!queue.empty() && missing == 0) {
+    const Reached p = queue.front();
+    queue.pop_front();
+    if (swarm.complete(p.concrete)) continue;
+    for (std::size_t r = 0; r < swarm.robots(); ++r) {
+      out.clear();
+      swarm.successors(p.concrete, r, out, false);
+      for (auto& t : out)
+        visit(t.state, remembers ? machine->summarize(p.abstract, r, t.state) : t.state);
+    }
+  }
+  CHECK(missing == 0);
+  return checked;
+}
+
 }  // namespace
+
+TEST_CASE("any robots: every state of 2 and 3 robots is simulated (1B with its memory summarized)", "[simulation]") {
+  // The lemma behind every `correct` for any number of robots, held against the concrete
+  // robots: 1B (robots that remember), and 1C and Alg 2 beside it, under every collision rule.
+  std::vector<std::pair<std::string, geometry::ShapeMap>> designs;
+  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 6))
+    designs.emplace_back(s.path, s.design);
+  designs.emplace_back("plus", shape("marker-edge = west\n.#.\n#M#\n.#.\n"));
+  designs.emplace_back("3 x 3 centre marker",
+                       geometry::readShapeFile(test::sourcePath("shapes/squares-centre/square-03.shape")));
+  std::size_t checked = 0;
+  for (const auto& [name, design] : designs) {
+    for (const char* alg : {"1B", "1C", "2"}) {
+      for (const Semantics& sem : everySemantics()) {
+        // The concrete 1B states keep every robot's label maps: 3 robots on the 2 x 2 square
+        // under share-sites only, none on the 9-cell square.
+        const bool remembers = alg == std::string("1B");
+        if (remembers && design.size() > 6) continue;
+        const int most =
+            remembers ? (design.size() <= 4 && sem.name == std::string("share") ? 3 : 2)
+                      : (design.size() <= 6 ? 3 : 2);
+        for (int k = 2; k <= most; ++k) {
+          INFO(name << " " << alg << " " << sem.name << " " << k << " robots");
+          try {
+            checked += checkSimulation(design, alg, k, sem.options);
+          } catch (const std::invalid_argument&) {
+            break;  // the design does not suit the algorithm
+          }
+        }
+      }
+    }
+  }
+  CHECK(checked > 100'000);
+}
 
 TEST_CASE("any robots: never correct where a count K finds a counterexample, library designs") {
   // The library's small designs under the paper's algorithms, and three designs whose
@@ -178,14 +315,11 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         INFO(c.name << " " << alg << " " << sem.name);
         ++runs;
         proved += a->verdict == verifier::Verdict::Correct;
-        if (alg == "1B") {  // robots with memory: outside the abstraction
-          CHECK(a->verdict == verifier::Verdict::Incomplete);
-          CHECK(a->limit == verifier::Limit::Engine);
-          continue;
-        }
         // Wait collisions: only safety is argued, never a proof of the whole.
         if (!sem.options.collisions.shareSites) CHECK(a->verdict != verifier::Verdict::Correct);
-        const int maxRobots = sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2;
+        // 1B's exact search keeps every robot's label maps: a count fewer.
+        const int maxRobots = (sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2) -
+                              (alg == "1B" && c.design.size() > 6 ? 1 : 0);
         failing += agrees(c.design, name, o, *a, maxRobots);
       }
     }
@@ -294,12 +428,28 @@ TEST_CASE("cli: verify --robots any prints \"robots\": \"any\" and the abstracti
   CHECK(doc["robots_in_counterexample"] == 1);
   CHECK(doc["counterexample"]["kind"] == "dead_end");
 
+  // 1B's robots remember: proved through the memory abstraction's summary, completion
+  // argued from the robot that attached the last block.
   r = test::runCairn("verify '" + file + "' --robots any --algorithm 1B --json");
+  REQUIRE(r.exitCode == 0);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["verdict"] == "correct");
+  CHECK(doc["any_robots"]["liveness_proved"] == true);
+  CHECK(doc["any_robots"]["fairness"].get<std::string>().find("attached the last block") !=
+        std::string::npos);
+
+  // The limits stop the abstraction with exit 3 and the `limit` field: the 20 x 20 square
+  // has far more than two shared states, and no machine finishes it in a millisecond.
+  const std::string big = test::sourcePath("shapes/paper/square-20.shape");
+  r = test::runCairn("verify '" + big + "' --robots any --algorithm 1C --max-states 2 --json");
   REQUIRE(r.exitCode == 3);
   doc = nlohmann::json::parse(r.out);
   CHECK(doc["verdict"] == "incomplete");
-  CHECK(doc["limit"] == "engine");
-  CHECK(doc["any_robots"]["reason"].get<std::string>().find("remember") != std::string::npos);
+  CHECK(doc["limit"] == "states");
+  r = test::runCairn("verify '" + big + "' --robots any --algorithm 1B --time-limit 0.001 --json");
+  REQUIRE(r.exitCode == 3);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["limit"] == "time");
 
   r = test::runCairn("verify '" + file + "' --robots many --algorithm 1C");
   CHECK(r.exitCode == 2);

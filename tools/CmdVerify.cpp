@@ -288,6 +288,14 @@ int runRobotVerify(const VerifyOptions& o) {
   if (o.anyRobots) {
     planner::AnyRobotsOptions any;
     static_cast<planner::InterleavingOptions&>(any) = search;
+    auto line = std::make_shared<ProgressLine>("verify");
+    any.progress = [line](const verifier::SearchProgress& p) {
+      if (line->due())
+        line->show("robot-level, any number of robots, " + std::to_string(p.layer) +
+                   " blocks, " + roughCount(p.states) + " abstract states, " +
+                   roughCount(p.seconds > 0 ? p.states / p.seconds : 0.0) + "/s, " +
+                   roughBytes(p.memoryBytes));
+    };
     planner::RobotVerification v;
     try {
       v = planner::verifyAnyRobots(design, algorithm, swarmOptions, any);
