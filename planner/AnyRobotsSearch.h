@@ -22,16 +22,20 @@
 //   memoryless algorithms (1A, 1C, 2 either protocol) from a solo check: from every state of
 //   L(G) a robot alone on G attaches within finitely many steps. The lowest-id robot at the
 //   structure is then never kept waiting for good (docs/robots-any.md), so some block is always
-//   attached next. Under wait collisions, or for another algorithm, only safety is proved and
-//   the run is `incomplete` (limit `engine`) with the reason.
+//   attached next. For 1B the check follows the robot that attached the last block instead
+//   (the others may get lost): from every state it may be in, alone it attaches whatever the
+//   adversary answers its memory questions. Under wait collisions, or for another algorithm,
+//   only safety is proved and the run is `incomplete` (limit `engine`) with the reason.
 //
 // Where the abstraction finds an unsafe G or a state whose solo run never attaches, that may be
 // an artefact of the abstraction, so it is never reported as such: the exact search is run for
 // K = 1, 2, ... up to AnyRobotsOptions::replayRobots, and the first K with a counterexample gives
 // the verdict, printed with that K. If none has one, the run is `incomplete`, limit `engine`.
 //
-// Robots that remember (1B's label maps) are not covered: the run is `incomplete`, limit
-// `engine`, before any search.
+// Robots that remember (1B's label maps): a local state also holds the robot's part of the
+// memory summary that `--abstract-memory` keeps (RobotProtocol::summarizeMemory), and where a
+// step reads the memory (RobotProtocol::memoryQuestions) the adversary gives every answer, so
+// the abstract behaviours include those of every K's memories (docs/robots-any.md).
 
 #include <cstddef>
 #include <functional>
@@ -66,8 +70,8 @@ struct AnyRobotsOptions : InterleavingOptions {
   std::function<void(const Swarm::State&, const std::vector<AnyRobotsLocal>&)> onShared;
 };
 
-// "" when the abstraction applies to the algorithm (its robots keep no memory beyond a trip),
-// else why not.
+// "" when the abstraction applies to the algorithm, else why not (every registered algorithm
+// is covered today: robots that remember through their memory summary).
 std::string anyRobotsObstacle(const Swarm& swarm);
 
 // Verifies `design` under `algorithm` for every number of robots. The result's `anyRobots` holds
