@@ -291,8 +291,8 @@ int runRobotVerify(const VerifyOptions& o) {
     auto line = std::make_shared<ProgressLine>("verify");
     any.progress = [line](const verifier::SearchProgress& p) {
       if (line->due())
-        line->show("robot-level, any number of robots, " + std::to_string(p.layer) +
-                   " blocks, " + roughCount(p.states) + " abstract states, " +
+        line->show("robot-level, any number of robots, depth " + std::to_string(p.layer) +
+                   ", " + roughCount(p.states) + " states, " +
                    roughCount(p.seconds > 0 ? p.states / p.seconds : 0.0) + "/s, " +
                    roughBytes(p.memoryBytes));
     };
