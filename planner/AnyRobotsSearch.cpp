@@ -154,7 +154,8 @@ class Abstraction {
         if (!pair_.complete(states_[g].world)) {
           if (!close(g, out)) return Outcome::Broken;
           if (limit_ != verifier::Limit::None) return Outcome::Limit;
-          if (checkLiveness && !notLive_ && !(lastAttacherLiveness_ ? soloLastAttacher(g) : solo(g)))
+          if (checkLiveness && !notLive_ &&
+              !(lastAttacherLiveness_ ? soloLastAttacher(g) : solo(g)))
             notLive_ = g;
         } else {
           ++complete_;
@@ -377,8 +378,8 @@ class Abstraction {
                         geometry::rowMajorLess);
     const Cell site = added.front();
     const RobotState& o = other.robot;
-    const bool displaced = o.atStructure() && siteOf(o) == site &&
-                           otherAfter.robot == RobotState{RobotPhase::Away};
+    const bool displaced =
+        o.atStructure() && siteOf(o) == site && otherAfter.robot == RobotState{RobotPhase::Away};
     if (!displaced && !(otherAfter == carry(other, before, after))) {
       broken_ =
           "an attachment changed another robot's state other than by sending it from the "
@@ -433,8 +434,8 @@ class Abstraction {
       }
       for (const std::string& k : path) attaches[k] = result;
       if (!result) {
-        notLiveRobot_ =
-            std::string(toString(start.robot.phase)) + " at " + geometry::toString(start.robot.pose());
+        notLiveRobot_ = std::string(toString(start.robot.phase)) + " at " +
+                        geometry::toString(start.robot.pose());
         return false;
       }
     }

@@ -10,8 +10,8 @@
 #include <deque>
 #include <map>
 #include <memory>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -248,15 +248,17 @@ std::size_t checkSimulation(const geometry::ShapeMap& design, const std::string&
 
 }  // namespace
 
-TEST_CASE("any robots: every state of 2 and 3 robots is simulated (1B with its memory summarized)", "[simulation]") {
+TEST_CASE("any robots: every state of 2 and 3 robots is simulated (1B with its memory summarized)",
+          "[simulation]") {
   // The lemma behind every `correct` for any number of robots, held against the concrete
   // robots: 1B (robots that remember), and 1C and Alg 2 beside it, under every collision rule.
   std::vector<std::pair<std::string, geometry::ShapeMap>> designs;
   for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 6))
     designs.emplace_back(s.path, s.design);
   designs.emplace_back("plus", shape("marker-edge = west\n.#.\n#M#\n.#.\n"));
-  designs.emplace_back("3 x 3 centre marker",
-                       geometry::readShapeFile(test::sourcePath("shapes/squares-centre/square-03.shape")));
+  designs.emplace_back(
+      "3 x 3 centre marker",
+      geometry::readShapeFile(test::sourcePath("shapes/squares-centre/square-03.shape")));
   std::size_t checked = 0;
   for (const auto& [name, design] : designs) {
     for (const char* alg : {"1B", "1C", "2"}) {
@@ -265,9 +267,9 @@ TEST_CASE("any robots: every state of 2 and 3 robots is simulated (1B with its m
         // under share-sites only, none on the 9-cell square.
         const bool remembers = alg == std::string("1B");
         if (remembers && design.size() > 6) continue;
-        const int most =
-            remembers ? (design.size() <= 4 && sem.name == std::string("share") ? 3 : 2)
-                      : (design.size() <= 6 ? 3 : 2);
+        const int most = remembers
+                             ? (design.size() <= 4 && sem.name == std::string("share") ? 3 : 2)
+                             : (design.size() <= 6 ? 3 : 2);
         for (int k = 2; k <= most; ++k) {
           INFO(name << " " << alg << " " << sem.name << " " << k << " robots");
           try {
@@ -318,8 +320,9 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         // Wait collisions: only safety is argued, never a proof of the whole.
         if (!sem.options.collisions.shareSites) CHECK(a->verdict != verifier::Verdict::Correct);
         // 1B's exact search keeps every robot's label maps: a count fewer.
-        const int maxRobots = (sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2) -
-                              (alg == "1B" && c.design.size() > 6 ? 1 : 0);
+        const int maxRobots =
+            (sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2) -
+            (alg == "1B" && c.design.size() > 6 ? 1 : 0);
         failing += agrees(c.design, name, o, *a, maxRobots);
       }
     }
