@@ -37,7 +37,8 @@ struct RobotAlgorithmInfo {
   geometry::Algorithm markerRules = geometry::Algorithm::A1B;
   bool paper = false;  // one of the paper's four, which Fig. 7 compares
   // docs/robots-any.md argues that any number of robots can still finish the design (the
-  // paper's memoryless algorithms: 1A, 1C, 2); verify --robots any checks that part only then.
+  // paper's four: 1A, 1C and 2 by the lowest-id robot at the structure, 1B by the robot that
+  // attached the last block); verify --robots any checks that part only then.
   bool livenessArgued = false;
   // The protocol variants, the default first (alg2-fixed), then the literal one that
   // --alg2-literal selects (alg2); empty when the algorithm has no choice of protocol.

@@ -324,6 +324,7 @@ RobotAlgorithmInfo alg1LabelsAlgorithm() {
   info.source = "Section IV-B, Alg. 1 (1B)";
   info.markerRules = geometry::Algorithm::A1B;
   info.paper = true;
+  info.livenessArgued = true;  // through the robot that attached the last block (docs/robots-any.md)
   info.make = [](const Swarm& swarm) -> std::unique_ptr<RobotProtocol> {
     return std::make_unique<Alg1Labels>(swarm);
   };
