@@ -1,8 +1,11 @@
 #include "verifier/rules/Alg1.h"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -132,15 +135,31 @@ class Alg1Rules final : public RuleSet {
       scratch.owner = id_;
     }
     std::uint8_t* const g = scratch.grid.data();
+    const Word* const pw = p.words.data();
     std::size_t lowest = kNone;
     for (std::size_t w = 0; w < p.words.size(); ++w)
-      for (Word v = p.words[w]; v != 0; v &= v - 1) {
-        const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(v));
-        if (lowest == kNone) lowest = i;
-        g[gridIndex_[i]] |= kOccupied;
+      if (pw[w] != 0) {
+        lowest = w * 64 + static_cast<std::size_t>(std::countr_zero(pw[w]));
+        break;
       }
     if (lowest == kNone)
       throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
+    // Every design site's byte is rewritten from P, eight at a time: a run of consecutive design
+    // cells in a row has consecutive indices in P and consecutive bytes in the grid. A chunk's
+    // store may run past its run's end into sites off the design (written 0, as they are) or
+    // into the next run's first sites, which that run's own store, later, writes again. So
+    // nothing needs undoing after the walk.
+    for (const Run& r : runs_) {
+      const std::size_t wi = r.cell >> 6, b = r.cell & 63;
+      Word v = pw[wi] >> b;
+      if (b + r.length > 64) v |= pw[wi + 1] << (64 - b);
+      for (std::uint32_t j = 0; j < r.length; j += 8) {
+        const std::uint32_t n = std::min<std::uint32_t>(8, r.length - j);
+        const std::uint64_t bytes =
+            kSpread[(v >> j) & ((1u << n) - 1)] | (kDesignBytes >> (8 * (8 - n)));
+        std::memcpy(g + r.grid + j, &bytes, 8);
+      }
+    }
 
     const std::ptrdiff_t off[4] = {1, stride_, -1, -stride_};  // east, north, west, south
     // The anchor: below the southmost (then westmost) block, facing east (outerPoseBelow).
@@ -184,22 +203,29 @@ class Alg1Rules final : public RuleSet {
       }
     } while (at != anchor || h != 0);
     if (firstLooksBack >= 0 && last == Event::EndOfRow) set(firstLooksBack);
-
-    for (std::size_t w = 0; w < p.words.size(); ++w)
-      for (Word v = p.words[w]; v != 0; v &= v - 1)
-        g[gridIndex_[w * 64 + static_cast<std::size_t>(std::countr_zero(v))]] &= kInDesign;
   }
 
   static constexpr std::uint8_t kInDesign = 1, kOccupied = 2;
+  // Eight cells' bits spread to eight grid bytes (kOccupied where set), and eight design bytes.
+  static constexpr std::uint64_t kDesignBytes = 0x0101010101010101ull * kInDesign;
+  static constexpr std::array<std::uint64_t, 256> kSpread = [] {
+    std::array<std::uint64_t, 256> t{};
+    for (unsigned v = 0; v < 256; ++v)
+      for (unsigned k = 0; k < 8; ++k)
+        if (v >> k & 1u) t[v] |= std::uint64_t{kOccupied} << (8 * k);
+    return t;
+  }();
   static constexpr std::size_t kNone = ~std::size_t{0};
 
   // The byte grid of anyStart: the design's bounding box with a margin of two sites, so that
-  // every site a contour pose stands on or looks at (at most one step outside the box) is inside.
+  // every site a contour pose stands on or looks at (at most one step outside the box) is inside;
+  // and eight bytes more at the end, where the last run's store may reach.
   void buildGrid() {
     const geometry::Box box = design_.bounds();
     const int minX = box.minX - 2, minY = box.minY - 2;
     stride_ = box.width() + 4;
-    grid_.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(box.height() + 4), 0);
+    grid_.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(box.height() + 4) + 8,
+                 0);
     cellAt_.assign(grid_.size(), -1);
     gridIndex_.resize(design_.size());
     for (std::size_t i = 0; i < design_.size(); ++i) {
@@ -210,6 +236,11 @@ class Alg1Rules final : public RuleSet {
       grid_[at] = kInDesign;
       cellAt_[at] = static_cast<std::int32_t>(i);
       gridIndex_[i] = static_cast<std::uint32_t>(at);
+      // Cells are row-major from the south: a cell just east of the previous one extends its run.
+      if (i > 0 && design_.cells()[i - 1] == Cell{c.x - 1, c.y})
+        ++runs_.back().length;
+      else
+        runs_.push_back({static_cast<std::uint32_t>(i), 1, static_cast<std::uint32_t>(at)});
     }
   }
 
@@ -227,6 +258,12 @@ class Alg1Rules final : public RuleSet {
   std::vector<std::int32_t> cellAt_;
   std::vector<std::uint32_t> gridIndex_;
   std::ptrdiff_t stride_ = 0;
+  // The runs of consecutive design cells in a row: the first cell's index, the run's length,
+  // the first cell's grid site.
+  struct Run {
+    std::uint32_t cell, length, grid;
+  };
+  std::vector<Run> runs_;
   // Tells the per-thread grids of different rule sets apart (an address could be reused).
   std::uint64_t id_ = nextId();
 };
