@@ -206,6 +206,7 @@ class LayeredSearch {
     std::uint8_t firstMask = 0;
     // merging
     std::vector<Key> table;
+    bool tableDirty = false;  // distinctFresh stopped with keys in the table
     std::vector<Key> uniques;
     std::vector<Key> merged;
     std::vector<Key> sortBuffer;
@@ -706,15 +707,22 @@ template <class Model>
 bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
   // Hash set sized for a quarter of the successors being distinct; it grows when more are.
   std::size_t cap = std::bit_ceil(std::max<std::size_t>(64, n / 2));
+  // Between calls the table is all empty: the loops that read it out empty each slot they read,
+  // so no separate pass clears it. Only a call that stopped half-way (out of memory) leaves it
+  // dirty, and the next one clears it first.
   auto prepare = [&](std::size_t c) {
+    if (w.tableDirty) {
+      std::fill(w.table.begin(), w.table.end(), Key{});
+      w.tableDirty = false;
+    }
     if (w.table.size() < c) {
       if (!growScratch((c - w.table.size()) * sizeof(Key))) return false;
       w.table.resize(c);
     }
-    std::fill(w.table.begin(), w.table.begin() + static_cast<std::ptrdiff_t>(c), Key{});
     return true;
   };
   if (!prepare(cap)) return false;
+  w.tableDirty = true;
   int shift = 64 - std::countr_zero(cap);
   std::size_t size = 0;
   auto place = [&](const Key& key) {
@@ -740,13 +748,18 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
         return;
       }
       for (std::size_t i = 0; i < cap; ++i)
-        if (!isZero(w.table[i])) w.uniques.push_back(w.table[i]);
+        if (!isZero(w.table[i])) {
+          w.uniques.push_back(w.table[i]);
+          w.table[i] = Key{};
+        }
       cap *= 2;
       shift -= 1;
+      w.tableDirty = false;
       if (!prepare(cap)) {
         ok = false;
         return;
       }
+      w.tableDirty = true;
       size = 0;
       for (const Key& k : w.uniques) place(k);
     }
@@ -775,11 +788,14 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   w.uniques.resize(size + 1);
   {
     Key* out = w.uniques.data();
+    Key* const table = w.table.data();
     for (std::size_t i = 0; i < cap; ++i) {
-      *out = w.table[i];
-      out += !isZero(w.table[i]);
+      *out = table[i];
+      out += !isZero(table[i]);
+      table[i] = Key{};
     }
   }
+  w.tableDirty = false;
   w.uniques.resize(size);
   key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
   return true;
