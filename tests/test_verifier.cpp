@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <array>
 #include <random>
 #include <set>
 #include <sstream>
@@ -16,6 +18,7 @@
 #include "verifier/BlockPool.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
+#include "verifier/KeyCoding.h"
 #include "verifier/Replay.h"
 #include "verifier/SearchEstimate.h"
 #include "verifier/RuleSet.h"
@@ -646,4 +649,58 @@ TEST_CASE("the estimate of a search's total states brackets the truth on a real 
       CHECK(k < peak);  // only while the layers still grow faster and faster
     }
   }
+}
+
+namespace {
+
+// Random keys as a layer's bucket has them: the leading bits shared, `spread` bits below them
+// random, some keys repeated.
+template <std::size_t K>
+std::vector<std::array<cairn::verifier::Word, K>> bucketKeys(std::mt19937_64& random,
+                                                             std::size_t n, int spread) {
+  using Key = std::array<cairn::verifier::Word, K>;
+  Key prefix{};
+  for (auto& w : prefix) w = random();
+  std::vector<Key> keys;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keys.empty() && random() % 8 == 0) {
+      keys.push_back(keys[random() % keys.size()]);
+      continue;
+    }
+    Key k = prefix;
+    // Replace the lowest `spread` bits of the key (word K - 1 least significant) by random ones.
+    int left = spread;
+    for (std::size_t j = K; j-- > 0 && left > 0;) {
+      const int bits = std::min(left, 64);
+      const cairn::verifier::Word mask = bits == 64 ? ~cairn::verifier::Word{0}
+                                                    : (cairn::verifier::Word{1} << bits) - 1;
+      k[j] = (k[j] & ~mask) | (random() & mask);
+      left -= bits;
+    }
+    keys.push_back(k);
+  }
+  return keys;
+}
+
+template <std::size_t K>
+void checkSortKeys() {
+  std::mt19937_64 random(29);
+  std::vector<std::array<cairn::verifier::Word, K>> buffer;
+  for (std::size_t n : {0, 1, 255, 256, 300, 5000})
+    for (int spread : {1, 3, 11, 12, 40, 64, 70, static_cast<int>(64 * K)}) {
+      auto keys = bucketKeys<K>(random, n, spread);
+      auto expected = keys;
+      std::sort(expected.begin(), expected.end());
+      cairn::verifier::key_coding::sortKeys<K>(keys, buffer);
+      INFO("n " << n << ", spread " << spread);
+      CHECK(keys == expected);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("sortKeys orders keys of every width as std::sort does") {
+  checkSortKeys<1>();
+  checkSortKeys<2>();
+  checkSortKeys<4>();
 }

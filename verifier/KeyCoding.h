@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -183,7 +184,37 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
     if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
   } else {
     // A lambda, not the function's address: std::sort then inlines the comparison.
-    std::sort(v.begin(), v.end(), [](const Key& a, const Key& b) { return keyLess<K>(a, b); });
+    const auto less = [](const Key& a, const Key& b) { return keyLess<K>(a, b); };
+    const std::size_t n = v.size();
+    if (n < 256) {
+      std::sort(v.begin(), v.end(), less);
+      return;
+    }
+    // Wider keys: one counting pass on the 11 bits from the most significant bit in which the
+    // keys differ at all (the words before it and the bits above it are the same in every key),
+    // then each of the up to 2048 ranges sorted by comparison: far fewer comparisons than one
+    // sort of the whole.
+    std::size_t j = 0;
+    Word differ = 0;
+    for (; j < K; ++j) {
+      for (const Key& k : v) differ |= k[j] ^ v[0][j];
+      if (differ != 0) break;
+    }
+    if (differ == 0) return;  // all equal
+    const int top = 63 - std::countl_zero(differ);
+    const int lo = top >= 10 ? top - 10 : 0;
+    const Word digits = (Word{2} << (top - lo)) - 1;
+    std::array<std::uint32_t, 2049> start{};
+    for (const Key& k : v) ++start[((k[j] >> lo) & digits) + 1];
+    for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+    buffer.resize(n);
+    std::array<std::uint32_t, 2048> next;
+    std::copy(start.begin(), start.end() - 1, next.begin());
+    for (const Key& k : v) buffer[next[(k[j] >> lo) & digits]++] = k;
+    for (std::size_t d = 0; d + 1 < start.size() && start[d] < n; ++d)
+      if (start[d + 1] - start[d] > 1)
+        std::sort(buffer.begin() + start[d], buffer.begin() + start[d + 1], less);
+    std::memcpy(v.data(), buffer.data(), n * sizeof(Key));
   }
 }
 
