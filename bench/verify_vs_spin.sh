@@ -26,7 +26,9 @@ cairn="$build/cairn"
 naive="$build/bench/bench_naive_bfs"
 memlim_mb="${MEMLIM_MB:-8192}"
 
+run_naive="${NAIVE:-1}"
 for tool in "$cairn" "$naive"; do
+  [[ "$tool" == "$naive" && "$run_naive" == 0 ]] && continue
   [[ -x "$tool" ]] || { echo "verify_vs_spin: $tool not built (cmake --build $build --target cairn bench_naive_bfs)" >&2; exit 2; }
 done
 for tool in spin cc awk /usr/bin/time; do
@@ -48,7 +50,6 @@ time_of() {
 
 model="$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
 load_before="$(cut -d" " -f1-3 /proc/loadavg)"
-run_naive="${NAIVE:-1}"
 echo "machine: $(nproc) cores, ${model:-unknown model}, $(free -g | awk '/^Mem:/ {print $2}') GB"
 echo "load:    $load_before (1, 5, 15 min averages before the run)"
 echo "design:  $shape, rules $rules"
