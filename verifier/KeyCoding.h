@@ -204,16 +204,17 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
     const int top = 63 - std::countl_zero(differ);
     const int lo = top >= 10 ? top - 10 : 0;
     const Word digits = (Word{2} << (top - lo)) - 1;
-    std::array<std::uint32_t, 2049> start{};
+    std::array<std::size_t, 2049> start{};
     for (const Key& k : v) ++start[((k[j] >> lo) & digits) + 1];
     for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
     buffer.resize(n);
-    std::array<std::uint32_t, 2048> next;
+    std::array<std::size_t, 2048> next;
     std::copy(start.begin(), start.end() - 1, next.begin());
     for (const Key& k : v) buffer[next[(k[j] >> lo) & digits]++] = k;
     for (std::size_t d = 0; d + 1 < start.size() && start[d] < n; ++d)
       if (start[d + 1] - start[d] > 1)
-        std::sort(buffer.begin() + start[d], buffer.begin() + start[d + 1], less);
+        std::sort(buffer.begin() + static_cast<std::ptrdiff_t>(start[d]),
+                  buffer.begin() + static_cast<std::ptrdiff_t>(start[d + 1]), less);
     std::memcpy(v.data(), buffer.data(), n * sizeof(Key));
   }
 }
