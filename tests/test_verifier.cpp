@@ -656,8 +656,8 @@ namespace {
 // Random keys as a layer's bucket has them: the leading bits shared, `spread` bits below them
 // random, some keys repeated.
 template <std::size_t K>
-std::vector<std::array<cairn::verifier::Word, K>> bucketKeys(std::mt19937_64& random,
-                                                             std::size_t n, int spread) {
+std::vector<std::array<cairn::verifier::Word, K>> bucketKeys(std::mt19937_64& random, std::size_t n,
+                                                             int spread) {
   using Key = std::array<cairn::verifier::Word, K>;
   Key prefix{};
   for (auto& w : prefix) w = random();
@@ -672,8 +672,8 @@ std::vector<std::array<cairn::verifier::Word, K>> bucketKeys(std::mt19937_64& ra
     int left = spread;
     for (std::size_t j = K; j-- > 0 && left > 0;) {
       const int bits = std::min(left, 64);
-      const cairn::verifier::Word mask = bits == 64 ? ~cairn::verifier::Word{0}
-                                                    : (cairn::verifier::Word{1} << bits) - 1;
+      const cairn::verifier::Word mask =
+          bits == 64 ? ~cairn::verifier::Word{0} : (cairn::verifier::Word{1} << bits) - 1;
       k[j] = (k[j] & ~mask) | (random() & mask);
       left -= bits;
     }

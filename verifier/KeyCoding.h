@@ -177,8 +177,7 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
         c = sum;
         sum += x;
       }
-      for (std::size_t i = 0; i < n; ++i)
-        to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
+      for (std::size_t i = 0; i < n; ++i) to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
       std::swap(from, to);
     }
     if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
