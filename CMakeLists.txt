@@ -88,7 +88,7 @@ add_subdirectory(tests/fuzz)
 # ---- end of sanitizers and fuzzing ----------------------------------------------------------------
 
 # cairn spends its time in geometry/, verifier/ and planner/, which the build type optimizes. The
-# command layer (tools/), the renderers (reports/), the Python bindings and the test programs
+# command layer (tools/), the service layer (service/), the renderers (reports/), the Python bindings and the test programs
 # orchestrate and print: in a Release build they are compiled at -O1, which costs a third less
 # compile time than -O3 there (CLI11, JSON and Catch2 templates) and no measurable run time.
 # Targets of those folders add CAIRN_LIGHT_OPTIMIZATION to their compile options.
@@ -102,6 +102,7 @@ add_subdirectory(geometry)
 add_subdirectory(verifier)
 add_subdirectory(planner)
 add_subdirectory(reports)
+add_subdirectory(service)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

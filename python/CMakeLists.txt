@@ -1,6 +1,7 @@
 # The Python module `cairn` (README, "From Python"): the extension _cairn (pybind11) wrapping the
-# functions the commands of tools/ call, and the package python/cairn/ around it, laid out in
-# build/python/ so that PYTHONPATH=build/python finds it.
+# functions of the service layer (service/) that the commands of tools/ call too, and the package
+# python/cairn/ around it, laid out in build/python/ so that PYTHONPATH=build/python finds it. It
+# links no command line (CLI11) and includes nothing from tools/.
 
 # Debian's pybind11-dev, python3-dev, python3-numpy and python3-pytest belong to /usr/bin/python3;
 # another python3 earlier on PATH (pyenv, a virtualenv) would miss them. -DPython3_EXECUTABLE=...
@@ -27,7 +28,7 @@ message(STATUS "CAIRN_PYTHON: building the module for ${Python3_EXECUTABLE} "
 # The libraries go into a shared object: position-independent code (their thread_local caches
 # need it), without semantic interposition so that calls inside them stay as direct as in the
 # executable's PIE build.
-foreach(lib cairn_geometry cairn_verifier cairn_planner cairn_reports cairn_cli)
+foreach(lib cairn_geometry cairn_verifier cairn_planner cairn_reports cairn_service)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
 endforeach()
@@ -35,7 +36,7 @@ endforeach()
 set(CAIRN_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 # NO_EXTRAS: no link-time optimisation of the whole module (CI's time budget).
 pybind11_add_module(_cairn MODULE NO_EXTRAS cairn_module.cpp)
-target_link_libraries(_cairn PRIVATE cairn_cli)
+target_link_libraries(_cairn PRIVATE cairn_service)
 target_compile_options(_cairn PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
 target_compile_definitions(_cairn PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
 # Only PyInit__cairn leaves the module: the static libraries' symbols (and CaDiCaL's, built as

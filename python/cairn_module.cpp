@@ -1,7 +1,8 @@
-// The extension module cairn._cairn (README, "From Python"): the functions the commands of tools/
-// call, with their results as Python objects whose to_dict() is the command's --json document
-// and whose _repr_svg_/_repr_html_ are the pictures of reports/. Nothing is decided here that a
-// command decides differently: options go through tools/CommandSupport.h as the CLI's do.
+// The extension module cairn._cairn (README, "From Python"): the functions of the service layer
+// (service/) that the commands of tools/ call too, with their results as Python objects whose
+// to_dict() is the command's --json document and whose _repr_svg_/_repr_html_ are the pictures
+// of reports/. Nothing is decided here that a command decides differently: options go through
+// service/ as the CLI's do.
 //
 // Long calls run without the GIL. Ctrl-C during one sets verifier/Interrupt.h's flag (a SIGINT
 // handler installed for the call's duration), the run ends at its next safe point as
@@ -40,10 +41,12 @@
 #include "reports/SymbolicReport.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
-#include "tools/CmdVerifySymbolic.h"
-#include "tools/CommandSupport.h"
-#include "tools/OptionChecks.h"
-#include "tools/SweepSupport.h"
+#include "service/DesignInput.h"
+#include "service/ExplicitVerify.h"
+#include "service/Lookups.h"
+#include "service/NumberChecks.h"
+#include "service/SweepRequest.h"
+#include "service/SymbolicVerify.h"
 #include "verifier/Interrupt.h"
 #include "verifier/Replay.h"
 #include "verifier/ThreadTeam.h"
@@ -73,7 +76,7 @@ PyObject* interruptedType = nullptr;
 
 // ---- numbers ---------------------------------------------------------------------------------
 
-// Every number is checked as the command checks its option (tools/OptionChecks.h), with the same
+// Every number is checked as the command checks its option (service/NumberChecks.h), with the same
 // message, raised as cairn.InputError naming the option. A bool, a float or a str given for a
 // count is refused as "2.5" typed on the command line is, never cast; an int of any size is
 // compared as the digits a user would type.
@@ -86,7 +89,7 @@ std::string argumentText(py::handle value) {
 
 std::uint64_t countArgument(py::handle value, const char* option, std::uint64_t lo,
                             std::uint64_t hi) {
-  return tools::parseWholeNumber(option, argumentText(value), lo, hi);
+  return service::parseWholeNumber(option, argumentText(value), lo, hi);
 }
 
 // A float option (an int is accepted as its value, as the command accepts "5"); `problem` is
@@ -103,12 +106,12 @@ double numberArgument(py::handle value, const char* option, Problem problem) {
 
 double secondsArgument(py::handle value, const char* option) {
   return numberArgument(value, option,
-                        [](const std::string& t) { return tools::secondsProblem(t); });
+                        [](const std::string& t) { return service::secondsProblem(t); });
 }
 
 double rangeArgument(py::handle value, const char* option, double lo, double hi, bool openLow) {
   return numberArgument(value, option, [&](const std::string& t) {
-    return tools::finiteNumberProblem(t, lo, hi, openLow);
+    return service::finiteNumberProblem(t, lo, hi, openLow);
   });
 }
 
@@ -231,7 +234,7 @@ struct Shape {
   std::string file;
 };
 
-Shape shapeFromFile(const std::string& path) { return {tools::loadShape(path), path}; }
+Shape shapeFromFile(const std::string& path) { return {service::loadShape(path), path}; }
 
 Shape shapeFromText(const std::string& text, const std::string& name) {
   checkName(name);
@@ -318,10 +321,10 @@ struct ValidationResult {
   Shape shape;
   geometry::ValidationReport report;
   nlohmann::json document() const {
-    return reports::validationJson(tools::shownName(shape.file), shape.map, report);
+    return reports::validationJson(service::shownName(shape.file), shape.map, report);
   }
   std::string text() const {
-    return reports::validationText(tools::shownName(shape.file), shape.map, report);
+    return reports::validationText(service::shownName(shape.file), shape.map, report);
   }
   std::string svg() const { return reports::designSvg(shape.map, report); }
 };
@@ -343,7 +346,7 @@ geometry::ValidationOptions validationOptions(const py::object& robotWidth,
                                               bool allProblems) {
   geometry::ValidationOptions vo;
   if (allProblems) vo.maxProblems = vo.maxCellsPerProblem = 0;
-  if (algorithm) vo.algorithm = tools::robotAlgorithmByName(*algorithm).markerRules;
+  if (algorithm) vo.algorithm = service::robotAlgorithmByName(*algorithm).markerRules;
   if (!robotWidth.is_none())
     vo.robotWidth = rangeArgument(robotWidth, "--robot-width", 0, geometry::kMaxRobotWidth, true);
   return vo;
@@ -368,7 +371,7 @@ struct VerifyResult {
   std::string variant;
   bool exploreAll = false;
   verifier::Verification verification;
-  std::optional<tools::SymbolicRun> symbolic;
+  std::optional<service::SymbolicRun> symbolic;
 
   nlohmann::json document() const {
     nlohmann::json doc =
@@ -458,10 +461,10 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   const std::string maxMemoryText = byteSize(maxMemory);
   const std::string certificatePath = certificate.value_or("");
   const std::uint64_t maxStates =
-      countArgument(maxStatesArg, "--max-states", 0, tools::maxOf<std::uint64_t>());
+      countArgument(maxStatesArg, "--max-states", 0, service::maxOf<std::uint64_t>());
   const double timeLimit = secondsArgument(timeLimitArg, "--time-limit");
   const auto threads =
-      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
+      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, service::kMaxThreads));
   if (symmetry && (engine == "induction" || engine == "pdr" || !certificatePath.empty()))
     throw InputError("--symmetry", 0, 0,
                      "reduces the explicit search; it cannot be combined with engine induction "
@@ -470,22 +473,22 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   result->shape = shapeIn;
   ShapeMap& design = result->shape.map;
   const std::string& file = result->shape.file;
-  const bool symbolic = tools::wantsSymbolic(
+  const bool symbolic = service::wantsSymbolic(
       engine, certificatePath, design, rulesName, allMarkers,
       maxStates != 0 || exploreAll || symmetry);
   if (!symbolic)
-    tools::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
+    service::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (allMarkers && marker)
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
   if (marker) {
-    design = tools::relocateMarker(file, design, *marker);
+    design = service::relocateMarker(file, design, *marker);
     result->marker = *marker;
   }
-  const verifier::RuleSetInfo& info = tools::ruleSetByName(rulesName, variantAsked);
-  result->variant = tools::variantInForce(info, variantAsked);
+  const verifier::RuleSetInfo& info = service::ruleSetByName(rulesName, variantAsked);
+  result->variant = service::variantInForce(info, variantAsked);
   result->exploreAll = exploreAll;
   if (symbolic) {
-    tools::SymbolicRequest request{file,   &design,         &info,     variantAsked,
+    service::SymbolicRequest request{file,   &design,         &info,     variantAsked,
                                    engine, certificatePath, timeLimit, true};
     request.maxMemory = maxMemoryText;
     request.marker = marker.value_or("");
@@ -495,7 +498,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
       py::module_::import("logging").attr("getLogger")("cairn").attr("info")(line);
     };
     const bool interrupted = runInterruptibly([&] {
-      result->symbolic = tools::symbolicVerify(request);
+      result->symbolic = service::symbolicVerify(request);
     });
     result->verification = result->symbolic->verification;
     // Explicit search answered first under auto: its counts, reported as explicit search's.
@@ -505,9 +508,9 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   verifier::SearchOptions search;
   search.exploreAll = exploreAll;
   search.maxStates = maxStates;
-  search.maxMemoryBytes = tools::memoryLimit(maxMemoryText);
+  search.maxMemoryBytes = service::memoryLimit(maxMemoryText);
   search.timeLimitSeconds = timeLimit;
-  search.threads = tools::searchThreads(threads);
+  search.threads = service::searchThreads(threads);
   if (allMarkers) {
     auto all = std::make_shared<AllMarkersResult>();
     all->shape = result->shape;
@@ -515,14 +518,14 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
     all->variant = result->variant;
     all->exploreAll = exploreAll;
     const bool interrupted = runInterruptibly([&] {
-      all->runs = tools::exploreAllMarkers(design, info, variantAsked, search, file, symmetry);
+      all->runs = service::exploreAllMarkers(design, info, variantAsked, search, file, symmetry);
     });
     return finish(all, interrupted);
   }
-  const auto rules = tools::makeRuleSet(info, design, file, variantAsked);
+  const auto rules = service::makeRuleSet(info, design, file, variantAsked);
   const bool interrupted = runInterruptibly([&] {
     result->verification =
-        tools::exploreDesign(design, *rules, info, variantAsked, search, file, symmetry);
+        service::exploreDesign(design, *rules, info, variantAsked, search, file, symmetry);
   });
   return finish(result, interrupted);
 }
@@ -568,8 +571,8 @@ std::shared_ptr<ReplayResult> replay(const Shape& shape, py::object trace,
                                      std::optional<std::string> marker) {
   auto result = std::make_shared<ReplayResult>();
   result->shape = shape;
-  if (marker) result->shape.map = tools::relocateMarker(shape.file, shape.map, *marker);
-  const verifier::RuleSetInfo& info = tools::ruleSetByName(rulesName, variant.value_or(""));
+  if (marker) result->shape.map = service::relocateMarker(shape.file, shape.map, *marker);
+  const verifier::RuleSetInfo& info = service::ruleSetByName(rulesName, variant.value_or(""));
   result->rules = info.name;
   try {
     result->trace = verifier::parseTrace(traceText(trace));
@@ -577,7 +580,7 @@ std::shared_ptr<ReplayResult> replay(const Shape& shape, py::object trace,
     throw InputError("--trace", 0, 0, e.what());
   }
   const auto rules =
-      tools::makeRuleSet(info, result->shape.map, shape.file, variant.value_or(""));
+      service::makeRuleSet(info, result->shape.map, shape.file, variant.value_or(""));
   try {
     result->replay = verifier::replay(result->shape.map, *rules, result->trace);
   } catch (const std::invalid_argument& e) {
@@ -612,15 +615,15 @@ py::object simulate(const Shape& shape, const std::string& algorithmName, py::ob
   const double dropRate = rangeArgument(dropRateArg, "--drop-rate", 0, 1, false);
   const auto robots = static_cast<int>(countArgument(robotsArg, "--robots", 1, 10000));
   const auto runs = static_cast<int>(countArgument(runsArg, "--runs", 1, 1000000));
-  const std::uint64_t seed = countArgument(seedArg, "--seed", 0, tools::maxOf<std::uint64_t>());
-  const std::uint64_t maxTicks = countArgument(maxTicksArg, "--max-ticks", 0, tools::kMaxTicks);
+  const std::uint64_t seed = countArgument(seedArg, "--seed", 0, service::maxOf<std::uint64_t>());
+  const std::uint64_t maxTicks = countArgument(maxTicksArg, "--max-ticks", 0, service::kMaxTicks);
   const auto travelTicks =
       static_cast<int>(countArgument(travelTicksArg, "--travel-ticks", 1, 60000));
   const auto robotLoss =
-      static_cast<int>(countArgument(robotLossArg, "--robot-loss", 0, tools::maxOf<int>()));
+      static_cast<int>(countArgument(robotLossArg, "--robot-loss", 0, service::maxOf<int>()));
   const std::uint64_t robotLossTick =
-      countArgument(robotLossTickArg, "--robot-loss", 0, tools::maxOf<std::uint64_t>());
-  const planner::RobotAlgorithmInfo& algorithm = tools::robotAlgorithmByName(algorithmName);
+      countArgument(robotLossTickArg, "--robot-loss", 0, service::maxOf<std::uint64_t>());
+  const planner::RobotAlgorithmInfo& algorithm = service::robotAlgorithmByName(algorithmName);
   geometry::ValidationOptions vo;
   vo.algorithm = algorithm.markerRules;
   auto validation = std::make_shared<ValidationResult>(
@@ -634,7 +637,7 @@ py::object simulate(const Shape& shape, const std::string& algorithmName, py::ob
   so.algorithm = algorithm.markerRules;
   so.algorithmInfo = &algorithm;
   so.robots = robots;
-  so.collisions = tools::collisionsFor(algorithm, collisions, dropOnRobot, ties);
+  so.collisions = service::collisionsFor(algorithm, collisions, dropOnRobot, ties);
   so.alg2Literal = alg2Literal;
   so.travelTicks = travelTicks;
   so.maxTicks = maxTicks;
@@ -685,23 +688,23 @@ py::object plan(const Shape& shape, const std::string& rulesName, py::object rob
                 std::optional<std::string> robotFile) {
   // The ranges of the command's options (tools/CmdPlan.cpp).
   const auto robots =
-      static_cast<unsigned>(countArgument(robotsArg, "--robots", 1, tools::kMaxPlanRobots));
+      static_cast<unsigned>(countArgument(robotsArg, "--robots", 1, service::kMaxPlanRobots));
   const auto seed =
-      static_cast<unsigned>(countArgument(seedArg, "--seed", 0, tools::maxOf<unsigned>()));
+      static_cast<unsigned>(countArgument(seedArg, "--seed", 0, service::maxOf<unsigned>()));
   const std::uint64_t maxStates =
-      countArgument(maxStatesArg, "--max-states", 0, tools::maxOf<std::uint64_t>());
+      countArgument(maxStatesArg, "--max-states", 0, service::maxOf<std::uint64_t>());
   const double dropTimeBudget =
       rangeArgument(dropTimeBudgetArg, "--drop-time-budget", 0, 3600, true);
   auto result = std::make_shared<PlanResult>();
   result->shape = shape;
   ShapeMap& design = result->shape.map;
-  tools::checkCellLimit(shape.file, design, verifier::kMaxVerifierCells, "plan");
-  if (marker) design = tools::relocateMarker(shape.file, design, *marker);
+  service::checkCellLimit(shape.file, design, verifier::kMaxVerifierCells, "plan");
+  if (marker) design = service::relocateMarker(shape.file, design, *marker);
   const planner::RobotModel robot =
-      robotFile ? tools::robotModel(*robotFile) : planner::defaultRobotModel();
-  const verifier::RuleSetInfo& info = tools::ruleSetByName(rulesName, variant.value_or(""));
+      robotFile ? service::robotModel(*robotFile) : planner::defaultRobotModel();
+  const verifier::RuleSetInfo& info = service::ruleSetByName(rulesName, variant.value_or(""));
   result->rules = info.name;
-  const auto rules = tools::makeRuleSet(info, design, shape.file, variant.value_or(""));
+  const auto rules = service::makeRuleSet(info, design, shape.file, variant.value_or(""));
   planner::BuildPlanOptions options;
   options.schedule.robots = robots;
   options.schedule.maxStates = maxStates;
@@ -751,14 +754,14 @@ py::object sweep(py::object maxCellsArg, py::object rules, py::object minCellsAr
   const auto minCells =
       static_cast<int>(countArgument(minCellsArg, "--min-cells", 1, geometry::kMaxPolyominoCells));
   const auto threads =
-      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, tools::kMaxThreads));
+      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, service::kMaxThreads));
   const double timeLimit = secondsArgument(timeLimitArg, "--time-limit");
   std::vector<std::string> names;
   if (py::isinstance<py::str>(rules))
     names.push_back(py::cast<std::string>(rules));
   else
     names = py::cast<std::vector<std::string>>(rules);
-  tools::SweepRequest request = tools::sweepRequest(minCells, maxCells, names, variant.value_or(""),
+  service::SweepRequest request = service::sweepRequest(minCells, maxCells, names, variant.value_or(""),
                                                     holes, threads, timeLimit);
   auto result = std::make_shared<SweepResult>();
   result->labels = request.labels;

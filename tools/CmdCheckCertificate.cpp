@@ -16,7 +16,7 @@
 
 #include "geometry/InputError.h"
 #include "reports/JsonCells.h"
-#include "tools/BlockingIo.h"
+#include "service/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"

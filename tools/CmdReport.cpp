@@ -33,7 +33,7 @@
 #include "reports/SymbolicReport.h"
 #include "reports/ValidationReport.h"
 #include "reports/VerifyReport.h"
-#include "tools/CmdVerifySymbolic.h"
+#include "service/SymbolicVerify.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"

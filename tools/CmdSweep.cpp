@@ -40,7 +40,7 @@
 #include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
 #include "tools/ResumeFile.h"
-#include "tools/SweepSupport.h"
+#include "service/SweepRequest.h"
 #include "tools/Terminal.h"
 #include "verifier/DistributedSearch.h"
 #include "verifier/Interrupt.h"

@@ -36,10 +36,11 @@
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
 #include "reports/RobotVerifyReport.h"
+#include "reports/SymbolicReport.h"
 #include "reports/VerifyReport.h"
+#include "service/SymbolicVerify.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
-#include "tools/CmdVerifySymbolic.h"
 #include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
 #include "tools/ResumeFile.h"
@@ -54,6 +55,7 @@
 #include "verifier/Replay.h"
 #include "verifier/RuleSet.h"
 #include "verifier/symbolic/Circuit.h"
+#include "verifier/symbolic/Disposal.h"
 
 namespace cairn::tools {
 namespace {
@@ -138,6 +140,34 @@ int exitCodeFor(verifier::Verdict v) {
       return kLimit;
   }
   return kUsage;
+}
+
+// Prints the report of a symbolic run; returns the verdict (the exit code follows from it). The
+// command ends after it: the engines' circuit and solvers are left to the exit, not freed
+// (verifier/symbolic/Disposal.h).
+verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
+  verifier::symbolic::keepUntilExit();
+  const SymbolicRun run = symbolicVerify(r);
+  if (run.explicitAnswered) {
+    const std::string variant = variantInForce(*r.info, r.variant);
+    emit({r.json, r.file, r.design->size(), false},
+         [&] { return reports::explicitVerificationJson(run.verification, false, variant); },
+         [&] {
+           return reports::verificationText(r.file, *r.design, run.verification, false,
+                                            {r.marker, variant});
+         });
+    return run.verification.verdict;
+  }
+  emit({r.json, r.file, r.design->size(), false},
+       [&] {
+         return reports::symbolicVerificationJson(run.verification, run.outcome, run.certificate);
+       },
+       [&] {
+         return reports::symbolicVerificationText(r.file, *r.design, run.verification,
+                                                  run.outcome, run.certificate,
+                                                  {r.marker, variantInForce(*r.info, r.variant)});
+       });
+  return run.verification.verdict;
 }
 
 // ---- the distributed driver (--mpi, --checkpoint, --resume) -----------------------------------

@@ -1,42 +1,26 @@
 #pragma once
-// Checks for numeric command-line options, shared by every command so that each number a user
-// types is finite and inside a documented range or refused (exit 2) with the option's name and a
-// range printed readably. CLI11's own Range lets NaN through (every comparison with NaN is false)
-// and prints a double's limits with hundreds of digits, hence these.
+// The CLI11 validators of the numeric command-line options, shared by every command so that each
+// number a user types is finite and inside a documented range or refused (exit 2) with the
+// option's name and a range printed readably. CLI11's own Range lets NaN through (every
+// comparison with NaN is false) and prints a double's limits with hundreds of digits, hence
+// these. The checks themselves are the service layer's (service/NumberChecks.h), which the
+// Python module calls too.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
-#include <limits>
 #include <string>
-#include <vector>
+
+#include "service/NumberChecks.h"
 
 namespace cairn::tools {
+
+using namespace cairn::service;
 
 // A finite number in [lo, hi] (in (lo, hi] when openLow).
 CLI::Validator finiteNumber(double lo, double hi, bool openLow = false);
 
-// finiteNumber's message for `text`, or "" when it is accepted; the Python module checks its
-// float arguments with it (as their repr: "inf", "nan"), so that both say the same.
-std::string finiteNumberProblem(const std::string& text, double lo, double hi,
-                                bool openLow = false);
-
-// The same for seconds(): [0, 1 year], or (0, 1 year] when positive.
-std::string secondsProblem(const std::string& text, bool positive = false);
-
 // A probability: a finite number in [0, 1].
 CLI::Validator probability();
-
-// The largest --threads a search accepts (verify, sweep, and the Python module's `threads`): more
-// threads than this only cost memory. A team that the system cannot start in full is an error
-// (verifier/ThreadTeam.h), never a hang.
-inline constexpr unsigned kMaxThreads = 256;
-
-// Every integer option is a whole number in a documented range: its text is decimal digits only
-// (no sign, so no negative count can wrap around to a huge one; no base prefix, no exponent) and
-// its value in [lo, hi]. The message for `text`, or "" when it is accepted: "expected 1 to 1000,
-// not -1", or "expected a whole number from 1 to 1000, not '2.5'". The Python module checks its
-// integer arguments with the same function, so that both say the same.
-std::string wholeNumberProblem(const std::string& text, std::uint64_t lo, std::uint64_t hi);
 
 // The CLI11 validator of wholeNumberProblem, for every integer option of every command.
 CLI::Validator wholeNumber(std::uint64_t lo, std::uint64_t hi);
@@ -45,39 +29,7 @@ CLI::Validator wholeNumber(std::uint64_t lo, std::uint64_t hi);
 // wholeNumber check gets one for its type's range, so that no command takes "-1" for a count.
 void guardIntegerOptions(CLI::App& app);
 
-// The value of a text that wholeNumberProblem accepts, or an InputError of `option` with its
-// message.
-std::uint64_t parseWholeNumber(const std::string& option, const std::string& text, std::uint64_t lo,
-                               std::uint64_t hi);
-
-// The largest --max-ticks of simulate and fig7: far beyond any run's derived bound, and far from
-// overflowing a tick counter.
-inline constexpr std::uint64_t kMaxTicks = 1'000'000'000'000;
-
-// The largest plan --robots (and the Python module's `robots` of plan and simulate).
-inline constexpr std::uint64_t kMaxPlanRobots = 10000;
-
-// The largest value of an option of type T (the upper end of ranges that only the type bounds).
-template <typename T>
-constexpr std::uint64_t maxOf() {
-  return static_cast<std::uint64_t>(std::numeric_limits<T>::max());
-}
-
 // A time budget in seconds: finite, in [0, 1 year] (0: no limit) or (0, 1 year] when positive.
 CLI::Validator seconds(bool positive = false);
-
-// "1e+06" rather than "1000000.000000": numbers in messages as a person writes them.
-std::string readableNumber(double v);
-
-// The comma-separated parts of a list option, empty parts included ("4,,6," has four).
-std::vector<std::string> splitList(const std::string& text);
-
-// An integer checked after parsing: an InputError of `option` with wholeNumberProblem's message
-// ("expected 1 to 1000, not 0") unless lo <= value <= hi.
-void checkRange(const std::string& option, long long value, long long lo, long long hi);
-
-// A size in bytes: "" -> 0 (no limit); "123", "64K", "1.5G", "512MB", "2GiB" (powers of 1024).
-// Anything else is an InputError of `option`.
-std::uint64_t parseByteSize(const std::string& option, const std::string& text);
 
 }  // namespace cairn::tools

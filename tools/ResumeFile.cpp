@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "geometry/InputError.h"
-#include "tools/BlockingIo.h"
+#include "service/BlockingIo.h"
 
 namespace cairn::tools {
 namespace {
@@ -36,7 +36,7 @@ std::string readResumeFile(const std::string& path, const std::string& what) {
   // Read as every other input file is: should the path have become a FIFO since, the read
   // waits for it interruptibly rather than blocking past a signal.
   // ("./-": readWholeFile reads "-" as standard input, and this is a file of that name.)
-  const std::string bytes = readWholeFile(path == "-" ? "./-" : path, what,
+  const std::string bytes = service::readWholeFile(path == "-" ? "./-" : path, what,
                                           std::numeric_limits<std::uint64_t>::max());
   if (bytes.empty()) throw refuse("is empty");
   return bytes;

@@ -8,7 +8,7 @@
 #include <atomic>
 #include <cstring>
 
-#include "tools/OutputFile.h"
+#include "service/OutputFile.h"
 #include "verifier/ChildProcesses.h"
 #include "verifier/Interrupt.h"
 
@@ -44,7 +44,7 @@ void onSignal(int) {
   }
   // The echo of the first signal (timeout's second kill, the process group's copy): one request.
   if (now - first < kSignalRepeatWindowNs) return;
-  removePendingTemporaryFile();
+  service::removePendingTemporaryFile();
   verifier::endChildProcesses();
   say("cairn: interrupted again; stopped at once, no result\n");
   ::_exit(3);

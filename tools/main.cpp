@@ -14,7 +14,7 @@
 #include "geometry/InputError.h"
 #include "reports/Escape.h"
 #include "reports/VerifyReport.h"
-#include "tools/BlockingIo.h"
+#include "service/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/Mpi.h"

@@ -11,7 +11,7 @@
 
 #include <string>
 
-namespace cairn::tools {
+namespace cairn::service {
 
 // Throws InputError (naming `option`) unless `path` can be written as above. Commands call it
 // for every output path before any long computation, so an impossible -o fails at once.
@@ -30,4 +30,4 @@ void writeOutputFile(const std::string& path, const std::string& text);
 // For a signal handler (async-signal-safe): removes the temporary file being written, if any.
 void removePendingTemporaryFile() noexcept;
 
-}  // namespace cairn::tools
+}  // namespace cairn::service

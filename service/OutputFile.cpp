@@ -1,4 +1,4 @@
-#include "tools/OutputFile.h"
+#include "service/OutputFile.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -12,9 +12,9 @@
 #include <filesystem>
 
 #include "geometry/InputError.h"
-#include "tools/BlockingIo.h"
+#include "service/BlockingIo.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 namespace {
 
 // The temporary file being written; read by removePendingTemporaryFile from a signal handler,
@@ -193,4 +193,4 @@ void removePendingTemporaryFile() noexcept {
   if (pending.exchange(false)) ::unlink(pendingPath);
 }
 
-}  // namespace cairn::tools
+}  // namespace cairn::service

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cairn::tools {
+namespace cairn::service {
 
 // Thrown when an interruption arrives while a file is being waited for; `what()` names the file.
 class InterruptedWhileBlocked : public std::runtime_error {
@@ -41,4 +41,4 @@ int writeAllInterruptibly(int fd, const std::string& text, const std::string& pa
 // `what` ("cannot read the certificate: No such file or directory").
 std::string readWholeFile(const std::string& path, const std::string& what, std::uint64_t maxBytes);
 
-}  // namespace cairn::tools
+}  // namespace cairn::service

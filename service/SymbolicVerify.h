@@ -1,7 +1,8 @@
 #pragma once
-// `cairn verify --engine induction|pdr|auto` for one design and marker: the symbolic engines of
-// verifier/symbolic/Engine.h, their counterexamples replayed under the explicit rule set, and the
-// certificate file. Kept out of CmdVerify.cpp so that the explicit path stays as it was.
+// Verification with `--engine induction|pdr|auto` for one design and marker: the engine choice,
+// the symbolic engines of verifier/symbolic/Engine.h (or under `auto` their portfolio with
+// explicit search), their counterexamples replayed under the explicit rule set, and the
+// certificate file. `cairn verify`, `cairn report` and the Python module's verify() call it.
 
 #include <functional>
 #include <string>
@@ -11,7 +12,7 @@
 #include "verifier/RuleSet.h"
 #include "verifier/symbolic/Engine.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 
 struct SymbolicRequest {
   std::string file;
@@ -52,9 +53,4 @@ struct SymbolicRun {
 };
 SymbolicRun symbolicVerify(const SymbolicRequest& request);
 
-// Prints the report; returns the verdict (the exit code follows from it). For a command that
-// ends after it: the engines' circuit and solvers are left to the exit, not freed
-// (verifier/symbolic/Disposal.h).
-verifier::Verdict runSymbolicVerify(const SymbolicRequest& request);
-
-}  // namespace cairn::tools
+}  // namespace cairn::service

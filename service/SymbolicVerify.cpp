@@ -1,24 +1,19 @@
-// The symbolic half of `cairn verify` (tools/CmdVerifySymbolic.h); registers no subcommand.
-
-#include "tools/CmdVerifySymbolic.h"
+#include "service/SymbolicVerify.h"
 
 #include <algorithm>
 #include <cstdio>
-#include <iostream>
 
 #include "geometry/InputError.h"
-#include "reports/SymbolicReport.h"
-#include "reports/VerifyReport.h"
-#include "tools/Command.h"
-#include "tools/CommandSupport.h"
+#include "service/ExplicitVerify.h"
+#include "service/Lookups.h"
+#include "service/OutputFile.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Replay.h"
 #include "verifier/symbolic/Circuit.h"
-#include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Engine.h"
 #include "verifier/symbolic/Portfolio.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 
 namespace sym = verifier::symbolic;
 
@@ -155,29 +150,4 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
   return {std::move(o), std::move(v), std::move(written)};
 }
 
-verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
-  sym::keepUntilExit();
-  const SymbolicRun run = symbolicVerify(r);
-  if (run.explicitAnswered) {
-    const std::string variant = variantInForce(*r.info, r.variant);
-    emit({r.json, r.file, r.design->size(), false},
-         [&] { return reports::explicitVerificationJson(run.verification, false, variant); },
-         [&] {
-           return reports::verificationText(r.file, *r.design, run.verification, false,
-                                            {r.marker, variant});
-         });
-    return run.verification.verdict;
-  }
-  emit({r.json, r.file, r.design->size(), false},
-       [&] {
-         return reports::symbolicVerificationJson(run.verification, run.outcome, run.certificate);
-       },
-       [&] {
-         return reports::symbolicVerificationText(r.file, *r.design, run.verification,
-                                                  run.outcome, run.certificate,
-                                                  {r.marker, variantInForce(*r.info, r.variant)});
-       });
-  return run.verification.verdict;
-}
-
-}  // namespace cairn::tools
+}  // namespace cairn::service

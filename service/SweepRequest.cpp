@@ -1,15 +1,15 @@
-#include "tools/SweepSupport.h"
+#include "service/SweepRequest.h"
 
 #include <algorithm>
 #include <stdexcept>
 
 #include "geometry/InputError.h"
 #include "geometry/Polyominoes.h"
-#include "tools/CommandSupport.h"
-#include "tools/OptionChecks.h"
+#include "service/ExplicitVerify.h"
+#include "service/NumberChecks.h"
 #include "verifier/RuleSet.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 
 SweepRequest sweepRequest(int minCells, int maxCells, const std::vector<std::string>& rules,
                           const std::string& variant, bool holes, unsigned threads,
@@ -57,4 +57,4 @@ SweepRequest sweepRequest(int minCells, int maxCells, const std::vector<std::str
   return request;
 }
 
-}  // namespace cairn::tools
+}  // namespace cairn::service

@@ -1,4 +1,4 @@
-#include "tools/BlockingIo.h"
+#include "service/BlockingIo.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -10,7 +10,7 @@
 #include "geometry/InputError.h"
 #include "verifier/Interrupt.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 namespace {
 
 // Each wait is this long at most, so that an interruption is noticed within it.
@@ -101,4 +101,4 @@ std::string readWholeFile(const std::string& path, const std::string& what,
   return text;
 }
 
-}  // namespace cairn::tools
+}  // namespace cairn::service

@@ -8,7 +8,7 @@
 
 #include "verifier/Sweep.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 
 struct SweepRequest {
   verifier::SweepOptions options;
@@ -21,4 +21,4 @@ SweepRequest sweepRequest(int minCells, int maxCells, const std::vector<std::str
                           const std::string& variant, bool holes, unsigned threads,
                           double timeLimit);
 
-}  // namespace cairn::tools
+}  // namespace cairn::service
