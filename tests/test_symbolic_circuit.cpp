@@ -6,6 +6,8 @@
 // protocol rule sets the same successor face states. Over 10^4 states in all; set
 // CAIRN_CIRCUIT_SAMPLES (states per design and rule set, default 30) for a longer run.
 
+#include <cadical.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>

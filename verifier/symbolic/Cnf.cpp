@@ -1,5 +1,7 @@
 #include "verifier/symbolic/Cnf.h"
 
+#include <cadical.hpp>
+
 #include <limits>
 
 #include "verifier/Interrupt.h"
@@ -76,6 +78,13 @@ int Cnf::andOf(int a, int b) {
 
 int Cnf::orOf(int a, int b) { return -andOf(-a, -b); }
 
+bool Cnf::isTrue(CaDiCaL::Solver& s, int l) { return (s.val(l < 0 ? -l : l) > 0) == (l > 0); }
+
+void Cnf::clause(std::initializer_list<int> ls) {
+  for (int l : ls) s_.add(l);
+  s_.add(0);
+}
+
 void Cnf::pollBudget() { budget_->poll(); }
 
 void Cnf::reserve(std::size_t more) {
@@ -86,11 +95,28 @@ void Cnf::reserve(std::size_t more) {
   if (budget_ != nullptr) budget_->poll();
 }
 
+namespace {
+
+// CaDiCaL's view of a Deadline (Cnf.h keeps the solver's header out of its includers).
+class DeadlineTerminator final : public CaDiCaL::Terminator {
+ public:
+  explicit DeadlineTerminator(Deadline& deadline) : deadline_(deadline) {}
+  bool terminate() override { return deadline_.terminate(); }
+
+ private:
+  Deadline& deadline_;
+};
+
+}  // namespace
+
 Deadline::Deadline(double seconds, std::uint64_t maxMemoryBytes, const std::atomic<bool>* cancel)
     : start_(std::chrono::steady_clock::now()),
       seconds_(seconds),
       maxMemory_(maxMemoryBytes),
-      cancel_(cancel) {}
+      cancel_(cancel),
+      terminator_(std::make_unique<DeadlineTerminator>(*this)) {}
+
+Deadline::~Deadline() = default;
 
 double Deadline::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -2,17 +2,26 @@
 // Tseitin encoding of an Aig into CaDiCaL, one copy per time frame, and the budget that lets the
 // symbolic engines honour --time-limit, --max-memory and an interruption: inside a long SAT call
 // (CaDiCaL's terminator) and while they build their encodings (Deadline::poll).
-
-#include <cadical.hpp>
+//
+// A firewall: the solver is named, never defined here, so that <cadical.hpp> reaches only the
+// .cpp files that call the solver (verifier/symbolic/), never a header that reports/, service/,
+// tools/ or the Python module include.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <initializer_list>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
 #include "verifier/SearchLimits.h"
 #include "verifier/symbolic/Aig.h"
+
+namespace CaDiCaL {
+class Solver;
+class Terminator;
+}  // namespace CaDiCaL
 
 namespace cairn::verifier::symbolic {
 
@@ -49,13 +58,10 @@ class Cnf {
     return isNegated(l) ? -v : v;
   }
   // Whether solver literal l is true in the solver's model. \pre the last solve() was SAT
-  static bool isTrue(CaDiCaL::Solver& s, int l) { return (s.val(l < 0 ? -l : l) > 0) == (l > 0); }
+  static bool isTrue(CaDiCaL::Solver& s, int l);
   int orOf(int a, int b);
   int andOf(int a, int b);
-  void clause(std::initializer_list<int> ls) {
-    for (int l : ls) s_.add(l);
-    s_.add(0);
-  }
+  void clause(std::initializer_list<int> ls);
 
   int vars() const { return vars_; }
   // Makes room in the solver for `more` variables past vars(), in one step: CaDiCaL doubles its
@@ -88,13 +94,20 @@ class LimitReached : public std::runtime_error {
 // zero), read at most every 10 ms. It is CaDiCaL's terminator in every SAT call of the engines,
 // and their constructions poll it. The first limit reached is kept: every later call answers
 // the same, with the same limit(). Thread-safe (the PDR/BMC portfolio polls it from two threads).
-class Deadline : public CaDiCaL::Terminator {
+class Deadline {
  public:
   // `cancel` (not owned; null: none) ends the run as an interruption does, but for this run
   // alone: a portfolio sets it when another engine has answered.
   explicit Deadline(double seconds, std::uint64_t maxMemoryBytes = 0,
                     const std::atomic<bool>* cancel = nullptr);
-  bool terminate() override;
+  ~Deadline();
+  Deadline(const Deadline&) = delete;
+  Deadline& operator=(const Deadline&) = delete;
+  // Whether a SAT call should stop now: expired().
+  bool terminate();
+  // The deadline as CaDiCaL's terminator (solver.connect_terminator(&d.terminator())): it asks
+  // terminate(). Lives as long as this Deadline.
+  CaDiCaL::Terminator& terminator() { return *terminator_; }
   bool expired();
   // Throws LimitReached when expired().
   void poll() {
@@ -116,6 +129,7 @@ class Deadline : public CaDiCaL::Terminator {
   std::atomic<std::int64_t> nextMemoryRead_{0};  // nanoseconds after start_
   std::atomic<int> limit_{0};
   const std::atomic<bool>* cancel_;
+  std::unique_ptr<CaDiCaL::Terminator> terminator_;
 };
 
 }  // namespace cairn::verifier::symbolic

@@ -1,5 +1,7 @@
 #include "verifier/symbolic/Engine.h"
 
+#include <cadical.hpp>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>

@@ -1,5 +1,7 @@
 #include "verifier/symbolic/Induction.h"
 
+#include <cadical.hpp>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -533,7 +535,7 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
 
   const Disposable<CaDiCaL::Solver> solverOwner = makeDisposable<CaDiCaL::Solver>();
   CaDiCaL::Solver& solver = *solverOwner;
-  solver.connect_terminator(&deadline);
+  solver.connect_terminator(&deadline.terminator());
   Cnf cnf(solver, &deadline);
   // Every variable this proof will use, at once (Cnf::reserve): the step, both copies of the
   // definitions, and per candidate a guard (one per round, and a round drops one at least) or

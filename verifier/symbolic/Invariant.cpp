@@ -1,5 +1,7 @@
 #include "verifier/symbolic/Invariant.h"
 
+#include <cadical.hpp>
+
 #include <atomic>
 #include <cstdio>
 #include <limits>
