@@ -99,6 +99,19 @@ std::string_view toString(RobotProperty p) {
 
 std::string robotRulesName(const Swarm& swarm) { return "robots:" + swarm.protocol().rulesName(); }
 
+RobotVerification refusedMemoryVerification(const Swarm& swarm, const InterleavingOptions& options,
+                                            bool symmetry, bool withoutMemory, bool distributed) {
+  const std::string obstacle =
+      !symmetry        ? std::string()
+      : withoutMemory ? swarm.protocol().robotIdsMatterWithoutMemory(swarm.options())
+                      : robotSymmetryObstacle(swarm);
+  RobotVerification v = detail::robotVerificationFrame(swarm, options, true, symmetry, obstacle);
+  if (distributed) v.threads = 1;
+  v.verdict = verifier::Verdict::Incomplete;
+  v.limit = verifier::Limit::Memory;
+  return v;
+}
+
 std::string robotSymmetryObstacle(const Swarm& swarm) {
   if (swarm.robots() > kMaxSymmetricRobots)
     return "robot symmetry is computed for at most " + std::to_string(kMaxSymmetricRobots) +

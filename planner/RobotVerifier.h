@@ -149,6 +149,14 @@ struct RobotVerification : RobotCounts {
 // "robots:" + the algorithm ("1A", "1B", "1C", "2"; "2-literal" for the literal protocol).
 std::string robotRulesName(const Swarm& swarm);
 
+// The answer of a search of `swarm` that the system refused memory (std::bad_alloc) before it
+// reached any limit of its own: incomplete with limit memory, and the fields that describe the
+// run (rules, robots, algorithm, collisions, protocol, reduced, threads, robot symmetry) as the
+// search itself reports them. `withoutMemory`: verifyRobotsWithoutMemory's run; `distributed`:
+// verifyRobotsDistributed's (one thread a rank).
+RobotVerification refusedMemoryVerification(const Swarm& swarm, const InterleavingOptions& options,
+                                            bool symmetry, bool withoutMemory, bool distributed);
+
 // Explores every interleaving of `swarm`'s robots. Throws std::length_error when the design is
 // too large for the property masks (verifier/DesignMasks.h). The counterexample is the shortest
 // trace to a state violating misplaced, blocked or trapped if there is one; else the shortest to

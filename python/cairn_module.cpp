@@ -473,17 +473,18 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   result->shape = shapeIn;
   ShapeMap& design = result->shape.map;
   const std::string& file = result->shape.file;
-  const bool symbolic = service::wantsSymbolic(
-      engine, certificatePath, design, rulesName, allMarkers,
-      maxStates != 0 || exploreAll || symmetry);
-  if (!symbolic)
-    service::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   if (allMarkers && marker)
     throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
+  // Before the engine is chosen: whether a circuit takes the design can depend on the marker.
   if (marker) {
     design = service::relocateMarker(file, design, *marker);
     result->marker = *marker;
   }
+  const bool symbolic = service::wantsSymbolic(
+      engine, certificatePath, design, rulesName, variantAsked, allMarkers,
+      maxStates != 0 || exploreAll || symmetry);
+  if (!symbolic)
+    service::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   const verifier::RuleSetInfo& info = service::ruleSetByName(rulesName, variantAsked);
   result->variant = service::variantInForce(info, variantAsked);
   result->exploreAll = exploreAll;

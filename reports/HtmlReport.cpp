@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 #include "reports/PlanReport.h"
@@ -707,6 +708,31 @@ std::string renderIndex(const std::vector<IndexEntry>& entries) {
   h << "</table>\n";
   pageFoot(h);
   return h.str();
+}
+
+std::string designThumbnailSvg(const geometry::ShapeMap& d) {
+  const geometry::Box b = d.bounds();
+  const int side = std::max(b.width(), b.height()) + 2;
+  const int cell = std::clamp(96 / std::max(side, 1), 2, 8);
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\""
+    << (b.width() + 2) * cell << "\" height=\"" << (b.height() + 2) * cell
+    << "\"><rect width=\"100%\" height=\"100%\" "
+       "fill=\"#f4f4f0\" stroke=\"#cccccc\"/>";
+  // One rectangle per run of cells in a row: a few hundred bytes for a 400-cell square.
+  const auto cells = d.cells();
+  std::set<std::pair<int, int>> filled;
+  for (auto c : cells) filled.insert({c.y, c.x});
+  for (auto it = filled.begin(); it != filled.end();) {
+    const int y = it->first, x0 = it->second;
+    int x1 = x0;
+    for (++it; it != filled.end() && it->first == y && it->second == x1 + 1; ++it) ++x1;
+    s << "<rect x=\"" << (x0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY - y + 1) * cell
+      << "\" width=\"" << (x1 - x0 + 1) * cell << "\" height=\"" << cell << "\" fill=\"#3d5a80\"/>";
+  }
+  s << "<rect x=\"" << (0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY + 1) * cell << "\" width=\""
+    << cell << "\" height=\"" << cell << "\" fill=\"#e0453a\"/></svg>";
+  return s.str();
 }
 
 }  // namespace cairn::reports

@@ -89,6 +89,10 @@ struct IndexEntry {
 
 // index.html: a table sortable by clicking its headers, one row per page, with thumbnails.
 std::string renderIndex(const std::vector<IndexEntry>& entries);
+// The index's picture of a design: its cells dark on a light ground, scaled so that the larger
+// side is about 96 px (a site at least 2 px), the marker red. Light, so that the space a design
+// leaves empty (a U's inside) reads as background and the shape as the figure.
+std::string designThumbnailSvg(const geometry::ShapeMap& d);
 
 // The design: blocks white, the marker ringed, cells of validation problems red.
 std::string designSvg(const geometry::ShapeMap& design, const geometry::ValidationReport& v);

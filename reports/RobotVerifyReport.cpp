@@ -337,4 +337,17 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
   return out.str();
 }
 
+nlohmann::json distributedRobotJson(const planner::RobotVerification& v,
+                                    const planner::DistributedRobotStats& cost) {
+  return {{"ranks", cost.ranks},
+          {"bytes_sent", cost.bytesSent},
+          {"bytes_sent_per_state",
+           v.storedStates
+               ? static_cast<double>(cost.bytesSent) / static_cast<double>(v.storedStates)
+               : 0.0},
+          {"exchange_rounds", cost.rounds},
+          {"liveness_rounds", cost.livenessRounds},
+          {"layer_seconds", cost.layerSeconds}};
+}
+
 }  // namespace cairn::reports

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geometry/ShapeMap.h"
+#include "planner/DistributedRobotSearch.h"
 #include "planner/RobotVerifier.h"
 #include "planner/Swarm.h"
 #include "planner/SwarmView.h"
@@ -35,5 +36,10 @@ std::string robotVerificationText(const std::string& file, const geometry::Shape
 std::vector<std::string> robotAlternatives(const planner::RobotVerification& v,
                                            const planner::Swarm& swarm, bool abstractMemory,
                                            bool symmetry);
+
+// `verify --robots --mpi`'s `mpi` object: how the ranks shared the search
+// (planner/DistributedRobotSearch.h).
+nlohmann::json distributedRobotJson(const planner::RobotVerification& v,
+                                    const planner::DistributedRobotStats& cost);
 
 }  // namespace cairn::reports

@@ -340,4 +340,11 @@ std::string firstFailureSvg(const std::string& label, const verifier::SweepRow& 
   return failureSvg(row.firstFailingCells, f, caption);
 }
 
+nlohmann::json sweepDistributionJson(const verifier::SweepDistribution& d) {
+  return {{"ranks", d.ranks},
+          {"designs_by_rank", d.designsByRank},
+          {"bytes_sent", d.bytesSent},
+          {"messages", d.messages}};
+}
+
 }  // namespace cairn::reports

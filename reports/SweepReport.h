@@ -32,6 +32,9 @@ nlohmann::json sweepJson(const std::string& label, bool holes,
 // 1285); sizes 1 to 8 are complete" (or "stopped by --time-limit ..."); "" when it did not stop.
 std::string sweepStopped(const verifier::SweepResult& result, int minCells);
 
+// `sweep --mpi`'s `mpi` object: how the ranks shared the designs.
+nlohmann::json sweepDistributionJson(const verifier::SweepDistribution& d);
+
 // SPEC §4's sweep document of a whole run: sweepJson for one rule set, or {"sweeps": [...]} for
 // several, with min_cells, max_cells, complete, limit, limit_detail (null, or {"cells",
 // "designs_done", "message": sweepStopped}), "verdict": "incomplete" when stopped, run_seconds.

@@ -488,4 +488,23 @@ std::string replayText(const std::string& file, const std::string& rules,
   return out.str();
 }
 
+nlohmann::json distributedJson(const verifier::Verification& v, const verifier::DistributedStats& cost) {
+  return {{"ranks", cost.ranks},
+          {"bytes_sent", cost.bytesSent},
+          {"bytes_sent_per_state",
+           v.stats.protocolStates
+               ? static_cast<double>(cost.bytesSent) / static_cast<double>(v.stats.protocolStates)
+               : 0.0},
+          {"exchange_rounds", cost.rounds},
+          {"layer_seconds", cost.layerSeconds}};
+}
+
+nlohmann::json checkpointJson(const std::string& file, const std::string& resumedFrom,
+                              const verifier::DistributedStats& cost) {
+  return {{"file", file.empty() ? nlohmann::json(nullptr) : nlohmann::json(file)},
+          {"written", cost.checkpoints},
+          {"resumed_from", resumedFrom.empty() ? nlohmann::json(nullptr) : nlohmann::json(resumedFrom)},
+          {"resumed_layer", cost.resumedLayer}};
+}
+
 }  // namespace cairn::reports

@@ -10,6 +10,7 @@
 
 #include "geometry/Cell.h"
 #include "geometry/ShapeMap.h"
+#include "verifier/DistributedSearch.h"
 #include "verifier/Explorer.h"
 #include "verifier/Replay.h"
 
@@ -40,6 +41,13 @@ nlohmann::json explicitVerificationJson(const verifier::Verification& v, bool ex
 // {"engine_peak_bytes": the search's own peak, "stored_layer_bytes": its compressed earlier
 // layers}, for `verify --resources`.
 nlohmann::json resourcesJson(const verifier::Verification& v);
+
+// `verify --mpi`'s `mpi` object: how the ranks shared the search (verifier/DistributedSearch.h).
+nlohmann::json distributedJson(const verifier::Verification& v, const verifier::DistributedStats& cost);
+// `verify --checkpoint/--resume`'s `checkpoint` object: the file written ("" none), how many
+// times, the file resumed from ("" none) and the layer the run continued at.
+nlohmann::json checkpointJson(const std::string& file, const std::string& resumedFrom,
+                              const verifier::DistributedStats& cost);
 
 // How verify was asked, beyond the rule set: what the header names and the replay command repeats.
 struct VerifyAsked {

@@ -18,8 +18,8 @@ namespace cairn::service {
 namespace sym = verifier::symbolic;
 
 bool wantsSymbolic(const std::string& engine, const std::string& certificate,
-                   const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
-                   bool explicitOptions) {
+                   const geometry::ShapeMap& design, const std::string& rules,
+                   const std::string& variant, bool allMarkers, bool explicitOptions) {
   if (engine != "auto" && engine != "explicit" && engine != "induction" && engine != "pdr")
     throw InputError("--engine", 0, 0,
                      "expected explicit, induction, pdr or auto, not '" + engine + "'");
@@ -38,7 +38,9 @@ bool wantsSymbolic(const std::string& engine, const std::string& certificate,
     throw InputError("--engine", 0, 0,
                      "the rule set '" + rules + "' has no circuit encoding; use --engine explicit");
   }
-  if (engine == "auto") return !certificate.empty() || !sym::autoChoosesExplicit(design, rules);
+  if (engine == "auto")
+    return !certificate.empty() ||
+           !sym::autoChoosesExplicit(design, sym::circuitKey(rules, variant));
   return true;
 }
 

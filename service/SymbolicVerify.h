@@ -35,10 +35,13 @@ struct SymbolicRequest {
 // small designs (verifier/symbolic/Engine.h), for rule sets without a circuit, with
 // --all-markers, and when an option of explicit search (`explicitOptions`: --max-states,
 // --explore-all, --symmetry, the distributed driver's) was given; --certificate makes it
-// symbolic. (--max-memory binds every engine, so it chooses none.)
+// symbolic. (--max-memory binds every engine, so it chooses none.) `variant` is --variant as
+// given ("" for the default): `auto` is explicit, too, where the circuit of the rule set and
+// that variant refuses the design (verifier/symbolic/Circuit.h, circuitObstacle), which then
+// only explicit search can verify.
 bool wantsSymbolic(const std::string& engine, const std::string& certificate,
-                   const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
-                   bool explicitOptions);
+                   const geometry::ShapeMap& design, const std::string& rules,
+                   const std::string& variant, bool allMarkers, bool explicitOptions);
 
 // The run without its report: the engine's outcome, the same as the explicit engine's
 // Verification, and the certificate file written ("" when none). Under `auto` (without

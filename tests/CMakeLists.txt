@@ -10,7 +10,7 @@ foreach(src ${CAIRN_TESTS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   # The code under test is the libraries', built as configured (top-level CMakeLists.txt).
   target_compile_options(${name} PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
-  target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_planner cairn_reports
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_planner cairn_reports cairn_service
                         nlohmann_json::nlohmann_json Threads::Threads)
   # Tests find the binary and the shape library through these, never through the working dir.
   target_compile_definitions(${name} PRIVATE

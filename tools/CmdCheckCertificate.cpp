@@ -6,7 +6,8 @@
 // satisfying it is bad. Exit 0 when all three hold, 1 with the failing clause and a state when
 // one does not, 2 for a malformed certificate or one made for another design or rule set, 3 at
 // the time limit or on SIGINT/SIGTERM. --marker relocates the marker as `verify --marker` does,
-// so that a certificate of such a run names the same design.
+// so that a certificate of such a run names the same design. Without --variant the variant is
+// the certificate's (its rules line); a --variant that contradicts it is refused (exit 2).
 
 #include <fstream>
 #include <iostream>
@@ -15,7 +16,7 @@
 #include <stdexcept>
 
 #include "geometry/InputError.h"
-#include "reports/JsonCells.h"
+#include "reports/CertificateReport.h"
 #include "service/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
@@ -42,9 +43,26 @@ struct CheckCertificateOptions {
   bool json = false;
 };
 
-// A FIFO or a device is waited for interruptibly (tools/BlockingIo.h).
+// A FIFO or a device is waited for interruptibly (service/BlockingIo.h).
 std::string readCertificate(const std::string& path) {
   return readWholeFile(path, "the certificate", kMaxCertificateBytes);
+}
+
+// The circuit key the certificate is checked against: --rules with --variant, or without
+// --variant the certificate's own variant (its rules line, "alg1:1C") when it is one of --rules'.
+// A --variant that contradicts the certificate is an InputError of --variant.
+std::string checkedRules(const CheckCertificateOptions& o, const sym::ParsedCertificate& cert) {
+  const std::string prefix = o.rules + ":";
+  const bool sameRuleSet = cert.rules.rfind(prefix, 0) == 0;
+  if (o.variant.empty()) return sameRuleSet ? cert.rules : sym::circuitKey(o.rules, "");
+  const std::string asked = sym::circuitKey(o.rules, o.variant);
+  if (sameRuleSet && cert.rules != asked)
+    throw InputError("--variant", 0, 0,
+                     o.variant + " contradicts the certificate " + o.certificate + ", which is for " +
+                         cert.rules + " (its line " + std::to_string(cert.rulesLine) +
+                         "); give --variant " + cert.rules.substr(prefix.size()) +
+                         " or leave it out");
+  return asked;
 }
 
 int runCheckCertificate(const CheckCertificateOptions& o) {
@@ -53,12 +71,11 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   const sym::ParsedCertificate cert =
       sym::parseCertificate(readCertificate(o.certificate), design, o.certificate);
   // A rule set with variants is checked for one of them (alg1:1B).
-  const std::string rules = sym::circuitKey(o.rules, o.variant);
+  const std::string rules = checkedRules(o, cert);
   if (cert.rules != rules)
     throw InputError(o.certificate, static_cast<int>(cert.rulesLine), 0,
                      "the certificate is for the rule set '" + cert.rules + "', not '" + rules +
-                         "'" +
-                         (cert.rules.find(':') != std::string::npos ? " (give --variant)" : ""));
+                         "'");
   sym::Circuit circuit;
   try {
     circuit = sym::buildCircuit(design, rules);
@@ -73,63 +90,15 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
     // The solver was stopped: by the deadline or by an interruption request (Deadline polls both).
     const bool interrupted = verifier::interruptRequested();
     if (o.json)
-      printJson({{"holds", nullptr},
-                 {"verdict", "incomplete"},
-                 {"limit", interrupted ? "interrupted" : "time"}});
+      printJson(reports::certificateStoppedJson(interrupted));
     else
-      std::cout << (interrupted ? "incomplete: interrupted\n"
-                                : "incomplete: stopped by --time-limit\n");
+      std::cout << reports::certificateStoppedText(interrupted) << std::flush;
     return kLimit;
   }
-  std::string clauseText;
-  std::size_t line = 0;
-  if (check.clause) {
-    line = cert.clauseLines[*check.clause];
-    for (sym::Term t : cert.invariant.clauses[*check.clause])
-      clauseText += (clauseText.empty() ? "" : " ") + sym::termText(design, cert.invariant, t);
-  }
-  if (o.json) {
-    nlohmann::json doc = {
-        {"holds", check.holds},
-        {"rules", rules},
-        {"version", cert.version},
-        {"clauses", cert.invariant.clauses.size()},
-        {"definitions", cert.invariant.defs.size()},
-        {"failed", check.holds ? nlohmann::json(nullptr) : nlohmann::json(check.failed)}};
-    if (!check.holds) {
-      doc["clause"] = check.clause ? nlohmann::json(clauseText) : nlohmann::json(nullptr);
-      doc["line"] = check.clause ? nlohmann::json(line) : nlohmann::json(nullptr);
-      doc["state"] = reports::cellsJson(check.state);
-      doc["site"] = check.site ? reports::cellJson(*check.site) : nlohmann::json(nullptr);
-      doc["bad_kind"] =
-          check.badKind.empty() ? nlohmann::json(nullptr) : nlohmann::json(check.badKind);
-    }
-    printJson(doc);
-  } else {
-    std::ostringstream out;
-    if (check.holds) {
-      out << "the certificate holds: " << cert.invariant.clauses.size() << " clauses ("
-          << cert.invariant.defs.size() << " definitions) are satisfied by the marker alone, "
-          << "preserved by every " << rules << " step and exclude every dead end, blocked "
-          << "site and trapped site, so " << rules << " is correct on " << o.file << "\n";
-    } else {
-      out << "the certificate does not hold: ";
-      if (check.failed == "initial")
-        out << "the clause on line " << line << " (" << clauseText
-            << ") is false for the marker alone\n";
-      else if (check.failed == "step")
-        out << "the clause on line " << line << " (" << clauseText
-            << ") is not preserved: attaching at "
-            << (check.site ? geometry::toString(*check.site) : std::string("?"))
-            << " to the structure below, which satisfies every clause, falsifies it\n";
-      else
-        out << "a state satisfying every clause has a " << check.badKind << " violation:\n";
-      out << "  structure:";
-      for (const geometry::Cell c : check.state) out << " " << geometry::toString(c);
-      out << "\n";
-    }
-    std::cout << out.str() << std::flush;
-  }
+  if (o.json)
+    printJson(reports::certificateCheckJson(design, cert, rules, check));
+  else
+    std::cout << reports::certificateCheckText(o.file, design, cert, rules, check) << std::flush;
   return check.holds ? kHolds : kFails;
 }
 
@@ -144,7 +113,8 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
   sub->add_option("--rules", o->rules, "rule set the certificate was made for")->required();
   sub->add_option("CERT", o->certificate, "certificate file")->required();
   sub->add_option("--variant", o->variant,
-                  "Alg 1 variant for --rules alg1: 1A, 1B (default), 1C, as given to verify");
+                  "Alg 1 variant for --rules alg1: 1A, 1B, 1C, as given to verify (default: the "
+                  "certificate's own; one that contradicts it is refused)");
   sub->add_option("--marker", o->marker,
                   "the marker at X,Y of the file's marker-relative coordinates, as given to "
                   "verify --marker");

@@ -27,6 +27,7 @@
 #include "planner/BuildPlan.h"
 #include "planner/RobotModel.h"
 #include "planner/Simulator.h"
+#include "reports/DesignReportJson.h"
 #include "reports/Escape.h"
 #include "reports/HtmlReport.h"
 #include "reports/PlanReport.h"
@@ -205,9 +206,9 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
               std::to_string(i + 1) + " of " + std::to_string(o.rules.size()) + ")");
     // The engine `cairn verify` would take with the same options, so that the page's verdict
     // is the one its reproduce line prints.
-    const bool symbolic = wantsSymbolic(o.engine, "", design, info.name, false, o.maxStates != 0);
+    const bool symbolic = wantsSymbolic(o.engine, "", design, info.name, "", false, o.maxStates != 0);
     if (!symbolic && o.engine == "auto" && o.maxStates != 0 &&
-        wantsSymbolic(o.engine, "", design, info.name, false, false))
+        wantsSymbolic(o.engine, "", design, info.name, "", false, false))
       stage(index, total, file,
             "--max-states is an option of explicit search, so " + info.name +
                 " is searched explicitly; without it the symbolic engines would verify it");
@@ -372,45 +373,6 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
   return page;
 }
 
-nlohmann::json pageJson(const PageResult& p) {
-  const auto& r = p.report;
-  nlohmann::json doc = {{"file", r.file},
-                        {"validation", reports::validationJson(r.file, *r.design, r.validation)},
-                        {"verifications", nlohmann::json::array()},
-                        {"simulations", nlohmann::json::array()},
-                        {"plan", nullptr},
-                        {"commands", r.commands}};
-  for (const auto& v : p.verificationDocs) doc["verifications"].push_back(v);
-  for (const auto& s : r.simulations) {
-    if (!s.skipped.empty())
-      doc["simulations"].push_back({{"algorithm", s.algorithm}, {"skipped", s.skipped}});
-    else
-      doc["simulations"].push_back(reports::simulationJson(s.summary));
-  }
-  if (r.plan) doc["plan"] = reports::planJson(*r.plan);
-  if (!r.robotLevel.empty()) {
-    doc["robot_level"] = nlohmann::json::array();
-    for (const auto& rl : r.robotLevel) {
-      nlohmann::json e = {{"algorithm", rl.algorithm}, {"robots", "any"}};
-      if (!rl.skipped.empty()) {
-        e["skipped"] = rl.skipped;
-      } else {
-        const auto& a = rl.result.anyRobots;
-        e["verdict"] = std::string(verifier::toString(rl.result.verdict));
-        e["limit"] = rl.result.limit == verifier::Limit::None
-                         ? nlohmann::json(nullptr)
-                         : nlohmann::json(std::string(verifier::limitName(rl.result.limit)));
-        e["robots_in_counterexample"] = a && a->robotsInCounterexample != 0
-                                            ? nlohmann::json(a->robotsInCounterexample)
-                                            : nlohmann::json(nullptr);
-        e["reason"] = a && !a->reason.empty() ? nlohmann::json(a->reason) : nlohmann::json(nullptr);
-      }
-      doc["robot_level"].push_back(e);
-    }
-  }
-  return doc;
-}
-
 // FILE arguments: shape files, or folders whose *.shape files are taken in name order.
 std::vector<std::string> expandInputs(const std::vector<std::string>& args) {
   std::vector<std::string> files;
@@ -474,34 +436,6 @@ std::vector<std::string> pageNames(const std::vector<std::string>& files) {
   return names;
 }
 
-// The index's picture of a design: its cells dark on a light ground, scaled so that the larger
-// side is about 96 px (a site at least 2 px), the marker red. Light, so that the space a design
-// leaves empty (a U's inside) reads as background and the shape as the figure.
-std::string thumbnail(const geometry::ShapeMap& d) {
-  const geometry::Box b = d.bounds();
-  const int side = std::max(b.width(), b.height()) + 2;
-  const int cell = std::clamp(96 / std::max(side, 1), 2, 8);
-  std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"thumb\" width=\""
-    << (b.width() + 2) * cell << "\" height=\"" << (b.height() + 2) * cell
-    << "\"><rect width=\"100%\" height=\"100%\" "
-       "fill=\"#f4f4f0\" stroke=\"#cccccc\"/>";
-  // One rectangle per run of cells in a row: a few hundred bytes for a 400-cell square.
-  const auto cells = d.cells();
-  std::set<std::pair<int, int>> filled;
-  for (auto c : cells) filled.insert({c.y, c.x});
-  for (auto it = filled.begin(); it != filled.end();) {
-    const int y = it->first, x0 = it->second;
-    int x1 = x0;
-    for (++it; it != filled.end() && it->first == y && it->second == x1 + 1; ++it) ++x1;
-    s << "<rect x=\"" << (x0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY - y + 1) * cell
-      << "\" width=\"" << (x1 - x0 + 1) * cell << "\" height=\"" << cell << "\" fill=\"#3d5a80\"/>";
-  }
-  s << "<rect x=\"" << (0 - b.minX + 1) * cell << "\" y=\"" << (b.maxY + 1) * cell << "\" width=\""
-    << cell << "\" height=\"" << cell << "\" fill=\"#e0453a\"/></svg>";
-  return s.str();
-}
-
 int runReport(const ReportOptions& o) {
   const std::vector<std::string> files = expandInputs(o.files);
   // A folder of pages and an index for several designs, or when -o ends with '/'; else one page.
@@ -526,7 +460,7 @@ int runReport(const ReportOptions& o) {
     // The explicit verifier's cell limit holds where it is the engine; the symbolic ones take
     // larger designs.
     for (const auto& name : o.rules) {
-      if (!wantsSymbolic(o.engine, "", designs.back(), name, false, o.maxStates != 0))
+      if (!wantsSymbolic(o.engine, "", designs.back(), name, "", false, o.maxStates != 0))
         checkCellLimit(f, designs.back(), verifier::kMaxVerifierCells,
                        "report (it verifies " + name + " by explicit search)");
       if (designs.back().size() <= verifier::kMaxVerifierCells)
@@ -556,10 +490,10 @@ int runReport(const ReportOptions& o) {
 
   if (o.json) {
     if (single) {
-      printJson(pageJson(pages.front()));
+      printJson(reports::designReportJson(pages.front().report, pages.front().verificationDocs));
     } else {
       nlohmann::json doc = {{"reports", nlohmann::json::array()}};
-      for (const auto& p : pages) doc["reports"].push_back(pageJson(p));
+      for (const auto& p : pages) doc["reports"].push_back(reports::designReportJson(p.report, p.verificationDocs));
       printJson(doc);
     }
   }
@@ -596,7 +530,7 @@ int runReport(const ReportOptions& o) {
     e.plan = !r.plan ? std::string("-")
              : r.plan->ok() ? std::to_string(r.plan->schedule.rounds.size()) + " rounds"
                             : std::string("failed");
-    e.thumbnail = thumbnail(*r.design);
+    e.thumbnail = reports::designThumbnailSvg(*r.design);
     entries.push_back(std::move(e));
   }
   const std::string index = (fs::path(o.out) / "index.html").string();

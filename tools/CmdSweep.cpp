@@ -187,14 +187,6 @@ std::vector<std::vector<verifier::SweepRow>> readState(const std::string& path,
   }
 }
 
-// The `mpi` object of the JSON document: how the ranks shared the work.
-nlohmann::json mpiJson(const verifier::SweepDistribution& d) {
-  return {{"ranks", d.ranks},
-          {"designs_by_rank", d.designsByRank},
-          {"bytes_sent", d.bytesSent},
-          {"messages", d.messages}};
-}
-
 int runSweep(const SweepCliOptions& o) {
   if (o.mpi && !mpi::available())
     throw InputError("--mpi", 0, 0,
@@ -362,7 +354,7 @@ int runSweep(const SweepCliOptions& o) {
     for (std::size_t r = 0; r < labels.size(); ++r)
       addFileCounts(labels.size() == 1 ? doc : doc["sweeps"][r], r);
     if (!o.out.empty()) doc["max_files"] = o.maxFiles;
-    if (comm != nullptr) doc["mpi"] = mpiJson(result.distribution);
+    if (comm != nullptr) doc["mpi"] = reports::sweepDistributionJson(result.distribution);
     printJson(doc);
   } else {
     printText(reports::sweepTable(labels, result.state.rows) + unwritten +

@@ -360,13 +360,9 @@ int runRobotVerify(const VerifyOptions& o) {
   } catch (const std::bad_alloc&) {
     // One rank out of memory would leave the others waiting in a collective.
     if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
-    // The system refused memory before the limit was reached: still an answer.
-    v = planner::RobotVerification{};
-    v.rules = planner::robotRulesName(*swarm);
-    v.robots = o.robots;
-    v.algorithm = o.algorithm;
-    v.verdict = verifier::Verdict::Incomplete;
-    v.limit = verifier::Limit::Memory;
+    // The system refused memory before the limit was reached: still an answer, describing the
+    // run as the search would have.
+    v = planner::refusedMemoryVerification(*swarm, search, o.symmetry, o.abstractMemory, o.mpi);
   } catch (const std::exception& e) {
     if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
     throw;
@@ -376,16 +372,7 @@ int runRobotVerify(const VerifyOptions& o) {
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
          nlohmann::json doc = reports::robotVerificationJson(v, *swarm, instead);
-         if (o.mpi)
-           doc["mpi"] = {{"ranks", cost.ranks},
-                         {"bytes_sent", cost.bytesSent},
-                         {"bytes_sent_per_state",
-                          v.storedStates ? static_cast<double>(cost.bytesSent) /
-                                               static_cast<double>(v.storedStates)
-                                         : 0.0},
-                         {"exchange_rounds", cost.rounds},
-                         {"liveness_rounds", cost.livenessRounds},
-                         {"layer_seconds", cost.layerSeconds}};
+         if (o.mpi) doc["mpi"] = reports::distributedRobotJson(v, cost);
          if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
          return doc;
        },
@@ -413,22 +400,23 @@ int runVerify(const VerifyOptions& o) {
                      "reduces the explicit search; it cannot be combined with --engine induction "
                      "or pdr, nor with --certificate");
   geometry::ShapeMap design = loadShape(o.file);
+  if (o.allMarkers && !o.marker.empty())
+    throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
+  // Before the engine is chosen: whether a circuit takes the design can depend on the marker.
+  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
   const bool explicitOptions = o.maxStates != 0 || o.exploreAll || o.symmetry || o.distributed();
   const bool symbolic =
-      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers, explicitOptions);
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.variant, o.allMarkers, explicitOptions);
   // An option of explicit search makes auto search explicitly where it would have chosen a
   // symbolic engine: said, so that a proof that is fast without the option is not lost silently.
   if (!symbolic && o.engine == "auto" && explicitOptions &&
-      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.allMarkers, false))
+      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.variant, o.allMarkers, false))
     std::cerr << "cairn verify: --max-states, --explore-all, --symmetry, --mpi, --checkpoint and "
                  "--resume are options of explicit search, so --engine auto searches explicitly "
                  "here; without them it would use the symbolic engines on this "
               << design.size() << "-cell design\n";
   if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
-  if (o.allMarkers && !o.marker.empty())
-    throw InputError("--marker", 0, 0, "cannot be combined with --all-markers");
-  if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
   const std::string variant = variantInForce(info, o.variant);
   verifier::SearchOptions search;
@@ -462,21 +450,9 @@ int runVerify(const VerifyOptions& o) {
     emit({o.json, o.file, design.size(), o.resources},
          [&] {
            nlohmann::json doc = reports::explicitVerificationJson(v, o.exploreAll, variant);
-           if (o.mpi)
-             doc["mpi"] = {{"ranks", cost.ranks},
-                           {"bytes_sent", cost.bytesSent},
-                           {"bytes_sent_per_state",
-                            v.stats.protocolStates ? static_cast<double>(cost.bytesSent) /
-                                                         static_cast<double>(v.stats.protocolStates)
-                                                   : 0.0},
-                           {"exchange_rounds", cost.rounds},
-                           {"layer_seconds", cost.layerSeconds}};
+           if (o.mpi) doc["mpi"] = reports::distributedJson(v, cost);
            if (!o.checkpoint.empty() || o.resumeGiven)
-             doc["checkpoint"] = {
-                 {"file", o.checkpoint.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.checkpoint)},
-                 {"written", cost.checkpoints},
-                 {"resumed_from", o.resume.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.resume)},
-                 {"resumed_layer", cost.resumedLayer}};
+             doc["checkpoint"] = reports::checkpointJson(o.checkpoint, o.resume, cost);
            if (o.resources) doc["resources"] = reports::resourcesJson(v);
            return doc;
          },

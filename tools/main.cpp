@@ -74,7 +74,7 @@ int outOfMemory(bool json, const CLI::App* sub) {
   return kLimit;
 }
 
-// A signal while a FIFO or a device was being waited for (tools/BlockingIo.h): stopped before
+// A signal while a FIFO or a device was being waited for (service/BlockingIo.h): stopped before
 // an answer, as at any other safe point (SPEC §4.1).
 int interruptedWhileBlocked(bool json, const CLI::App* sub,
                             const cairn::tools::InterruptedWhileBlocked& e) {

@@ -98,6 +98,11 @@ struct RuleSetInfo {
   // SiteEncoding.h), for rule sets whose encoder lives in their own file; nullptr for those that
   // verifier/symbolic/Circuit.cpp encodes itself, and for those without a circuit.
   void (*encodeAttachable)(symbolic::SiteEncoding&) = nullptr;
+  // Why encodeAttachable refuses `design` under `variant` ("" when it takes it), known without
+  // building the circuit, so that `--engine auto` searches such a design explicitly instead of
+  // failing; nullptr: it refuses no design.
+  std::string (*circuitObstacle)(const geometry::ShapeMap& design, std::string_view variant) =
+      nullptr;
 };
 
 // "a", "a or b", "a, b or c": a list of alternatives in a message.

@@ -265,7 +265,8 @@ RuleSetInfo alg1RuleSet() {
           {"1A", "1B", "1C"},
           "1B",
           false,
-          &encodeAlg1Attachable};
+          &encodeAlg1Attachable,
+          &alg1CircuitObstacle};
 }
 
 }  // namespace cairn::verifier

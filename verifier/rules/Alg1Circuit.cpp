@@ -142,19 +142,22 @@ class Encoder {
 
 }  // namespace
 
+std::string alg1CircuitObstacle(const geometry::ShapeMap& design, std::string_view variant) {
+  if (variant != "1A" || !design.markerEdge()) return "";
+  const Cell site = geometry::neighbour({0, 0}, *design.markerEdge());
+  if (alg1StartOutsideEveryStructure(design, site)) return "";
+  return "alg1 variant 1A has no circuit for this design: the start site " +
+         geometry::toString(site) +
+         " lies in a hole of the design, so some partial structures enclose it and the robot "
+         "cannot reach its start there, which the circuit's local tests do not see; use "
+         "--engine explicit";
+}
+
 void encodeAlg1Attachable(symbolic::SiteEncoding& e) {
   // The variant's own checks (1A needs an outward marker-edge), with make()'s messages.
   (void)alg1RuleSet().make(e.design, e.variant);
-  if (e.variant == "1A") {
-    const Cell site = geometry::neighbour({0, 0}, *e.design.markerEdge());
-    if (!alg1StartOutsideEveryStructure(e.design, site))
-      throw std::invalid_argument(
-          "alg1 variant 1A has no circuit for this design: the start site " +
-          geometry::toString(site) +
-          " lies in a hole of the design, so some partial structures enclose it and the robot "
-          "cannot reach its start there, which the circuit's local tests do not see; use "
-          "--engine explicit");
-  }
+  if (const std::string why = alg1CircuitObstacle(e.design, e.variant); !why.empty())
+    throw std::invalid_argument(why);
   Encoder(e).run();
 }
 

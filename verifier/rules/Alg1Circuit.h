@@ -5,6 +5,10 @@
 // sound, and docs/rules-alg1-alg2.md.
 
 #include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "geometry/ShapeMap.h"
 
 namespace cairn::verifier {
 
@@ -20,5 +24,9 @@ inline constexpr std::size_t kAlg1FlagCorners = 4;
 // design where the start site can lie inside a hole of a partial structure (the robot then
 // cannot reach its start, which no local test sees).
 void encodeAlg1Attachable(symbolic::SiteEncoding& e);
+
+// The second of those refusals without the encoding (RuleSetInfo::circuitObstacle): why 1A has
+// no circuit for `design`, or "" (every other variant, and 1A whose start stays outside).
+std::string alg1CircuitObstacle(const geometry::ShapeMap& design, std::string_view variant);
 
 }  // namespace cairn::verifier

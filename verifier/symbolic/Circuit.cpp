@@ -344,6 +344,15 @@ std::string circuitKey(std::string_view rules, std::string_view variant) {
          std::string(variant.empty() ? std::string_view(info->defaultVariant) : variant);
 }
 
+std::string circuitObstacle(const geometry::ShapeMap& design, std::string_view rules) {
+  const RuleSetInfo* own = ownEncoder(rules);
+  if (own == nullptr || own->circuitObstacle == nullptr) return "";
+  const std::size_t colon = rules.find(':');
+  const std::string key = circuitKey(
+      own->name, colon == std::string_view::npos ? std::string_view{} : rules.substr(colon + 1));
+  return own->circuitObstacle(design, std::string_view(key).substr(key.find(':') + 1));
+}
+
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget) {
   if (const RuleSetInfo* own = ownEncoder(rules)) {
     const std::size_t colon = rules.find(':');

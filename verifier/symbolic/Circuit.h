@@ -87,6 +87,10 @@ std::string circuitKey(std::string_view rules, std::string_view variant);
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules,
                      Deadline* budget = nullptr);
 
+// Why buildCircuit would refuse `design` for the circuit key `rules` though the rule set has an
+// encoding (RuleSetInfo::circuitObstacle), or "": known without building anything.
+std::string circuitObstacle(const geometry::ShapeMap& design, std::string_view rules);
+
 // Cells from which a robot steps straight outside, and the design cells bordering each enclosed
 // hole (as DesignMasks computes them, without its 512-cell limit).
 struct Exterior {

@@ -67,7 +67,8 @@ std::string mebibytes(std::uint64_t bytes) {
 
 bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& rules) {
   // The same size rule for every rule set with a circuit, alg1 included.
-  return !circuitSupports(rules) || design.size() <= kAutoExplicitCells;
+  return !circuitSupports(rules.substr(0, rules.find(':'))) ||
+         design.size() <= kAutoExplicitCells || !circuitObstacle(design, rules).empty();
 }
 
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {

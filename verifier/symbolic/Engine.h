@@ -85,7 +85,9 @@ SymbolicOutcome confirmUnderRules(SymbolicOutcome abstract, const geometry::Shap
 
 // Whether `--engine auto` verifies this design explicitly: at most kAutoExplicitCells cells
 // (the 6 × 6 square, 36 cells, has 709,207 `row` states and takes about a second; the 8 × 8
-// has 232 M). Rule sets without a circuit are always explicit.
+// has 232 M). Rule sets without a circuit are always explicit, and so are designs the rule set's
+// encoder refuses (circuitObstacle). `rules` is a rule set's name or a circuit key ("alg1:1A"):
+// a refusal can depend on the variant.
 inline constexpr std::size_t kAutoExplicitCells = 40;
 bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& rules);
 
