@@ -241,11 +241,13 @@ TEST_CASE("alg1 through the CLI: verify --engine induction, certificates, export
   CHECK(text.find("\nrules alg1:1C\n") != std::string::npos);
   CHECK(test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1C " + cert)
             .exitCode == 0);
-  // The certificate names its variant: another variant is an input error.
-  const auto other = test::runCairn("check-certificate " + shape + " --rules alg1 " + cert);
+  // The certificate names its variant: without --variant it is the one checked, and another
+  // variant is an input error.
+  CHECK(test::runCairn("check-certificate " + shape + " --rules alg1 " + cert).exitCode == 0);
+  const auto other =
+      test::runCairn("check-certificate " + shape + " --rules alg1 --variant 1B " + cert);
   CHECK(other.exitCode == 2);
-  CHECK(other.err.find("is for the rule set 'alg1:1C', not 'alg1:1B' (give --variant)") !=
-        std::string::npos);
+  CHECK(other.err.find("1B contradicts the certificate") != std::string::npos);
   // Tampered: a clause that no block ever joins the marker's east side is refused.
   const std::string endLine = text.substr(text.rfind("end "));
   std::istringstream words(endLine);
