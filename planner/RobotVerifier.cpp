@@ -101,10 +101,10 @@ std::string robotRulesName(const Swarm& swarm) { return "robots:" + swarm.protoc
 
 RobotVerification refusedMemoryVerification(const Swarm& swarm, const InterleavingOptions& options,
                                             bool symmetry, bool withoutMemory, bool distributed) {
-  const std::string obstacle =
-      !symmetry        ? std::string()
-      : withoutMemory ? swarm.protocol().robotIdsMatterWithoutMemory(swarm.options())
-                      : robotSymmetryObstacle(swarm);
+  const std::string obstacle = !symmetry ? std::string()
+                               : withoutMemory
+                                   ? swarm.protocol().robotIdsMatterWithoutMemory(swarm.options())
+                                   : robotSymmetryObstacle(swarm);
   RobotVerification v = detail::robotVerificationFrame(swarm, options, true, symmetry, obstacle);
   if (distributed) v.threads = 1;
   v.verdict = verifier::Verdict::Incomplete;

@@ -480,9 +480,9 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
     design = service::relocateMarker(file, design, *marker);
     result->marker = *marker;
   }
-  const bool symbolic = service::wantsSymbolic(
-      engine, certificatePath, design, rulesName, variantAsked, allMarkers,
-      maxStates != 0 || exploreAll || symmetry);
+  const bool symbolic =
+      service::wantsSymbolic(engine, certificatePath, design, rulesName, variantAsked, allMarkers,
+                             maxStates != 0 || exploreAll || symmetry);
   if (!symbolic)
     service::checkCellLimit(file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   const verifier::RuleSetInfo& info = service::ruleSetByName(rulesName, variantAsked);
@@ -490,7 +490,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   result->exploreAll = exploreAll;
   if (symbolic) {
     service::SymbolicRequest request{file,   &design,         &info,     variantAsked,
-                                   engine, certificatePath, timeLimit, true};
+                                     engine, certificatePath, timeLimit, true};
     request.maxMemory = maxMemoryText;
     request.marker = marker.value_or("");
     // The engine's rounds go to the "cairn" logger, not to the interpreter's stderr.
@@ -498,9 +498,8 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
       py::gil_scoped_acquire gil;
       py::module_::import("logging").attr("getLogger")("cairn").attr("info")(line);
     };
-    const bool interrupted = runInterruptibly([&] {
-      result->symbolic = service::symbolicVerify(request);
-    });
+    const bool interrupted =
+        runInterruptibly([&] { result->symbolic = service::symbolicVerify(request); });
     result->verification = result->symbolic->verification;
     // Explicit search answered first under auto: its counts, reported as explicit search's.
     if (result->symbolic->explicitAnswered) result->symbolic.reset();
@@ -762,8 +761,8 @@ py::object sweep(py::object maxCellsArg, py::object rules, py::object minCellsAr
     names.push_back(py::cast<std::string>(rules));
   else
     names = py::cast<std::vector<std::string>>(rules);
-  service::SweepRequest request = service::sweepRequest(minCells, maxCells, names, variant.value_or(""),
-                                                    holes, threads, timeLimit);
+  service::SweepRequest request = service::sweepRequest(
+      minCells, maxCells, names, variant.value_or(""), holes, threads, timeLimit);
   auto result = std::make_shared<SweepResult>();
   result->labels = request.labels;
   result->holes = holes;

@@ -75,7 +75,9 @@ std::string certificateCheckText(const std::string& file, const geometry::ShapeM
 }
 
 nlohmann::json certificateStoppedJson(bool interrupted) {
-  return {{"holds", nullptr}, {"verdict", "incomplete"}, {"limit", interrupted ? "interrupted" : "time"}};
+  return {{"holds", nullptr},
+          {"verdict", "incomplete"},
+          {"limit", interrupted ? "interrupted" : "time"}};
 }
 
 std::string certificateStoppedText(bool interrupted) {

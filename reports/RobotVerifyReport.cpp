@@ -341,10 +341,9 @@ nlohmann::json distributedRobotJson(const planner::RobotVerification& v,
                                     const planner::DistributedRobotStats& cost) {
   return {{"ranks", cost.ranks},
           {"bytes_sent", cost.bytesSent},
-          {"bytes_sent_per_state",
-           v.storedStates
-               ? static_cast<double>(cost.bytesSent) / static_cast<double>(v.storedStates)
-               : 0.0},
+          {"bytes_sent_per_state", v.storedStates ? static_cast<double>(cost.bytesSent) /
+                                                        static_cast<double>(v.storedStates)
+                                                  : 0.0},
           {"exchange_rounds", cost.rounds},
           {"liveness_rounds", cost.livenessRounds},
           {"layer_seconds", cost.layerSeconds}};

@@ -488,7 +488,8 @@ std::string replayText(const std::string& file, const std::string& rules,
   return out.str();
 }
 
-nlohmann::json distributedJson(const verifier::Verification& v, const verifier::DistributedStats& cost) {
+nlohmann::json distributedJson(const verifier::Verification& v,
+                               const verifier::DistributedStats& cost) {
   return {{"ranks", cost.ranks},
           {"bytes_sent", cost.bytesSent},
           {"bytes_sent_per_state",
@@ -501,10 +502,11 @@ nlohmann::json distributedJson(const verifier::Verification& v, const verifier::
 
 nlohmann::json checkpointJson(const std::string& file, const std::string& resumedFrom,
                               const verifier::DistributedStats& cost) {
-  return {{"file", file.empty() ? nlohmann::json(nullptr) : nlohmann::json(file)},
-          {"written", cost.checkpoints},
-          {"resumed_from", resumedFrom.empty() ? nlohmann::json(nullptr) : nlohmann::json(resumedFrom)},
-          {"resumed_layer", cost.resumedLayer}};
+  return {
+      {"file", file.empty() ? nlohmann::json(nullptr) : nlohmann::json(file)},
+      {"written", cost.checkpoints},
+      {"resumed_from", resumedFrom.empty() ? nlohmann::json(nullptr) : nlohmann::json(resumedFrom)},
+      {"resumed_layer", cost.resumedLayer}};
 }
 
 }  // namespace cairn::reports

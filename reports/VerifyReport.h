@@ -43,7 +43,8 @@ nlohmann::json explicitVerificationJson(const verifier::Verification& v, bool ex
 nlohmann::json resourcesJson(const verifier::Verification& v);
 
 // `verify --mpi`'s `mpi` object: how the ranks shared the search (verifier/DistributedSearch.h).
-nlohmann::json distributedJson(const verifier::Verification& v, const verifier::DistributedStats& cost);
+nlohmann::json distributedJson(const verifier::Verification& v,
+                               const verifier::DistributedStats& cost);
 // `verify --checkpoint/--resume`'s `checkpoint` object: the file written ("" none), how many
 // times, the file resumed from ("" none) and the layer the run continued at.
 nlohmann::json checkpointJson(const std::string& file, const std::string& resumedFrom,

@@ -56,7 +56,8 @@ TEST_CASE("--engine auto searches explicitly where the circuit of the variant re
   CHECK(doc["engine"] == "explicit");
   CHECK(doc["verdict"] == "counterexample");
   CHECK(doc["counterexample"]["kind"] == "blocked");
-  const auto named = test::runCairn("verify " + q(file) + " --rules alg1 --variant 1A "
+  const auto named = test::runCairn("verify " + q(file) +
+                                    " --rules alg1 --variant 1A "
                                     "--engine induction --json");
   CHECK(named.exitCode == 2);
   CHECK(named.err.find("lies in a hole of the design") != std::string::npos);
@@ -78,8 +79,8 @@ TEST_CASE("--engine auto decides on the design about the marker --marker chose")
 
 TEST_CASE("check-certificate takes the variant from the certificate and refuses a contradiction") {
   test::TempDir dir;
-  const std::string shape =
-      dir.write("r15.shape", "; expect: correct for alg1 1A\nmarker-edge = west\n#####\n#####\nM####\n");
+  const std::string shape = dir.write(
+      "r15.shape", "; expect: correct for alg1 1A\nmarker-edge = west\n#####\n#####\nM####\n");
   const std::string cert = dir / "c.cert";
   const auto v = test::runCairn("verify " + q(shape) +
                                 " --rules alg1 --variant 1A --engine induction --certificate " +
@@ -87,8 +88,8 @@ TEST_CASE("check-certificate takes the variant from the certificate and refuses 
   INFO(v.err);
   REQUIRE(v.exitCode == 0);
   // Without --variant: the certificate's own (alg1:1A), not alg1's default 1B.
-  const auto plain = test::runCairn("check-certificate " + q(shape) + " --rules alg1 " + q(cert) +
-                                    " --json");
+  const auto plain =
+      test::runCairn("check-certificate " + q(shape) + " --rules alg1 " + q(cert) + " --json");
   INFO(plain.err);
   CHECK(plain.exitCode == 0);
   const auto doc = nlohmann::json::parse(plain.out);
@@ -120,9 +121,9 @@ TEST_CASE("verify --robots: a run the system refuses memory describes itself as 
   const auto normal =
       test::runCairn("verify " + shape + " --robots 2 --algorithm 1C --max-states 1000 --json");
   REQUIRE(normal.exitCode == 3);
-  const auto refused = test::runCairn(
-      "--version >/dev/null; ulimit -v 300000; exec '" + std::string(CAIRN_BINARY) + "' verify " +
-      shape + " --robots 2 --algorithm 1C --max-memory 4G --json");
+  const auto refused =
+      test::runCairn("--version >/dev/null; ulimit -v 300000; exec '" + std::string(CAIRN_BINARY) +
+                     "' verify " + shape + " --robots 2 --algorithm 1C --max-memory 4G --json");
   INFO(refused.err);
   REQUIRE(refused.exitCode == 3);
   const auto a = nlohmann::json::parse(normal.out), b = nlohmann::json::parse(refused.out);

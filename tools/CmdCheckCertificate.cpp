@@ -58,10 +58,10 @@ std::string checkedRules(const CheckCertificateOptions& o, const sym::ParsedCert
   const std::string asked = sym::circuitKey(o.rules, o.variant);
   if (sameRuleSet && cert.rules != asked)
     throw InputError("--variant", 0, 0,
-                     o.variant + " contradicts the certificate " + o.certificate + ", which is for " +
-                         cert.rules + " (its line " + std::to_string(cert.rulesLine) +
-                         "); give --variant " + cert.rules.substr(prefix.size()) +
-                         " or leave it out");
+                     o.variant + " contradicts the certificate " + o.certificate +
+                         ", which is for " + cert.rules + " (its line " +
+                         std::to_string(cert.rulesLine) + "); give --variant " +
+                         cert.rules.substr(prefix.size()) + " or leave it out");
   return asked;
 }
 
@@ -73,9 +73,9 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   // A rule set with variants is checked for one of them (alg1:1B).
   const std::string rules = checkedRules(o, cert);
   if (cert.rules != rules)
-    throw InputError(o.certificate, static_cast<int>(cert.rulesLine), 0,
-                     "the certificate is for the rule set '" + cert.rules + "', not '" + rules +
-                         "'");
+    throw InputError(
+        o.certificate, static_cast<int>(cert.rulesLine), 0,
+        "the certificate is for the rule set '" + cert.rules + "', not '" + rules + "'");
   sym::Circuit circuit;
   try {
     circuit = sym::buildCircuit(design, rules);

@@ -150,23 +150,25 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
   const SymbolicRun run = symbolicVerify(r);
   if (run.explicitAnswered) {
     const std::string variant = variantInForce(*r.info, r.variant);
-    emit({r.json, r.file, r.design->size(), false},
-         [&] { return reports::explicitVerificationJson(run.verification, false, variant); },
-         [&] {
-           return reports::verificationText(r.file, *r.design, run.verification, false,
-                                            {r.marker, variant});
-         });
+    emit(
+        {r.json, r.file, r.design->size(), false},
+        [&] { return reports::explicitVerificationJson(run.verification, false, variant); },
+        [&] {
+          return reports::verificationText(r.file, *r.design, run.verification, false,
+                                           {r.marker, variant});
+        });
     return run.verification.verdict;
   }
-  emit({r.json, r.file, r.design->size(), false},
-       [&] {
-         return reports::symbolicVerificationJson(run.verification, run.outcome, run.certificate);
-       },
-       [&] {
-         return reports::symbolicVerificationText(r.file, *r.design, run.verification,
-                                                  run.outcome, run.certificate,
-                                                  {r.marker, variantInForce(*r.info, r.variant)});
-       });
+  emit(
+      {r.json, r.file, r.design->size(), false},
+      [&] {
+        return reports::symbolicVerificationJson(run.verification, run.outcome, run.certificate);
+      },
+      [&] {
+        return reports::symbolicVerificationText(r.file, *r.design, run.verification, run.outcome,
+                                                 run.certificate,
+                                                 {r.marker, variantInForce(*r.info, r.variant)});
+      });
   return run.verification.verdict;
 }
 
@@ -406,8 +408,8 @@ int runVerify(const VerifyOptions& o) {
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   // The symbolic engines have no cell limit; the explicit one is checked before any work.
   const bool explicitOptions = o.maxStates != 0 || o.exploreAll || o.symmetry || o.distributed();
-  const bool symbolic =
-      wantsSymbolic(o.engine, o.certificate, design, o.rules, o.variant, o.allMarkers, explicitOptions);
+  const bool symbolic = wantsSymbolic(o.engine, o.certificate, design, o.rules, o.variant,
+                                      o.allMarkers, explicitOptions);
   // An option of explicit search makes auto search explicitly where it would have chosen a
   // symbolic engine: said, so that a proof that is fast without the option is not lost silently.
   if (!symbolic && o.engine == "auto" && explicitOptions &&
@@ -416,7 +418,8 @@ int runVerify(const VerifyOptions& o) {
                  "--resume are options of explicit search, so --engine auto searches explicitly "
                  "here; without them it would use the symbolic engines on this "
               << design.size() << "-cell design\n";
-  if (!symbolic) checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
+  if (!symbolic)
+    checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "the explicit verifier");
   const verifier::RuleSetInfo& info = ruleSetByName(o.rules, o.variant);
   const std::string variant = variantInForce(info, o.variant);
   verifier::SearchOptions search;

@@ -4,12 +4,11 @@
 // the engines' runs, files) is the service layer's (service/), which the Python module calls too;
 // the commands call its functions by their plain names.
 
-#include <nlohmann/json.hpp>
-#include <string>
-
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "geometry/Algorithm.h"
 #include "geometry/ShapeMap.h"
