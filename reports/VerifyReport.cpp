@@ -293,6 +293,18 @@ nlohmann::json explicitVerificationJson(const Verification& v, bool exploreAll,
   return doc;
 }
 
+nlohmann::json portfolioSearchJson(const Verification& v, const std::string& variant,
+                                   const verifier::DirectedSearchResult* directed) {
+  nlohmann::json doc = explicitVerificationJson(v, false, variant);
+  if (directed) {
+    doc["engine"] = "directed";
+    doc["directed"] = {{"walks", directed->walks},
+                       {"attachments", directed->attachments},
+                       {"seconds", directed->seconds}};
+  }
+  return doc;
+}
+
 nlohmann::json resourcesJson(const Verification& v) {
   return {{"engine_peak_bytes", v.stats.peakMemoryBytes},
           {"stored_layer_bytes", v.stats.storedLayerBytes}};
@@ -494,6 +506,27 @@ std::string replayText(const std::string& file, const std::string& rules,
       << design.size() << (r.complete ? " (complete)" : "") << "\n";
   for (const auto& v : r.violations) out << violationSentence(v) << ".\n";
   return out.str();
+}
+
+nlohmann::json distributedJson(const verifier::Verification& v,
+                               const verifier::DistributedStats& cost) {
+  return {{"ranks", cost.ranks},
+          {"bytes_sent", cost.bytesSent},
+          {"bytes_sent_per_state",
+           v.stats.protocolStates
+               ? static_cast<double>(cost.bytesSent) / static_cast<double>(v.stats.protocolStates)
+               : 0.0},
+          {"exchange_rounds", cost.rounds},
+          {"layer_seconds", cost.layerSeconds}};
+}
+
+nlohmann::json checkpointJson(const std::string& file, const std::string& resumedFrom,
+                              const verifier::DistributedStats& cost) {
+  return {
+      {"file", file.empty() ? nlohmann::json(nullptr) : nlohmann::json(file)},
+      {"written", cost.checkpoints},
+      {"resumed_from", resumedFrom.empty() ? nlohmann::json(nullptr) : nlohmann::json(resumedFrom)},
+      {"resumed_layer", cost.resumedLayer}};
 }
 
 }  // namespace cairn::reports

@@ -125,6 +125,11 @@ struct RuleSetInfo {
   // that the circuit then declares (two per face toward a design cell, as alg2 stores them).
   void (*encodeAttachable)(symbolic::SiteEncoding&) = nullptr;
   void (*encodeFaces)(symbolic::SiteEncoding&) = nullptr;
+  // Why encodeAttachable refuses `design` under `variant` ("" when it takes it), known without
+  // building the circuit, so that `--engine auto` searches such a design explicitly instead of
+  // failing; nullptr: it refuses no design.
+  std::string (*circuitObstacle)(const geometry::ShapeMap& design, std::string_view variant) =
+      nullptr;
   // Gates per design cell the encoding builds at least (what the symbolic engines' memory
   // estimate reads before building it).
   unsigned circuitGatesPerCell = 11;

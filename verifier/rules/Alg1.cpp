@@ -303,6 +303,7 @@ RuleSetInfo alg1RuleSet() {
           .defaultVariant = "1B",
           .baseline = false,
           .encodeAttachable = &encodeAlg1Attachable,
+          .circuitObstacle = &alg1CircuitObstacle,
           .circuitGatesPerCell = 18,
           // The four rotations only: the robot follows the perimeter counterclockwise, which a
           // reflection makes clockwise.

@@ -1,5 +1,7 @@
 #include "verifier/symbolic/Engine.h"
 
+#include <cadical.hpp>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -65,7 +67,8 @@ std::string mebibytes(std::uint64_t bytes) {
 
 bool autoChoosesExplicit(const geometry::ShapeMap& design, const std::string& rules) {
   // The same size rule for every rule set with a circuit, alg1 included.
-  return !circuitSupports(rules) || design.size() <= kAutoExplicitCells;
+  return !circuitSupports(rules.substr(0, rules.find(':'))) ||
+         design.size() <= kAutoExplicitCells || !circuitObstacle(design, rules).empty();
 }
 
 std::uint64_t encodingBytesAtLeast(std::size_t cells, std::string_view rules) {

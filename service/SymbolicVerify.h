@@ -1,7 +1,8 @@
 #pragma once
-// `cairn verify --engine induction|pdr|auto` for one design and marker: the symbolic engines of
-// verifier/symbolic/Engine.h, their counterexamples replayed under the explicit rule set, and the
-// certificate file. Kept out of CmdVerify.cpp so that the explicit path stays as it was.
+// Verification with `--engine induction|pdr|auto` for one design and marker: the engine choice,
+// the symbolic engines of verifier/symbolic/Engine.h (or under `auto` their portfolio with
+// explicit search), their counterexamples replayed under the explicit rule set, and the
+// certificate file. `cairn verify`, `cairn report` and the Python module's verify() call it.
 
 #include <functional>
 #include <optional>
@@ -13,7 +14,7 @@
 #include "verifier/RuleSet.h"
 #include "verifier/symbolic/Engine.h"
 
-namespace cairn::tools {
+namespace cairn::service {
 
 struct SymbolicRequest {
   std::string file;
@@ -36,10 +37,13 @@ struct SymbolicRequest {
 // small designs (verifier/symbolic/Engine.h), for rule sets without a circuit, with
 // --all-markers, and when an option of explicit search (`explicitOptions`: --max-states,
 // --explore-all, --symmetry, the distributed driver's) was given; --certificate makes it
-// symbolic. (--max-memory binds every engine, so it chooses none.)
+// symbolic. (--max-memory binds every engine, so it chooses none.) `variant` is --variant as
+// given ("" for the default): `auto` is explicit, too, where the circuit of the rule set and
+// that variant refuses the design (verifier/symbolic/Circuit.h, circuitObstacle), which then
+// only explicit search can verify.
 bool wantsSymbolic(const std::string& engine, const std::string& certificate,
-                   const geometry::ShapeMap& design, const std::string& rules, bool allMarkers,
-                   bool explicitOptions);
+                   const geometry::ShapeMap& design, const std::string& rules,
+                   const std::string& variant, bool allMarkers, bool explicitOptions);
 
 // The run without its report: the engine's outcome, the same as the explicit engine's
 // Verification, and the certificate file written ("" when none). Under `auto` (without
@@ -59,9 +63,4 @@ struct SymbolicRun {
 };
 SymbolicRun symbolicVerify(const SymbolicRequest& request);
 
-// Prints the report; returns the verdict (the exit code follows from it). For a command that
-// ends after it: the engines' circuit and solvers are left to the exit, not freed
-// (verifier/symbolic/Disposal.h).
-verifier::Verdict runSymbolicVerify(const SymbolicRequest& request);
-
-}  // namespace cairn::tools
+}  // namespace cairn::service
