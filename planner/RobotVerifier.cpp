@@ -101,10 +101,12 @@ std::string robotRulesName(const Swarm& swarm) { return "robots:" + swarm.protoc
 
 RobotVerification refusedMemoryVerification(const Swarm& swarm, const InterleavingOptions& options,
                                             bool symmetry, bool withoutMemory, bool distributed) {
-  const std::string obstacle = !symmetry ? std::string()
-                               : withoutMemory
-                                   ? swarm.protocol().robotIdsMatterWithoutMemory(swarm.options())
-                                   : robotSymmetryObstacle(swarm);
+  const ProtocolMemory* memory = swarm.protocol().memory();
+  const std::string obstacle =
+      !symmetry ? std::string()
+      : withoutMemory
+          ? (memory ? memory->robotIdsMatterWithoutMemory(swarm.options()) : std::string())
+          : robotSymmetryObstacle(swarm);
   RobotVerification v = detail::robotVerificationFrame(swarm, options, true, symmetry, obstacle);
   if (distributed) v.threads = 1;
   v.verdict = verifier::Verdict::Incomplete;

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cadical.hpp>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>

@@ -163,7 +163,7 @@ std::string localKey(const planner::RobotState& r, const verifier::Word* memory,
                      std::size_t words) {
   std::string key = std::to_string(static_cast<int>(r.phase)) + "," +
                     std::to_string(static_cast<int>(r.heading)) + "," +
-                    std::to_string(r.seenRowStart) + std::to_string(r.requesting) + "," +
+                    std::to_string(r.flags) + "," +
                     std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.dx) +
                     "," + std::to_string(r.dy) + "," + std::to_string(r.counter) + ":";
   key.append(reinterpret_cast<const char*>(memory), words * sizeof(verifier::Word));

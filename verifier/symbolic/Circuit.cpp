@@ -241,7 +241,7 @@ std::string circuitKey(std::string_view rules, std::string_view variant) {
 }
 
 std::string circuitObstacle(const geometry::ShapeMap& design, std::string_view rules) {
-  const RuleSetInfo* own = ownEncoder(rules);
+  const RuleSetInfo* own = encoderOf(rules);
   if (own == nullptr || own->circuitObstacle == nullptr) return "";
   const std::size_t colon = rules.find(':');
   const std::string key = circuitKey(
