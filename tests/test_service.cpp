@@ -30,7 +30,7 @@ const std::string kHoleAtStart = [] {
 
 }  // namespace
 
-TEST_CASE("--engine auto searches explicitly where the circuit of the variant refuses the design") {
+TEST_CASE("the auto engine searches explicitly where the circuit of the variant refuses the design") {
   const geometry::ShapeMap design = geometry::parseShape(kHoleAtStart, "hole-at-start");
   REQUIRE(design.size() == 119);
   // The refusal is known without building the circuit, and is the one buildCircuit throws.
@@ -63,7 +63,7 @@ TEST_CASE("--engine auto searches explicitly where the circuit of the variant re
   CHECK(named.err.find("lies in a hole of the design") != std::string::npos);
 }
 
-TEST_CASE("--engine auto decides on the design about the marker --marker chose") {
+TEST_CASE("the auto engine decides on the design about the marker that --marker chose") {
   // The same design with its marker one cell east in the file: --marker -1,0 moves it onto the
   // cell whose west neighbour is the hole, so only the relocated design is refused by the circuit.
   std::string shifted = "marker-edge = west\n";
