@@ -471,11 +471,12 @@ TEST_CASE("cli: report --robots-any adds a robot-level section naming any number
   const auto at = html.find("<section id=\"robot-level\">");
   REQUIRE(at != std::string::npos);
   const std::string section = html.substr(at, html.find("</section>", at) - at);
-  for (const char* alg : {"Alg 1A", "Alg 1C", "Alg 2"})
+  for (const char* alg : {"Alg 1A", "Alg 1B", "Alg 1C", "Alg 2"})
     CHECK(section.find(alg) != std::string::npos);
   CHECK(section.find("<td>any number of robots</td>") != std::string::npos);
   CHECK(html.find("cairn verify") != std::string::npos);
   CHECK(html.find("--robots any --algorithm 2") != std::string::npos);
+  CHECK(html.find("--robots any --algorithm 1B") != std::string::npos);
   // Without the flag the page has no such section.
   const auto plain =
       test::runCairn("report '" + file + "' --no-simulate --no-plan -o '" + page + "'");

@@ -285,8 +285,8 @@ PageResult buildPage(const std::string& file, const geometry::ShapeMap& design,
     }
   }
   if (o.robotsAny) {
-    for (geometry::Algorithm a :
-         {geometry::Algorithm::A1A, geometry::Algorithm::A1C, geometry::Algorithm::A2}) {
+    for (geometry::Algorithm a : {geometry::Algorithm::A1A, geometry::Algorithm::A1B,
+                                  geometry::Algorithm::A1C, geometry::Algorithm::A2}) {
       if (verifier::interruptRequested()) break;
       reports::RobotLevelSection section;
       section.algorithm = std::string(geometry::toString(a));
@@ -559,7 +559,7 @@ const CommandRegistration registration(60, [](CLI::App& app) -> std::function<in
   sub->add_flag("--json", o->json, "print one JSON document instead of HTML on stdout");
   sub->add_flag("--no-simulate", o->noSimulate, "leave out the simulation section");
   sub->add_flag("--robots-any", o->robotsAny,
-                "add a robot-level section: verify --robots any for Alg 1A, 1C and 2 (a proof "
+                "add a robot-level section: verify --robots any for Alg 1A, 1B, 1C and 2 (a proof "
                 "for every number of robots), each within --time-limit");
   sub->add_flag("--no-plan", o->noPlan, "leave out the plan section");
   sub->add_option("--robots", o->robots, "robots per simulation run (default 10)")
