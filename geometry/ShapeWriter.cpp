@@ -8,7 +8,10 @@ namespace cairn::geometry {
 
 std::string writeShape(const ShapeMap& shape) {
   std::ostringstream out;
-  if (!shape.name().empty()) out << "name = " << shape.name() << "\n";
+  // The parser reads whitespace and ';' after the '=' as a trailing comment, so a name that
+  // starts with ';' (read from "name =;x") is written against the '=' to read back the same.
+  if (!shape.name().empty())
+    out << (shape.name().front() == ';' ? "name =" : "name = ") << shape.name() << "\n";
   if (shape.markerEdge()) out << "marker-edge = " << toString(*shape.markerEdge()) << "\n";
   if (shape.robotWidth() != 1.0) {
     char buf[64];

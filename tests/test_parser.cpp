@@ -141,7 +141,9 @@ TEST_CASE("the grid size limit is a clear error, not an allocation") {
 TEST_CASE("writeShape round-trips") {
   SECTION("hand-made designs with headers") {
     for (const char* text : {"M\n", "name = t\nmarker-edge = south\nrobot-width = 0.75\n##\nM#\n",
-                             "#.#\n#M#\n", "#\n.\n.\nM\n", "..#\n.M#\n##\n"}) {
+                             "#.#\n#M#\n", "#\n.\n.\nM\n", "..#\n.M#\n##\n",
+                             // a name starting with ';' (no space before it: not a comment)
+                             "name =;  a\nM\n", "name =;\nM#\n"}) {
       const ShapeMap a = parseShape(text, "t");
       const ShapeMap b = parseShape(writeShape(a), "t");
       INFO(text << "---\n" << writeShape(a));
