@@ -58,7 +58,7 @@ class Projections {
     for (auto& robot : v.robots)
       if (robot.phase == RobotPhase::Locating) robot.counter = 0;
     insert(withoutCounter_, v);
-    std::fill(v.labels.begin(), v.labels.end(), 0);
+    std::fill(v.robotMemory.begin(), v.robotMemory.end(), 0);
     insert(withoutAll_, v);
   }
 
@@ -68,12 +68,12 @@ class Projections {
   std::size_t withoutAll() const { return withoutAll_.size(); }
 
  private:
-  // Per robot, the label map then the walk map (Swarm::State::labels); empty for algorithms
+  // Per robot, the label map then the walk map (Swarm::State::robotMemory); empty for algorithms
   // without robot memory.
   void zeroMaps(Swarm::State& s, bool labelMaps) const {
-    if (s.labels.empty()) return;
+    if (s.robotMemory.empty()) return;
     for (std::size_t r = 0; r < s.robots.size(); ++r)
-      std::fill_n(s.labels.begin() + static_cast<std::ptrdiff_t>((2 * r + (labelMaps ? 0 : 1)) * words_),
+      std::fill_n(s.robotMemory.begin() + static_cast<std::ptrdiff_t>((2 * r + (labelMaps ? 0 : 1)) * words_),
                   words_, 0);
   }
   void insert(std::unordered_set<std::string>& set, const Swarm::State& s) {

@@ -56,12 +56,12 @@ std::string sharedKey(const Swarm::State& s) {
     key.append(reinterpret_cast<const char*>(&c.y), sizeof c.y);
   }
   key.push_back('|');
-  key.append(reinterpret_cast<const char*>(s.faces.data()), s.faces.size());
+  key.append(reinterpret_cast<const char*>(s.blockState.data()), s.blockState.size());
   return key;
 }
 
 bool sameShared(const Swarm::State& a, const Swarm::State& b) {
-  return a.structure == b.structure && a.misplaced == b.misplaced && a.faces == b.faces;
+  return a.structure == b.structure && a.misplaced == b.misplaced && a.blockState == b.blockState;
 }
 
 // A robot's local state as bytes (every field, its memory summary included: states differ
@@ -123,7 +123,7 @@ class Abstraction {
         protocol_(pair.protocol()),
         masks_(pair.design()),
         options_(options),
-        slice_(pair.initial().labels.size() / 2),
+        slice_(pair.initial().robotMemory.size() / 2),
         memory_(slice_ != 0 ? protocol_.memory() : nullptr),
         lastAttacherLiveness_(lastAttacherLiveness),
         pacer_(options) {}
@@ -137,7 +137,7 @@ class Abstraction {
     };
     Swarm::State s0 = pair_.initial();
     // The memory as the abstraction keeps it: the summary of the initial state, none.
-    std::fill(s0.labels.begin(), s0.labels.end(), verifier::Word{0});
+    std::fill(s0.robotMemory.begin(), s0.robotMemory.end(), verifier::Word{0});
     pair_.canonicalize(s0);
     layers_.assign(pair_.design().size() + 2, {});
     create(s0, 0, {0, 0});
@@ -229,11 +229,11 @@ class Abstraction {
   // Puts `l` in robot slot `slot` of the two-robot state `s`.
   void place(Swarm::State& s, std::size_t slot, const AnyRobotsLocal& l) const {
     s.robots[slot] = l.robot;
-    std::copy(l.memory.begin(), l.memory.end(), s.labels.begin() + slot * slice_);
+    std::copy(l.memory.begin(), l.memory.end(), s.robotMemory.begin() + slot * slice_);
   }
   AnyRobotsLocal localOf(const Swarm::State& s, std::size_t slot) const {
     AnyRobotsLocal l{s.robots[slot], {}};
-    l.memory.assign(s.labels.begin() + slot * slice_, s.labels.begin() + (slot + 1) * slice_);
+    l.memory.assign(s.robotMemory.begin() + slot * slice_, s.robotMemory.begin() + (slot + 1) * slice_);
     return l;
   }
 
@@ -241,7 +241,7 @@ class Abstraction {
     SharedState s;
     s.world = world;
     s.world.robots.assign(2, RobotState{RobotPhase::Away});
-    s.world.labels.assign(2 * slice_, 0);
+    s.world.robotMemory.assign(2 * slice_, 0);
     s.parent = parent;
     s.attached = site;
     const std::uint32_t id = static_cast<std::uint32_t>(states_.size());
@@ -312,10 +312,10 @@ class Abstraction {
     if (!memory_) return l;
     Swarm::State before = from, after = to;
     before.robots.assign(2, RobotState{RobotPhase::Away});
-    before.labels.assign(2 * slice_, 0);
+    before.robotMemory.assign(2 * slice_, 0);
     place(before, 1, l);
     after.robots = before.robots;
-    after.labels = before.labels;
+    after.robotMemory = before.robotMemory;
     memory_->summarizeMemory(before, 0, after);
     pair_.canonicalize(after);
     return localOf(after, 1);
@@ -515,7 +515,7 @@ class Abstraction {
   const RobotProtocol& protocol_;
   verifier::DesignMasks masks_;
   const AnyRobotsOptions& options_;
-  std::size_t slice_;  // the words of one robot's memory (Swarm::State::labels)
+  std::size_t slice_;  // the words of one robot's memory (Swarm::State::robotMemory)
   // The robots remember and the protocol summarizes what they remember: the memory
   // abstraction's summary is kept and the adversary answers what a step reads. A protocol that
   // keeps robot state without a memory part has that state carried exactly in the local state.
@@ -577,7 +577,7 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   v.threads = 1;
   AnyRobotsAbstraction a;
   const std::string liveness = livenessObstacle(pair);
-  const bool remembers = !pair.initial().labels.empty();
+  const bool remembers = !pair.initial().robotMemory.empty();
   a.fairness = !liveness.empty() ? ""
                : remembers
                    ? "a free scheduler, as for --robots K: from every reachable state some "

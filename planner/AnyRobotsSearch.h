@@ -53,7 +53,7 @@ namespace cairn::planner {
 // and `threads` is not used (one thread); the replays by the exact search take them as they are
 // (the time limit is what is left of it).
 // One robot's local state in the abstraction: its phase, pose and flags, and for a protocol
-// whose robots remember, its part of Swarm::State::labels as the memory abstraction summarizes
+// whose robots remember, its part of Swarm::State::robotMemory as the memory abstraction summarizes
 // it (RobotProtocol::summarizeMemory; empty for memoryless robots).
 struct AnyRobotsLocal {
   RobotState robot;

@@ -21,7 +21,7 @@ static_assert(kMaxAbstractRobots <= kMaxSymmetricRobots);
 }  // namespace
 
 std::string memoryAbstractionObstacle(const Swarm& swarm) {
-  if (swarm.initial().labels.empty())
+  if (swarm.initial().robotMemory.empty())
     return "algorithm " + swarm.algorithmInfo().name +
            " keeps no robot memory, so there is nothing to abstract (the exact search is the "
            "same)";
@@ -58,7 +58,7 @@ MemoryFreeSwarm::MemoryFreeSwarm(const Swarm& swarm, bool symmetric, bool decomp
 MemoryFreeSwarm::~MemoryFreeSwarm() = default;
 
 Swarm::State MemoryFreeSwarm::forget(Swarm::State s) const {
-  std::fill(s.labels.begin(), s.labels.end(), 0);
+  std::fill(s.robotMemory.begin(), s.robotMemory.end(), 0);
   return s;
 }
 

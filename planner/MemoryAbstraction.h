@@ -4,7 +4,7 @@
 // label maps and walk maps), whose exact state spaces multiply with every combination of
 // memories (planner/RobotVerifier.h explores them all).
 //
-// The abstraction keeps everything of a state but the memory (Swarm::State::labels, and for 1B
+// The abstraction keeps everything of a state but the memory (Swarm::State::robotMemory, and for 1B
 // the Locating robots' move counts), of which it keeps only a summary that is true of every
 // concrete state it stands for (for 1B on a design whose marker can be enclosed: which robot
 // attached the last block, which it knows; and a lower bound on each Locating robot's slack

@@ -67,7 +67,7 @@ Swarm::Swarm(const geometry::ShapeMap& design, const RobotAlgorithmInfo& algorit
   if (!stateCoding_) {
     stateCoding_ = &noProtocolStateCoding();
     const State s0 = initial();
-    if (!s0.faces.empty() || !s0.labels.empty())
+    if (!s0.blockState.empty() || !s0.robotMemory.empty())
       throw std::logic_error("swarm: algorithm " + info_->name +
                              " keeps protocol state but gives no coding for it");
   }
@@ -101,8 +101,8 @@ void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
   // Little-endian fields, written through a pointer into space sized once (the verifier encodes
   // every successor; byte-wise push_back was a visible part of its time).
   const std::size_t start = out.size();
-  out.resize(start + 8 * s.structure.size() + 4 + 8 * s.misplaced.size() + s.faces.size() +
-             14 * s.robots.size() + 8 * s.labels.size());
+  out.resize(start + 8 * s.structure.size() + 4 + 8 * s.misplaced.size() + s.blockState.size() +
+             14 * s.robots.size() + 8 * s.robotMemory.size());
   std::uint8_t* at = out.data() + start;
   const auto put = [&at](std::uint64_t v, int bytes) {
     for (int i = 0; i < bytes; ++i) *at++ = static_cast<std::uint8_t>(v >> (8 * i));
@@ -113,7 +113,7 @@ void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
     put(static_cast<std::uint32_t>(c.x), 4);
     put(static_cast<std::uint32_t>(c.y), 4);
   }
-  at = std::copy(s.faces.begin(), s.faces.end(), at);
+  at = std::copy(s.blockState.begin(), s.blockState.end(), at);
   for (const RobotState& r : s.robots) {
     put(static_cast<std::uint8_t>(r.phase), 1);
     put(static_cast<std::uint8_t>(static_cast<unsigned>(r.heading) | (r.flags << 2u)), 1);
@@ -123,7 +123,7 @@ void Swarm::encode(const State& s, std::vector<std::uint8_t>& out) const {
     put(static_cast<std::uint16_t>(r.dy), 2);
     put(r.counter, 4);
   }
-  for (Word w : s.labels) put(w, 8);
+  for (Word w : s.robotMemory) put(w, 8);
   assert(at == out.data() + out.size());
 }
 

@@ -47,7 +47,7 @@ enum class RobotPhase : std::uint8_t {
 std::string_view toString(RobotPhase p);
 
 // The bits of RobotState::flags a protocol may use; a protocol needing more keeps them in its
-// memory (Swarm::State::labels, planner/protocols/ProtocolStateCoding.h).
+// memory (Swarm::State::robotMemory, planner/protocols/ProtocolStateCoding.h).
 constexpr unsigned kRobotFlagBits = 2;
 
 // One robot, in a few bytes (the exhaustive verifier stores millions of states).
@@ -120,12 +120,12 @@ class Swarm {
     std::vector<verifier::Word> structure;  // attached design cells, bit i = design.cells()[i]
     std::vector<geometry::Cell> misplaced;  // attached blocks outside the design, sorted
     // The protocol's bytes about the world (Alg 2: face states, verifier::faceState layout).
-    std::vector<std::uint8_t> faces;
+    std::vector<std::uint8_t> blockState;
     std::vector<RobotState> robots;
     // The protocol's per-robot memory (1B: per robot, two bit sets of wordsFor(cells) words each:
     // the label map, blocks whose position it knows, then the temporary map of the current
     // Locating walk).
-    std::vector<verifier::Word> labels;
+    std::vector<verifier::Word> robotMemory;
     friend bool operator==(const State&, const State&) = default;
   };
 

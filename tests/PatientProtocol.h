@@ -2,7 +2,7 @@
 // "patient", a test-only robot algorithm with a state field of its own: a robot attaches at an
 // empty design site beside the structure only once it has made kPatience perimeter moves since
 // it arrived. Its count of moves (saturating at kPatience) is the robot's own field, kept in the
-// protocol's per-robot memory (Swarm::State::labels, one word a robot) and stored by the
+// protocol's per-robot memory (Swarm::State::robotMemory, one word a robot) and stored by the
 // protocol's own coding at two bits a robot; nothing of it is known to the swarm core or to the
 // robot-level search. No drawing, no symmetry, no memory abstraction: those parts are absent.
 // Each test binary that runs it registers it (planner::registerRobotAlgorithm).
@@ -26,11 +26,11 @@ class PatientProtocol final : public planner::RobotProtocol, public planner::Pro
   std::string ruleSetName() const override { return "patient"; }
   std::string rulesName() const override { return "patient"; }
 
-  void initialize(planner::Swarm::State& s) const override { s.labels.assign(s.robots.size(), 0); }
-  void startWalk(planner::Swarm::State& s, std::size_t r) const override { s.labels[r] = 0; }
+  void initialize(planner::Swarm::State& s) const override { s.robotMemory.assign(s.robots.size(), 0); }
+  void startWalk(planner::Swarm::State& s, std::size_t r) const override { s.robotMemory[r] = 0; }
 
   bool seek(planner::RobotStep& step) const override {
-    if (step.siteIndex >= 0 && step.state.labels[step.r] >= kPatience) {
+    if (step.siteIndex >= 0 && step.state.robotMemory[step.r] >= kPatience) {
       if (!step.mayAttach()) return false;
       if (step.choice.dropFails) {
         ++step.counted.failedAttachments;
@@ -43,14 +43,14 @@ class PatientProtocol final : public planner::RobotProtocol, public planner::Pro
     }
     if (step.moveBlocked) return false;
     step.walk(false);
-    step.state.labels[step.r] = std::min(step.state.labels[step.r] + 1, kPatience);
+    step.state.robotMemory[step.r] = std::min(step.state.robotMemory[step.r] + 1, kPatience);
     step.say([&] { return step.walkText(); });
     return step.commit();
   }
 
   bool wantsSite(const planner::Swarm::State& s, std::size_t q, geometry::Cell site,
                  geometry::Cell) const override {
-    return swarm_.design().contains(site) && s.labels[q] >= kPatience;
+    return swarm_.design().contains(site) && s.robotMemory[q] >= kPatience;
   }
 
   // The empty design sites beside the structure.
@@ -71,26 +71,26 @@ class PatientProtocol final : public planner::RobotProtocol, public planner::Pro
   const planner::ProtocolStateCoding* stateCoding() const override { return this; }
 
   // An Away robot's count is reset on arrival: never read.
-  void canonicalize(planner::Swarm::State& s, std::size_t r) const override { s.labels[r] = 0; }
+  void canonicalize(planner::Swarm::State& s, std::size_t r) const override { s.robotMemory[r] = 0; }
   bool fitsCompact(const planner::Swarm::State& s) const override {
-    return s.labels.size() == s.robots.size() &&
-           std::ranges::all_of(s.labels, [](verifier::Word m) { return m <= kPatience; });
+    return s.robotMemory.size() == s.robots.size() &&
+           std::ranges::all_of(s.robotMemory, [](verifier::Word m) { return m <= kPatience; });
   }
   void encodeShared(const planner::Swarm::State&, planner::BitWriter&, bool) const override {}
   void decodeShared(planner::BitReader&, planner::Swarm::State& s, bool) const override {
-    s.faces.clear();
-    s.labels.assign(s.robots.size(), 0);
+    s.blockState.clear();
+    s.robotMemory.assign(s.robots.size(), 0);
   }
   void encodeRobot(const planner::Swarm::State& s, std::size_t r, planner::BitWriter& out,
                    bool compact) const override {
-    out.put(s.labels[r], compact ? 2 : 64);
+    out.put(s.robotMemory[r], compact ? 2 : 64);
   }
   void decodeRobot(planner::BitReader& in, planner::Swarm::State& s, std::size_t r,
                    bool compact) const override {
-    s.labels[r] = in.get(compact ? 2 : 64);
+    s.robotMemory[r] = in.get(compact ? 2 : 64);
   }
   bool robotLess(const planner::Swarm::State& s, std::size_t a, std::size_t b) const override {
-    return s.labels[a] < s.labels[b];
+    return s.robotMemory[a] < s.robotMemory[b];
   }
 
  private:

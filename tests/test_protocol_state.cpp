@@ -105,7 +105,7 @@ TEST_CASE("a protocol that keeps state without a coding for it is refused") {
     std::string ruleSetName() const override { return "uncoded"; }
     std::string rulesName() const override { return "uncoded"; }
     void initialize(planner::Swarm::State& s) const override {
-      s.labels.assign(s.robots.size(), 0);
+      s.robotMemory.assign(s.robots.size(), 0);
     }
     bool seek(planner::RobotStep&) const override { return false; }
     bool wantsSite(const planner::Swarm::State&, std::size_t, geometry::Cell,

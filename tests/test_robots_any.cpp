@@ -154,7 +154,7 @@ std::string worldKey(const planner::Swarm::State& s) {
                   s.structure.size() * sizeof(verifier::Word));
   for (geometry::Cell c : s.misplaced) key += geometry::toString(c);
   key.push_back('|');
-  key.append(s.faces.begin(), s.faces.end());
+  key.append(s.blockState.begin(), s.blockState.end());
   return key;
 }
 
@@ -195,11 +195,11 @@ std::map<std::string, std::set<std::string>> localSets(const geometry::ShapeMap&
 std::size_t checkSimulation(const geometry::ShapeMap& design, const std::string& alg, int robots,
                             const planner::SwarmOptions& o) {
   const planner::Swarm swarm(design, algorithm(alg), robots, o);
-  const bool remembers = !swarm.initial().labels.empty();
+  const bool remembers = !swarm.initial().robotMemory.empty();
   std::optional<planner::detail::MemoryFreeSwarm> machine;
   if (remembers) machine.emplace(swarm, false, false);
   const auto sets = localSets(design, alg, o);
-  const std::size_t words = remembers ? swarm.initial().labels.size() / swarm.robots() : 0;
+  const std::size_t words = remembers ? swarm.initial().robotMemory.size() / swarm.robots() : 0;
   struct Reached {
     planner::Swarm::State concrete, abstract;
   };
@@ -222,7 +222,7 @@ std::size_t checkSimulation(const geometry::ShapeMap& design, const std::string&
     for (std::size_t r = 0; r < a.robots.size(); ++r) {
       const planner::RobotState& rb = a.robots[r];
       if (!rb.atStructure() && rb.phase != planner::RobotPhase::Away) continue;
-      const verifier::Word* memory = remembers ? &a.labels[r * words] : nullptr;
+      const verifier::Word* memory = remembers ? &a.robotMemory[r * words] : nullptr;
       if (!set->second.contains(localKey(rb, memory, words))) ++missing;
     }
     queue.push_back({std::move(c), std::move(a)});

@@ -247,10 +247,10 @@ TEST_CASE("Alg 2: two robots request the row lock in one row at once; the lower 
   const auto rules = verifier::makeAlg2(design, verifier::Alg2Variant::Fixed);
   Swarm::State s = swarm.initial();
   for (Cell c : {Cell{1, 0}, Cell{2, 0}}) {
-    std::vector<std::uint8_t> next(s.faces.size());
-    rules->attach(verifier::CellSetView{s.structure}, s.faces,
+    std::vector<std::uint8_t> next(s.blockState.size());
+    rules->attach(verifier::CellSetView{s.structure}, s.blockState,
                   static_cast<std::size_t>(design.indexOf(c)), next);
-    s.faces = next;
+    s.blockState = next;
     const auto i = static_cast<std::size_t>(design.indexOf(c));
     s.structure[0] |= verifier::Word{1} << i;
   }

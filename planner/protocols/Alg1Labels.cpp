@@ -3,7 +3,7 @@
 // they pass. A robot that walks a full tour of the outer contour without passing a known label is
 // lost and stops for good.
 //
-// Robot memory (Swarm::State::labels): per robot two bit sets of Swarm::words() words, the label
+// Robot memory (Swarm::State::robotMemory): per robot two bit sets of Swarm::words() words, the label
 // map (blocks whose position it knows) then the temporary map of the current Locating walk, which
 // joins the label map once the robot has anchored itself.
 
@@ -29,7 +29,7 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
         })) {}
 
   void initialize(Swarm::State& s) const override {
-    s.labels.assign(s.robots.size() * 2 * words_, 0);
+    s.robotMemory.assign(s.robots.size() * 2 * words_, 0);
     for (std::size_t r = 0; r < s.robots.size(); ++r) set(labelMap(s, r), marker_);
   }
 
@@ -40,21 +40,21 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
 
   // The stored form of the maps: each word at the width of a design cell set (compact), or 64.
   bool fitsCompact(const Swarm::State& s) const override {
-    if (s.labels.size() != s.robots.size() * 2 * words_) return false;
-    for (std::size_t j = 0; j < s.labels.size(); ++j) {
+    if (s.robotMemory.size() != s.robots.size() * 2 * words_) return false;
+    for (std::size_t j = 0; j < s.robotMemory.size(); ++j) {
       const unsigned bits = cellSetWordBits(cells_, j % words_, true);
-      if (bits < 64 && (s.labels[j] >> bits) != 0) return false;
+      if (bits < 64 && (s.robotMemory[j] >> bits) != 0) return false;
     }
     return true;
   }
   void encodeShared(const Swarm::State&, BitWriter&, bool) const override {}
   void decodeShared(BitReader&, Swarm::State& s, bool) const override {
-    s.faces.clear();
-    s.labels.assign(s.robots.size() * 2 * words_, 0);
+    s.blockState.clear();
+    s.robotMemory.assign(s.robots.size() * 2 * words_, 0);
   }
   void encodeRobot(const Swarm::State& s, std::size_t r, BitWriter& out,
                    bool compact) const override {
-    const Word* m = &s.labels[r * 2 * words_];
+    const Word* m = &s.robotMemory[r * 2 * words_];
     for (std::size_t j = 0; j < 2 * words_; ++j)
       out.put(m[j], cellSetWordBits(cells_, j % words_, compact));
   }
@@ -64,8 +64,8 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
       m[j] = in.get(cellSetWordBits(cells_, j % words_, compact));
   }
   bool robotLess(const Swarm::State& s, std::size_t a, std::size_t b) const override {
-    const Word* p = &s.labels[a * 2 * words_];
-    const Word* q = &s.labels[b * 2 * words_];
+    const Word* p = &s.robotMemory[a * 2 * words_];
+    const Word* q = &s.robotMemory[b * 2 * words_];
     return std::lexicographical_compare(p, p + 2 * words_, q, q + 2 * words_);
   }
 
@@ -168,7 +168,7 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
 
   void assumeMemory(Swarm::State& s, const std::vector<MemoryQuestion>& questions,
                     std::uint32_t answers) const override {
-    s.labels.resize(s.robots.size() * 2 * words_, 0);
+    s.robotMemory.resize(s.robots.size() * 2 * words_, 0);
     for (std::size_t r = 0; r < s.robots.size(); ++r) {
       if (s.robots[r].phase != RobotPhase::Lost) set(labelMap(s, r), marker_);
       if (s.robots[r].phase == RobotPhase::Locating) s.robots[r].counter = 0;
@@ -228,11 +228,11 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
   }
 
  private:
-  Word* labelMap(Swarm::State& s, std::size_t r) const { return &s.labels[r * 2 * words_]; }
+  Word* labelMap(Swarm::State& s, std::size_t r) const { return &s.robotMemory[r * 2 * words_]; }
   Word* walkMap(Swarm::State& s, std::size_t r) const { return labelMap(s, r) + words_; }
   bool knows(const Swarm::State& s, std::size_t r, int cell) const {
     const auto c = static_cast<std::size_t>(cell);
-    return (s.labels[r * 2 * words_ + (c >> 6)] >> (c & 63)) & 1u;
+    return (s.robotMemory[r * 2 * words_ + (c >> 6)] >> (c & 63)) & 1u;
   }
   bool markerEnclosed(const Swarm::State& s) const {
     return std::ranges::all_of(geometry::kDirections, [&](geometry::Direction d) {
@@ -240,7 +240,7 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
     });
   }
   void summarizeLabels(const Swarm::State& before, std::size_t actor, Swarm::State& after) const {
-    std::fill(after.labels.begin(), after.labels.end(), Word{0});
+    std::fill(after.robotMemory.begin(), after.robotMemory.end(), Word{0});
     if (!enclosable_) return;
     for (std::size_t w = 0; w < words_; ++w)
       if (const Word added = after.structure[w] & ~before.structure[w]; added != 0) {
@@ -251,7 +251,7 @@ class Alg1Labels final : public Alg1Protocol, public ProtocolMemory, public Prot
       }
     for (std::size_t r = 0; r < after.robots.size(); ++r)
       if (after.robots[r].phase != RobotPhase::Lost)
-        std::copy_n(&before.labels[r * 2 * words_], words_, labelMap(after, r));
+        std::copy_n(&before.robotMemory[r * 2 * words_], words_, labelMap(after, r));
   }
   // Whether robot r's count of Locating moves has reached the outer contour's length.
   bool walkedFullTour(const Swarm::State& s, std::size_t r) const {

@@ -48,8 +48,8 @@ class Alg2Protocol final : public RobotProtocol,
   std::string rulesName() const override { return variant_.rules; }
 
   void initialize(Swarm::State& s) const override {
-    s.faces.assign(rules_->protocolBytes(), 0);
-    rules_->initialProtocol(s.faces);
+    s.blockState.assign(rules_->protocolBytes(), 0);
+    rules_->initialProtocol(s.blockState);
   }
 
   const ProtocolStateCoding* stateCoding() const override { return this; }
@@ -57,14 +57,14 @@ class Alg2Protocol final : public RobotProtocol,
   const ProtocolSymmetry* symmetry() const override { return this; }
 
   // The face states, a byte each in either form; the robots keep no memory.
-  bool fitsCompact(const Swarm::State& s) const override { return s.labels.empty(); }
+  bool fitsCompact(const Swarm::State& s) const override { return s.robotMemory.empty(); }
   void encodeShared(const Swarm::State& s, BitWriter& out, bool) const override {
-    for (std::uint8_t f : s.faces) out.put(f, 8);
+    for (std::uint8_t f : s.blockState) out.put(f, 8);
   }
   void decodeShared(BitReader& in, Swarm::State& s, bool) const override {
-    s.faces.resize(rules_->protocolBytes());
-    for (auto& f : s.faces) f = static_cast<std::uint8_t>(in.get(8));
-    s.labels.clear();
+    s.blockState.resize(rules_->protocolBytes());
+    for (auto& f : s.blockState) f = static_cast<std::uint8_t>(in.get(8));
+    s.robotMemory.clear();
   }
   void encodeRobot(const Swarm::State&, std::size_t, BitWriter&, bool) const override {}
   void decodeRobot(BitReader&, Swarm::State&, std::size_t, bool) const override {}
@@ -75,7 +75,7 @@ class Alg2Protocol final : public RobotProtocol,
     RobotState& rb = step.robot;
     const CellSetView placed{s.structure};
     std::vector<Word> mask(swarm_.words(), 0);
-    rules_->attachable(placed, s.faces, CellSetRef{mask});
+    rules_->attachable(placed, s.blockState, CellSetRef{mask});
     const bool attachable =
         step.siteIndex >= 0 && CellSetView{mask}.test(static_cast<std::size_t>(step.siteIndex));
     const auto walkOn = [&](const auto& why) {
@@ -154,14 +154,14 @@ class Alg2Protocol final : public RobotProtocol,
   }
 
   void attached(Swarm::State& s, CellSetView before, std::size_t site) const override {
-    std::vector<std::uint8_t> next(s.faces.size());
-    rules_->attach(before, s.faces, site, next);
-    s.faces.swap(next);
+    std::vector<std::uint8_t> next(s.blockState.size());
+    rules_->attach(before, s.blockState, site, next);
+    s.blockState.swap(next);
   }
 
   std::size_t permittedSites(const Swarm::State& s) const override {
     std::vector<Word> mask(swarm_.words(), 0);
-    rules_->attachable(CellSetView{s.structure}, s.faces, CellSetRef{mask});
+    rules_->attachable(CellSetView{s.structure}, s.blockState, CellSetRef{mask});
     return CellSetView{mask}.count();
   }
 
@@ -178,7 +178,7 @@ class Alg2Protocol final : public RobotProtocol,
       if (i >= 0)
         for (Direction d : geometry::kDirections)
           f[static_cast<int>(d)] = static_cast<std::uint8_t>(
-              verifier::faceState(s.faces, static_cast<std::size_t>(i), d));
+              verifier::faceState(s.blockState, static_cast<std::size_t>(i), d));
       v.faces.push_back(f);
     }
   }
@@ -192,7 +192,7 @@ class Alg2Protocol final : public RobotProtocol,
       const int b = swarm_.design().indexOf(geometry::neighbour(at, d));
       if (b < 0 || !placed.test(static_cast<std::size_t>(b))) continue;
       const Direction face = geometry::opposite(d);
-      if (verifier::faceState(s.faces, static_cast<std::size_t>(b), face) !=
+      if (verifier::faceState(s.blockState, static_cast<std::size_t>(b), face) !=
           verifier::FaceState::Open)
         continue;
       locks.push_back({face, verifier::rowLockPath(swarm_.design(), placed,

@@ -1,7 +1,7 @@
 #pragma once
 // Optional part of a robot protocol (planner/protocols/RobotProtocol.h): the memory abstraction
 // (planner/MemoryAbstraction.h) for a protocol whose robots remember from one walk to the next
-// (their memory kept in Swarm::State::labels, and what they count while Locating). A protocol
+// (their memory kept in Swarm::State::robotMemory, and what they count while Locating). A protocol
 // without one (RobotProtocol::memory() is nullptr) cannot be verified with its memory
 // abstracted; the exact search is unaffected.
 //
@@ -38,7 +38,7 @@ class ProtocolMemory {
   // (after's memory is that of the concrete state the step was taken from, stepped).
   virtual void summarizeMemory(const Swarm::State& /*before*/, std::size_t /*actor*/,
                                Swarm::State& after) const {
-    std::fill(after.labels.begin(), after.labels.end(), 0);
+    std::fill(after.robotMemory.begin(), after.robotMemory.end(), 0);
   }
   // Appends the questions some robot's next step may ask of the memory and the summary does
   // not answer, in increasing robot order. Contract: the memory is read only as these yes/no

@@ -13,15 +13,15 @@ class NoProtocolState final : public ProtocolStateCoding {
       throw std::logic_error("robot-level search: protocol state kept without a coding for it");
   }
   void decodeShared(BitReader&, Swarm::State& s, bool) const override {
-    s.faces.clear();
-    s.labels.clear();
+    s.blockState.clear();
+    s.robotMemory.clear();
   }
   void encodeRobot(const Swarm::State&, std::size_t, BitWriter&, bool) const override {}
   void decodeRobot(BitReader&, Swarm::State&, std::size_t, bool) const override {}
   bool robotLess(const Swarm::State&, std::size_t, std::size_t) const override { return false; }
 
  private:
-  static bool empty(const Swarm::State& s) { return s.faces.empty() && s.labels.empty(); }
+  static bool empty(const Swarm::State& s) { return s.blockState.empty() && s.robotMemory.empty(); }
 };
 
 }  // namespace

@@ -5,8 +5,8 @@
 //
 // - RobotState::flags, kRobotFlagBits bits per robot, which the core clears on arrival and the
 //   search stores and orders as they are (no coding needed);
-// - Swarm::State::faces, bytes about the world (per block, or shared by all robots);
-// - Swarm::State::labels, words of per-robot memory.
+// - Swarm::State::blockState, bytes about the world (per block, or shared by all robots);
+// - Swarm::State::robotMemory, words of per-robot memory.
 //
 // The core copies and compares both stores and never reads them. A protocol that fills either
 // one (in RobotProtocol::initialize) must give this coding; one that keeps both empty needs
@@ -48,16 +48,16 @@ class ProtocolStateCoding {
 
   // Whether the stores of `s` fit the compact widths.
   virtual bool fitsCompact(const Swarm::State& s) const = 0;
-  // Writes `faces` (written after the structure, before the robots).
+  // Writes `blockState` (written after the structure, before the robots).
   virtual void encodeShared(const Swarm::State& s, BitWriter& out, bool compact) const = 0;
-  // Reads `faces` back, and sizes `labels` for s.robots.size() robots (decodeRobot fills it).
+  // Reads `blockState` back, and sizes `robotMemory` for s.robots.size() robots (decodeRobot fills it).
   // \pre s.robots has its size
   virtual void decodeShared(BitReader& in, Swarm::State& s, bool compact) const = 0;
-  // Writes robot r's part of `labels` (written after the robot's core fields).
+  // Writes robot r's part of `robotMemory` (written after the robot's core fields).
   virtual void encodeRobot(const Swarm::State& s, std::size_t r, BitWriter& out,
                            bool compact) const = 0;
   virtual void decodeRobot(BitReader& in, Swarm::State& s, std::size_t r, bool compact) const = 0;
-  // A strict total order of robot a's and robot b's parts of `labels` (equivalent exactly when
+  // A strict total order of robot a's and robot b's parts of `robotMemory` (equivalent exactly when
   // equal), which sorts robots whose core fields and flags are equal when the search merges
   // states equal up to a permutation of robot ids.
   virtual bool robotLess(const Swarm::State& s, std::size_t a, std::size_t b) const = 0;

@@ -4,7 +4,7 @@
 // miscount slips), arrivals, attachment (who may drop on a shared site, misplaced blocks, robots
 // backing off), fault injection and the counters; a protocol owns how a robot at the structure
 // establishes its position, when it attaches, and the protocol state it keeps (RobotState::flags
-// and the two stores of Swarm::State, `faces` and `labels`, all opaque to the core).
+// and the two stores of Swarm::State, `blockState` and `robotMemory`, all opaque to the core).
 //
 // Beyond stepping, a protocol may offer optional parts, one interface each, reached through the
 // accessors below (nullptr when the protocol has none):
@@ -48,7 +48,7 @@ class RobotProtocol {
   // The suffix of the robot-level rules name, "robots:" + this: "1A", "2", "2-literal".
   virtual std::string rulesName() const = 0;
 
-  // Fills the protocol's part of the initial state (its stores `faces` and `labels`); the core
+  // Fills the protocol's part of the initial state (its stores `blockState` and `robotMemory`); the core
   // has set the marker and the robots (flags 0).
   virtual void initialize(Swarm::State&) const {}
   // Whether a robot arriving at the structure must first establish its position (Locating).
