@@ -372,12 +372,15 @@ struct VerifyResult {
   bool exploreAll = false;
   verifier::Verification verification;
   std::optional<service::SymbolicRun> symbolic;
+  // auto's directed search answered (its counterexample is not shown to be shortest).
+  std::optional<verifier::DirectedSearchResult> directed;
 
   nlohmann::json document() const {
     nlohmann::json doc =
-        symbolic ? reports::symbolicVerificationJson(verification, symbolic->outcome,
-                                                     symbolic->certificate)
-                 : reports::explicitVerificationJson(verification, exploreAll, variant);
+        symbolic   ? reports::symbolicVerificationJson(verification, symbolic->outcome,
+                                                       symbolic->certificate)
+        : directed ? reports::portfolioSearchJson(verification, variant, &*directed)
+                   : reports::explicitVerificationJson(verification, exploreAll, variant);
     reports::addDesignFields(doc, shape.file, shape.map.size());
     return doc;
   }
@@ -501,8 +504,12 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
     const bool interrupted =
         runInterruptibly([&] { result->symbolic = service::symbolicVerify(request); });
     result->verification = result->symbolic->verification;
-    // Explicit search answered first under auto: its counts, reported as explicit search's.
-    if (result->symbolic->explicitAnswered) result->symbolic.reset();
+    // Explicit (or the directed) search answered first under auto: its counts, reported as
+    // that search's.
+    if (result->symbolic->explicitAnswered) {
+      result->directed = std::move(result->symbolic->directed);
+      result->symbolic.reset();
+    }
     return finish(result, interrupted);
   }
   verifier::SearchOptions search;

@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 import cairn
-from conftest import cli, library, without_seconds
+from conftest import SHAPES, cli, library, without_seconds
 
 # Small designs, so that the whole suite stays within seconds.
 SMALL = library(12, valid_only=False)
@@ -120,6 +120,23 @@ def test_auto_gives_explicit_searchs_answer_as_the_cli_does(tmp_path, caplog):
     same(r, doc)
     assert any("auto: explicit search answered first" in rec.getMessage()
                for rec in caplog.records)
+
+
+def test_auto_gives_the_directed_searchs_answer_as_the_cli_does():
+    # The literal alg2's dead end on the 208-cell U lies 79 attachments deep: breadth-first
+    # search and BMC do not get there, auto's directed search does, with a trace not shown to be
+    # shortest.
+    path = SHAPES / "real-size" / "u-20x20.shape"
+    code, doc = cli("verify", path, "--rules", "alg2", "--max-memory", "2G", "--time-limit", "60")
+    r = cairn.verify(cairn.Shape.from_file(str(path)), rules="alg2", max_memory="2G",
+                     time_limit=60)
+    assert code == 1 and doc["engine"] == "directed"
+    assert doc["counterexample"]["shortest"] is False
+    mine = r.to_dict()
+    for d in (mine, doc):
+        d["directed"].pop("seconds")
+    same_doc = without_seconds(mine) == without_seconds(doc)
+    assert same_doc, (mine, doc)
 
 
 def test_the_engines_log_lines_go_to_the_cairn_logger(caplog, capfd):
