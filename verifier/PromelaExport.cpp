@@ -270,31 +270,28 @@ std::string exportPromela(const ShapeMap& design, std::string_view rules) {
 
 // ---- the guards' building blocks (verifier/PromelaGuards.h) -------------------------------------
 
-PromelaExpr anyOf(const std::vector<PromelaExpr>& terms) {
+namespace {
+
+// anyOf and allOf are duals: a term equal to `absorbing` decides the whole expression, a term
+// equal to its negation drops out.
+PromelaExpr joined(const std::vector<PromelaExpr>& terms, bool absorbing, const char* op) {
   std::vector<const PromelaExpr*> kept;
   for (const PromelaExpr& t : terms) {
-    if (t.isTrue()) return kPromelaTrue;
-    if (!t.isFalse()) kept.push_back(&t);
+    if (absorbing ? t.isTrue() : t.isFalse()) return absorbing ? kPromelaTrue : kPromelaFalse;
+    if (!(absorbing ? t.isFalse() : t.isTrue())) kept.push_back(&t);
   }
-  if (kept.empty()) return kPromelaFalse;
+  if (kept.empty()) return absorbing ? kPromelaFalse : kPromelaTrue;
   if (kept.size() == 1) return *kept[0];
   std::string s = "(";
-  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? " || " : "") + kept[i]->text;
+  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? op : "") + kept[i]->text;
   return {s + ")"};
 }
 
-PromelaExpr allOf(const std::vector<PromelaExpr>& terms) {
-  std::vector<const PromelaExpr*> kept;
-  for (const PromelaExpr& t : terms) {
-    if (t.isFalse()) return kPromelaFalse;
-    if (!t.isTrue()) kept.push_back(&t);
-  }
-  if (kept.empty()) return kPromelaTrue;
-  if (kept.size() == 1) return *kept[0];
-  std::string s = "(";
-  for (std::size_t i = 0; i < kept.size(); ++i) s += (i ? " && " : "") + kept[i]->text;
-  return {s + ")"};
-}
+}  // namespace
+
+PromelaExpr anyOf(const std::vector<PromelaExpr>& terms) { return joined(terms, true, " || "); }
+
+PromelaExpr allOf(const std::vector<PromelaExpr>& terms) { return joined(terms, false, " && "); }
 
 PromelaExpr notOf(const PromelaExpr& e) {
   if (e.isTrue()) return kPromelaFalse;
