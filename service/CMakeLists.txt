@@ -9,3 +9,6 @@ target_include_directories(cairn_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cairn_service PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
 target_link_libraries(cairn_service PUBLIC cairn_geometry cairn_verifier cairn_planner cairn_reports
                       nlohmann_json::nlohmann_json Threads::Threads)
+# The checkpoint fingerprint names the cairn that wrote it.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/CheckpointFingerprint.cpp PROPERTIES
+                            COMPILE_DEFINITIONS CAIRN_VERSION="${PROJECT_VERSION}")

@@ -30,14 +30,12 @@
 #include <thread>
 
 #include "geometry/InputError.h"
-#include "planner/AnyRobotsSearch.h"
-#include "planner/DistributedRobotSearch.h"
-#include "planner/MemoryAbstraction.h"
 #include "planner/RobotVerifier.h"
-#include "planner/Swarm.h"
 #include "reports/RobotVerifyReport.h"
 #include "reports/SymbolicReport.h"
 #include "reports/VerifyReport.h"
+#include "service/CheckpointFingerprint.h"
+#include "service/RobotVerify.h"
 #include "service/SymbolicVerify.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
@@ -177,26 +175,6 @@ verifier::Verdict runSymbolicVerify(const SymbolicRequest& r) {
 
 // ---- the distributed driver (--mpi, --checkpoint, --resume) -----------------------------------
 
-// What a checkpoint must have been written for ("key=value" lines, compared on --resume): this
-// cairn, the design's cells about its marker, the rule set, its variant, and --explore-all.
-std::string fingerprintOf(const geometry::ShapeMap& design, const std::string& rules,
-                          const std::string& variant, bool exploreAll) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  auto mix = [&](std::int64_t v) {
-    for (int i = 0; i < 8; ++i) h = (h ^ static_cast<std::uint8_t>(v >> (8 * i))) * 0x100000001b3ull;
-  };
-  for (const geometry::Cell& c : design.cells()) {
-    mix(c.x);
-    mix(c.y);
-  }
-  mix(design.markerEdge() ? static_cast<std::int64_t>(*design.markerEdge()) + 1 : 0);
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(h));
-  return std::string("cairn=") + CAIRN_VERSION + "\ndesign=" + std::to_string(design.size()) +
-         " cells, hash " + hash + "\nrules=" + rules + "\nvariant=" +
-         (variant.empty() ? "none" : variant) + "\nexplore-all=" + (exploreAll ? "yes" : "no");
-}
-
 // The options the distributed driver cannot honour, refused before any work.
 void checkDistributedOptions(const VerifyOptions& o) {
   if (o.checkpointEveryGiven && o.checkpoint.empty())
@@ -234,7 +212,7 @@ verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
                                           const VerifyOptions& o, verifier::DistributedStats& cost) {
   verifier::DistributedOptions d;
   if (o.mpi) d.comm = &mpi::world();
-  d.fingerprint = fingerprintOf(design, info.name, variant, o.exploreAll);
+  d.fingerprint = checkpointFingerprint(design, info.name, variant, o.exploreAll);
   if (o.resumeGiven) {
     // Every rank reads the file; one that cannot must not leave the others waiting.
     std::optional<InputError> unreadable;
@@ -278,6 +256,39 @@ verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
 
 // ---- robot level (--robots) ------------------------------------------------------------------
 
+// The request of `verify --robots`, from the options (the design is read by runRobotVerify).
+RobotVerifyRequest robotRequest(const VerifyOptions& o) {
+  RobotVerifyRequest r;
+  r.file = o.file;
+  r.algorithm = o.algorithm;
+  r.robots = o.robots;
+  r.anyRobots = o.anyRobots;
+  r.collisions = o.collisions;
+  r.dropOnRobot = o.dropOnRobot;
+  r.ties = o.ties;
+  r.alg2Literal = o.alg2Literal;
+  r.abstractMemory = o.abstractMemory;
+  r.symmetry = o.symmetry;
+  r.maxStates = o.maxStates;
+  r.maxMemory = o.maxMemory;
+  r.timeLimit = o.timeLimit;
+  r.threads = o.threads;
+  if (o.mpi) {
+    r.comm = &mpi::world();
+    r.ranksOnThisMachine = mpi::ranksOnThisMachine();
+  }
+  auto line = std::make_shared<ProgressLine>("verify");
+  const std::string what = o.anyRobots ? "robot-level, any number of robots, depth "
+                                       : "robot-level, depth ";
+  r.progress = [line, what](const verifier::SearchProgress& p) {
+    if (line->due())
+      line->show(what + std::to_string(p.layer) + ", " + roughCount(p.states) + " states, " +
+                 roughCount(p.seconds > 0 ? p.states / p.seconds : 0.0) + "/s, " +
+                 roughBytes(p.memoryBytes));
+  };
+  return r;
+}
+
 int runRobotVerify(const VerifyOptions& o) {
   if (!o.rules.empty() || !o.variant.empty())
     throw InputError("--robots", 0, 0,
@@ -285,111 +296,37 @@ int runRobotVerify(const VerifyOptions& o) {
   if (o.allMarkers) throw InputError("--robots", 0, 0, "cannot be combined with --all-markers");
   if (o.algorithm.empty())
     throw UsageError("--robots", "needs --algorithm " + planner::robotAlgorithmNames());
-  const planner::RobotAlgorithmInfo& algorithm = robotAlgorithmByName(o.algorithm);
-  if (o.alg2Literal && !algorithm.hasLiteralProtocol())
-    throw InputError("--alg2-literal", 0, 0, "applies to --algorithm 2 only");
-  if (o.abstractMemory && o.mpi)
-    throw InputError("--abstract-memory", 0, 0, "cannot be combined with --mpi");
-  if (o.anyRobots && (o.abstractMemory || o.mpi || o.symmetry))
-    throw InputError("--robots", 0, 0,
-                     "any: the abstraction for any number of robots cannot be combined with "
-                     "--abstract-memory, --mpi or --symmetry");
-  planner::SwarmOptions swarmOptions;
-  swarmOptions.collisions = collisionsFor(algorithm, o.collisions, o.dropOnRobot, o.ties);
-  swarmOptions.alg2Literal = o.alg2Literal;
+  const RobotVerifyRequest request = robotRequest(o);
+  const planner::RobotAlgorithmInfo& algorithm = checkRobotRequest(request);
 
   geometry::ShapeMap design = loadShape(o.file);
   checkCellLimit(o.file, design, verifier::kMaxVerifierCells, "robot-level verification");
   if (!o.marker.empty()) design = relocateMarker(o.file, design, o.marker);
   warnIfInvalid(o.file, design, "verifying", algorithm.markerRules);
-  std::optional<planner::Swarm> swarm;
-  try {
-    swarm.emplace(design, algorithm, o.robots, swarmOptions);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(o.file, 0, 0, std::string("algorithm ") + o.algorithm + ": " + e.what());
-  }
-  if (o.abstractMemory) {
-    if (const std::string why = planner::memoryAbstractionObstacle(*swarm); !why.empty())
-      throw InputError("--abstract-memory", 0, 0, why);
-  }
-  planner::InterleavingOptions search;
-  search.maxStates = o.maxStates;
-  search.maxMemoryBytes = memoryLimit(o.maxMemory);
-  // The default share of the machine is divided among the ranks on it; --max-memory is per rank.
-  if (o.mpi && o.maxMemory.empty()) search.maxMemoryBytes /= mpi::ranksOnThisMachine();
-  search.timeLimitSeconds = o.timeLimit;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  search.threads = o.threads != 0 ? o.threads : std::min(2u, cores);
-  if (o.anyRobots) {
-    planner::AnyRobotsOptions any;
-    static_cast<planner::InterleavingOptions&>(any) = search;
-    auto line = std::make_shared<ProgressLine>("verify");
-    any.progress = [line](const verifier::SearchProgress& p) {
-      if (line->due())
-        line->show("robot-level, any number of robots, depth " + std::to_string(p.layer) +
-                   ", " + roughCount(p.states) + " states, " +
-                   roughCount(p.seconds > 0 ? p.states / p.seconds : 0.0) + "/s, " +
-                   roughBytes(p.memoryBytes));
-    };
-    planner::RobotVerification v;
+  const bool spread = request.comm != nullptr && request.comm->size() > 1;
+  const RobotVerifyRun run = [&] {
     try {
-      v = planner::verifyAnyRobots(design, algorithm, swarmOptions, any);
-    } catch (const std::length_error& e) {
-      throw InputError(o.file, 0, 0, e.what());
+      return robotVerify(request, design);
+    } catch (const InputError&) {
+      throw;  // every rank refuses the request alike
+    } catch (const std::bad_alloc&) {
+      // One rank out of memory would leave the others waiting in a collective.
+      if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
+      throw;
+    } catch (const std::exception& e) {
+      if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
+      throw;
     }
-    emit({o.json, o.file, design.size(), o.resources},
-         [&] {
-           nlohmann::json doc = reports::robotVerificationJson(v, *swarm);
-           if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
-           return doc;
-         },
-         [&] { return reports::robotVerificationText(o.file, design, v); });
-    return exitCodeFor(v.verdict);
-  }
-  auto line = std::make_shared<ProgressLine>("verify");
-  search.progress = [line](const verifier::SearchProgress& p) {
-    if (line->due())
-      line->show("robot-level, depth " + std::to_string(p.layer) + ", " + roughCount(p.states) +
-                 " states, " + roughCount(p.seconds > 0 ? p.states / p.seconds : 0.0) + "/s, " +
-                 roughBytes(p.memoryBytes));
-  };
-  planner::RobotVerification v;
-  planner::DistributedRobotStats cost;
-  verifier::Communicator* comm = o.mpi ? &mpi::world() : nullptr;
-  const bool spread = comm != nullptr && comm->size() > 1;
-  try {
-    if (o.mpi) {
-      planner::DistributedRobotOptions d;
-      d.comm = comm;
-      v = planner::verifyRobotsDistributed(*swarm, search, true, o.symmetry, d, &cost);
-    } else if (o.abstractMemory) {
-      v = planner::verifyRobotsWithoutMemory(*swarm, search, o.symmetry);
-    } else {
-      v = planner::verifyRobots(*swarm, search, true, o.symmetry);
-    }
-  } catch (const std::length_error& e) {
-    // Every rank refuses the design alike, before any exchange.
-    throw InputError(o.file, 0, 0, e.what());
-  } catch (const std::bad_alloc&) {
-    // One rank out of memory would leave the others waiting in a collective.
-    if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
-    // The system refused memory before the limit was reached: still an answer, describing the
-    // run as the search would have.
-    v = planner::refusedMemoryVerification(*swarm, search, o.symmetry, o.abstractMemory, o.mpi);
-  } catch (const std::exception& e) {
-    if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
-    throw;
-  }
-  const std::vector<std::string> instead =
-      reports::robotAlternatives(v, *swarm, o.abstractMemory, o.symmetry);
+  }();
+  const planner::RobotVerification& v = run.verification;
   emit({o.json, o.file, design.size(), o.resources},
        [&] {
-         nlohmann::json doc = reports::robotVerificationJson(v, *swarm, instead);
-         if (o.mpi) doc["mpi"] = reports::distributedRobotJson(v, cost);
+         nlohmann::json doc = reports::robotVerificationJson(v, *run.swarm, run.instead);
+         if (o.mpi) doc["mpi"] = reports::distributedRobotJson(v, run.cost);
          if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
          return doc;
        },
-       [&] { return reports::robotVerificationText(o.file, design, v, instead); });
+       [&] { return reports::robotVerificationText(o.file, design, v, run.instead); });
   return exitCodeFor(v.verdict);
 }
 
