@@ -35,6 +35,7 @@
 #include "reports/Escape.h"
 #include "reports/HtmlReport.h"
 #include "reports/PlanReport.h"
+#include "reports/RobotVerifyReport.h"
 #include "reports/SimulateReport.h"
 #include "reports/SwarmSvg.h"
 #include "reports/SweepReport.h"
@@ -45,6 +46,7 @@
 #include "service/ExplicitVerify.h"
 #include "service/Lookups.h"
 #include "service/NumberChecks.h"
+#include "service/RobotVerify.h"
 #include "service/SweepRequest.h"
 #include "service/SymbolicVerify.h"
 #include "verifier/Interrupt.h"
@@ -537,6 +539,66 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
   return finish(result, interrupted);
 }
 
+// verify_robots(): the robot step machines (SPEC §5), the request of `verify --robots`.
+struct RobotVerifyResult {
+  Shape shape;  // with the marker where the run had it
+  std::optional<service::RobotVerifyRun> answer;  // set once the run returned
+  nlohmann::json document() const {
+    const service::RobotVerifyRun& run = *answer;
+    nlohmann::json doc = reports::robotVerificationJson(run.verification, *run.swarm, run.instead);
+    reports::addDesignFields(doc, shape.file, shape.map.size());
+    return doc;
+  }
+  std::string text() const {
+    return reports::robotVerificationText(shape.file, shape.map, answer->verification,
+                                          answer->instead);
+  }
+  // A counterexample's violating state, else the design.
+  std::string svg() const {
+    const service::RobotVerifyRun& run = *answer;
+    if (run.verification.counterexample)
+      return reports::swarmSvg(run.swarm->view(run.verification.counterexample->state));
+    return reports::designSvg(shape.map, {});
+  }
+};
+
+// `robots`: a count, or "any" (the abstraction for every count, planner/AnyRobotsSearch.h).
+py::object verifyRobots(const Shape& shapeIn, py::object robotsArg, const std::string& algorithm,
+                        std::optional<std::string> marker, const std::string& collisions,
+                        bool dropOnRobot, const std::string& ties, bool alg2Literal,
+                        bool abstractMemory, bool symmetry, py::object maxStatesArg,
+                        py::object maxMemory, py::object timeLimitArg, py::object threadsArg) {
+  service::RobotVerifyRequest request;
+  request.file = shapeIn.file;
+  request.anyRobots = py::isinstance<py::str>(robotsArg) && py::cast<std::string>(robotsArg) == "any";
+  // The range of the command's --robots (tools/CmdVerify.cpp).
+  request.robots =
+      request.anyRobots ? 1 : static_cast<int>(countArgument(robotsArg, "--robots", 1, 64));
+  request.algorithm = algorithm;
+  request.collisions = collisions;
+  request.dropOnRobot = dropOnRobot;
+  request.ties = ties;
+  request.alg2Literal = alg2Literal;
+  request.abstractMemory = abstractMemory;
+  request.symmetry = symmetry;
+  request.maxStates =
+      countArgument(maxStatesArg, "--max-states", 0, service::maxOf<std::uint64_t>());
+  request.maxMemory = byteSize(maxMemory);
+  request.timeLimit = secondsArgument(timeLimitArg, "--time-limit");
+  request.threads =
+      static_cast<unsigned>(countArgument(threadsArg, "--threads", 0, service::kMaxThreads));
+  // As the command does: the options are checked before the design is used.
+  service::checkRobotRequest(request);
+  service::checkCellLimit(shapeIn.file, shapeIn.map, verifier::kMaxVerifierCells,
+                          "robot-level verification");
+  auto result = std::make_shared<RobotVerifyResult>();
+  result->shape = shapeIn;
+  if (marker) result->shape.map = service::relocateMarker(shapeIn.file, shapeIn.map, *marker);
+  const bool interrupted = runInterruptibly(
+      [&] { result->answer.emplace(service::robotVerify(request, result->shape.map)); });
+  return finish(result, interrupted);
+}
+
 struct ReplayResult {
   Shape shape;
   std::string rules;
@@ -918,6 +980,28 @@ PYBIND11_MODULE(_cairn, m) {
         "cairn verify: every order of attachment under a rule set; the options are the "
         "command's (max_memory in bytes or as '2G'; 0 means no limit). With all_markers=True, "
         "every design cell as the marker: an AllMarkersResult");
+
+  resultClass<RobotVerifyResult>(m, "RobotVerifyResult", "What verify_robots() found")
+      .def_property_readonly("verdict",
+                             [](const RobotVerifyResult& r) {
+                               return std::string(verifier::toString(r.answer->verification.verdict));
+                             })
+      .def_property_readonly("rules",
+                             [](const RobotVerifyResult& r) { return r.answer->verification.rules; })
+      .def_property_readonly(
+          "states", [](const RobotVerifyResult& r) { return toPython(r.document()["states"]); })
+      .def_property_readonly("limit", [](const RobotVerifyResult& r) -> py::object {
+        if (r.answer->verification.limit == verifier::Limit::None) return py::none();
+        return py::str(std::string(verifier::limitName(r.answer->verification.limit)));
+      });
+  m.def("verify_robots", &verifyRobots, py::arg("shape"), py::arg("robots") = 2,
+        py::arg("algorithm") = "2", py::arg("marker") = py::none(), py::arg("collisions") = "",
+        py::arg("drop_on_robot") = false, py::arg("ties") = "", py::arg("alg2_literal") = false,
+        py::arg("abstract_memory") = false, py::arg("symmetry") = false,
+        py::arg("max_states") = 0, py::arg("max_memory") = py::none(),
+        py::arg("time_limit") = 0.0, py::arg("threads") = 0,
+        "cairn verify --robots: every interleaving of K robots' single steps (robots='any': "
+        "for every number of robots); the options are the command's");
 
   resultClass<AllMarkersResult>(m, "AllMarkersResult", "What verify(all_markers=True) found")
       .def_property_readonly("verdict", [](const AllMarkersResult& r) {

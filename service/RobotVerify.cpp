@@ -1,5 +1,6 @@
 #include "service/RobotVerify.h"
 
+#include <memory>
 #include <stdexcept>
 
 #include "geometry/InputError.h"
@@ -37,7 +38,7 @@ RobotVerifyRun robotVerify(const RobotVerifyRequest& r, const geometry::ShapeMap
 
   RobotVerifyRun run;
   try {
-    run.swarm.emplace(design, algorithm, r.robots, swarmOptions);
+    run.swarm = std::make_unique<const planner::Swarm>(design, algorithm, r.robots, swarmOptions);
   } catch (const std::invalid_argument& e) {
     throw InputError(r.file, 0, 0, std::string("algorithm ") + r.algorithm + ": " + e.what());
   }

@@ -9,7 +9,7 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -48,9 +48,10 @@ struct RobotVerifyRequest {
   std::function<void(const verifier::SearchProgress&)> progress;
 };
 
-// What the run found, with the swarm it searched (the documents draw its states).
+// What the run found, with the swarm it searched (the documents draw its states). The swarm is
+// held by pointer: its protocol refers to it, so it must not move when the result does.
 struct RobotVerifyRun {
-  std::optional<planner::Swarm> swarm;
+  std::unique_ptr<const planner::Swarm> swarm;
   planner::RobotVerification verification;
   planner::DistributedRobotStats cost;  // with comm: how the ranks shared the search
   // For a run a budget stopped, the options that may finish it (reports::robotAlternatives);

@@ -14,6 +14,7 @@ from ._cairn import (
     Interrupted,
     PlanResult,
     ReplayResult,
+    RobotVerifyResult,
     Shape,
     SimulateResult,
     SweepResult,
@@ -25,6 +26,7 @@ from ._cairn import (
     sweep,
     validate,
     verify,
+    verify_robots,
 )
 
 __all__ = [
@@ -34,6 +36,7 @@ __all__ = [
     "Interrupted",
     "PlanResult",
     "ReplayResult",
+    "RobotVerifyResult",
     "Shape",
     "SimulateResult",
     "SweepResult",
@@ -45,4 +48,5 @@ __all__ = [
     "sweep",
     "validate",
     "verify",
+    "verify_robots",
 ]
