@@ -7,7 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "geometry/InputError.h"
 #include "geometry/ShapeParser.h"
+#include "reports/RobotVerifyReport.h"
+#include "reports/SwarmSvg.h"
+#include "service/RobotVerify.h"
 #include "service/SymbolicVerify.h"
 #include "tests/CliRunner.h"
 #include "tests/TempDir.h"
@@ -135,4 +139,54 @@ TEST_CASE("verify --robots: a run the system refuses memory describes itself as 
     CHECK(a[field] == b[field]);
   }
   CHECK(b["rules"] == "robots:1C");
+}
+
+TEST_CASE("robot-level verify as a service: the command's document, and a result that may move") {
+  // The literal Alg 2 dead-ends on the L-tromino (a counterexample whose last state is drawn).
+  const geometry::ShapeMap tromino = geometry::parseShape("##\nM.\n", "tromino.shape");
+  service::RobotVerifyRequest request;
+  request.file = "tromino.shape";
+  request.algorithm = "2";
+  request.alg2Literal = true;
+  request.robots = 2;
+  // Kept as the Python module keeps it, moved out of the call and again when the vector grows:
+  // the swarm's protocol must still refer to a live swarm (the last state is drawn through it).
+  std::vector<service::RobotVerifyRun> kept;
+  for (int i = 0; i < 4; ++i) kept.push_back(service::robotVerify(request, tromino));
+  std::vector<std::string> filler(64, std::string(256, 'x'));  // reuses what was freed
+  const service::RobotVerifyRun& run = kept.front();
+  REQUIRE(run.verification.verdict == verifier::Verdict::Counterexample);
+  const auto untimed = [](nlohmann::json d) {
+    d.erase("elapsed_seconds");
+    return d;
+  };
+  const nlohmann::json doc =
+      untimed(reports::robotVerificationJson(run.verification, *run.swarm, run.instead));
+  const std::string last = reports::swarmSvg(run.swarm->view(run.verification.counterexample->state));
+  for (const service::RobotVerifyRun& other : kept) {
+    CHECK(untimed(reports::robotVerificationJson(other.verification, *other.swarm,
+                                                 other.instead)) == doc);
+    CHECK(reports::swarmSvg(other.swarm->view(other.verification.counterexample->state)) == last);
+  }
+  CHECK(reports::robotVerificationText("tromino.shape", tromino, run.verification, run.instead)
+            .find("counterexample") != std::string::npos);
+
+  // The command on the same design and options prints the same document.
+  test::TempDir dir;
+  const std::string path = dir.write("tromino.shape", "##\nM.\n");
+  const auto cli =
+      test::runCairn("verify " + q(path) + " --robots 2 --algorithm 2 --alg2-literal --json");
+  REQUIRE(cli.exitCode == 1);
+  nlohmann::json expected = untimed(nlohmann::json::parse(cli.out));
+  expected.erase("file");
+  expected.erase("cells");
+  CHECK(doc == expected);
+
+  // Combinations no search honours are refused before the design is used, naming the option.
+  request.algorithm = "1B";
+  CHECK_THROWS_WITH(service::checkRobotRequest(request), Catch::Contains("--algorithm 2 only"));
+  request.alg2Literal = false;
+  request.anyRobots = true;
+  request.symmetry = true;
+  CHECK_THROWS_WITH(service::robotVerify(request, tromino), Catch::Contains("--symmetry"));
 }
