@@ -541,7 +541,7 @@ py::object verify(const Shape& shapeIn, const std::string& rulesName,
 
 // verify_robots(): the robot step machines (SPEC §5), the request of `verify --robots`.
 struct RobotVerifyResult {
-  Shape shape;  // with the marker where the run had it
+  Shape shape;                                    // with the marker where the run had it
   std::optional<service::RobotVerifyRun> answer;  // set once the run returned
   nlohmann::json document() const {
     const service::RobotVerifyRun& run = *answer;
@@ -570,7 +570,8 @@ py::object verifyRobots(const Shape& shapeIn, py::object robotsArg, const std::s
                         py::object maxMemory, py::object timeLimitArg, py::object threadsArg) {
   service::RobotVerifyRequest request;
   request.file = shapeIn.file;
-  request.anyRobots = py::isinstance<py::str>(robotsArg) && py::cast<std::string>(robotsArg) == "any";
+  request.anyRobots =
+      py::isinstance<py::str>(robotsArg) && py::cast<std::string>(robotsArg) == "any";
   // The range of the command's --robots (tools/CmdVerify.cpp).
   request.robots =
       request.anyRobots ? 1 : static_cast<int>(countArgument(robotsArg, "--robots", 1, 64));
@@ -982,12 +983,13 @@ PYBIND11_MODULE(_cairn, m) {
         "every design cell as the marker: an AllMarkersResult");
 
   resultClass<RobotVerifyResult>(m, "RobotVerifyResult", "What verify_robots() found")
-      .def_property_readonly("verdict",
-                             [](const RobotVerifyResult& r) {
-                               return std::string(verifier::toString(r.answer->verification.verdict));
-                             })
-      .def_property_readonly("rules",
-                             [](const RobotVerifyResult& r) { return r.answer->verification.rules; })
+      .def_property_readonly(
+          "verdict",
+          [](const RobotVerifyResult& r) {
+            return std::string(verifier::toString(r.answer->verification.verdict));
+          })
+      .def_property_readonly(
+          "rules", [](const RobotVerifyResult& r) { return r.answer->verification.rules; })
       .def_property_readonly(
           "states", [](const RobotVerifyResult& r) { return toPython(r.document()["states"]); })
       .def_property_readonly("limit", [](const RobotVerifyResult& r) -> py::object {
@@ -997,9 +999,8 @@ PYBIND11_MODULE(_cairn, m) {
   m.def("verify_robots", &verifyRobots, py::arg("shape"), py::arg("robots") = 2,
         py::arg("algorithm") = "2", py::arg("marker") = py::none(), py::arg("collisions") = "",
         py::arg("drop_on_robot") = false, py::arg("ties") = "", py::arg("alg2_literal") = false,
-        py::arg("abstract_memory") = false, py::arg("symmetry") = false,
-        py::arg("max_states") = 0, py::arg("max_memory") = py::none(),
-        py::arg("time_limit") = 0.0, py::arg("threads") = 0,
+        py::arg("abstract_memory") = false, py::arg("symmetry") = false, py::arg("max_states") = 0,
+        py::arg("max_memory") = py::none(), py::arg("time_limit") = 0.0, py::arg("threads") = 0,
         "cairn verify --robots: every interleaving of K robots' single steps (robots='any': "
         "for every number of robots); the options are the command's");
 

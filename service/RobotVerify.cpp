@@ -89,7 +89,7 @@ RobotVerifyRun robotVerify(const RobotVerifyRequest& r, const geometry::ShapeMap
     // The system refused memory before the limit was reached: still an answer, describing the
     // run as the search would have.
     run.verification = planner::refusedMemoryVerification(swarm, search, r.symmetry,
-                                                           r.abstractMemory, r.comm != nullptr);
+                                                          r.abstractMemory, r.comm != nullptr);
   }
   run.instead = reports::robotAlternatives(run.verification, swarm, r.abstractMemory, r.symmetry);
   return run;

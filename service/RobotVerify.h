@@ -25,8 +25,8 @@ namespace cairn::service {
 
 // What `verify FILE --robots K|any --algorithm A ...` asks for, the options as given.
 struct RobotVerifyRequest {
-  std::string file;       // the design's name in messages
-  std::string algorithm;  // --algorithm; \pre not empty (a front end says what is missing)
+  std::string file;        // the design's name in messages
+  std::string algorithm;   // --algorithm; \pre not empty (a front end says what is missing)
   int robots = 1;          // --robots K, K >= 1 (1 with anyRobots)
   bool anyRobots = false;  // --robots any
   std::string collisions;  // --collisions share|wait, empty: the algorithm's default

@@ -162,7 +162,8 @@ TEST_CASE("robot-level verify as a service: the command's document, and a result
   };
   const nlohmann::json doc =
       untimed(reports::robotVerificationJson(run.verification, *run.swarm, run.instead));
-  const std::string last = reports::swarmSvg(run.swarm->view(run.verification.counterexample->state));
+  const std::string last =
+      reports::swarmSvg(run.swarm->view(run.verification.counterexample->state));
   for (const service::RobotVerifyRun& other : kept) {
     CHECK(untimed(reports::robotVerificationJson(other.verification, *other.swarm,
                                                  other.instead)) == doc);

@@ -278,8 +278,8 @@ RobotVerifyRequest robotRequest(const VerifyOptions& o) {
     r.ranksOnThisMachine = mpi::ranksOnThisMachine();
   }
   auto line = std::make_shared<ProgressLine>("verify");
-  const std::string what = o.anyRobots ? "robot-level, any number of robots, depth "
-                                       : "robot-level, depth ";
+  const std::string what =
+      o.anyRobots ? "robot-level, any number of robots, depth " : "robot-level, depth ";
   r.progress = [line, what](const verifier::SearchProgress& p) {
     if (line->due())
       line->show(what + std::to_string(p.layer) + ", " + roughCount(p.states) + " states, " +
@@ -319,14 +319,15 @@ int runRobotVerify(const VerifyOptions& o) {
     }
   }();
   const planner::RobotVerification& v = run.verification;
-  emit({o.json, o.file, design.size(), o.resources},
-       [&] {
-         nlohmann::json doc = reports::robotVerificationJson(v, *run.swarm, run.instead);
-         if (o.mpi) doc["mpi"] = reports::distributedRobotJson(v, run.cost);
-         if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
-         return doc;
-       },
-       [&] { return reports::robotVerificationText(o.file, design, v, run.instead); });
+  emit(
+      {o.json, o.file, design.size(), o.resources},
+      [&] {
+        nlohmann::json doc = reports::robotVerificationJson(v, *run.swarm, run.instead);
+        if (o.mpi) doc["mpi"] = reports::distributedRobotJson(v, run.cost);
+        if (o.resources) doc["resources"] = {{"engine_peak_bytes", v.peakMemoryBytes}};
+        return doc;
+      },
+      [&] { return reports::robotVerificationText(o.file, design, v, run.instead); });
   return exitCodeFor(v.verdict);
 }
 
