@@ -59,6 +59,28 @@ TEST_CASE("withKeyWidth refuses a key beyond its widest with the one message") {
                   search::KeyTooWide);
 }
 
+// What withExactKeyWidth<Max> ran: the width it dispatched to, or 0 for the widening fallback.
+template <std::size_t Max>
+std::size_t exactWidthFor(std::size_t words) {
+  return search::withExactKeyWidth<Max>(
+      words, [](auto width) { return decltype(width)::value; }, [] { return std::size_t{0}; });
+}
+
+TEST_CASE("withExactKeyWidth runs a supported width itself and widens every other one") {
+  CHECK(exactWidthFor<8>(1) == 1);
+  CHECK(exactWidthFor<8>(2) == 2);
+  CHECK(exactWidthFor<8>(4) == 4);
+  CHECK(exactWidthFor<8>(8) == 8);
+  // Between two supported widths, beyond the widest, and none at all: the fallback.
+  CHECK(exactWidthFor<8>(3) == 0);
+  CHECK(exactWidthFor<8>(5) == 0);
+  CHECK(exactWidthFor<8>(7) == 0);
+  CHECK(exactWidthFor<8>(16) == 0);
+  CHECK(exactWidthFor<8>(0) == 0);
+  CHECK(exactWidthFor<64>(16) == 16);
+  CHECK(exactWidthFor<64>(65) == 0);
+}
+
 // ---- the walk-back --------------------------------------------------------------------------
 
 // Keys 0 | 16, 17 | 32, 33 (a key's projection is key >> 4). Successors of k: k + 16 and

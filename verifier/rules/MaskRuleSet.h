@@ -18,6 +18,7 @@
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/RuleSet.h"
+#include "verifier/search/KeyWidth.h"
 
 namespace cairn::verifier {
 
@@ -27,22 +28,20 @@ class MaskRuleSet : public RuleSet {
   explicit MaskRuleSet(const geometry::ShapeMap& design) : design_(design), masks_(design) {}
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const final {
-    if (p.words.size() == masks_.words()) {
-      switch (masks_.words()) {
-        case 1:
-          return run<1>(p, out);
-        case 2:
-          return run<2>(p, out);
-        case 4:
-          return run<4>(p, out);
-        case 8:
-          return run<8>(p, out);
-      }
-    }
-    // Any other width (a caller using wordsFor(n) words): widen, compute, narrow.
-    const CellBits<kMaxWords> wide = widen(p);
-    const CellBits<kMaxWords> r = self().template sites<kMaxWords>(wide);
-    for (std::size_t i = 0; i < out.words.size(); ++i) out.words[i] = i < kMaxWords ? r.w[i] : 0;
+    // The design's own width (1, 2, 4 or 8 words, what the explorer passes) runs at that width;
+    // any other (a caller using wordsFor(n) words): widen, compute, narrow.
+    const auto wide = [&] {
+      const CellBits<kMaxWords> r = self().template sites<kMaxWords>(widen(p));
+      for (std::size_t i = 0; i < out.words.size(); ++i) out.words[i] = i < kMaxWords ? r.w[i] : 0;
+    };
+    if (p.words.size() != masks_.words()) return wide();
+    search::withExactKeyWidth<kMaxWords>(
+        p.words.size(),
+        [&](auto width) {
+          constexpr std::size_t K = decltype(width)::value;
+          self().template sites<K>(CellBits<K>::fromView(p)).store(out);
+        },
+        wide);
   }
 
   std::string refusal(CellSetView p, std::span<const std::uint8_t>, std::size_t site) const final {
@@ -80,11 +79,6 @@ class MaskRuleSet : public RuleSet {
 
  private:
   const Self& self() const { return static_cast<const Self&>(*this); }
-
-  template <std::size_t K>
-  void run(CellSetView p, CellSetRef out) const {
-    self().template sites<K>(CellBits<K>::fromView(p)).store(out);
-  }
 
   CellBits<kMaxWords> widen(CellSetView p) const {
     CellBits<kMaxWords> b;

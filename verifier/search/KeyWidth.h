@@ -51,4 +51,22 @@ decltype(auto) withKeyWidth(std::size_t words, std::size_t protocolBytes, std::s
   }
 }
 
+// The exact match with a widening fallback, for code that reads data already laid out with
+// `words` words (a rule set handed a caller's cell set) and so cannot pad it to the next width:
+// withExactKeyWidth<Max>(words, f, widen) calls f(std::integral_constant<std::size_t, K>{}) when
+// `words` is one of the supported widths (1, 2, 4, ... Max) itself, and widen() for any other
+// width (between two supported ones, or beyond Max), returning what the one called returns.
+// Both must return the same type.
+template <std::size_t Max = kMaxKeyWords, std::size_t K = 1, class F, class G>
+decltype(auto) withExactKeyWidth(std::size_t words, F&& f, G&& widen) {
+  static_assert(K <= Max && (Max & (Max - 1)) == 0, "Max is a power of two");
+  if (words == K) return f(std::integral_constant<std::size_t, K>{});
+  if constexpr (K == Max) {
+    return widen();
+  } else {
+    if (words < K) return widen();
+    return withExactKeyWidth<Max, 2 * K>(words, static_cast<F&&>(f), static_cast<G&&>(widen));
+  }
+}
+
 }  // namespace cairn::verifier::search
