@@ -13,10 +13,26 @@
 # measured by /usr/bin/time -v around the whole process (start-up and file reading included);
 # then the ratios cairn/spin and cairn/naive, and a last line with the cairn/SPIN time ratio, the
 # machine and the load, to paste beside the figures. NAIVE=0 skips the naive BFS (the slowest
-# of the three). Run by hand, not by ctest: it takes minutes.
+# of the three). ROUNDS=N runs the whole comparison N times back to back (on a shared machine
+# one round's ratio says little), each round with its own machine, load and ratio lines, and a
+# last line with every round's ratio. Run by hand, not by ctest: it takes minutes.
 # Needs spin, cc and /usr/bin/time (Debian packages spin, build-essential, time).
 
 set -euo pipefail
+
+rounds="${ROUNDS:-1}"
+if [[ "$rounds" != 1 ]]; then
+  [[ "$rounds" =~ ^[1-9][0-9]*$ ]] || { echo "verify_vs_spin: ROUNDS must be a positive integer, not '$rounds'" >&2; exit 2; }
+  ratios=()
+  for ((r = 1; r <= rounds; r++)); do
+    echo "=== round $r of $rounds, $(date -u '+%Y-%m-%d %H:%M:%S UTC')"
+    out="$(ROUNDS=1 "${BASH_SOURCE[0]}" "$@")" || { printf '%s\n' "$out"; exit 1; }
+    printf '%s\n\n' "$out"
+    ratios+=("$(sed -n 's/^ratio: SPIN\/cairn time \([0-9.]*x\).*per CPU second \([0-9.]*x\).*/\1 (CPU \2)/p' <<<"$out")")
+  done
+  echo "rounds: SPIN/cairn time ${ratios[*]}"
+  exit 0
+fi
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"
