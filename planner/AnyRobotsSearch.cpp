@@ -18,7 +18,7 @@
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/MemoryBudget.h"
-#include "verifier/search/MemoryMargin.h"
+#include "verifier/search/LimitGuard.h"
 
 namespace cairn::planner {
 
@@ -27,8 +27,21 @@ using geometry::Cell;
 
 namespace {
 
+// Whether a step of the algorithm's robots reads the other robots under wait collisions only
+// through the wait itself (a move onto a site that holds a robot waits; under wait no robot
+// shares a site, so the shared-site rule of RobotStep::mayAttach never holds one up), and its
+// robots keep nothing beyond their local state: the paper's memoryless Alg 1 (1A, 1C). Alg 2's
+// row-lock requests read the other requesters, and 1B's robots remember and may get lost.
+bool waitsOnlyOnMoves(const Swarm& swarm) {
+  const RobotAlgorithmInfo& info = swarm.algorithmInfo();
+  return info.livenessArgued && swarm.initial().robotMemory.empty() &&
+         (info.markerRules == geometry::Algorithm::A1A ||
+          info.markerRules == geometry::Algorithm::A1C);
+}
+
 // The algorithms and collision rules the liveness argument of docs/robots-any.md covers: the
-// paper's memoryless algorithms, robots sharing sites. Empty when it applies, else why not.
+// paper's algorithms under share-sites, 1A and 1C under wait. Empty when it applies, else why
+// not.
 std::string livenessObstacle(const Swarm& swarm) {
   if (!swarm.algorithmInfo().livenessArgued) {
     std::vector<std::string> argued;
@@ -40,9 +53,13 @@ std::string livenessObstacle(const Swarm& swarm) {
     return "that the design can still be finished is argued for the paper's algorithms " + list +
            " only, not for " + swarm.algorithmInfo().name;
   }
-  if (!swarm.options().collisions.shareSites)
-    return "that the design can still be finished is argued for share-sites collisions only: "
-           "under wait a robot can be kept waiting behind others";
+  if (!swarm.options().collisions.shareSites && !waitsOnlyOnMoves(swarm))
+    return "that the design can still be finished is argued under wait collisions for 1A and "
+           "1C only, not for " +
+           swarm.algorithmInfo().name +
+           (swarm.initial().robotMemory.empty()
+                ? std::string(" (its robots' requests read the other robots)")
+                : std::string(" (its robots remember and may get lost)"));
   return {};
 }
 
@@ -95,6 +112,11 @@ struct SharedState {
   // attach nothing lead to.
   std::vector<std::uint32_t> lastAttacher;
   std::vector<std::vector<std::uint32_t>> edges;
+  // Wait collisions: the most robots that may stand at the structure while the world is this
+  // one. An arrival leaves a site of the outer contour free (Swarm::arrivalPoses), and an
+  // attachment sends its robot away, so it is the larger of (contour sites - 1) and the most
+  // of a parent world less one.
+  std::size_t present = 0;
   // The index of `l` in `locals`, added if new; none for a robot no longer at the structure
   // nor away (lost, removed: it never acts again).
   std::optional<std::uint32_t> addLocal(const AnyRobotsLocal& l) {
@@ -118,7 +140,10 @@ struct Attachment {
 
 class Abstraction {
  public:
-  Abstraction(const Swarm& pair, const AnyRobotsOptions& options, bool lastAttacherLiveness)
+  // `guard` (the run's clock, interruption, memory margin and progress pacing) must outlive
+  // the abstraction.
+  Abstraction(const Swarm& pair, const AnyRobotsOptions& options,
+              verifier::search::LimitGuard& guard, bool lastAttacherLiveness)
       : pair_(pair),
         protocol_(pair.protocol()),
         masks_(pair.design()),
@@ -126,15 +151,12 @@ class Abstraction {
         slice_(pair.initial().robotMemory.size() / 2),
         memory_(slice_ != 0 ? protocol_.memory() : nullptr),
         lastAttacherLiveness_(lastAttacherLiveness),
-        pacer_(options) {}
+        waits_(!pair.options().collisions.shareSites),
+        guard_(guard) {}
 
   enum class Outcome { Proved, Unsafe, NotLive, Broken, Limit };
 
   Outcome run(AnyRobotsAbstraction& a, bool checkLiveness) {
-    const auto start = std::chrono::steady_clock::now();
-    elapsed_ = [start] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    };
     Swarm::State s0 = pair_.initial();
     // The memory as the abstraction keeps it: the summary of the initial state, none.
     std::fill(s0.robotMemory.begin(), s0.robotMemory.end(), verifier::Word{0});
@@ -163,6 +185,7 @@ class Abstraction {
           if (checkLiveness && !notLive_ &&
               !(lastAttacherLiveness_ ? soloLastAttacher(g) : solo(g)))
             notLive_ = g;
+          if (waits_ && !waitCycle_ && !noWaitCycle(g)) waitCycle_ = g;
         } else {
           ++complete_;
         }
@@ -182,6 +205,7 @@ class Abstraction {
           }
           SharedState& next = states_[it->second];
           const SharedState& from = states_[g];
+          if (from.present > 0) next.present = std::max(next.present, from.present - 1);
           next.addLocal(away());
           for (const AnyRobotsLocal& r : from.locals)
             if (!(r.robot.atStructure() && siteOf(r.robot) == at.site))
@@ -198,7 +222,7 @@ class Abstraction {
         std::vector<std::uint32_t>().swap(done.lastAttacher);
       }
     }
-    return notLive_ ? Outcome::NotLive : Outcome::Proved;
+    return notLive_ || waitCycle_ ? Outcome::NotLive : Outcome::Proved;
   }
 
   std::uint64_t sharedStates() const { return states_.size(); }
@@ -206,10 +230,13 @@ class Abstraction {
   std::uint64_t complete() const { return complete_; }
   std::size_t depth() const { return depth_; }
   verifier::Limit limit() const { return limit_; }
-  double seconds() const { return elapsed_ ? elapsed_() : 0.0; }
   const std::string& broken() const { return broken_; }
   std::optional<std::uint32_t> found() const { return found_; }
   std::optional<std::uint32_t> notLive() const { return notLive_; }
+  // Wait collisions: the first world where robots may wait for each other in a cycle, and the
+  // sites of that cycle.
+  std::optional<std::uint32_t> waitCycle() const { return waitCycle_; }
+  const std::vector<Cell>& waitCycleSites() const { return waitCycleSites_; }
   const std::string& notLiveRobot() const { return notLiveRobot_; }
   std::uint64_t peakBytes() const { return peakBytes_; }
 
@@ -244,29 +271,36 @@ class Abstraction {
     s.world.robotMemory.assign(2 * slice_, 0);
     s.parent = parent;
     s.attached = site;
+    if (waits_) {
+      std::vector<Cell> sites;
+      for (const geometry::Pose& p : pair_.outerContour(world)) sites.push_back(p.site);
+      std::sort(sites.begin(), sites.end(), geometry::rowMajorLess);
+      sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
+      s.present = sites.empty() ? 0 : sites.size() - 1;
+    }
     const std::uint32_t id = static_cast<std::uint32_t>(states_.size());
     if (id == 0) index_.emplace(sharedKey(world), 0);
     states_.push_back(std::move(s));
     layers_[std::min(layers_.size() - 1, pair_.blocks(world))].push_back(id);
   }
 
+  // The run's limits at one of its safe points: the clock and an interruption, --max-states (of
+  // the shared states), the memory margin; a progress report when one is due.
   verifier::Limit limitNow() {
-    const double now = elapsed_();
-    if (const verifier::Limit l = options_.clock(now); l != verifier::Limit::None) return l;
-    if (options_.maxStates > 0 && states_.size() > options_.maxStates)
-      return verifier::Limit::States;
-    peakBytes_ = std::max(peakBytes_, verifier::residentBytes());
-    pacer_.maybe(now, [&] {
+    const double now = guard_.elapsed();
+    if (const verifier::Limit l = guard_.clock(); l != verifier::Limit::None) return l;
+    if (guard_.overStates(states_.size())) return verifier::Limit::States;
+    const std::uint64_t resident = verifier::residentBytes();
+    peakBytes_ = std::max(peakBytes_, resident);
+    guard_.progressAt(now, [&] {
       verifier::SearchProgress p;
       p.layer = depth_;
       p.states = localStates_;
       p.seconds = now;
-      p.memoryBytes = verifier::residentBytes();
+      p.memoryBytes = resident;
       return p;
     });
-    if (options_.maxMemoryBytes > 0 &&
-        verifier::search::nearMemoryLimit(options_.maxMemoryBytes))
-      return verifier::Limit::Memory;
+    if (guard_.memoryNear()) return verifier::Limit::Memory;
     return verifier::Limit::None;
   }
 
@@ -448,6 +482,73 @@ class Abstraction {
     return true;
   }
 
+  // Wait collisions (docs/robots-any.md, "Wait collisions"): whether no set of robots in world g
+  // can each wait to move onto the site of the next. A robot waits only on a move (a right turn
+  // stays on its site, and under wait no robot shares its site, so none holds up an
+  // attachment); the move of a robot in local state l is the perimeter step from its pose, so
+  // such robots stand on distinct sites s1 .. sn with the move from some state of L(g) on s_i
+  // leading to s_(i+1): a cycle of n sites in the graph of those moves, with n at most the
+  // robots that may stand at the structure. Fails (and records the cycle) when the graph's
+  // shortest cycle is that short.
+  bool noWaitCycle(std::uint32_t g) {
+    const SharedState& here = states_[g];
+    const auto occupied = [&](Cell c) { return pair_.occupied(here.world, c); };
+    std::map<Cell, std::uint32_t, decltype(&geometry::rowMajorLess)> index(geometry::rowMajorLess);
+    std::vector<Cell> sites;
+    std::vector<std::vector<std::uint32_t>> out;
+    const auto node = [&](Cell c) {
+      auto [it, isNew] = index.try_emplace(c, static_cast<std::uint32_t>(sites.size()));
+      if (isNew) {
+        sites.push_back(c);
+        out.emplace_back();
+      }
+      return it->second;
+    };
+    for (const AnyRobotsLocal& l : here.locals) {
+      if (!l.robot.atStructure()) continue;
+      const geometry::Pose pose = l.robot.pose();
+      const geometry::PerimeterMove move = geometry::nextMove(pose, occupied);
+      if (move == geometry::PerimeterMove::TurnRight) continue;
+      const std::uint32_t from = node(pose.site);
+      const std::uint32_t to = node(geometry::apply(pose, move).site);
+      if (std::find(out[from].begin(), out[from].end(), to) == out[from].end())
+        out[from].push_back(to);
+    }
+    // The shortest cycle through each site, by a breadth-first search from it; the shortest of
+    // all is kept (the fewest robots that might wait in it).
+    std::vector<std::uint32_t> dist(sites.size()), parent(sites.size());
+    std::vector<std::uint32_t> queue;
+    constexpr std::uint32_t kUnseen = ~std::uint32_t{0};
+    std::size_t shortest = here.present + 1;  // longer cycles need more robots than stand here
+    for (std::uint32_t s = 0; s < sites.size(); ++s) {
+      std::fill(dist.begin(), dist.end(), kUnseen);
+      queue.assign(1, s);
+      dist[s] = 0;
+      bool closed = false;
+      for (std::size_t k = 0; k < queue.size() && !closed; ++k) {
+        const std::uint32_t u = queue[k];
+        if (dist[u] + 1 >= shortest) break;
+        for (std::uint32_t v : out[u]) {
+          if (v == s) {
+            // A cycle of dist[u] + 1 sites: s .. u, then back to s.
+            shortest = dist[u] + 1;
+            waitCycleSites_.clear();
+            for (std::uint32_t w = u; w != s; w = parent[w]) waitCycleSites_.push_back(sites[w]);
+            waitCycleSites_.push_back(sites[s]);
+            std::reverse(waitCycleSites_.begin(), waitCycleSites_.end());
+            closed = true;
+            break;
+          }
+          if (dist[v] != kUnseen) continue;
+          dist[v] = dist[u] + 1;
+          parent[v] = u;
+          queue.push_back(v);
+        }
+      }
+    }
+    return shortest > here.present;
+  }
+
   // The memory argument's solo check (docs/robots-any.md): every local state that the robot
   // which attached the last block may be in (its seeds and their closure under its own steps
   // beside any companion) attaches a block within finitely many of its own steps alone on g,
@@ -521,8 +622,8 @@ class Abstraction {
   // keeps robot state without a memory part has that state carried exactly in the local state.
   const ProtocolMemory* memory_;
   bool lastAttacherLiveness_;
-  verifier::ProgressPacer pacer_;
-  std::function<double()> elapsed_;
+  bool waits_;  // wait collisions: a move onto a site that holds a robot waits
+  verifier::search::LimitGuard& guard_;
   std::vector<SharedState> states_;
   std::unordered_map<std::string, std::uint32_t> index_;
   std::vector<std::vector<std::uint32_t>> layers_;
@@ -532,7 +633,8 @@ class Abstraction {
   std::size_t depth_ = 0;
   verifier::Limit limit_ = verifier::Limit::None;
   std::string broken_, notLiveRobot_;
-  std::optional<std::uint32_t> found_, notLive_;
+  std::optional<std::uint32_t> found_, notLive_, waitCycle_;
+  std::vector<Cell> waitCycleSites_;
 };
 
 std::string cellsText(const std::vector<Cell>& cells) {
@@ -563,10 +665,9 @@ std::string anyRobotsObstacle(const Swarm&) {
 RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
                                   const RobotAlgorithmInfo& algorithm, const SwarmOptions& options,
                                   const AnyRobotsOptions& search) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [start] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  // One clock, interruption check, memory margin and progress pacing for the whole run: the
+  // abstraction polls it, and the replays get what is left of the time.
+  verifier::search::LimitGuard guard(search);
   const Swarm pair(design, algorithm, 2, options);
   RobotVerification v;
   v.rules = robotRulesName(pair);
@@ -578,7 +679,15 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   AnyRobotsAbstraction a;
   const std::string liveness = livenessObstacle(pair);
   const bool remembers = !pair.initial().robotMemory.empty();
+  const bool waits = !options.collisions.shareSites;
   a.fairness = !liveness.empty() ? ""
+               : waits
+                   ? "a free scheduler, as for --robots K: from every reachable state some "
+                     "schedule finishes the design (wait: the robots at the structure that can "
+                     "act are run until one attaches, an arriving robot when none is there; no "
+                     "robots can wait for each other in a cycle, as a robot stands on a site of "
+                     "its own and fewer robots than contour sites stand at the structure; "
+                     "docs/robots-any.md)"
                : remembers
                    ? "a free scheduler, as for --robots K: from every reachable state some "
                      "schedule finishes the design (share-sites: the robot that attached the "
@@ -593,7 +702,7 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
     v.verdict = verifier::Verdict::Incomplete;
     v.limit = verifier::Limit::Engine;
     v.anyRobots = a;
-    v.seconds = elapsed();
+    v.seconds = guard.elapsed();
     return v;
   }
   if (design.size() > verifier::kMaxVerifierCells)
@@ -601,68 +710,98 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
                             std::to_string(verifier::kMaxVerifierCells) + " cells");
 
   // Robots that remember: the progress argument follows the robot that attached the last block.
-  Abstraction abs(pair, search, remembers);
-  const Abstraction::Outcome outcome = abs.run(a, liveness.empty());
-  a.sharedStates = abs.sharedStates();
-  a.steps = abs.steps();
-  v.states = a.localStates;
-  v.transitions = a.steps;
-  v.completeStates = abs.complete();
-  v.storedStates = a.localStates;
-  v.depth = abs.depth();
-  v.peakMemoryBytes = abs.peakBytes();
+  std::string found;
+  {
+    // Scoped: its tables are freed before the replays run.
+    Abstraction abs(pair, search, guard, remembers);
+    const Abstraction::Outcome outcome = abs.run(a, liveness.empty());
+    a.sharedStates = abs.sharedStates();
+    a.steps = abs.steps();
+    v.states = a.localStates;
+    v.transitions = a.steps;
+    v.completeStates = abs.complete();
+    v.storedStates = a.localStates;
+    v.depth = abs.depth();
+    v.peakMemoryBytes = abs.peakBytes();
 
-  const auto finish = [&](verifier::Verdict verdict, verifier::Limit limit) {
-    v.verdict = verdict;
+    const auto finish = [&](verifier::Verdict verdict, verifier::Limit limit) {
+      v.verdict = verdict;
+      v.limit = limit;
+      v.anyRobots = a;
+      v.seconds = guard.elapsed();
+      return v;
+    };
+    switch (outcome) {
+      case Abstraction::Outcome::Limit:
+        return finish(verifier::Verdict::Incomplete, abs.limit());
+      case Abstraction::Outcome::Broken:
+        a.reason = "the abstraction does not apply to this algorithm: " + abs.broken();
+        return finish(verifier::Verdict::Incomplete, verifier::Limit::Engine);
+      case Abstraction::Outcome::Proved:
+        a.safetyProved = true;
+        if (!liveness.empty()) {
+          a.reason =
+              "no reachable state has a misplaced block, a blocked or a trapped site, for "
+              "every number of robots; " +
+              liveness;
+          return finish(verifier::Verdict::Incomplete, verifier::Limit::Engine);
+        }
+        a.livenessProved = true;
+        v.livenessChecked = true;
+        return finish(verifier::Verdict::Correct, verifier::Limit::None);
+      case Abstraction::Outcome::Unsafe:
+      case Abstraction::Outcome::NotLive:
+        break;
+    }
+
+    // What the abstraction found, replayed by the exact search of a concrete count.
+    if (outcome == Abstraction::Outcome::Unsafe) {
+      const std::uint32_t g = *abs.found();
+      found = "the abstraction reaches " +
+              propertiesText(SafetyCheck{verifier::DesignMasks(design)}(abs.world(g))) +
+              " after attaching " + cellsText(abs.pathTo(g));
+    } else {
+      a.safetyProved = true;
+      found = "no reachable state has a misplaced block, a blocked or a trapped site, for every "
+              "number of robots; but ";
+      if (const auto g = abs.notLive())
+        found += "a robot " + abs.notLiveRobot() + " on the structure after attaching " +
+                 cellsText(abs.pathTo(*g)) + " never attaches when alone";
+      else
+        found += std::to_string(abs.waitCycleSites().size()) + " robots on " +
+                 cellsText(abs.waitCycleSites()) + " after attaching " +
+                 cellsText(abs.pathTo(*abs.waitCycle())) +
+                 " may each wait for the next to move (wait collisions)";
+    }
+  }
+
+  const auto incomplete = [&](verifier::Limit limit, const std::string& why) {
+    a.reason = found + "; " + why;
+    v.verdict = verifier::Verdict::Incomplete;
     v.limit = limit;
     v.anyRobots = a;
-    v.seconds = elapsed();
+    v.seconds = guard.elapsed();
     return v;
   };
-  switch (outcome) {
-    case Abstraction::Outcome::Limit:
-      return finish(verifier::Verdict::Incomplete, abs.limit());
-    case Abstraction::Outcome::Broken:
-      a.reason = "the abstraction does not apply to this algorithm: " + abs.broken();
-      return finish(verifier::Verdict::Incomplete, verifier::Limit::Engine);
-    case Abstraction::Outcome::Proved:
-      a.safetyProved = true;
-      if (!liveness.empty()) {
-        a.reason =
-            "no reachable state has a misplaced block, a blocked or a trapped site, for "
-            "every number of robots; " +
-            liveness;
-        return finish(verifier::Verdict::Incomplete, verifier::Limit::Engine);
-      }
-      a.livenessProved = true;
-      v.livenessChecked = true;
-      return finish(verifier::Verdict::Correct, verifier::Limit::None);
-    case Abstraction::Outcome::Unsafe:
-    case Abstraction::Outcome::NotLive:
-      break;
-  }
-
-  // What the abstraction found, replayed by the exact search of a concrete count.
-  std::string found;
-  if (outcome == Abstraction::Outcome::Unsafe) {
-    const std::uint32_t g = *abs.found();
-    found = "the abstraction reaches " +
-            propertiesText(SafetyCheck{verifier::DesignMasks(design)}(abs.world(g))) +
-            " after attaching " + cellsText(abs.pathTo(g));
-  } else {
-    a.safetyProved = true;
-    const std::uint32_t g = *abs.notLive();
-    found =
-        "no reachable state has a misplaced block, a blocked or a trapped site, for every "
-        "number of robots; but a robot " +
-        abs.notLiveRobot() + " on the structure after attaching " + cellsText(abs.pathTo(g)) +
-        " never attaches when alone";
-  }
   for (std::size_t k = 1; k <= search.replayRobots; ++k) {
     InterleavingOptions exact = search;
     if (search.timeLimitSeconds > 0) {
-      exact.timeLimitSeconds = search.timeLimitSeconds - elapsed();
-      if (exact.timeLimitSeconds <= 0) break;
+      exact.timeLimitSeconds = search.timeLimitSeconds - guard.elapsed();
+      if (exact.timeLimitSeconds <= 0)
+        return incomplete(verifier::Limit::Time,
+                          "--time-limit ran out before the exact search of " + std::to_string(k) +
+                              (k == 1 ? " robot" : " robots") + " could replay it");
+    }
+    // A replay may need far more memory than the abstraction: it gets its own cap above what
+    // the process holds now, within the run's --max-memory.
+    const std::uint64_t held = verifier::residentBytes();
+    bool ownCap = false;
+    if (search.replayMemoryBytes > 0) {
+      const std::uint64_t cap = held + search.replayMemoryBytes;
+      if (exact.maxMemoryBytes == 0 || cap < exact.maxMemoryBytes) {
+        exact.maxMemoryBytes = cap;
+        ownCap = true;
+      }
     }
     const Swarm swarm(design, algorithm, static_cast<int>(k), options);
     RobotVerification r = verifyRobots(swarm, exact, true, robotSymmetryObstacle(swarm).empty());
@@ -671,14 +810,26 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
       a.robotsInCounterexample = k;
       a.reason = found;
       r.anyRobots = a;
-      r.seconds = elapsed();
+      r.seconds = guard.elapsed();
       return r;
     }
-    if (r.verdict == verifier::Verdict::Incomplete) break;  // larger counts go no further
+    if (r.verdict == verifier::Verdict::Incomplete) {
+      // Larger counts go no further.
+      const std::string who =
+          "the exact search of " + std::to_string(k) + (k == 1 ? " robot" : " robots");
+      if (r.limit == verifier::Limit::Memory && ownCap)
+        return incomplete(verifier::Limit::Engine,
+                          who + " stopped at the replays' memory cap (" +
+                              std::to_string(search.replayMemoryBytes >> 20) +
+                              " MB above the " + std::to_string(held >> 20) +
+                              " MB the run held) before it decided");
+      return incomplete(r.limit, who + " stopped at " + verifier::limitPhrase(r.limit) +
+                                     " before it decided");
+    }
   }
-  a.reason = found + "; no exact search of " + std::to_string(search.replayRobots) +
-             " robots or fewer replays it (the abstraction may be too coarse)";
-  return finish(verifier::Verdict::Incomplete, verifier::Limit::Engine);
+  return incomplete(verifier::Limit::Engine,
+                    "no exact search of " + std::to_string(search.replayRobots) +
+                        " robots or fewer replays it (the abstraction may be too coarse)");
 }
 
 }  // namespace cairn::planner

@@ -38,6 +38,7 @@
 // the abstract behaviours include those of every K's memories (docs/robots-any.md).
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -64,6 +65,11 @@ struct AnyRobotsLocal {
 struct AnyRobotsOptions : InterleavingOptions {
   // The counts whose exact search may replay what the abstraction found: 1 .. replayRobots.
   std::size_t replayRobots = 4;
+  // The memory each replay may take beyond what the process holds when it starts (the run's
+  // maxMemoryBytes bounds it too); 0: the run's limit alone. An exact search of 4 robots can
+  // need gigabytes where the abstraction needed megabytes, so a replay that reaches this cap
+  // stops, and the run is `incomplete` (limit `engine`) with the reason.
+  std::uint64_t replayMemoryBytes = std::uint64_t{2} << 30;
   // Called with each shared state reached (its world; the robot slots are not meaningful) and
   // its local states L(G) once they are complete (the tests hold them against the states
   // of a concrete count).
