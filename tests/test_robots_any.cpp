@@ -317,8 +317,9 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         INFO(c.name << " " << alg << " " << sem.name);
         ++runs;
         proved += a->verdict == verifier::Verdict::Correct;
-        // Wait collisions: only safety is argued, never a proof of the whole.
-        if (!sem.options.collisions.shareSites) CHECK(a->verdict != verifier::Verdict::Correct);
+        // Wait collisions: completion is argued for 1A and 1C only (docs/robots-any.md).
+        if (!sem.options.collisions.shareSites && alg != "1A" && alg != "1C")
+          CHECK(a->verdict != verifier::Verdict::Correct);
         // 1B's exact search keeps every robot's label maps: a count fewer.
         const int maxRobots =
             (sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2) -
@@ -330,6 +331,68 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
   CHECK(runs > 100);
   CHECK(proved > 40);   // the paper's algorithms under share-sites: proved
   CHECK(failing >= 8);  // the three failing algorithms, under (almost) every rule
+}
+
+TEST_CASE("any robots: wait collisions, 1A and 1C against 1 to 4 robots", "[wait]") {
+  // Completion under wait rests on the check that no robots can wait for each other in a
+  // cycle: on every small library design `any` is never correct where an exact count finds a
+  // counterexample (1-4 robots on designs of at most 6 cells, 1-3 on those of at most 9).
+  planner::SwarmOptions wait;
+  wait.collisions.shareSites = false;
+  std::size_t proved = 0;
+  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 9)) {
+    for (const char* alg : {"1A", "1C"}) {
+      std::optional<planner::RobotVerification> a;
+      try {
+        a = any(s.design, alg, wait);
+      } catch (const std::invalid_argument&) {
+        continue;  // 1A without a marker edge facing out
+      }
+      INFO(s.path << " " << alg);
+      proved += a->verdict == verifier::Verdict::Correct;
+      agrees(s.design, alg, wait, *a, s.design.size() <= 6 ? 4 : 3);
+    }
+  }
+  CHECK(proved >= 15);
+}
+
+TEST_CASE("any robots: robots that wait for each other in a cycle, replayed with 3 robots",
+          "[wait]") {
+  // A chamber behind a one-wide door (not a valid design: a narrow concavity): three robots
+  // inside it, each waiting for the next to move, never leave it, and the design's last blocks
+  // are never attached. Two robots cannot fill the cycle.
+  const auto chamber = shape("marker-edge = west\n####\n#..#\n#.##\nM.##\n");
+  planner::SwarmOptions wait;
+  wait.collisions.shareSites = false;
+  CHECK(exact(chamber, "1C", 2, wait).verdict == verifier::Verdict::Correct);
+  const auto a = any(chamber, "1C", wait);
+  REQUIRE(a.verdict == verifier::Verdict::Counterexample);
+  CHECK(a.anyRobots->safetyProved);
+  CHECK(a.anyRobots->robotsInCounterexample == 3);
+  CHECK(a.counterexample->kind == planner::RobotProperty::DeadEnd);
+  CHECK(a.anyRobots->reason.find("3 robots on (1, 1), (1, 2), (2, 2)") != std::string::npos);
+  CHECK(a.anyRobots->reason.find("may each wait for the next to move") != std::string::npos);
+  agrees(chamber, "1C", wait, a, 3);
+  // Under share-sites no robot waits on a move: proved.
+  CHECK(any(chamber, "1C").verdict == verifier::Verdict::Correct);
+}
+
+TEST_CASE("any robots: a replay that reaches its memory cap is incomplete with the reason") {
+  // 1C-yield's gap on the 3 x 3 square needs the exact search of 2 robots (the yield-and-walk-on
+  // test below). With a replay cap of one byte above what the run holds, the first replay stops
+  // at once, and no counterexample is claimed.
+  const geometry::ShapeMap square =
+      geometry::readShapeFile(test::sourcePath("shapes/paper/square-03.shape"));
+  planner::AnyRobotsOptions options;
+  options.replayMemoryBytes = 1;
+  const auto a = planner::verifyAnyRobots(square, algorithm("1C-yield"), {}, options);
+  CHECK(a.verdict == verifier::Verdict::Incomplete);
+  CHECK(a.limit == verifier::Limit::Engine);
+  REQUIRE(a.anyRobots);
+  CHECK(a.anyRobots->robotsInCounterexample == 0);
+  CHECK(a.anyRobots->reason.find("stopped at the replays' memory cap") != std::string::npos);
+  REQUIRE(a.anyRobots->replays.size() == 1);
+  CHECK(a.anyRobots->replays[0] == std::pair<std::size_t, std::string>{1, "incomplete"});
 }
 
 TEST_CASE("any robots: the yield-and-walk-on rule's 15-step gap on the 3 x 3 square") {
