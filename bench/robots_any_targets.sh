@@ -9,12 +9,13 @@
 #
 # Environment: TIME_LIMIT seconds per run (default 600), MAX_MEMORY (default: cairn's default
 # cap), ALGORITHMS (default "1A 1C 2"), MAX_CELLS (default 12), EXTRA (designs, relative to the
-# source root).
+# source root), COLLISIONS (share, the default, or wait).
 set -u
 bin=$1
 root=$(cd "$(dirname "$0")/.." && pwd)
 limit=${TIME_LIMIT:-600}
 memory=${MAX_MEMORY:-}
+collisions=${COLLISIONS:-share}
 algorithms=${ALGORITHMS:-1A 1C 2}
 maxCells=${MAX_CELLS:-12}
 extra=${EXTRA:-shapes/paper/square-05.shape shapes/squares-centre/square-05.shape
@@ -34,7 +35,7 @@ run() {
   run_mem=
   [ -n "$memory" ] && run_mem="--max-memory $memory"
   run_out=$(nice /usr/bin/time -f '%M' "$bin" verify "$run_f" --robots any --algorithm "$run_a" \
-    --time-limit "$limit" $run_mem --json 2>"$tmp")
+    --collisions "$collisions" --time-limit "$limit" $run_mem --json 2>"$tmp")
   run_kb=$(tail -1 "$tmp")
   printf '%s' "$run_out" | python3 -c 'import json,sys
 d = json.load(sys.stdin); a = d["any_robots"] or {}
@@ -47,7 +48,7 @@ print("%-44s %5s %3s %-14s %8.2f %7.1f %9s %10s %5s %s" % (sys.argv[1], sys.argv
 
 tmp=$(mktemp)
 trap 'rm -f "$tmp"' EXIT
-echo "time limit: $limit s; memory limit: ${memory:-default}; $(nproc) cores"
+echo "time limit: $limit s; memory limit: ${memory:-default}; collisions: $collisions; $(nproc) cores"
 printf '%-44s %5s %3s %-14s %8s %7s %9s %10s %5s %s\n' design cells alg verdict seconds MB \
   shared abstract load K
 for f in "$root"/shapes/paper/*.shape "$root"/shapes/squares-centre/*.shape \

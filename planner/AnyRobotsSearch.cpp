@@ -27,20 +27,22 @@ using geometry::Cell;
 
 namespace {
 
-// Whether a step of the algorithm's robots reads the other robots under wait collisions only
+// Whether the wait-collision argument of docs/robots-any.md covers the algorithm: its robots
+// keep nothing beyond their local state, and a step reads the other robots under wait only
 // through the wait itself (a move onto a site that holds a robot waits; under wait no robot
-// shares a site, so the shared-site rule of RobotStep::mayAttach never holds one up), and its
-// robots keep nothing beyond their local state: the paper's memoryless Alg 1 (1A, 1C). Alg 2's
-// row-lock requests read the other requesters, and 1B's robots remember and may get lost.
-bool waitsOnlyOnMoves(const Swarm& swarm) {
+// shares a site, so the shared-site rule of RobotStep::mayAttach never holds one up) or, for
+// Alg 2, through the row-lock rule, which never refuses the lowest-id robot with a request
+// out. The paper's memoryless algorithms 1A, 1C and 2; 1B's robots remember and may get lost.
+bool waitArgued(const Swarm& swarm) {
   const RobotAlgorithmInfo& info = swarm.algorithmInfo();
   return info.livenessArgued && swarm.initial().robotMemory.empty() &&
          (info.markerRules == geometry::Algorithm::A1A ||
-          info.markerRules == geometry::Algorithm::A1C);
+          info.markerRules == geometry::Algorithm::A1C ||
+          info.markerRules == geometry::Algorithm::A2);
 }
 
 // The algorithms and collision rules the liveness argument of docs/robots-any.md covers: the
-// paper's algorithms under share-sites, 1A and 1C under wait. Empty when it applies, else why
+// paper's algorithms under share-sites, 1A, 1C and 2 under wait. Empty when it applies, else why
 // not.
 std::string livenessObstacle(const Swarm& swarm) {
   if (!swarm.algorithmInfo().livenessArgued) {
@@ -53,13 +55,10 @@ std::string livenessObstacle(const Swarm& swarm) {
     return "that the design can still be finished is argued for the paper's algorithms " + list +
            " only, not for " + swarm.algorithmInfo().name;
   }
-  if (!swarm.options().collisions.shareSites && !waitsOnlyOnMoves(swarm))
-    return "that the design can still be finished is argued under wait collisions for 1A and "
-           "1C only, not for " +
-           swarm.algorithmInfo().name +
-           (swarm.initial().robotMemory.empty()
-                ? std::string(" (its robots' requests read the other robots)")
-                : std::string(" (its robots remember and may get lost)"));
+  if (!swarm.options().collisions.shareSites && !waitArgued(swarm))
+    return "that the design can still be finished is argued under wait collisions for 1A, 1C "
+           "and 2 only, not for " +
+           swarm.algorithmInfo().name + " (its robots remember and may get lost)";
   return {};
 }
 
@@ -684,9 +683,10 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
                : waits
                    ? "a free scheduler, as for --robots K: from every reachable state some "
                      "schedule finishes the design (wait: the robots at the structure that can "
-                     "act are run until one attaches, an arriving robot when none is there; no "
-                     "robots can wait for each other in a cycle, as a robot stands on a site of "
-                     "its own and fewer robots than contour sites stand at the structure; "
+                     "act are run until one attaches, a robot with a row-lock request out at "
+                     "once, the lowest id first; an arriving robot when none is there; no robots "
+                     "can wait for each other in a cycle, as a robot stands on a site of its own "
+                     "and fewer robots than contour sites stand at the structure; "
                      "docs/robots-any.md)"
                : remembers
                    ? "a free scheduler, as for --robots K: from every reachable state some "

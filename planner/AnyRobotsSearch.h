@@ -24,13 +24,19 @@
 //   structure is then never kept waiting for good (docs/robots-any.md), so some block is always
 //   attached next. For 1B the check follows the robot that attached the last block instead
 //   (the others may get lost): from every state it may be in, alone it attaches whatever the
-//   adversary answers its memory questions. Under wait collisions, or for another algorithm,
-//   only safety is proved and the run is `incomplete` (limit `engine`) with the reason.
+//   adversary answers its memory questions. Under wait collisions a robot may be held behind
+//   others: for 1A, 1C and 2 (whose steps read the others only through the wait and Alg 2's
+//   row locks) the run also checks that no robots can wait for each other in a cycle (a cycle
+//   of their perimeter moves short enough for the robots that may stand at the structure), and
+//   then some robot can always be run to an attachment. For 1B under wait, or for another
+//   algorithm, only safety is proved and the run is `incomplete` (limit `engine`) with the
+//   reason; a possible cycle of waiting robots is replayed as below.
 //
-// Where the abstraction finds an unsafe G or a state whose solo run never attaches, that may be
-// an artefact of the abstraction, so it is never reported as such: the exact search is run for
-// K = 1, 2, ... up to AnyRobotsOptions::replayRobots, and the first K with a counterexample gives
-// the verdict, printed with that K. If none has one, the run is `incomplete`, limit `engine`.
+// Where the abstraction finds an unsafe G, a state whose solo run never attaches or a possible
+// cycle of waiting robots, that may be an artefact of the abstraction, so it is never reported
+// as such: the exact search is run for K = 1, 2, ... up to AnyRobotsOptions::replayRobots (each within its own memory cap), and the
+// first K with a counterexample gives the verdict, printed with that K. If none has one, or a
+// replay stops at its cap, the run is `incomplete`, limit `engine`.
 //
 // Robots that remember (1B's label maps): a local state also holds the robot's part of the
 // memory summary that `--abstract-memory` keeps (RobotProtocol::summarizeMemory), and where a

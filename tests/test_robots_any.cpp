@@ -317,8 +317,9 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         INFO(c.name << " " << alg << " " << sem.name);
         ++runs;
         proved += a->verdict == verifier::Verdict::Correct;
-        // Wait collisions: completion is argued for 1A and 1C only (docs/robots-any.md).
-        if (!sem.options.collisions.shareSites && alg != "1A" && alg != "1C")
+        // Wait collisions: completion is argued for 1A, 1C and 2, not for 1B
+        // (docs/robots-any.md).
+        if (!sem.options.collisions.shareSites && alg == "1B")
           CHECK(a->verdict != verifier::Verdict::Correct);
         // 1B's exact search keeps every robot's label maps: a count fewer.
         const int maxRobots =
@@ -333,7 +334,7 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
   CHECK(failing >= 8);  // the three failing algorithms, under (almost) every rule
 }
 
-TEST_CASE("any robots: wait collisions, 1A and 1C against 1 to 4 robots", "[wait]") {
+TEST_CASE("any robots: wait collisions, 1A, 1C and 2 against 1 to 4 robots", "[wait]") {
   // Completion under wait rests on the check that no robots can wait for each other in a
   // cycle: on every small library design `any` is never correct where an exact count finds a
   // counterexample (1-4 robots on designs of at most 6 cells, 1-3 on those of at most 9).
@@ -341,19 +342,22 @@ TEST_CASE("any robots: wait collisions, 1A and 1C against 1 to 4 robots", "[wait
   wait.collisions.shareSites = false;
   std::size_t proved = 0;
   for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 9)) {
-    for (const char* alg : {"1A", "1C"}) {
+    for (const std::string alg : {"1A", "1C", "2", "2-literal"}) {
+      planner::SwarmOptions o = wait;
+      o.alg2Literal = alg == "2-literal";
+      const std::string name = alg == "2-literal" ? "2" : alg;
       std::optional<planner::RobotVerification> a;
       try {
-        a = any(s.design, alg, wait);
+        a = any(s.design, name, o);
       } catch (const std::invalid_argument&) {
         continue;  // 1A without a marker edge facing out
       }
       INFO(s.path << " " << alg);
       proved += a->verdict == verifier::Verdict::Correct;
-      agrees(s.design, alg, wait, *a, s.design.size() <= 6 ? 4 : 3);
+      agrees(s.design, name, o, *a, s.design.size() <= 6 ? 4 : 3);
     }
   }
-  CHECK(proved >= 15);
+  CHECK(proved >= 40);
 }
 
 TEST_CASE("any robots: robots that wait for each other in a cycle, replayed with 3 robots",
@@ -375,6 +379,12 @@ TEST_CASE("any robots: robots that wait for each other in a cycle, replayed with
   agrees(chamber, "1C", wait, a, 3);
   // Under share-sites no robot waits on a move: proved.
   CHECK(any(chamber, "1C").verdict == verifier::Verdict::Correct);
+  // Alg 2's robots reach the chamber's cycle with 2 robots.
+  const auto two = any(chamber, "2", wait);
+  REQUIRE(two.verdict == verifier::Verdict::Counterexample);
+  CHECK(two.anyRobots->robotsInCounterexample == 2);
+  CHECK(two.anyRobots->reason.find("may each wait for the next to move") != std::string::npos);
+  agrees(chamber, "2", wait, two, 3);
 }
 
 TEST_CASE("any robots: a replay that reaches its memory cap is incomplete with the reason") {
