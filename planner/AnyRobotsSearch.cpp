@@ -679,24 +679,27 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   const std::string liveness = livenessObstacle(pair);
   const bool remembers = !pair.initial().robotMemory.empty();
   const bool waits = !options.collisions.shareSites;
-  a.fairness = !liveness.empty() ? ""
-               : waits
-                   ? "a free scheduler, as for --robots K: from every reachable state some "
-                     "schedule finishes the design (wait: the robots at the structure that can "
-                     "act are run until one attaches, a robot with a row-lock request out at "
-                     "once, the lowest id first; an arriving robot when none is there; no robots "
-                     "can wait for each other in a cycle, as a robot stands on a site of its own "
-                     "and fewer robots than contour sites stand at the structure; "
-                     "docs/robots-any.md)"
-               : remembers
-                   ? "a free scheduler, as for --robots K: from every reachable state some "
-                     "schedule finishes the design (share-sites: the robot that attached the "
-                     "last block, which knows it, attaches next or a robot on its site does, "
-                     "robots passing its site moved aside; docs/robots-any.md)"
-                   : "a free scheduler, as for --robots K: from every reachable state some "
-                     "schedule finishes the design (share-sites: the lowest-id robot at the "
-                     "structure attaches next, robots passing its site moved aside; "
-                     "docs/robots-any.md)";
+  if (!liveness.empty())
+    a.fairness = "";
+  else if (waits)
+    a.fairness =
+        "a free scheduler, as for --robots K: from every reachable state some schedule finishes "
+        "the design (wait: the robots at the structure that can act are run until one attaches, "
+        "a robot with a row-lock request out at once, the lowest id first; an arriving robot "
+        "when none is there; no robots can wait for each other in a cycle, as a robot stands on "
+        "a site of its own and fewer robots than contour sites stand at the structure; "
+        "docs/robots-any.md)";
+  else if (remembers)
+    a.fairness =
+        "a free scheduler, as for --robots K: from every reachable state some schedule finishes "
+        "the design (share-sites: the robot that attached the last block, which knows it, "
+        "attaches next or a robot on its site does, robots passing its site moved aside; "
+        "docs/robots-any.md)";
+  else
+    a.fairness =
+        "a free scheduler, as for --robots K: from every reachable state some schedule finishes "
+        "the design (share-sites: the lowest-id robot at the structure attaches next, robots "
+        "passing its site moved aside; docs/robots-any.md)";
   if (const std::string why = anyRobotsObstacle(pair); !why.empty()) {
     a.reason = why;
     v.verdict = verifier::Verdict::Incomplete;
@@ -762,8 +765,9 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
               " after attaching " + cellsText(abs.pathTo(g));
     } else {
       a.safetyProved = true;
-      found = "no reachable state has a misplaced block, a blocked or a trapped site, for every "
-              "number of robots; but ";
+      found =
+          "no reachable state has a misplaced block, a blocked or a trapped site, for every "
+          "number of robots; but ";
       if (const auto g = abs.notLive())
         found += "a robot " + abs.notLiveRobot() + " on the structure after attaching " +
                  cellsText(abs.pathTo(*g)) + " never attaches when alone";
@@ -820,11 +824,10 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
       if (r.limit == verifier::Limit::Memory && ownCap)
         return incomplete(verifier::Limit::Engine,
                           who + " stopped at the replays' memory cap (" +
-                              std::to_string(search.replayMemoryBytes >> 20) +
-                              " MB above the " + std::to_string(held >> 20) +
-                              " MB the run held) before it decided");
-      return incomplete(r.limit, who + " stopped at " + verifier::limitPhrase(r.limit) +
-                                     " before it decided");
+                              std::to_string(search.replayMemoryBytes >> 20) + " MB above the " +
+                              std::to_string(held >> 20) + " MB the run held) before it decided");
+      return incomplete(
+          r.limit, who + " stopped at " + verifier::limitPhrase(r.limit) + " before it decided");
     }
   }
   return incomplete(verifier::Limit::Engine,

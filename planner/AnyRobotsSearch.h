@@ -34,9 +34,9 @@
 //
 // Where the abstraction finds an unsafe G, a state whose solo run never attaches or a possible
 // cycle of waiting robots, that may be an artefact of the abstraction, so it is never reported
-// as such: the exact search is run for K = 1, 2, ... up to AnyRobotsOptions::replayRobots (each within its own memory cap), and the
-// first K with a counterexample gives the verdict, printed with that K. If none has one, or a
-// replay stops at its cap, the run is `incomplete`, limit `engine`.
+// as such: the exact search is run for K = 1, 2, ... up to AnyRobotsOptions::replayRobots (each
+// within its own memory cap), and the first K with a counterexample gives the verdict, printed with
+// that K. If none has one, or a replay stops at its cap, the run is `incomplete`, limit `engine`.
 //
 // Robots that remember (1B's label maps): a local state also holds the robot's part of the
 // memory summary that `--abstract-memory` keeps (RobotProtocol::summarizeMemory), and where a
