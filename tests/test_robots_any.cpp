@@ -514,6 +514,19 @@ TEST_CASE("cli: verify --robots any prints \"robots\": \"any\" and the abstracti
   CHECK(doc["any_robots"]["fairness"].get<std::string>().find("attached the last block") !=
         std::string::npos);
 
+  // Wait collisions: 1C proved with the wait schedule named, 1B safety only (exit 3, engine).
+  r = test::runCairn("verify '" + file + "' --robots any --algorithm 1C --collisions wait --json");
+  REQUIRE(r.exitCode == 0);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["verdict"] == "correct");
+  CHECK(doc["any_robots"]["fairness"].get<std::string>().find("(wait: ") != std::string::npos);
+  r = test::runCairn("verify '" + file + "' --robots any --algorithm 1B --collisions wait --json");
+  REQUIRE(r.exitCode == 3);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["limit"] == "engine");
+  CHECK(doc["any_robots"]["safety_proved"] == true);
+  CHECK(doc["any_robots"]["reason"].get<std::string>().find("not for 1B") != std::string::npos);
+
   // The limits stop the abstraction with exit 3 and the `limit` field: the 20 x 20 square
   // has far more than two shared states, and no machine finishes it in a millisecond.
   const std::string big = test::sourcePath("shapes/paper/square-20.shape");
