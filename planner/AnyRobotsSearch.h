@@ -24,13 +24,19 @@
 //   structure is then never kept waiting for good (docs/robots-any.md), so some block is always
 //   attached next. For 1B the check follows the robot that attached the last block instead
 //   (the others may get lost): from every state it may be in, alone it attaches whatever the
-//   adversary answers its memory questions. Under wait collisions, or for another algorithm,
-//   only safety is proved and the run is `incomplete` (limit `engine`) with the reason.
+//   adversary answers its memory questions. Under wait collisions a robot may be held behind
+//   others: for 1A, 1C and 2 (whose steps read the others only through the wait and Alg 2's
+//   row locks) the run also checks that no robots can wait for each other in a cycle (a cycle
+//   of their perimeter moves short enough for the robots that may stand at the structure), and
+//   then some robot can always be run to an attachment. For 1B under wait, or for another
+//   algorithm, only safety is proved and the run is `incomplete` (limit `engine`) with the
+//   reason; a possible cycle of waiting robots is replayed as below.
 //
-// Where the abstraction finds an unsafe G or a state whose solo run never attaches, that may be
-// an artefact of the abstraction, so it is never reported as such: the exact search is run for
-// K = 1, 2, ... up to AnyRobotsOptions::replayRobots, and the first K with a counterexample gives
-// the verdict, printed with that K. If none has one, the run is `incomplete`, limit `engine`.
+// Where the abstraction finds an unsafe G, a state whose solo run never attaches or a possible
+// cycle of waiting robots, that may be an artefact of the abstraction, so it is never reported
+// as such: the exact search is run for K = 1, 2, ... up to AnyRobotsOptions::replayRobots (each
+// within its own memory cap), and the first K with a counterexample gives the verdict, printed with
+// that K. If none has one, or a replay stops at its cap, the run is `incomplete`, limit `engine`.
 //
 // Robots that remember (1B's label maps): a local state also holds the robot's part of the
 // memory summary that `--abstract-memory` keeps (RobotProtocol::summarizeMemory), and where a
@@ -38,6 +44,7 @@
 // the abstract behaviours include those of every K's memories (docs/robots-any.md).
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -64,6 +71,11 @@ struct AnyRobotsLocal {
 struct AnyRobotsOptions : InterleavingOptions {
   // The counts whose exact search may replay what the abstraction found: 1 .. replayRobots.
   std::size_t replayRobots = 4;
+  // The memory each replay may take beyond what the process holds when it starts (the run's
+  // maxMemoryBytes bounds it too); 0: the run's limit alone. An exact search of 4 robots can
+  // need gigabytes where the abstraction needed megabytes, so a replay that reaches this cap
+  // stops, and the run is `incomplete` (limit `engine`) with the reason.
+  std::uint64_t replayMemoryBytes = std::uint64_t{2} << 30;
   // Called with each shared state reached (its world; the robot slots are not meaningful) and
   // its local states L(G) once they are complete (the tests hold them against the states
   // of a concrete count).
