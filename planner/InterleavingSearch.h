@@ -65,6 +65,7 @@
 #include "verifier/SearchLimits.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
+#include "verifier/search/HashSet.h"
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
 
@@ -83,39 +84,9 @@ concept InterleavingMachine =
       requires std::convertible_to<decltype(out.front().label), std::string>;
     };
 
-// A set of byte strings numbered 0, 1, 2, ... in insertion order: one arena of the bytes (with
-// offsets only once two lengths differ: a machine with fixed-size encodings pays none) and an
-// open-addressing table of ids with an 8-bit hash tag beside each, so that most probes never
-// touch the arena. About (bytes + 5 / load) bytes a state.
-class ByteStateSet {
- public:
-  // The id of `bytes`, and whether it was new. Ids are dense and never change.
-  std::pair<std::uint32_t, bool> insert(std::span<const std::uint8_t> bytes) {
-    return insert(bytes, hashOf(bytes));
-  }
-  std::optional<std::uint32_t> find(std::span<const std::uint8_t> bytes) const {
-    return find(bytes, hashOf(bytes));
-  }
-  // The same with the bytes' hashOf computed already (by another thread).
-  std::pair<std::uint32_t, bool> insert(std::span<const std::uint8_t> bytes, std::uint64_t hash);
-  std::optional<std::uint32_t> find(std::span<const std::uint8_t> bytes, std::uint64_t hash) const;
-  static std::uint64_t hashOf(std::span<const std::uint8_t> bytes);
-  // The bytes of every state (the arena without the table).
-  std::uint64_t storedBytes() const { return arena_.size(); }
-  std::size_t size() const { return count_; }
-  std::span<const std::uint8_t> bytesOf(std::uint32_t id) const;
-  std::uint64_t memoryBytes() const;
-
- private:
-  void grow();
-  std::size_t fixedSize_ = 0;  // the common length while every record has it
-  bool variable_ = false;
-  std::size_t count_ = 0;
-  std::vector<std::uint8_t> arena_;
-  std::vector<std::uint64_t> offsets_;  // count_ + 1 entries once variable_
-  std::vector<std::uint32_t> slots_;    // id + 1; 0 is empty
-  std::vector<std::uint8_t> tags_;
-};
+// The state set: byte strings numbered 0, 1, 2, ... in insertion order, in the search kit's
+// hash set (verifier/search/HashSet.h: an arena of the bytes, a table of ids with 8-bit tags).
+using ByteStateSet = verifier::search::ByteStringSet;
 
 // What the safety checker found in one state: bits of the caller's choosing (planner/
 // RobotVerifier.h uses one per property), at most 5 of them.

@@ -1,12 +1,16 @@
-// The search kit (verifier/search/): the key-width dispatcher, the walk-back, the memory margin
-// and the limit guard, each against its written contract; and the drivers' handling of the
+// The search kit (verifier/search/): the key-width dispatcher, the walk-back and its look-up in a
+// stored layer, the hash set, the memory margin and the limit guard, each against its written contract; and the drivers' handling of the
 // options they are given (the listener honoured by the light driver, refused by the
 // distributed one).
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <optional>
+#include <set>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -20,6 +24,7 @@
 #include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
 #include "verifier/SearchListener.h"
+#include "verifier/search/HashSet.h"
 #include "verifier/search/KeyWidth.h"
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
@@ -124,6 +129,267 @@ TEST_CASE("walkBack says so when a layer holds no predecessor") {
   layers.layers[1] = std::vector<ToyModel::Key>{ToyModel::Key{48}};  // a layer that does not lead to layer 2
   std::vector<ToyModel::Key> path;
   CHECK_FALSE(search::walkBack(model, ToyModel::Key{33}, 2, layers, path));
+}
+
+// ---- the look-up in a stored layer ----------------------------------------------------------
+
+// A key's projection is key >> 4. Three segments, never splitting a projection: 0x10 0x11 0x12 |
+// 0x30 0x31 0x40 | 0x52. Projections 0, 2, 6 and beyond are not stored.
+struct ToySegment {
+  ToyModel::Key first;
+  std::vector<ToyModel::Key> keys;
+};
+
+std::vector<ToySegment> toySegments() {
+  using Key = ToyModel::Key;
+  return {{Key{0x10}, {Key{0x10}, Key{0x11}, Key{0x12}}},
+          {Key{0x30}, {Key{0x30}, Key{0x31}, Key{0x40}}},
+          {Key{0x52}, {Key{0x52}}}};
+}
+
+std::vector<Word> storedOf(const std::vector<ToySegment>& segs, Word candidate,
+                           std::vector<std::size_t>* decoded = nullptr) {
+  const auto keys = search::storedKeysOf(
+      segs, ToyModel::Key{candidate},
+      [&](std::size_t i) -> const std::vector<ToyModel::Key>& {
+        if (decoded) decoded->push_back(i);
+        return segs[i].keys;
+      },
+      [](const ToyModel::Key& a, const ToyModel::Key& b) { return (a[0] >> 4) < (b[0] >> 4); });
+  std::vector<Word> out;
+  for (const auto& k : keys) out.push_back(k[0]);
+  return out;
+}
+
+TEST_CASE("storedKeysOf takes the candidate's projection from the one segment that can hold it") {
+  const auto segs = toySegments();
+  // Any key of a projection finds all of them, whatever its own low bits.
+  CHECK(storedOf(segs, 0x1f) == std::vector<Word>{0x10, 0x11, 0x12});
+  CHECK(storedOf(segs, 0x10) == std::vector<Word>{0x10, 0x11, 0x12});
+  // The first key of a segment: that segment, not the one before.
+  CHECK(storedOf(segs, 0x35) == std::vector<Word>{0x30, 0x31});
+  CHECK(storedOf(segs, 0x4a) == std::vector<Word>{0x40});  // inside a segment, not its first
+  CHECK(storedOf(segs, 0x5f) == std::vector<Word>{0x52});  // the last segment
+  // Projections the layer does not hold: before the first segment, between two, beyond all.
+  CHECK(storedOf(segs, 0x01).empty());
+  CHECK(storedOf(segs, 0x2a).empty());
+  CHECK(storedOf(segs, 0x60).empty());
+  CHECK(storedOf({}, 0x10).empty());
+  // Exactly one segment is decoded per look-up (none before the first).
+  std::vector<std::size_t> decoded;
+  storedOf(segs, 0x40, &decoded);
+  storedOf(segs, 0x01, &decoded);
+  storedOf(segs, 0x2a, &decoded);
+  CHECK(decoded == std::vector<std::size_t>{1, 0});
+}
+
+TEST_CASE("walkBack through storedKeysOf over segmented layers") {
+  // The walk-back test's layers, each cut into one segment per projection.
+  using Key = ToyModel::Key;
+  const std::vector<std::vector<ToySegment>> layers = {
+      {{Key{0}, {Key{0}}}}, {{Key{16}, {Key{16}, Key{17}}}}, {{Key{32}, {Key{32}, Key{33}}}}};
+  const auto lookup = [&](std::size_t j, const Key& c) {
+    return search::storedKeysOf(
+        layers[j], c, [&](std::size_t i) -> const std::vector<Key>& { return layers[j][i].keys; },
+        [](const Key& a, const Key& b) { return (a[0] >> 4) < (b[0] >> 4); });
+  };
+  std::vector<Key> path;
+  REQUIRE(search::walkBack(ToyModel{}, Key{33}, 2, lookup, path));
+  REQUIRE(path.size() == 3);
+  CHECK(path[1][0] == 16);
+}
+
+// ---- the hash set ---------------------------------------------------------------------------
+
+// A budget that records what it is asked and refuses kept slots beyond `keptLimit` bytes.
+struct RecordingBudget {
+  std::size_t kept = 0, passing = 0, keptLimit = ~std::size_t{0};
+  bool operator()(std::size_t bytes, search::Hold hold) {
+    if (hold == search::Hold::Passing) {
+      passing += bytes;
+      return true;
+    }
+    if (kept + bytes > keptLimit) return false;
+    kept += bytes;
+    return true;
+  }
+};
+
+template <std::size_t K>
+std::array<Word, K> wordKey(std::size_t i, std::size_t word) {
+  std::array<Word, K> k{};
+  k[word] = Word{i} * 0x100000001ull + 1;  // never zero, distinct for distinct i
+  return k;
+}
+
+template <std::size_t K>
+using Width = std::integral_constant<std::size_t, K>;
+
+TEMPLATE_TEST_CASE("the hash set of word keys: insert, find, grow, drain, at every width", "",
+                   Width<1>, Width<2>, Width<3>, Width<4>) {
+  constexpr std::size_t K = TestType::value;
+  using Traits = search::WordKeys<K>;
+  using Key = typename Traits::Key;
+  search::HashSet<Traits> set;
+  RecordingBudget budget;
+  REQUIRE(set.reset(64, budget));
+  CHECK(budget.kept == 64 * sizeof(Key));
+  // Keys of every word position, so that keys differing in one word only (the last one too)
+  // must be told apart; far more than the 64 slots, so that the table grows several times.
+  constexpr std::size_t kPerWord = 700;
+  std::vector<Key> keys;
+  for (std::size_t word = 0; word < K; ++word)
+    for (std::size_t i = 0; i < kPerWord; ++i) keys.push_back(wordKey<K>(i, word));
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto f = set.insert(keys[i], Traits::hash(keys[i]), budget);
+    REQUIRE(f);
+    REQUIRE(f->fresh);
+    REQUIRE(f->slot == keys[i]);
+    REQUIRE(set.size() == i + 1);
+    // At most half full after every insertion, and a power of two.
+    REQUIRE(set.size() * 2 <= set.capacity());
+    REQUIRE(std::has_single_bit(set.capacity()));
+  }
+  const std::size_t n = keys.size();
+  CHECK(set.capacity() == std::bit_ceil(2 * n));
+  // Kept bytes are exactly the slots; what was held aside while growing is every key once per
+  // doubling at most.
+  CHECK(budget.kept == set.capacity() * sizeof(Key));
+  CHECK(budget.passing > 0);
+  CHECK(budget.passing <= 2 * n * sizeof(Key));
+  for (const Key& k : keys) {
+    REQUIRE(set.find(k, Traits::hash(k)) == std::optional<Key>(k));
+    const auto again = set.insert(k, Traits::hash(k), budget);
+    REQUIRE(again);
+    REQUIRE_FALSE(again->fresh);
+    REQUIRE(again->slot == k);
+  }
+  CHECK(set.size() == n);
+  Key absent{};
+  absent[K - 1] = 0xdeadbeef00000000ull;
+  CHECK_FALSE(set.find(absent, Traits::hash(absent)));
+  // insertAll of the keys again, and of duplicates of them, adds nothing.
+  REQUIRE(set.insertAll(std::span<const Key>(keys), budget));
+  CHECK(set.size() == n);
+
+  std::vector<Key> out(n + 1);
+  out.resize(static_cast<std::size_t>(set.drainInto(out.data()) - out.data()));
+  CHECK(set.size() == 0);
+  std::sort(out.begin(), out.end());
+  std::vector<Key> sorted = keys;
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(out == sorted);
+  for (const Key& k : keys) REQUIRE_FALSE(set.find(k, Traits::hash(k)));
+
+  // reset reuses the storage: a smaller table asks nothing, and starts empty.
+  const std::size_t keptBefore = budget.kept;
+  REQUIRE(set.insertAll(std::span<const Key>(keys.data(), 10), budget));
+  REQUIRE(set.reset(64, budget));
+  CHECK(budget.kept == keptBefore);
+  CHECK(set.capacity() == 64);
+  CHECK(set.size() == 0);
+  for (const Key& k : keys) REQUIRE_FALSE(set.find(k, Traits::hash(k)));
+  REQUIRE(set.insertAll(std::span<const Key>(keys.data(), 20), budget));
+  CHECK(set.size() == 20);
+}
+
+TEST_CASE("the hash set refuses a growth its budget refuses and stays as it was") {
+  using Traits = search::WordKeys<2>;
+  using Key = Traits::Key;
+  search::HashSet<Traits> set;
+  RecordingBudget budget;
+  budget.keptLimit = 64 * sizeof(Key);  // the first table, no growth
+  REQUIRE(set.reset(64, budget));
+  std::vector<Key> keys;
+  for (std::size_t i = 0; i < 40; ++i) keys.push_back(wordKey<2>(i, 1));
+  for (std::size_t i = 0; i < 32; ++i) REQUIRE(set.insert(keys[i], Traits::hash(keys[i]), budget));
+  // The 33rd would make it more than half full.
+  CHECK_FALSE(set.insert(keys[32], Traits::hash(keys[32]), budget));
+  CHECK_FALSE(set.insertAll(std::span<const Key>(keys), budget));
+  CHECK(set.size() == 32);
+  CHECK(set.capacity() == 64);
+  for (std::size_t i = 0; i < 32; ++i) REQUIRE(set.find(keys[i], Traits::hash(keys[i])));
+  CHECK_FALSE(set.find(keys[32], Traits::hash(keys[32])));
+  // A key already present needs no room.
+  CHECK(set.insert(keys[5], Traits::hash(keys[5]), budget));
+  // A larger table is refused too, and the set is empty at its old size.
+  CHECK_FALSE(set.reset(128, budget));
+  CHECK(set.size() == 0);
+  CHECK(set.capacity() == 64);
+  for (std::size_t i = 0; i < 32; ++i) REQUIRE_FALSE(set.find(keys[i], Traits::hash(keys[i])));
+}
+
+TEST_CASE("the byte string set: ids in insertion order, bytes of every length, growth") {
+  search::ByteStringSet set;
+  std::vector<std::vector<std::uint8_t>> strings;
+  // Lengths 0 to 40, and for each several strings, some the prefix of another.
+  for (std::size_t len = 0; len <= 40; ++len)
+    for (std::uint8_t v = 0; v < (len == 0 ? 1 : 60); ++v) strings.emplace_back(len, v);
+  for (std::size_t i = 0; i < strings.size(); ++i) {
+    const auto [id, fresh] = set.insert(strings[i]);
+    REQUIRE(fresh);
+    REQUIRE(id == i);
+  }
+  CHECK(set.size() == strings.size());
+  CHECK(set.capacity() >= 4096);  // grown from its first 1024 slots
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < strings.size(); ++i) {
+    total += strings[i].size();
+    REQUIRE(set.insert(strings[i]) == std::pair<std::uint32_t, bool>{std::uint32_t(i), false});
+    REQUIRE(set.find(strings[i]) == std::optional<std::uint32_t>(std::uint32_t(i)));
+    const auto b = set.bytesOf(static_cast<std::uint32_t>(i));
+    REQUIRE(std::vector<std::uint8_t>(b.begin(), b.end()) == strings[i]);
+  }
+  CHECK(set.storedBytes() == total);
+  CHECK_FALSE(set.find(std::vector<std::uint8_t>(41, 0)));
+  CHECK_FALSE(set.find(std::vector<std::uint8_t>{1, 2, 3}));
+  set.clear();
+  CHECK(set.size() == 0);
+  CHECK_FALSE(set.find(strings[5]));
+  CHECK(set.insert(strings[5]) == std::pair<std::uint32_t, bool>{0, true});
+}
+
+// Byte strings under one hash: one home slot and one tag for all, so only the bytes decide.
+struct CollidingBytes : search::ByteStrings {
+  static std::uint64_t hash(Key) { return 0x1234; }
+  std::uint64_t hashOfSlot(Slot) const { return 0x1234; }
+};
+
+TEST_CASE("the byte string set tells apart strings whose hashes and tags collide") {
+  search::HashSet<CollidingBytes> set;
+  // Prefixes of one another, told apart by their length alone, then strings that differ in
+  // their first byte only; enough of them to make the table grow.
+  std::vector<std::vector<std::uint8_t>> strings;
+  for (std::size_t len = 0; len < 12; ++len) strings.emplace_back(len, 7);
+  for (std::size_t v = 0; v < 1500; ++v)
+    strings.push_back({std::uint8_t(v), std::uint8_t(v >> 8), 2, 3, 4, 5, 6, 7, 8});
+  for (std::size_t i = 0; i < strings.size(); ++i) {
+    const auto f = set.insert(strings[i], 0x1234);
+    REQUIRE(f);
+    REQUIRE(f->fresh);
+    REQUIRE(f->slot == i + 1);
+  }
+  CHECK(set.capacity() > 1024);
+  for (std::size_t i = 0; i < strings.size(); ++i) {
+    const auto f = set.insert(strings[i], 0x1234);
+    REQUIRE(f);
+    REQUIRE_FALSE(f->fresh);
+    REQUIRE(f->slot == i + 1);
+    REQUIRE(set.find(strings[i], 0x1234) == std::optional<std::uint32_t>(std::uint32_t(i + 1)));
+  }
+  CHECK_FALSE(set.find(std::vector<std::uint8_t>(12, 7), 0x1234));
+
+  // Real hashes that share their tag (the low byte) but not their homes.
+  search::ByteStringSet tagged;
+  std::vector<std::vector<std::uint8_t>> same;
+  for (std::uint32_t i = 0; same.size() < 3000; ++i) {
+    std::vector<std::uint8_t> b{std::uint8_t(i), std::uint8_t(i >> 8), std::uint8_t(i >> 16)};
+    if ((search::ByteStringSet::hashOf(b) & 0xff) == 0x5a) same.push_back(std::move(b));
+  }
+  for (std::size_t i = 0; i < same.size(); ++i)
+    REQUIRE(tagged.insert(same[i]) == std::pair<std::uint32_t, bool>{std::uint32_t(i), true});
+  for (std::size_t i = 0; i < same.size(); ++i)
+    REQUIRE(tagged.find(same[i]) == std::optional<std::uint32_t>(std::uint32_t(i)));
 }
 
 // ---- the memory margin ----------------------------------------------------------------------

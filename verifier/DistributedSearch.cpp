@@ -276,19 +276,13 @@ void Driver<K>::reconstruct(const Key& violating, std::size_t layer) {
   path_.assign(1, violating);
   Key cur = violating;
   for (std::size_t j = layer; j-- > 0;) {
-    const auto& blocks = stored_[j].blocks;
     // This rank's share of layer j: the candidates it owns.
     const auto lookup = [&](std::size_t at, const Key& candidate) -> std::span<const Key> {
       if (owner(candidate) != rank_) return {};
-      auto it = std::upper_bound(
-          blocks.begin(), blocks.end(), candidate,
-          [&](const Key& c, const Block& b) { return structureLess(c, b.first); });
-      if (it == blocks.begin()) return {};
-      const auto& keys = decodeBlock(at, static_cast<std::size_t>(it - blocks.begin()) - 1);
-      const auto [lo, hi] =
-          std::equal_range(keys.begin(), keys.end(), candidate,
-                           [&](const Key& a, const Key& b) { return structureLess(a, b); });
-      return {lo, hi};
+      return search::storedKeysOf(
+          stored_[at].blocks, candidate,
+          [&](std::size_t block) -> const auto& { return decodeBlock(at, block); },
+          [&](const Key& a, const Key& b) { return structureLess(a, b); });
     };
     std::uint64_t foundIndex = std::numeric_limits<std::uint64_t>::max();
     const Key found = search::predecessorIn(model_, j, cur, lookup, &foundIndex).value_or(Key{});

@@ -45,6 +45,7 @@
 #include "verifier/SearchListener.h"
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
+#include "verifier/search/HashSet.h"
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
 #include "verifier/search/WalkBack.h"
@@ -208,8 +209,7 @@ class LayeredSearch {
     Key firstViolation{};
     std::uint8_t firstMask = 0;
     // merging
-    std::vector<Key> table;
-    bool tableDirty = false;  // distinctFresh stopped with keys in the table
+    search::HashSet<search::WordKeys<K>> table;
     std::vector<Key> uniques;
     std::vector<Key> merged;
     std::vector<Key> sortBuffer;
@@ -243,11 +243,6 @@ class LayeredSearch {
     Word d = 0;
     for (std::size_t i = 0; i < K; ++i) d |= a[i] ^ b[i];
     return d == 0;
-  }
-  static bool isZero(const Key& k) {
-    Word a = 0;
-    for (std::size_t i = 0; i < K; ++i) a |= k[i];
-    return a == 0;
   }
   static Word hashOf(const Key& k) { return key_coding::hashOf<K>(k); }
   // Lexicographic order of the projections (first w_ words).
@@ -697,98 +692,29 @@ void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final)
 
 template <class Model>
 bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
-  // Hash set sized for a quarter of the successors being distinct; it grows when more are.
-  std::size_t cap = std::bit_ceil(std::max<std::size_t>(64, n / 2));
-  // Between calls the table is all empty: the loops that read it out empty each slot they read,
-  // so no separate pass clears it. Only a call that stopped half-way (out of memory) leaves it
-  // dirty, and the next one clears it first.
-  auto prepare = [&](std::size_t c) {
-    if (w.tableDirty) {
-      std::fill(w.table.begin(), w.table.end(), Key{});
-      w.tableDirty = false;
-    }
-    if (w.table.size() < c) {
-      if (!growScratch((c - w.table.size()) * sizeof(Key))) return false;
-      w.table.resize(c);
-    }
-    return true;
+  // The table's slots stay with the worker and count against the limit; the keys it holds
+  // aside while it grows only need the room.
+  const auto budget = [&](std::size_t bytes, search::Hold hold) {
+    return hold == search::Hold::Kept ? growScratch(bytes) : roomFor(bytes);
   };
-  if (!prepare(cap)) return false;
-  w.tableDirty = true;
-  int shift = 64 - std::countr_zero(cap);
-  std::size_t size = 0;
-  auto place = [&](const Key& key) {
-    std::size_t h = static_cast<std::size_t>(hashOf(key) >> shift);
-    for (;; h = (h + 1) & (cap - 1)) {
-      Key& slot = w.table[h];
-      if (isZero(slot)) {
-        slot = key;
-        ++size;
-        return;
-      }
-      if (keyEqual(slot, key)) return;
-    }
-  };
-  bool ok = true;
-  auto insert = [&](const Key& key) {
-    if (!ok) return;
-    place(key);
-    if (size * 2 > cap) {  // grow: collect, double, reinsert
-      w.uniques.clear();
-      if (!reserveKeys(w.uniques, size)) {
-        ok = false;
-        return;
-      }
-      for (std::size_t i = 0; i < cap; ++i)
-        if (!isZero(w.table[i])) {
-          w.uniques.push_back(w.table[i]);
-          w.table[i] = Key{};
-        }
-      cap *= 2;
-      shift -= 1;
-      w.tableDirty = false;
-      if (!prepare(cap)) {
-        ok = false;
-        return;
-      }
-      w.tableDirty = true;
-      size = 0;
-      for (const Key& k : w.uniques) place(k);
-    }
-  };
+  // Sized for a quarter of the successors being distinct; it grows when more are.
+  if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n / 2)), budget)) return false;
   for (const Worker& u : workers_) {
     const UnmergedSuccessors& f = u.fresh[b];
     for (std::size_t i = 0; i < f.blocks.size(); ++i) {
       const Key* keys = static_cast<const Key*>(f.blocks[i]);
       const std::size_t m =
           i + 1 < f.blocks.size() ? kKeysPerBlock : static_cast<std::size_t>(f.cur - keys);
-      constexpr std::size_t kAhead = 8;  // slots are prefetched this many keys ahead
-      for (std::size_t j = 0; j < m; ++j) {
-        if (j + kAhead < m)
-          __builtin_prefetch(&w.table[static_cast<std::size_t>(hashOf(keys[j + kAhead]) >> shift)]);
-        insert(keys[j]);
-      }
+      if (!w.table.insertAll(std::span<const Key>(keys, m), budget)) return false;
     }
   }
-  if (!ok) return false;
-  // The sort below needs a buffer as large again.
+  const std::size_t size = w.table.size();
+  // The sort below needs a buffer as large again; the table's read-out one place more than it
+  // keeps.
   if (!reserveKeys(w.uniques, size) || !reserveKeys(w.sortBuffer, size)) return false;
-  // Without a branch: half the slots are empty, in no pattern a predictor could learn. Every
-  // slot is written at the next free place, which the next non-empty one then overwrites, so the
-  // buffer needs one place more than it keeps.
   if (!reserveKeys(w.uniques, size + 1)) return false;
   w.uniques.resize(size + 1);
-  {
-    Key* out = w.uniques.data();
-    Key* const table = w.table.data();
-    for (std::size_t i = 0; i < cap; ++i) {
-      *out = table[i];
-      out += !isZero(table[i]);
-      table[i] = Key{};
-    }
-  }
-  w.tableDirty = false;
-  w.uniques.resize(size);
+  w.uniques.resize(static_cast<std::size_t>(w.table.drainInto(w.uniques.data()) - w.uniques.data()));
   key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
   return true;
 }
@@ -904,17 +830,10 @@ template <class Model>
 bool LayeredSearch<Model>::reconstruct(const Key& violating, std::size_t layer) {
   // All keys with one projection share a summary cell, hence one bucket and one segment: the
   // last segment starting at or below the candidate.
-  const auto lookup = [&](std::size_t j, const Key& candidate) -> std::span<const Key> {
-    const auto& segs = stored_[j];
-    auto it = std::upper_bound(
-        segs.begin(), segs.end(), candidate,
-        [&](const Key& c, const Segment& s) { return structureLess(c, s.first); });
-    if (it == segs.begin()) return {};
-    const auto& keys = decodeSegment(j, static_cast<std::size_t>(it - segs.begin()) - 1);
-    const auto [lo, hi] =
-        std::equal_range(keys.begin(), keys.end(), candidate,
-                         [&](const Key& a, const Key& b) { return structureLess(a, b); });
-    return {lo, hi};
+  const auto lookup = [&](std::size_t j, const Key& candidate) {
+    return search::storedKeysOf(
+        stored_[j], candidate, [&](std::size_t index) -> const auto& { return decodeSegment(j, index); },
+        [&](const Key& a, const Key& b) { return structureLess(a, b); });
   };
   return search::walkBack(model_, violating, layer, lookup, path_);
 }

@@ -9,6 +9,8 @@
 // returns the keys of layer j whose projection is candidate's (sorted, possibly empty), as a
 // range valid until the next lookup call.
 //
+// A driver that keeps a layer as sorted segments answers `lookup` with storedKeysOf below.
+//
 // Determinism: the predecessor taken is, of the model's candidates in the order the model
 // gives them, the first the layer holds, and of that candidate's keys the first (in key order)
 // one of whose successors is the current state. The result therefore does not depend on how
@@ -18,9 +20,29 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace cairn::verifier::search {
+
+// The keys of one stored layer whose projection is `candidate`'s, for a lookup: the layer is
+// kept as segments in key order, each a sorted run of keys that never splits the keys of one
+// projection, and each known by its member `first` (its least key). So the candidate's keys are
+// all in the last segment whose first key's projection is not above the candidate's.
+//   decode(i): segment i's keys, a contiguous sorted container, valid until the next decode;
+//   less(a, b): the projection order (a strict weak order on keys).
+// Empty when the layer holds no key of that projection.
+template <class Segments, class Key, class Decode, class ProjectionLess>
+std::span<const Key> storedKeysOf(const Segments& segments, const Key& candidate, Decode&& decode,
+                                  ProjectionLess&& less) {
+  const auto it =
+      std::upper_bound(segments.begin(), segments.end(), candidate,
+                       [&](const Key& c, const auto& segment) { return less(c, segment.first); });
+  if (it == segments.begin()) return {};
+  const auto& keys = decode(static_cast<std::size_t>(it - segments.begin()) - 1);
+  const auto [lo, hi] = std::equal_range(keys.begin(), keys.end(), candidate, less);
+  return {lo, hi};
+}
 
 // One step back: a predecessor of `cur` in layer j, as described above; `candidateIndex` (when
 // given) receives the position of the chosen candidate in the model's order, so that drivers
