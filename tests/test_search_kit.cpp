@@ -1,7 +1,7 @@
 // The search kit (verifier/search/): the key-width dispatcher, the walk-back and its look-up in a
-// stored layer, the hash set, the memory margin and the limit guard, each against its written contract; and the drivers' handling of the
-// options they are given (the listener honoured by the light driver, refused by the
-// distributed one).
+// stored layer, the hash set, the memory margin and the limit guard, each against its written
+// contract; and the drivers' handling of the options they are given (the listener honoured by the
+// light driver, refused by the distributed one).
 
 #include <catch2/catch.hpp>
 #include <algorithm>

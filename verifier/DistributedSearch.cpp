@@ -279,10 +279,9 @@ void Driver<K>::reconstruct(const Key& violating, std::size_t layer) {
     // This rank's share of layer j: the candidates it owns.
     const auto lookup = [&](std::size_t at, const Key& candidate) -> std::span<const Key> {
       if (owner(candidate) != rank_) return {};
-      return search::storedKeysOf(
-          stored_[at].blocks, candidate,
-          [&](std::size_t block) -> const auto& { return decodeBlock(at, block); },
-          [&](const Key& a, const Key& b) { return structureLess(a, b); });
+      const auto decode = [&](std::size_t block) -> const auto& { return decodeBlock(at, block); };
+      return search::storedKeysOf(stored_[at].blocks, candidate, decode,
+                                  [&](const Key& a, const Key& b) { return structureLess(a, b); });
     };
     std::uint64_t foundIndex = std::numeric_limits<std::uint64_t>::max();
     const Key found = search::predecessorIn(model_, j, cur, lookup, &foundIndex).value_or(Key{});

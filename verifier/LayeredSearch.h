@@ -714,7 +714,8 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   if (!reserveKeys(w.uniques, size) || !reserveKeys(w.sortBuffer, size)) return false;
   if (!reserveKeys(w.uniques, size + 1)) return false;
   w.uniques.resize(size + 1);
-  w.uniques.resize(static_cast<std::size_t>(w.table.drainInto(w.uniques.data()) - w.uniques.data()));
+  Key* const end = w.table.drainInto(w.uniques.data());
+  w.uniques.resize(static_cast<std::size_t>(end - w.uniques.data()));
   key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
   return true;
 }
@@ -831,9 +832,9 @@ bool LayeredSearch<Model>::reconstruct(const Key& violating, std::size_t layer) 
   // All keys with one projection share a summary cell, hence one bucket and one segment: the
   // last segment starting at or below the candidate.
   const auto lookup = [&](std::size_t j, const Key& candidate) {
-    return search::storedKeysOf(
-        stored_[j], candidate, [&](std::size_t index) -> const auto& { return decodeSegment(j, index); },
-        [&](const Key& a, const Key& b) { return structureLess(a, b); });
+    const auto decode = [&](std::size_t index) -> const auto& { return decodeSegment(j, index); };
+    return search::storedKeysOf(stored_[j], candidate, decode,
+                                [&](const Key& a, const Key& b) { return structureLess(a, b); });
   };
   return search::walkBack(model_, violating, layer, lookup, path_);
 }
