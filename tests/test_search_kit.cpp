@@ -201,14 +201,10 @@ TEST_CASE("walkBack through storedKeysOf over segmented layers") {
 
 // ---- the hash set ---------------------------------------------------------------------------
 
-// A budget that records what it is asked and refuses kept slots beyond `keptLimit` bytes.
+// A budget that records what it grants and refuses anything beyond `keptLimit` bytes in all.
 struct RecordingBudget {
-  std::size_t kept = 0, passing = 0, keptLimit = ~std::size_t{0};
-  bool operator()(std::size_t bytes, search::Hold hold) {
-    if (hold == search::Hold::Passing) {
-      passing += bytes;
-      return true;
-    }
+  std::size_t kept = 0, keptLimit = ~std::size_t{0};
+  bool operator()(std::size_t bytes) {
     if (kept + bytes > keptLimit) return false;
     kept += bytes;
     return true;
@@ -252,11 +248,9 @@ TEMPLATE_TEST_CASE("the hash set of word keys: insert, find, grow, drain, at eve
   }
   const std::size_t n = keys.size();
   CHECK(set.capacity() == std::bit_ceil(2 * n));
-  // Kept bytes are exactly the slots; what was held aside while growing is every key once per
-  // doubling at most.
+  // Every growth was into new storage: what the budget granted is exactly the slots.
   CHECK(budget.kept == set.capacity() * sizeof(Key));
-  CHECK(budget.passing > 0);
-  CHECK(budget.passing <= 2 * n * sizeof(Key));
+  CHECK(set.memoryBytes() == budget.kept);
   for (const Key& k : keys) {
     REQUIRE(set.find(k, Traits::hash(k)) == std::optional<Key>(k));
     const auto again = set.insert(k, Traits::hash(k), budget);
@@ -291,6 +285,17 @@ TEMPLATE_TEST_CASE("the hash set of word keys: insert, find, grow, drain, at eve
   for (const Key& k : keys) REQUIRE_FALSE(set.find(k, Traits::hash(k)));
   REQUIRE(set.insertAll(std::span<const Key>(keys.data(), 20), budget));
   CHECK(set.size() == 20);
+
+  // Growing inside the storage it has: no more slots, only the buffer the keys are held in
+  // while they are placed again, which the budget grants and memoryBytes() counts.
+  REQUIRE(set.insertAll(std::span<const Key>(keys), budget));
+  CHECK(set.size() == n);
+  CHECK(set.capacity() == std::bit_ceil(2 * n));
+  CHECK(budget.kept > keptBefore);
+  CHECK(budget.kept - keptBefore <= n * sizeof(Key));
+  CHECK(set.memoryBytes() == budget.kept);
+  for (const Key& k : keys) REQUIRE(set.find(k, Traits::hash(k)) == std::optional<Key>(k));
+  CHECK_FALSE(set.find(absent, Traits::hash(absent)));
 }
 
 TEST_CASE("the hash set refuses a growth its budget refuses and stays as it was") {

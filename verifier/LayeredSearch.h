@@ -692,11 +692,8 @@ void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final)
 
 template <class Model>
 bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
-  // The table's slots stay with the worker and count against the limit; the keys it holds
-  // aside while it grows only need the room.
-  const auto budget = [&](std::size_t bytes, search::Hold hold) {
-    return hold == search::Hold::Kept ? growScratch(bytes) : roomFor(bytes);
-  };
+  // The table stays with the worker, its memory counted against the limit.
+  const auto budget = [&](std::size_t bytes) { return growScratch(bytes); };
   // Sized for a quarter of the successors being distinct; it grows when more are.
   if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n / 2)), budget)) return false;
   for (const Worker& u : workers_) {

@@ -21,10 +21,11 @@
 //     its hash. Storage never shrinks: reset(capacity) empties the set and uses the first
 //     `capacity` slots of what it has, so a driver that fills and drains one set per bucket
 //     allocates for the largest bucket only.
-//   - Memory: the table asks the caller's budget before it allocates: budget(bytes, Hold::Kept)
-//     for slots it keeps, budget(bytes, Hold::Passing) for the keys it holds aside while it
-//     grows (freed before the call returns). When the budget says no, the operation reports it
-//     and the set is as it was. memoryBytes() is what the set holds, the policy's own store
+//   - Memory: the table asks the caller's budget, budget(bytes) -> bool, before it allocates
+//     more: its slots (and tags), and the buffer in which it holds the keys aside when it grows
+//     inside storage it has already. What it asks for it keeps until it is destroyed (a
+//     growth into new storage frees the old). When the budget says no, the operation reports
+//     it and the set is as it was. memoryBytes() is what the set holds, the policy's own store
 //     (the arena, which grows outside the budget) included.
 //   - Threads: none of its own. One thread may change a set at a time; const calls may run
 //     together while none does.
@@ -43,12 +44,9 @@
 
 namespace cairn::verifier::search {
 
-// What a budget is asked for: memory the set keeps, or memory it frees before returning.
-enum class Hold { Kept, Passing };
-
 // The budget of a caller that accounts for the set's memory afterwards (memoryBytes()).
 struct Unbounded {
-  bool operator()(std::size_t, Hold) const { return true; }
+  bool operator()(std::size_t) const { return true; }
 };
 
 // Keys of K words in the slots themselves; the zero key is the empty slot.
@@ -139,7 +137,8 @@ class HashSet {
   // The slots in use (storage may hold more).
   std::size_t capacity() const { return cap_; }
   std::uint64_t memoryBytes() const {
-    return slots_.capacity() * sizeof(Slot) + tags_.capacity() + traits_.memoryBytes();
+    return (slots_.capacity() + held_.capacity()) * sizeof(Slot) + tags_.capacity() +
+           traits_.memoryBytes();
   }
 
   // Empties the table (not the policy's store) and uses `capacity` slots, growing the storage
@@ -242,7 +241,7 @@ class HashSet {
   bool reserveSlots(std::size_t capacity, Budget& budget) {
     if (slots_.size() >= capacity) return true;
     const std::size_t more = capacity - slots_.size();
-    if (!budget(more * (sizeof(Slot) + (Traits::kTagged ? 1 : 0)), Hold::Kept)) return false;
+    if (!budget(more * kSlotBytes)) return false;
     slots_.resize(capacity);
     if constexpr (Traits::kTagged) tags_.resize(capacity);
     return true;
@@ -257,31 +256,51 @@ class HashSet {
     if constexpr (Traits::kTagged) tags_[i] = tagOf(h);
     ++size_;
   }
-  // Doubles the table: the keys held aside, the slots emptied, each key placed again.
+  // Doubles the table, placing every key again from its hash.
   template <class Budget>
   bool grow(Budget& budget) {
     const std::size_t capacity = cap_ == 0 ? Traits::kInitialSlots : 2 * cap_;
-    if (size_ != 0 && !budget(size_ * sizeof(Slot), Hold::Passing)) return false;
-    if (!reserveSlots(capacity, budget)) return false;
-    std::vector<Slot> held;
-    held.reserve(size_);
-    for (std::size_t i = 0; i < cap_; ++i)
+    const std::size_t oldCap = cap_;
+    if (slots_.size() < capacity) {
+      // New storage (the old holds cap_ slots): the keys move over, and the old is freed.
+      if (!budget((capacity - slots_.size()) * kSlotBytes)) return false;
+      std::vector<Slot> old(capacity);
+      std::vector<std::uint8_t> oldTags(Traits::kTagged ? capacity : 0);
+      old.swap(slots_);
+      oldTags.swap(tags_);
+      use(capacity);
+      size_ = 0;
+      for (std::size_t i = 0; i < oldCap; ++i)
+        if (!Traits::isEmpty(old[i])) place(old[i]);
+      return true;
+    }
+    // The storage has the room (a larger table used it before): the keys are held aside, their
+    // slots emptied, and placed again.
+    if (held_.capacity() < size_) {
+      if (!budget((size_ - held_.capacity()) * sizeof(Slot))) return false;
+      held_.reserve(size_);
+    }
+    held_.clear();
+    for (std::size_t i = 0; i < oldCap; ++i)
       if (!Traits::isEmpty(slots_[i])) {
-        held.push_back(slots_[i]);
+        held_.push_back(slots_[i]);
         slots_[i] = Slot{};
       }
     use(capacity);
     size_ = 0;
-    for (const Slot& s : held) {
-      const std::uint64_t h = traits_.hashOfSlot(s);
-      put(freeSlot(h), s, h);
-    }
+    for (const Slot& s : held_) place(s);
     return true;
   }
+  void place(const Slot& s) {
+    const std::uint64_t h = traits_.hashOfSlot(s);
+    put(freeSlot(h), s, h);
+  }
 
+  static constexpr std::size_t kSlotBytes = sizeof(Slot) + (Traits::kTagged ? 1 : 0);
   Traits traits_;
   std::vector<Slot> slots_;         // the first cap_ in use, every other one empty
   std::vector<std::uint8_t> tags_;  // beside slots_, for a tagged policy
+  std::vector<Slot> held_;          // the keys while the table grows in its storage
   std::size_t cap_ = 0, size_ = 0;
   int shift_ = 64;
 };
