@@ -61,6 +61,26 @@ Swarm::Swarm(const geometry::ShapeMap& design, const RobotAlgorithmInfo& algorit
   if (options_.travelTicks < 1) throw std::invalid_argument("swarm: travel ticks must be >= 1");
   words_ = verifier::wordsFor(design_.size());
   markerIndex_ = static_cast<std::size_t>(design_.indexOf({0, 0}));
+  makeProtocol();
+}
+
+// The protocol keeps a reference to its swarm, and may keep rule sets made for the swarm's
+// design, so a moved swarm cannot take over the old protocol: it makes its own, as the
+// constructor did (the registry's make() depends on nothing but the swarm). The serial is new
+// too, so that no contour cached for the old object is taken for this one.
+Swarm::Swarm(Swarm&& other)
+    : design_(std::move(other.design_)),
+      info_(other.info_),
+      robots_(other.robots_),
+      options_(std::move(other.options_)),
+      words_(other.words_),
+      markerIndex_(other.markerIndex_) {
+  makeProtocol();
+}
+
+Swarm::~Swarm() = default;
+
+void Swarm::makeProtocol() {
   serial_ = nextSwarmSerial.fetch_add(1, std::memory_order_relaxed);
   protocol_ = info_->make(*this);
   stateCoding_ = protocol_->stateCoding();
@@ -72,9 +92,6 @@ Swarm::Swarm(const geometry::ShapeMap& design, const RobotAlgorithmInfo& algorit
                              " keeps protocol state but gives no coding for it");
   }
 }
-
-Swarm::~Swarm() = default;
-Swarm::Swarm(Swarm&&) noexcept = default;
 
 geometry::Algorithm Swarm::algorithm() const { return info_->markerRules; }
 

@@ -110,7 +110,12 @@ class Swarm {
   Swarm(const geometry::ShapeMap& design, const RobotAlgorithmInfo& algorithm, int robots,
         SwarmOptions options = {});
   ~Swarm();
-  Swarm(Swarm&&) noexcept;
+  // The moved swarm makes a protocol of its own (the protocol refers to its swarm), so a move
+  // allocates and may throw; the moved-from swarm may only be destroyed.
+  Swarm(Swarm&& other);
+  Swarm(const Swarm&) = delete;
+  Swarm& operator=(const Swarm&) = delete;
+  Swarm& operator=(Swarm&&) = delete;
 
   // The whole world: attached blocks, every robot, and the protocol's two stores. The stores
   // are opaque to the core (copied and compared, never read); the protocol lays them out, fills
@@ -212,6 +217,9 @@ class Swarm {
   std::uint64_t serial_ = 0;
   std::unique_ptr<RobotProtocol> protocol_;
   const ProtocolStateCoding* stateCoding_ = nullptr;
+
+  // Makes protocol_ for this swarm (and its state coding, and a fresh serial_).
+  void makeProtocol();
 };
 
 }  // namespace cairn::planner

@@ -3,7 +3,9 @@
 // trace, 1B's lost robot, Alg 2's row-lock contention, and the faults.
 
 #include <catch2/catch.hpp>
+#include <array>
 #include <filesystem>
+#include <memory>
 
 #include "geometry/ShapeParser.h"
 #include "geometry/Validation.h"
@@ -432,4 +434,84 @@ TEST_CASE("a run without faults that misses the design is an error naming the se
   CHECK_THROWS_WITH(run(design, Algorithm::A1C, 3, 3),
                     "seed 3: algorithm 1C ended without faults with 1 design sites empty and 0 "
                     "blocks misplaced: dead end: no site is attachable (alg1)");
+}
+
+namespace {
+
+// What a fixed drive of a swarm shows: robots in turn from the initial state, each arriving at
+// the first eligible pose, until the design is complete or 4000 steps have passed. At each step
+// the label and the permitted sites (both answered by the protocol), at the end the picture.
+struct Drive {
+  std::vector<std::string> labels;
+  std::vector<std::size_t> permitted;
+  std::vector<std::string> firstSuccessors;  // robot 0's successors in the initial state
+  bool complete = false;
+  std::vector<Cell> blocks;
+  std::vector<std::array<std::uint8_t, 4>> faces;
+  std::vector<Cell> robotSites;
+};
+
+Drive drive(const Swarm& swarm) {
+  Drive d;
+  Swarm::State s = swarm.initial();
+  std::vector<Swarm::Successor> next;
+  swarm.successors(s, 0, next);
+  for (const auto& n : next) d.firstSuccessors.push_back(n.label);
+  for (std::size_t k = 0; k < 4000 && !swarm.complete(s); ++k) {
+    std::string label;
+    if (!swarm.step(s, k % swarm.robots(), Swarm::Choice{}, nullptr, &label)) continue;
+    d.labels.push_back(label);
+    d.permitted.push_back(swarm.permittedSites(s));
+  }
+  d.complete = swarm.complete(s);
+  const planner::SwarmView v = swarm.view(s);
+  CHECK(v.design == &swarm.design());
+  d.blocks = v.blocks;
+  d.faces = v.faces;
+  for (const planner::RobotMark& m : v.robots) d.robotSites.push_back(m.site);
+  return d;
+}
+
+void requireSameDrive(const Drive& a, const Drive& b) {
+  CHECK(a.labels == b.labels);
+  CHECK(a.permitted == b.permitted);
+  CHECK(a.firstSuccessors == b.firstSuccessors);
+  CHECK(a.complete == b.complete);
+  CHECK(a.blocks == b.blocks);
+  CHECK(a.faces == b.faces);
+  CHECK(a.robotSites == b.robotSites);
+}
+
+}  // namespace
+
+TEST_CASE("a moved swarm steps and draws as the swarm it was moved from", "[swarm]") {
+  // The protocol refers to its swarm; a moved swarm whose protocol still referred to the old
+  // object would read an emptied design while the old object lives, and freed memory after.
+  const auto design = load("shapes/paper/square-04.shape");
+  struct Case {
+    Algorithm algorithm;
+    bool literal;
+  };
+  for (const Case c :
+       {Case{Algorithm::A1A, false}, Case{Algorithm::A1B, false}, Case{Algorithm::A1C, false},
+        Case{Algorithm::A2, false}, Case{Algorithm::A2, true}}) {
+    const std::string name(geometry::toString(c.algorithm));
+    CAPTURE(name, c.literal);
+    planner::SwarmOptions so;
+    so.alg2Literal = c.literal;
+    const Drive fresh = drive(Swarm(design, c.algorithm, 3, so));
+    REQUIRE(fresh.labels.size() > 16);
+    CHECK(fresh.complete);
+
+    auto original = std::make_unique<Swarm>(design, c.algorithm, 3, so);
+    Swarm moved(std::move(*original));
+    requireSameDrive(drive(moved), fresh);
+    original.reset();  // nothing of the moved swarm may refer to the old object
+    requireSameDrive(drive(moved), fresh);
+    const Swarm again(std::move(moved));
+    CHECK(again.protocolName() == (c.algorithm == Algorithm::A2
+                                       ? std::string(c.literal ? "alg2" : "alg2-fixed")
+                                       : std::string()));
+    requireSameDrive(drive(again), fresh);
+  }
 }
