@@ -6,13 +6,14 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <stdexcept>
-#include <unordered_set>
 
 #include "geometry/EnumNames.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
+#include "verifier/search/HashSet.h"
 #include "verifier/search/KeyWidth.h"
 #include "verifier/search/LimitGuard.h"
 
@@ -236,11 +237,29 @@ class RoundEnumerator {
   bool stop_ = false;
 };
 
-std::string keyOf(const Node& n, std::size_t words) {
-  std::string key(reinterpret_cast<const char*>(n.p.w.data()), words * sizeof(Word));
-  for (const std::string& proto : n.protocols) key += proto;
-  return key;
-}
+// The nodes a schedule search has met, each by its bytes: P's `words` words, then its protocol
+// states (sorted, each of the rule set's protocolBytes), so equal nodes <=> equal bytes. The set
+// is not charged to a memory budget: the search's state budget bounds it.
+class NodeSet {
+ public:
+  explicit NodeSet(std::size_t words) : words_(words) {}
+  // Whether `n` was new.
+  bool insert(const Node& n) { return set_.insert(bytesOf(n)).second; }
+  bool contains(const Node& n) { return set_.find(bytesOf(n)).has_value(); }
+
+ private:
+  std::span<const std::uint8_t> bytesOf(const Node& n) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(n.p.w.data());
+    bytes_.assign(p, p + words_ * sizeof(Word));
+    for (const std::string& proto : n.protocols)
+      bytes_.insert(bytes_.end(), proto.begin(), proto.end());
+    return bytes_;
+  }
+
+  std::size_t words_;
+  std::vector<std::uint8_t> bytes_;  // the last node's bytes, reused
+  verifier::search::ByteStringSet set_;
+};
 
 std::string cellList(const std::vector<Cell>& cells) {
   std::string s;
@@ -332,7 +351,8 @@ bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t
   layers[0].push_back({e.initial(), 0, {}});
   RoundEnumerator rounds(e, o.robots);
   // A structure first reached in fewer rounds need not be expanded again later.
-  std::unordered_set<std::string> seen{keyOf(layers[0][0].node, words)};
+  NodeSet seen(words);
+  seen.insert(layers[0][0].node);
   for (std::size_t layer = 0; !layers[layer].empty(); ++layer) {
     std::vector<Record> next;
     bool found = false;
@@ -361,7 +381,7 @@ bool exactSearch(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t
           found = true;
           return false;
         }
-        if (seen.insert(keyOf(r.node, words)).second) next.push_back(std::move(r));
+        if (seen.insert(r.node)) next.push_back(std::move(r));
         return true;
       });
     }
@@ -406,8 +426,7 @@ bool feasibleSearch(const ScheduleProblem& e, const ScheduleOptions& o, Schedule
     return f;
   };
   // Structures from which every candidate failed (reached again by another order of rounds).
-  std::unordered_set<std::string> dead;
-  const std::size_t words = verifier::paddedWordsFor(e.cells());
+  NodeSet dead(verifier::paddedWordsFor(e.cells()));
   std::vector<Frame> stack;
   stack.push_back(frameFor(e.initial()));
   while (!stack.empty()) {
@@ -422,7 +441,7 @@ bool feasibleSearch(const ScheduleProblem& e, const ScheduleOptions& o, Schedule
     while (top.next < top.candidates.size()) {
       if (s.feasibilityChecks >= o.feasibilityBudget || verifier::interruptRequested()) return false;
       const auto& [round, child] = top.candidates[top.next++];
-      if (dead.count(keyOf(child, words))) continue;
+      if (dead.contains(child)) continue;
       ++s.feasibilityChecks;
       if (o.stageProgress)
         o.stageProgress("drop-aware search: rounds checked", s.feasibilityChecks,
@@ -434,7 +453,7 @@ bool feasibleSearch(const ScheduleProblem& e, const ScheduleOptions& o, Schedule
       break;
     }
     if (!advanced) {
-      dead.insert(keyOf(top.node, words));
+      dead.insert(top.node);
       stack.pop_back();
     }
   }
