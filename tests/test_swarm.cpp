@@ -1,6 +1,6 @@
 // The robot step machines (planner/Swarm.h) and the simulator (planner/Simulator.h): every
 // algorithm builds the library's valid designs, runs repeat under their seed, a hand-checked 1A
-// trace, 1B's lost robot, Alg 2's row-lock contention, and the faults.
+// trace, 1B's lost robot, Alg 2's row-lock contention, the faults, and a moved swarm.
 
 #include <catch2/catch.hpp>
 #include <array>
