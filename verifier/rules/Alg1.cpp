@@ -161,9 +161,9 @@ class Alg1Rules final : public RuleSet {
       }
     }
 
-    const std::ptrdiff_t off[4] = {1, stride_, -1, -stride_};  // east, north, west, south
+    const std::ptrdiff_t north = stride_;
     // The anchor: below the southmost (then westmost) block, facing east (outerPoseBelow).
-    const std::ptrdiff_t anchor = static_cast<std::ptrdiff_t>(gridIndex_[lowest]) - stride_;
+    const std::ptrdiff_t anchor = static_cast<std::ptrdiff_t>(gridIndex_[lowest]) - north;
     const auto set = [&](std::ptrdiff_t at) {
       out.set(static_cast<std::size_t>(cellAt_[static_cast<std::size_t>(at)]));
     };
@@ -171,21 +171,19 @@ class Alg1Rules final : public RuleSet {
     Event last = Event::None;
     std::ptrdiff_t firstLooksBack = -1;  // an end-of-row design site met before any event
     std::ptrdiff_t at = anchor;
-    unsigned h = 0;
-    do {
-      const std::ptrdiff_t ahead = at + off[h];
-      const std::uint8_t a = g[ahead];
+    // One pose's tests and move, for a heading whose step is `ahead` and whose left is `left`
+    // (grid offsets). Returns how the heading changes.
+    enum class Turn : std::uint8_t { Right, None, Left };
+    const auto step = [&](std::ptrdiff_t ahead, std::ptrdiff_t left) {
+      const std::uint8_t a = g[at + ahead];
       if (a & kOccupied) {  // inner corner: turn right on the spot
         if (g[at] & kInDesign) {
           set(at);
           last = Event::InnerCorner;
         }
-        h = (h + 3) & 3;
-        continue;
+        return Turn::Right;
       }
-      const unsigned l = (h + 1) & 3;
-      const std::ptrdiff_t aheadLeft = ahead + off[l];
-      const bool corner = !(g[aheadLeft] & kOccupied);
+      const bool corner = !(g[at + ahead + left] & kOccupied);
       if (corner || !(a & kInDesign)) {  // end of row
         if (g[at] & kInDesign) {
           if (last == Event::EndOfRow)
@@ -195,13 +193,45 @@ class Alg1Rules final : public RuleSet {
         }
         last = Event::EndOfRow;
       }
-      if (corner) {
-        at = aheadLeft;
-        h = l;
-      } else {
-        at = ahead;
-      }
-    } while (at != anchor || h != 0);
+      at += corner ? ahead + left : ahead;
+      return corner ? Turn::Left : Turn::None;
+    };
+    // The heading is the position in this code, not a variable: each heading's block has its
+    // offsets as constants of the loop and jumps straight to the next heading's block, so the
+    // only data the next pose waits for is the two grid bytes. The walk ends when it is back at
+    // the anchor facing east, which it can reach from east (straight on), north (turning right)
+    // and south (rounding a corner).
+  east:
+    switch (step(1, north)) {
+      case Turn::Right: goto south;
+      case Turn::Left: goto north;
+      case Turn::None: break;
+    }
+    if (at == anchor) goto done;
+    goto east;
+  north:
+    switch (step(north, -1)) {
+      case Turn::Right:
+        if (at == anchor) goto done;
+        goto east;
+      case Turn::Left: goto west;
+      case Turn::None: goto north;
+    }
+  west:
+    switch (step(-1, -north)) {
+      case Turn::Right: goto north;
+      case Turn::Left: goto south;
+      case Turn::None: goto west;
+    }
+  south:
+    switch (step(-north, 1)) {
+      case Turn::Right: goto west;
+      case Turn::Left:
+        if (at == anchor) goto done;
+        goto east;
+      case Turn::None: goto south;
+    }
+  done:
     if (firstLooksBack >= 0 && last == Event::EndOfRow) set(firstLooksBack);
   }
 
