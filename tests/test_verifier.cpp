@@ -19,9 +19,11 @@
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
 #include "verifier/KeyCoding.h"
+#include "verifier/LayeredSearch.h"
 #include "verifier/Replay.h"
 #include "verifier/SearchEstimate.h"
 #include "verifier/RuleSet.h"
+#include "verifier/StructureModel.h"
 #include "tests/ShapeLibrary.h"
 
 using cairn::geometry::Cell;
@@ -300,6 +302,39 @@ TEST_CASE("the wide path (2 to 8 words) counts like the one-word path") {
     CHECK(v.stats.transitions == ref.transitions);
     CHECK(v.stats.violations == ref.violations);
     CHECK(v.stats.layerStates == ref.layerStates);
+  }
+}
+
+TEST_CASE("three-word keys count like four-word ones") {
+  // Designs of 129-192 cells get keys of three words, not four. The same search instantiated
+  // with four-word keys is the reference: every count must agree, under rules with and without
+  // row knowledge and under alg1, whose contour walk reads the structure's words itself. (The
+  // strip is left to `row`: the other two reach millions of states there.)
+  std::vector<Cell> bar, strip;
+  for (int x = 0; x < 150; ++x) bar.push_back({x - 40, 0});
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 66; ++x) strip.push_back({x - 20, y});
+  const std::vector<std::pair<ShapeMap, std::vector<const char*>>> cases = {
+      {ShapeMap(bar), {"adjacent", "row", "alg1"}}, {ShapeMap(strip), {"row"}}};
+  for (const auto& [d, ruleNames] : cases) {
+    REQUIRE(paddedWordsFor(d.size()) == 3);
+    for (const char* rule : ruleNames) {
+      INFO(d.size() << " cells, " << rule);
+      const auto rules = ruleSetNamed(rule).make(d, "");
+      SearchOptions o;
+      o.exploreAll = true;
+      const Verification v = explore(d, *rules, rule, o);
+      const DesignMasks masks(d);
+      const StructureModel<4> wide(masks, *rules);
+      LayeredSearch<StructureModel<4>> search(wide, o);
+      const SearchStats ref = search.run();
+      CHECK(v.stats.states == ref.states);
+      CHECK(v.stats.transitions == ref.transitions);
+      CHECK(v.stats.layerStates == ref.layerStates);
+      CHECK(v.stats.violations == ref.violations);
+      if (d.size() == bar.size() && std::string(rule) != "alg1")
+        CHECK(v.stats.states == 41u * 110u);
+    }
   }
 }
 

@@ -14,7 +14,7 @@ std::size_t paddedWordsFor(std::size_t cells) {
                             " cells; the exhaustive verifier handles at most " +
                             std::to_string(kMaxVerifierCells));
   const std::size_t w = wordsFor(cells);
-  return w <= 1 ? 1 : w <= 2 ? 2 : w <= 4 ? 4 : 8;
+  return w <= 3 ? w : w <= 4 ? 4 : 8;
 }
 
 namespace {

@@ -27,8 +27,9 @@ namespace cairn::verifier {
 inline constexpr std::size_t kMaxVerifierCells = 512;
 inline constexpr std::size_t kMaxWords = kMaxVerifierCells / 64;
 
-// The width the explorer and the built-in rule sets use for a design of `cells` cells: 1, 2, 4 or
-// 8 words. Throws std::length_error beyond kMaxVerifierCells.
+// The width the explorer and the built-in rule sets use for a design of `cells` cells: 1, 2, 3, 4
+// or 8 words (three, not four, for 129-192 cells: the explicit search then moves and sorts
+// 24-byte keys instead of 32-byte ones). Throws std::length_error beyond kMaxVerifierCells.
 std::size_t paddedWordsFor(std::size_t cells);
 
 // For each site, whether the block beyond each face is in P.

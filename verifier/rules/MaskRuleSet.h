@@ -33,6 +33,8 @@ class MaskRuleSet : public RuleSet {
           return run<1>(p, out);
         case 2:
           return run<2>(p, out);
+        case 3:
+          return run<3>(p, out);
         case 4:
           return run<4>(p, out);
         case 8:
