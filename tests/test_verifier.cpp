@@ -739,3 +739,20 @@ TEST_CASE("sortKeys orders keys of every width as std::sort does") {
   checkSortKeys<2>();
   checkSortKeys<4>();
 }
+
+TEST_CASE("sortKeys orders three-word keys and large buckets, range within range") {
+  // Buckets big enough that the wide-key sort counts on a digit inside each range of the first
+  // digit, and again inside those; narrow spreads make most keys share their top bits.
+  std::mt19937_64 random(24);
+  for (std::size_t n : {64, 65, 1000, 200000})
+    for (int spread : {6, 20, 64, 130, 192}) {
+      auto keys = bucketKeys<3>(random, n, spread);
+      auto expected = keys;
+      std::sort(expected.begin(), expected.end());
+      std::vector<std::array<cairn::verifier::Word, 3>> buffer;
+      cairn::verifier::key_coding::sortKeys<3>(keys, buffer);
+      INFO("n " << n << ", spread " << spread);
+      CHECK(keys == expected);
+    }
+  checkSortKeys<3>();
+}

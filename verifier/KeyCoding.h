@@ -150,6 +150,50 @@ Word hashOf(const std::array<Word, K>& k) {
   return h ^ (h >> 31);
 }
 
+// Sorts the keys of [v, v + n), with [scratch, scratch + n) as room: one counting pass on the
+// bits just below the most significant bit in which the keys differ at all (the words before it
+// and the bits above it are the same in every key), then each range of that digit sorted the
+// same way, down to ranges small enough for std::sort. The digit is narrower for fewer keys
+// (about n / 8 ranges, at most 2048), so that a range's counting costs no more than its keys.
+// A bucket of wide keys then needs far fewer comparisons than one sort of the whole. Past a depth
+// of eight passes (keys that share long runs of bits) the rest goes to std::sort, which bounds
+// the stack.
+template <std::size_t K>
+void sortWide(std::array<Word, K>* v, std::array<Word, K>* scratch, std::size_t n,
+              int depth = 0) {
+  using Key = std::array<Word, K>;
+  // A lambda, not the function's address: std::sort then inlines the comparison.
+  const auto less = [](const Key& a, const Key& b) { return keyLess<K>(a, b); };
+  if (n < 64 || depth == 8) {
+    std::sort(v, v + n, less);
+    return;
+  }
+  std::size_t j = 0;
+  Word differ = 0;
+  for (; j < K; ++j) {
+    for (std::size_t i = 0; i < n; ++i) differ |= v[i][j] ^ v[0][j];
+    if (differ != 0) break;
+  }
+  if (differ == 0) return;  // all equal
+  const int bits = std::clamp(static_cast<int>(std::bit_width(n)) - 4, 3, 11);
+  const int top = 63 - std::countl_zero(differ);
+  const int lo = top >= bits - 1 ? top - (bits - 1) : 0;
+  const Word digits = (Word{2} << (top - lo)) - 1;
+  const std::size_t ranges = static_cast<std::size_t>(digits) + 1;
+  std::array<std::size_t, 2049> start;  // only the first ranges + 1 are used
+  std::fill(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(ranges) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++start[((v[i][j] >> lo) & digits) + 1];
+  for (std::size_t d = 1; d <= ranges; ++d) start[d] += start[d - 1];
+  std::array<std::size_t, 2048> next;
+  std::copy(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(ranges), next.begin());
+  for (std::size_t i = 0; i < n; ++i) scratch[next[(v[i][j] >> lo) & digits]++] = v[i];
+  // Each range is sorted where it now lies, with the same span of `v` as its room.
+  for (std::size_t d = 0; d < ranges; ++d)
+    if (start[d + 1] - start[d] > 1)
+      sortWide<K>(scratch + start[d], v + start[d], start[d + 1] - start[d], depth + 1);
+  std::memcpy(v, scratch, n * sizeof(Key));
+}
+
 // Sorts keys (`buffer` is scratch). One-word keys: least-significant-digit radix sort on the
 // bytes in which the keys differ at all (a bucket's keys share their leading bits).
 template <std::size_t K>
@@ -182,39 +226,8 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
     }
     if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
   } else {
-    // A lambda, not the function's address: std::sort then inlines the comparison.
-    const auto less = [](const Key& a, const Key& b) { return keyLess<K>(a, b); };
-    const std::size_t n = v.size();
-    if (n < 256) {
-      std::sort(v.begin(), v.end(), less);
-      return;
-    }
-    // Wider keys: one counting pass on the 11 bits from the most significant bit in which the
-    // keys differ at all (the words before it and the bits above it are the same in every key),
-    // then each of the up to 2048 ranges sorted by comparison: far fewer comparisons than one
-    // sort of the whole.
-    std::size_t j = 0;
-    Word differ = 0;
-    for (; j < K; ++j) {
-      for (const Key& k : v) differ |= k[j] ^ v[0][j];
-      if (differ != 0) break;
-    }
-    if (differ == 0) return;  // all equal
-    const int top = 63 - std::countl_zero(differ);
-    const int lo = top >= 10 ? top - 10 : 0;
-    const Word digits = (Word{2} << (top - lo)) - 1;
-    std::array<std::size_t, 2049> start{};
-    for (const Key& k : v) ++start[((k[j] >> lo) & digits) + 1];
-    for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
-    buffer.resize(n);
-    std::array<std::size_t, 2048> next;
-    std::copy(start.begin(), start.end() - 1, next.begin());
-    for (const Key& k : v) buffer[next[(k[j] >> lo) & digits]++] = k;
-    for (std::size_t d = 0; d + 1 < start.size() && start[d] < n; ++d)
-      if (start[d + 1] - start[d] > 1)
-        std::sort(buffer.begin() + static_cast<std::ptrdiff_t>(start[d]),
-                  buffer.begin() + static_cast<std::ptrdiff_t>(start[d + 1]), less);
-    std::memcpy(v.data(), buffer.data(), n * sizeof(Key));
+    buffer.resize(v.size());
+    sortWide<K>(v.data(), buffer.data(), v.size());
   }
 }
 
