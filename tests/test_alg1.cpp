@@ -3,14 +3,17 @@
 // states, and the union shortcut of 1B/1C checked against running a robot from every start.
 
 #include <algorithm>
+#include <bit>
 #include <catch2/catch.hpp>
 #include <random>
 #include <set>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "geometry/Perimeter.h"
+#include "geometry/Polyominoes.h"
 #include "geometry/ShapeParser.h"
 #include "verifier/Alg1Step.h"
 #include "verifier/Explorer.h"
@@ -339,4 +342,63 @@ TEST_CASE("alg1 is correct on the library's valid designs") {
   }
   CHECK(designs >= 30);
   CHECK(withEdge >= 5);
+}
+
+TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, every design "
+          "of at most 8 cells") {
+  // Every free polyomino of 1 to 8 cells, holes included, in its four rotations (the walk
+  // treats each heading in its own code), and every connected structure of it: the contour walk
+  // against a robot run from each pose of the outer contour. The design's marker is put on the
+  // structure's first block, as a search would have it.
+  std::size_t structures = 0, designs = 0;
+  for (int n = 1; n <= 8; ++n)
+    geometry::forEachFreePolyomino(n, geometry::HoleClass::All, [&](const std::vector<Cell>& c) {
+      std::vector<Cell> cells = c;
+      for (int rotation = 0; rotation < 4; ++rotation) {
+        ++designs;
+        const geometry::ShapeMap base(cells);
+        std::vector<std::unique_ptr<RuleSet>> rules;  // one per marker cell
+        std::vector<geometry::ShapeMap> marked;
+        for (Cell m : base.cells()) marked.push_back(base.withMarkerAt(m));
+        for (const geometry::ShapeMap& d : marked) rules.push_back(alg1RuleSet().make(d, "1B"));
+        const std::size_t k = base.size();
+        for (std::uint32_t mask = 1; mask < (1u << k); ++mask) {
+          // Connected? Grow from the lowest cell inside the mask.
+          const std::size_t first = static_cast<std::size_t>(std::countr_zero(mask));
+          std::uint32_t seen = 1u << first, frontier = seen;
+          while (frontier) {
+            std::uint32_t next = 0;
+            for (std::size_t i = 0; i < k; ++i)
+              if (frontier >> i & 1u)
+                for (Direction dir : geometry::kDirections) {
+                  const int j = base.indexOf(geometry::neighbour(base.cells()[i], dir));
+                  if (j >= 0 && (mask >> j & 1u) && !(seen >> j & 1u)) next |= 1u << j;
+                }
+            seen |= next;
+            frontier = next;
+          }
+          if (seen != mask) continue;
+          // Cell indices are row-major in every translate, so index i names the same cell in
+          // `base` and in each marked copy.
+          const geometry::ShapeMap& design = marked[first];
+          const std::vector<Word> p{Word{mask}};
+          const DesignWorld world{design, CellSetView{p}};
+          std::vector<Cell> blocks;
+          for (std::size_t i = 0; i < k; ++i)
+            if (mask >> i & 1u) blocks.push_back(design.cells()[i]);
+          std::set<Cell> expected;
+          for (const Pose& start : geometry::outerContour(blocks))
+            if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt)
+              expected.insert(at->site);
+          std::string name;
+          for (Cell x : design.cells()) name += geometry::toString(x) + " ";
+          INFO(name << "P = " << mask);
+          REQUIRE(attachableCells(design, *rules[first], p) == expected);
+          ++structures;
+        }
+        for (Cell& x : cells) x = Cell{-x.y, x.x};
+      }
+    });
+  CHECK(designs == 4 * (1 + 1 + 2 + 5 + 12 + 35 + 108 + 369));
+  CHECK(structures == 96368);  // the connected structures of those designs, as enumerated
 }
