@@ -74,10 +74,12 @@ std::size_t exactWidthFor(std::size_t words) {
 TEST_CASE("withExactKeyWidth runs a supported width itself and widens every other one") {
   CHECK(exactWidthFor<8>(1) == 1);
   CHECK(exactWidthFor<8>(2) == 2);
+  CHECK(exactWidthFor<8>(3) == 3);
   CHECK(exactWidthFor<8>(4) == 4);
   CHECK(exactWidthFor<8>(8) == 8);
+  CHECK(exactWidthFor<2>(3) == 0);
   // Between two supported widths, beyond the widest, and none at all: the fallback.
-  CHECK(exactWidthFor<8>(3) == 0);
+  CHECK(exactWidthFor<8>(6) == 0);
   CHECK(exactWidthFor<8>(5) == 0);
   CHECK(exactWidthFor<8>(7) == 0);
   CHECK(exactWidthFor<8>(16) == 0);

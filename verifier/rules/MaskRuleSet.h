@@ -28,7 +28,7 @@ class MaskRuleSet : public RuleSet {
   explicit MaskRuleSet(const geometry::ShapeMap& design) : design_(design), masks_(design) {}
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const final {
-    // The design's own width (1, 2, 4 or 8 words, what the explorer passes) runs at that width;
+    // The design's own width (1, 2, 3, 4 or 8 words, what the explorer passes) runs at that width;
     // any other (a caller using wordsFor(n) words): widen, compute, narrow.
     const auto wide = [&] {
       const CellBits<kMaxWords> r = self().template sites<kMaxWords>(widen(p));
