@@ -150,6 +150,7 @@ class Builder {
     }
     c_.deadEnd = g.andOf(negate(g.andAll(all)), negate(g.orAll(anyAttachable)));
     c_.blocked = g.orAll(blockedSites);
+    c_.blockedSites = std::move(blockedSites);
     // Trapped: the region inputs name a closed set of empty cells away from the outside.
     std::vector<Lit> closed, some;
     std::vector<std::vector<std::size_t>> holesOf(n_);

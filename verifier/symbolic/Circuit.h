@@ -60,6 +60,8 @@ struct Circuit {
   std::vector<Lit> siteInputs;  // the binary code of the site, least significant bit first
   std::vector<Lit> region;      // per design cell; kFalse for cells that cannot be in R
   Lit deadEnd = kFalse, blocked = kFalse, trapped = kFalse, bad = kFalse;
+  // Per design cell: that cell is a blocked site (blocked is their disjunction).
+  std::vector<Lit> blockedSites;
 
   // The latch valuation of the explicit state (p, protocol bytes as Alg2 stores them; empty
   // for rule sets without protocol state).

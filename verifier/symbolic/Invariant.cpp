@@ -504,16 +504,21 @@ class Stop : public CaDiCaL::Terminator {
 
 // One solver holding the invariant over the state before a step. solve() returns 0 when
 // stopped.
+// Building it polls `budget` (Deadline::poll: it may throw LimitReached), as the solver's
+// terminator does while it solves: on a large design the encoding alone takes seconds.
 struct Query {
   CaDiCaL::Solver solver;
-  Cnf cnf{solver};
+  Cnf cnf;
   StepEncoding e;
   Query(const Circuit& circuit, const Invariant& inv, std::vector<Lit> roots, bool next,
-        Stop& stop) {
+        Stop& stop, Deadline& budget)
+      : cnf(solver, &budget) {
     solver.connect_terminator(&stop);
+    budget.poll();
     e = encodeCone(cnf, circuit, inv, std::move(roots), next);
-    for (const auto& c : inv.clauses) {
-      for (Term t : c) solver.add(termLit(inv, e.cur, e.curDefs, t));
+    for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
+      if ((j & 0xfff) == 0) budget.poll();
+      for (Term t : inv.clauses[j]) solver.add(termLit(inv, e.cur, e.curDefs, t));
       solver.add(0);
     }
   }
@@ -536,11 +541,12 @@ struct Query {
 // the first clause the model falsifies is halved until no earlier clause fails, so the clause
 // reported is the first that fails, as when each is asked in turn.
 bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
-                Stop& stop, CertificateCheck& r) {
-  Query q(circuit, inv, {}, true, stop);
+                Stop& stop, Deadline& budget, CertificateCheck& r) {
+  Query q(circuit, inv, {}, true, stop, budget);
   const std::size_t n = design.size(), m = inv.clauses.size();
   std::vector<int> f(m);
   for (std::size_t j = 0; j < m; ++j) {
+    if ((j & 0xfff) == 0) budget.poll();
     f[j] = q.cnf.fresh();
     for (Term t : inv.clauses[j]) q.cnf.clause({-f[j], -termLit(inv, q.e.nxt, q.e.nxtDefs, t)});
   }
@@ -600,14 +606,29 @@ bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const 
 // Bad is blocked, trapped or dead end (Circuit.h), asked one at a time, each with its own cone:
 // three narrow questions are far easier for the solver than their disjunction (on the 40 x 40
 // square 3.5 s of CPU against 17 s), and a state both blocked and trapped is reported blocked.
+//
+// Blocked is asked site by site in one solver (an assumption per call): a blocked site is
+// excluded by the clauses about its own row and column, which propagation finds at once when
+// the site is fixed, where the disjunction over every site had the solver search (on the 40 x 40
+// square under `row`, 2.9 s of CPU, the largest of the three questions).
 bool checkBad(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
-              Stop& stop, CertificateCheck& r) {
+              Stop& stop, Deadline& budget, CertificateCheck& r) {
   const std::pair<Lit, const char*> kinds[] = {
       {circuit.blocked, "blocked"}, {circuit.trapped, "trapped"}, {circuit.deadEnd, "dead_end"}};
   for (const auto& [root, kind] : kinds) {
-    Query q(circuit, inv, {root}, false, stop);
-    q.solver.assume(Cnf::lit(q.e.map, root));
-    const int res = q.solver.solve();
+    Query q(circuit, inv, {root}, false, stop, budget);
+    int res = 20;
+    if (root == circuit.blocked && circuit.blockedSites.size() == design.size()) {
+      for (std::size_t i = 0; i < design.size() && res == 20; ++i) {
+        if (circuit.blockedSites[i] == kFalse) continue;
+        if (budget.expired()) return false;
+        q.solver.assume(Cnf::lit(q.e.map, circuit.blockedSites[i]));
+        res = q.solver.solve();
+      }
+    } else {
+      q.solver.assume(Cnf::lit(q.e.map, root));
+      res = q.solver.solve();
+    }
     if (res == 0) return false;
     if (res == 20) continue;
     r.failed = "bad";
@@ -618,6 +639,16 @@ bool checkBad(const Circuit& circuit, const geometry::ShapeMap& design, const In
   return true;
 }
 
+// checkBad, false also when a limit stopped it while it built its encodings.
+bool checkBadStopping(const Circuit& circuit, const geometry::ShapeMap& design,
+                      const Invariant& inv, Stop& stop, Deadline& budget, CertificateCheck& r) {
+  try {
+    return checkBad(circuit, design, inv, stop, budget, r);
+  } catch (const LimitReached&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 std::optional<std::string> badStateAllowed(const Circuit& circuit,
@@ -626,7 +657,11 @@ std::optional<std::string> badStateAllowed(const Circuit& circuit,
   const std::atomic<bool> never{false};
   Stop stop(deadline, never);
   CertificateCheck bad;
-  if (!checkBad(circuit, design, inv, stop, bad)) return std::nullopt;
+  try {
+    if (!checkBad(circuit, design, inv, stop, deadline, bad)) return std::nullopt;
+  } catch (const LimitReached&) {
+    return std::nullopt;
+  }
   return bad.badKind;
 }
 
@@ -655,16 +690,20 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
   Stop stopBad(deadline, stepFailed), stopSteps(deadline, never);
   std::thread second;
   try {
-    second = std::thread([&] { badDone = checkBad(circuit, design, inv, stopBad, bad); });
+    second = std::thread([&] { badDone = checkBadStopping(circuit, design, inv, stopBad, deadline, bad); });
   } catch (const std::system_error&) {
     // No thread: the same questions in turn.
   }
-  stepsDone = checkSteps(circuit, design, inv, stopSteps, steps);
+  try {
+    stepsDone = checkSteps(circuit, design, inv, stopSteps, deadline, steps);
+  } catch (const LimitReached&) {
+    stepsDone = false;
+  }
   if (stepsDone && !steps.failed.empty()) stepFailed = true;  // the bad state is not needed
   if (second.joinable())
     second.join();
   else if (stepsDone && steps.failed.empty())
-    badDone = checkBad(circuit, design, inv, stopBad, bad);
+    badDone = checkBadStopping(circuit, design, inv, stopBad, deadline, bad);
   if (stepsDone && !steps.failed.empty()) return steps;
   if (!stepsDone || !badDone) throw std::runtime_error("time-limit");
   if (!bad.failed.empty()) return bad;
