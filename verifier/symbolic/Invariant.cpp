@@ -59,24 +59,53 @@ int termLit(const Invariant& inv, const std::vector<int>& varLits, const std::ve
 
 std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv,
                                    const std::vector<int>& varLits) {
+  return encodeDefinitions(cnf, inv, varLits, {});
+}
+
+std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& varLits,
+                                   const std::vector<std::uint8_t>& polarity) {
   std::vector<int> defLits;
   defLits.reserve(inv.defs.size());
   CaDiCaL::Solver& s = cnf.solver();
-  for (const Definition& d : inv.defs) {
+  for (std::size_t k = 0; k < inv.defs.size(); ++k) {
+    const Definition& d = inv.defs[k];
+    const std::uint8_t used = polarity.empty() ? kBothPolarities : polarity[k];
     // o <-> OR(a): (-a | o) for each a, (-o | a1 | ... | ak). A conjunction is the same with
-    // o and every a negated.
+    // o and every a negated. With a polarity, only the half that its uses need: o true where
+    // it is used true (o -> OR(a)), o false where it is used false (a -> o).
+    const bool orSide = (used & (d.conjunction ? kNegative : kPositive)) != 0;
+    const bool argSide = (used & (d.conjunction ? kPositive : kNegative)) != 0;
     const int sign = d.conjunction ? -1 : 1;
     const int o = cnf.fresh();
-    for (Term t : d.args) {
-      const int a = sign * termLit(inv, varLits, defLits, t);
-      s.add(-a), s.add(sign * o), s.add(0);
+    if (argSide)
+      for (Term t : d.args) {
+        const int a = sign * termLit(inv, varLits, defLits, t);
+        s.add(-a), s.add(sign * o), s.add(0);
+      }
+    if (orSide) {
+      s.add(-sign * o);
+      for (Term t : d.args) s.add(sign * termLit(inv, varLits, defLits, t));
+      s.add(0);
     }
-    s.add(-sign * o);
-    for (Term t : d.args) s.add(sign * termLit(inv, varLits, defLits, t));
-    s.add(0);
     defLits.push_back(o);
   }
   return defLits;
+}
+
+std::vector<std::uint8_t> definitionPolarities(const Invariant& inv, bool clausesFalse) {
+  std::vector<std::uint8_t> pol(inv.defs.size(), 0);
+  const auto use = [&](Term t, std::uint8_t as) {
+    if (t.ref < inv.vars()) return;
+    if (t.negated) as = static_cast<std::uint8_t>(((as & kPositive) ? kNegative : 0) |
+                                                  ((as & kNegative) ? kPositive : 0));
+    pol[t.ref - inv.vars()] |= as;
+  };
+  for (const auto& c : inv.clauses)
+    for (Term t : c) use(t, clausesFalse ? kNegative : kPositive);
+  // A definition's arguments are defined before it: one pass from the last definition down.
+  for (std::size_t k = inv.defs.size(); k-- > 0;)
+    for (Term t : inv.defs[k].args) use(t, pol[k]);
+  return pol;
 }
 
 std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bool>& p) {
@@ -486,8 +515,10 @@ StepEncoding encodeCone(Cnf& cnf, const Circuit& circuit, const Invariant& inv,
         e.cur.push_back(Cnf::lit(e.map, l));
         if (next) e.nxt.push_back(Cnf::lit(e.map, faceLatchNext(l)));
       }
-  e.curDefs = encodeDefinitions(cnf, inv, e.cur);
-  if (next) e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt);
+  // The clauses hold before the step and a clause fails after it (f[j] implies each of its
+  // terms false): each copy of the definitions needs only the half its uses do.
+  e.curDefs = encodeDefinitions(cnf, inv, e.cur, definitionPolarities(inv, false));
+  if (next) e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt, definitionPolarities(inv, true));
   return e;
 }
 

@@ -91,6 +91,18 @@ struct Invariant {
 
 // The solver literals of every definition for one frame whose state variables are `varLits`.
 std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& varLits);
+// The same with only the half of each equivalence that the definition's uses need (Plaisted and
+// Greenbaum): `polarity[k]` says whether definition k is used true (kPositive: the literal
+// implies the definition) and/or false (kNegative: the definition implies the literal); empty:
+// both for every one. Every model then still gives each state variable a value under which
+// every literal used true is true and every literal used false is false, so a question about
+// the state variables has the same answer as with the full equivalences.
+inline constexpr std::uint8_t kPositive = 1, kNegative = 2, kBothPolarities = 3;
+std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& varLits,
+                                   const std::vector<std::uint8_t>& polarity);
+// How the definitions are used when every clause is asserted (clausesFalse: when terms of the
+// clauses are asserted false, as a failing clause's are), through the definitions using them.
+std::vector<std::uint8_t> definitionPolarities(const Invariant& inv, bool clausesFalse);
 int termLit(const Invariant& inv, const std::vector<int>& varLits, const std::vector<int>& defLits,
             Term t);
 
