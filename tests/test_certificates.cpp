@@ -543,3 +543,43 @@ TEST_CASE("check-certificate names the first clause a step falsifies, as one cal
   CHECK(stepFailures >= 4u);
   CHECK(positions.size() >= 3u);
 }
+
+TEST_CASE("check-certificate halves a chunk in which several clauses fail down to the first") {
+  // Every clause of a stretch of the U's proof loses its last literal (where the marker alone
+  // still satisfies it): many clauses of one chunk fail, on different steps, and the first
+  // model the checker gets names one of them, not always the first. The clause reported is the
+  // first that one SAT call per clause finds, and at least one of the stretches needed the
+  // halving to get there.
+  const geometry::ShapeMap design =
+      geometry::readShapeFile(test::sourcePath("shapes/real-size/u-20x20.shape"));
+  const Circuit circuit = buildCircuit(design, "row");
+  Deadline d(120);
+  const InductionResult proof = proveByInduction(circuit, design, d);
+  REQUIRE(proof.status == InductionResult::Status::Proved);
+  const Invariant& inv = proof.invariant;
+  std::size_t halved = 0, cases = 0;
+  for (std::size_t k = 0; k + 64 < inv.clauses.size(); k += inv.clauses.size() / 6) {
+    Invariant weak = inv;
+    const std::vector<bool> init = initialState(circuit, weak);
+    const std::vector<bool> initDefs = evaluateDefinitions(weak, init);
+    for (std::size_t j = k; j < k + 64; ++j) {
+      if (weak.clauses[j].size() < 2) continue;
+      const Term last = weak.clauses[j].back();
+      weak.clauses[j].pop_back();
+      bool holds = false;
+      for (Term t : weak.clauses[j]) holds = holds || termValue(weak, init, initDefs, t);
+      if (!holds) weak.clauses[j].push_back(last);
+    }
+    Deadline dc(120);
+    const CertificateCheck c = checkInvariant(circuit, design, weak, dc);
+    const std::optional<std::size_t> first = firstFailingClause(circuit, weak);
+    INFO("stretch from clause " << k << ": " << c.failed << ", " << c.halvings << " halvings");
+    REQUIRE(first);
+    REQUIRE(c.failed == "step");
+    CHECK(*c.clause == *first);
+    ++cases;
+    halved += c.halvings > 0;
+  }
+  CHECK(cases >= 5u);
+  CHECK(halved >= 1u);
+}

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/InputError.h"
 #include "geometry/Polyominoes.h"
 #include "geometry/ShapeParser.h"
 #include "tests/CliRunner.h"
@@ -27,6 +28,7 @@
 #include "verifier/symbolic/Cnf.h"
 #include "verifier/symbolic/Engine.h"
 #include "verifier/symbolic/Induction.h"
+#include "verifier/symbolic/Invariant.h"
 
 using namespace cairn;
 using namespace cairn::verifier;
@@ -223,4 +225,43 @@ TEST_CASE("SPIN accepts the Promela model of the test rule set and agrees with c
     CHECK(std::stoull(errors[1].str()) == v[0] + v[1] + v[2]);
     CHECK((e.verdict == Verdict::Counterexample) == (v[0] + v[1] + v[2] > 0));
   }
+}
+
+TEST_CASE("the test rule set's induction certificate checks, and a tampered one is refused") {
+  // What `verify --certificate` writes and `check-certificate` reads (Invariant.h), for a rule
+  // set that only this test registers: the text round trip, the rule set named in it, and the
+  // checker's three questions, then the same with a clause the first east step falsifies.
+  const geometry::ShapeMap bar = geometry::parseShape("M#####\n", "bar");
+  const Circuit circuit = buildCircuit(bar, kName);
+  Deadline d(60);
+  const InductionResult proof = proveByInduction(circuit, bar, d);
+  REQUIRE(proof.status == InductionResult::Status::Proved);
+  const std::string text = writeCertificate(bar, kName, proof.invariant);
+  const ParsedCertificate cert = parseCertificate(text, bar);
+  CHECK(cert.rules == kName);
+  CHECK(cert.invariant.clauses.size() == proof.invariant.clauses.size());
+  Deadline dc(60);
+  const CertificateCheck ok = checkInvariant(circuit, bar, cert.invariant, dc);
+  CHECK(ok.holds);
+  CHECK(ok.failed.empty());
+
+  // "(1, 0) is empty" holds for the marker alone; attaching (1, 0), the only first step, breaks it.
+  std::string tampered = text;
+  const std::size_t end = tampered.rfind("end ");
+  REQUIRE(end != std::string::npos);
+  tampered = tampered.substr(0, end) + "clause !1,0\nend " +
+             std::to_string(proof.invariant.defs.size()) + " " +
+             std::to_string(proof.invariant.clauses.size() + 1) + "\n";
+  const ParsedCertificate bad = parseCertificate(tampered, bar);
+  Deadline db(60);
+  const CertificateCheck refused = checkInvariant(circuit, bar, bad.invariant, db);
+  CHECK_FALSE(refused.holds);
+  CHECK(refused.failed == "step");
+  REQUIRE(refused.clause);
+  CHECK(*refused.clause == proof.invariant.clauses.size());
+  REQUIRE(refused.site);
+  CHECK(*refused.site == geometry::Cell{1, 0});
+  // The same text with the end line's count left as it was is refused as malformed.
+  const std::string miscounted = text.substr(0, end) + "clause !1,0\n" + text.substr(end);
+  CHECK_THROWS_AS(parseCertificate(miscounted, bar), InputError);
 }

@@ -617,6 +617,7 @@ bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const 
     while (lo < found.first) {
       const std::size_t mid = lo + (found.first - lo + 1) / 2;
       Answer half = failsIn(lo, mid);
+      ++r.halvings;
       if (half.res == 0) return false;
       if (half.res == 10)
         found = std::move(half);

@@ -150,6 +150,9 @@ struct CertificateCheck {
   std::vector<geometry::Cell> state;  // a structure where it fails (for step: before the step)
   std::optional<geometry::Cell> site; // step: the site attached
   std::string badKind;                // bad: dead_end, blocked or trapped
+  // step: the SAT calls spent halving the failing chunk down to its first failing clause (0
+  // when the first model already named it, as far as any earlier clause goes)
+  std::size_t halvings = 0;
 };
 // \pre the circuit was built for the design the invariant names
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
