@@ -7,6 +7,7 @@
 
 #include <cadical.hpp>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/ShapeParser.h"
 #include "geometry/ShapeWriter.h"
 #include "tests/CliRunner.h"
 #include "tests/ShapeLibrary.h"
@@ -582,4 +584,34 @@ TEST_CASE("check-certificate halves a chunk in which several clauses fail down t
   }
   CHECK(cases >= 5u);
   CHECK(halved >= 1u);
+}
+
+TEST_CASE("the checker's and induction's final questions stop at the deadline while they encode") {
+  // On the 100 x 100 square each question's encoding (the step or a bad state's cone, and the
+  // invariant's definitions) takes seconds: with the deadline already passed, they end at once
+  // (the checker throws, as check-certificate expects; badStateAllowed answers nullopt) instead
+  // of building everything and only then finding the solver stopped.
+  std::string text;
+  for (int y = 0; y < 100; ++y) text += std::string(100, '#') + "\n";
+  text[50 * 101 + 50] = 'M';
+  const geometry::ShapeMap design = geometry::parseShape(text, "square-100");
+  const Circuit circuit = buildCircuit(design, "row");
+  const Invariant inv = candidateInvariant(design);
+  REQUIRE(inv.clauses.size() > 10000u);
+  using Clock = std::chrono::steady_clock;
+  const auto secondsSince = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  {
+    Deadline passed(1e-9);
+    const auto start = Clock::now();
+    CHECK_FALSE(badStateAllowed(circuit, design, inv, passed).has_value());
+    CHECK(secondsSince(start) < 0.25);
+  }
+  {
+    Deadline passed(1e-9);
+    const auto start = Clock::now();
+    CHECK_THROWS_AS(checkInvariant(circuit, design, inv, passed), std::runtime_error);
+    CHECK(secondsSince(start) < 0.25);
+  }
 }
