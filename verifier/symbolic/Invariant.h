@@ -42,7 +42,8 @@
 // every clause, that one step of the rule set's circuit from any state satisfying all clauses
 // satisfies each clause again, and that no state satisfying all clauses is bad (dead end,
 // blocked or trapped; verifier/symbolic/Circuit.h). It needs nothing of how the clauses were
-// found.
+// found. It asks less than the prover does: each copy of the definitions is encoded only in the
+// polarity its uses need, and blocked is asked site by site (Invariant.cpp).
 
 #include <cstdint>
 #include <optional>
