@@ -96,8 +96,9 @@ std::vector<std::uint8_t> definitionPolarities(const Invariant& inv, bool clause
   std::vector<std::uint8_t> pol(inv.defs.size(), 0);
   const auto use = [&](Term t, std::uint8_t as) {
     if (t.ref < inv.vars()) return;
-    if (t.negated) as = static_cast<std::uint8_t>(((as & kPositive) ? kNegative : 0) |
-                                                  ((as & kNegative) ? kPositive : 0));
+    if (t.negated)
+      as = static_cast<std::uint8_t>(((as & kPositive) ? kNegative : 0) |
+                                     ((as & kNegative) ? kPositive : 0));
     pol[t.ref - inv.vars()] |= as;
   };
   for (const auto& c : inv.clauses)
@@ -541,8 +542,8 @@ struct Query {
   CaDiCaL::Solver solver;
   Cnf cnf;
   StepEncoding e;
-  Query(const Circuit& circuit, const Invariant& inv, std::vector<Lit> roots, bool next,
-        Stop& stop, Deadline& budget)
+  Query(const Circuit& circuit, const Invariant& inv, std::vector<Lit> roots, bool next, Stop& stop,
+        Deadline& budget)
       : cnf(solver, &budget) {
     solver.connect_terminator(&stop);
     budget.poll();
@@ -722,7 +723,8 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
   Stop stopBad(deadline, stepFailed), stopSteps(deadline, never);
   std::thread second;
   try {
-    second = std::thread([&] { badDone = checkBadStopping(circuit, design, inv, stopBad, deadline, bad); });
+    second = std::thread(
+        [&] { badDone = checkBadStopping(circuit, design, inv, stopBad, deadline, bad); });
   } catch (const std::system_error&) {
     // No thread: the same questions in turn.
   }
