@@ -7,6 +7,7 @@
 
 #include <cadical.hpp>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/ShapeParser.h"
 #include "geometry/ShapeWriter.h"
 #include "tests/CliRunner.h"
 #include "tests/ShapeLibrary.h"
@@ -542,4 +544,74 @@ TEST_CASE("check-certificate names the first clause a step falsifies, as one cal
   // Failures at several positions, so that the chunks' halving was exercised beyond the first.
   CHECK(stepFailures >= 4u);
   CHECK(positions.size() >= 3u);
+}
+
+TEST_CASE("check-certificate halves a chunk in which several clauses fail down to the first") {
+  // Every clause of a stretch of the U's proof loses its last literal (where the marker alone
+  // still satisfies it): many clauses of one chunk fail, on different steps, and the first
+  // model the checker gets names one of them, not always the first. The clause reported is the
+  // first that one SAT call per clause finds, and at least one of the stretches needed the
+  // halving to get there.
+  const geometry::ShapeMap design =
+      geometry::readShapeFile(test::sourcePath("shapes/real-size/u-20x20.shape"));
+  const Circuit circuit = buildCircuit(design, "row");
+  Deadline d(120);
+  const InductionResult proof = proveByInduction(circuit, design, d);
+  REQUIRE(proof.status == InductionResult::Status::Proved);
+  const Invariant& inv = proof.invariant;
+  std::size_t halved = 0, cases = 0;
+  for (std::size_t k = 0; k + 64 < inv.clauses.size(); k += inv.clauses.size() / 6) {
+    Invariant weak = inv;
+    const std::vector<bool> init = initialState(circuit, weak);
+    const std::vector<bool> initDefs = evaluateDefinitions(weak, init);
+    for (std::size_t j = k; j < k + 64; ++j) {
+      if (weak.clauses[j].size() < 2) continue;
+      const Term last = weak.clauses[j].back();
+      weak.clauses[j].pop_back();
+      bool holds = false;
+      for (Term t : weak.clauses[j]) holds = holds || termValue(weak, init, initDefs, t);
+      if (!holds) weak.clauses[j].push_back(last);
+    }
+    Deadline dc(120);
+    const CertificateCheck c = checkInvariant(circuit, design, weak, dc);
+    const std::optional<std::size_t> first = firstFailingClause(circuit, weak);
+    INFO("stretch from clause " << k << ": " << c.failed << ", " << c.halvings << " halvings");
+    REQUIRE(first);
+    REQUIRE(c.failed == "step");
+    CHECK(*c.clause == *first);
+    ++cases;
+    halved += c.halvings > 0;
+  }
+  CHECK(cases >= 5u);
+  CHECK(halved >= 1u);
+}
+
+TEST_CASE("the checker's and induction's final questions stop at the deadline while they encode") {
+  // On the 100 x 100 square each question's encoding (the step or a bad state's cone, and the
+  // invariant's definitions) takes seconds: with the deadline already passed, they end at once
+  // (the checker throws, as check-certificate expects; badStateAllowed answers nullopt) instead
+  // of building everything and only then finding the solver stopped.
+  std::string text;
+  for (int y = 0; y < 100; ++y) text += std::string(100, '#') + "\n";
+  text[50 * 101 + 50] = 'M';
+  const geometry::ShapeMap design = geometry::parseShape(text, "square-100");
+  const Circuit circuit = buildCircuit(design, "row");
+  const Invariant inv = candidateInvariant(design);
+  REQUIRE(inv.clauses.size() > 10000u);
+  using Clock = std::chrono::steady_clock;
+  const auto secondsSince = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  {
+    Deadline passed(1e-9);
+    const auto start = Clock::now();
+    CHECK_FALSE(badStateAllowed(circuit, design, inv, passed).has_value());
+    CHECK(secondsSince(start) < 0.25);
+  }
+  {
+    Deadline passed(1e-9);
+    const auto start = Clock::now();
+    CHECK_THROWS_AS(checkInvariant(circuit, design, inv, passed), std::runtime_error);
+    CHECK(secondsSince(start) < 0.25);
+  }
 }

@@ -42,7 +42,8 @@
 // every clause, that one step of the rule set's circuit from any state satisfying all clauses
 // satisfies each clause again, and that no state satisfying all clauses is bad (dead end,
 // blocked or trapped; verifier/symbolic/Circuit.h). It needs nothing of how the clauses were
-// found.
+// found. It asks less than the prover does: each copy of the definitions is encoded only in the
+// polarity its uses need, and blocked is asked site by site (Invariant.cpp).
 
 #include <cstdint>
 #include <optional>
@@ -91,6 +92,18 @@ struct Invariant {
 
 // The solver literals of every definition for one frame whose state variables are `varLits`.
 std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& varLits);
+// The same with only the half of each equivalence that the definition's uses need (Plaisted and
+// Greenbaum): `polarity[k]` says whether definition k is used true (kPositive: the literal
+// implies the definition) and/or false (kNegative: the definition implies the literal); empty:
+// both for every one. Every model then still gives each state variable a value under which
+// every literal used true is true and every literal used false is false, so a question about
+// the state variables has the same answer as with the full equivalences.
+inline constexpr std::uint8_t kPositive = 1, kNegative = 2, kBothPolarities = 3;
+std::vector<int> encodeDefinitions(Cnf& cnf, const Invariant& inv, const std::vector<int>& varLits,
+                                   const std::vector<std::uint8_t>& polarity);
+// How the definitions are used when every clause is asserted (clausesFalse: when terms of the
+// clauses are asserted false, as a failing clause's are), through the definitions using them.
+std::vector<std::uint8_t> definitionPolarities(const Invariant& inv, bool clausesFalse);
 int termLit(const Invariant& inv, const std::vector<int>& varLits, const std::vector<int>& defLits,
             Term t);
 
@@ -138,6 +151,9 @@ struct CertificateCheck {
   std::vector<geometry::Cell> state;  // a structure where it fails (for step: before the step)
   std::optional<geometry::Cell> site; // step: the site attached
   std::string badKind;                // bad: dead_end, blocked or trapped
+  // step: the SAT calls spent halving the failing chunk down to its first failing clause (0
+  // when the first model already named it, as far as any earlier clause goes)
+  std::size_t halvings = 0;
 };
 // \pre the circuit was built for the design the invariant names
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
