@@ -261,15 +261,16 @@ TEST_CASE("masks: rows end at design gaps, trapped sites see through holes of th
 }
 
 TEST_CASE("rules: a cell set of any width gives the sites of the design's own width") {
-  // 12 x 12 = 144 cells: the design's width is 4 words (paddedWordsFor), a caller's may be 3
-  // (wordsFor) or more than 4. The own width runs at its compile-time width, the others through
-  // the widening fallback: every width must give the same sites, on structures no search
-  // reaches as well (the rules are functions of P alone).
+  // 12 x 12 = 144 cells: the design's width is 3 words (paddedWordsFor), a caller's may be 4
+  // (the next power of two, which the drivers' withKeyWidth pads to) or more. The own width runs
+  // at its compile-time width, the others through the widening fallback: every width must give
+  // the same sites, on structures no search reaches as well (the rules are functions of P alone).
   std::string text;
   for (int y = 0; y < 12; ++y) text += std::string(y == 6 ? "######M#####" : "############") + "\n";
   const ShapeMap design = shape(text.c_str());
   REQUIRE(design.size() == 144);
-  REQUIRE(paddedWordsFor(design.size()) == 4);
+  const std::size_t ownWords = paddedWordsFor(design.size());
+  REQUIRE(ownWords == 3);
   std::uint64_t seed = 0x9e3779b97f4a7c15ULL;
   auto next = [&] {
     seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;
@@ -278,17 +279,17 @@ TEST_CASE("rules: a cell set of any width gives the sites of the design's own wi
   for (const char* rule : {"adjacent", "physical", "row"}) {
     const auto rules = ruleSetNamed(rule).make(design, "");
     for (int trial = 0; trial < 200; ++trial) {
-      std::vector<Word> own(4, 0);
+      std::vector<Word> own(ownWords, 0);
       for (std::size_t i = 0; i < design.size(); ++i)
         if (next() % 5 < static_cast<std::uint64_t>(1 + trial % 4)) CellSetRef{own}.set(i);
-      std::vector<Word> ownOut(4, 0);
+      std::vector<Word> ownOut(ownWords, 0);
       rules->attachable(CellSetView{own}, {}, CellSetRef{ownOut});
-      for (std::size_t words : {std::size_t{3}, std::size_t{5}, std::size_t{8}}) {
+      for (std::size_t words : {std::size_t{4}, std::size_t{5}, std::size_t{8}}) {
         std::vector<Word> p(words, 0), out(words, ~Word{0});
-        for (std::size_t i = 0; i < std::min<std::size_t>(words, 4); ++i) p[i] = own[i];
+        for (std::size_t i = 0; i < ownWords; ++i) p[i] = own[i];
         rules->attachable(CellSetView{p}, {}, CellSetRef{out});
         INFO(rule << ", trial " << trial << ", " << words << " words");
-        for (std::size_t i = 0; i < words; ++i) CHECK(out[i] == (i < 4 ? ownOut[i] : 0));
+        for (std::size_t i = 0; i < words; ++i) CHECK(out[i] == (i < ownWords ? ownOut[i] : 0));
       }
     }
   }
