@@ -33,6 +33,7 @@
 #include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Disposal.h"
 #include "verifier/symbolic/Induction.h"
+#include "verifier/symbolic/SiteSplit.h"
 
 extern char** environ;
 
@@ -481,8 +482,14 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
     if (share)
       half.emplace(std::max(1e-6, options.timeLimitSeconds / 2 - deadline.elapsed()),
                    deadline.memoryLimit(), deadline.cancel());
-    const InductionResult r =
-        proveByInduction(circuit, design, share ? *half : deadline, options.progress);
+    // The protocols first by the face relation asked site by site (verifier/symbolic/
+    // SiteSplit.h): the candidates of induction's first pass and the same fixpoint, in a
+    // fraction of the time; only where that proves nothing, induction as before.
+    InductionResult r;
+    if (circuit.protocol)
+      r = proveFaceRelation(circuit, design, share ? *half : deadline, options.progress);
+    if (!circuit.protocol || r.status == InductionResult::Status::NotProved)
+      r = proveByInduction(circuit, design, share ? *half : deadline, options.progress);
     out.engine = "induction";
     out.frames = 1;
     if (r.status == InductionResult::Status::Proved) {

@@ -72,6 +72,13 @@ namespace cairn::verifier::symbolic {
 // LimitReached).
 Invariant candidateInvariant(const geometry::ShapeMap& design, Deadline* budget = nullptr);
 
+// The protocols' face-function candidates (see "face functions" above): for every face that
+// carries latches, each bit equivalent to its value under the row criterion, two clauses per bit
+// over a definition of the cells alone. Adds nothing for a circuit without face latches. Polls
+// the budget (it may throw LimitReached).
+void addFaceFunctionCandidates(Invariant& inv, const Circuit& circuit,
+                               const geometry::ShapeMap& design, Deadline& budget);
+
 struct InductionResult {
   enum class Status { Proved, NotProved, Limit } status = Status::NotProved;
   Limit limit = Limit::None;
