@@ -328,6 +328,10 @@ class Frame {
     s_->add(0);
     return o;
   }
+  void clause(const std::vector<int>& lits) {
+    for (int a : lits) s_->add(a);
+    s_->add(0);
+  }
   // A clause of the current code's step (under its guard).
   void stepClause(const std::vector<int>& lits) {
     if (guard_) s_->add(-guard_);
@@ -547,14 +551,15 @@ class SiteQuestions {
       f[k] = q.cnf.fresh();
       for (Term t : inv_.clauses[j]) fr.stepClause({-f[k], -nxtTerm(t)});
     }
-
     if (asked == nullptr) {
       // The hypothesis in scope, and the touched clauses before the step in any case: a clause
       // whose terms keep their value holds after the step only because it held before.
       if (!persistent) fr.addHypothesis();
       for (const std::size_t j : touched) {
-        for (Term t : inv_.clauses[j]) q.solver.add(fr.term(t));
-        q.solver.add(0);
+        // The literals first: encoding a term may add a definition's clauses.
+        std::vector<int> lits;
+        for (Term t : inv_.clauses[j]) lits.push_back(fr.term(t));
+        fr.clause(lits);
       }
     }
     for (;;) {
