@@ -23,6 +23,7 @@
 #include "tools/OptionChecks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/symbolic/Invariant.h"
+#include "verifier/symbolic/SiteSplit.h"
 
 namespace cairn::tools {
 namespace {
@@ -85,7 +86,11 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   sym::Deadline deadline(o.timeLimit);
   sym::CertificateCheck check;
   try {
-    check = sym::checkInvariant(circuit, design, cert.invariant, deadline);
+    // The protocols' face latches are asked site by site (the same answers, the same first
+    // failing clause; verifier/symbolic/SiteSplit.h): their one monolithic step is slow.
+    check = circuit.protocol
+                ? sym::checkInvariantSiteBySite(circuit, design, cert.invariant, deadline)
+                : sym::checkInvariant(circuit, design, cert.invariant, deadline);
   } catch (const std::runtime_error&) {
     // The solver was stopped: by the deadline or by an interruption request (Deadline polls both).
     const bool interrupted = verifier::interruptRequested();

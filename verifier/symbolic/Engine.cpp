@@ -477,17 +477,17 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
     // The protocols' face candidates can take induction past any time limit while BMC would
     // find a counterexample in seconds: under `auto` with a time limit, induction gets half of
     // it and the PDR/BMC portfolio the rest.
+    // The protocols first by the face relation asked site by site (verifier/symbolic/
+    // SiteSplit.h): induction's first candidates, one round, in a fraction of induction's time
+    // and with the whole time limit (where the relation fails, its round ends early and
+    // counterexamples are the other engines'); only where that proves nothing, induction.
+    InductionResult r;
+    if (circuit.protocol) r = proveFaceRelation(circuit, design, deadline, options.progress);
     const bool share = engine == "symbolic" && circuit.protocol && options.timeLimitSeconds > 0;
     std::optional<Deadline> half;
     if (share)
       half.emplace(std::max(1e-6, options.timeLimitSeconds / 2 - deadline.elapsed()),
                    deadline.memoryLimit(), deadline.cancel());
-    // The protocols first by the face relation asked site by site (verifier/symbolic/
-    // SiteSplit.h): the candidates of induction's first pass and the same fixpoint, in a
-    // fraction of the time; only where that proves nothing, induction as before.
-    InductionResult r;
-    if (circuit.protocol)
-      r = proveFaceRelation(circuit, design, share ? *half : deadline, options.progress);
     if (!circuit.protocol || r.status == InductionResult::Status::NotProved)
       r = proveByInduction(circuit, design, share ? *half : deadline, options.progress);
     out.engine = "induction";

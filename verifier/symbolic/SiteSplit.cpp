@@ -668,7 +668,8 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
 
 InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& candidates, Deadline& deadline,
-                                const std::function<void(const std::string&)>& progress) {
+                                const std::function<void(const std::string&)>& progress,
+                                std::size_t maxRounds) {
   InductionResult result;
   result.candidates = candidates.clauses.size();
   try {
@@ -699,6 +700,12 @@ InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap
                  " site codes asked on the whole frame)");
       if (!failures.empty()) {
         for (const StepFailure& f : failures) active[f.clause] = false;
+        if (maxRounds != 0 && result.rounds >= maxRounds) {
+          result.status = InductionResult::Status::NotProved;
+          result.reason = std::to_string(failures.size()) + " of the " +
+                          std::to_string(standing) + " candidates are not inductive";
+          return result;
+        }
         continue;
       }
       Invariant survivors;
@@ -755,7 +762,7 @@ InductionResult proveFaceRelation(const Circuit& circuit, const geometry::ShapeM
     stopped.limit = e.limit;
     return stopped;
   }
-  return proveSiteBySite(circuit, design, all, deadline, progress);
+  return proveSiteBySite(circuit, design, all, deadline, progress, 1);
 }
 
 }  // namespace cairn::verifier::symbolic

@@ -55,15 +55,19 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
 
 // Houdini's fixpoint over `candidates` (the greatest subset that holds initially and is
 // inductive, so the same survivors as proveByInduction's from the same candidates), each round
-// asked site by site, and a proof when it excludes every bad state. Honours every limit of the
-// deadline (status Limit).
+// asked site by site, and a proof when it excludes every bad state. With maxRounds, NotProved
+// when that many rounds have dropped candidates. Honours every limit of the deadline (status
+// Limit).
 InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& candidates, Deadline& deadline,
-                                const std::function<void(const std::string&)>& progress = {});
+                                const std::function<void(const std::string&)>& progress = {},
+                                std::size_t maxRounds = 0);
 
 // The relation proof of a protocol circuit: the cell templates (candidateInvariant) and the face
-// functions (addFaceFunctionCandidates), proveByInduction's first candidates, to the fixpoint by
-// proveSiteBySite. NotProved at once for a circuit without face latches.
+// functions (addFaceFunctionCandidates), proveByInduction's first candidates, all of them
+// inductive or NotProved (one round of proveSiteBySite: where some fail, the relation does not
+// hold, and proveByInduction's own fixpoint and cube candidates are the next try). NotProved at
+// once for a circuit without face latches.
 InductionResult proveFaceRelation(const Circuit& circuit, const geometry::ShapeMap& design,
                                   Deadline& deadline,
                                   const std::function<void(const std::string&)>& progress = {});
