@@ -477,18 +477,30 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
     // The protocols' face candidates can take induction past any time limit while BMC would
     // find a counterexample in seconds: under `auto` with a time limit, induction gets half of
     // it and the PDR/BMC portfolio the rest.
-    // The protocols first by the face relation asked site by site (verifier/symbolic/
-    // SiteSplit.h): induction's first candidates, one round, in a fraction of induction's time
-    // and with the whole time limit (where the relation fails, its round ends early and
-    // counterexamples are the other engines'); only where that proves nothing, induction.
-    InductionResult r;
-    if (circuit.protocol) r = proveFaceRelation(circuit, design, deadline, options.progress);
     const bool share = engine == "symbolic" && circuit.protocol && options.timeLimitSeconds > 0;
+    // The protocols first by the face relation asked site by site (verifier/symbolic/
+    // SiteSplit.h): induction's first candidates, one round, in a fraction of induction's time;
+    // under `auto` with a time limit it may take three quarters of it (where the relation
+    // fails, its round ends early, and counterexamples are the other engines'). Only where it
+    // proves nothing, or stops at its share, induction (within half the limit) and PDR/BMC.
+    InductionResult r;
+    bool relationStopped = false;
+    if (circuit.protocol) {
+      std::optional<Deadline> part;
+      if (share)
+        part.emplace(std::max(1e-6, options.timeLimitSeconds * 3 / 4 - deadline.elapsed()),
+                     deadline.memoryLimit(), deadline.cancel());
+      r = proveFaceRelation(circuit, design, share ? *part : deadline, options.progress);
+      relationStopped = share && r.status == InductionResult::Status::Limit &&
+                        r.limit == Limit::Time && !deadline.expired();
+      if (relationStopped && options.progress)
+        options.progress("induction: the face relation stopped at its share of the time limit");
+    }
     std::optional<Deadline> half;
     if (share)
       half.emplace(std::max(1e-6, options.timeLimitSeconds / 2 - deadline.elapsed()),
                    deadline.memoryLimit(), deadline.cancel());
-    if (!circuit.protocol || r.status == InductionResult::Status::NotProved)
+    if (!circuit.protocol || r.status == InductionResult::Status::NotProved || relationStopped)
       r = proveByInduction(circuit, design, share ? *half : deadline, options.progress);
     out.engine = "induction";
     out.frames = 1;
