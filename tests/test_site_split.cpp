@@ -36,8 +36,7 @@ Verdict explicitVerdict(const geometry::ShapeMap& design, const std::string& rul
 }
 
 // Both checkers on one invariant: the same verdict, the same failing clause.
-void checkersAgree(const Circuit& circuit, const geometry::ShapeMap& design,
-                   const Invariant& inv) {
+void checkersAgree(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv) {
   Deadline d1(120), d2(120);
   const CertificateCheck whole = checkInvariant(circuit, design, inv, d1);
   const CertificateCheck split = checkInvariantSiteBySite(circuit, design, inv, d2);
@@ -125,8 +124,7 @@ TEST_CASE("site-by-site checking answers as the monolithic check does", "[sitesp
       {rectangle(4, 3, {0, 0}), "alg2-fixed"},
       {rectangle(3, 4, {2, 1}), "row"},
       {geometry::ShapeMap({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {0, 2}}), "alg2-fixed"},
-      {geometry::ShapeMap({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {2, 1}, {0, 2}, {1, 2}, {2, 2}}),
-       "row"},
+      {geometry::ShapeMap({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {2, 1}, {0, 2}, {1, 2}, {2, 2}}), "row"},
   };
   for (const auto& [design, rules] : cases) {
     INFO(rules);
@@ -140,7 +138,8 @@ TEST_CASE("site-by-site checking answers as the monolithic check does", "[sitesp
       continue;
     }
     checkersAgree(circuit, design, inv);
-    for (std::size_t j = 0; j < inv.clauses.size(); j += 3) checkersAgree(circuit, design, without(inv, j));
+    for (std::size_t j = 0; j < inv.clauses.size(); j += 3)
+      checkersAgree(circuit, design, without(inv, j));
     // A clause that a step falsifies: a neighbour of the marker never holds a block.
     Invariant wrong = inv;
     int next = -1;

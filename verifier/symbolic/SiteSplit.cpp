@@ -1,10 +1,9 @@
 #include "verifier/symbolic/SiteSplit.h"
 
-#include <cadical.hpp>
-
 #include <algorithm>
-#include <memory>
+#include <cadical.hpp>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <optional>
 #include <stdexcept>
@@ -30,8 +29,7 @@ struct StepFailure {
 // operands. A gate that survives keeps its variable, with the simplified operands.
 class Cofactor {
  public:
-  explicit Cofactor(const Aig& g, const std::vector<Lit>& siteInputs)
-      : g_(g), site_(siteInputs) {
+  explicit Cofactor(const Aig& g, const std::vector<Lit>& siteInputs) : g_(g), site_(siteInputs) {
     const std::size_t vars = g.maxVar() + 1;
     dep_.assign(vars, false);
     simp_.assign(vars, kFalse);
@@ -228,14 +226,15 @@ class Frame {
           continue;
         }
         if (!g_.isGate(u)) {
-          if (cof_.readsSite(u)) throw std::logic_error("site split: a site input outside its code");
+          if (cof_.readsSite(u))
+            throw std::logic_error("site split: a site input outside its code");
           const bool latch = u > g_.inputCount();
           set(u, latch ? state(r_.latchState[u - 1 - g_.inputCount()]) : cnf_->fresh());
           stack_.pop_back();
           continue;
         }
-        const auto [a, b] = cof_.readsSite(u) ? cof_.operands(u)
-                                              : std::pair{g_.gateOf(u).a, g_.gateOf(u).b};
+        const auto [a, b] =
+            cof_.readsSite(u) ? cof_.operands(u) : std::pair{g_.gateOf(u).a, g_.gateOf(u).b};
         const bool waitA = !ready(varOf(a)), waitB = !ready(varOf(b));
         if (waitA) stack_.push_back(varOf(a));
         if (waitB) stack_.push_back(varOf(b));
@@ -383,7 +382,9 @@ struct Query {
   Query(Frame& fr, Deadline& deadline, const std::vector<bool>* scope, bool keep)
       : owner(keep ? makeDisposable<CaDiCaL::Solver>() : nullptr),
         small(keep ? nullptr : std::make_unique<CaDiCaL::Solver>()),
-        solver(keep ? *owner : *small), cnf(solver, &deadline), frame(fr) {
+        solver(keep ? *owner : *small),
+        cnf(solver, &deadline),
+        frame(fr) {
     solver.connect_terminator(&deadline.terminator());
     frame.rescope(solver, cnf, scope);
   }
@@ -403,8 +404,13 @@ class SiteQuestions {
  public:
   SiteQuestions(const Circuit& c, const geometry::ShapeMap& design, const Invariant& inv,
                 const std::vector<bool>& hypothesis, Deadline& deadline)
-      : c_(c), design_(design), inv_(inv), deadline_(deadline), reading_(c, inv, hypothesis),
-        cof_(c.aig, c.siteInputs), localFrame_(c, reading_, cof_) {}
+      : c_(c),
+        design_(design),
+        inv_(inv),
+        deadline_(deadline),
+        reading_(c, inv, hypothesis),
+        cof_(c.aig, c.siteInputs),
+        localFrame_(c, reading_, cof_) {}
 
   std::size_t satCalls() const { return satCalls_; }
   std::size_t exactCodes() const { return exactCodes_; }
@@ -470,7 +476,8 @@ class SiteQuestions {
     const std::pair<Lit, const char*> kinds[] = {
         {c_.blocked, "blocked"}, {c_.trapped, "trapped"}, {c_.deadEnd, "dead_end"}};
     for (const auto& [root, kind] : kinds) {
-      if (cof_.readsSite(varOf(root))) throw std::logic_error("site split: a property reads the site");
+      if (cof_.readsSite(varOf(root)))
+        throw std::logic_error("site split: a property reads the site");
       Query q(localFrame_, deadline_, nullptr, true);
       const int l = q.frame.lit(root);
       q.frame.addHypothesis();
@@ -702,8 +709,8 @@ InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap
         for (const StepFailure& f : failures) active[f.clause] = false;
         if (maxRounds != 0 && result.rounds >= maxRounds) {
           result.status = InductionResult::Status::NotProved;
-          result.reason = std::to_string(failures.size()) + " of the " +
-                          std::to_string(standing) + " candidates are not inductive";
+          result.reason = std::to_string(failures.size()) + " of the " + std::to_string(standing) +
+                          " candidates are not inductive";
           return result;
         }
         continue;
