@@ -30,9 +30,14 @@
 // state, every reachable protocol state is (P, F(P)) with P a reachable structure of `row`, so the
 // protocol is as safe as `row` there. The literal alg2 is so on rectangles (a new block's face
 // copies f of a neighbour's face that borders the same run: on a rectangle a face toward the
-// design's edge has its neighbour's face toward the edge too, so literal and fixed coincide),
-// and on no design with an empty cell in its bounding box that some marker makes it fail
-// (docs/rules-alg1-alg2.md).
+// design's edge has its neighbour's face toward the edge too, so literal and fixed coincide);
+// elsewhere it fails, and so does the relation (tests/test_site_split.cpp checks both against
+// explicit search on every polyomino of up to 8 cells).
+//
+// Each code's question is asked first in a small solver over the rows and columns through the
+// site and its neighbours (fewer constraints: an UNSAT answer holds for the whole question) and,
+// only where that finds a step, again in one solver holding the whole frame, so the answers are
+// exact.
 
 #include <cstddef>
 #include <functional>
