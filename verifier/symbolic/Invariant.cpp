@@ -476,17 +476,29 @@ std::vector<bool> initialState(const Circuit& circuit, const Invariant& inv) {
   return state;
 }
 
-namespace {
-
-std::vector<geometry::Cell> structureOf(const geometry::ShapeMap& design,
-                                        const std::vector<bool>& p) {
+std::vector<geometry::Cell> heldCells(const geometry::ShapeMap& design, const std::vector<bool>& p) {
   std::vector<geometry::Cell> out;
   for (std::size_t i = 0; i < design.size(); ++i)
     if (p[i]) out.push_back(design.cells()[i]);
   return out;
 }
 
-}  // namespace
+bool holdsInitially(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
+                    CertificateCheck& r) {
+  const std::vector<bool> init = initialState(circuit, inv);
+  const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
+  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
+    bool sat = false;
+    for (Term t : inv.clauses[j]) sat = sat || termValue(inv, init, initDefs, t);
+    if (!sat) {
+      r.failed = "initial";
+      r.clause = j;
+      r.state = heldCells(design, init);
+      return false;
+    }
+  }
+  return true;
+}
 
 namespace {
 
@@ -627,7 +639,7 @@ bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const 
     }
     r.failed = "step";
     r.clause = found.first;
-    r.state = structureOf(design, found.before);
+    r.state = heldCells(design, found.before);
     for (std::size_t i = 0; i < n; ++i)
       if (found.after[i] && !found.before[i]) r.site = design.cells()[i];
     return true;
@@ -665,7 +677,7 @@ bool checkBad(const Circuit& circuit, const geometry::ShapeMap& design, const In
     if (res == 0) return false;
     if (res == 20) continue;
     r.failed = "bad";
-    r.state = structureOf(design, q.model(q.e.cur, design.size()));
+    r.state = heldCells(design, q.model(q.e.cur, design.size()));
     r.badKind = kind;
     return true;
   }
@@ -701,19 +713,7 @@ std::optional<std::string> badStateAllowed(const Circuit& circuit,
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& inv, Deadline& deadline) {
   CertificateCheck r;
-  // Initial state: the marker alone.
-  const std::vector<bool> init = initialState(circuit, inv);
-  const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
-  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
-    bool sat = false;
-    for (Term t : inv.clauses[j]) sat = sat || termValue(inv, init, initDefs, t);
-    if (!sat) {
-      r.failed = "initial";
-      r.clause = j;
-      r.state = structureOf(design, init);
-      return r;
-    }
-  }
+  if (!holdsInitially(circuit, design, inv, r)) return r;
   // Consecution and safety are independent questions, each in its own solver with only its cone
   // of the circuit: they run side by side (the second in a thread, when one can be made), and a
   // failing step is reported before a bad state, as when they run one after the other.

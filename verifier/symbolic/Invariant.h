@@ -155,6 +155,13 @@ struct CertificateCheck {
   // when the first model already named it, as far as any earlier clause goes)
   std::size_t halvings = 0;
 };
+// The cells of the design that a state holds (a state as initialState and the solvers' models
+// give it: the design's cells first, in the design's order).
+std::vector<geometry::Cell> heldCells(const geometry::ShapeMap& design, const std::vector<bool>& p);
+// Initiation, the first of a check's three questions, asked the same way by every checker: false,
+// with r naming the first clause the marker alone falsifies ("initial"), when some clause does.
+bool holdsInitially(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
+                    CertificateCheck& r);
 // \pre the circuit was built for the design the invariant names
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& inv, Deadline& deadline);

@@ -611,13 +611,6 @@ class SiteQuestions {
   std::size_t satCalls_ = 0, exactCodes_ = 0;
 };
 
-std::vector<geometry::Cell> cellsOf(const geometry::ShapeMap& design, const std::vector<bool>& p) {
-  std::vector<geometry::Cell> out;
-  for (std::size_t i = 0; i < design.size(); ++i)
-    if (p[i]) out.push_back(design.cells()[i]);
-  return out;
-}
-
 Limit limitOf(const Deadline& deadline) {
   if (deadline.limit() != Limit::None) return deadline.limit();
   return interruptRequested() ? Limit::Interrupted : Limit::Time;
@@ -628,18 +621,7 @@ Limit limitOf(const Deadline& deadline) {
 CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                           const Invariant& inv, Deadline& deadline) {
   CertificateCheck r;
-  const std::vector<bool> init = initialState(circuit, inv);
-  const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
-  for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
-    bool sat = false;
-    for (Term t : inv.clauses[j]) sat = sat || termValue(inv, init, initDefs, t);
-    if (!sat) {
-      r.failed = "initial";
-      r.clause = j;
-      r.state = cellsOf(design, init);
-      return r;
-    }
-  }
+  if (!holdsInitially(circuit, design, inv, r)) return r;
   try {
     const std::vector<bool> all(inv.clauses.size(), true);
     SiteQuestions q(circuit, design, inv, all, deadline);
@@ -652,7 +634,7 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
           [](const StepFailure& a, const StepFailure& b) { return a.clause < b.clause; });
       r.failed = "step";
       r.clause = first.clause;
-      r.state = cellsOf(design, first.before);
+      r.state = heldCells(design, first.before);
       for (std::size_t i = 0; i < design.size(); ++i)
         if (first.after[i] && !first.before[i]) r.site = design.cells()[i];
       return r;
@@ -663,7 +645,7 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
     if (!bad->empty()) {
       r.failed = "bad";
       r.badKind = *bad;
-      r.state = cellsOf(design, state);
+      r.state = heldCells(design, state);
       return r;
     }
   } catch (const LimitReached&) {
