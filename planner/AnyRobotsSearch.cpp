@@ -35,10 +35,14 @@ namespace {
 // out. The paper's memoryless algorithms 1A, 1C and 2; 1B's robots remember and may get lost.
 bool waitArgued(const Swarm& swarm) {
   const RobotAlgorithmInfo& info = swarm.algorithmInfo();
-  return info.livenessArgued && swarm.initial().robotMemory.empty() &&
-         (info.markerRules == geometry::Algorithm::A1A ||
-          info.markerRules == geometry::Algorithm::A1C ||
-          info.markerRules == geometry::Algorithm::A2);
+  if (!info.livenessArgued) return false;
+  if (swarm.initial().robotMemory.empty())
+    return info.markerRules == geometry::Algorithm::A1A ||
+           info.markerRules == geometry::Algorithm::A1C ||
+           info.markerRules == geometry::Algorithm::A2;
+  // 1B: the argument also needs every robot's solo run to end (AnyRobotsSearch's soloEnds),
+  // which rests on 1B's count of Locating moves.
+  return info.paper && info.markerRules == geometry::Algorithm::A1B;
 }
 
 // The algorithms and collision rules the liveness argument of docs/robots-any.md covers: the
@@ -56,9 +60,9 @@ std::string livenessObstacle(const Swarm& swarm) {
            " only, not for " + swarm.algorithmInfo().name;
   }
   if (!swarm.options().collisions.shareSites && !waitArgued(swarm))
-    return "that the design can still be finished is argued under wait collisions for 1A, 1C "
-           "and 2 only, not for " +
-           swarm.algorithmInfo().name + " (its robots remember and may get lost)";
+    return "that the design can still be finished is argued under wait collisions for 1A, 1B, "
+           "1C and 2 only, not for " +
+           swarm.algorithmInfo().name;
   return {};
 }
 
@@ -182,7 +186,7 @@ class Abstraction {
           if (!close(g, out)) return Outcome::Broken;
           if (limit_ != verifier::Limit::None) return Outcome::Limit;
           if (checkLiveness && !notLive_ &&
-              !(lastAttacherLiveness_ ? soloLastAttacher(g) : solo(g)))
+              !(lastAttacherLiveness_ ? soloLastAttacher(g) && (!waits_ || soloEnds(g)) : solo(g)))
             notLive_ = g;
           if (waits_ && !waitCycle_ && !noWaitCycle(g)) waitCycle_ = g;
         } else {
@@ -259,7 +263,8 @@ class Abstraction {
   }
   AnyRobotsLocal localOf(const Swarm::State& s, std::size_t slot) const {
     AnyRobotsLocal l{s.robots[slot], {}};
-    l.memory.assign(s.robotMemory.begin() + slot * slice_, s.robotMemory.begin() + (slot + 1) * slice_);
+    l.memory.assign(s.robotMemory.begin() + slot * slice_,
+                    s.robotMemory.begin() + (slot + 1) * slice_);
     return l;
   }
 
@@ -332,8 +337,7 @@ class Abstraction {
       memory_->assumeMemory(concrete, asked_, answers);
       const std::size_t first = out.size();
       pair_.successors(concrete, r, out, false);
-      for (std::size_t i = first; i < out.size(); ++i)
-        memory_->summarizeMemory(s, r, out[i].state);
+      for (std::size_t i = first; i < out.size(); ++i) memory_->summarizeMemory(s, r, out[i].state);
     }
   }
 
@@ -611,6 +615,93 @@ class Abstraction {
     return true;
   }
 
+  // Wait collisions, robots that remember (docs/robots-any.md, "Wait collisions, 1B"): every
+  // robot at the structure, not only the one that attached last, ends its solo run on g within
+  // finitely many of its own steps, whatever the adversary answers: it attaches or it is lost
+  // (and leaves the structure). A Locating robot's concrete count of moves reaches a tour of
+  // the fixed contour within finitely many steps, so a cycle of Locating states (the adversary
+  // saying "not yet a full tour" for good) is no concrete run; every other cycle is, so it
+  // fails, as do a state that cannot act alone and a step from a located robot back to
+  // Locating (which would let a cycle pass through both).
+  bool soloEnds(std::uint32_t g) {
+    const SharedState& here = states_[g];
+    Swarm::State ctx = here.world;
+    place(ctx, 1, away());
+    std::unordered_map<std::string, std::uint32_t> index;
+    std::vector<AnyRobotsLocal> nodes;
+    std::vector<std::vector<std::uint32_t>> succ;
+    const auto node = [&](const AnyRobotsLocal& l) {
+      auto [it, isNew] = index.try_emplace(localKey(l), static_cast<std::uint32_t>(nodes.size()));
+      if (isNew) {
+        nodes.push_back(l);
+        succ.emplace_back();
+      }
+      return it->second;
+    };
+    const auto fail = [&](const AnyRobotsLocal& l, const char* why) {
+      notLiveRobot_ = std::string(toString(l.robot.phase)) + " at " +
+                      geometry::toString(l.robot.pose()) + " (" + why + "),";
+      return false;
+    };
+    for (const AnyRobotsLocal& l : here.locals)
+      if (l.robot.atStructure()) node(l);
+    std::vector<Swarm::Successor> next;
+    std::vector<MemoryQuestion> asked;
+    for (std::uint32_t n = 0; n < nodes.size(); ++n) {
+      const AnyRobotsLocal l = nodes[n];  // a copy: node() may move the vector
+      Swarm::State s = ctx;
+      place(s, 0, l);
+      asked.clear();
+      if (memory_) memory_->memoryQuestions(s, asked);
+      for (std::uint32_t answers = 0; answers < (1u << asked.size()); ++answers) {
+        Swarm::State concrete = s;
+        if (memory_) memory_->assumeMemory(concrete, asked, answers);
+        next.clear();
+        pair_.successors(concrete, 0, next, false);
+        if (next.empty()) return fail(l, "it cannot act alone");
+        for (Swarm::Successor& t : next) {
+          if (!sameShared(s, t.state)) continue;  // attaches
+          if (memory_) memory_->summarizeMemory(s, 0, t.state);
+          pair_.canonicalize(t.state);
+          const AnyRobotsLocal after = localOf(t.state, 0);
+          if (!after.robot.atStructure()) continue;  // lost: it leaves the structure
+          if (l.robot.phase != RobotPhase::Locating && after.robot.phase == RobotPhase::Locating)
+            return fail(l, "a located robot starts locating again");
+          const std::uint32_t to = node(after);
+          if (std::find(succ[n].begin(), succ[n].end(), to) == succ[n].end()) succ[n].push_back(to);
+        }
+      }
+    }
+    // No cycle among the located states: remove, again and again, those with no successor
+    // among the remaining located states (Kahn's order); any left lie on or lead to a cycle.
+    const auto located = [&](std::uint32_t n) {
+      return nodes[n].robot.phase != RobotPhase::Locating;
+    };
+    std::vector<std::uint32_t> pending(nodes.size(), 0);
+    std::vector<std::vector<std::uint32_t>> pred(nodes.size());
+    std::vector<std::uint32_t> ready;
+    std::size_t remaining = 0;
+    for (std::uint32_t n = 0; n < nodes.size(); ++n) {
+      if (!located(n)) continue;
+      ++remaining;
+      for (std::uint32_t m : succ[n])
+        if (located(m)) {
+          ++pending[n];
+          pred[m].push_back(n);
+        }
+      if (pending[n] == 0) ready.push_back(n);
+    }
+    for (std::size_t k = 0; k < ready.size(); ++k) {
+      --remaining;
+      for (std::uint32_t p : pred[ready[k]])
+        if (--pending[p] == 0) ready.push_back(p);
+    }
+    if (remaining != 0)
+      for (std::uint32_t n = 0; n < nodes.size(); ++n)
+        if (located(n) && pending[n] != 0) return fail(nodes[n], "it walks round for good");
+    return true;
+  }
+
   const Swarm& pair_;
   const RobotProtocol& protocol_;
   verifier::DesignMasks masks_;
@@ -681,6 +772,14 @@ RobotVerification verifyAnyRobots(const geometry::ShapeMap& design,
   const bool waits = !options.collisions.shareSites;
   if (!liveness.empty())
     a.fairness = "";
+  else if (waits && remembers)
+    a.fairness =
+        "a free scheduler, as for --robots K: from every reachable state some schedule finishes "
+        "the design (wait: the robots at the structure that can act are run until one attaches "
+        "or each is lost, then the robot that attached the last block, which knows it, arrives "
+        "and attaches alone; no robots can wait for each other in a cycle, as a robot stands on "
+        "a site of its own and fewer robots than contour sites stand at the structure; "
+        "docs/robots-any.md)";
   else if (waits)
     a.fairness =
         "a free scheduler, as for --robots K: from every reachable state some schedule finishes "
