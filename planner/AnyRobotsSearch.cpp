@@ -32,7 +32,8 @@ namespace {
 // through the wait itself (a move onto a site that holds a robot waits; under wait no robot
 // shares a site, so the shared-site rule of RobotStep::mayAttach never holds one up) or, for
 // Alg 2, through the row-lock rule, which never refuses the lowest-id robot with a request
-// out. The paper's memoryless algorithms 1A, 1C and 2; 1B's robots remember and may get lost.
+// out. The paper's memoryless algorithms 1A, 1C and 2; and 1B, whose steps read the others only
+// through the wait, with the further check that every robot's solo run ends (soloEnds).
 bool waitArgued(const Swarm& swarm) {
   const RobotAlgorithmInfo& info = swarm.algorithmInfo();
   if (!info.livenessArgued) return false;

@@ -28,9 +28,12 @@
 //   others: for 1A, 1C and 2 (whose steps read the others only through the wait and Alg 2's
 //   row locks) the run also checks that no robots can wait for each other in a cycle (a cycle
 //   of their perimeter moves short enough for the robots that may stand at the structure), and
-//   then some robot can always be run to an attachment. For 1B under wait, or for another
-//   algorithm, only safety is proved and the run is `incomplete` (limit `engine`) with the
-//   reason; a possible cycle of waiting robots is replayed as below.
+//   then some robot can always be run to an attachment. For 1B under wait it checks as well
+//   that every robot's solo run ends (it attaches or is lost, whatever the adversary answers),
+//   so that the robots at the structure can be run until one attaches or none is left, and
+//   then the robot that attached last arrives alone. For another algorithm only safety is
+//   proved and the run is `incomplete` (limit `engine`) with the reason; a possible cycle of
+//   waiting robots is replayed as below.
 //
 // Where the abstraction finds an unsafe G, a state whose solo run never attaches or a possible
 // cycle of waiting robots, that may be an artefact of the abstraction, so it is never reported
