@@ -162,10 +162,10 @@ std::string worldKey(const planner::Swarm::State& s) {
 std::string localKey(const planner::RobotState& r, const verifier::Word* memory,
                      std::size_t words) {
   std::string key = std::to_string(static_cast<int>(r.phase)) + "," +
-                    std::to_string(static_cast<int>(r.heading)) + "," +
-                    std::to_string(r.flags) + "," +
-                    std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.dx) +
-                    "," + std::to_string(r.dy) + "," + std::to_string(r.counter) + ":";
+                    std::to_string(static_cast<int>(r.heading)) + "," + std::to_string(r.flags) +
+                    "," + std::to_string(r.x) + "," + std::to_string(r.y) + "," +
+                    std::to_string(r.dx) + "," + std::to_string(r.dy) + "," +
+                    std::to_string(r.counter) + ":";
   key.append(reinterpret_cast<const char*>(memory), words * sizeof(verifier::Word));
   return key;
 }
@@ -317,10 +317,6 @@ TEST_CASE("any robots: never correct where a count K finds a counterexample, lib
         INFO(c.name << " " << alg << " " << sem.name);
         ++runs;
         proved += a->verdict == verifier::Verdict::Correct;
-        // Wait collisions: completion is argued for 1A, 1C and 2, not for 1B
-        // (docs/robots-any.md).
-        if (!sem.options.collisions.shareSites && alg == "1B")
-          CHECK(a->verdict != verifier::Verdict::Correct);
         // 1B's exact search keeps every robot's label maps: a count fewer.
         const int maxRobots =
             (sem.name == std::string("share") ? (c.design.size() <= 6 ? 4 : 3) : 2) -
@@ -358,6 +354,65 @@ TEST_CASE("any robots: wait collisions, 1A, 1C and 2 against 1 to 4 robots", "[w
     }
   }
   CHECK(proved >= 40);
+}
+
+TEST_CASE("any robots: wait collisions, 1B against 1 to 4 robots", "[wait]") {
+  // 1B's completion under wait rests on the last-attacher check, the check that every robot's
+  // solo run ends and the wait-cycle check. On every small library design `any` is never
+  // correct where an exact count finds a counterexample, and where it is correct every count
+  // (1-4 robots on designs of at most 6 cells, 1-3 on those of at most 9) is proved too: by the
+  // exact search where it finishes within its budget, else by the memory abstraction's search
+  // of that count (a proof for the real robots; it never gives a counterexample, which is why
+  // the exact search is asked first).
+  planner::SwarmOptions wait;
+  wait.collisions.shareSites = false;
+  std::size_t proved = 0, confirmed = 0;
+  for (const test::LibraryShape& s : test::validLibraryShapes("shapes", 9)) {
+    const auto a = any(s.design, "1B", wait);
+    INFO(s.path);
+    REQUIRE(a.anyRobots);
+    proved += a.verdict == verifier::Verdict::Correct;
+    for (int k = 1; k <= (s.design.size() <= 6 ? 4 : 3); ++k) {
+      INFO(k << " robots");
+      const auto e = exact(s.design, "1B", k, wait, 3'000'000);
+      if (e.verdict == verifier::Verdict::Counterexample)
+        CHECK(a.verdict != verifier::Verdict::Correct);
+      if (e.verdict != verifier::Verdict::Incomplete || a.verdict != verifier::Verdict::Correct) {
+        confirmed += e.verdict == verifier::Verdict::Correct;
+        continue;
+      }
+      const planner::Swarm swarm(s.design, algorithm("1B"), k, wait);
+      REQUIRE(planner::memoryAbstractionObstacle(swarm).empty());
+      planner::InterleavingOptions options;
+      options.maxStates = 20'000'000;
+      const auto m = planner::verifyRobotsWithoutMemory(swarm, options, true);
+      CHECK(m.verdict == verifier::Verdict::Correct);
+      confirmed += m.verdict == verifier::Verdict::Correct;
+    }
+  }
+  CHECK(proved >= 12);
+  CHECK(confirmed >= 3 * proved);
+}
+
+TEST_CASE("any robots: 1B robots that wait for each other in a cycle, replayed with 3 robots",
+          "[wait]") {
+  // The chamber of the next test under 1B: every robot's solo run ends and the robot that
+  // attached last always attaches alone, but three robots inside the chamber wait for each
+  // other for good. Only the wait-cycle check stands between this design and a wrong `correct`.
+  const auto chamber = shape("marker-edge = west\n####\n#..#\n#.##\nM.##\n");
+  planner::SwarmOptions wait;
+  wait.collisions.shareSites = false;
+  const auto a = any(chamber, "1B", wait);
+  REQUIRE(a.verdict == verifier::Verdict::Counterexample);
+  CHECK(a.anyRobots->safetyProved);
+  CHECK(a.anyRobots->robotsInCounterexample == 3);
+  CHECK(a.counterexample->kind == planner::RobotProperty::DeadEnd);
+  CHECK(a.anyRobots->reason.find("may each wait for the next to move") != std::string::npos);
+  // The exact searches of 1 and 2 robots prove the chamber; that of 3 gives the counterexample.
+  REQUIRE(a.anyRobots->replays.size() == 3);
+  CHECK(a.anyRobots->replays[0].second == "correct");
+  CHECK(a.anyRobots->replays[1].second == "correct");
+  CHECK(a.anyRobots->replays[2].second == "counterexample");
 }
 
 TEST_CASE("any robots: robots that wait for each other in a cycle, replayed with 3 robots",
@@ -514,18 +569,20 @@ TEST_CASE("cli: verify --robots any prints \"robots\": \"any\" and the abstracti
   CHECK(doc["any_robots"]["fairness"].get<std::string>().find("attached the last block") !=
         std::string::npos);
 
-  // Wait collisions: 1C proved with the wait schedule named, 1B safety only (exit 3, engine).
+  // Wait collisions: 1C and 1B proved, with the wait schedule named.
   r = test::runCairn("verify '" + file + "' --robots any --algorithm 1C --collisions wait --json");
   REQUIRE(r.exitCode == 0);
   doc = nlohmann::json::parse(r.out);
   CHECK(doc["verdict"] == "correct");
   CHECK(doc["any_robots"]["fairness"].get<std::string>().find("(wait: ") != std::string::npos);
   r = test::runCairn("verify '" + file + "' --robots any --algorithm 1B --collisions wait --json");
-  REQUIRE(r.exitCode == 3);
+  REQUIRE(r.exitCode == 0);
   doc = nlohmann::json::parse(r.out);
-  CHECK(doc["limit"] == "engine");
-  CHECK(doc["any_robots"]["safety_proved"] == true);
-  CHECK(doc["any_robots"]["reason"].get<std::string>().find("not for 1B") != std::string::npos);
+  CHECK(doc["verdict"] == "correct");
+  CHECK(doc["any_robots"]["liveness_proved"] == true);
+  CHECK(doc["any_robots"]["fairness"].get<std::string>().find("the robot that attached the last "
+                                                              "block, which knows it, arrives") !=
+        std::string::npos);
 
   // The limits stop the abstraction with exit 3 and the `limit` field: the 20 x 20 square
   // has far more than two shared states, and no machine finishes it in a millisecond.
