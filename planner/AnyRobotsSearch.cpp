@@ -10,7 +10,6 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "planner/RobotAlgorithms.h"
@@ -18,6 +17,7 @@
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/MemoryBudget.h"
+#include "verifier/search/HashSet.h"
 #include "verifier/search/LimitGuard.h"
 
 namespace cairn::planner {
@@ -87,6 +87,11 @@ bool sameShared(const Swarm::State& a, const Swarm::State& b) {
 
 // A robot's local state as bytes (every field, its memory summary included: states differ
 // exactly when their bytes do).
+// A key as the kit's byte-string set takes it.
+verifier::search::ByteStringSet::Bytes bytesOf(const std::string& key) {
+  return {reinterpret_cast<const std::uint8_t*>(key.data()), key.size()};
+}
+
 std::string localKey(const AnyRobotsLocal& l) {
   const RobotState& r = l.robot;
   char b[16];
@@ -110,7 +115,7 @@ struct SharedState {
   std::uint32_t parent = 0;
   Cell attached{0, 0};  // the block that made it from its parent's world
   std::vector<AnyRobotsLocal> locals;
-  std::unordered_map<std::string, std::uint32_t> keys;
+  verifier::search::ByteStringSet keys;  // localKey of each of `locals`, ids their indices
   // For the memory argument: the local states of the robot that attached the block that made
   // this world (the marker's world: every robot), and per local state those its own steps that
   // attach nothing lead to.
@@ -125,12 +130,12 @@ struct SharedState {
   // nor away (lost, removed: it never acts again).
   std::optional<std::uint32_t> addLocal(const AnyRobotsLocal& l) {
     if (!l.robot.atStructure() && l.robot.phase != RobotPhase::Away) return std::nullopt;
-    auto [it, isNew] = keys.try_emplace(localKey(l), static_cast<std::uint32_t>(locals.size()));
+    const auto [id, isNew] = keys.insert(bytesOf(localKey(l)));
     if (isNew) {
       locals.push_back(l);
       edges.emplace_back();
     }
-    return it->second;
+    return id;
   }
 };
 
@@ -199,15 +204,15 @@ class Abstraction {
         a.largestLocalSet = std::max<std::uint64_t>(a.largestLocalSet, here.locals.size());
         if (options_.onShared) options_.onShared(here.world, here.locals);
         for (auto& [key, at] : out) {
-          auto [it, isNew] = index_.try_emplace(key, static_cast<std::uint32_t>(states_.size()));
+          const auto [id, isNew] = index_.insert(bytesOf(key));
           if (isNew) {
             create(at.world, g, at.site);
             if (SafetyCheck{masks_}(at.world) != 0) {
-              found_ = it->second;
+              found_ = id;
               return Outcome::Unsafe;
             }
           }
-          SharedState& next = states_[it->second];
+          SharedState& next = states_[id];
           const SharedState& from = states_[g];
           if (from.present > 0) next.present = std::max(next.present, from.present - 1);
           next.addLocal(away());
@@ -221,7 +226,7 @@ class Abstraction {
         // Its local states are no longer needed: only its place on the abstract path is.
         SharedState& done = states_[g];
         std::vector<AnyRobotsLocal>().swap(done.locals);
-        std::unordered_map<std::string, std::uint32_t>().swap(done.keys);
+        done.keys = verifier::search::ByteStringSet();  // its storage too, not only its strings
         std::vector<std::vector<std::uint32_t>>().swap(done.edges);
         std::vector<std::uint32_t>().swap(done.lastAttacher);
       }
@@ -284,7 +289,7 @@ class Abstraction {
       s.present = sites.empty() ? 0 : sites.size() - 1;
     }
     const std::uint32_t id = static_cast<std::uint32_t>(states_.size());
-    if (id == 0) index_.emplace(sharedKey(world), 0);
+    if (id == 0) index_.insert(bytesOf(sharedKey(world)));
     states_.push_back(std::move(s));
     layers_[std::min(layers_.size() - 1, pair_.blocks(world))].push_back(id);
   }
@@ -448,7 +453,7 @@ class Abstraction {
     ctx.robots[1] = RobotState{RobotPhase::Away};
     std::unordered_map<std::string, bool> attaches;
     std::vector<std::string> path;
-    std::unordered_set<std::string> onPath;
+    verifier::search::ByteStringSet onPath;
     std::vector<Swarm::Successor> next;
     for (const AnyRobotsLocal& start : here.locals) {
       if (!start.robot.atStructure()) continue;
@@ -462,7 +467,7 @@ class Abstraction {
           result = it->second;
           break;
         }
-        if (!onPath.insert(key).second) break;  // walks round for good
+        if (!onPath.insert(bytesOf(key)).second) break;  // walks round for good
         path.push_back(std::move(key));
         ctx.robots[0] = cur;
         next.clear();
@@ -628,16 +633,16 @@ class Abstraction {
     const SharedState& here = states_[g];
     Swarm::State ctx = here.world;
     place(ctx, 1, away());
-    std::unordered_map<std::string, std::uint32_t> index;
+    verifier::search::ByteStringSet index;  // localKey of each of `nodes`, ids their indices
     std::vector<AnyRobotsLocal> nodes;
     std::vector<std::vector<std::uint32_t>> succ;
     const auto node = [&](const AnyRobotsLocal& l) {
-      auto [it, isNew] = index.try_emplace(localKey(l), static_cast<std::uint32_t>(nodes.size()));
+      const auto [id, isNew] = index.insert(bytesOf(localKey(l)));
       if (isNew) {
         nodes.push_back(l);
         succ.emplace_back();
       }
-      return it->second;
+      return id;
     };
     const auto fail = [&](const AnyRobotsLocal& l, const char* why) {
       notLiveRobot_ = std::string(toString(l.robot.phase)) + " at " +
@@ -716,7 +721,7 @@ class Abstraction {
   bool waits_;  // wait collisions: a move onto a site that holds a robot waits
   verifier::search::LimitGuard& guard_;
   std::vector<SharedState> states_;
-  std::unordered_map<std::string, std::uint32_t> index_;
+  verifier::search::ByteStringSet index_;  // sharedKey of each of states_, ids their indices
   std::vector<std::vector<std::uint32_t>> layers_;
   std::vector<MemoryQuestion> asked_;
   std::vector<std::size_t> reads_;
