@@ -402,3 +402,41 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
   CHECK(designs == 4 * (1 + 1 + 2 + 5 + 12 + 35 + 108 + 369));
   CHECK(structures == 96368);  // the connected structures of those designs, as enumerated
 }
+
+TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose on rows longer "
+          "than a word") {
+  // A 3 x 150 strip and a 2 x 70 one, marker in the middle of the lowest row: their rows hold more
+  // cells than one 64-bit window of P, and runs start at every offset of a word. Random connected
+  // structures (grown block by block from the marker), the walk against a robot run from each pose
+  // of the outer contour.
+  std::mt19937_64 rng(7);
+  for (const auto& [w, h] : {std::pair{150, 3}, std::pair{70, 2}}) {
+    std::string text;
+    for (int y = 0; y < h; ++y)
+      text += y == h - 1 ? std::string(w / 2, '#') + "M" + std::string(w - w / 2 - 1, '#') + "\n"
+                         : std::string(w, '#') + "\n";
+    const geometry::ShapeMap design = shape(text);
+    const auto rules = alg1RuleSet().make(design, "1B");
+    const std::size_t words = (design.size() + 63) / 64;
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<Word> p(words, 0);
+      std::vector<Cell> blocks{Cell{0, 0}};
+      CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf({0, 0})));
+      const int target = 1 + static_cast<int>(rng() % (design.size() - 1));
+      while (static_cast<int>(blocks.size()) < target) {
+        const Cell from = blocks[rng() % blocks.size()];
+        const Cell to = geometry::neighbour(from, geometry::kDirections[rng() % 4]);
+        const int j = design.indexOf(to);
+        if (j < 0 || CellSetView{p}.test(static_cast<std::size_t>(j))) continue;
+        CellSetRef{p}.set(static_cast<std::size_t>(j));
+        blocks.push_back(to);
+      }
+      const DesignWorld world{design, CellSetView{p}};
+      std::set<Cell> expected;
+      for (const Pose& start : geometry::outerContour(blocks))
+        if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt) expected.insert(at->site);
+      INFO(w << " x " << h << ", trial " << trial << ", " << blocks.size() << " blocks");
+      REQUIRE(attachableCells(design, *rules, p) == expected);
+    }
+  }
+}

@@ -266,8 +266,9 @@ class Alg1Rules final : public RuleSet {
       grid_[at] = kInDesign;
       cellAt_[at] = static_cast<std::int32_t>(i);
       gridIndex_[i] = static_cast<std::uint32_t>(at);
-      // Cells are row-major from the south: a cell just east of the previous one extends its run.
-      if (i > 0 && design_.cells()[i - 1] == Cell{c.x - 1, c.y})
+      // Cells are row-major from the south: a cell just east of the previous one extends its run,
+      // up to 64 cells, the most one window of P's bits (attachable's `v`) holds.
+      if (i > 0 && design_.cells()[i - 1] == Cell{c.x - 1, c.y} && runs_.back().length < 64)
         ++runs_.back().length;
       else
         runs_.push_back({static_cast<std::uint32_t>(i), 1, static_cast<std::uint32_t>(at)});
