@@ -204,6 +204,21 @@ void checkDistributedOptions(const VerifyOptions& o) {
   if (!o.checkpoint.empty()) checkOutputPath(o.checkpoint, "--checkpoint");
 }
 
+// Rethrows the exception being handled. When the run is spread over ranks, one rank's failure
+// would leave the others waiting in a collective, so an allocation failure or an internal error
+// ends them all first, with the exit code the failure has on one rank.
+[[noreturn]] void rethrowAbortingPeers(bool spread) {
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
+    throw;
+  } catch (const std::exception& e) {
+    if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
+    throw;
+  }
+}
+
 verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
                                           const verifier::RuleSet& rules,
                                           const verifier::RuleSetInfo& info,
@@ -245,12 +260,8 @@ verifier::Verification exploreDistributed(const geometry::ShapeMap& design,
   } catch (const InputError& e) {
     if (!spread || d.comm->rank() == 0) throw;  // the checkpoint's file, agreed by every rank
     throw verifier::PeerFailure(e.what());
-  } catch (const std::bad_alloc&) {
-    if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
-    throw;
-  } catch (const std::exception& e) {
-    if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
-    throw;
+  } catch (...) {
+    rethrowAbortingPeers(spread);
   }
 }
 
@@ -309,13 +320,8 @@ int runRobotVerify(const VerifyOptions& o) {
       return robotVerify(request, design);
     } catch (const InputError&) {
       throw;  // every rank refuses the request alike
-    } catch (const std::bad_alloc&) {
-      // One rank out of memory would leave the others waiting in a collective.
-      if (spread) mpi::abortAll(kLimit, "out of memory before an answer; set a lower --max-memory");
-      throw;
-    } catch (const std::exception& e) {
-      if (spread) mpi::abortAll(kUsage, std::string("internal error: ") + e.what());
-      throw;
+    } catch (...) {
+      rethrowAbortingPeers(spread);
     }
   }();
   const planner::RobotVerification& v = run.verification;
