@@ -415,6 +415,29 @@ TEST_CASE("check-certificate refuses tampered certificates, naming the line and 
   }
 }
 
+TEST_CASE("a count of any length on the 'end' line is refused as a count, without overflow") {
+  // Counts are gathered digit by digit: twenty digits pass 2^63, which a signed accumulator
+  // overflowed on (undefined; the sanitizer build stops there).
+  const Tamperable t = defaultCertificate();
+  for (const std::string count : {"22222222222222222222", "9223372036854775808",
+                                  "99999999999999999999999999999999999999"}) {
+    std::vector<std::string> lines = t.lines;
+    std::size_t end = lines.size();
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (lines[i].rfind("end ", 0) == 0) end = i;
+    REQUIRE(end < lines.size());
+    lines[end] = "end " + count + " 1";
+    INFO(count);
+    try {
+      (void)parseCertificate(joined(lines), t.design);
+      FAIL("accepted");
+    } catch (const std::exception& e) {
+      CHECK(std::string(e.what()).find("the 'end' line counts " + count + " definitions") !=
+            std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("version 1 certificates are read where the design decides every term") {
   // Version 1 is version 2 with '-' for '!' and without the end line.
   const auto asVersion1 = [](const std::string& v2) {

@@ -207,13 +207,20 @@ std::optional<long long> integerOf(std::string_view s, long long lo, long long h
   const bool negative = !s.empty() && s[0] == '-';
   if (negative) ++i;
   if (i == s.size()) return std::nullopt;
-  long long v = 0;
+  // The magnitude is gathered unsigned and stops before it passes 2^63, so that no digit string,
+  // however long, overflows on the way to the range check.
+  constexpr unsigned long long kMost = 1ULL << 63;
+  unsigned long long m = 0;
   for (; i < s.size(); ++i) {
     if (s[i] < '0' || s[i] > '9') return std::nullopt;
-    v = v * 10 + (s[i] - '0');
-    if (v > hi + 1) return std::nullopt;
+    const unsigned long long d = static_cast<unsigned long long>(s[i] - '0');
+    if (m > kMost / 10) return std::nullopt;
+    m *= 10;
+    if (d > kMost - m) return std::nullopt;
+    m += d;
   }
-  v = negative ? -v : v;
+  if (!negative && m == kMost) return std::nullopt;
+  const long long v = negative ? static_cast<long long>(0ULL - m) : static_cast<long long>(m);
   if (v < lo || v > hi) return std::nullopt;
   return v;
 }
