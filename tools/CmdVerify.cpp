@@ -488,8 +488,9 @@ const CommandRegistration registration(20, [](CLI::App& app) -> std::function<in
   sub->add_option("--robots", o->robotsText,
                   "robot-level verification: every interleaving of K robots' single steps "
                   "(planner/RobotVerifier.h) instead of a rule set; `any`: a proof for every "
-                  "number of robots (planner/AnyRobotsSearch.h, docs/robots-any.md) for 1A, 1C "
-                  "and 2, a counterexample only when the exact search of a count K replays it")
+                  "number of robots (planner/AnyRobotsSearch.h, docs/robots-any.md) for 1A, 1B "
+                  "(its memory abstracted), 1C and 2, a counterexample only when the exact "
+                  "search of a count K replays it")
       ->check(CLI::Validator(
           [](std::string& text) {
             return text == "any" ? std::string() : wholeNumberProblem(text, 1, 64);
