@@ -8,8 +8,10 @@
 // goes there. Every P ∪ Q of every round is checked.
 //
 // Minimising the number of rounds: for designs of at most `exactMaxCells` cells a breadth-first
-// search over partial structures by round (deduplicated per layer, states whose remaining blocks
-// cannot beat the greedy schedule pruned with the bound ceil(remaining / K)); beyond that, or
+// search over partial structures by round, a model on the layered search (planner/
+// ScheduleModel.h: a structure is expanded in the first round that reaches it, states whose
+// remaining blocks cannot beat the greedy schedule pruned with the bound ceil(remaining / K));
+// beyond that, or
 // when the state budget runs out, the greedy schedule: at each step the largest valid round, ties
 // broken by the sites' distance from the marker through the design (growing outward keeps the
 // approach to each site open for a robot wider than a block), then by row-major order.
@@ -52,14 +54,16 @@ struct ScheduleProvenance {
   std::vector<ScheduleStrategy> tried;
 };
 
-// The shared limits (verifier/SearchLimits.h) bound the exact search: maxStates counts the
-// partial structures it generates (2 million unless set), an interruption ends it as the budget
-// does, and its progress reports give the round being expanded as `layer` and the states
-// generated so far, about once a second. The greedy and drop-aware searches have their own
+// The shared limits (verifier/SearchLimits.h) bound the exact search, which runs on the layered
+// search (planner/ScheduleModel.h): maxStates counts the distinct partial structures of its
+// layers, each with the number of rounds that reached it (2 million unless set); memory, time and
+// an interruption end it as the budget does; its progress reports are the layered search's
+// (`layer` is the round being expanded). The greedy and drop-aware searches have their own
 // budgets below.
 struct ScheduleOptions : verifier::SearchLimits {
   ScheduleOptions() { maxStates = 2000000; }
   unsigned robots = 1;                  // K >= 1
+  unsigned threads = 1;                 // the exact search's; its result does not depend on them
   std::size_t exactMaxCells = 40;       // exact search only up to this many design cells
   // Greedy: candidate rounds examined per step before taking the best found (they come in
   // row-major order, so the first candidate is the row-major first-fit round).
