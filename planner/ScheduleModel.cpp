@@ -56,15 +56,25 @@ class ProtocolSets {
 
 // A state's key: P's structure words with the layer in the top bits of the last one, then (for
 // rule sets with protocol state) the id of its protocol-state set. Padding words are zero.
+//
+// Alongside the layered search, the model keeps what the breadth-first loop it replaced kept, so
+// that it returns the schedule that loop returned and counts what it counted: each node's first
+// layer and its discovery rank there (the order in which that loop appended it: by its first
+// discoverer's rank, then by the round's place in the discoverer's enumeration), and the rounds
+// generated. Layer l + 1's ranks are settled when layer l ends (onLayerEnd), from the
+// (discoverer rank, round place) pairs that expand() recorded; expand() only reads them.
 template <std::size_t K>
 class ScheduleModel {
  public:
   static constexpr std::size_t kKeyWords = K;
   using Key = std::array<Word, K>;
 
-  ScheduleModel(const ScheduleProblem& e, unsigned robots, std::size_t best)
-      : e_(e), robots_(robots), best_(best), words_(structureWordsFor(e.cells())),
-        stateful_(e.protocolBytes() != 0) {}
+  ScheduleModel(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best)
+      : e_(e), robots_(o.robots), best_(best), maxGenerated_(o.maxStates),
+        callerCancel_(o.cancel), words_(structureWordsFor(e.cells())),
+        stateful_(e.protocolBytes() != 0) {
+    nodes_.emplace(nodeKey(initial()), NodeInfo{0, 0, 0});
+  }
 
   std::size_t structureWords() const { return words_; }
 
@@ -76,32 +86,58 @@ class ScheduleModel {
   template <class Emit>
   verifier::StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
     verifier::StateCheck c;
-    const Node node = nodeOf(s);
-    if (node.p == e_.all()) {
+    if (callerCancel_ != nullptr && callerCancel_->load(std::memory_order_relaxed))
+      stop_.store(true, std::memory_order_relaxed);
+    if (bitsOf(s) == e_.all()) {
       c.violations = verifier::bitOf(verifier::Property::DeadEnd);  // "the goal", see the header
       return c;
     }
     const std::size_t layer = layerOf(s);
-    if (!successors || firstLayer(s) < layer) return c;
+    const auto it = nodes_.find(nodeKey(s));
+    // A node first reached in fewer rounds: the old loop never put it in this layer.
+    if (!successors || it == nodes_.end() || it->second.layer != layer) return c;
+    const bool record = recording_;
+    const std::uint64_t rank = it->second.rank;
+    const Node node = nodeOf(s);
+    std::vector<Discovery> found;
+    std::uint64_t place = 0;
     RoundEnumerator rounds(e_, robots_);
     const std::size_t n = e_.cells();
     rounds.run(node, [&](const std::vector<std::size_t>&, const SubsetEntry& full) {
+      const std::uint64_t here = place++;
       const std::size_t remaining = n - full.p.count();
       if (layer + 1 + (remaining + robots_ - 1) / robots_ >= best_) return true;
-      emit(keyOf(full.p, layer + 1, full.protocols));
+      const Key next = keyOf(full.p, layer + 1, full.protocols, remaining == 0);
+      // After the search (the walk-back): the transitions of the old loop's discovery tree only,
+      // so that the walk-back takes each node's first discoverer, as its parent links did.
+      if (!record && !discoveredBy(next, remaining == 0, rank)) return true;
+      emit(next);
       ++c.transitions;
+      if (record) found.push_back({rank, here, nodeKey(next), remaining == 0});
       return true;
     });
+    if (record) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      discovered_.insert(discovered_.end(), found.begin(), found.end());
+      expanded_.push_back({rank, place});
+    }
     return c;
   }
 
-  // P minus each set of 1 to K of its sites other than the marker, smaller sets first, then in
-  // lexicographic order of the sites' indices; the layer one less.
+  // P minus each set of 1 to K of its sites other than the marker, smaller sets first, then
+  // lexicographically. Without protocol state, only s's first discoverer (the one candidate
+  // whose successor s is after the search, see expand()).
   template <class F>
   void predecessors(const Key& s, F&& f) const {
     const std::size_t layer = layerOf(s);
     if (layer == 0) return;
     const Bits p = bitsOf(s);
+    std::uint64_t parent = completeParent_;
+    if (p != e_.all()) {
+      const auto it = nodes_.find(nodeKey(s));
+      if (it == nodes_.end()) return;
+      parent = it->second.parent;
+    }
     const Bits marker = e_.initial().p;
     std::vector<std::size_t> sites;
     p.forEach([&](std::size_t i) {
@@ -116,7 +152,13 @@ class ScheduleModel {
         Key c{};
         for (std::size_t w = 0; w < words_; ++w) c[w] = q.w[w];
         c[words_ - 1] |= Word{layer - 1} << kLayerShift;
-        done = f(static_cast<const Key&>(c));
+        if (stateful_) {
+          done = f(static_cast<const Key&>(c));
+          return;
+        }
+        const auto it = nodes_.find(nodeKey(c));
+        if (it != nodes_.end() && it->second.layer == layer - 1 && it->second.rank == parent)
+          done = f(static_cast<const Key&>(c));
         return;
       }
       for (std::size_t j = from; j < sites.size() && !done; ++j) {
@@ -129,10 +171,9 @@ class ScheduleModel {
       pick(pick, 0, size);
   }
 
-  static std::size_t layerOf(const Key& s, std::size_t words) {
-    return static_cast<std::size_t>(s[words - 1] >> kLayerShift);
+  std::size_t layerOf(const Key& s) const {
+    return static_cast<std::size_t>(s[words_ - 1] >> kLayerShift);
   }
-  std::size_t layerOf(const Key& s) const { return layerOf(s, words_); }
 
   Bits bitsOf(const Key& s) const {
     Bits p{};
@@ -152,28 +193,73 @@ class ScheduleModel {
     return rounds;
   }
 
-  // The node of `key` without its layer, and the first layer that held it: what the model's
-  // listener records at each layer end, and expand() reads.
+  // Layer `layer` has been expanded (and no thread runs): ranks layer + 1's new nodes, counts the
+  // rounds the old loop would have generated by now and stops the search where its budget would
+  // have stopped that loop.
+  void endLayer(std::size_t layer) {
+    if (!recording_) return;
+    std::sort(discovered_.begin(), discovered_.end(), [](const Discovery& a, const Discovery& b) {
+      return a.rank != b.rank ? a.rank < b.rank : a.place < b.place;
+    });
+    std::sort(expanded_.begin(), expanded_.end());
+    const Discovery* complete = nullptr;
+    for (const Discovery& d : discovered_)
+      if (d.complete) {
+        complete = &d;
+        break;
+      }
+    std::uint64_t generated = generated_;
+    if (complete != nullptr) {
+      // The old loop stopped at the first complete node it generated.
+      for (const auto& [rank, rounds] : expanded_)
+        if (rank < complete->rank) generated += rounds;
+      generated += complete->place + 1;
+      completeParent_ = complete->rank;
+      recording_ = false;  // what follows is the walk-back
+    } else {
+      for (const auto& [rank, rounds] : expanded_) generated += rounds;
+      std::uint64_t next = 0;
+      for (const Discovery& d : discovered_)
+        if (nodes_.try_emplace(d.node, NodeInfo{static_cast<std::uint16_t>(layer + 1), next, d.rank})
+                .second)
+          ++next;
+    }
+    generated_ = generated;
+    if (maxGenerated_ != 0 && generated_ > maxGenerated_) {
+      budgetHit_ = true;
+      stop_.store(true);
+    }
+    discovered_.clear();
+    expanded_.clear();
+  }
+
+  const std::atomic<bool>* stopFlag() const { return &stop_; }
+  bool budgetHit() const { return budgetHit_; }
+  std::uint64_t generated() const { return budgetHit_ ? maxGenerated_ + 1 : generated_; }
+
+ private:
   struct NodeHash {
     std::size_t operator()(const Key& k) const {
       return static_cast<std::size_t>(verifier::key_coding::hashOf<K>(k));
     }
   };
+  struct NodeInfo {
+    std::uint16_t layer;  // the first that reached it
+    std::uint64_t rank;   // its place in that layer of the old loop
+    std::uint64_t parent;  // the rank of its first discoverer, in the layer before
+  };
+  struct Discovery {
+    std::uint64_t rank;   // of the node expanded
+    std::uint64_t place;  // of the round in its enumeration
+    Key node;             // the successor, without its layer
+    bool complete;
+  };
+
   Key nodeKey(const Key& s) const {
     Key k = s;
     k[words_ - 1] &= ~kLayerMask;
     return k;
   }
-  void recordLayer(const std::vector<Key>& keys, std::size_t layer) {
-    for (const Key& k : keys) firstLayer_.try_emplace(nodeKey(k), static_cast<std::uint16_t>(layer));
-  }
-
- private:
-  std::size_t firstLayer(const Key& s) const {
-    const auto it = firstLayer_.find(nodeKey(s));
-    return it == firstLayer_.end() ? layerOf(s) : it->second;
-  }
-
   Node nodeOf(const Key& s) const {
     Node n;
     n.p = bitsOf(s);
@@ -183,70 +269,81 @@ class ScheduleModel {
       n.protocols.assign(1, std::string());
     return n;
   }
-  Key keyOf(const Bits& p, std::size_t layer, const std::vector<std::string>& protocols) const {
+  // A complete structure's protocol states are of no further use: its key carries none, so that
+  // a layer holds one complete state.
+  Key keyOf(const Bits& p, std::size_t layer, const std::vector<std::string>& protocols,
+            bool complete = false) const {
     Key k{};
     for (std::size_t w = 0; w < words_; ++w) k[w] = p.w[w];
     k[words_ - 1] |= Word{layer} << kLayerShift;
-    if (stateful_) k[words_] = sets_.intern(protocols);
+    if (stateful_ && !complete) k[words_] = sets_.intern(protocols);
     return k;
+  }
+  // Whether the node expanded with rank `rank` first discovered `next` (a key of the layer after).
+  bool discoveredBy(const Key& next, bool complete, std::uint64_t rank) const {
+    if (complete) return rank == completeParent_;
+    const auto it = nodes_.find(nodeKey(next));
+    return it != nodes_.end() && it->second.layer == layerOf(next) && it->second.parent == rank;
   }
 
   const ScheduleProblem& e_;
   unsigned robots_;
   std::size_t best_;
+  std::uint64_t maxGenerated_;
+  const std::atomic<bool>* callerCancel_;
   std::size_t words_;
   bool stateful_;
   mutable ProtocolSets sets_;
-  // Written between layers only (by the listener's onLayerEnd, when no thread expands), read by
-  // expand(): so no lock.
-  std::unordered_map<Key, std::uint16_t, NodeHash> firstLayer_;
+  // Written between layers only (endLayer), read by expand() and predecessors(): so no lock.
+  std::unordered_map<Key, NodeInfo, NodeHash> nodes_;
+  bool recording_ = true;
+  std::uint64_t completeParent_ = 0;  // the first discoverer of the complete structure
+  std::uint64_t generated_ = 0;
+  bool budgetHit_ = false;
+  // What the layer being expanded discovered: appended by expand() under the lock.
+  mutable std::mutex mutex_;
+  mutable std::vector<Discovery> discovered_;
+  mutable std::vector<std::pair<std::uint64_t, std::uint64_t>> expanded_;  // rank, rounds
+  mutable std::atomic<bool> stop_{false};
 };
 
-// Collects each thread's states of a layer and hands them to the model when the layer ends.
+// Hands each layer end to the model.
 template <std::size_t K>
-class FirstLayerListener final : public verifier::SearchListener {
+class LayerEnds final : public verifier::SearchListener {
  public:
-  using Key = typename ScheduleModel<K>::Key;
-  explicit FirstLayerListener(ScheduleModel<K>& model) : model_(model) {}
-  void start(unsigned threads) override { local_.assign(threads, {}); }
-  void onState(unsigned thread, std::span<const Word> key, const verifier::StateCheck&) override {
-    Key k;
-    std::copy(key.begin(), key.end(), k.begin());
-    local_[thread].push_back(k);
-  }
+  explicit LayerEnds(ScheduleModel<K>& model) : model_(model) {}
+  void onState(unsigned, std::span<const Word>, const verifier::StateCheck&) override {}
   void onLayerEnd(std::size_t layer, const verifier::SearchStats&) override {
-    for (std::vector<Key>& l : local_) {
-      model_.recordLayer(l, layer);
-      l.clear();
-    }
+    model_.endLayer(layer);
   }
 
  private:
   ScheduleModel<K>& model_;
-  std::vector<std::vector<Key>> local_;
 };
 
 template <std::size_t K>
 ExactResult run(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best) {
-  ScheduleModel<K> model(e, o.robots, best);
-  FirstLayerListener<K> listener(model);
+  ScheduleModel<K> model(e, o, best);
+  LayerEnds<K> listener(model);
   verifier::SearchOptions search;
   static_cast<verifier::SearchLimits&>(search) = o;
+  search.maxStates = 0;  // the model counts the budget (rounds generated), as the old loop did
+  search.cancel = model.stopFlag();
   search.threads = o.threads;
   search.listener = &listener;
   ExactResult r;
   try {
     verifier::LayeredSearch<ScheduleModel<K>> layered(model, search);
     const verifier::SearchStats stats = layered.run();
-    r.states = stats.states;
-    r.limit = stats.limit;
-    if (!layered.path().empty() && stats.limit == verifier::Limit::None) {
+    r.limit = model.budgetHit() ? verifier::Limit::States : stats.limit;
+    if (!layered.path().empty() && r.limit == verifier::Limit::None) {
       r.rounds = model.roundsOf(layered.path());
       r.found = r.rounds.size() < best;
     }
   } catch (const std::bad_alloc&) {
     r.limit = verifier::Limit::Memory;
   }
+  r.states = model.generated();
   return r;
 }
 
