@@ -55,11 +55,10 @@ struct ScheduleProvenance {
 };
 
 // The shared limits (verifier/SearchLimits.h) bound the exact search, which runs on the layered
-// search (planner/ScheduleModel.h): maxStates counts the distinct partial structures of its
-// layers, each with the number of rounds that reached it (2 million unless set); memory, time and
-// an interruption end it as the budget does; its progress reports are the layered search's
-// (`layer` is the round being expanded). The greedy and drop-aware searches have their own
-// budgets below.
+// search (planner/ScheduleModel.h): maxStates counts the partial structures it generates, one per
+// valid round from a node it expands (2 million unless set); memory, time and an interruption end
+// it as the budget does; its progress reports are the layered search's (`layer` is the round
+// being expanded). The greedy and drop-aware searches have their own budgets below.
 struct ScheduleOptions : verifier::SearchLimits {
   ScheduleOptions() { maxStates = 2000000; }
   unsigned robots = 1;                  // K >= 1

@@ -11,15 +11,18 @@
 // complete structure is the model's one "violation", so the layered search stops at the first
 // layer that holds it, and the rounds are read off its walk-back: round l = P_l \ P_(l-1).
 //
-// A node first reached in fewer rounds is not expanded again when a later layer reaches it: the
-// model keeps every node's first layer (collected by its own search listener at each layer end,
-// so that it does not depend on the threads' timing) and gives a state whose node is older no
-// successors.
+// A node first reached in fewer rounds is not expanded again when a later layer reaches it, and
+// the schedule returned among the shortest is the one of the breadth-first loop this model
+// replaced (the first complete node in its discovery order: layer by layer, each node's
+// successors in the enumeration's order). The model settles that order as the search goes:
+// each node's first layer and its discovery rank there, fixed at each layer end (through its
+// own search listener, when no thread runs, so that nothing depends on the threads' timing). The
+// complete structure has one key per layer, and once it is found the model's transitions are
+// those of the discovery tree only, so the walk-back follows each node's first discoverer. The
+// state budget counts, as that loop did, the rounds generated until the complete node.
 //
-// Which schedule it returns among the shortest: the layered search's choice, the least complete
-// key of the first complete layer, walked back through the least candidate predecessors (the
-// model offers them as P minus each set of up to K of its sites, smaller sets first, then
-// lexicographically). Deterministic, and independent of the number of threads.
+// What the model keeps beside the layered search's own memory (one entry per node met, like the
+// loop's `seen` set) is not charged to --max-memory's pool; the resident-set check still sees it.
 
 #include <cstdint>
 #include <vector>
@@ -34,7 +37,8 @@ namespace cairn::planner::schedule {
 struct ExactResult {
   bool found = false;  // a complete schedule of fewer than `best` rounds; `rounds` holds it
   std::vector<std::vector<geometry::Cell>> rounds;
-  // Distinct (P, layer) states of the layers checked: what --max-states bounds.
+  // Rounds generated, counted as the old loop counted them (to the first complete node; the
+  // budget + 1 when the budget stopped it): what maxStates bounds.
   std::uint64_t states = 0;
   verifier::Limit limit = verifier::Limit::None;  // what stopped it, when something did
 };

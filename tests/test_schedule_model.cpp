@@ -4,8 +4,10 @@
 // first complete node in discovery order) as the reference. On seeded random designs (holes and
 // ragged rows included), under every built-in rule set and variant (Alg 2's protocol state
 // included), for K = 1 to 4 robots and for both the bound of no schedule and the greedy's, both
-// must agree on whether a shorter schedule exists and on its number of rounds; the new one's
-// rounds must form a valid schedule. And its limits end it as the old one's did.
+// must agree on whether a shorter schedule exists, on its rounds (the same schedule among the
+// shortest, so plan's output does not change) and on the rounds generated, which the state
+// budget counts; the new one's rounds must form a valid schedule. And its limits end it as the
+// old one's did.
 
 #include <algorithm>
 #include <atomic>
@@ -52,50 +54,69 @@ ShapeMap randomDesign(std::mt19937& rng, int n) {
 }
 
 struct OldResult {
-  std::optional<std::size_t> rounds;  // of the schedule found, when shorter than `best`
+  bool found = false;  // a schedule shorter than `best`, in `rounds`
+  std::vector<std::vector<Cell>> rounds;
+  std::uint64_t generated = 0;  // Schedule::statesExplored
   bool budgetHit = false;
 };
 
 // The old exact search: breadth-first by round over nodes, each node expanded in the first
-// round that reaches it, stopping at the first complete node it generates.
+// round that reaches it, stopping at the first complete node it generates; the schedule read off
+// the parent links.
 OldResult oldExactSearch(const ScheduleProblem& e, unsigned robots, std::size_t best,
                          std::uint64_t maxStates) {
+  struct Record {
+    Node node;
+    std::size_t parent = 0;
+    std::vector<std::size_t> round;
+  };
   const std::size_t n = e.cells();
-  std::vector<Node> layer{e.initial()};
+  std::vector<std::vector<Record>> layers(1);
+  layers[0].push_back({e.initial(), 0, {}});
   RoundEnumerator rounds(e, robots);
   std::set<std::pair<std::vector<Word>, std::vector<std::string>>> seen;
   const auto id = [&](const Node& x) {
     return std::make_pair(std::vector<Word>(x.p.w.begin(), x.p.w.end()), x.protocols);
   };
-  seen.insert(id(layer[0]));
-  std::uint64_t generated = 0;
+  seen.insert(id(layers[0][0].node));
   OldResult r;
-  for (std::size_t l = 0; !layer.empty(); ++l) {
-    std::vector<Node> next;
+  for (std::size_t layer = 0; !layers[layer].empty(); ++layer) {
+    std::vector<Record> next;
     bool found = false;
-    for (std::size_t i = 0; i < layer.size() && !found && !r.budgetHit; ++i) {
-      rounds.run(layer[i], [&](const std::vector<std::size_t>&, const SubsetEntry& full) {
-        if (maxStates != 0 && ++generated > maxStates) {
+    for (std::size_t i = 0; i < layers[layer].size() && !found && !r.budgetHit; ++i) {
+      rounds.run(layers[layer][i].node, [&](const std::vector<std::size_t>& round,
+                                            const SubsetEntry& full) {
+        if (maxStates != 0 && ++r.generated > maxStates) {
           r.budgetHit = true;
           return false;
         }
+        if (maxStates == 0) ++r.generated;
         const std::size_t remaining = n - full.p.count();
-        if (l + 1 + (remaining + robots - 1) / robots >= best) return true;
-        Node x{full.p, full.protocols};
+        if (layer + 1 + (remaining + robots - 1) / robots >= best) return true;
+        Record x{{full.p, full.protocols}, i, round};
         if (remaining == 0) {
+          next.assign(1, std::move(x));
           found = true;
           return false;
         }
-        if (seen.insert(id(x)).second) next.push_back(std::move(x));
+        if (seen.insert(id(x.node)).second) next.push_back(std::move(x));
         return true;
       });
     }
     if (r.budgetHit) return r;
+    layers.push_back(std::move(next));
     if (found) {
-      r.rounds = l + 1;
+      r.found = true;
+      std::size_t idx = 0;
+      for (std::size_t l = layer + 1; l > 0; --l) {
+        std::vector<Cell> cells;
+        for (std::size_t site : layers[l][idx].round) cells.push_back(e.design().cells()[site]);
+        r.rounds.push_back(cells);
+        idx = layers[l][idx].parent;
+      }
+      std::reverse(r.rounds.begin(), r.rounds.end());
       return r;
     }
-    layer = std::move(next);
   }
   return r;
 }
@@ -140,16 +161,32 @@ TEST_CASE("the exact schedule search on the layered search agrees with the old s
             const ExactResult now = exactSchedule(e, o, best);
             ++runs;
             REQUIRE(now.limit == cairn::verifier::Limit::None);
-            REQUIRE(now.found == old.rounds.has_value());
+            REQUIRE(now.found == old.found);
+            // The same count, and among the shortest schedules the same one.
+            CHECK(now.states == old.generated);
             if (e.protocolBytes() != 0) ++stateful;
             if (!now.found) {
               ++none;
               continue;
             }
             ++found;
-            if (*old.rounds < greedy) ++shorterThanGreedy;
-            CHECK(now.rounds.size() == *old.rounds);
+            if (old.rounds.size() < greedy) ++shorterThanGreedy;
+            CHECK(now.rounds == old.rounds);
             CHECK(cairn::planner::checkSchedule(d, *rules, robots, now.rounds) == "");
+            // A budget ends both at the same point: below the count both stop, at it neither.
+            if (old.generated > 1) {
+              o.maxStates = old.generated - 1;
+              const ExactResult cut = exactSchedule(e, o, best);
+              CHECK(oldExactSearch(e, robots, best, o.maxStates).budgetHit);
+              CHECK(cut.limit == cairn::verifier::Limit::States);
+              CHECK_FALSE(cut.found);
+              CHECK(cut.states == o.maxStates + 1);
+              o.maxStates = old.generated;
+              const ExactResult enough = exactSchedule(e, o, best);
+              CHECK_FALSE(oldExactSearch(e, robots, best, o.maxStates).budgetHit);
+              CHECK(enough.found);
+              CHECK(enough.rounds == old.rounds);
+            }
           }
         }
       }

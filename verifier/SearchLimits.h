@@ -65,7 +65,7 @@ struct SearchProgress {
 
 struct SearchLimits {
   // 0: no limit. Each search says what it counts: distinct projections (rule level), distinct
-  // states (robot level, partial order), distinct (structure, round) states (schedule).
+  // states (robot level, partial order), generated states (schedule).
   std::uint64_t maxStates = 0;
   std::uint64_t maxMemoryBytes = 0;  // 0: no limit
   double timeLimitSeconds = 0;       // 0: no limit
