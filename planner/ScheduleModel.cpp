@@ -70,8 +70,12 @@ class ScheduleModel {
   using Key = std::array<Word, K>;
 
   ScheduleModel(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best)
-      : e_(e), robots_(o.robots), best_(best), maxGenerated_(o.maxStates),
-        callerCancel_(o.cancel), words_(structureWordsFor(e.cells())),
+      : e_(e),
+        robots_(o.robots),
+        best_(best),
+        maxGenerated_(o.maxStates),
+        callerCancel_(o.cancel),
+        words_(structureWordsFor(e.cells())),
         stateful_(e.protocolBytes() != 0) {
     nodes_.emplace(nodeKey(initial()), NodeInfo{0, 0, 0});
   }
@@ -220,7 +224,8 @@ class ScheduleModel {
       for (const auto& [rank, rounds] : expanded_) generated += rounds;
       std::uint64_t next = 0;
       for (const Discovery& d : discovered_)
-        if (nodes_.try_emplace(d.node, NodeInfo{static_cast<std::uint16_t>(layer + 1), next, d.rank})
+        if (nodes_
+                .try_emplace(d.node, NodeInfo{static_cast<std::uint16_t>(layer + 1), next, d.rank})
                 .second)
           ++next;
     }
@@ -244,8 +249,8 @@ class ScheduleModel {
     }
   };
   struct NodeInfo {
-    std::uint16_t layer;  // the first that reached it
-    std::uint64_t rank;   // its place in that layer of the old loop
+    std::uint16_t layer;   // the first that reached it
+    std::uint64_t rank;    // its place in that layer of the old loop
     std::uint64_t parent;  // the rank of its first discoverer, in the layer before
   };
   struct Discovery {

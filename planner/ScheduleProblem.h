@@ -38,7 +38,10 @@ struct Node {
 class ScheduleProblem {
  public:
   ScheduleProblem(const geometry::ShapeMap& design, const verifier::RuleSet& rules)
-      : design_(design), masks_(design), rules_(rules), words_(masks_.words()),
+      : design_(design),
+        masks_(design),
+        rules_(rules),
+        words_(masks_.words()),
         protocolBytes_(rules.protocolBytes()) {
     for (std::size_t i = 0; i < design.size(); ++i) all_.set(i);
     // Breadth-first distance from the marker through design cells.
@@ -179,8 +182,7 @@ class RoundEnumerator {
            std::size_t from, Visit& visit) {
     // A new site must be attachable after every subset of the round so far, in every order.
     Bits candidates = entries[0].attachable;
-    for (const SubsetEntry& s : entries)
-      candidates &= s.attachable;
+    for (const SubsetEntry& s : entries) candidates &= s.attachable;
     std::vector<std::size_t> sites;
     candidates.forEach([&](std::size_t i) {
       if (i >= from) sites.push_back(i);

@@ -84,24 +84,24 @@ OldResult oldExactSearch(const ScheduleProblem& e, unsigned robots, std::size_t 
     std::vector<Record> next;
     bool found = false;
     for (std::size_t i = 0; i < layers[layer].size() && !found && !r.budgetHit; ++i) {
-      rounds.run(layers[layer][i].node, [&](const std::vector<std::size_t>& round,
-                                            const SubsetEntry& full) {
-        if (maxStates != 0 && ++r.generated > maxStates) {
-          r.budgetHit = true;
-          return false;
-        }
-        if (maxStates == 0) ++r.generated;
-        const std::size_t remaining = n - full.p.count();
-        if (layer + 1 + (remaining + robots - 1) / robots >= best) return true;
-        Record x{{full.p, full.protocols}, i, round};
-        if (remaining == 0) {
-          next.assign(1, std::move(x));
-          found = true;
-          return false;
-        }
-        if (seen.insert(id(x.node)).second) next.push_back(std::move(x));
-        return true;
-      });
+      rounds.run(layers[layer][i].node,
+                 [&](const std::vector<std::size_t>& round, const SubsetEntry& full) {
+                   if (maxStates != 0 && ++r.generated > maxStates) {
+                     r.budgetHit = true;
+                     return false;
+                   }
+                   if (maxStates == 0) ++r.generated;
+                   const std::size_t remaining = n - full.p.count();
+                   if (layer + 1 + (remaining + robots - 1) / robots >= best) return true;
+                   Record x{{full.p, full.protocols}, i, round};
+                   if (remaining == 0) {
+                     next.assign(1, std::move(x));
+                     found = true;
+                     return false;
+                   }
+                   if (seen.insert(id(x.node)).second) next.push_back(std::move(x));
+                   return true;
+                 });
     }
     if (r.budgetHit) return r;
     layers.push_back(std::move(next));
@@ -121,7 +121,8 @@ OldResult oldExactSearch(const ScheduleProblem& e, unsigned robots, std::size_t 
   return r;
 }
 
-std::size_t greedyRounds(const ShapeMap& d, const cairn::verifier::RuleSet& rules, unsigned robots) {
+std::size_t greedyRounds(const ShapeMap& d, const cairn::verifier::RuleSet& rules,
+                         unsigned robots) {
   cairn::planner::ScheduleOptions o;
   o.robots = robots;
   o.exactMaxCells = 0;  // the greedy alone
