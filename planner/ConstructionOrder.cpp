@@ -1,23 +1,18 @@
 #include "planner/ConstructionOrder.h"
 
-#include "planner/ScheduleModel.h"
-
 #include <algorithm>
-#include <array>
-#include <chrono>
 #include <limits>
-#include <map>
 #include <optional>
 #include <span>
 #include <stdexcept>
 
 #include "geometry/EnumNames.h"
+#include "planner/ScheduleModel.h"
+#include "planner/ScheduleProblem.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Interrupt.h"
 #include "verifier/search/HashSet.h"
-#include "verifier/search/KeyWidth.h"
-#include "verifier/search/LimitGuard.h"
 
 namespace cairn::planner {
 
@@ -38,10 +33,9 @@ namespace {
 
 using namespace schedule;
 
-
 // The nodes a schedule search has met, each by its bytes: P's `words` words, then its protocol
 // states (sorted, each of the rule set's protocolBytes), so equal nodes <=> equal bytes. The set
-// is not charged to a memory budget: the search's state budget bounds it.
+// is not charged to a memory budget: the drop-aware search's budget of rounds bounds it.
 class NodeSet {
  public:
   explicit NodeSet(std::size_t words) : words_(words) {}
@@ -289,7 +283,7 @@ std::optional<Schedule> tryGreedy(ScheduleRun& run, std::uint64_t budget) {
   return s;
 }
 
-// Breadth-first search for fewer rounds than the greedy's (exactSearch): a shorter schedule, or a
+// Breadth-first search for fewer rounds than the greedy's (planner/ScheduleModel.h): a shorter schedule, or a
 // proof that the greedy's is optimal or that none is complete; when its state budget runs out, the
 // greedy's schedule says so.
 std::optional<Schedule> tryExact(ScheduleRun& run, std::uint64_t budget) {
