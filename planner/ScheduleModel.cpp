@@ -1,0 +1,364 @@
+#include "planner/ScheduleModel.h"
+
+#include <array>
+#include <functional>
+#include <mutex>
+#include <new>
+#include <span>
+#include <string>
+#include <unordered_map>
+
+#include "verifier/KeyCoding.h"
+#include "verifier/LayeredSearch.h"
+#include "verifier/Property.h"
+#include "verifier/SearchListener.h"
+#include "verifier/search/KeyWidth.h"
+
+namespace cairn::planner::schedule {
+
+namespace {
+
+// The layer sits in the top kLayerBits bits of the last structure word, above every cell bit.
+constexpr std::size_t kLayerBits = 16;
+constexpr Word kLayerShift = 64 - kLayerBits;
+constexpr Word kLayerMask = ~Word{0} << kLayerShift;
+
+// Words of a key's projection: the cells' padded words, and room for the layer above them.
+std::size_t structureWordsFor(std::size_t cells) {
+  return std::max(verifier::paddedWordsFor(cells), (cells + kLayerBits + 63) / 64);
+}
+
+// The protocol-state sets the search has met, each known by an id that the key carries: a hash
+// of its contents, so that the id (and with it the key order, hence the schedule chosen) does
+// not depend on which thread met a set first. Two different sets with one hash (never seen with
+// a 64-bit hash) take the next free id in the order they are met. Safe from several threads.
+class ProtocolSets {
+ public:
+  Word intern(const std::vector<std::string>& set) {
+    std::string joined;
+    for (const std::string& s : set) joined += s;
+    Word id = std::hash<std::string>{}(joined);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (;; ++id) {
+      const auto [it, added] = byId_.try_emplace(id, set);
+      if (added || it->second == set) return id;
+    }
+  }
+  std::vector<std::string> get(Word id) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return byId_.at(id);
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::unordered_map<Word, std::vector<std::string>> byId_;
+};
+
+// A state's key: P's structure words with the layer in the top bits of the last one, then (for
+// rule sets with protocol state) the id of its protocol-state set. Padding words are zero.
+//
+// Alongside the layered search, the model keeps what the breadth-first loop it replaced kept, so
+// that it returns the schedule that loop returned and counts what it counted: each node's first
+// layer and its discovery rank there (the order in which that loop appended it: by its first
+// discoverer's rank, then by the round's place in the discoverer's enumeration), and the rounds
+// generated. Layer l + 1's ranks are settled when layer l ends (onLayerEnd), from the
+// (discoverer rank, round place) pairs that expand() recorded; expand() only reads them.
+template <std::size_t K>
+class ScheduleModel {
+ public:
+  static constexpr std::size_t kKeyWords = K;
+  using Key = std::array<Word, K>;
+
+  ScheduleModel(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best)
+      : e_(e),
+        robots_(o.robots),
+        best_(best),
+        maxGenerated_(o.maxStates),
+        callerCancel_(o.cancel),
+        words_(structureWordsFor(e.cells())),
+        stateful_(e.protocolBytes() != 0) {
+    nodes_.emplace(nodeKey(initial()), NodeInfo{0, 0, 0});
+  }
+
+  std::size_t structureWords() const { return words_; }
+
+  Key initial() const {
+    const Node n = e_.initial();
+    return keyOf(n.p, 0, n.protocols);
+  }
+
+  template <class Emit>
+  verifier::StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
+    verifier::StateCheck c;
+    if (callerCancel_ != nullptr && callerCancel_->load(std::memory_order_relaxed))
+      stop_.store(true, std::memory_order_relaxed);
+    if (bitsOf(s) == e_.all()) {
+      c.violations = verifier::bitOf(verifier::Property::DeadEnd);  // "the goal", see the header
+      return c;
+    }
+    const std::size_t layer = layerOf(s);
+    const auto it = nodes_.find(nodeKey(s));
+    // A node first reached in fewer rounds: the old loop never put it in this layer.
+    if (!successors || it == nodes_.end() || it->second.layer != layer) return c;
+    const bool record = recording_;
+    const std::uint64_t rank = it->second.rank;
+    const Node node = nodeOf(s);
+    std::vector<Discovery> found;
+    std::uint64_t place = 0;
+    RoundEnumerator rounds(e_, robots_);
+    const std::size_t n = e_.cells();
+    rounds.run(node, [&](const std::vector<std::size_t>&, const SubsetEntry& full) {
+      const std::uint64_t here = place++;
+      const std::size_t remaining = n - full.p.count();
+      if (layer + 1 + (remaining + robots_ - 1) / robots_ >= best_) return true;
+      const Key next = keyOf(full.p, layer + 1, full.protocols, remaining == 0);
+      // After the search (the walk-back): the transitions of the old loop's discovery tree only,
+      // so that the walk-back takes each node's first discoverer, as its parent links did.
+      if (!record && !discoveredBy(next, remaining == 0, rank)) return true;
+      emit(next);
+      ++c.transitions;
+      if (record) found.push_back({rank, here, nodeKey(next), remaining == 0});
+      return true;
+    });
+    if (record) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      discovered_.insert(discovered_.end(), found.begin(), found.end());
+      expanded_.push_back({rank, place});
+    }
+    return c;
+  }
+
+  // P minus each set of 1 to K of its sites other than the marker, smaller sets first, then
+  // lexicographically. Without protocol state, only s's first discoverer (the one candidate
+  // whose successor s is after the search, see expand()).
+  template <class F>
+  void predecessors(const Key& s, F&& f) const {
+    const std::size_t layer = layerOf(s);
+    if (layer == 0) return;
+    const Bits p = bitsOf(s);
+    std::uint64_t parent = completeParent_;
+    if (p != e_.all()) {
+      const auto it = nodes_.find(nodeKey(s));
+      if (it == nodes_.end()) return;
+      parent = it->second.parent;
+    }
+    const Bits marker = e_.initial().p;
+    std::vector<std::size_t> sites;
+    p.forEach([&](std::size_t i) {
+      if (!marker.test(i)) sites.push_back(i);
+    });
+    std::vector<std::size_t> chosen;
+    bool done = false;
+    const auto pick = [&](auto& self, std::size_t from, std::size_t size) -> void {
+      if (chosen.size() == size) {
+        Bits q = p;
+        for (std::size_t i : chosen) q.w[i >> 6] &= ~(Word{1} << (i & 63));
+        Key c{};
+        for (std::size_t w = 0; w < words_; ++w) c[w] = q.w[w];
+        c[words_ - 1] |= Word{layer - 1} << kLayerShift;
+        if (stateful_) {
+          done = f(static_cast<const Key&>(c));
+          return;
+        }
+        const auto it = nodes_.find(nodeKey(c));
+        if (it != nodes_.end() && it->second.layer == layer - 1 && it->second.rank == parent)
+          done = f(static_cast<const Key&>(c));
+        return;
+      }
+      for (std::size_t j = from; j < sites.size() && !done; ++j) {
+        chosen.push_back(sites[j]);
+        self(self, j + 1, size);
+        chosen.pop_back();
+      }
+    };
+    for (std::size_t size = 1; size <= robots_ && size <= sites.size() && !done; ++size)
+      pick(pick, 0, size);
+  }
+
+  std::size_t layerOf(const Key& s) const {
+    return static_cast<std::size_t>(s[words_ - 1] >> kLayerShift);
+  }
+
+  Bits bitsOf(const Key& s) const {
+    Bits p{};
+    for (std::size_t w = 0; w < words_; ++w) p.w[w] = s[w];
+    p.w[words_ - 1] &= ~kLayerMask;
+    return p;
+  }
+
+  std::vector<std::vector<Cell>> roundsOf(const std::vector<Key>& path) const {
+    std::vector<std::vector<Cell>> rounds;
+    for (std::size_t l = 1; l < path.size(); ++l) {
+      const Bits before = bitsOf(path[l - 1]);
+      Bits added = bitsOf(path[l]);
+      for (std::size_t w = 0; w < words_; ++w) added.w[w] &= ~before.w[w];
+      rounds.push_back(e_.cellsOf(added));
+    }
+    return rounds;
+  }
+
+  // Layer `layer` has been expanded (and no thread runs): ranks layer + 1's new nodes, counts the
+  // rounds the old loop would have generated by now and stops the search where its budget would
+  // have stopped that loop.
+  void endLayer(std::size_t layer) {
+    if (!recording_) return;
+    std::sort(discovered_.begin(), discovered_.end(), [](const Discovery& a, const Discovery& b) {
+      return a.rank != b.rank ? a.rank < b.rank : a.place < b.place;
+    });
+    std::sort(expanded_.begin(), expanded_.end());
+    const Discovery* complete = nullptr;
+    for (const Discovery& d : discovered_)
+      if (d.complete) {
+        complete = &d;
+        break;
+      }
+    std::uint64_t generated = generated_;
+    if (complete != nullptr) {
+      // The old loop stopped at the first complete node it generated.
+      for (const auto& [rank, rounds] : expanded_)
+        if (rank < complete->rank) generated += rounds;
+      generated += complete->place + 1;
+      completeParent_ = complete->rank;
+      recording_ = false;  // what follows is the walk-back
+    } else {
+      for (const auto& [rank, rounds] : expanded_) generated += rounds;
+      std::uint64_t next = 0;
+      for (const Discovery& d : discovered_)
+        if (nodes_
+                .try_emplace(d.node, NodeInfo{static_cast<std::uint16_t>(layer + 1), next, d.rank})
+                .second)
+          ++next;
+    }
+    generated_ = generated;
+    if (maxGenerated_ != 0 && generated_ > maxGenerated_) {
+      budgetHit_ = true;
+      stop_.store(true);
+    }
+    discovered_.clear();
+    expanded_.clear();
+  }
+
+  const std::atomic<bool>* stopFlag() const { return &stop_; }
+  bool budgetHit() const { return budgetHit_; }
+  std::uint64_t generated() const { return budgetHit_ ? maxGenerated_ + 1 : generated_; }
+
+ private:
+  struct NodeHash {
+    std::size_t operator()(const Key& k) const {
+      return static_cast<std::size_t>(verifier::key_coding::hashOf<K>(k));
+    }
+  };
+  struct NodeInfo {
+    std::uint16_t layer;   // the first that reached it
+    std::uint64_t rank;    // its place in that layer of the old loop
+    std::uint64_t parent;  // the rank of its first discoverer, in the layer before
+  };
+  struct Discovery {
+    std::uint64_t rank;   // of the node expanded
+    std::uint64_t place;  // of the round in its enumeration
+    Key node;             // the successor, without its layer
+    bool complete;
+  };
+
+  Key nodeKey(const Key& s) const {
+    Key k = s;
+    k[words_ - 1] &= ~kLayerMask;
+    return k;
+  }
+  Node nodeOf(const Key& s) const {
+    Node n;
+    n.p = bitsOf(s);
+    if (stateful_)
+      n.protocols = sets_.get(s[words_]);
+    else
+      n.protocols.assign(1, std::string());
+    return n;
+  }
+  // A complete structure's protocol states are of no further use: its key carries none, so that
+  // a layer holds one complete state.
+  Key keyOf(const Bits& p, std::size_t layer, const std::vector<std::string>& protocols,
+            bool complete = false) const {
+    Key k{};
+    for (std::size_t w = 0; w < words_; ++w) k[w] = p.w[w];
+    k[words_ - 1] |= Word{layer} << kLayerShift;
+    if (stateful_ && !complete) k[words_] = sets_.intern(protocols);
+    return k;
+  }
+  // Whether the node expanded with rank `rank` first discovered `next` (a key of the layer after).
+  bool discoveredBy(const Key& next, bool complete, std::uint64_t rank) const {
+    if (complete) return rank == completeParent_;
+    const auto it = nodes_.find(nodeKey(next));
+    return it != nodes_.end() && it->second.layer == layerOf(next) && it->second.parent == rank;
+  }
+
+  const ScheduleProblem& e_;
+  unsigned robots_;
+  std::size_t best_;
+  std::uint64_t maxGenerated_;
+  const std::atomic<bool>* callerCancel_;
+  std::size_t words_;
+  bool stateful_;
+  mutable ProtocolSets sets_;
+  // Written between layers only (endLayer), read by expand() and predecessors(): so no lock.
+  std::unordered_map<Key, NodeInfo, NodeHash> nodes_;
+  bool recording_ = true;
+  std::uint64_t completeParent_ = 0;  // the first discoverer of the complete structure
+  std::uint64_t generated_ = 0;
+  bool budgetHit_ = false;
+  // What the layer being expanded discovered: appended by expand() under the lock.
+  mutable std::mutex mutex_;
+  mutable std::vector<Discovery> discovered_;
+  mutable std::vector<std::pair<std::uint64_t, std::uint64_t>> expanded_;  // rank, rounds
+  mutable std::atomic<bool> stop_{false};
+};
+
+// Hands each layer end to the model.
+template <std::size_t K>
+class LayerEnds final : public verifier::SearchListener {
+ public:
+  explicit LayerEnds(ScheduleModel<K>& model) : model_(model) {}
+  void onState(unsigned, std::span<const Word>, const verifier::StateCheck&) override {}
+  void onLayerEnd(std::size_t layer, const verifier::SearchStats&) override {
+    model_.endLayer(layer);
+  }
+
+ private:
+  ScheduleModel<K>& model_;
+};
+
+template <std::size_t K>
+ExactResult run(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best) {
+  ScheduleModel<K> model(e, o, best);
+  LayerEnds<K> listener(model);
+  verifier::SearchOptions search;
+  static_cast<verifier::SearchLimits&>(search) = o;
+  search.maxStates = 0;  // the model counts the budget (rounds generated), as the old loop did
+  search.cancel = model.stopFlag();
+  search.threads = o.threads;
+  search.listener = &listener;
+  ExactResult r;
+  try {
+    verifier::LayeredSearch<ScheduleModel<K>> layered(model, search);
+    const verifier::SearchStats stats = layered.run();
+    r.limit = model.budgetHit() ? verifier::Limit::States : stats.limit;
+    if (!layered.path().empty() && r.limit == verifier::Limit::None) {
+      r.rounds = model.roundsOf(layered.path());
+      r.found = r.rounds.size() < best;
+    }
+  } catch (const std::bad_alloc&) {
+    r.limit = verifier::Limit::Memory;
+  }
+  r.states = model.generated();
+  return r;
+}
+
+}  // namespace
+
+ExactResult exactSchedule(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best) {
+  const std::size_t words = structureWordsFor(e.cells()) + (e.protocolBytes() != 0 ? 1 : 0);
+  return verifier::search::withKeyWidth(words, e.protocolBytes(), e.cells(), [&](auto width) {
+    return run<decltype(width)::value>(e, o, best);
+  });
+}
+
+}  // namespace cairn::planner::schedule
