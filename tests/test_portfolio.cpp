@@ -124,7 +124,10 @@ TEST_CASE(
                                           "(trapped, " +
                                           std::to_string(e["counterexample"]["trace"].size()) +
                                           " steps) after " + e["states"].dump() + " states"));
-  CHECK_THAT(viaAuto.err, Catch::Contains("auto: stopped "));
+  // Within its head start explicit search answers alone; after it, the symbolic side is stopped.
+  const bool alone = viaAuto.err.find("auto: the symbolic side did not start") != std::string::npos;
+  const bool stopped = viaAuto.err.find("auto: stopped ") != std::string::npos;
+  CHECK(alone != stopped);
   // The counterexample replays under the rule set.
   std::string trace;
   for (const auto& c : a["counterexample"]["trace"])
@@ -132,6 +135,27 @@ TEST_CASE(
   const Run replayed =
       runCli("replay " + q(file) + " --rules row --trace \"" + trace + "\" --json");
   CHECK(replayed.exitCode == 1);
+}
+
+TEST_CASE("a counterexample explicit search finds within its head start never starts the symbolic side") {
+  // Four attachments on an 8 × 8 square: explicit search answers in milliseconds, far inside the
+  // head start, so the symbolic engines (whose set-up would share the cores) never run.
+  const std::string file = test::sourcePath("shapes/paper/square-08.shape");
+  const Run viaAuto = runCli("verify " + q(file) + " --rules adjacent --json --max-memory 2G");
+  REQUIRE(viaAuto.exitCode == 1);
+  const auto a = parsed(viaAuto);
+  CHECK(a["engine"] == "explicit");
+  CHECK(a["counterexample"]["kind"] == "blocked");
+  CHECK_THAT(viaAuto.err, Catch::Contains("head start; the first answer wins"));
+  CHECK_THAT(viaAuto.err, Catch::Contains("auto: explicit search answered first"));
+  CHECK_THAT(viaAuto.err, Catch::Contains("auto: the symbolic side did not start"));
+  CHECK(viaAuto.err.find("stopping the symbolic engines") == std::string::npos);
+  // "induction" only in the line that says what runs: no progress line of a symbolic engine.
+  std::size_t mentions = 0;
+  for (auto at = viaAuto.err.find("induction"); at != std::string::npos;
+       at = viaAuto.err.find("induction", at + 1))
+    ++mentions;
+  CHECK(mentions == 1);
 }
 
 TEST_CASE("auto answers with induction's proof where induction finds it first") {
@@ -235,6 +259,7 @@ TEST_CASE("the side that loses is stopped: its threads joined, ABC killed") {
   options.engine = "pdr";
   options.symbolic.abc = abc.string();
   options.symbolic.timeLimitSeconds = 50;
+  options.explicitHeadStartSeconds = 0;  // ABC must have started before explicit search answers
   const PortfolioOutcome o = verifyPortfolio(twoHoles, *rules, "row", options);
   REQUIRE(o.explicitAnswered);
   REQUIRE(o.explicitSearch);

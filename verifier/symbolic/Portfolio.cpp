@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "verifier/DesignMasks.h"
+#include "verifier/Interrupt.h"
 #include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Disposal.h"
 
@@ -80,6 +81,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   std::atomic<bool> stopDirected{false};
   std::atomic<int> winner{kNone};
   std::atomic<bool> explicitDone{false};
+  std::atomic<bool> symbolicStarted{false};
   double explicitEnded = 0, symbolicEnded = 0;  // seconds since the start; read after the join
 
   PortfolioOutcome out;
@@ -100,7 +102,8 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
     say("explicit search (" + std::to_string(search.threads) +
         (search.threads == 1 ? " thread" : " threads") +
         (search.maxMemoryBytes ? ", up to " + mebibytes(search.maxMemoryBytes) : std::string()) +
-        ") and " + symbolicSide + " in parallel; the first answer wins");
+        ") and " + symbolicSide + " in parallel, the symbolic side after explicit search's " +
+        seconds(options.explicitHeadStartSeconds) + " head start; the first answer wins");
     explicitThread.emplace([&] {
       try {
         Verification v = explore(design, rules, rulesName, search);
@@ -115,7 +118,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
               answerWords(r.verdict, r.counterexample ? toString(r.counterexample->kind) : "",
                           r.counterexample ? r.counterexample->trace.size() : 0) +
               " after " + std::to_string(r.stats.states) + " states in " + seconds(since()) +
-              "; stopping the symbolic engines");
+              (symbolicStarted.load() ? "; stopping the symbolic engines" : ""));
         } else if (!definite && !stopExplicit.load() &&
                    out.explicitSearch->stats.limit == Limit::Memory) {
           say("explicit search stopped at its share of the memory limit (" +
@@ -189,22 +192,42 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
 
   SymbolicOptions symbolic = options.symbolic;
   symbolic.cancel = stopSymbolic.get();
-  try {
-    out.symbolic = verifySymbolically(design, options.circuit.empty() ? rulesName : options.circuit,
-                                      options.engine, symbolic);
-  } catch (...) {
-    // A failure of the symbolic side (ABC that cannot run) after explicit search has answered
-    // changes nothing; before, it is the run's.
-    if (winner.load() != kExplicit && winner.load() != kDirected) {
-      stopExplicit = true;
-      stopDirected = true;
-      if (explicitThread) explicitThread->join();
-      joinDirected();
-      throw;
+  if (explicitThread) {
+    while (since() < options.explicitHeadStartSeconds && !explicitDone.load() &&
+           winner.load() == kNone && !interruptRequested())
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    // The head start comes out of the run's time limit, not on top of it.
+    if (symbolic.timeLimitSeconds > 0)
+      symbolic.timeLimitSeconds = std::max(0.001, symbolic.timeLimitSeconds - since());
+  }
+  const auto unstarted = [&] {
+    SymbolicOutcome o;
+    o.engine = options.engine == "pdr" ? "pdr" : "induction";
+    o.limit = Limit::Interrupted;
+    return o;
+  };
+  // Explicit search may have answered within its head start: then the symbolic engines never run.
+  symbolicStarted = true;
+  const bool symbolicRan = winner.load() != kExplicit;
+  if (!symbolicRan) {
+    out.symbolic = unstarted();
+    say("the symbolic side did not start");
+  } else {
+    try {
+      out.symbolic = verifySymbolically(
+          design, options.circuit.empty() ? rulesName : options.circuit, options.engine, symbolic);
+    } catch (...) {
+      // A failure of the symbolic side (ABC that cannot run) after explicit search has answered
+      // changes nothing; before, it is the run's.
+      if (winner.load() != kExplicit && winner.load() != kDirected) {
+        stopExplicit = true;
+        stopDirected = true;
+        if (explicitThread) explicitThread->join();
+        joinDirected();
+        throw;
+      }
+      out.symbolic = unstarted();
     }
-    out.symbolic = SymbolicOutcome{};
-    out.symbolic.engine = options.engine == "pdr" ? "pdr" : "induction";
-    out.symbolic.limit = Limit::Interrupted;
   }
   symbolicEnded = since();
   const bool definite = out.symbolic.verdict != Verdict::Incomplete;
@@ -218,7 +241,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
                       out.symbolic.violated.empty() ? "" : toString(out.symbolic.violated.front()),
                       out.symbolic.trace.size()) +
           " in " + seconds(since()) + "; stopping explicit search");
-  } else if (winner.load() == kExplicit || winner.load() == kDirected) {
+  } else if (symbolicRan && (winner.load() == kExplicit || winner.load() == kDirected)) {
     say("stopped " + out.symbolic.engine + " after " + seconds(since()));
   } else if (explicitThread && !explicitDone.load()) {
     say(out.symbolic.engine + " stopped without an answer" +

@@ -39,6 +39,10 @@ inline constexpr double kExplicitMemoryShare = 0.5;
 // A shallow counterexample is found shortest by explicit search within this; the directed
 // search's would not be.
 inline constexpr double kDirectedDelaySeconds = 2.0;
+// The symbolic side starts after explicit search has had this long alone (or has ended), so a
+// shallow counterexample that explicit search finds at once does not share the cores with the
+// symbolic engines' set-up; a proof waits at most this long for it.
+inline constexpr double kExplicitHeadStartSeconds = 0.5;
 inline constexpr std::uint64_t kMinDirectedWalks = 50;
 
 struct PortfolioOptions {
@@ -52,6 +56,9 @@ struct PortfolioOptions {
   std::string circuit;
   // Explicit search's threads: the symbolic side keeps a core busy (two during PDR/BMC).
   unsigned explicitThreads = 1;
+  // How long explicit search runs alone before the symbolic side starts (it starts at once when
+  // explicit search ends or cannot run).
+  double explicitHeadStartSeconds = kExplicitHeadStartSeconds;
   // The directed search's budget in attachments (0: no directed search): as many walks as make
   // this many attachments on the design (a walk that completes it makes cells - 1), at least
   // kMinDirectedWalks; it stops earlier when another side answers.
