@@ -123,43 +123,60 @@ class Alg1Rules final : public RuleSet {
   // The walk reads a padded byte grid of the design's bounding box (bit 0: a design cell, bit 1:
   // occupied in P), one load per test and no coordinate arithmetic. \pre p holds the marker.
   void anyStart(CellSetView p, CellSetRef out) const {
+    // One grid per thread (the rule set is shared by the explorer's threads), with the structure
+    // it holds now. `p` is the structure the grid's occupied bits show: a grid taken over from
+    // another rule set (or made new) starts from this design's empty grid and an empty `p`.
     struct Scratch {
       std::uint64_t owner = 0;
       std::vector<std::uint8_t> grid;
+      std::vector<Word> p;
     };
-    // One grid per thread (the rule set is shared by the explorer's threads), filled with this
-    // rule set's design when another one used it last.
     thread_local Scratch scratch;
+    const std::size_t words = (design_.size() + 63) / 64;  // p's words beyond these are zero
     if (scratch.owner != id_) {
       scratch.grid = grid_;
+      scratch.p.assign(words, 0);
       scratch.owner = id_;
     }
     std::uint8_t* const g = scratch.grid.data();
     const Word* const pw = p.words.data();
+    Word* const held = scratch.p.data();
     std::size_t lowest = kNone;
-    for (std::size_t w = 0; w < p.words.size(); ++w)
+    for (std::size_t w = 0; w < words; ++w)
       if (pw[w] != 0) {
         lowest = w * 64 + static_cast<std::size_t>(std::countr_zero(pw[w]));
         break;
       }
     if (lowest == kNone)
       throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
-    // Every design site's byte is rewritten from P, eight at a time: a run of consecutive design
-    // cells in a row has consecutive indices in P and consecutive bytes in the grid. A chunk's
-    // store may run past its run's end into sites off the design (written 0, as they are) or
-    // into the next run's first sites, which that run's own store, later, writes again. So
-    // nothing needs undoing after the walk.
-    for (const Run& r : runs_) {
-      const std::size_t wi = r.cell >> 6, b = r.cell & 63;
-      Word v = pw[wi] >> b;
-      if (b + r.length > 64) v |= pw[wi + 1] << (64 - b);
-      for (std::uint32_t j = 0; j < r.length; j += 8) {
-        const std::uint32_t n = std::min<std::uint32_t>(8, r.length - j);
-        const std::uint64_t bytes =
-            kSpread[(v >> j) & ((1u << n) - 1)] | (kDesignBytes >> (8 * (8 - n)));
-        std::memcpy(g + r.grid + j, &bytes, 8);
+    // The grid is brought from the structure it holds to P. The explorer asks for states in
+    // key order, so the previous structure is often P with a few blocks moved: then only the
+    // blocks that differ are flipped. Otherwise every design site's byte is rewritten from P,
+    // eight at a time: a run of consecutive design cells in a row has consecutive indices in P
+    // and consecutive bytes in the grid. A chunk's store may run past its run's end into sites
+    // off the design (written 0, as they are) or into the next run's first sites, which that
+    // run's own store, later, writes again. Either way the grid shows exactly P afterwards.
+    std::size_t differing = 0;
+    for (std::size_t w = 0; w < words; ++w)
+      differing += static_cast<std::size_t>(std::popcount(pw[w] ^ held[w]));
+    if (differing <= flipLimit_) {
+      for (std::size_t w = 0; w < words; ++w)
+        for (Word d = pw[w] ^ held[w]; d != 0; d &= d - 1)
+          g[gridIndex_[w * 64 + static_cast<std::size_t>(std::countr_zero(d))]] ^= kOccupied;
+    } else {
+      for (const Run& r : runs_) {
+        const std::size_t wi = r.cell >> 6, b = r.cell & 63;
+        Word v = pw[wi] >> b;
+        if (b + r.length > 64) v |= pw[wi + 1] << (64 - b);
+        for (std::uint32_t j = 0; j < r.length; j += 8) {
+          const std::uint32_t n = std::min<std::uint32_t>(8, r.length - j);
+          const std::uint64_t bytes =
+              kSpread[(v >> j) & ((1u << n) - 1)] | (kDesignBytes >> (8 * (8 - n)));
+          std::memcpy(g + r.grid + j, &bytes, 8);
+        }
       }
     }
+    std::copy(pw, pw + words, held);
 
     const std::ptrdiff_t north = stride_;
     // The anchor: below the southmost (then westmost) block, facing east (outerPoseBelow).
@@ -273,6 +290,7 @@ class Alg1Rules final : public RuleSet {
       else
         runs_.push_back({static_cast<std::uint32_t>(i), 1, static_cast<std::uint32_t>(at)});
     }
+    flipLimit_ = 3 * runs_.size();
   }
 
   static std::uint64_t nextId() {
@@ -295,6 +313,9 @@ class Alg1Rules final : public RuleSet {
     std::uint32_t cell, length, grid;
   };
   std::vector<Run> runs_;
+  // Up to this many blocks differing from the structure a thread's grid holds, anyStart flips
+  // them one by one rather than rewriting every run (a flip costs about a third of a run's store).
+  std::size_t flipLimit_ = 0;
   // Tells the per-thread grids of different rule sets apart (an address could be reused).
   std::uint64_t id_ = nextId();
 };
