@@ -348,8 +348,10 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
           "of at most 8 cells") {
   // Every free polyomino of 1 to 8 cells, holes included, in its four rotations (the walk
   // treats each heading in its own code), and every connected structure of it: the contour walk
-  // against a robot run from each pose of the outer contour. The design's marker is put on the
-  // structure's first block, as a search would have it.
+  // against a robot run from each pose of the outer contour, both as make() gives it for these
+  // sizes (pose by pose) and crossing straight stretches at once. The structures come in mask
+  // order, so consecutive ones mostly differ in a few blocks (the walk's grid then flips those).
+  // The design's marker is put on the structure's first block, as a search would have it.
   std::size_t structures = 0, designs = 0;
   for (int n = 1; n <= 8; ++n)
     geometry::forEachFreePolyomino(n, geometry::HoleClass::All, [&](const std::vector<Cell>& c) {
@@ -357,10 +359,13 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
       for (int rotation = 0; rotation < 4; ++rotation) {
         ++designs;
         const geometry::ShapeMap base(cells);
-        std::vector<std::unique_ptr<RuleSet>> rules;  // one per marker cell
+        std::vector<std::unique_ptr<RuleSet>> rules, crossing;  // one per marker cell
         std::vector<geometry::ShapeMap> marked;
         for (Cell m : base.cells()) marked.push_back(base.withMarkerAt(m));
-        for (const geometry::ShapeMap& d : marked) rules.push_back(alg1RuleSet().make(d, "1B"));
+        for (const geometry::ShapeMap& d : marked) {
+          rules.push_back(alg1RuleSet().make(d, "1B"));
+          crossing.push_back(makeAlg1AnyStart(d, Alg1Stretches::Cross));
+        }
         const std::size_t k = base.size();
         for (std::uint32_t mask = 1; mask < (1u << k); ++mask) {
           // Connected? Grow from the lowest cell inside the mask.
@@ -394,6 +399,7 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
           for (Cell x : design.cells()) name += geometry::toString(x) + " ";
           INFO(name << "P = " << mask);
           REQUIRE(attachableCells(design, *rules[first], p) == expected);
+          REQUIRE(attachableCells(design, *crossing[first], p) == expected);
           ++structures;
         }
         for (Cell& x : cells) x = Cell{-x.y, x.x};
@@ -406,17 +412,20 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
 TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose on rows longer "
           "than a word") {
   // A 3 x 150 strip and a 2 x 70 one, marker in the middle of the lowest row: their rows hold more
-  // cells than one 64-bit window of P, and runs start at every offset of a word. Random connected
-  // structures (grown block by block from the marker), the walk against a robot run from each pose
-  // of the outer contour.
+  // cells than one 64-bit window of P, and runs start at every offset of a word; and the same
+  // strips standing, whose columns are as long. Random connected structures (grown block by
+  // block from the marker), the walk against a robot run from each pose of the outer contour,
+  // both crossing straight stretches at once (make() does for these sizes) and pose by pose.
   std::mt19937_64 rng(7);
-  for (const auto& [w, h] : {std::pair{150, 3}, std::pair{70, 2}}) {
+  for (const auto& [w, h] :
+       {std::pair{150, 3}, std::pair{70, 2}, std::pair{3, 150}, std::pair{2, 70}}) {
     std::string text;
     for (int y = 0; y < h; ++y)
       text += y == h - 1 ? std::string(w / 2, '#') + "M" + std::string(w - w / 2 - 1, '#') + "\n"
                          : std::string(w, '#') + "\n";
     const geometry::ShapeMap design = shape(text);
     const auto rules = alg1RuleSet().make(design, "1B");
+    const auto stepping = makeAlg1AnyStart(design, Alg1Stretches::Step);
     const std::size_t words = (design.size() + 63) / 64;
     for (int trial = 0; trial < 300; ++trial) {
       std::vector<Word> p(words, 0);
@@ -437,6 +446,53 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose o
         if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt) expected.insert(at->site);
       INFO(w << " x " << h << ", trial " << trial << ", " << blocks.size() << " blocks");
       REQUIRE(attachableCells(design, *rules, p) == expected);
+      REQUIRE(attachableCells(design, *stepping, p) == expected);
     }
   }
+}
+
+TEST_CASE("alg1 1B: crossing straight stretches at once gives the robots' sites on a 20 x 20 "
+          "square") {
+  // Structures grown block by block from the marker, half of them snaking (each block next to
+  // one of the last few), which leaves channels one site wide and walls that end beside others.
+  // After every block the walk crossing stretches (make() does at this size) is held to the walk
+  // pose by pose, both kept by one rule set each, so the grid flips a block a call; the final
+  // structure against a robot run from each pose of the outer contour.
+  std::string text;
+  for (int y = 0; y < 20; ++y)
+    text += y == 0 ? std::string(10, '#') + "M" + std::string(9, '#') + "\n"
+                   : std::string(20, '#') + "\n";
+  const geometry::ShapeMap design = shape(text);
+  const auto crossing = alg1RuleSet().make(design, "1B");
+  const auto stepping = makeAlg1AnyStart(design, Alg1Stretches::Step);
+  std::mt19937_64 rng(11);
+  std::size_t compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const bool snake = trial % 2 == 0;
+    std::vector<Word> p((design.size() + 63) / 64, 0);
+    std::vector<Cell> blocks{Cell{0, 0}};
+    CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf({0, 0})));
+    const int target = 1 + static_cast<int>(rng() % (design.size() - 1));
+    int tries = 0;
+    while (static_cast<int>(blocks.size()) < target && ++tries < 100000) {
+      const std::size_t recent = std::min<std::size_t>(blocks.size(), 3);
+      const Cell from =
+          snake ? blocks[blocks.size() - 1 - rng() % recent] : blocks[rng() % blocks.size()];
+      const Cell to = geometry::neighbour(from, geometry::kDirections[rng() % 4]);
+      const int j = design.indexOf(to);
+      if (j < 0 || CellSetView{p}.test(static_cast<std::size_t>(j))) continue;
+      CellSetRef{p}.set(static_cast<std::size_t>(j));
+      blocks.push_back(to);
+      INFO("trial " << trial << ", " << blocks.size() << " blocks");
+      REQUIRE(attachableCells(design, *crossing, p) == attachableCells(design, *stepping, p));
+      ++compared;
+    }
+    const DesignWorld world{design, CellSetView{p}};
+    std::set<Cell> expected;
+    for (const Pose& start : geometry::outerContour(blocks))
+      if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt) expected.insert(at->site);
+    INFO("trial " << trial << ", " << blocks.size() << " blocks");
+    REQUIRE(attachableCells(design, *crossing, p) == expected);
+  }
+  CHECK(compared > 10000);
 }

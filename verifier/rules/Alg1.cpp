@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "verifier/Alg1Step.h"
@@ -48,15 +49,20 @@ namespace {
 class Alg1Rules final : public RuleSet {
  public:
   // `start` is set for 1A only.
-  Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start)
+  Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start,
+            Alg1Stretches stretches = Alg1Stretches::BySize)
       : design_(design), start_(start) {
+    const geometry::Box box = design_.bounds();
+    crossStretches_ = stretches == Alg1Stretches::Cross ||
+                      (stretches == Alg1Stretches::BySize &&
+                       std::max(box.width(), box.height()) >= kLongSide);
     if (start_) startAlwaysOutside_ = alg1StartOutsideEveryStructure(design_, start_->site);
     buildGrid();
   }
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
-    if (!start_) return anyStart(p, out);
+    if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
     const Pose anchor = geometry::outerPoseBelow(design_.cells()[lowestBlock(p)]);
@@ -121,24 +127,31 @@ class Alg1Rules final : public RuleSet {
   // last event seen, and the first event of the round looks back to the last one.
   //
   // The walk reads a padded byte grid of the design's bounding box (bit 0: a design cell, bit 1:
-  // occupied in P), one load per test and no coordinate arithmetic. \pre p holds the marker.
+  // occupied in P), one load per test and no coordinate arithmetic. Straight stretches where no
+  // pose can add a site are crossed eight poses at a time (straightRun) when `Cross`: along rows
+  // in the grid, along columns in a transposed copy of it. That pays only where such stretches
+  // are long; on short ones the attempt costs more than the steps it saves. \pre p holds the
+  // marker.
+  template <bool Cross>
   void anyStart(CellSetView p, CellSetRef out) const {
     // One grid per thread (the rule set is shared by the explorer's threads), with the structure
     // it holds now. `p` is the structure the grid's occupied bits show: a grid taken over from
     // another rule set (or made new) starts from this design's empty grid and an empty `p`.
     struct Scratch {
       std::uint64_t owner = 0;
-      std::vector<std::uint8_t> grid;
+      std::vector<std::uint8_t> grid, columns;
       std::vector<Word> p;
     };
     thread_local Scratch scratch;
     const std::size_t words = (design_.size() + 63) / 64;  // p's words beyond these are zero
     if (scratch.owner != id_) {
       scratch.grid = grid_;
+      scratch.columns = columns_;
       scratch.p.assign(words, 0);
       scratch.owner = id_;
     }
-    std::uint8_t* const g = scratch.grid.data();
+    std::uint8_t* const g = scratch.grid.data() + kPad;
+    std::uint8_t* const t = scratch.columns.data() + kPad;
     const Word* const pw = p.words.data();
     Word* const held = scratch.p.data();
     std::size_t lowest = kNone;
@@ -161,8 +174,11 @@ class Alg1Rules final : public RuleSet {
       differing += static_cast<std::size_t>(std::popcount(pw[w] ^ held[w]));
     if (differing <= flipLimit_) {
       for (std::size_t w = 0; w < words; ++w)
-        for (Word d = pw[w] ^ held[w]; d != 0; d &= d - 1)
-          g[gridIndex_[w * 64 + static_cast<std::size_t>(std::countr_zero(d))]] ^= kOccupied;
+        for (Word d = pw[w] ^ held[w]; d != 0; d &= d - 1) {
+          const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(d));
+          g[gridIndex_[i]] ^= kOccupied;
+          if constexpr (Cross) t[columnIndex_[i]] ^= kOccupied;
+        }
     } else {
       for (const Run& r : runs_) {
         const std::size_t wi = r.cell >> 6, b = r.cell & 63;
@@ -175,6 +191,10 @@ class Alg1Rules final : public RuleSet {
           std::memcpy(g + r.grid + j, &bytes, 8);
         }
       }
+      if constexpr (Cross)
+        for (std::size_t i = 0; i < design_.size(); ++i)
+          t[columnIndex_[i]] = static_cast<std::uint8_t>(
+              kInDesign | ((pw[i >> 6] >> (i & 63) & 1u) ? kOccupied : 0));
     }
     std::copy(pw, pw + words, held);
 
@@ -213,11 +233,29 @@ class Alg1Rules final : public RuleSet {
       at += corner ? ahead + left : ahead;
       return corner ? Turn::Left : Turn::None;
     };
+    // Crosses the straight stretch ahead (straightRun) in the rows or the columns: each pose
+    // crossed moves the robot one step of `ahead`.
+    const auto run = [&](auto forward, const std::uint8_t* grid, std::ptrdiff_t from,
+                         std::ptrdiff_t left, std::ptrdiff_t ahead,
+                         std::ptrdiff_t limit = PTRDIFF_MAX) {
+      // An end of row crossed finds `last` set already, as far as the tests show (the robot
+      // leaves the design only at an end of row); it is still recorded, so that the crossing
+      // does exactly what the steps it replaces do.
+      bool endOfRow = false;
+      at += straightRun<decltype(forward)::value>(grid, from, left, limit, endOfRow) * ahead;
+      if (endOfRow) last = Event::EndOfRow;
+    };
+    constexpr std::true_type kForward{};
+    constexpr std::false_type kBack{};
+    const std::ptrdiff_t across = columnStride_;  // one column east in the transposed grid
     // The heading is the position in this code, not a variable: each heading's block has its
     // offsets as constants of the loop and jumps straight to the next heading's block, so the
     // only data the next pose waits for is the two grid bytes. The walk ends when it is back at
     // the anchor facing east, which it can reach from east (straight on), north (turning right)
     // and south (rounding a corner).
+    //
+    // With `Cross`, after a straight step the stretch beyond is crossed at once. Facing east it
+    // stops at the anchor, where the walk ends (crossing it would walk a second round).
   east:
     switch (step(1, north)) {
       case Turn::Right: goto south;
@@ -225,6 +263,10 @@ class Alg1Rules final : public RuleSet {
       case Turn::None: break;
     }
     if (at == anchor) goto done;
+    if constexpr (Cross) {
+      run(kForward, g, at, north, 1, anchor > at ? anchor - at : PTRDIFF_MAX);
+      if (at == anchor) goto done;
+    }
     goto east;
   north:
     switch (step(north, -1)) {
@@ -232,13 +274,18 @@ class Alg1Rules final : public RuleSet {
         if (at == anchor) goto done;
         goto east;
       case Turn::Left: goto west;
-      case Turn::None: goto north;
+      case Turn::None:
+        if constexpr (Cross)
+          run(kForward, t, columnAt_[static_cast<std::size_t>(at)], -across, north);
+        goto north;
     }
   west:
     switch (step(-1, -north)) {
       case Turn::Right: goto north;
       case Turn::Left: goto south;
-      case Turn::None: goto west;
+      case Turn::None:
+        if constexpr (Cross) run(kBack, g, at, -north, -1);
+        goto west;
     }
   south:
     switch (step(-north, 1)) {
@@ -246,7 +293,10 @@ class Alg1Rules final : public RuleSet {
       case Turn::Left:
         if (at == anchor) goto done;
         goto east;
-      case Turn::None: goto south;
+      case Turn::None:
+        if constexpr (Cross)
+          run(kBack, t, columnAt_[static_cast<std::size_t>(at)], across, -north);
+        goto south;
     }
   done:
     if (firstLooksBack >= 0 && last == Event::EndOfRow) set(firstLooksBack);
@@ -264,25 +314,77 @@ class Alg1Rules final : public RuleSet {
   }();
   static constexpr std::size_t kNone = ~std::size_t{0};
 
+  // The number of poses, from the one at `from` on, that a robot facing along the grid's index
+  // (Forward) or against it passes straight by without adding a site, with its left at offset
+  // `left`: each has the site ahead empty and the site ahead-left occupied (no turn), and its own
+  // site off the design or the site ahead in the design (so no event but a possible end of row
+  // off the design, which sets seen-row-start and adds nothing). `endOfRow` is set when one of
+  // them is an end of row (the site ahead off the design). At most `limit` poses are passed.
+  // Reads eight poses a load; the margin of the grid has no block, so a stretch ends before a
+  // load can leave the padded buffer.
+  template <bool Forward>
+  static std::ptrdiff_t straightRun(const std::uint8_t* grid, std::ptrdiff_t from,
+                                    std::ptrdiff_t left, std::ptrdiff_t limit, bool& endOfRow) {
+    constexpr std::uint64_t kLow = 0x0101010101010101ull;
+    static_assert(kInDesign == 1 && kOccupied == 2);
+    std::ptrdiff_t n = 0;
+    for (;;) {
+      // Byte j holds pose from + j (Forward) or from - 7 + j; `a` is the site ahead, `l`
+      // ahead-left.
+      std::uint64_t a, l, c;
+      const std::ptrdiff_t base = Forward ? from + n : from - n - 7;
+      const std::ptrdiff_t ahead = Forward ? 1 : -1;
+      std::memcpy(&a, grid + base + ahead, 8);
+      std::memcpy(&l, grid + base + ahead + left, 8);
+      std::memcpy(&c, grid + base, 8);
+      const std::uint64_t passes = (~a >> 1) & (l >> 1) & (~c | a) & kLow;
+      const std::uint64_t stops = ~passes & kLow;
+      // Poses passed, in load order: the low bytes going forward, the high ones going back.
+      int k = stops == 0 ? 8 : (Forward ? std::countr_zero(stops) : std::countl_zero(stops)) >> 3;
+      const bool capped = limit - n <= k;
+      if (capped) k = static_cast<int>(limit - n);
+      const std::uint64_t within =
+          k == 8 ? ~std::uint64_t{0}
+                 : k == 0 ? 0
+                          : (Forward ? (std::uint64_t{1} << (8 * k)) - 1
+                                     : ~std::uint64_t{0} << (64 - 8 * k));
+      if (~a & passes & within) endOfRow = true;
+      n += k;
+      if (k < 8 || capped) return n;
+    }
+  }
+
   // The byte grid of anyStart: the design's bounding box with a margin of two sites, so that
   // every site a contour pose stands on or looks at (at most one step outside the box) is inside;
-  // and eight bytes more at the end, where the last run's store may reach.
+  // and kPad bytes more at each end, where the last run's store and straightRun's loads may
+  // reach. The same sites column by column (x major) for straightRun along columns.
   void buildGrid() {
     const geometry::Box box = design_.bounds();
     const int minX = box.minX - 2, minY = box.minY - 2;
     stride_ = box.width() + 4;
-    grid_.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(box.height() + 4) + 8,
-                 0);
-    cellAt_.assign(grid_.size(), -1);
+    columnStride_ = box.height() + 4;
+    const std::size_t sites =
+        static_cast<std::size_t>(stride_) * static_cast<std::size_t>(columnStride_);
+    grid_.assign(sites + 2 * kPad, 0);
+    columns_.assign(sites + 2 * kPad, 0);
+    cellAt_.assign(sites, -1);
+    columnAt_.resize(sites);
+    for (std::size_t at = 0; at < sites; ++at)
+      columnAt_[at] = static_cast<std::int32_t>(
+          (at % static_cast<std::size_t>(stride_)) * static_cast<std::size_t>(columnStride_) +
+          at / static_cast<std::size_t>(stride_));
     gridIndex_.resize(design_.size());
+    columnIndex_.resize(design_.size());
     for (std::size_t i = 0; i < design_.size(); ++i) {
       const Cell c = design_.cells()[i];
       const std::size_t at =
           static_cast<std::size_t>(c.y - minY) * static_cast<std::size_t>(stride_) +
           static_cast<std::size_t>(c.x - minX);
-      grid_[at] = kInDesign;
+      grid_[kPad + at] = kInDesign;
+      columns_[kPad + static_cast<std::size_t>(columnAt_[at])] = kInDesign;
       cellAt_[at] = static_cast<std::int32_t>(i);
       gridIndex_[i] = static_cast<std::uint32_t>(at);
+      columnIndex_[i] = static_cast<std::uint32_t>(columnAt_[at]);
       // Cells are row-major from the south: a cell just east of the previous one extends its run,
       // up to 64 cells, the most one window of P's bits (attachable's `v`) holds.
       if (i > 0 && design_.cells()[i - 1] == Cell{c.x - 1, c.y} && runs_.back().length < 64)
@@ -303,10 +405,13 @@ class Alg1Rules final : public RuleSet {
   bool startAlwaysOutside_ = true;
   // anyStart's tables: the grid (kInDesign where the design has a cell), the design index of
   // each grid site (-1 elsewhere), the grid site of each design cell, and a row's length.
-  std::vector<std::uint8_t> grid_;
-  std::vector<std::int32_t> cellAt_;
-  std::vector<std::uint32_t> gridIndex_;
-  std::ptrdiff_t stride_ = 0;
+  // The grid's sites are at kPad + index in grid_, the columns' in columns_; columnAt_ maps a
+  // grid site to its place in the columns, columnIndex_ a design cell to it.
+  static constexpr std::size_t kPad = 16;
+  std::vector<std::uint8_t> grid_, columns_;
+  std::vector<std::int32_t> cellAt_, columnAt_;
+  std::vector<std::uint32_t> gridIndex_, columnIndex_;
+  std::ptrdiff_t stride_ = 0, columnStride_ = 0;
   // The runs of consecutive design cells in a row: the first cell's index, the run's length,
   // the first cell's grid site.
   struct Run {
@@ -316,9 +421,23 @@ class Alg1Rules final : public RuleSet {
   // Up to this many blocks differing from the structure a thread's grid holds, anyStart flips
   // them one by one rather than rewriting every run (a flip costs about a third of a run's store).
   std::size_t flipLimit_ = 0;
+  // Whether anyStart crosses straight stretches at once: by default for designs whose longer
+  // side has at least kLongSide sites (measured: a loss on the 7 x 7 square, a gain on the Ls
+  // with arms 23 and 30 long).
+  static constexpr int kLongSide = 16;
+  bool crossStretches_ = false;
   // Tells the per-thread grids of different rule sets apart (an address could be reused).
   std::uint64_t id_ = nextId();
 };
+
+}  // namespace
+
+std::unique_ptr<RuleSet> makeAlg1AnyStart(const geometry::ShapeMap& design,
+                                          Alg1Stretches stretches) {
+  return std::make_unique<Alg1Rules>(design, std::nullopt, stretches);
+}
+
+namespace {
 
 std::unique_ptr<RuleSet> makeAlg1(const geometry::ShapeMap& design, std::string_view variant) {
   if (variant == "1B" || variant == "1C" || variant.empty())

@@ -28,4 +28,12 @@ RuleSetInfo alg1RuleSet();
 // outer contour of every partial structure.
 bool alg1StartOutsideEveryStructure(const geometry::ShapeMap& design, geometry::Cell site);
 
+// How the 1B/1C contour walk passes straight stretches where no pose adds a site: pose by pose
+// (Step), eight poses a load (Cross), or as suits the design's size (BySize, what make() does).
+// All three give the same sites; the choice is one of speed, and tests check each against
+// robot runs.
+enum class Alg1Stretches { BySize, Step, Cross };
+std::unique_ptr<RuleSet> makeAlg1AnyStart(const geometry::ShapeMap& design,
+                                          Alg1Stretches stretches);
+
 }  // namespace cairn::verifier
