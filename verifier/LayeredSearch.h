@@ -695,7 +695,7 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   // The table stays with the worker, its memory counted against the limit.
   const auto budget = [&](std::size_t bytes) { return growScratch(bytes); };
   // Sized for a quarter of the successors being distinct; it grows when more are.
-  if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n / 2)), budget)) return false;
+  if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n)), budget)) return false;
   for (const Worker& u : workers_) {
     const UnmergedSuccessors& f = u.fresh[b];
     for (std::size_t i = 0; i < f.blocks.size(); ++i) {
