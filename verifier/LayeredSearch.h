@@ -164,9 +164,12 @@ class LayeredSearch {
     std::uint64_t offset = 0;
     std::uint32_t bytes = 0;
   };
-  // Successors are staged per bucket in one cache line (kStage keys) and written out a line at a
-  // time; keys of a line or more are staged one at a time.
-  static constexpr std::size_t kStage = sizeof(Key) >= 64 ? 1 : 64 / sizeof(Key);
+  // Successors are staged per bucket in a few cache lines (kStage keys) and written out together;
+  // keys of kStageBytes or more are staged one at a time. Four lines rather than one: the flush
+  // test (a branch taken in no pattern, once per kStage staged keys) is mispredicted a quarter as
+  // often, and the stage of a few hundred buckets still fits in L2.
+  static constexpr std::size_t kStageBytes = 256;
+  static constexpr std::size_t kStage = sizeof(Key) >= kStageBytes ? 1 : kStageBytes / sizeof(Key);
   struct alignas(64) StageLine {
     Key keys[kStage];
   };
@@ -609,8 +612,10 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       if (freshBlocks_.fetch_add(1, std::memory_order_relaxed) + 1 >= freshBudget_)
         mergeWanted_.store(true, std::memory_order_relaxed);
     }
-    if (n == kStage)
-      streamCopy(f.cur, w.stage[b].keys, sizeof(StageLine));
+    // Whole stages of 16-byte multiples stream (blocks are 64-byte aligned, so every destination is
+    // 16-byte aligned then); anything else is copied.
+    if (n == kStage && (kStage * sizeof(Key)) % 16 == 0)
+      streamCopy(f.cur, w.stage[b].keys, kStage * sizeof(Key));
     else
       std::memcpy(static_cast<void*>(f.cur), w.stage[b].keys, n * sizeof(Key));
     f.cur += n;
