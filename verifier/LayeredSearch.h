@@ -8,7 +8,7 @@
 //      per-thread bucket lists. Buckets are ranges of the key order (a monotone summary of the
 //      key's projection, balanced with layer k's distribution), sized so that one bucket's
 //      successors fit in the L2 cache. A small per-thread filter drops successors it has just
-//      seen, and successors are staged a cache line at a time and streamed out.
+//      seen, and successors are staged a few cache lines at a time and streamed out.
 //   B. deduplicate: threads take whole buckets, insert their successors into an in-cache hash
 //      table, sort the distinct keys and append them to layer k + 1; buckets are ordered, so the
 //      concatenation is sorted. Each bucket is also delta-encoded (varints, about 2 bytes a state
@@ -202,7 +202,9 @@ class LayeredSearch {
     // phase A
     std::vector<UnmergedSuccessors> fresh;
     std::vector<StageLine> stage;
-    std::vector<std::uint8_t> staged;
+    // Keys staged per bucket. Not a byte: a store through a character type may alias anything,
+    // and the expand loop would reload every table pointer after each one.
+    std::vector<std::uint16_t> staged;
     std::vector<Key> filter;
     std::uint64_t transitions = 0;
     std::array<std::uint64_t, 3> violations{};
@@ -628,9 +630,9 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     const bool fresh = !keyEqual(seen, key);
     seen = key;
     const std::uint32_t b = bucketOf_[cellOf(key)];
-    std::uint8_t& n = w.staged[b];
+    std::uint16_t& n = w.staged[b];
     w.stage[b].keys[n] = key;
-    n = static_cast<std::uint8_t>(n + fresh);
+    n = static_cast<std::uint16_t>(n + fresh);
     if (n == kStage) {
       flush(b, kStage);
       n = 0;

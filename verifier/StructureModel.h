@@ -83,11 +83,19 @@ class StructureModel {
     if (masks_.blockedSites(p).any()) c.violations |= bitOf(Property::Blocked);
     if (masks_.unreachable(p).any()) c.violations |= bitOf(Property::Trapped);
     if (a.none() && p != all_) c.violations |= bitOf(Property::DeadEnd);
-    if (successors) {
+    if (successors && protocolBytes_ == 0) {
+      // Without protocol state the successor's address is taken by nobody, so it stays in
+      // registers through the caller's (inlined) emit instead of being stored and reloaded.
       a.forEach([&](std::size_t site) {
         Key n = s;
         n[site >> 6] |= Word{1} << (site & 63);
-        if (protocolBytes_ != 0) rules_.attach(view(s), protocol(s), site, protocol(n));
+        emit(static_cast<const Key&>(n));
+      });
+    } else if (successors) {
+      a.forEach([&](std::size_t site) {
+        Key n = s;
+        n[site >> 6] |= Word{1} << (site & 63);
+        rules_.attach(view(s), protocol(s), site, protocol(n));
         emit(static_cast<const Key&>(n));
       });
     }
