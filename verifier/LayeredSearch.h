@@ -140,7 +140,7 @@ class LayeredSearch {
  private:
   static constexpr std::size_t kKeysPerBlock = BlockPool::kBlockBytes / sizeof(Key);
   static_assert(kKeysPerBlock >= 1, "a key must fit in a block");
-  // Successor bytes per bucket: its hash table (half as many slots as successors) then stays
+  // Successor bytes per bucket: its hash table (as many slots as successors) then stays
   // well inside a 1 MB L2 cache.
   static constexpr std::size_t kBucketBytes = std::size_t{192} << 10;
   static constexpr std::size_t kMaxBuckets = 4096;
@@ -701,7 +701,8 @@ template <class Model>
 bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
   // The table stays with the worker, its memory counted against the limit.
   const auto budget = [&](std::size_t bytes) { return growScratch(bytes); };
-  // Sized for a quarter of the successors being distinct; it grows when more are.
+  // Sized for half of the successors being distinct (about a quarter are, so the load stays
+  // near 1/4 and it rarely grows); it grows when more are.
   if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n)), budget)) return false;
   for (const Worker& u : workers_) {
     const UnmergedSuccessors& f = u.fresh[b];
