@@ -8,7 +8,7 @@
 //      per-thread bucket lists. Buckets are ranges of the key order (a monotone summary of the
 //      key's projection, balanced with layer k's distribution), sized so that one bucket's
 //      successors fit in the L2 cache. A small per-thread filter drops successors it has just
-//      seen, and successors are staged a cache line at a time and streamed out.
+//      seen, and successors are staged a few cache lines at a time and streamed out.
 //   B. deduplicate: threads take whole buckets, insert their successors into an in-cache hash
 //      table, sort the distinct keys and append them to layer k + 1; buckets are ordered, so the
 //      concatenation is sorted. Each bucket is also delta-encoded (varints, about 2 bytes a state
@@ -140,7 +140,7 @@ class LayeredSearch {
  private:
   static constexpr std::size_t kKeysPerBlock = BlockPool::kBlockBytes / sizeof(Key);
   static_assert(kKeysPerBlock >= 1, "a key must fit in a block");
-  // Successor bytes per bucket: its hash table (half as many slots as successors) then stays
+  // Successor bytes per bucket: its hash table (as many slots as successors) then stays
   // well inside a 1 MB L2 cache.
   static constexpr std::size_t kBucketBytes = std::size_t{192} << 10;
   static constexpr std::size_t kMaxBuckets = 4096;
@@ -164,9 +164,12 @@ class LayeredSearch {
     std::uint64_t offset = 0;
     std::uint32_t bytes = 0;
   };
-  // Successors are staged per bucket in one cache line (kStage keys) and written out a line at a
-  // time; keys of a line or more are staged one at a time.
-  static constexpr std::size_t kStage = sizeof(Key) >= 64 ? 1 : 64 / sizeof(Key);
+  // Successors are staged per bucket in a few cache lines (kStage keys) and written out together;
+  // keys of kStageBytes or more are staged one at a time. Four lines rather than one: the flush
+  // test (a branch taken in no pattern, once per kStage staged keys) is mispredicted a quarter as
+  // often, and the stage of a few hundred buckets still fits in L2.
+  static constexpr std::size_t kStageBytes = 256;
+  static constexpr std::size_t kStage = sizeof(Key) >= kStageBytes ? 1 : kStageBytes / sizeof(Key);
   struct alignas(64) StageLine {
     Key keys[kStage];
   };
@@ -199,7 +202,9 @@ class LayeredSearch {
     // phase A
     std::vector<UnmergedSuccessors> fresh;
     std::vector<StageLine> stage;
-    std::vector<std::uint8_t> staged;
+    // Keys staged per bucket. Not a byte: a store through a character type may alias anything,
+    // and the expand loop would reload every table pointer after each one.
+    std::vector<std::uint16_t> staged;
     std::vector<Key> filter;
     std::uint64_t transitions = 0;
     std::array<std::uint64_t, 3> violations{};
@@ -609,8 +614,10 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       if (freshBlocks_.fetch_add(1, std::memory_order_relaxed) + 1 >= freshBudget_)
         mergeWanted_.store(true, std::memory_order_relaxed);
     }
-    if (n == kStage)
-      streamCopy(f.cur, w.stage[b].keys, sizeof(StageLine));
+    // Whole stages of 16-byte multiples stream (blocks are 64-byte aligned, so every destination is
+    // 16-byte aligned then); anything else is copied.
+    if (n == kStage && (kStage * sizeof(Key)) % 16 == 0)
+      streamCopy(f.cur, w.stage[b].keys, kStage * sizeof(Key));
     else
       std::memcpy(static_cast<void*>(f.cur), w.stage[b].keys, n * sizeof(Key));
     f.cur += n;
@@ -623,9 +630,9 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     const bool fresh = !keyEqual(seen, key);
     seen = key;
     const std::uint32_t b = bucketOf_[cellOf(key)];
-    std::uint8_t& n = w.staged[b];
+    std::uint16_t& n = w.staged[b];
     w.stage[b].keys[n] = key;
-    n = static_cast<std::uint8_t>(n + fresh);
+    n = static_cast<std::uint16_t>(n + fresh);
     if (n == kStage) {
       flush(b, kStage);
       n = 0;
@@ -694,8 +701,9 @@ template <class Model>
 bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
   // The table stays with the worker, its memory counted against the limit.
   const auto budget = [&](std::size_t bytes) { return growScratch(bytes); };
-  // Sized for a quarter of the successors being distinct; it grows when more are.
-  if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n / 2)), budget)) return false;
+  // Sized for half of the successors being distinct (about a quarter are, so the load stays
+  // near 1/4 and it rarely grows); it grows when more are.
+  if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n)), budget)) return false;
   for (const Worker& u : workers_) {
     const UnmergedSuccessors& f = u.fresh[b];
     for (std::size_t i = 0; i < f.blocks.size(); ++i) {
