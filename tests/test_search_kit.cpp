@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -15,15 +16,24 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "geometry/ShapeMap.h"
 #include "geometry/ShapeParser.h"
+#include "planner/ConstructionOrder.h"
+#include "planner/PartialOrder.h"
 #include "tests/CliRunner.h"
 #include "verifier/CompactSearch.h"
+#include "verifier/DesignMasks.h"
+#include "verifier/DesignSymmetry.h"
 #include "verifier/DistributedSearch.h"
 #include "verifier/Explorer.h"
+#include "verifier/LayeredSearch.h"
 #include "verifier/RuleSet.h"
 #include "verifier/SearchListener.h"
+#include "verifier/StructureModel.h"
+#include "verifier/SymmetricModel.h"
 #include "verifier/search/HashSet.h"
 #include "verifier/search/KeyWidth.h"
 #include "verifier/search/LimitGuard.h"
@@ -44,7 +54,9 @@ std::size_t widthFor(std::size_t words) {
 TEST_CASE("withKeyWidth takes the smallest supported width that holds the words") {
   CHECK(widthFor(1) == 1);
   CHECK(widthFor(2) == 2);
-  CHECK(widthFor(3) == 4);
+  // Three words (designs of 129-192 cells) run at three, in every driver.
+  CHECK(widthFor(3) == 3);
+  CHECK(widthFor(4) == 4);
   CHECK(widthFor(5) == 8);
   CHECK(widthFor(16) == 16);
   CHECK(widthFor(33) == 64);
@@ -61,6 +73,10 @@ TEST_CASE("withKeyWidth refuses a key beyond its widest with the one message") {
   CHECK(search::fitsKeyWidth<16>(16));
   CHECK_FALSE(search::fitsKeyWidth<16>(17));
   CHECK_THROWS_AS(search::withKeyWidth<16>(17, 0, 1, [](auto w) { return w(); }),
+                  search::KeyTooWide);
+  // Three is a width of drivers that reach four, not of narrower ones.
+  CHECK(search::withKeyWidth<4>(3, 0, 1, [](auto w) { return w(); }) == 3);
+  CHECK_THROWS_AS(search::withKeyWidth<2>(3, 0, 1, [](auto w) { return w(); }),
                   search::KeyTooWide);
 }
 
@@ -517,6 +533,172 @@ TEST_CASE("the distributed search refuses a listener with a message") {
                        Catch::Message("the distributed search calls no SearchListener: use the "
                                       "layered search (explore) for one"));
   CHECK(l.states == 0);
+}
+
+// ---- three-word keys in every driver --------------------------------------------------------
+
+// Designs of 129-192 cells get three-word keys in every driver (withKeyWidth). The reference is
+// the layered search instantiated with four-word keys, the width every driver but the plain
+// explorer gave them before: each driver must count what it counts and name its counterexample.
+
+using cairn::geometry::Cell;
+using cairn::geometry::ShapeMap;
+
+// A 1 x 151 bar and a 2 x 65 strip with the marker in the middle of the bottom row, so that the
+// mirror x -> -x maps each onto itself about the marker (the symmetric search has a group).
+ShapeMap centredStrip(int rows, int half) {
+  std::vector<Cell> cells;
+  for (int y = 0; y < rows; ++y)
+    for (int x = -half; x <= half; ++x) cells.push_back({x, y});
+  return ShapeMap(cells);
+}
+
+// The attachments along a path of keys from the marker: the cell each step adds.
+template <class Key>
+std::vector<Cell> traceOf(const ShapeMap& d, const std::vector<Key>& path) {
+  std::vector<Cell> trace;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (std::size_t w = 0; w < path[i].size(); ++w)
+      if (const Word added = path[i][w] & ~path[i - 1][w]; added != 0)
+        trace.push_back(d.cells()[w * 64 + static_cast<std::size_t>(std::countr_zero(added))]);
+  return trace;
+}
+
+// Which cells precede which over every structure a search checks (PartialOrder's relation:
+// a precedes b iff no structure holds b without a), from the listener's keys.
+class PrecedenceListener : public SearchListener {
+ public:
+  PrecedenceListener(std::size_t cells, std::size_t words)
+      : cells_(cells), words_(words), heldWithout_(cells, std::vector<Word>(words, 0)) {}
+  void onState(unsigned, std::span<const Word> key, const StateCheck&) override {
+    for (std::size_t a = 0; a < cells_; ++a)
+      if ((key[a >> 6] >> (a & 63) & 1u) == 0)
+        for (std::size_t w = 0; w < words_; ++w) heldWithout_[a][w] |= key[w];
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> precedes() const {
+    std::vector<std::pair<std::size_t, std::size_t>> out;
+    for (std::size_t a = 0; a < cells_; ++a)
+      for (std::size_t b = 0; b < cells_; ++b)
+        if (a != b && (heldWithout_[a][b >> 6] >> (b & 63) & 1u) == 0) out.emplace_back(a, b);
+    return out;
+  }
+
+ private:
+  std::size_t cells_, words_;
+  std::vector<std::vector<Word>> heldWithout_;  // per a: every cell of a structure without a
+};
+
+void checkSameCounts(const SearchStats& got, const SearchStats& ref) {
+  CHECK(got.states == ref.states);
+  CHECK(got.protocolStates == ref.protocolStates);
+  CHECK(got.transitions == ref.transitions);
+  CHECK(got.violations == ref.violations);
+  CHECK(got.layerStates == ref.layerStates);
+  CHECK(got.layers == ref.layers);
+  CHECK(got.counterexampleLayer == ref.counterexampleLayer);
+  CHECK(got.counterexampleViolations == ref.counterexampleViolations);
+}
+
+TEST_CASE("every driver counts three-word keys as the search on four-word keys does") {
+  struct Case {
+    ShapeMap design;
+    const char* rules;
+    bool exploreAll;  // false: up to the counterexample
+  };
+  // The strip under `adjacent` has a blocked site a few layers in; the rest are correct. (alg1
+  // and `adjacent` reach millions of states on the whole strip, so it is left to `row`.)
+  const ShapeMap bar = centredStrip(1, 75), strip = centredStrip(2, 32);
+  const std::vector<Case> cases = {{bar, "adjacent", true},
+                                   {bar, "row", true},
+                                   {bar, "alg1", true},
+                                   {strip, "row", true},
+                                   {strip, "adjacent", false}};
+  for (const Case& c : cases) {
+    const ShapeMap& d = c.design;
+    INFO(d.size() << " cells, " << c.rules);
+    REQUIRE(paddedWordsFor(d.size()) == 3);
+    const RuleSetInfo& info = ruleSetNamed(c.rules);
+    const auto rules = info.make(d, "");
+    REQUIRE(StructureModel<1>::keyWordsFor(d.size(), rules->protocolBytes()) == 3);
+    SearchOptions o;
+    o.threads = 1;
+    o.exploreAll = c.exploreAll;
+    const DesignMasks masks(d);
+
+    const StructureModel<4> wide(masks, *rules);
+    PrecedenceListener order(d.size(), masks.words());
+    SearchOptions withOrder = o;
+    withOrder.listener = &order;
+    LayeredSearch<StructureModel<4>> reference(wide, withOrder);
+    const SearchStats ref = reference.run();
+    REQUIRE(ref.limit == Limit::None);
+    const Verdict verdict = reference.path().empty() ? Verdict::Correct : Verdict::Counterexample;
+    CHECK(verdict == (c.exploreAll ? Verdict::Correct : Verdict::Counterexample));
+    const std::vector<Cell> trace = traceOf(d, reference.path());
+
+    const auto checkDriver = [&](const char* driver, const Verification& v) {
+      INFO(driver);
+      CHECK(v.verdict == verdict);
+      checkSameCounts(v.stats, ref);
+      if (verdict == Verdict::Counterexample) {
+        REQUIRE(v.counterexample);
+        CHECK(v.counterexample->trace == trace);
+      }
+    };
+    checkDriver("layered", explore(d, *rules, c.rules, o));
+    checkDriver("compact", exploreCompact(d, *rules, c.rules, o));
+    checkDriver("distributed", exploreDistributed(d, *rules, c.rules, o, DistributedOptions{}));
+
+    // The symmetric search: the unreduced counts in stats, the explored ones beside them, as
+    // the same reduction on four-word keys explores them.
+    const DesignSymmetry symmetry = symmetryFor(d, info, "", *rules);
+    REQUIRE(symmetry.order() > 1);
+    const Verification sym = exploreSymmetric(d, *rules, c.rules, o, symmetry);
+    {
+      INFO("symmetric");
+      CHECK(sym.verdict == verdict);
+      CHECK(sym.stats.states == ref.states);
+      CHECK(sym.stats.transitions == ref.transitions);
+      CHECK(sym.stats.violations == ref.violations);
+      CHECK(sym.stats.layerStates == ref.layerStates);
+      const SymmetricModel<4> reduced(masks, *rules, symmetry);
+      LayeredSearch<SymmetricModel<4>> symRef(reduced, o);
+      const SearchStats explored = symRef.run();
+      REQUIRE(sym.symmetry);
+      CHECK(sym.symmetry->states == explored.states);
+      CHECK(sym.symmetry->transitions == explored.transitions);
+      CHECK(sym.symmetry->layerStates == explored.layerStates);
+      CHECK(sym.symmetry->states < ref.states);
+    }
+
+    if (c.exploreAll) {
+      // The partial order enumerates the same structures and reads its relation off them.
+      cairn::planner::PartialOrderOptions po;
+      po.threads = 1;
+      const cairn::planner::PartialOrder p = cairn::planner::computePartialOrder(d, *rules, po);
+      INFO("partial order");
+      CHECK(p.complete);
+      CHECK(p.states == ref.states);
+      CHECK(p.layers == ref.layers);
+      CHECK(p.precedes == order.precedes());
+    }
+  }
+}
+
+TEST_CASE("the schedule search on a three-word design meets its lower bound") {
+  // Two robots build the centred bar from both ends at once: 75 rounds, every intermediate
+  // structure checked for blocked and trapped sites on three-word cell sets.
+  const ShapeMap bar = centredStrip(1, 75);
+  REQUIRE(paddedWordsFor(bar.size()) == 3);
+  const auto rules = ruleSetNamed("adjacent").make(bar, "");
+  cairn::planner::ScheduleOptions o;
+  o.robots = 2;
+  const cairn::planner::Schedule s = cairn::planner::scheduleRounds(bar, *rules, "adjacent", o);
+  CHECK(s.complete);
+  CHECK(s.optimal);
+  CHECK(s.lowerBound == 75);
+  CHECK(s.rounds.size() == 75);
+  CHECK(cairn::planner::checkSchedule(bar, *rules, 2, s.rounds) == "");
 }
 
 }  // namespace

@@ -125,10 +125,6 @@ Verification runSymmetric(const geometry::ShapeMap& design, const DesignMasks& m
 Verification runWithKeyWidth(std::size_t k, const geometry::ShapeMap& design,
                              const DesignMasks& masks, const RuleSet& rules,
                              const SearchOptions& options, const DesignSymmetry* symmetry) {
-  // Three-word keys (designs of 129-192 cells without protocol state) have a search of their
-  // own here, beside the powers of two every driver instantiates: on those designs the key's
-  // width is most of the search's cost (moves, hashes, the sort).
-  if (k == 3 && !symmetry) return run<3>(design, masks, rules, options);
   return search::withKeyWidth(k, rules.protocolBytes(), design.size(), [&](auto width) {
     constexpr std::size_t K = decltype(width)::value;
     return symmetry ? runSymmetric<K>(design, masks, rules, options, *symmetry)

@@ -5,9 +5,15 @@
 // hands the generic part of its work to withKeyWidth, which instantiates it once per supported
 // width.
 //
+// The supported widths are the powers of two up to a driver's Max and, when Max >= 4, three:
+// designs of 129-192 cells without protocol state need three words (paddedWordsFor), and on
+// those the key's width is most of a search's cost (moves, hashes, the sort), so rounding them
+// up to four would cost every driver a third more key bytes. Keys with protocol state are
+// always a power of two wide (keyWordsFor), so three words only ever carry a bare structure.
+//
 // Contract: withKeyWidth<Max>(words, f) calls f(std::integral_constant<std::size_t, K>{}) for
-// the smallest supported K (1, 2, 4, ... Max) with K >= words, and returns what f returns. A
-// width beyond Max throws KeyTooWide, whose text is the one message for that case. Max bounds
+// the smallest supported K (1, 2, 3, 4, 8, ... Max) with K >= words, and returns what f returns.
+// A width beyond Max throws KeyTooWide, whose text is the one message for that case. Max bounds
 // the code a driver instantiates: a driver meant for small designs passes a smaller one and
 // checks fitsKeyWidth first.
 
@@ -42,6 +48,10 @@ template <std::size_t Max = kMaxKeyWords, std::size_t K = 1, class F>
 decltype(auto) withKeyWidth(std::size_t words, std::size_t protocolBytes, std::size_t cells,
                             F&& f) {
   static_assert(K <= Max && (Max & (Max - 1)) == 0, "Max is a power of two");
+  // Three words lies between the powers of two 2 and 4: it is reached on the way to 4.
+  if constexpr (K == 4) {
+    if (words == 3) return f(std::integral_constant<std::size_t, 3>{});
+  }
   if constexpr (K == Max) {
     if (words > K) throw KeyTooWide(protocolBytes, cells);
     return f(std::integral_constant<std::size_t, K>{});
