@@ -24,6 +24,7 @@
 #include "planner/protocols/RobotProtocol.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
+#include "verifier/search/KeyWidth.h"
 
 namespace cairn::planner::detail {
 
@@ -51,7 +52,9 @@ struct SafetyCheck {
     return m;
   }
   SafetyMask operator()(const Swarm::State& s) const {
-    return masks.words() == 1 ? check<1>(s) : check<verifier::kMaxWords>(s);
+    return verifier::search::withKeyWidth<verifier::kMaxWords>(
+        masks.words(), 0, masks.cells(),
+        [&](auto width) { return check<decltype(width)::value>(s); });
   }
 };
 
