@@ -76,8 +76,7 @@ TEST_CASE("withKeyWidth refuses a key beyond its widest with the one message") {
                   search::KeyTooWide);
   // Three is a width of drivers that reach four, not of narrower ones.
   CHECK(search::withKeyWidth<4>(3, 0, 1, [](auto w) { return w(); }) == 3);
-  CHECK_THROWS_AS(search::withKeyWidth<2>(3, 0, 1, [](auto w) { return w(); }),
-                  search::KeyTooWide);
+  CHECK_THROWS_AS(search::withKeyWidth<2>(3, 0, 1, [](auto w) { return w(); }), search::KeyTooWide);
 }
 
 // What withExactKeyWidth<Max> ran: the width it dispatched to, or 0 for the widening fallback.
