@@ -6,10 +6,19 @@
 
 namespace cairn::planner {
 
+std::vector<std::uint32_t> InterleavingGraph::statesTo(std::uint32_t s) const {
+  std::vector<std::uint32_t> ids;
+  for (; s != 0; s = parent[s]) ids.push_back(s);
+  ids.push_back(0);
+  std::reverse(ids.begin(), ids.end());
+  return ids;
+}
+
 std::vector<std::pair<std::size_t, std::size_t>> InterleavingGraph::stepsTo(std::uint32_t s) const {
   std::vector<std::pair<std::size_t, std::size_t>> steps;
-  for (; s != 0; s = parent[s]) steps.emplace_back(via[s] >> 24, via[s] & 0xffffffu);
-  std::reverse(steps.begin(), steps.end());
+  const std::vector<std::uint32_t> ids = statesTo(s);
+  for (std::size_t i = 1; i < ids.size(); ++i)
+    steps.emplace_back(via[ids[i]] >> 24, via[ids[i]] & 0xffffffu);
   return steps;
 }
 

@@ -134,7 +134,10 @@ struct InterleavingGraph {
   SafetyMask safety(std::uint32_t s) const {
     return static_cast<SafetyMask>(flags[s] >> kSafetyShift);
   }
-  // The (robot, choice) steps from the initial state to s, in order.
+  // The states from the initial one (id 0) to s along the parent links, the initial one first.
+  std::vector<std::uint32_t> statesTo(std::uint32_t s) const;
+  // The (robot, choice) steps from the initial state to s, in order: the steps into each of
+  // statesTo(s) after the first.
   std::vector<std::pair<std::size_t, std::size_t>> stepsTo(std::uint32_t s) const;
   std::uint64_t memoryBytes() const;
 };

@@ -272,10 +272,7 @@ RobotVerification verifyRobots(const Swarm& swarm, const InterleavingOptions& op
     c.canProgress = !v.livenessChecked || progress[*chosen];
     c.storedSteps = g.stepsTo(*chosen);
     if (v.livenessChecked) {
-      std::vector<std::uint32_t> ids;  // the states along the trace, the initial one first
-      for (std::uint32_t s = *chosen; s != 0; s = g.parent[s]) ids.push_back(s);
-      ids.push_back(0);
-      std::reverse(ids.begin(), ids.end());
+      const std::vector<std::uint32_t> ids = g.statesTo(*chosen);
       for (std::size_t i = 0; i < ids.size(); ++i)
         if (!reach[ids[i]]) {
           c.noReturnStep = i;

@@ -20,6 +20,11 @@ std::uint64_t memoryLimit(const std::string& option) {
   return verifier::defaultMemoryLimit();
 }
 
+std::uint64_t rankMemoryLimit(const std::string& option, unsigned ranksOnThisMachine) {
+  const std::uint64_t limit = memoryLimit(option);
+  return option.empty() && ranksOnThisMachine > 1 ? limit / ranksOnThisMachine : limit;
+}
+
 unsigned searchThreads(unsigned requested) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   return requested != 0 ? requested : std::min(2u, cores);

@@ -18,6 +18,10 @@ namespace cairn::service {
 // that a search ends with an answer instead of the OOM killer.
 std::uint64_t memoryLimit(const std::string& option);
 
+// memoryLimit for one of `ranksOnThisMachine` MPI ranks that share a machine: the default share
+// is divided among them, while an explicit --max-memory is each rank's own.
+std::uint64_t rankMemoryLimit(const std::string& option, unsigned ranksOnThisMachine);
+
 // The search threads for --threads N: N, or by default 2 (fewer on a machine with one core).
 unsigned searchThreads(unsigned requested);
 

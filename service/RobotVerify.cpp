@@ -49,9 +49,8 @@ RobotVerifyRun robotVerify(const RobotVerifyRequest& r, const geometry::ShapeMap
   }
   planner::InterleavingOptions search;
   search.maxStates = r.maxStates;
-  search.maxMemoryBytes = memoryLimit(r.maxMemory);
-  if (r.comm != nullptr && r.maxMemory.empty() && r.ranksOnThisMachine > 1)
-    search.maxMemoryBytes /= r.ranksOnThisMachine;
+  search.maxMemoryBytes =
+      rankMemoryLimit(r.maxMemory, r.comm != nullptr ? r.ranksOnThisMachine : 1);
   search.timeLimitSeconds = r.timeLimit;
   search.threads = searchThreads(r.threads);
   search.progress = r.progress;

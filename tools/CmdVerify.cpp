@@ -380,9 +380,7 @@ int runVerify(const VerifyOptions& o) {
   verifier::SearchOptions search;
   search.exploreAll = o.exploreAll;
   search.maxStates = o.maxStates;
-  search.maxMemoryBytes = memoryLimit(o.maxMemory);
-  // The default share of the machine is divided among the ranks on it; --max-memory is per rank.
-  if (o.mpi && o.maxMemory.empty()) search.maxMemoryBytes /= mpi::ranksOnThisMachine();
+  search.maxMemoryBytes = rankMemoryLimit(o.maxMemory, o.mpi ? mpi::ranksOnThisMachine() : 1);
   search.timeLimitSeconds = o.timeLimit;
   search.threads = searchThreads(o.threads);
   // From the start: ProgressLine decides what is shown and when.
