@@ -634,16 +634,7 @@ bool checkSteps(const Circuit& circuit, const geometry::ShapeMap& design, const 
     }
     // Every clause before lo is preserved, and found.first is not: halve [lo, found.first)
     // until no earlier clause fails.
-    while (lo < found.first) {
-      const std::size_t mid = lo + (found.first - lo + 1) / 2;
-      Answer half = failsIn(lo, mid);
-      ++r.halvings;
-      if (half.res == 0) return false;
-      if (half.res == 10)
-        found = std::move(half);
-      else
-        lo = mid;
-    }
+    if (!narrowToFirstFailing(lo, found, failsIn, r.halvings)) return false;
     r.failed = "step";
     r.clause = found.first;
     r.state = heldCells(design, found.before);

@@ -48,6 +48,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/Cell.h"
@@ -155,6 +156,29 @@ struct CertificateCheck {
   // when the first model already named it, as far as any earlier clause goes)
   std::size_t halvings = 0;
 };
+
+// The checker's halving (checkSteps in Invariant.cpp): no clause before `lo` fails and
+// found.first (> lo, from an answer with found.res == 10) does; narrows [lo, found.first) until
+// no clause before found.first fails, so that found names the first failing clause. `failsIn(a,
+// b)` asks whether some clause of [a, b) fails: an answer like `found` (res 10 and `first` the
+// clause in [a, b) that its model names, 20 none fails, 0 stopped). Each call adds one to
+// `halvings`. False when a call stopped. A template so that a test can drive it with an oracle
+// of its own.
+template <class Answer, class FailsIn>
+bool narrowToFirstFailing(std::size_t lo, Answer& found, FailsIn&& failsIn,
+                          std::size_t& halvings) {
+  while (lo < found.first) {
+    const std::size_t mid = lo + (found.first - lo + 1) / 2;
+    Answer half = failsIn(lo, mid);
+    ++halvings;
+    if (half.res == 0) return false;
+    if (half.res == 10)
+      found = std::move(half);
+    else
+      lo = mid;
+  }
+  return true;
+}
 // The cells of the design that a state holds (a state as initialState and the solvers' models
 // give it: the design's cells first, in the design's order).
 std::vector<geometry::Cell> heldCells(const geometry::ShapeMap& design, const std::vector<bool>& p);
