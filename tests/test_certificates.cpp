@@ -607,6 +607,50 @@ TEST_CASE("check-certificate halves a chunk in which several clauses fail down t
   }
   CHECK(cases >= 5u);
   CHECK(halved >= 1u);
+
+  // The halving itself, where the solver above may always have named the first failing clause
+  // at once: an oracle that names the last failing clause of every range it is asked (the worst
+  // a model can do), for every set of one to three failing clauses among the first 24 and every
+  // start at or before the first of them. The halving must end at the first, in at most
+  // log2 of the range plus one calls, and stop when a call stops.
+  struct Answer {
+    int res = 0;
+    std::size_t first = 0;
+  };
+  std::size_t sets = 0, wrong = 0, slow = 0;
+  std::string firstWrong;
+  for (std::size_t a = 0; a < 24; ++a)
+    for (std::size_t b = a; b < 24; ++b)
+      for (std::size_t c = b; c < 24; ++c) {
+        const std::set<std::size_t> failing{a, b, c};
+        const auto failsIn = [&](std::size_t lo, std::size_t hi) {
+          Answer x{20, 0};
+          for (const std::size_t j : failing)
+            if (j >= lo && j < hi) x = {10, j};
+          return x;
+        };
+        for (std::size_t lo = 0; lo <= a; ++lo) {
+          Answer found = failsIn(lo, 32);
+          std::size_t calls = 0;
+          ++sets;
+          if (!narrowToFirstFailing(lo, found, failsIn, calls) || found.first != a) {
+            if (wrong++ == 0)
+              firstWrong = "failing {" + std::to_string(a) + ", " + std::to_string(b) + ", " +
+                           std::to_string(c) + "} from " + std::to_string(lo) + ": ended at " +
+                           std::to_string(found.first);
+          }
+          if (calls > 6) ++slow;
+        }
+      }
+  INFO(firstWrong);
+  CHECK(sets > 10000u);
+  CHECK(wrong == 0u);
+  CHECK(slow == 0u);
+  Answer found{10, 9};
+  std::size_t calls = 0;
+  CHECK_FALSE(narrowToFirstFailing(std::size_t{0}, found,
+                                   [](std::size_t, std::size_t) { return Answer{0, 0}; }, calls));
+  CHECK(calls == 1u);
 }
 
 TEST_CASE("the checker's and induction's final questions stop at the deadline while they encode") {
