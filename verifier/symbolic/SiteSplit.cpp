@@ -45,12 +45,18 @@ class Cofactor {
 
   std::size_t codes() const { return std::size_t{1} << site_.size(); }
 
-  void simplify(std::size_t code) {
+  // With `refused`, also that literal (one that reads no site input) taken as false: what the
+  // step does when the site is not attachable.
+  void simplify(std::size_t code, Lit refused = kFalse) {
     for (std::size_t b = 0; b < site_.size(); ++b)
       simp_[varOf(site_[b])] = ((code >> b) & 1u) ? kTrue : kFalse;
+    const auto operand = [&](Lit l) {
+      if (varOf(refused) != 0 && varOf(l) == varOf(refused)) return kFalse ^ ((l ^ refused) & 1u);
+      return of(l);
+    };
     for (const std::uint32_t v : gates_) {
       const Aig::Gate& gate = g_.gateOf(v);
-      Lit a = of(gate.a), b = of(gate.b);
+      Lit a = operand(gate.a), b = operand(gate.b);
       if (a < b) std::swap(a, b);
       Lit r;
       if (b == kFalse || a == negate(b)) {
@@ -386,6 +392,9 @@ struct Query {
         cnf(solver, &deadline),
         frame(fr) {
     solver.connect_terminator(&deadline.terminator());
+    // Nothing on stdout (the CLI's JSON is there): a unit that the root falsifies, which a
+    // small solver may be given, is otherwise reported there.
+    solver.set("quiet", 1);
     frame.rescope(solver, cnf, scope);
   }
   Disposable<CaDiCaL::Solver> owner;
@@ -425,6 +434,7 @@ class SiteQuestions {
     std::vector<bool> scope(design_.size());
     for (std::size_t code = 0; code < cof_.codes(); ++code) {
       deadline_.poll();
+      const Lit attaches = attachesOnly(code);
       cof_.simplify(code);
       for (std::size_t k = 0; k < vars; ++k) {
         const Lit now = reading_.stateAig[k];
@@ -452,7 +462,8 @@ class SiteQuestions {
           scope[i] = std::abs(x.x - at.x) <= 1 || std::abs(x.y - at.y) <= 1;
         }
         Query local(localFrame_, deadline_, &scope, false);
-        const int res = ask(local, touched, stateChanged, defChanged, nextOf, nullptr, nullptr);
+        const int res =
+            ask(local, touched, stateChanged, defChanged, nextOf, attaches, nullptr, nullptr);
         if (res == 0) return false;
         if (res == 20) continue;
       }
@@ -463,7 +474,8 @@ class SiteQuestions {
         exact_->frame.addHypothesis();
       }
       exact_->frame.nextCode();
-      const int res = ask(*exact_, touched, stateChanged, defChanged, nextOf, &asked, &failures);
+      const int res =
+          ask(*exact_, touched, stateChanged, defChanged, nextOf, attaches, &asked, &failures);
       if (res == 0) return false;
     }
     return true;
@@ -498,10 +510,17 @@ class SiteQuestions {
   // Asks whether a step of the current code falsifies a clause of `touched` (0 stopped, 10 a
   // step found, 20 none). With `asked`, finds them all: every clause a step falsifies is
   // recorded in `failures` and left out of `asked`, and the rest asked again.
+  // With `attaches` (not kFalse), only the steps in which that literal of the state before
+  // holds are asked (attachesOnly: the others change nothing).
   int ask(Query& q, std::vector<std::size_t> touched, const std::vector<bool>& stateChanged,
-          const std::vector<bool>& defChanged, const std::vector<Lit>& nextOf,
+          const std::vector<bool>& defChanged, const std::vector<Lit>& nextOf, Lit attaches,
           std::vector<bool>* asked, std::vector<StepFailure>* failures, bool persistent = false) {
     Frame& fr = q.frame;
+    // A single-use solver takes it as a unit, so that what it implies is propagated once at the
+    // root and not again for every clause asked (as an assumption it cost twice the time on a
+    // 2 x 200 rectangle); the exact solver, which asks one code after another, assumes it.
+    const int condition = attaches == kFalse ? 0 : fr.lit(attaches);
+    if (condition != 0 && asked == nullptr) fr.clause({condition});
     const std::size_t vars = inv_.vars(), defs = inv_.defs.size();
     // The state after the step: what changed, as the code's simplified next states.
     nxtState_.assign(vars, 0);
@@ -572,6 +591,7 @@ class SiteQuestions {
     for (;;) {
       for (const int x : f) q.solver.constrain(x);
       q.solver.constrain(0);
+      if (condition != 0 && asked != nullptr) q.solver.assume(condition);
       ++satCalls_;
       const int res = q.solver.solve();
       if (res != 10 || asked == nullptr) return res;
@@ -596,6 +616,23 @@ class SiteQuestions {
       touched.resize(kept), f.resize(kept);
       if (touched.empty()) return 10;
     }
+  }
+
+  // The literal attachable(site) of `code`'s site when the step of that code changes no state
+  // variable wherever it is false, which the cofactor with it taken as false shows (every
+  // latch's next state simplifies to the latch); kFalse where that is not shown (the code
+  // names no cell, the literal is a constant or reads the site, or some next state is not the
+  // latch). The steps it excludes falsify no clause that held before them, so asking only the
+  // steps in which it holds gives the same answers: a shortcut, never a weakening.
+  Lit attachesOnly(std::size_t code) {
+    if (code >= design_.size() || code >= c_.attachable.size()) return kFalse;
+    const Lit a = c_.attachable[code];
+    if (varOf(a) == 0 || cof_.readsSite(varOf(a))) return kFalse;
+    cof_.simplify(code, a);
+    const Aig& g = c_.aig;
+    for (std::size_t l = 0; l < g.latchCount(); ++l)
+      if (cof_.of(g.latch(l).next) != g.latchLit(l)) return kFalse;
+    return a;
   }
 
   const Circuit& c_;
