@@ -28,6 +28,7 @@
 #include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Induction.h"
 #include "verifier/symbolic/Invariant.h"
+#include "verifier/symbolic/SiteSplit.h"
 
 using namespace cairn;
 using namespace cairn::verifier::symbolic;
@@ -607,6 +608,60 @@ TEST_CASE("check-certificate halves a chunk in which several clauses fail down t
   }
   CHECK(cases >= 5u);
   CHECK(halved >= 1u);
+}
+
+TEST_CASE("both checkers refuse a clause that only one far attachment falsifies, however deep "
+          "its definitions") {
+  // A proved invariant plus one clause "the cell farthest from the marker is empty": the marker
+  // alone satisfies it, every earlier clause stays preserved (the hypothesis only grew), and the
+  // one step that falsifies it attaches that far site. The same clause is then asked again
+  // through a chain of definitions hundreds deep that alternates or, and and negation, so that
+  // a checker must follow a change through every level of the chain (the site-by-site checker's
+  // "touched" clauses and definitions) and encode each level in the polarity its use needs.
+  // Both checkers, the monolithic one and the site-by-site one, must name that clause and site;
+  // under `row` and under alg1 (whose attachments read the whole perimeter walk).
+  struct Case {
+    const char* shape;
+    const char* rules;
+  };
+  for (const Case k : {Case{"shapes/real-size/u-20x20.shape", "row"},
+                       Case{"shapes/paper/square-06.shape", "alg1:1C"}}) {
+    const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(k.shape));
+    const Circuit circuit = buildCircuit(design, k.rules);
+    Deadline d(120);
+    const InductionResult proof = proveByInduction(circuit, design, d);
+    INFO(k.shape << " under " << k.rules << ": " << proof.reason);
+    REQUIRE(proof.status == InductionResult::Status::Proved);
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      const geometry::Cell c = design.cells()[i], f = design.cells()[far];
+      if (std::abs(c.x) + std::abs(c.y) > std::abs(f.x) + std::abs(f.y)) far = i;
+    }
+    const geometry::Cell farCell = design.cells()[far];
+    for (const std::size_t depth : {std::size_t{0}, std::size_t{301}}) {
+      Invariant tampered = proof.invariant;
+      Term t = tampered.cell(far);
+      for (std::size_t level = 0; level < depth; ++level) {
+        // or(t), and(t) and or(!t): the value of the far cell, or its negation, at every level.
+        const bool negate = level % 3 == 2;
+        t = tampered.define(level % 3 == 1, {Term{t.ref, t.negated != negate}});
+        if (negate) t.negated = true;
+      }
+      tampered.clauses.push_back({Term{t.ref, !t.negated}});
+      const std::size_t added = tampered.clauses.size() - 1;
+      for (const bool split : {false, true}) {
+        INFO("depth " << depth << (split ? ", site by site" : ", monolithic"));
+        Deadline dc(120);
+        const CertificateCheck c = split
+                                       ? checkInvariantSiteBySite(circuit, design, tampered, dc)
+                                       : checkInvariant(circuit, design, tampered, dc);
+        REQUIRE(c.failed == "step");
+        CHECK(*c.clause == added);
+        REQUIRE(c.site);
+        CHECK(*c.site == farCell);
+      }
+    }
+  }
 }
 
 TEST_CASE("the checker's and induction's final questions stop at the deadline while they encode") {
