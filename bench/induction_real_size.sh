@@ -12,7 +12,11 @@
 # a -auto suffix (the default engine), row-spiral459 row-sq100, and alg1 by induction:
 # 1C-spiral459 1A-spiral459 (edge south) 1C-sq40 1C-sq40k 1A-sq40k (edge south; sq40k has the
 # marker in the south-west corner). The alg1 cases are not in the default list (the 40 x 40 ones
-# take up to 30 minutes each); name them.
+# take up to 30 minutes each); name them. row-sq60 (a 60 x 60 square, marker in the centre) is
+# the `row` case between the 40 x 40 and the 100 x 100 ones, for a loaded machine.
+#
+# With COMPARE_CAIRN=/path/to/cairn, each certificate is also checked by that binary (an older
+# checker, say) right after this one's check, and its time printed beside it ("compare:").
 
 set -euo pipefail
 
@@ -45,6 +49,7 @@ write("sq20k", sq(20), (0, 19))
 write("sq40", sq(40), (20, 20))
 write("sq40k", sq(40), (0, 0))
 write("sq40k-south", sq(40), (0, 0), "south")
+write("sq60", sq(60), (30, 30))
 write("sq100", sq(100), (50, 50))
 # U: 20 wide, base 4 tall, arms 4 wide and 16 tall above it (208 cells).
 write("u208", [(x, y) for x in range(20) for y in range(4)] +
@@ -82,6 +87,11 @@ run() {  # case rules engine design [variant]
     c="$( { /usr/bin/time -f '%e s (cpu %U+%S)' bash -c 'ulimit -v 4194304; "$0" check-certificate \
             "$1" --rules "$2" "${@:4}" "$3" --json >/dev/null; echo "rc=$?" >&2' "$cairn" \
             "$design" "$rules" "$cert" "${variant[@]}"; } 2>&1 | tr '\n' ' ')"
+    if [[ -n "${COMPARE_CAIRN:-}" ]]; then
+      c+=" compare: $( { /usr/bin/time -f '%e s (cpu %U+%S)' bash -c 'ulimit -v 4194304; "$0" \
+            check-certificate "$1" --rules "$2" "${@:4}" "$3" --json >/dev/null; echo "rc=$?" >&2' \
+            "$COMPARE_CAIRN" "$design" "$rules" "$cert" "${variant[@]}"; } 2>&1 | tr '\n' ' ')"
+    fi
   else
     c="no certificate"
   fi
@@ -100,6 +110,7 @@ PY
 for c in "${cases[@]}"; do
   case "$c" in
     row-spiral459) run "$c" row induction spiral459 ;;
+    row-sq60) run "$c" row induction sq60 ;;
     row-sq100) run "$c" row induction sq100 ;;
     1C-spiral459) run "$c" alg1 induction spiral459 1C ;;
     1A-spiral459) run "$c" alg1 induction spiral459-south 1A ;;
