@@ -43,7 +43,8 @@
 // satisfies each clause again, and that no state satisfying all clauses is bad (dead end,
 // blocked or trapped; verifier/symbolic/Circuit.h). It needs nothing of how the clauses were
 // found. It asks less than the prover does: each copy of the definitions is encoded only in the
-// polarity its uses need, and blocked is asked site by site (Invariant.cpp).
+// polarity its uses need (except under alg1, where the full equivalences are cheaper), and
+// blocked is asked site by site (Invariant.cpp).
 
 #include <cstdint>
 #include <optional>
