@@ -28,6 +28,7 @@
 #include "verifier/symbolic/Circuit.h"
 #include "verifier/symbolic/Induction.h"
 #include "verifier/symbolic/Invariant.h"
+#include "verifier/symbolic/SiteSplit.h"
 
 using namespace cairn;
 using namespace cairn::verifier::symbolic;
@@ -607,6 +608,104 @@ TEST_CASE("check-certificate halves a chunk in which several clauses fail down t
   }
   CHECK(cases >= 5u);
   CHECK(halved >= 1u);
+
+  // The halving itself, where the solver above may always have named the first failing clause
+  // at once: an oracle that names the last failing clause of every range it is asked (the worst
+  // a model can do), for every set of one to three failing clauses among the first 24 and every
+  // start at or before the first of them. The halving must end at the first, in at most
+  // log2 of the range plus one calls, and stop when a call stops.
+  struct Answer {
+    int res = 0;
+    std::size_t first = 0;
+  };
+  std::size_t sets = 0, wrong = 0, slow = 0;
+  std::string firstWrong;
+  for (std::size_t a = 0; a < 24; ++a)
+    for (std::size_t b = a; b < 24; ++b)
+      for (std::size_t c = b; c < 24; ++c) {
+        const std::set<std::size_t> failing{a, b, c};
+        const auto failsIn = [&](std::size_t lo, std::size_t hi) {
+          Answer x{20, 0};
+          for (const std::size_t j : failing)
+            if (j >= lo && j < hi) x = {10, j};
+          return x;
+        };
+        for (std::size_t lo = 0; lo <= a; ++lo) {
+          Answer found = failsIn(lo, 32);
+          std::size_t calls = 0;
+          ++sets;
+          if (!narrowToFirstFailing(lo, found, failsIn, calls) || found.first != a) {
+            if (wrong++ == 0)
+              firstWrong = "failing {" + std::to_string(a) + ", " + std::to_string(b) + ", " +
+                           std::to_string(c) + "} from " + std::to_string(lo) + ": ended at " +
+                           std::to_string(found.first);
+          }
+          if (calls > 6) ++slow;
+        }
+      }
+  INFO(firstWrong);
+  CHECK(sets > 10000u);
+  CHECK(wrong == 0u);
+  CHECK(slow == 0u);
+  Answer found{10, 9};
+  std::size_t calls = 0;
+  CHECK_FALSE(narrowToFirstFailing(std::size_t{0}, found,
+                                   [](std::size_t, std::size_t) { return Answer{0, 0}; }, calls));
+  CHECK(calls == 1u);
+}
+
+TEST_CASE("both checkers refuse a clause that only one far attachment falsifies, however deep "
+          "its definitions") {
+  // A proved invariant plus one clause "the cell farthest from the marker is empty": the marker
+  // alone satisfies it, every earlier clause stays preserved (the hypothesis only grew), and the
+  // one step that falsifies it attaches that far site. The same clause is then asked again
+  // through a chain of definitions hundreds deep that alternates or, and and negation, so that
+  // a checker must follow a change through every level of the chain (the site-by-site checker's
+  // "touched" clauses and definitions) and encode each level in the polarity its use needs.
+  // Both checkers, the monolithic one and the site-by-site one, must name that clause and site;
+  // under `row` and under alg1 (whose attachments read the whole perimeter walk).
+  struct Case {
+    const char* shape;
+    const char* rules;
+  };
+  for (const Case k : {Case{"shapes/real-size/u-20x20.shape", "row"},
+                       Case{"shapes/paper/square-06.shape", "alg1:1C"}}) {
+    const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(k.shape));
+    const Circuit circuit = buildCircuit(design, k.rules);
+    Deadline d(120);
+    const InductionResult proof = proveByInduction(circuit, design, d);
+    INFO(k.shape << " under " << k.rules << ": " << proof.reason);
+    REQUIRE(proof.status == InductionResult::Status::Proved);
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      const geometry::Cell c = design.cells()[i], f = design.cells()[far];
+      if (std::abs(c.x) + std::abs(c.y) > std::abs(f.x) + std::abs(f.y)) far = i;
+    }
+    const geometry::Cell farCell = design.cells()[far];
+    for (const std::size_t depth : {std::size_t{0}, std::size_t{301}}) {
+      Invariant tampered = proof.invariant;
+      Term t = tampered.cell(far);
+      for (std::size_t level = 0; level < depth; ++level) {
+        // or(t), and(t) and or(!t): the value of the far cell, or its negation, at every level.
+        const bool negate = level % 3 == 2;
+        t = tampered.define(level % 3 == 1, {Term{t.ref, t.negated != negate}});
+        if (negate) t.negated = true;
+      }
+      tampered.clauses.push_back({Term{t.ref, !t.negated}});
+      const std::size_t added = tampered.clauses.size() - 1;
+      for (const bool split : {false, true}) {
+        INFO("depth " << depth << (split ? ", site by site" : ", monolithic"));
+        Deadline dc(120);
+        const CertificateCheck c = split
+                                       ? checkInvariantSiteBySite(circuit, design, tampered, dc)
+                                       : checkInvariant(circuit, design, tampered, dc);
+        REQUIRE(c.failed == "step");
+        CHECK(*c.clause == added);
+        REQUIRE(c.site);
+        CHECK(*c.site == farCell);
+      }
+    }
+  }
 }
 
 TEST_CASE("the checker's and induction's final questions stop at the deadline while they encode") {
