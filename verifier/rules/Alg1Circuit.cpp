@@ -160,6 +160,10 @@ void encodeAlg1Attachable(symbolic::SiteEncoding& e) {
     throw std::invalid_argument(why);
   Encoder(e).run();
   e.overApproximate = true;  // the bounded look back at the flag (above)
+  // The perimeter walk's long chains of definitions cost the checker's solver more in halves
+  // than whole (the 40 x 40 square's 1C certificate: 106 s of CPU with the halves, 82 s
+  // without; bench/RESULTS.md), where under `row` the halves save a few per cent.
+  e.fullDefinitions = true;
 }
 
 }  // namespace cairn::verifier

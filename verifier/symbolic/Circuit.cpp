@@ -68,6 +68,7 @@ class Builder {
                              std::to_string(n_) + " cells");
     c_.attachable = std::move(e.attachable);
     c_.overApproximate = e.overApproximate;
+    c_.fullDefinitions = e.fullDefinitions;
     go_.assign(n_, kFalse);
     for (std::size_t i = 0; i < n_; ++i) go_[i] = g.andOf(sel[i], c_.attachable[i]);
     c_.next.assign(n_, kTrue);

@@ -50,6 +50,10 @@ struct Circuit {
   // Alg1Circuit.cpp): a proof holds for the rule set, a counterexample may be the
   // abstraction's own and must replay under the rule set before it is reported.
   bool overApproximate = false;
+  // The certificate checker and induction's final questions encode each copy of the invariant's
+  // definitions as full equivalences, not only the polarity its uses need: the encoder's choice
+  // (SiteEncoding::fullDefinitions), by what its solver costs; both encodings are exact.
+  bool fullDefinitions = false;
   Aig aig;
   std::vector<Lit> block;       // per design cell; kTrue for the marker
   std::vector<int> cellLatch;   // per design cell: its latch, -1 for the marker

@@ -536,11 +536,9 @@ StepEncoding encodeCone(Cnf& cnf, const Circuit& circuit, const Invariant& inv,
         if (next) e.nxt.push_back(Cnf::lit(e.map, faceLatchNext(l)));
       }
   // The clauses hold before the step and a clause fails after it (f[j] implies each of its
-  // terms false): each copy of the definitions needs only the half its uses do. Under alg1 the
-  // full equivalences are kept, as the prover encodes them: there the halves cost the solver more
-  // than they save (the 40 x 40 square's 1C certificate: 106 s of CPU with the halves, 82 s
-  // without; bench/RESULTS.md), where under `row` they save a few per cent.
-  if (circuit.rules.rfind("alg1", 0) == 0) {
+  // terms false): each copy of the definitions needs only the half its uses do, unless the
+  // circuit's encoder asks for the full equivalences (Circuit::fullDefinitions).
+  if (circuit.fullDefinitions) {
     e.curDefs = encodeDefinitions(cnf, inv, e.cur);
     if (next) e.nxtDefs = encodeDefinitions(cnf, inv, e.nxt);
     return e;

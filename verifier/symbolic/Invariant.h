@@ -43,7 +43,7 @@
 // satisfies each clause again, and that no state satisfying all clauses is bad (dead end,
 // blocked or trapped; verifier/symbolic/Circuit.h). It needs nothing of how the clauses were
 // found. It asks less than the prover does: each copy of the definitions is encoded only in the
-// polarity its uses need (except under alg1, where the full equivalences are cheaper), and
+// polarity its uses need (unless the circuit's encoder asks for full equivalences), and
 // blocked is asked site by site (Invariant.cpp).
 
 #include <cstdint>

@@ -42,6 +42,9 @@ struct SiteEncoding {
   Deadline* budget = nullptr;        // polled every few hundred cells when set
   std::vector<Lit> attachable = {};  // the result, per design cell
   bool overApproximate = false;      // the result: attachable over-approximates the rule set
+  // The result: invariant checks keep the definitions' full equivalences (Circuit::
+  // fullDefinitions), for an encoding whose solver they cost less than the polarity halves.
+  bool fullDefinitions = false;
   // The design index of each cell's neighbour per Direction (east, north, west, south), -1 where
   // that neighbour is not a design cell.
   std::span<const std::array<int, 4>> neighbours = {};
