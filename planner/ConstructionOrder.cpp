@@ -298,6 +298,7 @@ std::optional<Schedule> tryExact(ScheduleRun& run, std::uint64_t budget) {
   const ExactResult exact = exactSchedule(run.e, o, best);
   s.statesExplored = exact.states;
   s.budgetHit = exact.limit != verifier::Limit::None;
+  s.budgetLimit = exact.limit;
   const bool shorter = exact.found;
   if (shorter) s.rounds = exact.rounds;
   if (!s.budgetHit) s.provenance = {ScheduleStrategy::Exact, budget, s.statesExplored, {}};
@@ -317,8 +318,21 @@ std::optional<Schedule> tryExact(ScheduleRun& run, std::uint64_t budget) {
   }
   s.rounds = greedySchedule.rounds;
   if (s.budgetHit) {
-    s.note = "greedy: the exact search stopped at its budget of " + std::to_string(budget) +
-             " states";
+    switch (exact.limit) {
+      case verifier::Limit::Memory:
+        s.note = "greedy: the exact search stopped at its memory limit of " +
+                 std::to_string(o.maxMemoryBytes) + " bytes";
+        break;
+      case verifier::Limit::Time:
+        s.note = "greedy: the exact search stopped at its time limit";
+        break;
+      case verifier::Limit::Interrupted:
+        s.note = "greedy: the exact search was interrupted";
+        break;
+      default:
+        s.note = "greedy: the exact search stopped at its budget of " + std::to_string(budget) +
+                 " states";
+    }
     return s;  // the greedy's rounds, and its provenance, are kept
   }
   s.method = ScheduleMethod::Exact;

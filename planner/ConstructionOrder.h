@@ -95,7 +95,8 @@ struct Schedule {
   bool optimal = false;  // proven minimal: exact search finished, or greedy met the lower bound
   std::size_t lowerBound = 0;      // ceil((n - 1) / K)
   std::uint64_t statesExplored = 0;  // by the exact search (0 when it did not run)
-  bool budgetHit = false;            // the exact search ran out of states
+  bool budgetHit = false;            // the exact search stopped at a limit before an answer
+  verifier::Limit budgetLimit = verifier::Limit::None;  // which one, when budgetHit
   std::string note;                  // how optimality was decided, in one sentence
   // When !complete: the partial structure where the schedule got stuck (row-major) and why.
   std::vector<geometry::Cell> stuckStructure;

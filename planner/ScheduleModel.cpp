@@ -1,6 +1,8 @@
 #include "planner/ScheduleModel.h"
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <new>
@@ -32,15 +34,28 @@ std::size_t structureWordsFor(std::size_t cells) {
 // of its contents, so that the id (and with it the key order, hence the schedule chosen) does
 // not depend on which thread met a set first. Two different sets with one hash (never seen with
 // a 64-bit hash) take the next free id in the order they are met. Safe from several threads.
+//
+// Memory: the sets ask `budget` for room in chunks of kChunkBytes (so that the budget, which may
+// read the resident set, is not asked once a set), a new chunk once a stored set has filled the
+// last: one set past what was granted at most. The budget records a refusal itself.
 class ProtocolSets {
  public:
-  Word intern(const std::vector<std::string>& set) {
+  template <class Budget>
+  Word intern(const std::vector<std::string>& set, Budget&& budget) {
     std::string joined;
     for (const std::string& s : set) joined += s;
     Word id = std::hash<std::string>{}(joined);
     const std::lock_guard<std::mutex> lock(mutex_);
     for (;; ++id) {
       const auto [it, added] = byId_.try_emplace(id, set);
+      if (added) {
+        used_ += kEntryBytes + set.capacity() * sizeof(std::string);
+        for (const std::string& s : set) used_ += s.capacity() + 1;
+        if (used_ > granted_) {
+          const std::size_t more = std::max(used_ - granted_, kChunkBytes);
+          if (budget(more)) granted_ += more;
+        }
+      }
       if (added || it->second == set) return id;
     }
   }
@@ -50,8 +65,13 @@ class ProtocolSets {
   }
 
  private:
+  // A hash node (key, vector, link, cached hash, the allocator's header) and its bucket.
+  static constexpr std::size_t kEntryBytes =
+      sizeof(Word) + sizeof(std::vector<std::string>) + 3 * sizeof(void*) + 16;
+  static constexpr std::size_t kChunkBytes = std::size_t{64} << 10;
   mutable std::mutex mutex_;
   std::unordered_map<Word, std::vector<std::string>> byId_;
+  std::size_t used_ = 0, granted_ = 0;  // bytes: held (estimated), and granted by the budget
 };
 
 // A state's key: P's structure words with the layer in the top bits of the last one, then (for
@@ -63,6 +83,12 @@ class ProtocolSets {
 // discoverer's rank, then by the round's place in the discoverer's enumeration), and the rounds
 // generated. Layer l + 1's ranks are settled when layer l ends (onLayerEnd), from the
 // (discoverer rank, round place) pairs that expand() recorded; expand() only reads them.
+//
+// Memory: these side tables ask the layered search's budget (setBudget: its chargeModelMemory, which
+// counts them against --max-memory with the search's own pool) before they grow: the discovery
+// lists by their capacity, the node table a chunk of kNodeChunk entries at a time, the protocol
+// sets one set at a time. A refusal stops the search (Limit::Memory, through memoryRefused()),
+// and nothing the model holds afterwards is used for a result.
 template <std::size_t K>
 class ScheduleModel {
  public:
@@ -122,8 +148,10 @@ class ScheduleModel {
     });
     if (record) {
       const std::lock_guard<std::mutex> lock(mutex_);
-      discovered_.insert(discovered_.end(), found.begin(), found.end());
-      expanded_.push_back({rank, place});
+      if (reserveFor(discovered_, found.size()) && reserveFor(expanded_, 1)) {
+        discovered_.insert(discovered_.end(), found.begin(), found.end());
+        expanded_.push_back({rank, place});
+      }
     }
     return c;
   }
@@ -223,11 +251,16 @@ class ScheduleModel {
     } else {
       for (const auto& [rank, rounds] : expanded_) generated += rounds;
       std::uint64_t next = 0;
-      for (const Discovery& d : discovered_)
+      for (const Discovery& d : discovered_) {
+        if (nodes_.size() == nodesCharged_) {
+          if (!charge(kNodeChunk * kNodeBytes)) break;
+          nodesCharged_ += kNodeChunk;
+        }
         if (nodes_
                 .try_emplace(d.node, NodeInfo{static_cast<std::uint16_t>(layer + 1), next, d.rank})
                 .second)
           ++next;
+      }
     }
     generated_ = generated;
     if (maxGenerated_ != 0 && generated_ > maxGenerated_) {
@@ -237,6 +270,11 @@ class ScheduleModel {
     discovered_.clear();
     expanded_.clear();
   }
+
+  // What the side tables ask before they grow: bytes -> whether they may (a refusal stops the
+  // search). Unset: no accounting.
+  void setBudget(std::function<bool(std::size_t)> budget) { budget_ = std::move(budget); }
+  bool memoryRefused() const { return memoryRefused_.load(); }
 
   const std::atomic<bool>* stopFlag() const { return &stop_; }
   bool budgetHit() const { return budgetHit_; }
@@ -260,6 +298,30 @@ class ScheduleModel {
     bool complete;
   };
 
+  // A node table entry as std::unordered_map holds it (key and info, the link, the cached hash,
+  // the allocator's header) and its share of the bucket array (up to two buckets a node, the
+  // table doubling at load 1).
+  static constexpr std::size_t kNodeBytes =
+      sizeof(Key) + sizeof(NodeInfo) + 2 * sizeof(void*) + 16 + 2 * sizeof(void*);
+  static constexpr std::size_t kNodeChunk = 1024;
+
+  bool charge(std::size_t bytes) const {
+    if (!budget_ || budget_(bytes)) return true;
+    memoryRefused_.store(true);
+    stop_.store(true);
+    return false;
+  }
+  // Room in v for `more` entries, the growth asked of the budget first. \pre mutex_ is held.
+  template <class V>
+  bool reserveFor(V& v, std::size_t more) const {
+    const std::size_t need = v.size() + more;
+    if (need <= v.capacity()) return true;
+    const std::size_t cap = std::max(need, 2 * v.capacity());
+    if (!charge((cap - v.capacity()) * sizeof(typename V::value_type))) return false;
+    v.reserve(cap);
+    return true;
+  }
+
   Key nodeKey(const Key& s) const {
     Key k = s;
     k[words_ - 1] &= ~kLayerMask;
@@ -281,7 +343,8 @@ class ScheduleModel {
     Key k{};
     for (std::size_t w = 0; w < words_; ++w) k[w] = p.w[w];
     k[words_ - 1] |= Word{layer} << kLayerShift;
-    if (stateful_ && !complete) k[words_] = sets_.intern(protocols);
+    if (stateful_ && !complete)
+      k[words_] = sets_.intern(protocols, [this](std::size_t bytes) { return charge(bytes); });
     return k;
   }
   // Whether the node expanded with rank `rank` first discovered `next` (a key of the layer after).
@@ -301,6 +364,9 @@ class ScheduleModel {
   mutable ProtocolSets sets_;
   // Written between layers only (endLayer), read by expand() and predecessors(): so no lock.
   std::unordered_map<Key, NodeInfo, NodeHash> nodes_;
+  std::size_t nodesCharged_ = 0;  // entries of nodes_ the budget has granted
+  std::function<bool(std::size_t)> budget_;
+  mutable std::atomic<bool> memoryRefused_{false};
   bool recording_ = true;
   std::uint64_t completeParent_ = 0;  // the first discoverer of the complete structure
   std::uint64_t generated_ = 0;
@@ -339,8 +405,12 @@ ExactResult run(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t 
   ExactResult r;
   try {
     verifier::LayeredSearch<ScheduleModel<K>> layered(model, search);
+    model.setBudget([&layered](std::size_t bytes) { return layered.chargeModelMemory(bytes); });
     const verifier::SearchStats stats = layered.run();
-    r.limit = model.budgetHit() ? verifier::Limit::States : stats.limit;
+    r.memoryBytes = stats.peakMemoryBytes;
+    r.limit = model.memoryRefused() ? verifier::Limit::Memory
+              : model.budgetHit()   ? verifier::Limit::States
+                                    : stats.limit;
     if (!layered.path().empty() && r.limit == verifier::Limit::None) {
       r.rounds = model.roundsOf(layered.path());
       r.found = r.rounds.size() < best;

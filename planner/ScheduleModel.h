@@ -22,7 +22,9 @@
 // state budget counts, as that loop did, the rounds generated until the complete node.
 //
 // What the model keeps beside the layered search's own memory (one entry per node met, like the
-// loop's `seen` set) is not charged to --max-memory's pool; the resident-set check still sees it.
+// loop's `seen` set, the discoveries of the layer being expanded, the protocol-state sets) asks
+// the layered search's budget before it grows, so maxMemoryBytes bounds it with the search's pool:
+// a refusal ends the search with Limit::Memory.
 
 #include <cstdint>
 #include <vector>
@@ -41,6 +43,9 @@ struct ExactResult {
   // budget + 1 when the budget stopped it): what maxStates bounds.
   std::uint64_t states = 0;
   verifier::Limit limit = verifier::Limit::None;  // what stopped it, when something did
+  // What the search counted against maxMemoryBytes at its end: the layered search's pool and
+  // scratch, and the model's tables.
+  std::uint64_t memoryBytes = 0;
 };
 
 // Breadth-first by round for a complete schedule of fewer than `best` rounds (best: the schedule

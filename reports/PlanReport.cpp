@@ -67,9 +67,12 @@ std::string_view planVerdictWord(const BuildPlan& plan) {
 std::string planBudgetAdvice(const BuildPlan& plan) {
   const planner::Schedule& s = plan.schedule;
   if (!s.complete)
-    return s.budgetHit ? "no complete order was found before the exact schedule search reached "
-                         "--max-states, and none was shown impossible: a larger --max-states may "
-                         "find one"
+    return s.budgetHit && s.budgetLimit == verifier::Limit::Memory
+               ? "no complete order was found before the exact schedule search reached "
+                 "--max-memory, and none was shown impossible: a larger --max-memory may find one"
+           : s.budgetHit ? "no complete order was found before the exact schedule search reached "
+                           "--max-states, and none was shown impossible: a larger --max-states "
+                           "may find one"
                        : s.deadEndTrace
                              ? "the greedy schedule reached a dead end of the rule set (the "
                                "counterexample above) and the design is too large for the exact "

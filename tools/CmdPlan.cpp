@@ -1,6 +1,6 @@
 // `cairn plan FILE [--rules NAME] [--variant V] [--robots K] [--robot FILE] [--marker X,Y]
 //  [--seed S] [--json] [--svg OUT] [--order-dot F] [--order-svg F] [--max-states N]
-//  [--order-max-states N] [--drop-time-budget SECONDS]`
+//  [--order-max-states N] [--max-memory BYTES] [--threads N] [--drop-time-budget SECONDS]`
 //
 // A build plan: the schedule of rounds for K robots under a rule set, and for every
 // attachment a gripper drop planned with OMPL against the blocks of earlier rounds plus the other
@@ -9,6 +9,11 @@
 // errors, 3 when no plan was found within the budgets but none was shown impossible, or when the
 // partial order asked for (--order-dot / --order-svg) hit its state cap and the plan itself
 // holds. Files are written atomically, and only once everything was computed.
+//
+// --max-memory and --threads are verify's (the same defaults, service/ExplicitVerify.h): they
+// bound and run the two layered searches, the exact schedule search (which stops at the limit
+// with the greedy schedule kept and the note saying so) and the partial order (which is then
+// incomplete); neither changes what either finds.
 
 #include <chrono>
 #include <cstdio>
@@ -22,6 +27,7 @@
 #include "planner/PartialOrder.h"
 #include "planner/RobotModel.h"
 #include "reports/PlanReport.h"
+#include "service/ExplicitVerify.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
@@ -44,7 +50,9 @@ struct PlanOptions {
   std::string svg;
   std::string orderDot;
   std::string orderSvg;
+  std::string maxMemory;
   unsigned robots = 1;
+  unsigned threads = 0;
   unsigned seed = 1;
   bool json = false;
   std::uint64_t maxStates = 2000000;
@@ -66,10 +74,14 @@ int runPlan(const PlanOptions& o) {
   // drops fail one by one further down, which is harder to read than this one warning.
   warnIfInvalid(o.file, design, "planning", std::nullopt, planner::passageWidth(robot));
 
+  const std::uint64_t maxMemoryBytes = service::memoryLimit(o.maxMemory);
+  const unsigned threads = service::searchThreads(o.threads);
   auto progress = std::make_shared<ProgressLine>("plan");
   planner::BuildPlanOptions options;
   options.schedule.robots = o.robots;
   options.schedule.maxStates = o.maxStates;
+  options.schedule.maxMemoryBytes = maxMemoryBytes;
+  options.schedule.threads = threads;
   options.schedule.progressInterval = 1;
   options.schedule.progress = [progress](const verifier::SearchProgress& p) {
     if (progress->due())
@@ -98,6 +110,8 @@ int runPlan(const PlanOptions& o) {
     if (!o.orderDot.empty() || !o.orderSvg.empty()) {
       planner::PartialOrderOptions po;
       po.maxStates = o.orderMaxStates;
+      po.maxMemoryBytes = maxMemoryBytes;
+      po.threads = threads;
       po.progress = [progress](const verifier::SearchProgress& p) {
         if (progress->due())
           progress->show("partial order, layer " + std::to_string(p.layer) + ", " +
@@ -144,7 +158,7 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
       "Schedule the construction in rounds for K robots under a rule set (every order within a "
       "round allowed; fewest rounds, exactly up to 40 cells) and plan every gripper drop with "
       "OMPL. Exit 0 ok, 1 shown impossible (no complete order exists, or a drop can never be "
-      "made), 2 input error, 3 incomplete: no plan found within --max-states or "
+      "made), 2 input error, 3 incomplete: no plan found within --max-states, --max-memory or "
       "--drop-time-budget but none shown impossible, or the partial order hit its state cap.");
   sub->add_option("FILE", o->file, "shape file (.shape)")->required();
   sub->add_option("--rules", o->rules, "rule set (see `cairn rules`; default row)");
@@ -170,6 +184,13 @@ const CommandRegistration registration(30, [](CLI::App& app) -> std::function<in
                   "states the partial order may enumerate before it is incomplete (default "
                   "2000000; 0: no limit)")
       ->check(wholeNumber(0, maxOf<std::uint64_t>()));
+  sub->add_option("--max-memory", o->maxMemory,
+                  "stop the exact schedule search (the greedy schedule kept) and the partial "
+                  "order (incomplete) before the process uses more than BYTES of memory "
+                  "(suffixes K, M, G, T: powers of 1024; default 80% of the memory available: "
+                  "physical memory, or a cgroup or ulimit bound when lower)");
+  sub->add_option("--threads", o->threads, "search threads (default: 2, or fewer cores)")
+      ->check(wholeNumber(0, kMaxThreads));
   sub->add_option("--drop-time-budget", o->dropTimeBudget,
                   "seconds each drop may take before it fails as no-approach (default 1)")
       ->check(finiteNumber(0, 3600, true));

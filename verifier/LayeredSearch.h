@@ -137,6 +137,12 @@ class LayeredSearch {
   // empty when no state violated a property.
   const std::vector<Key>& path() const { return path_; }
 
+  // For a model that keeps tables of its own beside the search: `bytes` more of them, asked
+  // before they are allocated and counted with the pool against maxMemoryBytes (never given
+  // back). False, and the search stops as at its memory limit, when they do not fit. Safe from
+  // any thread, during run() too.
+  bool chargeModelMemory(std::size_t bytes) { return growScratch(bytes); }
+
  private:
   static constexpr std::size_t kKeysPerBlock = BlockPool::kBlockBytes / sizeof(Key);
   static_assert(kKeysPerBlock >= 1, "a key must fit in a block");
