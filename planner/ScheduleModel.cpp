@@ -84,11 +84,11 @@ class ProtocolSets {
 // generated. Layer l + 1's ranks are settled when layer l ends (onLayerEnd), from the
 // (discoverer rank, round place) pairs that expand() recorded; expand() only reads them.
 //
-// Memory: these side tables ask the layered search's budget (setBudget: its chargeModelMemory, which
-// counts them against --max-memory with the search's own pool) before they grow: the discovery
-// lists by their capacity, the node table a chunk of kNodeChunk entries at a time, the protocol
-// sets one set at a time. A refusal stops the search (Limit::Memory, through memoryRefused()),
-// and nothing the model holds afterwards is used for a result.
+// Memory: these side tables ask the layered search's budget (setBudget: its chargeModelMemory,
+// which counts them against --max-memory with the search's own pool) before they grow: the
+// discovery lists by their capacity, the node table a chunk of kNodeChunk entries at a time, the
+// protocol sets in chunks (ProtocolSets). A refusal stops the search (Limit::Memory, through
+// memoryRefused()), and nothing the model holds afterwards is used for a result.
 template <std::size_t K>
 class ScheduleModel {
  public:
@@ -100,7 +100,6 @@ class ScheduleModel {
         robots_(o.robots),
         best_(best),
         maxGenerated_(o.maxStates),
-        callerCancel_(o.cancel),
         words_(structureWordsFor(e.cells())),
         stateful_(e.protocolBytes() != 0) {
     nodes_.emplace(nodeKey(initial()), NodeInfo{0, 0, 0});
@@ -116,8 +115,9 @@ class ScheduleModel {
   template <class Emit>
   verifier::StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
     verifier::StateCheck c;
-    if (callerCancel_ != nullptr && callerCancel_->load(std::memory_order_relaxed))
-      stop_.store(true, std::memory_order_relaxed);
+    // Past the budget (endLayer), the layer after is expanded as a dead end: no successors and
+    // no goal, so the search ends there without a path.
+    if (budgetHit_) return c;
     if (bitsOf(s) == e_.all()) {
       c.violations = verifier::bitOf(verifier::Property::DeadEnd);  // "the goal", see the header
       return c;
@@ -265,7 +265,6 @@ class ScheduleModel {
     generated_ = generated;
     if (maxGenerated_ != 0 && generated_ > maxGenerated_) {
       budgetHit_ = true;
-      stop_.store(true);
     }
     discovered_.clear();
     expanded_.clear();
@@ -276,7 +275,6 @@ class ScheduleModel {
   void setBudget(std::function<bool(std::size_t)> budget) { budget_ = std::move(budget); }
   bool memoryRefused() const { return memoryRefused_.load(); }
 
-  const std::atomic<bool>* stopFlag() const { return &stop_; }
   bool budgetHit() const { return budgetHit_; }
   std::uint64_t generated() const { return budgetHit_ ? maxGenerated_ + 1 : generated_; }
 
@@ -307,8 +305,7 @@ class ScheduleModel {
 
   bool charge(std::size_t bytes) const {
     if (!budget_ || budget_(bytes)) return true;
-    memoryRefused_.store(true);
-    stop_.store(true);
+    memoryRefused_.store(true);  // the layered search has stopped itself
     return false;
   }
   // Room in v for `more` entries, the growth asked of the budget first. \pre mutex_ is held.
@@ -358,7 +355,6 @@ class ScheduleModel {
   unsigned robots_;
   std::size_t best_;
   std::uint64_t maxGenerated_;
-  const std::atomic<bool>* callerCancel_;
   std::size_t words_;
   bool stateful_;
   mutable ProtocolSets sets_;
@@ -375,7 +371,6 @@ class ScheduleModel {
   mutable std::mutex mutex_;
   mutable std::vector<Discovery> discovered_;
   mutable std::vector<std::pair<std::uint64_t, std::uint64_t>> expanded_;  // rank, rounds
-  mutable std::atomic<bool> stop_{false};
 };
 
 // Hands each layer end to the model.
@@ -399,7 +394,9 @@ ExactResult run(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t 
   verifier::SearchOptions search;
   static_cast<verifier::SearchLimits&>(search) = o;
   search.maxStates = 0;  // the model counts the budget (rounds generated), as the old loop did
-  search.cancel = model.stopFlag();
+  // The caller's flag itself, so that the layered search polls it where it polls the clock:
+  // between pieces of a layer's expansion and between buckets of its merges.
+  search.cancel = o.cancel;
   search.threads = o.threads;
   search.listener = &listener;
   ExactResult r;

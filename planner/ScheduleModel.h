@@ -50,7 +50,13 @@ struct ExactResult {
 
 // Breadth-first by round for a complete schedule of fewer than `best` rounds (best: the schedule
 // in hand; SIZE_MAX when there is none). o's limits and threads bound the search; a limit, or the
-// system refusing memory (reported as Limit::Memory), ends it with found = false.
+// system refusing memory (reported as Limit::Memory), ends it with found = false. When each is
+// noticed: o.cancel, an interruption and the time limit where the layered search polls its clock
+// (every few pieces of a layer's expansion, every bucket of a merge: a bucket's successors fit in
+// the L2 cache, so well under a millisecond); maxMemoryBytes before the model's tables or the
+// search's pool grow; maxStates at each layer end, after which the layer's successors are still
+// merged (about as long as generating them took) and then checked as dead ends, without
+// successors, which ends the search.
 ExactResult exactSchedule(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best);
 
 }  // namespace cairn::planner::schedule
