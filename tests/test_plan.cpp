@@ -365,3 +365,66 @@ TEST_CASE("cairn plan exit codes and messages") {
   std::remove(svg.c_str());
   std::remove(dot.c_str());
 }
+
+namespace {
+
+// The document without what the clock decides: every "..._seconds" field, at any depth.
+nlohmann::json withoutSeconds(nlohmann::json j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string& k = it.key();
+      if (k.size() >= 8 && k.compare(k.size() - 8, 8, "_seconds") == 0) continue;
+      out[k] = withoutSeconds(it.value());
+    }
+    return out;
+  }
+  if (j.is_array())
+    for (auto& e : j) e = withoutSeconds(e);
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("cairn plan --threads: the plan does not depend on the search threads") {
+  // Designs whose exact schedule search runs (thousands of states on the squares), under rule
+  // sets with and without protocol state, and one with the partial order too.
+  const std::vector<std::string> runs = {
+      sourcePath("shapes/default.shape") + " --rules row --robots 3 --order-dot /dev/null",
+      sourcePath("shapes/paper/square-05.shape") + " --rules row --robots 2",
+      sourcePath("shapes/paper/square-06.shape") + " --rules alg1 --variant 1B --robots 2",
+      sourcePath("shapes/paper/square-06.shape") + " --rules row --robots 3",
+  };
+  for (const std::string& run : runs) {
+    INFO(run);
+    const auto one = runCairn("plan " + run + " --json --threads 1");
+    const auto two = runCairn("plan " + run + " --json --threads 2");
+    REQUIRE(one.exitCode == 0);
+    REQUIRE(two.exitCode == 0);
+    const nlohmann::json a = withoutSeconds(nlohmann::json::parse(one.out));
+    CHECK(a["exact_states"].get<std::uint64_t>() > 100);
+    CHECK(a == withoutSeconds(nlohmann::json::parse(two.out)));
+  }
+  const auto bad = runCairn("plan " + sourcePath("shapes/default.shape") + " --threads many");
+  CHECK(bad.exitCode == 2);
+}
+
+TEST_CASE(
+    "cairn plan --max-memory stops the exact schedule search: the greedy kept, with the note") {
+  const std::string base =
+      "plan " + sourcePath("shapes/default.shape") + " --rules row --robots 3 --json";
+  const auto free = runCairn(base);
+  REQUIRE(free.exitCode == 0);
+  const auto f = nlohmann::json::parse(free.out);
+  REQUIRE(f["method"] == "exact");
+  REQUIRE(f["rounds"] == 6);
+  const auto capped = runCairn(base + " --max-memory 1M");
+  CHECK(capped.exitCode == 0);  // the greedy's plan is complete: only its optimality is open
+  const auto c = nlohmann::json::parse(capped.out);
+  CHECK(c["method"] == "greedy");
+  CHECK(c["rounds"] == 7);
+  CHECK(c["optimal"] == false);
+  CHECK(c["note"] == "greedy: the exact search stopped at its memory limit of 1048576 bytes");
+  const auto bad = runCairn(base + " --max-memory lots");
+  CHECK(bad.exitCode == 2);
+}

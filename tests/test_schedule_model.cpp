@@ -21,9 +21,11 @@
 #include <vector>
 
 #include "geometry/ShapeMap.h"
+#include "geometry/ShapeParser.h"
 #include "planner/ConstructionOrder.h"
 #include "planner/ScheduleModel.h"
 #include "planner/ScheduleProblem.h"
+#include "verifier/DesignMasks.h"
 #include "verifier/RuleSet.h"
 
 using cairn::geometry::Cell;
@@ -58,6 +60,7 @@ struct OldResult {
   std::vector<std::vector<Cell>> rounds;
   std::uint64_t generated = 0;  // Schedule::statesExplored
   bool budgetHit = false;
+  std::size_t nodes = 0;  // its `seen` set's size at the end
 };
 
 // The old exact search: breadth-first by round over nodes, each node expanded in the first
@@ -103,6 +106,7 @@ OldResult oldExactSearch(const ScheduleProblem& e, unsigned robots, std::size_t 
                    return true;
                  });
     }
+    r.nodes = seen.size();
     if (r.budgetHit) return r;
     layers.push_back(std::move(next));
     if (found) {
@@ -280,5 +284,35 @@ TEST_CASE("the exact schedule search's limits end it as before: the greedy kept,
     const ExactResult r = exactSchedule(e, o, std::numeric_limits<std::size_t>::max());
     CHECK(r.limit == cairn::verifier::Limit::Memory);
     CHECK_FALSE(r.found);
+    const cairn::planner::Schedule s = cairn::planner::scheduleRounds(d, *rules, "row", o);
+    if (s.lowerBound != s.rounds.size()) {
+      CHECK(s.budgetHit);
+      CHECK(s.budgetLimit == cairn::verifier::Limit::Memory);
+      CHECK(s.method == cairn::planner::ScheduleMethod::Greedy);
+      CHECK_FALSE(s.optimal);
+      CHECK(s.note == "greedy: the exact search stopped at its memory limit of 1 bytes");
+    }
   }
+}
+
+// The model's own tables (one entry per node met, like the old loop's `seen` set, and each
+// layer's discoveries) are counted with the layered search's pool against maxMemoryBytes: what
+// the search counted covers at least the node keys the old loop held (without the model's
+// tables, the pool holds the layers compressed, a few bytes a state, and falls short).
+TEST_CASE("the exact schedule search counts its own tables against the memory limit") {
+  const ShapeMap d = cairn::geometry::readShapeFile(std::string(CAIRN_SOURCE_DIR) +
+                                                    "/shapes/paper/square-06.shape");
+  const auto rules = cairn::verifier::ruleSetNamed("alg1").make(d, "1B");
+  const ScheduleProblem e(d, *rules);
+  cairn::planner::ScheduleOptions o;
+  o.robots = 2;
+  o.maxStates = 0;
+  const OldResult old = oldExactSearch(e, 2, std::numeric_limits<std::size_t>::max(), 0);
+  const ExactResult full = exactSchedule(e, o, std::numeric_limits<std::size_t>::max());
+  REQUIRE(full.limit == cairn::verifier::Limit::None);
+  REQUIRE(full.states == old.generated);
+  REQUIRE(old.nodes > 1000);  // large enough that its tables outweigh the pool's blocks
+  INFO("nodes " << old.nodes << ", counted " << full.memoryBytes << " bytes");
+  const std::size_t keyBytes = sizeof(Word) * (cairn::verifier::paddedWordsFor(e.cells()) + 1);
+  CHECK(full.memoryBytes >= old.nodes * 4 * keyBytes);
 }
