@@ -10,6 +10,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "verifier/Interrupt.h"
 #include "verifier/KeyCoding.h"
 #include "verifier/LayeredSearch.h"
 #include "verifier/Property.h"
@@ -100,6 +101,7 @@ class ScheduleModel {
         robots_(o.robots),
         best_(best),
         maxGenerated_(o.maxStates),
+        cancel_(o.cancel),
         words_(structureWordsFor(e.cells())),
         stateful_(e.protocolBytes() != 0) {
     nodes_.emplace(nodeKey(initial()), NodeInfo{0, 0, 0});
@@ -133,7 +135,17 @@ class ScheduleModel {
     std::uint64_t place = 0;
     RoundEnumerator rounds(e_, robots_);
     const std::size_t n = e_.cells();
+    bool cut = false;
     rounds.run(node, [&](const std::vector<std::size_t>&, const SubsetEntry& full) {
+      // One state may have thousands of rounds (K = 4 on 36 cells: milliseconds each), and the
+      // layered search polls between pieces of hundreds of states: so a cancel or an interrupt is
+      // also looked for here, every 64 rounds. A state cut short is never used: the search stops
+      // at its next poll, which sees the same flag, and reports Interrupted. Never in the
+      // walk-back, which must see every transition of the discovery tree.
+      if (record && (place & 63) == 63 && cancelled()) {
+        cut = true;
+        return false;
+      }
       const std::uint64_t here = place++;
       const std::size_t remaining = n - full.p.count();
       if (layer + 1 + (remaining + robots_ - 1) / robots_ >= best_) return true;
@@ -146,7 +158,7 @@ class ScheduleModel {
       if (record) found.push_back({rank, here, nodeKey(next), remaining == 0});
       return true;
     });
-    if (record) {
+    if (record && !cut) {
       const std::lock_guard<std::mutex> lock(mutex_);
       if (reserveFor(discovered_, found.size()) && reserveFor(expanded_, 1)) {
         discovered_.insert(discovered_.end(), found.begin(), found.end());
@@ -303,6 +315,10 @@ class ScheduleModel {
       sizeof(Key) + sizeof(NodeInfo) + 2 * sizeof(void*) + 16 + 2 * sizeof(void*);
   static constexpr std::size_t kNodeChunk = 1024;
 
+  bool cancelled() const {
+    return (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) ||
+           verifier::interruptRequested();
+  }
   bool charge(std::size_t bytes) const {
     if (!budget_ || budget_(bytes)) return true;
     memoryRefused_.store(true);  // the layered search has stopped itself
@@ -355,6 +371,7 @@ class ScheduleModel {
   unsigned robots_;
   std::size_t best_;
   std::uint64_t maxGenerated_;
+  const std::atomic<bool>* cancel_;  // the caller's, as the layered search polls it too
   std::size_t words_;
   bool stateful_;
   mutable ProtocolSets sets_;

@@ -53,7 +53,8 @@ struct ExactResult {
 // system refusing memory (reported as Limit::Memory), ends it with found = false. When each is
 // noticed: o.cancel, an interruption and the time limit where the layered search polls its clock
 // (every few pieces of a layer's expansion, every bucket of a merge: a bucket's successors fit in
-// the L2 cache, so well under a millisecond); maxMemoryBytes before the model's tables or the
+// the L2 cache, so well under a millisecond), and o.cancel and an interruption also every 64
+// rounds of one state's enumeration; maxMemoryBytes before the model's tables or the
 // search's pool grow; maxStates at each layer end, after which the layer's successors are still
 // merged (about as long as generating them took) and then checked as dead ends, without
 // successors, which ends the search.
