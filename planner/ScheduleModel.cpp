@@ -1,6 +1,8 @@
 #include "planner/ScheduleModel.h"
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <new>
@@ -8,6 +10,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "verifier/Interrupt.h"
 #include "verifier/KeyCoding.h"
 #include "verifier/LayeredSearch.h"
 #include "verifier/Property.h"
@@ -32,15 +35,28 @@ std::size_t structureWordsFor(std::size_t cells) {
 // of its contents, so that the id (and with it the key order, hence the schedule chosen) does
 // not depend on which thread met a set first. Two different sets with one hash (never seen with
 // a 64-bit hash) take the next free id in the order they are met. Safe from several threads.
+//
+// Memory: the sets ask `budget` for room in chunks of kChunkBytes (so that the budget, which may
+// read the resident set, is not asked once a set), a new chunk once a stored set has filled the
+// last: one set past what was granted at most. The budget records a refusal itself.
 class ProtocolSets {
  public:
-  Word intern(const std::vector<std::string>& set) {
+  template <class Budget>
+  Word intern(const std::vector<std::string>& set, Budget&& budget) {
     std::string joined;
     for (const std::string& s : set) joined += s;
     Word id = std::hash<std::string>{}(joined);
     const std::lock_guard<std::mutex> lock(mutex_);
     for (;; ++id) {
       const auto [it, added] = byId_.try_emplace(id, set);
+      if (added) {
+        used_ += kEntryBytes + set.capacity() * sizeof(std::string);
+        for (const std::string& s : set) used_ += s.capacity() + 1;
+        if (used_ > granted_) {
+          const std::size_t more = std::max(used_ - granted_, kChunkBytes);
+          if (budget(more)) granted_ += more;
+        }
+      }
       if (added || it->second == set) return id;
     }
   }
@@ -50,8 +66,13 @@ class ProtocolSets {
   }
 
  private:
+  // A hash node (key, vector, link, cached hash, the allocator's header) and its bucket.
+  static constexpr std::size_t kEntryBytes =
+      sizeof(Word) + sizeof(std::vector<std::string>) + 3 * sizeof(void*) + 16;
+  static constexpr std::size_t kChunkBytes = std::size_t{64} << 10;
   mutable std::mutex mutex_;
   std::unordered_map<Word, std::vector<std::string>> byId_;
+  std::size_t used_ = 0, granted_ = 0;  // bytes: held (estimated), and granted by the budget
 };
 
 // A state's key: P's structure words with the layer in the top bits of the last one, then (for
@@ -63,6 +84,12 @@ class ProtocolSets {
 // discoverer's rank, then by the round's place in the discoverer's enumeration), and the rounds
 // generated. Layer l + 1's ranks are settled when layer l ends (onLayerEnd), from the
 // (discoverer rank, round place) pairs that expand() recorded; expand() only reads them.
+//
+// Memory: these side tables ask the layered search's budget (setBudget: its chargeModelMemory,
+// which counts them against --max-memory with the search's own pool) before they grow: the
+// discovery lists by their capacity, the node table a chunk of kNodeChunk entries at a time, the
+// protocol sets in chunks (ProtocolSets). A refusal stops the search (Limit::Memory, through
+// memoryRefused()), and nothing the model holds afterwards is used for a result.
 template <std::size_t K>
 class ScheduleModel {
  public:
@@ -74,7 +101,7 @@ class ScheduleModel {
         robots_(o.robots),
         best_(best),
         maxGenerated_(o.maxStates),
-        callerCancel_(o.cancel),
+        cancel_(o.cancel),
         words_(structureWordsFor(e.cells())),
         stateful_(e.protocolBytes() != 0) {
     nodes_.emplace(nodeKey(initial()), NodeInfo{0, 0, 0});
@@ -90,8 +117,9 @@ class ScheduleModel {
   template <class Emit>
   verifier::StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
     verifier::StateCheck c;
-    if (callerCancel_ != nullptr && callerCancel_->load(std::memory_order_relaxed))
-      stop_.store(true, std::memory_order_relaxed);
+    // Past the budget (endLayer), the layer after is expanded as a dead end: no successors and
+    // no goal, so the search ends there without a path.
+    if (budgetHit_) return c;
     if (bitsOf(s) == e_.all()) {
       c.violations = verifier::bitOf(verifier::Property::DeadEnd);  // "the goal", see the header
       return c;
@@ -107,7 +135,17 @@ class ScheduleModel {
     std::uint64_t place = 0;
     RoundEnumerator rounds(e_, robots_);
     const std::size_t n = e_.cells();
+    bool cut = false;
     rounds.run(node, [&](const std::vector<std::size_t>&, const SubsetEntry& full) {
+      // One state may have thousands of rounds (K = 4 on 36 cells: milliseconds each), and the
+      // layered search polls between pieces of hundreds of states: so a cancel or an interrupt is
+      // also looked for here, every 64 rounds. A state cut short is never used: the search stops
+      // at its next poll, which sees the same flag, and reports Interrupted. Never in the
+      // walk-back, which must see every transition of the discovery tree.
+      if (record && (place & 63) == 63 && cancelled()) {
+        cut = true;
+        return false;
+      }
       const std::uint64_t here = place++;
       const std::size_t remaining = n - full.p.count();
       if (layer + 1 + (remaining + robots_ - 1) / robots_ >= best_) return true;
@@ -120,10 +158,12 @@ class ScheduleModel {
       if (record) found.push_back({rank, here, nodeKey(next), remaining == 0});
       return true;
     });
-    if (record) {
+    if (record && !cut) {
       const std::lock_guard<std::mutex> lock(mutex_);
-      discovered_.insert(discovered_.end(), found.begin(), found.end());
-      expanded_.push_back({rank, place});
+      if (reserveFor(discovered_, found.size()) && reserveFor(expanded_, 1)) {
+        discovered_.insert(discovered_.end(), found.begin(), found.end());
+        expanded_.push_back({rank, place});
+      }
     }
     return c;
   }
@@ -223,22 +263,30 @@ class ScheduleModel {
     } else {
       for (const auto& [rank, rounds] : expanded_) generated += rounds;
       std::uint64_t next = 0;
-      for (const Discovery& d : discovered_)
+      for (const Discovery& d : discovered_) {
+        if (nodes_.size() == nodesCharged_) {
+          if (!charge(kNodeChunk * kNodeBytes)) break;
+          nodesCharged_ += kNodeChunk;
+        }
         if (nodes_
                 .try_emplace(d.node, NodeInfo{static_cast<std::uint16_t>(layer + 1), next, d.rank})
                 .second)
           ++next;
+      }
     }
     generated_ = generated;
     if (maxGenerated_ != 0 && generated_ > maxGenerated_) {
       budgetHit_ = true;
-      stop_.store(true);
     }
     discovered_.clear();
     expanded_.clear();
   }
 
-  const std::atomic<bool>* stopFlag() const { return &stop_; }
+  // What the side tables ask before they grow: bytes -> whether they may (a refusal stops the
+  // search). Unset: no accounting.
+  void setBudget(std::function<bool(std::size_t)> budget) { budget_ = std::move(budget); }
+  bool memoryRefused() const { return memoryRefused_.load(); }
+
   bool budgetHit() const { return budgetHit_; }
   std::uint64_t generated() const { return budgetHit_ ? maxGenerated_ + 1 : generated_; }
 
@@ -259,6 +307,33 @@ class ScheduleModel {
     Key node;             // the successor, without its layer
     bool complete;
   };
+
+  // A node table entry as std::unordered_map holds it (key and info, the link, the cached hash,
+  // the allocator's header) and its share of the bucket array (up to two buckets a node, the
+  // table doubling at load 1).
+  static constexpr std::size_t kNodeBytes =
+      sizeof(Key) + sizeof(NodeInfo) + 2 * sizeof(void*) + 16 + 2 * sizeof(void*);
+  static constexpr std::size_t kNodeChunk = 1024;
+
+  bool cancelled() const {
+    return (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) ||
+           verifier::interruptRequested();
+  }
+  bool charge(std::size_t bytes) const {
+    if (!budget_ || budget_(bytes)) return true;
+    memoryRefused_.store(true);  // the layered search has stopped itself
+    return false;
+  }
+  // Room in v for `more` entries, the growth asked of the budget first. \pre mutex_ is held.
+  template <class V>
+  bool reserveFor(V& v, std::size_t more) const {
+    const std::size_t need = v.size() + more;
+    if (need <= v.capacity()) return true;
+    const std::size_t cap = std::max(need, 2 * v.capacity());
+    if (!charge((cap - v.capacity()) * sizeof(typename V::value_type))) return false;
+    v.reserve(cap);
+    return true;
+  }
 
   Key nodeKey(const Key& s) const {
     Key k = s;
@@ -281,7 +356,8 @@ class ScheduleModel {
     Key k{};
     for (std::size_t w = 0; w < words_; ++w) k[w] = p.w[w];
     k[words_ - 1] |= Word{layer} << kLayerShift;
-    if (stateful_ && !complete) k[words_] = sets_.intern(protocols);
+    if (stateful_ && !complete)
+      k[words_] = sets_.intern(protocols, [this](std::size_t bytes) { return charge(bytes); });
     return k;
   }
   // Whether the node expanded with rank `rank` first discovered `next` (a key of the layer after).
@@ -295,12 +371,15 @@ class ScheduleModel {
   unsigned robots_;
   std::size_t best_;
   std::uint64_t maxGenerated_;
-  const std::atomic<bool>* callerCancel_;
+  const std::atomic<bool>* cancel_;  // the caller's, as the layered search polls it too
   std::size_t words_;
   bool stateful_;
   mutable ProtocolSets sets_;
   // Written between layers only (endLayer), read by expand() and predecessors(): so no lock.
   std::unordered_map<Key, NodeInfo, NodeHash> nodes_;
+  std::size_t nodesCharged_ = 0;  // entries of nodes_ the budget has granted
+  std::function<bool(std::size_t)> budget_;
+  mutable std::atomic<bool> memoryRefused_{false};
   bool recording_ = true;
   std::uint64_t completeParent_ = 0;  // the first discoverer of the complete structure
   std::uint64_t generated_ = 0;
@@ -309,7 +388,6 @@ class ScheduleModel {
   mutable std::mutex mutex_;
   mutable std::vector<Discovery> discovered_;
   mutable std::vector<std::pair<std::uint64_t, std::uint64_t>> expanded_;  // rank, rounds
-  mutable std::atomic<bool> stop_{false};
 };
 
 // Hands each layer end to the model.
@@ -333,14 +411,20 @@ ExactResult run(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t 
   verifier::SearchOptions search;
   static_cast<verifier::SearchLimits&>(search) = o;
   search.maxStates = 0;  // the model counts the budget (rounds generated), as the old loop did
-  search.cancel = model.stopFlag();
+  // The caller's flag itself, so that the layered search polls it where it polls the clock:
+  // between pieces of a layer's expansion and between buckets of its merges.
+  search.cancel = o.cancel;
   search.threads = o.threads;
   search.listener = &listener;
   ExactResult r;
   try {
     verifier::LayeredSearch<ScheduleModel<K>> layered(model, search);
+    model.setBudget([&layered](std::size_t bytes) { return layered.chargeModelMemory(bytes); });
     const verifier::SearchStats stats = layered.run();
-    r.limit = model.budgetHit() ? verifier::Limit::States : stats.limit;
+    r.memoryBytes = stats.peakMemoryBytes;
+    r.limit = model.memoryRefused() ? verifier::Limit::Memory
+              : model.budgetHit()   ? verifier::Limit::States
+                                    : stats.limit;
     if (!layered.path().empty() && r.limit == verifier::Limit::None) {
       r.rounds = model.roundsOf(layered.path());
       r.found = r.rounds.size() < best;

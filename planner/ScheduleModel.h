@@ -22,7 +22,9 @@
 // state budget counts, as that loop did, the rounds generated until the complete node.
 //
 // What the model keeps beside the layered search's own memory (one entry per node met, like the
-// loop's `seen` set) is not charged to --max-memory's pool; the resident-set check still sees it.
+// loop's `seen` set, the discoveries of the layer being expanded, the protocol-state sets) asks
+// the layered search's budget before it grows, so maxMemoryBytes bounds it with the search's pool:
+// a refusal ends the search with Limit::Memory.
 
 #include <cstdint>
 #include <vector>
@@ -41,11 +43,21 @@ struct ExactResult {
   // budget + 1 when the budget stopped it): what maxStates bounds.
   std::uint64_t states = 0;
   verifier::Limit limit = verifier::Limit::None;  // what stopped it, when something did
+  // What the search counted against maxMemoryBytes at its end: the layered search's pool and
+  // scratch, and the model's tables.
+  std::uint64_t memoryBytes = 0;
 };
 
 // Breadth-first by round for a complete schedule of fewer than `best` rounds (best: the schedule
 // in hand; SIZE_MAX when there is none). o's limits and threads bound the search; a limit, or the
-// system refusing memory (reported as Limit::Memory), ends it with found = false.
+// system refusing memory (reported as Limit::Memory), ends it with found = false. When each is
+// noticed: o.cancel, an interruption and the time limit where the layered search polls its clock
+// (every few pieces of a layer's expansion, every bucket of a merge: a bucket's successors fit in
+// the L2 cache, so well under a millisecond), and o.cancel and an interruption also every 64
+// rounds of one state's enumeration; maxMemoryBytes before the model's tables or the
+// search's pool grow; maxStates at each layer end, after which the layer's successors are still
+// merged (about as long as generating them took) and then checked as dead ends, without
+// successors, which ends the search.
 ExactResult exactSchedule(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best);
 
 }  // namespace cairn::planner::schedule
