@@ -133,6 +133,10 @@ class ScheduleModel {
     const Node node = nodeOf(s);
     std::vector<Discovery> found;
     std::uint64_t place = 0;
+    // Past the budget within this layer, only a complete successor is still kept: the old loop
+    // either reached it within its budget or stopped, which the layer end decides from every
+    // state's round count, while the layer's other successors would only take memory.
+    const bool cutLayer = record && layerCut_.load(std::memory_order_relaxed);
     RoundEnumerator rounds(e_, robots_);
     const std::size_t n = e_.cells();
     bool cut = false;
@@ -149,6 +153,7 @@ class ScheduleModel {
       const std::uint64_t here = place++;
       const std::size_t remaining = n - full.p.count();
       if (layer + 1 + (remaining + robots_ - 1) / robots_ >= best_) return true;
+      if (cutLayer && remaining != 0) return true;
       const Key next = keyOf(full.p, layer + 1, full.protocols, remaining == 0);
       // After the search (the walk-back): the transitions of the old loop's discovery tree only,
       // so that the walk-back takes each node's first discoverer, as its parent links did.
@@ -164,6 +169,9 @@ class ScheduleModel {
         discovered_.insert(discovered_.end(), found.begin(), found.end());
         expanded_.push_back({rank, place});
       }
+      layerRounds_ += place;
+      if (maxGenerated_ != 0 && generated_ + layerRounds_ > maxGenerated_)
+        layerCut_.store(true, std::memory_order_relaxed);
     }
     return c;
   }
@@ -280,6 +288,8 @@ class ScheduleModel {
     }
     discovered_.clear();
     expanded_.clear();
+    layerRounds_ = 0;
+    layerCut_ = false;
   }
 
   // What the side tables ask before they grow: bytes -> whether they may (a refusal stops the
@@ -388,6 +398,10 @@ class ScheduleModel {
   mutable std::mutex mutex_;
   mutable std::vector<Discovery> discovered_;
   mutable std::vector<std::pair<std::uint64_t, std::uint64_t>> expanded_;  // rank, rounds
+  // The rounds the layer's expanded states have generated so far, and whether that took the
+  // count past the budget (expand() then keeps complete successors only).
+  mutable std::atomic<std::uint64_t> layerRounds_{0};
+  mutable std::atomic<bool> layerCut_{false};
 };
 
 // Hands each layer end to the model.

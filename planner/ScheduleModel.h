@@ -55,9 +55,11 @@ struct ExactResult {
 // (every few pieces of a layer's expansion, every bucket of a merge: a bucket's successors fit in
 // the L2 cache, so well under a millisecond), and o.cancel and an interruption also every 64
 // rounds of one state's enumeration; maxMemoryBytes before the model's tables or the
-// search's pool grow; maxStates at each layer end, after which the layer's successors are still
-// merged (about as long as generating them took) and then checked as dead ends, without
-// successors, which ends the search.
+// search's pool grow; maxStates at each layer end (the count is the old loop's, which depends on
+// every state of the layer), but once the states expanded so far have passed it the layer keeps
+// only a complete successor, so the memory stays near what the budget's successors take; the
+// layer's rounds are still enumerated to the end (that time is not bounded by the budget), its
+// successors merged and then checked as dead ends, which ends the search.
 ExactResult exactSchedule(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t best);
 
 }  // namespace cairn::planner::schedule
