@@ -25,6 +25,7 @@
 #include "planner/ConstructionOrder.h"
 #include "planner/ScheduleModel.h"
 #include "planner/ScheduleProblem.h"
+#include "tests/RandomDesign.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/RuleSet.h"
 
@@ -34,26 +35,7 @@ using namespace cairn::planner::schedule;
 
 namespace {
 
-// A random polyomino of `n` cells grown from (0, 0), with the marker moved to a random cell.
-ShapeMap randomDesign(std::mt19937& rng, int n) {
-  std::vector<Cell> cells{{0, 0}};
-  std::set<Cell> have{{0, 0}};
-  while (static_cast<int>(cells.size()) < n) {
-    std::vector<Cell> frontier;
-    for (Cell c : cells)
-      for (cairn::geometry::Direction d : cairn::geometry::kDirections)
-        if (!have.count(neighbour(c, d))) frontier.push_back(neighbour(c, d));
-    std::sort(frontier.begin(), frontier.end());
-    frontier.erase(std::unique(frontier.begin(), frontier.end()), frontier.end());
-    const Cell pick =
-        frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng)];
-    cells.push_back(pick);
-    have.insert(pick);
-  }
-  const ShapeMap s(cells);
-  const Cell marker = s.cells()[std::uniform_int_distribution<std::size_t>(0, s.size() - 1)(rng)];
-  return s.withMarkerAt(marker);
-}
+using cairn::test::randomDesign;
 
 struct OldResult {
   bool found = false;  // a schedule shorter than `best`, in `rounds`

@@ -15,6 +15,7 @@
 #include "geometry/ShapeMap.h"
 #include "geometry/ShapeParser.h"
 #include "tests/CliRunner.h"
+#include "tests/RandomDesign.h"
 #include "verifier/BlockPool.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
@@ -142,27 +143,7 @@ class Reference {
 
 // ---- helpers ------------------------------------------------------------------------------------
 
-// A random polyomino of `n` cells grown from (0, 0), with the marker moved to a random cell.
-// Growth picks among all empty neighbours, so holes and ragged rows occur.
-ShapeMap randomDesign(std::mt19937& rng, int n) {
-  std::vector<Cell> cells{{0, 0}};
-  std::set<Cell> have{{0, 0}};
-  while (static_cast<int>(cells.size()) < n) {
-    std::vector<Cell> frontier;
-    for (Cell c : cells)
-      for (Direction d : cairn::geometry::kDirections)
-        if (!have.count(neighbour(c, d))) frontier.push_back(neighbour(c, d));
-    std::sort(frontier.begin(), frontier.end());
-    frontier.erase(std::unique(frontier.begin(), frontier.end()), frontier.end());
-    const Cell pick =
-        frontier[std::uniform_int_distribution<std::size_t>(0, frontier.size() - 1)(rng)];
-    cells.push_back(pick);
-    have.insert(pick);
-  }
-  const ShapeMap s(cells);
-  const Cell marker = s.cells()[std::uniform_int_distribution<std::size_t>(0, s.size() - 1)(rng)];
-  return s.withMarkerAt(marker);
-}
+using cairn::test::randomDesign;
 
 Verification verify(const ShapeMap& d, const std::string& rule, bool all, unsigned threads = 2) {
   const auto rules = ruleSetNamed(rule).make(d, "");
