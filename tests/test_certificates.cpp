@@ -534,9 +534,7 @@ TEST_CASE("check-certificate names the first clause a step falsifies, as one cal
           if (weak.clauses[j].size() < 2) continue;
           const Term last = weak.clauses[j].back();
           weak.clauses[j].pop_back();
-          bool holds = false;
-          for (Term t : weak.clauses[j]) holds = holds || termValue(weak, init, initDefs, t);
-          if (!holds) weak.clauses[j].push_back(last);
+          if (!clauseValue(weak, init, initDefs, weak.clauses[j])) weak.clauses[j].push_back(last);
         }
       }
       Deadline dc(120);
@@ -560,9 +558,7 @@ TEST_CASE("check-certificate names the first clause a step falsifies, as one cal
       for (const geometry::Cell cell : c.state) after[static_cast<std::size_t>(design.indexOf(cell))] = true;
       after[static_cast<std::size_t>(design.indexOf(*c.site))] = true;
       const std::vector<bool> defs = evaluateDefinitions(weak, after);
-      bool holds = false;
-      for (Term t : weak.clauses[*c.clause]) holds = holds || termValue(weak, after, defs, t);
-      CHECK(!holds);
+      CHECK(!clauseValue(weak, after, defs, weak.clauses[*c.clause]));
     }
   }
   // Failures at several positions, so that the chunks' halving was exercised beyond the first.
@@ -592,9 +588,7 @@ TEST_CASE("check-certificate halves a chunk in which several clauses fail down t
       if (weak.clauses[j].size() < 2) continue;
       const Term last = weak.clauses[j].back();
       weak.clauses[j].pop_back();
-      bool holds = false;
-      for (Term t : weak.clauses[j]) holds = holds || termValue(weak, init, initDefs, t);
-      if (!holds) weak.clauses[j].push_back(last);
+      if (!clauseValue(weak, init, initDefs, weak.clauses[j])) weak.clauses[j].push_back(last);
     }
     Deadline dc(120);
     const CertificateCheck c = checkInvariant(circuit, design, weak, dc);

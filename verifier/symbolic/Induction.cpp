@@ -526,11 +526,7 @@ InductionResult houdini(const Circuit& circuit, const geometry::ShapeMap& design
   };
 
   // Candidates false in the initial state go first.
-  const std::vector<bool> init = initialState(circuit, all);
-  const std::vector<bool> initDefs = evaluateDefinitions(all, init);
-  std::vector<bool> active(all.clauses.size(), false);
-  for (std::size_t j = 0; j < all.clauses.size(); ++j)
-    for (Term t : all.clauses[j]) active[j] = active[j] || termValue(all, init, initDefs, t);
+  std::vector<bool> active = clausesInitiallyTrue(circuit, all);
   {
     // Simulation gets a tenth of the time left, at most 20 s (its batches stop by themselves
     // once two in a row drop nothing: well under a second each up to 1,600 cells).

@@ -130,6 +130,22 @@ bool termValue(const Invariant& inv, const std::vector<bool>& p, const std::vect
   return v != t.negated;
 }
 
+bool clauseValue(const Invariant& inv, const std::vector<bool>& p, const std::vector<bool>& defs,
+                 const std::vector<Term>& clause) {
+  for (Term t : clause)
+    if (termValue(inv, p, defs, t)) return true;
+  return false;
+}
+
+std::vector<bool> clausesInitiallyTrue(const Circuit& circuit, const Invariant& inv) {
+  const std::vector<bool> init = initialState(circuit, inv);
+  const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
+  std::vector<bool> holds(inv.clauses.size());
+  for (std::size_t j = 0; j < inv.clauses.size(); ++j)
+    holds[j] = clauseValue(inv, init, initDefs, inv.clauses[j]);
+  return holds;
+}
+
 std::string designHash(const geometry::ShapeMap& design) {
   std::uint64_t h = 1469598103934665603ull;
   for (const geometry::Cell c : design.cells())
@@ -492,15 +508,12 @@ std::vector<geometry::Cell> heldCells(const geometry::ShapeMap& design, const st
 
 bool holdsInitially(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
                     CertificateCheck& r) {
-  const std::vector<bool> init = initialState(circuit, inv);
-  const std::vector<bool> initDefs = evaluateDefinitions(inv, init);
+  const std::vector<bool> initiallyTrue = clausesInitiallyTrue(circuit, inv);
   for (std::size_t j = 0; j < inv.clauses.size(); ++j) {
-    bool sat = false;
-    for (Term t : inv.clauses[j]) sat = sat || termValue(inv, init, initDefs, t);
-    if (!sat) {
+    if (!initiallyTrue[j]) {
       r.failed = "initial";
       r.clause = j;
-      r.state = heldCells(design, init);
+      r.state = heldCells(design, initialState(circuit, inv));
       return false;
     }
   }

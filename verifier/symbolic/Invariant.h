@@ -122,8 +122,14 @@ StepEncoding encodeStep(Cnf& cnf, const Circuit& circuit, const Invariant& inv);
 std::vector<bool> evaluateDefinitions(const Invariant& inv, const std::vector<bool>& state);
 bool termValue(const Invariant& inv, const std::vector<bool>& state, const std::vector<bool>& defs,
                Term t);
+// Whether `clause` (a disjunction of terms) holds on an explicit state, defs its
+// evaluateDefinitions.
+bool clauseValue(const Invariant& inv, const std::vector<bool>& state,
+                 const std::vector<bool>& defs, const std::vector<Term>& clause);
 // The circuit's initial state as the invariant's state variables.
 std::vector<bool> initialState(const Circuit& circuit, const Invariant& inv);
+// Per clause of inv, whether the initial state (the marker alone) satisfies it.
+std::vector<bool> clausesInitiallyTrue(const Circuit& circuit, const Invariant& inv);
 
 // FNV-1a 64 of the design's cells (the certificate's `design` line).
 std::string designHash(const geometry::ShapeMap& design);

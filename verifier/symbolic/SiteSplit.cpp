@@ -699,12 +699,7 @@ InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap
   InductionResult result;
   result.candidates = candidates.clauses.size();
   try {
-    const std::vector<bool> init = initialState(circuit, candidates);
-    const std::vector<bool> initDefs = evaluateDefinitions(candidates, init);
-    std::vector<bool> active(candidates.clauses.size(), false);
-    for (std::size_t j = 0; j < candidates.clauses.size(); ++j)
-      for (Term t : candidates.clauses[j])
-        active[j] = active[j] || termValue(candidates, init, initDefs, t);
+    std::vector<bool> active = clausesInitiallyTrue(circuit, candidates);
     for (;;) {
       ++result.rounds;
       SiteQuestions q(circuit, design, candidates, active, deadline);
