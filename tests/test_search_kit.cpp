@@ -335,6 +335,18 @@ TEMPLATE_TEST_CASE("the hash set of word keys: insert, find, grow, drain, at eve
   CHECK(set.memoryBytes() == budget.kept);
   for (const Key& k : keys) REQUIRE(set.find(k, Traits::hash(k)) == std::optional<Key>(k));
   CHECK_FALSE(set.find(absent, Traits::hash(absent)));
+
+  // insertAll alone, growing into new storage several times within one call, each key twice:
+  // every key lands where find() looks for it after the last growth.
+  search::HashSet<Traits> fresh;
+  REQUIRE(fresh.reset(64, budget));
+  std::vector<Key> twice;
+  for (const Key& k : keys) twice.insert(twice.end(), {k, k});
+  REQUIRE(fresh.insertAll(std::span<const Key>(twice), budget));
+  CHECK(fresh.size() == n);
+  CHECK(fresh.capacity() == std::bit_ceil(2 * n));
+  for (const Key& k : keys) REQUIRE(fresh.find(k, Traits::hash(k)) == std::optional<Key>(k));
+  CHECK_FALSE(fresh.find(absent, Traits::hash(absent)));
 }
 
 TEST_CASE("the hash set refuses a growth its budget refuses and stays as it was") {

@@ -183,6 +183,38 @@ class HashSet {
   bool insertAll(std::span<const Key> keys, Budget&& budget = {}) {
     constexpr std::size_t kAhead = 8;
     const std::size_t m = keys.size();
+    if constexpr (!Traits::kTagged) {
+      // The table's fields are held in locals: a slot is a run of words, and a store to one may
+      // alias a size_t member, so the compiler would reload every field after each insertion.
+      // Reloaded only when the table grows.
+      Slot* slots = slots_.data();
+      std::size_t mask = cap_ - 1, size = size_;
+      int shift = shift_;
+      for (std::size_t j = 0; j < m && cap_ != 0; ++j) {
+        if (j + kAhead < m) __builtin_prefetch(&slots[Traits::hash(keys[j + kAhead]) >> shift]);
+        const Key& key = keys[j];
+        const std::uint64_t h = Traits::hash(key);
+        std::size_t i = static_cast<std::size_t>(h >> shift);
+        for (;; i = (i + 1) & mask) {
+          if (Traits::isEmpty(slots[i])) break;
+          if (traits_.holds(slots[i], key)) goto next;
+        }
+        if ((size + 1) * Traits::kLoadDen > (mask + 1) * Traits::kLoadNum) {
+          size_ = size;
+          if (!grow(budget)) return false;
+          slots = slots_.data();
+          mask = cap_ - 1;
+          shift = shift_;
+          size = size_;
+          i = freeSlot(h);
+        }
+        slots[i] = traits_.store(key);
+        ++size;
+      next:;
+      }
+      size_ = size;
+      if (cap_ != 0) return true;
+    }
     for (std::size_t j = 0; j < m; ++j) {
       if (j + kAhead < m && cap_ != 0)
         __builtin_prefetch(&slots_[home(Traits::hash(keys[j + kAhead]))]);
