@@ -99,6 +99,7 @@ SymbolicRun symbolicVerify(const SymbolicRequest& r) {
       std::fprintf(stderr, "cairn verify: %s\n", line.c_str());
   };
   options.progress = log;
+  options.relationThreads = searchThreads(r.threads);
   const std::string engine = r.engine == "auto" ? "symbolic" : r.engine;
   // A certificate needs an induction proof, which explicit search's answer would not give;
   // past kMaxVerifierCells there is no explicit rule set to search with.

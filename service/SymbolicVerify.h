@@ -30,6 +30,9 @@ struct SymbolicRequest {
   // "cairn verify: <line>". The Python module hands them to its logger instead.
   std::function<void(const std::string&)> log = {};
   std::string marker = "";  // --marker as given (for the text report of explicit search)
+  // --threads: the face relation's threads (verifier/symbolic/SiteSplit.h); 0: searchThreads'
+  // default (service/ExplicitVerify.h). Explicit search under `auto` keeps one thread.
+  unsigned threads = 0;
 };
 
 // Whether `--engine E` (with --certificate C) takes the symbolic path for this design; throws

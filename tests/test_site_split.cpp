@@ -69,7 +69,7 @@ TEST_CASE("the face relation proves the literal alg2 on rectangles, as explicit 
           REQUIRE(explicitVerdict(design, "alg2") == Verdict::Correct);
           const Circuit circuit = buildCircuit(design, "alg2");
           Deadline d(120);
-          const InductionResult r = proveFaceRelation(circuit, design, d);
+          const InductionResult r = proveFaceRelation(circuit, design, d, {}, 2);
           REQUIRE(r.status == InductionResult::Status::Proved);
           Deadline d2(120);
           CHECK(checkInvariant(circuit, design, r.invariant, d2).holds);
@@ -100,6 +100,9 @@ TEST_CASE("the face relation never proves a block protocol that explicit search 
               const InductionResult r = proveFaceRelation(circuit, design, d);
               REQUIRE(r.status != InductionResult::Status::Limit);
               INFO(name << " on " << n << " cells, marker " << geometry::toString(m));
+              // The site codes split between threads: the same verdict.
+              Deadline d2(120);
+              CHECK(proveFaceRelation(circuit, design, d2, {}, 3).status == r.status);
               if (e == Verdict::Counterexample) {
                 ++refuted;
                 CHECK(r.status == InductionResult::Status::NotProved);
@@ -158,4 +161,40 @@ TEST_CASE("site-by-site checking answers as the monolithic check does", "[sitesp
       checkersAgree(circuit, design, flipped);
     }
   }
+}
+
+TEST_CASE("Houdini site by site keeps the same candidates on any number of threads",
+          "[sitesplit]") {
+  // Designs where some candidates fail (an L, a ring, a T) and a rectangle where none does:
+  // the rounds drop the same clauses whichever thread asks the codes that falsify them.
+  const std::vector<std::pair<geometry::ShapeMap, std::string>> cases = {
+      {geometry::ShapeMap({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {0, 2}}), "alg2"},
+      {geometry::ShapeMap({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {2, 1}, {0, 2}, {1, 2}, {2, 2}}), "row"},
+      {geometry::ShapeMap({{0, 0}, {-1, 0}, {1, 0}, {0, 1}, {0, 2}}), "alg2-fixed"},
+      {rectangle(3, 4, {1, 1}), "alg2"},
+  };
+  std::size_t dropping = 0;
+  for (const auto& [design, rules] : cases) {
+    INFO(rules << " on " << design.size() << " cells");
+    const Circuit circuit = buildCircuit(design, rules);
+    Invariant candidates = candidateInvariant(design);
+    Deadline built(120);
+    addFaceFunctionCandidates(candidates, circuit, design, built);
+    Deadline d1(120), d3(120);
+    const InductionResult one = proveSiteBySite(circuit, design, candidates, d1, {}, 0, 1);
+    const InductionResult three = proveSiteBySite(circuit, design, candidates, d3, {}, 0, 3);
+    CHECK(one.status == three.status);
+    CHECK(one.rounds == three.rounds);
+    const auto terms = [](const Invariant& inv) {
+      std::vector<std::vector<std::pair<std::uint32_t, bool>>> out;
+      for (const auto& clause : inv.clauses) {
+        out.emplace_back();
+        for (const Term t : clause) out.back().emplace_back(t.ref, t.negated);
+      }
+      return out;
+    };
+    CHECK(terms(one.invariant) == terms(three.invariant));
+    if (one.rounds > 1) ++dropping;
+  }
+  CHECK(dropping > 0);
 }

@@ -391,6 +391,7 @@ int runVerify(const VerifyOptions& o) {
     SymbolicRequest request{o.file,        &design,     &info,  o.variant,   o.engine,
                             o.certificate, o.timeLimit, o.json, o.maxMemory};
     request.marker = o.marker;
+    request.threads = o.threads;
     return exitCodeFor(runSymbolicVerify(request));
   }
 

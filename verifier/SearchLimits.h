@@ -75,6 +75,11 @@ struct SearchLimits {
   // polled with the clock and reported as Interrupted, which the requester knows to discard.
   // Not owned; null: none.
   const std::atomic<bool>* cancel = nullptr;
+  // Asked where the clock is polled (verifier/search/LimitGuard.h): while it answers true, the
+  // polling thread waits there, so that its core is another engine's (a portfolio gives it to
+  // an engine that can prove what this search cannot finish). The other limits still end the
+  // wait. Empty: never. Called from the search's threads.
+  std::function<bool()> pause;
 
   // Called from a search thread at most every progressInterval seconds once the search has run
   // for progressDelay seconds.

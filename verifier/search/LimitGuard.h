@@ -6,10 +6,12 @@
 // (finish the layer, agree with other ranks) stays the driver's.
 //
 // Thread safety: elapsed(), clock(), memoryNear() and overStates() may be called from any thread
-// at once; progress() from one thread at a time (the thread that reports).
+// at once (clock() may wait, SearchLimits::pause); progress() from one thread at a time (the
+// thread that reports).
 
 #include <chrono>
 #include <cstdint>
+#include <thread>
 
 #include "verifier/SearchLimits.h"
 #include "verifier/search/MemoryMargin.h"
@@ -27,8 +29,16 @@ class LimitGuard {
   double elapsed() const {
     return std::chrono::duration<double>(Clock::now() - start_).count();
   }
-  // Interrupted (a signal, or the cancel flag), Time (past --time-limit) or None.
-  Limit clock() const { return limits_.clock(elapsed()); }
+  // Interrupted (a signal, or the cancel flag), Time (past --time-limit) or None; first waits
+  // while the options' pause asks it to (polling the clock every few milliseconds).
+  Limit clock() const {
+    if (limits_.pause)
+      while (limits_.pause()) {
+        if (const Limit l = limits_.clock(elapsed()); l != Limit::None) return l;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    return limits_.clock(elapsed());
+  }
   // Whether `states` exceed --max-states.
   bool overStates(std::uint64_t states) const { return limits_.overStates(states); }
   // Whether the resident set, with `headroomBytes` more about to be allocated, has reached

@@ -35,6 +35,12 @@ struct SymbolicOptions {
   // Stops the run as an interruption would, for this run alone (verifier/symbolic/Portfolio.h
   // sets it when explicit search has answered); not owned, null: none.
   const std::atomic<bool>* cancel = nullptr;
+  // The face relation's threads (verifier/symbolic/SiteSplit.h: the site codes split between
+  // them; the answer is the same for any number).
+  unsigned relationThreads = 1;
+  // Set while the face relation runs, and cleared when it ends (not owned; null: none): the
+  // portfolio's explicit search yields its core to the relation then.
+  std::atomic<bool>* relationRunning = nullptr;
 };
 
 struct SymbolicOutcome {

@@ -82,6 +82,9 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
   std::atomic<int> winner{kNone};
   std::atomic<bool> explicitDone{false};
   std::atomic<bool> symbolicStarted{false};
+  // Set by the symbolic side while the face relation runs (a protocol's proof, SiteSplit.h).
+  std::atomic<bool> relationRunning{false};
+  std::atomic<bool> yielding{false};
   double explicitEnded = 0, symbolicEnded = 0;  // seconds since the start; read after the join
 
   PortfolioOutcome out;
@@ -91,6 +94,26 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
       static_cast<double>(options.symbolic.maxMemoryBytes) * kExplicitMemoryShare);
   search.threads = std::max(1u, options.explicitThreads);
   search.cancel = &stopExplicit;
+  // On a protocol the face relation is the engine that proves the designs explicit search is
+  // out of its depth on (a 2 x 200 rectangle: millions of states), and it is CPU-bound: from
+  // kYieldAfterSeconds on, explicit search waits while the relation runs and lets it have its
+  // core (its threads, SymbolicOptions::relationThreads). Shallow counterexamples are found
+  // before that; deep ones are the directed search's, which does not wait.
+  const bool yieldToRelation = rules.protocolBytes() > 0 && options.engine != "pdr" &&
+                               options.explicitYieldSeconds >= 0;
+  if (yieldToRelation)
+    search.pause = [&] {
+      const bool wait = relationRunning.load(std::memory_order_relaxed) &&
+                        since() >= options.explicitYieldSeconds;
+      if (wait != yielding.load(std::memory_order_relaxed)) {
+        yielding = wait;
+        say(wait ? "explicit search yields its core to the face relation while it runs (from " +
+                       seconds(since()) + ")"
+                 : "the face relation has ended: explicit search goes on (" + seconds(since()) +
+                       ")");
+      }
+      return wait;
+    };
   const std::string symbolicSide =
       options.engine == "symbolic" ? "induction, then pdr/bmc," : options.engine;
   std::exception_ptr explicitFailure;
@@ -103,7 +126,13 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
         (search.threads == 1 ? " thread" : " threads") +
         (search.maxMemoryBytes ? ", up to " + mebibytes(search.maxMemoryBytes) : std::string()) +
         ") and " + symbolicSide + " in parallel, the symbolic side after explicit search's " +
-        seconds(options.explicitHeadStartSeconds) + " head start; the first answer wins");
+        seconds(options.explicitHeadStartSeconds) + " head start; the first answer wins" +
+        (yieldToRelation ? "; the face relation on " +
+                               std::to_string(std::max(1u, options.symbolic.relationThreads)) +
+                               (options.symbolic.relationThreads > 1 ? " threads" : " thread") +
+                               ", explicit search yielding to it from " +
+                               seconds(options.explicitYieldSeconds)
+                         : std::string()));
     explicitThread.emplace([&] {
       try {
         Verification v = explore(design, rules, rulesName, search);
@@ -192,6 +221,7 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
 
   SymbolicOptions symbolic = options.symbolic;
   symbolic.cancel = stopSymbolic.get();
+  symbolic.relationRunning = &relationRunning;
   if (explicitThread) {
     while (since() < options.explicitHeadStartSeconds && !explicitDone.load() &&
            winner.load() == kNone && !interruptRequested())

@@ -14,6 +14,12 @@
 // stops after PortfolioOptions::directedAttachments attachments' worth of walks (they find
 // nothing on a correct design, and the core they take is the other sides').
 //
+// Yielding. On a block protocol the face relation (verifier/symbolic/SiteSplit.h) is what
+// proves the designs explicit search cannot finish, and it splits its site codes between
+// SymbolicOptions::relationThreads threads: from explicitYieldSeconds on, explicit search waits
+// at its next poll of the clock while the relation runs (SearchLimits::pause), and goes on when
+// the relation has ended (it ends at the first step that falsifies it). Both are said on stderr.
+//
 // Limits. The time limit and an interruption bind both sides alike. Explicit search gets
 // kExplicitMemoryShare of the memory limit, measured as the resident memory of the whole
 // process (so it also stops when the symbolic side has grown past that share); the symbolic side
@@ -44,6 +50,9 @@ inline constexpr double kDirectedDelaySeconds = 2.0;
 // symbolic engines' set-up; a proof waits at most this long for it.
 inline constexpr double kExplicitHeadStartSeconds = 0.5;
 inline constexpr std::uint64_t kMinDirectedWalks = 50;
+// On a protocol, explicit search waits while the face relation runs from this on (the same
+// time as the directed search's delay: a shallow counterexample is explicit search's before).
+inline constexpr double kExplicitYieldSeconds = kDirectedDelaySeconds;
 
 struct PortfolioOptions {
   // The time and memory limits of the whole run, the progress lines of both sides ("auto: ..."
@@ -59,6 +68,9 @@ struct PortfolioOptions {
   // How long explicit search runs alone before the symbolic side starts (it starts at once when
   // explicit search ends or cannot run).
   double explicitHeadStartSeconds = kExplicitHeadStartSeconds;
+  // On a protocol (RuleSet::protocolBytes), explicit search waits from this on while the face
+  // relation runs (verifier/symbolic/SiteSplit.h); negative: it never waits.
+  double explicitYieldSeconds = kExplicitYieldSeconds;
   // The directed search's budget in attachments (0: no directed search): as many walks as make
   // this many attachments on the design (a walk that completes it makes cells - 1), at least
   // kMinDirectedWalks; it stops earlier when another side answers.

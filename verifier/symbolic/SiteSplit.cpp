@@ -1,13 +1,16 @@
 #include "verifier/symbolic/SiteSplit.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cadical.hpp>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -425,14 +428,21 @@ class SiteQuestions {
   std::size_t exactCodes() const { return exactCodes_; }
 
   // Every clause j with asked[j] that a step from a state satisfying the hypothesis falsifies,
-  // each with one such step, appended to `failures`. False when stopped.
-  bool failingSteps(std::vector<bool> asked, std::vector<StepFailure>& failures) {
+  // each with one such step, appended to `failures`. False when stopped. Only the codes first,
+  // first + stride, ... are asked (the others are other threads' share, SiteSplit.h).
+  // With `stop`, also ends (true) as soon as that is set, by another thread; with
+  // `endAtFailure`, sets it once a code of its own has a failing step (the failures of that code
+  // are all in `failures`).
+  bool failingSteps(std::vector<bool> asked, std::vector<StepFailure>& failures,
+                    std::size_t first = 0, std::size_t stride = 1,
+                    std::atomic<bool>* stop = nullptr, bool endAtFailure = false) {
     const std::size_t vars = inv_.vars(), defs = inv_.defs.size();
     std::vector<Lit> nextOf(vars);
     std::vector<bool> stateChanged(vars), defChanged(defs);
     std::vector<std::size_t> touched;
     std::vector<bool> scope(design_.size());
-    for (std::size_t code = 0; code < cof_.codes(); ++code) {
+    for (std::size_t code = first; code < cof_.codes(); code += stride) {
+      if (stop != nullptr && stop->load(std::memory_order_relaxed)) return true;
       deadline_.poll();
       const Lit attaches = attachesOnly(code);
       cof_.simplify(code);
@@ -477,6 +487,10 @@ class SiteQuestions {
       const int res =
           ask(*exact_, touched, stateChanged, defChanged, nextOf, attaches, &asked, &failures);
       if (res == 0) return false;
+      if (endAtFailure && !failures.empty()) {
+        if (stop != nullptr) stop->store(true);
+        return true;
+      }
     }
     return true;
   }
@@ -648,6 +662,72 @@ class SiteQuestions {
   std::size_t satCalls_ = 0, exactCodes_ = 0;
 };
 
+// One round of the site-by-site questions, asked by `threads` SiteQuestions at once, thread t
+// on the codes t, t + threads, ... (sites near the marker and far from it differ tenfold in
+// cost; interleaved, each thread gets both alike). Which clauses fail does not depend on the
+// threads: each code's step falsifies a clause or not, and every thread records every failing
+// clause of its codes that an earlier code of its own has not (the steps recorded may differ).
+// With firstFailure, the round ends at the first code with a failing step that any thread
+// finds. An exception of one thread (a limit, memory) stops the others and is rethrown here.
+struct Round {
+  std::vector<std::unique_ptr<SiteQuestions>> questions;  // [0]: the calling thread's
+  std::vector<StepFailure> failures;
+  bool done = false;  // false: a limit stopped it
+  std::size_t satCalls = 0, exactCodes = 0;
+};
+
+Round askRound(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
+               const std::vector<bool>& active, Deadline& deadline, unsigned threads,
+               bool firstFailure) {
+  const std::size_t codes = std::size_t{1} << circuit.siteInputs.size();
+  const std::size_t n = std::clamp<std::size_t>(threads, 1, codes);
+  Round r;
+  r.questions.resize(n);
+  std::vector<std::vector<StepFailure>> found(n);
+  std::vector<char> done(n, 0);
+  std::vector<std::exception_ptr> thrown(n);
+  std::atomic<bool> stop{false};
+  const auto work = [&](std::size_t t) {
+    try {
+      r.questions[t] = std::make_unique<SiteQuestions>(circuit, design, inv, active, deadline);
+      done[t] = r.questions[t]->failingSteps(active, found[t], t, n, n > 1 ? &stop : nullptr,
+                                             firstFailure);
+    } catch (...) {
+      thrown[t] = std::current_exception();
+    }
+    if (!done[t]) stop = true;  // a limit or an exception: the others end too
+  };
+  std::vector<std::thread> helpers;
+  try {
+    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(work, t);
+  } catch (...) {
+    // Every thread's codes must be asked: none is left out, the round ends with the error.
+    stop = true;
+    for (std::thread& h : helpers) h.join();
+    throw;
+  }
+  work(0);
+  for (std::thread& h : helpers) h.join();
+  for (const std::exception_ptr& e : thrown)
+    if (e) std::rethrow_exception(e);
+  r.done = std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
+  for (std::size_t t = 0; t < n; ++t) {
+    r.satCalls += r.questions[t]->satCalls();
+    r.exactCodes += r.questions[t]->exactCodes();
+    for (StepFailure& f : found[t]) r.failures.push_back(std::move(f));
+  }
+  // A clause that fails in the codes of two threads is recorded by both: once (the first
+  // thread's step), so that the count is the same for any number of threads.
+  std::stable_sort(r.failures.begin(), r.failures.end(),
+                   [](const StepFailure& a, const StepFailure& b) { return a.clause < b.clause; });
+  r.failures.erase(std::unique(r.failures.begin(), r.failures.end(),
+                               [](const StepFailure& a, const StepFailure& b) {
+                                 return a.clause == b.clause;
+                               }),
+                   r.failures.end());
+  return r;
+}
+
 Limit limitOf(const Deadline& deadline) {
   if (deadline.limit() != Limit::None) return deadline.limit();
   return interruptRequested() ? Limit::Interrupted : Limit::Time;
@@ -692,31 +772,42 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
   return r;
 }
 
-InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
-                                const Invariant& candidates, Deadline& deadline,
-                                const std::function<void(const std::string&)>& progress,
-                                std::size_t maxRounds) {
+namespace {
+
+InductionResult siteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
+                           const Invariant& candidates, Deadline& deadline,
+                           const std::function<void(const std::string&)>& progress,
+                           std::size_t maxRounds, unsigned threads, bool firstFailure) {
   InductionResult result;
   result.candidates = candidates.clauses.size();
   try {
     std::vector<bool> active = clausesInitiallyTrue(circuit, candidates);
     for (;;) {
       ++result.rounds;
-      SiteQuestions q(circuit, design, candidates, active, deadline);
-      std::vector<StepFailure> failures;
-      const bool done = q.failingSteps(active, failures);
-      result.satCalls += q.satCalls();
-      if (!done) {
+      Round round = askRound(circuit, design, candidates, active, deadline, threads, firstFailure);
+      result.satCalls += round.satCalls;
+      if (!round.done) {
         result.status = InductionResult::Status::Limit;
         result.limit = limitOf(deadline);
         return result;
       }
+      const std::vector<StepFailure>& failures = round.failures;
       const std::size_t standing =
           static_cast<std::size_t>(std::count(active.begin(), active.end(), true));
+      if (firstFailure && !failures.empty()) {
+        // Where the codes ended depends on the threads' pace: no counts but the candidates'.
+        if (progress)
+          progress("induction site by site, round " + std::to_string(result.rounds) + ": " +
+                   std::to_string(standing) +
+                   " candidates, a step falsifies one: stopped at the first such step");
+        result.status = InductionResult::Status::NotProved;
+        result.reason = "a step falsifies one of the " + std::to_string(standing) + " candidates";
+        return result;
+      }
       if (progress)
         progress("induction site by site, round " + std::to_string(result.rounds) + ": " +
                  std::to_string(standing) + " candidates, " + std::to_string(failures.size()) +
-                 " dropped (" + std::to_string(q.exactCodes()) + " of the " +
+                 " dropped (" + std::to_string(round.exactCodes) + " of the " +
                  std::to_string(std::size_t{1} << circuit.siteInputs.size()) +
                  " site codes asked on the whole frame)");
       if (!failures.empty()) {
@@ -735,6 +826,7 @@ InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap
       for (std::size_t j = 0; j < candidates.clauses.size(); ++j)
         if (active[j]) survivors.clauses.push_back(candidates.clauses[j]);
       result.invariant = survivors.pruned();
+      SiteQuestions& q = *round.questions.front();
       std::vector<bool> state;
       const std::size_t before = q.satCalls();
       const std::optional<std::string> bad = q.badAllowed(state);
@@ -765,9 +857,19 @@ InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap
   return result;
 }
 
+}  // namespace
+
+InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
+                                const Invariant& candidates, Deadline& deadline,
+                                const std::function<void(const std::string&)>& progress,
+                                std::size_t maxRounds, unsigned threads) {
+  return siteBySite(circuit, design, candidates, deadline, progress, maxRounds, threads, false);
+}
+
 InductionResult proveFaceRelation(const Circuit& circuit, const geometry::ShapeMap& design,
                                   Deadline& deadline,
-                                  const std::function<void(const std::string&)>& progress) {
+                                  const std::function<void(const std::string&)>& progress,
+                                  unsigned threads) {
   if (!circuit.protocol) {
     InductionResult none;
     none.reason = "the circuit has no face latches";
@@ -783,7 +885,7 @@ InductionResult proveFaceRelation(const Circuit& circuit, const geometry::ShapeM
     stopped.limit = e.limit;
     return stopped;
   }
-  return proveSiteBySite(circuit, design, all, deadline, progress, 1);
+  return siteBySite(circuit, design, all, deadline, progress, 1, threads, true);
 }
 
 }  // namespace cairn::verifier::symbolic

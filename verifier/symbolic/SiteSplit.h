@@ -63,18 +63,24 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
 // asked site by site, and a proof when it excludes every bad state. With maxRounds, NotProved
 // when that many rounds have dropped candidates. Honours every limit of the deadline (status
 // Limit).
+// With threads > 1, each round's codes are split between that many threads (thread t asks the
+// codes t, t + threads, ...): the same survivors and answer for any number of threads.
 InductionResult proveSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                 const Invariant& candidates, Deadline& deadline,
                                 const std::function<void(const std::string&)>& progress = {},
-                                std::size_t maxRounds = 0);
+                                std::size_t maxRounds = 0, unsigned threads = 1);
 
 // The relation proof of a protocol circuit: the cell templates (candidateInvariant) and the face
 // functions (addFaceFunctionCandidates), proveByInduction's first candidates, all of them
 // inductive or NotProved (one round of proveSiteBySite: where some fail, the relation does not
-// hold, and proveByInduction's own fixpoint and cube candidates are the next try). NotProved at
-// once for a circuit without face latches.
+// hold, and proveByInduction's own fixpoint and cube candidates are the next try). The round
+// ends at the first step found that falsifies a candidate: one is enough to know that it cannot
+// prove, and the time it would take to find the rest is the other engines'. NotProved at once
+// for a circuit without face latches. `threads` as for proveSiteBySite (the verdict is the
+// same for any number).
 InductionResult proveFaceRelation(const Circuit& circuit, const geometry::ShapeMap& design,
                                   Deadline& deadline,
-                                  const std::function<void(const std::string&)>& progress = {});
+                                  const std::function<void(const std::string&)>& progress = {},
+                                  unsigned threads = 1);
 
 }  // namespace cairn::verifier::symbolic
