@@ -479,35 +479,41 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
     // it and the PDR/BMC portfolio the rest.
     const bool share = engine == "symbolic" && circuit.protocol && options.timeLimitSeconds > 0;
     // The protocols first by the face relation asked site by site (verifier/symbolic/
-    // SiteSplit.h): induction's first candidates, one round, in a fraction of induction's time.
-    // It may take the whole time limit: it ends at the first step that falsifies a candidate
-    // (then it cannot prove, and induction, within half the limit, and PDR/BMC have the rest),
-    // so while it runs every step asked has kept the relation, and a round that ends so is a
-    // proof unless a bad state is allowed; on a design that it proves no other engine here
-    // answers within the limit (explicit search is out of its depth on 400 cells, PDR too).
+    // SiteSplit.h): induction's first candidates, one round, in a fraction of induction's time;
+    // under `auto` with a time limit it may take three quarters of it (it ends at the first
+    // step that falsifies a candidate, and counterexamples are the other engines'). Only where
+    // it proves nothing, or stops at its share, induction (within half the limit) and PDR/BMC.
     InductionResult r;
+    bool relationStopped = false;
     if (circuit.protocol) {
       if (options.progress)
         options.progress("induction: the face relation site by site, " +
                          std::to_string(std::max(1u, options.relationThreads)) +
                          (options.relationThreads > 1 ? " threads" : " thread") +
-                         (share ? ", within the whole time limit while no step falsifies it"
-                                : std::string()));
+                         (share ? ", within three quarters of the time limit" : ""));
+      std::optional<Deadline> part;
+      if (share)
+        part.emplace(std::max(1e-6, options.timeLimitSeconds * 3 / 4 - deadline.elapsed()),
+                     deadline.memoryLimit(), deadline.cancel());
       if (options.relationRunning) options.relationRunning->store(true);
       try {
-        r = proveFaceRelation(circuit, design, deadline, options.progress,
+        r = proveFaceRelation(circuit, design, share ? *part : deadline, options.progress,
                               options.relationThreads);
       } catch (...) {
         if (options.relationRunning) options.relationRunning->store(false);
         throw;
       }
       if (options.relationRunning) options.relationRunning->store(false);
+      relationStopped = share && r.status == InductionResult::Status::Limit &&
+                        r.limit == Limit::Time && !deadline.expired();
+      if (relationStopped && options.progress)
+        options.progress("induction: the face relation stopped at its share of the time limit");
     }
     std::optional<Deadline> half;
     if (share)
       half.emplace(std::max(1e-6, options.timeLimitSeconds / 2 - deadline.elapsed()),
                    deadline.memoryLimit(), deadline.cancel());
-    if (!circuit.protocol || r.status == InductionResult::Status::NotProved)
+    if (!circuit.protocol || r.status == InductionResult::Status::NotProved || relationStopped)
       r = proveByInduction(circuit, design, share ? *half : deadline, options.progress);
     out.engine = "induction";
     out.frames = 1;
