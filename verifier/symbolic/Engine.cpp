@@ -480,17 +480,30 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
     const bool share = engine == "symbolic" && circuit.protocol && options.timeLimitSeconds > 0;
     // The protocols first by the face relation asked site by site (verifier/symbolic/
     // SiteSplit.h): induction's first candidates, one round, in a fraction of induction's time;
-    // under `auto` with a time limit it may take three quarters of it (where the relation
-    // fails, its round ends early, and counterexamples are the other engines'). Only where it
-    // proves nothing, or stops at its share, induction (within half the limit) and PDR/BMC.
+    // under `auto` with a time limit it may take three quarters of it (it ends at the first
+    // step that falsifies a candidate, and counterexamples are the other engines'). Only where
+    // it proves nothing, or stops at its share, induction (within half the limit) and PDR/BMC.
     InductionResult r;
     bool relationStopped = false;
     if (circuit.protocol) {
+      if (options.progress)
+        options.progress("induction: the face relation site by site, " +
+                         std::to_string(std::max(1u, options.relationThreads)) +
+                         (options.relationThreads > 1 ? " threads" : " thread") +
+                         (share ? ", within three quarters of the time limit" : ""));
       std::optional<Deadline> part;
       if (share)
         part.emplace(std::max(1e-6, options.timeLimitSeconds * 3 / 4 - deadline.elapsed()),
                      deadline.memoryLimit(), deadline.cancel());
-      r = proveFaceRelation(circuit, design, share ? *part : deadline, options.progress);
+      if (options.relationRunning) options.relationRunning->store(true);
+      try {
+        r = proveFaceRelation(circuit, design, share ? *part : deadline, options.progress,
+                              options.relationThreads);
+      } catch (...) {
+        if (options.relationRunning) options.relationRunning->store(false);
+        throw;
+      }
+      if (options.relationRunning) options.relationRunning->store(false);
       relationStopped = share && r.status == InductionResult::Status::Limit &&
                         r.limit == Limit::Time && !deadline.expired();
       if (relationStopped && options.progress)
