@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -729,5 +730,82 @@ TEST_CASE("the checker's and induction's final questions stop at the deadline wh
     const auto start = Clock::now();
     CHECK_THROWS_AS(checkInvariant(circuit, design, inv, passed), std::runtime_error);
     CHECK(secondsSince(start) < 0.25);
+  }
+}
+
+TEST_CASE("the checker's coarse alg1 circuit takes every step of the default one, and its answers "
+          "are the default circuit's") {
+  // The checker asks consecution of a coarse circuit first (buildCircuit's `coarse`: alg1 cuts
+  // its look back at the flag sooner). That is sound only if every site the default circuit
+  // attaches, the coarse one attaches too, in every state: on random structures of designs with
+  // walls, corners and holes, for each variant.
+  std::mt19937_64 rng(31);
+  for (const char* shape : {"shapes/paper/square-06.shape", "shapes/paper/fig5.shape",
+                            "shapes/real-size/u-20x20.shape",
+                            "shapes/real-size/square-16-two-holes.shape"}) {
+    const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(shape));
+    for (const char* rules : {"alg1:1A", "alg1:1B", "alg1:1C"}) {
+      if (std::string(rules) == "alg1:1A" && !circuitObstacle(design, rules).empty()) continue;
+      if (std::string(rules) == "alg1:1A" && !design.markerEdge()) continue;
+      INFO(shape << " under " << rules);
+      const Circuit fine = buildCircuit(design, rules);
+      const Circuit coarse = buildCircuit(design, rules, nullptr, true);
+      REQUIRE(coarse.coarser);
+      REQUIRE(!fine.coarser);
+      std::size_t onlyCoarse = 0;
+      for (int round = 0; round < 400; ++round) {
+        // Structures of every density, the marker always held.
+        const double density = (round % 10) / 10.0;
+        std::vector<bool> p(design.size());
+        for (std::size_t i = 0; i < p.size(); ++i)
+          p[i] = fine.block[i] == kTrue || std::uniform_real_distribution<>(0, 1)(rng) < density;
+        const std::vector<bool> inputs(fine.aig.inputCount(), false);
+        const std::vector<bool> vf = fine.aig.evaluate(inputs, fine.latchValues(p, {}));
+        const std::vector<bool> vc = coarse.aig.evaluate(inputs, coarse.latchValues(p, {}));
+        for (std::size_t i = 0; i < design.size(); ++i) {
+          const bool f = Aig::valueOf(vf, fine.attachable[i]),
+                     c = Aig::valueOf(vc, coarse.attachable[i]);
+          CHECK((!f || c));
+          onlyCoarse += c && !f;
+        }
+      }
+      INFO("sites only the coarse circuit attaches: " << onlyCoarse);
+      SUCCEED();
+    }
+  }
+}
+
+TEST_CASE("with a coarse circuit the checker still accepts what the default one proves and "
+          "names the same failing clause") {
+  // Where the coarse circuit's steps break a clause that the default circuit's preserve, the
+  // checker must ask the default circuit again and answer as it does. Stood in for here by
+  // `adjacent` as the coarse circuit of `row` (every row site is an adjacent one, and a `row`
+  // invariant is not preserved by adjacent's steps): a valid certificate still holds, and a
+  // tampered one fails at the clause and site the checker names without it.
+  const geometry::ShapeMap design =
+      geometry::readShapeFile(test::sourcePath("shapes/real-size/u-20x20.shape"));
+  const Circuit circuit = buildCircuit(design, "row");
+  const Circuit coarse = buildCircuit(design, "adjacent");
+  Deadline d(120);
+  const InductionResult proof = proveByInduction(circuit, design, d);
+  REQUIRE(proof.status == InductionResult::Status::Proved);
+  {
+    Deadline dc(120);
+    const CertificateCheck onlyCoarse = checkInvariant(coarse, design, proof.invariant, dc);
+    REQUIRE(onlyCoarse.failed == "step");  // what makes this a test of the second question
+    Deadline dd(120);
+    CHECK(checkInvariant(circuit, design, proof.invariant, dd, &coarse).holds);
+  }
+  for (std::size_t k = 0; k < proof.invariant.clauses.size(); k += 97) {
+    Invariant weak = proof.invariant;
+    weak.clauses.erase(weak.clauses.begin() + static_cast<std::ptrdiff_t>(k));
+    Deadline d1(120), d2(120);
+    const CertificateCheck plain = checkInvariant(circuit, design, weak, d1);
+    const CertificateCheck both = checkInvariant(circuit, design, weak, d2, &coarse);
+    INFO("clause " << k << " dropped: " << plain.failed);
+    CHECK(both.holds == plain.holds);
+    CHECK(both.failed == plain.failed);
+    CHECK(both.clause == plain.clause);
+    CHECK(both.site == plain.site);
   }
 }

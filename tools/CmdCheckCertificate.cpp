@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -83,6 +84,14 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, e.what());
   }
+  // A coarse circuit for consecution where the encoder has one (alg1: a shorter look back at the
+  // flag, several times less solver work on the 20 x 20 square; bench/RESULTS.md); the answer
+  // is the default circuit's all the same (checkInvariant).
+  std::optional<sym::Circuit> coarse;
+  if (!circuit.protocol && circuit.overApproximate) {
+    coarse = sym::buildCircuit(design, rules, nullptr, true);
+    if (!coarse->coarser) coarse.reset();
+  }
   sym::Deadline deadline(o.timeLimit);
   sym::CertificateCheck check;
   try {
@@ -90,7 +99,8 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
     // failing clause; verifier/symbolic/SiteSplit.h): their one monolithic step is slow.
     check = circuit.protocol
                 ? sym::checkInvariantSiteBySite(circuit, design, cert.invariant, deadline)
-                : sym::checkInvariant(circuit, design, cert.invariant, deadline);
+                : sym::checkInvariant(circuit, design, cert.invariant, deadline,
+                                      coarse ? &*coarse : nullptr);
   } catch (const std::runtime_error&) {
     // The solver was stopped: by the deadline or by an interruption request (Deadline polls both).
     const bool interrupted = verifier::interruptRequested();

@@ -59,7 +59,7 @@ using symbolic::negate;
 
 class Encoder {
  public:
-  explicit Encoder(symbolic::SiteEncoding& e) : e_(e), g_(e.aig) {
+  Encoder(symbolic::SiteEncoding& e, std::size_t corners) : e_(e), g_(e.aig), corners_(corners) {
     const geometry::Box b = e.design.bounds();
     near_ = {b.minX - 2, b.minY - 2, b.maxX + 2, b.maxY + 2};
   }
@@ -75,7 +75,7 @@ class Encoder {
       for (Direction h : geometry::kDirections) {
         const Pose q{c, h};
         const Lit here =
-            g_.orOf(attach(q, false), g_.andOf(attach(q, true), flag(q, kAlg1FlagCorners)));
+            g_.orOf(attach(q, false), g_.andOf(attach(q, true), flag(q, corners_)));
         any = g_.orOf(any, g_.andOf(occupied(geometry::leftCell(q)), here));
       }
       e_.attachable[i] = g_.andOf(negate(e_.block[i]), any);
@@ -136,6 +136,7 @@ class Encoder {
 
   symbolic::SiteEncoding& e_;
   symbolic::Aig& g_;
+  std::size_t corners_;
   geometry::Box near_;
   std::unordered_map<std::uint64_t, Lit> memo_;
 };
@@ -158,7 +159,10 @@ void encodeAlg1Attachable(symbolic::SiteEncoding& e) {
   (void)alg1RuleSet().make(e.design, e.variant);
   if (const std::string why = alg1CircuitObstacle(e.design, e.variant); !why.empty())
     throw std::invalid_argument(why);
-  Encoder(e).run();
+  // A coarse circuit looks back round fewer corners (Alg1Circuit.h): flag(q, k) is implied by
+  // flag(q, k + 1), as each cut is "true" and every gate above a cut is monotone in it.
+  e.coarser = e.coarse && kAlg1CoarseFlagCorners < kAlg1FlagCorners;
+  Encoder(e, e.coarser ? kAlg1CoarseFlagCorners : kAlg1FlagCorners).run();
   e.overApproximate = true;  // the bounded look back at the flag (above)
   // The perimeter walk's long chains of definitions cost the checker's solver more in halves
   // than whole (the 40 x 40 square's 1C certificate: 106 s of CPU with the halves, 82 s

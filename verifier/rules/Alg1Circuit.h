@@ -19,6 +19,12 @@ struct SiteEncoding;  // verifier/symbolic/SiteEncoding.h
 // How many corners back (beyond the walls between them) the encoding follows the robot's
 // seen-row-start flag before it assumes the flag may be set.
 inline constexpr std::size_t kAlg1FlagCorners = 4;
+// The same for a coarse circuit (SiteEncoding::coarse): the flag is cut sooner, so it is true in
+// more states (each cut replaces a look further back by "true", and the attach test only grows
+// with the flag), and an invariant proved with the default depth is usually still preserved
+// (the alg1 certificates of bench/induction_real_size.sh: all of them) at a fraction of the
+// solver's work.
+inline constexpr std::size_t kAlg1CoarseFlagCorners = 1;
 
 // Fills e.attachable. Throws std::invalid_argument for a variant `make` refuses, and for 1A on a
 // design where the start site can lie inside a hole of a partial structure (the robot then

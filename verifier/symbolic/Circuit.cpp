@@ -22,8 +22,9 @@ class Builder {
  public:
   // `key` is what the circuit is called (circuitKey), `own` the rule set whose encoders run.
   Builder(const geometry::ShapeMap& design, std::string_view key, Deadline* budget,
-          const RuleSetInfo& own, std::string_view variant)
-      : design_(design),
+          const RuleSetInfo& own, std::string_view variant, bool coarse)
+      : coarse_(coarse),
+        design_(design),
         n_(design.size()),
         nbr_(design.size()),
         budget_(budget),
@@ -61,6 +62,7 @@ class Builder {
     e.neighbours = nbr_;
     e.marker = marker_;
     if (c_.protocol) e.face = c_.face;
+    e.coarse = coarse_;
     own_.encodeAttachable(e);
     if (e.attachable.size() != n_)
       throw std::logic_error("the circuit encoder of " + own_.name + " gave " +
@@ -69,6 +71,7 @@ class Builder {
     c_.attachable = std::move(e.attachable);
     c_.overApproximate = e.overApproximate;
     c_.fullDefinitions = e.fullDefinitions;
+    c_.coarser = e.coarse && e.coarser;
     go_.assign(n_, kFalse);
     for (std::size_t i = 0; i < n_; ++i) go_[i] = g.andOf(sel[i], c_.attachable[i]);
     c_.next.assign(n_, kTrue);
@@ -177,6 +180,7 @@ class Builder {
     c_.bad = g.orOf(c_.deadEnd, g.orOf(c_.blocked, c_.trapped));
   }
 
+  bool coarse_;
   const geometry::ShapeMap& design_;
   std::size_t n_;
   std::vector<std::array<int, 4>> nbr_;
@@ -252,6 +256,11 @@ std::string circuitObstacle(const geometry::ShapeMap& design, std::string_view r
 }
 
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget) {
+  return buildCircuit(design, rules, budget, false);
+}
+
+Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget,
+                     bool coarse) {
   const RuleSetInfo* own = encoderOf(rules);
   if (own == nullptr)
     throw std::invalid_argument("no circuit encoding for the rule set '" + std::string(rules) +
@@ -259,7 +268,7 @@ Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, D
   const std::size_t colon = rules.find(':');
   const std::string_view variant =
       colon == std::string_view::npos ? std::string_view{} : rules.substr(colon + 1);
-  return Builder(design, circuitKey(own->name, variant), budget, *own, variant).build();
+  return Builder(design, circuitKey(own->name, variant), budget, *own, variant, coarse).build();
 }
 
 std::vector<bool> Circuit::latchValues(const std::vector<bool>& p,

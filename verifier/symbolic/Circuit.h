@@ -54,6 +54,9 @@ struct Circuit {
   // definitions as full equivalences, not only the polarity its uses need: the encoder's choice
   // (SiteEncoding::fullDefinitions), by what its solver costs; both encodings are exact.
   bool fullDefinitions = false;
+  // Built with buildCircuit's `coarse` and the encoder took it: every attachable literal is
+  // implied by the default circuit's (more steps, never fewer), but it is cheaper to solve.
+  bool coarser = false;
   Aig aig;
   std::vector<Lit> block;       // per design cell; kTrue for the marker
   std::vector<int> cellLatch;   // per design cell: its latch, -1 for the marker
@@ -93,6 +96,13 @@ std::string circuitKey(std::string_view rules, std::string_view variant);
 // minutes and gigabytes to build).
 Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules,
                      Deadline* budget = nullptr);
+// With `coarse`, the encoder may over-approximate the rule set more than the default circuit
+// does where that is cheaper (Circuit::coarser says whether it did): an invariant whose every
+// clause a step of the coarse circuit preserves is preserved by every step of the default one
+// (its steps are a subset), which is what the certificate checker asks it for. Its dead-end
+// output is not the default circuit's: ask dead ends of the default circuit.
+Circuit buildCircuit(const geometry::ShapeMap& design, std::string_view rules, Deadline* budget,
+                     bool coarse);
 
 // Why buildCircuit would refuse `design` for the circuit key `rules` though the rule set has an
 // encoding (RuleSetInfo::circuitObstacle), or "": known without building anything.

@@ -728,7 +728,7 @@ std::optional<std::string> badStateAllowed(const Circuit& circuit,
 }
 
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
-                                const Invariant& inv, Deadline& deadline) {
+                                const Invariant& inv, Deadline& deadline, const Circuit* coarse) {
   CertificateCheck r;
   if (!holdsInitially(circuit, design, inv, r)) return r;
   // Consecution and safety are independent questions, each in its own solver with only its cone
@@ -746,7 +746,13 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
     // No thread: the same questions in turn.
   }
   try {
-    stepsDone = checkSteps(circuit, design, inv, stopSteps, deadline, steps);
+    stepsDone = checkSteps(coarse != nullptr ? *coarse : circuit, design, inv, stopSteps, deadline,
+                           steps);
+    if (coarse != nullptr && stepsDone && !steps.failed.empty()) {
+      // Maybe a step only the coarse circuit takes: the circuit's own answer decides.
+      steps = CertificateCheck{};
+      stepsDone = checkSteps(circuit, design, inv, stopSteps, deadline, steps);
+    }
   } catch (const LimitReached&) {
     stepsDone = false;
   }

@@ -194,8 +194,15 @@ std::vector<geometry::Cell> heldCells(const geometry::ShapeMap& design, const st
 bool holdsInitially(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
                     CertificateCheck& r);
 // \pre the circuit was built for the design the invariant names
+//
+// With `coarse` (buildCircuit's coarse circuit of the same design and rule set, Circuit::
+// coarser), consecution is asked of it first: where its steps preserve every clause, so do the
+// circuit's, which are fewer. Only where it finds a failing step is consecution asked again of
+// `circuit`, whose answer is the one reported, so the answer and the clause named are the same
+// as without it. Initiation and the bad states are always asked of `circuit`.
 CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap& design,
-                                const Invariant& inv, Deadline& deadline);
+                                const Invariant& inv, Deadline& deadline,
+                                const Circuit* coarse = nullptr);
 
 // Whether some state satisfying every clause of `inv` is bad: "blocked", "trapped" or "dead_end"
 // (the first of these, in that order, that one is), "" when none is; nullopt when the deadline

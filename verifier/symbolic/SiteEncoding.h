@@ -45,6 +45,11 @@ struct SiteEncoding {
   // The result: invariant checks keep the definitions' full equivalences (Circuit::
   // fullDefinitions), for an encoding whose solver they cost less than the polarity halves.
   bool fullDefinitions = false;
+  // The request: a coarser over-approximation is welcome where it is cheaper to solve (more
+  // attachable sites in some states, never fewer than the default encoding allows). The result:
+  // `coarser`, set by an encoder that took the offer.
+  bool coarse = false;
+  bool coarser = false;
   // The design index of each cell's neighbour per Direction (east, north, west, south), -1 where
   // that neighbour is not a design cell.
   std::span<const std::array<int, 4>> neighbours = {};
