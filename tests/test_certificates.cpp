@@ -733,16 +733,17 @@ TEST_CASE("the checker's and induction's final questions stop at the deadline wh
   }
 }
 
-TEST_CASE("the checker's coarse alg1 circuit takes every step of the default one, and its answers "
-          "are the default circuit's") {
+TEST_CASE(
+    "the checker's coarse alg1 circuit takes every step of the default one, and its answers "
+    "are the default circuit's") {
   // The checker asks consecution of a coarse circuit first (buildCircuit's `coarse`: alg1 cuts
   // its look back at the flag sooner). That is sound only if every site the default circuit
   // attaches, the coarse one attaches too, in every state: on random structures of designs with
   // walls, corners and holes, for each variant.
   std::mt19937_64 rng(31);
-  for (const char* shape : {"shapes/paper/square-06.shape", "shapes/paper/fig5.shape",
-                            "shapes/real-size/u-20x20.shape",
-                            "shapes/real-size/square-16-two-holes.shape"}) {
+  for (const char* shape :
+       {"shapes/paper/square-06.shape", "shapes/paper/fig5.shape", "shapes/real-size/u-20x20.shape",
+        "shapes/real-size/square-16-two-holes.shape"}) {
     const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(shape));
     for (const char* rules : {"alg1:1A", "alg1:1B", "alg1:1C"}) {
       if (std::string(rules) == "alg1:1A" && !circuitObstacle(design, rules).empty()) continue;
@@ -775,8 +776,9 @@ TEST_CASE("the checker's coarse alg1 circuit takes every step of the default one
   }
 }
 
-TEST_CASE("with a coarse circuit the checker still accepts what the default one proves and "
-          "names the same failing clause") {
+TEST_CASE(
+    "with a coarse circuit the checker still accepts what the default one proves and "
+    "names the same failing clause") {
   // Where the coarse circuit's steps break a clause that the default circuit's preserve, the
   // checker must ask the default circuit again and answer as it does. Stood in for here by
   // `adjacent` as the coarse circuit of `row` (every row site is an adjacent one, and a `row`

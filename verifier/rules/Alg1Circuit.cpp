@@ -74,8 +74,7 @@ class Encoder {
       Lit any = kFalse;
       for (Direction h : geometry::kDirections) {
         const Pose q{c, h};
-        const Lit here =
-            g_.orOf(attach(q, false), g_.andOf(attach(q, true), flag(q, corners_)));
+        const Lit here = g_.orOf(attach(q, false), g_.andOf(attach(q, true), flag(q, corners_)));
         any = g_.orOf(any, g_.andOf(occupied(geometry::leftCell(q)), here));
       }
       e_.attachable[i] = g_.andOf(negate(e_.block[i]), any);

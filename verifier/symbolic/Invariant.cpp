@@ -746,8 +746,8 @@ CertificateCheck checkInvariant(const Circuit& circuit, const geometry::ShapeMap
     // No thread: the same questions in turn.
   }
   try {
-    stepsDone = checkSteps(coarse != nullptr ? *coarse : circuit, design, inv, stopSteps, deadline,
-                           steps);
+    stepsDone =
+        checkSteps(coarse != nullptr ? *coarse : circuit, design, inv, stopSteps, deadline, steps);
     if (coarse != nullptr && stepsDone && !steps.failed.empty()) {
       // Maybe a step only the coarse circuit takes: the circuit's own answer decides.
       steps = CertificateCheck{};
