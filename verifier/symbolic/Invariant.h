@@ -44,7 +44,10 @@
 // blocked or trapped; verifier/symbolic/Circuit.h). It needs nothing of how the clauses were
 // found. It asks less than the prover does: each copy of the definitions is encoded only in the
 // polarity its uses need (unless the circuit's encoder asks for full equivalences), and
-// blocked is asked site by site (Invariant.cpp).
+// blocked is asked site by site (Invariant.cpp). Under alg1 it asks consecution of a coarser
+// circuit first (buildCircuit's `coarse`: a shorter look back at the robot's flag, so more
+// steps, which a valid certificate's clauses still survive at a fraction of the solver's work),
+// and of the default circuit only where the coarse one finds a failing step.
 
 #include <cstdint>
 #include <optional>
