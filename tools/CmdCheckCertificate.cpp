@@ -85,8 +85,8 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
     throw InputError(o.file, 0, 0, e.what());
   }
   // A coarse circuit for consecution where the encoder has one (alg1: a shorter look back at the
-  // flag, several times less solver work on the 20 x 20 square; bench/RESULTS.md); the answer
-  // is the default circuit's all the same (checkInvariant).
+  // flag, a third less CPU for the whole check on the 20 x 20 square; bench/RESULTS.md); the
+  // answer is the default circuit's all the same (checkInvariant).
   std::optional<sym::Circuit> coarse;
   if (!circuit.protocol && circuit.overApproximate) {
     coarse = sym::buildCircuit(design, rules, nullptr, true);
