@@ -11,7 +11,9 @@
 # Cases: sq20c sq20k u208 comb300 spiral459 sq40 (alg2-fixed, --engine induction), the same with
 # a -auto suffix (the default engine), row-spiral459 row-sq100, and alg1 by induction:
 # 1C-spiral459 1A-spiral459 (edge south) 1C-sq40 1C-sq40k 1A-sq40k (edge south; sq40k has the
-# marker in the south-west corner). The alg1 cases are not in the default list (the 40 x 40 ones
+# marker in the south-west corner), and 1B-X / 1C-X for X in sq20c sq20k u208 comb300 (1B also
+# sq40 and spiral459), 1A-sq20k (edge north), 1A-u208 and 1A-comb300 (edge south). The alg1
+# cases are not in the default list (the 40 x 40 ones
 # take up to 30 minutes each); name them. row-sq60 (a 60 x 60 square, marker in the centre) is
 # the `row` case between the 40 x 40 and the 100 x 100 ones, for a loaded machine.
 #
@@ -71,6 +73,14 @@ def spiral(width=3, gap=2, target=459):
     return sorted(cells)
 write("spiral459", spiral(), (0, 0))
 write("spiral459-south", spiral(), (0, 0), "south")
+# Outward marker edges for 1A on the other designs (the U's and the comb's marker is on their
+# south row, sq20k's on its north-west corner).
+write("sq20k-north", sq(20), (0, 19), "north")
+write("u208-south", [(x, y) for x in range(20) for y in range(4)] +
+      [(x, y) for x in list(range(4)) + list(range(16, 20)) for y in range(4, 20)], (10, 0), "south")
+write("comb300-south", [(x, y) for x in range(20) for y in range(10)] +
+      [(x, y) for t in range(5) for x in (4 * t, 4 * t + 1) for y in range(10, 20)], (10, 0),
+      "south")
 PY
 
 run() {  # case rules engine design [variant]
@@ -117,6 +127,10 @@ for c in "${cases[@]}"; do
     1C-sq40) run "$c" alg1 induction sq40 1C ;;
     1C-sq40k) run "$c" alg1 induction sq40k 1C ;;
     1A-sq40k) run "$c" alg1 induction sq40k-south 1A ;;
+    1A-sq20k) run "$c" alg1 induction sq20k-north 1A ;;
+    1A-u208|1A-comb300) run "$c" alg1 induction "${c#1A-}-south" 1A ;;
+    1[BC]-sq20c|1[BC]-sq20k|1[BC]-u208|1[BC]-comb300|1B-sq40|1B-spiral459)
+      run "$c" alg1 induction "${c#1?-}" "${c%%-*}" ;;
     *-auto) run "$c" alg2-fixed auto "${c%-auto}" ;;
     *) run "$c" alg2-fixed induction "$c" ;;
   esac
