@@ -1,0 +1,162 @@
+// The layered search's buckets (verifier/search/KeyBuckets.h): ranges of the key order that
+// keep one projection together, and balanced on a skewed layer, where most keys share their
+// summary cell (as on an L grown from its corner).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "verifier/search/KeyBuckets.h"
+
+using cairn::verifier::Word;
+using cairn::verifier::search::KeyBuckets;
+
+namespace {
+
+template <std::size_t K>
+void sortUnique(std::vector<std::array<Word, K>>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+template <std::size_t K>
+void build(KeyBuckets<K>& b, const std::vector<std::array<Word, K>>& layer, std::size_t wanted) {
+  std::vector<std::uint32_t> histogram(b.cells(), 0);
+  for (const auto& k : layer) ++histogram[b.cellOf(k)];
+  b.build(histogram, layer.size(), wanted, [&](std::uint64_t i) -> const auto& { return layer[i]; });
+}
+
+// The largest bucket's keys of `keys`, as a multiple of an even share.
+template <std::size_t K>
+double largestShare(const KeyBuckets<K>& b, const std::vector<std::array<Word, K>>& keys) {
+  std::vector<std::size_t> per(b.count(), 0);
+  for (const auto& k : keys) {
+    const std::uint32_t i = b.bucketOf(k);
+    REQUIRE(i < b.count());
+    ++per[i];
+  }
+  const auto largest = *std::max_element(per.begin(), per.end());
+  return static_cast<double>(largest) * b.count() / static_cast<double>(keys.size());
+}
+
+// Every key's bucket is monotone in the key order (sorted keys, non-decreasing buckets).
+template <std::size_t K>
+void checkRanges(const KeyBuckets<K>& b, std::vector<std::array<Word, K>> keys) {
+  sortUnique(keys);
+  std::uint32_t prev = 0;
+  for (const auto& k : keys) {
+    const std::uint32_t i = b.bucketOf(k);
+    REQUIRE(i >= prev);
+    prev = i;
+  }
+}
+
+// A layer of two-word projections plus a protocol word, 90 % of whose keys share the leading one
+// of word 0 and the bits below it down to bit 40: one summary cell.
+std::vector<std::array<Word, 3>> skewedLayer(std::mt19937_64& rng, std::size_t n) {
+  std::vector<std::array<Word, 3>> v;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::array<Word, 3> k{};
+    if (i % 10 != 0)
+      k[0] = (Word{1} << 63) | (rng() & ((Word{1} << 40) - 1));
+    else
+      k[0] = rng() >> (rng() % 60);
+    k[1] = rng();
+    k[2] = rng() & 0xff;  // protocol state: not part of the projection
+    v.push_back(k);
+  }
+  sortUnique(v);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("layered buckets: a layer crowded into one summary cell is split evenly",
+          "[layered][buckets]") {
+  std::mt19937_64 rng(29);
+  const auto layer = skewedLayer(rng, 200000);
+  KeyBuckets<3> b(2);
+  build(b, layer, 64);
+  REQUIRE(b.count() <= 64);
+  CHECK(b.count() >= 60);
+  CHECK(b.splitRanges() >= 1);
+  // The old bucketing (summary cells alone) put 90 % of the layer into one bucket: 57 shares.
+  CHECK(largestShare(b, layer) <= 2.5);
+
+  // Successors: one more bit in the second word of each key, as an attachment sets one cell's
+  // bit. They spread over the buckets as the layer does.
+  std::vector<std::array<Word, 3>> next;
+  for (const auto& k : layer) {
+    auto s = k;
+    s[1] |= Word{1} << (rng() % 64);
+    next.push_back(s);
+  }
+  sortUnique(next);
+  CHECK(largestShare(b, next) <= 3.0);
+}
+
+TEST_CASE("layered buckets: ranges of the key order, one bucket per projection",
+          "[layered][buckets]") {
+  std::mt19937_64 rng(31);
+  const auto layer = skewedLayer(rng, 50000);
+  KeyBuckets<3> b(2);
+  build(b, layer, 40);
+  REQUIRE(b.splitRanges() >= 1);
+
+  // Keys the layer did not hold: random ones, and ones of the crowded cell outside the bits its
+  // keys share (so below or above all of them), and neighbours of the layer's keys.
+  std::vector<std::array<Word, 3>> probe = layer;
+  for (int i = 0; i < 20000; ++i) {
+    const Word r = rng();
+    probe.push_back({rng() >> (r % 64), rng(), 0});
+    probe.push_back({(Word{1} << 63) | (rng() >> 1), rng(), rng() & 0xff});
+    probe.push_back({(Word{1} << 63) | (rng() & ((Word{1} << 44) - 1)), rng(), 0});
+    const auto& k = layer[rng() % layer.size()];
+    probe.push_back({k[0], k[1] + 1, 0});
+    probe.push_back({k[0], k[1] - 1, 0xff});
+    probe.push_back({k[0] ^ (Word{1} << (rng() % 63)), k[1], 0});
+  }
+  checkRanges(b, probe);
+
+  // The protocol word never moves a key to another bucket.
+  for (std::size_t i = 0; i < layer.size(); i += 7) {
+    auto k = layer[i];
+    const std::uint32_t at = b.bucketOf(k);
+    k[2] = ~k[2];
+    CHECK(b.bucketOf(k) == at);
+    k[2] = 0;
+    CHECK(b.bucketOf(k) == at);
+  }
+}
+
+TEST_CASE("layered buckets: one-word keys crowded into one summary cell",
+          "[layered][buckets]") {
+  std::mt19937_64 rng(7);
+  std::vector<std::array<Word, 1>> layer;
+  for (int i = 0; i < 100000; ++i)
+    layer.push_back({(Word{0xff} << 48) | (rng() & ((Word{1} << 36) - 1))});
+  sortUnique(layer);
+  KeyBuckets<1> b(1);
+  build(b, layer, 32);
+  CHECK(largestShare(b, layer) <= 2.5);
+  std::vector<std::array<Word, 1>> probe = layer;
+  for (int i = 0; i < 20000; ++i) probe.push_back({rng() >> (rng() % 64)});
+  checkRanges(b, probe);
+}
+
+TEST_CASE("layered buckets: a layer spread over its summary cells keeps them alone",
+          "[layered][buckets]") {
+  // Widths spread evenly: no cell holds many shares, so no key pays for a split range.
+  std::mt19937_64 rng(3);
+  std::vector<std::array<Word, 2>> layer;
+  for (int i = 0; i < 100000; ++i) layer.push_back({rng() >> (i % 64), rng()});
+  sortUnique(layer);
+  KeyBuckets<2> b(2);
+  build(b, layer, 16);
+  CHECK(b.splitRanges() == 0);
+  CHECK(b.count() >= 14);
+  checkRanges(b, layer);
+}
