@@ -105,13 +105,13 @@ class KeyBuckets {
   // Entries at or above kSplit name a split range (kSplit + its index in nodes_); below, a
   // bucket. Buckets and split ranges both stay below 2^15.
   static constexpr std::uint32_t kSplit = 0x8000;
-  static constexpr std::size_t kMaxNodes = 64;
+  static constexpr std::size_t kMaxNodes = 1024;
   static_assert(kMaxBuckets < kSplit && kMaxNodes < kSplit);
   // A summary cell is split when it holds more than this many shares of the layer: below it,
   // one bucket of a few shares still fits in L2, and the common case keeps its one look-up. A
   // split range's own entries are split again above kNodeSplitShares.
   static constexpr double kCellSplitShares = 8;
-  static constexpr double kNodeSplitShares = 4;
+  static constexpr double kNodeSplitShares = 2;
 
   // A split range: the layer's keys of one summary cell (or of one entry of a split range), all
   // sharing their bits [0, d) of the projection (bit 0 the most significant of word 0), where d
@@ -210,7 +210,7 @@ void KeyBuckets<K>::assign(std::size_t table, const std::vector<std::uint32_t>& 
         n.nextMask = n.word + std::size_t{1} < w_ ? ~Word{0} : 0;
         // Enough entries that the range's boundaries (one per share) mostly fall between them.
         const auto pieces = static_cast<std::uint64_t>(static_cast<double>(h) / share_) + 1;
-        n.bits = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::bit_width(pieces)) + 1, 4, 10));
+        n.bits = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::bit_width(pieces)) + 2, 4, 12));
         n.table = static_cast<std::uint32_t>(entries_.size());
         // The range's keys per entry: entries are monotone along the range, so each entry's
         // keys end where a binary search finds the next entry's first, and the build reads
