@@ -5,9 +5,8 @@
 //
 // Per layer k, with T threads:
 //   A. expand: threads take pieces of layer k, check each state and write its successors into
-//      per-thread bucket lists. Buckets are ranges of the key order (verifier/search/KeyBuckets.h:
-//      a monotone summary of the key's projection, split further where layer k's keys crowd
-//      into one summary, balanced with layer k's distribution), sized so that one bucket's
+//      per-thread bucket lists. Buckets are ranges of the key order (a monotone summary of the
+//      key's projection, balanced with layer k's distribution), sized so that one bucket's
 //      successors fit in the L2 cache. A small per-thread filter drops successors it has just
 //      seen, and successors are staged a few cache lines at a time and streamed out.
 //   B. deduplicate: threads take whole buckets, insert their successors into an in-cache hash
@@ -47,7 +46,6 @@
 #include "verifier/SearchTypes.h"
 #include "verifier/ThreadTeam.h"
 #include "verifier/search/HashSet.h"
-#include "verifier/search/KeyBuckets.h"
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
 #include "verifier/search/WalkBack.h"
@@ -55,6 +53,31 @@
 namespace cairn::verifier {
 
 namespace search_detail {
+
+// Buckets are ranges of a monotone summary of the key's projection (its first W words, word 0
+// most significant): its bit width and the M bits below the leading one, like a small
+// floating-point number, so that the skewed distributions of partial structures (most of them
+// empty in the top rows, or in the first word) still spread over many summary cells. Keys with
+// one projection share a summary, hence a bucket. M shrinks as W grows, so that the table of
+// summary cells stays near 16 K entries.
+inline unsigned mantissaBitsFor(std::size_t words) {
+  return words <= 1 ? 8 : words <= 2 ? 7 : words <= 4 ? 6 : 5;
+}
+inline std::size_t prefixCellsFor(std::size_t words) {
+  return (64 * words + 1) << mantissaBitsFor(words);
+}
+// \pre words <= key.size(); mantissa == mantissaBitsFor(words)
+inline std::uint32_t prefixCell(const Word* key, std::size_t words, unsigned mantissa) {
+  for (std::size_t j = 0; j < words; ++j) {
+    if (key[j] == 0) continue;
+    const int lz = std::countl_zero(key[j]);
+    Word rest = (key[j] << lz) << 1;  // the bits below the leading one, left-aligned
+    if (j + 1 < words) rest |= key[j + 1] >> (63 - lz);
+    const auto width = static_cast<std::uint32_t>((words - j - 1) * 64 + (64 - lz));
+    return (width << mantissa) | static_cast<std::uint32_t>(rest >> (64 - mantissa));
+  }
+  return 0;
+}
 
 // Copies one staged cache line (or key) to its bucket without reading the destination first:
 // successors are scattered over hundreds of buckets, and an ordinary store would fetch every
@@ -88,8 +111,8 @@ class LayeredSearch {
       : model_(model),
         options_(options),
         w_(model.structureWords()),
-        bucketing_(w_),
-        cells_(bucketing_.cells()) {
+        mantissa_(search_detail::mantissaBitsFor(w_)),
+        cells_(search_detail::prefixCellsFor(w_)) {
     if (options_.pool == nullptr) ownPool_ = std::make_unique<BlockPool>();
     pool_ = options_.pool ? options_.pool : ownPool_.get();
     team_ = std::make_unique<ThreadTeam>(options_.threads == 0 ? 1 : options_.threads);
@@ -126,6 +149,7 @@ class LayeredSearch {
   // Successor bytes per bucket: its hash table (as many slots as successors) then stays
   // well inside a 1 MB L2 cache.
   static constexpr std::size_t kBucketBytes = std::size_t{192} << 10;
+  static constexpr std::size_t kMaxBuckets = 4096;
 
   struct Piece {
     const Key* keys;
@@ -215,7 +239,10 @@ class LayeredSearch {
       return 1;
   }
 
-  std::uint32_t cellOf(const Key& k) const { return bucketing_.cellOf(k); }
+  std::uint32_t cellOf(const Key& k) const {
+    if constexpr (K == 1) return search_detail::prefixCell(k.data(), 1, 8);
+    return search_detail::prefixCell(k.data(), w_, mantissa_);
+  }
 
   // Key order and equality, word by word (std::array's operators go through memcmp).
   static bool keyLess(const Key& a, const Key& b) {
@@ -334,8 +361,8 @@ class LayeredSearch {
   SearchOptions options_;
   search::LimitGuard guard_{options_};  // after options_, which it reads
   std::size_t w_;
-  search::KeyBuckets<K> bucketing_;  // the current layer's buckets
-  std::size_t cells_;                // summary cells, of bucketing_
+  unsigned mantissa_;
+  std::size_t cells_;  // summary cells (buckets are ranges of them)
   std::unique_ptr<BlockPool> ownPool_;
   BlockPool* pool_ = nullptr;
   std::uint64_t savedLimit_ = 0;
@@ -345,9 +372,9 @@ class LayeredSearch {
   std::vector<std::uint64_t> layersDone_;  // stats.layerStates, for the progress callback
 
   Layer current_;
-  std::uint32_t buckets_ = 1;  // bucketing_.count()
+  std::vector<std::uint16_t> bucketOf_;
+  std::uint32_t buckets_ = 1;
   double fanout_ = 4;  // successors per state of the previous layer, to size the buckets
-  std::vector<std::uint64_t> pieceStarts_;  // buildBuckets' scratch
 
   std::vector<MergedSuccessors> acc_;  // per bucket of the layer being built
   // Successor blocks written since the last merge, and how many trigger one.
@@ -555,27 +582,21 @@ SearchStats LayeredSearch<Model>::run() {
 
 template <class Model>
 void LayeredSearch<Model>::buildBuckets(const Layer& cur) {
+  using namespace search_detail;
   const double expected = static_cast<double>(cur.keys) * std::max(1.0, fanout_);
   const double perBucket = static_cast<double>(kBucketBytes / sizeof(Key));
-  const std::size_t wanted = std::min(static_cast<std::size_t>(expected / perBucket) + 1,
-                                      search::KeyBuckets<K>::kMaxBuckets);
-  // The layer's i-th key: its pieces in order, found by their first positions.
-  std::vector<std::uint64_t>& starts = pieceStarts_;
-  starts.clear();
-  std::uint64_t at = 0;
-  for (const Piece& p : cur.pieces) {
-    starts.push_back(at);
-    at += p.count;
+  std::size_t wanted = static_cast<std::size_t>(expected / perBucket) + 1;
+  wanted = std::min(wanted, kMaxBuckets);
+  bucketOf_.assign(cells_, 0);
+  const double share = static_cast<double>(cur.keys) / static_cast<double>(wanted);
+  std::uint32_t bucket = 0;
+  double acc = 0;
+  for (std::size_t c = 0; c < cells_; ++c) {
+    bucketOf_[c] = static_cast<std::uint16_t>(bucket);
+    acc += cur.histogram[c];
+    if (acc >= share * (bucket + 1) && bucket + 1 < wanted) ++bucket;
   }
-  std::size_t piece = 0;  // the last one read: the build reads runs of keys in order
-  const auto keyAt = [&](std::uint64_t i) -> const Key& {
-    if (i < starts[piece] || i - starts[piece] >= cur.pieces[piece].count)
-      piece = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), i) -
-                                       starts.begin() - 1);
-    return cur.pieces[piece].keys[i - starts[piece]];
-  };
-  bucketing_.build(cur.histogram, cur.keys, wanted, keyAt);
-  buckets_ = bucketing_.count();
+  buckets_ = bucket + 1;
 }
 
 template <class Model>
@@ -614,7 +635,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     // bucket look-up.
     const bool fresh = !keyEqual(seen, key);
     seen = key;
-    const std::uint32_t b = bucketing_.bucketOf(key);
+    const std::uint32_t b = bucketOf_[cellOf(key)];
     std::uint16_t& n = w.staged[b];
     w.stage[b].keys[n] = key;
     n = static_cast<std::uint16_t>(n + fresh);
@@ -819,8 +840,8 @@ const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std:
 
 template <class Model>
 bool LayeredSearch<Model>::reconstruct(const Key& violating, std::size_t layer) {
-  // All keys with one projection share a bucket, hence one segment: the last segment starting
-  // at or below the candidate.
+  // All keys with one projection share a summary cell, hence one bucket and one segment: the
+  // last segment starting at or below the candidate.
   const auto lookup = [&](std::size_t j, const Key& candidate) {
     const auto decode = [&](std::size_t index) -> const auto& { return decodeSegment(j, index); };
     return search::storedKeysOf(stored_[j], candidate, decode,
