@@ -16,8 +16,11 @@
 #include "geometry/Polyominoes.h"
 #include "geometry/ShapeParser.h"
 #include "verifier/Alg1Step.h"
+#include "verifier/CellBits.h"
+#include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
 #include "verifier/rules/Alg1.h"
+#include "tests/RandomDesign.h"
 #include "tests/ShapeLibrary.h"
 
 using namespace cairn;
@@ -364,7 +367,7 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
         for (Cell m : base.cells()) marked.push_back(base.withMarkerAt(m));
         for (const geometry::ShapeMap& d : marked) {
           rules.push_back(alg1RuleSet().make(d, "1B"));
-          crossing.push_back(makeAlg1AnyStart(d, Alg1Stretches::Cross));
+          crossing.push_back(makeAlg1AnyStart(d, Alg1Union::WalkCrossing));
         }
         const std::size_t k = base.size();
         for (std::uint32_t mask = 1; mask < (1u << k); ++mask) {
@@ -425,7 +428,7 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose o
                          : std::string(w, '#') + "\n";
     const geometry::ShapeMap design = shape(text);
     const auto rules = alg1RuleSet().make(design, "1B");
-    const auto stepping = makeAlg1AnyStart(design, Alg1Stretches::Step);
+    const auto stepping = makeAlg1AnyStart(design, Alg1Union::Walk);
     const std::size_t words = (design.size() + 63) / 64;
     for (int trial = 0; trial < 300; ++trial) {
       std::vector<Word> p(words, 0);
@@ -464,7 +467,7 @@ TEST_CASE("alg1 1B: crossing straight stretches at once gives the robots' sites 
                    : std::string(20, '#') + "\n";
   const geometry::ShapeMap design = shape(text);
   const auto crossing = alg1RuleSet().make(design, "1B");
-  const auto stepping = makeAlg1AnyStart(design, Alg1Stretches::Step);
+  const auto stepping = makeAlg1AnyStart(design, Alg1Union::Walk);
   std::mt19937_64 rng(11);
   std::size_t compared = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -495,4 +498,104 @@ TEST_CASE("alg1 1B: crossing straight stretches at once gives the robots' sites 
     REQUIRE(attachableCells(design, *crossing, p) == expected);
   }
   CHECK(compared > 10000);
+}
+
+TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random designs with holes "
+          "of up to 500 cells") {
+  // Rectangles with cells knocked out at random (holes, gaps in rows and columns, islands the
+  // structure never reaches) and random polyominoes, of 1 to 8 words of P. Structures grow block
+  // by block from the marker (so the masks' per-thread copies flip one cell a call), now and then
+  // start again from the marker alone (a jump of many cells). After every block the rule set
+  // make() gives for 1B and for 1C (masks at these sizes) is held to the walk pose by pose and
+  // crossing stretches; every few blocks, on designs of at most 100 cells, to a robot run from
+  // every pose of the outer contour; and 1A's site, where the design has an outward marker edge,
+  // must be among 1B's.
+  std::mt19937 rng(29);
+  std::size_t compared = 0, robots = 0, trappedSeen = 0, withEdge = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    geometry::ShapeMap design;
+    if (trial % 3 == 2) {
+      design = test::randomDesign(rng, 10 + static_cast<int>(rng() % 140));
+    } else {
+      const int w = 2 + static_cast<int>(rng() % 30), h = 2 + static_cast<int>(rng() % 16);
+      const double keep = trial % 3 == 0 ? 0.9 : 0.7;
+      std::vector<Cell> cells;
+      std::bernoulli_distribution in(keep);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
+      const geometry::ShapeMap s(cells);
+      design = s.withMarkerAt(s.cells()[rng() % s.size()]);
+    }
+    if (trial == 58 || trial == 59) {  // 8 words: 30 x 17 with 0.9 kept is about 460 cells
+      std::vector<Cell> cells;
+      for (int y = 0; y < 17; ++y)
+        for (int x = 0; x < 30; ++x)
+          if ((x == 0 && y == 0) || rng() % 10 != 0) cells.push_back({x, y});
+      design = geometry::ShapeMap(cells);
+    }
+    const std::size_t n = design.size();
+    INFO("trial " << trial << ", " << n << " cells");
+    const auto b = alg1RuleSet().make(design, "1B");
+    const auto c = alg1RuleSet().make(design, "1C");
+    const auto masks = makeAlg1AnyStart(design, Alg1Union::Masks);
+    const auto walk = makeAlg1AnyStart(design, Alg1Union::Walk);
+    const auto crossing = makeAlg1AnyStart(design, Alg1Union::WalkCrossing);
+    std::unique_ptr<RuleSet> a;
+    for (Direction e : geometry::kDirections)
+      if (!design.contains(geometry::neighbour({0, 0}, e))) {
+        geometry::ShapeMap::Header header = design.header();
+        header.markerEdge = e;
+        const geometry::ShapeMap edged(design.cells(), header);
+        a = alg1RuleSet().make(edged, "1A");
+        ++withEdge;
+        break;
+      }
+    const std::size_t words = paddedWordsFor(n);
+    const DesignMasks dm(design);
+    for (int run = 0; run < 4; ++run) {
+      std::vector<Word> p(words, 0);
+      std::vector<Cell> blocks{Cell{0, 0}};
+      CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf({0, 0})));
+      for (;;) {
+        const auto expected = attachableCells(design, *walk, p);
+        REQUIRE(attachableCells(design, *b, p) == expected);
+        REQUIRE(attachableCells(design, *c, p) == expected);
+        REQUIRE(attachableCells(design, *masks, p) == expected);
+        REQUIRE(attachableCells(design, *crossing, p) == expected);
+        if (a) {
+          const auto one = attachableCells(design, *a, p);
+          CHECK(one.size() <= 1);
+          CHECK(std::includes(expected.begin(), expected.end(), one.begin(), one.end()));
+        }
+        if (n <= 100 && blocks.size() % 5 == 1) {
+          const DesignWorld world{design, CellSetView{p}};
+          std::set<Cell> ran;
+          for (const Pose& start : geometry::outerContour(blocks))
+            if (auto at = runAlg1(Alg1Robot{start, false}, world).attachedAt) ran.insert(at->site);
+          REQUIRE(ran == expected);
+          ++robots;
+        }
+        CellBits<kMaxWords> bits;
+        for (std::size_t i = 0; i < words; ++i) bits.w[i] = p[i];
+        if (dm.unreachable(bits).any()) ++trappedSeen;
+        ++compared;
+        std::vector<Cell> open;
+        for (Cell x : blocks)
+          for (Direction d : geometry::kDirections) {
+            const Cell y = geometry::neighbour(x, d);
+            const int i = design.indexOf(y);
+            if (i >= 0 && !CellSetView{p}.test(static_cast<std::size_t>(i))) open.push_back(y);
+          }
+        if (open.empty() || rng() % 200 == 0) break;
+        const Cell next = open[rng() % open.size()];
+        CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf(next)));
+        blocks.push_back(next);
+      }
+    }
+  }
+  CHECK(compared > 15000);
+  CHECK(robots > 500);
+  CHECK(trappedSeen > 1000);  // the masks' trapped filter is exercised
+  CHECK(withEdge > 20);
 }

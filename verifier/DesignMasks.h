@@ -115,15 +115,21 @@ class DesignMasks {
   // as passable, so this is exact for invalid designs too.
   template <std::size_t K>
   CellBits<K> unreachable(const CellBits<K>& p) const {
+    return unreachableAmong(p, andNot(all<K>(), p));
+  }
+  // unreachable(p) & targets, which stops spreading from the outside once every target is
+  // reached. \pre targets ⊆ all() \ p
+  template <std::size_t K>
+  CellBits<K> unreachableAmong(const CellBits<K>& p, const CellBits<K>& targets) const {
     const CellBits<K> free = andNot(all<K>(), p);
     CellBits<K> reached = exteriorSeeds<K>() & free;
-    while (reached != free) {
+    while (andNot(targets, reached).any()) {
       CellBits<K> next = reached | (adjacentTo(reached) & free);
       for (const Mask& h : holeBorders_) {
         const CellBits<K> border = load<K>(h);
         if (next.intersects(border)) next |= border & free;
       }
-      if (next == reached) return andNot(free, reached);
+      if (next == reached) return andNot(targets, reached);
       reached = next;
     }
     return {};

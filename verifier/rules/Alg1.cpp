@@ -6,12 +6,15 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "verifier/Alg1Step.h"
+#include "verifier/CellBits.h"
+#include "verifier/DesignMasks.h"
 #include "verifier/rules/Alg1Circuit.h"
 
 namespace cairn::verifier {
@@ -46,22 +49,211 @@ bool alg1StartOutsideEveryStructure(const geometry::ShapeMap& design, Cell site)
 
 namespace {
 
+// The 1B/1C union of Alg1Rules::anyStart, found with word operations on cell sets instead of a
+// walk, for designs the explicit search takes (at most kMaxVerifierCells cells).
+//
+// Why masks suffice. Take a contour pose r = (s, h) on a design site s that is an end of row
+// (E, see anyStart), and walk back from it over poses that are no event (neither E nor an inner
+// corner on a design site). The perimeter step's inverse looks at the two cells behind a pose:
+// with the cell behind it occupied the pose before is a right turn on the same site; with that
+// cell empty and the one behind-left occupied it is a straight step from behind; with both empty
+// it rounds a corner (an E). A straight step onto a site is an E when that site is off the
+// design, and a right turn off the design is no event, but every way onto such a site is an E.
+// So the look back ends at an inner corner on a design site exactly when the cells behind s
+// along -h are empty design sites with a block on their left, up to one whose cell behind
+// holds a block. In a row of such sites along h (a "run": empty design sites with a block on
+// their left, each the h-neighbour of the one before), only the last can be an event: it is an
+// inner corner when the site beyond it holds a block, else an end of row. The first site of a
+// run is a "seed" when the cell behind it holds a block. Hence, for each heading h:
+//   sites_h = { last site f of a run : the site beyond f holds a block, or the run has no seed }.
+// The poses on a site of the unbounded empty region with a block on their left are exactly the
+// outer contour (one orbit of the perimeter step, docs/rules-alg1-alg2.md), so the union is the
+// union of sites_h over the four headings, less the trapped sites (DesignMasks::unreachable).
+//
+// Each heading is computed as "east with its block to the north" in the design rotated so that
+// h points east: there a run is a stretch of consecutive bits (cells are row-major), and the
+// runs with a seed are filled from their seeds by one carry-propagating addition. The rotations
+// keep orientation, so the left side stays the north. Each thread keeps P in the three turned
+// numberings and flips only the cells that differ from the P it held (states come in key order).
+class SiteMasks {
+ public:
+  explicit SiteMasks(const geometry::ShapeMap& design)
+      : masks_(design), cells_(design.size()), words_(paddedWordsFor(design.size())) {
+    for (std::size_t i = 0; i < cells_; ++i) all_[i >> 6] |= Word{1} << (i & 63);
+    const std::array<geometry::Direction, 4> headings = {
+        geometry::Direction::East, geometry::Direction::North, geometry::Direction::West,
+        geometry::Direction::South};
+    for (std::size_t r = 0; r < 4; ++r) buildSpace(design, headings[r], spaces_[r]);
+    turned_.resize(cells_);
+    for (std::size_t i = 0; i < cells_; ++i)
+      turned_[i] = {spaces_[1].to[i], spaces_[2].to[i], spaces_[3].to[i]};
+  }
+
+  std::size_t words() const { return words_; }
+
+  // The sites of the union for P = `p` (its first words() words; the rest are zero).
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p, std::uint64_t owner) const {
+    struct Scratch {
+      std::uint64_t owner = 0;
+      std::array<Word, kMaxWords> held{};
+      std::array<std::array<Word, kMaxWords>, 3> turned{};
+    };
+    thread_local Scratch scratch;
+    if (scratch.owner != owner) scratch = Scratch{owner};
+    for (std::size_t w = 0; w < K; ++w) {
+      for (Word d = p.w[w] ^ scratch.held[w]; d != 0; d &= d - 1) {
+        const std::array<std::uint16_t, 3>& t =
+            turned_[w * 64 + static_cast<std::size_t>(std::countr_zero(d))];
+        for (std::size_t r = 0; r < 3; ++r)
+          scratch.turned[r][t[r] >> 6] ^= Word{1} << (t[r] & 63);
+      }
+      scratch.held[w] = p.w[w];
+    }
+    const CellBits<K> all = load<K>(all_);
+    CellBits<K> out = eastSites(spaces_[0], all, p);
+    for (std::size_t r = 1; r < 4; ++r) {
+      const std::vector<std::uint16_t>& from = spaces_[r].from;
+      eastSites(spaces_[r], all, load<K>(scratch.turned[r - 1]))
+          .forEach([&](std::size_t j) { out.set(from[j]); });
+    }
+    // Sites not reached from outside are on contours of their own, which no robot enters.
+    if (andNot(out, masks_.exteriorSeeds<K>()).any())
+      out = andNot(out, masks_.unreachableAmong(p, out));
+    return out;
+  }
+
+ private:
+  using Mask = DesignMasks::Mask;
+  struct Group {
+    Mask mask{};
+    std::uint32_t shift = 0;
+  };
+  // The design turned so that `heading` points east: the index there of each design cell (`to`)
+  // and back (`from`), the cells with a neighbour east and west there, and the north neighbours
+  // as (index offset, cells) groups, as DesignMasks stores them.
+  struct Space {
+    std::vector<std::uint16_t> to, from;
+    Mask east{}, west{};
+    std::vector<Group> north;
+  };
+
+  void buildSpace(const geometry::ShapeMap& design, geometry::Direction heading, Space& s) {
+    const auto turn = [heading](Cell c) -> Cell {
+      switch (heading) {
+        case geometry::Direction::East: return c;
+        case geometry::Direction::North: return {c.y, -c.x};
+        case geometry::Direction::West: return {-c.x, -c.y};
+        case geometry::Direction::South: return {-c.y, c.x};
+      }
+      return c;
+    };
+    const auto& cells = design.cells();
+    std::vector<std::uint16_t> order(cells_);
+    for (std::size_t i = 0; i < cells_; ++i) order[i] = static_cast<std::uint16_t>(i);
+    std::sort(order.begin(), order.end(), [&](std::uint16_t a, std::uint16_t b) {
+      return geometry::rowMajorLess(turn(cells[a]), turn(cells[b]));
+    });
+    s.from = order;
+    s.to.assign(cells_, 0);
+    for (std::size_t j = 0; j < cells_; ++j) s.to[order[j]] = static_cast<std::uint16_t>(j);
+    // East there is `heading` here, north there is its left here.
+    const geometry::Direction left = geometry::leftOf(heading);
+    for (std::size_t j = 0; j < cells_; ++j) {
+      const Cell c = cells[order[j]];
+      if (design.contains(geometry::neighbour(c, heading))) setBit(s.east, j);
+      if (design.contains(geometry::neighbour(c, geometry::opposite(heading)))) setBit(s.west, j);
+      const int n = design.indexOf(geometry::neighbour(c, left));
+      if (n < 0) continue;
+      const std::uint32_t shift = s.to[static_cast<std::size_t>(n)] - static_cast<std::uint32_t>(j);
+      auto g = std::find_if(s.north.begin(), s.north.end(),
+                            [shift](const Group& x) { return x.shift == shift; });
+      if (g == s.north.end()) g = s.north.insert(s.north.end(), Group{{}, shift});
+      setBit(g->mask, j);
+    }
+  }
+
+  static void setBit(Mask& m, std::size_t i) { m[i >> 6] |= Word{1} << (i & 63); }
+
+  template <std::size_t K>
+  static CellBits<K> load(const Mask& m) {
+    CellBits<K> b;
+    for (std::size_t i = 0; i < K; ++i) b.w[i] = m[i];
+    return b;
+  }
+
+  // sites_h of the class comment for the heading that points east in `s`, with P = p there.
+  template <std::size_t K>
+  static CellBits<K> eastSites(const Space& s, const CellBits<K>& all, const CellBits<K>& p) {
+    CellBits<K> wallNorth;  // sites whose north neighbour holds a block
+    for (const Group& g : s.north) {
+      // Rows of fewer than 64 cells give shifts within a word: straight-line code, where the
+      // general shift tests its word and bit offsets word by word.
+      CellBits<K> d;
+      if (g.shift < 64) {
+        for (std::size_t i = 0; i + 1 < K; ++i)
+          d.w[i] = (p.w[i] >> g.shift) | (p.w[i + 1] << (64 - g.shift));
+        d.w[K - 1] = p.w[K - 1] >> g.shift;
+      } else {
+        d = p.shiftedDown(g.shift);
+      }
+      for (std::size_t i = 0; i < K; ++i) wallNorth.w[i] |= d.w[i] & g.mask[i];
+    }
+    const CellBits<K> east = load<K>(s.east), west = load<K>(s.west);
+    const CellBits<K> run = andNot(all, p) & wallNorth;        // sites of runs
+    const CellBits<K> links = run & run.shiftedDown(1) & east;  // the run goes on east
+    const CellBits<K> last = andNot(run, links);
+    const CellBits<K> seeds = run & p.shiftedUp(1) & west;      // a block behind (west)
+    const CellBits<K> beyond = p.shiftedDown(1) & east;         // a block ahead (east)
+    // Adding a seed's bit to `links` carries through its run's links to the run's last site;
+    // runs hold at most one seed (their first site), so the carries never meet.
+    CellBits<K> seeded;
+    Word carry = 0;
+    for (std::size_t i = 0; i < K; ++i) {
+      const Word a = links.w[i] + seeds.w[i];
+      const Word b = a + carry;
+      carry = static_cast<Word>(a < links.w[i]) | static_cast<Word>(b < a);
+      seeded.w[i] = b ^ links.w[i];
+    }
+    return andNot(last, andNot(seeded, beyond));
+  }
+
+  DesignMasks masks_;
+  std::size_t cells_, words_;
+  Mask all_{};
+  std::array<Space, 4> spaces_;
+  std::vector<std::array<std::uint16_t, 3>> turned_;  // each cell's index in spaces 1-3
+};
+
 class Alg1Rules final : public RuleSet {
  public:
   // `start` is set for 1A only.
   Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start,
-            Alg1Stretches stretches = Alg1Stretches::BySize)
+            Alg1Union method = Alg1Union::BySize)
       : design_(design), start_(start) {
     const geometry::Box box = design_.bounds();
-    crossStretches_ = stretches == Alg1Stretches::Cross ||
-                      (stretches == Alg1Stretches::BySize &&
+    crossStretches_ = method == Alg1Union::WalkCrossing ||
+                      (method == Alg1Union::BySize &&
                        std::max(box.width(), box.height()) >= kLongSide);
     if (start_) startAlwaysOutside_ = alg1StartOutsideEveryStructure(design_, start_->site);
-    buildGrid();
+    if (!start_ && (method == Alg1Union::Masks ||
+                    (method == Alg1Union::BySize && design_.size() <= kMasksUpTo)))
+      siteMasks_.emplace(design_);
+    else
+      buildGrid();
   }
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
+    if (!start_ && siteMasks_) {
+      switch (siteMasks_->words()) {
+        case 1: return maskSites<1>(p, out);
+        case 2: return maskSites<2>(p, out);
+        case 3: return maskSites<3>(p, out);
+        case 4: return maskSites<4>(p, out);
+        default: return maskSites<8>(p, out);
+      }
+    }
     if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
@@ -94,6 +286,19 @@ class Alg1Rules final : public RuleSet {
   }
 
  private:
+  // anyStart's union by SiteMasks. `p` and `out` may have fewer words than K (bits beyond them
+  // are zero), not more than the design's cells need.
+  template <std::size_t K>
+  void maskSites(CellSetView p, CellSetRef out) const {
+    CellBits<K> bits;
+    const std::size_t in = std::min(K, p.words.size()), back = std::min(K, out.words.size());
+    for (std::size_t i = 0; i < in; ++i) bits.w[i] = p.words[i];
+    if (bits.none())
+      throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
+    const CellBits<K> sites = siteMasks_->sites(bits, id_);
+    for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
+  }
+
   static std::size_t lowestBlock(CellSetView p) {
     // Cells are row-major from the south, so the first block is a southmost one.
     for (std::size_t w = 0; w < p.words.size(); ++w)
@@ -425,16 +630,22 @@ class Alg1Rules final : public RuleSet {
   // side has at least kLongSide sites (measured: a loss on the 7 x 7 square, a gain on the Ls
   // with arms 23 and 30 long).
   static constexpr int kLongSide = 16;
+  // By default the union by masks for designs of one word of P: measured back to back on the
+  // explicit search's states in key order, a quarter of the walk's CPU on the 7 x 7 square, but
+  // more than the walk crossing stretches on the 129- and 171-cell Ls (three words: four
+  // headings' masks cost more there than the walk's few dozen poses).
+  static constexpr std::size_t kMasksUpTo = 64;
   bool crossStretches_ = false;
+  // The union by masks instead of the walk (then the walk's tables are not built).
+  std::optional<SiteMasks> siteMasks_;
   // Tells the per-thread grids of different rule sets apart (an address could be reused).
   std::uint64_t id_ = nextId();
 };
 
 }  // namespace
 
-std::unique_ptr<RuleSet> makeAlg1AnyStart(const geometry::ShapeMap& design,
-                                          Alg1Stretches stretches) {
-  return std::make_unique<Alg1Rules>(design, std::nullopt, stretches);
+std::unique_ptr<RuleSet> makeAlg1AnyStart(const geometry::ShapeMap& design, Alg1Union method) {
+  return std::make_unique<Alg1Rules>(design, std::nullopt, method);
 }
 
 namespace {

@@ -28,12 +28,13 @@ RuleSetInfo alg1RuleSet();
 // outer contour of every partial structure.
 bool alg1StartOutsideEveryStructure(const geometry::ShapeMap& design, geometry::Cell site);
 
-// How the 1B/1C contour walk passes straight stretches where no pose adds a site: pose by pose
-// (Step), eight poses a load (Cross), or as suits the design's size (BySize, what make() does).
-// All three give the same sites; the choice is one of speed, and tests check each against
-// robot runs.
-enum class Alg1Stretches { BySize, Step, Cross };
-std::unique_ptr<RuleSet> makeAlg1AnyStart(const geometry::ShapeMap& design,
-                                          Alg1Stretches stretches);
+// How 1B/1C find the union over start poses: by word operations on cell sets (Masks; designs
+// of at most kMaxVerifierCells cells), by one round of the contour pose by pose (Walk) or
+// crossing straight stretches where no pose adds a site eight poses a load (WalkCrossing), or
+// as suits the design's size (BySize, what make() does: Masks for designs of at most 64 cells,
+// else the walk, crossing on long sides). All give the same sites; the choice is one of speed,
+// and tests check each against robot runs.
+enum class Alg1Union { BySize, Masks, Walk, WalkCrossing };
+std::unique_ptr<RuleSet> makeAlg1AnyStart(const geometry::ShapeMap& design, Alg1Union method);
 
 }  // namespace cairn::verifier
