@@ -115,7 +115,20 @@ class DesignMasks {
   // as passable, so this is exact for invalid designs too.
   template <std::size_t K>
   CellBits<K> unreachable(const CellBits<K>& p) const {
-    return unreachableAmong(p, andNot(all<K>(), p));
+    // Its own loop rather than unreachableAmong(p, free): the explicit search's hottest
+    // caller on multi-word designs, where the extra target test per round was measurable.
+    const CellBits<K> free = andNot(all<K>(), p);
+    CellBits<K> reached = exteriorSeeds<K>() & free;
+    while (reached != free) {
+      CellBits<K> next = reached | (adjacentTo(reached) & free);
+      for (const Mask& h : holeBorders_) {
+        const CellBits<K> border = load<K>(h);
+        if (next.intersects(border)) next |= border & free;
+      }
+      if (next == reached) return andNot(free, reached);
+      reached = next;
+    }
+    return {};
   }
   // unreachable(p) & targets, which stops spreading from the outside once every target is
   // reached. \pre targets ⊆ all() \ p

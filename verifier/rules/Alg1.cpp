@@ -238,22 +238,14 @@ class Alg1Rules final : public RuleSet {
     if (start_) startAlwaysOutside_ = alg1StartOutsideEveryStructure(design_, start_->site);
     if (!start_ && (method == Alg1Union::Masks ||
                     (method == Alg1Union::BySize && design_.size() <= kMasksUpTo)))
-      siteMasks_.emplace(design_);
+      siteMasks_ = std::make_unique<SiteMasks>(design_);
     else
       buildGrid();
   }
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
-    if (!start_ && siteMasks_) {
-      switch (siteMasks_->words()) {
-        case 1: return maskSites<1>(p, out);
-        case 2: return maskSites<2>(p, out);
-        case 3: return maskSites<3>(p, out);
-        case 4: return maskSites<4>(p, out);
-        default: return maskSites<8>(p, out);
-      }
-    }
+    if (siteMasks_) return maskAttachable(p, out);
     if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
@@ -286,6 +278,17 @@ class Alg1Rules final : public RuleSet {
   }
 
  private:
+  // Out of line: inlined, its five instantiations made attachable() too large for the compiler
+  // to inline the walk into it, which cost the walk's designs about a tenth of their CPU.
+  [[gnu::noinline]] void maskAttachable(CellSetView p, CellSetRef out) const {
+    switch (siteMasks_->words()) {
+      case 1: return maskSites<1>(p, out);
+      case 2: return maskSites<2>(p, out);
+      case 3: return maskSites<3>(p, out);
+      case 4: return maskSites<4>(p, out);
+      default: return maskSites<8>(p, out);
+    }
+  }
   // anyStart's union by SiteMasks. `p` and `out` may have fewer words than K (bits beyond them
   // are zero), not more than the design's cells need.
   template <std::size_t K>
@@ -416,7 +419,9 @@ class Alg1Rules final : public RuleSet {
     // One pose's tests and move, for a heading whose step is `ahead` and whose left is `left`
     // (grid offsets). Returns how the heading changes.
     enum class Turn : std::uint8_t { Right, None, Left };
-    const auto step = [&](std::ptrdiff_t ahead, std::ptrdiff_t left) {
+    // Always inlined: each heading's block must see its offsets as constants. Left to itself the
+    // compiler stopped inlining it once this file grew, which cost the 171-cell L a tenth of its CPU.
+    const auto step = [&](std::ptrdiff_t ahead, std::ptrdiff_t left) __attribute__((always_inline)) {
       const std::uint8_t a = g[at + ahead];
       if (a & kOccupied) {  // inner corner: turn right on the spot
         if (g[at] & kInDesign) {
@@ -637,7 +642,7 @@ class Alg1Rules final : public RuleSet {
   static constexpr std::size_t kMasksUpTo = 64;
   bool crossStretches_ = false;
   // The union by masks instead of the walk (then the walk's tables are not built).
-  std::optional<SiteMasks> siteMasks_;
+  std::unique_ptr<SiteMasks> siteMasks_;
   // Tells the per-thread grids of different rule sets apart (an address could be reused).
   std::uint64_t id_ = nextId();
 };
