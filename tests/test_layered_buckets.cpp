@@ -1,10 +1,9 @@
 // The layered search's buckets (verifier/search/KeyBuckets.h): ranges of the key order that
 // keep one projection together, and balanced on a skewed layer, where most keys share their
 // summary cell (as on an L grown from its corner).
-#include <catch2/catch.hpp>
-
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -26,7 +25,8 @@ template <std::size_t K>
 void build(KeyBuckets<K>& b, const std::vector<std::array<Word, K>>& layer, std::size_t wanted) {
   std::vector<std::uint32_t> histogram(b.cells(), 0);
   for (const auto& k : layer) ++histogram[b.cellOf(k)];
-  b.build(histogram, layer.size(), wanted, [&](std::uint64_t i) -> const auto& { return layer[i]; });
+  b.build(
+      histogram, layer.size(), wanted, [&](std::uint64_t i) -> const auto& { return layer[i]; });
 }
 
 // The largest bucket's keys of `keys`, as a multiple of an even share.
@@ -132,8 +132,7 @@ TEST_CASE("layered buckets: ranges of the key order, one bucket per projection",
   }
 }
 
-TEST_CASE("layered buckets: one-word keys crowded into one summary cell",
-          "[layered][buckets]") {
+TEST_CASE("layered buckets: one-word keys crowded into one summary cell", "[layered][buckets]") {
   std::mt19937_64 rng(7);
   std::vector<std::array<Word, 1>> layer;
   for (int i = 0; i < 100000; ++i)
@@ -159,4 +158,31 @@ TEST_CASE("layered buckets: a layer spread over its summary cells keeps them alo
   CHECK(b.splitRanges() == 0);
   CHECK(b.count() >= 14);
   checkRanges(b, layer);
+}
+
+TEST_CASE("layered buckets: a crowded cell in the projection's last word never reads past it",
+          "[layered][buckets]") {
+  // Projection of two words of a three-word key, word 0 empty: the keys' leading one is in the
+  // projection's last word, and they differ only in its last six bits, so the split range's
+  // window reaches past the projection's end; what it reads there must be zeros, not the
+  // protocol word, random here, which must not move a key.
+  std::mt19937_64 rng(37);
+  std::vector<std::array<Word, 3>> layer;
+  for (int i = 0; i < 100000; ++i) layer.push_back({0, (Word{1} << 50) | (rng() & 63), rng()});
+  sortUnique(layer);
+  KeyBuckets<3> b(2);
+  build(b, layer, 32);
+  REQUIRE(b.splitRanges() >= 1);
+  CHECK(largestShare(b, layer) <= 2.5);
+  for (std::size_t i = 0; i < layer.size(); i += 5) {
+    auto k = layer[i];
+    const std::uint32_t at = b.bucketOf(k);
+    k[2] = 0;
+    CHECK(b.bucketOf(k) == at);
+    k[2] = ~Word{0};
+    CHECK(b.bucketOf(k) == at);
+  }
+  std::vector<std::array<Word, 3>> probe = layer;
+  for (int i = 0; i < 20000; ++i) probe.push_back({0, rng() >> (rng() % 64), rng()});
+  checkRanges(b, probe);
 }
