@@ -90,7 +90,6 @@ class KeyBuckets {
   explicit KeyBuckets(std::size_t words)
       : w_(words), mantissa_(mantissaBitsFor(words)), cells_(prefixCellsFor(words)) {
     entries_.assign(cells_, 0);
-    split_.reserve(kMaxSplitEntries);
   }
 
   std::size_t cells() const { return cells_; }
@@ -194,6 +193,9 @@ void KeyBuckets<K>::build(std::span<const std::uint32_t> histogram, std::uint64_
   share_ = static_cast<double>(keys) / static_cast<double>(wanted_);
   entries_.assign(cells_, 0);
   split_.clear();
+  // assign() writes through a reference into split_ while nested calls grow it: it must never
+  // reallocate (a copy of this object need not have kept the capacity).
+  split_.reserve(kMaxSplitEntries);
   nodes_.clear();
   bucket_ = 0;
   assign(entries_, 0, std::vector<std::uint32_t>(histogram.begin(), histogram.end()), 0,
