@@ -44,6 +44,15 @@ void checkersAgree(const Circuit& circuit, const geometry::ShapeMap& design, con
   CHECK(whole.failed == split.failed);
   CHECK(whole.clause == split.clause);
   CHECK(whole.badKind == split.badKind);
+  // Shared out between threads, the same report to the state and the site.
+  Deadline d3(120);
+  const CertificateCheck threaded = checkInvariantSiteBySite(circuit, design, inv, d3, 3);
+  CHECK(threaded.holds == split.holds);
+  CHECK(threaded.failed == split.failed);
+  CHECK(threaded.clause == split.clause);
+  CHECK(threaded.badKind == split.badKind);
+  CHECK(threaded.state == split.state);
+  CHECK(threaded.site == split.site);
 }
 
 Invariant without(const Invariant& inv, std::size_t j) {

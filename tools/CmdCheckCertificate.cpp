@@ -19,6 +19,7 @@
 #include "geometry/InputError.h"
 #include "reports/CertificateReport.h"
 #include "service/BlockingIo.h"
+#include "service/ExplicitVerify.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
@@ -42,6 +43,7 @@ struct CheckCertificateOptions {
   std::string certificate;
   std::string marker;
   double timeLimit = 0;
+  unsigned threads = 0;
   bool json = false;
 };
 
@@ -98,7 +100,8 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
     // The protocols' face latches are asked site by site (the same answers, the same first
     // failing clause; verifier/symbolic/SiteSplit.h): their one monolithic step is slow.
     check = circuit.protocol
-                ? sym::checkInvariantSiteBySite(circuit, design, cert.invariant, deadline)
+                ? sym::checkInvariantSiteBySite(circuit, design, cert.invariant, deadline,
+                                                       service::searchThreads(o.threads))
                 : sym::checkInvariant(circuit, design, cert.invariant, deadline,
                                       coarse ? &*coarse : nullptr);
   } catch (const std::runtime_error&) {
@@ -134,6 +137,10 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
                   "the marker at X,Y of the file's marker-relative coordinates, as given to "
                   "verify --marker");
   sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")->check(seconds());
+  sub->add_option("--threads", o->threads,
+                  "threads for the protocols' site-by-site step question (default: 2, or fewer "
+                  "cores; the answer is the same for any number)")
+      ->check(wholeNumber(0, kMaxThreads));
   sub->add_flag("--json", o->json, "print one JSON document");
   return [o] { return runCheckCertificate(*o); };
 });

@@ -736,14 +736,26 @@ Limit limitOf(const Deadline& deadline) {
 }  // namespace
 
 CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
-                                          const Invariant& inv, Deadline& deadline) {
+                                          const Invariant& inv, Deadline& deadline,
+                                          unsigned threads) {
   CertificateCheck r;
   if (!holdsInitially(circuit, design, inv, r)) return r;
   try {
     const std::vector<bool> all(inv.clauses.size(), true);
-    SiteQuestions q(circuit, design, inv, all, deadline);
+    std::unique_ptr<SiteQuestions> shared;
+    if (threads > 1) {
+      Round round = askRound(circuit, design, inv, all, deadline, threads, true);
+      if (round.failures.empty()) {
+        if (!round.done) throw std::runtime_error("time-limit");
+        shared = std::move(round.questions.front());
+      }
+    }
     std::vector<StepFailure> failures;
-    if (!q.failingSteps(all, failures)) throw std::runtime_error("time-limit");
+    if (!shared) {
+      shared = std::make_unique<SiteQuestions>(circuit, design, inv, all, deadline);
+      if (!shared->failingSteps(all, failures)) throw std::runtime_error("time-limit");
+    }
+    SiteQuestions& q = *shared;
     if (!failures.empty()) {
       // Every failing clause was found: the first of them is the one asked first in turn.
       const StepFailure& first = *std::min_element(

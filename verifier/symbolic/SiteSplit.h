@@ -55,8 +55,12 @@ namespace cairn::verifier::symbolic {
 // fails, as when each is asked in turn), with the step asked site by site. The state and site
 // reported for a failing step may differ from checkInvariant's (any step that falsifies the
 // clause). Throws std::runtime_error("time-limit") when the deadline stops it, as checkInvariant.
+// With threads > 1 the step question is shared out as proveSiteBySite's is; a failing step is
+// then asked again on one thread, so that the clause, state and site reported are the same for
+// any number of threads.
 CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
-                                          const Invariant& inv, Deadline& deadline);
+                                          const Invariant& inv, Deadline& deadline,
+                                          unsigned threads = 1);
 
 // Houdini's fixpoint over `candidates` (the greatest subset that holds initially and is
 // inductive, so the same survivors as proveByInduction's from the same candidates), each round
