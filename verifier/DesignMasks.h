@@ -115,8 +115,8 @@ class DesignMasks {
   // as passable, so this is exact for invalid designs too.
   template <std::size_t K>
   CellBits<K> unreachable(const CellBits<K>& p) const {
-    // Its own loop rather than unreachableAmong(p, free): the explicit search's hottest
-    // caller on multi-word designs, where the extra target test per round was measurable.
+    // unreachableAmong(p, free), written out: the walk's designs call this for every state, and
+    // this loop is the one their figures were measured with.
     const CellBits<K> free = andNot(all<K>(), p);
     CellBits<K> reached = exteriorSeeds<K>() & free;
     while (reached != free) {
