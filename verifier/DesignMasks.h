@@ -115,20 +115,7 @@ class DesignMasks {
   // as passable, so this is exact for invalid designs too.
   template <std::size_t K>
   CellBits<K> unreachable(const CellBits<K>& p) const {
-    // unreachableAmong(p, free), written out: the walk's designs call this for every state, and
-    // this loop is the one their figures were measured with.
-    const CellBits<K> free = andNot(all<K>(), p);
-    CellBits<K> reached = exteriorSeeds<K>() & free;
-    while (reached != free) {
-      CellBits<K> next = reached | (adjacentTo(reached) & free);
-      for (const Mask& h : holeBorders_) {
-        const CellBits<K> border = load<K>(h);
-        if (next.intersects(border)) next |= border & free;
-      }
-      if (next == reached) return andNot(free, reached);
-      reached = next;
-    }
-    return {};
+    return unreachableAmong(p, andNot(all<K>(), p));
   }
   // unreachable(p) & targets, which stops spreading from the outside once every target is
   // reached. \pre targets ⊆ all() \ p
