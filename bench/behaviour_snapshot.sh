@@ -27,7 +27,7 @@ printf 'marker-edge = south\n.#.\n#M#\n' >"$shapes/tee.shape"
 # Masks "..._seconds": N in JSON and "N s" / "N ms" durations in text ("under" too: fig7 says
 # "in under 1 ms" when the clock shows nothing); drops the progress lines the clock paces.
 mask() {
-  grep -v -E '^cairn (plan: drop [0-9]+ of|plan: exact schedule search|plan: drop-aware search: rounds checked|verify: .*M states/s|verify: robot-level, depth [0-9]+, .* k/s|simulate: run [0-9]+ of)' |
+  grep -v -E '^cairn (plan: drop [0-9]+ of|plan: exact schedule search|plan: drop-aware search: rounds checked|plan: greedy schedule: cells placed [0-9]+ of|plan: grouping the one-robot order into rounds: sites [0-9]+ of|plan: checking the drops of the schedule: rounds [0-9]+ of|plan: one-robot order, .* [0-9]+ of [0-9]+$|plan: planning drops |verify: .*M states/s|verify: robot-level, depth [0-9]+, .* k/s|simulate: run [0-9]+ of)' |
   sed -E -e 's/("[a-z_]*seconds"): *[-0-9.e+]+/\1: T/g' \
     -e 's/[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)? (s|ms)\b/T \3/g' \
     -e 's/ in under T (s|ms)/ in T \1/g'

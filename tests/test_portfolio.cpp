@@ -138,9 +138,38 @@ TEST_CASE(
 }
 
 TEST_CASE("a counterexample explicit search finds within its head start never starts the symbolic side") {
-  // Four attachments on an 8 × 8 square: explicit search answers in milliseconds, far inside the
-  // head start, so the symbolic engines (whose set-up would share the cores) never run.
+  // Four attachments on an 8 × 8 square: explicit search answers in milliseconds. The head start
+  // is made long here, so that a loaded machine (start-up, other processes) cannot let it run out
+  // before explicit search answers; the wording on the command line is checked after.
   const std::string file = test::sourcePath("shapes/paper/square-08.shape");
+  const geometry::ShapeMap square = geometry::readShapeFile(file);
+  const auto rules = ruleSetNamed("adjacent").make(square, "");
+  std::string said;
+  PortfolioOptions options;
+  options.symbolic.timeLimitSeconds = 600;
+  options.symbolic.progress = [&](const std::string& line) { said += line + "\n"; };
+  options.explicitHeadStartSeconds = 300;
+  const int threadsBefore = threadCount();
+  const PortfolioOutcome o = verifyPortfolio(square, *rules, "adjacent", options);
+  REQUIRE(o.explicitAnswered);
+  REQUIRE(o.explicitSearch);
+  CHECK(o.engine() == "explicit");
+  CHECK(o.explicitSearch->counterexample->kind == Property::Blocked);
+  CHECK(o.symbolic.limit == Limit::Interrupted);
+  CHECK_THAT(said, Catch::Contains("auto: explicit search answered first"));
+  CHECK_THAT(said, Catch::Contains("auto: the symbolic side did not start"));
+  CHECK(said.find("stopping the symbolic engines") == std::string::npos);
+  // "induction" only in the line that says what runs: no progress line of a symbolic engine.
+  std::size_t mentions = 0;
+  for (auto at = said.find("induction"); at != std::string::npos;
+       at = said.find("induction", at + 1))
+    ++mentions;
+  CHECK(mentions == 1);
+  CHECK(threadCount() == threadsBefore);
+
+  // The command line with its default head start: the same answer, and stderr says what ran.
+  // Whether the symbolic side started depends on how fast this machine is now, so either line
+  // may follow, but exactly one of them.
   const Run viaAuto = runCli("verify " + q(file) + " --rules adjacent --json --max-memory 2G");
   REQUIRE(viaAuto.exitCode == 1);
   const auto a = parsed(viaAuto);
@@ -148,14 +177,9 @@ TEST_CASE("a counterexample explicit search finds within its head start never st
   CHECK(a["counterexample"]["kind"] == "blocked");
   CHECK_THAT(viaAuto.err, Catch::Contains("head start; the first answer wins"));
   CHECK_THAT(viaAuto.err, Catch::Contains("auto: explicit search answered first"));
-  CHECK_THAT(viaAuto.err, Catch::Contains("auto: the symbolic side did not start"));
-  CHECK(viaAuto.err.find("stopping the symbolic engines") == std::string::npos);
-  // "induction" only in the line that says what runs: no progress line of a symbolic engine.
-  std::size_t mentions = 0;
-  for (auto at = viaAuto.err.find("induction"); at != std::string::npos;
-       at = viaAuto.err.find("induction", at + 1))
-    ++mentions;
-  CHECK(mentions == 1);
+  const bool alone = viaAuto.err.find("auto: the symbolic side did not start") != std::string::npos;
+  const bool stopped = viaAuto.err.find("auto: stopped ") != std::string::npos;
+  CHECK(alone != stopped);
 }
 
 TEST_CASE("auto answers with induction's proof where induction finds it first") {
