@@ -811,3 +811,58 @@ TEST_CASE(
     CHECK(both.site == plain.site);
   }
 }
+
+TEST_CASE(
+    "the site-by-site checker answers on two threads, with the bad states asked beside the step "
+    "question, as on one") {
+  // With more than one thread, checkInvariantSiteBySite asks blocked, trapped and dead end in a
+  // thread of its own while the site codes are asked, and stops it when a step fails. The answer
+  // must not show it: a valid certificate holds; an invariant that every step preserves but that
+  // admits a bad state (no clause at all) fails as "bad" with the same kind and state; and where
+  // both a step and a bad state break it (the one clause "the farthest cell is empty"), the
+  // failing step is the answer, as when the questions are asked in turn.
+  for (const char* shape : {"shapes/paper/square-06.shape", "shapes/real-size/u-20x20.shape"}) {
+    const geometry::ShapeMap design = geometry::readShapeFile(test::sourcePath(shape));
+    const Circuit circuit = buildCircuit(design, "alg2-fixed");
+    Deadline d(120);
+    const InductionResult proof = proveFaceRelation(circuit, design, d);
+    INFO(shape << ": " << proof.reason);
+    REQUIRE(proof.status == InductionResult::Status::Proved);
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      const geometry::Cell c = design.cells()[i], f = design.cells()[far];
+      if (std::abs(c.x) + std::abs(c.y) > std::abs(f.x) + std::abs(f.y)) far = i;
+    }
+    Invariant none;
+    none.cells = proof.invariant.cells;
+    Invariant farEmpty = none;
+    farEmpty.clauses.push_back({farEmpty.cell(far, true)});
+    Invariant tampered = proof.invariant;
+    tampered.clauses.push_back({tampered.cell(far, true)});
+    struct Expected {
+      const Invariant* inv;
+      const char* failed;
+    };
+    for (const Expected e : {Expected{&proof.invariant, ""}, Expected{&none, "bad"},
+                             Expected{&farEmpty, "step"}, Expected{&tampered, "step"}}) {
+      Deadline d1(120), d2(120);
+      const CertificateCheck one = checkInvariantSiteBySite(circuit, design, *e.inv, d1, 1);
+      const CertificateCheck two = checkInvariantSiteBySite(circuit, design, *e.inv, d2, 2);
+      INFO(e.inv->clauses.size() << " clauses, expected '" << e.failed << "'; one thread '"
+                                 << one.failed << "', two '" << two.failed << "'");
+      CHECK(one.holds == (std::string(e.failed).empty()));
+      CHECK(one.failed == e.failed);
+      CHECK(two.holds == one.holds);
+      CHECK(two.failed == one.failed);
+      CHECK(two.badKind == one.badKind);
+      CHECK(two.clause == one.clause);
+      CHECK(two.site == one.site);
+      CHECK(two.state == one.state);
+      if (std::string(e.failed) == "bad") CHECK(!one.badKind.empty());
+      if (std::string(e.failed) == "step") {
+        REQUIRE(one.site);
+        CHECK(*one.site == design.cells()[far]);
+      }
+    }
+  }
+}

@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -388,13 +389,14 @@ class Frame {
 // engines' objects are kept until the exit (verifier/symbolic/Disposal.h): a few hundred of
 // them are made one after another.
 struct Query {
-  Query(Frame& fr, Deadline& deadline, const std::vector<bool>* scope, bool keep)
+  Query(Frame& fr, Deadline& deadline, CaDiCaL::Terminator& terminator,
+        const std::vector<bool>* scope, bool keep)
       : owner(keep ? makeDisposable<CaDiCaL::Solver>() : nullptr),
         small(keep ? nullptr : std::make_unique<CaDiCaL::Solver>()),
         solver(keep ? *owner : *small),
         cnf(solver, &deadline),
         frame(fr) {
-    solver.connect_terminator(&deadline.terminator());
+    solver.connect_terminator(&terminator);
     // Nothing on stdout (the CLI's JSON is there): a unit that the root falsifies, which a
     // small solver may be given, is otherwise reported there.
     solver.set("quiet", 1);
@@ -407,6 +409,19 @@ struct Query {
   Frame& frame;
 };
 
+// The deadline, or another thread's request to stop (set when its answer is no longer needed),
+// as one terminator.
+class StopOrDeadline : public CaDiCaL::Terminator {
+ public:
+  StopOrDeadline(Deadline& deadline, const std::atomic<bool>& stop)
+      : deadline_(deadline), stop_(stop) {}
+  bool terminate() override { return stop_.load() || deadline_.terminate(); }
+
+ private:
+  Deadline& deadline_;
+  const std::atomic<bool>& stop_;
+};
+
 // The site-by-site questions about one invariant and one hypothesis (SiteSplit.h). Each code's
 // step is asked first in a small solver whose scope is the lines through the site and its four
 // neighbours (where an attachment changes what a protocol's faces and the cell templates say),
@@ -414,12 +429,16 @@ struct Query {
 // the whole frame before the step once for every code.
 class SiteQuestions {
  public:
+  // With `terminator`, every SAT call stops when it says so (it must also honour the deadline);
+  // without, when the deadline does.
   SiteQuestions(const Circuit& c, const geometry::ShapeMap& design, const Invariant& inv,
-                const std::vector<bool>& hypothesis, Deadline& deadline)
+                const std::vector<bool>& hypothesis, Deadline& deadline,
+                CaDiCaL::Terminator* terminator = nullptr)
       : c_(c),
         design_(design),
         inv_(inv),
         deadline_(deadline),
+        terminator_(terminator != nullptr ? *terminator : deadline.terminator()),
         reading_(c, inv, hypothesis),
         cof_(c.aig, c.siteInputs),
         localFrame_(c, reading_, cof_) {}
@@ -471,7 +490,7 @@ class SiteQuestions {
           const geometry::Cell x = design_.cells()[i];
           scope[i] = std::abs(x.x - at.x) <= 1 || std::abs(x.y - at.y) <= 1;
         }
-        Query local(localFrame_, deadline_, &scope, false);
+        Query local(localFrame_, deadline_, terminator_, &scope, false);
         const int res =
             ask(local, touched, stateChanged, defChanged, nextOf, attaches, nullptr, nullptr);
         if (res == 0) return false;
@@ -480,7 +499,7 @@ class SiteQuestions {
       ++exactCodes_;
       if (!exact_) {
         exactFrame_.emplace(c_, reading_, cof_);
-        exact_.emplace(*exactFrame_, deadline_, nullptr, true);
+        exact_.emplace(*exactFrame_, deadline_, terminator_, nullptr, true);
         exact_->frame.addHypothesis();
       }
       exact_->frame.nextCode();
@@ -504,7 +523,7 @@ class SiteQuestions {
     for (const auto& [root, kind] : kinds) {
       if (cof_.readsSite(varOf(root)))
         throw std::logic_error("site split: a property reads the site");
-      Query q(localFrame_, deadline_, nullptr, true);
+      Query q(localFrame_, deadline_, terminator_, nullptr, true);
       const int l = q.frame.lit(root);
       q.frame.addHypothesis();
       q.solver.assume(l);
@@ -653,6 +672,7 @@ class SiteQuestions {
   const geometry::ShapeMap& design_;
   const Invariant& inv_;
   Deadline& deadline_;
+  CaDiCaL::Terminator& terminator_;
   Reading reading_;
   Cofactor cof_;
   Frame localFrame_;
@@ -735,6 +755,59 @@ Limit limitOf(const Deadline& deadline) {
 
 }  // namespace
 
+namespace {
+
+// The bad-state questions of a check asked in a thread of their own (checkInvariantSiteBySite),
+// with their own solvers: stopped by request as by the deadline, and joined (after a request
+// to stop) on every way out of the scope that started them.
+class BadStatesBeside {
+ public:
+  BadStatesBeside(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
+                  const std::vector<bool>& hypothesis, Deadline& deadline)
+      : terminator_(deadline, stop_) {
+    try {
+      thread_ = std::thread([this, &circuit, &design, &inv, &hypothesis, &deadline] {
+        try {
+          SiteQuestions q(circuit, design, inv, hypothesis, deadline, &terminator_);
+          answer_ = q.badAllowed(state_);
+        } catch (...) {
+          thrown_ = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {
+      // No thread: the caller asks them itself.
+    }
+  }
+  ~BadStatesBeside() {
+    if (thread_.joinable()) {
+      stop_ = true;
+      thread_.join();
+    }
+  }
+  BadStatesBeside(const BadStatesBeside&) = delete;
+  BadStatesBeside& operator=(const BadStatesBeside&) = delete;
+
+  bool started() const { return thread_.joinable(); }
+  // badAllowed's answer (nullopt: stopped), once the thread has ended; rethrows what it threw.
+  // \pre started()
+  std::optional<std::string> answer(std::vector<bool>& state) {
+    thread_.join();
+    if (thrown_) std::rethrow_exception(thrown_);
+    state = std::move(state_);
+    return answer_;
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  StopOrDeadline terminator_;
+  std::optional<std::string> answer_;
+  std::vector<bool> state_;
+  std::exception_ptr thrown_;
+  std::thread thread_;
+};
+
+}  // namespace
+
 CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                           const Invariant& inv, Deadline& deadline,
                                           unsigned threads) {
@@ -742,9 +815,17 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
   if (!holdsInitially(circuit, design, inv, r)) return r;
   try {
     const std::vector<bool> all(inv.clauses.size(), true);
+    // Safety does not depend on consecution: its hypothesis is every clause, known before any
+    // step is asked. So with more than one thread it is asked beside the step question, in a
+    // thread of its own, and stopped unanswered when a step fails (that failure is the answer,
+    // as when the two are asked in turn). The prover's final questions cannot start this early:
+    // their hypothesis is what survives its step questions.
+    std::optional<BadStatesBeside> beside;
+    if (threads > 1) beside.emplace(circuit, design, inv, all, deadline);
     std::unique_ptr<SiteQuestions> shared;
     if (threads > 1) {
       Round round = askRound(circuit, design, inv, all, deadline, threads, true);
+      if (!round.failures.empty()) beside.reset();  // stops and joins it: not needed
       if (round.failures.empty()) {
         if (!round.done) throw std::runtime_error("time-limit");
         shared = std::move(round.questions.front());
@@ -757,6 +838,7 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
     }
     SiteQuestions& q = *shared;
     if (!failures.empty()) {
+      beside.reset();
       // Every failing clause was found: the first of them is the one asked first in turn.
       const StepFailure& first = *std::min_element(
           failures.begin(), failures.end(),
@@ -769,7 +851,8 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
       return r;
     }
     std::vector<bool> state;
-    const std::optional<std::string> bad = q.badAllowed(state);
+    const std::optional<std::string> bad =
+        beside && beside->started() ? beside->answer(state) : q.badAllowed(state);
     if (!bad) throw std::runtime_error("time-limit");
     if (!bad->empty()) {
       r.failed = "bad";
