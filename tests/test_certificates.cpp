@@ -815,9 +815,9 @@ TEST_CASE(
 TEST_CASE(
     "the site-by-site checker answers on two threads, with the bad states asked beside the step "
     "question, as on one") {
-  // With more than one thread, checkInvariantSiteBySite asks blocked, trapped and dead end in a
-  // thread of its own while the site codes are asked, and stops it when a step fails. The answer
-  // must not show it: a valid certificate holds; an invariant that every step preserves but that
+  // With more than one thread, checkInvariantSiteBySite asks blocked, trapped and dead end while
+  // the other thread asks site codes, and stops them when a step fails. The answer must not
+  // show it: a valid certificate holds; an invariant that every step preserves but that
   // admits a bad state (no clause at all) fails as "bad" with the same kind and state; and where
   // both a step and a bad state break it (the one clause "the farthest cell is empty"), the
   // failing step is the answer, as when the questions are asked in turn.

@@ -139,8 +139,8 @@ const CommandRegistration registration(64, [](CLI::App& app) -> std::function<in
   sub->add_option("--time-limit", o->timeLimit, "stop (exit 3) after SECONDS")->check(seconds());
   sub->add_option("--threads", o->threads,
                   "threads for the protocols' site-by-site step question (default: 2, or fewer "
-                  "cores; with 2 or more, one more asks the bad states beside it; the answer is "
-                  "the same for any number)")
+                  "cores; with 2 or more, the bad states are asked beside the site codes; the "
+                  "answer is the same for any number)")
       ->check(wholeNumber(0, kMaxThreads));
   sub->add_flag("--json", o->json, "print one JSON document");
   return [o] { return runCheckCertificate(*o); };

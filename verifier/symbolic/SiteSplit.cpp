@@ -10,7 +10,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -451,16 +450,21 @@ class SiteQuestions {
   // first + stride, ... are asked (the others are other threads' share, SiteSplit.h).
   // With `stop`, also ends (true) as soon as that is set, by another thread; with
   // `endAtFailure`, sets it once a code of its own has a failing step (the failures of that code
-  // are all in `failures`).
+  // are all in `failures`). With `next`, the codes asked are instead those it hands out
+  // (fetch_add, shared with other threads), until it hands out one past the last.
   bool failingSteps(std::vector<bool> asked, std::vector<StepFailure>& failures,
                     std::size_t first = 0, std::size_t stride = 1,
-                    std::atomic<bool>* stop = nullptr, bool endAtFailure = false) {
+                    std::atomic<bool>* stop = nullptr, bool endAtFailure = false,
+                    std::atomic<std::size_t>* next = nullptr) {
     const std::size_t vars = inv_.vars(), defs = inv_.defs.size();
     std::vector<Lit> nextOf(vars);
     std::vector<bool> stateChanged(vars), defChanged(defs);
     std::vector<std::size_t> touched;
     std::vector<bool> scope(design_.size());
-    for (std::size_t code = first; code < cof_.codes(); code += stride) {
+    const auto handOut = [&](std::size_t code) {
+      return next ? next->fetch_add(1) : code + stride;
+    };
+    for (std::size_t code = next ? handOut(0) : first; code < cof_.codes(); code = handOut(code)) {
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return true;
       deadline_.poll();
       const Lit attaches = attachesOnly(code);
@@ -757,54 +761,66 @@ Limit limitOf(const Deadline& deadline) {
 
 namespace {
 
-// The bad-state questions of a check asked in a thread of their own (checkInvariantSiteBySite),
-// with their own solvers: stopped by request as by the deadline, and joined (after a request
-// to stop) on every way out of the scope that started them.
-class BadStatesBeside {
- public:
-  BadStatesBeside(const Circuit& circuit, const geometry::ShapeMap& design, const Invariant& inv,
-                  const std::vector<bool>& hypothesis, Deadline& deadline)
-      : terminator_(deadline, stop_) {
-    try {
-      thread_ = std::thread([this, &circuit, &design, &inv, &hypothesis, &deadline] {
-        try {
-          SiteQuestions q(circuit, design, inv, hypothesis, deadline, &terminator_);
-          answer_ = q.badAllowed(state_);
-        } catch (...) {
-          thrown_ = std::current_exception();
-        }
-      });
-    } catch (const std::system_error&) {
-      // No thread: the caller asks them itself.
-    }
-  }
-  ~BadStatesBeside() {
-    if (thread_.joinable()) {
-      stop_ = true;
-      thread_.join();
-    }
-  }
-  BadStatesBeside(const BadStatesBeside&) = delete;
-  BadStatesBeside& operator=(const BadStatesBeside&) = delete;
-
-  bool started() const { return thread_.joinable(); }
-  // badAllowed's answer (nullopt: stopped), once the thread has ended; rethrows what it threw.
-  // \pre started()
-  std::optional<std::string> answer(std::vector<bool>& state) {
-    thread_.join();
-    if (thrown_) std::rethrow_exception(thrown_);
-    state = std::move(state_);
-    return answer_;
-  }
-
- private:
-  std::atomic<bool> stop_{false};
-  StopOrDeadline terminator_;
-  std::optional<std::string> answer_;
-  std::vector<bool> state_;
-  std::exception_ptr thrown_;
-  std::thread thread_;
+// A check's step question and bad-state questions on `threads` threads at once
+// (checkInvariantSiteBySite): the threads take the site codes one at a time from a shared
+// counter, and the first to start asks blocked, trapped and dead end before its codes, in
+// solvers that a failing step stops. Which thread asks what depends on their pace; whether some
+// step fails, and the bad-state answer where none does, do not.
+struct CheckRound {
+  bool stepFails = false;
+  bool done = false;               // false: a limit stopped it
+  std::optional<std::string> bad;  // where no step fails: badAllowed's answer (nullopt: stopped)
+  std::vector<bool> badState;
 };
+
+CheckRound askCheckRound(const Circuit& circuit, const geometry::ShapeMap& design,
+                         const Invariant& inv, const std::vector<bool>& all, Deadline& deadline,
+                         unsigned threads) {
+  const std::size_t n = std::max<std::size_t>(threads, 1);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false}, badTaken{false};
+  StopOrDeadline stopOrDeadline(deadline, stop);
+  CheckRound r;
+  std::vector<char> done(n, 0), failed(n, 0);
+  std::vector<std::exception_ptr> thrown(n);
+  std::exception_ptr badThrown;
+  const auto work = [&](std::size_t t) {
+    try {
+      if (!badTaken.exchange(true)) {
+        try {
+          // Its own solvers, so that a failing step found by another thread stops them.
+          SiteQuestions q(circuit, design, inv, all, deadline, &stopOrDeadline);
+          r.bad = q.badAllowed(r.badState);
+        } catch (const LimitReached&) {
+          badThrown = std::current_exception();
+        }
+      }
+      SiteQuestions q(circuit, design, inv, all, deadline);
+      std::vector<StepFailure> failures;
+      done[t] = q.failingSteps(all, failures, 0, 1, &stop, true, &next);
+      failed[t] = !failures.empty();
+    } catch (...) {
+      thrown[t] = std::current_exception();
+    }
+    if (!done[t] || failed[t]) stop = true;  // a failing step, a limit or an error: all end
+  };
+  std::vector<std::thread> helpers;
+  try {
+    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(work, t);
+  } catch (...) {
+    stop = true;
+    for (std::thread& h : helpers) h.join();
+    throw;
+  }
+  work(0);
+  for (std::thread& h : helpers) h.join();
+  for (const std::exception_ptr& e : thrown)
+    if (e) std::rethrow_exception(e);
+  r.stepFails = std::any_of(failed.begin(), failed.end(), [](char f) { return f != 0; });
+  r.done = std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
+  if (!r.stepFails && badThrown) std::rethrow_exception(badThrown);
+  return r;
+}
 
 }  // namespace
 
@@ -816,29 +832,29 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
   try {
     const std::vector<bool> all(inv.clauses.size(), true);
     // Safety does not depend on consecution: its hypothesis is every clause, known before any
-    // step is asked. So with more than one thread it is asked beside the step question, in a
-    // thread of its own, and stopped unanswered when a step fails (that failure is the answer,
-    // as when the two are asked in turn). The prover's final questions cannot start this early:
-    // their hypothesis is what survives its step questions.
-    std::optional<BadStatesBeside> beside;
-    if (threads > 1) beside.emplace(circuit, design, inv, all, deadline);
+    // step is asked. So with more than one thread it is asked at once, by the first thread
+    // while the others take the site codes (askCheckRound), and stopped unanswered when a step
+    // fails (that failure is the answer, as when the two are asked in turn). The prover's final
+    // questions cannot start this early: their hypothesis is what survives its step questions.
     std::unique_ptr<SiteQuestions> shared;
+    std::optional<std::string> bad;
+    std::vector<bool> state;
+    bool badAsked = false;
     if (threads > 1) {
-      Round round = askRound(circuit, design, inv, all, deadline, threads, true);
-      if (!round.failures.empty()) beside.reset();  // stops and joins it: not needed
-      if (round.failures.empty()) {
+      CheckRound round = askCheckRound(circuit, design, inv, all, deadline, threads);
+      if (!round.stepFails) {
         if (!round.done) throw std::runtime_error("time-limit");
-        shared = std::move(round.questions.front());
+        bad = std::move(round.bad);
+        state = std::move(round.badState);
+        badAsked = true;
       }
     }
     std::vector<StepFailure> failures;
-    if (!shared) {
+    if (!badAsked) {
       shared = std::make_unique<SiteQuestions>(circuit, design, inv, all, deadline);
       if (!shared->failingSteps(all, failures)) throw std::runtime_error("time-limit");
     }
-    SiteQuestions& q = *shared;
     if (!failures.empty()) {
-      beside.reset();
       // Every failing clause was found: the first of them is the one asked first in turn.
       const StepFailure& first = *std::min_element(
           failures.begin(), failures.end(),
@@ -850,9 +866,7 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
         if (first.after[i] && !first.before[i]) r.site = design.cells()[i];
       return r;
     }
-    std::vector<bool> state;
-    const std::optional<std::string> bad =
-        beside && beside->started() ? beside->answer(state) : q.badAllowed(state);
+    if (!badAsked) bad = shared->badAllowed(state);
     if (!bad) throw std::runtime_error("time-limit");
     if (!bad->empty()) {
       r.failed = "bad";

@@ -57,10 +57,10 @@ namespace cairn::verifier::symbolic {
 // clause). Throws std::runtime_error("time-limit") when the deadline stops it, as checkInvariant.
 // With threads > 1 the step question is shared out as proveSiteBySite's is; a failing step is
 // then asked again on one thread, so that the clause, state and site reported are the same for
-// any number of threads. With threads > 1 the bad-state questions are also asked at once, in one
-// more thread beside the step question (their hypothesis is every clause, whatever the step
-// question finds), which is stopped unanswered when a step fails: the answer is the same as
-// when the two are asked in turn.
+// any number of threads. With threads > 1 the threads take the site codes one at a time from a
+// shared counter, and the first to start asks the bad-state questions before its codes (their
+// hypothesis is every clause, whatever the step question finds), in solvers that a failing step
+// stops unanswered: the answer is the same as when the two are asked in turn.
 CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                           const Invariant& inv, Deadline& deadline,
                                           unsigned threads = 1);
