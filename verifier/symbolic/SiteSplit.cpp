@@ -388,13 +388,14 @@ class Frame {
 // engines' objects are kept until the exit (verifier/symbolic/Disposal.h): a few hundred of
 // them are made one after another.
 struct Query {
-  Query(Frame& fr, Deadline& deadline, const std::vector<bool>* scope, bool keep)
+  Query(Frame& fr, Deadline& deadline, CaDiCaL::Terminator& terminator,
+        const std::vector<bool>* scope, bool keep)
       : owner(keep ? makeDisposable<CaDiCaL::Solver>() : nullptr),
         small(keep ? nullptr : std::make_unique<CaDiCaL::Solver>()),
         solver(keep ? *owner : *small),
         cnf(solver, &deadline),
         frame(fr) {
-    solver.connect_terminator(&deadline.terminator());
+    solver.connect_terminator(&terminator);
     // Nothing on stdout (the CLI's JSON is there): a unit that the root falsifies, which a
     // small solver may be given, is otherwise reported there.
     solver.set("quiet", 1);
@@ -407,6 +408,19 @@ struct Query {
   Frame& frame;
 };
 
+// The deadline, or another thread's request to stop (set when its answer is no longer needed),
+// as one terminator.
+class StopOrDeadline : public CaDiCaL::Terminator {
+ public:
+  StopOrDeadline(Deadline& deadline, const std::atomic<bool>& stop)
+      : deadline_(deadline), stop_(stop) {}
+  bool terminate() override { return stop_.load() || deadline_.terminate(); }
+
+ private:
+  Deadline& deadline_;
+  const std::atomic<bool>& stop_;
+};
+
 // The site-by-site questions about one invariant and one hypothesis (SiteSplit.h). Each code's
 // step is asked first in a small solver whose scope is the lines through the site and its four
 // neighbours (where an attachment changes what a protocol's faces and the cell templates say),
@@ -414,12 +428,16 @@ struct Query {
 // the whole frame before the step once for every code.
 class SiteQuestions {
  public:
+  // With `terminator`, every SAT call stops when it says so (it must also honour the deadline);
+  // without, when the deadline does.
   SiteQuestions(const Circuit& c, const geometry::ShapeMap& design, const Invariant& inv,
-                const std::vector<bool>& hypothesis, Deadline& deadline)
+                const std::vector<bool>& hypothesis, Deadline& deadline,
+                CaDiCaL::Terminator* terminator = nullptr)
       : c_(c),
         design_(design),
         inv_(inv),
         deadline_(deadline),
+        terminator_(terminator != nullptr ? *terminator : deadline.terminator()),
         reading_(c, inv, hypothesis),
         cof_(c.aig, c.siteInputs),
         localFrame_(c, reading_, cof_) {}
@@ -432,16 +450,21 @@ class SiteQuestions {
   // first + stride, ... are asked (the others are other threads' share, SiteSplit.h).
   // With `stop`, also ends (true) as soon as that is set, by another thread; with
   // `endAtFailure`, sets it once a code of its own has a failing step (the failures of that code
-  // are all in `failures`).
+  // are all in `failures`). With `next`, the codes asked are instead those it hands out
+  // (fetch_add, shared with other threads), until it hands out one past the last.
   bool failingSteps(std::vector<bool> asked, std::vector<StepFailure>& failures,
                     std::size_t first = 0, std::size_t stride = 1,
-                    std::atomic<bool>* stop = nullptr, bool endAtFailure = false) {
+                    std::atomic<bool>* stop = nullptr, bool endAtFailure = false,
+                    std::atomic<std::size_t>* next = nullptr) {
     const std::size_t vars = inv_.vars(), defs = inv_.defs.size();
     std::vector<Lit> nextOf(vars);
     std::vector<bool> stateChanged(vars), defChanged(defs);
     std::vector<std::size_t> touched;
     std::vector<bool> scope(design_.size());
-    for (std::size_t code = first; code < cof_.codes(); code += stride) {
+    const auto handOut = [&](std::size_t code) {
+      return next ? next->fetch_add(1) : code + stride;
+    };
+    for (std::size_t code = next ? handOut(0) : first; code < cof_.codes(); code = handOut(code)) {
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return true;
       deadline_.poll();
       const Lit attaches = attachesOnly(code);
@@ -471,7 +494,7 @@ class SiteQuestions {
           const geometry::Cell x = design_.cells()[i];
           scope[i] = std::abs(x.x - at.x) <= 1 || std::abs(x.y - at.y) <= 1;
         }
-        Query local(localFrame_, deadline_, &scope, false);
+        Query local(localFrame_, deadline_, terminator_, &scope, false);
         const int res =
             ask(local, touched, stateChanged, defChanged, nextOf, attaches, nullptr, nullptr);
         if (res == 0) return false;
@@ -480,7 +503,7 @@ class SiteQuestions {
       ++exactCodes_;
       if (!exact_) {
         exactFrame_.emplace(c_, reading_, cof_);
-        exact_.emplace(*exactFrame_, deadline_, nullptr, true);
+        exact_.emplace(*exactFrame_, deadline_, terminator_, nullptr, true);
         exact_->frame.addHypothesis();
       }
       exact_->frame.nextCode();
@@ -504,7 +527,7 @@ class SiteQuestions {
     for (const auto& [root, kind] : kinds) {
       if (cof_.readsSite(varOf(root)))
         throw std::logic_error("site split: a property reads the site");
-      Query q(localFrame_, deadline_, nullptr, true);
+      Query q(localFrame_, deadline_, terminator_, nullptr, true);
       const int l = q.frame.lit(root);
       q.frame.addHypothesis();
       q.solver.assume(l);
@@ -653,6 +676,7 @@ class SiteQuestions {
   const geometry::ShapeMap& design_;
   const Invariant& inv_;
   Deadline& deadline_;
+  CaDiCaL::Terminator& terminator_;
   Reading reading_;
   Cofactor cof_;
   Frame localFrame_;
@@ -735,6 +759,71 @@ Limit limitOf(const Deadline& deadline) {
 
 }  // namespace
 
+namespace {
+
+// A check's step question and bad-state questions on `threads` threads at once
+// (checkInvariantSiteBySite): the threads take the site codes one at a time from a shared
+// counter, and the first to start asks blocked, trapped and dead end before its codes, in
+// solvers that a failing step stops. Which thread asks what depends on their pace; whether some
+// step fails, and the bad-state answer where none does, do not.
+struct CheckRound {
+  bool stepFails = false;
+  bool done = false;               // false: a limit stopped it
+  std::optional<std::string> bad;  // where no step fails: badAllowed's answer (nullopt: stopped)
+  std::vector<bool> badState;
+};
+
+CheckRound askCheckRound(const Circuit& circuit, const geometry::ShapeMap& design,
+                         const Invariant& inv, const std::vector<bool>& all, Deadline& deadline,
+                         unsigned threads) {
+  const std::size_t n = std::max<std::size_t>(threads, 1);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false}, badTaken{false};
+  StopOrDeadline stopOrDeadline(deadline, stop);
+  CheckRound r;
+  std::vector<char> done(n, 0), failed(n, 0);
+  std::vector<std::exception_ptr> thrown(n);
+  std::exception_ptr badThrown;
+  const auto work = [&](std::size_t t) {
+    try {
+      if (!badTaken.exchange(true)) {
+        try {
+          // Its own solvers, so that a failing step found by another thread stops them.
+          SiteQuestions q(circuit, design, inv, all, deadline, &stopOrDeadline);
+          r.bad = q.badAllowed(r.badState);
+        } catch (const LimitReached&) {
+          badThrown = std::current_exception();
+        }
+      }
+      SiteQuestions q(circuit, design, inv, all, deadline);
+      std::vector<StepFailure> failures;
+      done[t] = q.failingSteps(all, failures, 0, 1, &stop, true, &next);
+      failed[t] = !failures.empty();
+    } catch (...) {
+      thrown[t] = std::current_exception();
+    }
+    if (!done[t] || failed[t]) stop = true;  // a failing step, a limit or an error: all end
+  };
+  std::vector<std::thread> helpers;
+  try {
+    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(work, t);
+  } catch (...) {
+    stop = true;
+    for (std::thread& h : helpers) h.join();
+    throw;
+  }
+  work(0);
+  for (std::thread& h : helpers) h.join();
+  for (const std::exception_ptr& e : thrown)
+    if (e) std::rethrow_exception(e);
+  r.stepFails = std::any_of(failed.begin(), failed.end(), [](char f) { return f != 0; });
+  r.done = std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
+  if (!r.stepFails && badThrown) std::rethrow_exception(badThrown);
+  return r;
+}
+
+}  // namespace
+
 CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry::ShapeMap& design,
                                           const Invariant& inv, Deadline& deadline,
                                           unsigned threads) {
@@ -742,20 +831,29 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
   if (!holdsInitially(circuit, design, inv, r)) return r;
   try {
     const std::vector<bool> all(inv.clauses.size(), true);
+    // Safety does not depend on consecution: its hypothesis is every clause, known before any
+    // step is asked. So with more than one thread it is asked at once, by the first thread
+    // while the others take the site codes (askCheckRound), and stopped unanswered when a step
+    // fails (that failure is the answer, as when the two are asked in turn). The prover's final
+    // questions cannot start this early: their hypothesis is what survives its step questions.
     std::unique_ptr<SiteQuestions> shared;
+    std::optional<std::string> bad;
+    std::vector<bool> state;
+    bool badAsked = false;
     if (threads > 1) {
-      Round round = askRound(circuit, design, inv, all, deadline, threads, true);
-      if (round.failures.empty()) {
+      CheckRound round = askCheckRound(circuit, design, inv, all, deadline, threads);
+      if (!round.stepFails) {
         if (!round.done) throw std::runtime_error("time-limit");
-        shared = std::move(round.questions.front());
+        bad = std::move(round.bad);
+        state = std::move(round.badState);
+        badAsked = true;
       }
     }
     std::vector<StepFailure> failures;
-    if (!shared) {
+    if (!badAsked) {
       shared = std::make_unique<SiteQuestions>(circuit, design, inv, all, deadline);
       if (!shared->failingSteps(all, failures)) throw std::runtime_error("time-limit");
     }
-    SiteQuestions& q = *shared;
     if (!failures.empty()) {
       // Every failing clause was found: the first of them is the one asked first in turn.
       const StepFailure& first = *std::min_element(
@@ -768,8 +866,7 @@ CertificateCheck checkInvariantSiteBySite(const Circuit& circuit, const geometry
         if (first.after[i] && !first.before[i]) r.site = design.cells()[i];
       return r;
     }
-    std::vector<bool> state;
-    const std::optional<std::string> bad = q.badAllowed(state);
+    if (!badAsked) bad = shared->badAllowed(state);
     if (!bad) throw std::runtime_error("time-limit");
     if (!bad->empty()) {
       r.failed = "bad";
