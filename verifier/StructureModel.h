@@ -16,6 +16,7 @@
 #include "verifier/DesignMasks.h"
 #include "verifier/Model.h"
 #include "verifier/RuleSet.h"
+#include "verifier/SiteKernel.h"
 
 namespace cairn::verifier {
 
@@ -36,7 +37,11 @@ class StructureModel {
         rules_(rules),
         w_(masks.words()),
         protocolBytes_(rules.protocolBytes()),
-        all_(masks.all<kBits>()) {}
+        all_(masks.all<kBits>()) {
+    // A rule set of P alone at the design's own width may be called directly (SiteKernel.h).
+    if (protocolBytes_ == 0 && w_ == kBits)
+      kernel_ = dynamic_cast<const SiteKernel<kBits>*>(&rules_);
+  }
 
   // The key width a design of `cells` cells needs under a rule set with `protocolBytes` bytes of
   // protocol state: paddedWordsFor(cells) without protocol state, else the next power of two
@@ -76,11 +81,20 @@ class StructureModel {
   template <class Emit>
   StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
     const Bits p = structure(s);
-    Bits a;
-    rules_.attachable(view(s), protocol(s), CellSetRef{std::span<Word>(a.w.data(), w_)});
+    Bits a, blocked;
+    if (kernel_ != nullptr) {
+      // One computation of the neighbour masks for the rule and the blocked check, which is
+      // DesignMasks::blockedSites(p) written out on them.
+      const Neighbours<kBits> n = masks_.neighbours(p);
+      a = kernel_->kernelSites(p, n);
+      blocked = andNot(n.opposite(), p);
+    } else {
+      rules_.attachable(view(s), protocol(s), CellSetRef{std::span<Word>(a.w.data(), w_)});
+      blocked = masks_.blockedSites(p);
+    }
     StateCheck c;
     c.transitions = static_cast<std::uint32_t>(a.count());
-    if (masks_.blockedSites(p).any()) c.violations |= bitOf(Property::Blocked);
+    if (blocked.any()) c.violations |= bitOf(Property::Blocked);
     if (masks_.unreachable(p).any()) c.violations |= bitOf(Property::Trapped);
     if (a.none() && p != all_) c.violations |= bitOf(Property::DeadEnd);
     if (successors && protocolBytes_ == 0) {
@@ -126,6 +140,7 @@ class StructureModel {
  private:
   const DesignMasks& masks_;
   const RuleSet& rules_;
+  const SiteKernel<kBits>* kernel_ = nullptr;  // rules_ itself, when it offers one
   std::size_t w_;
   std::size_t protocolBytes_;
   Bits all_;

@@ -6,6 +6,12 @@
 //   template <std::size_t K> CellBits<K> sites(const CellBits<K>& p) const;   // the hot path
 //   std::string ruleRefusal(const CellBits<kMaxWords>& p, std::size_t site) const;  // own reasons
 //
+// and, when its sites follow from P's neighbour masks, may also provide
+//
+//   template <std::size_t K> CellBits<K> sites(const CellBits<K>& p, const Neighbours<K>& n) const;
+//
+// with n == masks().neighbours(p), which the explorer's model calls through SiteKernel
+// (verifier/SiteKernel.h) with the masks it computed for its own checks.
 // sites() must return a subset of S \ P adjacent to P. ruleRefusal() is asked only for sites that
 // are adjacent to P and refused by sites(); the frame words "not adjacent" itself.
 
@@ -18,14 +24,37 @@
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/RuleSet.h"
+#include "verifier/SiteKernel.h"
 #include "verifier/search/KeyWidth.h"
 
 namespace cairn::verifier {
 
 template <class Self>
-class MaskRuleSet : public RuleSet {
+class MaskRuleSet : public RuleSet,
+                    public SiteKernel<1>,
+                    public SiteKernel<2>,
+                    public SiteKernel<3>,
+                    public SiteKernel<4>,
+                    public SiteKernel<8> {
  public:
   explicit MaskRuleSet(const geometry::ShapeMap& design) : design_(design), masks_(design) {}
+
+  // The widths withExactKeyWidth runs at (verifier/search/KeyWidth.h), for the explorer's model.
+  CellBits<1> kernelSites(const CellBits<1>& p, const Neighbours<1>& n) const final {
+    return sitesWith<1>(p, n);
+  }
+  CellBits<2> kernelSites(const CellBits<2>& p, const Neighbours<2>& n) const final {
+    return sitesWith<2>(p, n);
+  }
+  CellBits<3> kernelSites(const CellBits<3>& p, const Neighbours<3>& n) const final {
+    return sitesWith<3>(p, n);
+  }
+  CellBits<4> kernelSites(const CellBits<4>& p, const Neighbours<4>& n) const final {
+    return sitesWith<4>(p, n);
+  }
+  CellBits<8> kernelSites(const CellBits<8>& p, const Neighbours<8>& n) const final {
+    return sitesWith<8>(p, n);
+  }
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const final {
     // The design's own width (1, 2, 3, 4 or 8 words, what the explorer passes) runs at that width;
@@ -79,6 +108,15 @@ class MaskRuleSet : public RuleSet {
 
  private:
   const Self& self() const { return static_cast<const Self&>(*this); }
+
+  // The rule with P's neighbour masks given, for a rule set that takes them; else without.
+  template <std::size_t K>
+  CellBits<K> sitesWith(const CellBits<K>& p, const Neighbours<K>& n) const {
+    if constexpr (requires(const Self& r) { r.template sites<K>(p, n); })
+      return self().template sites<K>(p, n);
+    else
+      return self().template sites<K>(p);
+  }
 
   CellBits<kMaxWords> widen(CellSetView p) const {
     CellBits<kMaxWords> b;

@@ -19,8 +19,12 @@ class Row final : public MaskRuleSet<Row> {
 
   template <std::size_t K>
   CellBits<K> sites(const CellBits<K>& p) const {
+    return sites<K>(p, masks().neighbours(p));
+  }
+  // \pre n == masks().neighbours(p)
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p, const Neighbours<K>& n) const {
     const DesignMasks& m = masks();
-    const Neighbours<K> n = m.neighbours(p);
     const CellBits<K> vertical = n.vertical(), horizontal = n.horizontal();
     const CellBits<K> open = andNot(vertical | horizontal, p | n.opposite());
     // Only vertical neighbours: each of them needs the row empty; only horizontal ones: the
