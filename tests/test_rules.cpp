@@ -11,6 +11,7 @@
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
 #include "verifier/RuleSet.h"
+#include "verifier/SiteKernel.h"
 
 using cairn::geometry::Cell;
 using cairn::geometry::ShapeMap;
@@ -290,6 +291,51 @@ TEST_CASE("rules: a cell set of any width gives the sites of the design's own wi
         rules->attachable(CellSetView{p}, {}, CellSetRef{out});
         INFO(rule << ", trial " << trial << ", " << words << " words");
         for (std::size_t i = 0; i < words; ++i) CHECK(out[i] == (i < ownWords ? ownOut[i] : 0));
+      }
+    }
+  }
+}
+
+TEST_CASE("rules: one-word designs give the same sites at their own width, wider, and to the model") {
+  // Designs of at most 64 cells run at one word, where row looks its rows and columns up per
+  // chunk of cells and the explorer's model calls the rule directly (SiteKernel) with the
+  // neighbour masks it computed itself; wider cell sets take the run-by-run masks. Gaps split
+  // rows, a hole splits columns, and a design of exactly 64 cells fills the word.
+  std::string full;
+  for (int y = 0; y < 8; ++y) full += std::string(y == 4 ? "###M####" : "########") + "\n";
+  const std::vector<std::string> texts = {
+      "#M##\n#.##\n####\n",
+      "##.####\n###M#.#\n#.##..#\n#######\n##.##.#\n",
+      "#######\n#######\n#######\n###M###\n#######\n#######\n#######\n",
+      full};
+  std::uint64_t seed = 0x2545f4914f6cdd1dULL;
+  auto next = [&] {
+    seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;
+    return seed;
+  };
+  for (const std::string& text : texts) {
+    const ShapeMap design = shape(text.c_str());
+    REQUIRE(paddedWordsFor(design.size()) == 1);
+    const DesignMasks masks(design);
+    for (const char* rule : {"adjacent", "physical", "row"}) {
+      const auto rules = ruleSetNamed(rule).make(design, "");
+      const auto* kernel = dynamic_cast<const SiteKernel<1>*>(rules.get());
+      REQUIRE(kernel != nullptr);
+      for (int trial = 0; trial < 400; ++trial) {
+        CellBits<1> p;
+        for (std::size_t i = 0; i < design.size(); ++i)
+          if (next() % 6 < static_cast<std::uint64_t>(1 + trial % 5)) p.set(i);
+        std::vector<Word> own(1, p.w[0]), ownOut(1, 0);
+        rules->attachable(CellSetView{own}, {}, CellSetRef{ownOut});
+        INFO(rule << " on\n" << text << "trial " << trial);
+        CHECK(kernel->kernelSites(p, masks.neighbours(p)).w[0] == ownOut[0]);
+        for (std::size_t words : {std::size_t{2}, std::size_t{8}}) {
+          std::vector<Word> wide(words, 0), out(words, ~Word{0});
+          wide[0] = p.w[0];
+          rules->attachable(CellSetView{wide}, {}, CellSetRef{out});
+          CHECK(out[0] == ownOut[0]);
+          for (std::size_t i = 1; i < words; ++i) CHECK(out[i] == 0);
+        }
       }
     }
   }

@@ -15,6 +15,11 @@ class Adjacent final : public MaskRuleSet<Adjacent> {
   CellBits<K> sites(const CellBits<K>& p) const {
     return andNot(masks().adjacentTo(p), p);
   }
+  // \pre n == masks().neighbours(p) (so n.any() == masks().adjacentTo(p))
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p, const Neighbours<K>& n) const {
+    return andNot(n.any(), p);
+  }
   // Every adjacent site is attachable, so this is never asked.
   std::string ruleRefusal(const CellBits<kMaxWords>&, std::size_t) const { return {}; }
 };

@@ -13,7 +13,11 @@ class Physical final : public MaskRuleSet<Physical> {
 
   template <std::size_t K>
   CellBits<K> sites(const CellBits<K>& p) const {
-    const Neighbours<K> n = masks().neighbours(p);
+    return sites<K>(p, masks().neighbours(p));
+  }
+  // \pre n == masks().neighbours(p)
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p, const Neighbours<K>& n) const {
     return andNot(n.any(), p | n.opposite());
   }
   std::string ruleRefusal(const CellBits<kMaxWords>& p, std::size_t site) const {

@@ -15,7 +15,9 @@ using geometry::Direction;
 
 class Row final : public MaskRuleSet<Row> {
  public:
-  using MaskRuleSet::MaskRuleSet;
+  explicit Row(const geometry::ShapeMap& design) : MaskRuleSet(design) {
+    if (masks().words() == 1) buildRunTable();
+  }
 
   template <std::size_t K>
   CellBits<K> sites(const CellBits<K>& p) const {
@@ -31,6 +33,14 @@ class Row final : public MaskRuleSet<Row> {
     // column. A site with both has c±(1,0) and c±(0,1) in P, so every neighbour agrees.
     const CellBits<K> needRow = andNot(vertical, horizontal);
     const CellBits<K> needColumn = andNot(horizontal, vertical);
+    if constexpr (K == 1) {
+      if (!runTable_.empty()) {
+        const RunsHit hit = runsHit(p.w[0]);
+        CellBits<1> refused;
+        refused.w[0] = (needRow.w[0] & hit.rows) | (needColumn.w[0] & hit.columns);
+        return andNot(open, refused);
+      }
+    }
     return andNot(open, (needRow & m.rowsHit(p)) | (needColumn & m.columnsHit(p)));
   }
 
@@ -73,6 +83,45 @@ class Row final : public MaskRuleSet<Row> {
            " and neither " + sides +
            " holds one, so the new block would be separated from it (Fig. 2B)";
   }
+
+ private:
+  // DesignMasks::rowsHit and columnsHit of a one-word P, looked up per chunk of kChunkBits cells
+  // instead of tested run by run: the union over P's chunks of the runs their blocks lie in.
+  // The run-by-run test costs a load, a test and a mask per row and per column of the design
+  // for every state; this, one load per chunk (9 on a 7 x 7 square) from a table of at most
+  // 11 x 64 entries of 16 bytes (11 KB).
+  static constexpr unsigned kChunkBits = 6;
+  struct alignas(16) RunsHit {
+    Word rows = 0, columns = 0;
+  };
+  RunsHit runsHit(Word p) const {
+    RunsHit r;
+    const RunsHit* t = runTable_.data();
+    for (std::size_t c = 0; c < runChunks_; ++c, p >>= kChunkBits, t += std::size_t{1} << kChunkBits) {
+      const RunsHit& e = t[p & ((Word{1} << kChunkBits) - 1)];
+      r.rows |= e.rows;
+      r.columns |= e.columns;
+    }
+    return r;
+  }
+  void buildRunTable() {
+    const std::size_t cells = design().size();
+    runChunks_ = (cells + kChunkBits - 1) / kChunkBits;
+    runTable_.assign(runChunks_ << kChunkBits, RunsHit{});
+    for (std::size_t c = 0; c < runChunks_; ++c)
+      for (std::size_t v = 0; v < (std::size_t{1} << kChunkBits); ++v) {
+        RunsHit& e = runTable_[(c << kChunkBits) + v];
+        for (std::size_t b = 0; b < kChunkBits; ++b) {
+          const std::size_t i = c * kChunkBits + b;
+          if (i >= cells || ((v >> b) & 1) == 0) continue;
+          e.rows |= masks().rowOf(i).words[0];
+          e.columns |= masks().columnOf(i).words[0];
+        }
+      }
+  }
+
+  std::vector<RunsHit> runTable_;  // [chunk][the chunk's bits of P]; empty unless P is one word
+  std::size_t runChunks_ = 0;
 };
 
 // The circuit (verifier/symbolic/SiteEncoding.h), exact: physical, and a site with blocks only
