@@ -607,16 +607,28 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       std::memcpy(static_cast<void*>(f.cur), w.stage[b].keys, n * sizeof(Key));
     f.cur += n;
   };
+  // The successor loop's tables, held in locals so that no store of a key or a count makes the
+  // compiler reload them from the worker.
+  Key* const filter = w.filter.data();
+  StageLine* const stage = w.stage.data();
+  std::uint16_t* const staged = w.staged.data();
   auto emit = [&](const Key& key) {
-    Key& seen = w.filter[static_cast<std::size_t>(hashOf(key) >> (64 - kFilterBits))];
+    // The filter's slot: the multiplicative hash's top bits, without hashOf's final mixing step,
+    // which the table's linear probing needs but a direct-mapped filter of 2^14 slots does not.
+    Word h;
+    if constexpr (K == 1)
+      h = key[0] * 0x9E3779B97F4A7C15ull;
+    else
+      h = hashOf(key);
+    Key& seen = filter[static_cast<std::size_t>(h >> (64 - kFilterBits))];
     // Staged either way, and kept only when new: about half the successors are filtered, in no
     // pattern a branch predictor could learn, and a mispredicted branch costs more than the
     // bucket look-up.
     const bool fresh = !keyEqual(seen, key);
     seen = key;
     const std::uint32_t b = bucketing_.bucketOf(key);
-    std::uint16_t& n = w.staged[b];
-    w.stage[b].keys[n] = key;
+    std::uint16_t& n = staged[b];
+    stage[b].keys[n] = key;
     n = static_cast<std::uint16_t>(n + fresh);
     if (n == kStage) {
       flush(b, kStage);
