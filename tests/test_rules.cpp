@@ -296,7 +296,7 @@ TEST_CASE("rules: a cell set of any width gives the sites of the design's own wi
   }
 }
 
-TEST_CASE("rules: one-word designs give the same sites at their own width, wider, and to the model") {
+TEST_CASE("rules: one-word designs give one set of sites at every width and to the model") {
   // Designs of at most 64 cells run at one word, where row looks its rows and columns up per
   // chunk of cells and the explorer's model calls the rule directly (SiteKernel) with the
   // neighbour masks it computed itself; wider cell sets take the run-by-run masks. Gaps split

@@ -97,7 +97,8 @@ class Row final : public MaskRuleSet<Row> {
   RunsHit runsHit(Word p) const {
     RunsHit r;
     const RunsHit* t = runTable_.data();
-    for (std::size_t c = 0; c < runChunks_; ++c, p >>= kChunkBits, t += std::size_t{1} << kChunkBits) {
+    for (std::size_t c = 0; c < runChunks_;
+         ++c, p >>= kChunkBits, t += std::size_t{1} << kChunkBits) {
       const RunsHit& e = t[p & ((Word{1} << kChunkBits) - 1)];
       r.rows |= e.rows;
       r.columns |= e.columns;
