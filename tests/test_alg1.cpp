@@ -362,12 +362,13 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
       for (int rotation = 0; rotation < 4; ++rotation) {
         ++designs;
         const geometry::ShapeMap base(cells);
-        std::vector<std::unique_ptr<RuleSet>> rules, crossing;  // one per marker cell
+        std::vector<std::unique_ptr<RuleSet>> rules, crossing, lines;  // one per marker cell
         std::vector<geometry::ShapeMap> marked;
         for (Cell m : base.cells()) marked.push_back(base.withMarkerAt(m));
         for (const geometry::ShapeMap& d : marked) {
           rules.push_back(alg1RuleSet().make(d, "1B"));
           crossing.push_back(makeAlg1AnyStart(d, Alg1Union::WalkCrossing));
+          lines.push_back(makeAlg1AnyStart(d, Alg1Union::Lines));
         }
         const std::size_t k = base.size();
         for (std::uint32_t mask = 1; mask < (1u << k); ++mask) {
@@ -403,6 +404,7 @@ TEST_CASE("alg1 1B: the union equals running a robot from every perimeter pose, 
           INFO(name << "P = " << mask);
           REQUIRE(attachableCells(design, *rules[first], p) == expected);
           REQUIRE(attachableCells(design, *crossing[first], p) == expected);
+          REQUIRE(attachableCells(design, *lines[first], p) == expected);
           ++structures;
         }
         for (Cell& x : cells) x = Cell{-x.y, x.x};
@@ -509,7 +511,7 @@ TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random des
   // make() gives for 1B and for 1C (masks at these sizes) is held to the walk pose by pose and
   // crossing stretches; every few blocks, on designs of at most 100 cells, to a robot run from
   // every pose of the outer contour; and 1A's site, where the design has an outward marker edge,
-  // must be among 1B's.
+  // must be among 1B's. Where the box fits a word, the union by lines is held to the walk too.
   std::mt19937 rng(29);
   std::size_t compared = 0, robots = 0, trappedSeen = 0, withEdge = 0;
   for (int trial = 0; trial < 60; ++trial) {
@@ -541,6 +543,10 @@ TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random des
     const auto masks = makeAlg1AnyStart(design, Alg1Union::Masks);
     const auto walk = makeAlg1AnyStart(design, Alg1Union::Walk);
     const auto crossing = makeAlg1AnyStart(design, Alg1Union::WalkCrossing);
+    const geometry::Box box = design.bounds();
+    const auto lines = box.width() <= 62 && box.height() <= 62
+                           ? makeAlg1AnyStart(design, Alg1Union::Lines)
+                           : nullptr;
     std::unique_ptr<RuleSet> a;
     for (Direction e : geometry::kDirections)
       if (!design.contains(geometry::neighbour({0, 0}, e))) {
@@ -563,6 +569,7 @@ TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random des
         REQUIRE(attachableCells(design, *c, p) == expected);
         REQUIRE(attachableCells(design, *masks, p) == expected);
         REQUIRE(attachableCells(design, *crossing, p) == expected);
+        if (lines) REQUIRE(attachableCells(design, *lines, p) == expected);
         if (a) {
           const auto one = attachableCells(design, *a, p);
           CHECK(one.size() <= 1);
@@ -598,4 +605,90 @@ TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random des
   CHECK(robots > 500);
   CHECK(trappedSeen > 1000);  // the masks' trapped filter is exercised
   CHECK(withEdge > 20);
+}
+
+TEST_CASE("alg1 1B by lines: the walk's sites on states in key order, random designs with holes") {
+  // The union by lines keeps its lines from one call to the next and recomputes only those the
+  // blocks that differ can change, so it is held to the walk pose by pose in the order the
+  // explorer asks: the reachable structures of 1B layer by layer (successors by the walk), each
+  // layer in key order (at most 150 of it go on: the lowest keys, or a random sample, by turns);
+  // then the same structures shuffled (jumps of many blocks both ways). Designs: rectangles up to
+  // 62 wide with cells knocked out (holes, so that structures enclosing empty sites are reached),
+  // random polyominoes whose box fits a word, and the 129- and 171-cell Ls with arms 3 wide.
+  std::mt19937 rng(41);
+  std::size_t compared = 0, trapped = 0, designs = 0;
+  const auto sitesOf = [](const RuleSet& rules, const std::vector<Word>& p) {
+    std::vector<Word> out(p.size());
+    rules.attachable(CellSetView{p}, {}, CellSetRef{out});
+    return out;
+  };
+  const auto keyLess = [](const std::vector<Word>& a, const std::vector<Word>& b) {
+    return std::lexicographical_compare(a.rbegin(), a.rend(), b.rbegin(), b.rend());
+  };
+  for (int trial = 0; trial < 30; ++trial) {
+    geometry::ShapeMap design;
+    if (trial < 2) {
+      const int arm = trial == 0 ? 23 : 30;
+      std::vector<Cell> cells;
+      for (int y = 0; y < arm; ++y)
+        for (int x = 0; x < arm; ++x)
+          if (x < 3 || y < 3) cells.push_back({x, y});
+      design = geometry::ShapeMap(cells);
+    } else if (trial % 3 == 2) {
+      do design = test::randomDesign(rng, 10 + static_cast<int>(rng() % 190));
+      while (design.bounds().width() > 62 || design.bounds().height() > 62);
+    } else {
+      const int w = 2 + static_cast<int>(rng() % 61), h = 2 + static_cast<int>(rng() % 7);
+      std::bernoulli_distribution in(trial % 3 == 0 ? 0.92 : 0.75);
+      std::vector<Cell> cells;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
+      const geometry::ShapeMap s(cells);
+      design = s.withMarkerAt(s.cells()[rng() % s.size()]);
+    }
+    ++designs;
+    const std::size_t n = design.size(), words = paddedWordsFor(n);
+    INFO("trial " << trial << ", " << n << " cells");
+    const auto walk = makeAlg1AnyStart(design, Alg1Union::Walk);
+    const auto lines = makeAlg1AnyStart(design, Alg1Union::Lines);
+    const auto made = alg1RuleSet().make(design, "1B");  // by lines beyond one word
+    const DesignMasks dm(design);
+    std::vector<std::vector<Word>> layer(1, std::vector<Word>(words, 0)), seen;
+    CellSetRef{layer[0]}.set(static_cast<std::size_t>(design.indexOf({0, 0})));
+    for (int depth = 0; !layer.empty(); ++depth) {
+      std::sort(layer.begin(), layer.end(), keyLess);
+      std::vector<std::vector<Word>> next;
+      for (const std::vector<Word>& p : layer) {
+        const std::vector<Word> expected = sitesOf(*walk, p);
+        REQUIRE(sitesOf(*lines, p) == expected);
+        if (n > 64) REQUIRE(sitesOf(*made, p) == expected);
+        CellBits<kMaxWords> bits;
+        for (std::size_t i = 0; i < words; ++i) bits.w[i] = p[i];
+        if (dm.unreachable(bits).any()) ++trapped;
+        ++compared;
+        for (std::size_t w = 0; w < words; ++w)
+          for (Word d = expected[w]; d != 0; d &= d - 1) {
+            next.push_back(p);
+            CellSetRef{next.back()}.set(w * 64 + static_cast<std::size_t>(std::countr_zero(d)));
+          }
+        seen.push_back(p);
+      }
+      std::sort(next.begin(), next.end(), keyLess);
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      if (next.size() > 150) {
+        if (depth % 2 == 1) std::shuffle(next.begin(), next.end(), rng);
+        next.resize(150);
+      }
+      layer = std::move(next);
+    }
+    std::shuffle(seen.begin(), seen.end(), rng);
+    for (const std::vector<Word>& p : seen) {
+      REQUIRE(sitesOf(*lines, p) == sitesOf(*walk, p));
+      ++compared;
+    }
+  }
+  CHECK(designs == 30);
+  CHECK(compared > 100000);
+  CHECK(trapped > 2000);  // the trapped filter (structures with a hole) is exercised
 }

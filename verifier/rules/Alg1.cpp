@@ -225,6 +225,195 @@ class SiteMasks {
   std::vector<std::array<std::uint16_t, 3>> turned_;  // each cell's index in spaces 1-3
 };
 
+// The 1B/1C union of Alg1Rules::anyStart, kept from one call to the next instead of found anew:
+// the explorer asks for states in key order, and consecutive ones differ in a few blocks.
+//
+// What is reused, and why that is exact. SiteMasks' argument (its class comment) makes the union
+// local along lines: for a heading h, whether a site s is chosen through a pose facing h depends
+// only on the line of sites along h through s (which are empty design sites, which hold blocks)
+// and on the line beside it to the left of h (which hold blocks); the union is then the union of
+// the four headings' sites less the trapped ones. So the sites one line gives for one heading are
+// a function of two lines of P, and a line whose two lines of P are the same as in the previous
+// call keeps the previous call's sites. Each call flips the blocks that differ from the P held,
+// marks the lines that read a flipped line (for each heading the flipped cell's own line and the
+// one to its right, whose left neighbour it is), and recomputes only those: one word each, with
+// the run/seed/addition of SiteMasks::eastSites on a row or column of the bounding box, which is
+// why the box, with a margin site each side, must fit a word (fits()). Per site, a nibble holds
+// the headings that choose it; the union is the sites with a non-zero nibble, kept as words and
+// updated where a line's sites change.
+//
+// Trapped sites. The lines also choose sites on the contours of empty regions that P encloses,
+// which no robot enters. Such a region exists exactly when P has a hole: for a 4-connected P (the
+// explorer's structures: every attachment borders P) the Euler characteristic of P's cells as
+// closed squares, V - E + F, is 1 - (number of holes), and a hole of that union is a 4-connected
+// region of empty sites cut off from the outside. The characteristic is kept by the same flips
+// (each block changes it by what its eight neighbours say), and only when it is not 1 are the
+// trapped sites removed, by DesignMasks' flood. \pre P is 4-connected and holds the marker (for a
+// P of several pieces the walk follows the contour of one piece only, these lines every piece's).
+class LineSites {
+ public:
+  static bool fits(const geometry::ShapeMap& design) {
+    const geometry::Box box = design.bounds();
+    return box.width() + 2 <= 64 && box.height() + 2 <= 64;
+  }
+
+  // \pre fits(design)
+  explicit LineSites(const geometry::ShapeMap& design)
+      : masks_(design), cells_(design.size()), words_(wordsFor(design.size())) {
+    const geometry::Box box = design.bounds();
+    const int width = box.width(), height = box.height();
+    cellAt_.assign(64 * 64, -1);
+    at_.resize(cells_);
+    for (std::size_t i = 0; i < cells_; ++i) {
+      const Cell c = design.cells()[i];
+      const unsigned x = static_cast<unsigned>(c.x - box.minX + 1);
+      const unsigned y = static_cast<unsigned>(c.y - box.minY + 1);
+      at_[i] = {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y)};
+      cellAt_[y * 64 + x] = static_cast<std::int16_t>(i);
+      design_[kEast][y] |= Word{1} << x;
+      design_[kWest][y] |= Word{1} << (63 - x);
+      design_[kNorth][x] |= Word{1} << y;
+      design_[kSouth][x] |= Word{1} << (63 - y);
+    }
+    const Word rows = ((Word{1} << height) - 1) << 1, columns = ((Word{1} << width) - 1) << 1;
+    real_ = {rows, rows, columns, columns};
+  }
+
+  // The union for P = `p` into `out` (cleared). `owner` names the rule set, for the per-thread
+  // state. \pre as the class comment says
+  void sites(CellSetView p, CellSetRef out, std::uint64_t owner) const {
+    struct Scratch {
+      std::uint64_t owner = 0;
+      std::array<std::array<Word, 64>, 4> lines{}, chosen{};
+      std::array<Word, kMaxWords> held{}, out{};
+      std::vector<std::uint8_t> headings;  // per design cell, the headings (bits) choosing it
+      int euler = 0;                       // V - E + F of the held P (0 for no block)
+    };
+    thread_local Scratch s;
+    if (s.owner != owner) {
+      s = Scratch{};
+      s.owner = owner;
+      s.headings.assign(cells_, 0);
+    }
+    std::array<Word, 4> dirty{};
+    const std::size_t in = std::min(words_, p.words.size());
+    for (std::size_t w = 0; w < in; ++w) {
+      for (Word d = p.words[w] ^ s.held[w]; d != 0; d &= d - 1) {
+        const unsigned bit = static_cast<unsigned>(std::countr_zero(d));
+        const auto [x, y] = at_[w * 64 + bit];
+        // The rows below, through and above the block (it is left out where it would count).
+        const Word below = s.lines[kEast][y - 1], row = s.lines[kEast][y],
+                   above = s.lines[kEast][y + 1];
+        const unsigned around = static_cast<unsigned>((below >> (x - 1)) & 7) |
+                                static_cast<unsigned>((row >> (x - 1)) & 5) << 3 |
+                                static_cast<unsigned>((above >> (x - 1)) & 7) << 6;
+        s.euler += (p.words[w] >> bit & 1) ? kEuler[around] : -kEuler[around];
+        s.lines[kEast][y] ^= Word{1} << x;
+        s.lines[kWest][y] ^= Word{1} << (63 - x);
+        s.lines[kNorth][x] ^= Word{1} << y;
+        s.lines[kSouth][x] ^= Word{1} << (63 - y);
+        // Which lines this flip can change, as the other blocks stand now (a flip that changes
+        // no line's sites at the time it is made leaves them as they were, whatever follows).
+        // A line reads the block through `run` and `left` where the site on its right (seen
+        // along the heading) is an empty design site, and its own line reads it where it has a
+        // block on its left or a site of a run just before or after it.
+        const Word openBelow = design_[kEast][y - 1] & ~below,
+                   openRow = design_[kEast][y] & ~row, openAbove = design_[kEast][y + 1] & ~above;
+        const Word runEast = openRow & above, runWest = openRow & below;
+        const Word east = (above | runEast << 1 | runEast >> 1) >> x & 1;
+        const Word west = (below | runWest << 1 | runWest >> 1) >> x & 1;
+        const Word north = ((row >> (x - 1)) | ((openBelow & below << 1) >> x) |
+                            ((openAbove & above << 1) >> x)) & 1;
+        const Word south = ((row >> (x + 1)) | ((openBelow & below >> 1) >> x) |
+                            ((openAbove & above >> 1) >> x)) & 1;
+        dirty[kEast] |= east << y | (openBelow >> x & 1) << (y - 1);
+        dirty[kWest] |= west << y | (openAbove >> x & 1) << (y + 1);
+        dirty[kNorth] |= north << x | (openRow >> (x + 1) & 1) << (x + 1);
+        dirty[kSouth] |= south << x | (openRow >> (x - 1) & 1) << (x - 1);
+      }
+      s.held[w] = p.words[w];
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::array<Word, 64>& lines = s.lines[k];
+      for (Word d = dirty[k] & real_[k]; d != 0; d &= d - 1) {
+        const std::size_t j = static_cast<std::size_t>(std::countr_zero(d));
+        const Word now = lineSites(lines[j], lines[j + kLeft[k]], design_[k][j]);
+        for (Word change = now ^ s.chosen[k][j]; change != 0; change &= change - 1) {
+          const unsigned b = static_cast<unsigned>(std::countr_zero(change));
+          const std::size_t i = static_cast<std::size_t>(cellAt(k, j, b));
+          s.headings[i] ^= static_cast<std::uint8_t>(1u << k);
+          const Word m = Word{1} << (i & 63);
+          s.out[i >> 6] = s.headings[i] ? s.out[i >> 6] | m : s.out[i >> 6] & ~m;
+        }
+        s.chosen[k][j] = now;
+      }
+    }
+    const std::size_t back = std::min(words_, out.words.size());
+    if (s.euler == 1) {
+      for (std::size_t w = 0; w < back; ++w) out.words[w] = s.out[w];
+      return;
+    }
+    // P has a hole: drop the sites on its enclosed contours.
+    CellBits<kMaxWords> bits, chosen;
+    for (std::size_t w = 0; w < in; ++w) bits.w[w] = p.words[w];
+    for (std::size_t w = 0; w < words_; ++w) chosen.w[w] = s.out[w];
+    chosen = andNot(chosen, masks_.unreachableAmong(bits, chosen));
+    for (std::size_t w = 0; w < back; ++w) out.words[w] = chosen.w[w];
+  }
+
+ private:
+  // The four headings' spaces: east and west along the rows (west with the bits reversed, so that
+  // the heading runs towards higher bits in each), north and south along the columns.
+  static constexpr std::size_t kEast = 0, kWest = 1, kNorth = 2, kSouth = 3;
+  // The line on each heading's left: north of a row, south of it, west of a column, east of it.
+  static constexpr std::array<std::ptrdiff_t, 4> kLeft = {1, -1, -1, 1};
+
+  // SiteMasks::eastSites on one line: bits run along the heading, `left` is the line of P on its
+  // left, `design` the line's design cells; the margin bits are zero in all three.
+  static Word lineSites(Word line, Word left, Word design) {
+    const Word run = design & ~line & left;     // empty design sites with a block on the left
+    const Word links = run & (run >> 1);        // the run goes on ahead
+    const Word seeds = run & (line << 1);       // a block behind
+    const Word seeded = (links + seeds) ^ links;
+    return run & ~links & ((line >> 1) | ~seeded);  // last sites: a block beyond, or no seed
+  }
+
+  int cellAt(std::size_t k, std::size_t line, unsigned bit) const {
+    switch (k) {
+      case kEast: return cellAt_[line * 64 + bit];
+      case kWest: return cellAt_[line * 64 + (63 - bit)];
+      case kNorth: return cellAt_[bit * 64 + line];
+      default: return cellAt_[(63 - bit) * 64 + line];
+    }
+  }
+
+  // What adding a block changes V - E + F by, given its eight neighbours: bits 0-2 the row below
+  // (west to east), 3 and 5 west and east (4, the block itself, is ignored), 6-8 the row above. It
+  // adds one face, the edges not shared with a block beside it, and the corners no neighbour
+  // already has.
+  static constexpr std::array<std::int8_t, 512> kEuler = [] {
+    std::array<std::int8_t, 512> t{};
+    for (unsigned n = 0; n < 512; ++n) {
+      const auto has = [n](unsigned b) { return (n >> b & 1u) != 0; };
+      const int sides = has(1) + has(3) + has(5) + has(7);
+      const int corners = !(has(0) || has(1) || has(3)) + !(has(1) || has(2) || has(5)) +
+                          !(has(3) || has(6) || has(7)) + !(has(5) || has(7) || has(8));
+      t[n] = static_cast<std::int8_t>(corners - (4 - sides) + 1);
+    }
+    return t;
+  }();
+
+  DesignMasks masks_;
+  std::size_t cells_, words_;
+  std::array<std::array<Word, 64>, 4> design_{};
+  std::array<Word, 4> real_{};  // the lines of each space that hold design cells
+  struct At {
+    std::uint8_t x, y;  // a design cell's bit in its row and in its column (box + 1)
+  };
+  std::vector<At> at_;
+  std::vector<std::int16_t> cellAt_;  // design index at (y * 64 + x), -1 off the design
+};
+
 class Alg1Rules final : public RuleSet {
  public:
   // `start` is set for 1A only.
@@ -236,9 +425,15 @@ class Alg1Rules final : public RuleSet {
                       (method == Alg1Union::BySize &&
                        std::max(box.width(), box.height()) >= kLongSide);
     if (start_) startAlwaysOutside_ = alg1StartOutsideEveryStructure(design_, start_->site);
+    if (!start_ && method == Alg1Union::Lines && !LineSites::fits(design_))
+      throw std::invalid_argument(
+          "alg1: the union by lines needs a bounding box of at most 62 x 62 sites");
     if (!start_ && (method == Alg1Union::Masks ||
                     (method == Alg1Union::BySize && design_.size() <= kMasksUpTo)))
       siteMasks_ = std::make_unique<SiteMasks>(design_);
+    else if (!start_ && (method == Alg1Union::Lines ||
+                         (method == Alg1Union::BySize && LineSites::fits(design_))))
+      lineSites_ = std::make_unique<LineSites>(design_);
     else
       buildGrid();
   }
@@ -246,6 +441,7 @@ class Alg1Rules final : public RuleSet {
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
     if (siteMasks_) return maskAttachable(p, out);
+    if (lineSites_) return lineSites_->sites(p, out, id_);
     if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
@@ -641,8 +837,11 @@ class Alg1Rules final : public RuleSet {
   // headings' masks cost more there than the walk's few dozen poses).
   static constexpr std::size_t kMasksUpTo = 64;
   bool crossStretches_ = false;
-  // The union by masks instead of the walk (then the walk's tables are not built).
+  // The union by masks or by lines instead of the walk (then the walk's tables are not built).
+  // By default by lines for designs of more than one word whose box fits a word with a margin:
+  // measured on the explicit search's states in key order, where the lines that change are few.
   std::unique_ptr<SiteMasks> siteMasks_;
+  std::unique_ptr<LineSites> lineSites_;
   // Tells the per-thread grids of different rule sets apart (an address could be reused).
   std::uint64_t id_ = nextId();
 };
