@@ -623,7 +623,7 @@ TEST_CASE("alg1 1B by lines: the walk's sites on states in key order, random des
     return out;
   };
   const auto keyLess = [](const std::vector<Word>& a, const std::vector<Word>& b) {
-    return std::lexicographical_compare(a.rbegin(), a.rend(), b.rbegin(), b.rend());
+    return a < b;  // word 0 most significant, as the explorer sorts
   };
   for (int trial = 0; trial < 30; ++trial) {
     geometry::ShapeMap design;

@@ -234,13 +234,17 @@ class SiteMasks {
 // and on the line beside it to the left of h (which hold blocks); the union is then the union of
 // the four headings' sites less the trapped ones. So the sites one line gives for one heading are
 // a function of two lines of P, and a line whose two lines of P are the same as in the previous
-// call keeps the previous call's sites. Each call flips the blocks that differ from the P held,
-// marks the lines that read a flipped line (for each heading the flipped cell's own line and the
-// one to its right, whose left neighbour it is), and recomputes only those: one word each, with
-// the run/seed/addition of SiteMasks::eastSites on a row or column of the bounding box, which is
-// why the box, with a margin site each side, must fit a word (fits()). Per site, a nibble holds
-// the headings that choose it; the union is the sites with a non-zero nibble, kept as words and
-// updated where a line's sites change.
+// call keeps the previous call's sites. Each call flips, one at a time, the blocks that differ
+// from the P held, and marks the lines each flip can change as the other blocks stand at that
+// moment: for each heading the block's own line, and the line to its right (whose left line it
+// is) when the site there is an empty design site, since a line reads its left line only where
+// its own site is one. A flip leaves the sites of every line it does not mark as they were, so
+// after the last flip the marked lines are the only ones whose sites can differ from the previous
+// call's. Only those are recomputed: one word each, with the run/seed/addition of
+// SiteMasks::eastSites on a row or column of the bounding box, which is why the box, with a margin
+// site each side, must fit a word (fits()). Per site, a nibble holds the headings that choose it;
+// the union is the sites with a non-zero nibble, kept as words and updated where a line's sites
+// change.
 //
 // Trapped sites. The lines also choose sites on the contours of empty regions that P encloses,
 // which no robot enters. Such a region exists exactly when P has a hole: for a 4-connected P (the
@@ -307,33 +311,27 @@ class LineSites {
         const unsigned around = static_cast<unsigned>((below >> (x - 1)) & 7) |
                                 static_cast<unsigned>((row >> (x - 1)) & 5) << 3 |
                                 static_cast<unsigned>((above >> (x - 1)) & 7) << 6;
-        s.euler += (p.words[w] >> bit & 1) ? kEuler[around] : -kEuler[around];
+        const int sign = static_cast<int>(p.words[w] >> bit & 1) * 2 - 1;  // adding or removing
+        s.euler += sign * kEuler[around];
         s.lines[kEast][y] ^= Word{1} << x;
         s.lines[kWest][y] ^= Word{1} << (63 - x);
         s.lines[kNorth][x] ^= Word{1} << y;
         s.lines[kSouth][x] ^= Word{1} << (63 - y);
-        // Which lines this flip can change, as the other blocks stand now (a flip that changes
-        // no line's sites at the time it is made leaves them as they were, whatever follows).
-        // A line reads the block through `run` and `left` where the site on its right (seen
-        // along the heading) is an empty design site, and its own line reads it where it has a
-        // block on its left or a site of a run just before or after it.
+        // The lines this flip can change, as the other blocks stand now (a flip that changes
+        // no line's sites at the time it is made leaves them as they were, whatever follows):
+        // its own line in each space, and the line on its right where the site there is an
+        // empty design site (a line reads the line on its left only through `run`).
         const Word openBelow = design_[kEast][y - 1] & ~below,
                    openRow = design_[kEast][y] & ~row, openAbove = design_[kEast][y + 1] & ~above;
-        const Word runEast = openRow & above, runWest = openRow & below;
-        const Word east = (above | runEast << 1 | runEast >> 1) >> x & 1;
-        const Word west = (below | runWest << 1 | runWest >> 1) >> x & 1;
-        const Word north = ((row >> (x - 1)) | ((openBelow & below << 1) >> x) |
-                            ((openAbove & above << 1) >> x)) & 1;
-        const Word south = ((row >> (x + 1)) | ((openBelow & below >> 1) >> x) |
-                            ((openAbove & above >> 1) >> x)) & 1;
-        dirty[kEast] |= east << y | (openBelow >> x & 1) << (y - 1);
-        dirty[kWest] |= west << y | (openAbove >> x & 1) << (y + 1);
-        dirty[kNorth] |= north << x | (openRow >> (x + 1) & 1) << (x + 1);
-        dirty[kSouth] |= south << x | (openRow >> (x - 1) & 1) << (x - 1);
+        dirty[kEast] |= Word{1} << y | (openBelow >> x & 1) << (y - 1);
+        dirty[kWest] |= Word{1} << y | (openAbove >> x & 1) << (y + 1);
+        dirty[kNorth] |= Word{1} << x | (openRow >> (x + 1) & 1) << (x + 1);
+        dirty[kSouth] |= Word{1} << x | (openRow >> (x - 1) & 1) << (x - 1);
       }
       s.held[w] = p.words[w];
     }
-    for (std::size_t k = 0; k < 4; ++k) {
+    // Each heading's lines in code of its own, so that its offsets are constants.
+    const auto recompute = [&]<std::size_t k>(std::integral_constant<std::size_t, k>) {
       const std::array<Word, 64>& lines = s.lines[k];
       for (Word d = dirty[k] & real_[k]; d != 0; d &= d - 1) {
         const std::size_t j = static_cast<std::size_t>(std::countr_zero(d));
@@ -341,13 +339,18 @@ class LineSites {
         for (Word change = now ^ s.chosen[k][j]; change != 0; change &= change - 1) {
           const unsigned b = static_cast<unsigned>(std::countr_zero(change));
           const std::size_t i = static_cast<std::size_t>(cellAt(k, j, b));
-          s.headings[i] ^= static_cast<std::uint8_t>(1u << k);
+          const std::uint8_t h = s.headings[i] ^ static_cast<std::uint8_t>(1u << k);
+          s.headings[i] = h;
           const Word m = Word{1} << (i & 63);
-          s.out[i >> 6] = s.headings[i] ? s.out[i >> 6] | m : s.out[i >> 6] & ~m;
+          s.out[i >> 6] = (s.out[i >> 6] & ~m) | (m & (Word{0} - static_cast<Word>(h != 0)));
         }
         s.chosen[k][j] = now;
       }
-    }
+    };
+    recompute(std::integral_constant<std::size_t, kEast>{});
+    recompute(std::integral_constant<std::size_t, kWest>{});
+    recompute(std::integral_constant<std::size_t, kNorth>{});
+    recompute(std::integral_constant<std::size_t, kSouth>{});
     const std::size_t back = std::min(words_, out.words.size());
     if (s.euler == 1) {
       for (std::size_t w = 0; w < back; ++w) out.words[w] = s.out[w];
@@ -378,7 +381,7 @@ class LineSites {
     return run & ~links & ((line >> 1) | ~seeded);  // last sites: a block beyond, or no seed
   }
 
-  int cellAt(std::size_t k, std::size_t line, unsigned bit) const {
+  int cellAt(std::size_t k, std::size_t line, unsigned bit) const {  // inlined, k a constant
     switch (k) {
       case kEast: return cellAt_[line * 64 + bit];
       case kWest: return cellAt_[line * 64 + (63 - bit)];
