@@ -321,8 +321,8 @@ class LineSites {
         // no line's sites at the time it is made leaves them as they were, whatever follows):
         // its own line in each space, and the line on its right where the site there is an
         // empty design site (a line reads the line on its left only through `run`).
-        const Word openBelow = design_[kEast][y - 1] & ~below,
-                   openRow = design_[kEast][y] & ~row, openAbove = design_[kEast][y + 1] & ~above;
+        const Word openBelow = design_[kEast][y - 1] & ~below, openRow = design_[kEast][y] & ~row,
+                   openAbove = design_[kEast][y + 1] & ~above;
         dirty[kEast] |= Word{1} << y | (openBelow >> x & 1) << (y - 1);
         dirty[kWest] |= Word{1} << y | (openAbove >> x & 1) << (y + 1);
         dirty[kNorth] |= Word{1} << x | (openRow >> (x + 1) & 1) << (x + 1);
@@ -374,19 +374,23 @@ class LineSites {
   // SiteMasks::eastSites on one line: bits run along the heading, `left` is the line of P on its
   // left, `design` the line's design cells; the margin bits are zero in all three.
   static Word lineSites(Word line, Word left, Word design) {
-    const Word run = design & ~line & left;     // empty design sites with a block on the left
-    const Word links = run & (run >> 1);        // the run goes on ahead
-    const Word seeds = run & (line << 1);       // a block behind
+    const Word run = design & ~line & left;  // empty design sites with a block on the left
+    const Word links = run & (run >> 1);     // the run goes on ahead
+    const Word seeds = run & (line << 1);    // a block behind
     const Word seeded = (links + seeds) ^ links;
     return run & ~links & ((line >> 1) | ~seeded);  // last sites: a block beyond, or no seed
   }
 
   int cellAt(std::size_t k, std::size_t line, unsigned bit) const {  // inlined, k a constant
     switch (k) {
-      case kEast: return cellAt_[line * 64 + bit];
-      case kWest: return cellAt_[line * 64 + (63 - bit)];
-      case kNorth: return cellAt_[bit * 64 + line];
-      default: return cellAt_[(63 - bit) * 64 + line];
+      case kEast:
+        return cellAt_[line * 64 + bit];
+      case kWest:
+        return cellAt_[line * 64 + (63 - bit)];
+      case kNorth:
+        return cellAt_[bit * 64 + line];
+      default:
+        return cellAt_[(63 - bit) * 64 + line];
     }
   }
 
