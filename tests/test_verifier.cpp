@@ -737,3 +737,69 @@ TEST_CASE("sortKeys orders three-word keys and large buckets, range within range
     }
   checkSortKeys<3>();
 }
+
+namespace {
+
+// Keys like a bucket of growing partial structures: every key sets the first `run` bits of its
+// bit string (word 0's most significant bit first), `run` taken from a few values, and then a
+// few bits from a small set of positions spread over all words, some of them 58 to 70 bits
+// apart (keys that agree on the 64 bits below their first difference and differ later), with
+// repeats. Their bits take few values in any short stretch, so the wide-key sort goes through
+// many counting passes, ranks, ties in the ranks, and its depth limit.
+template <std::size_t K>
+std::vector<std::array<cairn::verifier::Word, K>> correlatedKeys(std::mt19937_64& random,
+                                                                 std::size_t n) {
+  using Key = std::array<cairn::verifier::Word, K>;
+  constexpr int kBits = static_cast<int>(64 * K);
+  const auto setBit = [](Key& k, int b) {
+    k[static_cast<std::size_t>(b / 64)] |= cairn::verifier::Word{1} << (63 - b % 64);
+  };
+  std::vector<int> runs, spots;
+  for (int i = 0; i < 4; ++i) runs.push_back(static_cast<int>(random() % kBits));
+  for (int i = 0; i < 6; ++i) {
+    const int b = static_cast<int>(random() % kBits);
+    spots.push_back(b);
+    const int far = b + 58 + static_cast<int>(random() % 13);
+    if (far < kBits) spots.push_back(far);
+  }
+  std::vector<Key> keys;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keys.empty() && random() % 8 == 0) {
+      keys.push_back(keys[random() % keys.size()]);
+      continue;
+    }
+    Key k{};
+    const int run = runs[random() % runs.size()];
+    for (int b = 0; b < run; ++b) setBit(k, b);
+    for (int b : spots)
+      if (random() % 2 == 0) setBit(k, b);
+    keys.push_back(k);
+  }
+  return keys;
+}
+
+template <std::size_t K>
+void checkCorrelatedSort() {
+  std::mt19937_64 random(K * 31 + 7);
+  std::vector<std::array<cairn::verifier::Word, K>> buffer;
+  // Sizes on both sides of the ranked sort (32 keys), the one-word sort's std::sort (64) and the
+  // digit widths (powers of two).
+  for (std::size_t n : {0, 1, 2, 3, 5, 17, 31, 32, 33, 63, 64, 65, 127, 129, 700, 4096, 20000})
+    for (int round = 0; round < 6; ++round) {
+      auto keys = correlatedKeys<K>(random, n);
+      auto expected = keys;
+      std::sort(expected.begin(), expected.end());
+      cairn::verifier::key_coding::sortKeys<K>(keys, buffer);
+      INFO("K " << K << ", n " << n << ", round " << round);
+      CHECK(keys == expected);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("sortKeys orders correlated keys with long shared runs as std::sort does") {
+  checkCorrelatedSort<1>();
+  checkCorrelatedSort<2>();
+  checkCorrelatedSort<3>();
+  checkCorrelatedSort<4>();
+}

@@ -150,84 +150,181 @@ Word hashOf(const std::array<Word, K>& k) {
   return h ^ (h >> 31);
 }
 
-// Sorts the keys of [v, v + n), with [scratch, scratch + n) as room: one counting pass on the
-// bits just below the most significant bit in which the keys differ at all (the words before it
-// and the bits above it are the same in every key), then each range of that digit sorted the
-// same way, down to ranges small enough for std::sort. The digit is narrower for fewer keys
-// (about n / 8 ranges, at most 2048), so that a range's counting costs no more than its keys.
-// A bucket of wide keys then needs far fewer comparisons than one sort of the whole. Past a depth
-// of eight passes (keys that share long runs of bits) the rest goes to std::sort, which bounds
-// the stack.
+namespace sort_detail {
+
+// The 64 bits of key k from bit `top` of word j down (bit 63 of word j + 1 follows bit 0 of
+// word j; zeros past the last word). Keys that agree on the words before j and on the bits of
+// word j above `top` are ordered as their windows are, where their windows differ.
 template <std::size_t K>
-void sortWide(std::array<Word, K>* v, std::array<Word, K>* scratch, std::size_t n,
-              int depth = 0) {
-  using Key = std::array<Word, K>;
-  // A lambda, not the function's address: std::sort then inlines the comparison.
-  const auto less = [](const Key& a, const Key& b) { return keyLess<K>(a, b); };
-  if (n < 64 || depth == 8) {
-    std::sort(v, v + n, less);
-    return;
-  }
-  std::size_t j = 0;
+inline Word windowOf(const std::array<Word, K>& k, std::size_t j, int top) {
+  Word w = k[j] << (63 - top);
+  if (j + 1 < K && top < 63) w |= k[j + 1] >> (top + 1);
+  return w;
+}
+
+// At most this many keys are sorted by ranks (below); more go through a counting pass first.
+inline constexpr std::size_t kRankedKeys = 32;
+
+// Writes the 2 <= n <= kRankedKeys keys of `from`, which agree on their words before j0, sorted
+// to `to` (another array). Each key's window below the first bit in which the keys differ,
+// with its index in the low six bits, is a distinct tag; a key's rank among the tags is its
+// place. No branch depends on the keys' order (a comparison sort of a few keys mispredicts
+// about every other comparison). Keys whose windows agree on the 58 bits above the index are
+// ordered by a final insertion sort, which costs one comparison a key where there are none.
+template <std::size_t K>
+void rankSortInto(const std::array<Word, K>* from, std::array<Word, K>* to, std::size_t n,
+                  std::size_t j0) {
+  std::size_t j = j0;
   Word differ = 0;
   for (; j < K; ++j) {
-    for (std::size_t i = 0; i < n; ++i) differ |= v[i][j] ^ v[0][j];
+    for (std::size_t i = 0; i < n; ++i) differ |= from[i][j] ^ from[0][j];
     if (differ != 0) break;
   }
-  if (differ == 0) return;  // all equal
-  const int bits = std::clamp(static_cast<int>(std::bit_width(n)) - 4, 3, 11);
+  if (differ == 0) {  // all equal
+    std::memcpy(to, from, n * sizeof(from[0]));
+    return;
+  }
+  const int top = 63 - std::countl_zero(differ);
+  Word tag[kRankedKeys];
+  for (std::size_t i = 0; i < n; ++i) tag[i] = (windowOf<K>(from[i], j, top) & ~Word{63}) | i;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t rank = 0;
+    for (std::size_t m = 0; m < n; ++m) rank += tag[m] < tag[i];
+    to[rank] = from[i];
+  }
+  bool ties = false;
+  for (std::size_t i = 1; i < n; ++i)
+    ties |= (windowOf<K>(to[i], j, top) >> 6) == (windowOf<K>(to[i - 1], j, top) >> 6);
+  if (!ties) return;
+  for (std::size_t i = 1; i < n; ++i) {
+    const std::array<Word, K> x = to[i];
+    std::size_t m = i;
+    for (; m > 0 && keyLess<K>(x, to[m - 1]); --m) to[m] = to[m - 1];
+    to[m] = x;
+  }
+}
+
+// Sorts the n >= 2 keys of `a`, which agree on their words before j0, into `a` when intoA, else
+// into `b`; the other array is room (n keys each). See sortWide.
+template <std::size_t K>
+void sortWideInto(std::array<Word, K>* a, std::array<Word, K>* b, std::size_t n, bool intoA,
+                  std::size_t j0, int depth) {
+  using Key = std::array<Word, K>;
+  if (n <= kRankedKeys) {
+    if (intoA) {
+      Key sorted[kRankedKeys];
+      rankSortInto<K>(a, sorted, n, j0);
+      std::memcpy(a, sorted, n * sizeof(Key));
+    } else {
+      rankSortInto<K>(a, b, n, j0);
+    }
+    return;
+  }
+  if (depth == 8) {
+    std::sort(a, a + n, [](const Key& x, const Key& y) { return keyLess<K>(x, y); });
+    if (!intoA) std::memcpy(b, a, n * sizeof(Key));
+    return;
+  }
+  std::size_t j = j0;
+  Word differ = 0;
+  for (; j < K; ++j) {
+    for (std::size_t i = 0; i < n; ++i) differ |= a[i][j] ^ a[0][j];
+    if (differ != 0) break;
+  }
+  if (differ == 0) {  // all equal
+    if (!intoA) std::memcpy(b, a, n * sizeof(Key));
+    return;
+  }
+  const int bits = std::clamp(static_cast<int>(std::bit_width(n)), 3, 11);
   const int top = 63 - std::countl_zero(differ);
   const int lo = top >= bits - 1 ? top - (bits - 1) : 0;
   const Word digits = (Word{2} << (top - lo)) - 1;
   const std::size_t ranges = static_cast<std::size_t>(digits) + 1;
-  std::array<std::size_t, 2049> start;  // only the first ranges + 1 are used
+  std::array<std::uint32_t, 2049> start;  // only the first ranges + 1 are used
   std::fill(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(ranges) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++start[((v[i][j] >> lo) & digits) + 1];
+  for (std::size_t i = 0; i < n; ++i) ++start[((a[i][j] >> lo) & digits) + 1];
   for (std::size_t d = 1; d <= ranges; ++d) start[d] += start[d - 1];
-  std::array<std::size_t, 2048> next;
+  std::array<std::uint32_t, 2048> next;
   std::copy(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(ranges), next.begin());
-  for (std::size_t i = 0; i < n; ++i) scratch[next[(v[i][j] >> lo) & digits]++] = v[i];
-  // Each range is sorted where it now lies, with the same span of `v` as its room.
-  for (std::size_t d = 0; d < ranges; ++d)
-    if (start[d + 1] - start[d] > 1)
-      sortWide<K>(scratch + start[d], v + start[d], start[d + 1] - start[d], depth + 1);
-  std::memcpy(v, scratch, n * sizeof(Key));
+  for (std::size_t i = 0; i < n; ++i) b[next[(a[i][j] >> lo) & digits]++] = a[i];
+  // Each range is now in b; its sorted keys go where this call's result goes.
+  for (std::size_t d = 0; d < ranges; ++d) {
+    const std::size_t s = start[d], m = start[d + 1] - s;
+    if (m == 1 && intoA) a[s] = b[s];
+    if (m > 1) sortWideInto<K>(b + s, a + s, m, !intoA, j, depth + 1);
+  }
+}
+
+}  // namespace sort_detail
+
+// Sorts the keys of [v, v + n), with [scratch, scratch + n) as room: one counting pass on the
+// bits from the most significant bit in which the keys differ at all (the words before it and
+// the bits above it are the same in every key), then each range of that digit sorted the same
+// way, into the other array, so that no pass copies keys back; ranges of at most kRankedKeys
+// keys are placed by their ranks. The digit is about as many bits wide as n has (at most 11):
+// the keys of a bucket are partial structures that grow together, so a few bits below their
+// first difference take only a few values, and a narrower digit left most keys in one range
+// for seven or eight passes on the 171-cell L. Past a depth of eight passes the rest goes to
+// std::sort, which bounds the stack. \pre n < 2^32
+template <std::size_t K>
+void sortWide(std::array<Word, K>* v, std::array<Word, K>* scratch, std::size_t n) {
+  if (n > 1) sort_detail::sortWideInto<K>(v, scratch, n, true, 0, 0);
 }
 
 // Sorts keys (`buffer` is scratch). One-word keys: least-significant-digit radix sort on the
-// bytes in which the keys differ at all (a bucket's keys share their leading bits).
+// bits from the lowest to the highest in which the keys differ at all (a bucket's keys share
+// their leading bits), in digits of equal width, at most 12 bits (fewer for fewer keys, so
+// that the counts stay small beside the keys): on the `row` 7 x 7 square three or four passes
+// instead of five or six of a byte each, and only the digits used are counted.
 template <std::size_t K>
 void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, K>>& buffer) {
   using Key = std::array<Word, K>;
+  const std::size_t n = v.size();
+  if (n >= (std::size_t{1} << 32)) {  // beyond the 32-bit counts below
+    std::sort(v.begin(), v.end(), keyLess<K>);
+    return;
+  }
   if constexpr (K == 1) {
-    const std::size_t n = v.size();
     if (n < 64) {
       std::sort(v.begin(), v.end(), keyLess<K>);
       return;
     }
     Word differ = 0;
     for (const Key& k : v) differ |= k[0] ^ v[0][0];
-    std::array<std::array<std::uint64_t, 256>, 8> count{};
-    for (const Key& k : v)
-      for (int d = 0; d < 8; ++d) ++count[d][(k[0] >> (8 * d)) & 0xff];
+    if (differ == 0) return;
+    const int lo = std::countr_zero(differ);
+    const int span = std::bit_width(differ) - lo;
+    const int widest = std::clamp(static_cast<int>(std::bit_width(n)) - 1, 8, 12);
+    const int passes = (span + widest - 1) / widest;
+    const int width = (span + passes - 1) / passes;
+    const std::size_t radix = std::size_t{1} << width;
+    const Word mask = radix - 1;
+    // passes * radix is at most 5 * 4096 (60 bits in digits of 12), 6 * 2048 for 64 bits.
+    std::array<std::uint32_t, 5 * 4096> count;
+    std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(passes * radix), 0);
+    for (const Key& k : v) {
+      const Word x = k[0] >> lo;
+      for (int p = 0; p < passes; ++p) ++count[p * radix + ((x >> (width * p)) & mask)];
+    }
     buffer.resize(n);
     Key* from = v.data();
     Key* to = buffer.data();
-    for (int d = 0; d < 8; ++d) {
-      if (((differ >> (8 * d)) & 0xff) == 0) continue;
-      std::uint64_t sum = 0;
-      for (auto& c : count[d]) {
-        const std::uint64_t x = c;
-        c = sum;
+    for (int p = 0; p < passes; ++p) {
+      std::uint32_t* c = count.data() + p * radix;
+      std::uint32_t sum = 0;
+      for (std::size_t d = 0; d < radix; ++d) {
+        const std::uint32_t x = c[d];
+        c[d] = sum;
         sum += x;
       }
-      for (std::size_t i = 0; i < n; ++i) to[count[d][(from[i][0] >> (8 * d)) & 0xff]++] = from[i];
+      const int shift = lo + width * p;
+      for (std::size_t i = 0; i < n; ++i) to[c[(from[i][0] >> shift) & mask]++] = from[i];
       std::swap(from, to);
     }
     if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
   } else {
-    buffer.resize(v.size());
-    sortWide<K>(v.data(), buffer.data(), v.size());
+    buffer.resize(n);
+    sortWide<K>(v.data(), buffer.data(), n);
   }
 }
 
