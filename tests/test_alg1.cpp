@@ -692,3 +692,17 @@ TEST_CASE("alg1 1B by lines: the walk's sites on states in key order, random des
   CHECK(compared > 100000);
   CHECK(trapped > 2000);  // the trapped filter (structures with a hole) is exercised
 }
+
+TEST_CASE("alg1 1B/1C on a design beyond the explicit search's size is made without the lines") {
+  // A 40 x 40 square fits the lines' 62 x 62 box but not DesignMasks' cell limit: the rule set
+  // must still be made, since the symbolic engines take such designs and the command line makes
+  // the rule set before it chooses an engine.
+  std::vector<Cell> cells;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) cells.push_back({x, y});
+  const geometry::ShapeMap square = geometry::ShapeMap(cells).withMarkerAt({20, 20});
+  REQUIRE(square.size() > kMaxVerifierCells);
+  CHECK_THROWS_AS(makeAlg1AnyStart(square, Alg1Union::Lines), std::invalid_argument);
+  CHECK_NOTHROW(alg1RuleSet().make(square, "1B"));
+  CHECK_NOTHROW(alg1RuleSet().make(square, "1C"));
+}

@@ -256,9 +256,11 @@ class SiteMasks {
 // P of several pieces the walk follows the contour of one piece only, these lines every piece's).
 class LineSites {
  public:
+  // The lines hold DesignMasks (for the trapped flood), which take the explicit search's designs
+  // only; larger designs (the symbolic engines', the simulator's) keep the walk.
   static bool fits(const geometry::ShapeMap& design) {
     const geometry::Box box = design.bounds();
-    return box.width() + 2 <= 64 && box.height() + 2 <= 64;
+    return box.width() + 2 <= 64 && box.height() + 2 <= 64 && design.size() <= kMaxVerifierCells;
   }
 
   // \pre fits(design)
@@ -434,7 +436,8 @@ class Alg1Rules final : public RuleSet {
     if (start_) startAlwaysOutside_ = alg1StartOutsideEveryStructure(design_, start_->site);
     if (!start_ && method == Alg1Union::Lines && !LineSites::fits(design_))
       throw std::invalid_argument(
-          "alg1: the union by lines needs a bounding box of at most 62 x 62 sites");
+          "alg1: the union by lines needs a bounding box of at most 62 x 62 sites and at most " +
+          std::to_string(kMaxVerifierCells) + " cells");
     if (!start_ && (method == Alg1Union::Masks ||
                     (method == Alg1Union::BySize && design_.size() <= kMasksUpTo)))
       siteMasks_ = std::make_unique<SiteMasks>(design_);

@@ -32,8 +32,9 @@ bool alg1StartOutsideEveryStructure(const geometry::ShapeMap& design, geometry::
 // of at most kMaxVerifierCells cells), by one round of the contour pose by pose (Walk) or
 // crossing straight stretches where no pose adds a site eight poses a load (WalkCrossing), or
 // by lines of the bounding box kept from the previous call (Lines; boxes of at most 62 x 62
-// sites, else make() throws std::invalid_argument), or as suits the design (BySize, what make()
-// does: Masks for designs of at most 64 cells, else Lines where the box fits, else the walk,
+// sites and designs of at most kMaxVerifierCells cells, else make() throws
+// std::invalid_argument), or as suits the design (BySize, what make() does: Masks for designs
+// of at most 64 cells, else Lines where the design fits, else the walk,
 // crossing on long sides). All give the same sites on 4-connected structures (the explorer's);
 // the choice is one of speed, and tests check each against robot runs.
 enum class Alg1Union { BySize, Masks, Walk, WalkCrossing, Lines };
