@@ -5,6 +5,7 @@
 #include <cadical.hpp>
 #include <cstdlib>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <new>
 #include <optional>
@@ -686,6 +687,27 @@ class SiteQuestions {
   std::size_t satCalls_ = 0, exactCodes_ = 0;
 };
 
+// Runs work(0) on the calling thread and work(1) ... work(n - 1) on threads of their own, then
+// rethrows the first exception a share recorded in `thrown` (the shares catch their own, so that
+// one share's limit can stop the others through `stop`). A thread the system refuses ends the
+// round with that error, after `stop` has ended the shares already running: every share must be
+// asked, none is left out.
+void onThreads(std::size_t n, std::atomic<bool>& stop, const std::function<void(std::size_t)>& work,
+               const std::vector<std::exception_ptr>& thrown) {
+  std::vector<std::thread> helpers;
+  try {
+    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(work, t);
+  } catch (...) {
+    stop = true;
+    for (std::thread& h : helpers) h.join();
+    throw;
+  }
+  work(0);
+  for (std::thread& h : helpers) h.join();
+  for (const std::exception_ptr& e : thrown)
+    if (e) std::rethrow_exception(e);
+}
+
 // One round of the site-by-site questions, asked by `threads` SiteQuestions at once, thread t
 // on the codes t, t + threads, ... (sites near the marker and far from it differ tenfold in
 // cost; interleaved, each thread gets both alike). Which clauses fail does not depend on the
@@ -721,19 +743,7 @@ Round askRound(const Circuit& circuit, const geometry::ShapeMap& design, const I
     }
     if (!done[t]) stop = true;  // a limit or an exception: the others end too
   };
-  std::vector<std::thread> helpers;
-  try {
-    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(work, t);
-  } catch (...) {
-    // Every thread's codes must be asked: none is left out, the round ends with the error.
-    stop = true;
-    for (std::thread& h : helpers) h.join();
-    throw;
-  }
-  work(0);
-  for (std::thread& h : helpers) h.join();
-  for (const std::exception_ptr& e : thrown)
-    if (e) std::rethrow_exception(e);
+  onThreads(n, stop, work, thrown);
   r.done = std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
   for (std::size_t t = 0; t < n; ++t) {
     r.satCalls += r.questions[t]->satCalls();
@@ -804,18 +814,7 @@ CheckRound askCheckRound(const Circuit& circuit, const geometry::ShapeMap& desig
     }
     if (!done[t] || failed[t]) stop = true;  // a failing step, a limit or an error: all end
   };
-  std::vector<std::thread> helpers;
-  try {
-    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(work, t);
-  } catch (...) {
-    stop = true;
-    for (std::thread& h : helpers) h.join();
-    throw;
-  }
-  work(0);
-  for (std::thread& h : helpers) h.join();
-  for (const std::exception_ptr& e : thrown)
-    if (e) std::rethrow_exception(e);
+  onThreads(n, stop, work, thrown);
   r.stepFails = std::any_of(failed.begin(), failed.end(), [](char f) { return f != 0; });
   r.done = std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
   if (!r.stepFails && badThrown) std::rethrow_exception(badThrown);
