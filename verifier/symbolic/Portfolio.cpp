@@ -273,7 +273,9 @@ PortfolioOutcome verifyPortfolio(const geometry::ShapeMap& design, const RuleSet
           " in " + seconds(since()) + "; stopping explicit search");
   } else if (symbolicRan && (winner.load() == kExplicit || winner.load() == kDirected)) {
     say("stopped " + out.symbolic.engine + " after " + seconds(since()));
-  } else if (explicitThread && !explicitDone.load()) {
+  } else if (symbolicRan && explicitThread && !explicitDone.load()) {
+    // Only a side that ran stops: when explicit search won within its head start, its thread
+    // may still be ending (explicitDone is set last), and "did not start" has been said.
     say(out.symbolic.engine + " stopped without an answer" +
         (out.symbolic.limit != Limit::None ? " (" + std::string(limitName(out.symbolic.limit)) + ")"
                                            : std::string()) +
