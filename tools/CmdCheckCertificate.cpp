@@ -12,7 +12,6 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,8 +23,8 @@
 #include "tools/CommandSupport.h"
 #include "tools/OptionChecks.h"
 #include "verifier/Interrupt.h"
+#include "verifier/symbolic/CertificateChecker.h"
 #include "verifier/symbolic/Invariant.h"
-#include "verifier/symbolic/SiteSplit.h"
 
 namespace cairn::tools {
 namespace {
@@ -86,24 +85,11 @@ int runCheckCertificate(const CheckCertificateOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(o.file, 0, 0, e.what());
   }
-  // A coarse circuit for consecution where the encoder has one (alg1: a shorter look back at the
-  // flag, a third less CPU for the whole check on the 20 x 20 square; bench/RESULTS.md); the
-  // answer is the default circuit's all the same (checkInvariant).
-  std::optional<sym::Circuit> coarse;
-  if (!circuit.protocol && circuit.overApproximate) {
-    coarse = sym::buildCircuit(design, rules, nullptr, true);
-    if (!coarse->coarser) coarse.reset();
-  }
+  const sym::CertificateChecker checker(design, rules, circuit);
   sym::Deadline deadline(o.timeLimit);
   sym::CertificateCheck check;
   try {
-    // The protocols' face latches are asked site by site (the same answers, the same first
-    // failing clause; verifier/symbolic/SiteSplit.h): their one monolithic step is slow.
-    check = circuit.protocol
-                ? sym::checkInvariantSiteBySite(circuit, design, cert.invariant, deadline,
-                                                       service::searchThreads(o.threads))
-                : sym::checkInvariant(circuit, design, cert.invariant, deadline,
-                                      coarse ? &*coarse : nullptr);
+    check = checker.check(cert.invariant, deadline, service::searchThreads(o.threads));
   } catch (const std::runtime_error&) {
     // The solver was stopped: by the deadline or by an interruption request (Deadline polls both).
     const bool interrupted = verifier::interruptRequested();
