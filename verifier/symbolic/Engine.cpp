@@ -495,15 +495,20 @@ SymbolicOutcome runEngines(const Circuit& circuit, const geometry::ShapeMap& des
       if (share)
         part.emplace(std::max(1e-6, options.timeLimitSeconds * 3 / 4 - deadline.elapsed()),
                      deadline.memoryLimit(), deadline.cancel());
-      if (options.relationRunning) options.relationRunning->store(true);
-      try {
+      {
+        // Set while the relation runs, cleared however it ends.
+        struct Running {
+          std::atomic<bool>* flag;
+          explicit Running(std::atomic<bool>* f) : flag(f) {
+            if (flag) flag->store(true);
+          }
+          ~Running() {
+            if (flag) flag->store(false);
+          }
+        } running(options.relationRunning);
         r = proveFaceRelation(circuit, design, share ? *part : deadline, options.progress,
                               options.relationThreads);
-      } catch (...) {
-        if (options.relationRunning) options.relationRunning->store(false);
-        throw;
       }
-      if (options.relationRunning) options.relationRunning->store(false);
       relationStopped = share && r.status == InductionResult::Status::Limit &&
                         r.limit == Limit::Time && !deadline.expired();
       if (relationStopped && options.progress)

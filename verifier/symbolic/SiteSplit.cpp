@@ -767,10 +767,6 @@ Limit limitOf(const Deadline& deadline) {
   return interruptRequested() ? Limit::Interrupted : Limit::Time;
 }
 
-}  // namespace
-
-namespace {
-
 // A check's step question and bad-state questions on `threads` threads at once
 // (checkInvariantSiteBySite): the threads take the site codes one at a time from a shared
 // counter, and the first to start asks blocked, trapped and dead end before its codes, in
