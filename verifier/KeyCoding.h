@@ -162,6 +162,22 @@ inline Word windowOf(const std::array<Word, K>& k, std::size_t j, int top) {
   return w;
 }
 
+// Where the n >= 1 keys of `keys`, which agree on their words before j0, first differ: the word
+// (K when they are all equal) and the bits of it in which some key differs from the first.
+struct Difference {
+  std::size_t word;
+  Word bits;
+};
+template <std::size_t K>
+inline Difference firstDifference(const std::array<Word, K>* keys, std::size_t n, std::size_t j0) {
+  for (std::size_t j = j0; j < K; ++j) {
+    Word differ = 0;
+    for (std::size_t i = 0; i < n; ++i) differ |= keys[i][j] ^ keys[0][j];
+    if (differ != 0) return {j, differ};
+  }
+  return {K, 0};
+}
+
 // At most this many keys are sorted by ranks (below); more go through a counting pass first.
 inline constexpr std::size_t kRankedKeys = 32;
 
@@ -174,12 +190,7 @@ inline constexpr std::size_t kRankedKeys = 32;
 template <std::size_t K>
 void rankSortInto(const std::array<Word, K>* from, std::array<Word, K>* to, std::size_t n,
                   std::size_t j0) {
-  std::size_t j = j0;
-  Word differ = 0;
-  for (; j < K; ++j) {
-    for (std::size_t i = 0; i < n; ++i) differ |= from[i][j] ^ from[0][j];
-    if (differ != 0) break;
-  }
+  const auto [j, differ] = firstDifference<K>(from, n, j0);
   if (differ == 0) {  // all equal
     std::memcpy(to, from, n * sizeof(from[0]));
     return;
@@ -225,12 +236,7 @@ void sortWideInto(std::array<Word, K>* a, std::array<Word, K>* b, std::size_t n,
     if (!intoA) std::memcpy(b, a, n * sizeof(Key));
     return;
   }
-  std::size_t j = j0;
-  Word differ = 0;
-  for (; j < K; ++j) {
-    for (std::size_t i = 0; i < n; ++i) differ |= a[i][j] ^ a[0][j];
-    if (differ != 0) break;
-  }
+  const auto [j, differ] = firstDifference<K>(a, n, j0);
   if (differ == 0) {  // all equal
     if (!intoA) std::memcpy(b, a, n * sizeof(Key));
     return;
