@@ -56,6 +56,20 @@ std::set<Cell> attachableCells(const geometry::ShapeMap& design, const RuleSet& 
   return cells;
 }
 
+// The design sites beside `blocks` that P (their cell set) does not hold, once per block beside
+// each (so a random pick favours sites with more blocks around, as a growing structure does).
+std::vector<Cell> openSites(const geometry::ShapeMap& design, const std::vector<Cell>& blocks,
+                            const std::vector<Word>& p) {
+  std::vector<Cell> open;
+  for (Cell b : blocks)
+    for (Direction d : geometry::kDirections) {
+      const Cell c = geometry::neighbour(b, d);
+      const int i = design.indexOf(c);
+      if (i >= 0 && !CellSetView{p}.test(static_cast<std::size_t>(i))) open.push_back(c);
+    }
+  return open;
+}
+
 Verification verify(const geometry::ShapeMap& design, std::string_view variant) {
   const auto rules = alg1RuleSet().make(design, variant);
   return explore(design, *rules, "alg1", SearchOptions{});
@@ -269,13 +283,7 @@ TEST_CASE(
       std::vector<Cell> blocks{Cell{0, 0}};
       CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf({0, 0})));
       while (blocks.size() < n) {
-        std::vector<Cell> open;
-        for (Cell b : blocks)
-          for (Direction d : geometry::kDirections) {
-            const Cell c = geometry::neighbour(b, d);
-            const int i = design.indexOf(c);
-            if (i >= 0 && !CellSetView{p}.test(static_cast<std::size_t>(i))) open.push_back(c);
-          }
+        const std::vector<Cell> open = openSites(design, blocks, p);
         if (open.empty()) break;  // the rest of the design is not connected to the marker
         const Cell c = open[random() % open.size()];
         CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf(c)));
@@ -587,13 +595,7 @@ TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random des
         for (std::size_t i = 0; i < words; ++i) bits.w[i] = p[i];
         if (dm.unreachable(bits).any()) ++trappedSeen;
         ++compared;
-        std::vector<Cell> open;
-        for (Cell x : blocks)
-          for (Direction d : geometry::kDirections) {
-            const Cell y = geometry::neighbour(x, d);
-            const int i = design.indexOf(y);
-            if (i >= 0 && !CellSetView{p}.test(static_cast<std::size_t>(i))) open.push_back(y);
-          }
+        const std::vector<Cell> open = openSites(design, blocks, p);
         if (open.empty() || rng() % 200 == 0) break;
         const Cell next = open[rng() % open.size()];
         CellSetRef{p}.set(static_cast<std::size_t>(design.indexOf(next)));
