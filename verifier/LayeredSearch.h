@@ -701,12 +701,22 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   // Sized for half of the successors being distinct (about a quarter are, so the load stays
   // near 1/4 and it rarely grows); it grows when more are.
   if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n)), budget)) return false;
-  for (const Worker& u : workers_) {
-    const UnmergedSuccessors& f = u.fresh[b];
+  // The blocks were written with streaming stores (they are in memory, not in the cache) and
+  // lie scattered over the pool, and the hardware's stream prefetch stops at a page boundary,
+  // so it would miss the start of each block: the next block (of this worker, or the first of
+  // the next worker that has one) is prefetched whole while one is inserted.
+  for (std::size_t t = 0; t < workers_.size(); ++t) {
+    const UnmergedSuccessors& f = workers_[t].fresh[b];
     for (std::size_t i = 0; i < f.blocks.size(); ++i) {
       const Key* keys = static_cast<const Key*>(f.blocks[i]);
       const std::size_t m =
           i + 1 < f.blocks.size() ? kKeysPerBlock : static_cast<std::size_t>(f.cur - keys);
+      const void* next = i + 1 < f.blocks.size() ? f.blocks[i + 1] : nullptr;
+      for (std::size_t u = t + 1; u < workers_.size() && next == nullptr; ++u)
+        if (!workers_[u].fresh[b].blocks.empty()) next = workers_[u].fresh[b].blocks.front();
+      if (next != nullptr)
+        for (std::size_t l = 0; l < BlockPool::kBlockBytes; l += 64)
+          __builtin_prefetch(static_cast<const char*>(next) + l);
       if (!w.table.insertAll(std::span<const Key>(keys, m), budget)) return false;
     }
   }
