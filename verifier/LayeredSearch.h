@@ -698,9 +698,11 @@ template <class Model>
 bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
   // The table stays with the worker, its memory counted against the limit.
   const auto budget = [&](std::size_t bytes) { return growScratch(bytes); };
-  // Sized for half of the successors being distinct (about a quarter are, so the load stays
-  // near 1/4 and it rarely grows); it grows when more are.
-  if (!w.table.reset(std::bit_ceil(std::max<std::size_t>(64, n)), budget)) return false;
+  // Sized for half of the successors being distinct (about a quarter to a third are, so the
+  // load stays near 1/4 and it rarely grows); it grows when more are. Twice that where the
+  // storage has the room already (a larger bucket grew it): fewer probes, and no more memory.
+  const std::size_t slots = std::bit_ceil(std::max<std::size_t>(64, n));
+  if (!w.table.reset(2 * slots <= w.table.storage() ? 2 * slots : slots, budget)) return false;
   // The blocks were written with streaming stores (they are in memory, not in the cache) and
   // lie scattered over the pool, and the hardware's stream prefetch stops at a page boundary,
   // so it would miss the start of each block: the next block (of this worker, or the first of

@@ -136,6 +136,8 @@ class HashSet {
   std::size_t size() const { return size_; }
   // The slots in use (storage may hold more).
   std::size_t capacity() const { return cap_; }
+  // The slots the storage holds: a reset() to at most this many allocates nothing.
+  std::size_t storage() const { return slots_.size(); }
   std::uint64_t memoryBytes() const {
     return (slots_.capacity() + held_.capacity()) * sizeof(Slot) + tags_.capacity() +
            traits_.memoryBytes();
