@@ -1,9 +1,37 @@
 #include "verifier/ThreadTeam.h"
 
+#include <chrono>
 #include <new>
 #include <system_error>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace cairn::verifier {
+
+namespace {
+
+// How long a waiting thread spins before it sleeps: longer than the explorer's serial work
+// between two phases, short enough that a team idle between searches costs nothing to speak of.
+constexpr auto kSpin = std::chrono::microseconds(200);
+
+// Spins until done() or kSpin has passed; whether done() became true.
+template <class Done>
+bool spinUntil(Done done) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (done()) return true;
+#if defined(__SSE2__)
+      _mm_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() >= until) return done();
+  }
+}
+
+}  // namespace
 
 ThreadStartError::ThreadStartError(unsigned started, unsigned requested, const std::string& why)
     : std::runtime_error("could not start " + std::to_string(requested) + " threads: the system " +
@@ -34,7 +62,7 @@ ThreadTeam::~ThreadTeam() { stopWorkers(); }
 void ThreadTeam::stopWorkers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
+    stopping_.store(true);
   }
   start_.notify_all();
   for (auto& t : workers_) t.join();
@@ -42,22 +70,29 @@ void ThreadTeam::stopWorkers() {
 }
 
 void ThreadTeam::run(const std::function<void(unsigned)>& f) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &f;
-    pending_ = size_ - 1;
-    error_ = nullptr;
-    ++generation_;
+  if (size_ > 1) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = &f;
+      pending_.store(size_ - 1);
+      error_ = nullptr;
+      generation_.fetch_add(1, std::memory_order_release);
+    }
+    start_.notify_all();
   }
-  start_.notify_all();
   std::exception_ptr mine;
   try {
     f(0);
   } catch (...) {
     mine = std::current_exception();
   }
+  if (size_ == 1) {
+    if (mine) std::rethrow_exception(mine);
+    return;
+  }
+  spinUntil([this] { return pending_.load(std::memory_order_acquire) == 0; });
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return pending_ == 0; });
+  done_.wait(lock, [this] { return pending_.load() == 0; });
   job_ = nullptr;
   if (mine) std::rethrow_exception(mine);
   if (error_) std::rethrow_exception(error_);
@@ -67,11 +102,20 @@ void ThreadTeam::work(unsigned index) {
   std::size_t seen = 0;
   for (;;) {
     const std::function<void(unsigned)>* job;
-    {
+    const auto woken = [&] {
+      return stopping_.load(std::memory_order_acquire) ||
+             generation_.load(std::memory_order_acquire) != seen;
+    };
+    if (!spinUntil(woken)) {
       std::unique_lock<std::mutex> lock(mutex_);
-      start_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
+      start_.wait(lock, woken);
+    }
+    {
+      // job_ and generation_ change together under the lock; a spinner that saw the new
+      // generation takes the lock once to read the job that goes with it.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_.load()) return;
+      seen = generation_.load();
       job = job_;
     }
     std::exception_ptr err;
@@ -83,7 +127,7 @@ void ThreadTeam::work(unsigned index) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (err && !error_) error_ = err;
-      if (--pending_ == 0) done_.notify_one();
+      if (pending_.fetch_sub(1) == 1) done_.notify_one();
     }
   }
 }
