@@ -314,6 +314,19 @@ class LayeredSearch {
   }
 
   void buildBuckets(const Layer& cur);
+  // Runs phase f on every thread, or on the calling thread alone when `parallel` is false: a
+  // layer of a few thousand states takes less time to expand than the other threads take to
+  // wake up and finish.
+  template <class F>
+  void runPhase(bool parallel, F&& f) {
+    if (parallel)
+      team_->run(f);
+    else
+      f(0);
+  }
+  // Fills mergeOrder_: the buckets by decreasing work (keys to merge), so that a merge phase
+  // ends with its smallest buckets and its threads finish close together. Returns the total.
+  std::uint64_t orderBuckets();
   void expandPhase(unsigned t, std::size_t layer);
   void mergePhase(unsigned t, std::size_t layer, bool final);
   void mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final);
@@ -350,6 +363,8 @@ class LayeredSearch {
   std::vector<std::uint64_t> pieceStarts_;  // buildBuckets' scratch
 
   std::vector<MergedSuccessors> acc_;  // per bucket of the layer being built
+  std::vector<std::uint32_t> mergeOrder_;  // the order in which a merge phase takes buckets
+  std::vector<std::uint64_t> mergeWork_;   // orderBuckets' scratch
   // Successor blocks written since the last merge, and how many trigger one.
   std::atomic<std::size_t> freshBlocks_{0};
   std::size_t freshBudget_ = 0;
@@ -446,6 +461,10 @@ SearchStats LayeredSearch<Model>::run() {
     nextWork_.store(0);
     layerViolated_.store(false);
     std::uint64_t successors = 0;  // written, before merging; sizes the next layer's buckets
+    // Below this many states a layer is expanded, and below this many keys merged, on one
+    // thread (a few claims' work, a fraction of one bucket's).
+    constexpr std::uint64_t kParallelKeys = 4096;
+    const bool parallelExpand = current_.keys >= kParallelKeys;
     auto countFresh = [&] {
       for (Worker& w : workers_)
         for (const UnmergedSuccessors& f : w.fresh) successors += f.count();
@@ -453,12 +472,13 @@ SearchStats LayeredSearch<Model>::run() {
     for (;;) {
       mergeWanted_.store(false);
       freshBlocks_.store(0);
-      team_->run([&](unsigned t) { expandPhase(t, layer); });
+      runPhase(parallelExpand, [&](unsigned t) { expandPhase(t, layer); });
       if (timeStop_.load() || nextWork_.load() >= current_.pieces.size()) break;
       if (memoryStop_.load()) continue;  // finish checking the layer, without successors
       countFresh();
       // The merge hands out buckets with the same counter.
       const std::size_t next = nextWork_.exchange(0);
+      orderBuckets();
       team_->run([&](unsigned t) { mergePhase(t, layer, false); });
       nextWork_.store(next);
       if (memoryStop_.load() || timeStop_.load()) break;
@@ -512,7 +532,8 @@ SearchStats LayeredSearch<Model>::run() {
     // B. merge the last successors: each bucket's sorted set is layer + 1's share of it.
     release(current_);
     nextWork_.store(0);
-    team_->run([&](unsigned t) { mergePhase(t, layer, true); });
+    const std::uint64_t toMerge = orderBuckets();
+    runPhase(toMerge >= kParallelKeys, [&](unsigned t) { mergePhase(t, layer, true); });
 
     Layer next;
     next.histogram.assign(cells_, 0);
@@ -576,6 +597,23 @@ void LayeredSearch<Model>::buildBuckets(const Layer& cur) {
   };
   bucketing_.build(cur.histogram, cur.keys, wanted, keyAt);
   buckets_ = bucketing_.count();
+}
+
+template <class Model>
+std::uint64_t LayeredSearch<Model>::orderBuckets() {
+  std::vector<std::uint64_t>& work = mergeWork_;
+  work.assign(buckets_, 0);
+  for (const Worker& w : workers_)
+    for (std::uint32_t b = 0; b < buckets_; ++b) work[b] += w.fresh[b].count();
+  for (std::uint32_t b = 0; b < buckets_; ++b) work[b] += acc_[b].count;
+  mergeOrder_.resize(buckets_);
+  for (std::uint32_t b = 0; b < buckets_; ++b) mergeOrder_[b] = b;
+  std::sort(mergeOrder_.begin(), mergeOrder_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return work[a] != work[b] ? work[a] > work[b] : a < b;
+  });
+  std::uint64_t total = 0;
+  for (const std::uint64_t n : work) total += n;
+  return total;
 }
 
 template <class Model>
@@ -681,8 +719,8 @@ template <class Model>
 void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final) {
   Worker& w = workers_[t];
   for (;;) {
-    const std::size_t b = nextWork_.fetch_add(1, std::memory_order_relaxed);
-    if (b >= buckets_ || memoryStop_.load(std::memory_order_relaxed) ||
+    const std::size_t i = nextWork_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= buckets_ || memoryStop_.load(std::memory_order_relaxed) ||
         timeStop_.load(std::memory_order_relaxed))
       break;
     if (timeUp()) {
@@ -690,7 +728,7 @@ void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final)
       break;
     }
     if (t == 0) maybeProgress(final ? layer + 1 : layer);
-    mergeBucket(w, t, static_cast<std::uint32_t>(b), final);
+    mergeBucket(w, t, mergeOrder_[i], final);
   }
 }
 
