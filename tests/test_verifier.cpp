@@ -244,6 +244,20 @@ TEST_CASE("merging successors mid-layer (a tiny successor budget) changes no res
   CHECK(v.stats.transitions == 4625175);
 }
 
+TEST_CASE("a layer's blocks are reused while it is expanded, not held beside its successors") {
+  // First touching memory costs more than writing it on the machines cairn runs on, so the
+  // explorer hands each piece of a layer back to its pool once expanded, and the successors
+  // written next take those blocks. One thread, so the pool's carving is the same every run:
+  // 2,052,096 bytes (1,089,464 of them the stored layers) here; 2,576,384 when a layer's blocks
+  // were kept until the end of its expansion.
+  const ShapeMap sq =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-06.shape"));
+  const Verification v = verify(sq, "row", true, 1);
+  CHECK(v.verdict == Verdict::Correct);
+  CHECK(v.stats.states == 709207);
+  CHECK(v.stats.peakMemoryBytes < 2300000);
+}
+
 TEST_CASE("the wide path (2 to 8 words) counts like the one-word path") {
   // A bar of n cells is a single row: every interval containing the marker is reachable, so
   // states = (m + 1)(n - m) for the marker at cell m, under every rule.

@@ -133,7 +133,7 @@ class LayeredSearch {
   };
   struct Layer {
     std::vector<Piece> pieces;
-    std::vector<void*> blocks;
+    std::vector<void*> blocks;  // blocks[i] holds pieces[i]; nullptr once given back
     std::uint64_t keys = 0;
     std::uint64_t states = 0;
     std::uint64_t orbitStates = 0;  // the states weighted by their projection's orbit
@@ -301,9 +301,29 @@ class LayeredSearch {
   }
 
   void release(Layer& l) {
-    if (!l.blocks.empty()) pool_->release(std::span<void* const>(l.blocks.data(), l.blocks.size()));
+    const auto given = std::remove(l.blocks.begin(), l.blocks.end(), nullptr);
+    if (given != l.blocks.begin())
+      pool_->release(std::span<void* const>(l.blocks.data(),
+                                            static_cast<std::size_t>(given - l.blocks.begin())));
     l.blocks.clear();
     l.pieces.clear();
+  }
+  // The current layer's pieces [first, last) are expanded and read no more: their blocks go
+  // back to the pool at once, so that the successors written next reuse them (still in cache)
+  // instead of touching fresh memory, which costs more than the writes themselves. The layer's
+  // peak is then about its successors, not its successors and itself. Each piece is claimed by
+  // one thread, so its slot is written by one thread only.
+  void releaseExpanded(std::size_t first, std::size_t last) {
+    void* done[8];
+    std::size_t n = 0;
+    for (std::size_t i = first; i < last; ++i) {
+      done[n++] = current_.blocks[i];
+      current_.blocks[i] = nullptr;
+      if (n == std::size(done) || i + 1 == last) {
+        pool_->release(std::span<void* const>(done, n));
+        n = 0;
+      }
+    }
   }
   void releaseFresh(Worker& w) {
     for (UnmergedSuccessors& f : w.fresh) {
@@ -709,6 +729,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
         }
       }
     }
+    releaseExpanded(first, last);
   }
   for (std::uint32_t b = 0; b < buckets_; ++b)
     if (w.staged[b] != 0) flush(b, w.staged[b]);
