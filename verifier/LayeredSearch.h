@@ -14,8 +14,9 @@
 //      table, sort the distinct keys and append them to layer k + 1; buckets are ordered, so the
 //      concatenation is sorted. Each bucket is also delta-encoded (varints, about 2 bytes a state
 //      on square designs) into the thread's byte stream, for counterexamples.
-// Memory is drawn in 4 KB blocks from one BlockPool and returned as soon as a bucket or a layer is
-// done, so the peak follows the widest layer plus its successors, not the whole state space.
+// Memory is drawn in 4 KB blocks from one BlockPool and returned as soon as a piece of a layer is
+// expanded or a bucket is merged, so the peak follows the widest layer's successors (plus the
+// stored layers), not the whole state space.
 //
 // Results do not depend on the number of threads or their timing: counts are sums, the layer
 // order is the key order, and the counterexample is the smallest violating key of the first
