@@ -34,6 +34,7 @@
 #include "verifier/SearchListener.h"
 #include "verifier/StructureModel.h"
 #include "verifier/SymmetricModel.h"
+#include "verifier/ThreadTeam.h"
 #include "verifier/search/HashSet.h"
 #include "verifier/search/KeyWidth.h"
 #include "verifier/search/LimitGuard.h"
@@ -713,3 +714,33 @@ TEST_CASE("the schedule search on a three-word design meets its lower bound") {
 }
 
 }  // namespace
+
+TEST_CASE("a thread team runs each phase once on each thread, spinning or asleep between") {
+  // Gaps between phases shorter than the team's spin (the workers catch the next phase while
+  // spinning) and longer (they have gone to sleep), phases of no work and of some, and a phase
+  // that throws: each thread runs each phase exactly once, and the error reaches the caller.
+  for (unsigned size : {1u, 2u, 3u}) {
+    INFO(size << " threads");
+    cairn::verifier::ThreadTeam team(size);
+    std::vector<std::atomic<int>> ran(size);
+    int phases = 0;
+    for (int i = 0; i < 60; ++i) {
+      team.run([&](unsigned t) {
+        ran[t].fetch_add(1);
+        if (i % 3 == 1) std::this_thread::sleep_for(std::chrono::microseconds(50 * t));
+      });
+      ++phases;
+      if (i % 10 == 9) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      for (unsigned t = 0; t < size; ++t) REQUIRE(ran[t].load() == phases);
+    }
+    CHECK_THROWS_WITH(team.run([&](unsigned t) {
+      ran[t].fetch_add(1);
+      if (t + 1 == size) throw std::runtime_error("phase failed");
+    }),
+                      "phase failed");
+    ++phases;
+    for (unsigned t = 0; t < size; ++t) CHECK(ran[t].load() == phases);
+    team.run([&](unsigned t) { ran[t].fetch_add(1); });  // usable after an error
+    for (unsigned t = 0; t < size; ++t) CHECK(ran[t].load() == phases + 1);
+  }
+}
