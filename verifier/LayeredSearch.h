@@ -14,8 +14,9 @@
 //      table, sort the distinct keys and append them to layer k + 1; buckets are ordered, so the
 //      concatenation is sorted. Each bucket is also delta-encoded (varints, about 2 bytes a state
 //      on square designs) into the thread's byte stream, for counterexamples.
-// Memory is drawn in 4 KB blocks from one BlockPool and returned as soon as a bucket or a layer is
-// done, so the peak follows the widest layer plus its successors, not the whole state space.
+// Memory is drawn in 4 KB blocks from one BlockPool and returned as soon as a piece of a layer is
+// expanded or a bucket is merged, so the peak follows the widest layer's successors (plus the
+// stored layers), not the whole state space.
 //
 // Results do not depend on the number of threads or their timing: counts are sums, the layer
 // order is the key order, and the counterexample is the smallest violating key of the first
@@ -133,7 +134,7 @@ class LayeredSearch {
   };
   struct Layer {
     std::vector<Piece> pieces;
-    std::vector<void*> blocks;
+    std::vector<void*> blocks;  // blocks[i] holds pieces[i]; nullptr once given back
     std::uint64_t keys = 0;
     std::uint64_t states = 0;
     std::uint64_t orbitStates = 0;  // the states weighted by their projection's orbit
@@ -301,9 +302,29 @@ class LayeredSearch {
   }
 
   void release(Layer& l) {
-    if (!l.blocks.empty()) pool_->release(std::span<void* const>(l.blocks.data(), l.blocks.size()));
+    const auto given = std::remove(l.blocks.begin(), l.blocks.end(), nullptr);
+    if (given != l.blocks.begin())
+      pool_->release(std::span<void* const>(l.blocks.data(),
+                                            static_cast<std::size_t>(given - l.blocks.begin())));
     l.blocks.clear();
     l.pieces.clear();
+  }
+  // The current layer's pieces [first, last) are expanded and read no more: their blocks go
+  // back to the pool at once, so that the successors written next reuse them (still in cache)
+  // instead of touching fresh memory, which costs more than the writes themselves. The layer's
+  // peak is then about its successors, not its successors and itself. Each piece is claimed by
+  // one thread, so its slot is written by one thread only.
+  void releaseExpanded(std::size_t first, std::size_t last) {
+    void* done[8];
+    std::size_t n = 0;
+    for (std::size_t i = first; i < last; ++i) {
+      done[n++] = current_.blocks[i];
+      current_.blocks[i] = nullptr;
+      if (n == std::size(done) || i + 1 == last) {
+        pool_->release(std::span<void* const>(done, n));
+        n = 0;
+      }
+    }
   }
   void releaseFresh(Worker& w) {
     for (UnmergedSuccessors& f : w.fresh) {
@@ -314,6 +335,19 @@ class LayeredSearch {
   }
 
   void buildBuckets(const Layer& cur);
+  // Runs phase f on every thread, or on the calling thread alone when `parallel` is false: a
+  // layer of a few thousand states takes less time to expand than the other threads take to
+  // wake up and finish.
+  template <class F>
+  void runPhase(bool parallel, F&& f) {
+    if (parallel)
+      team_->run(f);
+    else
+      f(0);
+  }
+  // Fills mergeOrder_: the buckets by decreasing work (keys to merge), so that a merge phase
+  // ends with its smallest buckets and its threads finish close together. Returns the total.
+  std::uint64_t orderBuckets();
   void expandPhase(unsigned t, std::size_t layer);
   void mergePhase(unsigned t, std::size_t layer, bool final);
   void mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final);
@@ -350,6 +384,8 @@ class LayeredSearch {
   std::vector<std::uint64_t> pieceStarts_;  // buildBuckets' scratch
 
   std::vector<MergedSuccessors> acc_;  // per bucket of the layer being built
+  std::vector<std::uint32_t> mergeOrder_;  // the order in which a merge phase takes buckets
+  std::vector<std::uint64_t> mergeWork_;   // orderBuckets' scratch
   // Successor blocks written since the last merge, and how many trigger one.
   std::atomic<std::size_t> freshBlocks_{0};
   std::size_t freshBudget_ = 0;
@@ -446,6 +482,10 @@ SearchStats LayeredSearch<Model>::run() {
     nextWork_.store(0);
     layerViolated_.store(false);
     std::uint64_t successors = 0;  // written, before merging; sizes the next layer's buckets
+    // Below this many states a layer is expanded, and below this many keys merged, on one
+    // thread (a few claims' work, a fraction of one bucket's).
+    constexpr std::uint64_t kParallelKeys = 4096;
+    const bool parallelExpand = current_.keys >= kParallelKeys;
     auto countFresh = [&] {
       for (Worker& w : workers_)
         for (const UnmergedSuccessors& f : w.fresh) successors += f.count();
@@ -453,12 +493,13 @@ SearchStats LayeredSearch<Model>::run() {
     for (;;) {
       mergeWanted_.store(false);
       freshBlocks_.store(0);
-      team_->run([&](unsigned t) { expandPhase(t, layer); });
+      runPhase(parallelExpand, [&](unsigned t) { expandPhase(t, layer); });
       if (timeStop_.load() || nextWork_.load() >= current_.pieces.size()) break;
       if (memoryStop_.load()) continue;  // finish checking the layer, without successors
       countFresh();
       // The merge hands out buckets with the same counter.
       const std::size_t next = nextWork_.exchange(0);
+      orderBuckets();
       team_->run([&](unsigned t) { mergePhase(t, layer, false); });
       nextWork_.store(next);
       if (memoryStop_.load() || timeStop_.load()) break;
@@ -512,7 +553,8 @@ SearchStats LayeredSearch<Model>::run() {
     // B. merge the last successors: each bucket's sorted set is layer + 1's share of it.
     release(current_);
     nextWork_.store(0);
-    team_->run([&](unsigned t) { mergePhase(t, layer, true); });
+    const std::uint64_t toMerge = orderBuckets();
+    runPhase(toMerge >= kParallelKeys, [&](unsigned t) { mergePhase(t, layer, true); });
 
     Layer next;
     next.histogram.assign(cells_, 0);
@@ -576,6 +618,23 @@ void LayeredSearch<Model>::buildBuckets(const Layer& cur) {
   };
   bucketing_.build(cur.histogram, cur.keys, wanted, keyAt);
   buckets_ = bucketing_.count();
+}
+
+template <class Model>
+std::uint64_t LayeredSearch<Model>::orderBuckets() {
+  std::vector<std::uint64_t>& work = mergeWork_;
+  work.assign(buckets_, 0);
+  for (const Worker& w : workers_)
+    for (std::uint32_t b = 0; b < buckets_; ++b) work[b] += w.fresh[b].count();
+  for (std::uint32_t b = 0; b < buckets_; ++b) work[b] += acc_[b].count;
+  mergeOrder_.resize(buckets_);
+  for (std::uint32_t b = 0; b < buckets_; ++b) mergeOrder_[b] = b;
+  std::sort(mergeOrder_.begin(), mergeOrder_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return work[a] != work[b] ? work[a] > work[b] : a < b;
+  });
+  std::uint64_t total = 0;
+  for (const std::uint64_t n : work) total += n;
+  return total;
 }
 
 template <class Model>
@@ -671,6 +730,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
         }
       }
     }
+    releaseExpanded(first, last);
   }
   for (std::uint32_t b = 0; b < buckets_; ++b)
     if (w.staged[b] != 0) flush(b, w.staged[b]);
@@ -681,8 +741,8 @@ template <class Model>
 void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final) {
   Worker& w = workers_[t];
   for (;;) {
-    const std::size_t b = nextWork_.fetch_add(1, std::memory_order_relaxed);
-    if (b >= buckets_ || memoryStop_.load(std::memory_order_relaxed) ||
+    const std::size_t i = nextWork_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= buckets_ || memoryStop_.load(std::memory_order_relaxed) ||
         timeStop_.load(std::memory_order_relaxed))
       break;
     if (timeUp()) {
@@ -690,7 +750,7 @@ void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final)
       break;
     }
     if (t == 0) maybeProgress(final ? layer + 1 : layer);
-    mergeBucket(w, t, static_cast<std::uint32_t>(b), final);
+    mergeBucket(w, t, mergeOrder_[i], final);
   }
 }
 
