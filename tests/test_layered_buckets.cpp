@@ -186,3 +186,99 @@ TEST_CASE("layered buckets: a crowded cell in the projection's last word never r
   for (int i = 0; i < 20000; ++i) probe.push_back({0, rng() >> (rng() % 64), rng()});
   checkRanges(b, probe);
 }
+
+namespace {
+
+// bucketOf(k, same): the bucket of k, and bits whose change never moves k to another bucket.
+template <std::size_t K>
+void checkSame(const KeyBuckets<K>& b, const std::vector<std::array<Word, K>>& keys,
+               std::mt19937_64& rng) {
+  for (std::size_t i = 0; i < keys.size(); i += 3) {
+    const auto& k = keys[i];
+    std::array<Word, K> same{};
+    const std::uint32_t at = b.bucketOf(k, same);
+    REQUIRE(at == b.bucketOf(k));
+    for (int t = 0; t < 4; ++t) {
+      auto c = k;
+      for (std::size_t j = 0; j < K; ++j) c[j] ^= same[j] & rng();
+      CHECK(b.bucketOf(c) == at);
+    }
+    for (std::size_t j = 0; j < K; ++j)  // each bit of `same` set alone, as a successor does
+      for (Word m = same[j] & ~k[j]; m != 0; m &= m - 1) {
+        auto c = k;
+        c[j] |= m & (~m + 1);
+        CHECK(b.bucketOf(c) == at);
+      }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("layered buckets: the bits a key's look-up leaves unread keep its bucket",
+          "[layered][buckets]") {
+  std::mt19937_64 rng(41);
+  {
+    // One word, split: the split range's window reads bits below the summary cell's eight.
+    std::vector<std::array<Word, 1>> layer;
+    for (int i = 0; i < 100000; ++i)
+      layer.push_back({(Word{0xff} << 48) | (rng() & ((Word{1} << 36) - 1))});
+    sortUnique(layer);
+    KeyBuckets<1> b(1);
+    build(b, layer, 32);
+    REQUIRE(b.splitRanges() >= 1);
+    checkSame(b, layer, rng);
+    // The crowded cell's keys have their leading one at bit 55 and share bits 54-36, which its
+    // split range reads: nothing above bit 35 is unread, below some bits are.
+    std::array<Word, 1> same{};
+    b.bucketOf(layer[layer.size() / 2], same);
+    CHECK((same[0] >> 36) == 0);
+    CHECK(same[0] != 0);
+  }
+  {
+    // One word, no split range: everything below the leading one's eight mantissa bits.
+    std::vector<std::array<Word, 1>> layer;
+    for (int i = 0; i < 50000; ++i) layer.push_back({(rng() >> (i % 60)) | 1});
+    sortUnique(layer);
+    KeyBuckets<1> b(1);
+    build(b, layer, 16);
+    REQUIRE(b.splitRanges() == 0);
+    checkSame(b, layer, rng);
+    std::array<Word, 1> same{};
+    b.bucketOf({Word{1} << 40 | 1}, same);
+    CHECK(same[0] == (Word{1} << 32) - 1);
+  }
+  {
+    // Two-word projections of three-word keys, split; the protocol word is never read.
+    const auto layer = skewedLayer(rng, 50000);
+    KeyBuckets<3> b(2);
+    build(b, layer, 40);
+    REQUIRE(b.splitRanges() >= 1);
+    checkSame(b, layer, rng);
+    std::array<Word, 3> same{};
+    b.bucketOf(layer.back(), same);
+    CHECK(same[2] == ~Word{0});
+  }
+  {
+    // The leading one in the projection's last word, split beyond its end.
+    std::vector<std::array<Word, 3>> layer;
+    for (int i = 0; i < 100000; ++i) layer.push_back({0, (Word{1} << 50) | (rng() & 63), rng()});
+    sortUnique(layer);
+    KeyBuckets<3> b(2);
+    build(b, layer, 32);
+    REQUIRE(b.splitRanges() >= 1);
+    checkSame(b, layer, rng);
+  }
+  {
+    // Leading one low in word 0 of a two-word projection: the cell's bits reach into word 1.
+    std::vector<std::array<Word, 2>> layer;
+    for (int i = 0; i < 50000; ++i) layer.push_back({Word{1} << (i % 4), rng()});
+    sortUnique(layer);
+    KeyBuckets<2> b(2);
+    build(b, layer, 16);
+    checkSame(b, layer, rng);
+    std::array<Word, 2> same{};
+    b.bucketOf({Word{1} << 2, 0}, same);
+    CHECK(same[0] == 0);
+    if (b.splitRanges() == 0) CHECK(same[1] == ~Word{0} >> 5);
+  }
+}

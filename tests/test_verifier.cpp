@@ -319,6 +319,71 @@ TEST_CASE("three-word keys count like four-word ones") {
   }
 }
 
+namespace {
+
+// StructureModel without the optional site-set part of the model concept: the search takes the
+// generic path, one emit() per successor through expand().
+template <std::size_t K>
+struct EmitOnly {
+  static constexpr std::size_t kKeyWords = K;
+  using Key = typename StructureModel<K>::Key;
+  const StructureModel<K>& m;
+  std::size_t structureWords() const { return m.structureWords(); }
+  Key initial() const { return m.initial(); }
+  template <class Emit>
+  StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
+    return m.expand(s, successors, emit);
+  }
+  template <class F>
+  void predecessors(const Key& s, F&& f) const {
+    m.predecessors(s, f);
+  }
+};
+
+template <std::size_t K>
+void checkSiteLoop(const ShapeMap& d, const char* rule, bool all, unsigned threads) {
+  INFO(d.size() << " cells, " << rule << (all ? ", explore-all" : "") << ", " << threads
+                << " threads");
+  const auto rules = ruleSetNamed(rule).make(d, "");
+  const DesignMasks masks(d);
+  const StructureModel<K> model(masks, *rules);
+  REQUIRE(model.successorsBySite());
+  const EmitOnly<K> generic{model};
+  SearchOptions o;
+  o.exploreAll = all;
+  o.threads = threads;
+  LayeredSearch<StructureModel<K>> bySite(model, o);
+  LayeredSearch<EmitOnly<K>> byEmit(generic, o);
+  const SearchStats a = bySite.run(), b = byEmit.run();
+  CHECK(a.states == b.states);
+  CHECK(a.transitions == b.transitions);
+  CHECK(a.layerStates == b.layerStates);
+  CHECK(a.violations == b.violations);
+  CHECK(bySite.path() == byEmit.path());
+}
+
+}  // namespace
+
+TEST_CASE("the search's own successor loop over the model's sites counts like expand()'s emit") {
+  // One word (a square, and random designs with holes and violations, whose counterexamples
+  // must be the same), and three words (a strip grown from one end, whose keys crowd into few
+  // summary cells).
+  const ShapeMap square =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-06.shape"));
+  checkSiteLoop<1>(square, "row", true, 2);
+  std::mt19937 rng(4242);
+  for (int i = 0; i < 6; ++i) {
+    const ShapeMap d = randomDesign(rng, 12 + 3 * i);
+    for (const char* rule : {"adjacent", "physical", "row"})
+      for (bool all : {false, true}) checkSiteLoop<1>(d, rule, all, 1 + i % 2);
+  }
+  std::vector<Cell> strip;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 66; ++x) strip.push_back({x, y});
+  REQUIRE(paddedWordsFor(strip.size()) == 3);
+  checkSiteLoop<3>(ShapeMap(strip), "row", true, 2);
+}
+
 TEST_CASE("results do not depend on the number of threads") {
   const ShapeMap d = cairn::geometry::readShapeFile(sourcePath("shapes/paper/square-05.shape"));
   for (const char* rule : {"physical", "row"})

@@ -25,6 +25,7 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <concepts>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -315,6 +316,11 @@ class LayeredSearch {
 
   void buildBuckets(const Layer& cur);
   void expandPhase(unsigned t, std::size_t layer);
+  // The model offers the optional site-set successors of verifier/Model.h.
+  static constexpr bool kSiteSuccessors = requires(const Model& m, const Key& k, Key& sites) {
+    { m.successorsBySite() } -> std::convertible_to<bool>;
+    { m.expandSites(k, sites) } -> std::same_as<StateCheck>;
+  };
   void mergePhase(unsigned t, std::size_t layer, bool final);
   void mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final);
   // Fills w.uniques with the distinct successors of bucket b, sorted; false when out of memory.
@@ -635,6 +641,45 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       n = 0;
     }
   };
+  // The successor loop for a model that hands over its site set (verifier/Model.h): the sites
+  // that leave the parent's bucket unchanged (below the bits its look-up reads) are staged to that
+  // bucket with no look-up, its count a local held in a register through the loop; the others
+  // take emit(). Within each word the low sites come first, as in expand()'s ascending order, so
+  // the filter and the stages see the successors in the same order as through expand().
+  auto emitSites = [&](const Key& s, const Key& sites) {
+    Key same;
+    const std::uint32_t pb = bucketing_.bucketOf(s, same);
+    Key* const line = stage[pb].keys;
+    for (std::size_t i = 0; i < K; ++i) {
+      std::uint32_t n = staged[pb];
+      for (Word low = sites[i] & same[i]; low != 0; low &= low - 1) {
+        Key key = s;
+        key[i] |= low & (~low + 1);
+        Word h;
+        if constexpr (K == 1)
+          h = key[0] * 0x9E3779B97F4A7C15ull;
+        else
+          h = hashOf(key);
+        Key& seen = filter[static_cast<std::size_t>(h >> (64 - kFilterBits))];
+        const bool fresh = !keyEqual(seen, key);
+        seen = key;
+        line[n] = key;
+        n += fresh;
+        if (n == kStage) [[unlikely]] {
+          flush(pb, kStage);
+          n = 0;
+        }
+      }
+      staged[pb] = static_cast<std::uint16_t>(n);
+      for (Word high = sites[i] & ~same[i]; high != 0; high &= high - 1) {
+        Key key = s;
+        key[i] |= high & (~high + 1);
+        emit(static_cast<const Key&>(key));
+      }
+    }
+  };
+  bool bySites = false;
+  if constexpr (kSiteSuccessors) bySites = model_.successorsBySite();
   constexpr std::size_t kPiecesPerClaim = 4;
   for (;;) {
     if (mergeWanted_.load(std::memory_order_relaxed)) break;
@@ -652,7 +697,18 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       const Piece& piece = current_.pieces[i];
       for (std::uint32_t j = 0; j < piece.count; ++j) {
         const Key& s = piece.keys[j];
-        const StateCheck c = model_.expand(s, successors, emit);
+        StateCheck c;
+        if constexpr (kSiteSuccessors) {
+          if (bySites) {
+            Key sites;
+            c = model_.expandSites(s, sites);
+            if (successors) emitSites(s, sites);
+          } else {
+            c = model_.expand(s, successors, emit);
+          }
+        } else {
+          c = model_.expand(s, successors, emit);
+        }
         if (options_.listener) options_.listener->onState(t, std::span<const Word>(s.data(), K), c);
         w.transitions += c.transitions;
         w.orbitKeys += c.orbit;

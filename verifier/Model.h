@@ -18,6 +18,14 @@
 //   template <class F> void predecessors(const Key& s, F&& f) const;
 //   // Optional, under symmetry reduction: the size of the orbit of s's projection.
 //   std::uint64_t structureOrbit(const Key& s) const;
+//   // Optional, for a model whose successors each set one more bit of the state: the engine
+//   // then runs the successor loop itself, from the site set, where successorsBySite() is true
+//   // (checked once per search), and calls expand() otherwise.
+//   bool successorsBySite() const;
+//   // \pre successorsBySite(). The StateCheck of expand(s, true, emit), and in `sites` the bits
+//   // (disjoint from s, zero outside the first structureWords() words) whose every one, set in
+//   // s, gives one successor: the successors expand() would emit, one per bit, no others.
+//   StateCheck expandSites(const Key& s, Key& sites) const;
 //
 // Contract the engine relies on:
 // - every transition leads from layer k to layer k + 1 (for the structure models: it attaches

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstring>
 #include <span>
+#include <type_traits>
 
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
@@ -78,6 +79,12 @@ class StructureModel {
     return p;
   }
 
+  // The optional site-set part of the model concept (verifier/Model.h): without protocol state
+  // a successor is its parent with the site's bit set, nothing else.
+  bool successorsBySite() const { return protocolBytes_ == 0; }
+  // \pre successorsBySite()
+  StateCheck expandSites(const Key& s, Key& sites) const { return expand(s, true, SiteSet{sites}); }
+
   template <class Emit>
   StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
     const Bits p = structure(s);
@@ -97,7 +104,9 @@ class StructureModel {
     if (blocked.any()) c.violations |= bitOf(Property::Blocked);
     if (masks_.unreachable(p).any()) c.violations |= bitOf(Property::Trapped);
     if (a.none() && p != all_) c.violations |= bitOf(Property::DeadEnd);
-    if (successors && protocolBytes_ == 0) {
+    if constexpr (std::is_same_v<std::remove_cvref_t<Emit>, SiteSet>) {
+      for (std::size_t i = 0; i < K; ++i) emit.sites[i] = i < kBits ? a.w[i] : 0;
+    } else if (successors && protocolBytes_ == 0) {
       // Without protocol state the successor's address is taken by nobody, so it stays in
       // registers through the caller's (inlined) emit instead of being stored and reloaded.
       a.forEach([&](std::size_t site) {
@@ -138,6 +147,10 @@ class StructureModel {
   }
 
  private:
+  struct SiteSet {  // expand()'s emitter for expandSites(): the sites, not their successors
+    Key& sites;
+  };
+
   const DesignMasks& masks_;
   const RuleSet& rules_;
   const SiteKernel<kBits>* kernel_ = nullptr;  // rules_ itself, when it offers one

@@ -116,6 +116,40 @@ class KeyBuckets {
       return v;
     return splitBucket(v, rest);
   }
+  // bucketOf(k), and in `same` the bits the look-up of k did not read: those below the
+  // projection's leading one and the bits after it that its summary cell and, for a split cell,
+  // the split ranges on k's way read, and the words after the projection. Every key that
+  // differs from k in bits of `same` alone has k's bucket. A successor loop stages the
+  // successors that add a bit of `same` to their parent's bucket without a look-up each.
+  // \pre k's projection is not zero
+  std::uint32_t bucketOf(const Key& k, Key& same) const {
+    Word rest;
+    std::uint32_t v = entries_[cellOf(k, rest)];
+    unsigned read = K == 1 ? 8 : mantissa_;  // bits of `rest` read
+    while (v >= kSplit) [[unlikely]] {
+      const Node& n = nodes_[v - kSplit];
+      read = std::max(read, std::min(64u, unsigned{n.shift} + 64u - n.drop));
+      v = split_[nodeEntry(n, rest)];
+    }
+    // `rest` holds the L bits of word j below its leading one (at bit L), then the top 64 - L
+    // bits of word j + 1, when the projection has one.
+    std::size_t j = 0;
+    if constexpr (K > 1)
+      while (j + 1 < K && k[j] == 0) ++j;
+    const auto lead = static_cast<unsigned>(63 - std::countl_zero(k[j]));
+    const auto below = [](unsigned bits) { return bits == 0 ? Word{0} : ~Word{0} >> (64 - bits); };
+    for (std::size_t i = 0; i < K; ++i) {
+      if (i < j)
+        same[i] = 0;
+      else if (i == j)
+        same[i] = read >= lead ? 0 : below(lead - read);
+      else if (i == j + 1 && i < w_ && read > lead)
+        same[i] = below(64 + lead - read);
+      else
+        same[i] = ~Word{0};
+    }
+    return v;
+  }
 
  private:
   // Entries at or above kSplit name a split range (kSplit + its index in nodes_); below, a
