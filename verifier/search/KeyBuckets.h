@@ -126,7 +126,7 @@ class KeyBuckets {
     Word rest;
     std::uint32_t v = entries_[cellOf(k, rest)];
     unsigned read = K == 1 ? 8 : mantissa_;  // bits of `rest` read
-    while (v >= kSplit) [[unlikely]] {
+    while (v >= kSplit) {
       const Node& n = nodes_[v - kSplit];
       read = std::max(read, std::min(64u, unsigned{n.shift} + 64u - n.drop));
       v = split_[nodeEntry(n, rest)];
