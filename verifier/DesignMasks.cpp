@@ -1,6 +1,7 @@
 #include "verifier/DesignMasks.h"
 
 #include <map>
+#include <utility>
 #include <string>
 
 namespace cairn::verifier {
@@ -43,6 +44,32 @@ DesignMasks::DesignMasks(const geometry::ShapeMap& design)
     const int s = design.indexOf(neighbour(cells[i], Direction::South));
     if (s >= 0) setBit(south[i - static_cast<std::size_t>(s)], i);
   }
+  // Diagonals: only for eulerCharacteristic(), whose corner-sharing pairs count whether or not
+  // the cells between them are design cells.
+  std::map<std::size_t, Mask> northEast, northWest;
+  const auto step = [](Cell c, Direction a, Direction b) { return neighbour(neighbour(c, a), b); };
+  for (std::size_t i = 0; i < cells_; ++i) {
+    const int ne = design.indexOf(step(cells[i], Direction::North, Direction::East));
+    if (ne >= 0) setBit(northEast[static_cast<std::size_t>(ne) - i], i);
+    const int nw = design.indexOf(step(cells[i], Direction::North, Direction::West));
+    if (nw >= 0) setBit(northWest[static_cast<std::size_t>(nw) - i], i);
+    const auto in = [&](Direction a) { return design.contains(neighbour(cells[i], a)); };
+    if (in(Direction::East) && in(Direction::North) && ne >= 0) setBit(fullWindows_, i);
+    const std::array<std::pair<Direction, Direction>, 4> corners = {
+        std::pair{Direction::East, Direction::North}, std::pair{Direction::West, Direction::North},
+        std::pair{Direction::East, Direction::South}, std::pair{Direction::West, Direction::South}};
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const auto [x, y] = corners[k];
+      if (in(x) && in(y) && !design.contains(step(cells[i], x, y))) {
+        setBit(innerCorners_[k], i);
+        hasInnerCorners_ = true;
+      }
+    }
+  }
+  for (auto& [shift, mask] : northEast)
+    northEast_.push_back({mask, static_cast<std::uint32_t>(shift)});
+  for (auto& [shift, mask] : northWest)
+    northWest_.push_back({mask, static_cast<std::uint32_t>(shift)});
   for (auto& [shift, mask] : north) north_.push_back({mask, static_cast<std::uint32_t>(shift)});
   for (auto& [shift, mask] : south) south_.push_back({mask, static_cast<std::uint32_t>(shift)});
 

@@ -135,6 +135,61 @@ class DesignMasks {
     return {};
   }
 
+  // V - E + F of `p`'s cells taken as closed unit squares, so that two cells touch when they
+  // share an edge or only a corner: the number of 8-connected pieces of p less the number of
+  // bounded 4-connected regions of the plane outside p (the (8, 4) Euler number of digital
+  // topology). \pre n == neighbours(p)
+  //
+  // As a sum over cells, pairs and 2 x 2 windows (inclusion and exclusion over the corners, each
+  // corner being shared by the four cells of one window):
+  //   |p| - (pairs beside each other) - (pairs above each other) - (diagonal pairs)
+  //       + (windows holding three cells of p) + 3 (windows holding four).
+  // A window holds three cells of p only if it holds three design cells: such windows are found
+  // by their south-west cell when all four are design cells, and otherwise (an inner corner of
+  // the outline or of a design hole) by the corner cell of the three.
+  template <std::size_t K>
+  int eulerCharacteristic(const CellBits<K>& p, const Neighbours<K>& n) const {
+    const CellBits<K> ne = diagonal<K>(northEast_, p), nw = diagonal<K>(northWest_, p);
+    const CellBits<K> full = load<K>(fullWindows_);
+    // The window above and to the right of cell a: a, a + E, a + N and a + NE in p.
+    const CellBits<K> a = p & full, b = n.east & full, c = n.north & full, d = ne & full;
+    const CellBits<K> odd = a ^ b ^ c ^ d;
+    const CellBits<K> twoOrMore = (a & b) | (c & d) | ((a ^ b) & (c ^ d));
+    int chi = count(p) - count(p & n.east) - count(p & n.north) - count(p & ne) - count(p & nw) +
+              count(odd & twoOrMore) + 3 * count(a & b & c & d);
+    if (hasInnerCorners_) {
+      chi += count(p & n.east & n.north & load<K>(innerCorners_[0])) +
+             count(p & n.west & n.north & load<K>(innerCorners_[1])) +
+             count(p & n.east & n.south & load<K>(innerCorners_[2])) +
+             count(p & n.west & n.south & load<K>(innerCorners_[3]));
+    }
+    return chi;
+  }
+
+  // unreachable(p).any(), for a 4-connected `p` (every structure the explorer reaches from the
+  // marker: each attached block borders P). \pre n == neighbours(p); p is 4-connected
+  //
+  // Why the shortcut is exact. The flood of unreachable() spreads through the design sites
+  // outside p, through the design's holes (a hole is a 4-connected region of empty cells, never
+  // in p, joining every design cell beside it) and starts at the design cells beside the outside
+  // (the box's edge, or an empty region joined to it): so a site it does not reach has no
+  // 4-connected path outside p to beyond the bounding box (the first cell of such a path that
+  // is outside the design and joined to the outside has a design cell before it, which is a
+  // seed; the flood follows the path back from there). A 4-connected p is one 8-connected piece,
+  // so eulerCharacteristic(p) == 1 - (bounded 4-connected regions outside p); when it is 1, the
+  // plane outside p is one 4-connected region, reaching beyond the box, and every site of S \ p
+  // lies in it: none is unreachable. This holds for every design (holes, one-cell gaps, concave
+  // outlines, any width), as nothing above depends on the outline. A characteristic other than
+  // 1 proves nothing either way (the region p encloses may hold only cells of a design hole), so
+  // the flood decides then.
+  template <std::size_t K>
+  bool anyUnreachableConnected(const CellBits<K>& p, const Neighbours<K>& n) const {
+    // Every free site beside the outside: nothing to flood (the flood's own first test).
+    if (andNot(andNot(all<K>(), p), exteriorSeeds<K>()).none()) return false;
+    if (eulerCharacteristic(p, n) == 1) return false;
+    return unreachable(p).any();
+  }
+
   // The row (column) of design cell i as a cell set of words() words, for explanations.
   CellSetView rowOf(std::size_t i) const { return {{rowRuns_[rowOf_[i]].data(), words_}}; }
   CellSetView columnOf(std::size_t i) const { return {{columnRuns_[columnOf_[i]].data(), words_}}; }
@@ -155,12 +210,27 @@ class DesignMasks {
     return b;
   }
   // North: the neighbour of cell i is i + shift; south: i - shift.
+  // A rectangle, and any design whose rows are equally long where they meet, has one group;
+  // that case, the common one, skips the loop.
   template <std::size_t K, bool North>
   static CellBits<K> vertical(const std::vector<Group>& groups, const CellBits<K>& p) {
+    const auto one = [&p](const Group& g) {
+      return (North ? p.shiftedDown(g.shift) : p.shiftedUp(g.shift)) & load<K>(g.mask);
+    };
+    if (groups.size() == 1) return one(groups.front());
     CellBits<K> r;
-    for (const Group& g : groups)
-      r |= (North ? p.shiftedDown(g.shift) : p.shiftedUp(g.shift)) & load<K>(g.mask);
+    for (const Group& g : groups) r |= one(g);
     return r;
+  }
+  // The cells whose neighbour one step north and one east (west) is in p: north-east groups
+  // (shift, mask) as north's.
+  template <std::size_t K>
+  static CellBits<K> diagonal(const std::vector<Group>& groups, const CellBits<K>& p) {
+    return vertical<K, true>(groups, p);
+  }
+  template <std::size_t K>
+  static int count(const CellBits<K>& b) {
+    return static_cast<int>(b.count());
   }
   template <std::size_t K>
   static CellBits<K> runsHit(const std::vector<Mask>& runs, const CellBits<K>& p) {
@@ -178,6 +248,13 @@ class DesignMasks {
   std::size_t marker_ = 0;
   Mask all_{}, seeds_{}, east_{}, west_{};
   std::vector<Group> north_, south_;
+  std::vector<Group> northEast_, northWest_;  // diagonal neighbours, as north_
+  // Cells a with a + E, a + N and a + NE in the design (the 2 x 2 windows of four design cells).
+  Mask fullWindows_{};
+  // Design cells o with o + x and o + y in the design but not o + x + y, for (x, y) = (E, N),
+  // (W, N), (E, S), (W, S): the windows of exactly three design cells, by their corner cell.
+  std::array<Mask, 4> innerCorners_{};
+  bool hasInnerCorners_ = false;
   std::vector<Mask> rowRuns_, columnRuns_;
   std::vector<std::size_t> rowOf_, columnOf_;  // run index of each cell
   std::vector<Mask> holeBorders_;              // design cells next to each enclosed empty region

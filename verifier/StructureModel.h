@@ -82,20 +82,25 @@ class StructureModel {
   StateCheck expand(const Key& s, bool successors, Emit&& emit) const {
     const Bits p = structure(s);
     Bits a, blocked;
+    bool trapped;
     if (kernel_ != nullptr) {
-      // One computation of the neighbour masks for the rule and the blocked check, which is
-      // DesignMasks::blockedSites(p) written out on them.
+      // One computation of the neighbour masks for the rule, the blocked check (which is
+      // DesignMasks::blockedSites(p) written out on them) and the trapped check. P is
+      // 4-connected: it grew from the marker by sites of a mask rule set, which all border P
+      // (MaskRuleSet.h), so the trapped flood runs only when P may enclose a region.
       const Neighbours<kBits> n = masks_.neighbours(p);
       a = kernel_->kernelSites(p, n);
       blocked = andNot(n.opposite(), p);
+      trapped = masks_.anyUnreachableConnected(p, n);
     } else {
       rules_.attachable(view(s), protocol(s), CellSetRef{std::span<Word>(a.w.data(), w_)});
       blocked = masks_.blockedSites(p);
+      trapped = masks_.unreachable(p).any();
     }
     StateCheck c;
     c.transitions = static_cast<std::uint32_t>(a.count());
     if (blocked.any()) c.violations |= bitOf(Property::Blocked);
-    if (masks_.unreachable(p).any()) c.violations |= bitOf(Property::Trapped);
+    if (trapped) c.violations |= bitOf(Property::Trapped);
     if (a.none() && p != all_) c.violations |= bitOf(Property::DeadEnd);
     if (successors && protocolBytes_ == 0) {
       // Without protocol state the successor's address is taken by nobody, so it stays in
