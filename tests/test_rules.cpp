@@ -298,16 +298,20 @@ TEST_CASE("rules: a cell set of any width gives the sites of the design's own wi
 
 TEST_CASE("rules: one-word designs give one set of sites at every width and to the model") {
   // Designs of at most 64 cells run at one word, where row looks its rows and columns up per
-  // chunk of cells and the explorer's model calls the rule directly (SiteKernel) with the
-  // neighbour masks it computed itself; wider cell sets take the run-by-run masks. Gaps split
-  // rows, a hole splits columns, and a design of exactly 64 cells fills the word.
+  // chunk of cells (or, on a rectangle, finds them by word arithmetic) and the explorer's model
+  // calls the rule directly (SiteKernel) with the neighbour masks it computed itself; wider cell
+  // sets take the run-by-run masks. Gaps split rows, a hole splits columns, a design of exactly
+  // 64 cells fills the word, and bars one cell wide or high are rectangles of one-cell runs.
   std::string full;
   for (int y = 0; y < 8; ++y) full += std::string(y == 4 ? "###M####" : "########") + "\n";
   const std::vector<std::string> texts = {
       "#M##\n#.##\n####\n",
       "##.####\n###M#.#\n#.##..#\n#######\n##.##.#\n",
       "#######\n#######\n#######\n###M###\n#######\n#######\n#######\n",
-      full};
+      full,
+      "#####\n##M##\n#####\n",
+      "###M######\n",
+      "#\n#\nM\n#\n#\n"};
   std::uint64_t seed = 0x2545f4914f6cdd1dULL;
   auto next = [&] {
     seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;

@@ -16,7 +16,7 @@ using geometry::Direction;
 class Row final : public MaskRuleSet<Row> {
  public:
   explicit Row(const geometry::ShapeMap& design) : MaskRuleSet(design) {
-    if (masks().words() == 1) buildRunTable();
+    if (masks().words() == 1 && !fitRectangle()) buildRunTable();
   }
 
   template <std::size_t K>
@@ -34,8 +34,8 @@ class Row final : public MaskRuleSet<Row> {
     const CellBits<K> needRow = andNot(vertical, horizontal);
     const CellBits<K> needColumn = andNot(horizontal, vertical);
     if constexpr (K == 1) {
-      if (!runTable_.empty()) {
-        const RunsHit hit = runsHit(p.w[0]);
+      if (rectangleWidth_ != 0 || !runTable_.empty()) {
+        const RunsHit hit = rectangleWidth_ != 0 ? rectangleHit(p.w[0]) : runsHit(p.w[0]);
         CellBits<1> refused;
         refused.w[0] = (needRow.w[0] & hit.rows) | (needColumn.w[0] & hit.columns);
         return andNot(open, refused);
@@ -121,8 +121,44 @@ class Row final : public MaskRuleSet<Row> {
       }
   }
 
+  // The same for a one-word design that fills its bounding box: the rows are then the
+  // consecutive fields of `width` bits and the columns the same bit of every field, so both
+  // follow from word arithmetic on P, without the table's chunk loop. A row holds a block iff
+  // its low bits carry into its top bit when all-ones is added to them, or the top bit is set
+  // (no carry leaves a field: two numbers below 2^(width-1) sum below 2^width); the top bits
+  // found are then spread down their fields by a subtraction that borrows within each field.
+  // The columns: the fields ORed onto the first, which a multiplication copies to every field
+  // (the copies do not overlap, the first field being below 2^width).
+  bool fitRectangle() {
+    const geometry::Box box = design().bounds();
+    const std::size_t cells = design().size();
+    const auto width = static_cast<std::size_t>(box.width());
+    if (cells != width * static_cast<std::size_t>(box.height()) || cells > 64) return false;
+    rectangleWidth_ = static_cast<unsigned>(width);
+    for (std::size_t start = 0; start < cells; start += width) {
+      rowStarts_ |= Word{1} << start;
+      rowTops_ |= Word{1} << (start + width - 1);
+      rowLows_ |= ((Word{1} << (width - 1)) - 1) << start;
+    }
+    firstRow_ = width == 64 ? ~Word{0} : (Word{1} << width) - 1;
+    for (std::size_t shift = width; shift < cells; shift <<= 1) foldShifts_.push_back(shift);
+    return true;
+  }
+  RunsHit rectangleHit(Word p) const {
+    RunsHit r;
+    const Word tops = (((p & rowLows_) + rowLows_) | p) & rowTops_;
+    r.rows = tops | (tops - (tops >> (rectangleWidth_ - 1)));
+    Word folded = p;
+    for (const std::size_t shift : foldShifts_) folded |= folded >> shift;
+    r.columns = (folded & firstRow_) * rowStarts_;
+    return r;
+  }
+
   std::vector<RunsHit> runTable_;  // [chunk][the chunk's bits of P]; empty unless P is one word
   std::size_t runChunks_ = 0;
+  unsigned rectangleWidth_ = 0;  // 0 unless the design is a one-word rectangle
+  Word rowStarts_ = 0, rowTops_ = 0, rowLows_ = 0, firstRow_ = 0;
+  std::vector<std::size_t> foldShifts_;  // width, 2 width, 4 width, ... below the cell count
 };
 
 // The circuit (verifier/symbolic/SiteEncoding.h), exact: physical, and a site with blocks only
