@@ -210,16 +210,11 @@ class DesignMasks {
     return b;
   }
   // North: the neighbour of cell i is i + shift; south: i - shift.
-  // A rectangle, and any design whose rows are equally long where they meet, has one group;
-  // that case, the common one, skips the loop.
   template <std::size_t K, bool North>
   static CellBits<K> vertical(const std::vector<Group>& groups, const CellBits<K>& p) {
-    const auto one = [&p](const Group& g) {
-      return (North ? p.shiftedDown(g.shift) : p.shiftedUp(g.shift)) & load<K>(g.mask);
-    };
-    if (groups.size() == 1) return one(groups.front());
     CellBits<K> r;
-    for (const Group& g : groups) r |= one(g);
+    for (const Group& g : groups)
+      r |= (North ? p.shiftedDown(g.shift) : p.shiftedUp(g.shift)) & load<K>(g.mask);
     return r;
   }
   // The cells whose neighbour one step north and one east (west) is in p: north-east groups
