@@ -72,6 +72,14 @@ std::vector<std::array<Word, 3>> skewedLayer(std::mt19937_64& rng, std::size_t n
   return v;
 }
 
+// 100,000 one-word keys in one summary cell: leading one at bit 55, bits 54-36 shared.
+std::vector<std::array<Word, 1>> crowdedLayer(std::mt19937_64& rng) {
+  std::vector<std::array<Word, 1>> v;
+  for (int i = 0; i < 100000; ++i) v.push_back({(Word{0xff} << 48) | (rng() & ((Word{1} << 36) - 1))});
+  sortUnique(v);
+  return v;
+}
+
 }  // namespace
 
 TEST_CASE("layered buckets: a layer crowded into one summary cell is split evenly",
@@ -134,10 +142,7 @@ TEST_CASE("layered buckets: ranges of the key order, one bucket per projection",
 
 TEST_CASE("layered buckets: one-word keys crowded into one summary cell", "[layered][buckets]") {
   std::mt19937_64 rng(7);
-  std::vector<std::array<Word, 1>> layer;
-  for (int i = 0; i < 100000; ++i)
-    layer.push_back({(Word{0xff} << 48) | (rng() & ((Word{1} << 36) - 1))});
-  sortUnique(layer);
+  const std::vector<std::array<Word, 1>> layer = crowdedLayer(rng);
   KeyBuckets<1> b(1);
   build(b, layer, 32);
   CHECK(largestShare(b, layer) <= 2.5);
@@ -219,10 +224,7 @@ TEST_CASE("layered buckets: the bits a key's look-up leaves unread keep its buck
   std::mt19937_64 rng(41);
   {
     // One word, split: the split range's window reads bits below the summary cell's eight.
-    std::vector<std::array<Word, 1>> layer;
-    for (int i = 0; i < 100000; ++i)
-      layer.push_back({(Word{0xff} << 48) | (rng() & ((Word{1} << 36) - 1))});
-    sortUnique(layer);
+    const std::vector<std::array<Word, 1>> layer = crowdedLayer(rng);
     KeyBuckets<1> b(1);
     build(b, layer, 32);
     REQUIRE(b.splitRanges() >= 1);

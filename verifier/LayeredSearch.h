@@ -677,7 +677,11 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   Key* const filter = w.filter.data();
   StageLine* const stage = w.stage.data();
   std::uint16_t* const staged = w.staged.data();
-  auto emit = [&](const Key& key) {
+  // Whether `key` differs from what its filter slot last saw; the slot keeps `key`. The caller
+  // stages the key either way and keeps it only when new: about half the successors are filtered,
+  // in no pattern a branch predictor could learn, and a mispredicted branch costs more than the
+  // bucket look-up.
+  auto unseen = [&](const Key& key) {
     // The filter's slot: the multiplicative hash's top bits, without hashOf's final mixing step,
     // which the table's linear probing needs but a direct-mapped filter of 2^14 slots does not.
     Word h;
@@ -686,15 +690,16 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     else
       h = hashOf(key);
     Key& seen = filter[static_cast<std::size_t>(h >> (64 - kFilterBits))];
-    // Staged either way, and kept only when new: about half the successors are filtered, in no
-    // pattern a branch predictor could learn, and a mispredicted branch costs more than the
-    // bucket look-up.
-    const bool fresh = !keyEqual(seen, key);
+    const bool differs = !keyEqual(seen, key);
     seen = key;
+    return differs;
+  };
+  auto emit = [&](const Key& key) {
+    const bool isNew = unseen(key);
     const std::uint32_t b = bucketing_.bucketOf(key);
     std::uint16_t& n = staged[b];
     stage[b].keys[n] = key;
-    n = static_cast<std::uint16_t>(n + fresh);
+    n = static_cast<std::uint16_t>(n + isNew);
     if (n == kStage) {
       flush(b, kStage);
       n = 0;
@@ -714,16 +719,9 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       for (Word low = sites[i] & same[i]; low != 0; low &= low - 1) {
         Key key = s;
         key[i] |= low & (~low + 1);
-        Word h;
-        if constexpr (K == 1)
-          h = key[0] * 0x9E3779B97F4A7C15ull;
-        else
-          h = hashOf(key);
-        Key& seen = filter[static_cast<std::size_t>(h >> (64 - kFilterBits))];
-        const bool fresh = !keyEqual(seen, key);
-        seen = key;
+        const bool isNew = unseen(key);
         line[n] = key;
-        n += fresh;
+        n += isNew;
         if (n == kStage) [[unlikely]] {
           flush(pb, kStage);
           n = 0;
