@@ -694,7 +694,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     seen = key;
     return differs;
   };
-  auto emit = [&](const Key& key) {
+  auto stageOne = [&](const Key& key) {
     const bool isNew = unseen(key);
     const std::uint32_t b = bucketing_.bucketOf(key);
     std::uint16_t& n = staged[b];
@@ -708,8 +708,8 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   // The successor loop for a model that hands over its site set (verifier/Model.h): the sites
   // that leave the parent's bucket unchanged (below the bits its look-up reads) are staged to that
   // bucket with no look-up, its count a local held in a register through the loop; the others
-  // take emit(). Within each word the low sites come first, as in expand()'s ascending order, so
-  // the filter and the stages see the successors in the same order as through expand().
+  // take stageOne(). Within each word the low sites come first, as in expand()'s ascending
+  // order, so the filter and the stages see the successors in the same order as through expand().
   auto emitSites = [&](const Key& s, const Key& sites) {
     Key same;
     const std::uint32_t pb = bucketing_.bucketOf(s, same);
@@ -731,7 +731,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
       for (Word high = sites[i] & ~same[i]; high != 0; high &= high - 1) {
         Key key = s;
         key[i] |= high & (~high + 1);
-        emit(static_cast<const Key&>(key));
+        stageOne(static_cast<const Key&>(key));
       }
     }
   };
@@ -761,10 +761,10 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
             c = model_.expandSites(s, sites);
             if (successors) emitSites(s, sites);
           } else {
-            c = model_.expand(s, successors, emit);
+            c = model_.expand(s, successors, stageOne);
           }
         } else {
-          c = model_.expand(s, successors, emit);
+          c = model_.expand(s, successors, stageOne);
         }
         if (options_.listener) options_.listener->onState(t, std::span<const Word>(s.data(), K), c);
         w.transitions += c.transitions;
