@@ -72,6 +72,15 @@ std::vector<std::array<Word, 3>> skewedLayer(std::mt19937_64& rng, std::size_t n
   return v;
 }
 
+// 100,000 three-word keys whose two-word projection has word 0 empty and differs only in the last
+// six bits of word 1; the third word (protocol state) is random.
+std::vector<std::array<Word, 3>> lastBitsLayer(std::mt19937_64& rng) {
+  std::vector<std::array<Word, 3>> v;
+  for (int i = 0; i < 100000; ++i) v.push_back({0, (Word{1} << 50) | (rng() & 63), rng()});
+  sortUnique(v);
+  return v;
+}
+
 // 100,000 one-word keys in one summary cell: leading one at bit 55, bits 54-36 shared.
 std::vector<std::array<Word, 1>> crowdedLayer(std::mt19937_64& rng) {
   std::vector<std::array<Word, 1>> v;
@@ -172,9 +181,7 @@ TEST_CASE("layered buckets: a crowded cell in the projection's last word never r
   // window reaches past the projection's end; what it reads there must be zeros, not the
   // protocol word, random here, which must not move a key.
   std::mt19937_64 rng(37);
-  std::vector<std::array<Word, 3>> layer;
-  for (int i = 0; i < 100000; ++i) layer.push_back({0, (Word{1} << 50) | (rng() & 63), rng()});
-  sortUnique(layer);
+  const std::vector<std::array<Word, 3>> layer = lastBitsLayer(rng);
   KeyBuckets<3> b(2);
   build(b, layer, 32);
   REQUIRE(b.splitRanges() >= 1);
@@ -262,9 +269,7 @@ TEST_CASE("layered buckets: the bits a key's look-up leaves unread keep its buck
   }
   {
     // The leading one in the projection's last word, split beyond its end.
-    std::vector<std::array<Word, 3>> layer;
-    for (int i = 0; i < 100000; ++i) layer.push_back({0, (Word{1} << 50) | (rng() & 63), rng()});
-    sortUnique(layer);
+    const std::vector<std::array<Word, 3>> layer = lastBitsLayer(rng);
     KeyBuckets<3> b(2);
     build(b, layer, 32);
     REQUIRE(b.splitRanges() >= 1);
