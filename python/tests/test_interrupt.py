@@ -11,8 +11,9 @@ import time
 
 import cairn
 
-# Long enough that a signal after a second finds it running (232 M row states: minutes).
-LONG = "shapes/paper/square-08.shape"
+# Long enough that a signal after a second finds it running: 232 M row states, 10-20 s on two
+# cores (shapes/paper/square-08.shape, marker in a corner, has 20.7 M and can end within the second).
+LONG = "shapes/squares-centre/square-08.shape"
 
 CHILD = textwrap.dedent("""
     import json, signal, sys, cairn
