@@ -316,16 +316,10 @@ class LayeredSearch {
   // peak is then about its successors, not its successors and itself. Each piece is claimed by
   // one thread, so its slot is written by one thread only.
   void releaseExpanded(std::size_t first, std::size_t last) {
-    void* done[8];
-    std::size_t n = 0;
-    for (std::size_t i = first; i < last; ++i) {
-      done[n++] = current_.blocks[i];
-      current_.blocks[i] = nullptr;
-      if (n == std::size(done) || i + 1 == last) {
-        pool_->release(std::span<void* const>(done, n));
-        n = 0;
-      }
-    }
+    const auto from = current_.blocks.begin() + static_cast<std::ptrdiff_t>(first);
+    const auto to = current_.blocks.begin() + static_cast<std::ptrdiff_t>(last);
+    pool_->release(std::span<void* const>(&*from, last - first));
+    std::fill(from, to, nullptr);
   }
   void releaseFresh(Worker& w) {
     for (UnmergedSuccessors& f : w.fresh) {
