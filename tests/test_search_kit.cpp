@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <set>
 #include <span>
 #include <stdexcept>
@@ -348,6 +349,70 @@ TEMPLATE_TEST_CASE("the hash set of word keys: insert, find, grow, drain, at eve
   CHECK(fresh.capacity() == std::bit_ceil(2 * n));
   for (const Key& k : keys) REQUIRE(fresh.find(k, Traits::hash(k)) == std::optional<Key>(k));
   CHECK_FALSE(fresh.find(absent, Traits::hash(absent)));
+}
+
+TEMPLATE_TEST_CASE("the hash set's insertAllInto writes what it adds, as a drain would give it",
+                   "", Width<1>, Width<3>) {
+  constexpr std::size_t K = TestType::value;
+  using Traits = search::WordKeys<K>;
+  using Key = typename Traits::Key;
+  std::mt19937_64 random(7);
+  // Buckets of random keys with many repeats (runs, and repeats far apart), some as large as
+  // the table may grow, into new storage and into storage it has.
+  search::HashSet<Traits> recording, draining;
+  RecordingBudget budget;
+  for (const std::size_t n : {0, 1, 63, 64, 65, 500, 3000, 20000, 40, 9000}) {
+    std::vector<Key> keys;
+    const std::size_t values = std::max<std::size_t>(1, n / 3);
+    while (keys.size() < n) {
+      Key k{};
+      k[random() % K] = random() % values + 1;
+      const std::size_t run = 1 + random() % 4;
+      for (std::size_t r = 0; r < run && keys.size() < n; ++r) keys.push_back(k);
+    }
+    REQUIRE(recording.reset(64, budget));
+    REQUIRE(draining.reset(64, budget));
+    std::vector<Key> added(n + 1);
+    // In pieces, as the search hands a bucket's blocks over.
+    Key* end = added.data();
+    for (std::size_t from = 0; from < n; from += 1000) {
+      const std::size_t m = std::min<std::size_t>(1000, n - from);
+      end = recording.insertAllInto(std::span<const Key>(keys.data() + from, m), end, budget);
+      REQUIRE(end != nullptr);
+      REQUIRE(draining.insertAll(std::span<const Key>(keys.data() + from, m), budget));
+    }
+    added.resize(static_cast<std::size_t>(end - added.data()));
+    // Every key once, in the order of its first occurrence.
+    std::vector<Key> firsts;
+    std::set<Key> seen;
+    for (const Key& k : keys)
+      if (seen.insert(k).second) firsts.push_back(k);
+    INFO("n " << n);
+    CHECK(added == firsts);
+    CHECK(recording.size() == firsts.size());
+    std::vector<Key> drained(draining.size() + 1);
+    drained.resize(static_cast<std::size_t>(draining.drainInto(drained.data()) - drained.data()));
+    std::sort(drained.begin(), drained.end());
+    std::sort(firsts.begin(), firsts.end());
+    CHECK(drained == firsts);
+  }
+  // The next reset() empties what insertAllInto left: nothing of the last bucket is found.
+  REQUIRE(recording.reset(64, budget));
+  CHECK(recording.size() == 0);
+  Key one{};
+  one[0] = 1;
+  CHECK_FALSE(recording.find(one, Traits::hash(one)));
+  // A growth the budget refuses: nullptr, and the keys before it written.
+  search::HashSet<Traits> small;
+  RecordingBudget tight;
+  tight.keptLimit = 64 * sizeof(Key);
+  REQUIRE(small.reset(64, tight));
+  std::vector<Key> keys;
+  for (std::size_t i = 0; i < 40; ++i) keys.push_back(wordKey<K>(i, K - 1));
+  std::vector<Key> added(keys.size());
+  CHECK(small.insertAllInto(std::span<const Key>(keys), added.data(), tight) == nullptr);
+  CHECK(small.size() == 32);
+  CHECK(std::equal(keys.begin(), keys.begin() + 32, added.begin()));
 }
 
 TEST_CASE("the hash set refuses a growth its budget refuses and stays as it was") {

@@ -12,7 +12,8 @@
 // Contract:
 //   - What it stores: distinct keys. insert() of a key already present returns the slot that
 //     holds it with fresh == false and changes nothing. Which slot a key lands in depends on the
-//     insertion order; a caller that needs an order sorts what drainInto() gives it.
+//     insertion order; a caller that needs an order sorts what drainInto() (or insertAllInto())
+//     gives it.
 //   - Hashes: the caller passes the key's hash (Traits::hash), so that one computed by another
 //     thread, or for a prefetch, is not computed again. A key's home slot is the hash's top
 //     bits, its tag (for a tagged policy) the low 8.
@@ -183,46 +184,18 @@ class HashSet {
   // when the budget refused a growth (the keys before are in the set).
   template <class Budget = Unbounded>
   bool insertAll(std::span<const Key> keys, Budget&& budget = {}) {
-    constexpr std::size_t kAhead = 8;
-    const std::size_t m = keys.size();
-    if constexpr (!Traits::kTagged) {
-      // The table's fields are held in locals: a slot is a run of words, and a store to one may
-      // alias a size_t member, so the compiler would reload every field after each insertion.
-      // Reloaded only when the table grows.
-      Slot* slots = slots_.data();
-      std::size_t mask = cap_ - 1, size = size_;
-      int shift = shift_;
-      for (std::size_t j = 0; j < m && cap_ != 0; ++j) {
-        if (j + kAhead < m) __builtin_prefetch(&slots[Traits::hash(keys[j + kAhead]) >> shift]);
-        const Key& key = keys[j];
-        const std::uint64_t h = Traits::hash(key);
-        std::size_t i = static_cast<std::size_t>(h >> shift);
-        for (;; i = (i + 1) & mask) {
-          if (Traits::isEmpty(slots[i])) break;
-          if (traits_.holds(slots[i], key)) goto next;
-        }
-        if ((size + 1) * Traits::kLoadDen > (mask + 1) * Traits::kLoadNum) {
-          size_ = size;
-          if (!grow(budget)) return false;
-          slots = slots_.data();
-          mask = cap_ - 1;
-          shift = shift_;
-          size = size_;
-          i = freeSlot(h);
-        }
-        slots[i] = traits_.store(key);
-        ++size;
-      next:;
-      }
-      size_ = size;
-      if (cap_ != 0) return true;
-    }
-    for (std::size_t j = 0; j < m; ++j) {
-      if (j + kAhead < m && cap_ != 0)
-        __builtin_prefetch(&slots_[home(Traits::hash(keys[j + kAhead]))]);
-      if (!insert(keys[j], Traits::hash(keys[j]), budget)) return false;
-    }
-    return true;
+    Slot* unused = nullptr;
+    return insertRun<false>(keys, unused, budget);
+  }
+
+  // insertAll() that also writes each key it adds to the set, in the order it adds them, from
+  // `added` on, and returns the end of what it wrote; nullptr when the budget refused a growth
+  // (the keys before are in the set, and written). A caller that wants the distinct keys then
+  // has them without drainInto(), which reads every slot of a table that is mostly empty; the
+  // next reset() empties the slots. \pre added has room for keys.size() slots.
+  template <class Budget = Unbounded>
+  Slot* insertAllInto(std::span<const Key> keys, Slot* added, Budget&& budget = {}) {
+    return insertRun<true>(keys, added, budget) ? added : nullptr;
   }
 
   // The slot holding `key`, if any. \pre h == Traits::hash(key).
@@ -328,6 +301,61 @@ class HashSet {
   void place(const Slot& s) {
     const std::uint64_t h = traits_.hashOfSlot(s);
     put(freeSlot(h), s, h);
+  }
+
+  // insertAll() and insertAllInto(): with kRecord, each key added is written at `added`, which
+  // ends past the last one; false when the budget refused a growth.
+  template <bool kRecord, class Budget>
+  bool insertRun(std::span<const Key> keys, Slot*& added, Budget& budget) {
+    constexpr std::size_t kAhead = 8;
+    const std::size_t m = keys.size();
+    if constexpr (!Traits::kTagged) {
+      Slot* out = added;
+      // The table's fields are held in locals: a slot is a run of words, and a store to one may
+      // alias a size_t member, so the compiler would reload every field after each insertion.
+      // Reloaded only when the table grows.
+      Slot* slots = slots_.data();
+      std::size_t mask = cap_ - 1, size = size_;
+      int shift = shift_;
+      for (std::size_t j = 0; j < m && cap_ != 0; ++j) {
+        if (j + kAhead < m) __builtin_prefetch(&slots[Traits::hash(keys[j + kAhead]) >> shift]);
+        const Key& key = keys[j];
+        const std::uint64_t h = Traits::hash(key);
+        std::size_t i = static_cast<std::size_t>(h >> shift);
+        for (;; i = (i + 1) & mask) {
+          if (Traits::isEmpty(slots[i])) break;
+          if (traits_.holds(slots[i], key)) goto next;
+        }
+        if ((size + 1) * Traits::kLoadDen > (mask + 1) * Traits::kLoadNum) {
+          size_ = size;
+          if (!grow(budget)) {
+            added = out;
+            return false;
+          }
+          slots = slots_.data();
+          mask = cap_ - 1;
+          shift = shift_;
+          size = size_;
+          i = freeSlot(h);
+        }
+        slots[i] = traits_.store(key);
+        if constexpr (kRecord) *out++ = slots[i];
+        ++size;
+      next:;
+      }
+      size_ = size;
+      added = out;
+      if (cap_ != 0) return true;
+    }
+    for (std::size_t j = 0; j < m; ++j) {
+      if (j + kAhead < m && cap_ != 0)
+        __builtin_prefetch(&slots_[home(Traits::hash(keys[j + kAhead]))]);
+      const std::optional<Found> f = insert(keys[j], Traits::hash(keys[j]), budget);
+      if (!f) return false;
+      if constexpr (kRecord)
+        if (f->fresh) *added++ = f->slot;
+    }
+    return true;
   }
 
   static constexpr std::size_t kSlotBytes = sizeof(Slot) + (Traits::kTagged ? 1 : 0);
