@@ -882,3 +882,20 @@ TEST_CASE("sortKeys orders correlated keys with long shared runs as std::sort do
   checkCorrelatedSort<3>();
   checkCorrelatedSort<4>();
 }
+
+TEST_CASE("sortKeysIn leaves the keys sorted in the array it returns, after an odd or even pass count") {
+  using Key = std::array<cairn::verifier::Word, 1>;
+  std::mt19937_64 random(31);
+  // Spreads of 12 to 60 bits give one to five digit passes on 5000 keys (digits of 12 bits).
+  for (int spread : {8, 12, 20, 24, 30, 36, 48, 60, 64})
+    for (std::size_t n : {64, 300, 5000}) {
+      auto keys = bucketKeys<1>(random, n, spread);
+      auto expected = keys;
+      std::sort(expected.begin(), expected.end());
+      std::vector<Key> buffer(n);
+      const Key* sorted = cairn::verifier::key_coding::sortKeysIn<1>(keys.data(), buffer.data(), n);
+      INFO("n " << n << ", spread " << spread);
+      REQUIRE((sorted == keys.data() || sorted == buffer.data()));
+      CHECK(std::equal(expected.begin(), expected.end(), sorted));
+    }
+}

@@ -277,27 +277,30 @@ void sortWide(std::array<Word, K>* v, std::array<Word, K>* scratch, std::size_t 
   if (n > 1) sort_detail::sortWideInto<K>(v, scratch, n, true, 0, 0);
 }
 
-// Sorts keys (`buffer` is scratch). One-word keys: least-significant-digit radix sort on the
-// bits from the lowest to the highest in which the keys differ at all (a bucket's keys share
-// their leading bits), in digits of equal width, at most 12 bits (fewer for fewer keys, so
-// that the counts stay small beside the keys): on the `row` 7 x 7 square three or four passes
-// instead of five or six of a byte each, and only the digits used are counted.
+// Sorts the n keys of `v`, with `buffer` (room for n keys) as scratch, and returns the array
+// that holds them sorted: `v`, or `buffer` when the one-word sort's last pass ended there (a
+// copy back would be one more pass over the keys). One-word keys: least-significant-digit radix
+// sort on the bits from the lowest to the highest in which the keys differ at all (a bucket's
+// keys share their leading bits), in digits of equal width, at most 12 bits (fewer for fewer
+// keys, so that the counts stay small beside the keys): on the `row` 7 x 7 square three or four
+// passes instead of five or six of a byte each, and only the digits used are counted. Wider
+// keys: sortWide, in `v`.
 template <std::size_t K>
-void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, K>>& buffer) {
+std::array<Word, K>* sortKeysIn(std::array<Word, K>* v, std::array<Word, K>* buffer,
+                                std::size_t n) {
   using Key = std::array<Word, K>;
-  const std::size_t n = v.size();
   if (n >= (std::size_t{1} << 32)) {  // beyond the 32-bit counts below
-    std::sort(v.begin(), v.end(), keyLess<K>);
-    return;
+    std::sort(v, v + n, keyLess<K>);
+    return v;
   }
   if constexpr (K == 1) {
     if (n < 64) {
-      std::sort(v.begin(), v.end(), keyLess<K>);
-      return;
+      std::sort(v, v + n, keyLess<K>);
+      return v;
     }
     Word differ = 0;
-    for (const Key& k : v) differ |= k[0] ^ v[0][0];
-    if (differ == 0) return;
+    for (std::size_t i = 0; i < n; ++i) differ |= v[i][0] ^ v[0][0];
+    if (differ == 0) return v;
     const int lo = std::countr_zero(differ);
     const int span = std::bit_width(differ) - lo;
     const int widest = std::clamp(static_cast<int>(std::bit_width(n)) - 1, 8, 12);
@@ -308,13 +311,12 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
     // passes * radix is at most 5 * 4096 (60 bits in digits of 12), 6 * 2048 for 64 bits.
     std::array<std::uint32_t, 5 * 4096> count;
     std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(passes * radix), 0);
-    for (const Key& k : v) {
-      const Word x = k[0] >> lo;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Word x = v[i][0] >> lo;
       for (int p = 0; p < passes; ++p) ++count[p * radix + ((x >> (width * p)) & mask)];
     }
-    buffer.resize(n);
-    Key* from = v.data();
-    Key* to = buffer.data();
+    Key* from = v;
+    Key* to = buffer;
     for (int p = 0; p < passes; ++p) {
       std::uint32_t* c = count.data() + p * radix;
       std::uint32_t sum = 0;
@@ -327,11 +329,19 @@ void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, 
       for (std::size_t i = 0; i < n; ++i) to[c[(from[i][0] >> shift) & mask]++] = from[i];
       std::swap(from, to);
     }
-    if (from != v.data()) std::memcpy(v.data(), from, n * sizeof(Key));
+    return from;
   } else {
-    buffer.resize(n);
-    sortWide<K>(v.data(), buffer.data(), n);
+    sortWide<K>(v, buffer, n);
+    return v;
   }
+}
+
+// sortKeysIn() of a vector, its result in `v` (`buffer` is scratch).
+template <std::size_t K>
+void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, K>>& buffer) {
+  if (v.size() < (std::size_t{1} << 32)) buffer.resize(v.size());  // sortKeysIn() sorts more in place
+  const std::array<Word, K>* sorted = sortKeysIn<K>(v.data(), buffer.data(), v.size());
+  if (sorted != v.data()) std::memcpy(v.data(), sorted, v.size() * sizeof(v[0]));
 }
 
 }  // namespace cairn::verifier::key_coding
