@@ -52,6 +52,7 @@
 #include "verifier/search/KeyBuckets.h"
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
+#include "verifier/search/ScratchVector.h"
 #include "verifier/search/WalkBack.h"
 
 namespace cairn::verifier {
@@ -199,10 +200,11 @@ class LayeredSearch {
     std::uint8_t firstMask = 0;
     // merging
     search::HashSet<search::WordKeys<K>> table;
-    std::vector<Key> uniques;
-    std::vector<Key> merged;
-    std::vector<Key> sortBuffer;
-    std::vector<std::uint8_t> encoded;
+    // Scratch that is written before it is read, so resize() leaves it unwritten.
+    search::ScratchVector<Key> uniques;  // a bucket's distinct successors, in insertion order
+    search::ScratchVector<Key> sortBuffer;
+    search::ScratchVector<Key> merged;
+    search::ScratchVector<std::uint8_t> encoded;
     std::vector<void*> released;
     std::vector<std::uint32_t> histogram;
     std::uint64_t keys = 0, states = 0, orbitStates = 0;
@@ -270,7 +272,8 @@ class LayeredSearch {
     return false;
   }
   // Grows `v` to hold `n` keys when the memory allows (false, and the search stops, otherwise).
-  bool reserveKeys(std::vector<Key>& v, std::size_t n) {
+  template <class Vector>
+  bool reserveKeys(Vector& v, std::size_t n) {
     if (n <= v.capacity()) return true;
     if (!roomFor(n * sizeof(Key))) return false;
     v.reserve(n);
@@ -351,9 +354,10 @@ class LayeredSearch {
   };
   void mergePhase(unsigned t, std::size_t layer, bool final);
   void mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final);
-  // Fills w.uniques with the distinct successors of bucket b, sorted; false when out of memory.
-  bool distinctFresh(Worker& w, std::uint32_t b, std::size_t n);
-  void storeSegment(Worker& w, unsigned t, std::uint32_t b, const std::vector<Key>& keys);
+  // Sets `sorted` to the n successors of bucket b without repeats, sorted (in w.uniques or
+  // w.sortBuffer); false when out of memory.
+  bool distinctFresh(Worker& w, std::uint32_t b, std::size_t n, std::span<const Key>& sorted);
+  void storeSegment(Worker& w, unsigned t, std::uint32_t b, std::span<const Key> keys);
   void releaseAcc() {
     for (MergedSuccessors& a : acc_) {
       if (!a.blocks.empty())
@@ -803,7 +807,8 @@ void LayeredSearch<Model>::mergePhase(unsigned t, std::size_t layer, bool final)
 }
 
 template <class Model>
-bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n) {
+bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t n,
+                                         std::span<const Key>& sorted) {
   // The table stays with the worker, its memory counted against the limit.
   const auto budget = [&](std::size_t bytes) { return growScratch(bytes); };
   // Sized for half of the successors being distinct (about a quarter to a third are, so the
@@ -811,6 +816,13 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   // storage has the room already (a larger bucket grew it): fewer probes, and no more memory.
   const std::size_t slots = std::bit_ceil(std::max<std::size_t>(64, n));
   if (!w.table.reset(2 * slots <= w.table.storage() ? 2 * slots : slots, budget)) return false;
+  // The table writes each key it adds to w.uniques as well, so that no pass over its slots
+  // (four to twelve a distinct key) reads them out. Room for all n: only the first as many as
+  // are distinct are written (and made resident).
+  w.uniques.clear();
+  if (!reserveKeys(w.uniques, n)) return false;
+  w.uniques.resize(n);
+  Key* added = w.uniques.data();
   // The blocks were written with streaming stores (they are in memory, not in the cache) and
   // lie scattered over the pool, and the hardware's stream prefetch stops at a page boundary,
   // so it would miss the start of each block: the next block (of this worker, or the first of
@@ -827,18 +839,18 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
       if (next != nullptr)
         for (std::size_t l = 0; l < BlockPool::kBlockBytes; l += 64)
           __builtin_prefetch(static_cast<const char*>(next) + l);
-      if (!w.table.insertAll(std::span<const Key>(keys, m), budget)) return false;
+      added = w.table.insertAllInto(std::span<const Key>(keys, m), added, budget);
+      if (added == nullptr) return false;
     }
   }
-  const std::size_t size = w.table.size();
-  // The sort below needs a buffer as large again; the table's read-out one place more than it
-  // keeps.
-  if (!reserveKeys(w.uniques, size) || !reserveKeys(w.sortBuffer, size)) return false;
-  if (!reserveKeys(w.uniques, size + 1)) return false;
-  w.uniques.resize(size + 1);
-  Key* const end = w.table.drainInto(w.uniques.data());
-  w.uniques.resize(static_cast<std::size_t>(end - w.uniques.data()));
-  key_coding::sortKeys<K>(w.uniques, w.sortBuffer);
+  const std::size_t size = static_cast<std::size_t>(added - w.uniques.data());
+  w.uniques.resize(size);
+  // The sort's other array.
+  w.sortBuffer.clear();
+  if (!reserveKeys(w.sortBuffer, size)) return false;
+  w.sortBuffer.resize(size);
+  sorted = std::span<const Key>(key_coding::sortKeysIn<K>(w.uniques.data(), w.sortBuffer.data(), size),
+                                size);
   return true;
 }
 
@@ -851,29 +863,30 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   if (n == 0 && (!final || acc.count == 0)) return;
 
   // The distinct successors written since the last merge, sorted.
-  w.uniques.clear();
-  if (n != 0 && !distinctFresh(w, b, n)) return;
+  std::span<const Key> fresh;
+  if (n != 0 && !distinctFresh(w, b, n, fresh)) return;
 
-  // Merge with what earlier merges of this layer kept, dropping keys seen then.
-  w.merged.clear();
-  if (acc.count == 0) {
-    w.merged.swap(w.uniques);
-  } else {
-    if (!reserveKeys(w.merged, acc.count + w.uniques.size())) return;
+  // Merged with what earlier merges of this layer kept, dropping keys seen then: the bucket's set.
+  std::span<const Key> set = fresh;
+  if (acc.count != 0) {
+    w.merged.clear();
+    if (!reserveKeys(w.merged, acc.count + fresh.size())) return;
+    w.merged.resize(acc.count + fresh.size());
+    Key* out = w.merged.data();
     std::size_t j = 0;
     for (std::size_t i = 0; i < acc.blocks.size(); ++i) {
       const Key* keys = static_cast<const Key*>(acc.blocks[i]);
       const std::size_t m =
           i + 1 < acc.blocks.size() ? kKeysPerBlock : acc.count - i * kKeysPerBlock;
       for (std::size_t k = 0; k < m; ++k) {
-        while (j < w.uniques.size() && keyLess(w.uniques[j], keys[k]))
-          w.merged.push_back(w.uniques[j++]);
-        if (j < w.uniques.size() && keyEqual(w.uniques[j], keys[k])) ++j;
-        w.merged.push_back(keys[k]);
+        while (j < fresh.size() && keyLess(fresh[j], keys[k])) *out++ = fresh[j++];
+        if (j < fresh.size() && keyEqual(fresh[j], keys[k])) ++j;
+        *out++ = keys[k];
       }
     }
-    w.merged.insert(w.merged.end(), w.uniques.begin() + static_cast<std::ptrdiff_t>(j),
-                    w.uniques.end());
+    out = std::copy(fresh.begin() + static_cast<std::ptrdiff_t>(j), fresh.end(), out);
+    w.merged.resize(static_cast<std::size_t>(out - w.merged.data()));
+    set = w.merged;
   }
 
   // The successors and the old set of this bucket are no longer needed: their blocks take the
@@ -888,13 +901,13 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   if (!w.released.empty())
     pool_->release(std::span<void* const>(w.released.data(), w.released.size()));
   acc = MergedSuccessors{};
-  const std::size_t u = w.merged.size();
+  const std::size_t u = set.size();
   for (std::size_t done = 0; done < u;) {
     void* blk = acquire();
     if (blk == nullptr) return;
     acc.blocks.push_back(blk);
     const std::size_t m = std::min(u - done, kKeysPerBlock);
-    std::memcpy(blk, w.merged.data() + done, m * sizeof(Key));
+    std::memcpy(blk, set.data() + done, m * sizeof(Key));
     done += m;
   }
   acc.count = u;
@@ -902,21 +915,21 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
 
   std::uint64_t states = 0, orbitStates = 0;
   for (std::size_t i = 0; i < u; ++i) {
-    if (i == 0 || !sameStructure(w.merged[i - 1], w.merged[i])) {
+    if (i == 0 || !sameStructure(set[i - 1], set[i])) {
       ++states;
-      orbitStates += structureOrbit(w.merged[i]);
+      orbitStates += structureOrbit(set[i]);
     }
-    ++w.histogram[cellOf(w.merged[i])];
+    ++w.histogram[cellOf(set[i])];
   }
   w.keys += u;
   w.states += states;
   w.orbitStates += orbitStates;
-  if (storing_ && u != 0) storeSegment(w, t, b, w.merged);
+  if (storing_ && u != 0) storeSegment(w, t, b, set);
 }
 
 template <class Model>
 void LayeredSearch<Model>::storeSegment(Worker& w, unsigned t, std::uint32_t b,
-                                        const std::vector<Key>& keys) {
+                                        std::span<const Key> keys) {
   using namespace search_detail;
   w.encoded.resize(key_coding::maxEncodedBytes<K>(keys.size()));
   std::uint8_t* out = key_coding::encode<K>(keys, w.encoded.data());
