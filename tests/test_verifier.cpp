@@ -244,6 +244,38 @@ TEST_CASE("merging successors mid-layer (a tiny successor budget) changes no res
   CHECK(v.stats.transitions == 4625175);
 }
 
+TEST_CASE("explorer counts equal the reference search on random designs with layers of thousands") {
+  // Buckets of hundreds to thousands of keys: the deduplication's radix sort (one word, from 64
+  // keys) with one to four digit passes, its result left in either of its two arrays, and the
+  // table's output of what it adds in place of its drain. (A layer left unsorted changes no
+  // count here: the mid-layer merges above see that.)
+  std::mt19937 rng(4243);
+  int withViolations = 0;
+  for (int i = 0; i < 6; ++i) {
+    const ShapeMap d = randomDesign(rng, 17 + i);
+    for (const char* rule : {"adjacent", "row"}) {
+      INFO("design " << describe(d) << " rule " << rule);
+      const ReferenceResult ref = Reference(d, rule).run();
+      std::optional<std::vector<Cell>> trace;
+      for (unsigned threads : {1u, 2u}) {
+        const Verification v = verify(d, rule, true, threads);
+        CHECK(v.stats.states == ref.states);
+        CHECK(v.stats.transitions == ref.transitions);
+        CHECK(v.stats.violations == ref.violations);
+        CHECK(v.stats.layerStates == ref.layerStates);
+        const Verification first = verify(d, rule, false, threads);
+        REQUIRE(first.counterexample.has_value() == (ref.firstViolatingLayer >= 0));
+        if (!first.counterexample) continue;
+        CHECK(static_cast<int>(first.counterexample->trace.size()) == ref.firstViolatingLayer);
+        if (trace) CHECK(first.counterexample->trace == *trace);
+        trace = first.counterexample->trace;
+      }
+      withViolations += trace.has_value();
+    }
+  }
+  CHECK(withViolations >= 3);
+}
+
 TEST_CASE("a layer's blocks are reused while it is expanded, not held beside its successors") {
   // First touching memory costs more than writing it on the machines cairn runs on, so the
   // explorer hands each piece of a layer back to its pool once expanded, and the successors
