@@ -244,6 +244,38 @@ TEST_CASE("merging successors mid-layer (a tiny successor budget) changes no res
   CHECK(v.stats.transitions == 4625175);
 }
 
+TEST_CASE("explorer counts equal the reference search on random designs with layers of thousands") {
+  // Buckets of hundreds to thousands of keys: the deduplication's radix sort (one word, from 64
+  // keys) with one to four digit passes, its result left in either of its two arrays, and the
+  // table's output of what it adds in place of its drain. (A layer left unsorted changes no
+  // count here: the mid-layer merges above see that.)
+  std::mt19937 rng(4243);
+  int withViolations = 0;
+  for (int i = 0; i < 6; ++i) {
+    const ShapeMap d = randomDesign(rng, 17 + i);
+    for (const char* rule : {"adjacent", "row"}) {
+      INFO("design " << describe(d) << " rule " << rule);
+      const ReferenceResult ref = Reference(d, rule).run();
+      std::optional<std::vector<Cell>> trace;
+      for (unsigned threads : {1u, 2u}) {
+        const Verification v = verify(d, rule, true, threads);
+        CHECK(v.stats.states == ref.states);
+        CHECK(v.stats.transitions == ref.transitions);
+        CHECK(v.stats.violations == ref.violations);
+        CHECK(v.stats.layerStates == ref.layerStates);
+        const Verification first = verify(d, rule, false, threads);
+        REQUIRE(first.counterexample.has_value() == (ref.firstViolatingLayer >= 0));
+        if (!first.counterexample) continue;
+        CHECK(static_cast<int>(first.counterexample->trace.size()) == ref.firstViolatingLayer);
+        if (trace) CHECK(first.counterexample->trace == *trace);
+        trace = first.counterexample->trace;
+      }
+      withViolations += trace.has_value();
+    }
+  }
+  CHECK(withViolations >= 3);
+}
+
 TEST_CASE("a layer's blocks are reused while it is expanded, not held beside its successors") {
   // First touching memory costs more than writing it on the machines cairn runs on, so the
   // explorer hands each piece of a layer back to its pool once expanded, and the successors
@@ -881,4 +913,21 @@ TEST_CASE("sortKeys orders correlated keys with long shared runs as std::sort do
   checkCorrelatedSort<2>();
   checkCorrelatedSort<3>();
   checkCorrelatedSort<4>();
+}
+
+TEST_CASE("sortKeysIn leaves the keys sorted in the array it returns, after an odd or even pass count") {
+  using Key = std::array<cairn::verifier::Word, 1>;
+  std::mt19937_64 random(31);
+  // Spreads of 12 to 60 bits give one to five digit passes on 5000 keys (digits of 12 bits).
+  for (int spread : {8, 12, 20, 24, 30, 36, 48, 60, 64})
+    for (std::size_t n : {64, 300, 5000}) {
+      auto keys = bucketKeys<1>(random, n, spread);
+      auto expected = keys;
+      std::sort(expected.begin(), expected.end());
+      std::vector<Key> buffer(n);
+      const Key* sorted = cairn::verifier::key_coding::sortKeysIn<1>(keys.data(), buffer.data(), n);
+      INFO("n " << n << ", spread " << spread);
+      REQUIRE((sorted == keys.data() || sorted == buffer.data()));
+      CHECK(std::equal(expected.begin(), expected.end(), sorted));
+    }
 }
