@@ -197,3 +197,48 @@ TEST_CASE("masks: corner-sharing cells count as touching, across cells outside t
   CHECK(r.eulerCharacteristic(all, r.neighbours(all)) == 0);  // one piece around the hole
   CHECK_FALSE(r.anyUnreachableConnected(all, r.neighbours(all)));  // the hole is no site
 }
+
+TEST_CASE("masks: one-word designs with one group per direction agree with the group loop") {
+  // Such designs (every rectangle among them) read each vertical and diagonal neighbour mask
+  // with one shift; at two words the same design goes through the loop over groups, whose
+  // results (and the characteristic from them) must be the same, for any p.
+  std::mt19937 rng(20261225);
+  std::vector<ShapeMap> designs;
+  for (int w = 1; w <= 16; ++w)
+    for (int h = 1; w * h <= 64; ++h) {
+      std::vector<Cell> cells;
+      for (int x = 0; x < w; ++x)
+        for (int y = 0; y < h; ++y) cells.push_back({x, y});
+      const ShapeMap box(cells);
+      designs.push_back(box.withMarkerAt(
+          box.cells()[std::uniform_int_distribution<std::size_t>(0, box.size() - 1)(rng)]));
+    }
+  for (int n : {5, 20, 40, 64})
+    for (int design = 0; design < 10; ++design)
+      designs.push_back(cairn::test::randomDesign(rng, n));  // holes, ragged rows: more groups
+  int compared = 0;
+  for (const ShapeMap& design : designs) {
+    const DesignMasks m(design);
+    REQUIRE(m.words() == 1);
+    for (int run = 0; run < 40; ++run) {
+      const double density = std::uniform_real_distribution<double>(0.1, 0.9)(rng);
+      std::set<Cell> p;
+      for (const Cell c : design.cells())
+        if (std::bernoulli_distribution(density)(rng)) p.insert(c);
+      const CellBits<1> one = bitsOf<1>(design, p);
+      const CellBits<2> two = bitsOf<2>(design, p);
+      const Neighbours<1> n1 = m.neighbours(one);
+      const Neighbours<2> n2 = m.neighbours(two);
+      INFO("design " << design.size() << " cells in a box of " << design.bounds().width()
+                     << " x " << design.bounds().height() << ", |p| = " << p.size());
+      REQUIRE(n1.north.w[0] == n2.north.w[0]);
+      REQUIRE(n1.south.w[0] == n2.south.w[0]);
+      REQUIRE(n1.east.w[0] == n2.east.w[0]);
+      REQUIRE(n1.west.w[0] == n2.west.w[0]);
+      REQUIRE(m.eulerCharacteristic(one, n1) == m.eulerCharacteristic(two, n2));
+      REQUIRE(m.eulerCharacteristic(one, n1) == reference(design, p).chi);
+      ++compared;
+    }
+  }
+  CHECK(compared > 5000);
+}

@@ -72,6 +72,15 @@ DesignMasks::DesignMasks(const geometry::ShapeMap& design)
     northWest_.push_back({mask, static_cast<std::uint32_t>(shift)});
   for (auto& [shift, mask] : north) north_.push_back({mask, static_cast<std::uint32_t>(shift)});
   for (auto& [shift, mask] : south) south_.push_back({mask, static_cast<std::uint32_t>(shift)});
+  if (words_ == 1 && north_.size() <= 1 && south_.size() <= 1 && northEast_.size() <= 1 &&
+      northWest_.size() <= 1) {
+    const auto one = [](const std::vector<Group>& groups) {
+      OneWordGroup g;
+      if (!groups.empty()) g = {groups.front().mask[0], groups.front().shift};
+      return g;
+    };
+    oneWord_ = {true, one(north_), one(south_), one(northEast_), one(northWest_)};
+  }
 
   // Rows and columns: maximal runs of design cells along x and along y.
   auto collectRuns = [&](Direction forward, std::vector<Mask>& out,

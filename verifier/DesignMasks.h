@@ -84,6 +84,14 @@ class DesignMasks {
   }
   template <std::size_t K>
   Neighbours<K> neighbours(const CellBits<K>& p) const {
+    if constexpr (K == 1) {
+      if (oneWord_.valid) {
+        const Word w = p.w[0];
+        return {CellBits<1>{{(w >> oneWord_.north.shift) & oneWord_.north.mask}},
+                CellBits<1>{{(w << oneWord_.south.shift) & oneWord_.south.mask}},
+                CellBits<1>{{(w >> 1) & east_[0]}}, CellBits<1>{{(w << 1) & west_[0]}}};
+      }
+    }
     return {vertical<K, true>(north_, p), vertical<K, false>(south_, p),
             p.shiftedDown(1) & load<K>(east_), p.shiftedUp(1) & load<K>(west_)};
   }
@@ -149,7 +157,19 @@ class DesignMasks {
   // the outline or of a design hole) by the corner cell of the three.
   template <std::size_t K>
   int eulerCharacteristic(const CellBits<K>& p, const Neighbours<K>& n) const {
-    const CellBits<K> ne = diagonal<K>(northEast_, p), nw = diagonal<K>(northWest_, p);
+    CellBits<K> ne, nw;
+    if constexpr (K == 1) {
+      if (oneWord_.valid) {
+        ne.w[0] = (p.w[0] >> oneWord_.northEast.shift) & oneWord_.northEast.mask;
+        nw.w[0] = (p.w[0] >> oneWord_.northWest.shift) & oneWord_.northWest.mask;
+      } else {
+        ne = diagonal<K>(northEast_, p);
+        nw = diagonal<K>(northWest_, p);
+      }
+    } else {
+      ne = diagonal<K>(northEast_, p);
+      nw = diagonal<K>(northWest_, p);
+    }
     const CellBits<K> full = load<K>(fullWindows_);
     // The window above and to the right of cell a: a, a + E, a + N and a + NE in p.
     const CellBits<K> a = p & full, b = n.east & full, c = n.north & full, d = ne & full;
@@ -244,6 +264,19 @@ class DesignMasks {
   Mask all_{}, seeds_{}, east_{}, west_{};
   std::vector<Group> north_, south_;
   std::vector<Group> northEast_, northWest_;  // diagonal neighbours, as north_
+  // The same groups for a one-word design that needs at most one per direction (every
+  // rectangle, among others): one shift and one mask each, read without the loop over groups,
+  // its bounds and its test for shifts of a whole word. The explorer computes the neighbour
+  // masks and the Euler characteristic of every state from them. Only for one word: on wider
+  // keys a branch of this kind cost more than the loop (tried on a 171-cell L).
+  struct OneWordGroup {
+    Word mask = 0;  // 0 when the direction has no group: no cell has that neighbour
+    std::uint32_t shift = 0;
+  };
+  struct {
+    bool valid = false;
+    OneWordGroup north, south, northEast, northWest;
+  } oneWord_;
   // Cells a with a + E, a + N and a + NE in the design (the 2 x 2 windows of four design cells).
   Mask fullWindows_{};
   // Design cells o with o + x and o + y in the design but not o + x + y, for (x, y) = (E, N),
