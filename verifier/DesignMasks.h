@@ -76,24 +76,17 @@ class DesignMasks {
       case geometry::Direction::West:
         return p.shiftedUp(1) & load<K>(west_);
       case geometry::Direction::North:
-        return vertical<K, true>(north_, p);
+        return vertical<K, true>(north_, oneWord_.north, p);
       case geometry::Direction::South:
-        return vertical<K, false>(south_, p);
+        return vertical<K, false>(south_, oneWord_.south, p);
     }
     return {};
   }
   template <std::size_t K>
   Neighbours<K> neighbours(const CellBits<K>& p) const {
-    if constexpr (K == 1) {
-      if (oneWord_.valid) {
-        const Word w = p.w[0];
-        return {CellBits<1>{{(w >> oneWord_.north.shift) & oneWord_.north.mask}},
-                CellBits<1>{{(w << oneWord_.south.shift) & oneWord_.south.mask}},
-                CellBits<1>{{(w >> 1) & east_[0]}}, CellBits<1>{{(w << 1) & west_[0]}}};
-      }
-    }
-    return {vertical<K, true>(north_, p), vertical<K, false>(south_, p),
-            p.shiftedDown(1) & load<K>(east_), p.shiftedUp(1) & load<K>(west_)};
+    return {vertical<K, true>(north_, oneWord_.north, p),
+            vertical<K, false>(south_, oneWord_.south, p), p.shiftedDown(1) & load<K>(east_),
+            p.shiftedUp(1) & load<K>(west_)};
   }
   // Design cells with at least one neighbour in `p`.
   template <std::size_t K>
@@ -157,19 +150,8 @@ class DesignMasks {
   // the outline or of a design hole) by the corner cell of the three.
   template <std::size_t K>
   int eulerCharacteristic(const CellBits<K>& p, const Neighbours<K>& n) const {
-    CellBits<K> ne, nw;
-    if constexpr (K == 1) {
-      if (oneWord_.valid) {
-        ne.w[0] = (p.w[0] >> oneWord_.northEast.shift) & oneWord_.northEast.mask;
-        nw.w[0] = (p.w[0] >> oneWord_.northWest.shift) & oneWord_.northWest.mask;
-      } else {
-        ne = diagonal<K>(northEast_, p);
-        nw = diagonal<K>(northWest_, p);
-      }
-    } else {
-      ne = diagonal<K>(northEast_, p);
-      nw = diagonal<K>(northWest_, p);
-    }
+    const CellBits<K> ne = vertical<K, true>(northEast_, oneWord_.northEast, p);
+    const CellBits<K> nw = vertical<K, true>(northWest_, oneWord_.northWest, p);
     const CellBits<K> full = load<K>(fullWindows_);
     // The window above and to the right of cell a: a, a + E, a + N and a + NE in p.
     const CellBits<K> a = p & full, b = n.east & full, c = n.north & full, d = ne & full;
@@ -221,6 +203,11 @@ class DesignMasks {
     Mask mask{};
     std::uint32_t shift = 0;
   };
+  // One group of a one-word design (oneWord_).
+  struct OneWordGroup {
+    Word mask = 0;  // 0 when the direction has no group: no cell has that neighbour
+    std::uint32_t shift = 0;
+  };
 
   template <std::size_t K>
   static CellBits<K> load(const Mask& m) {
@@ -229,19 +216,19 @@ class DesignMasks {
     for (std::size_t i = 0; i < K; ++i) b.w[i] = m[i];
     return b;
   }
-  // North: the neighbour of cell i is i + shift; south: i - shift.
+  // North: the neighbour of cell i is i + shift; south: i - shift. `one` is the same groups as
+  // oneWord_ holds them, read instead when it is valid.
   template <std::size_t K, bool North>
-  static CellBits<K> vertical(const std::vector<Group>& groups, const CellBits<K>& p) {
+  CellBits<K> vertical(const std::vector<Group>& groups, const OneWordGroup& one,
+                       const CellBits<K>& p) const {
+    if constexpr (K == 1) {
+      if (oneWord_.valid)
+        return CellBits<1>{{(North ? p.w[0] >> one.shift : p.w[0] << one.shift) & one.mask}};
+    }
     CellBits<K> r;
     for (const Group& g : groups)
       r |= (North ? p.shiftedDown(g.shift) : p.shiftedUp(g.shift)) & load<K>(g.mask);
     return r;
-  }
-  // The cells whose neighbour one step north and one east (west) is in p: north-east groups
-  // (shift, mask) as north's.
-  template <std::size_t K>
-  static CellBits<K> diagonal(const std::vector<Group>& groups, const CellBits<K>& p) {
-    return vertical<K, true>(groups, p);
   }
   template <std::size_t K>
   static int count(const CellBits<K>& b) {
@@ -264,15 +251,11 @@ class DesignMasks {
   Mask all_{}, seeds_{}, east_{}, west_{};
   std::vector<Group> north_, south_;
   std::vector<Group> northEast_, northWest_;  // diagonal neighbours, as north_
-  // The same groups for a one-word design that needs at most one per direction (every
+  // The groups of a one-word design that needs at most one per direction (every
   // rectangle, among others): one shift and one mask each, read without the loop over groups,
   // its bounds and its test for shifts of a whole word. The explorer computes the neighbour
   // masks and the Euler characteristic of every state from them. Only for one word: on wider
   // keys a branch of this kind cost more than the loop (tried on a 171-cell L).
-  struct OneWordGroup {
-    Word mask = 0;  // 0 when the direction has no group: no cell has that neighbour
-    std::uint32_t shift = 0;
-  };
   struct {
     bool valid = false;
     OneWordGroup north, south, northEast, northWest;
