@@ -339,7 +339,8 @@ std::array<Word, K>* sortKeysIn(std::array<Word, K>* v, std::array<Word, K>* buf
 // sortKeysIn() of a vector, its result in `v` (`buffer` is scratch).
 template <std::size_t K>
 void sortKeys(std::vector<std::array<Word, K>>& v, std::vector<std::array<Word, K>>& buffer) {
-  if (v.size() < (std::size_t{1} << 32)) buffer.resize(v.size());  // sortKeysIn() sorts more in place
+  // sortKeysIn() needs no scratch for more keys than its 32-bit counts take (std::sort then).
+  if (v.size() < (std::size_t{1} << 32)) buffer.resize(v.size());
   const std::array<Word, K>* sorted = sortKeysIn<K>(v.data(), buffer.data(), v.size());
   if (sorted != v.data()) std::memcpy(v.data(), sorted, v.size() * sizeof(v[0]));
 }

@@ -849,8 +849,8 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   w.sortBuffer.clear();
   if (!reserveKeys(w.sortBuffer, size)) return false;
   w.sortBuffer.resize(size);
-  sorted = std::span<const Key>(key_coding::sortKeysIn<K>(w.uniques.data(), w.sortBuffer.data(), size),
-                                size);
+  const Key* const result = key_coding::sortKeysIn<K>(w.uniques.data(), w.sortBuffer.data(), size);
+  sorted = std::span<const Key>(result, size);
   return true;
 }
 
