@@ -15,6 +15,17 @@ done
 # The installed binary works on the installed shapes, outside the build tree.
 (cd "$prefix" && bin/cairn validate share/cairn/shapes/default.shape >/dev/null)
 
+# Neither binary's run path has an empty entry: the loader reads one as the current directory,
+# so a library planted where cairn is started from would be loaded (readelf: Debian binutils,
+# which the compiler brings).
+for bin in "$build/cairn" "$prefix/bin/cairn"; do
+  paths=$(readelf -d "$bin" | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]$/\2/p')
+  case ":$paths:" in
+    ::) ;;  # no run path at all
+    *::*) echo "$bin: run path '$paths' has an empty entry"; exit 1 ;;
+  esac
+done
+
 # The Python package, when the build has it (python/CMakeLists.txt): from the prefix alone, run
 # from the prefix so that no source or build folder is found by accident.
 cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
