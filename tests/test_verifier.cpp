@@ -19,8 +19,10 @@
 #include "verifier/BlockPool.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
+#include "verifier/InlinedSearch.h"
 #include "verifier/KeyCoding.h"
 #include "verifier/LayeredSearch.h"
+#include "verifier/ModelVerification.h"
 #include "verifier/Replay.h"
 #include "verifier/SearchEstimate.h"
 #include "verifier/RuleSet.h"
@@ -428,6 +430,66 @@ TEST_CASE("the search's own successor loop over the model's sites counts like ex
     for (int x = 0; x < 66; ++x) strip.push_back({x, y});
   REQUIRE(paddedWordsFor(strip.size()) == 3);
   checkSiteLoop<3>(ShapeMap(strip), "row", true, 2);
+}
+
+namespace {
+
+template <std::size_t K>
+void checkInlinedSearch(const ShapeMap& d, bool all, unsigned threads) {
+  INFO(d.size() << " cells" << (all ? ", explore-all" : "") << ", " << threads << " threads");
+  REQUIRE(paddedWordsFor(d.size()) == K);
+  const auto rules = ruleSetNamed("row").make(d, "");
+  const auto* inlined = dynamic_cast<const InlinedSearch*>(rules.get());
+  REQUIRE(inlined != nullptr);
+  const DesignMasks masks(d);
+  SearchOptions o;
+  o.exploreAll = all;
+  o.threads = threads;
+  o.maxStates = 300000;  // checked between layers: both searches stop at the same one
+  const std::optional<Verification> own = inlined->verifyInlined(K, d, masks, o);
+  REQUIRE(own.has_value());
+  const Verification ref = verifyModel(d, masks, *rules, StructureModel<K>(masks, *rules), o);
+  CHECK(own->stats.states == ref.stats.states);
+  CHECK(own->stats.transitions == ref.stats.transitions);
+  CHECK(own->stats.layerStates == ref.stats.layerStates);
+  CHECK(own->stats.violations == ref.stats.violations);
+  CHECK(own->verdict == ref.verdict);
+  REQUIRE(own->counterexample.has_value() == ref.counterexample.has_value());
+  if (ref.counterexample) {
+    CHECK(own->counterexample->kind == ref.counterexample->kind);
+    CHECK(own->counterexample->trace == ref.counterexample->trace);
+    CHECK(own->counterexample->structure == ref.counterexample->structure);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("row's own search with its kernel inlined counts like the generic model") {
+  // row carries its own search at one and two words (verifier/InlinedSearch.h); the generic
+  // model, which calls the same kernel through SiteKernel, is the reference. Random designs
+  // with holes and ragged rows stop at their first violation (same counterexample), are
+  // explored to the end, or stop at the state limit; a square and a two-word strip have no
+  // violation.
+  const ShapeMap square =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-05.shape"));
+  checkInlinedSearch<1>(square, true, 2);
+  std::mt19937 rng(2929);
+  for (int i = 0; i < 8; ++i) {
+    const ShapeMap d = randomDesign(rng, 10 + 3 * i);
+    for (bool all : {false, true}) checkInlinedSearch<1>(d, all, 1 + i % 2);
+  }
+  for (int i = 0; i < 3; ++i) checkInlinedSearch<1>(randomDesign(rng, 40 + 10 * i), false, 2);
+  for (int i = 0; i < 3; ++i) checkInlinedSearch<2>(randomDesign(rng, 70 + 10 * i), false, 2);
+  std::vector<Cell> strip;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 36; ++x) strip.push_back({x, y});
+  checkInlinedSearch<2>(ShapeMap(strip), true, 2);
+  // Widths the rule set does not instantiate are left to the generic path.
+  const auto rules = ruleSetNamed("row").make(square, "");
+  const DesignMasks masks(square);
+  CHECK_FALSE(dynamic_cast<const InlinedSearch&>(*rules)
+                  .verifyInlined(3, square, masks, SearchOptions{})
+                  .has_value());
 }
 
 TEST_CASE("results do not depend on the number of threads") {

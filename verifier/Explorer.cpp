@@ -8,7 +8,9 @@
 #include "geometry/EnumNames.h"
 #include "verifier/CounterexampleOf.h"
 #include "verifier/DesignMasks.h"
+#include "verifier/InlinedSearch.h"
 #include "verifier/LayeredSearch.h"
+#include "verifier/ModelVerification.h"
 #include "verifier/StructureModel.h"
 #include "verifier/SymmetricModel.h"
 #include "verifier/search/KeyWidth.h"
@@ -22,27 +24,6 @@ std::string_view toString(Verdict v) {
 }
 
 namespace {
-
-// The counterexample of a path of real states (StructureModel keys, marker first).
-template <std::size_t K>
-Verification run(const geometry::ShapeMap& design, const DesignMasks& masks, const RuleSet& rules,
-                 const SearchOptions& options) {
-  using Model = StructureModel<K>;
-  const Model model(masks, rules);
-  LayeredSearch<Model> search(model, options);
-  Verification v;
-  v.protocol = rules.protocolBytes() != 0;
-  v.stats = search.run();
-  const auto& path = search.path();
-  if (!path.empty()) {
-    v.verdict = Verdict::Counterexample;
-    v.counterexample =
-        counterexampleOf(design, masks, rules, model, path, v.stats.counterexampleViolations);
-  } else {
-    v.verdict = v.stats.limit == Limit::None ? Verdict::Correct : Verdict::Incomplete;
-  }
-  return v;
-}
 
 // Real states along a path of canonical ones: path[i] is the image of real[i] under some group
 // element h_i. Each step of the canonical path attaches a site s to path[i - 1] and maps the
@@ -125,10 +106,13 @@ Verification runSymmetric(const geometry::ShapeMap& design, const DesignMasks& m
 Verification runWithKeyWidth(std::size_t k, const geometry::ShapeMap& design,
                              const DesignMasks& masks, const RuleSet& rules,
                              const SearchOptions& options, const DesignSymmetry* symmetry) {
+  if (const auto* inlined = dynamic_cast<const InlinedSearch*>(&rules); inlined && !symmetry)
+    if (std::optional<Verification> v = inlined->verifyInlined(k, design, masks, options))
+      return std::move(*v);
   return search::withKeyWidth(k, rules.protocolBytes(), design.size(), [&](auto width) {
     constexpr std::size_t K = decltype(width)::value;
     return symmetry ? runSymmetric<K>(design, masks, rules, options, *symmetry)
-                    : run<K>(design, masks, rules, options);
+                    : verifyModel(design, masks, rules, StructureModel<K>(masks, rules), options);
   });
 }
 

@@ -6,11 +6,17 @@
 //
 // Key layout: words [0, W) are P (W = paddedWordsFor(cells)); the protocol bytes follow from
 // word W on, zero-padded to the key width K. Without protocol state K == W.
+//
+// Rule is void (any rule set, the kernel called through SiteKernel), or a final mask rule set
+// (verifier/rules/MaskRuleSet.h) without protocol state whose kernel the model then calls
+// directly, inlined into expand(): the instantiation a rule set makes of its own search
+// (verifier/InlinedSearch.h). Both count, emit and check alike.
 
 #include <array>
 #include <cstddef>
 #include <cstring>
 #include <span>
+#include <stdexcept>
 #include <type_traits>
 
 #include "verifier/CellBits.h"
@@ -21,7 +27,7 @@
 
 namespace cairn::verifier {
 
-template <std::size_t K>
+template <std::size_t K, class Rule = void>
 class StructureModel {
  public:
   static constexpr std::size_t kKeyWords = K;
@@ -42,6 +48,11 @@ class StructureModel {
     // A rule set of P alone at the design's own width may be called directly (SiteKernel.h).
     if (protocolBytes_ == 0 && w_ == kBits)
       kernel_ = dynamic_cast<const SiteKernel<kBits>*>(&rules_);
+    if constexpr (!std::is_void_v<Rule>) {
+      if (kernel_ == nullptr || dynamic_cast<const Rule*>(&rules_) == nullptr)
+        throw std::logic_error(
+            "StructureModel: the rule set is not the model's own kernel at the design's width");
+    }
   }
 
   // The key width a design of `cells` cells needs under a rule set with `protocolBytes` bytes of
@@ -90,13 +101,13 @@ class StructureModel {
     const Bits p = structure(s);
     Bits a, blocked;
     bool trapped;
-    if (kernel_ != nullptr) {
+    if (!std::is_void_v<Rule> || kernel_ != nullptr) {
       // One computation of the neighbour masks for the rule, the blocked check (which is
       // DesignMasks::blockedSites(p) written out on them) and the trapped check. P is
       // 4-connected: it grew from the marker by sites of a mask rule set, which all border P
       // (MaskRuleSet.h), so the trapped flood runs only when P may enclose a region.
       const Neighbours<kBits> n = masks_.neighbours(p);
-      a = kernel_->kernelSites(p, n);
+      a = kernelSites(p, n);
       blocked = andNot(n.opposite(), p);
       trapped = masks_.anyUnreachableConnected(p, n);
     } else {
@@ -152,6 +163,14 @@ class StructureModel {
   }
 
  private:
+  // \pre kernel_ != nullptr
+  Bits kernelSites(const Bits& p, const Neighbours<kBits>& n) const {
+    if constexpr (std::is_void_v<Rule>)
+      return kernel_->kernelSites(p, n);
+    else  // Rule is final: a direct call, inlined; the constructor checked the type
+      return static_cast<const Rule&>(rules_).kernelSites(p, n);
+  }
+
   struct SiteSet {  // expand()'s emitter for expandSites(): the sites, not their successors
     Key& sites;
   };

@@ -3,6 +3,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "verifier/InlinedSearch.h"
 #include "verifier/PromelaGuards.h"
 #include "verifier/rules/MaskRuleSet.h"
 #include "verifier/symbolic/SiteEncoding.h"
@@ -13,7 +14,10 @@ namespace {
 using geometry::Cell;
 using geometry::Direction;
 
-class Row final : public MaskRuleSet<Row> {
+// Row carries its own search (verifier/InlinedSearch.h): its kernel, a few word operations on
+// one-word rectangles, costs less than the virtual call and the neighbour masks' trip through
+// memory that the generic model's call adds to every state.
+class Row final : public MaskRuleSet<Row>, public InlinedSearchOf<Row> {
  public:
   explicit Row(const geometry::ShapeMap& design) : MaskRuleSet(design) {
     if (masks().words() == 1 && !fitRectangle()) buildRunTable();
