@@ -465,11 +465,10 @@ void checkInlinedSearch(const ShapeMap& d, bool all, unsigned threads) {
 }  // namespace
 
 TEST_CASE("row's own search with its kernel inlined counts like the generic model") {
-  // row carries its own search at one and two words (verifier/InlinedSearch.h); the generic
+  // row carries its own search at one word (verifier/InlinedSearch.h); the generic
   // model, which calls the same kernel through SiteKernel, is the reference. Random designs
   // with holes and ragged rows stop at their first violation (same counterexample), are
-  // explored to the end, or stop at the state limit; a square and a two-word strip have no
-  // violation.
+  // explored to the end, or stop at the state limit; a square has no violation.
   const ShapeMap square =
       cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-05.shape"));
   checkInlinedSearch<1>(square, true, 2);
@@ -479,16 +478,15 @@ TEST_CASE("row's own search with its kernel inlined counts like the generic mode
     for (bool all : {false, true}) checkInlinedSearch<1>(d, all, 1 + i % 2);
   }
   for (int i = 0; i < 3; ++i) checkInlinedSearch<1>(randomDesign(rng, 40 + 10 * i), false, 2);
-  for (int i = 0; i < 3; ++i) checkInlinedSearch<2>(randomDesign(rng, 70 + 10 * i), false, 2);
+  // Wider designs are left to the generic path.
   std::vector<Cell> strip;
   for (int y = 0; y < 2; ++y)
     for (int x = 0; x < 36; ++x) strip.push_back({x, y});
-  checkInlinedSearch<2>(ShapeMap(strip), true, 2);
-  // Widths the rule set does not instantiate are left to the generic path.
-  const auto rules = ruleSetNamed("row").make(square, "");
-  const DesignMasks masks(square);
+  const ShapeMap wide(strip);
+  const auto rules = ruleSetNamed("row").make(wide, "");
+  const DesignMasks masks(wide);
   CHECK_FALSE(dynamic_cast<const InlinedSearch&>(*rules)
-                  .verifyInlined(3, square, masks, SearchOptions{})
+                  .verifyInlined(paddedWordsFor(wide.size()), wide, masks, SearchOptions{})
                   .has_value());
 }
 

@@ -43,9 +43,9 @@ class InlinedSearch {
   ~InlinedSearch() = default;
 };
 
-// The instantiations for a final mask rule set Rule (verifier/rules/MaskRuleSet.h) without
-// protocol state, at one and two words: up to 128 cells, the designs whose searches finish in
-// seconds to minutes, where the per-state step is most of the time.
+// The instantiation for a final mask rule set Rule (verifier/rules/MaskRuleSet.h) without
+// protocol state, at one word (up to 64 cells). Two words were instantiated too and dropped:
+// on `row` over the 9 x 9 square that search took about 5 % more CPU than the generic one.
 template <class Rule>
 class InlinedSearchOf : public InlinedSearch {
  public:
@@ -54,14 +54,8 @@ class InlinedSearchOf : public InlinedSearch {
                                             const SearchOptions& options) const final {
     const Rule& rule = static_cast<const Rule&>(*this);
     if (rule.protocolBytes() != 0) return std::nullopt;
-    switch (k) {
-      case 1:
-        return verifyModel(design, masks, rule, StructureModel<1, Rule>(masks, rule), options);
-      case 2:
-        return verifyModel(design, masks, rule, StructureModel<2, Rule>(masks, rule), options);
-      default:
-        return std::nullopt;
-    }
+    if (k != 1) return std::nullopt;
+    return verifyModel(design, masks, rule, StructureModel<1, Rule>(masks, rule), options);
   }
 
  protected:

@@ -14,9 +14,9 @@ namespace {
 using geometry::Cell;
 using geometry::Direction;
 
-// Row carries its own search (verifier/InlinedSearch.h): its kernel, a few word operations on
-// one-word rectangles, costs less than the virtual call and the neighbour masks' trip through
-// memory that the generic model's call adds to every state.
+// Row carries its own one-word search (verifier/InlinedSearch.h): its kernel, a few word
+// operations on one-word rectangles, costs less than the virtual call and the neighbour masks'
+// trip through memory that the generic model's call adds to every state.
 class Row final : public MaskRuleSet<Row>, public InlinedSearchOf<Row> {
  public:
   explicit Row(const geometry::ShapeMap& design) : MaskRuleSet(design) {
