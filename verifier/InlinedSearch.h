@@ -2,7 +2,8 @@
 // A rule set's own instantiation of the explicit search, with its site computation inlined into
 // the model's per-state step (StructureModel<K, Rule>) instead of called through SiteKernel's
 // virtual function once per state. On `row` over the 7 x 7 square that call, with the neighbour
-// masks passed through memory, costs a few ns of the about 10 ns a state spends in the model.
+// masks passed through memory, is about a third of the time a state spends in the model; whole
+// searches gain much less, as the per-state step overlaps with the successor loop's stores.
 //
 // A mask rule set opts in from its own file, so that adding a rule set stays one file plus a
 // registry line and nothing outside the rule set names it:
