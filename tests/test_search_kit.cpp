@@ -41,6 +41,7 @@
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
 #include "verifier/search/WalkBack.h"
+#include "verifier/search/WorkClaims.h"
 
 using namespace cairn::verifier;
 using cairn::test::sourcePath;
@@ -807,5 +808,43 @@ TEST_CASE("a thread team runs each phase once on each thread, spinning or asleep
     for (unsigned t = 0; t < size; ++t) CHECK(ran[t].load() == phases);
     team.run([&](unsigned t) { ran[t].fetch_add(1); });  // usable after an error
     for (unsigned t = 0; t < size; ++t) CHECK(ran[t].load() == phases + 1);
+  }
+}
+
+TEST_CASE("work claims shrink to single units as a phase's work runs out") {
+  using cairn::verifier::search::claimSize;
+  using cairn::verifier::search::kClaimRounds;
+  for (unsigned threads : {1u, 2u, 3u, 8u})
+    for (std::size_t most : {1u, 2u, 4u, 16u}) {
+      INFO(threads << " threads, at most " << most);
+      std::size_t before = 1;
+      for (std::size_t left = 0; left < 2000; ++left) {
+        const std::size_t c = claimSize(left, threads, most);
+        REQUIRE(c >= 1);
+        REQUIRE(c <= most);
+        REQUIRE(c >= before);  // non-decreasing in the work left
+        if (left < kClaimRounds * threads) REQUIRE(c == 1);
+        before = c;
+      }
+      CHECK(claimSize(1999, threads, most) == std::min<std::size_t>(most, 1999 / (4 * threads)));
+    }
+  // Threads taking turns over 1000 units with a shared counter: the claims cover every unit
+  // once, and the last claims before the end are single units, so no thread is left with more
+  // than one unit to do after another has run out.
+  for (unsigned threads : {2u, 3u}) {
+    const std::size_t units = 1000, most = 4;
+    std::vector<int> taken(units, 0);
+    std::vector<std::size_t> sizes;
+    for (std::size_t next = 0; next < units;) {
+      const std::size_t c = claimSize(units - next, threads, most);
+      for (std::size_t i = next; i < std::min(units, next + c); ++i) ++taken[i];
+      sizes.push_back(std::min(units, next + c) - next);
+      next += c;
+    }
+    CHECK(std::count(taken.begin(), taken.end(), 1) == static_cast<std::ptrdiff_t>(units));
+    REQUIRE(sizes.size() > kClaimRounds * threads);
+    for (std::size_t i = sizes.size() - kClaimRounds * threads; i < sizes.size(); ++i)
+      CHECK(sizes[i] == 1);
+    CHECK(sizes.front() == most);
   }
 }

@@ -430,6 +430,23 @@ TEST_CASE("the search's own successor loop over the model's sites counts like ex
   checkSiteLoop<3>(ShapeMap(strip), "row", true, 2);
 }
 
+TEST_CASE("results do not depend on the number of threads, layers wide enough to share") {
+  // The 6 x 6 square's middle layers hold tens of thousands of states: they are expanded and
+  // merged by all threads, in claims that shrink towards each phase's end.
+  const ShapeMap d =
+      cairn::geometry::readShapeFile(sourcePath("shapes/squares-centre/square-06.shape"));
+  const Verification one = verify(d, "row", true, 1);
+  REQUIRE(*std::max_element(one.stats.layerStates.begin(), one.stats.layerStates.end()) > 20000);
+  for (unsigned threads : {2u, 3u}) {
+    INFO(threads << " threads");
+    const Verification v = verify(d, "row", true, threads);
+    CHECK(v.stats.states == one.stats.states);
+    CHECK(v.stats.transitions == one.stats.transitions);
+    CHECK(v.stats.layerStates == one.stats.layerStates);
+    CHECK(v.verdict == one.verdict);
+  }
+}
+
 TEST_CASE("results do not depend on the number of threads") {
   const ShapeMap d = cairn::geometry::readShapeFile(sourcePath("shapes/paper/square-05.shape"));
   for (const char* rule : {"physical", "row"})

@@ -54,6 +54,7 @@
 #include "verifier/search/MemoryMargin.h"
 #include "verifier/search/ScratchVector.h"
 #include "verifier/search/WalkBack.h"
+#include "verifier/search/WorkClaims.h"
 
 namespace cairn::verifier {
 
@@ -735,11 +736,17 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   };
   bool bySites = false;
   if constexpr (kSiteSuccessors) bySites = model_.successorsBySite();
+  // At most this many pieces a claim; fewer as the layer's end nears (search/WorkClaims.h).
   constexpr std::size_t kPiecesPerClaim = 4;
+  const std::size_t pieces = current_.pieces.size();
   for (;;) {
     if (mergeWanted_.load(std::memory_order_relaxed)) break;
-    const std::size_t first = nextWork_.fetch_add(kPiecesPerClaim, std::memory_order_relaxed);
-    if (first >= current_.pieces.size() || timeStop_.load(std::memory_order_relaxed)) break;
+    // The size comes from a count another thread may advance before this claim: it only sets
+    // how much this thread takes, and fetch_add keeps the claims disjoint whatever it is.
+    const std::size_t seen = std::min(nextWork_.load(std::memory_order_relaxed), pieces);
+    const std::size_t take = search::claimSize(pieces - seen, team_->size(), kPiecesPerClaim);
+    const std::size_t first = nextWork_.fetch_add(take, std::memory_order_relaxed);
+    if (first >= pieces || timeStop_.load(std::memory_order_relaxed)) break;
     if (timeUp()) {
       timeStop_.store(true);
       break;
@@ -747,7 +754,7 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     if (t == 0) maybeProgress(layer);
     const bool successors = !memoryStop_.load(std::memory_order_relaxed) &&
                             !(stopAtViolation && layerViolated_.load(std::memory_order_relaxed));
-    const std::size_t last = std::min(current_.pieces.size(), first + kPiecesPerClaim);
+    const std::size_t last = std::min(pieces, first + take);
     for (std::size_t i = first; i < last; ++i) {
       const Piece& piece = current_.pieces[i];
       for (std::uint32_t j = 0; j < piece.count; ++j) {
