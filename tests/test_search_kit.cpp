@@ -40,6 +40,7 @@
 #include "verifier/search/KeyWidth.h"
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
+#include "verifier/search/SortedRuns.h"
 #include "verifier/search/WalkBack.h"
 
 using namespace cairn::verifier;
@@ -413,6 +414,45 @@ TEMPLATE_TEST_CASE("the hash set's insertAllInto writes what it adds, as a drain
   CHECK(small.insertAllInto(std::span<const Key>(keys), added.data(), tight) == nullptr);
   CHECK(small.size() == 32);
   CHECK(std::equal(keys.begin(), keys.begin() + 32, added.begin()));
+}
+
+TEST_CASE("countRuns gives each value of a monotone function the count one call a key gives") {
+  std::mt19937_64 random(11);
+  using Key = std::array<Word, 2>;
+  // Sorted keys as a bucket holds them (leading bits shared, the rest random), of every size
+  // near the edges of the galloping search, through the search's summary cell and through step
+  // functions from one value for all keys to one a key.
+  for (const std::size_t n : {0, 1, 2, 3, 4, 5, 7, 8, 9, 16, 17, 100, 1000, 5000}) {
+    for (int round = 0; round < 6; ++round) {
+      const int lead = 1 + static_cast<int>(random() % 63);
+      const int spread = 1 + static_cast<int>(random() % lead);
+      std::vector<Key> keys(n);
+      for (Key& k : keys) {
+        k[0] = (Word{1} << lead) | (random() & ((Word{1} << spread) - 1));
+        k[1] = random();
+      }
+      std::sort(keys.begin(), keys.end());
+      const Word step = Word{1} << (random() % 64);
+      const auto cell = [](const Key& k) { return search::prefixCell(k.data(), 2, 7); };
+      const auto stepOf = [&](const Key& k) { return k[0] / step; };
+      const auto descending = [&](const Key& k) { return ~(k[0] / step); };
+      const auto each = [&](const auto& f) {
+        std::vector<std::pair<Word, std::size_t>> perKey, runs;
+        for (const Key& k : keys) {
+          if (perKey.empty() || perKey.back().first != f(k)) perKey.emplace_back(f(k), 0);
+          ++perKey.back().second;
+        }
+        search::countRuns(std::span<const Key>(keys), f, [&](Word v, std::size_t m) {
+          runs.emplace_back(v, m);
+        });
+        INFO("n " << n << " lead " << lead << " spread " << spread << " step " << step);
+        CHECK(runs == perKey);
+      };
+      each(cell);
+      each(stepOf);
+      each(descending);
+    }
+  }
 }
 
 TEST_CASE("the hash set refuses a growth its budget refuses and stays as it was") {

@@ -53,6 +53,7 @@
 #include "verifier/search/LimitGuard.h"
 #include "verifier/search/MemoryMargin.h"
 #include "verifier/search/ScratchVector.h"
+#include "verifier/search/SortedRuns.h"
 #include "verifier/search/WalkBack.h"
 
 namespace cairn::verifier {
@@ -211,9 +212,11 @@ class LayeredSearch {
     ByteStream stream;
   };
 
+  // The model reduces by symmetry (verifier/Model.h's optional structureOrbit()).
+  static constexpr bool kOrbits = requires(const Model& m, const Key& k) { m.structureOrbit(k); };
   // The orbit of a projection under the model's symmetry reduction; 1 without one.
   std::uint64_t structureOrbit(const Key& k) const {
-    if constexpr (requires { model_.structureOrbit(k); })
+    if constexpr (kOrbits)
       return model_.structureOrbit(k);
     else
       return 1;
@@ -913,14 +916,23 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   acc.count = u;
   if (!final) return;
 
-  std::uint64_t states = 0, orbitStates = 0;
-  for (std::size_t i = 0; i < u; ++i) {
-    if (i == 0 || !sameStructure(set[i - 1], set[i])) {
-      ++states;
-      orbitStates += structureOrbit(set[i]);
+  // The set is sorted and each key once: with the whole key as the projection and no symmetry,
+  // every key is a state of its own.
+  std::uint64_t states = u, orbitStates = u;
+  if (w_ < K || kOrbits) {
+    states = orbitStates = 0;
+    for (std::size_t i = 0; i < u; ++i) {
+      if (i == 0 || !sameStructure(set[i - 1], set[i])) {
+        ++states;
+        orbitStates += structureOrbit(set[i]);
+      }
     }
-    ++w.histogram[cellOf(set[i])];
   }
+  // cellOf is monotone in the key order: a look-up per run of one cell, not per key.
+  const auto cellOfKey = [&](const Key& k) { return cellOf(k); };
+  search::countRuns(set, cellOfKey, [&](std::uint32_t cell, std::size_t m) {
+    w.histogram[cell] += static_cast<std::uint32_t>(m);
+  });
   w.keys += u;
   w.states += states;
   w.orbitStates += orbitStates;
