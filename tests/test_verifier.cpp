@@ -915,6 +915,36 @@ TEST_CASE("sortKeys orders correlated keys with long shared runs as std::sort do
   checkCorrelatedSort<4>();
 }
 
+TEST_CASE("the one-word sort skips bits no key changes and orders as std::sort does") {
+  using Key = std::array<cairn::verifier::Word, 1>;
+  using cairn::verifier::Word;
+  std::mt19937_64 random(37);
+  // Keys that differ in a few groups of bits with constant runs between them, narrower and wider
+  // than a digit (1 to 40 bits), from the lowest bit to the highest, some groups a single bit:
+  // the digits placed over the groups alone must still cover every bit that differs.
+  for (std::size_t n : {64, 65, 300, 511, 512, 5000, 40000})
+    for (int round = 0; round < 12; ++round) {
+      Word groups = 0;
+      for (int g = 0, count = 1 + static_cast<int>(random() % 5); g < count; ++g) {
+        const int width = 1 + static_cast<int>(random() % 12);
+        const int lo = static_cast<int>(random() % (65 - width));
+        groups |= (width == 64 ? ~Word{0} : (Word{1} << width) - 1) << lo;
+      }
+      const Word fixed = random() & ~groups;
+      std::vector<Key> keys(n);
+      for (Key& k : keys) k[0] = fixed | (random() & groups);
+      if (round % 3 == 0)  // repeats
+        for (std::size_t i = 1; i < n; i += 3) keys[i] = keys[random() % i];
+      auto expected = keys;
+      std::sort(expected.begin(), expected.end());
+      std::vector<Key> buffer(n);
+      const Key* sorted = cairn::verifier::key_coding::sortKeysIn<1>(keys.data(), buffer.data(), n);
+      INFO("n " << n << ", groups " << std::hex << groups);
+      REQUIRE((sorted == keys.data() || sorted == buffer.data()));
+      CHECK(std::equal(expected.begin(), expected.end(), sorted));
+    }
+}
+
 TEST_CASE("sortKeysIn leaves the keys sorted in the array it returns, after an odd or even pass count") {
   using Key = std::array<cairn::verifier::Word, 1>;
   std::mt19937_64 random(31);

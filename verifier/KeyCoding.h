@@ -277,18 +277,90 @@ void sortWide(std::array<Word, K>* v, std::array<Word, K>* scratch, std::size_t 
   if (n > 1) sort_detail::sortWideInto<K>(v, scratch, n, true, 0, 0);
 }
 
+namespace sort_detail {
+
+// The digits of the one-word sort: the lowest bit of each, and their common width.
+struct DigitPlan {
+  int passes = 0;
+  int width = 0;
+  std::array<int, 8> lowest{};  // 64 bits in digits of 8
+};
+
+// How many digits of `width` bits cover the ones of `bits` from the lowest up, each starting at
+// the lowest one not yet covered (fewest digits: a greedy cover of points by intervals); their
+// lowest bits in `lowest` when given room.
+inline int coverDigits(Word bits, int width, int* lowest) {
+  int passes = 0;
+  while (bits != 0) {
+    const int lo = std::countr_zero(bits);
+    if (lowest != nullptr) lowest[passes] = lo;
+    ++passes;
+    bits = lo + width >= 64 ? 0 : bits & ~((Word{2} << (lo + width - 1)) - 1);
+  }
+  return passes;
+}
+
+// The fewest digits of at most `widest` bits that cover the bits in which keys differ, then the
+// narrowest width that needs no more of them (smaller counts beside the keys). Runs of bits that
+// no key changes are skipped: a bucket's keys are partial structures that grow together, and
+// some rows between the lowest and the highest that differ are full, or empty, in all of them.
+// \pre differ != 0; 8 <= widest <= 12
+inline DigitPlan planDigits(Word differ, int widest) {
+  DigitPlan plan;
+  plan.width = widest;
+  plan.passes = coverDigits(differ, widest, nullptr);
+  while (plan.width > 1 && coverDigits(differ, plan.width - 1, nullptr) == plan.passes)
+    --plan.width;
+  coverDigits(differ, plan.width, plan.lowest.data());
+  return plan;
+}
+
+// The least-significant-digit passes of the one-word sort, with P a constant so that the
+// counting loop is unrolled. Returns the array that holds the result.
+template <int P>
+std::array<Word, 1>* radixPasses(std::array<Word, 1>* v, std::array<Word, 1>* buffer,
+                                 std::size_t n, const DigitPlan& plan) {
+  using Key = std::array<Word, 1>;
+  const std::size_t radix = std::size_t{1} << plan.width;
+  const Word mask = radix - 1;
+  // P * radix is at most 5 * 4096: the digits are no wider than an even split of the span into
+  // P (which covers it too), so 64 bits take at most 6 of 11 bits, 7 of 10 or 8 of 8.
+  std::array<std::uint32_t, 5 * 4096> count;
+  std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(P * radix), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Word x = v[i][0];
+    for (int p = 0; p < P; ++p) ++count[p * radix + ((x >> plan.lowest[p]) & mask)];
+  }
+  Key* from = v;
+  Key* to = buffer;
+  for (int p = 0; p < P; ++p) {
+    std::uint32_t* c = count.data() + p * radix;
+    std::uint32_t sum = 0;
+    for (std::size_t d = 0; d < radix; ++d) {
+      const std::uint32_t x = c[d];
+      c[d] = sum;
+      sum += x;
+    }
+    const int shift = plan.lowest[p];
+    for (std::size_t i = 0; i < n; ++i) to[c[(from[i][0] >> shift) & mask]++] = from[i];
+    std::swap(from, to);
+  }
+  return from;
+}
+
+}  // namespace sort_detail
+
 // Sorts the n keys of `v`, with `buffer` (room for n keys) as scratch, and returns the array
 // that holds them sorted: `v`, or `buffer` when the one-word sort's last pass ended there (a
 // copy back would be one more pass over the keys). One-word keys: least-significant-digit radix
-// sort on the bits from the lowest to the highest in which the keys differ at all (a bucket's
-// keys share their leading bits), in digits of equal width, at most 12 bits (fewer for fewer
-// keys, so that the counts stay small beside the keys): on the `row` 7 x 7 square three or four
-// passes instead of five or six of a byte each, and only the digits used are counted. Wider
-// keys: sortWide, in `v`.
+// sort on the bits in which the keys differ at all (a bucket's keys share their leading bits),
+// in digits of equal width, at most 12 bits (fewer for fewer keys, so that the counts stay small
+// beside the keys), placed over those bits alone (sort_detail::planDigits): on the `row` 7 x 7
+// square three or four passes instead of five or six of a byte each, and only the digits used
+// are counted. Wider keys: sortWide, in `v`.
 template <std::size_t K>
 std::array<Word, K>* sortKeysIn(std::array<Word, K>* v, std::array<Word, K>* buffer,
                                 std::size_t n) {
-  using Key = std::array<Word, K>;
   if (n >= (std::size_t{1} << 32)) {  // beyond the 32-bit counts below
     std::sort(v, v + n, keyLess<K>);
     return v;
@@ -301,35 +373,18 @@ std::array<Word, K>* sortKeysIn(std::array<Word, K>* v, std::array<Word, K>* buf
     Word differ = 0;
     for (std::size_t i = 0; i < n; ++i) differ |= v[i][0] ^ v[0][0];
     if (differ == 0) return v;
-    const int lo = std::countr_zero(differ);
-    const int span = std::bit_width(differ) - lo;
     const int widest = std::clamp(static_cast<int>(std::bit_width(n)) - 1, 8, 12);
-    const int passes = (span + widest - 1) / widest;
-    const int width = (span + passes - 1) / passes;
-    const std::size_t radix = std::size_t{1} << width;
-    const Word mask = radix - 1;
-    // passes * radix is at most 5 * 4096 (60 bits in digits of 12), 6 * 2048 for 64 bits.
-    std::array<std::uint32_t, 5 * 4096> count;
-    std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(passes * radix), 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Word x = v[i][0] >> lo;
-      for (int p = 0; p < passes; ++p) ++count[p * radix + ((x >> (width * p)) & mask)];
+    const sort_detail::DigitPlan plan = sort_detail::planDigits(differ, widest);
+    switch (plan.passes) {
+      case 1: return sort_detail::radixPasses<1>(v, buffer, n, plan);
+      case 2: return sort_detail::radixPasses<2>(v, buffer, n, plan);
+      case 3: return sort_detail::radixPasses<3>(v, buffer, n, plan);
+      case 4: return sort_detail::radixPasses<4>(v, buffer, n, plan);
+      case 5: return sort_detail::radixPasses<5>(v, buffer, n, plan);
+      case 6: return sort_detail::radixPasses<6>(v, buffer, n, plan);
+      case 7: return sort_detail::radixPasses<7>(v, buffer, n, plan);
+      default: return sort_detail::radixPasses<8>(v, buffer, n, plan);
     }
-    Key* from = v;
-    Key* to = buffer;
-    for (int p = 0; p < passes; ++p) {
-      std::uint32_t* c = count.data() + p * radix;
-      std::uint32_t sum = 0;
-      for (std::size_t d = 0; d < radix; ++d) {
-        const std::uint32_t x = c[d];
-        c[d] = sum;
-        sum += x;
-      }
-      const int shift = lo + width * p;
-      for (std::size_t i = 0; i < n; ++i) to[c[(from[i][0] >> shift) & mask]++] = from[i];
-      std::swap(from, to);
-    }
-    return from;
   } else {
     sortWide<K>(v, buffer, n);
     return v;
