@@ -919,8 +919,8 @@ TEST_CASE("the one-word sort skips bits no key changes and orders as std::sort d
   using Key = std::array<cairn::verifier::Word, 1>;
   using cairn::verifier::Word;
   std::mt19937_64 random(37);
-  // Keys that differ in a few groups of bits with constant runs between them, narrower and wider
-  // than a digit (1 to 40 bits), from the lowest bit to the highest, some groups a single bit:
+  // Keys that differ in a few groups of 1 to 12 bits anywhere from the lowest bit to the highest
+  // (overlapping or apart), with constant runs of any length between them, some a single bit:
   // the digits placed over the groups alone must still cover every bit that differs.
   for (std::size_t n : {64, 65, 300, 511, 512, 5000, 40000})
     for (int round = 0; round < 12; ++round) {
