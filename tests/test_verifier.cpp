@@ -155,6 +155,22 @@ Verification verify(const ShapeMap& d, const std::string& rule, bool all, unsign
   return explore(d, *rules, rule, o);
 }
 
+// Two searches of one state space that must agree in everything but time and memory: counts,
+// layer widths, violations, verdict and counterexample.
+void checkSameVerification(const Verification& a, const Verification& b) {
+  CHECK(a.stats.states == b.stats.states);
+  CHECK(a.stats.transitions == b.stats.transitions);
+  CHECK(a.stats.layerStates == b.stats.layerStates);
+  CHECK(a.stats.violations == b.stats.violations);
+  CHECK(a.verdict == b.verdict);
+  REQUIRE(a.counterexample.has_value() == b.counterexample.has_value());
+  if (a.counterexample) {
+    CHECK(a.counterexample->kind == b.counterexample->kind);
+    CHECK(a.counterexample->trace == b.counterexample->trace);
+    CHECK(a.counterexample->structure == b.counterexample->structure);
+  }
+}
+
 std::string describe(const ShapeMap& d) {
   std::ostringstream out;
   for (Cell c : d.cells()) out << toString(c) << " ";
@@ -448,18 +464,7 @@ void checkInlinedSearch(const ShapeMap& d, bool all, unsigned threads) {
   o.maxStates = 300000;  // checked between layers: both searches stop at the same one
   const std::optional<Verification> own = inlined->verifyInlined(K, d, masks, o);
   REQUIRE(own.has_value());
-  const Verification ref = verifyModel(d, masks, *rules, StructureModel<K>(masks, *rules), o);
-  CHECK(own->stats.states == ref.stats.states);
-  CHECK(own->stats.transitions == ref.stats.transitions);
-  CHECK(own->stats.layerStates == ref.stats.layerStates);
-  CHECK(own->stats.violations == ref.stats.violations);
-  CHECK(own->verdict == ref.verdict);
-  REQUIRE(own->counterexample.has_value() == ref.counterexample.has_value());
-  if (ref.counterexample) {
-    CHECK(own->counterexample->kind == ref.counterexample->kind);
-    CHECK(own->counterexample->trace == ref.counterexample->trace);
-    CHECK(own->counterexample->structure == ref.counterexample->structure);
-  }
+  checkSameVerification(*own, verifyModel(d, masks, *rules, StructureModel<K>(masks, *rules), o));
 }
 
 }  // namespace
@@ -499,11 +504,7 @@ TEST_CASE("results do not depend on the number of threads, layers wide enough to
   REQUIRE(*std::max_element(one.stats.layerStates.begin(), one.stats.layerStates.end()) > 20000);
   for (unsigned threads : {2u, 3u}) {
     INFO(threads << " threads");
-    const Verification v = verify(d, "row", true, threads);
-    CHECK(v.stats.states == one.stats.states);
-    CHECK(v.stats.transitions == one.stats.transitions);
-    CHECK(v.stats.layerStates == one.stats.layerStates);
-    CHECK(v.verdict == one.verdict);
+    checkSameVerification(verify(d, "row", true, threads), one);
   }
 }
 
@@ -514,15 +515,7 @@ TEST_CASE("results do not depend on the number of threads") {
       INFO(rule << (all ? " explore-all" : ""));
       const Verification one = verify(d, rule, all, 1), two = verify(d, rule, all, 2),
                          three = verify(d, rule, all, 3);
-      for (const Verification* v : {&two, &three}) {
-        CHECK(v->stats.states == one.stats.states);
-        CHECK(v->stats.transitions == one.stats.transitions);
-        CHECK(v->stats.violations == one.stats.violations);
-        CHECK(v->verdict == one.verdict);
-        CHECK(v->counterexample.has_value() == one.counterexample.has_value());
-        if (v->counterexample && one.counterexample)
-          CHECK(v->counterexample->trace == one.counterexample->trace);
-      }
+      for (const Verification* v : {&two, &three}) checkSameVerification(*v, one);
     }
 }
 
