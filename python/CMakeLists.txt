@@ -36,7 +36,9 @@ endforeach()
 set(CAIRN_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 # NO_EXTRAS: no link-time optimisation of the whole module (CI's time budget).
 pybind11_add_module(_cairn MODULE NO_EXTRAS cairn_module.cpp)
-target_link_libraries(_cairn PRIVATE cairn_service)
+# The drop planner linked in (planner/CMakeLists.txt): an import pays OMPL's libraries either way,
+# and the module then needs no path to a second shared object.
+target_link_libraries(_cairn PRIVATE cairn_service cairn_drops_linked)
 target_compile_options(_cairn PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
 target_compile_definitions(_cairn PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
 # Only PyInit__cairn leaves the module: the static libraries' symbols (and CaDiCaL's, built as

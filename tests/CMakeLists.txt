@@ -10,7 +10,7 @@ foreach(src ${CAIRN_TESTS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   # The code under test is the libraries', built as configured (top-level CMakeLists.txt).
   target_compile_options(${name} PRIVATE ${CAIRN_LIGHT_OPTIMIZATION})
-  target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_planner cairn_reports cairn_service
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 cairn_geometry cairn_verifier cairn_planner cairn_drops_linked cairn_reports cairn_service
                         nlohmann_json::nlohmann_json Threads::Threads)
   # Tests find the binary and the shape library through these, never through the working dir.
   target_compile_definitions(${name} PRIVATE
@@ -52,3 +52,11 @@ target_sources(test_rule_plugin PRIVATE rules/EastNorth.cpp)
 # No rule-set or algorithm name is compared outside its own files (the script says which).
 add_test(NAME "lint: no rule-set or algorithm name comparisons outside their own files"
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_name_comparisons.sh ${PROJECT_SOURCE_DIR})
+
+# The binary's module loader (tools/FeatureModule.cpp) against the drop planner's module
+# (planner/CMakeLists.txt), compared with the linked planner.
+target_sources(test_feature_modules PRIVATE ${PROJECT_SOURCE_DIR}/tools/FeatureModule.cpp)
+target_compile_definitions(test_feature_modules PRIVATE CAIRN_MODULE_DIR="."
+                           CAIRN_DROPS_MODULE_PATH="$<TARGET_FILE:cairn_drops>")
+target_link_libraries(test_feature_modules PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(test_feature_modules cairn_drops)

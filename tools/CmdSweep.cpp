@@ -192,7 +192,7 @@ int runSweep(const SweepCliOptions& o) {
     throw InputError("--mpi", 0, 0,
                      "this cairn was built without MPI (configure with -DCAIRN_MPI=ON, Debian "
                      "packages openmpi-bin and libopenmpi-dev)");
-  if (o.mpi && !mpi::started()) throw InputError("--mpi", 0, 0, "MPI did not start");
+  if (o.mpi) mpi::requireStarted();
   // Every rank checks the options alike, so a bad one ends every rank with the same error.
   SweepRequest request = sweepRequest(o.minCells, o.maxCells, o.rules, o.variant, o.holes,
                                       o.threads, o.timeLimit);

@@ -185,8 +185,7 @@ void checkDistributedOptions(const VerifyOptions& o) {
     throw InputError("--mpi", 0, 0,
                      "this cairn was built without MPI (configure with -DCAIRN_MPI=ON, Debian "
                      "packages openmpi-bin and libopenmpi-dev)");
-  if (o.mpi && !mpi::started())
-    throw InputError("--mpi", 0, 0, "MPI did not start");
+  if (o.mpi) mpi::requireStarted();
   if (o.robots > 0) {
     // The robot-level search spreads over ranks but keeps no checkpoints.
     if (!o.checkpoint.empty() || o.resumeGiven)

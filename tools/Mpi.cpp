@@ -3,20 +3,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <climits>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <iostream>
-#include <memory>
 #include <stdexcept>
 
-#if CAIRN_HAVE_MPI
-// The C interface only: Open MPI's deprecated C++ bindings are not used.
-#define OMPI_SKIP_MPICXX 1
-#define MPICH_SKIP_MPICXX 1
-#include <mpi.h>
-#endif
+#include "geometry/InputError.h"
+#include "tools/FeatureModule.h"
+#include "tools/MpiBackend.h"
 
 namespace cairn::tools::mpi {
 namespace {
@@ -27,9 +23,21 @@ namespace {
   return false;
 }
 
-bool& startedFlag() {
-  static bool flag = false;
-  return flag;
+// The module's table once startIfAsked() has loaded it and started MPI; null otherwise.
+const MpiBackend*& backend() {
+  static const MpiBackend* table = nullptr;
+  return table;
+}
+
+verifier::Communicator*& worldPtr() {
+  static verifier::Communicator* w = nullptr;
+  return w;
+}
+
+// Why --mpi was asked for and MPI did not start (the module could not be loaded).
+std::exception_ptr& startFailure() {
+  static std::exception_ptr failure;
+  return failure;
 }
 
 // The standard error this rank was started with (before /dev/null replaced it on ranks > 0).
@@ -39,133 +47,40 @@ int& originalStderr() {
 }
 
 #if CAIRN_HAVE_MPI
-
-int toCount(std::size_t n) {
-  if (n > static_cast<std::size_t>(INT_MAX))
-    throw std::length_error("an MPI message of more than 2 GB (" + std::to_string(n) +
-                            " bytes); run on more ranks");
-  return static_cast<int>(n);
+const MpiBackend& load() {
+  using Entry = const MpiBackend* (*)();
+  const auto entry = reinterpret_cast<Entry>(
+      openModuleEntry("--mpi", CAIRN_MPI_MODULE, kMpiBackendEntry, /*global=*/true));
+  const MpiBackend* table = entry();
+  if (!table || table->abi != kMpiBackendAbi || !table->start || !table->finish ||
+      !table->ranksOnThisMachine || !table->abort)
+    throw ModuleUnavailable(std::string("the module for --mpi, ") + CAIRN_MPI_MODULE +
+                            ", belongs to another build of cairn; reinstall or rebuild it");
+  return *table;
 }
-
-class MpiCommunicator final : public verifier::Communicator {
- public:
-  MpiCommunicator() {
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
-    // Point-to-point messages on a communicator of their own, so that no tag of theirs can
-    // match a message of anything else on MPI_COMM_WORLD.
-    MPI_Comm_dup(MPI_COMM_WORLD, &messages_);
-  }
-  ~MpiCommunicator() override { MPI_Comm_free(&messages_); }
-  MpiCommunicator(const MpiCommunicator&) = delete;
-  MpiCommunicator& operator=(const MpiCommunicator&) = delete;
-  int rank() const override { return rank_; }
-  int size() const override { return size_; }
-  void sum(std::span<std::uint64_t> v) override {
-    MPI_Allreduce(MPI_IN_PLACE, v.data(), toCount(v.size()), MPI_UINT64_T, MPI_SUM,
-                  MPI_COMM_WORLD);
-  }
-  void max(std::span<std::uint64_t> v) override {
-    MPI_Allreduce(MPI_IN_PLACE, v.data(), toCount(v.size()), MPI_UINT64_T, MPI_MAX,
-                  MPI_COMM_WORLD);
-  }
-  void allToAll(const std::vector<std::vector<std::uint8_t>>& send,
-                std::vector<std::uint8_t>& recv, std::vector<std::size_t>& from) override {
-    const auto n = static_cast<std::size_t>(size_);
-    std::vector<int> sendCounts(n), sendAt(n), recvCounts(n), recvAt(n);
-    std::vector<std::uint8_t> flat;
-    for (std::size_t r = 0; r < n; ++r) {
-      sendAt[r] = toCount(flat.size());
-      sendCounts[r] = toCount(send[r].size());
-      flat.insert(flat.end(), send[r].begin(), send[r].end());
-      if (static_cast<int>(r) != rank_) bytesSent_ += send[r].size();
-    }
-    toCount(flat.size());
-    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    from.assign(n + 1, 0);
-    for (std::size_t r = 0; r < n; ++r) from[r + 1] = from[r] + static_cast<std::size_t>(recvCounts[r]);
-    for (std::size_t r = 0; r < n; ++r) recvAt[r] = toCount(from[r]);
-    recv.resize(from[n]);
-    MPI_Alltoallv(flat.data(), sendCounts.data(), sendAt.data(), MPI_BYTE, recv.data(),
-                  recvCounts.data(), recvAt.data(), MPI_BYTE, MPI_COMM_WORLD);
-  }
-  std::vector<std::vector<std::uint8_t>> allGather(std::span<const std::uint8_t> mine) override {
-    return collect(mine, true);
-  }
-  std::vector<std::vector<std::uint8_t>> gather(std::span<const std::uint8_t> mine) override {
-    return collect(mine, false);
-  }
-  void send(int to, std::span<const std::uint8_t> bytes) override {
-    MPI_Send(bytes.data(), toCount(bytes.size()), MPI_BYTE, to, 0, messages_);
-    if (to != rank_) bytesSent_ += bytes.size();
-  }
-  bool poll(int& from, std::vector<std::uint8_t>& bytes) override {
-    int arrived = 0;
-    MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, 0, messages_, &arrived, &status);
-    if (!arrived) return false;
-    int count = 0;
-    MPI_Get_count(&status, MPI_BYTE, &count);
-    bytes.resize(static_cast<std::size_t>(count));
-    from = status.MPI_SOURCE;
-    MPI_Recv(bytes.data(), count, MPI_BYTE, from, 0, messages_, MPI_STATUS_IGNORE);
-    return true;
-  }
-
- private:
-  std::vector<std::vector<std::uint8_t>> collect(std::span<const std::uint8_t> mine, bool all) {
-    const auto n = static_cast<std::size_t>(size_);
-    int count = toCount(mine.size());
-    std::vector<int> counts(n), at(n);
-    if (all)
-      MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    else
-      MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::size_t total = 0;
-    for (std::size_t r = 0; r < n; ++r) {
-      at[r] = toCount(total);
-      total += static_cast<std::size_t>(counts[r]);
-    }
-    std::vector<std::uint8_t> flat(all || rank_ == 0 ? total : 0);
-    if (all || rank_ != 0) bytesSent_ += mine.size() * (all ? n - 1 : 1);
-    if (all)
-      MPI_Allgatherv(mine.data(), count, MPI_BYTE, flat.data(), counts.data(), at.data(),
-                     MPI_BYTE, MPI_COMM_WORLD);
-    else
-      MPI_Gatherv(mine.data(), count, MPI_BYTE, flat.data(), counts.data(), at.data(), MPI_BYTE,
-                  0, MPI_COMM_WORLD);
-    std::vector<std::vector<std::uint8_t>> out;
-    if (!all && rank_ != 0) return out;
-    for (std::size_t r = 0; r < n; ++r)
-      out.emplace_back(flat.begin() + at[r], flat.begin() + at[r] + counts[r]);
-    return out;
-  }
-  int rank_ = 0, size_ = 1;
-  MPI_Comm messages_ = MPI_COMM_NULL;
-};
-
-std::unique_ptr<MpiCommunicator>& worldPtr() {
-  static std::unique_ptr<MpiCommunicator> w;
-  return w;
-}
-
 #endif
 
 }  // namespace
 
 bool available() { return CAIRN_HAVE_MPI != 0; }
 
-bool started() { return startedFlag(); }
+bool started() { return backend() != nullptr; }
 
 #if CAIRN_HAVE_MPI
 
 void startIfAsked(int* argc, char*** argv) {
   if (!asked(*argc, *argv)) return;
-  // Funneled: `sweep --mpi` verifies on threads while the main thread alone talks MPI.
-  int provided = 0;
-  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
-  startedFlag() = true;
-  worldPtr() = std::make_unique<MpiCommunicator>();
+  // Nothing here may throw (main has not reached its handlers yet): a module that does not load
+  // is reported by requireStarted(), when the command checks its options.
+  const MpiBackend* table = nullptr;
+  try {
+    table = &load();
+  } catch (...) {
+    startFailure() = std::current_exception();
+    return;
+  }
+  worldPtr() = table->start(argc, argv);
+  backend() = table;
   if (worldPtr()->rank() != 0) {
     std::fflush(stdout);
     std::fflush(stderr);
@@ -179,50 +94,46 @@ void startIfAsked(int* argc, char*** argv) {
   }
 }
 
-verifier::Communicator& world() { return *worldPtr(); }
-
-void finish() {
-  if (!startedFlag()) return;
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(stdout);
-  std::fflush(stderr);
-  worldPtr().reset();
-  MPI_Finalize();
-  startedFlag() = false;
-}
-
-int ranksOnThisMachine() {
-  MPI_Comm local;
-  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &local);
-  int n = 1;
-  MPI_Comm_size(local, &n);
-  MPI_Comm_free(&local);
-  return n;
-}
-
-void abortAll(int code, const std::string& message) {
-  const std::string line =
-      "cairn: rank " + std::to_string(worldPtr()->rank()) + ": " + message + "\n";
-  if (::write(originalStderr(), line.data(), line.size()) < 0) {
-    // Nothing else to tell: the abort below ends the run either way.
-  }
-  MPI_Abort(MPI_COMM_WORLD, code);
-  std::_Exit(code);
-}
-
 #else
 
 void startIfAsked(int*, char***) {}
 
-int ranksOnThisMachine() { return 1; }
-
-void abortAll(int code, const std::string&) { std::_Exit(code); }
-
-verifier::Communicator& world() { throw std::logic_error("cairn was built without MPI"); }
-
-void finish() {}
-
 #endif
+
+void requireStarted() {
+  if (started()) return;
+  if (startFailure()) std::rethrow_exception(startFailure());
+  throw InputError("--mpi", 0, 0, "MPI did not start");
+}
+
+verifier::Communicator& world() {
+  if (!started()) throw std::logic_error("MPI was not started");
+  return *worldPtr();
+}
+
+void finish() {
+  if (!started()) return;
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  worldPtr() = nullptr;
+  backend()->finish();
+  backend() = nullptr;
+}
+
+int ranksOnThisMachine() { return started() ? backend()->ranksOnThisMachine() : 1; }
+
+void abortAll(int code, const std::string& message) {
+  if (started()) {
+    const std::string line =
+        "cairn: rank " + std::to_string(worldPtr()->rank()) + ": " + message + "\n";
+    if (::write(originalStderr(), line.data(), line.size()) < 0) {
+      // Nothing else to tell: the abort below ends the run either way.
+    }
+    backend()->abort(code);
+  }
+  std::_Exit(code);
+}
 
 }  // namespace cairn::tools::mpi

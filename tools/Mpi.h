@@ -2,7 +2,7 @@
 // Open MPI for `verify --mpi` and `sweep --mpi` (README, "Beyond one machine"). MPI is started
 // only when the command line holds --mpi, so a run without it never touches MPI (no MPI_Init,
 // nothing for a user or a test to notice); under mpirun every rank runs the same command, rank 0
-// alone prints.
+// alone prints. Open MPI itself is in a module (tools/MpiBackend.h) that only --mpi loads.
 
 #include <string>
 
@@ -19,6 +19,10 @@ void startIfAsked(int* argc, char*** argv);
 
 // Whether startIfAsked() started MPI.
 bool started();
+
+// For a command run with --mpi: returns when MPI started; otherwise throws why not (the
+// ModuleUnavailable of tools/FeatureModule.h when its module did not load, else an InputError).
+void requireStarted();
 
 // The ranks of mpirun (MPI_COMM_WORLD). \pre started()
 verifier::Communicator& world();

@@ -17,6 +17,7 @@
 #include "service/BlockingIo.h"
 #include "tools/Command.h"
 #include "tools/CommandSupport.h"
+#include "tools/FeatureModule.h"
 #include "tools/Mpi.h"
 #include "tools/OptionChecks.h"
 #include "tools/Signals.h"
@@ -200,6 +201,10 @@ int runCairn(int argc, char** argv) {
     return inputError(json, "input", error.what(), &error);
   } catch (const cairn::tools::InterruptedWhileBlocked& e) {
     return interruptedWhileBlocked(json, chosen, e);
+  } catch (const ModuleUnavailable& e) {
+    // A module of this cairn is missing or broken (tools/FeatureModule.h): the installation,
+    // not the input, is at fault; still one error document and exit code 2.
+    return inputError(json, "environment", e.what(), nullptr);
   } catch (const std::bad_alloc&) {
     return outOfMemory(json, chosen);
   } catch (const std::invalid_argument& e) {
