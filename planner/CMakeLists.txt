@@ -32,11 +32,15 @@ set_target_properties(cairn_drops_linked PROPERTIES POSITION_INDEPENDENT_CODE ON
 # the robot model): those hold no process-wide state, and the one flag that does, the interrupt,
 # comes from the caller. The static libraries' symbols stay inside it (--exclude-libs); it is
 # opened RTLD_LOCAL, so nothing outside binds to what else it exports. An undefined symbol
-# fails the link, not the first drop.
+# fails the link, not the first drop; not under the sanitizers, whose runtime only the program
+# that loads the module holds (clang).
 add_library(cairn_drops MODULE drops/OmplDropPlanner.cpp drops/DropPlannerEntry.cpp)
 target_include_directories(cairn_drops SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn_drops PRIVATE cairn_planner ${OMPL_LIBRARIES} Boost::boost)
-target_link_options(cairn_drops PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_link_options(cairn_drops PRIVATE -Wl,--exclude-libs,ALL)
+if(NOT (CAIRN_SANITIZE OR CAIRN_FUZZ))
+  target_link_options(cairn_drops PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(cairn_drops PROPERTIES PREFIX "" OUTPUT_NAME cairn-drops
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The module links the static libraries below it into a shared object: position-independent code,

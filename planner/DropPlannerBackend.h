@@ -3,8 +3,8 @@
 // as a table of functions, so that a program can either link it in or load it on first use from
 // a module of its own (OMPL, ODE and Boost's libraries then load only for a command that plans a
 // drop; every other command starts without them). Each program that calls DropPlanner.h defines
-// dropPlannerBackend() once: the tests and the Python module link cairn_drops_linked
-// (planner/drops/LinkedDropPlanner.cpp), the `cairn` binary loads its module
+// dropPlannerBackend() once: the tests, the benchmarks and the Python module link
+// cairn_drops_linked (planner/drops/LinkedDropPlanner.cpp), the `cairn` binary loads its module
 // (tools/DropPlannerModule.cpp).
 
 #include <atomic>
@@ -26,11 +26,13 @@ struct DropPlannerBackend {
                                   double spacing) = nullptr;
 };
 
-// A value that changes when the types the table passes change size (it is compared within one
-// build's binaries, so sizes are what a stale module would get wrong).
+// The table's version (raised when its functions change) and the sizes of the types it passes,
+// which a module left over from another build would get wrong; compared within one build's
+// binaries.
 constexpr unsigned dropPlannerAbi() {
-  return static_cast<unsigned>(1000000u * 1u + 1000u * sizeof(DropRequest) +
-                               sizeof(DropResult) + 7u * sizeof(RobotModel) + 13u * sizeof(Pose));
+  constexpr unsigned kVersion = 1;
+  return static_cast<unsigned>(kVersion + 16u * (sizeof(DropRequest) + 3u * sizeof(DropResult) +
+                                                 7u * sizeof(RobotModel) + 13u * sizeof(Pose)));
 }
 
 // The table of the OMPL implementation, from the translation unit that includes OMPL.

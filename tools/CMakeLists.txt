@@ -33,7 +33,9 @@ if(CAIRN_HAVE_MPI)
   target_include_directories(cairn_mpi PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(cairn_mpi PRIVATE MPI::MPI_CXX)
   target_compile_options(cairn_mpi PRIVATE -fvisibility=hidden ${CAIRN_LIGHT_OPTIMIZATION})
-  target_link_options(cairn_mpi PRIVATE -Wl,--no-undefined)
+  if(NOT (CAIRN_SANITIZE OR CAIRN_FUZZ))  # as for cairn_drops (planner/CMakeLists.txt)
+    target_link_options(cairn_mpi PRIVATE -Wl,--no-undefined)
+  endif()
   # Open MPI's libraries live outside the system's folders on Debian: the module carries their
   # run path (and no empty entry, which the loader would read as the current directory).
   set_target_properties(cairn_mpi PROPERTIES PREFIX "" OUTPUT_NAME cairn-mpi
