@@ -47,9 +47,9 @@ if(CAIRN_HAVE_MPI)
 endif()
 target_compile_definitions(cairn PRIVATE CAIRN_HAVE_MPI=${CAIRN_HAVE_MPI})
 # The binary in the build tree and the installed one carry the same run path: the directories of
-# the shared libraries it links outside the system's (none now that Open MPI is in its module). Otherwise CMake pads
-# the build tree's run path with an empty entry, room for the install step to rewrite it in
-# place, and the loader reads an empty entry as the current directory: a library file planted
-# where build/cairn was started from would be loaded.
+# the shared libraries it links outside the system's (Open MPI's folder is the module's alone,
+# above). Otherwise CMake pads the build tree's run path with an empty entry, room for the install
+# step to rewrite it in place, and the loader reads an empty entry as the current directory: a
+# library file planted where build/cairn was started from would be loaded.
 set_target_properties(cairn PROPERTIES BUILD_WITH_INSTALL_RPATH TRUE
                                        INSTALL_RPATH_USE_LINK_PATH TRUE)
