@@ -417,6 +417,79 @@ TEMPLATE_TEST_CASE("the hash set's insertAllInto writes what it adds, as a drain
   CHECK(std::equal(keys.begin(), keys.begin() + 32, added.begin()));
 }
 
+// An onAdd for insertAllInto that keeps what it is given, by value as the loop's copy is.
+template <class Key>
+struct AddedLog {
+  std::vector<Key>* log;
+  std::size_t calls = 0;
+  void operator()(const Key& k) {
+    log->push_back(k);
+    ++calls;
+  }
+};
+
+TEMPLATE_TEST_CASE("the hash set's insertAllInto hands each key it adds to onAdd, as it writes them",
+                   "", Width<1>, Width<3>) {
+  constexpr std::size_t K = TestType::value;
+  using Traits = search::WordKeys<K>;
+  using Key = typename Traits::Key;
+  std::mt19937_64 random(11);
+  search::HashSet<Traits> set;
+  RecordingBudget budget;
+  // Buckets that grow the table (into new storage, then into storage it has) and that do not.
+  for (const std::size_t n : {0, 1, 64, 700, 20000, 50, 9000, 30000}) {
+    std::vector<Key> keys;
+    const std::size_t values = std::max<std::size_t>(1, n / 2);
+    while (keys.size() < n) {
+      Key k{};
+      k[random() % K] = random() % values + 1;
+      keys.push_back(k);
+      if (random() % 3 == 0 && keys.size() < n) keys.push_back(keys[random() % keys.size()]);
+    }
+    REQUIRE(set.reset(64, budget));
+    std::vector<Key> added(n + 1), logged;
+    AddedLog<Key> log{&logged};
+    key_coding::KeySpread<K> spread;
+    Key* end = added.data();
+    for (std::size_t from = 0; from < n; from += 512) {
+      const std::size_t m = std::min<std::size_t>(512, n - from);
+      end = set.insertAllInto(std::span<const Key>(keys.data() + from, m), end, budget, log);
+      REQUIRE(end != nullptr);
+    }
+    // Again, gathering the spread of what it adds (only one-word keys have one).
+    REQUIRE(set.reset(64, budget));
+    Key* again = added.data();
+    for (std::size_t from = 0; from < n; from += 512) {
+      const std::size_t m = std::min<std::size_t>(512, n - from);
+      again = set.insertAllInto(std::span<const Key>(keys.data() + from, m), again, budget, spread);
+      REQUIRE(again != nullptr);
+    }
+    added.resize(static_cast<std::size_t>(end - added.data()));
+    INFO("n " << n);
+    CHECK(again == end);
+    CHECK(logged == added);
+    CHECK(log.calls == added.size());
+    CHECK(set.size() == added.size());
+    if constexpr (K == 1) {
+      Word differ = 0;
+      for (const Key& k : added) differ |= k[0] ^ added[0][0];
+      CHECK(spread.bits() == differ);
+    }
+  }
+  // A refused growth: onAdd has seen exactly the keys written before it.
+  search::HashSet<Traits> small;
+  RecordingBudget tight;
+  tight.keptLimit = 64 * sizeof(Key);
+  REQUIRE(small.reset(64, tight));
+  std::vector<Key> keys;
+  for (std::size_t i = 0; i < 40; ++i) keys.push_back(wordKey<K>(i, K - 1));
+  std::vector<Key> added(keys.size()), logged;
+  AddedLog<Key> log{&logged};
+  CHECK(small.insertAllInto(std::span<const Key>(keys), added.data(), tight, log) == nullptr);
+  CHECK(log.calls == 32);
+  CHECK(std::equal(keys.begin(), keys.begin() + 32, logged.begin(), logged.end()));
+}
+
 TEST_CASE("countRuns gives each value of a monotone function the count one call a key gives") {
   std::mt19937_64 random(11);
   using Key = std::array<Word, 2>;

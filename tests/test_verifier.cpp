@@ -1015,6 +1015,46 @@ TEST_CASE("the one-word sort skips bits no key changes and orders as std::sort d
     }
 }
 
+TEST_CASE("sortKeysIn with the spread gathered by its caller sorts as the one that gathers it") {
+  using cairn::verifier::Word;
+  namespace kc = cairn::verifier::key_coding;
+  using Key = std::array<Word, 1>;
+  std::mt19937_64 random(41);
+  // As the deduplication gathers it: one key at a time, in any order, repeats included.
+  for (std::size_t n : {0, 1, 2, 63, 64, 65, 1000, 5000, 30000})
+    for (int round = 0; round < 8; ++round) {
+      Word groups = 0;
+      for (int g = 0, count = 1 + static_cast<int>(random() % 4); g < count; ++g) {
+        const int width = 1 + static_cast<int>(random() % 14);
+        groups |= ((Word{1} << width) - 1) << (random() % (65 - width));
+      }
+      const Word fixed = random() & ~groups;
+      std::vector<Key> keys(n);
+      for (Key& k : keys) k[0] = fixed | (random() & groups);
+      kc::KeySpread<1> spread;
+      for (std::size_t i = 0; i < 2 * n; ++i) spread(keys[random() % n]);
+      for (const Key& k : keys) spread(k);
+      auto gathered = keys, expected = keys;
+      std::vector<Key> buffer(n), buffer2(n);
+      const Key* own = kc::sortKeysIn<1>(keys.data(), buffer.data(), n);
+      const Key* given = kc::sortKeysIn<1>(gathered.data(), buffer2.data(), n, spread);
+      std::sort(expected.begin(), expected.end());
+      INFO("n " << n << ", groups " << std::hex << groups);
+      CHECK(std::equal(expected.begin(), expected.end(), own));
+      CHECK(std::equal(expected.begin(), expected.end(), given));
+    }
+  // Wider keys have no spread: the sort finds its own differences.
+  using Key3 = std::array<Word, 3>;
+  std::vector<Key3> wide(3000);
+  for (Key3& k : wide) k = {random() % 5, random() % 7, random()};
+  auto expected = wide;
+  std::sort(expected.begin(), expected.end());
+  std::vector<Key3> buffer(wide.size());
+  const Key3* sorted =
+      kc::sortKeysIn<3>(wide.data(), buffer.data(), wide.size(), kc::KeySpread<3>{});
+  CHECK(std::equal(expected.begin(), expected.end(), sorted));
+}
+
 TEST_CASE("sortKeysIn leaves the keys sorted in the array it returns, after an odd or even pass count") {
   using Key = std::array<cairn::verifier::Word, 1>;
   std::mt19937_64 random(31);

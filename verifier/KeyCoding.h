@@ -350,6 +350,52 @@ std::array<Word, 1>* radixPasses(std::array<Word, 1>* v, std::array<Word, 1>* bu
 
 }  // namespace sort_detail
 
+// The bits in which keys differ, gathered one key at a time: for one-word keys, the bits that are
+// set in some key and clear in another, which is where sortKeysIn() places its digits. A caller
+// that has each key in hand anyway (the deduplication, as it adds a key) gathers them there and
+// passes them to the sort, which then needs no pass of its own over the keys to find them.
+// Empty for wider keys, whose sort finds its own differences range by range.
+template <std::size_t K>
+struct KeySpread {
+  void operator()(const std::array<Word, K>&) {}
+};
+template <>
+struct KeySpread<1> {
+  Word any = 0, all = ~Word{0};
+  void operator()(const std::array<Word, 1>& k) {
+    any |= k[0];
+    all &= k[0];
+  }
+  // The bits of the keys seen so far in which two of them differ (0 for fewer than two).
+  Word bits() const { return any & ~all; }
+};
+
+namespace sort_detail {
+
+// sortKeysIn() of one-word keys whose differing bits (KeySpread<1>::bits()) are `differ`.
+inline std::array<Word, 1>* sortOneWord(std::array<Word, 1>* v, std::array<Word, 1>* buffer,
+                                        std::size_t n, Word differ) {
+  if (n < 64) {
+    std::sort(v, v + n, keyLess<1>);
+    return v;
+  }
+  if (differ == 0) return v;
+  const int widest = std::clamp(static_cast<int>(std::bit_width(n)) - 1, 8, 12);
+  const DigitPlan plan = planDigits(differ, widest);
+  switch (plan.passes) {
+    case 1: return radixPasses<1>(v, buffer, n, plan);
+    case 2: return radixPasses<2>(v, buffer, n, plan);
+    case 3: return radixPasses<3>(v, buffer, n, plan);
+    case 4: return radixPasses<4>(v, buffer, n, plan);
+    case 5: return radixPasses<5>(v, buffer, n, plan);
+    case 6: return radixPasses<6>(v, buffer, n, plan);
+    case 7: return radixPasses<7>(v, buffer, n, plan);
+    default: return radixPasses<8>(v, buffer, n, plan);
+  }
+}
+
+}  // namespace sort_detail
+
 // Sorts the n keys of `v`, with `buffer` (room for n keys) as scratch, and returns the array
 // that holds them sorted: `v`, or `buffer` when the one-word sort's last pass ended there (a
 // copy back would be one more pass over the keys). One-word keys: least-significant-digit radix
@@ -358,37 +404,31 @@ std::array<Word, 1>* radixPasses(std::array<Word, 1>* v, std::array<Word, 1>* bu
 // beside the keys), placed over those bits alone (sort_detail::planDigits): on the `row` 7 x 7
 // square three or four passes instead of five or six of a byte each, and only the digits used
 // are counted. Wider keys: sortWide, in `v`.
+// The caller gathers the keys' spread (KeySpread). \pre `spread` has seen each of the n keys (in
+// any order, repeats allowed) and no other key.
 template <std::size_t K>
 std::array<Word, K>* sortKeysIn(std::array<Word, K>* v, std::array<Word, K>* buffer,
-                                std::size_t n) {
+                                std::size_t n, const KeySpread<K>& spread) {
   if (n >= (std::size_t{1} << 32)) {  // beyond the 32-bit counts below
     std::sort(v, v + n, keyLess<K>);
     return v;
   }
   if constexpr (K == 1) {
-    if (n < 64) {
-      std::sort(v, v + n, keyLess<K>);
-      return v;
-    }
-    Word differ = 0;
-    for (std::size_t i = 0; i < n; ++i) differ |= v[i][0] ^ v[0][0];
-    if (differ == 0) return v;
-    const int widest = std::clamp(static_cast<int>(std::bit_width(n)) - 1, 8, 12);
-    const sort_detail::DigitPlan plan = sort_detail::planDigits(differ, widest);
-    switch (plan.passes) {
-      case 1: return sort_detail::radixPasses<1>(v, buffer, n, plan);
-      case 2: return sort_detail::radixPasses<2>(v, buffer, n, plan);
-      case 3: return sort_detail::radixPasses<3>(v, buffer, n, plan);
-      case 4: return sort_detail::radixPasses<4>(v, buffer, n, plan);
-      case 5: return sort_detail::radixPasses<5>(v, buffer, n, plan);
-      case 6: return sort_detail::radixPasses<6>(v, buffer, n, plan);
-      case 7: return sort_detail::radixPasses<7>(v, buffer, n, plan);
-      default: return sort_detail::radixPasses<8>(v, buffer, n, plan);
-    }
+    return sort_detail::sortOneWord(v, buffer, n, spread.bits());
   } else {
     sortWide<K>(v, buffer, n);
     return v;
   }
+}
+
+// sortKeysIn() that gathers the spread itself, in a pass over the keys.
+template <std::size_t K>
+std::array<Word, K>* sortKeysIn(std::array<Word, K>* v, std::array<Word, K>* buffer,
+                                std::size_t n) {
+  KeySpread<K> spread;
+  if constexpr (K == 1)
+    for (std::size_t i = 0; i < n; ++i) spread(v[i]);
+  return sortKeysIn<K>(v, buffer, n, spread);
 }
 
 // sortKeysIn() of a vector, its result in `v` (`buffer` is scratch).

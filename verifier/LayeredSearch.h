@@ -833,6 +833,9 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   if (!reserveKeys(w.uniques, n)) return false;
   w.uniques.resize(n);
   Key* added = w.uniques.data();
+  // The bits in which the distinct keys differ, which the sort places its digits over, are
+  // gathered as the table adds each key.
+  key_coding::KeySpread<K> spread;
   // The blocks were written with streaming stores (they are in memory, not in the cache) and
   // lie scattered over the pool, and the hardware's stream prefetch stops at a page boundary,
   // so it would miss the start of each block: the next block (of this worker, or the first of
@@ -849,7 +852,7 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
       if (next != nullptr)
         for (std::size_t l = 0; l < BlockPool::kBlockBytes; l += 64)
           __builtin_prefetch(static_cast<const char*>(next) + l);
-      added = w.table.insertAllInto(std::span<const Key>(keys, m), added, budget);
+      added = w.table.insertAllInto(std::span<const Key>(keys, m), added, budget, spread);
       if (added == nullptr) return false;
     }
   }
@@ -859,7 +862,8 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   w.sortBuffer.clear();
   if (!reserveKeys(w.sortBuffer, size)) return false;
   w.sortBuffer.resize(size);
-  const Key* const result = key_coding::sortKeysIn<K>(w.uniques.data(), w.sortBuffer.data(), size);
+  const Key* const result =
+      key_coding::sortKeysIn<K>(w.uniques.data(), w.sortBuffer.data(), size, spread);
   sorted = std::span<const Key>(result, size);
   return true;
 }

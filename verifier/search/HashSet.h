@@ -50,6 +50,12 @@ struct Unbounded {
   bool operator()(std::size_t) const { return true; }
 };
 
+// The onAdd of a caller of HashSet::insertAllInto that wants only the keys.
+struct IgnoreAdded {
+  template <class Slot>
+  void operator()(const Slot&) const {}
+};
+
 // Keys of K words in the slots themselves; the zero key is the empty slot.
 template <std::size_t K>
 struct WordKeys {
@@ -185,17 +191,23 @@ class HashSet {
   template <class Budget = Unbounded>
   bool insertAll(std::span<const Key> keys, Budget&& budget = {}) {
     Slot* unused = nullptr;
-    return insertRun<false>(keys, unused, budget);
+    IgnoreAdded ignore;
+    return insertRun<false>(keys, unused, budget, ignore);
   }
 
   // insertAll() that also writes each key it adds to the set, in the order it adds them, from
   // `added` on, and returns the end of what it wrote; nullptr when the budget refused a growth
   // (the keys before are in the set, and written). A caller that wants the distinct keys then
   // has them without drainInto(), which reads every slot of a table that is mostly empty; the
-  // next reset() empties the slots. \pre added has room for keys.size() slots.
-  template <class Budget = Unbounded>
-  Slot* insertAllInto(std::span<const Key> keys, Slot* added, Budget&& budget = {}) {
-    return insertRun<true>(keys, added, budget) ? added : nullptr;
+  // next reset() empties the slots. Each key added is also passed to onAdd(slot), in the same
+  // order: a caller that wants a summary of the distinct keys (what its sort needs) takes it
+  // there, while the key is in a register, instead of in a pass of its own. onAdd is copied into
+  // the loop and copied back when it ends, so that its state stays in registers; it must not
+  // change the set. \pre added has room for keys.size() slots.
+  template <class Budget = Unbounded, class OnAdd = IgnoreAdded>
+  Slot* insertAllInto(std::span<const Key> keys, Slot* added, Budget&& budget = {},
+                      OnAdd&& onAdd = {}) {
+    return insertRun<true>(keys, added, budget, onAdd) ? added : nullptr;
   }
 
   // The slot holding `key`, if any. \pre h == Traits::hash(key).
@@ -304,48 +316,62 @@ class HashSet {
   }
 
   // insertAll() and insertAllInto(): with kRecord, each key added is written at `added`, which
-  // ends past the last one; false when the budget refused a growth.
-  template <bool kRecord, class Budget>
-  bool insertRun(std::span<const Key> keys, Slot*& added, Budget& budget) {
+  // ends past the last one, and passed to `onAdd`; false when the budget refused a growth.
+  template <bool kRecord, class Budget, class OnAdd>
+  bool insertRun(std::span<const Key> keys, Slot*& added, Budget& budget, OnAdd& onAdd) {
     constexpr std::size_t kAhead = 8;
     const std::size_t m = keys.size();
     if constexpr (!Traits::kTagged) {
+      if (m == 0) return true;
+      if (cap_ == 0 && !grow(budget)) return false;
+      // The table's fields, and the caller's onAdd, are held in locals: a slot is a run of words,
+      // and a store to one may alias a size_t member, so the compiler would reload every field
+      // after each insertion. Reloaded only when the table grows. The loop counts down the room
+      // left below the load limit, and walks the keys by pointer: with onAdd's state there are
+      // about as many values as registers, and any more went to the stack.
+      OnAdd fold = onAdd;
       Slot* out = added;
-      // The table's fields are held in locals: a slot is a run of words, and a store to one may
-      // alias a size_t member, so the compiler would reload every field after each insertion.
-      // Reloaded only when the table grows.
       Slot* slots = slots_.data();
-      std::size_t mask = cap_ - 1, size = size_;
+      std::size_t mask = cap_ - 1, room = maxSize() - size_;
       int shift = shift_;
-      for (std::size_t j = 0; j < m && cap_ != 0; ++j) {
-        if (j + kAhead < m) __builtin_prefetch(&slots[Traits::hash(keys[j + kAhead]) >> shift]);
-        const Key& key = keys[j];
+      const Key* const end = keys.data() + m;
+      for (const Key* p = keys.data(); p != end; ++p) {
+        if (p + kAhead < end) __builtin_prefetch(&slots[Traits::hash(p[kAhead]) >> shift]);
+        const Key& key = *p;
         const std::uint64_t h = Traits::hash(key);
         std::size_t i = static_cast<std::size_t>(h >> shift);
         for (;; i = (i + 1) & mask) {
           if (Traits::isEmpty(slots[i])) break;
           if (traits_.holds(slots[i], key)) goto next;
         }
-        if ((size + 1) * Traits::kLoadDen > (mask + 1) * Traits::kLoadNum) {
-          size_ = size;
+        if (room == 0) [[unlikely]] {
+          size_ = maxSize();
           if (!grow(budget)) {
             added = out;
+            onAdd = fold;
             return false;
           }
           slots = slots_.data();
           mask = cap_ - 1;
           shift = shift_;
-          size = size_;
+          room = maxSize() - size_;
           i = freeSlot(h);
         }
-        slots[i] = traits_.store(key);
-        if constexpr (kRecord) *out++ = slots[i];
-        ++size;
+        {
+          const Slot s = traits_.store(key);
+          slots[i] = s;
+          if constexpr (kRecord) {
+            *out++ = s;
+            fold(s);
+          }
+        }
+        --room;
       next:;
       }
-      size_ = size;
+      size_ = maxSize() - room;
       added = out;
-      if (cap_ != 0) return true;
+      onAdd = fold;
+      return true;
     }
     for (std::size_t j = 0; j < m; ++j) {
       if (j + kAhead < m && cap_ != 0)
@@ -353,10 +379,16 @@ class HashSet {
       const std::optional<Found> f = insert(keys[j], Traits::hash(keys[j]), budget);
       if (!f) return false;
       if constexpr (kRecord)
-        if (f->fresh) *added++ = f->slot;
+        if (f->fresh) {
+          *added++ = f->slot;
+          onAdd(f->slot);
+        }
     }
     return true;
   }
+  // The most keys the table holds at its load limit: an insertion into a set of `size` keys grows
+  // the table, (size + 1) * kLoadDen > cap * kLoadNum, exactly when size is at least this.
+  std::size_t maxSize() const { return cap_ * Traits::kLoadNum / Traits::kLoadDen; }
 
   static constexpr std::size_t kSlotBytes = sizeof(Slot) + (Traits::kTagged ? 1 : 0);
   Traits traits_;
