@@ -336,7 +336,8 @@ class HashSet {
       int shift = shift_;
       const Key* const end = keys.data() + m;
       for (const Key* p = keys.data(); p != end; ++p) {
-        if (p + kAhead < end) __builtin_prefetch(&slots[Traits::hash(p[kAhead]) >> shift]);
+        if (end - p > static_cast<std::ptrdiff_t>(kAhead))
+          __builtin_prefetch(&slots[Traits::hash(p[kAhead]) >> shift]);
         const Key& key = *p;
         const std::uint64_t h = Traits::hash(key);
         std::size_t i = static_cast<std::size_t>(h >> shift);
