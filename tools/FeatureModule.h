@@ -39,4 +39,20 @@ void* openModuleEntry(const std::string& feature, const std::string& fileName, c
 void* openModuleEntryAt(const std::string& feature, const std::string& path, const char* entry,
                         bool global);
 
+// openModuleEntry() for a module whose entry returns its table of functions: calls the entry and
+// returns the table, which must carry this build's `abi` and pass `complete` (every function
+// present). A module from another build fails that check. Throws ModuleUnavailable.
+template <class Table>
+const Table& openModuleTable(const std::string& feature, const std::string& fileName,
+                             const char* entry, bool global, unsigned abi,
+                             bool (*complete)(const Table&)) {
+  using Entry = const Table* (*)();
+  const Table* table =
+      reinterpret_cast<Entry>(openModuleEntry(feature, fileName, entry, global))();
+  if (!table || table->abi != abi || !complete(*table))
+    throw ModuleUnavailable("the module for " + feature + ", " + fileName +
+                            ", belongs to another build of cairn; reinstall or rebuild it");
+  return *table;
+}
+
 }  // namespace cairn::tools

@@ -48,15 +48,9 @@ int& originalStderr() {
 
 #if CAIRN_HAVE_MPI
 const MpiBackend& load() {
-  using Entry = const MpiBackend* (*)();
-  const auto entry = reinterpret_cast<Entry>(
-      openModuleEntry("--mpi", CAIRN_MPI_MODULE, kMpiBackendEntry, /*global=*/true));
-  const MpiBackend* table = entry();
-  if (!table || table->abi != kMpiBackendAbi || !table->start || !table->finish ||
-      !table->ranksOnThisMachine || !table->abort)
-    throw ModuleUnavailable(std::string("the module for --mpi, ") + CAIRN_MPI_MODULE +
-                            ", belongs to another build of cairn; reinstall or rebuild it");
-  return *table;
+  return openModuleTable<MpiBackend>(
+      "--mpi", CAIRN_MPI_MODULE, kMpiBackendEntry, /*global=*/true, kMpiBackendAbi,
+      [](const MpiBackend& t) { return t.start && t.finish && t.ranksOnThisMachine && t.abort; });
 }
 #endif
 
