@@ -417,6 +417,62 @@ TEMPLATE_TEST_CASE("the hash set's insertAllInto writes what it adds, as a drain
   CHECK(std::equal(keys.begin(), keys.begin() + 32, added.begin()));
 }
 
+TEMPLATE_TEST_CASE("the hash set's lent slots are the caller's until the next reset", "", Width<1>,
+                   Width<3>) {
+  // The layered search sorts each bucket's distinct keys with the table's slots as the sort's
+  // other array. Whatever is written there must be gone after reset(): the lending set, fed
+  // buckets of random keys with garbage written over all its lent slots after each, must add
+  // exactly what a set that never lends adds, at every capacity it is reset to (storage it has,
+  // twice the slots, and new storage).
+  constexpr std::size_t K = TestType::value;
+  using Traits = search::WordKeys<K>;
+  using Key = typename Traits::Key;
+  std::mt19937_64 random(11);
+  search::HashSet<Traits> lending;
+  RecordingBudget budget;
+  std::vector<Key> garbage;
+  for (const std::size_t n : {1, 63, 64, 500, 3000, 20000, 40, 9000, 700, 20000, 5}) {
+    std::vector<Key> keys;
+    const std::size_t values = std::max<std::size_t>(1, n / 3);
+    while (keys.size() < n) {
+      Key k{};
+      k[random() % K] = random() % values + 1;
+      const std::size_t run = 1 + random() % 4;
+      for (std::size_t r = 0; r < run && keys.size() < n; ++r) keys.push_back(k);
+    }
+    const std::size_t slots = std::bit_ceil(std::max<std::size_t>(64, n));
+    REQUIRE(lending.reset(2 * slots <= lending.storage() ? 2 * slots : slots, budget));
+    CHECK(lending.size() == 0);
+    // Nothing of the garbage is found before any key is added.
+    for (const Key& g : garbage) CHECK_FALSE(lending.find(g, Traits::hash(g)));
+    search::HashSet<Traits> never;
+    REQUIRE(never.reset(slots, budget));
+    std::vector<Key> added(n), expected(n);
+    Key* end = lending.insertAllInto(std::span<const Key>(keys), added.data(), budget);
+    Key* expectedEnd = never.insertAllInto(std::span<const Key>(keys), expected.data(), budget);
+    REQUIRE(end != nullptr);
+    REQUIRE(expectedEnd != nullptr);
+    added.resize(static_cast<std::size_t>(end - added.data()));
+    expected.resize(static_cast<std::size_t>(expectedEnd - expected.data()));
+    INFO("n " << n);
+    CHECK(added == expected);
+    CHECK(lending.size() == expected.size());
+    // Lent: at least as many slots as keys (the load limit), and the set empty.
+    const std::span<Key> lent = lending.lendSlots();
+    CHECK(lent.size() >= added.size());
+    CHECK(lending.size() == 0);
+    // Garbage over as many lent slots as the table may hold keys (all a sort of its keys may
+    // write): keys of this bucket and the next, and others.
+    garbage.clear();
+    for (Key& slot : lent.first(lent.size() / 2)) {
+      Key g{};
+      g[random() % K] = random() % (values + 50) + 1;
+      slot = g;
+      if (garbage.size() < 256) garbage.push_back(g);
+    }
+  }
+}
+
 // An onAdd for insertAllInto that keeps what it is given, by value as the loop's copy is.
 template <class Key>
 struct AddedLog {

@@ -204,7 +204,6 @@ class LayeredSearch {
     search::HashSet<search::WordKeys<K>> table;
     // Scratch that is written before it is read, so resize() leaves it unwritten.
     search::ScratchVector<Key> uniques;  // a bucket's distinct successors, in insertion order
-    search::ScratchVector<Key> sortBuffer;
     search::ScratchVector<Key> merged;
     search::ScratchVector<std::uint8_t> encoded;
     std::vector<void*> released;
@@ -358,8 +357,8 @@ class LayeredSearch {
   };
   void mergePhase(unsigned t, std::size_t layer, bool final);
   void mergeBucket(Worker& w, unsigned t, std::uint32_t b, bool final);
-  // Sets `sorted` to the n successors of bucket b without repeats, sorted (in w.uniques or
-  // w.sortBuffer); false when out of memory.
+  // Sets `sorted` to the n successors of bucket b without repeats, sorted (in w.uniques or in
+  // w.table's lent slots, valid until its next reset); false when out of memory.
   bool distinctFresh(Worker& w, std::uint32_t b, std::size_t n, std::span<const Key>& sorted);
   void storeSegment(Worker& w, unsigned t, std::uint32_t b, std::span<const Key> keys);
   void releaseAcc() {
@@ -858,12 +857,14 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   }
   const std::size_t size = static_cast<std::size_t>(added - w.uniques.data());
   w.uniques.resize(size);
-  // The sort's other array.
-  w.sortBuffer.clear();
-  if (!reserveKeys(w.sortBuffer, size)) return false;
-  w.sortBuffer.resize(size);
-  const Key* const result =
-      key_coding::sortKeysIn<K>(w.uniques.data(), w.sortBuffer.data(), size, spread);
+  // The sort's other array: the table's slots, which the distinct keys no longer need (they are
+  // in w.uniques) and of which its load limit keeps more than it holds keys; they are resident
+  // and in the cache already, where a buffer of its own would be memory touched for this alone,
+  // and the next reset() clears them as it would anyway.
+  using Table = search::WordKeys<K>;
+  static_assert(Table::kLoadNum <= Table::kLoadDen, "the table holds at most a key a slot");
+  const std::span<Key> lent = w.table.lendSlots();
+  const Key* const result = key_coding::sortKeysIn<K>(w.uniques.data(), lent.data(), size, spread);
   sorted = std::span<const Key>(result, size);
   return true;
 }

@@ -155,10 +155,21 @@ class HashSet {
   // budget says no. \pre capacity is a power of two, at least 2.
   template <class Budget = Unbounded>
   bool reset(std::size_t capacity, Budget&& budget = {}) {
-    if (size_ != 0) emptySlots();
+    if (size_ != 0 || lent_) emptySlots();
     if (!reserveSlots(capacity, budget)) return false;
     use(capacity);
     return true;
+  }
+
+  // Lends the slots in use, capacity() of them, to the caller as scratch: the set is empty from
+  // here on, the span's contents are unspecified, and the caller may write any of them until it
+  // calls reset(), which clears them (at no cost beyond the clearing it does anyway). No other
+  // call may come in between. A driver that fills a set, takes its keys out and then needs a
+  // buffer of at most as many slots (a sort's other array) touches no memory for it this way.
+  std::span<Slot> lendSlots() {
+    lent_ = true;
+    size_ = 0;
+    return std::span<Slot>(slots_.data(), cap_);
   }
 
   // \pre h == Traits::hash(key).
@@ -241,7 +252,7 @@ class HashSet {
  protected:
   Traits& mutableTraits() { return traits_; }
   void clearTable() {
-    if (size_ != 0) emptySlots();
+    if (size_ != 0 || lent_) emptySlots();
   }
 
  private:
@@ -255,6 +266,7 @@ class HashSet {
   void emptySlots() {
     std::fill(slots_.begin(), slots_.begin() + static_cast<std::ptrdiff_t>(cap_), Slot{});
     size_ = 0;
+    lent_ = false;
   }
   template <class Budget>
   bool reserveSlots(std::size_t capacity, Budget& budget) {
@@ -398,6 +410,7 @@ class HashSet {
   std::vector<Slot> held_;          // the keys while the table grows in its storage
   std::size_t cap_ = 0, size_ = 0;
   int shift_ = 64;
+  bool lent_ = false;  // lendSlots() gave the slots in use away: reset() clears them
 };
 
 // A set of byte strings numbered 0, 1, 2, ... in insertion order (the robot-level searches'
