@@ -823,10 +823,11 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   // Sized for half of the successors being distinct (about a quarter to a third are, so the
   // load stays near 1/4 and it rarely grows); it grows when more are. Twice that where the
   // storage has the room already (a larger bucket grew it): fewer probes, and no more memory.
-  // Never more than two slots a key of a bucket of the intended size (kBucketBytes) before
-  // the keys themselves ask for it: the few buckets that come out several times larger would
-  // otherwise grow every worker's table to twice that, all of it resident, for a load of 1/5.
-  constexpr std::size_t kMaxSlots = std::bit_ceil(2 * kBucketBytes / sizeof(Key));
+  // Never more than the least power of two above two slots a key of a bucket of the intended
+  // size (kBucketBytes) before the keys themselves ask for it: the few buckets that come out
+  // several times larger would otherwise grow every worker's table to twice that, all of it
+  // resident, for a load of 1/5. Buckets near the intended size keep their two slots a key.
+  constexpr std::size_t kMaxSlots = std::bit_ceil(2 * (kBucketBytes / sizeof(Key)) + 1);
   const std::size_t slots = std::bit_ceil(std::max<std::size_t>(64, n));
   const std::size_t wanted = 2 * slots <= w.table.storage() ? 2 * slots : slots;
   if (!w.table.reset(std::max<std::size_t>(64, std::min(wanted, kMaxSlots)), budget)) return false;
