@@ -430,6 +430,9 @@ ExactResult run(const ScheduleProblem& e, const ScheduleOptions& o, std::size_t 
   search.cancel = o.cancel;
   search.threads = o.threads;
   search.listener = &listener;
+  // The model's successors depend on what it has recorded so far (it stops generating past its
+  // budget), so a layer could not be re-derived for the walk-back: every layer is kept.
+  search.storedLayerGap = 1;
   ExactResult r;
   try {
     verifier::LayeredSearch<ScheduleModel<K>> layered(model, search);

@@ -25,6 +25,7 @@
 #include "planner/ConstructionOrder.h"
 #include "planner/PartialOrder.h"
 #include "tests/CliRunner.h"
+#include "tests/RandomDesign.h"
 #include "verifier/CompactSearch.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/DesignSymmetry.h"
@@ -960,4 +961,104 @@ TEST_CASE("work claims shrink to single units as a phase's work runs out") {
       CHECK(sizes[i] == 1);
     CHECK(sizes.front() == most);
   }
+}
+
+// ---- the walk-back through layers not kept --------------------------------------------------
+
+namespace {
+
+// One search of `d` under `rule` keeping every gap-th layer for the walk-back: its path (whole
+// keys, protocol state included) and counts.
+struct GapRun {
+  std::vector<std::vector<Word>> path;
+  SearchStats stats;
+};
+
+GapRun runWithGap(const cairn::geometry::ShapeMap& d, const RuleSet& rules, SearchOptions o,
+                  std::uint32_t gap) {
+  o.storedLayerGap = gap;
+  const DesignMasks masks(d);
+  const std::size_t words = StructureModel<1>::keyWordsFor(d.size(), rules.protocolBytes());
+  return search::withKeyWidth(words, rules.protocolBytes(), d.size(), [&](auto width) {
+    constexpr std::size_t K = decltype(width)::value;
+    const StructureModel<K> model(masks, rules);
+    LayeredSearch<StructureModel<K>> search(model, o);
+    GapRun r;
+    r.stats = search.run();
+    for (const auto& k : search.path()) r.path.emplace_back(k.begin(), k.end());
+    return r;
+  });
+}
+
+}  // namespace
+
+TEST_CASE("counterexamples walked back through layers not kept equal those of every layer kept") {
+  // Random designs (holes included) under the baselines, one-word keys and, under alg2, keys
+  // with a protocol word beside the structure (several keys share a projection); threads 1 and
+  // 2; stopping at the counterexample and exploring on after it. Every layer kept is the
+  // reference; every other and every third layer kept must give the same path, key for key.
+  std::mt19937 rng(2512);
+  int deep = 0, protocol = 0;
+  for (int i = 0; i < 14; ++i) {
+    const cairn::geometry::ShapeMap d = cairn::test::randomDesign(rng, 9 + 2 * i);
+    for (const char* rule : {"physical", "adjacent", "alg2"}) {
+      const auto rules = ruleSetNamed(rule).make(d, "");
+      for (const unsigned threads : {1u, 2u}) {
+        INFO(d.size() << " cells, " << rule << ", " << threads << " threads");
+        SearchOptions o;
+        o.threads = threads;
+        o.exploreAll = i % 3 == 2;
+        const GapRun all = runWithGap(d, *rules, o, 1);
+        if (all.path.empty()) continue;
+        if (all.stats.counterexampleLayer >= 3) ++deep;
+        if (rules->protocolBytes() != 0) ++protocol;
+        for (const std::uint32_t gap : {2u, 3u}) {
+          INFO("every " << gap << " layers kept");
+          const GapRun sparse = runWithGap(d, *rules, o, gap);
+          CHECK(sparse.path == all.path);
+          CHECK(sparse.stats.states == all.stats.states);
+          CHECK(sparse.stats.transitions == all.stats.transitions);
+          CHECK(sparse.stats.counterexampleLayer == all.stats.counterexampleLayer);
+          CHECK(sparse.stats.counterexampleViolations == all.stats.counterexampleViolations);
+          // Exploring on, the layers are given back once the counterexample is walked back.
+          if (o.exploreAll)
+            CHECK(sparse.stats.storedLayerBytes == 0);
+          else if (gap == 2 && all.stats.counterexampleLayer >= 2)
+            CHECK(sparse.stats.storedLayerBytes < all.stats.storedLayerBytes);
+        }
+      }
+    }
+  }
+  // Enough walk-backs cross a layer not kept, with and without protocol state.
+  CHECK(deep >= 20);
+  CHECK(protocol >= 10);
+}
+
+TEST_CASE("a symmetric search's counterexample through layers not kept is that of every layer") {
+  // The reduced model's candidate predecessors are canonical projections, several of them the
+  // same: the layer re-derived from them must still be exactly the stored one.
+  int compared = 0;
+  for (const char* file :
+       {"shapes/squares-centre/square-05.shape", "shapes/squares-centre/square-07.shape",
+        "shapes/adversarial/frame-closed.shape", "shapes/adversarial/nested-rings.shape"}) {
+    const cairn::geometry::ShapeMap d = cairn::geometry::readShapeFile(sourcePath(file));
+    for (const char* rule : {"physical", "adjacent", "alg2"}) {
+      const RuleSetInfo& info = ruleSetNamed(rule);
+      const auto rules = info.make(d, "");
+      const DesignSymmetry symmetry = symmetryFor(d, info, "", *rules);
+      if (symmetry.order() < 2) continue;
+      INFO(file << ", " << rule);
+      SearchOptions o;
+      o.storedLayerGap = 1;
+      const Verification all = exploreSymmetric(d, *rules, rule, o, symmetry);
+      o.storedLayerGap = 2;
+      const Verification sparse = exploreSymmetric(d, *rules, rule, o, symmetry);
+      REQUIRE(all.counterexample.has_value() == sparse.counterexample.has_value());
+      if (!all.counterexample) continue;
+      ++compared;
+      CHECK(sparse.counterexample->trace == all.counterexample->trace);
+      CHECK(sparse.counterexample->structure == all.counterexample->structure);
+    }
+  }
+  CHECK(compared >= 6);
 }

@@ -12,8 +12,10 @@
 //      seen, and successors are staged a few cache lines at a time and streamed out.
 //   B. deduplicate: threads take whole buckets, insert their successors into an in-cache hash
 //      table, sort the distinct keys and append them to layer k + 1; buckets are ordered, so the
-//      concatenation is sorted. Each bucket is also delta-encoded (varints, about 2 bytes a state
-//      on square designs) into the thread's byte stream, for counterexamples.
+//      concatenation is sorted. When layer k + 1 is one of those kept for counterexamples (layer 0
+//      and every SearchOptions::storedLayerGap-th), each bucket is also delta-encoded (varints,
+//      about 2 bytes a state on square designs) into the thread's byte stream. The walk-back
+//      re-derives a layer not kept from the kept one before it (reconstruct()).
 // Memory is drawn in 4 KB blocks from one BlockPool and returned as soon as a piece of a layer is
 // expanded or a bucket is merged, so the peak follows the widest layer's successors (plus the
 // stored layers), not the whole state space.
@@ -54,6 +56,7 @@
 #include "verifier/search/MemoryMargin.h"
 #include "verifier/search/ScratchVector.h"
 #include "verifier/search/SortedRuns.h"
+#include "verifier/search/DecodedSegments.h"
 #include "verifier/search/WalkBack.h"
 #include "verifier/search/WorkClaims.h"
 
@@ -94,7 +97,8 @@ class LayeredSearch {
         options_(options),
         w_(model.structureWords()),
         bucketing_(w_),
-        cells_(bucketing_.cells()) {
+        cells_(bucketing_.cells()),
+        gap_(std::max<std::uint32_t>(1, options_.storedLayerGap)) {
     if (options_.pool == nullptr) ownPool_ = std::make_unique<BlockPool>();
     pool_ = options_.pool ? options_.pool : ownPool_.get();
     team_ = std::make_unique<ThreadTeam>(options_.threads == 0 ? 1 : options_.threads);
@@ -371,6 +375,16 @@ class LayeredSearch {
   }
   bool reconstruct(const Key& violating, std::size_t layer);
   const std::vector<Key>& decodeSegment(std::size_t layer, std::size_t index);
+  // Whether layer j's keys are stored for the walk-back.
+  bool kept(std::size_t j) const { return j % gap_ == 0; }
+  // The keys of layer j whose projection is candidate's, sorted: what the stored layer would give.
+  std::span<const Key> keysOf(std::size_t j, const Key& candidate);
+  // The same for a layer that is not kept, into `out`: the successors with candidate's
+  // projection of layer j - 1's keys whose projections are the model's candidate predecessors of
+  // it. Every key of layer j is a successor of one of layer j - 1 (the model's contract), whose
+  // projection is among those candidates, so nothing is missed; each is checked by expand, so
+  // nothing is added.
+  void deriveKeysOf(std::size_t j, const Key& candidate, std::vector<Key>& out);
 
   const Model& model_;
   SearchOptions options_;
@@ -378,6 +392,7 @@ class LayeredSearch {
   std::size_t w_;
   search::KeyBuckets<K> bucketing_;  // the current layer's buckets
   std::size_t cells_;                // summary cells, of bucketing_
+  std::size_t gap_;                  // options_.storedLayerGap, at least 1
   std::unique_ptr<BlockPool> ownPool_;
   BlockPool* pool_ = nullptr;
   std::uint64_t savedLimit_ = 0;
@@ -407,10 +422,13 @@ class LayeredSearch {
   std::atomic<std::uint64_t> acquisitions_{0};
 
   bool storing_ = true;
-  std::vector<std::vector<Segment>> stored_;  // per layer, segments in key order
-  std::vector<Segment> storingNow_;           // per bucket of the layer being built
-  std::vector<Key> decoded_;
-  std::size_t decodedLayer_ = ~std::size_t{0}, decodedIndex_ = 0;
+  // Per layer, segments in key order; empty for a layer not kept.
+  std::vector<std::vector<Segment>> stored_;
+  std::vector<Segment> storingNow_;  // per bucket of the layer being built, when it is kept
+  // The walk-back's decoded segments: a few MB, enough for the segments that the derivation of
+  // one layer not kept reads from the layer before it on the designs measured.
+  search::DecodedSegments<Key> decoded_{std::size_t{8} << 20};
+  std::vector<Key> derived_;  // keysOf's answer for a layer not kept
   std::vector<std::uint8_t> readBuffer_;
 
   std::vector<Key> path_;
@@ -480,7 +498,7 @@ SearchStats LayeredSearch<Model>::run() {
       w.keys = w.states = w.orbitStates = 0;
     }
     acc_.assign(buckets_, MergedSuccessors{});
-    storingNow_.assign(storing_ ? buckets_ : 0, Segment{});
+    storingNow_.assign(storing_ && kept(layer + 1) ? buckets_ : 0, Segment{});
     const std::uint64_t layerBytes = current_.keys * sizeof(Key);
     const std::uint64_t budget =
         options_.successorBudgetBytes != 0
@@ -947,7 +965,7 @@ void LayeredSearch<Model>::mergeBucket(Worker& w, unsigned t, std::uint32_t b, b
   w.keys += u;
   w.states += states;
   w.orbitStates += orbitStates;
-  if (storing_ && u != 0) storeSegment(w, t, b, set);
+  if (storing_ && !storingNow_.empty() && u != 0) storeSegment(w, t, b, set);
 }
 
 template <class Model>
@@ -973,28 +991,62 @@ template <class Model>
 const std::vector<typename Model::Key>& LayeredSearch<Model>::decodeSegment(std::size_t layer,
                                                                             std::size_t index) {
   using namespace search_detail;
-  if (decodedLayer_ == layer && decodedIndex_ == index) return decoded_;
-  const Segment& s = stored_[layer][index];
-  readBuffer_.resize(s.bytes);
-  workers_[s.stream].stream.read(s.offset, s.bytes, readBuffer_.data());
-  decoded_.resize(s.count);
-  const std::uint8_t* p = readBuffer_.data();
-  key_coding::decode<K>(p, s.count, decoded_.data());
-  decodedLayer_ = layer;
-  decodedIndex_ = index;
-  return decoded_;
+  return decoded_.get(layer, index, [&](std::vector<Key>& out) {
+    const Segment& s = stored_[layer][index];
+    readBuffer_.resize(s.bytes);
+    workers_[s.stream].stream.read(s.offset, s.bytes, readBuffer_.data());
+    out.resize(s.count);
+    const std::uint8_t* p = readBuffer_.data();
+    key_coding::decode<K>(p, s.count, out.data());
+  });
+}
+
+template <class Model>
+std::span<const typename Model::Key> LayeredSearch<Model>::keysOf(std::size_t j,
+                                                                  const Key& candidate) {
+  if (!kept(j)) {
+    deriveKeysOf(j, candidate, derived_);
+    return derived_;
+  }
+  // All keys with one projection share a bucket, hence one segment: the last segment starting
+  // at or below the candidate.
+  const auto decode = [&](std::size_t index) -> const auto& { return decodeSegment(j, index); };
+  return search::storedKeysOf(stored_[j], candidate, decode,
+                              [&](const Key& a, const Key& b) { return structureLess(a, b); });
+}
+
+template <class Model>
+void LayeredSearch<Model>::deriveKeysOf(std::size_t j, const Key& candidate,
+                                        std::vector<Key>& out) {
+  out.clear();
+  std::vector<Key> earlier;  // layer j - 1's keys of one projection, when it is not kept either
+  model_.predecessors(candidate, [&](const Key& q) {
+    std::span<const Key> keys;
+    if (kept(j - 1)) {
+      keys = keysOf(j - 1, q);
+    } else {
+      deriveKeysOf(j - 1, q, earlier);
+      keys = earlier;
+    }
+    for (const Key& k : keys)
+      model_.expand(k, true, [&](const Key& n) {
+        if (sameStructure(n, candidate)) out.push_back(n);
+      });
+    return false;
+  });
+  std::sort(out.begin(), out.end(), [](const Key& a, const Key& b) { return keyLess(a, b); });
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const Key& a, const Key& b) { return keyEqual(a, b); }),
+            out.end());
 }
 
 template <class Model>
 bool LayeredSearch<Model>::reconstruct(const Key& violating, std::size_t layer) {
-  // All keys with one projection share a bucket, hence one segment: the last segment starting
-  // at or below the candidate.
-  const auto lookup = [&](std::size_t j, const Key& candidate) {
-    const auto decode = [&](std::size_t index) -> const auto& { return decodeSegment(j, index); };
-    return search::storedKeysOf(stored_[j], candidate, decode,
-                                [&](const Key& a, const Key& b) { return structureLess(a, b); });
-  };
-  return search::walkBack(model_, violating, layer, lookup, path_);
+  const bool found = search::walkBack(
+      model_, violating, layer, [&](std::size_t j, const Key& c) { return keysOf(j, c); }, path_);
+  decoded_.clear();
+  derived_ = {};
+  return found;
 }
 
 }  // namespace cairn::verifier

@@ -30,6 +30,12 @@ struct SearchOptions : SearchLimits {
   // Memory to draw from; the search makes its own when null. Passing one pool to successive
   // searches (--all-markers) reuses pages already touched.
   BlockPool* pool = nullptr;
+  // Earlier layers kept (compressed) for the counterexample walk-back: layer 0 and every
+  // storedLayerGap-th one after it. The walk-back re-derives a layer that is not kept from the
+  // one before it, by expanding that layer's keys again, so a gap above 1 needs a model whose
+  // successors are a function of the key alone (verifier/Model.h); 1 keeps every layer. Each
+  // layer more in a gap multiplies the walk-back's work by about a structure's cell count.
+  std::uint32_t storedLayerGap = 2;
   // Called for every state checked and at every layer end (verifier/SearchListener.h); not owned.
   SearchListener* listener = nullptr;
 };
