@@ -265,6 +265,21 @@ std::array<Word, K> wordKey(std::size_t i, std::size_t word) {
 template <std::size_t K>
 using Width = std::integral_constant<std::size_t, K>;
 
+// A bucket of n random keys (never zero) of about n / 3 values, one word of each set, in runs of
+// one to four equal keys: repeats next to each other and far apart, as the search's buckets hold.
+template <std::size_t K>
+std::vector<std::array<Word, K>> keysWithRepeats(std::mt19937_64& random, std::size_t n) {
+  std::vector<std::array<Word, K>> keys;
+  const std::size_t values = std::max<std::size_t>(1, n / 3);
+  while (keys.size() < n) {
+    std::array<Word, K> k{};
+    k[random() % K] = random() % values + 1;
+    const std::size_t run = 1 + random() % 4;
+    for (std::size_t r = 0; r < run && keys.size() < n; ++r) keys.push_back(k);
+  }
+  return keys;
+}
+
 TEMPLATE_TEST_CASE("the hash set of word keys: insert, find, grow, drain, at every width", "",
                    Width<1>, Width<2>, Width<3>, Width<4>) {
   constexpr std::size_t K = TestType::value;
@@ -365,14 +380,7 @@ TEMPLATE_TEST_CASE("the hash set's insertAllInto writes what it adds, as a drain
   search::HashSet<Traits> recording, draining;
   RecordingBudget budget;
   for (const std::size_t n : {0, 1, 63, 64, 65, 500, 3000, 20000, 40, 9000}) {
-    std::vector<Key> keys;
-    const std::size_t values = std::max<std::size_t>(1, n / 3);
-    while (keys.size() < n) {
-      Key k{};
-      k[random() % K] = random() % values + 1;
-      const std::size_t run = 1 + random() % 4;
-      for (std::size_t r = 0; r < run && keys.size() < n; ++r) keys.push_back(k);
-    }
+    const std::vector<Key> keys = keysWithRepeats<K>(random, n);
     REQUIRE(recording.reset(64, budget));
     REQUIRE(draining.reset(64, budget));
     std::vector<Key> added(n + 1);
@@ -433,14 +441,7 @@ TEMPLATE_TEST_CASE("the hash set's lent slots are the caller's until the next re
   RecordingBudget budget;
   std::vector<Key> garbage;
   for (const std::size_t n : {1, 63, 64, 500, 3000, 20000, 40, 9000, 700, 20000, 5}) {
-    std::vector<Key> keys;
-    const std::size_t values = std::max<std::size_t>(1, n / 3);
-    while (keys.size() < n) {
-      Key k{};
-      k[random() % K] = random() % values + 1;
-      const std::size_t run = 1 + random() % 4;
-      for (std::size_t r = 0; r < run && keys.size() < n; ++r) keys.push_back(k);
-    }
+    const std::vector<Key> keys = keysWithRepeats<K>(random, n);
     const std::size_t slots = std::bit_ceil(std::max<std::size_t>(64, n));
     REQUIRE(lending.reset(2 * slots <= lending.storage() ? 2 * slots : slots, budget));
     CHECK(lending.size() == 0);
@@ -467,7 +468,8 @@ TEMPLATE_TEST_CASE("the hash set's lent slots are the caller's until the next re
     garbage.clear();
     for (Key& slot : lent.first(lent.size() / 2)) {
       Key g{};
-      g[random() % K] = random() % (values + 50) + 1;
+      // The bucket's values (keysWithRepeats takes about n / 3) and others.
+      g[random() % K] = random() % (std::max<std::size_t>(1, n / 3) + 50) + 1;
       slot = g;
       if (garbage.size() < 256) garbage.push_back(g);
     }
