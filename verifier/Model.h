@@ -35,6 +35,10 @@
 // - a key never is all zeros (the engine uses that as its empty slot): the marker's bit is set
 //   in every projection;
 // - unused padding words and bytes of a key are zero, so equal states have equal keys;
+// - expand(s)'s checks and successors are a function of s alone: the walk-back calls it again on
+//   stored keys, and re-derives a layer that is not kept (SearchOptions::storedLayerGap) by
+//   expanding the kept layer before it. A model whose successors depend on what it has seen so
+//   far must have every layer kept (storedLayerGap = 1);
 // - all functions are const and safe to call from several threads at once.
 
 #include <cstdint>

@@ -29,10 +29,8 @@ class DecodedSegments {
     for (Entry& e : entries_)
       if (e.layer == layer && e.index == index) {
         e.used = clock_;
-        ++hits_;
         return e.keys;
       }
-    ++misses_;
     Entry fresh;
     fresh.layer = layer;
     fresh.index = index;
@@ -57,9 +55,6 @@ class DecodedSegments {
     bytes_ = 0;
   }
 
-  std::uint64_t hits() const { return hits_; }
-  std::uint64_t misses() const { return misses_; }
-
  private:
   struct Entry {
     std::size_t layer = 0, index = 0;
@@ -68,7 +63,7 @@ class DecodedSegments {
   };
   std::size_t maxBytes_;
   std::size_t bytes_ = 0;
-  std::uint64_t clock_ = 0, hits_ = 0, misses_ = 0;
+  std::uint64_t clock_ = 0;
   std::vector<Entry> entries_;
 };
 
