@@ -846,9 +846,10 @@ bool LayeredSearch<Model>::distinctFresh(Worker& w, std::uint32_t b, std::size_t
   // several times larger would otherwise grow every worker's table to twice that, all of it
   // resident, for a load of 1/5. Buckets near the intended size keep their two slots a key.
   constexpr std::size_t kMaxSlots = std::bit_ceil(2 * (kBucketBytes / sizeof(Key)) + 1);
+  static_assert(kMaxSlots >= 64, "the cap stays above the least table");
   const std::size_t slots = std::bit_ceil(std::max<std::size_t>(64, n));
   const std::size_t wanted = 2 * slots <= w.table.storage() ? 2 * slots : slots;
-  if (!w.table.reset(std::max<std::size_t>(64, std::min(wanted, kMaxSlots)), budget)) return false;
+  if (!w.table.reset(std::min(wanted, kMaxSlots), budget)) return false;
   // The table writes each key it adds to w.uniques as well, so that no pass over its slots
   // (four to twelve a distinct key) reads them out. Room for all n: only the first as many as
   // are distinct are written (and made resident).

@@ -155,7 +155,7 @@ class HashSet {
   // budget says no. \pre capacity is a power of two, at least 2.
   template <class Budget = Unbounded>
   bool reset(std::size_t capacity, Budget&& budget = {}) {
-    if (size_ != 0 || lent_) emptySlots();
+    clearTable();
     if (!reserveSlots(capacity, budget)) return false;
     use(capacity);
     return true;
