@@ -242,3 +242,54 @@ TEST_CASE("masks: one-word designs with one group per direction agree with the g
   }
   CHECK(compared > 5000);
 }
+
+TEST_CASE("masks: the trapped pre-test lets every structure that traps a site through") {
+  // mayTrap() may say yes for a structure that traps nothing, never no for one that traps a
+  // site: any p, connected or not, on designs with holes and without. On hole-free designs it
+  // must also say no often, or it would be no pre-test.
+  std::mt19937 rng(20261226);
+  std::vector<ShapeMap> designs;
+  for (int w = 1; w <= 9; ++w)
+    for (int h = 1; h <= 7; ++h) {
+      std::vector<Cell> cells;
+      for (int x = 0; x < w; ++x)
+        for (int y = 0; y < h; ++y) cells.push_back({x, y});
+      const ShapeMap box(cells);
+      designs.push_back(box.withMarkerAt(box.cells()[0]));
+    }
+  for (int n : {8, 20, 40, 64, 100, 200})
+    for (int design = 0; design < 12; ++design)
+      designs.push_back(cairn::test::randomDesign(rng, n));
+  int trapping = 0, trappingInHoled = 0, refused = 0, holeFree = 0;
+  for (const ShapeMap& design : designs) {
+    const DesignMasks m(design);
+    // A design hole is a bounded region outside the design: p = the whole design shows it.
+    std::set<Cell> whole(design.cells().begin(), design.cells().end());
+    const bool holes = reference(design, whole).chi != 1;  // the design is one piece
+    for (int run = 0; run < 60; ++run) {
+      const double density = std::uniform_real_distribution<double>(0.2, 0.95)(rng);
+      std::set<Cell> p;
+      for (const Cell c : design.cells())
+        if (std::bernoulli_distribution(density)(rng)) p.insert(c);
+      const CellBits<kMaxWords> bits = bitsOf<kMaxWords>(design, p);
+      const bool trapped = reference(design, p).trapped;
+      const bool may = m.mayTrap(bits, m.neighbours(bits));
+      INFO("design " << design.size() << " cells, |p| = " << p.size() << ", holes " << holes);
+      REQUIRE(m.unreachable(bits).any() == trapped);
+      if (trapped) REQUIRE(may);
+      if (m.words() == 1) {
+        const CellBits<1> one = bitsOf<1>(design, p);
+        REQUIRE(m.mayTrap(one, m.neighbours(one)) == may);
+      }
+      trapping += trapped;
+      trappingInHoled += trapped && holes;
+      if (!holes) {
+        ++holeFree;
+        refused += !may;
+      }
+    }
+  }
+  CHECK(trapping > 200);
+  CHECK(trappingInHoled > 20);
+  CHECK(refused > holeFree / 4);
+}

@@ -155,6 +155,7 @@ DesignMasks::DesignMasks(const geometry::ShapeMap& design)
   }
   for (std::size_t id = 0; id < holes.size(); ++id)
     if (holeUsed[id]) holeBorders_.push_back(holes[id]);
+  hasHoles_ = !holeBorders_.empty();
 }
 
 }  // namespace cairn::verifier

@@ -186,10 +186,34 @@ class DesignMasks {
   // the flood decides then.
   template <std::size_t K>
   bool anyUnreachableConnected(const CellBits<K>& p, const Neighbours<K>& n) const {
-    // Every free site beside the outside: nothing to flood (the flood's own first test).
-    if (andNot(andNot(all<K>(), p), exteriorSeeds<K>()).none()) return false;
+    if (!mayTrap(p, n)) return false;
     if (eulerCharacteristic(p, n) == 1) return false;
     return unreachable(p).any();
+  }
+
+  // false only when unreachable(p) is empty; for any p. \pre n == neighbours(p)
+  //
+  // A design without holes: every cell outside it is joined to the outside of the box through
+  // cells outside the design, so a region of sites that cannot reach the outside is a bounded
+  // 4-connected region C of design cells outside p, none of them a seed. Each face of C's cells
+  // borders C or p. C's topmost row's westmost cell has p to its north and west (its neighbours
+  // there are outside C, so in p, so design cells), and likewise the other three corners of C:
+  // some free non-seed site has blocks north and west of it, some north and east, some south
+  // and west, some south and east (one site may be all four). Most structures lack one of them,
+  // and the test is a few word operations on the neighbour masks the caller holds, where the
+  // Euler characteristic counts a dozen sets. With design holes, C may hold hole cells (its
+  // corners among them): only the flood's own first test is made then, that some free site is
+  // not a seed.
+  template <std::size_t K>
+  bool mayTrap(const CellBits<K>& p, const Neighbours<K>& n) const {
+    const CellBits<K> inner = andNot(andNot(all<K>(), p), exteriorSeeds<K>());
+    if (hasHoles_) return inner.any();
+    const CellBits<K> north = inner & n.north, south = inner & n.south;
+    const bool nw = (north & n.west).any(), ne = (north & n.east).any();
+    const bool sw = (south & n.west).any(), se = (south & n.east).any();
+    // Combined without branches: each test alone holds for a large share of states, in no order
+    // a branch predictor could learn.
+    return nw & ne & sw & se;
   }
 
   // The row (column) of design cell i as a cell set of words() words, for explanations.
@@ -269,6 +293,9 @@ class DesignMasks {
   std::vector<Mask> rowRuns_, columnRuns_;
   std::vector<std::size_t> rowOf_, columnOf_;  // run index of each cell
   std::vector<Mask> holeBorders_;              // design cells next to each enclosed empty region
+  // !holeBorders_.empty(), kept as a flag because mayTrap() reads it for every state: one load
+  // where empty() is two and a compare (about 5 instructions a state, 0.8 % of a `row` search).
+  bool hasHoles_ = false;
 };
 
 }  // namespace cairn::verifier
