@@ -19,6 +19,9 @@
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
 #include "verifier/Explorer.h"
+#include "verifier/ModelVerification.h"
+#include "verifier/SiteKernel.h"
+#include "verifier/StructureModel.h"
 #include "verifier/rules/Alg1.h"
 #include "tests/RandomDesign.h"
 #include "tests/ShapeLibrary.h"
@@ -707,4 +710,107 @@ TEST_CASE("alg1 1B/1C on a design beyond the explicit search's size is made with
   CHECK_THROWS_AS(makeAlg1AnyStart(square, Alg1Union::Lines), std::invalid_argument);
   CHECK_NOTHROW(alg1RuleSet().make(square, "1B"));
   CHECK_NOTHROW(alg1RuleSet().make(square, "1C"));
+}
+
+namespace {
+
+// The rule set's attachable() alone: the model then takes its plain checks (the trapped flood on
+// every state) instead of the kernel's.
+class AttachableOnly final : public RuleSet {
+ public:
+  explicit AttachableOnly(const RuleSet& rules) : rules_(rules) {}
+  void attachable(CellSetView p, std::span<const std::uint8_t> protocol,
+                  CellSetRef out) const override {
+    rules_.attachable(p, protocol, out);
+  }
+
+ private:
+  const RuleSet& rules_;
+};
+
+template <std::size_t K>
+void checkKernel(const geometry::ShapeMap& design, std::mt19937& rng, std::size_t& compared,
+                 std::size_t& trapped) {
+  const auto made = alg1RuleSet().make(design, "1B");
+  const auto walk = makeAlg1AnyStart(design, Alg1Union::Walk);
+  const auto* kernel = dynamic_cast<const SiteKernel<K>*>(made.get());
+  REQUIRE(kernel != nullptr);
+  const DesignMasks masks(design);
+  REQUIRE(masks.words() == K);
+  // The reachable structures layer by layer in key order (at most 120 of a layer go on), each
+  // held to the walk through the kernel.
+  std::vector<CellBits<K>> layer(1);
+  layer[0].set(static_cast<std::size_t>(design.indexOf({0, 0})));
+  const auto keyLess = [](const CellBits<K>& a, const CellBits<K>& b) { return a.w < b.w; };
+  while (!layer.empty()) {
+    std::sort(layer.begin(), layer.end(), keyLess);
+    std::vector<CellBits<K>> next;
+    for (const CellBits<K>& p : layer) {
+      CellBits<K> expected;
+      walk->attachable(CellSetView{p.w}, {}, CellSetRef{expected.w});
+      REQUIRE(kernel->kernelSites(p, masks.neighbours(p)).w == expected.w);
+      if (masks.unreachable(p).any()) ++trapped;
+      ++compared;
+      expected.forEach([&](std::size_t site) {
+        next.push_back(p);
+        next.back().set(site);
+      });
+    }
+    std::sort(next.begin(), next.end(), keyLess);
+    next.erase(std::unique(next.begin(), next.end(),
+                           [](const CellBits<K>& a, const CellBits<K>& b) { return a.w == b.w; }),
+               next.end());
+    if (next.size() > 120) {
+      std::shuffle(next.begin(), next.end(), rng);
+      next.resize(120);
+    }
+    layer = std::move(next);
+  }
+  // The whole search: the model through the kernel against the model through attachable().
+  const AttachableOnly plain(*made);
+  SearchOptions o;
+  o.exploreAll = true;
+  o.maxStates = 100000;
+  const Verification a = verifyModel(design, masks, *made, StructureModel<K>(masks, *made), o);
+  const Verification b = verifyModel(design, masks, plain, StructureModel<K>(masks, plain), o);
+  CHECK(a.stats.states == b.stats.states);
+  CHECK(a.stats.transitions == b.stats.transitions);
+  CHECK(a.stats.layerStates == b.stats.layerStates);
+  CHECK(a.stats.violations == b.stats.violations);
+  CHECK(a.verdict == b.verdict);
+}
+
+}  // namespace
+
+TEST_CASE("alg1 1B through the model's kernel: the walk's sites, and the plain model's search") {
+  // The explorer's model calls the rule set as a SiteKernel, by masks or by lines, and then
+  // checks trapped sites only where P's Euler characteristic allows an enclosed region. Random
+  // polyominoes (holes and ragged rows) of one to three words, and rectangles with cells knocked
+  // out, so that structures enclosing empty sites are reached.
+  std::mt19937 rng(29);
+  std::size_t compared = 0, trapped = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    geometry::ShapeMap design;
+    if (trial % 2 == 0) {
+      do design = test::randomDesign(rng, 8 + static_cast<int>(rng() % 180));
+      while (design.bounds().width() > 62 || design.bounds().height() > 62);
+    } else {
+      const int w = 3 + static_cast<int>(rng() % 40), h = 2 + static_cast<int>(rng() % 5);
+      std::bernoulli_distribution in(0.85);
+      std::vector<Cell> cells;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
+      const geometry::ShapeMap s(cells);
+      design = s.withMarkerAt(s.cells()[rng() % s.size()]);
+    }
+    INFO("trial " << trial << ", " << design.size() << " cells");
+    switch (paddedWordsFor(design.size())) {
+      case 1: checkKernel<1>(design, rng, compared, trapped); break;
+      case 2: checkKernel<2>(design, rng, compared, trapped); break;
+      default: checkKernel<3>(design, rng, compared, trapped); break;
+    }
+  }
+  CHECK(compared > 20000);
+  CHECK(trapped > 200);
 }

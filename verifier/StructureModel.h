@@ -104,8 +104,9 @@ class StructureModel {
     if (!std::is_void_v<Rule> || kernel_ != nullptr) {
       // One computation of the neighbour masks for the rule, the blocked check (which is
       // DesignMasks::blockedSites(p) written out on them) and the trapped check. P is
-      // 4-connected: it grew from the marker by sites of a mask rule set, which all border P
-      // (MaskRuleSet.h), so the trapped flood runs only when P may enclose a region.
+      // 4-connected: it grew from the marker by sites of a kernel rule set, which all border P
+      // (MaskRuleSet.h; alg1's robots attach beside a block), so the trapped flood runs only
+      // when P may enclose a region.
       const Neighbours<kBits> n = masks_.neighbours(p);
       a = kernelSites(p, n);
       blocked = andNot(n.opposite(), p);

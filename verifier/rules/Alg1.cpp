@@ -15,6 +15,7 @@
 #include "verifier/Alg1Step.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
+#include "verifier/SiteKernel.h"
 #include "verifier/rules/Alg1Circuit.h"
 
 namespace cairn::verifier {
@@ -242,9 +243,8 @@ class SiteMasks {
 // after the last flip the marked lines are the only ones whose sites can differ from the previous
 // call's. Only those are recomputed: one word each, with the run/seed/addition of
 // SiteMasks::eastSites on a row or column of the bounding box, which is why the box, with a margin
-// site each side, must fit a word (fits()). Per site, a nibble holds the headings that choose it;
-// the union is the sites with a non-zero nibble, kept as words and updated where a line's sites
-// change.
+// site each side, must fit a word (fits()). Each heading's sites are kept as a cell set, its bits
+// flipped where a line's sites change; the union is the four sets' OR.
 //
 // Trapped sites. The lines also choose sites on the contours of empty regions that P encloses,
 // which no robot enters. Such a region exists exactly when P has a hole: for a 4-connected P (the
@@ -265,7 +265,10 @@ class LineSites {
 
   // \pre fits(design)
   explicit LineSites(const geometry::ShapeMap& design)
-      : masks_(design), cells_(design.size()), words_(wordsFor(design.size())) {
+      : masks_(design),
+        cells_(design.size()),
+        words_(wordsFor(design.size())),
+        paddedWords_(paddedWordsFor(design.size())) {
     const geometry::Box box = design.bounds();
     const int width = box.width(), height = box.height();
     cellAt_.assign(64 * 64, -1);
@@ -285,26 +288,39 @@ class LineSites {
     real_ = {rows, rows, columns, columns};
   }
 
-  // The union for P = `p` into `out` (cleared). `owner` names the rule set, for the per-thread
-  // state. \pre as the class comment says
-  void sites(CellSetView p, CellSetRef out, std::uint64_t owner) const {
+  std::size_t words() const { return paddedWords_; }
+
+  // The union for P = `p`, K words wide. `owner` names the rule set, for the per-thread state.
+  // \pre as the class comment says
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p, std::uint64_t owner) const {
+    CellBits<K> out;
+    const std::size_t w = std::min(K, words_);
+    if (chosen(p.w.data(), w, out.w.data(), w, owner) == 1) return out;
+    // P has a hole: drop the sites on its enclosed contours.
+    return andNot(out, masks_.unreachableAmong(p, out));
+  }
+
+ private:
+  // The four headings' union for the `in` words at `p` (the rest zero) into `back` words at
+  // `out`; returns P's Euler characteristic. \pre in, back <= words_
+  int chosen(const Word* p, std::size_t in, Word* out, std::size_t back,
+             std::uint64_t owner) const {
     struct Scratch {
       std::uint64_t owner = 0;
       std::array<std::array<Word, 64>, 4> lines{}, chosen{};
-      std::array<Word, kMaxWords> held{}, out{};
-      std::vector<std::uint8_t> headings;  // per design cell, the headings (bits) choosing it
-      int euler = 0;                       // V - E + F of the held P (0 for no block)
+      std::array<Word, kMaxWords> held{};
+      std::array<std::array<Word, kMaxWords>, 4> sites{};  // each heading's chosen sites
+      int euler = 0;  // V - E + F of the held P (0 for no block)
     };
     thread_local Scratch s;
     if (s.owner != owner) {
       s = Scratch{};
       s.owner = owner;
-      s.headings.assign(cells_, 0);
     }
     std::array<Word, 4> dirty{};
-    const std::size_t in = std::min(words_, p.words.size());
     for (std::size_t w = 0; w < in; ++w) {
-      for (Word d = p.words[w] ^ s.held[w]; d != 0; d &= d - 1) {
+      for (Word d = p[w] ^ s.held[w]; d != 0; d &= d - 1) {
         const unsigned bit = static_cast<unsigned>(std::countr_zero(d));
         const auto [x, y] = at_[w * 64 + bit];
         // The rows below, through and above the block (it is left out where it would count).
@@ -313,7 +329,7 @@ class LineSites {
         const unsigned around = static_cast<unsigned>((below >> (x - 1)) & 7) |
                                 static_cast<unsigned>((row >> (x - 1)) & 5) << 3 |
                                 static_cast<unsigned>((above >> (x - 1)) & 7) << 6;
-        const int sign = static_cast<int>(p.words[w] >> bit & 1) * 2 - 1;  // adding or removing
+        const int sign = static_cast<int>(p[w] >> bit & 1) * 2 - 1;  // adding or removing
         s.euler += sign * kEuler[around];
         s.lines[kEast][y] ^= Word{1} << x;
         s.lines[kWest][y] ^= Word{1} << (63 - x);
@@ -330,21 +346,19 @@ class LineSites {
         dirty[kNorth] |= Word{1} << x | (openRow >> (x + 1) & 1) << (x + 1);
         dirty[kSouth] |= Word{1} << x | (openRow >> (x - 1) & 1) << (x - 1);
       }
-      s.held[w] = p.words[w];
+      s.held[w] = p[w];
     }
     // Each heading's lines in code of its own, so that its offsets are constants.
     const auto recompute = [&]<std::size_t k>(std::integral_constant<std::size_t, k>) {
       const std::array<Word, 64>& lines = s.lines[k];
+      Word* const sites = s.sites[k].data();
       for (Word d = dirty[k] & real_[k]; d != 0; d &= d - 1) {
         const std::size_t j = static_cast<std::size_t>(std::countr_zero(d));
         const Word now = lineSites(lines[j], lines[j + kLeft[k]], design_[k][j]);
         for (Word change = now ^ s.chosen[k][j]; change != 0; change &= change - 1) {
-          const unsigned b = static_cast<unsigned>(std::countr_zero(change));
-          const std::size_t i = static_cast<std::size_t>(cellAt(k, j, b));
-          const std::uint8_t h = s.headings[i] ^ static_cast<std::uint8_t>(1u << k);
-          s.headings[i] = h;
-          const Word m = Word{1} << (i & 63);
-          s.out[i >> 6] = (s.out[i >> 6] & ~m) | (m & (Word{0} - static_cast<Word>(h != 0)));
+          const std::size_t i = static_cast<std::size_t>(
+              cellAt(k, j, static_cast<unsigned>(std::countr_zero(change))));
+          sites[i >> 6] ^= Word{1} << (i & 63);
         }
         s.chosen[k][j] = now;
       }
@@ -353,20 +367,11 @@ class LineSites {
     recompute(std::integral_constant<std::size_t, kWest>{});
     recompute(std::integral_constant<std::size_t, kNorth>{});
     recompute(std::integral_constant<std::size_t, kSouth>{});
-    const std::size_t back = std::min(words_, out.words.size());
-    if (s.euler == 1) {
-      for (std::size_t w = 0; w < back; ++w) out.words[w] = s.out[w];
-      return;
-    }
-    // P has a hole: drop the sites on its enclosed contours.
-    CellBits<kMaxWords> bits, chosen;
-    for (std::size_t w = 0; w < in; ++w) bits.w[w] = p.words[w];
-    for (std::size_t w = 0; w < words_; ++w) chosen.w[w] = s.out[w];
-    chosen = andNot(chosen, masks_.unreachableAmong(bits, chosen));
-    for (std::size_t w = 0; w < back; ++w) out.words[w] = chosen.w[w];
+    for (std::size_t w = 0; w < back; ++w)
+      out[w] = s.sites[kEast][w] | s.sites[kWest][w] | s.sites[kNorth][w] | s.sites[kSouth][w];
+    return s.euler;
   }
 
- private:
   // The four headings' spaces: east and west along the rows (west with the bits reversed, so that
   // the heading runs towards higher bits in each), north and south along the columns.
   static constexpr std::size_t kEast = 0, kWest = 1, kNorth = 2, kSouth = 3;
@@ -413,7 +418,7 @@ class LineSites {
   }();
 
   DesignMasks masks_;
-  std::size_t cells_, words_;
+  std::size_t cells_, words_, paddedWords_;
   std::array<std::array<Word, 64>, 4> design_{};
   std::array<Word, 4> real_{};  // the lines of each space that hold design cells
   struct At {
@@ -423,7 +428,16 @@ class LineSites {
   std::vector<std::int16_t> cellAt_;  // design index at (y * 64 + x), -1 off the design
 };
 
-class Alg1Rules final : public RuleSet {
+// Also a SiteKernel at the explorer's widths, though the sites are not made from the neighbour
+// masks: through it the model takes its mask rule sets' checks, whose trapped test floods only
+// when P's Euler characteristic allows an enclosed region (P is 4-connected: every site the
+// robots attach at has a block on its left), where the plain check floods every state.
+class Alg1Rules final : public RuleSet,
+                        public SiteKernel<1>,
+                        public SiteKernel<2>,
+                        public SiteKernel<3>,
+                        public SiteKernel<4>,
+                        public SiteKernel<8> {
  public:
   // `start` is set for 1A only.
   Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start,
@@ -451,7 +465,7 @@ class Alg1Rules final : public RuleSet {
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
     if (siteMasks_) return maskAttachable(p, out);
-    if (lineSites_) return lineSites_->sites(p, out, id_);
+    if (lineSites_) return lineAttachable(p, out);
     if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
@@ -459,6 +473,22 @@ class Alg1Rules final : public RuleSet {
     if (!startAlwaysOutside_ && !onContour(*start_, anchor, occupied)) return;
     const Alg1Run run = runAlg1(Alg1Robot{*start_, false}, world);
     if (run.attachedAt) out.set(static_cast<std::size_t>(design_.indexOf(run.attachedAt->site)));
+  }
+
+  CellBits<1> kernelSites(const CellBits<1>& p, const Neighbours<1>&) const override {
+    return sitesAt<1>(p);
+  }
+  CellBits<2> kernelSites(const CellBits<2>& p, const Neighbours<2>&) const override {
+    return sitesAt<2>(p);
+  }
+  CellBits<3> kernelSites(const CellBits<3>& p, const Neighbours<3>&) const override {
+    return sitesAt<3>(p);
+  }
+  CellBits<4> kernelSites(const CellBits<4>& p, const Neighbours<4>&) const override {
+    return sitesAt<4>(p);
+  }
+  CellBits<8> kernelSites(const CellBits<8>& p, const Neighbours<8>&) const override {
+    return sitesAt<8>(p);
   }
 
   // Cold path (replay): recomputes the robots' choice and names it.
@@ -505,6 +535,40 @@ class Alg1Rules final : public RuleSet {
     if (bits.none())
       throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
     const CellBits<K> sites = siteMasks_->sites(bits, id_);
+    for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
+  }
+
+  // What attachable() writes for p, at width K, without the copies through views.
+  template <std::size_t K>
+  CellBits<K> sitesAt(const CellBits<K>& p) const {
+    if (siteMasks_ && siteMasks_->words() == K) {
+      if (p.none())
+        throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
+      return siteMasks_->sites(p, id_);
+    }
+    if (lineSites_ && lineSites_->words() == K) return lineSites_->sites(p, id_);
+    CellBits<K> out;
+    attachable(CellSetView{std::span<const Word>(p.w.data(), K)}, {},
+               CellSetRef{std::span<Word>(out.w.data(), K)});
+    return out;
+  }
+
+  // attachable() by lines, at the design's width. Out of line, as maskAttachable.
+  [[gnu::noinline]] void lineAttachable(CellSetView p, CellSetRef out) const {
+    switch (lineSites_->words()) {
+      case 1: return linesAt<1>(p, out);
+      case 2: return linesAt<2>(p, out);
+      case 3: return linesAt<3>(p, out);
+      case 4: return linesAt<4>(p, out);
+      default: return linesAt<8>(p, out);
+    }
+  }
+  template <std::size_t K>
+  void linesAt(CellSetView p, CellSetRef out) const {
+    CellBits<K> bits;
+    const std::size_t in = std::min(K, p.words.size()), back = std::min(K, out.words.size());
+    for (std::size_t i = 0; i < in; ++i) bits.w[i] = p.words[i];
+    const CellBits<K> sites = lineSites_->sites(bits, id_);
     for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
   }
 
