@@ -273,11 +273,13 @@ class LineSites {
     const int width = box.width(), height = box.height();
     cellAt_.assign(64 * 64, -1);
     at_.resize(cells_);
+    flips_.resize(cells_);
     for (std::size_t i = 0; i < cells_; ++i) {
       const Cell c = design.cells()[i];
       const unsigned x = static_cast<unsigned>(c.x - box.minX + 1);
       const unsigned y = static_cast<unsigned>(c.y - box.minY + 1);
       at_[i] = {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y)};
+      flips_[i] = {Word{1} << x, Word{1} << (63 - x), Word{1} << y, Word{1} << (63 - y)};
       cellAt_[y * 64 + x] = static_cast<std::int16_t>(i);
       design_[kEast][y] |= Word{1} << x;
       design_[kWest][y] |= Word{1} << (63 - x);
@@ -313,63 +315,78 @@ class LineSites {
       std::array<std::array<Word, kMaxWords>, 4> sites{};  // each heading's chosen sites
       int euler = 0;  // V - E + F of the held P (0 for no block)
     };
-    thread_local Scratch s;
+    thread_local Scratch tls;
+    Scratch& s = tls;
     if (s.owner != owner) {
       s = Scratch{};
       s.owner = owner;
     }
-    std::array<Word, 4> dirty{};
+    Word* const east = s.lines[kEast].data();
+    Word* const west = s.lines[kWest].data();
+    Word* const north = s.lines[kNorth].data();
+    Word* const south = s.lines[kSouth].data();
+    const Word* const rows = design_[kEast].data();
+    Word dirtyEast = 0, dirtyWest = 0, dirtyNorth = 0, dirtySouth = 0;
+    int euler = s.euler;
     for (std::size_t w = 0; w < in; ++w) {
-      for (Word d = p[w] ^ s.held[w]; d != 0; d &= d - 1) {
-        const unsigned bit = static_cast<unsigned>(std::countr_zero(d));
-        const auto [x, y] = at_[w * 64 + bit];
+      const Word now = p[w];
+      for (Word d = now ^ s.held[w]; d != 0; d &= d - 1) {
+        const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(d));
+        const auto [x, y] = at_[i];
+        const Flip& f = flips_[i];
         // The rows below, through and above the block (it is left out where it would count).
-        const Word below = s.lines[kEast][y - 1], row = s.lines[kEast][y],
-                   above = s.lines[kEast][y + 1];
+        const Word below = east[y - 1], row = east[y], above = east[y + 1];
         const unsigned around = static_cast<unsigned>((below >> (x - 1)) & 7) |
                                 static_cast<unsigned>((row >> (x - 1)) & 5) << 3 |
                                 static_cast<unsigned>((above >> (x - 1)) & 7) << 6;
-        const int sign = static_cast<int>(p[w] >> bit & 1) * 2 - 1;  // adding or removing
-        s.euler += sign * kEuler[around];
-        s.lines[kEast][y] ^= Word{1} << x;
-        s.lines[kWest][y] ^= Word{1} << (63 - x);
-        s.lines[kNorth][x] ^= Word{1} << y;
-        s.lines[kSouth][x] ^= Word{1} << (63 - y);
+        const int change = kEuler[around];
+        euler += (now & d & (Word{0} - d)) != 0 ? change : -change;  // adding or removing
+        east[y] = row ^ f.x;
+        west[y] ^= f.reversedX;
+        north[x] ^= f.y;
+        south[x] ^= f.reversedY;
         // The lines this flip can change, as the other blocks stand now (a flip that changes
         // no line's sites at the time it is made leaves them as they were, whatever follows):
         // its own line in each space, and the line on its right where the site there is an
         // empty design site (a line reads the line on its left only through `run`).
-        const Word openBelow = design_[kEast][y - 1] & ~below, openRow = design_[kEast][y] & ~row,
-                   openAbove = design_[kEast][y + 1] & ~above;
-        dirty[kEast] |= Word{1} << y | (openBelow >> x & 1) << (y - 1);
-        dirty[kWest] |= Word{1} << y | (openAbove >> x & 1) << (y + 1);
-        dirty[kNorth] |= Word{1} << x | (openRow >> (x + 1) & 1) << (x + 1);
-        dirty[kSouth] |= Word{1} << x | (openRow >> (x - 1) & 1) << (x - 1);
+        const Word openBelow = rows[y - 1] & ~below, openRow = rows[y] & ~row,
+                   openAbove = rows[y + 1] & ~above;
+        const auto when = [](Word open) { return Word{0} - static_cast<Word>(open != 0); };
+        dirtyEast |= f.y | ((f.y >> 1) & when(openBelow & f.x));
+        dirtyWest |= f.y | ((f.y << 1) & when(openAbove & f.x));
+        dirtyNorth |= f.x | ((f.x << 1) & when(openRow & (f.x << 1)));
+        dirtySouth |= f.x | ((f.x >> 1) & when(openRow & (f.x >> 1)));
       }
-      s.held[w] = p[w];
+      s.held[w] = now;
     }
+    s.euler = euler;
     // Each heading's lines in code of its own, so that its offsets are constants.
-    const auto recompute = [&]<std::size_t k>(std::integral_constant<std::size_t, k>) {
-      const std::array<Word, 64>& lines = s.lines[k];
+    const auto recompute = [&]<std::size_t k>(std::integral_constant<std::size_t, k>, Word dirty) {
+      const Word* const lines = s.lines[k].data();
+      const Word* const design = design_[k].data();
+      Word* const chosen = s.chosen[k].data();
       Word* const sites = s.sites[k].data();
-      for (Word d = dirty[k] & real_[k]; d != 0; d &= d - 1) {
+      for (Word d = dirty & real_[k]; d != 0; d &= d - 1) {
         const std::size_t j = static_cast<std::size_t>(std::countr_zero(d));
-        const Word now = lineSites(lines[j], lines[j + kLeft[k]], design_[k][j]);
-        for (Word change = now ^ s.chosen[k][j]; change != 0; change &= change - 1) {
+        const Word now = lineSites(lines[j], lines[j + kLeft[k]], design[j]);
+        Word change = now ^ chosen[j];
+        if (change == 0) continue;
+        chosen[j] = now;
+        do {
           const std::size_t i = static_cast<std::size_t>(
               cellAt(k, j, static_cast<unsigned>(std::countr_zero(change))));
           sites[i >> 6] ^= Word{1} << (i & 63);
-        }
-        s.chosen[k][j] = now;
+          change &= change - 1;
+        } while (change != 0);
       }
     };
-    recompute(std::integral_constant<std::size_t, kEast>{});
-    recompute(std::integral_constant<std::size_t, kWest>{});
-    recompute(std::integral_constant<std::size_t, kNorth>{});
-    recompute(std::integral_constant<std::size_t, kSouth>{});
+    recompute(std::integral_constant<std::size_t, kEast>{}, dirtyEast);
+    recompute(std::integral_constant<std::size_t, kWest>{}, dirtyWest);
+    recompute(std::integral_constant<std::size_t, kNorth>{}, dirtyNorth);
+    recompute(std::integral_constant<std::size_t, kSouth>{}, dirtySouth);
     for (std::size_t w = 0; w < back; ++w)
       out[w] = s.sites[kEast][w] | s.sites[kWest][w] | s.sites[kNorth][w] | s.sites[kSouth][w];
-    return s.euler;
+    return euler;
   }
 
   // The four headings' spaces: east and west along the rows (west with the bits reversed, so that
@@ -425,6 +442,10 @@ class LineSites {
     std::uint8_t x, y;  // a design cell's bit in its row and in its column (box + 1)
   };
   std::vector<At> at_;
+  struct Flip {
+    Word x, reversedX, y, reversedY;  // a design cell's bit in its row and column, each way
+  };
+  std::vector<Flip> flips_;
   std::vector<std::int16_t> cellAt_;  // design index at (y * 64 + x), -1 off the design
 };
 
