@@ -15,6 +15,7 @@
 #include "verifier/Alg1Step.h"
 #include "verifier/CellBits.h"
 #include "verifier/DesignMasks.h"
+#include "verifier/SiteKernel.h"
 #include "verifier/rules/Alg1Circuit.h"
 
 namespace cairn::verifier {
@@ -242,9 +243,8 @@ class SiteMasks {
 // after the last flip the marked lines are the only ones whose sites can differ from the previous
 // call's. Only those are recomputed: one word each, with the run/seed/addition of
 // SiteMasks::eastSites on a row or column of the bounding box, which is why the box, with a margin
-// site each side, must fit a word (fits()). Per site, a nibble holds the headings that choose it;
-// the union is the sites with a non-zero nibble, kept as words and updated where a line's sites
-// change.
+// site each side, must fit a word (fits()). Each heading's sites are kept as a cell set, its bits
+// flipped where a line's sites change; the union is the four sets' OR.
 //
 // Trapped sites. The lines also choose sites on the contours of empty regions that P encloses,
 // which no robot enters. Such a region exists exactly when P has a hole: for a 4-connected P (the
@@ -265,16 +265,21 @@ class LineSites {
 
   // \pre fits(design)
   explicit LineSites(const geometry::ShapeMap& design)
-      : masks_(design), cells_(design.size()), words_(wordsFor(design.size())) {
+      : masks_(design),
+        cells_(design.size()),
+        words_(wordsFor(design.size())),
+        paddedWords_(paddedWordsFor(design.size())) {
     const geometry::Box box = design.bounds();
     const int width = box.width(), height = box.height();
     cellAt_.assign(64 * 64, -1);
     at_.resize(cells_);
+    flips_.resize(cells_);
     for (std::size_t i = 0; i < cells_; ++i) {
       const Cell c = design.cells()[i];
       const unsigned x = static_cast<unsigned>(c.x - box.minX + 1);
       const unsigned y = static_cast<unsigned>(c.y - box.minY + 1);
       at_[i] = {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y)};
+      flips_[i] = {Word{1} << x, Word{1} << (63 - x), Word{1} << y, Word{1} << (63 - y)};
       cellAt_[y * 64 + x] = static_cast<std::int16_t>(i);
       design_[kEast][y] |= Word{1} << x;
       design_[kWest][y] |= Word{1} << (63 - x);
@@ -285,88 +290,105 @@ class LineSites {
     real_ = {rows, rows, columns, columns};
   }
 
-  // The union for P = `p` into `out` (cleared). `owner` names the rule set, for the per-thread
-  // state. \pre as the class comment says
-  void sites(CellSetView p, CellSetRef out, std::uint64_t owner) const {
+  std::size_t words() const { return paddedWords_; }
+
+  // The union for P = `p`, K words wide. `owner` names the rule set, for the per-thread state.
+  // \pre as the class comment says
+  template <std::size_t K>
+  CellBits<K> sites(const CellBits<K>& p, std::uint64_t owner) const {
+    CellBits<K> out;
+    const std::size_t w = std::min(K, words_);
+    if (chosen(p.w.data(), w, out.w.data(), w, owner) == 1) return out;
+    // P has a hole: drop the sites on its enclosed contours.
+    return andNot(out, masks_.unreachableAmong(p, out));
+  }
+
+ private:
+  // The four headings' union for the `in` words at `p` (the rest zero) into `back` words at
+  // `out`; returns P's Euler characteristic. \pre in, back <= words_
+  int chosen(const Word* p, std::size_t in, Word* out, std::size_t back,
+             std::uint64_t owner) const {
     struct Scratch {
       std::uint64_t owner = 0;
       std::array<std::array<Word, 64>, 4> lines{}, chosen{};
-      std::array<Word, kMaxWords> held{}, out{};
-      std::vector<std::uint8_t> headings;  // per design cell, the headings (bits) choosing it
-      int euler = 0;                       // V - E + F of the held P (0 for no block)
+      std::array<Word, kMaxWords> held{};
+      std::array<std::array<Word, kMaxWords>, 4> sites{};  // each heading's chosen sites
+      int euler = 0;  // V - E + F of the held P (0 for no block)
     };
-    thread_local Scratch s;
+    thread_local Scratch tls;
+    Scratch& s = tls;
     if (s.owner != owner) {
       s = Scratch{};
       s.owner = owner;
-      s.headings.assign(cells_, 0);
     }
-    std::array<Word, 4> dirty{};
-    const std::size_t in = std::min(words_, p.words.size());
+    Word* const east = s.lines[kEast].data();
+    Word* const west = s.lines[kWest].data();
+    Word* const north = s.lines[kNorth].data();
+    Word* const south = s.lines[kSouth].data();
+    const Word* const rows = design_[kEast].data();
+    Word dirtyEast = 0, dirtyWest = 0, dirtyNorth = 0, dirtySouth = 0;
+    int euler = s.euler;
     for (std::size_t w = 0; w < in; ++w) {
-      for (Word d = p.words[w] ^ s.held[w]; d != 0; d &= d - 1) {
-        const unsigned bit = static_cast<unsigned>(std::countr_zero(d));
-        const auto [x, y] = at_[w * 64 + bit];
+      const Word now = p[w];
+      for (Word d = now ^ s.held[w]; d != 0; d &= d - 1) {
+        const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(d));
+        const auto [x, y] = at_[i];
+        const Flip& f = flips_[i];
         // The rows below, through and above the block (it is left out where it would count).
-        const Word below = s.lines[kEast][y - 1], row = s.lines[kEast][y],
-                   above = s.lines[kEast][y + 1];
+        const Word below = east[y - 1], row = east[y], above = east[y + 1];
         const unsigned around = static_cast<unsigned>((below >> (x - 1)) & 7) |
                                 static_cast<unsigned>((row >> (x - 1)) & 5) << 3 |
                                 static_cast<unsigned>((above >> (x - 1)) & 7) << 6;
-        const int sign = static_cast<int>(p.words[w] >> bit & 1) * 2 - 1;  // adding or removing
-        s.euler += sign * kEuler[around];
-        s.lines[kEast][y] ^= Word{1} << x;
-        s.lines[kWest][y] ^= Word{1} << (63 - x);
-        s.lines[kNorth][x] ^= Word{1} << y;
-        s.lines[kSouth][x] ^= Word{1} << (63 - y);
+        const int change = kEuler[around];
+        euler += (now & d & (Word{0} - d)) != 0 ? change : -change;  // adding or removing
+        east[y] = row ^ f.x;
+        west[y] ^= f.reversedX;
+        north[x] ^= f.y;
+        south[x] ^= f.reversedY;
         // The lines this flip can change, as the other blocks stand now (a flip that changes
         // no line's sites at the time it is made leaves them as they were, whatever follows):
         // its own line in each space, and the line on its right where the site there is an
         // empty design site (a line reads the line on its left only through `run`).
-        const Word openBelow = design_[kEast][y - 1] & ~below, openRow = design_[kEast][y] & ~row,
-                   openAbove = design_[kEast][y + 1] & ~above;
-        dirty[kEast] |= Word{1} << y | (openBelow >> x & 1) << (y - 1);
-        dirty[kWest] |= Word{1} << y | (openAbove >> x & 1) << (y + 1);
-        dirty[kNorth] |= Word{1} << x | (openRow >> (x + 1) & 1) << (x + 1);
-        dirty[kSouth] |= Word{1} << x | (openRow >> (x - 1) & 1) << (x - 1);
+        const Word openBelow = rows[y - 1] & ~below, openRow = rows[y] & ~row,
+                   openAbove = rows[y + 1] & ~above;
+        const auto when = [](Word open) { return Word{0} - static_cast<Word>(open != 0); };
+        dirtyEast |= f.y | ((f.y >> 1) & when(openBelow & f.x));
+        dirtyWest |= f.y | ((f.y << 1) & when(openAbove & f.x));
+        dirtyNorth |= f.x | ((f.x << 1) & when(openRow & (f.x << 1)));
+        dirtySouth |= f.x | ((f.x >> 1) & when(openRow & (f.x >> 1)));
       }
-      s.held[w] = p.words[w];
+      s.held[w] = now;
     }
+    s.euler = euler;
     // Each heading's lines in code of its own, so that its offsets are constants.
-    const auto recompute = [&]<std::size_t k>(std::integral_constant<std::size_t, k>) {
-      const std::array<Word, 64>& lines = s.lines[k];
-      for (Word d = dirty[k] & real_[k]; d != 0; d &= d - 1) {
+    const auto recompute = [&]<std::size_t k>(std::integral_constant<std::size_t, k>, Word dirty) {
+      const Word* const lines = s.lines[k].data();
+      const Word* const design = design_[k].data();
+      Word* const chosen = s.chosen[k].data();
+      Word* const sites = s.sites[k].data();
+      for (Word d = dirty & real_[k]; d != 0; d &= d - 1) {
         const std::size_t j = static_cast<std::size_t>(std::countr_zero(d));
-        const Word now = lineSites(lines[j], lines[j + kLeft[k]], design_[k][j]);
-        for (Word change = now ^ s.chosen[k][j]; change != 0; change &= change - 1) {
-          const unsigned b = static_cast<unsigned>(std::countr_zero(change));
-          const std::size_t i = static_cast<std::size_t>(cellAt(k, j, b));
-          const std::uint8_t h = s.headings[i] ^ static_cast<std::uint8_t>(1u << k);
-          s.headings[i] = h;
-          const Word m = Word{1} << (i & 63);
-          s.out[i >> 6] = (s.out[i >> 6] & ~m) | (m & (Word{0} - static_cast<Word>(h != 0)));
-        }
-        s.chosen[k][j] = now;
+        const Word now = lineSites(lines[j], lines[j + kLeft[k]], design[j]);
+        Word change = now ^ chosen[j];
+        if (change == 0) continue;
+        chosen[j] = now;
+        do {
+          const std::size_t i = static_cast<std::size_t>(
+              cellAt(k, j, static_cast<unsigned>(std::countr_zero(change))));
+          sites[i >> 6] ^= Word{1} << (i & 63);
+          change &= change - 1;
+        } while (change != 0);
       }
     };
-    recompute(std::integral_constant<std::size_t, kEast>{});
-    recompute(std::integral_constant<std::size_t, kWest>{});
-    recompute(std::integral_constant<std::size_t, kNorth>{});
-    recompute(std::integral_constant<std::size_t, kSouth>{});
-    const std::size_t back = std::min(words_, out.words.size());
-    if (s.euler == 1) {
-      for (std::size_t w = 0; w < back; ++w) out.words[w] = s.out[w];
-      return;
-    }
-    // P has a hole: drop the sites on its enclosed contours.
-    CellBits<kMaxWords> bits, chosen;
-    for (std::size_t w = 0; w < in; ++w) bits.w[w] = p.words[w];
-    for (std::size_t w = 0; w < words_; ++w) chosen.w[w] = s.out[w];
-    chosen = andNot(chosen, masks_.unreachableAmong(bits, chosen));
-    for (std::size_t w = 0; w < back; ++w) out.words[w] = chosen.w[w];
+    recompute(std::integral_constant<std::size_t, kEast>{}, dirtyEast);
+    recompute(std::integral_constant<std::size_t, kWest>{}, dirtyWest);
+    recompute(std::integral_constant<std::size_t, kNorth>{}, dirtyNorth);
+    recompute(std::integral_constant<std::size_t, kSouth>{}, dirtySouth);
+    for (std::size_t w = 0; w < back; ++w)
+      out[w] = s.sites[kEast][w] | s.sites[kWest][w] | s.sites[kNorth][w] | s.sites[kSouth][w];
+    return euler;
   }
 
- private:
   // The four headings' spaces: east and west along the rows (west with the bits reversed, so that
   // the heading runs towards higher bits in each), north and south along the columns.
   static constexpr std::size_t kEast = 0, kWest = 1, kNorth = 2, kSouth = 3;
@@ -413,17 +435,30 @@ class LineSites {
   }();
 
   DesignMasks masks_;
-  std::size_t cells_, words_;
+  std::size_t cells_, words_, paddedWords_;
   std::array<std::array<Word, 64>, 4> design_{};
   std::array<Word, 4> real_{};  // the lines of each space that hold design cells
   struct At {
     std::uint8_t x, y;  // a design cell's bit in its row and in its column (box + 1)
   };
   std::vector<At> at_;
+  struct Flip {
+    Word x, reversedX, y, reversedY;  // a design cell's bit in its row and column, each way
+  };
+  std::vector<Flip> flips_;
   std::vector<std::int16_t> cellAt_;  // design index at (y * 64 + x), -1 off the design
 };
 
-class Alg1Rules final : public RuleSet {
+// Also a SiteKernel at the explorer's widths, though the sites are not made from the neighbour
+// masks: through it the model takes its mask rule sets' checks, whose trapped test floods only
+// when P's Euler characteristic allows an enclosed region (P is 4-connected: every site the
+// robots attach at has a block on its left), where the plain check floods every state.
+class Alg1Rules final : public RuleSet,
+                        public SiteKernel<1>,
+                        public SiteKernel<2>,
+                        public SiteKernel<3>,
+                        public SiteKernel<4>,
+                        public SiteKernel<8> {
  public:
   // `start` is set for 1A only.
   Alg1Rules(const geometry::ShapeMap& design, std::optional<Pose> start,
@@ -451,7 +486,7 @@ class Alg1Rules final : public RuleSet {
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
     if (siteMasks_) return maskAttachable(p, out);
-    if (lineSites_) return lineSites_->sites(p, out, id_);
+    if (lineSites_) return lineAttachable(p, out);
     if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
@@ -459,6 +494,22 @@ class Alg1Rules final : public RuleSet {
     if (!startAlwaysOutside_ && !onContour(*start_, anchor, occupied)) return;
     const Alg1Run run = runAlg1(Alg1Robot{*start_, false}, world);
     if (run.attachedAt) out.set(static_cast<std::size_t>(design_.indexOf(run.attachedAt->site)));
+  }
+
+  CellBits<1> kernelSites(const CellBits<1>& p, const Neighbours<1>&) const override {
+    return sitesAt<1>(p);
+  }
+  CellBits<2> kernelSites(const CellBits<2>& p, const Neighbours<2>&) const override {
+    return sitesAt<2>(p);
+  }
+  CellBits<3> kernelSites(const CellBits<3>& p, const Neighbours<3>&) const override {
+    return sitesAt<3>(p);
+  }
+  CellBits<4> kernelSites(const CellBits<4>& p, const Neighbours<4>&) const override {
+    return sitesAt<4>(p);
+  }
+  CellBits<8> kernelSites(const CellBits<8>& p, const Neighbours<8>&) const override {
+    return sitesAt<8>(p);
   }
 
   // Cold path (replay): recomputes the robots' choice and names it.
@@ -505,6 +556,40 @@ class Alg1Rules final : public RuleSet {
     if (bits.none())
       throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
     const CellBits<K> sites = siteMasks_->sites(bits, id_);
+    for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
+  }
+
+  // What attachable() writes for p, at width K, without the copies through views.
+  template <std::size_t K>
+  CellBits<K> sitesAt(const CellBits<K>& p) const {
+    if (siteMasks_ && siteMasks_->words() == K) {
+      if (p.none())
+        throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
+      return siteMasks_->sites(p, id_);
+    }
+    if (lineSites_ && lineSites_->words() == K) return lineSites_->sites(p, id_);
+    CellBits<K> out;
+    attachable(CellSetView{std::span<const Word>(p.w.data(), K)}, {},
+               CellSetRef{std::span<Word>(out.w.data(), K)});
+    return out;
+  }
+
+  // attachable() by lines, at the design's width. Out of line, as maskAttachable.
+  [[gnu::noinline]] void lineAttachable(CellSetView p, CellSetRef out) const {
+    switch (lineSites_->words()) {
+      case 1: return linesAt<1>(p, out);
+      case 2: return linesAt<2>(p, out);
+      case 3: return linesAt<3>(p, out);
+      case 4: return linesAt<4>(p, out);
+      default: return linesAt<8>(p, out);
+    }
+  }
+  template <std::size_t K>
+  void linesAt(CellSetView p, CellSetRef out) const {
+    CellBits<K> bits;
+    const std::size_t in = std::min(K, p.words.size()), back = std::min(K, out.words.size());
+    for (std::size_t i = 0; i < in; ++i) bits.w[i] = p.words[i];
+    const CellBits<K> sites = lineSites_->sites(bits, id_);
     for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
   }
 
