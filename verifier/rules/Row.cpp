@@ -1,5 +1,7 @@
 #include "verifier/rules/Row.h"
 
+#include <array>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -145,15 +147,21 @@ class Row final : public MaskRuleSet<Row>, public InlinedSearchOf<Row> {
       rowLows_ |= ((Word{1} << (width - 1)) - 1) << start;
     }
     firstRow_ = width == 64 ? ~Word{0} : (Word{1} << width) - 1;
-    for (std::size_t shift = width; shift < cells; shift <<= 1) foldShifts_.push_back(shift);
+    for (std::size_t shift = width; shift < cells; shift <<= 1)
+      foldShifts_[foldCount_++] = static_cast<std::uint8_t>(shift);
     return true;
   }
   RunsHit rectangleHit(Word p) const {
     RunsHit r;
     const Word tops = (((p & rowLows_) + rowLows_) | p) & rowTops_;
     r.rows = tops | (tops - (tops >> (rectangleWidth_ - 1)));
+    // The first kFixedFolds shifts written out (those past the fold count are 0, which changes
+    // nothing): every design of up to 8 rows needs no more, and the loop's own counter, bound
+    // and branch cost as much as its shifts.
     Word folded = p;
-    for (const std::size_t shift : foldShifts_) folded |= folded >> shift;
+    for (std::size_t i = 0; i < kFixedFolds; ++i) folded |= folded >> foldShifts_[i];
+    if (foldCount_ > kFixedFolds) [[unlikely]]
+      for (std::size_t i = kFixedFolds; i < foldCount_; ++i) folded |= folded >> foldShifts_[i];
     r.columns = (folded & firstRow_) * rowStarts_;
     return r;
   }
@@ -162,7 +170,10 @@ class Row final : public MaskRuleSet<Row>, public InlinedSearchOf<Row> {
   std::size_t runChunks_ = 0;
   unsigned rectangleWidth_ = 0;  // 0 unless the design is a one-word rectangle
   Word rowStarts_ = 0, rowTops_ = 0, rowLows_ = 0, firstRow_ = 0;
-  std::vector<std::size_t> foldShifts_;  // width, 2 width, 4 width, ... below the cell count
+  // width, 2 width, 4 width, ... below the cell count (at most 6 of them, for width 1), then 0.
+  static constexpr std::size_t kFixedFolds = 3;
+  std::array<std::uint8_t, 6> foldShifts_{};
+  std::size_t foldCount_ = 0;
 };
 
 // The circuit (verifier/symbolic/SiteEncoding.h), exact: physical, and a site with blocks only
