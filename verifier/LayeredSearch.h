@@ -759,6 +759,11 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
   // At most this many pieces a claim; fewer as the layer's end nears (search/WorkClaims.h).
   constexpr std::size_t kPiecesPerClaim = 4;
   const std::size_t pieces = current_.pieces.size();
+  // Each state's check and the sums of them stay in locals: a check whose address went to the
+  // listener, or sums in the worker (which a key's store may alias), would be stored and
+  // reloaded for every state. The sums join the worker's when the phase ends.
+  SearchListener* const listener = options_.listener;
+  std::uint64_t transitions = 0, orbitKeys = 0, orbitTransitions = 0;
   for (;;) {
     if (mergeWanted_.load(std::memory_order_relaxed)) break;
     // The size comes from a count another thread may advance before this claim: it only sets
@@ -791,10 +796,13 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
         } else {
           c = model_.expand(s, successors, stageOne);
         }
-        if (options_.listener) options_.listener->onState(t, std::span<const Word>(s.data(), K), c);
-        w.transitions += c.transitions;
-        w.orbitKeys += c.orbit;
-        w.orbitTransitions += std::uint64_t{c.transitions} * c.orbit;
+        if (listener != nullptr) {
+          const StateCheck seen = c;
+          listener->onState(t, std::span<const Word>(s.data(), K), seen);
+        }
+        transitions += c.transitions;
+        orbitKeys += c.orbit;
+        orbitTransitions += std::uint64_t{c.transitions} * c.orbit;
         if (c.violations != 0) {
           for (std::size_t p = 0; p < 3; ++p) {
             w.violations[p] += (c.violations >> p) & 1u;
@@ -811,6 +819,9 @@ void LayeredSearch<Model>::expandPhase(unsigned t, std::size_t layer) {
     }
     releaseExpanded(first, last);
   }
+  w.transitions += transitions;
+  w.orbitKeys += orbitKeys;
+  w.orbitTransitions += orbitTransitions;
   for (std::uint32_t b = 0; b < buckets_; ++b)
     if (w.staged[b] != 0) flush(b, w.staged[b]);
   streamFence();
