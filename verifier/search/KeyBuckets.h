@@ -249,9 +249,19 @@ template <class KeyAt>
 void KeyBuckets<K>::assign(std::vector<std::uint16_t>& to, std::size_t table,
                            const std::vector<std::uint32_t>& histogram, std::uint64_t acc,
                            double splitAbove, KeyAt& keyAt) {
+  // Whether the running count has reached the current bucket's end, so that the next entry,
+  // empty or not, moves it on.
+  const auto due = [&] {
+    return static_cast<double>(acc) >= share_ * (bucket_ + 1) && bucket_ + 1 < wanted_;
+  };
+  // Most entries of a layer are empty (a few hundred cells of 16 K hold keys): such an entry
+  // only takes the current bucket unless one is due, and skips the tests below, which would
+  // change nothing. They cost about half a million instructions a layer otherwise.
+  bool moving = due();
   for (std::size_t e = 0; e < histogram.size(); ++e) {
     const std::uint64_t h = histogram[e];
     to[table + e] = static_cast<std::uint16_t>(bucket_);
+    if (h == 0 && !moving) continue;
     if (static_cast<double>(h) > splitAbove * share_ && bucket_ + 1 < wanted_ &&
         nodes_.size() < kMaxNodes && split_.size() + 16 <= kMaxSplitEntries) {
       const Word first = restOf(keyAt(acc)), last = restOf(keyAt(acc + h - 1));
@@ -292,7 +302,8 @@ void KeyBuckets<K>::assign(std::vector<std::uint16_t>& to, std::size_t table,
       }
     }
     acc += h;
-    if (static_cast<double>(acc) >= share_ * (bucket_ + 1) && bucket_ + 1 < wanted_) ++bucket_;
+    if (due()) ++bucket_;
+    moving = due();
   }
 }
 
