@@ -101,6 +101,19 @@ std::vector<std::vector<Word>> connectedStructures(const geometry::ShapeMap& des
   return out;
 }
 
+// A w x h rectangle with each cell kept with probability `keep` (the south-west corner always,
+// so that it is never empty), the marker on one of its cells at random: the knocked-out cells
+// make holes and ragged rows, so that structures enclosing empty sites are reached.
+geometry::ShapeMap knockedOutBox(std::mt19937& rng, int w, int h, double keep) {
+  std::bernoulli_distribution in(keep);
+  std::vector<Cell> cells;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
+  const geometry::ShapeMap s(cells);
+  return s.withMarkerAt(s.cells()[rng() % s.size()]);
+}
+
 }  // namespace
 
 TEST_CASE("alg1Step: the decisions of lines 7–13 at single poses") {
@@ -531,14 +544,7 @@ TEST_CASE("alg1 1B/1C by masks: the walk's sites, and the robots', on random des
       design = test::randomDesign(rng, 10 + static_cast<int>(rng() % 140));
     } else {
       const int w = 2 + static_cast<int>(rng() % 30), h = 2 + static_cast<int>(rng() % 16);
-      const double keep = trial % 3 == 0 ? 0.9 : 0.7;
-      std::vector<Cell> cells;
-      std::bernoulli_distribution in(keep);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
-      const geometry::ShapeMap s(cells);
-      design = s.withMarkerAt(s.cells()[rng() % s.size()]);
+      design = knockedOutBox(rng, w, h, trial % 3 == 0 ? 0.9 : 0.7);
     }
     if (trial == 58 || trial == 59) {  // 8 words: 30 x 17 with 0.9 kept is about 460 cells
       std::vector<Cell> cells;
@@ -644,13 +650,7 @@ TEST_CASE("alg1 1B by lines: the walk's sites on states in key order, random des
       while (design.bounds().width() > 62 || design.bounds().height() > 62);
     } else {
       const int w = 2 + static_cast<int>(rng() % 61), h = 2 + static_cast<int>(rng() % 7);
-      std::bernoulli_distribution in(trial % 3 == 0 ? 0.92 : 0.75);
-      std::vector<Cell> cells;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
-      const geometry::ShapeMap s(cells);
-      design = s.withMarkerAt(s.cells()[rng() % s.size()]);
+      design = knockedOutBox(rng, w, h, trial % 3 == 0 ? 0.92 : 0.75);
     }
     ++designs;
     const std::size_t n = design.size(), words = paddedWordsFor(n);
@@ -796,13 +796,7 @@ TEST_CASE("alg1 1B through the model's kernel: the walk's sites, and the plain m
       while (design.bounds().width() > 62 || design.bounds().height() > 62);
     } else {
       const int w = 3 + static_cast<int>(rng() % 40), h = 2 + static_cast<int>(rng() % 5);
-      std::bernoulli_distribution in(0.85);
-      std::vector<Cell> cells;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          if ((x == 0 && y == 0) || in(rng)) cells.push_back({x, y});
-      const geometry::ShapeMap s(cells);
-      design = s.withMarkerAt(s.cells()[rng() % s.size()]);
+      design = knockedOutBox(rng, w, h, 0.85);
     }
     INFO("trial " << trial << ", " << design.size() << " cells");
     switch (paddedWordsFor(design.size())) {

@@ -485,8 +485,7 @@ class Alg1Rules final : public RuleSet,
 
   void attachable(CellSetView p, std::span<const std::uint8_t>, CellSetRef out) const override {
     out.clear();
-    if (siteMasks_) return maskAttachable(p, out);
-    if (lineSites_) return lineAttachable(p, out);
+    if (siteMasks_ || lineSites_) return unionAttachable(p, out);
     if (!start_) return crossStretches_ ? anyStart<true>(p, out) : anyStart<false>(p, out);
     const DesignWorld world{design_, p};
     const auto occupied = [&world](Cell c) { return world.occupied(c); };
@@ -535,27 +534,26 @@ class Alg1Rules final : public RuleSet,
   }
 
  private:
-  // Out of line: inlined, its five instantiations made attachable() too large for the compiler
-  // to inline the walk into it, which cost the walk's designs about a tenth of their CPU.
-  [[gnu::noinline]] void maskAttachable(CellSetView p, CellSetRef out) const {
-    switch (siteMasks_->words()) {
-      case 1: return maskSites<1>(p, out);
-      case 2: return maskSites<2>(p, out);
-      case 3: return maskSites<3>(p, out);
-      case 4: return maskSites<4>(p, out);
-      default: return maskSites<8>(p, out);
+  // The union by SiteMasks or by lines, whichever the rule set holds, at its own width. Out of
+  // line: inlined, its five instantiations made attachable() too large for the compiler to
+  // inline the walk into it, which cost the walk's designs about a tenth of their CPU.
+  [[gnu::noinline]] void unionAttachable(CellSetView p, CellSetRef out) const {
+    switch (siteMasks_ ? siteMasks_->words() : lineSites_->words()) {
+      case 1: return unionAt<1>(p, out);
+      case 2: return unionAt<2>(p, out);
+      case 3: return unionAt<3>(p, out);
+      case 4: return unionAt<4>(p, out);
+      default: return unionAt<8>(p, out);
     }
   }
-  // anyStart's union by SiteMasks. `p` and `out` may have fewer words than K (bits beyond them
-  // are zero), not more than the design's cells need.
+  // `p` and `out` may have fewer words than K (bits beyond them are zero), not more than the
+  // design's cells need.
   template <std::size_t K>
-  void maskSites(CellSetView p, CellSetRef out) const {
+  void unionAt(CellSetView p, CellSetRef out) const {
     CellBits<K> bits;
     const std::size_t in = std::min(K, p.words.size()), back = std::min(K, out.words.size());
     for (std::size_t i = 0; i < in; ++i) bits.w[i] = p.words[i];
-    if (bits.none())
-      throw std::logic_error("alg1: empty partial structure (the marker is always in P)");
-    const CellBits<K> sites = siteMasks_->sites(bits, id_);
+    const CellBits<K> sites = sitesAt<K>(bits);
     for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
   }
 
@@ -572,25 +570,6 @@ class Alg1Rules final : public RuleSet,
     attachable(CellSetView{std::span<const Word>(p.w.data(), K)}, {},
                CellSetRef{std::span<Word>(out.w.data(), K)});
     return out;
-  }
-
-  // attachable() by lines, at the design's width. Out of line, as maskAttachable.
-  [[gnu::noinline]] void lineAttachable(CellSetView p, CellSetRef out) const {
-    switch (lineSites_->words()) {
-      case 1: return linesAt<1>(p, out);
-      case 2: return linesAt<2>(p, out);
-      case 3: return linesAt<3>(p, out);
-      case 4: return linesAt<4>(p, out);
-      default: return linesAt<8>(p, out);
-    }
-  }
-  template <std::size_t K>
-  void linesAt(CellSetView p, CellSetRef out) const {
-    CellBits<K> bits;
-    const std::size_t in = std::min(K, p.words.size()), back = std::min(K, out.words.size());
-    for (std::size_t i = 0; i < in; ++i) bits.w[i] = p.words[i];
-    const CellBits<K> sites = lineSites_->sites(bits, id_);
-    for (std::size_t i = 0; i < back; ++i) out.words[i] = sites.w[i];
   }
 
   static std::size_t lowestBlock(CellSetView p) {
