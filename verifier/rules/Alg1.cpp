@@ -297,17 +297,15 @@ class LineSites {
   template <std::size_t K>
   CellBits<K> sites(const CellBits<K>& p, std::uint64_t owner) const {
     CellBits<K> out;
-    const std::size_t w = std::min(K, words_);
-    if (chosen(p.w.data(), w, out.w.data(), w, owner) == 1) return out;
+    if (chosen(p.w.data(), out.w.data(), std::min(K, words_), owner) == 1) return out;
     // P has a hole: drop the sites on its enclosed contours.
     return andNot(out, masks_.unreachableAmong(p, out));
   }
 
  private:
-  // The four headings' union for the `in` words at `p` (the rest zero) into `back` words at
-  // `out`; returns P's Euler characteristic. \pre in, back <= words_
-  int chosen(const Word* p, std::size_t in, Word* out, std::size_t back,
-             std::uint64_t owner) const {
+  // The four headings' union for the `words` words at `p` (the rest zero) into as many at
+  // `out`; returns P's Euler characteristic. \pre words <= words_
+  int chosen(const Word* p, Word* out, std::size_t words, std::uint64_t owner) const {
     struct Scratch {
       std::uint64_t owner = 0;
       std::array<std::array<Word, 64>, 4> lines{}, chosen{};
@@ -328,7 +326,7 @@ class LineSites {
     const Word* const rows = design_[kEast].data();
     Word dirtyEast = 0, dirtyWest = 0, dirtyNorth = 0, dirtySouth = 0;
     int euler = s.euler;
-    for (std::size_t w = 0; w < in; ++w) {
+    for (std::size_t w = 0; w < words; ++w) {
       const Word now = p[w];
       for (Word d = now ^ s.held[w]; d != 0; d &= d - 1) {
         const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(d));
@@ -384,7 +382,7 @@ class LineSites {
     recompute(std::integral_constant<std::size_t, kWest>{}, dirtyWest);
     recompute(std::integral_constant<std::size_t, kNorth>{}, dirtyNorth);
     recompute(std::integral_constant<std::size_t, kSouth>{}, dirtySouth);
-    for (std::size_t w = 0; w < back; ++w)
+    for (std::size_t w = 0; w < words; ++w)
       out[w] = s.sites[kEast][w] | s.sites[kWest][w] | s.sites[kNorth][w] | s.sites[kSouth][w];
     return euler;
   }
